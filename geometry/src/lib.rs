@@ -1,0 +1,3 @@
+//! Geometry files for planar fish-like serial linkages.
+mod model;
+pub use model::*;
