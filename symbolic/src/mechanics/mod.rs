@@ -3,4 +3,5 @@
 //! Lighthill's elongated-body hydrodynamics ([`ebt`]).
 
 pub mod chain;
+pub mod ebt;
 pub mod lagrange;

@@ -1,0 +1,217 @@
+//! Lighthill's elongated-body theory, discretized on the links (block D, MODEL.md §5,
+//! eqs 2.17–2.29; replaces the thesis's Appendix B).
+//!
+//! On link k with local coordinate x ∈ [0, l_k], the linearized lateral displacement
+//! is y_k = Y_(k−1) + θ_k x with Y_(k−1) = Σ_(j<k) l_j θ_j, and the force per unit
+//! length the body exerts on the water is
+//!
+//! f_k = m_a(x) (Ÿ_(k−1) + θ̈_k x + 2U θ̇_k) + U m_a'(x) (Ẏ_(k−1) + θ̇_k x + U θ_k).
+//!
+//! The torque the actuator at joint i supplies against the water is
+//! τ_i = Σ_(k≥i) ∫_0^(l_k) (x + d_ik) f_k dx with d_ik = l_i + … + l_(k−1).
+//! Integrating the m_a' term by parts,
+//!
+//! ∫_0^l (x + d)(α + βx) m_a' dx = (l + d)(α + βl) m_a(l) − d α m_a(0) − (α + βd) M0 − 2β M1,
+//!
+//! so everything is a polynomial in the per-link moments M_n = ∫_0^l x^n m_a dx
+//! (n = 0, 1, 2), the end values m_a(0), m_a(l), the lengths and U. Writing θ and Y
+//! in relative joint angles gives τ_hd = Λ q̈ + Ω q̇ + E q (3.10).
+//!
+//! Symbols (1-based link index k, SI when bound): `Ma0_k`, `Ma1_k`, `Ma2_k` the
+//! moments (kg, kg·m, kg·m²), `mas_k`, `mae_k` the added mass per unit length at the
+//! link's start and end (kg/m), `U` the swimming speed (m/s), and `q{j}`, `qd{j}`,
+//! `qdd{j}` the joint angle, rate and acceleration (here as polynomial variables: the
+//! model is linear in them).
+
+use super::chain::Chain;
+use crate::atom::Symbol;
+use crate::matrix::Matrix;
+use crate::rational::Rational;
+use crate::series::Series;
+
+/// The symbols of the hydrodynamic model of an N-link chain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HydroSymbols {
+    /// ∫_0^l m_a dx per link, kg.
+    pub moment0: Vec<Symbol>,
+    /// ∫_0^l x m_a dx per link, kg·m.
+    pub moment1: Vec<Symbol>,
+    /// ∫_0^l x² m_a dx per link, kg·m².
+    pub moment2: Vec<Symbol>,
+    /// m_a at the link's proximal end, kg/m.
+    pub start: Vec<Symbol>,
+    /// m_a at the link's distal end, kg/m.
+    pub end: Vec<Symbol>,
+    /// Forward swimming speed U, m/s.
+    pub speed: Symbol,
+    /// Joint angles q_j as polynomial variables of the linear model, rad.
+    pub angle: Vec<Symbol>,
+}
+
+impl HydroSymbols {
+    /// The symbols for `n` links.
+    pub fn new(n: usize) -> HydroSymbols {
+        let syms = |p: &str| (1..=n).map(|i| Symbol::new(&format!("{p}{i}"))).collect::<Vec<_>>();
+        HydroSymbols {
+            moment0: syms("Ma0_"),
+            moment1: syms("Ma1_"),
+            moment2: syms("Ma2_"),
+            start: syms("mas_"),
+            end: syms("mae_"),
+            speed: Symbol::new("U"),
+            angle: syms("q"),
+        }
+    }
+}
+
+/// The discrete EBT model: τ_hd = Λ q̈ + Ω q̇ + E q.
+#[derive(Clone, Debug)]
+pub struct Hydrodynamics {
+    /// The symbols the matrices are written in.
+    pub symbols: HydroSymbols,
+    /// Added-mass matrix Λ (the thesis's 𝒜), symmetric positive definite, kg·m².
+    pub lambda: Matrix<Series>,
+    /// Damping-like matrix Ω (terms in U), not symmetric, kg·m²/s.
+    pub omega: Matrix<Series>,
+    /// Stiffness-like matrix E (terms in U²), not symmetric, kg·m²/s² = N·m/rad.
+    pub stiffness: Matrix<Series>,
+    /// The torques τ_hd themselves, linear in q̈, q̇, q, N·m.
+    pub torque: Vec<Series>,
+}
+
+impl Hydrodynamics {
+    /// Derives Λ, Ω, E for `chain` (its link lengths are the `L{k}` symbols).
+    pub fn derive(chain: &Chain) -> Hydrodynamics {
+        let n = chain.links();
+        let s = HydroSymbols::new(n);
+        let sym = Series::symbol;
+        let u = sym(s.speed);
+        // θ_k, θ̇_k, θ̈_k as linear forms in q, q̇, q̈.
+        let absolute = |vars: &[Symbol], k: usize| Series::sum(&vars[..=k].iter().map(|&v| sym(v)).collect::<Vec<_>>());
+        let theta: Vec<Series> = (0..n).map(|k| absolute(&s.angle, k)).collect();
+        let theta_d: Vec<Series> = (0..n).map(|k| absolute(&chain.rate, k)).collect();
+        let theta_dd: Vec<Series> = (0..n).map(|k| absolute(&chain.accel, k)).collect();
+        // Y_(k−1) = Σ_(j<k) l_j θ_j and its derivatives.
+        let lateral = |th: &[Series], k: usize| {
+            Series::sum(&(0..k).map(|j| &sym(chain.length[j]) * &th[j]).collect::<Vec<_>>())
+        };
+        let two = Rational::integer(2);
+        let torque: Vec<Series> = (0..n)
+            .map(|i| {
+                let mut parts = Vec::new();
+                for k in i..n {
+                    let d = Series::sum(&(i..k).map(|j| sym(chain.length[j])).collect::<Vec<_>>());
+                    let l = sym(chain.length[k]);
+                    let (m0, m1, m2) = (sym(s.moment0[k]), sym(s.moment1[k]), sym(s.moment2[k]));
+                    let (ma0, mal) = (sym(s.start[k]), sym(s.end[k]));
+                    // m_a part: α1 = Ÿ + 2U θ̇_k, β1 = θ̈_k.
+                    let a1 = &lateral(&theta_dd, k) + &(&u * &theta_d[k]).scale(two);
+                    let b1 = theta_dd[k].clone();
+                    parts.push(&a1 * &(&m1 + &(&d * &m0)));
+                    parts.push(&b1 * &(&m2 + &(&d * &m1)));
+                    // U m_a' part, by parts: α2 = U (Ẏ + U θ_k), β2 = U θ̇_k.
+                    let a2 = &u * &(&lateral(&theta_d, k) + &(&u * &theta[k]));
+                    let b2 = &u * &theta_d[k];
+                    let ld = &l + &d;
+                    parts.push(&(&ld * &(&a2 + &(&b2 * &l))) * &mal);
+                    parts.push(-&(&(&d * &a2) * &ma0));
+                    parts.push(-&(&(&a2 + &(&b2 * &d)) * &m0));
+                    parts.push(-&(&b2 * &m1).scale(two));
+                }
+                Series::sum(&parts)
+            })
+            .collect();
+        let jac = |vars: &[Symbol]| Matrix::from_fn(n, n, |i, j| torque[i].diff_symbol(vars[j]));
+        Hydrodynamics {
+            lambda: jac(&chain.accel),
+            omega: jac(&chain.rate),
+            stiffness: jac(&s.angle),
+            torque,
+            symbols: s,
+        }
+    }
+
+    /// Bindings of the hydrodynamic symbols: per-link moments
+    /// `[∫m_a, ∫x m_a, ∫x² m_a, m_a(0), m_a(l)]` (SI, x local to the link) and speed U (m/s).
+    pub fn bindings(&self, moments: &[[f64; 5]], speed: f64) -> std::collections::HashMap<Symbol, f64> {
+        let mut b = std::collections::HashMap::new();
+        let s = &self.symbols;
+        for (k, m) in moments.iter().enumerate().take(s.moment0.len()) {
+            b.insert(s.moment0[k], m[0]);
+            b.insert(s.moment1[k], m[1]);
+            b.insert(s.moment2[k], m[2]);
+            b.insert(s.start[k], m[3]);
+            b.insert(s.end[k], m[4]);
+        }
+        b.insert(s.speed, speed);
+        b
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn s(name: &str) -> Series {
+        Series::symbol(Symbol::new(name))
+    }
+
+    /// One rigid link of length l pivoting at its leading end in a stream U, derived by
+    /// hand from f = m_a (θ̈ x + 2Uθ̇) + U m_a' (θ̇ x + Uθ) with d = 0, Y = 0:
+    ///   m_a part:  2U M1 θ̇ + M2 θ̈;
+    ///   m_a' part (by parts): U² l m_a(l) θ + U l² m_a(l) θ̇ − U² M0 θ − 2U M1 θ̇;
+    /// so Λ = M2, Ω = U l² m_a(l), E = U² (l m_a(l) − M0). For a uniform section these
+    /// are the slender-body coefficients (Newman, Marine Hydrodynamics §7.11; thesis
+    /// Fig. 2-8): Λ = m66 about the pivot = m l³/3, Ω = U l² m22 (trailing-edge
+    /// damping), and E = 0 (no Munk moment without taper).
+    #[test]
+    fn single_uniform_link_matches_slender_body_coefficients() {
+        let c = Chain::new(1).unwrap();
+        let h = Hydrodynamics::derive(&c);
+        let (m0, m2, mal, l, u) = (s("Ma0_1"), s("Ma2_1"), s("mae_1"), s("L1"), s("U"));
+        assert_eq!(h.lambda[(0, 0)], m2);
+        let omega = &(&u * &l.pow(2)) * &mal;
+        assert!((&h.omega[(0, 0)] - &omega).is_zero(), "Ω = {}", h.omega[(0, 0)]);
+        let e = &(&u.pow(2) * &l) * &mal - &u.pow(2) * &m0;
+        assert!((&h.stiffness[(0, 0)] - &e).is_zero(), "E = {}", h.stiffness[(0, 0)]);
+        // Uniform section: M0 = m l, M1 = m l²/2, M2 = m l³/3, ends = m.
+        let (m, len, speed): (f64, f64, f64) = (3.0, 0.4, 1.5);
+        let moments = [[m * len, m * len * len / 2.0, m * len.powi(3) / 3.0, m, m]];
+        let b = h.bindings(&moments, speed);
+        let mut vals = c.bindings(&[crate::mechanics::chain::LinkValues { mass: 1.0, inertia: 1.0, length: len, centroid: 0.2 }]);
+        vals.extend(b);
+        let v = |x: Symbol| vals[&x];
+        // Newman: m66 about the pivot = m l³/3; trailing-edge damping U m l²; E = 0.
+        assert!((h.lambda[(0, 0)].eval(&[], &v) - m * len.powi(3) / 3.0).abs() < 1e-15);
+        assert!((h.omega[(0, 0)].eval(&[], &v) - speed * m * len * len).abs() < 1e-15);
+        assert!(h.stiffness[(0, 0)].eval(&[], &v).abs() < 1e-15);
+    }
+
+    #[test]
+    fn lambda_is_symmetric_and_omega_e_are_not() {
+        let c = Chain::new(3).unwrap();
+        let h = Hydrodynamics::derive(&c);
+        for i in 0..3 {
+            for j in 0..3 {
+                assert_eq!(h.lambda[(i, j)], h.lambda[(j, i)], "Λ[{i},{j}]");
+            }
+        }
+        assert_ne!(h.omega[(0, 1)], h.omega[(1, 0)]);
+        assert_ne!(h.stiffness[(0, 1)], h.stiffness[(1, 0)]);
+    }
+
+    #[test]
+    fn torque_is_exactly_linear_in_the_state() {
+        let c = Chain::new(3).unwrap();
+        let h = Hydrodynamics::derive(&c);
+        for i in 0..3 {
+            let mut rebuilt = Vec::new();
+            for j in 0..3 {
+                rebuilt.push(&h.lambda[(i, j)] * &Series::symbol(c.accel[j]));
+                rebuilt.push(&h.omega[(i, j)] * &Series::symbol(c.rate[j]));
+                rebuilt.push(&h.stiffness[(i, j)] * &Series::symbol(h.symbols.angle[j]));
+            }
+            assert_eq!(Series::sum(&rebuilt), h.torque[i]);
+        }
+    }
+}
