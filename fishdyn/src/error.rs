@@ -1,0 +1,33 @@
+//! The command line's error type: every failure is one readable line, exit status 2.
+
+use thiserror::Error;
+
+/// Why a command failed.
+#[derive(Debug, Error)]
+pub enum CliError {
+    /// The geometry file could not be read or is invalid.
+    #[error(transparent)]
+    Geometry(#[from] geometry::GeometryError),
+    /// The chain description is unusable (e.g. zero links).
+    #[error("{0}")]
+    Chain(#[from] symbolic::mechanics::chain::ChainError),
+    /// A command-line value is wrong; names the flag.
+    #[error("{flag}: {problem}")]
+    Argument {
+        /// The offending flag, e.g. `--q`.
+        flag: &'static str,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// A numerical step failed (e.g. a singular mass matrix).
+    #[error("{0}")]
+    Numeric(String),
+    /// Writing output failed.
+    #[error("cannot write {path}: {source}")]
+    Io {
+        /// The file or stream.
+        path: String,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+}
