@@ -2,11 +2,11 @@
 
 use crate::error::CliError;
 use geometry::Vehicle;
+use std::collections::HashMap;
 use std::path::Path;
 use symbolic::Symbol;
 use symbolic::mechanics::chain::{Chain, LinkValues};
 use symbolic::mechanics::ebt::Hydrodynamics;
-use std::collections::HashMap;
 
 /// Loads `path`, or the embedded VCUUV when none is given.
 pub fn load(path: Option<&Path>) -> Result<Vehicle, CliError> {
@@ -20,13 +20,21 @@ pub fn load(path: Option<&Path>) -> Result<Vehicle, CliError> {
 pub fn link_values(v: &Vehicle) -> Vec<LinkValues> {
     v.links
         .iter()
-        .map(|l| LinkValues { mass: l.mass, inertia: l.inertia, length: l.length, centroid: l.centroid })
+        .map(|l| LinkValues {
+            mass: l.mass,
+            inertia: l.inertia,
+            length: l.length,
+            centroid: l.centroid,
+        })
         .collect()
 }
 
 /// Per-link added-mass moments `[∫m_a, ∫x m_a, ∫x² m_a, m_a(0), m_a(l)]`, SI.
 pub fn moments(v: &Vehicle) -> Vec<[f64; 5]> {
-    v.link_moments().iter().map(|m| [m.m0, m.m1, m.m2, m.start, m.end]).collect()
+    v.link_moments()
+        .iter()
+        .map(|m| [m.m0, m.m1, m.m2, m.start, m.end])
+        .collect()
 }
 
 /// Numeric values of every parameter symbol of the chain and its hydrodynamics,

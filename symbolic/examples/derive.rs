@@ -4,7 +4,10 @@
 use symbolic::mechanics::{chain::Chain, lagrange::Dynamics};
 
 fn main() {
-    let n: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(4);
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(4);
     let chain = match Chain::new(n) {
         Ok(c) => c,
         Err(e) => {
@@ -14,5 +17,9 @@ fn main() {
     };
     let start = std::time::Instant::now();
     let d = Dynamics::derive(&chain);
-    println!("N = {n}: {} terms in H and h_ijk, derived in {:?}", d.size(), start.elapsed());
+    println!(
+        "N = {n}: {} terms in H and h_ijk, derived in {:?}",
+        d.size(),
+        start.elapsed()
+    );
 }

@@ -58,12 +58,22 @@ impl Monomial {
 
     /// The (symbol, exponent) factors, sorted by symbol handle.
     pub fn factors(self) -> Vec<(Symbol, u32)> {
-        store().monomials.get(self.0).iter().map(|&(s, e)| (Symbol(s), e)).collect()
+        store()
+            .monomials
+            .get(self.0)
+            .iter()
+            .map(|&(s, e)| (Symbol(s), e))
+            .collect()
     }
 
     /// Exponent of `s` in this monomial.
     pub fn degree_in(self, s: Symbol) -> u32 {
-        store().monomials.get(self.0).iter().find(|f| f.0 == s.0).map_or(0, |f| f.1)
+        store()
+            .monomials
+            .get(self.0)
+            .iter()
+            .find(|f| f.0 == s.0)
+            .map_or(0, |f| f.1)
     }
 
     /// Total degree.
@@ -73,8 +83,13 @@ impl Monomial {
 
     /// This monomial with the exponent of `s` set to `e`.
     pub fn with_degree(self, s: Symbol, e: u32) -> Monomial {
-        let rest: Vec<(u32, u32)> =
-            store().monomials.get(self.0).iter().copied().filter(|f| f.0 != s.0).collect();
+        let rest: Vec<(u32, u32)> = store()
+            .monomials
+            .get(self.0)
+            .iter()
+            .copied()
+            .filter(|f| f.0 != s.0)
+            .collect();
         let base = Monomial(store().monomials.intern(rest));
         base * Monomial::power(s, e)
     }
@@ -90,7 +105,11 @@ impl Monomial {
             return Ordering::Equal;
         }
         let key = |m: Monomial| -> (u32, Vec<(String, u32)>) {
-            let mut f: Vec<(String, u32)> = m.factors().into_iter().map(|(s, e)| (s.name(), e)).collect();
+            let mut f: Vec<(String, u32)> = m
+                .factors()
+                .into_iter()
+                .map(|(s, e)| (s.name(), e))
+                .collect();
             f.sort();
             (m.degree(), f)
         };
@@ -156,7 +175,13 @@ impl Harmonic {
 
     /// The angle's value at joint angles `q` (radians).
     pub fn angle(self, q: &[f64]) -> f64 {
-        store().harmonics.get(self.0).iter().zip(q).map(|(&k, &x)| k as f64 * x).sum()
+        store()
+            .harmonics
+            .get(self.0)
+            .iter()
+            .zip(q)
+            .map(|(&k, &x)| k as f64 * x)
+            .sum()
     }
 
     /// Content order: number of joints involved, then lexicographic on the reversed vector.
@@ -203,7 +228,9 @@ impl Trig {
             Trig::Cos(_) => 1,
             Trig::Sin(_) => 2,
         };
-        self.harmonic().cmp_content(other.harmonic()).then(rank(self).cmp(&rank(other)))
+        self.harmonic()
+            .cmp_content(other.harmonic())
+            .then(rank(self).cmp(&rank(other)))
     }
 }
 

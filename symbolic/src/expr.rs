@@ -252,9 +252,10 @@ impl Pool {
                 *counts.entry(*s).or_default() += 1;
             }
         }
-        let best = counts.iter().filter(|&(_, &c)| c >= 2).max_by(|a, b| {
-            a.1.cmp(b.1).then_with(|| b.0.name().cmp(&a.0.name()))
-        });
+        let best = counts
+            .iter()
+            .filter(|&(_, &c)| c >= 2)
+            .max_by(|a, b| a.1.cmp(b.1).then_with(|| b.0.name().cmp(&a.0.name())));
         let Some((&sym, _)) = best else {
             let parts = terms
                 .into_iter()
@@ -269,13 +270,21 @@ impl Pool {
                 .collect();
             return self.add(parts);
         };
-        let (with, without): (Vec<_>, Vec<_>) = terms.into_iter().partition(|(_, f)| f.iter().any(|(s, _)| *s == sym));
+        let (with, without): (Vec<_>, Vec<_>) = terms
+            .into_iter()
+            .partition(|(_, f)| f.iter().any(|(s, _)| *s == sym));
         let reduced = with
             .into_iter()
             .map(|(c, f)| {
                 let f: Vec<(Symbol, u32)> = f
                     .into_iter()
-                    .filter_map(|(s, e)| if s == sym { (e > 1).then_some((s, e - 1)) } else { Some((s, e)) })
+                    .filter_map(|(s, e)| {
+                        if s == sym {
+                            (e > 1).then_some((s, e - 1))
+                        } else {
+                            Some((s, e))
+                        }
+                    })
                     .collect();
                 (c, f)
             })
@@ -297,7 +306,13 @@ impl Pool {
         self.eval_memo(id, q, value_of, &mut memo)
     }
 
-    fn eval_memo(&self, id: ExprId, q: &[f64], v: &dyn Fn(Symbol) -> f64, memo: &mut HashMap<ExprId, f64>) -> f64 {
+    fn eval_memo(
+        &self,
+        id: ExprId,
+        q: &[f64],
+        v: &dyn Fn(Symbol) -> f64,
+        memo: &mut HashMap<ExprId, f64>,
+    ) -> f64 {
         if let Some(&x) = memo.get(&id) {
             return x;
         }
@@ -376,12 +391,18 @@ impl Program {
             .copied()
             .filter(|id| {
                 uses.get(id).copied().unwrap_or(0) > 1
-                    && !matches!(pool.node(*id), Node::Const(_) | Node::Symbol(_) | Node::Neg(_))
+                    && !matches!(
+                        pool.node(*id),
+                        Node::Const(_) | Node::Symbol(_) | Node::Neg(_)
+                    )
             })
             .collect();
         // Children are created before parents, so pool order is a topological order.
         temporaries.sort();
-        Program { temporaries, outputs: outputs.to_vec() }
+        Program {
+            temporaries,
+            outputs: outputs.to_vec(),
+        }
     }
 
     /// Operation counts of the program: each temporary and each output evaluated once,
@@ -435,20 +456,34 @@ impl Program {
     /// Renders the program as a sequence of assignments `t0 = …` followed by the outputs
     /// `out0 = …`, in plain text or LaTeX.
     pub fn render(&self, pool: &Pool, syntax: Syntax) -> String {
-        let names: HashMap<ExprId, String> =
-            self.temporaries.iter().enumerate().map(|(i, &id)| (id, format!("t{i}"))).collect();
+        let names: HashMap<ExprId, String> = self
+            .temporaries
+            .iter()
+            .enumerate()
+            .map(|(i, &id)| (id, format!("t{i}")))
+            .collect();
         let mut out = String::new();
         for (i, &t) in self.temporaries.iter().enumerate() {
             let _ = writeln!(out, "t{i} = {}", render_node(pool, t, &names, syntax, true));
         }
         for (i, &o) in self.outputs.iter().enumerate() {
-            let _ = writeln!(out, "out{i} = {}", render_node(pool, o, &names, syntax, true));
+            let _ = writeln!(
+                out,
+                "out{i} = {}",
+                render_node(pool, o, &names, syntax, true)
+            );
         }
         out
     }
 }
 
-fn render_node(pool: &Pool, id: ExprId, names: &HashMap<ExprId, String>, syntax: Syntax, top: bool) -> String {
+fn render_node(
+    pool: &Pool,
+    id: ExprId,
+    names: &HashMap<ExprId, String>,
+    syntax: Syntax,
+    top: bool,
+) -> String {
     if !top {
         if let Some(n) = names.get(&id) {
             return n.clone();
@@ -465,9 +500,16 @@ fn render_node(pool: &Pool, id: ExprId, names: &HashMap<ExprId, String>, syntax:
             let s = Series::<f64>::term(1.0, Monomial::ONE, *t);
             crate::print::render(&s, syntax)
         }
-        Node::Add(v) => format!("({})", v.iter().map(|&c| r(c)).collect::<Vec<_>>().join(" + ")),
+        Node::Add(v) => format!(
+            "({})",
+            v.iter().map(|&c| r(c)).collect::<Vec<_>>().join(" + ")
+        ),
         Node::Mul(v) => {
-            let sep = if syntax == Syntax::Text { "*" } else { r" \cdot " };
+            let sep = if syntax == Syntax::Text {
+                "*"
+            } else {
+                r" \cdot "
+            };
             v.iter().map(|&c| r(c)).collect::<Vec<_>>().join(sep)
         }
         Node::Neg(a) => format!("(-{})", r(*a)),
@@ -506,10 +548,19 @@ mod tests {
         let sm = Series::<Rational>::symbol(m);
         let sl = Series::symbol(l);
         let su = Series::symbol(u);
-        let s = &(&(&sm * &sl) * &Series::cos(&[1, 1])) + &(&(&sm * &su) + &(&sm * &sl).scale(Rational::new(3, 2)));
+        let s = &(&(&sm * &sl) * &Series::cos(&[1, 1]))
+            + &(&(&sm * &su) + &(&sm * &sl).scale(Rational::new(3, 2)));
         let mut p = Pool::new();
         let e = p.from_series(&s);
-        let val = |x: Symbol| if x == m { 2.0 } else if x == l { 0.3 } else { -1.5 };
+        let val = |x: Symbol| {
+            if x == m {
+                2.0
+            } else if x == l {
+                0.3
+            } else {
+                -1.5
+            }
+        };
         let q = [0.4, -0.1];
         assert!((p.eval(e, &q, &val) - s.eval(&q, &val)).abs() < 1e-14);
     }
@@ -525,7 +576,14 @@ mod tests {
         let prog = Program::new(&p, &[x, y]);
         assert_eq!(prog.temporaries, vec![ab]);
         let ops = prog.op_count(&p);
-        assert_eq!(ops, OpCount { add: 1, mul: 2, ..OpCount::default() });
+        assert_eq!(
+            ops,
+            OpCount {
+                add: 1,
+                mul: 2,
+                ..OpCount::default()
+            }
+        );
         let text = prog.render(&p, Syntax::Text);
         assert!(text.starts_with("t0 = (a_prog + b_prog)"), "{text}");
     }

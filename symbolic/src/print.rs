@@ -57,7 +57,13 @@ fn write_harmonic(out: &mut String, h: Harmonic, syntax: Syntax) {
             Syntax::Latex => format!("q_{{{}}}", j + 1),
         };
         let mag = k.unsigned_abs();
-        let sign = if k < 0 { "-" } else if first { "" } else { "+" };
+        let sign = if k < 0 {
+            "-"
+        } else if first {
+            ""
+        } else {
+            "+"
+        };
         let mul = match syntax {
             Syntax::Text => "*",
             Syntax::Latex => " ",
@@ -176,12 +182,19 @@ mod tests {
     fn text_and_latex() {
         let m2 = Series::<Rational>::symbol(Symbol::new("m2"));
         let l1 = Series::symbol(Symbol::new("L1"));
-        let e = &(&m2 * &l1) * &Series::cos(&[0, 1]).scale(Rational::integer(2)) - Series::symbol(Symbol::new("qd1")).pow(2);
+        let e = &(&m2 * &l1) * &Series::cos(&[0, 1]).scale(Rational::integer(2))
+            - Series::symbol(Symbol::new("qd1")).pow(2);
         assert_eq!(render(&e, Syntax::Text), "-qd1^2 + 2*L1*m2*cos(q2)");
-        assert_eq!(render(&e, Syntax::Latex), r"-\dot{q}_{1}^{2} + 2 L_{1} m_{2} \cos(q_{2})");
+        assert_eq!(
+            render(&e, Syntax::Latex),
+            r"-\dot{q}_{1}^{2} + 2 L_{1} m_{2} \cos(q_{2})"
+        );
         let h = Series::<Rational>::sin(&[0, 1, -2]).scale(Rational::new(1, 2));
         assert_eq!(render(&h, Syntax::Text), "-1/2*sin(-q2+2*q3)");
-        assert_eq!(render(&h, Syntax::Latex), r"-\frac{1}{2} \sin(-q_{2}+2 q_{3})");
+        assert_eq!(
+            render(&h, Syntax::Latex),
+            r"-\frac{1}{2} \sin(-q_{2}+2 q_{3})"
+        );
         assert_eq!(latex_symbol("Lc3"), "L_{c3}");
         assert_eq!(latex_symbol("qdd2"), r"\ddot{q}_{2}");
     }

@@ -29,7 +29,9 @@ fn gcd(mut a: i128, mut b: i128) -> i128 {
 
 #[track_caller]
 fn checked(v: Option<i128>) -> i128 {
-    v.expect("rational coefficient overflow: expression is outside the range the exact engine supports")
+    v.expect(
+        "rational coefficient overflow: expression is outside the range the exact engine supports",
+    )
 }
 
 impl Rational {
@@ -86,7 +88,10 @@ impl Rational {
 
     /// Absolute value.
     pub fn abs(self) -> Rational {
-        Rational { num: self.num.abs(), den: self.den }
+        Rational {
+            num: self.num.abs(),
+            den: self.den,
+        }
     }
 
     /// Nearest double-precision value.
@@ -114,7 +119,8 @@ impl Add for Rational {
         let g = gcd(self.den, o.den);
         let l = self.den / g;
         let r = o.den / g;
-        let n = checked(checked(self.num.checked_mul(r)).checked_add(checked(o.num.checked_mul(l))));
+        let n =
+            checked(checked(self.num.checked_mul(r)).checked_add(checked(o.num.checked_mul(l))));
         Rational::new(n, checked(self.den.checked_mul(r)))
     }
 }
@@ -130,7 +136,10 @@ impl Sub for Rational {
 impl Neg for Rational {
     type Output = Rational;
     fn neg(self) -> Rational {
-        Rational { num: -self.num, den: self.den }
+        Rational {
+            num: -self.num,
+            den: self.den,
+        }
     }
 }
 

@@ -53,7 +53,11 @@ impl<C: Coeff> Series<C> {
     /// cos(k·q) for any integer vector `k` (canonicalized).
     pub fn cos(k: &[i32]) -> Self {
         let (h, _) = Harmonic::canonical(k);
-        if h.is_zero() { Self::one() } else { Self::term(C::one(), Monomial::ONE, Trig::Cos(h)) }
+        if h.is_zero() {
+            Self::one()
+        } else {
+            Self::term(C::one(), Monomial::ONE, Trig::Cos(h))
+        }
     }
 
     /// sin(k·q) for any integer vector `k` (canonicalized; sin 0 = 0).
@@ -72,7 +76,9 @@ impl<C: Coeff> Series<C> {
         if coeff.is_zero() {
             Self::zero()
         } else {
-            Series { terms: vec![Term { trig, mono, coeff }] }
+            Series {
+                terms: vec![Term { trig, mono, coeff }],
+            }
         }
     }
 
@@ -125,21 +131,40 @@ impl<C: Coeff> Series<C> {
             return Self::zero();
         }
         Series {
-            terms: self.terms.iter().map(|t| Term { coeff: t.coeff.mul(c), ..*t }).collect(),
+            terms: self
+                .terms
+                .iter()
+                .map(|t| Term {
+                    coeff: t.coeff.mul(c),
+                    ..*t
+                })
+                .collect(),
         }
     }
 
     /// Multiplies every term by the monomial `m`.
     pub fn mul_monomial(&self, m: Monomial) -> Self {
         let mut st = store();
-        let terms = self.terms.iter().map(|t| Term { mono: Monomial(st.mono_mul(t.mono.0, m.0)), ..*t }).collect();
+        let terms = self
+            .terms
+            .iter()
+            .map(|t| Term {
+                mono: Monomial(st.mono_mul(t.mono.0, m.0)),
+                ..*t
+            })
+            .collect();
         drop(st);
         Self::from_terms(terms)
     }
 
     /// The sum of many series at once (one sort instead of repeated merges).
     pub fn sum<'a>(parts: impl IntoIterator<Item = &'a Series<C>>) -> Self {
-        Self::from_terms(parts.into_iter().flat_map(|p| p.terms.iter().copied()).collect())
+        Self::from_terms(
+            parts
+                .into_iter()
+                .flat_map(|p| p.terms.iter().copied())
+                .collect(),
+        )
     }
 
     /// Integer power.
@@ -162,8 +187,16 @@ impl<C: Coeff> Series<C> {
             let kc = C::from_rational(Rational::integer(k as i128));
             match t.trig {
                 Trig::One => {}
-                Trig::Cos(h) => out.push(Term { trig: Trig::Sin(h), mono: t.mono, coeff: t.coeff.mul(kc).neg() }),
-                Trig::Sin(h) => out.push(Term { trig: Trig::Cos(h), mono: t.mono, coeff: t.coeff.mul(kc) }),
+                Trig::Cos(h) => out.push(Term {
+                    trig: Trig::Sin(h),
+                    mono: t.mono,
+                    coeff: t.coeff.mul(kc).neg(),
+                }),
+                Trig::Sin(h) => out.push(Term {
+                    trig: Trig::Cos(h),
+                    mono: t.mono,
+                    coeff: t.coeff.mul(kc),
+                }),
             }
         }
         Self::from_terms(out)
@@ -189,7 +222,11 @@ impl<C: Coeff> Series<C> {
     /// Total time derivative along a trajectory: Σ_j q̇_j ∂/∂q_j + Σ_s ṡ ∂/∂s, where
     /// `angle_rates[j]` is the symbol for q̇_j and `symbol_rates` maps each
     /// time-varying symbol to its rate (e.g. q̇_j ↦ q̈_j). Other symbols are constant.
-    pub fn time_derivative(&self, angle_rates: &[Symbol], symbol_rates: &[(Symbol, Symbol)]) -> Self {
+    pub fn time_derivative(
+        &self,
+        angle_rates: &[Symbol],
+        symbol_rates: &[(Symbol, Symbol)],
+    ) -> Self {
         let mut d = Self::zero();
         for (j, &r) in angle_rates.iter().enumerate() {
             d += &self.diff_angle(j).mul_monomial(Monomial::power(r, 1));
@@ -218,13 +255,44 @@ impl<C: Coeff> Series<C> {
         &Self::from_terms(acc) + &rest
     }
 
+    /// Applies a linear change of angle variables to every harmonic: `map` takes the
+    /// coefficient vector k (over the old angles) to the vector over the new angles
+    /// (e.g. absolute θ to relative q: k_q[j] = Σ_(l≥j) k_θ[l]).
+    pub fn map_harmonics(&self, map: &dyn Fn(&[i32]) -> Vec<i32>) -> Self {
+        let mut out = Vec::with_capacity(self.terms.len());
+        for t in &self.terms {
+            let (trig, sign) = match t.trig {
+                Trig::One => (Trig::One, 1),
+                Trig::Cos(h) | Trig::Sin(h) => {
+                    let (nh, sign) = Harmonic::canonical(&map(&h.coefficients()));
+                    match (t.trig, nh.is_zero()) {
+                        (Trig::Cos(_), true) => (Trig::One, 1),
+                        (Trig::Cos(_), false) => (Trig::Cos(nh), 1),
+                        (_, true) => continue,
+                        (_, false) => (Trig::Sin(nh), sign),
+                    }
+                }
+            };
+            let coeff = if sign < 0 { t.coeff.neg() } else { t.coeff };
+            out.push(Term {
+                trig,
+                mono: t.mono,
+                coeff,
+            });
+        }
+        Self::from_terms(out)
+    }
+
     /// Sets every joint angle to zero: cos → 1, sin → 0 (e.g. H(0) of the linearized model).
     pub fn at_zero_angles(&self) -> Self {
         let terms = self
             .terms
             .iter()
             .filter(|t| !matches!(t.trig, Trig::Sin(_)))
-            .map(|t| Term { trig: Trig::One, ..*t })
+            .map(|t| Term {
+                trig: Trig::One,
+                ..*t
+            })
             .collect();
         Self::from_terms(terms)
     }
@@ -236,7 +304,11 @@ impl<C: Coeff> Series<C> {
         let mut sum = 0.0;
         for t in &self.terms {
             let m = *cache.entry(t.mono).or_insert_with(|| {
-                t.mono.factors().iter().map(|&(s, e)| value_of(s).powi(e as i32)).product()
+                t.mono
+                    .factors()
+                    .iter()
+                    .map(|&(s, e)| value_of(s).powi(e as i32))
+                    .product()
             });
             let tr = *trig_cache.entry(t.trig).or_insert_with(|| t.trig.eval(q));
             sum += t.coeff.to_f64() * m * tr;
@@ -257,14 +329,22 @@ impl<C: Coeff> Series<C> {
                     None => kept.push((s, e)),
                 }
             }
-            out.push(Term { trig: t.trig, mono: Monomial::from_factors(&kept), coeff: c });
+            out.push(Term {
+                trig: t.trig,
+                mono: Monomial::from_factors(&kept),
+                coeff: c,
+            });
         }
         Series::from_terms(out)
     }
 
     /// The symbols that occur in this series.
     pub fn symbols(&self) -> Vec<Symbol> {
-        let mut v: Vec<Symbol> = self.terms.iter().flat_map(|t| t.mono.factors().into_iter().map(|f| f.0)).collect();
+        let mut v: Vec<Symbol> = self
+            .terms
+            .iter()
+            .flat_map(|t| t.mono.factors().into_iter().map(|f| f.0))
+            .collect();
         v.sort();
         v.dedup();
         v
@@ -279,16 +359,27 @@ impl<C: Coeff> Series<C> {
         for t in &self.terms {
             let (mut sm, mut pm) = (Vec::new(), Vec::new());
             for (s, e) in t.mono.factors() {
-                if state.contains(&s) { sm.push((s, e)) } else { pm.push((s, e)) }
+                if state.contains(&s) {
+                    sm.push((s, e))
+                } else {
+                    pm.push((s, e))
+                }
             }
             let key = (Monomial::from_factors(&sm), t.trig);
             let i = *index.entry(key).or_insert_with(|| {
                 groups.push((key, Vec::new()));
                 groups.len() - 1
             });
-            groups[i].1.push(Term { trig: Trig::One, mono: Monomial::from_factors(&pm), coeff: t.coeff });
+            groups[i].1.push(Term {
+                trig: Trig::One,
+                mono: Monomial::from_factors(&pm),
+                coeff: t.coeff,
+            });
         }
-        groups.into_iter().map(|(k, v)| (k, Series::from_terms(v))).collect()
+        groups
+            .into_iter()
+            .map(|(k, v)| (k, Series::from_terms(v)))
+            .collect()
     }
 }
 
@@ -303,12 +394,22 @@ fn trig_product(st: &mut Store, a: Trig, b: Trig) -> [(Trig, Rational); 2] {
     };
     let cos_of = |h: Harmonic| if h.is_zero() { Trig::One } else { Trig::Cos(h) };
     let sin_of = |(h, s): (Harmonic, i32), c: Rational| {
-        if h.is_zero() { none } else { (Trig::Sin(h), if s < 0 { -c } else { c }) }
+        if h.is_zero() {
+            none
+        } else {
+            (Trig::Sin(h), if s < 0 { -c } else { c })
+        }
     };
     match (a, b) {
         (Trig::One, t) | (t, Trig::One) => [(t, Rational::ONE), none],
-        (Trig::Cos(x), Trig::Cos(y)) => [(cos_of(comb(x, y, -1).0), half), (cos_of(comb(x, y, 1).0), half)],
-        (Trig::Sin(x), Trig::Sin(y)) => [(cos_of(comb(x, y, -1).0), half), (cos_of(comb(x, y, 1).0), -half)],
+        (Trig::Cos(x), Trig::Cos(y)) => [
+            (cos_of(comb(x, y, -1).0), half),
+            (cos_of(comb(x, y, 1).0), half),
+        ],
+        (Trig::Sin(x), Trig::Sin(y)) => [
+            (cos_of(comb(x, y, -1).0), half),
+            (cos_of(comb(x, y, 1).0), -half),
+        ],
         // sin x cos y = ½ sin(x+y) + ½ sin(x−y)
         (Trig::Sin(x), Trig::Cos(y)) => [sin_of(comb(x, y, 1), half), sin_of(comb(x, y, -1), half)],
         // cos x sin y = ½ sin(y+x) + ½ sin(y−x)
@@ -327,7 +428,11 @@ impl<C: Coeff> Mul for &Series<C> {
                 let c = a.coeff.mul(b.coeff);
                 for (trig, r) in trig_product(&mut st, a.trig, b.trig) {
                     if !r.is_zero() {
-                        out.push(Term { trig, mono, coeff: c.mul(C::from_rational(r)) });
+                        out.push(Term {
+                            trig,
+                            mono,
+                            coeff: c.mul(C::from_rational(r)),
+                        });
                     }
                 }
             }
@@ -348,13 +453,18 @@ fn merge<C: Coeff>(a: &[Term<C>], b: &[Term<C>], sign: C) -> Vec<Term<C>> {
     let mut out = Vec::with_capacity(a.len() + b.len());
     let (mut i, mut j) = (0, 0);
     while i < a.len() || j < b.len() {
-        let take_a = j == b.len() || (i < a.len() && (a[i].trig, a[i].mono) < (b[j].trig, b[j].mono));
-        let take_b = i == a.len() || (j < b.len() && (b[j].trig, b[j].mono) < (a[i].trig, a[i].mono));
+        let take_a =
+            j == b.len() || (i < a.len() && (a[i].trig, a[i].mono) < (b[j].trig, b[j].mono));
+        let take_b =
+            i == a.len() || (j < b.len() && (b[j].trig, b[j].mono) < (a[i].trig, a[i].mono));
         if take_a {
             out.push(a[i]);
             i += 1;
         } else if take_b {
-            out.push(Term { coeff: b[j].coeff.mul(sign), ..b[j] });
+            out.push(Term {
+                coeff: b[j].coeff.mul(sign),
+                ..b[j]
+            });
             j += 1;
         } else {
             let c = a[i].coeff.add(b[j].coeff.mul(sign));
@@ -371,14 +481,18 @@ fn merge<C: Coeff>(a: &[Term<C>], b: &[Term<C>], sign: C) -> Vec<Term<C>> {
 impl<C: Coeff> Add for &Series<C> {
     type Output = Series<C>;
     fn add(self, o: &Series<C>) -> Series<C> {
-        Series { terms: merge(&self.terms, &o.terms, C::one()) }
+        Series {
+            terms: merge(&self.terms, &o.terms, C::one()),
+        }
     }
 }
 
 impl<C: Coeff> Sub for &Series<C> {
     type Output = Series<C>;
     fn sub(self, o: &Series<C>) -> Series<C> {
-        Series { terms: merge(&self.terms, &o.terms, C::one().neg()) }
+        Series {
+            terms: merge(&self.terms, &o.terms, C::one().neg()),
+        }
     }
 }
 

@@ -21,14 +21,18 @@ pub(crate) struct Interner<T> {
 
 impl<T: std::hash::Hash + Eq> Interner<T> {
     fn new() -> Self {
-        Interner { ids: HashMap::new(), items: Vec::new() }
+        Interner {
+            ids: HashMap::new(),
+            items: Vec::new(),
+        }
     }
 
     pub(crate) fn intern(&mut self, value: T) -> u32 {
         if let Some(&id) = self.ids.get(&value) {
             return id;
         }
-        let id = u32::try_from(self.items.len()).expect("symbolic store exhausted (over 4 billion entries)");
+        let id = u32::try_from(self.items.len())
+            .expect("symbolic store exhausted (over 4 billion entries)");
         let arc = Arc::new(value);
         self.items.push(arc.clone());
         self.ids.insert(arc, id);

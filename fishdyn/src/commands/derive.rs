@@ -76,7 +76,15 @@ fn render_all(
         .collect();
     Rendered {
         jl: (0..n).map(|i| mat(&chain.linear_jacobian(i))).collect(),
-        ja: (0..n).map(|i| chain.angular_jacobian(i).iter().map(|r| r.to_string()).collect()).collect(),
+        ja: (0..n)
+            .map(|i| {
+                chain
+                    .angular_jacobian(i)
+                    .iter()
+                    .map(|r| r.to_string())
+                    .collect()
+            })
+            .collect(),
         h: mat(&dynamics.inertia),
         hijk,
         c: dynamics.coriolis.iter().map(show).collect(),
@@ -165,7 +173,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let (chain, values, header) = match args.links {
         Some(n) => {
             let chain = Chain::new(n)?;
-            (chain, None, format!("{n}-link chain, symbolic parameters (SI)"))
+            (
+                chain,
+                None,
+                format!("{n}-link chain, symbolic parameters (SI)"),
+            )
         }
         None => {
             let v = vehicle::load(args.geometry.as_deref())?;
@@ -184,8 +196,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let dynamics = Dynamics::derive(&chain);
     let hydro = Hydrodynamics::derive(&chain);
     let text = match args.format {
-        Format::Text => to_text(&render_all(&chain, &dynamics, &hydro, values.as_ref(), Syntax::Text), &header, false),
-        Format::Latex => to_text(&render_all(&chain, &dynamics, &hydro, values.as_ref(), Syntax::Latex), &header, true),
+        Format::Text => to_text(
+            &render_all(&chain, &dynamics, &hydro, values.as_ref(), Syntax::Text),
+            &header,
+            false,
+        ),
+        Format::Latex => to_text(
+            &render_all(&chain, &dynamics, &hydro, values.as_ref(), Syntax::Latex),
+            &header,
+            true,
+        ),
         Format::Json => {
             let t = render_all(&chain, &dynamics, &hydro, values.as_ref(), Syntax::Text);
             let l = render_all(&chain, &dynamics, &hydro, values.as_ref(), Syntax::Latex);
@@ -196,7 +216,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 "text": to_json(&t),
                 "latex": to_json(&l),
             });
-            format!("{}\n", serde_json::to_string_pretty(&v).expect("JSON of strings serializes"))
+            format!(
+                "{}\n",
+                serde_json::to_string_pretty(&v).expect("JSON of strings serializes")
+            )
         }
     };
     super::print(&text)

@@ -24,7 +24,13 @@ pub struct Args {
     #[arg(long)]
     pub geometry: Option<PathBuf>,
     /// Joint angles q1,q2,… (rad), relative.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, required = true, num_args = 1)]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        required = true,
+        num_args = 1
+    )]
     pub q: Vec<f64>,
     /// Joint rates (rad/s); default zero.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, num_args = 1)]
@@ -36,22 +42,34 @@ pub struct Args {
 
 fn check(flag: &'static str, v: &[f64], n: usize) -> Result<(), CliError> {
     if v.len() != n {
-        return Err(CliError::Argument { flag, problem: format!("expected {n} comma-separated values (one per joint), got {}", v.len()) });
+        return Err(CliError::Argument {
+            flag,
+            problem: format!(
+                "expected {n} comma-separated values (one per joint), got {}",
+                v.len()
+            ),
+        });
     }
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-        return Err(CliError::Argument { flag, problem: format!("values must be finite numbers, got {x}") });
+        return Err(CliError::Argument {
+            flag,
+            problem: format!("values must be finite numbers, got {x}"),
+        });
     }
     Ok(())
 }
 
 /// The continuous-time linear model F (MODEL.md §6): x = [q; q̇],
 /// A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹], with M = Λ + H(0) factored by Cholesky.
-pub fn state_space(m: &DMatrix<f64>, omega: &DMatrix<f64>, e: &DMatrix<f64>) -> Result<(DMatrix<f64>, DMatrix<f64>), CliError> {
+pub fn state_space(
+    m: &DMatrix<f64>,
+    omega: &DMatrix<f64>,
+    e: &DMatrix<f64>,
+) -> Result<(DMatrix<f64>, DMatrix<f64>), CliError> {
     let n = m.nrows();
-    let chol = m
-        .clone()
-        .cholesky()
-        .ok_or_else(|| CliError::Numeric("the linear mass matrix M = Λ + H(0) is not positive definite".into()))?;
+    let chol = m.clone().cholesky().ok_or_else(|| {
+        CliError::Numeric("the linear mass matrix M = Λ + H(0) is not positive definite".into())
+    })?;
     let minv_e = chol.solve(e);
     let minv_o = chol.solve(omega);
     let minv = chol.inverse();
@@ -69,7 +87,9 @@ pub fn state_space(m: &DMatrix<f64>, omega: &DMatrix<f64>, e: &DMatrix<f64>) -> 
 }
 
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
 }
 
 /// Runs `fishdyn eval`.
@@ -92,14 +112,21 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     let value = |s| values.get(&s).copied().unwrap_or(0.0);
     let q = &args.q;
-    let num = |m: &Matrix<Series>| DMatrix::from_fn(m.rows(), m.cols(), |i, j| m[(i, j)].eval(q, &value));
+    let num =
+        |m: &Matrix<Series>| DMatrix::from_fn(m.rows(), m.cols(), |i, j| m[(i, j)].eval(q, &value));
     let h = num(&dynamics.inertia);
     let cmat = num(&dynamics.coriolis_matrix);
-    let c: Vec<f64> = dynamics.coriolis.iter().map(|e| e.eval(q, &value)).collect();
+    let c: Vec<f64> = dynamics
+        .coriolis
+        .iter()
+        .map(|e| e.eval(q, &value))
+        .collect();
     let lambda = num(&hydro.lambda);
     let omega = num(&hydro.omega);
     let e = num(&hydro.stiffness);
-    let h0 = DMatrix::from_fn(n, n, |i, j| dynamics.inertia[(i, j)].at_zero_angles().eval(&[], &value));
+    let h0 = DMatrix::from_fn(n, n, |i, j| {
+        dynamics.inertia[(i, j)].at_zero_angles().eval(&[], &value)
+    });
     let m = &lambda + &h0;
     let (a, b) = state_space(&m, &omega, &e)?;
     let mut out = json!({
@@ -121,5 +148,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         let tau: Vec<f64> = dynamics.torque.iter().map(|t| t.eval(q, &value)).collect();
         out["tau"] = json!(tau);
     }
-    super::print(&format!("{}\n", serde_json::to_string(&out).expect("finite numbers serialize")))
+    super::print(&format!(
+        "{}\n",
+        serde_json::to_string(&out).expect("finite numbers serialize")
+    ))
 }

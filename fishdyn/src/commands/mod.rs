@@ -12,5 +12,8 @@ pub fn print(text: &str) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())
         .and_then(|_| out.flush())
-        .map_err(|source| CliError::Io { path: "<stdout>".into(), source })
+        .map_err(|source| CliError::Io {
+            path: "<stdout>".into(),
+            source,
+        })
 }

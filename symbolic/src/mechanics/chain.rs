@@ -22,6 +22,17 @@ pub enum ChainError {
     TooManyLinks(usize),
 }
 
+/// Which joint angles the series are written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Coordinates {
+    /// Relative joint angles q_i (the thesis's coordinates); θ_i = q_1 + … + q_i.
+    Relative,
+    /// Absolute link angles θ_i as the independent angles (harmonic index i is θ_i);
+    /// rates are then `w{i}` = θ̇_i and accelerations `wd{i}` = θ̈_i. This basis makes
+    /// the inertia tensor a single harmonic per entry (ENGINE.md §2).
+    Absolute,
+}
+
 /// The symbols of an N-link planar chain. Parameters (all SI when bound to numbers):
 /// `m{i}` mass (kg), `Ic{i}` centroidal inertia about the vertical axis (kg·m²),
 /// `L{i}` joint-to-joint length (m), `Lc{i}` centroid offset from joint i (m); state:
@@ -41,6 +52,8 @@ pub struct Chain {
     pub rate: Vec<Symbol>,
     /// Joint accelerations q̈_i.
     pub accel: Vec<Symbol>,
+    /// The angle basis of every series derived from this chain.
+    pub coordinates: Coordinates,
 }
 
 /// Numeric values of a chain's physical parameters, SI.
@@ -60,22 +73,36 @@ impl Chain {
     /// Largest supported link count.
     pub const MAX_LINKS: usize = 64;
 
-    /// The symbolic chain of `n` links.
+    /// The symbolic chain of `n` links in relative joint angles.
     pub fn new(n: usize) -> Result<Chain, ChainError> {
+        Self::with_coordinates(n, Coordinates::Relative)
+    }
+
+    /// The symbolic chain of `n` links in the given angle basis.
+    pub fn with_coordinates(n: usize, coordinates: Coordinates) -> Result<Chain, ChainError> {
         if n == 0 {
             return Err(ChainError::NoLinks(n));
         }
         if n > Self::MAX_LINKS {
             return Err(ChainError::TooManyLinks(n));
         }
-        let syms = |p: &str| (1..=n).map(|i| Symbol::new(&format!("{p}{i}"))).collect::<Vec<_>>();
+        let syms = |p: &str| {
+            (1..=n)
+                .map(|i| Symbol::new(&format!("{p}{i}")))
+                .collect::<Vec<_>>()
+        };
+        let (rate, accel) = match coordinates {
+            Coordinates::Relative => ("qd", "qdd"),
+            Coordinates::Absolute => ("w", "wd"),
+        };
         Ok(Chain {
             mass: syms("m"),
             inertia: syms("Ic"),
             length: syms("L"),
             centroid: syms("Lc"),
-            rate: syms("qd"),
-            accel: syms("qdd"),
+            rate: syms(rate),
+            accel: syms(accel),
+            coordinates,
         })
     }
 
@@ -84,14 +111,22 @@ impl Chain {
         self.mass.len()
     }
 
-    /// The absolute angle θ_i = q_1 + … + q_i of link `i` (0-based) as a harmonic.
+    /// The absolute angle θ_i of link `i` (0-based) as a harmonic: q_1 + … + q_i in
+    /// relative coordinates, the single angle θ_i in absolute ones.
     pub fn absolute_angle(&self, i: usize) -> Harmonic {
-        Harmonic::span(0, i)
+        match self.coordinates {
+            Coordinates::Relative => Harmonic::span(0, i),
+            Coordinates::Absolute => Harmonic::joint(i),
+        }
     }
 
     /// The parameter symbols (not rates or accelerations).
     pub fn parameters(&self) -> Vec<Symbol> {
-        [&self.mass, &self.inertia, &self.length, &self.centroid].into_iter().flatten().copied().collect()
+        [&self.mass, &self.inertia, &self.length, &self.centroid]
+            .into_iter()
+            .flatten()
+            .copied()
+            .collect()
     }
 
     /// Bindings of the parameter symbols to the numeric values of `links`
@@ -117,7 +152,11 @@ impl Chain {
 
     /// Lever of link `l` in the position of link `k`'s centroid: L_l for l < k, Lc_k for l = k.
     fn lever(&self, k: usize, l: usize) -> Series {
-        Series::symbol(if l < k { self.length[l] } else { self.centroid[k] })
+        Series::symbol(if l < k {
+            self.length[l]
+        } else {
+            self.centroid[k]
+        })
     }
 
     /// Position (x, y) of link `i`'s centroid, m.
@@ -135,23 +174,43 @@ impl Chain {
     /// Linear Jacobian J_L(i) = ∂p_i/∂q of link `i`'s centroid, 2 × N (m/rad).
     pub fn linear_jacobian(&self, i: usize) -> Matrix<Series> {
         let n = self.links();
-        // ∂θ_l/∂q_j = 1 for j ≤ l, so ∂p/∂q_j sums the lever terms of links l ≥ j.
+        // Relative: ∂θ_l/∂q_j = 1 for j ≤ l, so ∂p/∂q_j sums the lever terms of links
+        // l ≥ j. Absolute: ∂θ_l/∂θ_j = δ_lj, one lever term per column.
         let mut columns: Vec<[Series; 2]> = vec![[Series::zero(), Series::zero()]; n];
         let mut acc = [Series::zero(), Series::zero()];
         for j in (0..n).rev() {
             if j <= i {
                 let r = self.lever(i, j);
-                acc[0] -= &(&r * &self.sin_abs(j));
-                acc[1] += &(&r * &self.cos_abs(j));
-                columns[j] = acc.clone();
+                let term = [-&(&r * &self.sin_abs(j)), &r * &self.cos_abs(j)];
+                match self.coordinates {
+                    Coordinates::Relative => {
+                        acc[0] += &term[0];
+                        acc[1] += &term[1];
+                        columns[j] = acc.clone();
+                    }
+                    Coordinates::Absolute => columns[j] = term,
+                }
             }
         }
         Matrix::from_fn(2, n, |r, j| columns[j][r].clone())
     }
 
-    /// Angular Jacobian J_A(i): ∂θ_i/∂q_j, the row [1 … 1 0 … 0] with i+1 ones (0-based i).
+    /// Angular Jacobian J_A(i): ∂θ_i/∂q_j — the row [1 … 1 0 … 0] with i+1 ones (0-based i)
+    /// in relative coordinates, the unit row e_i in absolute ones.
     pub fn angular_jacobian(&self, i: usize) -> Vec<Rational> {
-        (0..self.links()).map(|j| if j <= i { Rational::ONE } else { Rational::ZERO }).collect()
+        let one = |j: usize| match self.coordinates {
+            Coordinates::Relative => j <= i,
+            Coordinates::Absolute => j == i,
+        };
+        (0..self.links())
+            .map(|j| {
+                if one(j) {
+                    Rational::ONE
+                } else {
+                    Rational::ZERO
+                }
+            })
+            .collect()
     }
 }
 
@@ -167,13 +226,17 @@ mod tests {
 
     #[test]
     fn jacobian_is_the_derivative_of_position() {
-        let c = Chain::new(3).unwrap();
-        for i in 0..3 {
-            let p = c.centroid_position(i);
-            let j = c.linear_jacobian(i);
-            for col in 0..3 {
-                for r in 0..2 {
-                    assert_eq!(j[(r, col)], p[r].diff_angle(col), "J_L({i})[{r},{col}]");
+        for c in [
+            Chain::new(3).unwrap(),
+            Chain::with_coordinates(3, Coordinates::Absolute).unwrap(),
+        ] {
+            for i in 0..3 {
+                let p = c.centroid_position(i);
+                let j = c.linear_jacobian(i);
+                for col in 0..3 {
+                    for r in 0..2 {
+                        assert_eq!(j[(r, col)], p[r].diff_angle(col), "J_L({i})[{r},{col}]");
+                    }
                 }
             }
         }

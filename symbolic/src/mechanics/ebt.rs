@@ -51,7 +51,11 @@ pub struct HydroSymbols {
 impl HydroSymbols {
     /// The symbols for `n` links.
     pub fn new(n: usize) -> HydroSymbols {
-        let syms = |p: &str| (1..=n).map(|i| Symbol::new(&format!("{p}{i}"))).collect::<Vec<_>>();
+        let syms = |p: &str| {
+            (1..=n)
+                .map(|i| Symbol::new(&format!("{p}{i}")))
+                .collect::<Vec<_>>()
+        };
         HydroSymbols {
             moment0: syms("Ma0_"),
             moment1: syms("Ma1_"),
@@ -87,13 +91,19 @@ impl Hydrodynamics {
         let sym = Series::symbol;
         let u = sym(s.speed);
         // θ_k, θ̇_k, θ̈_k as linear forms in q, q̇, q̈.
-        let absolute = |vars: &[Symbol], k: usize| Series::sum(&vars[..=k].iter().map(|&v| sym(v)).collect::<Vec<_>>());
+        let absolute = |vars: &[Symbol], k: usize| {
+            Series::sum(&vars[..=k].iter().map(|&v| sym(v)).collect::<Vec<_>>())
+        };
         let theta: Vec<Series> = (0..n).map(|k| absolute(&s.angle, k)).collect();
         let theta_d: Vec<Series> = (0..n).map(|k| absolute(&chain.rate, k)).collect();
         let theta_dd: Vec<Series> = (0..n).map(|k| absolute(&chain.accel, k)).collect();
         // Y_(k−1) = Σ_(j<k) l_j θ_j and its derivatives.
         let lateral = |th: &[Series], k: usize| {
-            Series::sum(&(0..k).map(|j| &sym(chain.length[j]) * &th[j]).collect::<Vec<_>>())
+            Series::sum(
+                &(0..k)
+                    .map(|j| &sym(chain.length[j]) * &th[j])
+                    .collect::<Vec<_>>(),
+            )
         };
         let two = Rational::integer(2);
         let torque: Vec<Series> = (0..n)
@@ -133,7 +143,11 @@ impl Hydrodynamics {
 
     /// Bindings of the hydrodynamic symbols: per-link moments
     /// `[∫m_a, ∫x m_a, ∫x² m_a, m_a(0), m_a(l)]` (SI, x local to the link) and speed U (m/s).
-    pub fn bindings(&self, moments: &[[f64; 5]], speed: f64) -> std::collections::HashMap<Symbol, f64> {
+    pub fn bindings(
+        &self,
+        moments: &[[f64; 5]],
+        speed: f64,
+    ) -> std::collections::HashMap<Symbol, f64> {
         let mut b = std::collections::HashMap::new();
         let s = &self.symbols;
         for (k, m) in moments.iter().enumerate().take(s.moment0.len()) {
@@ -171,14 +185,27 @@ mod tests {
         let (m0, m2, mal, l, u) = (s("Ma0_1"), s("Ma2_1"), s("mae_1"), s("L1"), s("U"));
         assert_eq!(h.lambda[(0, 0)], m2);
         let omega = &(&u * &l.pow(2)) * &mal;
-        assert!((&h.omega[(0, 0)] - &omega).is_zero(), "Ω = {}", h.omega[(0, 0)]);
+        assert!(
+            (&h.omega[(0, 0)] - &omega).is_zero(),
+            "Ω = {}",
+            h.omega[(0, 0)]
+        );
         let e = &(&u.pow(2) * &l) * &mal - &u.pow(2) * &m0;
-        assert!((&h.stiffness[(0, 0)] - &e).is_zero(), "E = {}", h.stiffness[(0, 0)]);
+        assert!(
+            (&h.stiffness[(0, 0)] - &e).is_zero(),
+            "E = {}",
+            h.stiffness[(0, 0)]
+        );
         // Uniform section: M0 = m l, M1 = m l²/2, M2 = m l³/3, ends = m.
         let (m, len, speed): (f64, f64, f64) = (3.0, 0.4, 1.5);
         let moments = [[m * len, m * len * len / 2.0, m * len.powi(3) / 3.0, m, m]];
         let b = h.bindings(&moments, speed);
-        let mut vals = c.bindings(&[crate::mechanics::chain::LinkValues { mass: 1.0, inertia: 1.0, length: len, centroid: 0.2 }]);
+        let mut vals = c.bindings(&[crate::mechanics::chain::LinkValues {
+            mass: 1.0,
+            inertia: 1.0,
+            length: len,
+            centroid: 0.2,
+        }]);
         vals.extend(b);
         let v = |x: Symbol| vals[&x];
         // Newman: m66 about the pivot = m l³/3; trailing-edge damping U m l²; E = 0.

@@ -88,7 +88,13 @@ pub fn inertia_gradient(h: &Matrix<Series>) -> Vec<Matrix<Series>> {
     let n = h.rows();
     (0..n)
         .map(|k| {
-            let mut d = Matrix::from_fn(n, n, |i, j| if i <= j { h[(i, j)].diff_angle(k) } else { Series::zero() });
+            let mut d = Matrix::from_fn(n, n, |i, j| {
+                if i <= j {
+                    h[(i, j)].diff_angle(k)
+                } else {
+                    Series::zero()
+                }
+            });
             for i in 0..n {
                 for j in 0..i {
                     d[(i, j)] = d[(j, i)].clone();
@@ -146,7 +152,8 @@ pub fn coriolis_matrix(chain: &Chain, dh: &[Matrix<Series>]) -> Matrix<Series> {
         let parts: Vec<Series> = (0..n)
             .map(|k| {
                 let g = Series::sum([&dh[k][(i, j)], &dh[j][(i, k)], &-&dh[i][(j, k)]]);
-                g.scale(half).mul_monomial(Monomial::power(chain.rate[k], 1))
+                g.scale(half)
+                    .mul_monomial(Monomial::power(chain.rate[k], 1))
             })
             .collect();
         Series::sum(&parts)
@@ -164,8 +171,9 @@ impl Dynamics {
         let coriolis_matrix = coriolis_matrix(chain, &gradient);
         let torque = (0..n)
             .map(|i| {
-                let mut parts: Vec<Series> =
-                    (0..n).map(|j| inertia[(i, j)].mul_monomial(Monomial::power(chain.accel[j], 1))).collect();
+                let mut parts: Vec<Series> = (0..n)
+                    .map(|j| inertia[(i, j)].mul_monomial(Monomial::power(chain.accel[j], 1)))
+                    .collect();
                 parts.push(coriolis[i].clone());
                 Series::sum(&parts)
             })
@@ -182,13 +190,18 @@ impl Dynamics {
 
     /// Ḣ along the motion (q̇ as the angle rates), N × N.
     pub fn inertia_rate(&self) -> Matrix<Series> {
-        self.inertia.map(|e| e.time_derivative(&self.chain.rate, &[]))
+        self.inertia
+            .map(|e| e.time_derivative(&self.chain.rate, &[]))
     }
 
     /// Total number of series terms in H and h_ijk (a measure of expression size).
     pub fn size(&self) -> usize {
         self.inertia.iter().map(Series::len).sum::<usize>()
-            + self.coriolis_coefficients.iter().map(Series::len).sum::<usize>()
+            + self
+                .coriolis_coefficients
+                .iter()
+                .map(Series::len)
+                .sum::<usize>()
     }
 }
 
@@ -221,7 +234,15 @@ mod tests {
     fn two_link_closed_form() {
         let c = Chain::new(2).unwrap();
         let d = Dynamics::derive(&c);
-        let (m1, m2, ic1, ic2, l1, lc1, lc2) = (s("m1"), s("m2"), s("Ic1"), s("Ic2"), s("L1"), s("Lc1"), s("Lc2"));
+        let (m1, m2, ic1, ic2, l1, lc1, lc2) = (
+            s("m1"),
+            s("m2"),
+            s("Ic1"),
+            s("Ic2"),
+            s("L1"),
+            s("Lc1"),
+            s("Lc2"),
+        );
         let cos2 = Series::cos(&[0, 1]);
         let sin2 = Series::sin(&[0, 1]);
         let two = Rational::integer(2);
@@ -230,7 +251,11 @@ mod tests {
             + &(&m2 * &(&(&l1.pow(2) + &lc2.pow(2)) + &(&l1lc2 * &cos2).scale(two)));
         let h12 = &ic2 + &(&m2 * &(&lc2.pow(2) + &(&l1lc2 * &cos2)));
         let h22 = &ic2 + &(&m2 * &lc2.pow(2));
-        assert!((&d.inertia[(0, 0)] - &h11).is_zero(), "H11 = {}", d.inertia[(0, 0)]);
+        assert!(
+            (&d.inertia[(0, 0)] - &h11).is_zero(),
+            "H11 = {}",
+            d.inertia[(0, 0)]
+        );
         assert!((&d.inertia[(0, 1)] - &h12).is_zero());
         assert!((&d.inertia[(1, 0)] - &h12).is_zero());
         assert!((&d.inertia[(1, 1)] - &h22).is_zero());
@@ -254,7 +279,10 @@ mod tests {
                     quad += &d.inertia[(i, j)].mul_monomial(m);
                 }
             }
-            assert!((&kinetic_energy(&c) - &quad.scale(Rational::new(1, 2))).is_zero(), "n = {n}");
+            assert!(
+                (&kinetic_energy(&c) - &quad.scale(Rational::new(1, 2))).is_zero(),
+                "n = {n}"
+            );
         }
     }
 
@@ -273,8 +301,10 @@ mod tests {
             let hdot = d.inertia_rate();
             for i in 0..n {
                 for j in 0..n {
-                    let sij = &hdot[(i, j)] - &d.coriolis_matrix[(i, j)].scale(Rational::integer(2));
-                    let sji = &hdot[(j, i)] - &d.coriolis_matrix[(j, i)].scale(Rational::integer(2));
+                    let sij =
+                        &hdot[(i, j)] - &d.coriolis_matrix[(i, j)].scale(Rational::integer(2));
+                    let sji =
+                        &hdot[(j, i)] - &d.coriolis_matrix[(j, i)].scale(Rational::integer(2));
                     assert!((&sij + &sji).is_zero(), "n={n} ({i},{j})");
                 }
             }

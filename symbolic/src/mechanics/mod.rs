@@ -2,6 +2,7 @@
 //! kinematics and Jacobians ([`chain`]), the Lagrangian dynamics ([`lagrange`]) and
 //! Lighthill's elongated-body hydrodynamics ([`ebt`]).
 
+pub mod absolute;
 pub mod chain;
 pub mod ebt;
 pub mod lagrange;
