@@ -41,7 +41,7 @@ pub struct Gait {
 /// Dorso-ventral depth s(x) of the body (fin span on the last link), piecewise linear
 /// through the knots, x measured aft of joint 1 along the straight tail. SI (m).
 ///
-/// Invariants: at least two knots, x strictly increasing, x[0] ≤ 0, the last x at or
+/// Invariants: at least two knots, x strictly increasing, `x[0] ≤ 0`, the last x at or
 /// beyond the tail tip, all s ≥ 0 and finite.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DepthProfile {

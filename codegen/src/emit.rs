@@ -1,0 +1,537 @@
+//! Function bodies for the generated module (ENGINE.md §2–§3).
+//!
+//! Every body is straight-line code built from the absolute-angle form of the chain:
+//! M^θ_ll' = μ_ll' cos(θ_l − θ_l') + δ_ll' Ic_l, C^θ_ll' = μ_ll' sin(θ_l − θ_l') ω_l',
+//! then H = Tᵀ M^θ T and C = Tᵀ C^θ T by suffix sums, c = Tᵀ c^θ. Each joint's sine and
+//! cosine is computed once (joint 1 never: nothing depends on q1) and every relative
+//! angle θ_l' − θ_l = q_(l+1) + … + q_l' comes from the shorter one by angle addition.
+//!
+//! Names in emitted code (1-based): `s{a}`/`c{a}` = sin/cos q_a, `s{a}_{b}`/`c{a}_{b}` =
+//! sin/cos(q_a + … + q_b), `w{l}` = ω_l = θ̇_l, `mt{l}_{k}` = μ_lk cos(θ_k − θ_l),
+//! `p{l}_{k}` = μ_lk sin(θ_k − θ_l) (l < k), `h{i}_{j}` = H_ij.
+
+use crate::plan::Constants;
+use crate::value::{Val, lit, product, sum};
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::{format_ident, quote};
+
+/// Where the parameter-only constants come from.
+pub enum Source<'a> {
+    /// Folded numbers.
+    Baked(&'a Constants),
+    /// Fields of `self` (run-time parameters); `zero` marks structurally zero entries
+    /// of (Λ, Ω, E, A, B).
+    Runtime(&'a RuntimeZeros),
+}
+
+/// Structural zeros known from the symbolic derivation, for run-time mode.
+pub struct RuntimeZeros {
+    /// Λ entries that are identically zero.
+    pub lambda: Vec<Vec<bool>>,
+    /// Ω entries that are identically zero.
+    pub omega: Vec<Vec<bool>>,
+    /// E entries that are identically zero.
+    pub stiffness: Vec<Vec<bool>>,
+}
+
+/// A named parameter-only matrix.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Table {
+    /// Λ.
+    Lambda,
+    /// Ω.
+    Omega,
+    /// E.
+    Stiffness,
+    /// M = Λ + H(0).
+    MassLinear,
+    /// A.
+    A,
+    /// B.
+    B,
+}
+
+impl Table {
+    fn field(self) -> Ident {
+        format_ident!(
+            "{}",
+            match self {
+                Table::Lambda => "lambda",
+                Table::Omega => "omega",
+                Table::Stiffness => "stiffness",
+                Table::MassLinear => "mass_linear",
+                Table::A => "a",
+                Table::B => "b",
+            }
+        )
+    }
+}
+
+impl Source<'_> {
+    /// μ_lk (0-based, l ≠ k).
+    pub fn mu(&self, l: usize, k: usize) -> Val {
+        match self {
+            Source::Baked(c) => Val::constant(c.mu[(l, k)]),
+            Source::Runtime(_) => {
+                let (a, b) = (lit(l.min(k)), lit(l.max(k)));
+                Val::var(quote!(self.mu[#a][#b]))
+            }
+        }
+    }
+
+    /// M^θ_ll = μ_ll + Ic_l.
+    pub fn diagonal(&self, l: usize) -> Val {
+        match self {
+            Source::Baked(c) => Val::constant(c.diagonal[l]),
+            Source::Runtime(_) => {
+                let l = lit(l);
+                Val::var(quote!(self.diagonal[#l]))
+            }
+        }
+    }
+
+    /// An entry of a parameter-only matrix.
+    pub fn table(&self, t: Table, i: usize, j: usize) -> Val {
+        match self {
+            Source::Baked(c) => Val::constant(match t {
+                Table::Lambda => c.lambda[(i, j)],
+                Table::Omega => c.omega[(i, j)],
+                Table::Stiffness => c.stiffness[(i, j)],
+                Table::MassLinear => c.mass_linear[(i, j)],
+                Table::A => c.a[(i, j)],
+                Table::B => c.b[(i, j)],
+            }),
+            Source::Runtime(z) => {
+                let structurally_zero = match t {
+                    Table::Lambda => z.lambda[i][j],
+                    Table::Omega => z.omega[i][j],
+                    Table::Stiffness => z.stiffness[i][j],
+                    _ => false,
+                };
+                if structurally_zero {
+                    Val::Zero
+                } else {
+                    let (f, i, j) = (t.field(), lit(i), lit(j));
+                    Val::var(quote!(self.#f[#i][#j]))
+                }
+            }
+        }
+    }
+}
+
+/// Straight-line `let` statements: the names each binds and its right-hand side.
+pub struct Body {
+    stmts: Vec<(Vec<Ident>, TokenStream)>,
+}
+
+fn collect_idents(ts: &TokenStream, out: &mut std::collections::HashSet<String>) {
+    for t in ts.clone() {
+        match t {
+            proc_macro2::TokenTree::Ident(i) => {
+                out.insert(i.to_string());
+            }
+            proc_macro2::TokenTree::Group(g) => collect_idents(&g.stream(), out),
+            _ => {}
+        }
+    }
+}
+
+impl Body {
+    fn new() -> Body {
+        Body { stmts: Vec::new() }
+    }
+
+    /// Binds `value` to `name` (nothing is emitted for a zero) and returns the binding.
+    fn bind(&mut self, name: &str, value: Val) -> Val {
+        match value {
+            Val::Zero => Val::Zero,
+            v => {
+                let id = Ident::new(name, Span::call_site());
+                self.stmts.push((vec![id.clone()], v.expr()));
+                Val::var(quote!(#id))
+            }
+        }
+    }
+
+    /// Binds the pair `(a, b)` to a tuple-valued right-hand side.
+    fn bind_pair(&mut self, a: &Ident, b: &Ident, rhs: TokenStream) {
+        self.stmts.push((vec![a.clone(), b.clone()], rhs));
+    }
+
+    /// The function body: live statements (dead ones dropped, unused tuple members
+    /// bound to `_`) followed by `result`.
+    fn finish(self, result: TokenStream) -> TokenStream {
+        let mut used = std::collections::HashSet::new();
+        collect_idents(&result, &mut used);
+        let mut live: Vec<TokenStream> = Vec::new();
+        for (names, rhs) in self.stmts.into_iter().rev() {
+            if !names.iter().any(|n| used.contains(&n.to_string())) {
+                continue;
+            }
+            collect_idents(&rhs, &mut used);
+            let pat: Vec<TokenStream> =
+                names.iter().map(|n| if used.contains(&n.to_string()) { quote!(#n) } else { quote!(_) }).collect();
+            live.push(if pat.len() == 1 { let p = &pat[0]; quote!(let #p = #rhs;) } else { quote!(let (#(#pat),*) = #rhs;) });
+        }
+        live.reverse();
+        quote!(#(#live)* #result)
+    }
+}
+
+fn input(name: &str, i: usize) -> Val {
+    let (id, i) = (Ident::new(name, Span::call_site()), lit(i));
+    Val::var(quote!(#id[#i]))
+}
+
+/// Sines and cosines of every relative angle, indexed `[a][b]` for joints a ≤ b
+/// (0-based, 1 ≤ a), i.e. sin/cos(q_a + … + q_b).
+struct TrigTable {
+    sin: Vec<Vec<Val>>,
+    cos: Vec<Vec<Val>>,
+}
+
+impl TrigTable {
+    fn emit(body: &mut Body, n: usize) -> TrigTable {
+        let mut sin = vec![vec![Val::Zero; n]; n];
+        let mut cos = vec![vec![Val::Zero; n]; n];
+        for a in 1..n {
+            let (s, c) = (format_ident!("s{}", a + 1), format_ident!("c{}", a + 1));
+            let al = lit(a);
+            body.bind_pair(&s, &c, quote!(sin_cos(q[#al])));
+            sin[a][a] = Val::var(quote!(#s));
+            cos[a][a] = Val::var(quote!(#c));
+        }
+        for a in 1..n {
+            for b in a + 1..n {
+                let (sp, cp) = (sin[a][b - 1].clone(), cos[a][b - 1].clone());
+                let (sb, cb) = (sin[b][b].clone(), cos[b][b].clone());
+                let cv = sum(vec![product(vec![cp.clone(), cb.clone()]), product(vec![sp.clone(), sb.clone()]).negate()]);
+                let sv = sum(vec![product(vec![sp, cb]), product(vec![cp, sb])]);
+                cos[a][b] = body.bind(&format!("c{}_{}", a + 1, b + 1), cv);
+                sin[a][b] = body.bind(&format!("s{}_{}", a + 1, b + 1), sv);
+            }
+        }
+        TrigTable { sin, cos }
+    }
+
+    /// cos(θ_k − θ_l) for links l < k (0-based): the span q_(l+1) … q_k.
+    fn cos_rel(&self, l: usize, k: usize) -> Val {
+        self.cos[l + 1][k].clone()
+    }
+
+    /// sin(θ_k − θ_l) for links l < k.
+    fn sin_rel(&self, l: usize, k: usize) -> Val {
+        self.sin[l + 1][k].clone()
+    }
+}
+
+/// M^θ as values: diagonal constants and `mt{l}_{k}` = μ_lk cos(θ_k − θ_l) for l < k.
+fn absolute_inertia(body: &mut Body, src: &Source, trig: &TrigTable, n: usize) -> Vec<Vec<Val>> {
+    let mut m = vec![vec![Val::Zero; n]; n];
+    for l in 0..n {
+        m[l][l] = src.diagonal(l);
+        for k in l + 1..n {
+            let v = body.bind(&format!("mt{}_{}", l + 1, k + 1), product(vec![src.mu(l, k), trig.cos_rel(l, k)]));
+            m[l][k] = v.clone();
+            m[k][l] = v;
+        }
+    }
+    m
+}
+
+/// `p{l}_{k}` = μ_lk sin(θ_k − θ_l) for l < k; sin(θ_l − θ_k) = −p.
+fn absolute_sines(body: &mut Body, src: &Source, trig: &TrigTable, n: usize) -> Vec<Vec<Val>> {
+    let mut p = vec![vec![Val::Zero; n]; n];
+    for l in 0..n {
+        for k in l + 1..n {
+            let v = body.bind(&format!("p{}_{}", l + 1, k + 1), product(vec![src.mu(l, k), trig.sin_rel(l, k)]));
+            p[l][k] = v.clone();
+            p[k][l] = v.negate();
+        }
+    }
+    p
+}
+
+/// Prefix sums ω_l = Σ_(j≤l) x_j of a relative-rate input, bound as `{prefix}{l}`.
+fn prefix_sums(body: &mut Body, input_name: &str, prefix: &str, n: usize) -> Vec<Val> {
+    let mut out: Vec<Val> = Vec::with_capacity(n);
+    for l in 0..n {
+        let v = if l == 0 { input(input_name, 0) } else { sum(vec![out[l - 1].clone(), input(input_name, l)]) };
+        out.push(if l == 0 { v } else { body.bind(&format!("{prefix}{}", l + 1), v) });
+    }
+    out
+}
+
+/// Suffix sums y_i = Σ_(l≥i) x_l (Tᵀ x), bound as `{prefix}{i}`.
+fn suffix_sums(body: &mut Body, x: &[Val], prefix: &str) -> Vec<Val> {
+    let n = x.len();
+    let mut out = vec![Val::Zero; n];
+    for i in (0..n).rev() {
+        let v = if i + 1 == n { x[i].clone() } else { sum(vec![x[i].clone(), out[i + 1].clone()]) };
+        out[i] = body.bind(&format!("{prefix}{}", i + 1), v);
+    }
+    out
+}
+
+/// Tᵀ X T for a symmetric X: (Tᵀ X T)_ij = Σ_(l≥i) Σ_(k≥j) X_lk, upper triangle bound
+/// as `{prefix}{i}_{j}`; the returned matrix mirrors it.
+fn congruence_symmetric(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
+    let n = x.len();
+    // Row suffix sums r_lj = Σ_(k≥j) X_lk.
+    let mut r = vec![vec![Val::Zero; n]; n];
+    for l in 0..n {
+        for j in (0..n).rev() {
+            let v = if j + 1 == n { x[l][j].clone() } else { sum(vec![x[l][j].clone(), r[l][j + 1].clone()]) };
+            r[l][j] = if j + 1 == n { v } else { body.bind(&format!("r{}_{}", l + 1, j + 1), v) };
+        }
+    }
+    // Column suffix sums of r, upper triangle: H_ij = r_ij + H_(i+1)j.
+    let mut h = vec![vec![Val::Zero; n]; n];
+    for i in (0..n).rev() {
+        for j in (i..n).rev() {
+            let below = if i + 1 < n { h[(i + 1).min(j)][(i + 1).max(j)].clone() } else { Val::Zero };
+            h[i][j] = body.bind(&format!("{prefix}{}_{}", i + 1, j + 1), sum(vec![r[i][j].clone(), below]));
+        }
+    }
+    for i in 0..n {
+        for j in 0..i {
+            h[i][j] = h[j][i].clone();
+        }
+    }
+    h
+}
+
+/// Tᵀ X T for a general X, every entry bound as `{prefix}{i}_{j}`.
+fn congruence_general(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
+    let n = x.len();
+    let mut r = vec![vec![Val::Zero; n]; n];
+    for l in 0..n {
+        for j in (0..n).rev() {
+            let v = if j + 1 == n { x[l][j].clone() } else { sum(vec![x[l][j].clone(), r[l][j + 1].clone()]) };
+            r[l][j] = if j + 1 == n { v } else { body.bind(&format!("r{}_{}", l + 1, j + 1), v) };
+        }
+    }
+    let mut out = vec![vec![Val::Zero; n]; n];
+    for j in 0..n {
+        for i in (0..n).rev() {
+            let v = if i + 1 == n { r[i][j].clone() } else { sum(vec![r[i][j].clone(), out[i + 1][j].clone()]) };
+            out[i][j] = body.bind(&format!("{prefix}{}_{}", i + 1, j + 1), v);
+        }
+    }
+    out
+}
+
+/// c^θ_l = Σ_(k≠l) μ_lk sin(θ_l − θ_k) ω_k², from `p` (sin(θ_l − θ_k) μ = −p_lk for l < k).
+fn absolute_coriolis(body: &mut Body, p: &[Vec<Val>], omega: &[Val], n: usize) -> Vec<Val> {
+    let sq: Vec<Val> = (0..n).map(|k| body.bind(&format!("w{}_sq", k + 1), product(vec![omega[k].clone(), omega[k].clone()]))).collect();
+    (0..n)
+        .map(|l| {
+            // μ_lk sin(θ_l − θ_k) = −p[l][k] (p[l][k] holds μ sin(θ_k − θ_l)).
+            let terms = (0..n).filter(|&k| k != l).map(|k| product(vec![p[l][k].clone().negate(), sq[k].clone()])).collect();
+            body.bind(&format!("ctheta{}", l + 1), sum(terms))
+        })
+        .collect()
+}
+
+fn array1(v: &[Val]) -> TokenStream {
+    let e: Vec<TokenStream> = v.iter().map(Val::expr).collect();
+    quote!([#(#e),*])
+}
+
+fn array2(m: &[Vec<Val>]) -> TokenStream {
+    let rows: Vec<TokenStream> = m.iter().map(|r| array1(r)).collect();
+    quote!([#(#rows),*])
+}
+
+/// The matrix-vector product `m x` as values.
+fn matvec(m: &[Vec<Val>], x: &[Val]) -> Vec<Val> {
+    m.iter().map(|row| sum(row.iter().zip(x).map(|(a, b)| product(vec![a.clone(), b.clone()])).collect())).collect()
+}
+
+fn table(src: &Source, t: Table, rows: usize, cols: usize) -> Vec<Vec<Val>> {
+    (0..rows).map(|i| (0..cols).map(|j| src.table(t, i, j)).collect()).collect()
+}
+
+fn inputs(name: &str, n: usize) -> Vec<Val> {
+    (0..n).map(|i| input(name, i)).collect()
+}
+
+/// Unrolled LDLᵀ solve of the symmetric positive definite `a x = rhs`: `a = L D Lᵀ` with
+/// unit lower-triangular L; divisions only for the N reciprocals of D.
+fn ldlt_solve(body: &mut Body, a: &[Vec<Val>], rhs: &[Val], prefix: &str) -> Vec<Val> {
+    let n = a.len();
+    let mut l = vec![vec![Val::Zero; n]; n];
+    let mut ld = vec![vec![Val::Zero; n]; n]; // L_ik · D_k
+    let mut rd: Vec<Val> = Vec::with_capacity(n); // 1 / D_j
+    for j in 0..n {
+        let mut dterms = vec![a[j][j].clone()];
+        for k in 0..j {
+            dterms.push(product(vec![l[j][k].clone(), ld[j][k].clone()]).negate());
+        }
+        let d = body.bind(&format!("{prefix}d{}", j + 1), sum(dterms));
+        let de = d.expr();
+        let r = body.bind(&format!("{prefix}rd{}", j + 1), Val::var(quote!(1.0 / #de)));
+        rd.push(r.clone());
+        for i in j + 1..n {
+            let mut t = vec![a[i][j].clone()];
+            for k in 0..j {
+                t.push(product(vec![l[i][k].clone(), ld[j][k].clone()]).negate());
+            }
+            let lij = body.bind(&format!("{prefix}l{}_{}", i + 1, j + 1), product(vec![sum(t), r.clone()]));
+            let ldij = body.bind(&format!("{prefix}ld{}_{}", i + 1, j + 1), product(vec![lij.clone(), d.clone()]));
+            l[i][j] = lij;
+            ld[i][j] = ldij;
+        }
+    }
+    // Forward: L y = rhs.
+    let mut y: Vec<Val> = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut t = vec![rhs[i].clone()];
+        for k in 0..i {
+            t.push(product(vec![l[i][k].clone(), y[k].clone()]).negate());
+        }
+        y.push(body.bind(&format!("{prefix}y{}", i + 1), sum(t)));
+    }
+    // Back: Lᵀ x = D⁻¹ y.
+    let mut x = vec![Val::Zero; n];
+    for i in (0..n).rev() {
+        let mut t = vec![product(vec![y[i].clone(), rd[i].clone()])];
+        for k in i + 1..n {
+            t.push(product(vec![l[k][i].clone(), x[k].clone()]).negate());
+        }
+        x[i] = body.bind(&format!("{prefix}x{}", i + 1), sum(t));
+    }
+    x
+}
+
+/// The generated functions' names and bodies. Each returns (body statements, result).
+pub struct Emitter<'a> {
+    /// Link count N.
+    pub n: usize,
+    /// Constants' source.
+    pub src: Source<'a>,
+}
+
+impl Emitter<'_> {
+    fn inertia_values(&self, body: &mut Body) -> Vec<Vec<Val>> {
+        let trig = TrigTable::emit(body, self.n);
+        let m = absolute_inertia(body, &self.src, &trig, self.n);
+        congruence_symmetric(body, &m, "h")
+    }
+
+    fn coriolis_values(&self, body: &mut Body, trig: &TrigTable) -> Vec<Val> {
+        let omega = prefix_sums(body, "qd", "w", self.n);
+        let p = absolute_sines(body, &self.src, trig, self.n);
+        let ct = absolute_coriolis(body, &p, &omega, self.n);
+        suffix_sums(body, &ct, "cv")
+    }
+
+    /// H(q).
+    pub fn inertia(&self) -> TokenStream {
+        let mut b = Body::new();
+        let h = self.inertia_values(&mut b);
+        b.finish(array2(&h))
+    }
+
+    /// c(q, q̇).
+    pub fn coriolis(&self) -> TokenStream {
+        let mut b = Body::new();
+        let trig = TrigTable::emit(&mut b, self.n);
+        let c = self.coriolis_values(&mut b, &trig);
+        b.finish(array1(&c))
+    }
+
+    /// C(q, q̇) = Tᵀ C^θ T with C^θ_lk = μ_lk sin(θ_l − θ_k) ω_k.
+    pub fn coriolis_matrix(&self) -> TokenStream {
+        let mut b = Body::new();
+        let n = self.n;
+        let trig = TrigTable::emit(&mut b, n);
+        let omega = prefix_sums(&mut b, "qd", "w", n);
+        let p = absolute_sines(&mut b, &self.src, &trig, n);
+        let ct: Vec<Vec<Val>> = (0..n)
+            .map(|l| (0..n).map(|k| if k == l { Val::Zero } else { product(vec![p[l][k].clone().negate(), omega[k].clone()]) }).collect())
+            .collect();
+        let ct: Vec<Vec<Val>> = ct
+            .into_iter()
+            .enumerate()
+            .map(|(l, row)| row.into_iter().enumerate().map(|(k, v)| b.bind(&format!("ct{}_{}", l + 1, k + 1), v)).collect())
+            .collect();
+        let c = congruence_general(&mut b, &ct, "cm");
+        b.finish(array2(&c))
+    }
+
+    /// τ^θ = M^θ θ̈ + c^θ, then τ = Tᵀ τ^θ; with `hydro`, + Λ q̈ + Ω q̇ + E q.
+    pub fn inverse_dynamics(&self, hydro: bool) -> TokenStream {
+        let mut b = Body::new();
+        let n = self.n;
+        let trig = TrigTable::emit(&mut b, n);
+        let m = absolute_inertia(&mut b, &self.src, &trig, n);
+        let omega = prefix_sums(&mut b, "qd", "w", n);
+        let p = absolute_sines(&mut b, &self.src, &trig, n);
+        let ct = absolute_coriolis(&mut b, &p, &omega, n);
+        let alpha = prefix_sums(&mut b, "qdd", "wd", n);
+        let mta = matvec(&m, &alpha);
+        let tt: Vec<Val> =
+            (0..n).map(|l| b.bind(&format!("tau_theta{}", l + 1), sum(vec![mta[l].clone(), ct[l].clone()]))).collect();
+        let mut tau = suffix_sums(&mut b, &tt, "tau_rigid");
+        if hydro {
+            let lq = matvec(&table(&self.src, Table::Lambda, n, n), &inputs("qdd", n));
+            let oq = matvec(&table(&self.src, Table::Omega, n, n), &inputs("qd", n));
+            let eq = matvec(&table(&self.src, Table::Stiffness, n, n), &inputs("q", n));
+            tau = (0..n).map(|i| sum(vec![tau[i].clone(), lq[i].clone(), oq[i].clone(), eq[i].clone()])).collect();
+        }
+        b.finish(array1(&tau))
+    }
+
+    /// q̈ = H⁻¹ (τ − c) by unrolled LDLᵀ; with `hydro`, (H + Λ)⁻¹ (τ − c − Ω q̇ − E q).
+    pub fn forward_dynamics(&self, hydro: bool) -> TokenStream {
+        let mut b = Body::new();
+        let n = self.n;
+        let trig = TrigTable::emit(&mut b, n);
+        let m = absolute_inertia(&mut b, &self.src, &trig, n);
+        let mut h = congruence_symmetric(&mut b, &m, "h");
+        let c = self.coriolis_values(&mut b, &trig);
+        let mut rhs: Vec<Val> = (0..n).map(|i| sum(vec![input("tau", i), c[i].clone().negate()])).collect();
+        if hydro {
+            let lam = table(&self.src, Table::Lambda, n, n);
+            for i in 0..n {
+                for j in 0..n {
+                    h[i][j] = sum(vec![h[i][j].clone(), lam[i][j].clone()]);
+                }
+            }
+            let oq = matvec(&table(&self.src, Table::Omega, n, n), &inputs("qd", n));
+            let eq = matvec(&table(&self.src, Table::Stiffness, n, n), &inputs("q", n));
+            for i in 0..n {
+                rhs[i] = sum(vec![rhs[i].clone(), oq[i].clone().negate(), eq[i].clone().negate()]);
+            }
+        }
+        let rhs: Vec<Val> = rhs.into_iter().enumerate().map(|(i, v)| b.bind(&format!("rhs{}", i + 1), v)).collect();
+        let x = ldlt_solve(&mut b, &h, &rhs, "");
+        b.finish(array1(&x))
+    }
+
+    /// Model F: q̈ = A₂₁ q + A₂₂ q̇ + B₂ τ (the lower block rows of A and B).
+    pub fn forward_dynamics_linear(&self) -> TokenStream {
+        let n = self.n;
+        let a = table(&self.src, Table::A, 2 * n, 2 * n);
+        let bm = table(&self.src, Table::B, 2 * n, n);
+        let q = inputs("q", n);
+        let qd = inputs("qd", n);
+        let tau = inputs("tau", n);
+        let out: Vec<Val> = (0..n)
+            .map(|i| {
+                let row = &a[n + i];
+                let mut t: Vec<Val> = (0..n).map(|j| product(vec![row[j].clone(), q[j].clone()])).collect();
+                t.extend((0..n).map(|j| product(vec![row[n + j].clone(), qd[j].clone()])));
+                t.extend((0..n).map(|j| product(vec![bm[n + i][j].clone(), tau[j].clone()])));
+                sum(t)
+            })
+            .collect();
+        array1(&out)
+    }
+
+    /// A constant matrix as an array expression.
+    pub fn constant_matrix(&self, t: Table, rows: usize, cols: usize) -> TokenStream {
+        array2(&table(&self.src, t, rows, cols))
+    }
+}

@@ -1,0 +1,238 @@
+//! The `planar_chain!` input and its expansion: parsing with spans, reading the
+//! geometry file relative to the invoking crate, and turning every problem into a
+//! compile error on the offending tokens, followed by a stub module that keeps the
+//! caller's uses of the module from cascading into further errors.
+//!
+//! ```text
+//! planar_chain! {
+//!     name = vcuuv,                       // module name (required)
+//!     geometry = "vcuuv.toml",            // relative to CARGO_MANIFEST_DIR, or:
+//!     links = 4,                          // a chain with run-time parameters
+//!     params = baked,                     // baked (geometry only) | runtime
+//!     functions = [inertia, coriolis],    // default: all
+//! }
+//! ```
+
+use crate::plan::BakedValues;
+use crate::{Function, ParamMode, Request, emit};
+use proc_macro2::{Span, TokenStream};
+use quote::{format_ident, quote};
+use std::path::PathBuf;
+use symbolic::mechanics::chain::LinkValues;
+use syn::parse::{Parse, ParseStream};
+use syn::punctuated::Punctuated;
+use syn::{Ident, LitInt, LitStr, Token};
+
+/// One `key = value` of the macro input.
+enum Entry {
+    Name(Ident),
+    Geometry(LitStr),
+    Links(LitInt),
+    Params(Ident),
+    Functions(Punctuated<Ident, Token![,]>),
+}
+
+/// The parsed macro input, before validation.
+pub struct MacroInput {
+    entries: Vec<(Ident, Entry)>,
+}
+
+impl Parse for MacroInput {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let mut entries = Vec::new();
+        while !input.is_empty() {
+            let key: Ident = input.parse()?;
+            input.parse::<Token![=]>()?;
+            let entry = match key.to_string().as_str() {
+                "name" => Entry::Name(input.parse()?),
+                "geometry" => Entry::Geometry(input.parse()?),
+                "links" => Entry::Links(input.parse()?),
+                "params" => Entry::Params(input.parse()?),
+                "functions" => {
+                    let content;
+                    syn::bracketed!(content in input);
+                    Entry::Functions(content.parse_terminated(Ident::parse, Token![,])?)
+                }
+                other => {
+                    return Err(syn::Error::new(
+                        key.span(),
+                        format!("unknown key `{other}`; expected one of name, geometry, links, params, functions"),
+                    ));
+                }
+            };
+            entries.push((key, entry));
+            if input.is_empty() {
+                break;
+            }
+            input.parse::<Token![,]>()?;
+        }
+        Ok(MacroInput { entries })
+    }
+}
+
+/// Collects errors so that every problem of one invocation is reported at once.
+#[derive(Default)]
+struct Errors(Option<syn::Error>);
+
+impl Errors {
+    fn push(&mut self, e: syn::Error) {
+        match &mut self.0 {
+            Some(all) => all.combine(e),
+            None => self.0 = Some(e),
+        }
+    }
+}
+
+/// Reads and validates the geometry file `lit` (relative to `CARGO_MANIFEST_DIR`).
+fn load_geometry(lit: &LitStr) -> syn::Result<(PathBuf, geometry::Vehicle)> {
+    let dir = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from).unwrap_or_default();
+    let path = dir.join(lit.value());
+    let vehicle = geometry::Vehicle::from_path(&path).map_err(|e| syn::Error::new(lit.span(), format!("invalid geometry: {e}")))?;
+    Ok((path, vehicle))
+}
+
+fn stub(name: &Ident, runtime: bool) -> TokenStream {
+    let fns: Vec<TokenStream> = Function::ALL
+        .iter()
+        .map(|f| {
+            let id = format_ident!("{}", f.name());
+            let args: Vec<TokenStream> = match f {
+                Function::Hydro | Function::MassLinear | Function::StateSpace => vec![],
+                Function::Inertia => vec![quote!(_: &[f64])],
+                Function::Coriolis | Function::CoriolisMatrix => vec![quote!(_: &[f64]), quote!(_: &[f64])],
+                _ => vec![quote!(_: &[f64]), quote!(_: &[f64]), quote!(_: &[f64])],
+            };
+            let recv = if runtime { quote!(&self,) } else { quote!() };
+            quote!(pub fn #id(#recv #(#args),*) -> ! { unreachable!("planar_chain! failed to expand") })
+        })
+        .collect();
+    if runtime {
+        quote! {
+            pub mod #name {
+                pub struct Params;
+                pub struct Link;
+                pub struct Hydro;
+                impl Params {
+                    pub fn new<L, H>(_: L, _: H) -> ! { unreachable!("planar_chain! failed to expand") }
+                    #(#fns)*
+                }
+            }
+        }
+    } else {
+        quote!(pub mod #name { #(#fns)* })
+    }
+}
+
+/// Expands a `planar_chain!` invocation (the proc-macro is a thin shim over this).
+pub fn expand(input: TokenStream) -> TokenStream {
+    let parsed: MacroInput = match syn::parse2(input) {
+        Ok(p) => p,
+        Err(e) => return e.to_compile_error(),
+    };
+    let mut errors = Errors::default();
+    let (mut name, mut geometry, mut links, mut params, mut functions) = (None, None, None, None, None);
+    for (key, entry) in parsed.entries {
+        let dup = |errors: &mut Errors| errors.push(syn::Error::new(key.span(), format!("duplicate key `{key}`")));
+        match entry {
+            Entry::Name(v) if name.is_none() => name = Some(v),
+            Entry::Geometry(v) if geometry.is_none() => geometry = Some(v),
+            Entry::Links(v) if links.is_none() => links = Some(v),
+            Entry::Params(v) if params.is_none() => params = Some(v),
+            Entry::Functions(v) if functions.is_none() => functions = Some(v),
+            _ => dup(&mut errors),
+        }
+    }
+    let name = name.unwrap_or_else(|| {
+        errors.push(syn::Error::new(Span::call_site(), "missing `name = <module name>`"));
+        format_ident!("planar_chain_error")
+    });
+    let runtime = match &params {
+        Some(p) if p == "runtime" => true,
+        Some(p) if p == "baked" => false,
+        Some(p) => {
+            errors.push(syn::Error::new(p.span(), "`params` must be `baked` or `runtime`"));
+            links.is_some()
+        }
+        None => links.is_some(),
+    };
+    let mut wanted = Vec::new();
+    for f in functions.iter().flatten() {
+        match Function::from_name(&f.to_string()) {
+            Some(func) => wanted.push(func),
+            None => errors.push(syn::Error::new(
+                f.span(),
+                format!(
+                    "unknown function `{f}`; available: {}",
+                    Function::ALL.iter().map(|f| f.name()).collect::<Vec<_>>().join(", ")
+                ),
+            )),
+        }
+    }
+    let mut request = None;
+    let mut tracked = None;
+    match (&geometry, &links) {
+        (Some(g), Some(l)) => {
+            errors.push(syn::Error::new(l.span(), "give either `geometry` or `links`, not both"));
+            let _ = g;
+        }
+        (None, None) => errors.push(syn::Error::new(Span::call_site(), "missing `geometry = \"file.toml\"` or `links = N`")),
+        (Some(g), None) => match load_geometry(g) {
+            Ok((path, v)) => {
+                let n = v.links.len();
+                let mode = if runtime {
+                    ParamMode::Runtime
+                } else {
+                    ParamMode::Baked(BakedValues {
+                        links: v
+                            .links
+                            .iter()
+                            .map(|l| LinkValues { mass: l.mass, inertia: l.inertia, length: l.length, centroid: l.centroid })
+                            .collect(),
+                        moments: v.link_moments().iter().map(|m| [m.m0, m.m1, m.m2, m.start, m.end]).collect(),
+                        speed: v.gait.speed,
+                    })
+                };
+                tracked = Some(path.to_string_lossy().into_owned());
+                request = Some((g.span(), Request { module: name.to_string(), links: n, params: mode, functions: wanted.clone(), origin: format!("geometry `{}` ({})", g.value(), v.name) }));
+            }
+            Err(e) => errors.push(e),
+        },
+        (None, Some(l)) => {
+            if !runtime {
+                errors.push(syn::Error::new(l.span(), "`params = baked` needs a `geometry` file; a bare link count has run-time parameters"));
+            }
+            match l.base10_parse::<usize>() {
+                Ok(n) if (1..=crate::MAX_LINKS).contains(&n) => {
+                    request = Some((l.span(), Request { module: name.to_string(), links: n, params: ParamMode::Runtime, functions: wanted.clone(), origin: format!("a generic {n}-link chain") }));
+                }
+                _ => errors.push(syn::Error::new(l.span(), format!("`links` must be an integer from 1 to {}", crate::MAX_LINKS))),
+            }
+        }
+    }
+    if let Some(e) = errors.0 {
+        let err = e.to_compile_error();
+        let stub = stub(&name, runtime);
+        return quote!(#err #stub);
+    }
+    let Some((span, request)) = request else {
+        return stub(&name, runtime);
+    };
+    match emit(&request) {
+        Ok(emitted) => {
+            let tokens = emitted.tokens;
+            match tracked {
+                // Make the invoking crate rebuild when the geometry file changes.
+                Some(path) => quote! {
+                    #tokens
+                    const _: &[u8] = include_bytes!(#path);
+                },
+                None => tokens,
+            }
+        }
+        Err(e) => {
+            let err = syn::Error::new(span, e.to_string()).to_compile_error();
+            let stub = stub(&name, runtime);
+            quote!(#err #stub)
+        }
+    }
+}

@@ -1,0 +1,182 @@
+//! # codegen — optimized Rust for planar-chain dynamics
+//!
+//! An ordinary library (derivation in, `TokenStream` out) behind the `planar_chain!`
+//! proc-macro, `fishdyn codegen` and the tests alike. [`emit`] turns a [`Request`]
+//! into a module of allocation-free, panic-free, `no_std`-compatible functions on
+//! plain arrays:
+//!
+//! | function | meaning (SI) |
+//! |---|---|
+//! | `inertia(q) -> H` | inertia tensor, kg·m² |
+//! | `coriolis(q, qd) -> c` | Coriolis/centrifugal torques, N·m |
+//! | `coriolis_matrix(q, qd) -> C` | C with C q̇ = c and Ḣ − 2C skew, kg·m²/s |
+//! | `hydro() -> (Λ, Ω, E)` | discrete EBT matrices |
+//! | `mass_linear() -> M` | M = Λ + H(0) of the linear model F |
+//! | `state_space() -> (A, B)` | x = [q; q̇], ẋ = A x + B τ |
+//! | `inverse_dynamics(q, qd, qdd) -> τ` | τ = H q̈ + c (block A) |
+//! | `inverse_dynamics_hydro(q, qd, qdd) -> τ` | + Λ q̈ + Ω q̇ + E q (blocks A + D) |
+//! | `forward_dynamics(q, qd, tau) -> qdd` | H⁻¹(τ − c), unrolled LDLᵀ |
+//! | `forward_dynamics_hydro(q, qd, tau) -> qdd` | (H + Λ)⁻¹(τ − c − Ω q̇ − E q) |
+//! | `forward_dynamics_linear(q, qd, tau) -> qdd` | model F |
+//!
+//! In baked mode they are free functions with the geometry's numbers folded in; in
+//! run-time mode they are methods of a generated `Params` built by `Params::new`.
+
+mod emit;
+mod input;
+mod module;
+mod plan;
+mod sincos;
+mod stats;
+mod value;
+
+pub use input::{MacroInput, expand};
+pub use plan::{BakedValues, Constants, Derivation};
+pub use stats::{OpCount, expanded_counts};
+pub use sincos::SOURCE as SIN_COS_SOURCE;
+
+use proc_macro2::TokenStream;
+use thiserror::Error;
+
+/// A function the generated module can provide.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Function {
+    /// `inertia(q) -> H`.
+    Inertia,
+    /// `coriolis(q, qd) -> c`.
+    Coriolis,
+    /// `coriolis_matrix(q, qd) -> C`.
+    CoriolisMatrix,
+    /// `hydro() -> (Λ, Ω, E)`.
+    Hydro,
+    /// `mass_linear() -> M`.
+    MassLinear,
+    /// `state_space() -> (A, B)`.
+    StateSpace,
+    /// `inverse_dynamics(q, qd, qdd) -> τ`.
+    InverseDynamics,
+    /// `inverse_dynamics_hydro(q, qd, qdd) -> τ`.
+    InverseDynamicsHydro,
+    /// `forward_dynamics(q, qd, tau) -> qdd`.
+    ForwardDynamics,
+    /// `forward_dynamics_hydro(q, qd, tau) -> qdd`.
+    ForwardDynamicsHydro,
+    /// `forward_dynamics_linear(q, qd, tau) -> qdd`.
+    ForwardDynamicsLinear,
+}
+
+impl Function {
+    /// Every function, in emission order.
+    pub const ALL: [Function; 11] = [
+        Function::Inertia,
+        Function::Coriolis,
+        Function::CoriolisMatrix,
+        Function::Hydro,
+        Function::MassLinear,
+        Function::StateSpace,
+        Function::InverseDynamics,
+        Function::InverseDynamicsHydro,
+        Function::ForwardDynamics,
+        Function::ForwardDynamicsHydro,
+        Function::ForwardDynamicsLinear,
+    ];
+
+    /// The emitted function's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Function::Inertia => "inertia",
+            Function::Coriolis => "coriolis",
+            Function::CoriolisMatrix => "coriolis_matrix",
+            Function::Hydro => "hydro",
+            Function::MassLinear => "mass_linear",
+            Function::StateSpace => "state_space",
+            Function::InverseDynamics => "inverse_dynamics",
+            Function::InverseDynamicsHydro => "inverse_dynamics_hydro",
+            Function::ForwardDynamics => "forward_dynamics",
+            Function::ForwardDynamicsHydro => "forward_dynamics_hydro",
+            Function::ForwardDynamicsLinear => "forward_dynamics_linear",
+        }
+    }
+
+    /// The function with this name.
+    pub fn from_name(name: &str) -> Option<Function> {
+        Function::ALL.into_iter().find(|f| f.name() == name)
+    }
+}
+
+/// How parameters reach the generated code.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamMode {
+    /// Numbers folded into constants.
+    Baked(BakedValues),
+    /// A generated `Params` struct filled at run time.
+    Runtime,
+}
+
+/// What to generate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Request {
+    /// Name of the emitted module.
+    pub module: String,
+    /// Link count N (1 ≤ N ≤ 16).
+    pub links: usize,
+    /// Parameter mode.
+    pub params: ParamMode,
+    /// Functions to emit (empty = all).
+    pub functions: Vec<Function>,
+    /// Where the model came from, for the header (e.g. a geometry path and name).
+    pub origin: String,
+}
+
+/// Why generation failed.
+#[derive(Debug, Error, PartialEq)]
+pub enum EmitError {
+    /// The link count is outside what the generator supports.
+    #[error("link count {0} is outside the supported range 1..={max}", max = MAX_LINKS)]
+    Links(usize),
+    /// The symbolic derivation failed (an internal invariant).
+    #[error("derivation failed: {0}")]
+    Derivation(String),
+    /// The baked parameters give an unusable model.
+    #[error("unusable parameters: {0}")]
+    Parameters(String),
+    /// Baked values do not match the link count.
+    #[error("expected {expected} links of baked values, got {got}")]
+    ValueCount {
+        /// The request's link count.
+        expected: usize,
+        /// How many were given.
+        got: usize,
+    },
+}
+
+/// Largest link count the generator accepts.
+pub const MAX_LINKS: usize = 16;
+
+/// Generated code plus its per-function operation counts.
+pub struct Emitted {
+    /// The module.
+    pub tokens: TokenStream,
+    /// Operation counts per emitted function, in emission order.
+    pub stats: Vec<(String, OpCount)>,
+}
+
+/// Generates the module for `request`.
+pub fn emit(request: &Request) -> Result<Emitted, EmitError> {
+    module::emit(request)
+}
+
+/// Pretty-prints emitted tokens as a standalone `.rs` file with `header` comment lines.
+pub fn render_file(tokens: &TokenStream, header: &[String]) -> Result<String, EmitError> {
+    let file: syn::File = syn::parse2(tokens.clone())
+        .map_err(|e| EmitError::Derivation(format!("emitted code does not parse: {e}")))?;
+    let mut out = String::new();
+    for line in header {
+        out.push_str("// ");
+        out.push_str(line);
+        out.push('\n');
+    }
+    out.push('\n');
+    out.push_str(&prettyplease::unparse(&file));
+    Ok(out)
+}

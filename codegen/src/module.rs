@@ -1,0 +1,416 @@
+//! Assembles the generated module: header docs, the chosen functions, the `sin_cos`
+//! helper and, in run-time mode, the `Params` type and its constructor.
+
+use crate::emit::{Emitter, RuntimeZeros, Source, Table};
+use crate::plan::{Constants, Derivation};
+use crate::stats::count_function;
+use crate::value::lit;
+use crate::{EmitError, Emitted, Function, MAX_LINKS, ParamMode, Request};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+use std::collections::HashMap;
+use symbolic::expr::{ExprId, Node, Pool};
+use symbolic::{Series, Symbol};
+
+fn idents_of(ts: &TokenStream) -> std::collections::HashSet<String> {
+    let mut out = std::collections::HashSet::new();
+    fn walk(ts: &TokenStream, out: &mut std::collections::HashSet<String>) {
+        for t in ts.clone() {
+            match t {
+                proc_macro2::TokenTree::Ident(i) => {
+                    out.insert(i.to_string());
+                }
+                proc_macro2::TokenTree::Group(g) => walk(&g.stream(), out),
+                _ => {}
+            }
+        }
+    }
+    walk(ts, &mut out);
+    out
+}
+
+/// `name: &[f64; N]`, underscored when the body does not read it.
+fn arg(name: &str, body: &TokenStream, n: usize) -> TokenStream {
+    let used = idents_of(body).contains(name);
+    let id = if used { format_ident!("{name}") } else { format_ident!("_{name}") };
+    let nl = lit(n);
+    quote!(#id: &[f64; #nl])
+}
+
+fn doc(text: &str) -> TokenStream {
+    quote!(#[doc = #text])
+}
+
+/// Tokens of a parameter-only series, symbols mapped by `names`.
+fn series_tokens(s: &Series, names: &HashMap<Symbol, TokenStream>) -> Result<TokenStream, EmitError> {
+    let mut pool = Pool::new();
+    let root = pool.from_series(s);
+    node_tokens(&pool, root, names)
+}
+
+fn node_tokens(pool: &Pool, id: ExprId, names: &HashMap<Symbol, TokenStream>) -> Result<TokenStream, EmitError> {
+    let rec = |c: ExprId| node_tokens(pool, c, names);
+    Ok(match pool.node(id) {
+        Node::Const(b) => {
+            let v = f64::from_bits(*b);
+            let lit = Literal::f64_unsuffixed(v.abs());
+            if v < 0.0 { quote!((-#lit)) } else { quote!(#lit) }
+        }
+        Node::Symbol(s) => names
+            .get(s)
+            .cloned()
+            .ok_or_else(|| EmitError::Derivation(format!("unexpected symbol {s} in a parameter expression")))?,
+        Node::Add(v) => {
+            let parts = v.iter().map(|&c| rec(c)).collect::<Result<Vec<_>, _>>()?;
+            quote!((#(#parts)+*))
+        }
+        Node::Mul(v) => {
+            let parts = v.iter().map(|&c| rec(c)).collect::<Result<Vec<_>, _>>()?;
+            let mut it = parts.into_iter();
+            let first = it.next().expect("a product has operands");
+            it.fold(first, |acc, t| quote!(#acc * #t))
+        }
+        Node::Neg(a) => {
+            let a = rec(*a)?;
+            quote!((-#a))
+        }
+        Node::Div(a, b) => {
+            let (a, b) = (rec(*a)?, rec(*b)?);
+            quote!((#a / #b))
+        }
+        Node::Sqrt(_) | Node::Trig(_) => {
+            return Err(EmitError::Derivation("a parameter expression depends on the joint state".into()));
+        }
+    })
+}
+
+fn matrix_ty(rows: usize, cols: usize) -> TokenStream {
+    quote!([[f64; #cols]; #rows])
+}
+
+/// Generates the module for `req`.
+pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
+    let n = req.links;
+    if n == 0 || n > MAX_LINKS {
+        return Err(EmitError::Links(n));
+    }
+    let derivation = Derivation::new(n)?;
+    let functions: Vec<Function> = if req.functions.is_empty() {
+        Function::ALL.to_vec()
+    } else {
+        let mut f = req.functions.clone();
+        f.sort();
+        f.dedup();
+        f
+    };
+    let runtime = matches!(req.params, ParamMode::Runtime);
+    let constants;
+    let zeros;
+    let src = match &req.params {
+        ParamMode::Baked(v) => {
+            if v.links.len() != n || v.moments.len() != n {
+                return Err(EmitError::ValueCount { expected: n, got: v.links.len().min(v.moments.len()) });
+            }
+            constants = Constants::evaluate(&derivation, v)?;
+            Source::Baked(&constants)
+        }
+        ParamMode::Runtime => {
+            let z = |m: &symbolic::Matrix<Series>| (0..n).map(|i| (0..n).map(|j| m[(i, j)].is_zero()).collect()).collect();
+            zeros = RuntimeZeros { lambda: z(&derivation.hydro.lambda), omega: z(&derivation.hydro.omega), stiffness: z(&derivation.hydro.stiffness) };
+            Source::Runtime(&zeros)
+        }
+    };
+    let em = Emitter { n, src };
+    let receiver = if runtime { quote!(&self,) } else { quote!() };
+    let n2 = 2 * n;
+    let (nl, n2l) = (lit(n), lit(n2));
+    let mut items = Vec::new();
+    let mut stats = Vec::new();
+    for f in &functions {
+        let name = format_ident!("{}", f.name());
+        let (docs, body, sig_args, ret): (&str, TokenStream, Vec<&str>, TokenStream) = match f {
+            Function::Inertia => ("Inertia tensor H(q) (eq. 2.14), kg·m²; `q` are the relative joint angles, rad.", em.inertia(), vec!["q"], matrix_ty(n, n)),
+            Function::Coriolis => ("Coriolis and centrifugal torques c(q, q̇) = Σ h_ijk q̇_j q̇_k (eqs 2.15–2.16), N·m; `qd` in rad/s.", em.coriolis(), vec!["q", "qd"], quote!([f64; #nl])),
+            Function::CoriolisMatrix => ("Coriolis matrix C(q, q̇) with C q̇ = c and Ḣ − 2C skew-symmetric (Christoffel symbols), kg·m²/s.", em.coriolis_matrix(), vec!["q", "qd"], matrix_ty(n, n)),
+            Function::Hydro => {
+                let (l, o, e) = (em.constant_matrix(Table::Lambda, n, n), em.constant_matrix(Table::Omega, n, n), em.constant_matrix(Table::Stiffness, n, n));
+                ("Discrete Lighthill EBT matrices (Λ, Ω, E) of τ_hd = Λ q̈ + Ω q̇ + E q (eq. 3.10): kg·m², kg·m²/s, N·m/rad.", quote!((#l, #o, #e)), vec![], quote!(([[f64; #nl]; #nl], [[f64; #nl]; #nl], [[f64; #nl]; #nl])))
+            }
+            Function::MassLinear => ("Mass matrix of the linear model F, M = Λ + H(0), kg·m².", em.constant_matrix(Table::MassLinear, n, n), vec![], matrix_ty(n, n)),
+            Function::StateSpace => {
+                let (a, b) = (em.constant_matrix(Table::A, n2, n2), em.constant_matrix(Table::B, n2, n));
+                ("State space of model F (eqs 3.13–3.14): x = [q; q̇], ẋ = A x + B τ, with A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹] (SI).", quote!((#a, #b)), vec![], quote!(([[f64; #n2l]; #n2l], [[f64; #nl]; #n2l])))
+            }
+            Function::InverseDynamics => ("Inverse dynamics of the free-flood chain (block A): τ = H q̈ + c, N·m; `qdd` in rad/s².", em.inverse_dynamics(false), vec!["q", "qd", "qdd"], quote!([f64; #nl])),
+            Function::InverseDynamicsHydro => ("Inverse dynamics with discrete EBT (blocks A + D): τ = H q̈ + c + Λ q̈ + Ω q̇ + E q, N·m.", em.inverse_dynamics(true), vec!["q", "qd", "qdd"], quote!([f64; #nl])),
+            Function::ForwardDynamics => ("Forward dynamics of the free-flood chain: q̈ = H⁻¹ (τ − c), rad/s², by an unrolled LDLᵀ factorization (H is positive definite for positive masses and inertias).", em.forward_dynamics(false), vec!["q", "qd", "tau"], quote!([f64; #nl])),
+            Function::ForwardDynamicsHydro => ("Forward dynamics of the nonlinear plant (full Lagrange dynamics plus discrete EBT): q̈ = (H + Λ)⁻¹ (τ − c − Ω q̇ − E q), rad/s², by unrolled LDLᵀ.", em.forward_dynamics(true), vec!["q", "qd", "tau"], quote!([f64; #nl])),
+            Function::ForwardDynamicsLinear => ("Forward dynamics of the linear model F: q̈ = −M⁻¹(E q + Ω q̇) + M⁻¹ τ, rad/s² (the lower rows of A and B).", em.forward_dynamics_linear(), vec!["q", "qd", "tau"], quote!([f64; #nl])),
+        };
+        let args: Vec<TokenStream> = sig_args.iter().map(|a| arg(a, &body, n)).collect();
+        let d = doc(docs);
+        let vis_fn = quote! {
+            #d
+            #[inline]
+            #[must_use]
+            pub fn #name(#receiver #(#args),*) -> #ret {
+                #body
+            }
+        };
+        stats.push((f.name().to_string(), count_function(&body)?));
+        items.push(vis_fn);
+    }
+    let sin_cos: TokenStream = crate::sincos::SOURCE
+        .parse()
+        .map_err(|e| EmitError::Derivation(format!("sin_cos source: {e}")))?;
+    let module = format_ident!("{}", req.module);
+    let header = format!(
+        " Dynamics of a {n}-link planar chain ({}), generated by fishdyn-codegen {} from {}. \
+         Do not edit: regenerate instead. All quantities SI; joint angles are relative \
+         (θ_i = q_1 + … + q_i). Allocation-free, panic-free and `no_std`-compatible.",
+        if runtime { "run-time parameters" } else { "baked parameters" },
+        env!("CARGO_PKG_VERSION"),
+        req.origin
+    );
+    let links_doc = doc("Number of links N.");
+    let body = if runtime {
+        let params = runtime_params(&derivation, n)?;
+        quote! {
+            #params
+            impl Params {
+                #(#items)*
+            }
+        }
+    } else {
+        quote!(#(#items)*)
+    };
+    let tokens = quote! {
+        #[doc = #header]
+        pub mod #module {
+            #links_doc
+            pub const LINKS: usize = #nl;
+            #body
+            #sin_cos
+        }
+    };
+    Ok(Emitted { tokens, stats })
+}
+
+/// The run-time `Link`, `Hydro`, `ParamsError` and `Params` types with the constructor.
+fn runtime_params(d: &Derivation, n: usize) -> Result<TokenStream, EmitError> {
+    let mut names: HashMap<Symbol, TokenStream> = HashMap::new();
+    for chain in [&d.chain, &d.absolute.chain] {
+        for i in 0..n {
+            let il = lit(i);
+            names.insert(chain.mass[i], quote!(links[#il].mass));
+            names.insert(chain.inertia[i], quote!(links[#il].inertia));
+            names.insert(chain.length[i], quote!(links[#il].length));
+            names.insert(chain.centroid[i], quote!(links[#il].centroid));
+        }
+    }
+    let h = &d.hydro.symbols;
+    for k in 0..n {
+        let kl = lit(k);
+        names.insert(h.moment0[k], quote!(hydro.moments[#kl][0]));
+        names.insert(h.moment1[k], quote!(hydro.moments[#kl][1]));
+        names.insert(h.moment2[k], quote!(hydro.moments[#kl][2]));
+        names.insert(h.start[k], quote!(hydro.moments[#kl][3]));
+        names.insert(h.end[k], quote!(hydro.moments[#kl][4]));
+    }
+    names.insert(h.speed, quote!(hydro.speed));
+    let mut mu_rows = Vec::new();
+    for l in 0..n {
+        let mut row = Vec::new();
+        for k in 0..n {
+            row.push(if l == k { quote!(0.0) } else { series_tokens(&d.absolute.mu[(l, k)], &names)? });
+        }
+        mu_rows.push(quote!([#(#row),*]));
+    }
+    let diag = d.absolute.diagonal.iter().map(|s| series_tokens(s, &names)).collect::<Result<Vec<_>, _>>()?;
+    let mat = |m: &symbolic::Matrix<Series>| -> Result<TokenStream, EmitError> {
+        let mut rows = Vec::new();
+        for i in 0..n {
+            let row = (0..n).map(|j| series_tokens(&m[(i, j)], &names)).collect::<Result<Vec<_>, _>>()?;
+            rows.push(quote!([#(#row),*]));
+        }
+        Ok(quote!([#(#rows),*]))
+    };
+    let (lambda, omega, stiffness) = (mat(&d.hydro.lambda)?, mat(&d.hydro.omega)?, mat(&d.hydro.stiffness)?);
+    let (nl, n2l) = (lit(n), lit(2 * n));
+    Ok(quote! {
+        /// Physical parameters of one link, SI.
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct Link {
+            /// Mass, kg (> 0).
+            pub mass: f64,
+            /// Moment of inertia about the vertical axis through the centroid, kg·m² (> 0).
+            pub inertia: f64,
+            /// Joint-to-joint length, m (> 0).
+            pub length: f64,
+            /// Centroid offset from the proximal joint, m (0 ≤ centroid ≤ length).
+            pub centroid: f64,
+        }
+
+        /// Hydrodynamic inputs of the discrete EBT model, SI.
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct Hydro {
+            /// Per link `[∫m_a dx, ∫x m_a dx, ∫x² m_a dx, m_a(0), m_a(l)]` with x local
+            /// to the link (kg, kg·m, kg·m², kg/m, kg/m); all ≥ 0.
+            pub moments: [[f64; 5]; #nl],
+            /// Forward swimming speed U, m/s (≥ 0).
+            pub speed: f64,
+        }
+
+        /// Why `Params::new` rejected its inputs.
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub enum ParamsError {
+            /// A link parameter is not finite or out of range (`link` is 0-based).
+            Link {
+                /// 0-based link index.
+                link: usize,
+                /// The offending field.
+                field: &'static str,
+                /// Its value.
+                value: f64,
+            },
+            /// A hydrodynamic moment is not finite or negative.
+            Moment {
+                /// 0-based link index.
+                link: usize,
+                /// 0-based index into the link's moment array.
+                index: usize,
+                /// Its value.
+                value: f64,
+            },
+            /// The swimming speed is not finite or negative.
+            Speed(f64),
+            /// M = Λ + H(0) is not positive definite.
+            MassNotPositiveDefinite,
+        }
+
+        impl core::fmt::Display for ParamsError {
+            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                match self {
+                    ParamsError::Link { link, field, value } => write!(f, "link {}: {} = {} is not a valid value", link + 1, field, value),
+                    ParamsError::Moment { link, index, value } => write!(f, "link {}: added-mass moment {} = {} must be finite and non-negative", link + 1, index, value),
+                    ParamsError::Speed(u) => write!(f, "speed U = {} must be finite and non-negative", u),
+                    ParamsError::MassNotPositiveDefinite => write!(f, "M = Λ + H(0) is not positive definite"),
+                }
+            }
+        }
+
+        /// A validated parameter set with every parameter-only constant precomputed,
+        /// so each dynamics call costs what a baked call costs plus loads.
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct Params {
+            mu: [[f64; #nl]; #nl],
+            diagonal: [f64; #nl],
+            lambda: [[f64; #nl]; #nl],
+            omega: [[f64; #nl]; #nl],
+            stiffness: [[f64; #nl]; #nl],
+            mass_linear: [[f64; #nl]; #nl],
+            a: [[f64; #n2l]; #n2l],
+            b: [[f64; #nl]; #n2l],
+        }
+
+        impl Params {
+            /// Validates `links` and `hydro` and precomputes μ, Λ, Ω, E, M and (A, B).
+            pub fn new(links: &[Link; #nl], hydro: &Hydro) -> Result<Params, ParamsError> {
+                for (i, l) in links.iter().enumerate() {
+                    let checks = [("mass", l.mass, l.mass > 0.0), ("inertia", l.inertia, l.inertia > 0.0), ("length", l.length, l.length > 0.0), ("centroid", l.centroid, l.centroid >= 0.0 && l.centroid <= l.length)];
+                    for (field, value, ok) in checks {
+                        if !value.is_finite() || !ok {
+                            return Err(ParamsError::Link { link: i, field, value });
+                        }
+                    }
+                    for (index, &value) in hydro.moments[i].iter().enumerate() {
+                        if !value.is_finite() || value < 0.0 {
+                            return Err(ParamsError::Moment { link: i, index, value });
+                        }
+                    }
+                }
+                if !hydro.speed.is_finite() || hydro.speed < 0.0 {
+                    return Err(ParamsError::Speed(hydro.speed));
+                }
+                let mu: [[f64; #nl]; #nl] = [#(#mu_rows),*];
+                let diagonal: [f64; #nl] = [#(#diag),*];
+                let lambda: [[f64; #nl]; #nl] = #lambda;
+                let omega: [[f64; #nl]; #nl] = #omega;
+                let stiffness: [[f64; #nl]; #nl] = #stiffness;
+                // M = Λ + H(0), H(0)_ij = Σ_(l≥i) Σ_(k≥j) M^θ_lk(0).
+                let mut mass_linear = lambda;
+                for (i, row) in mass_linear.iter_mut().enumerate() {
+                    for (j, m) in row.iter_mut().enumerate() {
+                        for l in i..#nl {
+                            for k in j..#nl {
+                                *m += if l == k { diagonal[l] } else { mu[l][k] };
+                            }
+                        }
+                    }
+                }
+                // Cholesky factor of M, then A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹].
+                let mut chol = [[0.0; #nl]; #nl];
+                for j in 0..#nl {
+                    let mut d = mass_linear[j][j];
+                    for k in 0..j {
+                        d -= chol[j][k] * chol[j][k];
+                    }
+                    if !(d > 0.0) || !d.is_finite() {
+                        return Err(ParamsError::MassNotPositiveDefinite);
+                    }
+                    let d = sqrt(d);
+                    chol[j][j] = d;
+                    for i in j + 1..#nl {
+                        let mut s = mass_linear[i][j];
+                        for k in 0..j {
+                            s -= chol[i][k] * chol[j][k];
+                        }
+                        chol[i][j] = s / d;
+                    }
+                }
+                let solve = |rhs: [f64; #nl]| -> [f64; #nl] {
+                    let mut y = rhs;
+                    for i in 0..#nl {
+                        for k in 0..i {
+                            y[i] -= chol[i][k] * y[k];
+                        }
+                        y[i] /= chol[i][i];
+                    }
+                    for i in (0..#nl).rev() {
+                        for k in i + 1..#nl {
+                            y[i] -= chol[k][i] * y[k];
+                        }
+                        y[i] /= chol[i][i];
+                    }
+                    y
+                };
+                let mut a = [[0.0; #n2l]; #n2l];
+                let mut b = [[0.0; #nl]; #n2l];
+                for j in 0..#nl {
+                    a[j][#nl + j] = 1.0;
+                    let mut unit = [0.0; #nl];
+                    unit[j] = 1.0;
+                    let col_b = solve(unit);
+                    let col_e = solve(core::array::from_fn(|i| stiffness[i][j]));
+                    let col_o = solve(core::array::from_fn(|i| omega[i][j]));
+                    for i in 0..#nl {
+                        b[#nl + i][j] = col_b[i];
+                        a[#nl + i][j] = -col_e[i];
+                        a[#nl + i][#nl + j] = -col_o[i];
+                    }
+                }
+                Ok(Params { mu, diagonal, lambda, omega, stiffness, mass_linear, a, b })
+            }
+        }
+
+        /// Square root by Newton's iteration from a bit-level initial guess, so the
+        /// constructor needs no `std` (accurate to the last bit after the final steps).
+        fn sqrt(x: f64) -> f64 {
+            let mut r = f64::from_bits((x.to_bits() >> 1) + (1023_u64 << 51));
+            for _ in 0..8 {
+                r = 0.5 * (r + x / r);
+            }
+            r
+        }
+    })
+}

@@ -1,0 +1,345 @@
+//! Lighthill's added mass per unit length along the tail, and its per-link moments
+//! (MODEL.md §5).
+//!
+//! The water a slice of the body carries with it, per unit length, is
+//! m_a(x) = (π/4) ρ s(x)², s the dorso-ventral depth (the fin's span on the last link).
+//! The discrete elongated-body model (block D) needs, for each link k with local
+//! coordinate ξ ∈ [0, l_k] from its proximal joint, the moments ∫ ξⁿ m_a dξ (n = 0, 1, 2)
+//! and the end values m_a(0), m_a(l_k).
+//!
+//! The depth is piecewise linear, so on each sub-interval between consecutive breakpoints
+//! (the knots of the depth table and the link's two ends) ξⁿ m_a(ξ) is a polynomial of
+//! degree ≤ 4. Each sub-interval is integrated with 3-point Gauss–Legendre quadrature,
+//! which is exact for polynomials of degree ≤ 5: the moments are exact up to floating-point
+//! rounding, with no discretization error.
+
+use std::f64::consts::PI;
+
+use crate::model::{DepthProfile, Vehicle};
+
+/// Added-mass moments of one link, in the link's own coordinate ξ measured from its
+/// proximal joint (0 ≤ ξ ≤ l), SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkMoments {
+    /// Total added mass of the link, ∫ m_a dξ, kg.
+    pub m0: f64,
+    /// First moment about the proximal joint, ∫ ξ m_a dξ, kg·m.
+    pub m1: f64,
+    /// Second moment about the proximal joint, ∫ ξ² m_a dξ, kg·m².
+    pub m2: f64,
+    /// Added mass per unit length at the proximal joint, m_a(0), kg/m.
+    pub start: f64,
+    /// Added mass per unit length at the distal joint (the tip for the last link), m_a(l), kg/m.
+    pub end: f64,
+}
+
+/// Abscissae of 3-point Gauss–Legendre quadrature on [−1, 1]: 0 and ±√(3/5).
+const GAUSS_NODES: [f64; 3] = [-0.774_596_669_241_483_4, 0.0, 0.774_596_669_241_483_4];
+/// Weights of 3-point Gauss–Legendre quadrature on [−1, 1]: 5/9, 8/9, 5/9.
+const GAUSS_WEIGHTS: [f64; 3] = [5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0];
+
+impl DepthProfile {
+    /// Depth s(x), m, at `x` metres aft of joint 1, by linear interpolation between knots.
+    ///
+    /// Outside the table the end depth is held constant; a validated profile covers the
+    /// whole tail, so this only matters for rounding-level overshoots at the tip. A NaN `x`
+    /// gives NaN. A profile with no knots (which validation never produces) gives 0.
+    #[must_use]
+    pub fn depth_at(&self, x: f64) -> f64 {
+        let n = self.x.len().min(self.s.len());
+        if n == 0 || x.is_nan() {
+            return if n == 0 { 0.0 } else { f64::NAN };
+        }
+        if x <= self.x[0] {
+            return self.s[0];
+        }
+        if x >= self.x[n - 1] {
+            return self.s[n - 1];
+        }
+        // x[0] < x < x[n-1], so 1 ≤ i ≤ n-1 and [x[i-1], x[i]] contains x.
+        let i = self.x[..n].partition_point(|&k| k <= x);
+        let (x0, x1, s0, s1) = (self.x[i - 1], self.x[i], self.s[i - 1], self.s[i]);
+        s0 + (s1 - s0) * (x - x0) / (x1 - x0)
+    }
+}
+
+impl Vehicle {
+    /// Added mass per unit length m_a(x) = (π/4) ρ s(x)², kg/m, at `x` metres aft of joint 1.
+    #[must_use]
+    pub fn added_mass_at(&self, x: f64) -> f64 {
+        added_mass(self.rho, self.depth.depth_at(x))
+    }
+
+    /// Added-mass moments of every link, in link order, each in the link's own coordinate
+    /// (see [`LinkMoments`]), computed exactly for the piecewise-linear depth profile.
+    #[must_use]
+    pub fn link_moments(&self) -> Vec<LinkMoments> {
+        let mut joint = 0.0; // position of the link's proximal joint aft of joint 1, m
+        self.links
+            .iter()
+            .map(|link| {
+                let moments = self.moments_over(joint, joint + link.length);
+                joint += link.length;
+                moments
+            })
+            .collect()
+    }
+
+    /// Moments of m_a over [a, b] (m aft of joint 1), in the coordinate ξ = x − a.
+    fn moments_over(&self, a: f64, b: f64) -> LinkMoments {
+        let mut breakpoints = vec![a];
+        breakpoints.extend(self.depth.x.iter().copied().filter(|&k| a < k && k < b));
+        breakpoints.push(b);
+        let (mut m0, mut m1, mut m2) = (0.0, 0.0, 0.0);
+        for pair in breakpoints.windows(2) {
+            let (p, q) = (pair[0], pair[1]);
+            // s is linear on [p, q]: its values at the ends determine it.
+            let (sp, sq) = (self.depth.depth_at(p), self.depth.depth_at(q));
+            let (mid, half) = (0.5 * (p + q), 0.5 * (q - p));
+            for (t, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
+                let xi = mid + half * t - a;
+                let s = 0.5 * (sp + sq) + 0.5 * (sq - sp) * t;
+                let weighted = w * half * added_mass(self.rho, s);
+                m0 += weighted;
+                m1 += weighted * xi;
+                m2 += weighted * xi * xi;
+            }
+        }
+        LinkMoments {
+            m0,
+            m1,
+            m2,
+            start: self.added_mass_at(a),
+            end: self.added_mass_at(b),
+        }
+    }
+}
+
+/// (π/4) ρ s², kg/m, for density ρ (kg/m³) and depth s (m).
+fn added_mass(rho: f64, s: f64) -> f64 {
+    0.25 * PI * rho * s * s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Link;
+
+    /// Relative difference |a − b| / |b|.
+    fn rel(a: f64, b: f64) -> f64 {
+        ((a - b) / b).abs()
+    }
+
+    /// A vehicle with the given link lengths, water density and depth table; the other
+    /// fields are the VCUUV's and play no part in the added mass.
+    fn vehicle(lengths: &[f64], rho: f64, x: Vec<f64>, s: Vec<f64>) -> Vehicle {
+        let mut v = Vehicle::vcuuv();
+        v.links = lengths
+            .iter()
+            .map(|&length| Link {
+                mass: 1.0,
+                inertia: 1.0,
+                length,
+                centroid: 0.5 * length,
+            })
+            .collect();
+        v.rho = rho;
+        v.depth = DepthProfile { x, s };
+        v.hydraulics = None;
+        v
+    }
+
+    /// Linear interpolation, clamping outside, on a hand-checkable table.
+    #[test]
+    fn depth_at_interpolates_and_clamps() {
+        let d = DepthProfile {
+            x: vec![-1.0, 0.0, 2.0],
+            s: vec![5.0, 1.0, 3.0],
+        };
+        assert_eq!(d.depth_at(-2.0), 5.0);
+        assert_eq!(d.depth_at(-0.5), 3.0);
+        assert_eq!(d.depth_at(0.0), 1.0);
+        assert_eq!(d.depth_at(1.0), 2.0);
+        assert_eq!(d.depth_at(1.5), 2.5);
+        assert_eq!(d.depth_at(2.0), 3.0);
+        assert_eq!(d.depth_at(7.0), 3.0);
+        assert!(d.depth_at(f64::NAN).is_nan());
+    }
+
+    /// Constant depth s0 on a link of length l: m_a = c·s0² with c = πρ/4 is constant, so
+    /// m0 = c s0² l, m1 = c s0² l²/2, m2 = c s0² l³/3. Only rounding separates the
+    /// quadrature from these (a dozen operations of ≈1e-16 each): tolerance 1e-13.
+    #[test]
+    fn constant_depth_matches_closed_form() {
+        let (rho, s0, l) = (1025.0, 0.3, 0.4);
+        // Knots inside the second link and beyond the tip exercise the splitting.
+        let v = vehicle(&[0.25, l], rho, vec![-0.1, 0.4, 2.0], vec![s0, s0, s0]);
+        let ma = 0.25 * PI * rho * s0 * s0;
+        let m = v.link_moments()[1];
+        assert!(rel(m.m0, ma * l) < 1e-13);
+        assert!(rel(m.m1, ma * l * l / 2.0) < 1e-13);
+        assert!(rel(m.m2, ma * l.powi(3) / 3.0) < 1e-13);
+        assert!(rel(m.start, ma) < 1e-13 && rel(m.end, ma) < 1e-13);
+    }
+
+    /// Linearly tapering depth s(ξ) = s0 + d·ξ/l, d = s1 − s0, on a link of length l.
+    /// With t = ξ/l and c = πρ/4, ∫ ξⁿ c s² dξ = c lⁿ⁺¹ ∫₀¹ tⁿ (s0 + d t)² dt, so by hand
+    ///   m0 = c l  (s0² + s0 d + d²/3)        = c l (s0² + s0 s1 + s1²)/3,
+    ///   m1 = c l² (s0²/2 + 2 s0 d/3 + d²/4),
+    ///   m2 = c l³ (s0²/3 + s0 d/2 + d²/5).
+    /// The profile is one straight line over both links, so the second link's s0 is the
+    /// depth at its joint: this also checks that ξ is local to the link. Tolerance as above.
+    #[test]
+    fn linear_taper_matches_closed_form() {
+        let rho = 1000.0;
+        let (l1, l2) = (0.3, 0.5);
+        let (s_root, s_tip) = (0.45, 0.05);
+        let v = vehicle(&[l1, l2], rho, vec![0.0, l1 + l2], vec![s_root, s_tip]);
+        let c = 0.25 * PI * rho;
+        let check = |m: LinkMoments, l: f64, s0: f64, s1: f64| {
+            let d = s1 - s0;
+            assert!(rel(m.m0, c * l * (s0 * s0 + s0 * s1 + s1 * s1) / 3.0) < 1e-13);
+            assert!(
+                rel(
+                    m.m1,
+                    c * l * l * (s0 * s0 / 2.0 + 2.0 * s0 * d / 3.0 + d * d / 4.0)
+                ) < 1e-13
+            );
+            assert!(
+                rel(
+                    m.m2,
+                    c * l.powi(3) * (s0 * s0 / 3.0 + s0 * d / 2.0 + d * d / 5.0)
+                ) < 1e-13
+            );
+            assert!(rel(m.start, c * s0 * s0) < 1e-13);
+            assert!(rel(m.end, c * s1 * s1) < 1e-13);
+        };
+        let s_joint = s_root + (s_tip - s_root) * l1 / (l1 + l2);
+        let m = v.link_moments();
+        check(m[0], l1, s_root, s_joint);
+        check(m[1], l2, s_joint, s_tip);
+    }
+
+    /// A small deterministic generator (64-bit LCG, Knuth's MMIX constants) for test data,
+    /// returning uniform numbers in [0, 1).
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Composite Simpson's rule for ∫ₐᵇ f with `n` (even) panels.
+    fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+        let h = (b - a) / n as f64;
+        let inner: f64 = (1..n)
+            .map(|i| f(a + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 })
+            .sum();
+        (f(a) + inner + f(b)) * h / 3.0
+    }
+
+    /// Random profiles (random knot spacing and depths, knots not aligned with link ends)
+    /// against composite Simpson over each whole link, ignoring the knots.
+    ///
+    /// Tolerance, derived per link from the data rather than guessed. With panel width h:
+    /// - between knots the integrand f = ξⁿ m_a is a polynomial of degree ≤ 4, for which
+    ///   composite Simpson errs by at most (l/180) h⁴ max|f⁗|; f⁗ = 24 c σ² (σ the largest
+    ///   |s′|) for n = 2 and 0 for n < 2;
+    /// - at a knot ξ_k, f′ jumps by J_k = ξ_kⁿ · 2c s_k |Δs′_k|. For f = J (x − k)₊ on the
+    ///   panel pair [x₀, x₀ + 2h] containing k, with u = (k − x₀)/h, Simpson's error is
+    ///   J h² e(u) where, by hand, e = (6 − 5u)/3 − (2 − u)²/2 for u ≤ 1 and
+    ///   e = (2 − u)/3 − (2 − u)²/2 for u ≥ 1; |e| ≤ 1/6 (reached at u = 1). The jumps of
+    ///   f″ at the knot add O(h³) ≈ 1e-16 × |Δf″|, below the rounding allowance;
+    /// - rounding of the 2¹⁶-term sum: 1e-12 relative.
+    ///
+    /// The bound is tight (the worst case observed is 0.88 of it) yet a missed knot or a
+    /// wrong local origin would err at the 1e-3 level, far beyond it.
+    #[test]
+    fn random_profile_matches_fine_simpson() {
+        let mut rng = Lcg(0x5EED_F15D);
+        let rho = 1025.0;
+        let c = 0.25 * PI * rho;
+        for _ in 0..20 {
+            let nlinks = 1 + (rng.next() * 4.0) as usize;
+            let lengths: Vec<f64> = (0..nlinks).map(|_| 0.1 + 0.3 * rng.next()).collect();
+            let tip: f64 = lengths.iter().sum();
+            let mut x = vec![-0.1 * rng.next()];
+            while *x.last().unwrap() < tip {
+                let step = 0.02 + 0.15 * rng.next();
+                x.push(x.last().unwrap() + step);
+            }
+            let s: Vec<f64> = x.iter().map(|_| 0.5 * rng.next()).collect();
+            let slopes: Vec<f64> = (1..x.len())
+                .map(|i| (s[i] - s[i - 1]) / (x[i] - x[i - 1]))
+                .collect();
+            let sigma = slopes.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
+            let v = vehicle(&lengths, rho, x.clone(), s.clone());
+            let mut joint = 0.0;
+            for (link, m) in v.links.iter().zip(v.link_moments()) {
+                let (a, l) = (joint, link.length);
+                let n = 1 << 16;
+                let h = l / f64::from(n);
+                for (p, got) in [(0, m.m0), (1, m.m1), (2, m.m2)] {
+                    let expected = simpson(
+                        |x| (x - a).powi(p) * v.added_mass_at(x),
+                        a,
+                        a + l,
+                        n as usize,
+                    );
+                    let kinks: f64 = (1..x.len() - 1)
+                        .filter(|&k| a < x[k] && x[k] < a + l)
+                        .map(|k| {
+                            let jump = 2.0 * c * s[k] * (slopes[k] - slopes[k - 1]).abs();
+                            (x[k] - a).powi(p) * jump * h * h / 6.0
+                        })
+                        .sum();
+                    let smooth = if p == 2 {
+                        l / 180.0 * h.powi(4) * 24.0 * c * sigma * sigma
+                    } else {
+                        0.0
+                    };
+                    let bound = kinks + smooth + 1e-12 * expected.abs();
+                    assert!(
+                        (got - expected).abs() <= bound,
+                        "moment {p}: {got} vs Simpson {expected}, bound {bound}"
+                    );
+                }
+                assert_eq!(m.start, v.added_mass_at(a));
+                assert_eq!(m.end, v.added_mass_at(a + l));
+                joint += l;
+            }
+        }
+    }
+
+    /// m_a = (π/4) ρ s²: at joint 1 of the VCUUV, s = 18.5 in (MODEL.md §2 table) and
+    /// ρ = 1025 kg/m³, so m_a = 0.785398… · 1025 · (0.4699 m)² = 177.75… kg/m, computed
+    /// here from the table's numbers, not from the code's profile.
+    #[test]
+    fn vcuuv_added_mass_at_joint_1() {
+        let v = Vehicle::vcuuv();
+        let s = 18.5 * 0.0254;
+        let expected = PI / 4.0 * 1025.0 * s * s;
+        assert!(rel(v.added_mass_at(0.0), expected) < 1e-14);
+    }
+
+    /// Link 1 of the VCUUV spans the knots 0, 5.5, 11.45 in with depths 18.5, 17.2, 15.1 in
+    /// (MODEL.md §2); on each straight piece m0 = c·Δx·(s_a² + s_a s_b + s_b²)/3 (see
+    /// `linear_taper_matches_closed_form`). Tolerance: rounding only, 1e-13.
+    #[test]
+    fn vcuuv_link_1_total_added_mass() {
+        let inch = 0.0254;
+        let c = PI / 4.0 * 1025.0;
+        let piece = |xa: f64, xb: f64, sa: f64, sb: f64| {
+            let (sa, sb) = (sa * inch, sb * inch);
+            c * (xb - xa) * inch * (sa * sa + sa * sb + sb * sb) / 3.0
+        };
+        let expected = piece(0.0, 5.5, 18.5, 17.2) + piece(5.5, 11.45, 17.2, 15.1);
+        let m = Vehicle::vcuuv().link_moments()[0];
+        assert!(rel(m.m0, expected) < 1e-13, "{} vs {}", m.m0, expected);
+    }
+}

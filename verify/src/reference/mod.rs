@@ -1,0 +1,12 @@
+//! The reference model: a planar revolute chain in vacuo (MODEL.md §4) and its linear
+//! elongated-body hydrodynamics (MODEL.md §5, block D), each computed from first principles
+//! and independently of the `symbolic` crate.
+
+pub mod chain;
+pub mod crba;
+pub mod depth;
+pub mod ebt;
+pub mod energy;
+pub mod integrate;
+pub mod rnea;
+pub mod vcuuv;
