@@ -169,9 +169,22 @@ impl Body {
                 continue;
             }
             collect_idents(&rhs, &mut used);
-            let pat: Vec<TokenStream> =
-                names.iter().map(|n| if used.contains(&n.to_string()) { quote!(#n) } else { quote!(_) }).collect();
-            live.push(if pat.len() == 1 { let p = &pat[0]; quote!(let #p = #rhs;) } else { quote!(let (#(#pat),*) = #rhs;) });
+            let pat: Vec<TokenStream> = names
+                .iter()
+                .map(|n| {
+                    if used.contains(&n.to_string()) {
+                        quote!(#n)
+                    } else {
+                        quote!(_)
+                    }
+                })
+                .collect();
+            live.push(if pat.len() == 1 {
+                let p = &pat[0];
+                quote!(let #p = #rhs;)
+            } else {
+                quote!(let (#(#pat),*) = #rhs;)
+            });
         }
         live.reverse();
         quote!(#(#live)* #result)
@@ -205,7 +218,10 @@ impl TrigTable {
             for b in a + 1..n {
                 let (sp, cp) = (sin[a][b - 1].clone(), cos[a][b - 1].clone());
                 let (sb, cb) = (sin[b][b].clone(), cos[b][b].clone());
-                let cv = sum(vec![product(vec![cp.clone(), cb.clone()]), product(vec![sp.clone(), sb.clone()]).negate()]);
+                let cv = sum(vec![
+                    product(vec![cp.clone(), cb.clone()]),
+                    product(vec![sp.clone(), sb.clone()]).negate(),
+                ]);
                 let sv = sum(vec![product(vec![sp, cb]), product(vec![cp, sb])]);
                 cos[a][b] = body.bind(&format!("c{}_{}", a + 1, b + 1), cv);
                 sin[a][b] = body.bind(&format!("s{}_{}", a + 1, b + 1), sv);
@@ -231,7 +247,10 @@ fn absolute_inertia(body: &mut Body, src: &Source, trig: &TrigTable, n: usize) -
     for l in 0..n {
         m[l][l] = src.diagonal(l);
         for k in l + 1..n {
-            let v = body.bind(&format!("mt{}_{}", l + 1, k + 1), product(vec![src.mu(l, k), trig.cos_rel(l, k)]));
+            let v = body.bind(
+                &format!("mt{}_{}", l + 1, k + 1),
+                product(vec![src.mu(l, k), trig.cos_rel(l, k)]),
+            );
             m[l][k] = v.clone();
             m[k][l] = v;
         }
@@ -244,7 +263,10 @@ fn absolute_sines(body: &mut Body, src: &Source, trig: &TrigTable, n: usize) -> 
     let mut p = vec![vec![Val::Zero; n]; n];
     for l in 0..n {
         for k in l + 1..n {
-            let v = body.bind(&format!("p{}_{}", l + 1, k + 1), product(vec![src.mu(l, k), trig.sin_rel(l, k)]));
+            let v = body.bind(
+                &format!("p{}_{}", l + 1, k + 1),
+                product(vec![src.mu(l, k), trig.sin_rel(l, k)]),
+            );
             p[l][k] = v.clone();
             p[k][l] = v.negate();
         }
@@ -256,8 +278,16 @@ fn absolute_sines(body: &mut Body, src: &Source, trig: &TrigTable, n: usize) -> 
 fn prefix_sums(body: &mut Body, input_name: &str, prefix: &str, n: usize) -> Vec<Val> {
     let mut out: Vec<Val> = Vec::with_capacity(n);
     for l in 0..n {
-        let v = if l == 0 { input(input_name, 0) } else { sum(vec![out[l - 1].clone(), input(input_name, l)]) };
-        out.push(if l == 0 { v } else { body.bind(&format!("{prefix}{}", l + 1), v) });
+        let v = if l == 0 {
+            input(input_name, 0)
+        } else {
+            sum(vec![out[l - 1].clone(), input(input_name, l)])
+        };
+        out.push(if l == 0 {
+            v
+        } else {
+            body.bind(&format!("{prefix}{}", l + 1), v)
+        });
     }
     out
 }
@@ -267,7 +297,11 @@ fn suffix_sums(body: &mut Body, x: &[Val], prefix: &str) -> Vec<Val> {
     let n = x.len();
     let mut out = vec![Val::Zero; n];
     for i in (0..n).rev() {
-        let v = if i + 1 == n { x[i].clone() } else { sum(vec![x[i].clone(), out[i + 1].clone()]) };
+        let v = if i + 1 == n {
+            x[i].clone()
+        } else {
+            sum(vec![x[i].clone(), out[i + 1].clone()])
+        };
         out[i] = body.bind(&format!("{prefix}{}", i + 1), v);
     }
     out
@@ -281,16 +315,31 @@ fn congruence_symmetric(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Ve
     let mut r = vec![vec![Val::Zero; n]; n];
     for l in 0..n {
         for j in (0..n).rev() {
-            let v = if j + 1 == n { x[l][j].clone() } else { sum(vec![x[l][j].clone(), r[l][j + 1].clone()]) };
-            r[l][j] = if j + 1 == n { v } else { body.bind(&format!("r{}_{}", l + 1, j + 1), v) };
+            let v = if j + 1 == n {
+                x[l][j].clone()
+            } else {
+                sum(vec![x[l][j].clone(), r[l][j + 1].clone()])
+            };
+            r[l][j] = if j + 1 == n {
+                v
+            } else {
+                body.bind(&format!("r{}_{}", l + 1, j + 1), v)
+            };
         }
     }
     // Column suffix sums of r, upper triangle: H_ij = r_ij + H_(i+1)j.
     let mut h = vec![vec![Val::Zero; n]; n];
     for i in (0..n).rev() {
         for j in (i..n).rev() {
-            let below = if i + 1 < n { h[(i + 1).min(j)][(i + 1).max(j)].clone() } else { Val::Zero };
-            h[i][j] = body.bind(&format!("{prefix}{}_{}", i + 1, j + 1), sum(vec![r[i][j].clone(), below]));
+            let below = if i + 1 < n {
+                h[(i + 1).min(j)][(i + 1).max(j)].clone()
+            } else {
+                Val::Zero
+            };
+            h[i][j] = body.bind(
+                &format!("{prefix}{}_{}", i + 1, j + 1),
+                sum(vec![r[i][j].clone(), below]),
+            );
         }
     }
     for i in 0..n {
@@ -307,14 +356,26 @@ fn congruence_general(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<
     let mut r = vec![vec![Val::Zero; n]; n];
     for l in 0..n {
         for j in (0..n).rev() {
-            let v = if j + 1 == n { x[l][j].clone() } else { sum(vec![x[l][j].clone(), r[l][j + 1].clone()]) };
-            r[l][j] = if j + 1 == n { v } else { body.bind(&format!("r{}_{}", l + 1, j + 1), v) };
+            let v = if j + 1 == n {
+                x[l][j].clone()
+            } else {
+                sum(vec![x[l][j].clone(), r[l][j + 1].clone()])
+            };
+            r[l][j] = if j + 1 == n {
+                v
+            } else {
+                body.bind(&format!("r{}_{}", l + 1, j + 1), v)
+            };
         }
     }
     let mut out = vec![vec![Val::Zero; n]; n];
     for j in 0..n {
         for i in (0..n).rev() {
-            let v = if i + 1 == n { r[i][j].clone() } else { sum(vec![r[i][j].clone(), out[i + 1][j].clone()]) };
+            let v = if i + 1 == n {
+                r[i][j].clone()
+            } else {
+                sum(vec![r[i][j].clone(), out[i + 1][j].clone()])
+            };
             out[i][j] = body.bind(&format!("{prefix}{}_{}", i + 1, j + 1), v);
         }
     }
@@ -323,11 +384,21 @@ fn congruence_general(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<
 
 /// c^θ_l = Σ_(k≠l) μ_lk sin(θ_l − θ_k) ω_k², from `p` (sin(θ_l − θ_k) μ = −p_lk for l < k).
 fn absolute_coriolis(body: &mut Body, p: &[Vec<Val>], omega: &[Val], n: usize) -> Vec<Val> {
-    let sq: Vec<Val> = (0..n).map(|k| body.bind(&format!("w{}_sq", k + 1), product(vec![omega[k].clone(), omega[k].clone()]))).collect();
+    let sq: Vec<Val> = (0..n)
+        .map(|k| {
+            body.bind(
+                &format!("w{}_sq", k + 1),
+                product(vec![omega[k].clone(), omega[k].clone()]),
+            )
+        })
+        .collect();
     (0..n)
         .map(|l| {
             // μ_lk sin(θ_l − θ_k) = −p[l][k] (p[l][k] holds μ sin(θ_k − θ_l)).
-            let terms = (0..n).filter(|&k| k != l).map(|k| product(vec![p[l][k].clone().negate(), sq[k].clone()])).collect();
+            let terms = (0..n)
+                .filter(|&k| k != l)
+                .map(|k| product(vec![p[l][k].clone().negate(), sq[k].clone()]))
+                .collect();
             body.bind(&format!("ctheta{}", l + 1), sum(terms))
         })
         .collect()
@@ -345,11 +416,21 @@ fn array2(m: &[Vec<Val>]) -> TokenStream {
 
 /// The matrix-vector product `m x` as values.
 fn matvec(m: &[Vec<Val>], x: &[Val]) -> Vec<Val> {
-    m.iter().map(|row| sum(row.iter().zip(x).map(|(a, b)| product(vec![a.clone(), b.clone()])).collect())).collect()
+    m.iter()
+        .map(|row| {
+            sum(row
+                .iter()
+                .zip(x)
+                .map(|(a, b)| product(vec![a.clone(), b.clone()]))
+                .collect())
+        })
+        .collect()
 }
 
 fn table(src: &Source, t: Table, rows: usize, cols: usize) -> Vec<Vec<Val>> {
-    (0..rows).map(|i| (0..cols).map(|j| src.table(t, i, j)).collect()).collect()
+    (0..rows)
+        .map(|i| (0..cols).map(|j| src.table(t, i, j)).collect())
+        .collect()
 }
 
 fn inputs(name: &str, n: usize) -> Vec<Val> {
@@ -377,8 +458,14 @@ fn ldlt_solve(body: &mut Body, a: &[Vec<Val>], rhs: &[Val], prefix: &str) -> Vec
             for k in 0..j {
                 t.push(product(vec![l[i][k].clone(), ld[j][k].clone()]).negate());
             }
-            let lij = body.bind(&format!("{prefix}l{}_{}", i + 1, j + 1), product(vec![sum(t), r.clone()]));
-            let ldij = body.bind(&format!("{prefix}ld{}_{}", i + 1, j + 1), product(vec![lij.clone(), d.clone()]));
+            let lij = body.bind(
+                &format!("{prefix}l{}_{}", i + 1, j + 1),
+                product(vec![sum(t), r.clone()]),
+            );
+            let ldij = body.bind(
+                &format!("{prefix}ld{}_{}", i + 1, j + 1),
+                product(vec![lij.clone(), d.clone()]),
+            );
             l[i][j] = lij;
             ld[i][j] = ldij;
         }
@@ -449,12 +536,27 @@ impl Emitter<'_> {
         let omega = prefix_sums(&mut b, "qd", "w", n);
         let p = absolute_sines(&mut b, &self.src, &trig, n);
         let ct: Vec<Vec<Val>> = (0..n)
-            .map(|l| (0..n).map(|k| if k == l { Val::Zero } else { product(vec![p[l][k].clone().negate(), omega[k].clone()]) }).collect())
+            .map(|l| {
+                (0..n)
+                    .map(|k| {
+                        if k == l {
+                            Val::Zero
+                        } else {
+                            product(vec![p[l][k].clone().negate(), omega[k].clone()])
+                        }
+                    })
+                    .collect()
+            })
             .collect();
         let ct: Vec<Vec<Val>> = ct
             .into_iter()
             .enumerate()
-            .map(|(l, row)| row.into_iter().enumerate().map(|(k, v)| b.bind(&format!("ct{}_{}", l + 1, k + 1), v)).collect())
+            .map(|(l, row)| {
+                row.into_iter()
+                    .enumerate()
+                    .map(|(k, v)| b.bind(&format!("ct{}_{}", l + 1, k + 1), v))
+                    .collect()
+            })
             .collect();
         let c = congruence_general(&mut b, &ct, "cm");
         b.finish(array2(&c))
@@ -471,14 +573,29 @@ impl Emitter<'_> {
         let ct = absolute_coriolis(&mut b, &p, &omega, n);
         let alpha = prefix_sums(&mut b, "qdd", "wd", n);
         let mta = matvec(&m, &alpha);
-        let tt: Vec<Val> =
-            (0..n).map(|l| b.bind(&format!("tau_theta{}", l + 1), sum(vec![mta[l].clone(), ct[l].clone()]))).collect();
+        let tt: Vec<Val> = (0..n)
+            .map(|l| {
+                b.bind(
+                    &format!("tau_theta{}", l + 1),
+                    sum(vec![mta[l].clone(), ct[l].clone()]),
+                )
+            })
+            .collect();
         let mut tau = suffix_sums(&mut b, &tt, "tau_rigid");
         if hydro {
             let lq = matvec(&table(&self.src, Table::Lambda, n, n), &inputs("qdd", n));
             let oq = matvec(&table(&self.src, Table::Omega, n, n), &inputs("qd", n));
             let eq = matvec(&table(&self.src, Table::Stiffness, n, n), &inputs("q", n));
-            tau = (0..n).map(|i| sum(vec![tau[i].clone(), lq[i].clone(), oq[i].clone(), eq[i].clone()])).collect();
+            tau = (0..n)
+                .map(|i| {
+                    sum(vec![
+                        tau[i].clone(),
+                        lq[i].clone(),
+                        oq[i].clone(),
+                        eq[i].clone(),
+                    ])
+                })
+                .collect();
         }
         b.finish(array1(&tau))
     }
@@ -491,7 +608,9 @@ impl Emitter<'_> {
         let m = absolute_inertia(&mut b, &self.src, &trig, n);
         let mut h = congruence_symmetric(&mut b, &m, "h");
         let c = self.coriolis_values(&mut b, &trig);
-        let mut rhs: Vec<Val> = (0..n).map(|i| sum(vec![input("tau", i), c[i].clone().negate()])).collect();
+        let mut rhs: Vec<Val> = (0..n)
+            .map(|i| sum(vec![input("tau", i), c[i].clone().negate()]))
+            .collect();
         if hydro {
             let lam = table(&self.src, Table::Lambda, n, n);
             for i in 0..n {
@@ -502,10 +621,18 @@ impl Emitter<'_> {
             let oq = matvec(&table(&self.src, Table::Omega, n, n), &inputs("qd", n));
             let eq = matvec(&table(&self.src, Table::Stiffness, n, n), &inputs("q", n));
             for i in 0..n {
-                rhs[i] = sum(vec![rhs[i].clone(), oq[i].clone().negate(), eq[i].clone().negate()]);
+                rhs[i] = sum(vec![
+                    rhs[i].clone(),
+                    oq[i].clone().negate(),
+                    eq[i].clone().negate(),
+                ]);
             }
         }
-        let rhs: Vec<Val> = rhs.into_iter().enumerate().map(|(i, v)| b.bind(&format!("rhs{}", i + 1), v)).collect();
+        let rhs: Vec<Val> = rhs
+            .into_iter()
+            .enumerate()
+            .map(|(i, v)| b.bind(&format!("rhs{}", i + 1), v))
+            .collect();
         let x = ldlt_solve(&mut b, &h, &rhs, "");
         b.finish(array1(&x))
     }
@@ -521,7 +648,9 @@ impl Emitter<'_> {
         let out: Vec<Val> = (0..n)
             .map(|i| {
                 let row = &a[n + i];
-                let mut t: Vec<Val> = (0..n).map(|j| product(vec![row[j].clone(), q[j].clone()])).collect();
+                let mut t: Vec<Val> = (0..n)
+                    .map(|j| product(vec![row[j].clone(), q[j].clone()]))
+                    .collect();
                 t.extend((0..n).map(|j| product(vec![row[n + j].clone(), qd[j].clone()])));
                 t.extend((0..n).map(|j| product(vec![bm[n + i][j].clone(), tau[j].clone()])));
                 sum(t)

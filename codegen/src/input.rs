@@ -56,7 +56,9 @@ impl Parse for MacroInput {
                 other => {
                     return Err(syn::Error::new(
                         key.span(),
-                        format!("unknown key `{other}`; expected one of name, geometry, links, params, functions"),
+                        format!(
+                            "unknown key `{other}`; expected one of name, geometry, links, params, functions"
+                        ),
                     ));
                 }
             };
@@ -85,9 +87,12 @@ impl Errors {
 
 /// Reads and validates the geometry file `lit` (relative to `CARGO_MANIFEST_DIR`).
 fn load_geometry(lit: &LitStr) -> syn::Result<(PathBuf, geometry::Vehicle)> {
-    let dir = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from).unwrap_or_default();
+    let dir = std::env::var_os("CARGO_MANIFEST_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_default();
     let path = dir.join(lit.value());
-    let vehicle = geometry::Vehicle::from_path(&path).map_err(|e| syn::Error::new(lit.span(), format!("invalid geometry: {e}")))?;
+    let vehicle = geometry::Vehicle::from_path(&path)
+        .map_err(|e| syn::Error::new(lit.span(), format!("invalid geometry: {e}")))?;
     Ok((path, vehicle))
 }
 
@@ -130,9 +135,15 @@ pub fn expand(input: TokenStream) -> TokenStream {
         Err(e) => return e.to_compile_error(),
     };
     let mut errors = Errors::default();
-    let (mut name, mut geometry, mut links, mut params, mut functions) = (None, None, None, None, None);
+    let (mut name, mut geometry, mut links, mut params, mut functions) =
+        (None, None, None, None, None);
     for (key, entry) in parsed.entries {
-        let dup = |errors: &mut Errors| errors.push(syn::Error::new(key.span(), format!("duplicate key `{key}`")));
+        let dup = |errors: &mut Errors| {
+            errors.push(syn::Error::new(
+                key.span(),
+                format!("duplicate key `{key}`"),
+            ))
+        };
         match entry {
             Entry::Name(v) if name.is_none() => name = Some(v),
             Entry::Geometry(v) if geometry.is_none() => geometry = Some(v),
@@ -143,14 +154,20 @@ pub fn expand(input: TokenStream) -> TokenStream {
         }
     }
     let name = name.unwrap_or_else(|| {
-        errors.push(syn::Error::new(Span::call_site(), "missing `name = <module name>`"));
+        errors.push(syn::Error::new(
+            Span::call_site(),
+            "missing `name = <module name>`",
+        ));
         format_ident!("planar_chain_error")
     });
     let runtime = match &params {
         Some(p) if p == "runtime" => true,
         Some(p) if p == "baked" => false,
         Some(p) => {
-            errors.push(syn::Error::new(p.span(), "`params` must be `baked` or `runtime`"));
+            errors.push(syn::Error::new(
+                p.span(),
+                "`params` must be `baked` or `runtime`",
+            ));
             links.is_some()
         }
         None => links.is_some(),
@@ -163,7 +180,11 @@ pub fn expand(input: TokenStream) -> TokenStream {
                 f.span(),
                 format!(
                     "unknown function `{f}`; available: {}",
-                    Function::ALL.iter().map(|f| f.name()).collect::<Vec<_>>().join(", ")
+                    Function::ALL
+                        .iter()
+                        .map(|f| f.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
             )),
         }
@@ -172,10 +193,16 @@ pub fn expand(input: TokenStream) -> TokenStream {
     let mut tracked = None;
     match (&geometry, &links) {
         (Some(g), Some(l)) => {
-            errors.push(syn::Error::new(l.span(), "give either `geometry` or `links`, not both"));
+            errors.push(syn::Error::new(
+                l.span(),
+                "give either `geometry` or `links`, not both",
+            ));
             let _ = g;
         }
-        (None, None) => errors.push(syn::Error::new(Span::call_site(), "missing `geometry = \"file.toml\"` or `links = N`")),
+        (None, None) => errors.push(syn::Error::new(
+            Span::call_site(),
+            "missing `geometry = \"file.toml\"` or `links = N`",
+        )),
         (Some(g), None) => match load_geometry(g) {
             Ok((path, v)) => {
                 let n = v.links.len();
@@ -186,14 +213,32 @@ pub fn expand(input: TokenStream) -> TokenStream {
                         links: v
                             .links
                             .iter()
-                            .map(|l| LinkValues { mass: l.mass, inertia: l.inertia, length: l.length, centroid: l.centroid })
+                            .map(|l| LinkValues {
+                                mass: l.mass,
+                                inertia: l.inertia,
+                                length: l.length,
+                                centroid: l.centroid,
+                            })
                             .collect(),
-                        moments: v.link_moments().iter().map(|m| [m.m0, m.m1, m.m2, m.start, m.end]).collect(),
+                        moments: v
+                            .link_moments()
+                            .iter()
+                            .map(|m| [m.m0, m.m1, m.m2, m.start, m.end])
+                            .collect(),
                         speed: v.gait.speed,
                     })
                 };
                 tracked = Some(path.to_string_lossy().into_owned());
-                request = Some((g.span(), Request { module: name.to_string(), links: n, params: mode, functions: wanted.clone(), origin: format!("geometry `{}` ({})", g.value(), v.name) }));
+                request = Some((
+                    g.span(),
+                    Request {
+                        module: name.to_string(),
+                        links: n,
+                        params: mode,
+                        functions: wanted.clone(),
+                        origin: format!("geometry `{}` ({})", g.value(), v.name),
+                    },
+                ));
             }
             Err(e) => errors.push(e),
         },
@@ -203,9 +248,21 @@ pub fn expand(input: TokenStream) -> TokenStream {
             }
             match l.base10_parse::<usize>() {
                 Ok(n) if (1..=crate::MAX_LINKS).contains(&n) => {
-                    request = Some((l.span(), Request { module: name.to_string(), links: n, params: ParamMode::Runtime, functions: wanted.clone(), origin: format!("a generic {n}-link chain") }));
+                    request = Some((
+                        l.span(),
+                        Request {
+                            module: name.to_string(),
+                            links: n,
+                            params: ParamMode::Runtime,
+                            functions: wanted.clone(),
+                            origin: format!("a generic {n}-link chain"),
+                        },
+                    ));
                 }
-                _ => errors.push(syn::Error::new(l.span(), format!("`links` must be an integer from 1 to {}", crate::MAX_LINKS))),
+                _ => errors.push(syn::Error::new(
+                    l.span(),
+                    format!("`links` must be an integer from 1 to {}", crate::MAX_LINKS),
+                )),
             }
         }
     }

@@ -32,8 +32,8 @@ mod value;
 
 pub use input::{MacroInput, expand};
 pub use plan::{BakedValues, Constants, Derivation};
-pub use stats::{OpCount, expanded_counts};
 pub use sincos::SOURCE as SIN_COS_SOURCE;
+pub use stats::{OpCount, expanded_counts};
 
 use proc_macro2::TokenStream;
 use thiserror::Error;

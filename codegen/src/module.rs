@@ -32,7 +32,11 @@ fn idents_of(ts: &TokenStream) -> std::collections::HashSet<String> {
 /// `name: &[f64; N]`, underscored when the body does not read it.
 fn arg(name: &str, body: &TokenStream, n: usize) -> TokenStream {
     let used = idents_of(body).contains(name);
-    let id = if used { format_ident!("{name}") } else { format_ident!("_{name}") };
+    let id = if used {
+        format_ident!("{name}")
+    } else {
+        format_ident!("_{name}")
+    };
     let nl = lit(n);
     quote!(#id: &[f64; #nl])
 }
@@ -42,24 +46,34 @@ fn doc(text: &str) -> TokenStream {
 }
 
 /// Tokens of a parameter-only series, symbols mapped by `names`.
-fn series_tokens(s: &Series, names: &HashMap<Symbol, TokenStream>) -> Result<TokenStream, EmitError> {
+fn series_tokens(
+    s: &Series,
+    names: &HashMap<Symbol, TokenStream>,
+) -> Result<TokenStream, EmitError> {
     let mut pool = Pool::new();
     let root = pool.from_series(s);
     node_tokens(&pool, root, names)
 }
 
-fn node_tokens(pool: &Pool, id: ExprId, names: &HashMap<Symbol, TokenStream>) -> Result<TokenStream, EmitError> {
+fn node_tokens(
+    pool: &Pool,
+    id: ExprId,
+    names: &HashMap<Symbol, TokenStream>,
+) -> Result<TokenStream, EmitError> {
     let rec = |c: ExprId| node_tokens(pool, c, names);
     Ok(match pool.node(id) {
         Node::Const(b) => {
             let v = f64::from_bits(*b);
             let lit = Literal::f64_unsuffixed(v.abs());
-            if v < 0.0 { quote!((-#lit)) } else { quote!(#lit) }
+            if v < 0.0 {
+                quote!((-#lit))
+            } else {
+                quote!(#lit)
+            }
         }
-        Node::Symbol(s) => names
-            .get(s)
-            .cloned()
-            .ok_or_else(|| EmitError::Derivation(format!("unexpected symbol {s} in a parameter expression")))?,
+        Node::Symbol(s) => names.get(s).cloned().ok_or_else(|| {
+            EmitError::Derivation(format!("unexpected symbol {s} in a parameter expression"))
+        })?,
         Node::Add(v) => {
             let parts = v.iter().map(|&c| rec(c)).collect::<Result<Vec<_>, _>>()?;
             quote!((#(#parts)+*))
@@ -79,7 +93,9 @@ fn node_tokens(pool: &Pool, id: ExprId, names: &HashMap<Symbol, TokenStream>) ->
             quote!((#a / #b))
         }
         Node::Sqrt(_) | Node::Trig(_) => {
-            return Err(EmitError::Derivation("a parameter expression depends on the joint state".into()));
+            return Err(EmitError::Derivation(
+                "a parameter expression depends on the joint state".into(),
+            ));
         }
     })
 }
@@ -109,14 +125,25 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     let src = match &req.params {
         ParamMode::Baked(v) => {
             if v.links.len() != n || v.moments.len() != n {
-                return Err(EmitError::ValueCount { expected: n, got: v.links.len().min(v.moments.len()) });
+                return Err(EmitError::ValueCount {
+                    expected: n,
+                    got: v.links.len().min(v.moments.len()),
+                });
             }
             constants = Constants::evaluate(&derivation, v)?;
             Source::Baked(&constants)
         }
         ParamMode::Runtime => {
-            let z = |m: &symbolic::Matrix<Series>| (0..n).map(|i| (0..n).map(|j| m[(i, j)].is_zero()).collect()).collect();
-            zeros = RuntimeZeros { lambda: z(&derivation.hydro.lambda), omega: z(&derivation.hydro.omega), stiffness: z(&derivation.hydro.stiffness) };
+            let z = |m: &symbolic::Matrix<Series>| {
+                (0..n)
+                    .map(|i| (0..n).map(|j| m[(i, j)].is_zero()).collect())
+                    .collect()
+            };
+            zeros = RuntimeZeros {
+                lambda: z(&derivation.hydro.lambda),
+                omega: z(&derivation.hydro.omega),
+                stiffness: z(&derivation.hydro.stiffness),
+            };
             Source::Runtime(&zeros)
         }
     };
@@ -129,23 +156,85 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     for f in &functions {
         let name = format_ident!("{}", f.name());
         let (docs, body, sig_args, ret): (&str, TokenStream, Vec<&str>, TokenStream) = match f {
-            Function::Inertia => ("Inertia tensor H(q) (eq. 2.14), kg·m²; `q` are the relative joint angles, rad.", em.inertia(), vec!["q"], matrix_ty(n, n)),
-            Function::Coriolis => ("Coriolis and centrifugal torques c(q, q̇) = Σ h_ijk q̇_j q̇_k (eqs 2.15–2.16), N·m; `qd` in rad/s.", em.coriolis(), vec!["q", "qd"], quote!([f64; #nl])),
-            Function::CoriolisMatrix => ("Coriolis matrix C(q, q̇) with C q̇ = c and Ḣ − 2C skew-symmetric (Christoffel symbols), kg·m²/s.", em.coriolis_matrix(), vec!["q", "qd"], matrix_ty(n, n)),
+            Function::Inertia => (
+                "Inertia tensor H(q) (eq. 2.14), kg·m²; `q` are the relative joint angles, rad.",
+                em.inertia(),
+                vec!["q"],
+                matrix_ty(n, n),
+            ),
+            Function::Coriolis => (
+                "Coriolis and centrifugal torques c(q, q̇) = Σ h_ijk q̇_j q̇_k (eqs 2.15–2.16), N·m; `qd` in rad/s.",
+                em.coriolis(),
+                vec!["q", "qd"],
+                quote!([f64; #nl]),
+            ),
+            Function::CoriolisMatrix => (
+                "Coriolis matrix C(q, q̇) with C q̇ = c and Ḣ − 2C skew-symmetric (Christoffel symbols), kg·m²/s.",
+                em.coriolis_matrix(),
+                vec!["q", "qd"],
+                matrix_ty(n, n),
+            ),
             Function::Hydro => {
-                let (l, o, e) = (em.constant_matrix(Table::Lambda, n, n), em.constant_matrix(Table::Omega, n, n), em.constant_matrix(Table::Stiffness, n, n));
-                ("Discrete Lighthill EBT matrices (Λ, Ω, E) of τ_hd = Λ q̈ + Ω q̇ + E q (eq. 3.10): kg·m², kg·m²/s, N·m/rad.", quote!((#l, #o, #e)), vec![], quote!(([[f64; #nl]; #nl], [[f64; #nl]; #nl], [[f64; #nl]; #nl])))
+                let (l, o, e) = (
+                    em.constant_matrix(Table::Lambda, n, n),
+                    em.constant_matrix(Table::Omega, n, n),
+                    em.constant_matrix(Table::Stiffness, n, n),
+                );
+                (
+                    "Discrete Lighthill EBT matrices (Λ, Ω, E) of τ_hd = Λ q̈ + Ω q̇ + E q (eq. 3.10): kg·m², kg·m²/s, N·m/rad.",
+                    quote!((#l, #o, #e)),
+                    vec![],
+                    quote!(([[f64; #nl]; #nl], [[f64; #nl]; #nl], [[f64; #nl]; #nl])),
+                )
             }
-            Function::MassLinear => ("Mass matrix of the linear model F, M = Λ + H(0), kg·m².", em.constant_matrix(Table::MassLinear, n, n), vec![], matrix_ty(n, n)),
+            Function::MassLinear => (
+                "Mass matrix of the linear model F, M = Λ + H(0), kg·m².",
+                em.constant_matrix(Table::MassLinear, n, n),
+                vec![],
+                matrix_ty(n, n),
+            ),
             Function::StateSpace => {
-                let (a, b) = (em.constant_matrix(Table::A, n2, n2), em.constant_matrix(Table::B, n2, n));
-                ("State space of model F (eqs 3.13–3.14): x = [q; q̇], ẋ = A x + B τ, with A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹] (SI).", quote!((#a, #b)), vec![], quote!(([[f64; #n2l]; #n2l], [[f64; #nl]; #n2l])))
+                let (a, b) = (
+                    em.constant_matrix(Table::A, n2, n2),
+                    em.constant_matrix(Table::B, n2, n),
+                );
+                (
+                    "State space of model F (eqs 3.13–3.14): x = [q; q̇], ẋ = A x + B τ, with A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹] (SI).",
+                    quote!((#a, #b)),
+                    vec![],
+                    quote!(([[f64; #n2l]; #n2l], [[f64; #nl]; #n2l])),
+                )
             }
-            Function::InverseDynamics => ("Inverse dynamics of the free-flood chain (block A): τ = H q̈ + c, N·m; `qdd` in rad/s².", em.inverse_dynamics(false), vec!["q", "qd", "qdd"], quote!([f64; #nl])),
-            Function::InverseDynamicsHydro => ("Inverse dynamics with discrete EBT (blocks A + D): τ = H q̈ + c + Λ q̈ + Ω q̇ + E q, N·m.", em.inverse_dynamics(true), vec!["q", "qd", "qdd"], quote!([f64; #nl])),
-            Function::ForwardDynamics => ("Forward dynamics of the free-flood chain: q̈ = H⁻¹ (τ − c), rad/s², by an unrolled LDLᵀ factorization (H is positive definite for positive masses and inertias).", em.forward_dynamics(false), vec!["q", "qd", "tau"], quote!([f64; #nl])),
-            Function::ForwardDynamicsHydro => ("Forward dynamics of the nonlinear plant (full Lagrange dynamics plus discrete EBT): q̈ = (H + Λ)⁻¹ (τ − c − Ω q̇ − E q), rad/s², by unrolled LDLᵀ.", em.forward_dynamics(true), vec!["q", "qd", "tau"], quote!([f64; #nl])),
-            Function::ForwardDynamicsLinear => ("Forward dynamics of the linear model F: q̈ = −M⁻¹(E q + Ω q̇) + M⁻¹ τ, rad/s² (the lower rows of A and B).", em.forward_dynamics_linear(), vec!["q", "qd", "tau"], quote!([f64; #nl])),
+            Function::InverseDynamics => (
+                "Inverse dynamics of the free-flood chain (block A): τ = H q̈ + c, N·m; `qdd` in rad/s².",
+                em.inverse_dynamics(false),
+                vec!["q", "qd", "qdd"],
+                quote!([f64; #nl]),
+            ),
+            Function::InverseDynamicsHydro => (
+                "Inverse dynamics with discrete EBT (blocks A + D): τ = H q̈ + c + Λ q̈ + Ω q̇ + E q, N·m.",
+                em.inverse_dynamics(true),
+                vec!["q", "qd", "qdd"],
+                quote!([f64; #nl]),
+            ),
+            Function::ForwardDynamics => (
+                "Forward dynamics of the free-flood chain: q̈ = H⁻¹ (τ − c), rad/s², by an unrolled LDLᵀ factorization (H is positive definite for positive masses and inertias).",
+                em.forward_dynamics(false),
+                vec!["q", "qd", "tau"],
+                quote!([f64; #nl]),
+            ),
+            Function::ForwardDynamicsHydro => (
+                "Forward dynamics of the nonlinear plant (full Lagrange dynamics plus discrete EBT): q̈ = (H + Λ)⁻¹ (τ − c − Ω q̇ − E q), rad/s², by unrolled LDLᵀ.",
+                em.forward_dynamics(true),
+                vec!["q", "qd", "tau"],
+                quote!([f64; #nl]),
+            ),
+            Function::ForwardDynamicsLinear => (
+                "Forward dynamics of the linear model F: q̈ = −M⁻¹(E q + Ω q̇) + M⁻¹ τ, rad/s² (the lower rows of A and B).",
+                em.forward_dynamics_linear(),
+                vec!["q", "qd", "tau"],
+                quote!([f64; #nl]),
+            ),
         };
         let args: Vec<TokenStream> = sig_args.iter().map(|a| arg(a, &body, n)).collect();
         let d = doc(docs);
@@ -168,7 +257,11 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         " Dynamics of a {n}-link planar chain ({}), generated by fishdyn-codegen {} from {}. \
          Do not edit: regenerate instead. All quantities SI; joint angles are relative \
          (θ_i = q_1 + … + q_i). Allocation-free, panic-free and `no_std`-compatible.",
-        if runtime { "run-time parameters" } else { "baked parameters" },
+        if runtime {
+            "run-time parameters"
+        } else {
+            "baked parameters"
+        },
         env!("CARGO_PKG_VERSION"),
         req.origin
     );
@@ -222,20 +315,35 @@ fn runtime_params(d: &Derivation, n: usize) -> Result<TokenStream, EmitError> {
     for l in 0..n {
         let mut row = Vec::new();
         for k in 0..n {
-            row.push(if l == k { quote!(0.0) } else { series_tokens(&d.absolute.mu[(l, k)], &names)? });
+            row.push(if l == k {
+                quote!(0.0)
+            } else {
+                series_tokens(&d.absolute.mu[(l, k)], &names)?
+            });
         }
         mu_rows.push(quote!([#(#row),*]));
     }
-    let diag = d.absolute.diagonal.iter().map(|s| series_tokens(s, &names)).collect::<Result<Vec<_>, _>>()?;
+    let diag = d
+        .absolute
+        .diagonal
+        .iter()
+        .map(|s| series_tokens(s, &names))
+        .collect::<Result<Vec<_>, _>>()?;
     let mat = |m: &symbolic::Matrix<Series>| -> Result<TokenStream, EmitError> {
         let mut rows = Vec::new();
         for i in 0..n {
-            let row = (0..n).map(|j| series_tokens(&m[(i, j)], &names)).collect::<Result<Vec<_>, _>>()?;
+            let row = (0..n)
+                .map(|j| series_tokens(&m[(i, j)], &names))
+                .collect::<Result<Vec<_>, _>>()?;
             rows.push(quote!([#(#row),*]));
         }
         Ok(quote!([#(#rows),*]))
     };
-    let (lambda, omega, stiffness) = (mat(&d.hydro.lambda)?, mat(&d.hydro.omega)?, mat(&d.hydro.stiffness)?);
+    let (lambda, omega, stiffness) = (
+        mat(&d.hydro.lambda)?,
+        mat(&d.hydro.omega)?,
+        mat(&d.hydro.stiffness)?,
+    );
     let (nl, n2l) = (lit(n), lit(2 * n));
     Ok(quote! {
         /// Physical parameters of one link, SI.

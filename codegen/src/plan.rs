@@ -30,7 +30,12 @@ impl Derivation {
         let absolute = AbsoluteForm::derive(n).map_err(|e| EmitError::Derivation(e.to_string()))?;
         let chain = Chain::new(n).map_err(|e| EmitError::Derivation(e.to_string()))?;
         let hydro = Hydrodynamics::derive(&chain);
-        Ok(Derivation { n, absolute, hydro, chain })
+        Ok(Derivation {
+            n,
+            absolute,
+            hydro,
+            chain,
+        })
     }
 }
 
@@ -72,8 +77,17 @@ fn eval(s: &Series, values: &dyn Fn(Symbol) -> f64) -> f64 {
 /// H(0) = Tᵀ M^θ(0) T with M^θ(0) = μ + diag(Ic): H_ij = Σ_(l≥i) Σ_(l'≥j) M^θ_ll'(0).
 pub fn inertia_at_zero(mu: &DMatrix<f64>, diagonal: &[f64]) -> DMatrix<f64> {
     let n = diagonal.len();
-    let m = DMatrix::from_fn(n, n, |l, lp| if l == lp { diagonal[l] } else { mu[(l, lp)] });
-    DMatrix::from_fn(n, n, |i, j| (i..n).flat_map(|l| (j..n).map(move |lp| (l, lp))).map(|(l, lp)| m[(l, lp)]).sum())
+    let m = DMatrix::from_fn(
+        n,
+        n,
+        |l, lp| if l == lp { diagonal[l] } else { mu[(l, lp)] },
+    );
+    DMatrix::from_fn(n, n, |i, j| {
+        (i..n)
+            .flat_map(|l| (j..n).map(move |lp| (l, lp)))
+            .map(|(l, lp)| m[(l, lp)])
+            .sum()
+    })
 }
 
 impl Constants {
@@ -109,11 +123,29 @@ impl Constants {
                 bm[(n + i, j)] = minv[(i, j)];
             }
         }
-        let c = Constants { mu, diagonal, lambda, omega, stiffness, mass_linear, a, b: bm };
-        let all_finite = c.mu.iter().chain(&c.diagonal).chain(c.lambda.iter()).chain(c.omega.iter())
-            .chain(c.stiffness.iter()).chain(c.a.iter()).chain(c.b.iter()).all(|x| x.is_finite());
+        let c = Constants {
+            mu,
+            diagonal,
+            lambda,
+            omega,
+            stiffness,
+            mass_linear,
+            a,
+            b: bm,
+        };
+        let all_finite =
+            c.mu.iter()
+                .chain(&c.diagonal)
+                .chain(c.lambda.iter())
+                .chain(c.omega.iter())
+                .chain(c.stiffness.iter())
+                .chain(c.a.iter())
+                .chain(c.b.iter())
+                .all(|x| x.is_finite());
         if !all_finite {
-            return Err(EmitError::Parameters("a derived constant is not finite".into()));
+            return Err(EmitError::Parameters(
+                "a derived constant is not finite".into(),
+            ));
         }
         Ok(c)
     }

@@ -26,7 +26,12 @@ pub enum Val {
 impl Val {
     /// A variable or other non-constant expression.
     pub fn var(tok: TokenStream) -> Val {
-        Val::Term { neg: false, tok, one: false, compound: false }
+        Val::Term {
+            neg: false,
+            tok,
+            one: false,
+            compound: false,
+        }
     }
 
     /// A numeric constant folded into a literal (sign kept apart).
@@ -36,14 +41,29 @@ impl Val {
         }
         let mag = v.abs();
         let lit = Literal::f64_unsuffixed(mag);
-        Val::Term { neg: v < 0.0, tok: quote!(#lit), one: mag == 1.0, compound: false }
+        Val::Term {
+            neg: v < 0.0,
+            tok: quote!(#lit),
+            one: mag == 1.0,
+            compound: false,
+        }
     }
 
     /// The negation.
     pub fn negate(self) -> Val {
         match self {
             Val::Zero => Val::Zero,
-            Val::Term { neg, tok, one, compound } => Val::Term { neg: !neg, tok, one, compound },
+            Val::Term {
+                neg,
+                tok,
+                one,
+                compound,
+            } => Val::Term {
+                neg: !neg,
+                tok,
+                one,
+                compound,
+            },
         }
     }
 
@@ -51,8 +71,15 @@ impl Val {
     pub fn expr(&self) -> TokenStream {
         match self {
             Val::Zero => quote!(0.0),
-            Val::Term { neg: false, tok, .. } => tok.clone(),
-            Val::Term { neg: true, tok, compound: true, .. } => quote!(-(#tok)),
+            Val::Term {
+                neg: false, tok, ..
+            } => tok.clone(),
+            Val::Term {
+                neg: true,
+                tok,
+                compound: true,
+                ..
+            } => quote!(-(#tok)),
             Val::Term { neg: true, tok, .. } => quote!(-#tok),
         }
     }
@@ -71,7 +98,12 @@ pub fn product(factors: Vec<Val>) -> Val {
     for f in factors {
         match f {
             Val::Zero => return Val::Zero,
-            Val::Term { neg: n, tok, one, compound } => {
+            Val::Term {
+                neg: n,
+                tok,
+                one,
+                compound,
+            } => {
                 neg ^= n;
                 if one {
                     any_one = true;
@@ -84,12 +116,26 @@ pub fn product(factors: Vec<Val>) -> Val {
         }
     }
     if toks.is_empty() {
-        return if any_one { Val::Term { neg, tok: quote!(1.0), one: true, compound: false } } else { Val::Zero };
+        return if any_one {
+            Val::Term {
+                neg,
+                tok: quote!(1.0),
+                one: true,
+                compound: false,
+            }
+        } else {
+            Val::Zero
+        };
     }
     let mut it = toks.into_iter();
     let first = it.next().expect("non-empty");
     let tok = it.fold(first, |acc, t| quote!(#acc * #t));
-    Val::Term { neg, tok, one: false, compound: false }
+    Val::Term {
+        neg,
+        tok,
+        one: false,
+        compound: false,
+    }
 }
 
 /// The sum of `terms`, zeros dropped, signs as `+`/`-`.
@@ -98,7 +144,12 @@ pub fn sum(terms: Vec<Val>) -> Val {
         .into_iter()
         .filter_map(|t| match t {
             Val::Zero => None,
-            Val::Term { neg, tok, compound: true, .. } => Some((neg, quote!((#tok)))),
+            Val::Term {
+                neg,
+                tok,
+                compound: true,
+                ..
+            } => Some((neg, quote!((#tok)))),
             Val::Term { neg, tok, .. } => Some((neg, tok)),
         })
         .collect();
@@ -106,7 +157,12 @@ pub fn sum(terms: Vec<Val>) -> Val {
         return Val::Zero;
     };
     if rest.is_empty() {
-        return Val::Term { neg: *first_neg, tok: first.clone(), one: false, compound: false };
+        return Val::Term {
+            neg: *first_neg,
+            tok: first.clone(),
+            one: false,
+            compound: false,
+        };
     }
     // If the first term is negative and a later one is positive, lead with that one.
     let mut order: Vec<&(bool, TokenStream)> = live.iter().collect();
@@ -123,7 +179,12 @@ pub fn sum(terms: Vec<Val>) -> Val {
         let op = if *n == lead_neg { quote!(+) } else { quote!(-) };
         out = quote!(#out #op #t);
     }
-    Val::Term { neg: lead_neg, tok: out, one: false, compound: true }
+    Val::Term {
+        neg: lead_neg,
+        tok: out,
+        one: false,
+        compound: true,
+    }
 }
 
 #[cfg(test)]
@@ -139,12 +200,24 @@ mod tests {
         let a = Val::var(quote!(a));
         let b = Val::var(quote!(b));
         assert!(matches!(product(vec![a.clone(), Val::Zero]), Val::Zero));
-        assert_eq!(show(&product(vec![Val::constant(-2.0), a.clone()])), "- 2 * a");
-        assert_eq!(show(&sum(vec![a.clone(), product(vec![Val::constant(-2.0), b.clone()])])), "a - 2 * b");
+        assert_eq!(
+            show(&product(vec![Val::constant(-2.0), a.clone()])),
+            "- 2 * a"
+        );
+        assert_eq!(
+            show(&sum(vec![
+                a.clone(),
+                product(vec![Val::constant(-2.0), b.clone()])
+            ])),
+            "a - 2 * b"
+        );
         assert_eq!(show(&sum(vec![a.clone().negate(), b.clone()])), "b - a");
         let ab = sum(vec![a.clone(), b.clone()]);
         assert_eq!(show(&product(vec![ab, a.clone()])), "(a + b) * a");
-        assert_eq!(show(&sum(vec![a.clone().negate(), b.clone().negate()])), "- (a + b)");
+        assert_eq!(
+            show(&sum(vec![a.clone().negate(), b.clone().negate()])),
+            "- (a + b)"
+        );
         assert_eq!(show(&product(vec![Val::constant(1.0), a])), "a");
     }
 }

@@ -695,7 +695,9 @@ mod tests {
         // far below any real disagreement.
         assert!((nk.p() - p).norm() <= 1e-9 * p.norm());
         assert!((nk.gain() - lqr12.gain()).norm() <= 1e-9 * lqr12.gain().norm());
-        assert!(lqr12.riccati().residual() <= 1e-12);
+        // Newton refinement takes the sign-function result (relative residual ≈ 2e-14 for
+        // this problem) to round-off level: ≈ 2e-16 measured, 2e-15 ≈ 10ε allowed.
+        assert!(lqr12.riccati().residual() <= 2e-15);
     }
 
     #[test]

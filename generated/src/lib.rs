@@ -14,3 +14,6 @@ codegen_macro::planar_chain! { name = chain5, links = 5 }
 codegen_macro::planar_chain! { name = chain6, links = 6 }
 codegen_macro::planar_chain! { name = chain7, links = 7 }
 codegen_macro::planar_chain! { name = chain8, links = 8 }
+
+mod dispatch;
+pub use dispatch::{LinkParams, MAX_RUNTIME_LINKS, Model, ModelError};
