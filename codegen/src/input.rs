@@ -18,7 +18,6 @@ use crate::{Function, ParamMode, Request, emit};
 use proc_macro2::{Span, TokenStream};
 use quote::{format_ident, quote};
 use std::path::PathBuf;
-use symbolic::mechanics::chain::LinkValues;
 use syn::parse::{Parse, ParseStream};
 use syn::punctuated::Punctuated;
 use syn::{Ident, LitInt, LitStr, Token};
@@ -115,10 +114,11 @@ fn stub(name: &Ident, runtime: bool) -> TokenStream {
         quote! {
             pub mod #name {
                 pub struct Params;
-                pub struct Link;
+                pub struct ParamsError;
+                pub struct Link { pub mass: f64, pub inertia: f64, pub length: f64, pub centroid: f64 }
                 pub struct Hydro;
                 impl Params {
-                    pub fn new<L, H>(_: L, _: H) -> ! { unreachable!("planar_chain! failed to expand") }
+                    pub fn new<L, H>(_: L, _: H) -> Result<Params, ParamsError> { unreachable!("planar_chain! failed to expand") }
                     #(#fns)*
                 }
             }
@@ -209,24 +209,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
                 let mode = if runtime {
                     ParamMode::Runtime
                 } else {
-                    ParamMode::Baked(BakedValues {
-                        links: v
-                            .links
-                            .iter()
-                            .map(|l| LinkValues {
-                                mass: l.mass,
-                                inertia: l.inertia,
-                                length: l.length,
-                                centroid: l.centroid,
-                            })
-                            .collect(),
-                        moments: v
-                            .link_moments()
-                            .iter()
-                            .map(|m| [m.m0, m.m1, m.m2, m.start, m.end])
-                            .collect(),
-                        speed: v.gait.speed,
-                    })
+                    ParamMode::Baked(BakedValues::from_vehicle(&v))
                 };
                 tracked = Some(path.to_string_lossy().into_owned());
                 request = Some((

@@ -50,6 +50,30 @@ pub struct BakedValues {
     pub speed: f64,
 }
 
+impl BakedValues {
+    /// The values of a validated vehicle (links, exact added-mass moments, gait speed).
+    pub fn from_vehicle(v: &geometry::Vehicle) -> BakedValues {
+        BakedValues {
+            links: v
+                .links
+                .iter()
+                .map(|l| LinkValues {
+                    mass: l.mass,
+                    inertia: l.inertia,
+                    length: l.length,
+                    centroid: l.centroid,
+                })
+                .collect(),
+            moments: v
+                .link_moments()
+                .iter()
+                .map(|m| [m.m0, m.m1, m.m2, m.start, m.end])
+                .collect(),
+            speed: v.gait.speed,
+        }
+    }
+}
+
 /// The numbers of every constant, for baked mode.
 pub struct Constants {
     /// μ_ll' (symmetric; the diagonal is unused by the hot code).

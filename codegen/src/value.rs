@@ -140,6 +140,13 @@ pub fn product(factors: Vec<Val>) -> Val {
 
 /// The sum of `terms`, zeros dropped, signs as `+`/`-`.
 pub fn sum(terms: Vec<Val>) -> Val {
+    let terms: Vec<Val> = terms
+        .into_iter()
+        .filter(|t| !matches!(t, Val::Zero))
+        .collect();
+    if terms.len() == 1 {
+        return terms.into_iter().next().expect("one term");
+    }
     let live: Vec<(bool, TokenStream)> = terms
         .into_iter()
         .filter_map(|t| match t {
@@ -202,14 +209,14 @@ mod tests {
         assert!(matches!(product(vec![a.clone(), Val::Zero]), Val::Zero));
         assert_eq!(
             show(&product(vec![Val::constant(-2.0), a.clone()])),
-            "- 2 * a"
+            "- 2.0 * a"
         );
         assert_eq!(
             show(&sum(vec![
                 a.clone(),
                 product(vec![Val::constant(-2.0), b.clone()])
             ])),
-            "a - 2 * b"
+            "a - 2.0 * b"
         );
         assert_eq!(show(&sum(vec![a.clone().negate(), b.clone()])), "b - a");
         let ab = sum(vec![a.clone(), b.clone()]);

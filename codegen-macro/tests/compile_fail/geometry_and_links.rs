@@ -1,0 +1,3 @@
+codegen_macro::planar_chain! { name = arm, geometry = "x.toml", links = 3 }
+
+fn main() {}

@@ -1,0 +1,3 @@
+codegen_macro::planar_chain! { links = 2 }
+
+fn main() {}

@@ -1,0 +1,169 @@
+//! `fishdyn codegen`: the generated dynamics as a standalone `.rs` file, and the
+//! operation counts of every function.
+//!
+//! The file is the same code `planar_chain!` expands to; it depends on nothing (plain
+//! arrays, its own `sin_cos`), compiles with `rustc` and works in `no_std`.
+//! `--stats --json` prints one object keyed by function name, each
+//! `{"add", "mul", "div", "trig"}` (subtractions count as additions, negations are
+//! free, a sin and a cos count one each) plus, where it applies, `"expanded"`: the same
+//! counts for the unoptimized term-by-term expansion of the canonical series.
+
+use crate::error::CliError;
+use crate::vehicle;
+use clap::ValueEnum;
+use codegen::{BakedValues, OpCount, ParamMode, Request, expanded_counts};
+use serde_json::{Map, Value, json};
+use std::fmt::Write;
+use std::path::PathBuf;
+use symbolic::Series;
+use symbolic::mechanics::chain::Chain;
+use symbolic::mechanics::lagrange::Dynamics;
+
+/// Parameter mode of the emitted code.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Params {
+    /// The geometry's numbers folded into constants.
+    Baked,
+    /// A `Params` struct filled at run time (one compiled model per link count).
+    Runtime,
+}
+
+/// Arguments of `fishdyn codegen`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Geometry file (TOML); default: the embedded VCUUV.
+    #[arg(long, conflicts_with = "links")]
+    pub geometry: Option<PathBuf>,
+    /// Generate for a generic N-link chain (implies `--params runtime`).
+    #[arg(long, value_name = "N")]
+    pub links: Option<usize>,
+    /// Parameter mode; default baked for a geometry, runtime for `--links`.
+    #[arg(long, value_enum)]
+    pub params: Option<Params>,
+    /// Print per-function operation counts instead of the code.
+    #[arg(long)]
+    pub stats: bool,
+    /// With `--stats`, print them as one JSON object.
+    #[arg(long, requires = "stats")]
+    pub json: bool,
+    /// Write the code to FILE instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Name of the emitted module.
+    #[arg(long, default_value = "dynamics")]
+    pub module: String,
+}
+
+fn counts_json(c: &OpCount) -> Value {
+    json!({"add": c.add, "mul": c.mul, "div": c.div, "trig": c.trig})
+}
+
+/// Unoptimized counts of the functions that are plain series: every term evaluated on
+/// its own, every trig factor a fresh call.
+fn expanded(n: usize, values: Option<&BakedValues>) -> Result<Vec<(&'static str, OpCount)>, CliError> {
+    let chain = Chain::new(n)?;
+    let d = Dynamics::derive(&chain);
+    let bind = |s: &Series| match values {
+        Some(v) => {
+            let b = chain.bindings(&v.links);
+            s.bind(&|x| b.get(&x).copied())
+        }
+        None => s.bind(&|_| None),
+    };
+    let upper: Vec<Series<f64>> =
+        (0..n).flat_map(|i| (i..n).map(move |j| (i, j))).map(|(i, j)| bind(&d.inertia[(i, j)])).collect();
+    let all = |v: &[Series]| v.iter().map(bind).collect::<Vec<_>>();
+    let cm: Vec<Series> = d.coriolis_matrix.iter().cloned().collect();
+    Ok(vec![
+        ("inertia", expanded_counts(&upper)),
+        ("coriolis", expanded_counts(&all(&d.coriolis))),
+        ("coriolis_matrix", expanded_counts(&all(&cm))),
+        ("inverse_dynamics", expanded_counts(&all(&d.torque))),
+    ])
+}
+
+/// Runs `fishdyn codegen`.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let (request, values) = match args.links {
+        Some(n) => {
+            if args.params == Some(Params::Baked) {
+                return Err(CliError::Argument {
+                    flag: "--params",
+                    problem: "baked parameters need a geometry; `--links` generates run-time parameters".into(),
+                });
+            }
+            let req = Request {
+                module: args.module.clone(),
+                links: n,
+                params: ParamMode::Runtime,
+                functions: vec![],
+                origin: format!("a generic {n}-link chain"),
+            };
+            (req, None)
+        }
+        None => {
+            let v = vehicle::load(args.geometry.as_deref())?;
+            let origin = match &args.geometry {
+                Some(p) => format!("geometry `{}` ({})", p.display(), v.name),
+                None => format!("the embedded {} geometry", v.name),
+            };
+            let baked = BakedValues::from_vehicle(&v);
+            let runtime = args.params == Some(Params::Runtime);
+            let req = Request {
+                module: args.module.clone(),
+                links: v.links.len(),
+                params: if runtime { ParamMode::Runtime } else { ParamMode::Baked(baked.clone()) },
+                functions: vec![],
+                origin,
+            };
+            (req, (!runtime).then_some(baked))
+        }
+    };
+    if syn_ident_invalid(&args.module) {
+        return Err(CliError::Argument { flag: "--module", problem: format!("`{}` is not a Rust identifier", args.module) });
+    }
+    let emitted = codegen::emit(&request).map_err(|e| CliError::Numeric(e.to_string()))?;
+    if args.stats {
+        let exp = expanded(request.links, values.as_ref())?;
+        let text = if args.json {
+            let mut m = Map::new();
+            for (name, c) in &emitted.stats {
+                let mut o = counts_json(c);
+                if let Some((_, e)) = exp.iter().find(|(f, _)| f == name) {
+                    o["expanded"] = counts_json(e);
+                }
+                m.insert(name.clone(), o);
+            }
+            format!("{}\n", serde_json::to_string_pretty(&Value::Object(m)).expect("counts serialize"))
+        } else {
+            let mut out = String::new();
+            let _ = writeln!(out, "# {} — operation counts per call (expanded = term-by-term series)", request.origin);
+            let _ = writeln!(out, "{:<26} {:>5} {:>5} {:>5} {:>5}   {:>21}", "function", "add", "mul", "div", "trig", "expanded add/mul/trig");
+            for (name, c) in &emitted.stats {
+                let e = exp
+                    .iter()
+                    .find(|(f, _)| f == name)
+                    .map(|(_, e)| format!("{}/{}/{}", e.add, e.mul, e.trig))
+                    .unwrap_or_default();
+                let _ = writeln!(out, "{name:<26} {:>5} {:>5} {:>5} {:>5}   {e:>21}", c.add, c.mul, c.div, c.trig);
+            }
+            out
+        };
+        return super::print(&text);
+    }
+    let header = vec![
+        format!("Generated by fishdyn {} (`fishdyn codegen`) from {}.", env!("CARGO_PKG_VERSION"), request.origin),
+        "Do not edit: regenerate with `fishdyn codegen`. Depends on nothing but `core`.".to_string(),
+    ];
+    let text = codegen::render_file(&emitted.tokens, &header).map_err(|e| CliError::Numeric(e.to_string()))?;
+    match &args.output {
+        Some(path) => std::fs::write(path, text).map_err(|source| CliError::Io { path: path.display().to_string(), source }),
+        None => super::print(&text),
+    }
+}
+
+fn syn_ident_invalid(name: &str) -> bool {
+    let mut chars = name.chars();
+    !matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
+        || !chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
