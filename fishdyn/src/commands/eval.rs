@@ -92,6 +92,85 @@ fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// The numbers `eval` prints, row-major matrices.
+struct Numbers {
+    h: DMatrix<f64>,
+    c: Vec<f64>,
+    cmat: DMatrix<f64>,
+    tau: Vec<f64>,
+    lambda: DMatrix<f64>,
+    omega: DMatrix<f64>,
+    e: DMatrix<f64>,
+    m: DMatrix<f64>,
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+}
+
+/// Evaluates through the generated code (the fast, verified path).
+fn generated_numbers(model: &generated::Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> Numbers {
+    let n = q.len();
+    let mat = |r: usize, c: usize, f: &dyn Fn(&mut [f64])| {
+        let mut buf = vec![0.0; r * c];
+        f(&mut buf);
+        DMatrix::from_row_slice(r, c, &buf)
+    };
+    let vec = |f: &dyn Fn(&mut [f64])| {
+        let mut buf = vec![0.0; n];
+        f(&mut buf);
+        buf
+    };
+    let (mut l, mut o, mut e) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+    model.hydro(&mut l, &mut o, &mut e);
+    let (mut a, mut b) = (vec![0.0; 4 * n * n], vec![0.0; 2 * n * n]);
+    model.state_space(&mut a, &mut b);
+    Numbers {
+        h: mat(n, n, &|out| model.inertia(q, out)),
+        c: vec(&|out| model.coriolis(q, qd, out)),
+        cmat: mat(n, n, &|out| model.coriolis_matrix(q, qd, out)),
+        tau: vec(&|out| model.inverse_dynamics(q, qd, qdd, out)),
+        lambda: DMatrix::from_row_slice(n, n, &l),
+        omega: DMatrix::from_row_slice(n, n, &o),
+        e: DMatrix::from_row_slice(n, n, &e),
+        m: mat(n, n, &|out| model.mass_linear(out)),
+        a: DMatrix::from_row_slice(2 * n, 2 * n, &a),
+        b: DMatrix::from_row_slice(2 * n, n, &b),
+    }
+}
+
+/// Evaluates the symbolic series directly: the fallback for chains longer than the
+/// precompiled modules.
+fn symbolic_numbers(v: &geometry::Vehicle, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Numbers, CliError> {
+    let n = q.len();
+    let chain = Chain::new(n)?;
+    let dynamics = Dynamics::derive(&chain);
+    let hydro = Hydrodynamics::derive(&chain);
+    let mut values = vehicle::bindings(v, &chain, &hydro);
+    for j in 0..n {
+        values.insert(chain.rate[j], qd[j]);
+        values.insert(chain.accel[j], qdd[j]);
+    }
+    let value = |s| values.get(&s).copied().unwrap_or(0.0);
+    let num = |m: &Matrix<Series>| DMatrix::from_fn(m.rows(), m.cols(), |i, j| m[(i, j)].eval(q, &value));
+    let lambda = num(&hydro.lambda);
+    let omega = num(&hydro.omega);
+    let e = num(&hydro.stiffness);
+    let h0 = DMatrix::from_fn(n, n, |i, j| dynamics.inertia[(i, j)].at_zero_angles().eval(&[], &value));
+    let m = &lambda + &h0;
+    let (a, b) = state_space(&m, &omega, &e)?;
+    Ok(Numbers {
+        h: num(&dynamics.inertia),
+        c: dynamics.coriolis.iter().map(|x| x.eval(q, &value)).collect(),
+        cmat: num(&dynamics.coriolis_matrix),
+        tau: dynamics.torque.iter().map(|t| t.eval(q, &value)).collect(),
+        lambda,
+        omega,
+        e,
+        m,
+        a,
+        b,
+    })
+}
+
 /// Runs `fishdyn eval`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let v = vehicle::load(args.geometry.as_deref())?;
@@ -99,57 +178,35 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     check("--q", &args.q, n)?;
     let qd = args.qd.clone().unwrap_or_else(|| vec![0.0; n]);
     check("--qd", &qd, n)?;
-    if let Some(qdd) = &args.qdd {
-        check("--qdd", qdd, n)?;
-    }
-    let chain = Chain::new(n)?;
-    let dynamics = Dynamics::derive(&chain);
-    let hydro = Hydrodynamics::derive(&chain);
-    let mut values = vehicle::bindings(&v, &chain, &hydro);
-    for j in 0..n {
-        values.insert(chain.rate[j], qd[j]);
-        values.insert(chain.accel[j], args.qdd.as_ref().map_or(0.0, |a| a[j]));
-    }
-    let value = |s| values.get(&s).copied().unwrap_or(0.0);
+    let qdd = args.qdd.clone().unwrap_or_else(|| vec![0.0; n]);
+    check("--qdd", &qdd, n)?;
     let q = &args.q;
-    let num =
-        |m: &Matrix<Series>| DMatrix::from_fn(m.rows(), m.cols(), |i, j| m[(i, j)].eval(q, &value));
-    let h = num(&dynamics.inertia);
-    let cmat = num(&dynamics.coriolis_matrix);
-    let c: Vec<f64> = dynamics
-        .coriolis
-        .iter()
-        .map(|e| e.eval(q, &value))
-        .collect();
-    let lambda = num(&hydro.lambda);
-    let omega = num(&hydro.omega);
-    let e = num(&hydro.stiffness);
-    let h0 = DMatrix::from_fn(n, n, |i, j| {
-        dynamics.inertia[(i, j)].at_zero_angles().eval(&[], &value)
-    });
-    let m = &lambda + &h0;
-    let (a, b) = state_space(&m, &omega, &e)?;
+    let x = if n <= generated::MAX_RUNTIME_LINKS {
+        let model = vehicle::model(&v, args.geometry.is_none())?;
+        generated_numbers(&model, q, &qd, &qdd)
+    } else {
+        eprintln!(
+            "fishdyn: note: no precompiled dynamics for {n} links; evaluating the symbolic expressions instead (slower)"
+        );
+        symbolic_numbers(&v, q, &qd, &qdd)?
+    };
     let mut out = json!({
-        "H": rows(&h),
-        "c": c,
-        "C": rows(&cmat),
-        "Lambda": rows(&lambda),
-        "Omega": rows(&omega),
-        "E": rows(&e),
-        "M": rows(&m),
-        "A": rows(&a),
-        "B": rows(&b),
+        "H": rows(&x.h),
+        "c": x.c,
+        "C": rows(&x.cmat),
+        "Lambda": rows(&x.lambda),
+        "Omega": rows(&x.omega),
+        "E": rows(&x.e),
+        "M": rows(&x.m),
+        "A": rows(&x.a),
+        "B": rows(&x.b),
         "U": v.gait.speed,
         "rho": v.rho,
         "depth": {"x": v.depth.x, "s": v.depth.s},
         "moments": vehicle::moments(&v),
     });
     if args.qdd.is_some() {
-        let tau: Vec<f64> = dynamics.torque.iter().map(|t| t.eval(q, &value)).collect();
-        out["tau"] = json!(tau);
+        out["tau"] = json!(x.tau);
     }
-    super::print(&format!(
-        "{}\n",
-        serde_json::to_string(&out).expect("finite numbers serialize")
-    ))
+    super::print(&format!("{}\n", serde_json::to_string(&out).expect("finite numbers serialize")))
 }
