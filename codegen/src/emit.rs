@@ -520,6 +520,18 @@ impl Emitter<'_> {
         b.finish(array2(&h))
     }
 
+    /// (H(q), c(q, q̇)) sharing one trigonometric table: what a controller or simulator
+    /// needs per step, at the cost of one set of `sin_cos` calls.
+    pub fn inertia_and_coriolis(&self) -> TokenStream {
+        let mut b = Body::new();
+        let trig = TrigTable::emit(&mut b, self.n);
+        let m = absolute_inertia(&mut b, &self.src, &trig, self.n);
+        let h = congruence_symmetric(&mut b, &m, "h");
+        let c = self.coriolis_values(&mut b, &trig);
+        let (h, c) = (array2(&h), array1(&c));
+        b.finish(quote!((#h, #c)))
+    }
+
     /// c(q, q̇).
     pub fn coriolis(&self) -> TokenStream {
         let mut b = Body::new();

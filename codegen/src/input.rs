@@ -103,7 +103,9 @@ fn stub(name: &Ident, runtime: bool) -> TokenStream {
             let args: Vec<TokenStream> = match f {
                 Function::Hydro | Function::MassLinear | Function::StateSpace => vec![],
                 Function::Inertia => vec![quote!(_: &[f64])],
-                Function::Coriolis | Function::CoriolisMatrix => vec![quote!(_: &[f64]), quote!(_: &[f64])],
+                Function::Coriolis | Function::CoriolisMatrix | Function::InertiaAndCoriolis => {
+                    vec![quote!(_: &[f64]), quote!(_: &[f64])]
+                }
                 _ => vec![quote!(_: &[f64]), quote!(_: &[f64]), quote!(_: &[f64])],
             };
             let recv = if runtime { quote!(&self,) } else { quote!() };

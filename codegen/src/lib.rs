@@ -9,6 +9,7 @@
 //! |---|---|
 //! | `inertia(q) -> H` | inertia tensor, kg·m² |
 //! | `coriolis(q, qd) -> c` | Coriolis/centrifugal torques, N·m |
+//! | `inertia_and_coriolis(q, qd) -> (H, c)` | both, sharing one set of `sin_cos` calls |
 //! | `coriolis_matrix(q, qd) -> C` | C with C q̇ = c and Ḣ − 2C skew, kg·m²/s |
 //! | `hydro() -> (Λ, Ω, E)` | discrete EBT matrices |
 //! | `mass_linear() -> M` | M = Λ + H(0) of the linear model F |
@@ -45,6 +46,8 @@ pub enum Function {
     Inertia,
     /// `coriolis(q, qd) -> c`.
     Coriolis,
+    /// `inertia_and_coriolis(q, qd) -> (H, c)`, sharing the trigonometry.
+    InertiaAndCoriolis,
     /// `coriolis_matrix(q, qd) -> C`.
     CoriolisMatrix,
     /// `hydro() -> (Λ, Ω, E)`.
@@ -67,9 +70,10 @@ pub enum Function {
 
 impl Function {
     /// Every function, in emission order.
-    pub const ALL: [Function; 11] = [
+    pub const ALL: [Function; 12] = [
         Function::Inertia,
         Function::Coriolis,
+        Function::InertiaAndCoriolis,
         Function::CoriolisMatrix,
         Function::Hydro,
         Function::MassLinear,
@@ -86,6 +90,7 @@ impl Function {
         match self {
             Function::Inertia => "inertia",
             Function::Coriolis => "coriolis",
+            Function::InertiaAndCoriolis => "inertia_and_coriolis",
             Function::CoriolisMatrix => "coriolis_matrix",
             Function::Hydro => "hydro",
             Function::MassLinear => "mass_linear",

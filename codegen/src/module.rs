@@ -171,6 +171,10 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
                 vec!["q", "qd"],
                 quote!([f64; #nl]),
             ),
+            Function::InertiaAndCoriolis => ("H(q) and c(q, q̇) together, sharing one set of sin/cos evaluations (kg·m², N·m): the per-step need of a controller or simulator.", em.inertia_and_coriolis(), vec!["q", "qd"], {
+                let h = matrix_ty(n, n);
+                quote!((#h, [f64; #nl]))
+            }),
             Function::CoriolisMatrix => (
                 "Coriolis matrix C(q, q̇) with C q̇ = c and Ḣ − 2C skew-symmetric (Christoffel symbols), kg·m²/s.",
                 em.coriolis_matrix(),

@@ -79,6 +79,75 @@ pub mod vcuuv {
         let cv1 = ctheta1 + cv2;
         [cv1, cv2, cv3, cv4]
     }
+    /// H(q) and c(q, q̇) together, sharing one set of sin/cos evaluations (kg·m², N·m): the per-step need of a controller or simulator.
+    #[inline]
+    #[must_use]
+    pub fn inertia_and_coriolis(
+        q: &[f64; 4],
+        qd: &[f64; 4],
+    ) -> ([[f64; 4]; 4], [f64; 4]) {
+        let (s2, c2) = sin_cos(q[1]);
+        let (s3, c3) = sin_cos(q[2]);
+        let (s4, c4) = sin_cos(q[3]);
+        let c2_3 = c2 * c3 - s2 * s3;
+        let s2_3 = s2 * c3 + c2 * s3;
+        let c2_4 = c2_3 * c4 - s2_3 * s4;
+        let s2_4 = s2_3 * c4 + c2_3 * s4;
+        let c3_4 = c3 * c4 - s3 * s4;
+        let s3_4 = s3 * c4 + c3 * s4;
+        let mt1_2 = 0.48045361746662507 * c2;
+        let mt1_3 = 0.12319975627231443 * c2_3;
+        let mt1_4 = 0.026728055456577787 * c2_4;
+        let mt2_3 = 0.12050980526200186 * c3;
+        let mt2_4 = 0.026144473459709276 * c3_4;
+        let mt3_4 = 0.02411360811060686 * c4;
+        let r1_3 = mt1_3 + mt1_4;
+        let r1_2 = mt1_2 + r1_3;
+        let r1_1 = 1.5895768626232405 + r1_2;
+        let r2_3 = mt2_3 + mt2_4;
+        let r2_2 = 0.3678164626891063 + r2_3;
+        let r3_3 = 0.09091012634242479 + mt3_4;
+        let h4_4 = 0.01335914532831108;
+        let h3_4 = mt3_4 + h4_4;
+        let h3_3 = r3_3 + h3_4;
+        let h2_4 = mt2_4 + h3_4;
+        let h2_3 = r2_3 + h3_3;
+        let h2_2 = r2_2 + h2_3;
+        let h1_4 = mt1_4 + h2_4;
+        let h1_3 = r1_3 + h2_3;
+        let h1_2 = r1_2 + h2_2;
+        let h1_1 = r1_1 + h1_2;
+        let w2 = qd[0] + qd[1];
+        let w3 = w2 + qd[2];
+        let w4 = w3 + qd[3];
+        let p1_2 = 0.48045361746662507 * s2;
+        let p1_3 = 0.12319975627231443 * s2_3;
+        let p1_4 = 0.026728055456577787 * s2_4;
+        let p2_3 = 0.12050980526200186 * s3;
+        let p2_4 = 0.026144473459709276 * s3_4;
+        let p3_4 = 0.02411360811060686 * s4;
+        let w1_sq = qd[0] * qd[0];
+        let w2_sq = w2 * w2;
+        let w3_sq = w3 * w3;
+        let w4_sq = w4 * w4;
+        let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
+        let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
+        let ctheta3 = p1_3 * w1_sq + p2_3 * w2_sq - p3_4 * w4_sq;
+        let ctheta4 = p1_4 * w1_sq + p2_4 * w2_sq + p3_4 * w3_sq;
+        let cv4 = ctheta4;
+        let cv3 = ctheta3 + cv4;
+        let cv2 = ctheta2 + cv3;
+        let cv1 = ctheta1 + cv2;
+        (
+            [
+                [h1_1, h1_2, h1_3, h1_4],
+                [h1_2, h2_2, h2_3, h2_4],
+                [h1_3, h2_3, h3_3, h3_4],
+                [h1_4, h2_4, h3_4, h4_4],
+            ],
+            [cv1, cv2, cv3, cv4],
+        )
+    }
     /// Coriolis matrix C(q, q̇) with C q̇ = c and Ḣ − 2C skew-symmetric (Christoffel symbols), kg·m²/s.
     #[inline]
     #[must_use]

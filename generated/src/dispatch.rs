@@ -248,6 +248,29 @@ impl Model {
         dispatch!(self, N, coriolis(q, qd) => c, put_vec)
     }
 
+    /// H(q) into `h` (N·N) and c(q, q̇) into `c` (N), sharing the trigonometry.
+    #[track_caller]
+    pub fn inertia_and_coriolis(&self, q: &[f64], qd: &[f64], h: &mut [f64], c: &mut [f64]) {
+        macro_rules! both {
+            ($n:literal, $call:expr) => {{
+                let (hm, cv) = $call(&arr::<$n>(q), &arr::<$n>(qd));
+                put_mat(&hm, h);
+                put_vec(&cv, c);
+            }};
+        }
+        match self {
+            Model::Vcuuv => both!(4, vcuuv::inertia_and_coriolis),
+            Model::Chain1(p) => both!(1, |a, b| p.inertia_and_coriolis(a, b)),
+            Model::Chain2(p) => both!(2, |a, b| p.inertia_and_coriolis(a, b)),
+            Model::Chain3(p) => both!(3, |a, b| p.inertia_and_coriolis(a, b)),
+            Model::Chain4(p) => both!(4, |a, b| p.inertia_and_coriolis(a, b)),
+            Model::Chain5(p) => both!(5, |a, b| p.inertia_and_coriolis(a, b)),
+            Model::Chain6(p) => both!(6, |a, b| p.inertia_and_coriolis(a, b)),
+            Model::Chain7(p) => both!(7, |a, b| p.inertia_and_coriolis(a, b)),
+            Model::Chain8(p) => both!(8, |a, b| p.inertia_and_coriolis(a, b)),
+        }
+    }
+
     /// C(q, q̇) into `c` (N·N), kg·m²/s.
     #[track_caller]
     pub fn coriolis_matrix(&self, q: &[f64], qd: &[f64], c: &mut [f64]) {

@@ -101,6 +101,11 @@ fn check(model: &Model, r: &Reference, q: &[f64], qd: &[f64], qdd: &[f64]) {
         .map(|e| r.eval(e, q, qd, &zero))
         .collect();
     close(&c, &c_ref, "c");
+    // The combined function is the same arithmetic on one shared trig table.
+    let (mut h2, mut c2) = (vec![0.0; n * n], vec![0.0; n]);
+    model.inertia_and_coriolis(q, qd, &mut h2, &mut c2);
+    close(&h2, &h, "inertia_and_coriolis.H");
+    close(&c2, &c, "inertia_and_coriolis.c");
     let mut cm = vec![0.0; n * n];
     model.coriolis_matrix(q, qd, &mut cm);
     close(&cm, &r.mat(&r.dynamics.coriolis_matrix, q, qd), "C");
