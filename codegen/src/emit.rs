@@ -242,6 +242,7 @@ impl TrigTable {
 }
 
 /// M^θ as values: diagonal constants and `mt{l}_{k}` = μ_lk cos(θ_k − θ_l) for l < k.
+#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
 fn absolute_inertia(body: &mut Body, src: &Source, trig: &TrigTable, n: usize) -> Vec<Vec<Val>> {
     let mut m = vec![vec![Val::Zero; n]; n];
     for l in 0..n {
@@ -259,6 +260,7 @@ fn absolute_inertia(body: &mut Body, src: &Source, trig: &TrigTable, n: usize) -
 }
 
 /// `p{l}_{k}` = μ_lk sin(θ_k − θ_l) for l < k; sin(θ_l − θ_k) = −p.
+#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
 fn absolute_sines(body: &mut Body, src: &Source, trig: &TrigTable, n: usize) -> Vec<Vec<Val>> {
     let mut p = vec![vec![Val::Zero; n]; n];
     for l in 0..n {
@@ -309,6 +311,7 @@ fn suffix_sums(body: &mut Body, x: &[Val], prefix: &str) -> Vec<Val> {
 
 /// Tᵀ X T for a symmetric X: (Tᵀ X T)_ij = Σ_(l≥i) Σ_(k≥j) X_lk, upper triangle bound
 /// as `{prefix}{i}_{j}`; the returned matrix mirrors it.
+#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
 fn congruence_symmetric(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
     let n = x.len();
     // Row suffix sums r_lj = Σ_(k≥j) X_lk.
@@ -351,6 +354,7 @@ fn congruence_symmetric(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Ve
 }
 
 /// Tᵀ X T for a general X, every entry bound as `{prefix}{i}_{j}`.
+#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
 fn congruence_general(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
     let n = x.len();
     let mut r = vec![vec![Val::Zero; n]; n];
@@ -439,6 +443,7 @@ fn inputs(name: &str, n: usize) -> Vec<Val> {
 
 /// Unrolled LDLᵀ solve of the symmetric positive definite `a x = rhs`: `a = L D Lᵀ` with
 /// unit lower-triangular L; divisions only for the N reciprocals of D.
+#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
 fn ldlt_solve(body: &mut Body, a: &[Vec<Val>], rhs: &[Val], prefix: &str) -> Vec<Val> {
     let n = a.len();
     let mut l = vec![vec![Val::Zero; n]; n];

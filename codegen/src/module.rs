@@ -102,6 +102,9 @@ fn node_tokens(
 }
 
 fn matrix_ty(rows: usize, cols: usize) -> TokenStream {
+    if rows == cols {
+        return quote!(Matrix);
+    }
     let (rows, cols) = (lit(rows), lit(cols));
     quote!([[f64; #cols]; #rows])
 }
@@ -171,10 +174,15 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
                 vec!["q", "qd"],
                 quote!([f64; #nl]),
             ),
-            Function::InertiaAndCoriolis => ("H(q) and c(q, q̇) together, sharing one set of sin/cos evaluations (kg·m², N·m): the per-step need of a controller or simulator.", em.inertia_and_coriolis(), vec!["q", "qd"], {
-                let h = matrix_ty(n, n);
-                quote!((#h, [f64; #nl]))
-            }),
+            Function::InertiaAndCoriolis => (
+                "H(q) and c(q, q̇) together, sharing one set of sin/cos evaluations (kg·m², N·m): the per-step need of a controller or simulator.",
+                em.inertia_and_coriolis(),
+                vec!["q", "qd"],
+                {
+                    let h = matrix_ty(n, n);
+                    quote!((#h, [f64; #nl]))
+                },
+            ),
             Function::CoriolisMatrix => (
                 "Coriolis matrix C(q, q̇) with C q̇ = c and Ḣ − 2C skew-symmetric (Christoffel symbols), kg·m²/s.",
                 em.coriolis_matrix(),
@@ -191,7 +199,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
                     "Discrete Lighthill EBT matrices (Λ, Ω, E) of τ_hd = Λ q̈ + Ω q̇ + E q (eq. 3.10): kg·m², kg·m²/s, N·m/rad.",
                     quote!((#l, #o, #e)),
                     vec![],
-                    quote!(([[f64; #nl]; #nl], [[f64; #nl]; #nl], [[f64; #nl]; #nl])),
+                    quote!((Matrix, Matrix, Matrix)),
                 )
             }
             Function::MassLinear => (
@@ -209,7 +217,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
                     "State space of model F (eqs 3.13–3.14): x = [q; q̇], ẋ = A x + B τ, with A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹] (SI).",
                     quote!((#a, #b)),
                     vec![],
-                    quote!(([[f64; #n2l]; #n2l], [[f64; #nl]; #n2l])),
+                    quote!((StateMatrix, InputMatrix)),
                 )
             }
             Function::InverseDynamics => (
@@ -294,6 +302,12 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         pub mod #module {
             #links_doc
             pub const LINKS: usize = #nl;
+            /// An N × N matrix, row-major (`m[i][j]` is row i, column j).
+            pub type Matrix = [[f64; #nl]; #nl];
+            /// The 2N × 2N state matrix A of x = [q; q̇].
+            pub type StateMatrix = [[f64; #n2l]; #n2l];
+            /// The 2N × N input matrix B.
+            pub type InputMatrix = [[f64; #nl]; #n2l];
             #body
             #sin_cos
         }

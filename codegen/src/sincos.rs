@@ -12,9 +12,11 @@
 pub const SOURCE: &str = r#"
 /// sin(x) and cos(x) with one shared range reduction (fdlibm kernels; see the header).
 #[inline(always)]
-#[allow(clippy::excessive_precision, clippy::unreadable_literal)]
+// `PIO2_HI` is deliberately π/2 truncated to 33 bits (Cody–Waite), not an approximation
+// of the constant, and the fdlibm coefficients are quoted to their published digits.
+#[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
 fn sin_cos(x: f64) -> (f64, f64) {
-    const FRAC_2_PI: f64 = 6.36619772367581382433e-01;
+    const FRAC_2_PI: f64 = core::f64::consts::FRAC_2_PI;
     const PIO2_HI: f64 = 1.57079632673412561417e+00;
     const PIO2_LO: f64 = 6.07710050650619224932e-11;
     const ROUND: f64 = 6755399441055744.0;

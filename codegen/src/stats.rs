@@ -37,10 +37,10 @@ impl<'ast> Visit<'ast> for Counter {
     }
 
     fn visit_expr_call(&mut self, call: &'ast syn::ExprCall) {
-        if let syn::Expr::Path(p) = &*call.func {
-            if p.path.is_ident("sin_cos") {
-                self.0.trig += 2;
-            }
+        if let syn::Expr::Path(p) = &*call.func
+            && p.path.is_ident("sin_cos")
+        {
+            self.0.trig += 2;
         }
         syn::visit::visit_expr_call(self, call);
     }

@@ -173,11 +173,9 @@ pub fn sum(terms: Vec<Val>) -> Val {
     }
     // If the first term is negative and a later one is positive, lead with that one.
     let mut order: Vec<&(bool, TokenStream)> = live.iter().collect();
-    if *first_neg {
-        if let Some(pos) = order.iter().position(|t| !t.0) {
-            let p = order.remove(pos);
-            order.insert(0, p);
-        }
+    if *first_neg && let Some(pos) = order.iter().position(|t| !t.0) {
+        let p = order.remove(pos);
+        order.insert(0, p);
     }
     let lead_neg = order[0].0;
     let mut out = order[0].1.clone();

@@ -5,10 +5,16 @@
 pub mod vcuuv {
     /// Number of links N.
     pub const LINKS: usize = 4;
+    /// An N × N matrix, row-major (`m[i][j]` is row i, column j).
+    pub type Matrix = [[f64; 4]; 4];
+    /// The 2N × 2N state matrix A of x = [q; q̇].
+    pub type StateMatrix = [[f64; 8]; 8];
+    /// The 2N × N input matrix B.
+    pub type InputMatrix = [[f64; 4]; 8];
     /// Inertia tensor H(q) (eq. 2.14), kg·m²; `q` are the relative joint angles, rad.
     #[inline]
     #[must_use]
-    pub fn inertia(q: &[f64; 4]) -> [[f64; 4]; 4] {
+    pub fn inertia(q: &[f64; 4]) -> Matrix {
         let (s2, c2) = sin_cos(q[1]);
         let (s3, c3) = sin_cos(q[2]);
         let (s4, c4) = sin_cos(q[3]);
@@ -82,10 +88,7 @@ pub mod vcuuv {
     /// H(q) and c(q, q̇) together, sharing one set of sin/cos evaluations (kg·m², N·m): the per-step need of a controller or simulator.
     #[inline]
     #[must_use]
-    pub fn inertia_and_coriolis(
-        q: &[f64; 4],
-        qd: &[f64; 4],
-    ) -> ([[f64; 4]; 4], [f64; 4]) {
+    pub fn inertia_and_coriolis(q: &[f64; 4], qd: &[f64; 4]) -> (Matrix, [f64; 4]) {
         let (s2, c2) = sin_cos(q[1]);
         let (s3, c3) = sin_cos(q[2]);
         let (s4, c4) = sin_cos(q[3]);
@@ -151,7 +154,7 @@ pub mod vcuuv {
     /// Coriolis matrix C(q, q̇) with C q̇ = c and Ḣ − 2C skew-symmetric (Christoffel symbols), kg·m²/s.
     #[inline]
     #[must_use]
-    pub fn coriolis_matrix(q: &[f64; 4], qd: &[f64; 4]) -> [[f64; 4]; 4] {
+    pub fn coriolis_matrix(q: &[f64; 4], qd: &[f64; 4]) -> Matrix {
         let (s2, c2) = sin_cos(q[1]);
         let (s3, c3) = sin_cos(q[2]);
         let (s4, c4) = sin_cos(q[3]);
@@ -217,7 +220,7 @@ pub mod vcuuv {
     /// Discrete Lighthill EBT matrices (Λ, Ω, E) of τ_hd = Λ q̈ + Ω q̇ + E q (eq. 3.10): kg·m², kg·m²/s, N·m/rad.
     #[inline]
     #[must_use]
-    pub fn hydro() -> ([[f64; 4]; 4], [[f64; 4]; 4], [[f64; 4]; 4]) {
+    pub fn hydro() -> (Matrix, Matrix, Matrix) {
         (
             [
                 [
@@ -302,7 +305,7 @@ pub mod vcuuv {
     /// Mass matrix of the linear model F, M = Λ + H(0), kg·m².
     #[inline]
     #[must_use]
-    pub fn mass_linear() -> [[f64; 4]; 4] {
+    pub fn mass_linear() -> Matrix {
         [
             [
                 63.38982873811283,
@@ -333,7 +336,7 @@ pub mod vcuuv {
     /// State space of model F (eqs 3.13–3.14): x = [q; q̇], ẋ = A x + B τ, with A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹] (SI).
     #[inline]
     #[must_use]
-    pub fn state_space() -> ([[f64; 8]; 8], [[f64; 4]; 8]) {
+    pub fn state_space() -> (StateMatrix, InputMatrix) {
         (
             [
                 [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
@@ -790,9 +793,13 @@ pub mod vcuuv {
     }
     /// sin(x) and cos(x) with one shared range reduction (fdlibm kernels; see the header).
     #[inline(always)]
-    #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
+    #[allow(
+        clippy::approx_constant,
+        clippy::excessive_precision,
+        clippy::unreadable_literal
+    )]
     fn sin_cos(x: f64) -> (f64, f64) {
-        const FRAC_2_PI: f64 = 6.36619772367581382433e-01;
+        const FRAC_2_PI: f64 = core::f64::consts::FRAC_2_PI;
         const PIO2_HI: f64 = 1.57079632673412561417e+00;
         const PIO2_LO: f64 = 6.07710050650619224932e-11;
         const ROUND: f64 = 6755399441055744.0;

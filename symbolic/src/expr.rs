@@ -58,6 +58,9 @@ impl Node {
     }
 }
 
+/// One polynomial term: coefficient and (symbol, exponent) factors.
+type PolyTerm = (f64, Vec<(Symbol, u32)>);
+
 /// An arena of hash-consed nodes.
 #[derive(Default, Debug, Clone)]
 pub struct Pool {
@@ -206,7 +209,7 @@ impl Pool {
     pub fn div(&mut self, a: ExprId, b: ExprId) -> ExprId {
         match (self.as_constant(a), self.as_constant(b)) {
             (Some(x), Some(y)) if y != 0.0 => self.constant(x / y),
-            (_, Some(y)) if y == 1.0 => a,
+            (_, Some(1.0)) => a,
             _ => self.intern(Node::Div(a, b)),
         }
     }
@@ -223,7 +226,7 @@ impl Pool {
     /// trigonometric factor and each group's polynomial is factored greedily (the
     /// symbol occurring in most terms is pulled out first, recursively).
     pub fn from_series<C: Coeff>(&mut self, s: &Series<C>) -> ExprId {
-        let mut groups: Vec<(Trig, Vec<(f64, Vec<(Symbol, u32)>)>)> = Vec::new();
+        let mut groups: Vec<(Trig, Vec<PolyTerm>)> = Vec::new();
         for t in s.sorted_terms() {
             let entry = (t.coeff.to_f64(), t.mono.factors());
             match groups.iter_mut().find(|g| g.0 == t.trig) {
@@ -241,7 +244,7 @@ impl Pool {
     }
 
     /// Greedy multivariate Horner factoring of Σ c_i Π s^e.
-    fn horner(&mut self, terms: Vec<(f64, Vec<(Symbol, u32)>)>) -> ExprId {
+    fn horner(&mut self, terms: Vec<PolyTerm>) -> ExprId {
         if terms.is_empty() {
             return self.constant(0.0);
         }
@@ -484,10 +487,8 @@ fn render_node(
     syntax: Syntax,
     top: bool,
 ) -> String {
-    if !top {
-        if let Some(n) = names.get(&id) {
-            return n.clone();
-        }
+    if !top && let Some(n) = names.get(&id) {
+        return n.clone();
     }
     let r = |c: ExprId| render_node(pool, c, names, syntax, false);
     match pool.node(id) {

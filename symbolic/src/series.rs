@@ -12,6 +12,9 @@ use crate::store::{Store, store};
 use std::collections::HashMap;
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
+/// A (state monomial, trig) group key with its terms, while grouping.
+type GroupEntry<C> = ((Monomial, Trig), Vec<Term<C>>);
+
 /// One term of a series: `coeff × mono × trig`.
 #[derive(Clone, Copy, PartialEq, Debug)]
 pub struct Term<C = Rational> {
@@ -354,7 +357,7 @@ impl<C: Coeff> Series<C> {
     /// (e.g. joint rates): returns (state monomial, trig) groups with the remaining
     /// coefficient series in the other symbols.
     pub fn group_by(&self, state: &[Symbol]) -> Vec<((Monomial, Trig), Series<C>)> {
-        let mut groups: Vec<((Monomial, Trig), Vec<Term<C>>)> = Vec::new();
+        let mut groups: Vec<GroupEntry<C>> = Vec::new();
         let mut index: HashMap<(Monomial, Trig), usize> = HashMap::new();
         for t in &self.terms {
             let (mut sm, mut pm) = (Vec::new(), Vec::new());

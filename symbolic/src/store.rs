@@ -110,12 +110,12 @@ impl Store {
             k.pop();
         }
         let mut sign = 1;
-        if let Some(&last) = k.last() {
-            if last < 0 {
-                sign = -1;
-                for v in &mut k {
-                    *v = -*v;
-                }
+        if let Some(&last) = k.last()
+            && last < 0
+        {
+            sign = -1;
+            for v in &mut k {
+                *v = -*v;
             }
         }
         (self.harmonics.intern(k), sign)
