@@ -18,8 +18,9 @@
 //!
 //! Weights come from Bryson's rule ([`bryson_weight`], [`JointErrorBounds`]):
 //! `Q_ii = 1/(largest acceptable error of state i)²`, `R_ii = 1/(u_max,i)²`. (The thesis's
-//! OCR text swaps the two; MODEL.md §7's reading is used.) With these weights every term of
-//! the cost is dimensionless per second, so `J` is in seconds.
+//! OCR text swaps the two; MODEL.md §7's reading is used.) With these weights the integrand
+//! `xᵀQx + uᵀRu` is dimensionless, so `J` is in seconds and `P` in seconds per squared state
+//! unit.
 
 use nalgebra::{Complex, DMatrix};
 

@@ -7,8 +7,7 @@
 //!
 //! # Method
 //!
-//! Bartels–Stewart (Bartels & Stewart, CACM 15(9), 1972), with the transposed quasi-triangular
-//! back substitution of Kitagawa / Barraud for this form:
+//! Bartels–Stewart (Bartels & Stewart, CACM 15(9), 1972):
 //!
 //! 1. Parlett–Reinsch balancing `Ã = D⁻¹AD` (D diagonal, powers of two, so exact); the balanced
 //!    equation is `ÃᵀX̃ + X̃Ã + DQD = 0` with `X = D⁻¹X̃D⁻¹`.
@@ -20,8 +19,7 @@
 //!    pivoting, sweeping `k` and `l` upwards.
 //! 4. `X̃ = U Y Uᵀ`, unbalance, and check the residual.
 //!
-//! Cost is O(n³) (about 25n³ flops, dominated by the Schur form); for the 8- to 24-state
-//! systems of this project that is a few microseconds to a fraction of a millisecond.
+//! Cost is O(n³), dominated by the Schur form; a 12-state solve takes about 0.1 ms.
 //!
 //! The solution is unique iff no two eigenvalues of `A` satisfy `λᵢ + λⱼ = 0`; that holds in
 //! particular whenever `A` is Hurwitz (all Re λ < 0), which is the case in every use in this
@@ -34,9 +32,9 @@ use crate::spectrum;
 
 /// Largest accepted relative residual `‖AᵀX + XA + Q‖_F / (2‖A‖_F‖X‖_F + ‖Q‖_F)`.
 ///
-/// Bartels–Stewart is backward stable in the sense that this ratio is a modest multiple of the
-/// unit round-off (≈ 1e-16) however ill-conditioned the equation; 1e-10 only trips on a broken
-/// Schur form, never on a hard but solvable equation.
+/// Bartels–Stewart keeps this ratio a modest multiple of the unit round-off (≈ 1e-16) however
+/// ill-conditioned the equation (Higham, *Accuracy and Stability of Numerical Algorithms*,
+/// ch. 16), so 1e-10 only trips on a broken Schur form, not on a hard but solvable equation.
 pub const MAX_RELATIVE_RESIDUAL: f64 = 1e-10;
 
 /// A diagonal-block system is declared singular when its largest available pivot is below

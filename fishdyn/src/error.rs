@@ -19,6 +19,18 @@ pub enum CliError {
         /// What is wrong with it.
         problem: String,
     },
+    /// The gait cannot be turned into joint trajectories.
+    #[error("{0}")]
+    Gait(#[from] swim::gait::GaitError),
+    /// The continuous elongated-body torques (block C) cannot be evaluated.
+    #[error("{0}")]
+    Lighthill(#[from] swim::lighthill::LighthillError),
+    /// No generated dynamics can evaluate this vehicle (link count or parameters).
+    #[error("{0}")]
+    Model(String),
+    /// A figure could not be rendered or written.
+    #[error("{0}")]
+    Figure(#[from] figures::FigureError),
     /// A numerical step failed (e.g. a singular mass matrix).
     #[error("{0}")]
     Numeric(String),

@@ -26,6 +26,20 @@ enum Command {
     Derive(commands::derive::Args),
     /// Evaluate H, c, C, τ and the linear model at one state, as JSON (SI units).
     Eval(commands::eval::Args),
+    /// Hydraulic plant along the default gait (or a CSV history), actuator limits, and the
+    /// thesis's Appendix C sizing study (`--study appendix-c`).
+    Hydraulics(commands::hydraulics::Args),
+    /// Write the generated Rust for a geometry (or a generic chain) as a standalone file.
+    Codegen(commands::codegen::Args),
+    /// Desired joint trajectories of the gait: CSV, Figs. 2-2 and 2-14, amplitudes.
+    Kinematics(commands::kinematics::Args),
+    /// Torques of the model blocks A–F along the gait: CSV, Figs. 2-15 to 2-18, peaks, RMS.
+    Compare(commands::compare::Args),
+    /// LQR design on the linear model F: A, B, Q, R, K, closed-loop poles (`--integrator`:
+    /// the 12-state design with its step and sinusoid responses).
+    Lqr(commands::lqr::Args),
+    /// Closed-loop computed-torque tracking in a robustness scenario: metrics, CSV, Figs. 3-8 to 3-27.
+    Simulate(commands::simulate::Args),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +48,12 @@ fn main() -> ExitCode {
         Command::Geometry(a) => commands::geometry::run(&a),
         Command::Derive(a) => commands::derive::run(&a),
         Command::Eval(a) => commands::eval::run(&a),
+        Command::Hydraulics(a) => commands::hydraulics::run(&a),
+        Command::Codegen(a) => commands::codegen::run(&a),
+        Command::Kinematics(a) => commands::kinematics::run(&a),
+        Command::Compare(a) => commands::compare::run(&a),
+        Command::Lqr(a) => commands::lqr::run(&a),
+        Command::Simulate(a) => commands::simulate::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

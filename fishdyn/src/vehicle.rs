@@ -44,3 +44,35 @@ pub fn bindings(v: &Vehicle, chain: &Chain, hydro: &Hydrodynamics) -> HashMap<Sy
     b.extend(hydro.bindings(&moments(v), v.gait.speed));
     b
 }
+
+/// The generated dynamics of the vehicle: the embedded VCUUV's baked module when
+/// `embedded` (no `--geometry` given), otherwise the precompiled run-time chain with the
+/// vehicle's links, added-mass moments and gait speed (SI).
+///
+/// Run-time chains exist for 1 to [`generated::MAX_RUNTIME_LINKS`] links; a longer chain
+/// is reported as an error (`fishdyn codegen` can still emit its module).
+pub fn model(v: &Vehicle, embedded: bool) -> Result<generated::Model, CliError> {
+    if embedded {
+        return Ok(generated::Model::Vcuuv);
+    }
+    let n = v.links.len();
+    if n > generated::MAX_RUNTIME_LINKS {
+        return Err(CliError::Model(format!(
+            "{} has {n} links; the numeric commands evaluate precompiled dynamics for 1 to {} links",
+            v.name,
+            generated::MAX_RUNTIME_LINKS
+        )));
+    }
+    let links: Vec<generated::LinkParams> = v
+        .links
+        .iter()
+        .map(|l| generated::LinkParams {
+            mass: l.mass,
+            inertia: l.inertia,
+            length: l.length,
+            centroid: l.centroid,
+        })
+        .collect();
+    generated::Model::runtime(&links, &moments(v), v.gait.speed)
+        .map_err(|e| CliError::Model(format!("{}: {e}", v.name)))
+}

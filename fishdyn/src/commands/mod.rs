@@ -1,8 +1,14 @@
 //! One module per subcommand.
 
+pub mod codegen;
+pub mod compare;
 pub mod derive;
 pub mod eval;
 pub mod geometry;
+pub mod hydraulics;
+pub mod kinematics;
+pub mod lqr;
+pub mod simulate;
 
 use crate::error::CliError;
 use std::io::Write;

@@ -1,0 +1,124 @@
+//! The names of every benchmark, shared by the criterion benches (which write
+//! `target/criterion/<group>/<function>[/<parameter>]/new/estimates.json`) and the
+//! `perf-table` binary (which reads them back).
+
+/// One quantity of the VCUUV comparison: a criterion group with one function per
+/// implementation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Quantity {
+    /// Criterion group name.
+    pub group: &'static str,
+    /// What is computed, for the table.
+    pub label: &'static str,
+    /// Whether the numeric baseline computes it.
+    pub baseline: bool,
+    /// Whether the symbolic evaluator computes it.
+    pub symbolic: bool,
+}
+
+/// Function name of the generated code in every group.
+pub const GENERATED: &str = "generated";
+/// Function name of the CRBA/RNEA baseline.
+pub const BASELINE: &str = "baseline";
+/// Function name of the symbolic evaluator.
+pub const SYMBOLIC: &str = "symbolic";
+
+/// The VCUUV quantities, in table order.
+pub const VCUUV: [Quantity; 10] = [
+    Quantity {
+        group: "vcuuv-h",
+        label: "H(q)",
+        baseline: true,
+        symbolic: true,
+    },
+    Quantity {
+        group: "vcuuv-c",
+        label: "c(q, q̇)",
+        baseline: true,
+        symbolic: true,
+    },
+    Quantity {
+        group: "vcuuv-hc",
+        label: "H + c (one state)",
+        baseline: true,
+        symbolic: true,
+    },
+    Quantity {
+        group: "vcuuv-cmat",
+        label: "C(q, q̇)",
+        baseline: false,
+        symbolic: true,
+    },
+    Quantity {
+        group: "vcuuv-id",
+        label: "inverse dynamics H q̈ + c",
+        baseline: true,
+        symbolic: true,
+    },
+    Quantity {
+        group: "vcuuv-id-hydro",
+        label: "inverse dynamics + EBT",
+        baseline: true,
+        symbolic: true,
+    },
+    Quantity {
+        group: "vcuuv-fd",
+        label: "forward dynamics H⁻¹(τ − c)",
+        baseline: true,
+        symbolic: true,
+    },
+    Quantity {
+        group: "vcuuv-fd-hydro",
+        label: "forward dynamics + EBT",
+        baseline: true,
+        symbolic: true,
+    },
+    Quantity {
+        group: "vcuuv-rk4",
+        label: "closed-loop RK4 step (4 × FD + EBT + controller)",
+        baseline: true,
+        symbolic: true,
+    },
+    Quantity {
+        group: "vcuuv-controller",
+        label: "controller step (feedforward look-up + 4×4 PD)",
+        baseline: false,
+        symbolic: false,
+    },
+];
+
+/// Link counts of the growth study.
+pub const GROWTH_LINKS: [usize; 5] = [2, 4, 8, 12, 16];
+/// Group of the growth study's H + c evaluation (functions generated, baseline).
+pub const GROWTH_HC: &str = "growth-hc";
+/// Group of the growth study's forward dynamics (functions generated, baseline).
+pub const GROWTH_FD: &str = "growth-fd";
+/// Group of the growth study's derivation times.
+pub const GROWTH_DERIVE: &str = "growth-derive";
+/// Function: `symbolic::mechanics::lagrange::Dynamics::derive` (H, h_ijk, c, C, τ in
+/// relative coordinates).
+pub const DERIVE_LAGRANGE: &str = "lagrange";
+/// Function: `codegen::emit` of inertia, coriolis and forward_dynamics with run-time
+/// parameters (absolute-angle derivation plus emission: what `planar_chain!` does at
+/// compile time).
+pub const DERIVE_EMIT: &str = "emit";
+
+/// Sizes of the SPD solve comparison (the linear algebra of forward dynamics).
+pub const SPD_SIZES: [usize; 5] = [2, 4, 8, 12, 16];
+/// Group: Cholesky factorization and solve of an N × N SPD system, one right-hand side.
+pub const SPD_SOLVE: &str = "spd-solve";
+/// Group: LU solve of a 12 × 12 system with 12 right-hand sides.
+pub const LU_SOLVE_12: &str = "lu-solve-12";
+/// Group: one Newton step of the matrix sign function of the 24 × 24 Hamiltonian of the
+/// 12-state Riccati equation, Z ← (Z + Z⁻¹)/2 (LU inverse plus the combination).
+pub const SIGN_STEP_24: &str = "sign-step-24";
+/// Group: the complete 12-state CARE of the VCUUV integral LQR by `control::riccati`.
+pub const CARE_12: &str = "care-12";
+/// Function: nalgebra with fixed-size (stack) matrices.
+pub const NALGEBRA_STATIC: &str = "nalgebra-static";
+/// Function: nalgebra with dynamically sized (heap) matrices.
+pub const NALGEBRA_DYNAMIC: &str = "nalgebra-dynamic";
+/// Function: faer (`Mat`, sequential).
+pub const FAER: &str = "faer";
+/// Function of [`CARE_12`]: `control::riccati::Care::try_new`.
+pub const CONTROL_CRATE: &str = "control";

@@ -1,0 +1,700 @@
+//! The performance report: criterion's median estimates read back from
+//! `target/criterion`, the generated operation counts, and the machine, written as a
+//! Markdown table (`PERFORMANCE.md`) and a PNG of the growth with link count.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use codegen::{Function, OpCount, ParamMode, Request};
+use thiserror::Error;
+
+use crate::catalogue::{self as cat, Quantity};
+
+/// Why the report could not be produced.
+#[derive(Debug, Error)]
+pub enum ReportError {
+    /// An estimates file exists but could not be read or parsed.
+    #[error("{path}: {message}")]
+    Estimates {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+    /// The generator failed for a link count of the growth study.
+    #[error("codegen for {links} links: {message}")]
+    Codegen {
+        /// Link count.
+        links: usize,
+        /// The generator's message.
+        message: String,
+    },
+    /// The figure could not be drawn or written.
+    #[error(transparent)]
+    Figure(#[from] figures::FigureError),
+}
+
+/// SymPy-generated C with CSE, -O3 -march=native: H + c of the VCUUV, ns (field figure
+/// quoted in the issue for this class of machine, 2 cores, whole-loop median).
+pub const FIELD_SYMPY_HC_NS: f64 = 41.0;
+/// CasADi-generated C: H + c of the VCUUV, ns (same source).
+pub const FIELD_CASADI_HC_NS: f64 = 116.0;
+/// A leading C++ rigid-body library, CRBA plus nonlinear effects: H + c, ns (same source).
+pub const FIELD_CPP_HC_NS: f64 = 630.0;
+/// The same library's articulated-body forward dynamics, ns (same source).
+pub const FIELD_CPP_FD_NS: f64 = 840.0;
+/// Target for generated H + c: 1.5 × faster than the SymPy C, ns.
+pub const TARGET_HC_NS: f64 = FIELD_SYMPY_HC_NS / 1.5;
+/// Target for generated forward dynamics, ns.
+pub const TARGET_FD_NS: f64 = 60.0;
+
+/// The machine the numbers were measured on.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Machine {
+    /// CPU model name from `/proc/cpuinfo`.
+    pub cpu: String,
+    /// Logical processors available to this process.
+    pub cores: usize,
+}
+
+impl Machine {
+    /// Reads `/proc/cpuinfo` (the first `model name`) and the available parallelism;
+    /// unknown parts are reported as such.
+    pub fn detect() -> Machine {
+        let cpu = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|s| model_name(&s))
+            .unwrap_or_else(|| "unknown CPU".to_string());
+        let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+        Machine { cpu, cores }
+    }
+}
+
+/// The first `model name` of a `/proc/cpuinfo` text.
+fn model_name(cpuinfo: &str) -> Option<String> {
+    cpuinfo.lines().find_map(|l| {
+        let (key, value) = l.split_once(':')?;
+        (key.trim() == "model name").then(|| value.trim().to_string())
+    })
+}
+
+/// Criterion's output directory: `$CARGO_TARGET_DIR/criterion` if set, else the
+/// workspace's `target/criterion`.
+pub fn default_criterion_dir() -> PathBuf {
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(t) => PathBuf::from(t).join("criterion"),
+        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/criterion"),
+    }
+}
+
+/// Median time per iteration (ns) of the benchmark at `id` (its path components under
+/// the criterion directory), or `None` if it has not been run.
+///
+/// # Errors
+///
+/// [`ReportError::Estimates`] if the file exists but is not criterion's estimates.
+pub fn median_ns(criterion: &Path, id: &[&str]) -> Result<Option<f64>, ReportError> {
+    let mut path = criterion.to_path_buf();
+    path.extend(id);
+    path.push("new");
+    path.push("estimates.json");
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => {
+            return Err(ReportError::Estimates {
+                path,
+                message: e.to_string(),
+            });
+        }
+    };
+    parse_median(&text)
+        .map(Some)
+        .map_err(|message| ReportError::Estimates { path, message })
+}
+
+/// `median.point_estimate` of a criterion `estimates.json`, ns.
+fn parse_median(text: &str) -> Result<f64, String> {
+    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    v.get("median")
+        .and_then(|m| m.get("point_estimate"))
+        .and_then(serde_json::Value::as_f64)
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .ok_or_else(|| "no positive median.point_estimate".to_string())
+}
+
+/// Generated operation counts of one link count (run-time parameters).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GrowthOps {
+    /// `inertia` plus `coriolis` (two functions, each with its own trig).
+    pub hc: OpCount,
+    /// `forward_dynamics`.
+    pub fd: OpCount,
+}
+
+/// Total floating-point operations of a count (trig calls counted as one each).
+pub fn total(c: &OpCount) -> usize {
+    c.add + c.mul + c.div + c.trig
+}
+
+/// The operation counts `codegen` reports for an N-link chain.
+///
+/// # Errors
+///
+/// [`ReportError::Codegen`] if the generator rejects `links`.
+pub fn growth_ops(links: usize) -> Result<GrowthOps, ReportError> {
+    let req = Request {
+        module: format!("chain{links}"),
+        links,
+        params: ParamMode::Runtime,
+        functions: vec![
+            Function::Inertia,
+            Function::Coriolis,
+            Function::ForwardDynamics,
+        ],
+        origin: format!("a generic {links}-link chain"),
+    };
+    let emitted = codegen::emit(&req).map_err(|e| ReportError::Codegen {
+        links,
+        message: e.to_string(),
+    })?;
+    let get = |name: &str| {
+        emitted
+            .stats
+            .iter()
+            .find(|(f, _)| f == name)
+            .map(|(_, c)| *c)
+            .unwrap_or_default()
+    };
+    let (h, c) = (get("inertia"), get("coriolis"));
+    Ok(GrowthOps {
+        hc: OpCount {
+            add: h.add + c.add,
+            mul: h.mul + c.mul,
+            div: h.div + c.div,
+            trig: h.trig + c.trig,
+        },
+        fd: get("forward_dynamics"),
+    })
+}
+
+/// Medians (ns) of one VCUUV quantity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QuantityTimes {
+    /// Which quantity.
+    pub quantity: Quantity,
+    /// Generated code.
+    pub generated: Option<f64>,
+    /// CRBA/RNEA baseline.
+    pub baseline: Option<f64>,
+    /// Symbolic evaluator.
+    pub symbolic: Option<f64>,
+}
+
+/// One row of the growth study.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GrowthRow {
+    /// Link count N.
+    pub links: usize,
+    /// Operation counts.
+    pub ops: GrowthOps,
+    /// Lagrangian derivation, ns.
+    pub derive_lagrange: Option<f64>,
+    /// Absolute-form derivation plus emission, ns.
+    pub derive_emit: Option<f64>,
+    /// H + c, generated / baseline, ns.
+    pub hc: (Option<f64>, Option<f64>),
+    /// Forward dynamics, generated / baseline, ns.
+    pub fd: (Option<f64>, Option<f64>),
+}
+
+/// One row of the linear-algebra comparison.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinalgRow {
+    /// What is solved.
+    pub label: String,
+    /// nalgebra fixed-size, nalgebra dynamic, faer, ns.
+    pub times: [Option<f64>; 3],
+}
+
+/// Everything the report shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Results {
+    /// The machine.
+    pub machine: Machine,
+    /// VCUUV quantities.
+    pub vcuuv: Vec<QuantityTimes>,
+    /// Growth with link count.
+    pub growth: Vec<GrowthRow>,
+    /// Linear algebra, nalgebra versus faer.
+    pub linalg: Vec<LinalgRow>,
+    /// The full 12-state CARE of `control::riccati`, ns.
+    pub care: Option<f64>,
+}
+
+impl Results {
+    /// Collects the results from the criterion directory `dir` and the generator.
+    ///
+    /// # Errors
+    ///
+    /// Any [`ReportError`] of [`median_ns`] or [`growth_ops`].
+    pub fn collect(dir: &Path, machine: Machine) -> Result<Results, ReportError> {
+        let vcuuv = cat::VCUUV
+            .iter()
+            .map(|&quantity| {
+                let get = |f: &str| median_ns(dir, &[quantity.group, f]);
+                Ok(QuantityTimes {
+                    quantity,
+                    generated: get(cat::GENERATED)?,
+                    baseline: get(cat::BASELINE)?,
+                    symbolic: get(cat::SYMBOLIC)?,
+                })
+            })
+            .collect::<Result<Vec<_>, ReportError>>()?;
+        let growth = cat::GROWTH_LINKS
+            .iter()
+            .map(|&n| {
+                let p = n.to_string();
+                let get = |g: &str, f: &str| median_ns(dir, &[g, f, &p]);
+                Ok(GrowthRow {
+                    links: n,
+                    ops: growth_ops(n)?,
+                    derive_lagrange: get(cat::GROWTH_DERIVE, cat::DERIVE_LAGRANGE)?,
+                    derive_emit: get(cat::GROWTH_DERIVE, cat::DERIVE_EMIT)?,
+                    hc: (
+                        get(cat::GROWTH_HC, cat::GENERATED)?,
+                        get(cat::GROWTH_HC, cat::BASELINE)?,
+                    ),
+                    fd: (
+                        get(cat::GROWTH_FD, cat::GENERATED)?,
+                        get(cat::GROWTH_FD, cat::BASELINE)?,
+                    ),
+                })
+            })
+            .collect::<Result<Vec<_>, ReportError>>()?;
+        let libs = [cat::NALGEBRA_STATIC, cat::NALGEBRA_DYNAMIC, cat::FAER];
+        let mut linalg = Vec::new();
+        for n in cat::SPD_SIZES {
+            let p = n.to_string();
+            let mut times = [None; 3];
+            for (t, lib) in times.iter_mut().zip(libs) {
+                *t = median_ns(dir, &[cat::SPD_SOLVE, lib, &p])?;
+            }
+            linalg.push(LinalgRow {
+                label: format!("Cholesky solve, {n}×{n} SPD, 1 rhs"),
+                times,
+            });
+        }
+        for (group, label) in [
+            (cat::LU_SOLVE_12, "LU solve, 12×12, 12 rhs"),
+            (
+                cat::SIGN_STEP_24,
+                "sign-function step Z ← (Z + Z⁻¹)/2, 24×24 Hamiltonian",
+            ),
+        ] {
+            let mut times = [None; 3];
+            for (t, lib) in times.iter_mut().zip(libs) {
+                *t = median_ns(dir, &[group, lib])?;
+            }
+            linalg.push(LinalgRow {
+                label: label.to_string(),
+                times,
+            });
+        }
+        let care = median_ns(dir, &[cat::CARE_12, cat::CONTROL_CRATE])?;
+        Ok(Results {
+            machine,
+            vcuuv,
+            growth,
+            linalg,
+            care,
+        })
+    }
+
+    /// Names of the benchmarks without results (to warn about).
+    pub fn missing(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for q in &self.vcuuv {
+            let want = [
+                (cat::GENERATED, true, q.generated),
+                (cat::BASELINE, q.quantity.baseline, q.baseline),
+                (cat::SYMBOLIC, q.quantity.symbolic, q.symbolic),
+            ];
+            for (f, expected, got) in want {
+                if expected && got.is_none() {
+                    out.push(format!("{}/{f}", q.quantity.group));
+                }
+            }
+        }
+        for g in &self.growth {
+            let all = [
+                g.derive_lagrange,
+                g.derive_emit,
+                g.hc.0,
+                g.hc.1,
+                g.fd.0,
+                g.fd.1,
+            ];
+            if all.iter().any(Option::is_none) {
+                out.push(format!("growth, {} links", g.links));
+            }
+        }
+        for l in &self.linalg {
+            if l.times.iter().any(Option::is_none) {
+                out.push(l.label.clone());
+            }
+        }
+        if self.care.is_none() {
+            out.push(format!("{}/{}", cat::CARE_12, cat::CONTROL_CRATE));
+        }
+        out
+    }
+}
+
+/// A time in ns with three significant digits and a fitting unit; "—" if absent.
+pub fn time(ns: Option<f64>) -> String {
+    let Some(ns) = ns else {
+        return "—".to_string();
+    };
+    let (v, unit) = if ns < 1e3 {
+        (ns, "ns")
+    } else if ns < 1e6 {
+        (ns / 1e3, "µs")
+    } else if ns < 1e9 {
+        (ns / 1e6, "ms")
+    } else {
+        (ns / 1e9, "s")
+    };
+    let digits = if v < 10.0 {
+        2
+    } else if v < 100.0 {
+        1
+    } else {
+        0
+    };
+    format!("{v:.digits$} {unit}")
+}
+
+/// `slow / fast` as "12.3×"; "—" if either is absent.
+pub fn ratio(slow: Option<f64>, fast: Option<f64>) -> String {
+    match (slow, fast) {
+        (Some(s), Some(f)) => {
+            let r = s / f;
+            if r < 10.0 {
+                format!("{r:.2}×")
+            } else if r < 100.0 {
+                format!("{r:.1}×")
+            } else {
+                format!("{r:.0}×")
+            }
+        }
+        _ => "—".to_string(),
+    }
+}
+
+fn ops(c: &OpCount) -> String {
+    format!(
+        "{} ({} add, {} mul, {} div, {} trig)",
+        total(c),
+        c.add,
+        c.mul,
+        c.div,
+        c.trig
+    )
+}
+
+/// The command that regenerates the report (documented in the README).
+pub const COMMAND: &str = "cargo bench -p benches --features long-chains && cargo run --profile bench -p benches --bin perf-table";
+
+/// The report as Markdown.
+pub fn markdown(r: &Results, figure: &str) -> String {
+    let mut s = String::new();
+    let w = &mut s;
+    // Writing to a String cannot fail.
+    let _ = writeln!(w, "# Performance\n");
+    let _ = writeln!(
+        w,
+        "Generated by `{COMMAND}` (criterion medians of the time per call; inputs cycle \
+         through a ring of 64 precomputed states behind `black_box`). Do not edit by hand.\n"
+    );
+    let _ = writeln!(
+        w,
+        "Machine: **{}**, {} logical cores. Profile `bench` (opt-level 3, no `-C target-cpu`).\n",
+        r.machine.cpu, r.machine.cores
+    );
+    let _ = writeln!(w, "## VCUUV (4 links), per call\n");
+    let _ = writeln!(
+        w,
+        "| quantity | generated | CRBA/RNEA baseline | symbolic evaluator | baseline ÷ generated | symbolic ÷ generated |"
+    );
+    let _ = writeln!(w, "|---|---:|---:|---:|---:|---:|");
+    for q in &r.vcuuv {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} | {} | {} |",
+            q.quantity.label,
+            time(q.generated),
+            time(q.baseline),
+            time(q.symbolic),
+            ratio(q.baseline, q.generated),
+            ratio(q.symbolic, q.generated)
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\nThe controller step is the same code whichever model is used; the baseline has no \
+         Coriolis-matrix algorithm (a generic library computes c by the RNEA, not C).\n"
+    );
+    let get = |g: &str| {
+        r.vcuuv
+            .iter()
+            .find(|q| q.quantity.group == g)
+            .and_then(|q| q.generated)
+    };
+    let (hc, fd) = (get("vcuuv-hc"), get("vcuuv-fd"));
+    let _ = writeln!(
+        w,
+        "### Against the field (figures quoted for this class of machine)\n"
+    );
+    let _ = writeln!(w, "| implementation | H + c | forward dynamics |");
+    let _ = writeln!(w, "|---|---:|---:|");
+    let _ = writeln!(
+        w,
+        "| fishdyn generated (measured here) | {} | {} |",
+        time(hc),
+        time(fd)
+    );
+    let _ = writeln!(
+        w,
+        "| target | < {} | < {} |",
+        time(Some(TARGET_HC_NS)),
+        time(Some(TARGET_FD_NS))
+    );
+    let _ = writeln!(
+        w,
+        "| SymPy C, CSE, -O3 -march=native | {} ({} of generated) | — |",
+        time(Some(FIELD_SYMPY_HC_NS)),
+        ratio(Some(FIELD_SYMPY_HC_NS), hc)
+    );
+    let _ = writeln!(
+        w,
+        "| CasADi C | {} ({}) | — |",
+        time(Some(FIELD_CASADI_HC_NS)),
+        ratio(Some(FIELD_CASADI_HC_NS), hc)
+    );
+    let _ = writeln!(
+        w,
+        "| C++ rigid-body library (CRBA + NLE; ABA) | {} ({}) | {} ({}) |",
+        time(Some(FIELD_CPP_HC_NS)),
+        ratio(Some(FIELD_CPP_HC_NS), hc),
+        time(Some(FIELD_CPP_FD_NS)),
+        ratio(Some(FIELD_CPP_FD_NS), fd)
+    );
+    let _ = writeln!(w, "\n## Growth with link count (run-time parameters)\n");
+    let _ = writeln!(w, "![growth]({figure})\n");
+    let _ = writeln!(
+        w,
+        "| N | derive (Lagrange) | derive + emit (codegen) | ops H + c | ops FD | H + c generated | H + c baseline | ratio | FD generated | FD baseline | ratio |"
+    );
+    let _ = writeln!(w, "|---:|---:|---:|---|---|---:|---:|---:|---:|---:|---:|");
+    for g in &r.growth {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            g.links,
+            time(g.derive_lagrange),
+            time(g.derive_emit),
+            ops(&g.ops.hc),
+            ops(&g.ops.fd),
+            time(g.hc.0),
+            time(g.hc.1),
+            ratio(g.hc.1, g.hc.0),
+            time(g.fd.0),
+            time(g.fd.1),
+            ratio(g.fd.1, g.fd.0),
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\nOperation counts are of the emitted code as `codegen` reports them (a `sin_cos` \
+         counts as two trig evaluations).\n"
+    );
+    let _ = writeln!(w, "## Linear algebra: nalgebra versus faer\n");
+    let _ = writeln!(
+        w,
+        "| problem | nalgebra (fixed size) | nalgebra (dynamic) | faer | faer ÷ nalgebra fixed | faer ÷ nalgebra dynamic |"
+    );
+    let _ = writeln!(w, "|---|---:|---:|---:|---:|---:|");
+    for l in &r.linalg {
+        let [s, d, f] = l.times;
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} | {} | {} |",
+            l.label,
+            time(s),
+            time(d),
+            time(f),
+            ratio(f, s),
+            ratio(f, d)
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\nThe complete 12-state Riccati solve of the VCUUV integral LQR (`control::riccati::Care::try_new`, \
+         nalgebra, validation + sign function + Newton refinement + verification): {}.",
+        time(r.care)
+    );
+    s
+}
+
+/// Marker lines around the generated section of the README.
+pub const README_BEGIN: &str = "<!-- perf-table:begin (generated by perf-table; do not edit) -->";
+/// See [`README_BEGIN`].
+pub const README_END: &str = "<!-- perf-table:end -->";
+
+/// `readme` with the text between [`README_BEGIN`] and [`README_END`] replaced by
+/// `table`, or `None` if the markers are missing or out of order.
+pub fn splice_readme(readme: &str, table: &str) -> Option<String> {
+    let start = readme.find(README_BEGIN)? + README_BEGIN.len();
+    let end = start + readme[start..].find(README_END)?;
+    Some(format!(
+        "{}\n{}\n{}",
+        &readme[..start],
+        table.trim_end(),
+        &readme[end..]
+    ))
+}
+
+/// The growth figure: derivation time, operation count and evaluation times against N.
+pub fn growth_figure(r: &Results) -> figures::Figure {
+    use figures::{Figure, Panel, Series};
+    let n: Vec<f64> = r.growth.iter().map(|g| g.links as f64).collect();
+    // Only points that were measured are drawn.
+    let series = |label: &str, f: &dyn Fn(&GrowthRow) -> Option<f64>, scale: f64| {
+        let (xs, ys): (Vec<f64>, Vec<f64>) = r
+            .growth
+            .iter()
+            .filter_map(|g| f(g).map(|y| (g.links as f64, y * scale)))
+            .unzip();
+        (!xs.is_empty()).then(|| Series::new(label, xs, ys))
+    };
+    let mut derive = Panel::new("derivation (ms)").titled("derivation");
+    derive
+        .series
+        .extend(series("Lagrange (relative)", &|g| g.derive_lagrange, 1e-6));
+    derive
+        .series
+        .extend(series("codegen emit", &|g| g.derive_emit, 1e-6));
+    let ops = Panel::new("operations")
+        .titled("generated operation count")
+        .with(Series::new(
+            "H + c",
+            n.clone(),
+            r.growth
+                .iter()
+                .map(|g| total(&g.ops.hc) as f64)
+                .collect::<Vec<_>>(),
+        ))
+        .with(Series::new(
+            "forward dynamics",
+            n,
+            r.growth
+                .iter()
+                .map(|g| total(&g.ops.fd) as f64)
+                .collect::<Vec<_>>(),
+        ));
+    let mut eval = Panel::new("time per call (ns)").titled("evaluation");
+    eval.series
+        .extend(series("H + c generated", &|g| g.hc.0, 1.0));
+    eval.series.extend(series("FD generated", &|g| g.fd.0, 1.0));
+    eval.series
+        .extend(series("H + c baseline", &|g| g.hc.1, 1.0).map(Series::dashed));
+    eval.series
+        .extend(series("FD baseline", &|g| g.fd.1, 1.0).map(Series::dashed));
+    let mut fig = Figure::new("Growth with link count", "links N").with(ops);
+    for p in [derive, eval] {
+        if !p.series.is_empty() {
+            fig.push(p);
+        }
+    }
+    fig
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_criterion_medians_and_tolerates_missing_runs() {
+        let dir = std::env::temp_dir().join(format!("benches-report-{}", std::process::id()));
+        let file = dir.join("g/f/4/new");
+        std::fs::create_dir_all(&file).unwrap();
+        // The shape criterion 0.8 writes (abridged).
+        std::fs::write(
+            file.join("estimates.json"),
+            r#"{"mean":{"point_estimate":30.5},"median":{"confidence_interval":{"confidence_level":0.95,"lower_bound":24.9,"upper_bound":25.1},"point_estimate":25.0,"standard_error":0.05}}"#,
+        )
+        .unwrap();
+        assert_eq!(median_ns(&dir, &["g", "f", "4"]).unwrap(), Some(25.0));
+        assert_eq!(median_ns(&dir, &["g", "f", "8"]).unwrap(), None);
+        std::fs::write(file.join("estimates.json"), "{}").unwrap();
+        assert!(median_ns(&dir, &["g", "f", "4"]).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn splices_the_readme_between_the_markers() {
+        let readme = format!("# T\nintro\n{README_BEGIN}\nold\n{README_END}\ntail\n");
+        let out = splice_readme(&readme, "| new |\n").unwrap();
+        assert_eq!(
+            out,
+            format!("# T\nintro\n{README_BEGIN}\n| new |\n{README_END}\ntail\n")
+        );
+        assert_eq!(splice_readme("no markers", "x"), None);
+        assert_eq!(
+            splice_readme(&format!("{README_END}{README_BEGIN}"), "x"),
+            None
+        );
+    }
+
+    #[test]
+    fn formats_times_and_ratios() {
+        assert_eq!(time(Some(12.345)), "12.3 ns");
+        assert_eq!(time(Some(1234.0)), "1.23 µs");
+        assert_eq!(time(Some(2.5e7)), "25.0 ms");
+        assert_eq!(time(None), "—");
+        assert_eq!(ratio(Some(100.0), Some(8.0)), "12.5×");
+        assert_eq!(ratio(Some(1.0), None), "—");
+    }
+
+    #[test]
+    fn parses_the_cpu_model() {
+        let info =
+            "processor\t: 0\nvendor_id\t: GenuineIntel\nmodel name\t: Intel(R) Xeon(R) Processor\n";
+        assert_eq!(
+            model_name(info).as_deref(),
+            Some("Intel(R) Xeon(R) Processor")
+        );
+        assert_eq!(model_name("processor : 0\n"), None);
+    }
+
+    #[test]
+    fn op_counts_grow_with_the_chain() {
+        let (a, b) = (growth_ops(2).unwrap(), growth_ops(4).unwrap());
+        assert!(total(&b.hc) > total(&a.hc) && total(&b.fd) > total(&a.fd));
+        // Joint 1's angle never appears (H depends on q_2..q_N only): one sin_cos per
+        // remaining joint in each of inertia and coriolis (MODEL.md §4, ENGINE.md §2).
+        assert_eq!(b.hc.trig, 2 * 2 * 3);
+        assert!(growth_ops(17).is_err());
+    }
+
+    #[test]
+    fn report_marks_missing_results() {
+        let dir = std::env::temp_dir().join("benches-report-empty-dir-that-does-not-exist");
+        let r = Results::collect(&dir, Machine::detect()).unwrap();
+        assert!(r.missing().len() > 10);
+        let md = markdown(&r, "growth.png");
+        assert!(md.contains("| H + c (one state) | — |"));
+        assert!(md.contains(COMMAND));
+    }
+}

@@ -1,0 +1,97 @@
+//! The benchmarks compare like with like: on the benchmark inputs, the generated modules and
+//! the CRBA/RNEA baseline (itself checked against `verify` in its unit tests) compute the
+//! same H, c and forward dynamics.
+
+use benches::baseline::Baseline;
+use benches::fixtures::{StateRing, tapered_chain, vcuuv};
+use nalgebra::SVector;
+
+/// Relative max-norm difference.
+fn rel(got: &[f64], want: &[f64]) -> f64 {
+    let scale = want.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    got.iter()
+        .zip(want)
+        .fold(0.0_f64, |m, (g, w)| m.max((g - w).abs()))
+        / scale
+}
+
+// Two backward-stable evaluations of sums of O(N²) terms of similar size: 1e-12 relative
+// (see the baseline's unit tests); forward dynamics loses a further cond(H) ≈ 1e2.
+const REL: f64 = 1e-12;
+const REL_FD: f64 = 1e-10;
+
+#[test]
+fn vcuuv_generated_matches_baseline() {
+    let v = vcuuv();
+    let (lambda, omega, stiffness) = generated::vcuuv::hydro();
+    let bl = Baseline::<4>::new(&v.links)
+        .unwrap()
+        .with_hydrodynamics(&lambda, &omega, &stiffness)
+        .unwrap();
+    for s in StateRing::<4>::new(64, 0x5EED).states() {
+        let (q, qd, tau) = (
+            SVector::from(s.q),
+            SVector::from(s.qd),
+            SVector::from(s.tau),
+        );
+        let h: Vec<f64> = generated::vcuuv::inertia(&s.q).concat();
+        assert!(rel(&h, bl.mass_matrix(&q).transpose().as_slice()) < REL);
+        assert!(
+            rel(
+                &generated::vcuuv::coriolis(&s.q, &s.qd),
+                bl.bias(&q, &qd).as_slice()
+            ) < REL
+        );
+        let fd = generated::vcuuv::forward_dynamics_hydro(&s.q, &s.qd, &s.tau);
+        assert!(
+            rel(
+                &fd,
+                bl.forward_dynamics_hydro(&q, &qd, &tau).unwrap().as_slice()
+            ) < REL_FD
+        );
+    }
+}
+
+macro_rules! chain_agrees {
+    ($name:ident, $m:ident, $n:literal) => {
+        #[test]
+        fn $name() {
+            use generated::$m as m;
+            let links = tapered_chain($n);
+            let params = m::Params::new(
+                &core::array::from_fn(|i| m::Link {
+                    mass: links[i].mass,
+                    inertia: links[i].inertia,
+                    length: links[i].length,
+                    centroid: links[i].centroid,
+                }),
+                &m::Hydro {
+                    moments: [[0.0; 5]; $n],
+                    speed: 0.0,
+                },
+            )
+            .unwrap();
+            let bl = Baseline::<$n>::new(&links).unwrap();
+            for s in StateRing::<$n>::new(16, $n).states() {
+                let (q, qd, tau) = (
+                    SVector::from(s.q),
+                    SVector::from(s.qd),
+                    SVector::from(s.tau),
+                );
+                let h: Vec<f64> = params.inertia(&s.q).concat();
+                assert!(rel(&h, bl.mass_matrix(&q).transpose().as_slice()) < REL);
+                assert!(rel(&params.coriolis(&s.q, &s.qd), bl.bias(&q, &qd).as_slice()) < REL);
+                let fd = params.forward_dynamics(&s.q, &s.qd, &s.tau);
+                assert!(rel(&fd, bl.forward_dynamics(&q, &qd, &tau).unwrap().as_slice()) < REL_FD);
+            }
+        }
+    };
+}
+
+chain_agrees!(chain2_matches_baseline, chain2, 2);
+chain_agrees!(chain4_matches_baseline, chain4, 4);
+chain_agrees!(chain8_matches_baseline, chain8, 8);
+#[cfg(feature = "long-chains")]
+chain_agrees!(chain12_matches_baseline, chain12, 12);
+#[cfg(feature = "long-chains")]
+chain_agrees!(chain16_matches_baseline, chain16, 16);

@@ -1,0 +1,1211 @@
+//! Closed-loop simulation of the computed-torque controller (MODEL.md §8, thesis §3.6).
+//!
+//! # Integration
+//!
+//! Fixed-step classical Runge–Kutta (RK4) on the plant state `x = [q; q̇]` (rad, rad/s), the
+//! plant being the linear model F or the nonlinear plant ([`PlantKind`]), both from the
+//! generated dynamics. [`DEFAULT_STEP`] is fine enough that halving it changes every reported
+//! error metric by less than 1 % (tested). Piecewise-constant inputs (sensor noise samples, the
+//! disturbance step, a digital controller's held torque) are evaluated once per step at the
+//! step's midpoint and change only on step boundaries, so RK4 keeps its order; every switching
+//! instant must therefore be a multiple of the step (checked).
+//!
+//! # Controller
+//!
+//! [`ComputedTorque`] designed on the controller's model, which is the plant's linear model F
+//! with `M`, `Ω`, `E` multiplied by [`SimulationConfig::model_scale`] (1.25 and 0.75 for the
+//! thesis's ±25 % study; the gains are redesigned on the scaled model, since the designer only
+//! knows that model). The desired state and feedforward come from the periodic look-up table
+//! of [`crate::feedforward`] (thesis §4.1) or from direct evaluation ([`FeedforwardSource`]).
+//!
+//! - [`ControllerTiming::Continuous`]: the control law is evaluated at every RK4 stage.
+//! - [`ControllerTiming::Digital`]: sampled at `rate` (default [`DIGITAL_RATE`] = 100 Hz, the
+//!   VCUUV's), positions quantized ([`Quantizer`], 12 bits over ±0.5 rad by default), velocity
+//!   by the backward difference of successive quantized positions, torque held (zero-order
+//!   hold) until the next sample. At the first sample the previous position is taken equal to
+//!   the current one (velocity estimate 0; the run starts at rest).
+//!
+//! # Sensors, disturbance, saturation
+//!
+//! - [`SensorNoise`]: independent uniform noise on every position and velocity measurement,
+//!   `U[−a, a]` with peak `a`, from a `StdRng` seeded by [`SensorNoise::seed`], resampled every
+//!   [`SensorNoise::interval`] (1 ms by default; a digital controller draws one sample per
+//!   controller sample) and held in between. **Interpretation** (MODEL.md §8): the thesis gives
+//!   only "about 20 quantization levels" of a 12-bit converter; over ±0.5 rad that is 20/4096
+//!   rad ≈ 0.005 rad peak, velocity ten times that in rad/s; its "increased noise" is 0.02 rad and
+//!   0.2 rad/s.
+//! - [`TorqueDisturbance`]: a torque step added to the plant input of one joint from `onset`
+//!   on (the thesis's 150 in·lbf on the caudal fin; the onset, not in the scan, is 2.5 s by
+//!   default, mid-way through the thesis's 5 s runs).
+//! - Saturation: the controller's torque is clamped to `±u_max` before it reaches the plant
+//!   (the disturbance is added after the clamp: it is a load, not an actuator command).
+//!
+//! # Metrics
+//!
+//! Errors are the true plant state against the exact desired trajectory (the series, not the
+//! table or the noisy measurements), sampled at every integration step from
+//! [`SimulationConfig::metrics_start`] to the end: per joint, mean and max `|q_d − q|` (rad),
+//! mean and max `|q̇_d − q̇|` (rad/s), and the peak applied actuator torque `|u|` (N·m).
+//!
+//! By default the plant starts on the desired trajectory (`x(0) = x_d(0)`, the thesis's
+//! "infinitely fast observers"; its Fig. 3-10 plots nominal errors on a 10⁻⁴ scale over the
+//! whole run, which a start from rest cannot give) and the metrics cover the whole run: nothing
+//! is excluded. [`SimulationConfig::from_rest`] starts at `q = q̇ = 0` instead and excludes the
+//! first gait period from the metrics as start-up transient ([`TrackingMetrics::window_start`]
+//! says so). That transient is slow: Bryson's equal bounds (0.1 rad, 0.1 rad/s) put the LQR in
+//! its cheap-control regime, where the finite closed-loop poles approach the zero of
+//! `q + q̇` at `s = −√(Q_q/Q_q̇) = −1 rad/s`, so an initial error decays as `e^{−t}`.
+
+use generated::Model;
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use swim::gait::JointTrajectory;
+
+use crate::actuator::ActuatorLimits;
+use crate::computed_torque::{ComputedTorque, ComputedTorqueError};
+use crate::feedforward::{DEFAULT_TABLE_SAMPLES, Feedforward, FeedforwardError, FeedforwardTable};
+use crate::lqr::JointErrorBounds;
+use crate::plant::{LinearModel, PlantError, PlantKind};
+
+/// Default integration step, s (0.25 ms: 40 steps per 100 Hz controller sample).
+pub const DEFAULT_STEP: f64 = 2.5e-4;
+
+/// Default run length, s (the thesis's figures span 5 s).
+pub const DEFAULT_DURATION: f64 = 5.0;
+
+/// Default rate of the digital controller, Hz (the VCUUV's 100 Hz, thesis §3.6.1).
+pub const DIGITAL_RATE: f64 = 100.0;
+
+/// Default interval at which trace samples are recorded, s.
+pub const DEFAULT_RECORD_INTERVAL: f64 = 2.5e-3;
+
+/// Default resampling interval of continuous-time sensor noise, s.
+pub const DEFAULT_NOISE_INTERVAL: f64 = 1e-3;
+
+/// Default seed of the sensor-noise generator.
+pub const DEFAULT_SEED: u64 = 1998;
+
+/// Relative tolerance for "is a multiple of the step".
+const GRID_TOLERANCE: f64 = 1e-9;
+
+/// Why a simulation could not run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimulationError {
+    /// A configuration value is out of range; names the field.
+    #[error("simulation setting `{field}` = {value} is invalid: {requirement}")]
+    InvalidSetting {
+        /// The [`SimulationConfig`] field (dotted for nested ones).
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// What it must be.
+        requirement: &'static str,
+    },
+    /// Plant, trajectory and actuator limits disagree on the number of joints.
+    #[error(
+        "the plant has {plant} joints, the trajectory {trajectory}, the actuator limits {limits}"
+    )]
+    JointMismatch {
+        /// Joints of the plant.
+        plant: usize,
+        /// Joints of the trajectory.
+        trajectory: usize,
+        /// Number of actuator limits.
+        limits: usize,
+    },
+    /// The disturbed joint does not exist.
+    #[error("disturbance on joint {joint} but the vehicle has {joints} joints")]
+    DisturbanceJoint {
+        /// 1-based joint asked for.
+        joint: usize,
+        /// Joints available.
+        joints: usize,
+    },
+    /// The controller's model could not be built.
+    #[error("controller model: {0}")]
+    Plant(#[from] PlantError),
+    /// The controller could not be designed.
+    #[error("{0}")]
+    Controller(#[from] ComputedTorqueError),
+    /// The desired trajectory or feedforward failed.
+    #[error("{0}")]
+    Feedforward(#[from] FeedforwardError),
+    /// The state left the finite numbers (the closed loop went unstable).
+    #[error("the closed loop diverged at t = {time} s (state no longer finite)")]
+    Diverged {
+        /// Time of the first non-finite state, s.
+        time: f64,
+    },
+}
+
+/// Uniform sensor noise (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorNoise {
+    /// Peak position noise `a_q`, rad (noise uniform in `[−a_q, a_q]`).
+    pub position: f64,
+    /// Peak velocity noise `a_v`, rad/s.
+    pub velocity: f64,
+    /// Resampling interval of the continuous controller's noise, s (a digital controller
+    /// draws one sample per controller sample instead).
+    pub interval: f64,
+    /// Seed of the `StdRng`.
+    pub seed: u64,
+}
+
+impl SensorNoise {
+    /// MODEL.md §8 scenario 2: 20 levels of a 12-bit converter over ±0.5 rad (20/4096 rad ≈
+    /// 0.0049 rad) and ten times that in rad/s.
+    pub const QUANTIZATION_LEVELS: Self = Self {
+        position: 20.0 / 4096.0,
+        velocity: 10.0 * 20.0 / 4096.0,
+        interval: DEFAULT_NOISE_INTERVAL,
+        seed: DEFAULT_SEED,
+    };
+
+    /// MODEL.md §8 scenario 3 (thesis Fig. 3-19): 0.02 rad and 0.2 rad/s.
+    pub const INCREASED: Self = Self {
+        position: 0.02,
+        velocity: 0.2,
+        interval: DEFAULT_NOISE_INTERVAL,
+        seed: DEFAULT_SEED,
+    };
+}
+
+/// A torque step on one joint's plant input.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueDisturbance {
+    /// 0-based joint index (3 = the VCUUV's caudal fin).
+    pub joint: usize,
+    /// Torque added from `onset` on, N·m.
+    pub torque: f64,
+    /// Onset time, s (a multiple of the integration step).
+    pub onset: f64,
+}
+
+impl TorqueDisturbance {
+    /// The thesis's 150 in·lbf on the caudal fin (joint 4 of the VCUUV), from 2.5 s.
+    pub fn thesis() -> Self {
+        Self {
+            joint: 3,
+            torque: 150.0 * geometry::units::IN_LBF,
+            onset: 2.5,
+        }
+    }
+}
+
+/// Uniform mid-tread quantizer of a position sensor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quantizer {
+    /// Converter resolution, bits.
+    pub bits: u32,
+    /// Half range: the converter covers `[−range, range]`, rad; readings beyond are clipped.
+    pub range: f64,
+}
+
+impl Quantizer {
+    /// 12 bits over ±0.5 rad: one level is 1/4096 rad ≈ 0.000244 rad, the thesis's "1/2¹² =
+    /// .000244 resolution" (§3.5), which implies a 1 rad span.
+    pub const TWELVE_BIT: Self = Self {
+        bits: 12,
+        range: 0.5,
+    };
+
+    /// One quantization level, rad.
+    pub fn level(&self) -> f64 {
+        2.0 * self.range / f64::from(1u32 << self.bits.min(31))
+    }
+
+    /// The reading of angle `q` (rad): clipped to the range and rounded to the nearest level.
+    pub fn quantize(&self, q: f64) -> f64 {
+        let level = self.level();
+        (q.clamp(-self.range, self.range) / level).round() * level
+    }
+}
+
+/// When the control law is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ControllerTiming {
+    /// Continuous: at every RK4 stage, with the exact measured state (plus noise).
+    Continuous,
+    /// Digital, sampled at `rate` Hz with zero-order hold; velocity from differenced positions.
+    Digital {
+        /// Sample rate, Hz.
+        rate: f64,
+        /// Position quantization (`None`: ideal converter).
+        quantizer: Option<Quantizer>,
+    },
+}
+
+/// Where the controller's desired state and feedforward come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FeedforwardSource {
+    /// Direct evaluation of the series.
+    Direct,
+    /// The periodic look-up table with this many samples per period.
+    Table {
+        /// Samples per period.
+        samples: usize,
+    },
+}
+
+/// Initial plant state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InitialState {
+    /// At rest, `q = q̇ = 0`.
+    Rest,
+    /// On the desired trajectory, `q = q_d(0)`, `q̇ = q̇_d(0)`.
+    Desired,
+}
+
+/// Everything that defines one closed-loop run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationConfig {
+    /// Plant dynamics.
+    pub plant: PlantKind,
+    /// Run length, s (a multiple of `step`).
+    pub duration: f64,
+    /// RK4 step, s.
+    pub step: f64,
+    /// Continuous or digital controller.
+    pub timing: ControllerTiming,
+    /// Sensor noise, if any.
+    pub noise: Option<SensorNoise>,
+    /// Torque disturbance, if any.
+    pub disturbance: Option<TorqueDisturbance>,
+    /// Clamp the actuator torques at `±u_max`.
+    pub saturation: bool,
+    /// Factor on the controller model's `M`, `Ω`, `E` relative to the plant's.
+    pub model_scale: f64,
+    /// Feedforward source.
+    pub feedforward: FeedforwardSource,
+    /// Bryson bounds of the LQR gains.
+    pub bounds: JointErrorBounds,
+    /// Initial plant state.
+    pub initial: InitialState,
+    /// Start of the metrics window, s (default 0: the whole run; one gait period with
+    /// [`SimulationConfig::from_rest`], excluding the start-up transient).
+    pub metrics_start: f64,
+    /// Interval between trace samples, s (a multiple of `step`).
+    pub record_interval: f64,
+}
+
+impl SimulationConfig {
+    /// Nominal settings: linear plant, continuous controller, no noise, disturbance or
+    /// saturation, exact model, 256-sample table, 5 s, starting on the desired trajectory with
+    /// metrics over the whole run ([`InitialState::Desired`]; see [`SimulationConfig::from_rest`]
+    /// for the start-up from rest).
+    pub fn nominal() -> Self {
+        Self {
+            plant: PlantKind::Linear,
+            duration: DEFAULT_DURATION,
+            step: DEFAULT_STEP,
+            timing: ControllerTiming::Continuous,
+            noise: None,
+            disturbance: None,
+            saturation: false,
+            model_scale: 1.0,
+            feedforward: FeedforwardSource::Table {
+                samples: DEFAULT_TABLE_SAMPLES,
+            },
+            bounds: JointErrorBounds::THESIS,
+            initial: InitialState::Desired,
+            metrics_start: 0.0,
+            record_interval: DEFAULT_RECORD_INTERVAL,
+        }
+    }
+
+    /// The same run started from rest (`q = q̇ = 0`) with the first gait period (`period`, s)
+    /// excluded from the metrics as start-up transient.
+    pub fn from_rest(mut self, period: f64) -> Self {
+        self.initial = InitialState::Rest;
+        self.metrics_start = period;
+        self
+    }
+}
+
+/// The robustness scenarios of MODEL.md §8 and the thesis §3.6.1–3.6.2, plus the digital
+/// controller the thesis could not simulate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scenario {
+    /// 1. Nominal tracking (thesis Figs 3-8 to 3-11).
+    Nominal,
+    /// 2. Sensor noise of about 20 quantization levels plus 150 in·lbf on the caudal fin
+    ///    (Figs 3-12 to 3-18).
+    NoiseDisturbance,
+    /// 3. Increased noise, 0.02 rad and 0.2 rad/s (Figs 3-19 to 3-21).
+    HighNoise,
+    /// 4a. Controller model 25 % over the plant's (Figs 3-22 to 3-24).
+    ModelOver,
+    /// 4b. Controller model 25 % under the plant's (Figs 3-25 to 3-27).
+    ModelUnder,
+    /// 5. Actuator saturation at `u_max` (for the VCUUV at 1.0 Hz the feedforward alone exceeds
+    ///    the 700 psi limits, so the clamp is active).
+    Saturation,
+    /// The 100 Hz digital controller: zero-order hold, 12-bit quantization, differenced
+    /// velocity (not simulated by the thesis), with saturation.
+    Digital,
+}
+
+impl Scenario {
+    /// All scenarios, in MODEL.md §8 order.
+    pub const ALL: [Scenario; 7] = [
+        Scenario::Nominal,
+        Scenario::NoiseDisturbance,
+        Scenario::HighNoise,
+        Scenario::ModelOver,
+        Scenario::ModelUnder,
+        Scenario::Saturation,
+        Scenario::Digital,
+    ];
+
+    /// The command-line name (`nominal`, `noise-disturbance`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            Scenario::Nominal => "nominal",
+            Scenario::NoiseDisturbance => "noise-disturbance",
+            Scenario::HighNoise => "high-noise",
+            Scenario::ModelOver => "model-over",
+            Scenario::ModelUnder => "model-under",
+            Scenario::Saturation => "saturation",
+            Scenario::Digital => "digital",
+        }
+    }
+
+    /// The scenario called `name`, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// The scenario's settings on top of [`SimulationConfig::nominal`].
+    pub fn config(self) -> SimulationConfig {
+        let mut c = SimulationConfig::nominal();
+        match self {
+            Scenario::Nominal => {}
+            Scenario::NoiseDisturbance => {
+                c.noise = Some(SensorNoise::QUANTIZATION_LEVELS);
+                c.disturbance = Some(TorqueDisturbance::thesis());
+            }
+            Scenario::HighNoise => c.noise = Some(SensorNoise::INCREASED),
+            Scenario::ModelOver => c.model_scale = 1.25,
+            Scenario::ModelUnder => c.model_scale = 0.75,
+            Scenario::Saturation => c.saturation = true,
+            Scenario::Digital => {
+                c.timing = ControllerTiming::Digital {
+                    rate: DIGITAL_RATE,
+                    quantizer: Some(Quantizer::TWELVE_BIT),
+                };
+                c.saturation = true;
+            }
+        }
+        c
+    }
+}
+
+/// Per-joint tracking metrics over `[window_start, window_end]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackingMetrics {
+    /// Start of the window, s (> 0 means the start-up transient before it is excluded).
+    pub window_start: f64,
+    /// End of the window (the end of the run), s.
+    pub window_end: f64,
+    /// Mean `|q_d − q|`, rad.
+    pub mean_pos_err: Vec<f64>,
+    /// Max `|q_d − q|`, rad.
+    pub max_pos_err: Vec<f64>,
+    /// Mean `|q̇_d − q̇|`, rad/s.
+    pub mean_vel_err: Vec<f64>,
+    /// Max `|q̇_d − q̇|`, rad/s.
+    pub max_vel_err: Vec<f64>,
+    /// Peak applied actuator torque `|u|`, N·m.
+    pub peak_effort: Vec<f64>,
+}
+
+/// Time histories, sampled every [`SimulationConfig::record_interval`]; every signal is
+/// row-major `samples × N` (sample `k`, joint `i` at `k·N + i`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Trace {
+    /// Number of joints N.
+    pub joints: usize,
+    /// Sample times, s.
+    pub time: Vec<f64>,
+    /// Plant joint angles `q`, rad.
+    pub q: Vec<f64>,
+    /// Plant joint rates `q̇`, rad/s.
+    pub qd: Vec<f64>,
+    /// Desired angles `q_d` (exact series), rad.
+    pub q_desired: Vec<f64>,
+    /// Desired rates `q̇_d` (exact series), rad/s.
+    pub qd_desired: Vec<f64>,
+    /// Applied actuator torque `u` (after saturation), N·m.
+    pub effort: Vec<f64>,
+    /// Feedforward torque `τ_ff`, N·m.
+    pub feedforward: Vec<f64>,
+    /// Proportional feedback `K_p (q_d − q_meas)`, N·m.
+    pub proportional: Vec<f64>,
+    /// Derivative feedback `K_d (q̇_d − q̇_meas)`, N·m.
+    pub derivative: Vec<f64>,
+    /// Position measurement error (noise plus quantization), rad.
+    pub position_noise: Vec<f64>,
+    /// Velocity measurement error (noise plus differencing error), rad/s.
+    pub velocity_noise: Vec<f64>,
+    /// Disturbance torque on the plant input, N·m.
+    pub disturbance: Vec<f64>,
+}
+
+impl Trace {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.time.len()
+    }
+
+    /// Whether no sample was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
+    }
+
+    /// Joint `joint` (0-based) of a row-major signal of this trace, as one series.
+    pub fn column(&self, signal: &[f64], joint: usize) -> Vec<f64> {
+        signal
+            .iter()
+            .skip(joint)
+            .step_by(self.joints.max(1))
+            .copied()
+            .collect()
+    }
+}
+
+/// The outcome of one run.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    /// The controller that ran (gains designed on the controller's model).
+    pub controller: ComputedTorque,
+    /// Metrics over the window.
+    pub metrics: TrackingMetrics,
+    /// Recorded histories.
+    pub trace: Trace,
+    /// Per joint, the fraction of integration steps (whole run) at which the actuator torque
+    /// was clamped at `±u_max`.
+    pub saturated_fraction: Vec<f64>,
+}
+
+/// Number of whole steps in `interval`, or an error naming `field` if it is not a positive
+/// multiple of `step`.
+fn steps_in(interval: f64, step: f64, field: &'static str) -> Result<usize, SimulationError> {
+    let ratio = interval / step;
+    let rounded = ratio.round();
+    if !(interval.is_finite()
+        && rounded >= 1.0
+        && (ratio - rounded).abs() <= GRID_TOLERANCE * ratio)
+    {
+        return Err(SimulationError::InvalidSetting {
+            field,
+            value: interval,
+            requirement: "must be a positive whole multiple of the integration step",
+        });
+    }
+    Ok(rounded as usize)
+}
+
+fn positive(value: f64, field: &'static str) -> Result<f64, SimulationError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(SimulationError::InvalidSetting {
+            field,
+            value,
+            requirement: "must be finite and > 0",
+        })
+    }
+}
+
+fn non_negative(value: f64, field: &'static str) -> Result<f64, SimulationError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(SimulationError::InvalidSetting {
+            field,
+            value,
+            requirement: "must be finite and ≥ 0",
+        })
+    }
+}
+
+/// Pre-drawn noise: `count` samples of `[position noise (N); velocity noise (N)]`.
+fn draw_noise(noise: &SensorNoise, joints: usize, count: usize) -> Vec<f64> {
+    let mut rng = StdRng::seed_from_u64(noise.seed);
+    let draw = |a: f64, rng: &mut StdRng| {
+        if a > 0.0 {
+            rng.random_range(-a..=a)
+        } else {
+            0.0
+        }
+    };
+    let mut out = Vec::with_capacity(count * 2 * joints);
+    for _ in 0..count {
+        for _ in 0..joints {
+            out.push(draw(noise.position, &mut rng));
+        }
+        for _ in 0..joints {
+            out.push(draw(noise.velocity, &mut rng));
+        }
+    }
+    out
+}
+
+/// Working buffers of the step loop (allocated once per run).
+struct Work {
+    q_d: Vec<f64>,
+    qd_d: Vec<f64>,
+    qdd_d: Vec<f64>,
+    tau_ff: Vec<f64>,
+    q_meas: Vec<f64>,
+    qd_meas: Vec<f64>,
+    up: Vec<f64>,
+    ud: Vec<f64>,
+    u: Vec<f64>,
+    load: Vec<f64>,
+    qdd: Vec<f64>,
+    stage: Vec<f64>,
+    k: [Vec<f64>; 4],
+}
+
+impl Work {
+    fn new(n: usize) -> Self {
+        let v = || vec![0.0; n];
+        Self {
+            q_d: v(),
+            qd_d: v(),
+            qdd_d: v(),
+            tau_ff: v(),
+            q_meas: v(),
+            qd_meas: v(),
+            up: v(),
+            ud: v(),
+            u: v(),
+            load: v(),
+            qdd: v(),
+            stage: vec![0.0; 2 * n],
+            k: [
+                vec![0.0; 2 * n],
+                vec![0.0; 2 * n],
+                vec![0.0; 2 * n],
+                vec![0.0; 2 * n],
+            ],
+        }
+    }
+}
+
+/// Runs the closed loop of `config` on `plant` (the generated dynamics of the vehicle) tracking
+/// `trajectory`, with actuator limits `limits` (used for the LQR's Bryson weight `R` and, if
+/// [`SimulationConfig::saturation`], for clamping).
+///
+/// # Errors
+///
+/// [`SimulationError::InvalidSetting`] for a bad setting, [`SimulationError::JointMismatch`],
+/// [`SimulationError::DisturbanceJoint`], design failures, and
+/// [`SimulationError::Diverged`] if the state stops being finite.
+pub fn simulate(
+    plant: &Model,
+    trajectory: &JointTrajectory,
+    limits: &ActuatorLimits,
+    config: &SimulationConfig,
+) -> Result<Simulation, SimulationError> {
+    let n = plant.links();
+    if trajectory.joints() != n || limits.joints() != n {
+        return Err(SimulationError::JointMismatch {
+            plant: n,
+            trajectory: trajectory.joints(),
+            limits: limits.joints(),
+        });
+    }
+    let h = positive(config.step, "step")?;
+    let steps = steps_in(config.duration, h, "duration")?;
+    let record_every = steps_in(config.record_interval, h, "record_interval")?;
+    let metrics_start = non_negative(config.metrics_start, "metrics_start")?;
+    let duration = steps as f64 * h;
+    if metrics_start >= duration {
+        return Err(SimulationError::InvalidSetting {
+            field: "metrics_start",
+            value: metrics_start,
+            requirement: "must be before the end of the run",
+        });
+    }
+    let sample_every = match config.timing {
+        ControllerTiming::Continuous => None,
+        ControllerTiming::Digital { rate, quantizer } => {
+            let rate = positive(rate, "timing.rate")?;
+            if let Some(qz) = quantizer {
+                positive(qz.range, "timing.quantizer.range")?;
+                if !(1..=31).contains(&qz.bits) {
+                    return Err(SimulationError::InvalidSetting {
+                        field: "timing.quantizer.bits",
+                        value: f64::from(qz.bits),
+                        requirement: "must be 1 to 31",
+                    });
+                }
+            }
+            Some(steps_in(1.0 / rate, h, "timing.rate (its period)")?)
+        }
+    };
+    let noise_every = match (&config.noise, sample_every) {
+        (None, _) => None,
+        (Some(noise), every) => {
+            non_negative(noise.position, "noise.position")?;
+            non_negative(noise.velocity, "noise.velocity")?;
+            Some(match every {
+                Some(e) => e,
+                None => steps_in(noise.interval, h, "noise.interval")?,
+            })
+        }
+    };
+    if let Some(d) = &config.disturbance {
+        if d.joint >= n {
+            return Err(SimulationError::DisturbanceJoint {
+                joint: d.joint + 1,
+                joints: n,
+            });
+        }
+        if !d.torque.is_finite() {
+            return Err(SimulationError::InvalidSetting {
+                field: "disturbance.torque",
+                value: d.torque,
+                requirement: "must be finite",
+            });
+        }
+        if d.onset != 0.0 {
+            steps_in(d.onset, h, "disturbance.onset")?;
+        }
+    }
+
+    let plant_linear = LinearModel::from_generated(plant)?;
+    let controller_model = plant_linear.scaled(config.model_scale)?;
+    let controller = ComputedTorque::design(&controller_model, limits, &config.bounds)?;
+    let mut feedforward = match config.feedforward {
+        FeedforwardSource::Direct => Feedforward::direct(trajectory, &controller_model)?,
+        FeedforwardSource::Table { samples } => Feedforward::Table(FeedforwardTable::build(
+            trajectory,
+            &controller_model,
+            samples,
+        )?),
+    };
+    let noise = match (&config.noise, noise_every) {
+        (Some(noise), Some(every)) => draw_noise(noise, n, steps / every + 2),
+        _ => Vec::new(),
+    };
+    let quantizer = match config.timing {
+        ControllerTiming::Digital { quantizer, .. } => quantizer,
+        ControllerTiming::Continuous => None,
+    };
+
+    let mut w = Work::new(n);
+    let mut x = vec![0.0; 2 * n];
+    if config.initial == InitialState::Desired {
+        let (q, qd) = x.split_at_mut(n);
+        trajectory
+            .eval_into(0.0, q, qd, &mut w.qdd_d)
+            .map_err(FeedforwardError::from)?;
+    }
+
+    // Metrics accumulators.
+    let mut count = 0usize;
+    let mut sum_pos = vec![0.0; n];
+    let mut sum_vel = vec![0.0; n];
+    let mut max_pos = vec![0.0f64; n];
+    let mut max_vel = vec![0.0f64; n];
+    let mut peak = vec![0.0f64; n];
+    let mut saturated = vec![0usize; n];
+
+    let samples = steps / record_every + 1;
+    let mut trace = Trace {
+        joints: n,
+        ..Trace::default()
+    };
+    for signal in [
+        &mut trace.q,
+        &mut trace.qd,
+        &mut trace.q_desired,
+        &mut trace.qd_desired,
+        &mut trace.effort,
+        &mut trace.feedforward,
+        &mut trace.proportional,
+        &mut trace.derivative,
+        &mut trace.position_noise,
+        &mut trace.velocity_noise,
+        &mut trace.disturbance,
+    ] {
+        signal.reserve(samples * n);
+    }
+    trace.time.reserve(samples);
+
+    // Digital controller memory: previous quantized position, held torque and its parts.
+    let mut q_prev = vec![0.0; n];
+    let mut held = vec![0.0; 4 * n]; // [u; τ_ff; u_p; u_d]
+    let mut meas_err = vec![0.0; 2 * n];
+    let mut first_sample = true;
+
+    let mut mask_total = 0u64;
+    for s in 0..=steps {
+        let t = s as f64 * h;
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(SimulationError::Diverged { time: t });
+        }
+        let mid = t + 0.5 * h;
+        // Piecewise-constant inputs of this step.
+        let noise_row = noise_every.map(|every| {
+            let k = (mid / (every as f64 * h)).floor() as usize;
+            &noise[k * 2 * n..(k + 1) * 2 * n]
+        });
+        for (i, l) in w.load.iter_mut().enumerate() {
+            *l = match &config.disturbance {
+                Some(d) if d.joint == i && mid >= d.onset => d.torque,
+                _ => 0.0,
+            };
+        }
+
+        // The digital controller samples at the start of its period.
+        if let Some(every) = sample_every
+            && s % every == 0
+        {
+            let ts = every as f64 * h;
+            for i in 0..n {
+                let mut q = x[i] + noise_row.map_or(0.0, |r| r[i]);
+                if let Some(qz) = &quantizer {
+                    q = qz.quantize(q);
+                }
+                if first_sample {
+                    q_prev[i] = q;
+                }
+                let qd = (q - q_prev[i]) / ts + noise_row.map_or(0.0, |r| r[n + i]);
+                q_prev[i] = q;
+                w.q_meas[i] = q;
+                w.qd_meas[i] = qd;
+                meas_err[i] = q - x[i];
+                meas_err[n + i] = qd - x[n + i];
+            }
+            first_sample = false;
+            feedforward.eval_into(t, &mut w.q_d, &mut w.qd_d, &mut w.tau_ff)?;
+            controller.feedback_into(&w.q_d, &w.qd_d, &w.q_meas, &w.qd_meas, &mut w.up, &mut w.ud);
+            for i in 0..n {
+                w.u[i] = w.tau_ff[i] + w.up[i] + w.ud[i];
+            }
+            let mask = if config.saturation {
+                limits.saturate(&mut w.u)
+            } else {
+                0
+            };
+            mask_total = mask;
+            held[..n].copy_from_slice(&w.u);
+            held[n..2 * n].copy_from_slice(&w.tau_ff);
+            held[2 * n..3 * n].copy_from_slice(&w.up);
+            held[3 * n..].copy_from_slice(&w.ud);
+        }
+
+        // The control law at (t, x): the torque applied at the start of this step.
+        let mut control = |tau: f64, state: &[f64], w: &mut Work| -> Result<u64, SimulationError> {
+            if sample_every.is_some() {
+                w.u.copy_from_slice(&held[..n]);
+                return Ok(0);
+            }
+            feedforward.eval_into(tau, &mut w.q_d, &mut w.qd_d, &mut w.tau_ff)?;
+            for i in 0..n {
+                w.q_meas[i] = state[i] + noise_row.map_or(0.0, |r| r[i]);
+                w.qd_meas[i] = state[n + i] + noise_row.map_or(0.0, |r| r[n + i]);
+            }
+            controller.feedback_into(&w.q_d, &w.qd_d, &w.q_meas, &w.qd_meas, &mut w.up, &mut w.ud);
+            for i in 0..n {
+                w.u[i] = w.tau_ff[i] + w.up[i] + w.ud[i];
+            }
+            Ok(if config.saturation {
+                limits.saturate(&mut w.u)
+            } else {
+                0
+            })
+        };
+
+        let mask = control(t, &x, &mut w)?;
+        let mask = if sample_every.is_some() {
+            mask_total
+        } else {
+            mask
+        };
+        for (i, c) in saturated.iter_mut().enumerate() {
+            if i < 64 && mask & (1 << i) != 0 {
+                *c += 1;
+            }
+        }
+
+        // Metrics and trace at t, against the exact desired state.
+        trajectory
+            .eval_into(t, &mut w.q_d, &mut w.qd_d, &mut w.qdd_d)
+            .map_err(FeedforwardError::from)?;
+        if t >= metrics_start - 0.5 * h {
+            count += 1;
+            for i in 0..n {
+                let ep = (w.q_d[i] - x[i]).abs();
+                let ev = (w.qd_d[i] - x[n + i]).abs();
+                sum_pos[i] += ep;
+                sum_vel[i] += ev;
+                max_pos[i] = max_pos[i].max(ep);
+                max_vel[i] = max_vel[i].max(ev);
+                peak[i] = peak[i].max(w.u[i].abs());
+            }
+        }
+        if s % record_every == 0 {
+            trace.time.push(t);
+            trace.q.extend_from_slice(&x[..n]);
+            trace.qd.extend_from_slice(&x[n..]);
+            trace.q_desired.extend_from_slice(&w.q_d);
+            trace.qd_desired.extend_from_slice(&w.qd_d);
+            trace.effort.extend_from_slice(&w.u);
+            trace.disturbance.extend_from_slice(&w.load);
+            if sample_every.is_some() {
+                trace.feedforward.extend_from_slice(&held[n..2 * n]);
+                trace.proportional.extend_from_slice(&held[2 * n..3 * n]);
+                trace.derivative.extend_from_slice(&held[3 * n..]);
+                trace.position_noise.extend_from_slice(&meas_err[..n]);
+                trace.velocity_noise.extend_from_slice(&meas_err[n..]);
+            } else {
+                // Recompute the parts at (t, x) (the metrics evaluation reused the buffers).
+                control(t, &x, &mut w)?;
+                trace.feedforward.extend_from_slice(&w.tau_ff);
+                trace.proportional.extend_from_slice(&w.up);
+                trace.derivative.extend_from_slice(&w.ud);
+                for i in 0..n {
+                    trace.position_noise.push(noise_row.map_or(0.0, |r| r[i]));
+                    trace
+                        .velocity_noise
+                        .push(noise_row.map_or(0.0, |r| r[n + i]));
+                }
+            }
+        }
+        if s == steps {
+            break;
+        }
+
+        // One RK4 step from (t, x).
+        for stage in 0..4 {
+            let (tau, weight) = match stage {
+                0 => (t, 0.0),
+                1 | 2 => (t + 0.5 * h, 0.5 * h),
+                _ => (t + h, h),
+            };
+            if stage == 0 {
+                w.stage.copy_from_slice(&x);
+            } else {
+                let prev = &w.k[stage - 1];
+                for (j, v) in w.stage.iter_mut().enumerate() {
+                    *v = x[j] + weight * prev[j];
+                }
+            }
+            let state = std::mem::take(&mut w.stage);
+            control(tau, &state, &mut w)?;
+            for i in 0..n {
+                w.u[i] += w.load[i];
+            }
+            let (q, qd) = state.split_at(n);
+            config.plant.acceleration(plant, q, qd, &w.u, &mut w.qdd);
+            let k = &mut w.k[stage];
+            k[..n].copy_from_slice(qd);
+            k[n..].copy_from_slice(&w.qdd);
+            w.stage = state;
+        }
+        for (j, v) in x.iter_mut().enumerate() {
+            *v += h / 6.0 * (w.k[0][j] + 2.0 * w.k[1][j] + 2.0 * w.k[2][j] + w.k[3][j]);
+        }
+    }
+
+    let c = count.max(1) as f64;
+    Ok(Simulation {
+        controller,
+        metrics: TrackingMetrics {
+            window_start: metrics_start,
+            window_end: duration,
+            mean_pos_err: sum_pos.iter().map(|v| v / c).collect(),
+            max_pos_err: max_pos,
+            mean_vel_err: sum_vel.iter().map(|v| v / c).collect(),
+            max_vel_err: max_vel,
+            peak_effort: peak,
+        },
+        trace,
+        saturated_fraction: saturated
+            .iter()
+            .map(|&k| k as f64 / (steps + 1) as f64)
+            .collect(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use geometry::Vehicle;
+
+    /// MODEL.md §8's 1 % specification at 1.0 Hz: mean |position error| (rad).
+    const SPEC_POSITION: f64 = 0.003;
+    /// ... and mean |velocity error| (rad/s).
+    const SPEC_VELOCITY: f64 = 0.019;
+
+    fn setup() -> (JointTrajectory, ActuatorLimits) {
+        let v = Vehicle::vcuuv();
+        let trajectory = JointTrajectory::from_gait(&v.links, &v.gait).unwrap();
+        let limits = ActuatorLimits::from_hydraulics(v.hydraulics.as_ref().unwrap()).unwrap();
+        (trajectory, limits)
+    }
+
+    fn run(config: &SimulationConfig) -> Simulation {
+        let (trajectory, limits) = setup();
+        simulate(&Model::Vcuuv, &trajectory, &limits, config).unwrap()
+    }
+
+    #[test]
+    fn nominal_tracking_meets_the_one_percent_spec_on_both_plants() {
+        // MODEL.md §8: mean |e_q| ≤ 0.003 rad and mean |e_v| ≤ 0.019 rad/s on every joint at
+        // 1.0 Hz, over the whole 5 s run (started on the trajectory, nothing excluded).
+        for plant in [PlantKind::Linear, PlantKind::Nonlinear] {
+            let mut config = Scenario::Nominal.config();
+            config.plant = plant;
+            let sim = run(&config);
+            let m = &sim.metrics;
+            assert_eq!(m.window_start, 0.0);
+            for i in 0..4 {
+                assert!(
+                    m.mean_pos_err[i] <= SPEC_POSITION,
+                    "{plant:?} joint {i}: {m:?}"
+                );
+                assert!(
+                    m.mean_vel_err[i] <= SPEC_VELOCITY,
+                    "{plant:?} joint {i}: {m:?}"
+                );
+            }
+            if plant == PlantKind::Linear {
+                // On the exact linear plant with an exact model the error is only integration
+                // and table error: the closed loop is driven by nothing else. 1e-7 rad is
+                // 3e-5 of the spec (measured ≈ 1e-10).
+                assert!(m.max_pos_err.iter().all(|&e| e < 1e-7), "{m:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn tracking_from_rest_decays_with_the_slow_lqr_pole() {
+        // From rest the initial error q_d(0) decays through the LQR's slow poles (≈ −1 rad/s,
+        // the cheap-control zero of Bryson's equal 0.1 rad / 0.1 rad/s bounds), so the first
+        // cycle is excluded and the window says so; the error still present after it is of
+        // the order of |q_d(0)|·e^{-1}.
+        let mut config = Scenario::Nominal.config().from_rest(1.0);
+        config.duration = 3.0;
+        let sim = run(&config);
+        assert_eq!(sim.metrics.window_start, 1.0);
+        let poles = sim.controller.lqr().closed_loop_poles();
+        assert!(
+            (poles[0].re + 1.0).abs() < 0.01 && poles[0].im == 0.0,
+            "{poles:?}"
+        );
+        // Errors at the end of the run shrink by e^{−2} ≈ 0.135 per 2 s relative to t = 1 s,
+        // give or take the faster modes: check the decay between the recorded samples at 1 s
+        // and 3 s is at least a factor 4.
+        let tr = &sim.trace;
+        let at = |t: f64| {
+            let k = tr.time.iter().position(|&s| (s - t).abs() < 1e-9).unwrap();
+            (0..4)
+                .map(|i| (tr.q_desired[k * 4 + i] - tr.q[k * 4 + i]).abs())
+                .fold(0.0, f64::max)
+        };
+        assert!(at(3.0) < at(1.0) / 4.0, "{} vs {}", at(3.0), at(1.0));
+    }
+
+    #[test]
+    fn halving_the_step_changes_the_metrics_by_less_than_one_percent() {
+        // Scenarios whose errors are physical (not round-off): the nonlinear plant, model
+        // error, noise with the disturbance, and the start from rest. The nominal linear run's
+        // errors are ≈ 1e-10 rad, pure integration error, and are checked on an absolute
+        // scale instead (1e-7 rad, 1e-6 rad/s: ≤ 5e-5 of the spec).
+        let mut cases = Vec::new();
+        let mut c = Scenario::Nominal.config();
+        c.plant = PlantKind::Nonlinear;
+        cases.push(c);
+        cases.push(Scenario::ModelOver.config());
+        cases.push(Scenario::NoiseDisturbance.config());
+        cases.push(Scenario::Nominal.config().from_rest(1.0));
+        for config in cases {
+            let coarse = run(&config);
+            let mut fine_config = config.clone();
+            fine_config.step = config.step / 2.0;
+            let fine = run(&fine_config);
+            let (a, b) = (&coarse.metrics, &fine.metrics);
+            for (x, y) in [
+                (&a.mean_pos_err, &b.mean_pos_err),
+                (&a.max_pos_err, &b.max_pos_err),
+                (&a.mean_vel_err, &b.mean_vel_err),
+                (&a.max_vel_err, &b.max_vel_err),
+                (&a.peak_effort, &b.peak_effort),
+            ] {
+                for (u, v) in x.iter().zip(y) {
+                    assert!((u - v).abs() <= 0.01 * v.abs(), "{config:?}: {u} vs {v}");
+                }
+            }
+        }
+        let coarse = run(&Scenario::Nominal.config());
+        let mut fine = Scenario::Nominal.config();
+        fine.step /= 2.0;
+        let fine = run(&fine);
+        for (u, v) in coarse
+            .metrics
+            .max_pos_err
+            .iter()
+            .zip(&fine.metrics.max_pos_err)
+        {
+            assert!((u - v).abs() < 1e-7);
+        }
+        for (u, v) in coarse
+            .metrics
+            .max_vel_err
+            .iter()
+            .zip(&fine.metrics.max_vel_err)
+        {
+            assert!((u - v).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn seeded_runs_are_reproducible_and_seeds_matter() {
+        let mut config = Scenario::HighNoise.config();
+        config.duration = 1.0;
+        let a = run(&config);
+        let b = run(&config);
+        assert_eq!(a.metrics, b.metrics);
+        assert_eq!(a.trace, b.trace);
+        config.noise.as_mut().unwrap().seed += 1;
+        let c = run(&config);
+        assert_ne!(a.metrics.mean_pos_err, c.metrics.mean_pos_err);
+        // The recorded noise respects its peak bound (uniform in [−a, a]).
+        let noise = config.noise.unwrap();
+        assert!(
+            a.trace
+                .position_noise
+                .iter()
+                .all(|v| v.abs() <= noise.position)
+        );
+        assert!(
+            a.trace
+                .velocity_noise
+                .iter()
+                .all(|v| v.abs() <= noise.velocity)
+        );
+        assert!(
+            a.trace
+                .position_noise
+                .iter()
+                .any(|v| v.abs() > 0.5 * noise.position)
+        );
+    }
+
+    #[test]
+    fn saturation_clamps_every_applied_torque() {
+        let (_, limits) = setup();
+        let sim = run(&Scenario::Saturation.config());
+        let n = 4;
+        for (k, u) in sim.trace.effort.iter().enumerate() {
+            assert!(u.abs() <= limits.u_max()[k % n] * (1.0 + 1e-15), "{u}");
+        }
+        for (p, l) in sim.metrics.peak_effort.iter().zip(limits.u_max()) {
+            assert!(p <= l);
+        }
+        // The VCUUV's feedforward alone exceeds u_max at 1.0 Hz on joint 3 (≈ 151 N·m against
+        // 18.5 N·m in the nominal run), so the clamp is active most of the time there.
+        assert!(
+            sim.saturated_fraction[2] > 0.5,
+            "{:?}",
+            sim.saturated_fraction
+        );
+        // Without saturation the same run exceeds the limits.
+        let free = run(&Scenario::Nominal.config());
+        assert!(free.metrics.peak_effort[2] > limits.u_max()[2]);
+    }
+
+    #[test]
+    fn disturbance_acts_from_its_onset_on_the_fin_only() {
+        let mut config = Scenario::NoiseDisturbance.config();
+        config.noise = None;
+        config.duration = 3.0;
+        let sim = run(&config);
+        let d = TorqueDisturbance::thesis();
+        for (k, &t) in sim.trace.time.iter().enumerate() {
+            for i in 0..4 {
+                let expected = if i == 3 && t >= d.onset {
+                    d.torque
+                } else {
+                    0.0
+                };
+                assert_eq!(sim.trace.disturbance[k * 4 + i], expected, "t {t}");
+            }
+        }
+        // Before the onset the run is the nominal one (errors at the nominal level).
+        let k = sim.trace.time.iter().position(|&t| t >= 2.0).unwrap();
+        let before = (0..k * 4)
+            .map(|j| (sim.trace.q_desired[j] - sim.trace.q[j]).abs())
+            .fold(0.0, f64::max);
+        assert!(before < 1e-7, "{before}");
+        assert!(sim.metrics.max_pos_err[3] > 1e-3);
+    }
+
+    #[test]
+    fn quantizer_levels() {
+        // 12 bits over ±0.5 rad: 1/4096 rad per level (thesis §3.5's ".000244").
+        let q = Quantizer::TWELVE_BIT;
+        assert_eq!(q.level(), 1.0 / 4096.0);
+        assert_eq!(q.quantize(0.0), 0.0);
+        assert_eq!(q.quantize(1.4 / 4096.0), 1.0 / 4096.0);
+        assert_eq!(q.quantize(2.0), 0.5);
+        assert_eq!(q.quantize(-2.0), -0.5);
+    }
+
+    #[test]
+    fn bad_settings_are_rejected() {
+        let (trajectory, limits) = setup();
+        let mut c = Scenario::Nominal.config();
+        c.step = 0.0;
+        assert!(matches!(
+            simulate(&Model::Vcuuv, &trajectory, &limits, &c),
+            Err(SimulationError::InvalidSetting { field: "step", .. })
+        ));
+        let mut c = Scenario::Digital.config();
+        c.timing = ControllerTiming::Digital {
+            rate: 3000.0,
+            quantizer: None,
+        };
+        assert!(matches!(
+            simulate(&Model::Vcuuv, &trajectory, &limits, &c),
+            Err(SimulationError::InvalidSetting { .. })
+        ));
+        let mut c = Scenario::Nominal.config();
+        c.duration = 1.0001;
+        assert!(simulate(&Model::Vcuuv, &trajectory, &limits, &c).is_err());
+        let mut c = Scenario::NoiseDisturbance.config();
+        c.disturbance.as_mut().unwrap().joint = 7;
+        assert!(matches!(
+            simulate(&Model::Vcuuv, &trajectory, &limits, &c),
+            Err(SimulationError::DisturbanceJoint {
+                joint: 8,
+                joints: 4
+            })
+        ));
+        let three = ActuatorLimits::new(vec![1.0; 3]).unwrap();
+        assert!(matches!(
+            simulate(
+                &Model::Vcuuv,
+                &trajectory,
+                &three,
+                &Scenario::Nominal.config()
+            ),
+            Err(SimulationError::JointMismatch { .. })
+        ));
+    }
+
+    #[test]
+    fn scenario_names_round_trip() {
+        for s in Scenario::ALL {
+            assert_eq!(Scenario::from_name(s.name()), Some(s));
+        }
+        assert_eq!(Scenario::from_name("bogus"), None);
+    }
+}

@@ -1,0 +1,370 @@
+//! `fishdyn compare`: joint torques of the thesis's model blocks along the desired
+//! trajectory (MODEL.md §4–§6, thesis Figs. 2-15 to 2-18).
+//!
+//! Along `q_d(t)` of the gait (see `fishdyn kinematics`), over `--cycles` periods sampled at
+//! `--rate` samples per second, it evaluates the torques the actuators supply (N·m):
+//!
+//! | key | model |
+//! |---|---|
+//! | `A` | full rigid-body model `H(q) q̈ + c(q, q̇)` (generated inverse dynamics) |
+//! | `B` | linearized rigid-body model `H(0) q̈` |
+//! | `Coriolis` | the Coriolis/centrifugal part `c(q, q̇)` of `A` alone |
+//! | `C` | continuous Lighthill EBT along the prescribed spine ([`swim::lighthill`]) |
+//! | `D` | discrete EBT, linear in the state: `Λ q̈ + Ω q̇ + E q` |
+//! | `E` | full nonlinear model `A + C` |
+//! | `F` | linear model `M q̈ + Ω q̇ + E q`, `M = Λ + H(0)` |
+//!
+//! Rigid-body and discrete-EBT terms come from the generated code (the embedded VCUUV's baked
+//! module, or the run-time chain for a `--geometry` file). Into `--out` (default `./compare`,
+//! created if needed) it writes `compare.csv` (`t_s`, then `{key}_tau{j}_N_m` for every key
+//! above and joint `j`) and the figures `fig2-15_A_vs_B.png`, `fig2-16_coriolis.png`,
+//! `fig2-17_C_vs_D.png`, `fig2-18_E_vs_F.png`. It prints the peak `|τ_j|` of every model and
+//! the RMS difference of the pairs A−B, C−D, E−F per joint, in N·m and in·lbf.
+//!
+//! With `--json` it prints one JSON object instead of the tables (the files are still
+//! written). Keys (a public contract): `peak_torque_nm` (`{"A": [..], "B", "Coriolis", "C",
+//! "D", "E", "F"}`, per joint, max over the samples of `|τ_j|`, N·m), `rms_difference_nm`
+//! (`{"A-B": [..], "C-D": [..], "E-F": [..]}`, per joint, root mean square over the samples
+//! of the difference, N·m), and also `frequency_hz`, `cycles`, `samples` and `files`.
+
+use super::kinematics::{joint_columns, output_dir, sample_times, write_csv};
+use crate::error::CliError;
+use crate::vehicle;
+use figures::{Figure, Panel, Series};
+use geometry::units::IN_LBF;
+use serde_json::{Map, Value, json};
+use std::fmt::Write;
+use std::path::PathBuf;
+use swim::gait::JointTrajectory;
+use swim::lighthill::{ContinuousEbt, Quadrature};
+
+/// Pixel size of the figures.
+const FIGURE_SIZE: (u32, u32) = (1000, 800);
+
+/// The models compared: key, formula for the terminal, formula for the figures (the bundled
+/// font draws combining dots badly, so figures write time derivatives with primes).
+const MODELS: [(&str, &str, &str); 7] = [
+    ("A", "H(q)q̈ + c(q,q̇)", "H(q)q″ + c(q,q′)"),
+    ("B", "H(0)q̈", "H(0)q″"),
+    ("Coriolis", "c(q,q̇)", "c(q,q′)"),
+    ("C", "continuous EBT", "continuous EBT along the spine"),
+    ("D", "Λq̈ + Ωq̇ + Eq", "Λq″ + Ωq′ + Eq"),
+    ("E", "A + C", "A + C"),
+    ("F", "Mq̈ + Ωq̇ + Eq", "Mq″ + Ωq′ + Eq,  M = Λ + H(0)"),
+];
+const A: usize = 0;
+const B: usize = 1;
+const CORIOLIS: usize = 2;
+const C: usize = 3;
+const D: usize = 4;
+const E: usize = 5;
+const F: usize = 6;
+
+/// The pairs whose RMS difference is reported, as indices into [`MODELS`].
+const PAIRS: [(usize, usize); 3] = [(A, B), (C, D), (E, F)];
+
+/// Arguments of `fishdyn compare`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Geometry file (TOML); default: the embedded VCUUV.
+    #[arg(long)]
+    pub geometry: Option<PathBuf>,
+    /// Number of gait periods compared (> 0; fractions allowed).
+    #[arg(
+        long,
+        value_name = "K",
+        default_value_t = 2.0,
+        allow_hyphen_values = true
+    )]
+    pub cycles: f64,
+    /// Sampling rate, samples per second (> 0).
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 200.0,
+        allow_hyphen_values = true
+    )]
+    pub rate: f64,
+    /// Output directory (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "compare")]
+    pub out: PathBuf,
+    /// Print one JSON object instead of the tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Row-major `m` (n×n) times `x`, added into `out`.
+fn add_product(m: &[f64], x: &[f64], out: &mut [f64]) {
+    let n = x.len();
+    for (i, o) in out.iter_mut().enumerate() {
+        *o += m[i * n..(i + 1) * n]
+            .iter()
+            .zip(x)
+            .map(|(a, b)| a * b)
+            .sum::<f64>();
+    }
+}
+
+/// Torque histories: `torque[model][joint][sample]`, N·m.
+struct Histories {
+    t: Vec<f64>,
+    torque: Vec<Vec<Vec<f64>>>,
+}
+
+impl Histories {
+    fn peak(&self, model: usize) -> Vec<f64> {
+        self.torque[model]
+            .iter()
+            .map(|s| s.iter().fold(0.0, |m: f64, v| m.max(v.abs())))
+            .collect()
+    }
+
+    fn rms_difference(&self, a: usize, b: usize) -> Vec<f64> {
+        self.torque[a]
+            .iter()
+            .zip(&self.torque[b])
+            .map(|(x, y)| {
+                let sum: f64 = x.iter().zip(y).map(|(x, y)| (x - y) * (x - y)).sum();
+                (sum / x.len() as f64).sqrt()
+            })
+            .collect()
+    }
+
+    fn panel(&self, model: usize) -> Panel {
+        let (key, _, formula) = MODELS[model];
+        let title = if key == "Coriolis" {
+            format!("Coriolis/centrifugal part {formula} of model A")
+        } else {
+            format!("model {key}: {formula}")
+        };
+        let mut panel = Panel::new("joint torque, τ (N·m)").titled(title);
+        for (j, ys) in self.torque[model].iter().enumerate() {
+            panel.push(Series::new(format!("τ{}", j + 1), self.t.clone(), ys.clone()).joint(j + 1));
+        }
+        panel
+    }
+}
+
+/// Evaluates every model of [`MODELS`] along the desired trajectory at `times`.
+fn evaluate(
+    model: &generated::Model,
+    trajectory: &JointTrajectory,
+    ebt: &ContinuousEbt<swim::lighthill::PrescribedBody>,
+    times: &[f64],
+) -> Result<Histories, CliError> {
+    let n = trajectory.joints();
+    let mut h0 = vec![0.0; n * n];
+    model.inertia(&vec![0.0; n], &mut h0);
+    let (mut lambda, mut omega, mut stiffness) =
+        (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+    model.hydro(&mut lambda, &mut omega, &mut stiffness);
+    let mut mass = vec![0.0; n * n];
+    model.mass_linear(&mut mass);
+
+    let mut torque = vec![vec![Vec::with_capacity(times.len()); n]; MODELS.len()];
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut tau = vec![vec![0.0; n]; MODELS.len()];
+    for &t in times {
+        trajectory.eval_into(t, &mut q, &mut qd, &mut qdd)?;
+        for row in &mut tau {
+            row.fill(0.0);
+        }
+        model.inverse_dynamics(&q, &qd, &qdd, &mut tau[A]);
+        add_product(&h0, &qdd, &mut tau[B]);
+        model.coriolis(&q, &qd, &mut tau[CORIOLIS]);
+        ebt.torques_into(t, &mut tau[C])?;
+        for (m, x) in [(&lambda, &qdd), (&omega, &qd), (&stiffness, &q)] {
+            add_product(m, x, &mut tau[D]);
+        }
+        let (blocks, combined) = tau.split_at_mut(E);
+        for ((e, a), c) in combined[0].iter_mut().zip(&blocks[A]).zip(&blocks[C]) {
+            *e = a + c;
+        }
+        for (m, x) in [(&mass, &qdd), (&omega, &qd), (&stiffness, &q)] {
+            add_product(m, x, &mut tau[F]);
+        }
+        for (histories, values) in torque.iter_mut().zip(&tau) {
+            for (series, v) in histories.iter_mut().zip(values) {
+                series.push(*v);
+            }
+        }
+    }
+    if let Some((m, j)) = torque.iter().enumerate().find_map(|(m, h)| {
+        h.iter()
+            .position(|s| s.iter().any(|v| !v.is_finite()))
+            .map(|j| (m, j))
+    }) {
+        return Err(CliError::Numeric(format!(
+            "model {} gave a non-finite torque at joint {}",
+            MODELS[m].0,
+            j + 1
+        )));
+    }
+    Ok(Histories {
+        t: times.to_vec(),
+        torque,
+    })
+}
+
+/// Width of the label column of the tables, in terminal cells.
+const LABEL_WIDTH: usize = 24;
+
+/// `label` padded with spaces to [`LABEL_WIDTH`] terminal cells; combining diacritics
+/// (U+0300–U+036F, the dots of q̇ and q̈) take no cell of their own.
+fn padded(label: &str) -> String {
+    let cells = label
+        .chars()
+        .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
+        .count();
+    format!("{label}{}", " ".repeat(LABEL_WIDTH.saturating_sub(cells)))
+}
+
+/// Formats one table row: a label, then per joint the value in N·m and in·lbf.
+fn table_row(text: &mut String, label: &str, values: &[f64]) {
+    text.push_str(&padded(label));
+    for v in values {
+        let _ = write!(text, "  {:>9.3} {:>9.2}", v, v / IN_LBF);
+    }
+    text.push('\n');
+}
+
+/// The two header lines of a table: joint numbers, then units.
+fn table_header(text: &mut String, first: &str, n: usize) {
+    text.push_str(&padded(first));
+    for j in 1..=n {
+        let _ = write!(text, "  {:>19}", format!("joint {j}"));
+    }
+    text.push('\n');
+    text.push_str(&padded(""));
+    for _ in 0..n {
+        let _ = write!(text, "  {:>9} {:>9}", "N·m", "in·lbf");
+    }
+    text.push('\n');
+}
+
+/// Runs `fishdyn compare`.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let v = vehicle::load(args.geometry.as_deref())?;
+    let model = vehicle::model(&v, args.geometry.is_none())?;
+    let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
+    let ebt = ContinuousEbt::from_vehicle(&v, Quadrature::default())?;
+    let n = trajectory.joints();
+    let times = sample_times(trajectory.period(), args.cycles, args.rate)?;
+    output_dir(&args.out)?;
+    let histories = evaluate(&model, &trajectory, &ebt, &times)?;
+
+    let mut header = vec!["t_s".to_owned()];
+    for (key, _, _) in MODELS {
+        header.extend(joint_columns(&format!("{key}_tau"), "_N_m", n));
+    }
+    let rows: Vec<Vec<f64>> = (0..times.len())
+        .map(|k| {
+            std::iter::once(times[k])
+                .chain(histories.torque.iter().flatten().map(|s| s[k]))
+                .collect()
+        })
+        .collect();
+    let csv_path = args.out.join("compare.csv");
+    write_csv(&csv_path, &header, &rows)?;
+
+    let frequency = trajectory.spine().frequency();
+    let span = format!("{} cycles at {frequency} Hz", args.cycles);
+    let figures = [
+        (
+            "fig2-15_A_vs_B.png",
+            format!(
+                "Fig. 2-15: {} rigid-body torques, nonlinear A vs linearized B, {span}",
+                v.name
+            ),
+            vec![A, B],
+        ),
+        (
+            "fig2-16_coriolis.png",
+            format!(
+                "Fig. 2-16: {} Coriolis/centrifugal torques alone, {span}",
+                v.name
+            ),
+            vec![CORIOLIS],
+        ),
+        (
+            "fig2-17_C_vs_D.png",
+            format!(
+                "Fig. 2-17: {} hydrodynamic torques, continuous C vs discrete D, {span}",
+                v.name
+            ),
+            vec![C, D],
+        ),
+        (
+            "fig2-18_E_vs_F.png",
+            format!(
+                "Fig. 2-18: {} total torques, nonlinear E vs linear F, {span}",
+                v.name
+            ),
+            vec![E, F],
+        ),
+    ];
+    let mut files = vec![csv_path.display().to_string()];
+    for (file, title, models) in figures {
+        let mut figure = Figure::new(title, "time, t (s)");
+        for m in models {
+            figure.push(histories.panel(m));
+        }
+        let path = args.out.join(file);
+        figure.save_png(&path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
+        files.push(path.display().to_string());
+    }
+
+    let peaks: Vec<Vec<f64>> = (0..MODELS.len()).map(|m| histories.peak(m)).collect();
+    let rms: Vec<Vec<f64>> = PAIRS
+        .iter()
+        .map(|&(a, b)| histories.rms_difference(a, b))
+        .collect();
+    if args.json {
+        let mut peak = Map::new();
+        for ((key, _, _), p) in MODELS.iter().zip(&peaks) {
+            peak.insert((*key).to_owned(), json!(p));
+        }
+        let mut difference = Map::new();
+        for (&(a, b), r) in PAIRS.iter().zip(&rms) {
+            difference.insert(format!("{}-{}", MODELS[a].0, MODELS[b].0), json!(r));
+        }
+        let out = json!({
+            "frequency_hz": frequency,
+            "cycles": args.cycles,
+            "samples": times.len(),
+            "peak_torque_nm": Value::Object(peak),
+            "rms_difference_nm": Value::Object(difference),
+            "files": files,
+        });
+        return super::print(&format!(
+            "{}\n",
+            serde_json::to_string(&out).expect("finite numbers serialize")
+        ));
+    }
+
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
+        "{}: joint torques along the desired trajectory, {span}, {} samples",
+        v.name,
+        times.len()
+    );
+    let _ = writeln!(text, "\nPeak |τ_j| (N·m and in·lbf)");
+    table_header(&mut text, "model", n);
+    for ((key, formula, _), p) in MODELS.iter().zip(&peaks) {
+        table_row(&mut text, &format!("{key}: {formula}"), p);
+    }
+    let _ = writeln!(
+        text,
+        "\nRMS difference between paired models (N·m and in·lbf)"
+    );
+    table_header(&mut text, "pair", n);
+    for (&(a, b), r) in PAIRS.iter().zip(&rms) {
+        table_row(&mut text, &format!("{} − {}", MODELS[a].0, MODELS[b].0), r);
+    }
+    text.push('\n');
+    for f in &files {
+        let _ = writeln!(text, "Wrote {f}");
+    }
+    super::print(&text)
+}

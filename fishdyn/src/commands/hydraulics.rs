@@ -1,0 +1,655 @@
+//! `fishdyn hydraulics`: the hydraulic plant (MODEL.md §9) along a torque and motion
+//! history, the actuator limits of MODEL.md §7, and the thesis's Appendix C sizing study.
+//!
+//! Without `--study`, the plant is driven along the default gait: the desired motion of
+//! the vehicle's gait with the feedforward torque τ = M q̈ + Ω q̇ + E q of the linear model
+//! (the computed-torque controller's feedforward, MODEL.md §8; its feedback adds little
+//! when tracking is good), or along a recorded history given with `--history FILE.csv`
+//! (columns `t_s, q1_rad…, qd1_rad_s…, tau1_nm…`).
+//!
+//! JSON keys (a public contract): `umax_inlbf` (per actuator, in·lbf, at 700 psi, MODEL.md
+//! §7's convention: pressure × bore area × the distal attachment's lateral offset), and with
+//! `--study appendix-c` an object `table_c2` with `flow_gpm_max`, `flow_gpm_avg`,
+//! `power_in_w_peak`, `power_in_w_avg`, `power_out_w_peak`, `power_out_w_avg`,
+//! `efficiency_avg`, `current_ma_peak`, `current_ma_avg`.
+
+use crate::error::CliError;
+use crate::vehicle;
+use figures::{Figure, Panel, Series};
+use geometry::Vehicle;
+use geometry::units::{GPM, IN_LBF, INCH, LBF, MILLIAMPERE, PSI};
+use hydraulics::study::{AppendixC, THESIS_TABLE_C2, TableC2};
+use hydraulics::{ActuatorLimit, History, Instant, Plant, Summary, actuator_limits};
+use serde_json::{Map, Value, json};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// MODEL.md §7's supply pressure for the actuator limits, Pa (700 psi).
+const LIMITS_PRESSURE: f64 = 700.0 * PSI;
+
+/// Figure size, pixels.
+const FIGURE_SIZE: (u32, u32) = (1000, 800);
+
+/// Which study to run instead of the default gait.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Study {
+    /// The thesis's Appendix C hydraulic sizing study, compared with its Table C.2.
+    #[value(name = "appendix-c")]
+    AppendixC,
+}
+
+/// Arguments of `fishdyn hydraulics`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Geometry file (TOML) with a [hydraulics] table; default: the embedded VCUUV.
+    #[arg(long)]
+    pub geometry: Option<PathBuf>,
+    /// Print one JSON object instead of the text report.
+    #[arg(long)]
+    pub json: bool,
+    /// Write PNG figures like the thesis's Figs. C-1 to C-6 into this directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Run a study instead of the default gait.
+    #[arg(long, value_enum)]
+    pub study: Option<Study>,
+    /// Drive the plant with a recorded history (CSV: t_s, q1_rad…, qd1_rad_s…, tau1_nm…)
+    /// instead of the feedforward along the default gait.
+    #[arg(long, conflicts_with = "study")]
+    pub history: Option<PathBuf>,
+    /// Gait periods simulated (default gait only).
+    #[arg(long, default_value_t = 2)]
+    pub periods: usize,
+    /// Samples per gait period (default gait only).
+    #[arg(long, default_value_t = 400)]
+    pub samples: usize,
+}
+
+fn numeric(e: impl std::fmt::Display) -> CliError {
+    CliError::Numeric(e.to_string())
+}
+
+/// Runs the command.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let vehicle = vehicle::load(args.geometry.as_deref())?;
+    let limits = actuator_limits(&vehicle, LIMITS_PRESSURE).map_err(numeric)?;
+    match args.study {
+        Some(Study::AppendixC) => appendix_c(args, &vehicle, &limits),
+        None => gait(args, &vehicle, &limits),
+    }
+}
+
+/// The feedforward history τ = M q̈ + Ω q̇ + E q along the vehicle's desired gait.
+fn feedforward(
+    vehicle: &Vehicle,
+    embedded: bool,
+    periods: usize,
+    samples: usize,
+) -> Result<History, CliError> {
+    if periods == 0 || samples < 2 {
+        return Err(CliError::Argument {
+            flag: "--periods/--samples",
+            problem: "need at least one period and two samples per period".into(),
+        });
+    }
+    let trajectory =
+        swim::gait::JointTrajectory::from_gait(&vehicle.links, &vehicle.gait).map_err(numeric)?;
+    let model = if embedded {
+        generated::Model::Vcuuv
+    } else {
+        let links: Vec<generated::LinkParams> = vehicle
+            .links
+            .iter()
+            .map(|l| generated::LinkParams {
+                mass: l.mass,
+                inertia: l.inertia,
+                length: l.length,
+                centroid: l.centroid,
+            })
+            .collect();
+        generated::Model::runtime(&links, &vehicle::moments(vehicle), vehicle.gait.speed)
+            .map_err(numeric)?
+    };
+    let n = model.links();
+    let (mut m, mut lambda, mut omega, mut e) = (
+        vec![0.0; n * n],
+        vec![0.0; n * n],
+        vec![0.0; n * n],
+        vec![0.0; n * n],
+    );
+    model.mass_linear(&mut m);
+    model.hydro(&mut lambda, &mut omega, &mut e);
+    let steps = periods * samples;
+    let duration = periods as f64 * trajectory.period();
+    let mut history = History::default();
+    for k in 0..=steps {
+        let t = duration * k as f64 / steps as f64;
+        let s = trajectory.eval(t).map_err(numeric)?;
+        let tau: Vec<f64> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        m[i * n + j] * s.qdd[j] + omega[i * n + j] * s.qd[j] + e[i * n + j] * s.q[j]
+                    })
+                    .sum()
+            })
+            .collect();
+        history.t.push(t);
+        history.q.push(s.q);
+        history.qd.push(s.qd);
+        history.tau.push(tau);
+    }
+    Ok(history)
+}
+
+fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), CliError> {
+    let plant = Plant::new(vehicle).map_err(numeric)?;
+    let (history, source) = match &args.history {
+        Some(path) => (
+            hydraulics::history::read_csv(path).map_err(numeric)?,
+            format!("recorded history {}", path.display()),
+        ),
+        None => (
+            feedforward(vehicle, args.geometry.is_none(), args.periods, args.samples)?,
+            "feedforward torque τ = M q̈ + Ω q̇ + E q along the desired motion of the gait \
+             (computed-torque feedforward; the closed-loop simulation is not used)"
+                .to_string(),
+        ),
+    };
+    let run = plant.run(&history).map_err(numeric)?;
+    let s = &run.summary;
+    if let Some(dir) = &args.out {
+        figures_c1_to_c6(dir, &run.instants, &vehicle.name)?;
+    }
+    let supply = plant.supply();
+    if args.json {
+        let mut out = limits_json(limits);
+        out.insert("vehicle".into(), json!(vehicle.name));
+        out.insert("source".into(), json!(source));
+        out.insert("system_pressure_psi".into(), json!(supply.pressure / PSI));
+        out.insert(
+            "umax_system_pressure_inlbf".into(),
+            json!(
+                actuator_limits(vehicle, supply.pressure)
+                    .map_err(numeric)?
+                    .iter()
+                    .map(|l| l.torque / IN_LBF)
+                    .collect::<Vec<_>>()
+            ),
+        );
+        out.insert("summary".into(), summary_json(s));
+        return super::print(&format!("{}\n", Value::Object(out)));
+    }
+    let mut text = String::new();
+    let _ = writeln!(text, "Hydraulic plant of {} (MODEL.md §9)", vehicle.name);
+    let _ = writeln!(text, "driven by: {source}");
+    let _ = writeln!(
+        text,
+        "{} samples over {:.3} s; supply {:.0} psi; valve {:.4} gpm/mA at {:.0} psi, rated {:.0} mA\n",
+        s.samples,
+        s.duration,
+        supply.pressure / PSI,
+        supply.valve_gain / GPM * MILLIAMPERE,
+        supply.reference_pressure / PSI,
+        supply.max_current / MILLIAMPERE
+    );
+    text.push_str(&limits_text(limits));
+    let _ = writeln!(
+        text,
+        "\nper cylinder        peak |flow| gpm  peak |I| mA  peak P psi  min ΔP_valve psi  peak |F| lbf"
+    );
+    for k in 0..plant.joints() {
+        let _ = writeln!(
+            text,
+            "  {}                 {:>10.4}  {:>10.2}  {:>10.1}  {:>16.1}  {:>12.1}",
+            k + 1,
+            s.cylinder_flow_peak[k] / GPM,
+            s.cylinder_current_peak[k] / MILLIAMPERE,
+            s.cylinder_pressure_peak[k] / PSI,
+            s.cylinder_valve_drop_min[k] / PSI,
+            s.cylinder_force_peak[k] / LBF
+        );
+    }
+    text.push('\n');
+    text.push_str(&summary_text(s));
+    if let Some(dir) = &args.out {
+        let _ = writeln!(text, "\nfigures C-1 to C-6 written to {}", dir.display());
+    }
+    super::print(&text)
+}
+
+fn limits_json(limits: &[ActuatorLimit]) -> Map<String, Value> {
+    let col = |f: &dyn Fn(&ActuatorLimit) -> f64| limits.iter().map(f).collect::<Vec<f64>>();
+    let mut out = Map::new();
+    out.insert("umax_inlbf".into(), json!(col(&|l| l.torque / IN_LBF)));
+    out.insert(
+        "umax_exact_arm_inlbf".into(),
+        json!(col(&|l| l.torque_exact / IN_LBF)),
+    );
+    out.insert(
+        "umax_annulus_inlbf".into(),
+        json!(col(&|l| l.torque_annulus / IN_LBF)),
+    );
+    out.insert(
+        "lateral_offset_in".into(),
+        json!(col(&|l| l.lateral_offset / INCH)),
+    );
+    out.insert(
+        "moment_arm_at_rest_in".into(),
+        json!(col(&|l| l.moment_arm_at_rest / INCH)),
+    );
+    out
+}
+
+fn limits_text(limits: &[ActuatorLimit]) -> String {
+    let mut text = String::from(
+        "actuator limits at 700 psi (MODEL.md §7: 1265, 661.8, 163.6, 131.0 in·lbf)\n\
+         joint  bore in²  offset in  arm(0) in  u_max in·lbf  exact-arm  annulus side\n",
+    );
+    for l in limits {
+        let _ = writeln!(
+            text,
+            "  {}    {:>7.4}  {:>9.3}  {:>9.4}  {:>12.1}  {:>9.1}  {:>12.1}",
+            l.joint,
+            l.bore_area / (INCH * INCH),
+            l.lateral_offset / INCH,
+            l.moment_arm_at_rest / INCH,
+            l.torque / IN_LBF,
+            l.torque_exact / IN_LBF,
+            l.torque_annulus / IN_LBF
+        );
+    }
+    text.push_str(
+        "(u_max = pressure × bore area × lateral offset of the distal attachment, the thesis's \
+         moment arm; exact-arm uses |∂s/∂q| at q = 0; annulus side is the weaker direction)\n",
+    );
+    text
+}
+
+fn summary_json(s: &Summary) -> Value {
+    json!({
+        "flow_gpm_peak": s.flow_peak / GPM,
+        "flow_gpm_mean": s.flow_mean / GPM,
+        "current_ma_peak": s.current_peak / MILLIAMPERE,
+        "current_ma_mean": s.current_mean / MILLIAMPERE,
+        "power_in_w_peak": s.power_in_peak,
+        "power_in_w_mean": s.power_in_mean,
+        "power_out_w_peak": s.power_out_peak,
+        "power_out_w_mean": s.power_out_mean,
+        "valve_loss_w_mean": s.valve_loss_mean,
+        "efficiency_mean": s.efficiency,
+        "cylinder_flow_gpm_peak": s.cylinder_flow_peak.iter().map(|v| v / GPM).collect::<Vec<_>>(),
+        "cylinder_current_ma_peak": s.cylinder_current_peak.iter().map(|v| v / MILLIAMPERE).collect::<Vec<_>>(),
+        "cylinder_pressure_psi_peak": s.cylinder_pressure_peak.iter().map(|v| v / PSI).collect::<Vec<_>>(),
+        "cylinder_valve_drop_psi_min": s.cylinder_valve_drop_min.iter().map(|v| v / PSI).collect::<Vec<_>>(),
+        "cylinder_force_lbf_peak": s.cylinder_force_peak.iter().map(|v| v / LBF).collect::<Vec<_>>(),
+        "over_pressure_samples": s.over_pressure_samples,
+        "over_current_samples": s.over_current_samples,
+        "first_flag_s": s.first_flag,
+        "samples": s.samples,
+        "duration_s": s.duration,
+    })
+}
+
+fn summary_text(s: &Summary) -> String {
+    let mut text = String::new();
+    let _ = writeln!(text, "totals                peak        mean");
+    let _ = writeln!(
+        text,
+        "  flow (gpm)      {:>8.4}    {:>8.4}",
+        s.flow_peak / GPM,
+        s.flow_mean / GPM
+    );
+    let _ = writeln!(
+        text,
+        "  current (mA)    {:>8.2}    {:>8.2}   (Σ|I| over the valves)",
+        s.current_peak / MILLIAMPERE,
+        s.current_mean / MILLIAMPERE
+    );
+    let _ = writeln!(
+        text,
+        "  power in (W)    {:>8.2}    {:>8.2}",
+        s.power_in_peak, s.power_in_mean
+    );
+    let _ = writeln!(
+        text,
+        "  power out (W)   {:>8.2}    {:>8.2}",
+        s.power_out_peak, s.power_out_mean
+    );
+    let _ = writeln!(
+        text,
+        "  valve loss (W)              {:>8.2}",
+        s.valve_loss_mean
+    );
+    match s.efficiency {
+        Some(e) => {
+            let _ = writeln!(text, "  efficiency                  {:>7.1} %", 100.0 * e);
+        }
+        None => {
+            let _ = writeln!(text, "  efficiency                  undefined (no flow)");
+        }
+    }
+    if s.over_pressure_samples + s.over_current_samples == 0 {
+        let _ = writeln!(
+            text,
+            "no instant exceeds the supply pressure or the valves' rated current"
+        );
+    } else {
+        let _ = writeln!(
+            text,
+            "FLAGGED: {} of {} instants over the supply pressure, {} over the rated current (first at {:.4} s)",
+            s.over_pressure_samples,
+            s.samples,
+            s.over_current_samples,
+            s.first_flag.unwrap_or(0.0)
+        );
+    }
+    if s.over_pressure_samples > 0 {
+        let _ = writeln!(
+            text,
+            "  the plant cannot deliver those instants: their valve drop is negative, so the \
+             totals there (valve loss, output power, efficiency) are not physical"
+        );
+    }
+    text
+}
+
+fn appendix_c(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), CliError> {
+    if args.history.is_some() {
+        return Err(CliError::Argument {
+            flag: "--history",
+            problem: "the Appendix C study prescribes its own motion".into(),
+        });
+    }
+    let trajectory =
+        swim::gait::JointTrajectory::from_gait(&vehicle.links, &vehicle.gait).map_err(numeric)?;
+    let amplitudes = trajectory.amplitudes().to_vec();
+    let study = AppendixC::thesis(&amplitudes).map_err(numeric)?;
+    let run = study.run().map_err(numeric)?;
+    if let Some(dir) = &args.out {
+        figures_c1_to_c6(dir, &run.instants, "Appendix C study")?;
+    }
+    let ours = run.table.entries();
+    let thesis = THESIS_TABLE_C2.entries();
+    let sensitivity: Vec<(f64, TableC2)> = [30.0, 45.0, 60.0, 90.0]
+        .iter()
+        .map(|&deg: &f64| {
+            let mut s = study.clone();
+            s.torque_phase = deg.to_radians();
+            s.run().map(|r| (deg, r.table)).map_err(numeric)
+        })
+        .collect::<Result<_, _>>()?;
+    let deg: Vec<f64> = amplitudes.iter().map(|a| a.to_degrees()).collect();
+    if args.json {
+        let object = |entries: &[(&str, f64, &str)]| {
+            Value::Object(
+                entries
+                    .iter()
+                    .map(|(k, v, _)| (k.to_string(), json!(v)))
+                    .collect(),
+            )
+        };
+        let difference: Map<String, Value> = ours
+            .iter()
+            .zip(&thesis)
+            .map(|((k, a, _), (_, b, _))| (format!("{k}_percent"), json!(100.0 * (a - b) / b)))
+            .collect();
+        let mut out = limits_json(limits);
+        out.insert("table_c2".into(), object(&ours));
+        out.insert("thesis_table_c2".into(), object(&thesis));
+        out.insert("difference".into(), Value::Object(difference));
+        out.insert(
+            "assumptions".into(),
+            json!({
+                "joint_amplitudes_deg": deg,
+                "joint_amplitudes_source": format!("peak joint angles of the gait of {}", vehicle.name),
+                "torque_phase_deg": study.torque_phase.to_degrees(),
+                "rod_diameters_in": study.rods.iter().map(|r| r / INCH).collect::<Vec<_>>(),
+                "first_orientation": "bore-proximal (hip), then alternating",
+                "current": "total Σ|I| of the four valves",
+                "duration_s": study.duration,
+            }),
+        );
+        out.insert(
+            "torque_phase_sensitivity".into(),
+            Value::Array(
+                sensitivity
+                    .iter()
+                    .map(|(d, t)| {
+                        let mut o = Map::new();
+                        o.insert("torque_phase_deg".into(), json!(d));
+                        for (k, v, _) in t.entries() {
+                            o.insert(k.into(), json!(v));
+                        }
+                        Value::Object(o)
+                    })
+                    .collect(),
+            ),
+        );
+        out.insert("summary".into(), summary_json(&run.summary));
+        return super::print(&format!("{}\n", Value::Object(out)));
+    }
+    let mut text = String::new();
+    let _ = writeln!(text, "Appendix C hydraulic sizing study (thesis Table C.2)");
+    let _ = writeln!(
+        text,
+        "stated: 0.5 Hz, 30° lag between joints, max torques 950/500/200/150 in·lbf, moment arms \
+         4.76/4.76/3.18/1.59 in, bores 1/0.75/0.75/0.75 in, alternating orientation, 320 psi, \
+         HR Textron valve 0.4 gpm at 50 mA and 1000 psi"
+    );
+    let _ = writeln!(
+        text,
+        "chosen: joint amplitudes {} deg (peak joint angles of the {} gait); torque leads \
+         displacement by {:.0}°; rods {} in; hip bore-proximal; current = Σ|I| of the valves\n",
+        deg.iter()
+            .map(|d| format!("{d:.3}"))
+            .collect::<Vec<_>>()
+            .join("/"),
+        vehicle.name,
+        study.torque_phase.to_degrees(),
+        study
+            .rods
+            .iter()
+            .map(|r| format!("{:.4}", r / INCH))
+            .collect::<Vec<_>>()
+            .join("/")
+    );
+    let _ = writeln!(
+        text,
+        "quantity              thesis      this model   difference"
+    );
+    for ((key, a, unit), (_, b, _)) in ours.iter().zip(&thesis) {
+        let _ = writeln!(
+            text,
+            "  {key:<18} {b:>8.3} {unit:<3} {a:>8.3} {unit:<3} {:>+8.1} %",
+            100.0 * (a - b) / b
+        );
+    }
+    let _ = writeln!(text, "\nsensitivity to the torque–motion phase ψ:");
+    let _ = writeln!(
+        text,
+        "  ψ (deg)  flow max/avg gpm  P_in pk/avg W  P_out pk/avg W  eff %  I pk/avg mA"
+    );
+    for (d, t) in &sensitivity {
+        let e = t.entries();
+        let _ = writeln!(
+            text,
+            "  {d:>6.0}   {:>6.3}/{:<6.3}    {:>5.1}/{:<5.1}    {:>5.1}/{:<5.1}    {:>5.1}  {:>5.1}/{:<5.1}",
+            e[0].1,
+            e[1].1,
+            e[2].1,
+            e[3].1,
+            e[4].1,
+            e[5].1,
+            100.0 * e[6].1,
+            e[7].1,
+            e[8].1
+        );
+    }
+    text.push('\n');
+    text.push_str(&summary_text(&run.summary));
+    if let Some(dir) = &args.out {
+        let _ = writeln!(text, "\nfigures C-1 to C-6 written to {}", dir.display());
+    }
+    super::print(&text)
+}
+
+/// Draws the thesis's Figs. C-1 to C-6 from a run into `dir` (created if missing).
+fn figures_c1_to_c6(dir: &Path, instants: &[Instant], what: &str) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|source| CliError::Io {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let t: Vec<f64> = instants.iter().map(|i| i.t).collect();
+    let n = instants.first().map_or(0, |i| i.cylinders.len());
+    // Per joint, one line per stretch of constant chamber: the chamber switch is a jump
+    // (Fig. C-2's "obvious nonlinearity"), drawn as a break rather than a steep segment.
+    let per_joint = |label: &str, f: &dyn Fn(&hydraulics::CylinderState) -> Option<f64>| {
+        let mut panel = Panel::new(label);
+        for k in 0..n {
+            let mut segments: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
+            let mut previous = None;
+            for i in instants {
+                let c = &i.cylinders[k];
+                match f(c) {
+                    Some(v) => {
+                        if previous != Some(c.chamber) {
+                            segments.push((Vec::new(), Vec::new()));
+                        }
+                        if let Some((xs, ys)) = segments.last_mut() {
+                            xs.push(i.t);
+                            ys.push(v);
+                        }
+                        previous = Some(c.chamber);
+                    }
+                    None => previous = None,
+                }
+            }
+            for (m, (xs, ys)) in segments.into_iter().enumerate() {
+                let legend = if m == 0 {
+                    format!("link {}", k + 1)
+                } else {
+                    String::new()
+                };
+                panel.push(Series::new(legend, xs, ys).joint(k + 1));
+            }
+        }
+        panel
+    };
+    // Totals, broken where the quantity is undefined (current at over-pressure instants).
+    let total = |label: &str, legend: &str, f: &dyn Fn(&Instant) -> Option<f64>| {
+        let mut panel = Panel::new(label);
+        let mut segment: (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+        let flush = |segment: &mut (Vec<f64>, Vec<f64>), panel: &mut Panel| {
+            if !segment.0.is_empty() {
+                let name = if panel.series.is_empty() { legend } else { "" };
+                // Every piece in the palette's first colour, so the pieces read as one line.
+                let (xs, ys) = (
+                    std::mem::take(&mut segment.0),
+                    std::mem::take(&mut segment.1),
+                );
+                panel.push(Series::new(name, xs, ys).joint(1));
+            }
+        };
+        for i in instants {
+            match f(i) {
+                Some(v) => {
+                    segment.0.push(i.t);
+                    segment.1.push(v);
+                }
+                None => flush(&mut segment, &mut panel),
+            }
+        }
+        flush(&mut segment, &mut panel);
+        panel
+    };
+    let time = "time (s)";
+    let figures = [
+        (
+            "fig_c1_piston_displacement_velocity.png",
+            Figure::new(
+                format!("Fig. C-1: piston displacement and velocity — {what}"),
+                time,
+            )
+            .with(per_joint("ram displacement (in)", &|c| {
+                Some(c.extension / INCH)
+            }))
+            .with(per_joint("ram velocity (in/s)", &|c| Some(c.rate / INCH))),
+        ),
+        (
+            "fig_c2_pressure_drops.png",
+            Figure::new(
+                format!("Fig. C-2: pressure drop across servovalve and piston — {what}"),
+                time,
+            )
+            .with(per_joint("valve drop (psi)", &|c| Some(c.valve_drop / PSI)))
+            .with(per_joint("cylinder pressure (psi)", &|c| {
+                Some(c.pressure / PSI)
+            })),
+        ),
+        (
+            "fig_c3_flow_current.png",
+            Figure::new(
+                format!("Fig. C-3: fluid flow and servovalve current — {what}"),
+                time,
+            )
+            .with(per_joint("flow (gpm)", &|c| Some(c.flow / GPM)))
+            .with(per_joint("servo current (mA)", &|c| {
+                c.current.map(|i| i / MILLIAMPERE)
+            })),
+        ),
+        (
+            "fig_c4_force_moment.png",
+            Figure::new(
+                format!("Fig. C-4: piston force and joint moment — {what}"),
+                time,
+            )
+            .with(per_joint("ram force (lbf)", &|c| Some(c.force / LBF)))
+            .with(per_joint("joint moment (in·lbf)", &|c| {
+                Some(c.torque / IN_LBF)
+            })),
+        ),
+        (
+            "fig_c5_power_efficiency.png",
+            Figure::new(
+                format!("Fig. C-5: total system power and efficiency — {what}"),
+                time,
+            )
+            .with(
+                total("power (W)", "power in", &|i| Some(i.power_in)).with(
+                    Series::new(
+                        "power out",
+                        t.clone(),
+                        instants.iter().map(|i| i.power_out).collect::<Vec<_>>(),
+                    )
+                    .joint(2),
+                ),
+            )
+            .with(total("efficiency (%)", "out / in", &|i| {
+                i.efficiency().map(|e| 100.0 * e)
+            })),
+        ),
+        (
+            "fig_c6_total_flow_current.png",
+            Figure::new(
+                format!("Fig. C-6: total flow and total servovalve current — {what}"),
+                time,
+            )
+            .with(total("total flow (gpm)", "Σ|f|", &|i| {
+                Some(i.total_flow / GPM)
+            }))
+            .with(total("total current (mA)", "Σ|I|", &|i| {
+                i.total_current.map(|c| c / MILLIAMPERE)
+            })),
+        ),
+    ];
+    for (name, mut figure) in figures {
+        // A quantity undefined at every instant (current where every request exceeds the
+        // supply pressure) leaves its panel empty: drop the panel rather than draw nothing.
+        figure.panels.retain(|p| !p.series.is_empty());
+        figure
+            .save_png(dir.join(name), FIGURE_SIZE.0, FIGURE_SIZE.1)
+            .map_err(numeric)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,317 @@
+//! `fishdyn lqr`: the LQR design of MODEL.md §7 on the linear model F.
+//!
+//! Prints the state-space `A`, `B`, the Bryson weights `Q`, `R`, the gain `K` (`u = −Kx`) and
+//! the closed-loop poles, all SI. Without `--integrator`: the 2N-state design used by the
+//! computed-torque controller (MODEL.md §8), with `K_p`, `K_d` printed in in·lbf/rad next to
+//! the thesis's `K_prop`, `K_deriv`. With `--integrator`: the 3N-state integrator design of
+//! eqs 3.15–3.16 the thesis rejected, with its 0.1 rad step response on joint 1 (next to the
+//! thesis's 0.35 s and 22 %) and its amplitude ratio and phase lag on the 1.0 Hz swimming
+//! command.
+//!
+//! Actuator limits `u_max` (the `R` weight) come from the vehicle's hydraulics by MODEL.md
+//! §7's formula `700 psi × bore area × |distal y offset|` ([`control::actuator`]).
+//!
+//! With `--json`, one JSON object; keys (a public contract, SI): `A`, `B`, `Q`, `R`, `K`
+//! (row arrays) and `poles` (`[re, im]` pairs, rad/s); also `u_max` (N·m) and, with
+//! `--integrator`, `step_response` and `sinusoid_tracking`.
+
+use crate::error::CliError;
+use crate::vehicle;
+use control::actuator::ActuatorLimits;
+use control::computed_torque::{THESIS_K_DERIV_IN_LBF, THESIS_K_PROP_IN_LBF};
+use control::lqr::{IntegralLqr, JointErrorBounds, Lqr};
+use control::plant::LinearModel;
+use control::response::{self, DEFAULT_RESPONSE_STEP};
+use geometry::Vehicle;
+use geometry::units::IN_LBF;
+use nalgebra::{Complex, DMatrix};
+use serde_json::json;
+use std::fmt::Write;
+use std::path::PathBuf;
+use swim::gait::JointTrajectory;
+
+/// The thesis's integrator-LQR step response (§3.5, MODEL.md §7): rise time, s.
+const THESIS_RISE_TIME: f64 = 0.35;
+/// ... overshoot, fraction.
+const THESIS_OVERSHOOT: f64 = 0.22;
+/// ... natural frequency, rad/s.
+const THESIS_NATURAL_FREQUENCY: f64 = 10.0;
+/// ... damping ratio.
+const THESIS_DAMPING: f64 = 0.43;
+/// Step of the thesis's Fig. 3-2, rad on joint 1.
+const STEP_AMPLITUDE: f64 = 0.1;
+/// Length of the step-response run, s.
+const STEP_DURATION: f64 = 10.0;
+
+/// Arguments of `fishdyn lqr`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Geometry file (TOML); default: the embedded VCUUV.
+    #[arg(long)]
+    pub geometry: Option<PathBuf>,
+    /// Design the 3N-state integrator LQR (eqs 3.15–3.16) instead of the 2N-state one.
+    #[arg(long)]
+    pub integrator: bool,
+    /// Print one JSON object instead of the tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Actuator limits of the vehicle from its hydraulics (MODEL.md §7 formula).
+pub fn limits(v: &Vehicle) -> Result<ActuatorLimits, CliError> {
+    let h = v.hydraulics.as_ref().ok_or_else(|| CliError::Argument {
+        flag: "--geometry",
+        problem: format!(
+            "{} has no [hydraulics] table; the actuator limits u_max (MODEL.md §7) need the cylinders",
+            v.name
+        ),
+    })?;
+    if h.cylinders.len() != v.links.len() {
+        return Err(CliError::Argument {
+            flag: "--geometry",
+            problem: format!(
+                "{} cylinders for {} joints",
+                h.cylinders.len(),
+                v.links.len()
+            ),
+        });
+    }
+    ActuatorLimits::from_hydraulics(h).map_err(|e| CliError::Numeric(e.to_string()))
+}
+
+/// The linear model F of the vehicle from the generated dynamics.
+pub fn linear_model(
+    v: &Vehicle,
+    embedded: bool,
+) -> Result<(generated::Model, LinearModel), CliError> {
+    let model = vehicle::model(v, embedded)?;
+    let linear =
+        LinearModel::from_generated(&model).map_err(|e| CliError::Numeric(e.to_string()))?;
+    Ok((model, linear))
+}
+
+/// Rows of a matrix as nested vectors (for JSON).
+pub fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+fn poles_json(p: &[Complex<f64>]) -> Vec<[f64; 2]> {
+    p.iter().map(|c| [c.re, c.im]).collect()
+}
+
+fn matrix_text(out: &mut String, name: &str, unit: &str, m: &DMatrix<f64>) {
+    let _ = writeln!(out, "{name} ({unit}), {}×{}:", m.nrows(), m.ncols());
+    for i in 0..m.nrows() {
+        let row: Vec<String> = (0..m.ncols())
+            .map(|j| format!("{:>12.5e}", m[(i, j)]))
+            .collect();
+        let _ = writeln!(out, "  {}", row.join(" "));
+    }
+}
+
+fn poles_text(out: &mut String, p: &[Complex<f64>]) {
+    let _ = writeln!(out, "closed-loop poles (rad/s):");
+    for c in p {
+        let _ = writeln!(out, "  {:>12.5} {:+.5}j", c.re, c.im);
+    }
+}
+
+/// `ours` (N·m/rad) in in·lbf/rad beside the thesis's 4×4 table.
+fn gains_table(out: &mut String, title: &str, ours: &DMatrix<f64>, thesis: &[[f64; 4]; 4]) {
+    let _ = writeln!(
+        out,
+        "{title}: ours | thesis (rows = actuators, columns = joint errors)"
+    );
+    for i in 0..ours.nrows() {
+        let o: Vec<String> = (0..ours.ncols())
+            .map(|j| format!("{:>7.0}", ours[(i, j)] / IN_LBF))
+            .collect();
+        let t: Vec<String> = if ours.nrows() == 4 && ours.ncols() == 4 {
+            thesis[i].iter().map(|v| format!("{v:>7.0}")).collect()
+        } else {
+            vec!["—".into()]
+        };
+        let _ = writeln!(out, "  {} | {}", o.join(" "), t.join(" "));
+    }
+}
+
+/// Runs `fishdyn lqr`.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let v = vehicle::load(args.geometry.as_deref())?;
+    let (_, model) = linear_model(&v, args.geometry.is_none())?;
+    let u = limits(&v)?;
+    let n = model.joints();
+    let bounds = JointErrorBounds::THESIS;
+    let r = u
+        .input_weight()
+        .map_err(|e| CliError::Numeric(e.to_string()))?;
+    let numeric = |e: control::lqr::LqrError| CliError::Numeric(e.to_string());
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
+        "LQR on the linear model F of {} (MODEL.md §6–§7); Bryson bounds 0.1 rad, 0.1 rad/s{}; \
+         u_max = {} in·lbf (700 psi × bore area × |distal y|)",
+        v.name,
+        if args.integrator { ", 0.1 rad·s" } else { "" },
+        u.u_max()
+            .iter()
+            .map(|x| format!("{:.1}", x / IN_LBF))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        text,
+        "note: Λ, Ω, E come from the estimated depth profile (MODEL.md §2), not the thesis's hull data."
+    );
+    let out = if args.integrator {
+        let q = bounds.augmented_state_weight(n).map_err(numeric)?;
+        let design = IntegralLqr::design(model.a(), model.b(), &q, &r).map_err(numeric)?;
+        let (_, step) = response::step_response(
+            &design,
+            0,
+            STEP_AMPLITUDE,
+            STEP_DURATION,
+            DEFAULT_RESPONSE_STEP,
+        )
+        .map_err(|e| CliError::Numeric(e.to_string()))?;
+        let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
+        let sine = response::sinusoid_tracking(&design, &trajectory)
+            .map_err(|e| CliError::Numeric(e.to_string()))?;
+        matrix_text(&mut text, "A_aug", "1/s, 1/s²", design.system().a());
+        matrix_text(&mut text, "B_aug", "1/(kg·m²)", design.system().b());
+        matrix_text(&mut text, "Q", "Bryson, 1/state²", &q);
+        matrix_text(&mut text, "R", "1/(N·m)²", &r);
+        matrix_text(
+            &mut text,
+            "K = [K_p K_d K_I]",
+            "N·m/rad, N·m·s/rad, N·m/(rad·s)",
+            design.gain(),
+        );
+        poles_text(&mut text, design.closed_loop_poles());
+        let _ = writeln!(
+            text,
+            "step of {STEP_AMPLITUDE} rad on joint 1 (thesis Fig. 3-2):   ours | thesis"
+        );
+        let _ = writeln!(
+            text,
+            "  10–90 % rise time (s)   {:>8.3} | {THESIS_RISE_TIME} (\"rise time\")",
+            step.rise_time
+        );
+        let thesis_peak = std::f64::consts::PI
+            / (THESIS_NATURAL_FREQUENCY * (1.0 - THESIS_DAMPING * THESIS_DAMPING).sqrt());
+        if step.overshoot > 0.0 {
+            let _ = writeln!(
+                text,
+                "  peak time (s)           {:>8.3} | {thesis_peak:.3} (π/ωd of its ωn, ζ)",
+                step.peak_time
+            );
+        } else {
+            let _ = writeln!(
+                text,
+                "  peak time (s)           monotone (no overshoot) | {thesis_peak:.3} (π/ωd of its ωn, ζ)"
+            );
+        }
+        let _ = writeln!(
+            text,
+            "  overshoot (%)           {:>8.1} | {:.0}",
+            100.0 * step.overshoot,
+            100.0 * THESIS_OVERSHOOT
+        );
+        let _ = writeln!(
+            text,
+            "  2 % settling time (s)   {:>8.3} | —",
+            step.settling_time
+        );
+        let _ = writeln!(
+            text,
+            "  implied ωn (rad/s), ζ   {:>8.2}, {:.2} | {THESIS_NATURAL_FREQUENCY}, {THESIS_DAMPING}",
+            step.natural_frequency, step.damping_ratio
+        );
+        let _ = writeln!(
+            text,
+            "  q1 at {STEP_DURATION} s (rad)       {:>8.4}",
+            step.final_value
+        );
+        let _ = writeln!(
+            text,
+            "swimming command at {} Hz (thesis Figs 3-3, 3-4: attenuated, lagging):",
+            sine.frequency
+        );
+        let _ = writeln!(text, "  joint  amplitude ratio  phase lag (deg)");
+        for i in 0..n {
+            let _ = writeln!(
+                text,
+                "  {:>5}  {:>15.4}  {:>15.1}",
+                i + 1,
+                sine.amplitude_ratio[i],
+                sine.phase_lag[i].to_degrees()
+            );
+        }
+        json!({
+            "A": rows(design.system().a()),
+            "B": rows(design.system().b()),
+            "Q": rows(&q),
+            "R": rows(&r),
+            "K": rows(design.gain()),
+            "poles": poles_json(design.closed_loop_poles()),
+            "u_max": u.u_max(),
+            "step_response": {
+                "joint": 1, "amplitude_rad": STEP_AMPLITUDE,
+                "rise_time_10_90_s": step.rise_time, "peak_time_s": step.peak_time,
+                "overshoot": step.overshoot, "settling_time_2pct_s": step.settling_time,
+                "natural_frequency_rad_s": step.natural_frequency, "damping_ratio": step.damping_ratio,
+                "final_value_rad": step.final_value,
+            },
+            "sinusoid_tracking": {
+                "frequency_hz": sine.frequency,
+                "amplitude_ratio": sine.amplitude_ratio,
+                "phase_lag_rad": sine.phase_lag,
+            },
+        })
+    } else {
+        let q = bounds.state_weight(n).map_err(numeric)?;
+        let design = Lqr::design(model.a(), model.b(), &q, &r).map_err(numeric)?;
+        matrix_text(&mut text, "A", "1/s, 1/s²", model.a());
+        matrix_text(&mut text, "B", "1/(kg·m²)", model.b());
+        matrix_text(&mut text, "Q", "Bryson, 1/state²", &q);
+        matrix_text(&mut text, "R", "1/(N·m)²", &r);
+        matrix_text(
+            &mut text,
+            "K = [K_p K_d]",
+            "N·m/rad, N·m·s/rad",
+            design.gain(),
+        );
+        poles_text(&mut text, design.closed_loop_poles());
+        gains_table(
+            &mut text,
+            "K_p (in·lbf/rad)",
+            &design.position_gain(),
+            &THESIS_K_PROP_IN_LBF,
+        );
+        gains_table(
+            &mut text,
+            "K_d (in·lbf·s/rad)",
+            &design.velocity_gain(),
+            &THESIS_K_DERIV_IN_LBF,
+        );
+        json!({
+            "A": rows(model.a()),
+            "B": rows(model.b()),
+            "Q": rows(&q),
+            "R": rows(&r),
+            "K": rows(design.gain()),
+            "poles": poles_json(design.closed_loop_poles()),
+            "u_max": u.u_max(),
+        })
+    };
+    if args.json {
+        super::print(&format!(
+            "{}\n",
+            serde_json::to_string(&out).expect("finite numbers serialize")
+        ))
+    } else {
+        super::print(&text)
+    }
+}

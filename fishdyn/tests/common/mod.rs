@@ -1,0 +1,152 @@
+//! Helpers shared by the command-line integration tests: running the built binary, scratch
+//! directories, geometry files derived from the embedded VCUUV, CSV and PNG checks.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The eight bytes every PNG file starts with (PNG specification, §5.2).
+pub const PNG_SIGNATURE: &[u8; 8] = b"\x89PNG\r\n\x1a\n";
+
+/// Runs the built `fishdyn` binary with `args` in the directory `cwd`.
+pub fn fishdyn(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fishdyn"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the fishdyn binary runs")
+}
+
+/// Runs `fishdyn` and asserts it succeeded; returns its standard output.
+pub fn fishdyn_ok(cwd: &Path, args: &[&str]) -> String {
+    let out = fishdyn(cwd, args);
+    assert!(
+        out.status.success(),
+        "fishdyn {args:?} failed with {:?}: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8 output")
+}
+
+/// Asserts that `out` is a failure with exit status 2 and a single line on standard error
+/// that names `flag`.
+pub fn assert_flag_error(out: &Output, flag: &str) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "not one line: {stderr}"
+    );
+    assert!(stderr.contains(flag), "does not name {flag}: {stderr}");
+}
+
+/// A fresh, empty scratch directory under the system temp directory, removed on drop.
+pub struct Scratch(pub PathBuf);
+
+impl Scratch {
+    /// A new directory whose name contains `tag`, the process id and a counter, so that
+    /// concurrently running tests never share one.
+    pub fn new(tag: &str) -> Self {
+        static NEXT: AtomicUsize = AtomicUsize::new(0);
+        let n = NEXT.fetch_add(1, Ordering::Relaxed);
+        let dir =
+            std::env::temp_dir().join(format!("fishdyn-test-{tag}-{}-{n}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("scratch directory");
+        Self(dir)
+    }
+
+    /// A path inside the directory.
+    pub fn join(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+
+    /// The directory as a command-line argument.
+    pub fn arg(&self, name: &str) -> String {
+        self.join(name).display().to_string()
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Header and numeric rows of a CSV file.
+pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut reader = csv::Reader::from_path(path).expect("CSV file opens");
+    let header = reader
+        .headers()
+        .expect("CSV header")
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    let rows = reader
+        .records()
+        .map(|r| {
+            r.expect("CSV record")
+                .iter()
+                .map(|v| v.parse::<f64>().expect("numeric CSV field"))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+/// Asserts that `path` is a non-empty file starting with the PNG signature.
+pub fn assert_png(path: &Path) {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert!(bytes.len() > 1000, "{} is too small", path.display());
+    assert_eq!(
+        &bytes[..8],
+        PNG_SIGNATURE,
+        "{} is not a PNG",
+        path.display()
+    );
+}
+
+/// The embedded VCUUV file without its `[hydraulics]` tables (which need one cylinder per link).
+fn vcuuv_without_hydraulics() -> String {
+    let text = geometry::VCUUV_TOML;
+    let cut = text
+        .find("\n[hydraulics]")
+        .expect("VCUUV file has [hydraulics]");
+    text[..cut].to_owned()
+}
+
+/// The VCUUV's link tables replaced by `links` (TOML text of `[[links]]` tables).
+fn with_links(links: &str) -> String {
+    let text = vcuuv_without_hydraulics();
+    let start = text.find("[[links]]").expect("VCUUV file has links");
+    let end = text
+        .find("# Barrett")
+        .expect("VCUUV file has the gait comment");
+    format!("{}{links}\n{}", &text[..start], &text[end..])
+}
+
+/// The VCUUV with its caudal fin removed: links 1–3 of Table 2.2, link 3 becoming the last
+/// (the depth profile still reaches beyond the new tip at 32.98 in, as the format requires).
+pub fn three_link_toml() -> String {
+    let text = vcuuv_without_hydraulics();
+    let start = text
+        .find("[[links]]              # link 4")
+        .expect("link 4");
+    let end = text.find("# Barrett").expect("gait comment");
+    format!("{}{}", &text[..start], &text[end..])
+}
+
+/// A nine-link chain (9 × 5 in = 45 in, inside the VCUUV's 48.48 in depth profile).
+pub fn nine_link_toml() -> String {
+    let link = "[[links]]\nmass = 2.0\ninertia = 10.0\nlength = 5.0\ncentroid = 2.5\n\n";
+    with_links(&link.repeat(9))
+}
+
+/// A copy of the embedded VCUUV (without hydraulics), to run the run-time-parameter path.
+pub fn vcuuv_copy_toml() -> String {
+    vcuuv_without_hydraulics()
+}

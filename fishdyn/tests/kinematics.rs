@@ -1,0 +1,197 @@
+//! `fishdyn kinematics`: files written, the JSON contract, agreement with `swim`, bad flags.
+
+mod common;
+
+use common::*;
+use serde_json::Value;
+use swim::gait::JointTrajectory;
+
+/// Relative agreement of numbers that went through JSON: serde_json prints the shortest
+/// round-trip representation, but its default parser may be one ulp off (it is exact only
+/// with the `float_roundtrip` feature), so allow a few ulps.
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs())
+}
+
+#[test]
+fn writes_csv_and_both_figures() {
+    let dir = Scratch::new("kin-files");
+    let stdout = fishdyn_ok(
+        &dir.0,
+        &[
+            "kinematics",
+            "--cycles",
+            "2",
+            "--rate",
+            "50",
+            "--out",
+            &dir.arg("out"),
+        ],
+    );
+    let (header, rows) = read_csv(&dir.join("out/kinematics.csv"));
+    let mut expected = vec!["t_s".to_owned()];
+    for (prefix, unit) in [("q", "rad"), ("qd", "rad_s"), ("qdd", "rad_s2")] {
+        expected.extend((1..=4).map(|j| format!("{prefix}{j}_{unit}")));
+    }
+    assert_eq!(header, expected);
+    // Two periods of 1 s (the VCUUV gait is 1.0 Hz) at 50 samples/s, both ends included.
+    assert_eq!(rows.len(), 101);
+    assert!(rows.iter().all(|r| r.len() == 13));
+    assert_eq!(rows[0][0], 0.0);
+    assert!((rows[100][0] - 2.0).abs() < 1e-12);
+    assert_png(&dir.join("out/fig2-2_tail_shape.png"));
+    assert_png(&dir.join("out/fig2-14_joint_angles.png"));
+    for text in ["16", "7–10", "Table 2.1", "truncation bound", "α_max"] {
+        assert!(stdout.contains(text), "missing {text:?} in:\n{stdout}");
+    }
+}
+
+#[test]
+fn default_output_directory_is_created_in_the_working_directory() {
+    let dir = Scratch::new("kin-default");
+    fishdyn_ok(&dir.0, &["kinematics", "--rate", "20"]);
+    assert!(dir.join("kinematics/kinematics.csv").is_file());
+    assert_png(&dir.join("kinematics/fig2-2_tail_shape.png"));
+}
+
+#[test]
+fn csv_columns_are_consistent_derivatives() {
+    // The rate and acceleration columns must be the time derivatives of the angle columns.
+    // Central differences at h = 1 ms have error h²/6·max|q'''| ≤ 1e-6/6 · (2π)³ · 0.29 ≈ 1.2e-5
+    // rad/s for the first derivative (q4 has amplitude 0.29 rad at 1 Hz, and its higher
+    // harmonics are small), and h²/12·max|q''''| ≈ 4e-5 rad/s² for the second (rounding adds
+    // only 2e-16·0.3/h² ≈ 6e-11); 1e-3 leaves margin while any column mix-up gives errors of
+    // order 0.1–10.
+    let dir = Scratch::new("kin-deriv");
+    fishdyn_ok(
+        &dir.0,
+        &["kinematics", "--rate", "1000", "--out", &dir.arg("out")],
+    );
+    let (_, rows) = read_csv(&dir.join("out/kinematics.csv"));
+    let h = 1e-3;
+    for k in 1..rows.len() - 1 {
+        for j in 0..4 {
+            let (q, qd, qdd) = (1 + j, 5 + j, 9 + j);
+            let rate = (rows[k + 1][q] - rows[k - 1][q]) / (2.0 * h);
+            let accel = (rows[k + 1][q] - 2.0 * rows[k][q] + rows[k - 1][q]) / (h * h);
+            assert!((rate - rows[k][qd]).abs() < 1e-3, "row {k} joint {}", j + 1);
+            assert!(
+                (accel - rows[k][qdd]).abs() < 1e-3,
+                "row {k} joint {}",
+                j + 1
+            );
+        }
+    }
+}
+
+#[test]
+fn json_contract_matches_the_swim_library() {
+    let dir = Scratch::new("kin-json");
+    let stdout = fishdyn_ok(&dir.0, &["kinematics", "--json", "--out", &dir.arg("out")]);
+    assert_eq!(stdout.trim_end().lines().count(), 1, "one JSON object");
+    let v: Value = serde_json::from_str(&stdout).expect("JSON");
+    let vehicle = geometry::Vehicle::vcuuv();
+    let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait).unwrap();
+    assert_eq!(v["frequency_hz"].as_f64(), Some(vehicle.gait.frequency));
+    let amplitudes: Vec<f64> = v["amplitude_rad"]
+        .as_array()
+        .expect("amplitude_rad array")
+        .iter()
+        .map(|a| a.as_f64().unwrap())
+        .collect();
+    assert_eq!(amplitudes.len(), 4);
+    for (a, b) in amplitudes.iter().zip(trajectory.amplitudes()) {
+        assert!(close(*a, *b), "{a} vs swim {b}");
+    }
+    // Table 2.1: peak-to-peak tip amplitude 0.115 body lengths, printed to three decimals
+    // (the embedded θ0 was chosen to reproduce it), so within half a unit of the last digit.
+    let tip = v["tip_excursion_body_lengths"].as_f64().unwrap();
+    assert!((tip - 0.115).abs() <= 0.0005, "{tip}");
+    // The CSV agrees with the library at every sample (Display of f64 round-trips exactly).
+    let (_, rows) = read_csv(&dir.join("out/kinematics.csv"));
+    for row in rows.iter().step_by(17) {
+        let s = trajectory.eval(row[0]).unwrap();
+        let expected: Vec<f64> = [&s.q, &s.qd, &s.qdd]
+            .into_iter()
+            .flatten()
+            .copied()
+            .collect();
+        assert_eq!(&row[1..], &expected[..], "t = {}", row[0]);
+    }
+}
+
+#[test]
+fn three_link_geometry_gives_complete_output() {
+    let dir = Scratch::new("kin-three");
+    std::fs::write(dir.join("three.toml"), three_link_toml()).unwrap();
+    let stdout = fishdyn_ok(
+        &dir.0,
+        &[
+            "kinematics",
+            "--geometry",
+            &dir.arg("three.toml"),
+            "--json",
+            "--out",
+            &dir.arg("out"),
+        ],
+    );
+    let v: Value = serde_json::from_str(&stdout).expect("JSON");
+    assert_eq!(v["amplitude_rad"].as_array().unwrap().len(), 3);
+    let (header, rows) = read_csv(&dir.join("out/kinematics.csv"));
+    assert_eq!(header.len(), 1 + 3 * 3);
+    assert!(rows.len() > 1 && rows.iter().all(|r| r.len() == 10));
+    assert_png(&dir.join("out/fig2-2_tail_shape.png"));
+    assert_png(&dir.join("out/fig2-14_joint_angles.png"));
+}
+
+#[test]
+fn nine_link_geometry_is_not_limited_by_the_generated_dynamics() {
+    // Kinematics needs no generated dynamics, so chains longer than eight links work; the
+    // joint-angle figure then uses one panel per eight joints.
+    let dir = Scratch::new("kin-nine");
+    std::fs::write(dir.join("nine.toml"), nine_link_toml()).unwrap();
+    let stdout = fishdyn_ok(
+        &dir.0,
+        &[
+            "kinematics",
+            "--geometry",
+            &dir.arg("nine.toml"),
+            "--json",
+            "--out",
+            &dir.arg("out"),
+        ],
+    );
+    let v: Value = serde_json::from_str(&stdout).expect("JSON");
+    assert_eq!(v["amplitude_rad"].as_array().unwrap().len(), 9);
+    assert_png(&dir.join("out/fig2-14_joint_angles.png"));
+}
+
+#[test]
+fn bad_flags_exit_2_with_one_line_naming_the_flag() {
+    let dir = Scratch::new("kin-bad");
+    let out = dir.arg("out");
+    for (flag, value) in [
+        ("--cycles", "0"),
+        ("--cycles", "-1"),
+        ("--cycles", "inf"),
+        ("--rate", "0"),
+        ("--rate", "-50"),
+        ("--rate", "NaN"),
+        ("--rate", "1e12"),
+    ] {
+        let result = fishdyn(&dir.0, &["kinematics", flag, value, "--out", &out]);
+        assert_flag_error(&result, flag);
+    }
+    let result = fishdyn(
+        &dir.0,
+        &["kinematics", "--geometry", &dir.arg("missing.toml")],
+    );
+    assert_eq!(result.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&result.stderr)
+            .trim_end()
+            .lines()
+            .count(),
+        1
+    );
+}
