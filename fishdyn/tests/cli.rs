@@ -5,7 +5,10 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn fishdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fishdyn")).args(args).output().expect("the binary runs")
+    Command::new(env!("CARGO_BIN_EXE_fishdyn"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
 }
 
 fn stdout(o: &Output) -> String {
@@ -53,7 +56,12 @@ fn derive_symbolic_two_links_has_the_hand_derived_inertia() {
     // Spong §7.4: H22 = Ic2 + m2 Lc2², c2 = m2 L1 Lc2 sin q2 q̇1².
     assert_eq!(v["text"]["H"][1][1], "Ic2 + Lc2^2*m2");
     assert_eq!(v["text"]["c"][1], "L1*Lc2*m2*qd1^2*sin(q2)");
-    assert!(v["latex"]["H"][0][0].as_str().unwrap().contains(r"\cos(q_{2})"));
+    assert!(
+        v["latex"]["H"][0][0]
+            .as_str()
+            .unwrap()
+            .contains(r"\cos(q_{2})")
+    );
     for key in ["J_L", "J_A", "H", "h", "c", "Lambda", "Omega", "E"] {
         assert!(v["text"].get(key).is_some(), "{key}");
     }
@@ -70,61 +78,126 @@ fn derive_text_and_latex_render() {
 
 #[test]
 fn eval_json_contract_and_negative_values_in_both_syntaxes() {
-    let a = json(&fishdyn(&["eval", "--q=-0.1,0.2,0.1,0", "--qd", "0.1,-0.2,0.3,0.4", "--qdd", "1,0,-1,0"]));
-    let b = json(&fishdyn(&["eval", "--q", "-0.1,0.2,0.1,0", "--qd=0.1,-0.2,0.3,0.4", "--qdd=1,0,-1,0"]));
+    let a = json(&fishdyn(&[
+        "eval",
+        "--q=-0.1,0.2,0.1,0",
+        "--qd",
+        "0.1,-0.2,0.3,0.4",
+        "--qdd",
+        "1,0,-1,0",
+    ]));
+    let b = json(&fishdyn(&[
+        "eval",
+        "--q",
+        "-0.1,0.2,0.1,0",
+        "--qd=0.1,-0.2,0.3,0.4",
+        "--qdd=1,0,-1,0",
+    ]));
     assert_eq!(a, b);
-    for (key, rows, cols) in [("H", 4, 4), ("C", 4, 4), ("Lambda", 4, 4), ("Omega", 4, 4), ("E", 4, 4), ("M", 4, 4), ("A", 8, 8), ("B", 8, 4)] {
+    for (key, rows, cols) in [
+        ("H", 4, 4),
+        ("C", 4, 4),
+        ("Lambda", 4, 4),
+        ("Omega", 4, 4),
+        ("E", 4, 4),
+        ("M", 4, 4),
+        ("A", 8, 8),
+        ("B", 8, 4),
+    ] {
         let m = a[key].as_array().unwrap_or_else(|| panic!("{key}"));
         assert_eq!(m.len(), rows, "{key}");
-        assert!(m.iter().all(|r| r.as_array().unwrap().len() == cols), "{key}");
+        assert!(
+            m.iter().all(|r| r.as_array().unwrap().len() == cols),
+            "{key}"
+        );
     }
     for key in ["c", "tau"] {
         assert_eq!(a[key].as_array().unwrap().len(), 4, "{key}");
     }
     assert_eq!(a["moments"].as_array().unwrap().len(), 4);
     assert!(a["U"].as_f64().unwrap() > 0.0 && a["rho"].as_f64().unwrap() == 1025.0);
-    assert_eq!(a["depth"]["x"].as_array().unwrap().len(), a["depth"]["s"].as_array().unwrap().len());
+    assert_eq!(
+        a["depth"]["x"].as_array().unwrap().len(),
+        a["depth"]["s"].as_array().unwrap().len()
+    );
     // τ = H q̈ + c with q̈ = (1, 0, −1, 0).
     let h = |i: usize, j: usize| a["H"][i][j].as_f64().unwrap();
     for i in 0..4 {
         let want = h(i, 0) - h(i, 2) + a["c"][i].as_f64().unwrap();
         let got = a["tau"][i].as_f64().unwrap();
-        assert!((got - want).abs() <= 1e-12 * want.abs().max(1.0), "tau[{i}]");
+        assert!(
+            (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+            "tau[{i}]"
+        );
     }
     // Without --qdd there is no "tau".
-    assert!(json(&fishdyn(&["eval", "--q", "0,0,0,0"])).get("tau").is_none());
+    assert!(
+        json(&fishdyn(&["eval", "--q", "0,0,0,0"]))
+            .get("tau")
+            .is_none()
+    );
 }
 
 #[test]
 fn eval_rejects_bad_vectors() {
     fails_with(&fishdyn(&["eval", "--q", "1,2"]), &["--q", "expected 4"]);
-    fails_with(&fishdyn(&["eval", "--q", "0,0,0,0", "--qd", "0,0,0,nan"]), &["--qd", "finite"]);
+    fails_with(
+        &fishdyn(&["eval", "--q", "0,0,0,0", "--qd", "0,0,0,nan"]),
+        &["--qd", "finite"],
+    );
 }
 
 #[test]
 fn bad_geometry_files_fail_with_one_line_naming_file_and_field() {
     let dir = temp_dir("bad");
     let cases = [
-        ("negative_mass.toml", geometry::VCUUV_TOML.replacen("mass = 58.6", "mass = -58.6", 1), vec!["negative_mass.toml", "links[0].mass", "positive"]),
-        ("malformed.toml", "name = \"x\"\n[[links]\nmass = 1".to_string(), vec!["malformed.toml"]),
-        ("unknown_field.toml", geometry::VCUUV_TOML.replacen("mass = 58.6", "mass = 58.6\ncolour = 3", 1), vec!["unknown_field.toml", "colour"]),
+        (
+            "negative_mass.toml",
+            geometry::VCUUV_TOML.replacen("mass = 58.6", "mass = -58.6", 1),
+            vec!["negative_mass.toml", "links[0].mass", "positive"],
+        ),
+        (
+            "malformed.toml",
+            "name = \"x\"\n[[links]\nmass = 1".to_string(),
+            vec!["malformed.toml"],
+        ),
+        (
+            "unknown_field.toml",
+            geometry::VCUUV_TOML.replacen("mass = 58.6", "mass = 58.6\ncolour = 3", 1),
+            vec!["unknown_field.toml", "colour"],
+        ),
     ];
     for (name, text, needles) in cases {
         assert_ne!(text, geometry::VCUUV_TOML);
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
         let p = path.to_str().unwrap();
-        fails_with(&fishdyn(&["eval", "--geometry", p, "--q", "0,0,0,0"]), &needles);
+        fails_with(
+            &fishdyn(&["eval", "--geometry", p, "--q", "0,0,0,0"]),
+            &needles,
+        );
         fails_with(&fishdyn(&["derive", "--geometry", p]), &needles);
     }
-    fails_with(&fishdyn(&["derive", "--geometry", "/no/such/file.toml"]), &["/no/such/file.toml"]);
-    fails_with(&fishdyn(&["derive", "--links", "0"]), &["at least one link"]);
+    fails_with(
+        &fishdyn(&["derive", "--geometry", "/no/such/file.toml"]),
+        &["/no/such/file.toml"],
+    );
+    fails_with(
+        &fishdyn(&["derive", "--links", "0"]),
+        &["at least one link"],
+    );
 }
 
 #[test]
 fn codegen_stats_json_contract() {
     let v = json(&fishdyn(&["codegen", "--stats", "--json"]));
-    for f in ["inertia", "coriolis", "coriolis_matrix", "inverse_dynamics", "forward_dynamics"] {
+    for f in [
+        "inertia",
+        "coriolis",
+        "coriolis_matrix",
+        "inverse_dynamics",
+        "forward_dynamics",
+    ] {
         for k in ["add", "mul", "div", "trig"] {
             assert!(v[f][k].is_u64(), "{f}.{k}");
         }
@@ -141,7 +214,13 @@ fn codegen_stats_json_contract() {
 fn standalone_codegen_file_compiles_and_matches_the_macro() {
     let dir = temp_dir("standalone");
     let src = dir.join("vcuuv_dynamics.rs");
-    let o = fishdyn(&["codegen", "--module", "dynamics", "-o", src.to_str().unwrap()]);
+    let o = fishdyn(&[
+        "codegen",
+        "--module",
+        "dynamics",
+        "-o",
+        src.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let code = std::fs::read_to_string(&src).unwrap();
     assert!(code.starts_with("// Generated by fishdyn"));
@@ -156,9 +235,22 @@ fn standalone_codegen_file_compiles_and_matches_the_macro() {
     .unwrap();
     let exe = dir.join("standalone");
     let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
-    let c = Command::new(rustc).args(["--edition", "2024", "-O", "-o"]).arg(&exe).arg(&main).output().unwrap();
-    assert!(c.status.success(), "rustc failed: {}", String::from_utf8_lossy(&c.stderr));
-    assert!(c.stderr.is_empty(), "warnings: {}", String::from_utf8_lossy(&c.stderr));
+    let c = Command::new(rustc)
+        .args(["--edition", "2024", "-O", "-o"])
+        .arg(&exe)
+        .arg(&main)
+        .output()
+        .unwrap();
+    assert!(
+        c.status.success(),
+        "rustc failed: {}",
+        String::from_utf8_lossy(&c.stderr)
+    );
+    assert!(
+        c.stderr.is_empty(),
+        "warnings: {}",
+        String::from_utf8_lossy(&c.stderr)
+    );
     let run = Command::new(&exe).output().unwrap();
     let q = [0.1, -0.2, 0.3, -0.4];
     let qd = [0.5, 0.1, -0.3, 0.8];

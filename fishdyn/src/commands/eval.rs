@@ -139,7 +139,12 @@ fn generated_numbers(model: &generated::Model, q: &[f64], qd: &[f64], qdd: &[f64
 
 /// Evaluates the symbolic series directly: the fallback for chains longer than the
 /// precompiled modules.
-fn symbolic_numbers(v: &geometry::Vehicle, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Numbers, CliError> {
+fn symbolic_numbers(
+    v: &geometry::Vehicle,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> Result<Numbers, CliError> {
     let n = q.len();
     let chain = Chain::new(n)?;
     let dynamics = Dynamics::derive(&chain);
@@ -150,16 +155,23 @@ fn symbolic_numbers(v: &geometry::Vehicle, q: &[f64], qd: &[f64], qdd: &[f64]) -
         values.insert(chain.accel[j], qdd[j]);
     }
     let value = |s| values.get(&s).copied().unwrap_or(0.0);
-    let num = |m: &Matrix<Series>| DMatrix::from_fn(m.rows(), m.cols(), |i, j| m[(i, j)].eval(q, &value));
+    let num =
+        |m: &Matrix<Series>| DMatrix::from_fn(m.rows(), m.cols(), |i, j| m[(i, j)].eval(q, &value));
     let lambda = num(&hydro.lambda);
     let omega = num(&hydro.omega);
     let e = num(&hydro.stiffness);
-    let h0 = DMatrix::from_fn(n, n, |i, j| dynamics.inertia[(i, j)].at_zero_angles().eval(&[], &value));
+    let h0 = DMatrix::from_fn(n, n, |i, j| {
+        dynamics.inertia[(i, j)].at_zero_angles().eval(&[], &value)
+    });
     let m = &lambda + &h0;
     let (a, b) = state_space(&m, &omega, &e)?;
     Ok(Numbers {
         h: num(&dynamics.inertia),
-        c: dynamics.coriolis.iter().map(|x| x.eval(q, &value)).collect(),
+        c: dynamics
+            .coriolis
+            .iter()
+            .map(|x| x.eval(q, &value))
+            .collect(),
         cmat: num(&dynamics.coriolis_matrix),
         tau: dynamics.torque.iter().map(|t| t.eval(q, &value)).collect(),
         lambda,
@@ -208,5 +220,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if args.qdd.is_some() {
         out["tau"] = json!(x.tau);
     }
-    super::print(&format!("{}\n", serde_json::to_string(&out).expect("finite numbers serialize")))
+    super::print(&format!(
+        "{}\n",
+        serde_json::to_string(&out).expect("finite numbers serialize")
+    ))
 }
