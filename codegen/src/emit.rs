@@ -309,12 +309,11 @@ fn suffix_sums(body: &mut Body, x: &[Val], prefix: &str) -> Vec<Val> {
     out
 }
 
-/// Tᵀ X T for a symmetric X: (Tᵀ X T)_ij = Σ_(l≥i) Σ_(k≥j) X_lk, upper triangle bound
-/// as `{prefix}{i}_{j}`; the returned matrix mirrors it.
-#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
-fn congruence_symmetric(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
+/// Row suffix sums r_lj = Σ_(k≥j) X_lk (the X T half of Tᵀ X T), bound as `r{l}_{j}`
+/// except the last column, which is X's own.
+#[allow(clippy::needless_range_loop)] // r[l][j] is built from r[l][j + 1]
+fn row_suffix_sums(body: &mut Body, x: &[Vec<Val>]) -> Vec<Vec<Val>> {
     let n = x.len();
-    // Row suffix sums r_lj = Σ_(k≥j) X_lk.
     let mut r = vec![vec![Val::Zero; n]; n];
     for l in 0..n {
         for j in (0..n).rev() {
@@ -330,6 +329,15 @@ fn congruence_symmetric(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Ve
             };
         }
     }
+    r
+}
+
+/// Tᵀ X T for a symmetric X: (Tᵀ X T)_ij = Σ_(l≥i) Σ_(k≥j) X_lk, upper triangle bound
+/// as `{prefix}{i}_{j}`; the returned matrix mirrors it.
+#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
+fn congruence_symmetric(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
+    let n = x.len();
+    let r = row_suffix_sums(body, x);
     // Column suffix sums of r, upper triangle: H_ij = r_ij + H_(i+1)j.
     let mut h = vec![vec![Val::Zero; n]; n];
     for i in (0..n).rev() {
@@ -357,21 +365,7 @@ fn congruence_symmetric(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Ve
 #[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
 fn congruence_general(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
     let n = x.len();
-    let mut r = vec![vec![Val::Zero; n]; n];
-    for l in 0..n {
-        for j in (0..n).rev() {
-            let v = if j + 1 == n {
-                x[l][j].clone()
-            } else {
-                sum(vec![x[l][j].clone(), r[l][j + 1].clone()])
-            };
-            r[l][j] = if j + 1 == n {
-                v
-            } else {
-                body.bind(&format!("r{}_{}", l + 1, j + 1), v)
-            };
-        }
-    }
+    let r = row_suffix_sums(body, x);
     let mut out = vec![vec![Val::Zero; n]; n];
     for j in 0..n {
         for i in (0..n).rev() {
