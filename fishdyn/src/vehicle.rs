@@ -63,16 +63,5 @@ pub fn model(v: &Vehicle, embedded: bool) -> Result<generated::Model, CliError> 
             generated::MAX_RUNTIME_LINKS
         )));
     }
-    let links: Vec<generated::LinkParams> = v
-        .links
-        .iter()
-        .map(|l| generated::LinkParams {
-            mass: l.mass,
-            inertia: l.inertia,
-            length: l.length,
-            centroid: l.centroid,
-        })
-        .collect();
-    generated::Model::runtime(&links, &moments(v), v.gait.speed)
-        .map_err(|e| CliError::Model(format!("{}: {e}", v.name)))
+    control::plant::generated_model(v).map_err(|e| CliError::Model(format!("{}: {e}", v.name)))
 }
