@@ -13,7 +13,7 @@
 
 use generated::{LinkParams, Model};
 use geometry::Vehicle;
-use nalgebra::DMatrix;
+use nalgebra::{Complex, DMatrix};
 
 /// Why a plant could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -46,6 +46,9 @@ pub enum PlantError {
     /// A model scale factor is not a finite positive number.
     #[error("model scale factor {0} must be finite and > 0")]
     InvalidScale(f64),
+    /// The QR iteration for the eigenvalues of `A` did not converge.
+    #[error("the eigenvalues of the state matrix A did not converge")]
+    Eigenvalues,
 }
 
 /// Which dynamics a simulation integrates.
@@ -239,6 +242,17 @@ impl LinearModel {
         &self.b
     }
 
+    /// Open-loop poles: the eigenvalues of `A` (rad/s), sorted by decreasing real part, so a
+    /// positive first real part means the uncontrolled chain is unstable (for the VCUUV the
+    /// U² terms of `E` act as the destabilizing Munk moment, MODEL.md §6).
+    ///
+    /// # Errors
+    ///
+    /// [`PlantError::Eigenvalues`] if the QR iteration does not converge.
+    pub fn open_loop_poles(&self) -> Result<Vec<Complex<f64>>, PlantError> {
+        crate::spectrum::eigenvalues(&self.a).ok_or(PlantError::Eigenvalues)
+    }
+
     /// `τ = M q̈ + Ω q̇ + E q` (N·m) into `tau`; all slices of length N.
     pub fn torque_into(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
         let n = self.joints();
@@ -315,6 +329,25 @@ mod tests {
             // M is well conditioned (κ ≈ 1e3): 1e-9 relative leaves room for the solve.
             assert!((x - y).abs() <= 1e-9 * 9.0, "{back:?}");
         }
+    }
+
+    #[test]
+    fn open_loop_poles_of_one_link_are_the_quadratic_roots() {
+        // m λ² + ω λ + e = 0 has the roots (−ω ± √(ω² − 4me)) / 2m: here m = 2, ω = 1,
+        // e = −3 (a negative stiffness, like the Munk moment) gives λ = 1 and −1.5.
+        let one = |v: f64| DMatrix::from_element(1, 1, v);
+        let model = LinearModel::new(one(2.0), one(1.0), one(-3.0)).unwrap();
+        let poles = model.open_loop_poles().unwrap();
+        assert_eq!(poles.len(), 2);
+        // Balanced QR on a 2×2 companion-like matrix: a few ulps of the unit-size roots.
+        assert!(
+            (poles[0] - Complex::new(1.0, 0.0)).norm() <= 1e-14,
+            "{poles:?}"
+        );
+        assert!(
+            (poles[1] - Complex::new(-1.5, 0.0)).norm() <= 1e-14,
+            "{poles:?}"
+        );
     }
 
     #[test]

@@ -94,6 +94,8 @@ pub struct Response {
     pub time: Vec<f64>,
     /// Joint angles, row-major `samples × N`, rad.
     pub q: Vec<f64>,
+    /// Joint rates, row-major `samples × N`, rad/s.
+    pub qd: Vec<f64>,
     /// Reference angles `q_r`, row-major, rad.
     pub reference: Vec<f64>,
     /// Actuator torques `u = −K x_aug`, row-major, N·m.
@@ -130,6 +132,7 @@ pub fn closed_loop_response(
         joints: n,
         time: Vec::with_capacity(steps / record_every + 1),
         q: Vec::new(),
+        qd: Vec::new(),
         reference: Vec::new(),
         effort: Vec::new(),
     };
@@ -149,6 +152,7 @@ pub fn closed_loop_response(
             derivative(t, &x, &mut r)?;
             out.time.push(t);
             out.q.extend(x.rows(0, n).iter());
+            out.qd.extend(x.rows(n, n).iter());
             out.reference.extend_from_slice(&r);
             out.effort.extend((-(k * &x)).iter());
         }

@@ -202,9 +202,11 @@ pub(crate) fn render_png(plot: &Plot<'_>, width: u32, height: u32) -> Result<Vec
     }
     let pixels = downsample(&buffer, width, height, ss);
     let mut png = Vec::new();
-    // Fast compression: figures are mostly flat colour, so it costs little size and is several
-    // times quicker than the default in unoptimised builds.
-    PngEncoder::new_with_quality(&mut png, CompressionType::Fast, FilterType::Sub)
+    // Default compression with adaptive filtering: the supersampled, anti-aliased lines of
+    // dense signals (sensor noise) defeat the fast setting, which made such figures 3–4 times
+    // larger; figures are embedded in the self-contained report, so size matters more here
+    // than the few milliseconds per figure it costs.
+    PngEncoder::new_with_quality(&mut png, CompressionType::Default, FilterType::Adaptive)
         .write_image(&pixels, width, height, image::ColorType::Rgb8)
         .map_err(FigureError::Encoding)?;
     Ok(png)
@@ -555,7 +557,20 @@ fn draw(root: &Area<'_>, plot: &Plot<'_>, m: &Metrics, layout: &Layout) -> Resul
                     .map_err(draw_err)?;
             } else {
                 match line.dash {
-                    Dash::Solid => chart.draw_series(LineSeries::new(points, style)),
+                    // One path element per segment, with a disc at every interior vertex as a
+                    // round join: plotters joins a wide polyline with unlimited miters, which
+                    // on dense zigzags (sensor noise) shoot spikes far outside the data range.
+                    Dash::Solid => {
+                        let segments = line.xs.windows(2).zip(line.ys.windows(2)).map(|(x, y)| {
+                            PathElement::new(vec![(x[0], y[0]), (x[1], y[1])], style)
+                        });
+                        chart.draw_series(segments).map_err(draw_err)?;
+                        let joins = points
+                            .skip(1)
+                            .take(line.xs.len().saturating_sub(2))
+                            .map(|p| Circle::new(p, m.stroke / 2, style.filled()));
+                        chart.draw_series(joins)
+                    }
                     Dash::Dashed => {
                         chart.draw_series(DashedLineSeries::new(points, m.dash, m.gap, style))
                     }

@@ -20,6 +20,9 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// The thesis's analysis reproduced in one folder: every figure with its CSV, report.md
+    /// and a self-contained report.html.
+    Report(commands::report::Args),
     /// Print the embedded VCUUV geometry file (copy it and edit it for your vehicle).
     Geometry(commands::geometry::Args),
     /// Derive the symbolic dynamics: Jacobians, H, h_ijk, c and the EBT matrices.
@@ -45,6 +48,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Report(a) => commands::report::run(&a),
         Command::Geometry(a) => commands::geometry::run(&a),
         Command::Derive(a) => commands::derive::run(&a),
         Command::Eval(a) => commands::eval::run(&a),

@@ -117,9 +117,19 @@ fn figures_c1_to_c6_are_written() {
     let mut pngs: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|name| name != "hydraulics.csv")
         .collect();
     pngs.sort();
     assert_eq!(pngs.len(), 6, "{pngs:?}");
+    // The data behind the figures: 2 s at 4000 steps (docs/hydraulics.md), in thesis units.
+    let csv = std::fs::read_to_string(dir.join("hydraulics.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with("t_s,extension1_in,rate1_in_s,pressure1_psi"),
+        "{header}"
+    );
+    assert!(header.ends_with("total_flow_gpm,total_current_mA,power_in_W,power_out_W"));
+    assert_eq!(csv.lines().count(), 1 + 4001);
     for (k, name) in pngs.iter().enumerate() {
         assert!(name.starts_with(&format!("fig_c{}_", k + 1)), "{name}");
         let bytes = std::fs::read(dir.join(name)).unwrap();

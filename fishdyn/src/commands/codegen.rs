@@ -59,8 +59,8 @@ fn counts_json(c: &OpCount) -> Value {
 }
 
 /// Unoptimized counts of the functions that are plain series: every term evaluated on
-/// its own, every trig factor a fresh call.
-fn expanded(
+/// its own, every trig factor a fresh call (with the baked `values`, zero terms drop out).
+pub fn expanded(
     n: usize,
     values: Option<&BakedValues>,
 ) -> Result<Vec<(&'static str, OpCount)>, CliError> {

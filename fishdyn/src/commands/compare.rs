@@ -34,7 +34,7 @@ use figures::{Figure, Panel, Series};
 use geometry::units::IN_LBF;
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use swim::gait::JointTrajectory;
 use swim::lighthill::{ContinuousEbt, Quadrature};
 
@@ -43,7 +43,7 @@ const FIGURE_SIZE: (u32, u32) = (1000, 800);
 
 /// The models compared: key, formula for the terminal, formula for the figures (the bundled
 /// font draws combining dots badly, so figures write time derivatives with primes).
-const MODELS: [(&str, &str, &str); 7] = [
+pub const MODELS: [(&str, &str, &str); 7] = [
     ("A", "H(q)q̈ + c(q,q̇)", "H(q)q″ + c(q,q′)"),
     ("B", "H(0)q̈", "H(0)q″"),
     ("Coriolis", "c(q,q̇)", "c(q,q′)"),
@@ -52,16 +52,23 @@ const MODELS: [(&str, &str, &str); 7] = [
     ("E", "A + C", "A + C"),
     ("F", "Mq̈ + Ωq̇ + Eq", "Mq″ + Ωq′ + Eq,  M = Λ + H(0)"),
 ];
-const A: usize = 0;
-const B: usize = 1;
-const CORIOLIS: usize = 2;
-const C: usize = 3;
-const D: usize = 4;
-const E: usize = 5;
-const F: usize = 6;
+/// Index of model A in [`MODELS`].
+pub const A: usize = 0;
+/// Index of model B.
+pub const B: usize = 1;
+/// Index of the Coriolis part of A.
+pub const CORIOLIS: usize = 2;
+/// Index of model C.
+pub const C: usize = 3;
+/// Index of model D.
+pub const D: usize = 4;
+/// Index of model E.
+pub const E: usize = 5;
+/// Index of model F.
+pub const F: usize = 6;
 
 /// The pairs whose RMS difference is reported, as indices into [`MODELS`].
-const PAIRS: [(usize, usize); 3] = [(A, B), (C, D), (E, F)];
+pub const PAIRS: [(usize, usize); 3] = [(A, B), (C, D), (E, F)];
 
 /// Arguments of `fishdyn compare`.
 #[derive(clap::Args, Debug)]
@@ -105,21 +112,25 @@ fn add_product(m: &[f64], x: &[f64], out: &mut [f64]) {
     }
 }
 
-/// Torque histories: `torque[model][joint][sample]`, N·m.
-struct Histories {
-    t: Vec<f64>,
-    torque: Vec<Vec<Vec<f64>>>,
+/// Torque histories of every model of [`MODELS`] along the desired trajectory.
+pub struct Histories {
+    /// Sample times, s.
+    pub t: Vec<f64>,
+    /// `torque[model][joint][sample]`, N·m.
+    pub torque: Vec<Vec<Vec<f64>>>,
 }
 
 impl Histories {
-    fn peak(&self, model: usize) -> Vec<f64> {
+    /// Per joint, the peak `|τ_j|` of `model` over the samples, N·m.
+    pub fn peak(&self, model: usize) -> Vec<f64> {
         self.torque[model]
             .iter()
             .map(|s| s.iter().fold(0.0, |m: f64, v| m.max(v.abs())))
             .collect()
     }
 
-    fn rms_difference(&self, a: usize, b: usize) -> Vec<f64> {
+    /// Per joint, the RMS over the samples of model `a`'s torque minus model `b`'s, N·m.
+    pub fn rms_difference(&self, a: usize, b: usize) -> Vec<f64> {
         self.torque[a]
             .iter()
             .zip(&self.torque[b])
@@ -145,8 +156,8 @@ impl Histories {
     }
 }
 
-/// Evaluates every model of [`MODELS`] along the desired trajectory at `times`.
-fn evaluate(
+/// Evaluates every model of [`MODELS`] along the desired trajectory at `times` (s).
+pub fn evaluate(
     model: &generated::Model,
     trajectory: &JointTrajectory,
     ebt: &ContinuousEbt<swim::lighthill::PrescribedBody>,
@@ -242,6 +253,80 @@ fn table_header(text: &mut String, first: &str, n: usize) {
     text.push('\n');
 }
 
+/// Writes `compare.csv` (`t_s`, then `{key}_tau{j}_N_m` for every model and joint) and the
+/// figures `fig2-15_A_vs_B.png`, `fig2-16_coriolis.png`, `fig2-17_C_vs_D.png` and
+/// `fig2-18_E_vs_F.png` into `dir` (created if missing); `name` is the vehicle's and `span`
+/// describes the run ("2 cycles at 1 Hz") for the titles. Returns the paths written.
+pub fn write_outputs(
+    dir: &Path,
+    histories: &Histories,
+    name: &str,
+    span: &str,
+) -> Result<Vec<PathBuf>, CliError> {
+    output_dir(dir)?;
+    let n = histories.torque[A].len();
+    let mut header = vec!["t_s".to_owned()];
+    for (key, _, _) in MODELS {
+        header.extend(joint_columns(&format!("{key}_tau"), "_N_m", n));
+    }
+    let rows: Vec<Vec<f64>> = (0..histories.t.len())
+        .map(|k| {
+            std::iter::once(histories.t[k])
+                .chain(histories.torque.iter().flatten().map(|s| s[k]))
+                .collect()
+        })
+        .collect();
+    let csv_path = dir.join("compare.csv");
+    write_csv(&csv_path, &header, &rows)?;
+
+    let figures = [
+        (
+            "fig2-15_A_vs_B.png",
+            format!(
+                "Fig. 2-15: {} rigid-body torques, nonlinear A vs linearized B, {span}",
+                name
+            ),
+            vec![A, B],
+        ),
+        (
+            "fig2-16_coriolis.png",
+            format!(
+                "Fig. 2-16: {} Coriolis/centrifugal torques alone, {span}",
+                name
+            ),
+            vec![CORIOLIS],
+        ),
+        (
+            "fig2-17_C_vs_D.png",
+            format!(
+                "Fig. 2-17: {} hydrodynamic torques, continuous C vs discrete D, {span}",
+                name
+            ),
+            vec![C, D],
+        ),
+        (
+            "fig2-18_E_vs_F.png",
+            format!(
+                "Fig. 2-18: {} total torques, nonlinear E vs linear F, {span}",
+                name
+            ),
+            vec![E, F],
+        ),
+    ];
+    let mut files = vec![csv_path];
+    for (file, title, models) in figures {
+        let mut figure = Figure::new(title, "time, t (s)");
+        for m in models {
+            figure.push(histories.panel(m));
+        }
+        let path = dir.join(file);
+        figure.save_png(&path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
+        files.push(path);
+    }
+
+    Ok(files)
+}
+
 /// Runs `fishdyn compare`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let v = vehicle::load(args.geometry.as_deref())?;
@@ -250,69 +335,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let ebt = ContinuousEbt::from_vehicle(&v, Quadrature::default())?;
     let n = trajectory.joints();
     let times = sample_times(trajectory.period(), args.cycles, args.rate)?;
-    output_dir(&args.out)?;
     let histories = evaluate(&model, &trajectory, &ebt, &times)?;
-
-    let mut header = vec!["t_s".to_owned()];
-    for (key, _, _) in MODELS {
-        header.extend(joint_columns(&format!("{key}_tau"), "_N_m", n));
-    }
-    let rows: Vec<Vec<f64>> = (0..times.len())
-        .map(|k| {
-            std::iter::once(times[k])
-                .chain(histories.torque.iter().flatten().map(|s| s[k]))
-                .collect()
-        })
-        .collect();
-    let csv_path = args.out.join("compare.csv");
-    write_csv(&csv_path, &header, &rows)?;
-
     let frequency = trajectory.spine().frequency();
     let span = format!("{} cycles at {frequency} Hz", args.cycles);
-    let figures = [
-        (
-            "fig2-15_A_vs_B.png",
-            format!(
-                "Fig. 2-15: {} rigid-body torques, nonlinear A vs linearized B, {span}",
-                v.name
-            ),
-            vec![A, B],
-        ),
-        (
-            "fig2-16_coriolis.png",
-            format!(
-                "Fig. 2-16: {} Coriolis/centrifugal torques alone, {span}",
-                v.name
-            ),
-            vec![CORIOLIS],
-        ),
-        (
-            "fig2-17_C_vs_D.png",
-            format!(
-                "Fig. 2-17: {} hydrodynamic torques, continuous C vs discrete D, {span}",
-                v.name
-            ),
-            vec![C, D],
-        ),
-        (
-            "fig2-18_E_vs_F.png",
-            format!(
-                "Fig. 2-18: {} total torques, nonlinear E vs linear F, {span}",
-                v.name
-            ),
-            vec![E, F],
-        ),
-    ];
-    let mut files = vec![csv_path.display().to_string()];
-    for (file, title, models) in figures {
-        let mut figure = Figure::new(title, "time, t (s)");
-        for m in models {
-            figure.push(histories.panel(m));
-        }
-        let path = args.out.join(file);
-        figure.save_png(&path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
-        files.push(path.display().to_string());
-    }
+
+    let files: Vec<String> = write_outputs(&args.out, &histories, &v.name, &span)?
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect();
 
     let peaks: Vec<Vec<f64>> = (0..MODELS.len()).map(|m| histories.peak(m)).collect();
     let rms: Vec<Vec<f64>> = PAIRS

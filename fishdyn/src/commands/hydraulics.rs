@@ -25,7 +25,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// MODEL.md §7's supply pressure for the actuator limits, Pa (700 psi).
-const LIMITS_PRESSURE: f64 = 700.0 * PSI;
+pub const LIMITS_PRESSURE: f64 = 700.0 * PSI;
 
 /// Figure size, pixels.
 const FIGURE_SIZE: (u32, u32) = (1000, 800);
@@ -47,7 +47,8 @@ pub struct Args {
     /// Print one JSON object instead of the text report.
     #[arg(long)]
     pub json: bool,
-    /// Write PNG figures like the thesis's Figs. C-1 to C-6 into this directory.
+    /// Write PNG figures like the thesis's Figs. C-1 to C-6, and `hydraulics.csv` with their
+    /// data, into this directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Run a study instead of the default gait.
@@ -79,8 +80,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
 }
 
-/// The feedforward history τ = M q̈ + Ω q̇ + E q along the vehicle's desired gait.
-fn feedforward(
+/// The feedforward history τ = M q̈ + Ω q̇ + E q (N·m) along the vehicle's desired gait,
+/// `periods` gait periods at `samples` samples per period.
+pub fn feedforward(
     vehicle: &Vehicle,
     embedded: bool,
     periods: usize,
@@ -159,7 +161,8 @@ fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), 
     let run = plant.run(&history).map_err(numeric)?;
     let s = &run.summary;
     if let Some(dir) = &args.out {
-        figures_c1_to_c6(dir, &run.instants, &vehicle.name)?;
+        figures_c1_to_c6(dir, "", &run.instants, &vehicle.name)?;
+        write_instants_csv(&dir.join("hydraulics.csv"), &run.instants)?;
     }
     let supply = plant.supply();
     if args.json {
@@ -367,7 +370,8 @@ fn appendix_c(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Resul
     let study = AppendixC::thesis(&amplitudes).map_err(numeric)?;
     let run = study.run().map_err(numeric)?;
     if let Some(dir) = &args.out {
-        figures_c1_to_c6(dir, &run.instants, "Appendix C study")?;
+        figures_c1_to_c6(dir, "", &run.instants, "Appendix C study")?;
+        write_instants_csv(&dir.join("hydraulics.csv"), &run.instants)?;
     }
     let ours = run.table.entries();
     let thesis = THESIS_TABLE_C2.entries();
@@ -494,8 +498,78 @@ fn appendix_c(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Resul
     super::print(&text)
 }
 
-/// Draws the thesis's Figs. C-1 to C-6 from a run into `dir` (created if missing).
-fn figures_c1_to_c6(dir: &Path, instants: &[Instant], what: &str) -> Result<(), CliError> {
+/// Writes the per-instant states of a plant run as CSV: `t_s`, per cylinder `extension{k}_in`,
+/// `rate{k}_in_s`, `pressure{k}_psi`, `valve_drop{k}_psi`, `flow{k}_gpm`, `current{k}_mA`
+/// (empty where the request exceeds the supply pressure), `force{k}_lbf`,
+/// `moment{k}_inlbf`, then `total_flow_gpm`, `total_current_mA`, `power_in_W`,
+/// `power_out_W` — the data of Figs. C-1 to C-6, in the thesis's units.
+pub fn write_instants_csv(path: &Path, instants: &[Instant]) -> Result<(), CliError> {
+    let io = |source: std::io::Error| CliError::Io {
+        path: path.display().to_string(),
+        source,
+    };
+    let n = instants.first().map_or(0, |i| i.cylinders.len());
+    let mut header = vec!["t_s".to_owned()];
+    for k in 1..=n {
+        for (name, unit) in [
+            ("extension", "in"),
+            ("rate", "in_s"),
+            ("pressure", "psi"),
+            ("valve_drop", "psi"),
+            ("flow", "gpm"),
+            ("current", "mA"),
+            ("force", "lbf"),
+            ("moment", "inlbf"),
+        ] {
+            header.push(format!("{name}{k}_{unit}"));
+        }
+    }
+    header.extend(
+        [
+            "total_flow_gpm",
+            "total_current_mA",
+            "power_in_W",
+            "power_out_W",
+        ]
+        .map(String::from),
+    );
+    let mut w = csv::Writer::from_path(path).map_err(|e| io(e.into()))?;
+    w.write_record(&header).map_err(|e| io(e.into()))?;
+    let optional = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
+    for i in instants {
+        let mut row = vec![i.t.to_string()];
+        for c in &i.cylinders {
+            row.extend(
+                [
+                    c.extension / INCH,
+                    c.rate / INCH,
+                    c.pressure / PSI,
+                    c.valve_drop / PSI,
+                    c.flow / GPM,
+                ]
+                .map(|v| v.to_string()),
+            );
+            row.push(optional(c.current.map(|v| v / MILLIAMPERE)));
+            row.extend([c.force / LBF, c.torque / IN_LBF].map(|v| v.to_string()));
+        }
+        row.push((i.total_flow / GPM).to_string());
+        row.push(optional(i.total_current.map(|v| v / MILLIAMPERE)));
+        row.push(i.power_in.to_string());
+        row.push(i.power_out.to_string());
+        w.write_record(&row).map_err(|e| io(e.into()))?;
+    }
+    w.flush().map_err(io)
+}
+
+/// Draws the thesis's Figs. C-1 to C-6 from a run into `dir` (created if missing), as
+/// `{prefix}fig_c1_piston_displacement_velocity.png` … `{prefix}fig_c6_total_flow_current.png`;
+/// `what` names the run in the titles. Returns the paths written.
+pub fn figures_c1_to_c6(
+    dir: &Path,
+    prefix: &str,
+    instants: &[Instant],
+    what: &str,
+) -> Result<Vec<PathBuf>, CliError> {
     std::fs::create_dir_all(dir).map_err(|source| CliError::Io {
         path: dir.display().to_string(),
         source,
@@ -643,13 +717,14 @@ fn figures_c1_to_c6(dir: &Path, instants: &[Instant], what: &str) -> Result<(), 
             })),
         ),
     ];
+    let mut files = Vec::with_capacity(figures.len());
     for (name, mut figure) in figures {
         // A quantity undefined at every instant (current where every request exceeds the
         // supply pressure) leaves its panel empty: drop the panel rather than draw nothing.
         figure.panels.retain(|p| !p.series.is_empty());
-        figure
-            .save_png(dir.join(name), FIGURE_SIZE.0, FIGURE_SIZE.1)
-            .map_err(numeric)?;
+        let path = dir.join(format!("{prefix}{name}"));
+        figure.save_png(&path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
+        files.push(path);
     }
-    Ok(())
+    Ok(files)
 }

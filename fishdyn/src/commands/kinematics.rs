@@ -6,7 +6,8 @@
 //! * `kinematics.csv`: `t_s`, then `q1_rad…qN_rad`, `qd1_rad_s…`, `qdd1_rad_s2…`, sampled at
 //!   `--rate` samples per second over `--cycles` periods from `t = 0`;
 //! * `fig2-2_tail_shape.png`: the linkage at ten instants of one period (thesis Fig. 2-2);
-//! * `fig2-14_joint_angles.png`: the relative joint angles over one period (thesis Fig. 2-14).
+//! * `fig2-14_joint_angles.png`: the relative joint angles over one period (thesis Fig. 2-14);
+//! * `tail_shape.csv`: the data of Fig. 2-2 (`t_s`, `instant`, `point`, `x_m`, `y_m`).
 //!
 //! It prints each joint's amplitude (peak `|q_i|`) next to the thesis's stated values, the
 //! spectral fit's truncation bound, the fin's peak angle of attack and the tip excursion.
@@ -132,8 +133,76 @@ pub fn joint_columns(prefix: &str, suffix: &str, n: usize) -> impl Iterator<Item
     (1..=n).map(move |j| format!("{prefix}{j}{suffix}"))
 }
 
+/// Number of instants of one period drawn in Fig. 2-2.
+const SHAPE_INSTANTS: usize = 10;
+
+/// The linkage's joint and tip positions at [`SHAPE_INSTANTS`] instants of one period
+/// (the data of Fig. 2-2): columns `t_s`, `instant`, `point` (0 = joint 1, N = tail tip),
+/// `x_m`, `y_m`.
+pub fn shape_table(trajectory: &JointTrajectory) -> Result<(Vec<String>, Vec<Vec<f64>>), CliError> {
+    let period = trajectory.period();
+    let header = ["t_s", "instant", "point", "x_m", "y_m"]
+        .map(String::from)
+        .to_vec();
+    let mut rows = Vec::new();
+    for j in 0..SHAPE_INSTANTS {
+        let t = j as f64 * period / SHAPE_INSTANTS as f64;
+        for (k, p) in trajectory.shape(t)?.points.iter().enumerate() {
+            rows.push(vec![t, j as f64, k as f64, p[0], p[1]]);
+        }
+    }
+    Ok((header, rows))
+}
+
+/// The desired trajectory sampled at `times` (s): columns `t_s`, then `q{j}_rad`,
+/// `qd{j}_rad_s`, `qdd{j}_rad_s2` for every joint.
+pub fn trajectory_table(
+    trajectory: &JointTrajectory,
+    times: &[f64],
+) -> Result<(Vec<String>, Vec<Vec<f64>>), CliError> {
+    let n = trajectory.joints();
+    let mut header = vec!["t_s".to_owned()];
+    header.extend(joint_columns("q", "_rad", n));
+    header.extend(joint_columns("qd", "_rad_s", n));
+    header.extend(joint_columns("qdd", "_rad_s2", n));
+    let mut rows = Vec::with_capacity(times.len());
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for &t in times {
+        trajectory.eval_into(t, &mut q, &mut qd, &mut qdd)?;
+        let mut row = Vec::with_capacity(1 + 3 * n);
+        row.push(t);
+        row.extend_from_slice(&q);
+        row.extend_from_slice(&qd);
+        row.extend_from_slice(&qdd);
+        rows.push(row);
+    }
+    Ok((header, rows))
+}
+
+/// Writes `kinematics.csv` (the trajectory at `times`), `tail_shape.csv` and the figures
+/// `fig2-2_tail_shape.png` and `fig2-14_joint_angles.png` into `dir`; returns the paths.
+pub fn write_outputs(
+    dir: &Path,
+    trajectory: &JointTrajectory,
+    name: &str,
+    times: &[f64],
+) -> Result<Vec<PathBuf>, CliError> {
+    output_dir(dir)?;
+    let (header, rows) = trajectory_table(trajectory, times)?;
+    let csv_path = dir.join("kinematics.csv");
+    write_csv(&csv_path, &header, &rows)?;
+    let (header, rows) = shape_table(trajectory)?;
+    let shape_csv = dir.join("tail_shape.csv");
+    write_csv(&shape_csv, &header, &rows)?;
+    let shape_path = dir.join("fig2-2_tail_shape.png");
+    shape_figure(trajectory, name)?.save_png(&shape_path, 1000, 600)?;
+    let angles_path = dir.join("fig2-14_joint_angles.png");
+    angles_figure(trajectory, name)?.save_png(&angles_path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
+    Ok(vec![csv_path, shape_path, angles_path, shape_csv])
+}
+
 /// The tail's shape at ten instants of one period (thesis Fig. 2-2), metres.
-fn shape_figure(trajectory: &JointTrajectory, name: &str) -> Result<ShapePlot, CliError> {
+pub fn shape_figure(trajectory: &JointTrajectory, name: &str) -> Result<ShapePlot, CliError> {
     let period = trajectory.period();
     let mut plot = ShapePlot::new(
         format!("Fig. 2-2: {name} tail shape at ten instants of one period"),
@@ -141,16 +210,17 @@ fn shape_figure(trajectory: &JointTrajectory, name: &str) -> Result<ShapePlot, C
         "lateral displacement, y (m)",
     )
     .aspect(Aspect::Free);
-    for j in 0..10 {
-        let shape = trajectory.shape(j as f64 * period / 10.0)?;
+    for j in 0..SHAPE_INSTANTS {
+        let fraction = j as f64 / SHAPE_INSTANTS as f64;
+        let shape = trajectory.shape(fraction * period)?;
         let (xs, ys): (Vec<f64>, Vec<f64>) = shape.points.iter().map(|p| (p[0], p[1])).unzip();
-        plot.push(Series::new(format!("t = {:.1} T", j as f64 / 10.0), xs, ys));
+        plot.push(Series::new(format!("t = {fraction:.1} T"), xs, ys));
     }
     Ok(plot)
 }
 
 /// The relative joint angles over one period (thesis Fig. 2-14), radians.
-fn angles_figure(trajectory: &JointTrajectory, name: &str) -> Result<Figure, CliError> {
+pub fn angles_figure(trajectory: &JointTrajectory, name: &str) -> Result<Figure, CliError> {
     let n = trajectory.joints();
     let period = trajectory.period();
     let steps = 400;
@@ -195,30 +265,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
     let n = trajectory.joints();
     let times = sample_times(trajectory.period(), args.cycles, args.rate)?;
-    output_dir(&args.out)?;
-
-    let mut header = vec!["t_s".to_owned()];
-    header.extend(joint_columns("q", "_rad", n));
-    header.extend(joint_columns("qd", "_rad_s", n));
-    header.extend(joint_columns("qdd", "_rad_s2", n));
-    let mut rows = Vec::with_capacity(times.len());
-    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    for &t in &times {
-        trajectory.eval_into(t, &mut q, &mut qd, &mut qdd)?;
-        let mut row = Vec::with_capacity(1 + 3 * n);
-        row.push(t);
-        row.extend_from_slice(&q);
-        row.extend_from_slice(&qd);
-        row.extend_from_slice(&qdd);
-        rows.push(row);
-    }
-    let csv_path = args.out.join("kinematics.csv");
-    write_csv(&csv_path, &header, &rows)?;
-    let shape_path = args.out.join("fig2-2_tail_shape.png");
-    shape_figure(&trajectory, &v.name)?.save_png(&shape_path, 1000, 600)?;
-    let angles_path = args.out.join("fig2-14_joint_angles.png");
-    angles_figure(&trajectory, &v.name)?.save_png(&angles_path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
-    let files = [&csv_path, &shape_path, &angles_path].map(|p| p.display().to_string());
+    let files: Vec<String> = write_outputs(&args.out, &trajectory, &v.name, &times)?
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect();
 
     let bound = trajectory.truncation_error_bound();
     let amplitudes = trajectory.amplitudes();

@@ -8,6 +8,7 @@ pub mod geometry;
 pub mod hydraulics;
 pub mod kinematics;
 pub mod lqr;
+pub mod report;
 pub mod simulate;
 
 use crate::error::CliError;

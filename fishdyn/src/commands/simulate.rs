@@ -34,9 +34,9 @@ use swim::gait::JointTrajectory;
 const FIGURE_SIZE: (u32, u32) = (1000, 800);
 
 /// MODEL.md §8's 1 % specification: mean |position error|, rad.
-const SPEC_POSITION: f64 = 0.003;
+pub const SPEC_POSITION: f64 = 0.003;
 /// ... mean |velocity error|, rad/s.
-const SPEC_VELOCITY: f64 = 0.019;
+pub const SPEC_VELOCITY: f64 = 0.019;
 
 /// `--scenario` values.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -119,7 +119,7 @@ pub struct Args {
 }
 
 /// The thesis's statement for the scenario (MODEL.md §8).
-fn thesis_claim(s: Scenario) -> &'static str {
+pub fn thesis_claim(s: Scenario) -> &'static str {
     match s {
         Scenario::Nominal => {
             "thesis Figs 3-8–3-11: errors \"so small as to be insignificant\" (Fig. 3-10 on a ×1e-4 scale); \
@@ -146,7 +146,7 @@ fn thesis_claim(s: Scenario) -> &'static str {
 
 /// Thesis figure numbers for [positions, velocities, errors, efforts, P/D efforts, noise,
 /// disturbance] of a scenario (`None`: no counterpart in the thesis).
-fn thesis_figures(s: Scenario) -> [Option<&'static str>; 7] {
+pub fn thesis_figures(s: Scenario) -> [Option<&'static str>; 7] {
     match s {
         Scenario::Nominal => [
             Some("3-8"),
@@ -250,12 +250,17 @@ fn joints_figure(sim: &Simulation, panels: &[(&[f64], &str, &str)], title: Strin
     f
 }
 
-fn write_outputs(
+/// Writes `{stem}.csv` (the columns listed in the module docs) and the figures
+/// `{stem}_{positions,velocities,errors,efforts,feedback}.png`, plus `{stem}_noise.png` and
+/// `{stem}_disturbance.png` when the run has noise or a disturbance, into `dir` (created if
+/// missing). `plant` names the plant in the titles. Returns the paths written, CSV first.
+pub fn write_outputs(
     dir: &Path,
+    stem: &str,
     scenario: Scenario,
     plant: &str,
     sim: &Simulation,
-) -> Result<Vec<String>, CliError> {
+) -> Result<Vec<PathBuf>, CliError> {
     output_dir(dir)?;
     let tr = &sim.trace;
     let n = tr.joints;
@@ -286,9 +291,9 @@ fn write_outputs(
             row
         })
         .collect();
-    let csv_path = dir.join(format!("simulate_{name}.csv"));
+    let csv_path = dir.join(format!("{stem}.csv"));
     write_csv(&csv_path, &header, &rows)?;
-    let mut files = vec![csv_path.display().to_string()];
+    let mut files = vec![csv_path];
 
     let figs = thesis_figures(scenario);
     let context = format!("computed torque, {name}, {plant} plant");
@@ -384,40 +389,45 @@ fn write_outputs(
         ));
     }
     for (what, fig) in figures {
-        let path = dir.join(format!("simulate_{name}_{what}.png"));
+        let path = dir.join(format!("{stem}_{what}.png"));
         fig.save_png(&path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
-        files.push(path.display().to_string());
+        files.push(path);
     }
     Ok(files)
 }
 
-/// Runs `fishdyn simulate`.
-pub fn run(args: &Args) -> Result<(), CliError> {
-    let seconds = positive("--seconds", args.seconds)?;
-    let v = vehicle::load(args.geometry.as_deref())?;
-    let (model, _) = linear_model(&v, args.geometry.is_none())?;
-    let u = limits(&v)?;
-    let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
-    let scenario = args.scenario.scenario();
+/// One closed-loop run of `scenario` on `plant` for `seconds` s (noise seeded with `seed`;
+/// from rest with the first period excluded when `from_rest`), reporting bad settings
+/// against the flags that set them.
+#[allow(clippy::too_many_arguments)]
+pub fn run_scenario(
+    model: &generated::Model,
+    trajectory: &JointTrajectory,
+    u: &control::actuator::ActuatorLimits,
+    scenario: Scenario,
+    plant: PlantKind,
+    seconds: f64,
+    seed: u64,
+    from_rest: bool,
+) -> Result<Simulation, CliError> {
     let mut config: SimulationConfig = scenario.config();
     config.duration = seconds;
-    config.plant = match args.plant {
-        PlantArg::Linear => PlantKind::Linear,
-        PlantArg::Nonlinear => PlantKind::Nonlinear,
-    };
+    config.plant = plant;
     if let Some(noise) = config.noise.as_mut() {
-        noise.seed = args.seed;
+        noise.seed = seed;
     }
-    if args.start == StartArg::Rest {
+    if from_rest {
         config = config.from_rest(trajectory.period());
     }
-    if let Some(d) = config.disturbance.as_mut()
-        && d.onset >= seconds
-    {
-        // Keep the disturbance inside short runs: half-way, on the step grid.
-        d.onset = ((0.5 * seconds / config.step).round() * config.step).max(0.0);
+    if let Some(d) = config.disturbance.as_mut() {
+        // The thesis's disturbance acts on the caudal fin: the last joint of any chain.
+        d.joint = trajectory.joints().saturating_sub(1);
+        if d.onset >= seconds {
+            // Keep the disturbance inside short runs: half-way, on the step grid.
+            d.onset = ((0.5 * seconds / config.step).round() * config.step).max(0.0);
+        }
     }
-    let sim = simulation::simulate(&model, &trajectory, &u, &config).map_err(|e| match e {
+    simulation::simulate(model, trajectory, u, &config).map_err(|e| match e {
         simulation::SimulationError::InvalidSetting {
             field: "duration", ..
         } => CliError::Argument {
@@ -435,13 +445,46 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             problem: "with --start rest the run must be longer than one gait period".into(),
         },
         other => CliError::Numeric(other.to_string()),
-    })?;
+    })
+}
+
+/// Runs `fishdyn simulate`.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let seconds = positive("--seconds", args.seconds)?;
+    let v = vehicle::load(args.geometry.as_deref())?;
+    let (model, _) = linear_model(&v, args.geometry.is_none())?;
+    let u = limits(&v)?;
+    let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
+    let scenario = args.scenario.scenario();
+    let plant_kind = match args.plant {
+        PlantArg::Linear => PlantKind::Linear,
+        PlantArg::Nonlinear => PlantKind::Nonlinear,
+    };
+    let sim = run_scenario(
+        &model,
+        &trajectory,
+        &u,
+        scenario,
+        plant_kind,
+        seconds,
+        args.seed,
+        args.start == StartArg::Rest,
+    )?;
     let plant = match args.plant {
         PlantArg::Linear => "linear",
         PlantArg::Nonlinear => "nonlinear",
     };
-    let files = match &args.out {
-        Some(dir) => write_outputs(dir, scenario, plant, &sim)?,
+    let files: Vec<String> = match &args.out {
+        Some(dir) => write_outputs(
+            dir,
+            &format!("simulate_{}", scenario.name()),
+            scenario,
+            plant,
+            &sim,
+        )?
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect(),
         None => Vec::new(),
     };
     let m = &sim.metrics;

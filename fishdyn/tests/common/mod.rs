@@ -150,3 +150,30 @@ pub fn nine_link_toml() -> String {
 pub fn vcuuv_copy_toml() -> String {
     vcuuv_without_hydraulics()
 }
+
+/// Header and rows of a CSV file whose fields may be empty (an undefined quantity, such as a
+/// servovalve current at an instant beyond the supply pressure); numeric fields must parse.
+pub fn read_csv_loose(path: &Path) -> (Vec<String>, Vec<Vec<Option<f64>>>) {
+    let mut reader = csv::Reader::from_path(path).expect("CSV file opens");
+    let header = reader
+        .headers()
+        .expect("CSV header")
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    let rows = reader
+        .records()
+        .map(|r| {
+            r.expect("CSV record")
+                .iter()
+                .map(|v| {
+                    (!v.is_empty()).then(|| {
+                        v.parse::<f64>()
+                            .unwrap_or_else(|_| panic!("{}: field {v:?}", path.display()))
+                    })
+                })
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}

@@ -1,0 +1,443 @@
+//! Controllers: the LQR gains (thesis §3.5, MODEL.md §7), the rejected integrator LQR
+//! (Figs. 3-2 to 3-6) and computed-torque tracking in every robustness scenario (§3.6,
+//! Figs. 3-8 to 3-27, MODEL.md §8).
+
+use super::document::{Document, Table};
+use super::{Context, file_name, num};
+use crate::commands::lqr::{
+    self, STEP_AMPLITUDE, THESIS_DAMPING, THESIS_NATURAL_FREQUENCY, THESIS_OVERSHOOT,
+    THESIS_RISE_TIME,
+};
+use crate::commands::simulate::{self, SPEC_POSITION, SPEC_VELOCITY};
+use crate::error::CliError;
+use control::computed_torque::{ComputedTorque, THESIS_K_DERIV_IN_LBF, THESIS_K_PROP_IN_LBF};
+use control::lqr::JointErrorBounds;
+use control::plant::PlantKind;
+use control::simulation::{DEFAULT_DURATION, DEFAULT_SEED, DIGITAL_RATE, Scenario};
+use geometry::units::IN_LBF;
+use nalgebra::DMatrix;
+
+/// One closed-loop run of the report.
+pub struct Run {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The plant integrated.
+    pub plant: PlantKind,
+    /// File stem of its CSV and figures.
+    pub stem: &'static str,
+    /// Short description.
+    pub label: &'static str,
+}
+
+/// The computed-torque runs, in MODEL.md §8 order, plus the nonlinear plant.
+pub const RUNS: [Run; 8] = [
+    Run {
+        scenario: Scenario::Nominal,
+        plant: PlantKind::Linear,
+        stem: "simulate_nominal",
+        label: "nominal, linear plant F",
+    },
+    Run {
+        scenario: Scenario::Nominal,
+        plant: PlantKind::Nonlinear,
+        stem: "simulate_nominal_nonlinear",
+        label: "nominal, nonlinear plant (full Lagrange + discrete EBT)",
+    },
+    Run {
+        scenario: Scenario::NoiseDisturbance,
+        plant: PlantKind::Linear,
+        stem: "simulate_noise-disturbance",
+        label: "sensor noise and 150 in·lbf fin disturbance",
+    },
+    Run {
+        scenario: Scenario::HighNoise,
+        plant: PlantKind::Linear,
+        stem: "simulate_high-noise",
+        label: "high noise (0.02 rad, 0.2 rad/s)",
+    },
+    Run {
+        scenario: Scenario::ModelOver,
+        plant: PlantKind::Linear,
+        stem: "simulate_model-over",
+        label: "controller model 25 % over the plant",
+    },
+    Run {
+        scenario: Scenario::ModelUnder,
+        plant: PlantKind::Linear,
+        stem: "simulate_model-under",
+        label: "controller model 25 % under the plant",
+    },
+    Run {
+        scenario: Scenario::Saturation,
+        plant: PlantKind::Linear,
+        stem: "simulate_saturation",
+        label: "actuator saturation at u_max",
+    },
+    Run {
+        scenario: Scenario::Digital,
+        plant: PlantKind::Linear,
+        stem: "simulate_digital",
+        label: "100 Hz digital controller (ZOH, 12-bit, differenced velocity)",
+    },
+];
+
+/// `m` (N·m/rad) in in·lbf/rad, rounded, one row per actuator.
+fn gain_rows(m: &DMatrix<f64>) -> Vec<String> {
+    (0..m.nrows())
+        .map(|i| {
+            (0..m.ncols())
+                .map(|j| format!("{:.0}", m[(i, j)] / IN_LBF))
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .collect()
+}
+
+/// Writes the LQR-gain and integrator-LQR sections.
+pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
+    let n = ctx.trajectory.joints();
+    let design = ComputedTorque::design(&ctx.linear, &ctx.limits, &JointErrorBounds::THESIS)
+        .map_err(|e| CliError::Numeric(e.to_string()))?;
+    doc.heading(2, "4. LQR design (thesis §3.2–3.5, MODEL.md §7)");
+    doc.paragraph(format!(
+        "Bryson weights from the allowed errors 0.1 rad and 0.1 rad/s and the actuator limits \
+         u_max = 700 psi × bore area × lateral offset = {} in·lbf; the Riccati equation is \
+         solved by the matrix sign function with Newton–Kleinman refinement and checked.",
+        ctx.limits
+            .u_max()
+            .iter()
+            .map(|u| format!("{:.1}", u / IN_LBF))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    let thesis = n == 4;
+    let header: &[&str] = if thesis {
+        &[
+            "actuator",
+            "K_p, this model",
+            "K_prop, thesis",
+            "K_d, this model",
+            "K_deriv, thesis",
+        ]
+    } else {
+        &["actuator", "K_p", "K_d"]
+    };
+    let mut table = Table::new(
+        "Computed-torque feedback gains u = K_p (q_d − q) + K_d (q̇_d − q̇), in·lbf/rad and \
+         in·lbf·s/rad (rows = actuators, columns = joint errors; thesis values as MODEL.md §8 \
+         reads the scan)",
+        header,
+    );
+    let (kp, kd) = (
+        gain_rows(&design.position_gain()),
+        gain_rows(&design.velocity_gain()),
+    );
+    let thesis_row = |m: &[[f64; 4]; 4], i: usize| {
+        m[i].iter()
+            .map(|v| format!("{v:.0}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    for i in 0..n {
+        let mut row = vec![format!("{}", i + 1), kp[i].clone()];
+        if thesis {
+            row.push(thesis_row(&THESIS_K_PROP_IN_LBF, i));
+        }
+        row.push(kd[i].clone());
+        if thesis {
+            row.push(thesis_row(&THESIS_K_DERIV_IN_LBF, i));
+        }
+        table.row(row);
+    }
+    doc.table(table);
+    let poles = design.lqr().closed_loop_poles();
+    let fastest = poles.iter().map(|p| p.norm()).fold(0.0, f64::max);
+    let nyquist = std::f64::consts::PI * DIGITAL_RATE;
+    doc.paragraph(format!(
+        "Closed-loop poles (rad/s): {}. The fastest has |λ| = {:.0} rad/s, {} the {:.0} rad/s \
+         Nyquist frequency of the thesis's 100 Hz digital controller.",
+        poles
+            .iter()
+            .map(|p| super::complex(*p))
+            .collect::<Vec<_>>()
+            .join(", "),
+        fastest,
+        if fastest > nyquist {
+            "beyond"
+        } else {
+            "inside"
+        },
+        nyquist
+    ));
+
+    let study = lqr::integrator_study(&ctx.linear, &ctx.limits, &ctx.trajectory)?;
+    let files = lqr::write_integrator_outputs(&ctx.dir, &study, &ctx.vehicle.name)?;
+    ctx.record(&files);
+    doc.heading(
+        3,
+        "The integrator LQR the thesis rejected (eqs 3.15–3.16, Figs. 3-2 to 3-6)",
+    );
+    doc.paragraph(
+        "The 3N-state design with integral error states (allowed error 0.1 rad·s), commanded \
+         first with a step and then with the swimming motion itself.",
+    );
+    let m = &study.step_metrics;
+    let mut table = Table::new(
+        format!("Response to a {STEP_AMPLITUDE} rad step on joint 1 (Fig. 3-2)"),
+        &["quantity", "this model", "thesis (§3.5)"],
+    );
+    let thesis_peak = std::f64::consts::PI
+        / (THESIS_NATURAL_FREQUENCY * (1.0 - THESIS_DAMPING * THESIS_DAMPING).sqrt());
+    table.row(vec![
+        "10–90 % rise time (s)".into(),
+        format!("{:.3}", m.rise_time),
+        num(THESIS_RISE_TIME),
+    ]);
+    table.row(vec![
+        "overshoot (%)".into(),
+        format!("{:.1}", 100.0 * m.overshoot),
+        format!("{:.0}", 100.0 * THESIS_OVERSHOOT),
+    ]);
+    table.row(vec![
+        "peak time (s)".into(),
+        if m.overshoot > 0.0 {
+            format!("{:.3}", m.peak_time)
+        } else {
+            "no overshoot".into()
+        },
+        format!("{thesis_peak:.3} (π/ω_d of its ω_n, ζ)"),
+    ]);
+    table.row(vec![
+        "implied ω_n (rad/s), ζ".into(),
+        if m.overshoot > 0.0 {
+            format!("{:.2}, {:.2}", m.natural_frequency, m.damping_ratio)
+        } else {
+            "— (no overshoot: not second-order-like)".into()
+        },
+        format!("{THESIS_NATURAL_FREQUENCY}, {THESIS_DAMPING}"),
+    ]);
+    table.row(vec![
+        "2 % settling time (s)".into(),
+        format!("{:.3}", m.settling_time),
+        "—".into(),
+    ]);
+    doc.table(table);
+    let mut table = Table::new(
+        format!(
+            "Steady-state tracking of the {} Hz swimming command (thesis Figs. 3-3, 3-4: \
+             attenuated and lagging, \"unacceptable\")",
+            num(study.sine.frequency)
+        ),
+        &["joint", "amplitude ratio", "phase lag (deg)"],
+    );
+    for j in 0..n {
+        table.row(vec![
+            format!("{}", j + 1),
+            format!("{:.4}", study.sine.amplitude_ratio[j]),
+            format!("{:.1}", study.sine.phase_lag[j].to_degrees()),
+        ]);
+    }
+    doc.table(table);
+    let captions = [
+        format!(
+            "Fig. 3-2 (thesis: response of linkage to a step input of {STEP_AMPLITUDE} radians \
+             to link #1): joint angles (rad) and actuator torques (N·m)."
+        ),
+        "Fig. 3-3 (thesis: actual position plotted with desired position for the initial LQR \
+         control design), rad."
+            .to_owned(),
+        "Fig. 3-4 (thesis: actual velocity plotted with desired velocity for the LQR control \
+         method), rad/s."
+            .to_owned(),
+        "Fig. 3-5 (thesis: control effort signal for the initial LQR control design), N·m."
+            .to_owned(),
+        "Fig. 3-6 (thesis: position and velocity errors for the initial LQR control design), \
+         rad and rad/s."
+            .to_owned(),
+    ];
+    doc.figure(file_name(&files[1]), &captions[0], &["lqr_step.csv"]);
+    for (file, caption) in files[3..].iter().zip(&captions[1..]) {
+        doc.figure(file_name(file), caption, &["lqr_tracking.csv"]);
+    }
+    let worst_ratio = study
+        .sine
+        .amplitude_ratio
+        .iter()
+        .fold(f64::INFINITY, |a, &b| a.min(b));
+    ctx.findings.push(format!(
+        "Integrator LQR: step rise {:.2} s, overshoot {:.0} % (thesis 0.35 s, 22 %); on the \
+         swimming command the weakest joint reaches {:.0} % amplitude (thesis: attenuated, \
+         rejected).",
+        m.rise_time,
+        100.0 * m.overshoot,
+        100.0 * worst_ratio
+    ));
+    Ok(())
+}
+
+/// Writes the computed-torque section: every run of [`RUNS`].
+pub fn tracking(
+    ctx: &mut Context,
+    doc: &mut Document,
+    progress: &dyn Fn(&str),
+) -> Result<(), CliError> {
+    doc.heading(
+        2,
+        "5. Computed-torque tracking and its robustness (thesis §3.6, Figs. 3-8 to 3-27)",
+    );
+    doc.paragraph(format!(
+        "u = τ_ff + K_p (q_d − q) + K_d (q̇_d − q̇) with the LQR gains above and the feedforward \
+         τ_ff = M q̈_d + Ω q̇_d + E q_d from a periodic look-up table; RK4 at 0.25 ms over {} s, \
+         starting on the desired trajectory, metrics over the whole run. Specification (MODEL.md \
+         §8, 1 % at 1.0 Hz): mean |position error| ≤ {SPEC_POSITION} rad and mean |velocity \
+         error| ≤ {SPEC_VELOCITY} rad/s on every joint. Noise seed {DEFAULT_SEED}.",
+        num(DEFAULT_DURATION)
+    ));
+    let mut summary = Table::new(
+        "Tracking metrics per run, per joint (rad, rad/s), next to the thesis's claims",
+        &[
+            "run",
+            "mean |e_q| (rad)",
+            "max |e_q| (rad)",
+            "mean |e_v| (rad/s)",
+            "peak |u| / u_max",
+            "saturated",
+            "thesis",
+            "1 % spec",
+        ],
+    );
+    let mut sections = Vec::new();
+    let mut spec_met = Vec::new();
+    for run in &RUNS {
+        progress(&format!("simulating: {}", run.label));
+        let sim = simulate::run_scenario(
+            &ctx.model,
+            &ctx.trajectory,
+            &ctx.limits,
+            run.scenario,
+            run.plant,
+            DEFAULT_DURATION,
+            DEFAULT_SEED,
+            false,
+        )?;
+        let plant = match run.plant {
+            PlantKind::Linear => "linear",
+            PlantKind::Nonlinear => "nonlinear",
+        };
+        let files = simulate::write_outputs(&ctx.dir, run.stem, run.scenario, plant, &sim)?;
+        ctx.record(&files);
+        let m = &sim.metrics;
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:.2e}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let usage = m
+            .peak_effort
+            .iter()
+            .zip(ctx.limits.u_max())
+            .map(|(p, u)| p / u)
+            .fold(0.0, f64::max);
+        let saturated = sim
+            .saturated_fraction
+            .iter()
+            .fold(0.0, |a: f64, &b| a.max(b));
+        let met = m
+            .mean_pos_err
+            .iter()
+            .zip(&m.mean_vel_err)
+            .all(|(p, v)| *p <= SPEC_POSITION && *v <= SPEC_VELOCITY);
+        spec_met.push((run.label, met));
+        summary.row(vec![
+            run.label.to_owned(),
+            list(&m.mean_pos_err),
+            list(&m.max_pos_err),
+            list(&m.mean_vel_err),
+            format!("{usage:.2}"),
+            format!("{:.0} %", 100.0 * saturated),
+            simulate::thesis_claim(run.scenario).to_owned(),
+            if met {
+                "met".into()
+            } else {
+                "**not met**".into()
+            },
+        ]);
+        sections.push((run, files));
+    }
+    doc.table(summary);
+    doc.paragraph(
+        "Where a claim does not reproduce, the cause is documented in `docs/control.md`: the \
+         hydrodynamic loads come from the estimated depth profile, so the feedforward alone \
+         exceeds the 700 psi actuator limits, and the gains' fastest poles lie beyond what a \
+         100 Hz controller can sample.",
+    );
+    let what = [
+        (
+            "positions",
+            "desired (dashed) and actual (solid) joint angles, rad",
+        ),
+        (
+            "velocities",
+            "desired (dashed) and actual (solid) joint rates, rad/s",
+        ),
+        ("errors", "position and velocity errors, rad and rad/s"),
+        ("efforts", "total control efforts, N·m"),
+        ("feedback", "proportional and derivative efforts, N·m"),
+        (
+            "noise",
+            "measurement noise added to the sensors, rad and rad/s",
+        ),
+        ("disturbance", "input torque disturbance, N·m"),
+    ];
+    for (run, files) in sections {
+        doc.heading(3, format!("Run: {}", run.label));
+        let figures = simulate::thesis_figures(run.scenario);
+        let csv = file_name(&files[0]);
+        for file in &files[1..] {
+            let name = file_name(file);
+            let Some((k, (_, description))) = what
+                .iter()
+                .enumerate()
+                .find(|(_, (w, _))| name.ends_with(&format!("_{w}.png")))
+            else {
+                continue;
+            };
+            let reference = match (figures[k], run.plant) {
+                (Some(f), PlantKind::Linear) => format!("Fig. {f}"),
+                _ => "No thesis counterpart".to_owned(),
+            };
+            doc.figure(
+                name.clone(),
+                format!("{reference}: {} — {description}.", run.label),
+                &[csv.as_str()],
+            );
+        }
+    }
+    let met: Vec<&str> = spec_met
+        .iter()
+        .filter(|(_, m)| *m)
+        .map(|(l, _)| *l)
+        .collect();
+    let failed: Vec<&str> = spec_met
+        .iter()
+        .filter(|(_, m)| !*m)
+        .map(|(l, _)| *l)
+        .collect();
+    ctx.findings.push(format!(
+        "Computed torque: the 1 % spec is met in {} of {} runs ({}); not met: {}.",
+        met.len(),
+        spec_met.len(),
+        if met.is_empty() {
+            "none".into()
+        } else {
+            met.join("; ")
+        },
+        if failed.is_empty() {
+            "none".into()
+        } else {
+            failed.join("; ")
+        }
+    ));
+    Ok(())
+}

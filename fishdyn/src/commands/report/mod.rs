@@ -1,0 +1,351 @@
+//! `fishdyn report`: the thesis's analysis reproduced on one geometry, in one folder.
+//!
+//! Writes into `--out` (default `./report`, created if missing) every figure the project
+//! reproduces, each with the CSV behind it, and `report.md` plus a self-contained
+//! `report.html` (figures embedded, styles inline, nothing loaded from elsewhere) with the
+//! tables: the model matrices, the gains next to the thesis's, tracking metrics next to the
+//! thesis's claims, hydraulic sizing next to Table C.2, the generated code's operation counts
+//! and every interpretation made where the thesis is ambiguous.
+//!
+//! The files, for a chain of any length (the thesis's figure numbers in the names):
+//!
+//! | section | files |
+//! |---|---|
+//! | kinematics | `kinematics.csv`, `tail_shape.csv`, `fig2-2_tail_shape.png`, `fig2-14_joint_angles.png` |
+//! | torques A–F | `compare.csv`, `fig2-15_A_vs_B.png`, `fig2-16_coriolis.png`, `fig2-17_C_vs_D.png`, `fig2-18_E_vs_F.png` |
+//! | integrator LQR | `lqr_step.csv`, `fig3-2_lqr_step.png`, `lqr_tracking.csv`, `fig3-3_lqr_positions.png` … `fig3-6_lqr_errors.png` |
+//! | computed torque | per run of [`control::RUNS`], `{stem}.csv` and `{stem}_{positions,velocities,errors,efforts,feedback}.png`, with `_noise`/`_disturbance` where they apply |
+//! | hydraulics | `gait_hydraulics.csv`, `gait_fig_c1_…png` … `gait_fig_c6_…png`, and the same with prefix `appendix_c_` |
+//! | documents | `report.md`, `report.html` |
+//!
+//! A progress bar is drawn on standard error while it runs, only when that is a terminal.
+//! At the end it prints the headline findings and the folder's path.
+
+mod control;
+mod document;
+mod generated;
+mod interpretations;
+mod model;
+mod motion;
+mod plant;
+
+use crate::commands::kinematics::output_dir;
+use crate::commands::lqr::{limits, linear_model};
+use crate::error::CliError;
+use crate::vehicle;
+use ::control::actuator::ActuatorLimits;
+use ::control::plant::LinearModel;
+use document::{Document, Table};
+use geometry::Vehicle;
+use indicatif::{ProgressBar, ProgressStyle};
+use nalgebra::{Complex, DMatrix};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use swim::gait::JointTrajectory;
+
+/// Arguments of `fishdyn report`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Geometry file (TOML, with a [hydraulics] table); default: the embedded VCUUV.
+    #[arg(long)]
+    pub geometry: Option<PathBuf>,
+    /// Output directory (created if missing; files of an earlier report are overwritten).
+    #[arg(long, value_name = "DIR", default_value = "report")]
+    pub out: PathBuf,
+}
+
+/// What every section works from.
+pub struct Context {
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// Whether it is the embedded VCUUV (its baked module, and the thesis's own tables apply).
+    pub embedded: bool,
+    /// Its generated dynamics.
+    pub model: ::generated::Model,
+    /// Its linear model F.
+    pub linear: LinearModel,
+    /// The desired joint trajectories of its gait.
+    pub trajectory: JointTrajectory,
+    /// Its actuator limits (MODEL.md §7).
+    pub limits: ActuatorLimits,
+    /// The report's folder.
+    pub dir: PathBuf,
+    /// One line per headline finding, for the top of the report and the terminal.
+    pub findings: Vec<String>,
+    /// Every data and figure file written, in order.
+    pub files: Vec<PathBuf>,
+}
+
+impl Context {
+    /// Notes files written into the report's folder.
+    pub fn record(&mut self, files: &[PathBuf]) {
+        self.files.extend_from_slice(files);
+    }
+}
+
+/// The file name of `path` (the report's files all sit in one folder).
+pub fn file_name(path: &Path) -> String {
+    path.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// `v` with four significant digits, in scientific notation outside [10⁻³, 10⁵).
+pub fn num(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e5).contains(&a) {
+        format!("{v:.3e}")
+    } else {
+        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        }
+    }
+}
+
+/// `(ours − reference) / reference` as a signed percentage.
+pub fn percent(ours: f64, reference: f64) -> String {
+    if reference == 0.0 {
+        "—".into()
+    } else {
+        format!("{:+.1} %", 100.0 * (ours - reference) / reference)
+    }
+}
+
+/// A complex number `a ± bj` with three decimals.
+pub fn complex(c: Complex<f64>) -> String {
+    if c.im == 0.0 {
+        format!("{:.3}", c.re)
+    } else {
+        format!(
+            "{:.3} {} {:.3}j",
+            c.re,
+            if c.im < 0.0 { "−" } else { "+" },
+            c.im.abs()
+        )
+    }
+}
+
+/// `m` as a table: one row per row of `m` (labelled `{row_label}{i}`), columns `columns`.
+pub fn matrix_table(caption: &str, m: &DMatrix<f64>, row_label: &str, columns: &[String]) -> Table {
+    let states: Vec<String> = (1..=m.nrows() / 2)
+        .map(|j| format!("q{j}"))
+        .chain((1..=m.nrows() / 2).map(|j| format!("q̇{j}")))
+        .collect();
+    let mut header = vec![String::new()];
+    header.extend(columns.iter().cloned());
+    let mut t = Table::with_header(caption, header);
+    for i in 0..m.nrows() {
+        let label = if row_label == "ẋ" && states.len() == m.nrows() {
+            format!("d{}/dt", states[i])
+        } else {
+            format!("{row_label} {}", i + 1)
+        };
+        let mut row = vec![label];
+        row.extend((0..m.ncols()).map(|j| num(m[(i, j)])));
+        t.row(row);
+    }
+    t
+}
+
+/// The progress bar: drawn on standard error only when it is a terminal.
+struct Progress(ProgressBar);
+
+impl Progress {
+    fn new(steps: u64) -> Self {
+        if !std::io::stderr().is_terminal() {
+            return Self(ProgressBar::hidden());
+        }
+        let bar = ProgressBar::new(steps);
+        if let Ok(style) =
+            ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {elapsed} {wide_msg}")
+        {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar.set_prefix("fishdyn report");
+        Self(bar)
+    }
+
+    /// Starts the next step, described by `what`.
+    fn step(&self, what: &str) {
+        if self.0.message().is_empty() {
+            self.0.set_message(what.to_owned());
+        } else {
+            self.0.inc(1);
+            self.0.set_message(what.to_owned());
+        }
+    }
+
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
+/// Steps of the progress bar: model, kinematics, torques, LQR, each computed-torque run,
+/// hydraulics, generated code, documents.
+const STEPS: u64 = 7 + control::RUNS.len() as u64;
+
+/// Runs `fishdyn report`.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let started = Instant::now();
+    let progress = Progress::new(STEPS);
+    let result = build(args, &progress);
+    progress.finish();
+    let (ctx, written) = result?;
+    let mut text = format!(
+        "fishdyn report: {} ({} links{}) — {} files in {} ({:.1} s)\n\n",
+        ctx.vehicle.name,
+        ctx.vehicle.links.len(),
+        match &args.geometry {
+            Some(p) => format!(", {}", p.display()),
+            None => ", embedded geometry".into(),
+        },
+        written,
+        args.out.display(),
+        started.elapsed().as_secs_f64()
+    );
+    for f in &ctx.findings {
+        text.push_str("- ");
+        text.push_str(f);
+        text.push('\n');
+    }
+    text.push_str(&format!(
+        "\nOpen {} (self-contained) or {}.\n",
+        args.out.join("report.html").display(),
+        args.out.join("report.md").display()
+    ));
+    super::print(&text)
+}
+
+/// Builds the whole report; returns the context and the number of files written.
+fn build(args: &Args, progress: &Progress) -> Result<(Context, usize), CliError> {
+    progress.step("model");
+    let vehicle = vehicle::load(args.geometry.as_deref())?;
+    let embedded = args.geometry.is_none();
+    if vehicle.hydraulics.is_none() {
+        return Err(CliError::Argument {
+            flag: "--geometry",
+            problem: format!(
+                "{} has no [hydraulics] table; the report needs the cylinders for the actuator \
+                 limits of the LQR design (MODEL.md §7) and for the hydraulic plant",
+                vehicle.name
+            ),
+        });
+    }
+    let limits = limits(&vehicle)?;
+    let (model, linear) = linear_model(&vehicle, embedded)?;
+    let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
+    output_dir(&args.out)?;
+    let mut ctx = Context {
+        vehicle,
+        embedded,
+        model,
+        linear,
+        trajectory,
+        limits,
+        dir: args.out.clone(),
+        findings: Vec::new(),
+        files: Vec::new(),
+    };
+    let mut body = Document::default();
+    model::section(&mut ctx, &mut body)?;
+    progress.step("kinematics");
+    motion::kinematics(&mut ctx, &mut body)?;
+    progress.step("torques of models A–F");
+    motion::torques(&mut ctx, &mut body)?;
+    progress.step("LQR designs");
+    control::lqr(&mut ctx, &mut body)?;
+    control::tracking(&mut ctx, &mut body, &|what| progress.step(what))?;
+    progress.step("hydraulics");
+    plant::section(&mut ctx, &mut body)?;
+    progress.step("generated code");
+    generated::section(&mut ctx, &mut body)?;
+    interpretations::section(&mut body);
+    progress.step("documents");
+
+    let mut doc = Document::default();
+    let title = format!(
+        "{}: modelling and control of a fish-like vehicle, reproduced",
+        ctx.vehicle.name
+    );
+    doc.heading(1, &title);
+    doc.paragraph(format!(
+        "Generated by `fishdyn report` (fishdyn {}) from {}. It reproduces the analysis of \
+         T. A. Trapp, *Modeling and Control of a Fish-Like Vehicle* (MIT, 1998) — Maple, MATLAB \
+         and Simulink replaced by exact symbolic derivation, generated Rust and closed-loop \
+         simulation — and says where the result agrees with the thesis and where it does not. \
+         SI units, with the thesis's units beside them where it used them.",
+        env!("CARGO_PKG_VERSION"),
+        match &args.geometry {
+            Some(p) => format!("the geometry file `{}`", p.display()),
+            None => "the embedded VCUUV geometry".into(),
+        }
+    ));
+    doc.heading(2, "Summary");
+    doc.list(ctx.findings.clone());
+    doc.blocks.extend(body.blocks);
+    files_section(&mut doc, &ctx);
+
+    let md = args.out.join("report.md");
+    write(&md, &doc.to_markdown())?;
+    let html = doc
+        .to_html(&title, &args.out)
+        .map_err(|(path, source)| CliError::Io { path, source })?;
+    let html_path = args.out.join("report.html");
+    write(&html_path, &html)?;
+    let written = ctx.files.len() + 2;
+    Ok((ctx, written))
+}
+
+/// The closing list of every file in the folder.
+fn files_section(doc: &mut Document, ctx: &Context) {
+    doc.heading(2, "Files");
+    doc.paragraph(format!(
+        "Everything in this folder, {} files besides `report.md` and `report.html`. CSV columns \
+         are named with their units (`_rad`, `_N_m`, `_psi`, …); times in seconds.",
+        ctx.files.len()
+    ));
+    doc.list(
+        ctx.files
+            .iter()
+            .map(|f| format!("`{}`", file_name(f)))
+            .collect(),
+    );
+}
+
+fn write(path: &Path, text: &str) -> Result<(), CliError> {
+    std::fs::write(path, text).map_err(|source| CliError::Io {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_keep_four_significant_digits() {
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(1264.53), "1265");
+        assert_eq!(num(3.25159), "3.252");
+        assert_eq!(num(-0.0123456), "-0.01235");
+        assert_eq!(num(2.5), "2.5");
+        assert_eq!(num(1.0e-7), "1.000e-7");
+        assert_eq!(num(123456.0), "1.235e5");
+    }
+
+    #[test]
+    fn percentages_and_complex_numbers() {
+        assert_eq!(percent(39.4, 39.0), "+1.0 %");
+        assert_eq!(percent(1.0, 0.0), "—");
+        assert_eq!(complex(Complex::new(3.2, -0.55)), "3.200 − 0.550j");
+        assert_eq!(complex(Complex::new(-1.0, 0.0)), "-1.000");
+    }
+}
