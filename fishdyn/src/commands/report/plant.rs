@@ -37,7 +37,10 @@ fn outputs(
     write_instants_csv(&csv, instants)?;
     ctx.record(&figures);
     ctx.record(std::slice::from_ref(&csv));
-    Ok((figures.iter().map(|p| file_name(p)).collect(), file_name(&csv)))
+    Ok((
+        figures.iter().map(|p| file_name(p)).collect(),
+        file_name(&csv),
+    ))
 }
 
 /// Captions of Figs. C-1 to C-6 (the thesis's titles).
