@@ -152,6 +152,7 @@ fn check_report(dir: &Path, links: usize) {
         "Model matrices",
         "Computed-torque feedback gains",
         "Tracking metrics per run",
+        "Digital computed torque against its sample rate",
         "Table C.2",
         "Operation counts per call",
         "Interpretations and choices",

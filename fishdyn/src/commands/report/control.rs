@@ -13,7 +13,10 @@ use crate::error::CliError;
 use control::computed_torque::{ComputedTorque, THESIS_K_DERIV_IN_LBF, THESIS_K_PROP_IN_LBF};
 use control::lqr::JointErrorBounds;
 use control::plant::PlantKind;
-use control::simulation::{DEFAULT_DURATION, DEFAULT_SEED, DIGITAL_RATE, Scenario};
+use control::simulation::{
+    self as simulation, ControllerTiming, DEFAULT_DURATION, DEFAULT_SEED, DIGITAL_RATE, Quantizer,
+    Scenario, SimulationError,
+};
 use geometry::units::IN_LBF;
 use nalgebra::DMatrix;
 
@@ -414,6 +417,7 @@ pub fn tracking(
             );
         }
     }
+    digital_rates(ctx, doc, progress)?;
     let met: Vec<&str> = spec_met
         .iter()
         .filter(|(_, m)| *m)
@@ -439,5 +443,108 @@ pub fn tracking(
             failed.join("; ")
         }
     ));
+    Ok(())
+}
+
+/// Sample rates of the digital-controller study, Hz (each a whole number of 0.25 ms steps).
+const DIGITAL_RATES: [f64; 6] = [100.0, 200.0, 400.0, 1000.0, 2000.0, 4000.0];
+
+/// Beyond the thesis: the sample rate the computed-torque controller needs, with the 12-bit
+/// converter and with an ideal one, saturation off so that only sampling is measured.
+fn digital_rates(
+    ctx: &mut Context,
+    doc: &mut Document,
+    progress: &dyn Fn(&str),
+) -> Result<(), CliError> {
+    progress("simulating: digital controller at 100 Hz to 4 kHz");
+    let fastest = ComputedTorque::design(&ctx.linear, &ctx.limits, &JointErrorBounds::THESIS)
+        .map_err(|e| CliError::Numeric(e.to_string()))?
+        .lqr()
+        .closed_loop_poles()
+        .iter()
+        .map(|p| p.norm())
+        .fold(0.0, f64::max);
+    doc.heading(
+        3,
+        "Beyond the thesis: what sample rate the digital controller needs",
+    );
+    doc.paragraph(
+        "The computed-torque controller sampled with a zero-order hold and velocity by backward \
+         difference, without saturation so that only the sampling is measured, with the \
+         thesis's 12-bit converter (±0.5 rad) and with an ideal one. The worst joint's mean \
+         errors over the 5 s run.",
+    );
+    let mut table = Table::new(
+        "Digital computed torque against its sample rate (no saturation)",
+        &[
+            "rate (Hz)",
+            "12-bit: mean |e_q| (rad)",
+            "12-bit: mean |e_v| (rad/s)",
+            "12-bit: 1 % spec",
+            "ideal: mean |e_q| (rad)",
+            "ideal: mean |e_v| (rad/s)",
+            "ideal: 1 % spec",
+        ],
+    );
+    let mut lowest = [None, None];
+    for rate in DIGITAL_RATES {
+        let mut row = vec![format!("{rate:.0}")];
+        for (k, quantizer) in [Some(Quantizer::TWELVE_BIT), None].into_iter().enumerate() {
+            let mut config = Scenario::Digital.config();
+            config.saturation = false;
+            config.timing = ControllerTiming::Digital { rate, quantizer };
+            match simulation::simulate(&ctx.model, &ctx.trajectory, &ctx.limits, &config) {
+                Ok(sim) => {
+                    let m = &sim.metrics;
+                    let worst = |v: &[f64]| v.iter().fold(0.0, |a: f64, &b| a.max(b));
+                    let (p, v) = (worst(&m.mean_pos_err), worst(&m.mean_vel_err));
+                    let met = p <= SPEC_POSITION && v <= SPEC_VELOCITY;
+                    if met && lowest[k].is_none() {
+                        lowest[k] = Some(rate);
+                    }
+                    row.push(format!("{p:.2e}"));
+                    row.push(format!("{v:.2e}"));
+                    row.push(if met {
+                        "met".into()
+                    } else {
+                        "**not met**".into()
+                    });
+                }
+                Err(SimulationError::Diverged { time }) => {
+                    row.push(format!("diverges at {time:.2} s"));
+                    row.push("—".into());
+                    row.push("**not met**".into());
+                }
+                Err(e) => return Err(CliError::Numeric(e.to_string())),
+            }
+        }
+        table.row(row);
+    }
+    doc.table(table);
+    let describe = |r: Option<f64>| match r {
+        Some(r) => format!("{r:.0} Hz"),
+        None => format!(
+            "none up to {:.0} Hz",
+            DIGITAL_RATES[DIGITAL_RATES.len() - 1]
+        ),
+    };
+    let text = format!(
+        "Lowest rate meeting the 1 % spec: {} with the 12-bit converter, {} with an ideal one \
+         (the thesis planned 100 Hz).",
+        describe(lowest[0]),
+        describe(lowest[1])
+    );
+    doc.paragraph(format!(
+        "{text} A sampled loop is only as good as its period is short against the fastest \
+         closed-loop pole (|λ| = {fastest:.0} rad/s here, so T·|λ| = {:.1} at 100 Hz): these \
+         gains need a controller that is nearly continuous. With the 12-bit converter the \
+         differenced velocity carries one quantization level per period, {:.3} rad/s at 4 kHz, \
+         so faster sampling trades position accuracy for velocity noise. By the usual rule of \
+         sampling 10 to 20 times faster than the closed loop, a 100 Hz controller needs gains \
+         whose poles are slower than about 30 to 60 rad/s.",
+        fastest / DIGITAL_RATE,
+        Quantizer::TWELVE_BIT.level() * DIGITAL_RATES[DIGITAL_RATES.len() - 1]
+    ));
+    ctx.findings.push(format!("Digital controller: {text}"));
     Ok(())
 }

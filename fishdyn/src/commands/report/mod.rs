@@ -187,9 +187,9 @@ impl Progress {
     }
 }
 
-/// Steps of the progress bar: model, kinematics, torques, LQR, each computed-torque run,
-/// hydraulics, generated code, documents.
-const STEPS: u64 = 7 + control::RUNS.len() as u64;
+/// Steps of the progress bar: model, kinematics, torques, LQR, each computed-torque run, the
+/// digital-rate study, hydraulics, generated code, documents.
+const STEPS: u64 = 8 + control::RUNS.len() as u64;
 
 /// Runs `fishdyn report`.
 pub fn run(args: &Args) -> Result<(), CliError> {
