@@ -331,7 +331,7 @@ pub fn write_outputs(
                 sim,
                 &[
                     (&pos_err, "error (rad)", "position error q_d − q"),
-                    (&vel_err, "error (rad/s)", "velocity error q̇_d − q̇"),
+                    (&vel_err, "error (rad/s)", "velocity error q′_d − q′"),
                 ],
                 title(figs[2], "position and velocity errors", &context),
             ),

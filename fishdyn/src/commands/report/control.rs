@@ -408,7 +408,10 @@ pub fn tracking(
             };
             let reference = match (figures[k], run.plant) {
                 (Some(f), PlantKind::Linear) => format!("Fig. {f}"),
-                _ => "No thesis counterpart".to_owned(),
+                (Some(f), PlantKind::Nonlinear) => {
+                    format!("Fig. {f} on the nonlinear plant (the thesis simulated model F)")
+                }
+                (None, _) => "No thesis counterpart".to_owned(),
             };
             doc.figure(
                 name.clone(),
