@@ -420,7 +420,6 @@ pub fn tracking(
             );
         }
     }
-    digital_rates(ctx, doc, progress)?;
     let met: Vec<&str> = spec_met
         .iter()
         .filter(|(_, m)| *m)
@@ -446,7 +445,7 @@ pub fn tracking(
             failed.join("; ")
         }
     ));
-    Ok(())
+    digital_rates(ctx, doc, progress)
 }
 
 /// Sample rates of the digital-controller study, Hz (each a whole number of 0.25 ms steps).
