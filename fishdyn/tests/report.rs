@@ -136,15 +136,23 @@ fn check_report(dir: &Path, links: usize) {
         html.matches("src=\"data:image/png;base64,").count(),
         pngs.len()
     );
-    // Self-contained: no source or link other than embedded data, no script, no stylesheet
-    // or font fetched from elsewhere.
+    // Self-contained: no source other than embedded data, no script, no stylesheet or font
+    // fetched from elsewhere.
     assert_eq!(html.matches("src=").count(), pngs.len());
-    for forbidden in [
-        "href=", "<link", "<script", "@import", "url(", "http://", "https://",
-    ] {
+    for forbidden in ["<link", "<script", "@import", "url(", "http://", "https://"] {
         assert!(
             !html.contains(forbidden),
             "report.html contains {forbidden}"
+        );
+    }
+    // Its only links are the contents list's anchors into the page itself.
+    let links = html.matches("href=").count();
+    assert!(links >= 8, "a contents list of the sections");
+    assert_eq!(html.matches("href=\"#section-").count(), links);
+    for k in 1..=links {
+        assert!(
+            html.contains(&format!("id=\"section-{k}\"")),
+            "anchor {k} missing"
         );
     }
     // The tables the issue names.

@@ -1,7 +1,7 @@
 //! The report as a document: headings, paragraphs, lists, tables and figures, rendered to
 //! Markdown (`report.md`, figures linked as files beside it) and to one self-contained HTML
 //! page (`report.html`, figures embedded as base64 `data:` URIs, styles inline, no scripts,
-//! no link or source that leaves the page).
+//! no link or source that leaves the page: its only links are the contents list's anchors).
 //!
 //! Text may use two inline marks, written the Markdown way in both outputs: `` `code` `` and
 //! `**strong**`. Everything else is literal: HTML special characters are escaped.
@@ -186,11 +186,38 @@ impl Document {
              <title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<main>\n",
             escape(title)
         );
+        // Sections (level-2 headings) get anchors, listed under the title as a contents list;
+        // the only links of the page point inside it.
+        let sections: Vec<&String> = self
+            .blocks
+            .iter()
+            .filter_map(|b| match b {
+                Block::Heading(2, text) => Some(text),
+                _ => None,
+            })
+            .collect();
+        let mut section = 0;
         for block in &self.blocks {
             match block {
+                Block::Heading(2, text) => {
+                    section += 1;
+                    let _ = writeln!(out, "<h2 id=\"section-{section}\">{}</h2>", inline(text));
+                }
                 Block::Heading(level, text) => {
                     let level = (*level).clamp(1, 6);
                     let _ = writeln!(out, "<h{level}>{}</h{level}>", inline(text));
+                    if level == 1 && !sections.is_empty() {
+                        out.push_str("<nav><ul>\n");
+                        for (k, title) in sections.iter().enumerate() {
+                            let _ = writeln!(
+                                out,
+                                "<li><a href=\"#section-{}\">{}</a></li>",
+                                k + 1,
+                                inline(title)
+                            );
+                        }
+                        out.push_str("</ul></nav>\n");
+                    }
                 }
                 Block::Paragraph(text) => {
                     let _ = writeln!(out, "<p>{}</p>", inline(text));
@@ -256,7 +283,7 @@ color:#1f4e79}h3{color:#333}table{border-collapse:collapse;margin:1em 0;font-siz
 font-variant-numeric:tabular-nums}caption{caption-side:top;text-align:left;font-style:italic;\
 padding:.3em 0}th,td{border:1px solid #bbb;padding:.25em .6em;text-align:right}\
 th{background:#eef2f7}td:first-child,th:first-child{text-align:left}figure{margin:1.5em 0}\
-img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#333}\
+img{max-width:100%;border:1px solid #ddd}nav ul{columns:2;font-size:.95em}figcaption{font-size:.9em;color:#333}\
 .files{color:#666}code{font-family:ui-monospace,Menlo,Consolas,monospace;font-size:.92em;\
 background:#f3f3f3;padding:0 .2em}";
 
@@ -355,7 +382,6 @@ mod tests {
         d.heading(1, "T <1>");
         d.figure("f.png", "cap", &["f.csv"]);
         let html = d.to_html("T", &dir).unwrap();
-        std::fs::remove_dir_all(&dir).unwrap();
         // base64 of 89 50 4E 47 is "iVBORw==".
         assert!(
             html.contains("src=\"data:image/png;base64,iVBORw==\""),
@@ -363,7 +389,18 @@ mod tests {
         );
         assert!(html.contains("<h1>T &lt;1&gt;</h1>"));
         assert_eq!(html.matches("src=").count(), 1);
-        assert!(!html.contains("href="));
+        assert!(!html.contains("href="), "no sections, no contents list");
+        d.heading(2, "A & B");
+        let html = d.to_html("T", &dir).unwrap();
+        assert!(
+            html.contains("<a href=\"#section-1\">A &amp; B</a>"),
+            "{html}"
+        );
+        assert!(
+            html.contains("<h2 id=\"section-1\">A &amp; B</h2>"),
+            "{html}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
         let missing = d.to_html("T", Path::new("/nonexistent-fishdyn"));
         assert!(missing.is_err());
     }
