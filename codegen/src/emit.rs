@@ -11,7 +11,11 @@
 //! `p{l}_{k}` = μ_lk sin(θ_k − θ_l) (l < k), `h{i}_{j}` = H_ij.
 
 use crate::plan::Constants;
-use crate::value::{Val, lit, product, sum};
+use crate::value::{DIV, Val, lit, product, sum};
+
+/// Estimated cycles from the call until the joint sines and cosines are ready (the
+/// latency of the emitted `sin_cos` kernel on the joint angles).
+const SIN_COS: u32 = 26;
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::{format_ident, quote};
 
@@ -32,6 +36,12 @@ pub struct RuntimeZeros {
     pub omega: Vec<Vec<bool>>,
     /// E entries that are identically zero.
     pub stiffness: Vec<Vec<bool>>,
+    /// Λ^θ entries that are identically zero.
+    pub lambda_theta: Vec<Vec<bool>>,
+    /// Ω^θ entries that are identically zero.
+    pub omega_theta: Vec<Vec<bool>>,
+    /// E^θ entries that are identically zero.
+    pub stiffness_theta: Vec<Vec<bool>>,
 }
 
 /// A named parameter-only matrix.
@@ -43,6 +53,12 @@ pub enum Table {
     Omega,
     /// E.
     Stiffness,
+    /// Λ^θ = T⁻ᵀ Λ T⁻¹ (forward dynamics in absolute angles).
+    LambdaTheta,
+    /// Ω^θ = T⁻ᵀ Ω.
+    OmegaTheta,
+    /// E^θ = T⁻ᵀ E.
+    StiffnessTheta,
     /// M = Λ + H(0).
     MassLinear,
     /// A.
@@ -59,6 +75,9 @@ impl Table {
                 Table::Lambda => "lambda",
                 Table::Omega => "omega",
                 Table::Stiffness => "stiffness",
+                Table::LambdaTheta => "lambda_theta",
+                Table::OmegaTheta => "omega_theta",
+                Table::StiffnessTheta => "stiffness_theta",
                 Table::MassLinear => "mass_linear",
                 Table::A => "a",
                 Table::B => "b",
@@ -97,6 +116,9 @@ impl Source<'_> {
                 Table::Lambda => c.lambda[(i, j)],
                 Table::Omega => c.omega[(i, j)],
                 Table::Stiffness => c.stiffness[(i, j)],
+                Table::LambdaTheta => c.lambda_theta[(i, j)],
+                Table::OmegaTheta => c.omega_theta[(i, j)],
+                Table::StiffnessTheta => c.stiffness_theta[(i, j)],
                 Table::MassLinear => c.mass_linear[(i, j)],
                 Table::A => c.a[(i, j)],
                 Table::B => c.b[(i, j)],
@@ -106,6 +128,9 @@ impl Source<'_> {
                     Table::Lambda => z.lambda[i][j],
                     Table::Omega => z.omega[i][j],
                     Table::Stiffness => z.stiffness[i][j],
+                    Table::LambdaTheta => z.lambda_theta[i][j],
+                    Table::OmegaTheta => z.omega_theta[i][j],
+                    Table::StiffnessTheta => z.stiffness_theta[i][j],
                     _ => false,
                 };
                 if structurally_zero {
@@ -119,9 +144,17 @@ impl Source<'_> {
     }
 }
 
+/// How a statement's names are bound.
+enum Pattern {
+    /// `let a = …;`
+    Single,
+    /// `let [[s, c], …] = …;`: the names in pairs.
+    Pairs,
+}
+
 /// Straight-line `let` statements: the names each binds and its right-hand side.
 pub struct Body {
-    stmts: Vec<(Vec<Ident>, TokenStream)>,
+    stmts: Vec<(Vec<Ident>, Pattern, TokenStream)>,
 }
 
 fn collect_idents(ts: &TokenStream, out: &mut std::collections::HashSet<String>) {
@@ -141,21 +174,29 @@ impl Body {
         Body { stmts: Vec::new() }
     }
 
-    /// Binds `value` to `name` (nothing is emitted for a zero) and returns the binding.
+    /// Binds `value` to `name` and returns the binding; nothing is emitted for a zero
+    /// or for a value that already is a plain variable (no `let a = b;` aliases).
     fn bind(&mut self, name: &str, value: Val) -> Val {
         match value {
             Val::Zero => Val::Zero,
+            v if v.is_plain_variable() => v,
             v => {
                 let id = Ident::new(name, Span::call_site());
-                self.stmts.push((vec![id.clone()], v.expr()));
-                Val::var(quote!(#id))
+                let ready = v.ready();
+                self.stmts
+                    .push((vec![id.clone()], Pattern::Single, v.expr()));
+                Val::var_at(quote!(#id), ready)
             }
         }
     }
 
-    /// Binds the pair `(a, b)` to a tuple-valued right-hand side.
-    fn bind_pair(&mut self, a: &Ident, b: &Ident, rhs: TokenStream) {
-        self.stmts.push((vec![a.clone(), b.clone()], rhs));
+    /// Binds the pairs `(a_j, b_j)` to a right-hand side of type `[[f64; 2]; M]`.
+    fn bind_pairs(&mut self, pairs: &[(Ident, Ident)], rhs: TokenStream) {
+        let names = pairs
+            .iter()
+            .flat_map(|(a, b)| [a.clone(), b.clone()])
+            .collect();
+        self.stmts.push((names, Pattern::Pairs, rhs));
     }
 
     /// The function body: live statements (dead ones dropped, unused tuple members
@@ -164,7 +205,7 @@ impl Body {
         let mut used = std::collections::HashSet::new();
         collect_idents(&result, &mut used);
         let mut live: Vec<TokenStream> = Vec::new();
-        for (names, rhs) in self.stmts.into_iter().rev() {
+        for (names, pattern, rhs) in self.stmts.into_iter().rev() {
             if !names.iter().any(|n| used.contains(&n.to_string())) {
                 continue;
             }
@@ -179,11 +220,18 @@ impl Body {
                     }
                 })
                 .collect();
-            live.push(if pat.len() == 1 {
-                let p = &pat[0];
-                quote!(let #p = #rhs;)
-            } else {
-                quote!(let (#(#pat),*) = #rhs;)
+            live.push(match pattern {
+                Pattern::Single => {
+                    let p = &pat[0];
+                    quote!(let #p = #rhs;)
+                }
+                Pattern::Pairs => {
+                    let pairs = pat.chunks(2).map(|p| {
+                        let (a, b) = (&p[0], &p[1]);
+                        quote!([#a, #b])
+                    });
+                    quote!(let [#(#pairs),*] = #rhs;)
+                }
             });
         }
         live.reverse();
@@ -201,18 +249,32 @@ fn input(name: &str, i: usize) -> Val {
 struct TrigTable {
     sin: Vec<Vec<Val>>,
     cos: Vec<Vec<Val>>,
+    /// `(mc, ms)` = μ_lk (cos, sin) q_k of the prescaled spans, by (l, k).
+    scaled: std::collections::HashMap<(usize, usize), (Val, Val)>,
 }
 
 impl TrigTable {
     fn emit(body: &mut Body, n: usize) -> TrigTable {
         let mut sin = vec![vec![Val::Zero; n]; n];
         let mut cos = vec![vec![Val::Zero; n]; n];
-        for a in 1..n {
-            let (s, c) = (format_ident!("s{}", a + 1), format_ident!("c{}", a + 1));
-            let al = lit(a);
-            body.bind_pair(&s, &c, quote!(sin_cos(q[#al])));
-            sin[a][a] = Val::var(quote!(#s));
-            cos[a][a] = Val::var(quote!(#c));
+        // One call for every joint angle q2 … qN (nothing depends on q1), so the
+        // helper can evaluate them side by side.
+        if n > 1 {
+            let pairs: Vec<(Ident, Ident)> = (1..n)
+                .map(|a| (format_ident!("s{}", a + 1), format_ident!("c{}", a + 1)))
+                .collect();
+            let args: Vec<TokenStream> = (1..n)
+                .map(|a| {
+                    let al = lit(a);
+                    quote!(q[#al])
+                })
+                .collect();
+            body.bind_pairs(&pairs, quote!(sin_cos([#(#args),*])));
+            for a in 1..n {
+                let (si, ci) = &pairs[a - 1];
+                sin[a][a] = Val::var_at(quote!(#si), SIN_COS);
+                cos[a][a] = Val::var_at(quote!(#ci), SIN_COS);
+            }
         }
         for a in 1..n {
             for b in a + 1..n {
@@ -227,31 +289,70 @@ impl TrigTable {
                 sin[a][b] = body.bind(&format!("s{}_{}", a + 1, b + 1), sv);
             }
         }
-        TrigTable { sin, cos }
+        TrigTable {
+            sin,
+            cos,
+            scaled: std::collections::HashMap::new(),
+        }
     }
 
-    /// cos(θ_k − θ_l) for links l < k (0-based): the span q_(l+1) … q_k.
-    fn cos_rel(&self, l: usize, k: usize) -> Val {
-        self.cos[l + 1][k].clone()
-    }
-
-    /// sin(θ_k − θ_l) for links l < k.
-    fn sin_rel(&self, l: usize, k: usize) -> Val {
-        self.sin[l + 1][k].clone()
+    /// μ_lk cos(θ_k − θ_l) (or, with `sine`, μ_lk sin(θ_k − θ_l)) for links l < k
+    /// (0-based): the span q_(l+1) … q_k.
+    ///
+    /// A span of three or more joints that ends at the last joint (so no longer span is
+    /// built from it) is not formed at all: with A = q_(l+1) + … + q_(k−1),
+    /// μ cos(A + q_k) = cos A · (μ cos q_k) − sin A · (μ sin q_k) and
+    /// μ sin(A + q_k) = sin A · (μ cos q_k) + cos A · (μ sin q_k), the prescaled
+    /// `mc{l}_{k}` = μ cos q_k and `ms{l}_{k}` = μ sin q_k computed while A is still on
+    /// its way. Same operation count when both are needed (H with c), one more when
+    /// only one is, and the multiplication by μ leaves the longest dependency chain.
+    fn scaled(&mut self, body: &mut Body, src: &Source, l: usize, k: usize, sine: bool) -> Val {
+        let (a, n) = (l + 1, self.cos.len());
+        if k + 1 == n && k >= a + 2 {
+            let (mc, ms) = self
+                .scaled
+                .entry((l, k))
+                .or_insert_with(|| {
+                    let mu = src.mu(l, k);
+                    (
+                        body.bind(
+                            &format!("mc{}_{}", l + 1, k + 1),
+                            product(vec![mu.clone(), self.cos[k][k].clone()]),
+                        ),
+                        body.bind(
+                            &format!("ms{}_{}", l + 1, k + 1),
+                            product(vec![mu, self.sin[k][k].clone()]),
+                        ),
+                    )
+                })
+                .clone();
+            let (ca, sa) = (self.cos[a][k - 1].clone(), self.sin[a][k - 1].clone());
+            if sine {
+                sum(vec![product(vec![sa, mc]), product(vec![ca, ms])])
+            } else {
+                sum(vec![product(vec![ca, mc]), product(vec![sa, ms]).negate()])
+            }
+        } else {
+            let t = if sine { &self.sin } else { &self.cos };
+            product(vec![src.mu(l, k), t[a][k].clone()])
+        }
     }
 }
 
 /// M^θ as values: diagonal constants and `mt{l}_{k}` = μ_lk cos(θ_k − θ_l) for l < k.
 #[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
-fn absolute_inertia(body: &mut Body, src: &Source, trig: &TrigTable, n: usize) -> Vec<Vec<Val>> {
+fn absolute_inertia(
+    body: &mut Body,
+    src: &Source,
+    trig: &mut TrigTable,
+    n: usize,
+) -> Vec<Vec<Val>> {
     let mut m = vec![vec![Val::Zero; n]; n];
     for l in 0..n {
         m[l][l] = src.diagonal(l);
         for k in l + 1..n {
-            let v = body.bind(
-                &format!("mt{}_{}", l + 1, k + 1),
-                product(vec![src.mu(l, k), trig.cos_rel(l, k)]),
-            );
+            let v = trig.scaled(body, src, l, k, false);
+            let v = body.bind(&format!("mt{}_{}", l + 1, k + 1), v);
             m[l][k] = v.clone();
             m[k][l] = v;
         }
@@ -261,14 +362,12 @@ fn absolute_inertia(body: &mut Body, src: &Source, trig: &TrigTable, n: usize) -
 
 /// `p{l}_{k}` = μ_lk sin(θ_k − θ_l) for l < k; sin(θ_l − θ_k) = −p.
 #[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
-fn absolute_sines(body: &mut Body, src: &Source, trig: &TrigTable, n: usize) -> Vec<Vec<Val>> {
+fn absolute_sines(body: &mut Body, src: &Source, trig: &mut TrigTable, n: usize) -> Vec<Vec<Val>> {
     let mut p = vec![vec![Val::Zero; n]; n];
     for l in 0..n {
         for k in l + 1..n {
-            let v = body.bind(
-                &format!("p{}_{}", l + 1, k + 1),
-                product(vec![src.mu(l, k), trig.sin_rel(l, k)]),
-            );
+            let v = trig.scaled(body, src, l, k, true);
+            let v = body.bind(&format!("p{}_{}", l + 1, k + 1), v);
             p[l][k] = v.clone();
             p[k][l] = v.negate();
         }
@@ -436,7 +535,12 @@ fn inputs(name: &str, n: usize) -> Vec<Val> {
 }
 
 /// Unrolled LDLᵀ solve of the symmetric positive definite `a x = rhs`: `a = L D Lᵀ` with
-/// unit lower-triangular L; divisions only for the N reciprocals of D.
+/// unit lower-triangular L; divisions only for the reciprocals of the pivots of D that
+/// are not parameter-only constants.
+///
+/// Column j first forms `ld{i}_{j}` = L_ij D_j = a_ij − Σ_(k<j) L_ik · ld{j}_{k}, then
+/// L_ij = ld{i}_{j} / D_j: the next pivots need only the `ld`, which do not wait for the
+/// reciprocal, and no multiplication by D_j is spent undoing a division by it.
 #[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
 fn ldlt_solve(body: &mut Body, a: &[Vec<Val>], rhs: &[Val], prefix: &str) -> Vec<Val> {
     let n = a.len();
@@ -448,22 +552,28 @@ fn ldlt_solve(body: &mut Body, a: &[Vec<Val>], rhs: &[Val], prefix: &str) -> Vec
         for k in 0..j {
             dterms.push(product(vec![l[j][k].clone(), ld[j][k].clone()]).negate());
         }
-        let d = body.bind(&format!("{prefix}d{}", j + 1), sum(dterms));
-        let de = d.expr();
-        let r = body.bind(&format!("{prefix}rd{}", j + 1), Val::var(quote!(1.0 / #de)));
+        let d = sum(dterms);
+        // A parameter-only pivot (the first of M^θ in baked mode) folds to a literal.
+        let r = if let Some(v) = d.constant_value() {
+            Val::constant(1.0 / v)
+        } else {
+            let d = body.bind(&format!("{prefix}d{}", j + 1), d);
+            let de = d.expr();
+            body.bind(
+                &format!("{prefix}rd{}", j + 1),
+                Val::var_at(quote!(1.0 / #de), d.ready() + DIV),
+            )
+        };
         rd.push(r.clone());
         for i in j + 1..n {
             let mut t = vec![a[i][j].clone()];
             for k in 0..j {
                 t.push(product(vec![l[i][k].clone(), ld[j][k].clone()]).negate());
             }
+            let ldij = body.bind(&format!("{prefix}ld{}_{}", i + 1, j + 1), sum(t));
             let lij = body.bind(
                 &format!("{prefix}l{}_{}", i + 1, j + 1),
-                product(vec![sum(t), r.clone()]),
-            );
-            let ldij = body.bind(
-                &format!("{prefix}ld{}_{}", i + 1, j + 1),
-                product(vec![lij.clone(), d.clone()]),
+                product(vec![ldij.clone(), r.clone()]),
             );
             l[i][j] = lij;
             ld[i][j] = ldij;
@@ -500,12 +610,12 @@ pub struct Emitter<'a> {
 
 impl Emitter<'_> {
     fn inertia_values(&self, body: &mut Body) -> Vec<Vec<Val>> {
-        let trig = TrigTable::emit(body, self.n);
-        let m = absolute_inertia(body, &self.src, &trig, self.n);
+        let mut trig = TrigTable::emit(body, self.n);
+        let m = absolute_inertia(body, &self.src, &mut trig, self.n);
         congruence_symmetric(body, &m, "h")
     }
 
-    fn coriolis_values(&self, body: &mut Body, trig: &TrigTable) -> Vec<Val> {
+    fn coriolis_values(&self, body: &mut Body, trig: &mut TrigTable) -> Vec<Val> {
         let omega = prefix_sums(body, "qd", "w", self.n);
         let p = absolute_sines(body, &self.src, trig, self.n);
         let ct = absolute_coriolis(body, &p, &omega, self.n);
@@ -523,10 +633,10 @@ impl Emitter<'_> {
     /// needs per step, at the cost of one set of `sin_cos` calls.
     pub fn inertia_and_coriolis(&self) -> TokenStream {
         let mut b = Body::new();
-        let trig = TrigTable::emit(&mut b, self.n);
-        let m = absolute_inertia(&mut b, &self.src, &trig, self.n);
+        let mut trig = TrigTable::emit(&mut b, self.n);
+        let m = absolute_inertia(&mut b, &self.src, &mut trig, self.n);
         let h = congruence_symmetric(&mut b, &m, "h");
-        let c = self.coriolis_values(&mut b, &trig);
+        let c = self.coriolis_values(&mut b, &mut trig);
         let (h, c) = (array2(&h), array1(&c));
         b.finish(quote!((#h, #c)))
     }
@@ -534,8 +644,8 @@ impl Emitter<'_> {
     /// c(q, q̇).
     pub fn coriolis(&self) -> TokenStream {
         let mut b = Body::new();
-        let trig = TrigTable::emit(&mut b, self.n);
-        let c = self.coriolis_values(&mut b, &trig);
+        let mut trig = TrigTable::emit(&mut b, self.n);
+        let c = self.coriolis_values(&mut b, &mut trig);
         b.finish(array1(&c))
     }
 
@@ -543,9 +653,9 @@ impl Emitter<'_> {
     pub fn coriolis_matrix(&self) -> TokenStream {
         let mut b = Body::new();
         let n = self.n;
-        let trig = TrigTable::emit(&mut b, n);
+        let mut trig = TrigTable::emit(&mut b, n);
         let omega = prefix_sums(&mut b, "qd", "w", n);
-        let p = absolute_sines(&mut b, &self.src, &trig, n);
+        let p = absolute_sines(&mut b, &self.src, &mut trig, n);
         let ct: Vec<Vec<Val>> = (0..n)
             .map(|l| {
                 (0..n)
@@ -577,10 +687,10 @@ impl Emitter<'_> {
     pub fn inverse_dynamics(&self, hydro: bool) -> TokenStream {
         let mut b = Body::new();
         let n = self.n;
-        let trig = TrigTable::emit(&mut b, n);
-        let m = absolute_inertia(&mut b, &self.src, &trig, n);
+        let mut trig = TrigTable::emit(&mut b, n);
+        let m = absolute_inertia(&mut b, &self.src, &mut trig, n);
         let omega = prefix_sums(&mut b, "qd", "w", n);
-        let p = absolute_sines(&mut b, &self.src, &trig, n);
+        let p = absolute_sines(&mut b, &self.src, &mut trig, n);
         let ct = absolute_coriolis(&mut b, &p, &omega, n);
         let alpha = prefix_sums(&mut b, "qdd", "wd", n);
         let mta = matvec(&m, &alpha);
@@ -612,40 +722,68 @@ impl Emitter<'_> {
     }
 
     /// q̈ = H⁻¹ (τ − c) by unrolled LDLᵀ; with `hydro`, (H + Λ)⁻¹ (τ − c − Ω q̇ − E q).
+    ///
+    /// Solved in absolute angles: with H = Tᵀ M^θ T, c = Tᵀ c^θ and θ̈ = T q̈ the system
+    /// is M^θ θ̈ = T⁻ᵀ τ − c^θ (plus Λ^θ = T⁻ᵀ Λ T⁻¹ on the left and −Ω^θ q̇ − E^θ q,
+    /// Ω^θ = T⁻ᵀ Ω, E^θ = T⁻ᵀ E, on the right with `hydro`), then q̈ = T⁻¹ θ̈. T⁻¹ and
+    /// T⁻ᵀ only difference consecutive entries, so neither H nor c is assembled, and
+    /// M^θ has a parameter-only diagonal (its first pivot is a constant).
     pub fn forward_dynamics(&self, hydro: bool) -> TokenStream {
         let mut b = Body::new();
         let n = self.n;
-        let trig = TrigTable::emit(&mut b, n);
-        let m = absolute_inertia(&mut b, &self.src, &trig, n);
-        let mut h = congruence_symmetric(&mut b, &m, "h");
-        let c = self.coriolis_values(&mut b, &trig);
+        let mut trig = TrigTable::emit(&mut b, n);
+        let mut m = absolute_inertia(&mut b, &self.src, &mut trig, n);
+        let omega = prefix_sums(&mut b, "qd", "w", n);
+        let p = absolute_sines(&mut b, &self.src, &mut trig, n);
+        let ct = absolute_coriolis(&mut b, &p, &omega, n);
+        // (T⁻ᵀ τ)_l = τ_l − τ_(l+1).
         let mut rhs: Vec<Val> = (0..n)
-            .map(|i| sum(vec![input("tau", i), c[i].clone().negate()]))
+            .map(|l| {
+                let mut t = vec![input("tau", l)];
+                if l + 1 < n {
+                    t.push(input("tau", l + 1).negate());
+                }
+                t.push(ct[l].clone().negate());
+                sum(t)
+            })
             .collect();
         if hydro {
-            let lam = table(&self.src, Table::Lambda, n, n);
-            for i in 0..n {
-                for j in 0..n {
-                    h[i][j] = sum(vec![h[i][j].clone(), lam[i][j].clone()]);
+            let lam = table(&self.src, Table::LambdaTheta, n, n);
+            for l in 0..n {
+                for k in 0..n {
+                    m[l][k] = sum(vec![m[l][k].clone(), lam[l][k].clone()]);
                 }
             }
-            let oq = matvec(&table(&self.src, Table::Omega, n, n), &inputs("qd", n));
-            let eq = matvec(&table(&self.src, Table::Stiffness, n, n), &inputs("q", n));
-            for i in 0..n {
-                rhs[i] = sum(vec![
-                    rhs[i].clone(),
-                    oq[i].clone().negate(),
-                    eq[i].clone().negate(),
+            let oq = matvec(&table(&self.src, Table::OmegaTheta, n, n), &inputs("qd", n));
+            let eq = matvec(
+                &table(&self.src, Table::StiffnessTheta, n, n),
+                &inputs("q", n),
+            );
+            for l in 0..n {
+                rhs[l] = sum(vec![
+                    rhs[l].clone(),
+                    oq[l].clone().negate(),
+                    eq[l].clone().negate(),
                 ]);
             }
         }
         let rhs: Vec<Val> = rhs
             .into_iter()
             .enumerate()
-            .map(|(i, v)| b.bind(&format!("rhs{}", i + 1), v))
+            .map(|(l, v)| b.bind(&format!("rhs{}", l + 1), v))
             .collect();
-        let x = ldlt_solve(&mut b, &h, &rhs, "");
-        b.finish(array1(&x))
+        let theta = ldlt_solve(&mut b, &m, &rhs, "");
+        // q̈ = T⁻¹ θ̈: q̈_1 = θ̈_1, q̈_l = θ̈_l − θ̈_(l−1).
+        let qdd: Vec<Val> = (0..n)
+            .map(|l| {
+                if l == 0 {
+                    theta[0].clone()
+                } else {
+                    sum(vec![theta[l].clone(), theta[l - 1].clone().negate()])
+                }
+            })
+            .collect();
+        b.finish(array1(&qdd))
     }
 
     /// Model F: q̈ = A₂₁ q + A₂₂ q̇ + B₂ τ (the lower block rows of A and B).

@@ -148,6 +148,9 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
                 lambda: z(&derivation.hydro.lambda),
                 omega: z(&derivation.hydro.omega),
                 stiffness: z(&derivation.hydro.stiffness),
+                lambda_theta: z(&derivation.hydro_theta.lambda),
+                omega_theta: z(&derivation.hydro_theta.omega),
+                stiffness_theta: z(&derivation.hydro_theta.stiffness),
             };
             Source::Runtime(&zeros)
         }
@@ -233,13 +236,13 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
                 quote!([f64; #nl]),
             ),
             Function::ForwardDynamics => (
-                "Forward dynamics of the free-flood chain: q̈ = H⁻¹ (τ − c), rad/s², by an unrolled LDLᵀ factorization (H is positive definite for positive masses and inertias).",
+                "Forward dynamics of the free-flood chain: q̈ = H⁻¹ (τ − c), rad/s², solved in absolute angles (M^θ θ̈ = T⁻ᵀ τ − c^θ, q̈ = T⁻¹ θ̈) by an unrolled LDLᵀ factorization (M^θ is positive definite for positive masses and inertias).",
                 em.forward_dynamics(false),
                 vec!["q", "qd", "tau"],
                 quote!([f64; #nl]),
             ),
             Function::ForwardDynamicsHydro => (
-                "Forward dynamics of the nonlinear plant (full Lagrange dynamics plus discrete EBT): q̈ = (H + Λ)⁻¹ (τ − c − Ω q̇ − E q), rad/s², by unrolled LDLᵀ.",
+                "Forward dynamics of the nonlinear plant (full Lagrange dynamics plus discrete EBT): q̈ = (H + Λ)⁻¹ (τ − c − Ω q̇ − E q), rad/s², solved in absolute angles by unrolled LDLᵀ.",
                 em.forward_dynamics(true),
                 vec!["q", "qd", "tau"],
                 quote!([f64; #nl]),
@@ -370,6 +373,11 @@ fn runtime_params(d: &Derivation, n: usize) -> Result<TokenStream, EmitError> {
         mat(&d.hydro.omega)?,
         mat(&d.hydro.stiffness)?,
     );
+    let (lambda_theta, omega_theta, stiffness_theta) = (
+        mat(&d.hydro_theta.lambda)?,
+        mat(&d.hydro_theta.omega)?,
+        mat(&d.hydro_theta.stiffness)?,
+    );
     let (nl, n2l) = (lit(n), lit(2 * n));
     Ok(quote! {
         /// Physical parameters of one link, SI.
@@ -442,13 +450,17 @@ fn runtime_params(d: &Derivation, n: usize) -> Result<TokenStream, EmitError> {
             lambda: [[f64; #nl]; #nl],
             omega: [[f64; #nl]; #nl],
             stiffness: [[f64; #nl]; #nl],
+            lambda_theta: [[f64; #nl]; #nl],
+            omega_theta: [[f64; #nl]; #nl],
+            stiffness_theta: [[f64; #nl]; #nl],
             mass_linear: [[f64; #nl]; #nl],
             a: [[f64; #n2l]; #n2l],
             b: [[f64; #nl]; #n2l],
         }
 
         impl Params {
-            /// Validates `links` and `hydro` and precomputes μ, Λ, Ω, E, M and (A, B).
+            /// Validates `links` and `hydro` and precomputes μ, Λ, Ω, E (also in the
+            /// absolute-angle form of forward dynamics), M and (A, B).
             pub fn new(links: &[Link; #nl], hydro: &Hydro) -> Result<Params, ParamsError> {
                 for (i, l) in links.iter().enumerate() {
                     let checks = [("mass", l.mass, l.mass > 0.0), ("inertia", l.inertia, l.inertia > 0.0), ("length", l.length, l.length > 0.0), ("centroid", l.centroid, l.centroid >= 0.0 && l.centroid <= l.length)];
@@ -471,6 +483,9 @@ fn runtime_params(d: &Derivation, n: usize) -> Result<TokenStream, EmitError> {
                 let lambda: [[f64; #nl]; #nl] = #lambda;
                 let omega: [[f64; #nl]; #nl] = #omega;
                 let stiffness: [[f64; #nl]; #nl] = #stiffness;
+                let lambda_theta: [[f64; #nl]; #nl] = #lambda_theta;
+                let omega_theta: [[f64; #nl]; #nl] = #omega_theta;
+                let stiffness_theta: [[f64; #nl]; #nl] = #stiffness_theta;
                 // M = Λ + H(0), H(0)_ij = Σ_(l≥i) Σ_(k≥j) M^θ_lk(0).
                 let mut mass_linear = lambda;
                 for (i, row) in mass_linear.iter_mut().enumerate() {
@@ -533,7 +548,7 @@ fn runtime_params(d: &Derivation, n: usize) -> Result<TokenStream, EmitError> {
                         a[#nl + i][#nl + j] = -col_o[i];
                     }
                 }
-                Ok(Params { mu, diagonal, lambda, omega, stiffness, mass_linear, a, b })
+                Ok(Params { mu, diagonal, lambda, omega, stiffness, lambda_theta, omega_theta, stiffness_theta, mass_linear, a, b })
             }
         }
 

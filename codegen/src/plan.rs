@@ -22,6 +22,55 @@ pub struct Derivation {
     pub hydro: Hydrodynamics,
     /// The relative-coordinate chain (its symbols name the link parameters).
     pub chain: Chain,
+    /// Λ, Ω, E carried to the absolute angles for forward dynamics, which solves
+    /// M^θ θ̈ = T⁻ᵀ(τ − …) − c^θ instead of H q̈ = τ − c (H = Tᵀ M^θ T, θ = T q):
+    /// Λ^θ = T⁻ᵀ Λ T⁻¹, Ω^θ = T⁻ᵀ Ω, E^θ = T⁻ᵀ E (T⁻¹ differences consecutive entries).
+    pub hydro_theta: HydroTheta,
+}
+
+/// The EBT matrices in the absolute-angle form of forward dynamics (see
+/// [`Derivation::hydro_theta`]).
+pub struct HydroTheta {
+    /// Λ^θ = T⁻ᵀ Λ T⁻¹ (symmetric).
+    pub lambda: Matrix<Series>,
+    /// Ω^θ = T⁻ᵀ Ω (acts on q̇).
+    pub omega: Matrix<Series>,
+    /// E^θ = T⁻ᵀ E (acts on q).
+    pub stiffness: Matrix<Series>,
+}
+
+/// T⁻ᵀ X: row l minus row l + 1 (the last row unchanged).
+fn difference_rows(x: &Matrix<Series>) -> Matrix<Series> {
+    let n = x.rows();
+    Matrix::from_fn(n, x.cols(), |l, k| {
+        if l + 1 < n {
+            &x[(l, k)] - &x[(l + 1, k)]
+        } else {
+            x[(l, k)].clone()
+        }
+    })
+}
+
+/// X T⁻¹: column k minus column k + 1 (the last column unchanged).
+fn difference_columns(x: &Matrix<Series>) -> Matrix<Series> {
+    let n = x.cols();
+    Matrix::from_fn(x.rows(), n, |l, k| {
+        if k + 1 < n {
+            &x[(l, k)] - &x[(l, k + 1)]
+        } else {
+            x[(l, k)].clone()
+        }
+    })
+}
+
+impl HydroTheta {
+    fn derive(h: &Hydrodynamics) -> HydroTheta {
+        HydroTheta {
+            lambda: difference_columns(&difference_rows(&h.lambda)),
+            omega: difference_rows(&h.omega),
+            stiffness: difference_rows(&h.stiffness),
+        }
+    }
 }
 
 impl Derivation {
@@ -30,11 +79,13 @@ impl Derivation {
         let absolute = AbsoluteForm::derive(n).map_err(|e| EmitError::Derivation(e.to_string()))?;
         let chain = Chain::new(n).map_err(|e| EmitError::Derivation(e.to_string()))?;
         let hydro = Hydrodynamics::derive(&chain);
+        let hydro_theta = HydroTheta::derive(&hydro);
         Ok(Derivation {
             n,
             absolute,
             hydro,
             chain,
+            hydro_theta,
         })
     }
 }
@@ -86,6 +137,12 @@ pub struct Constants {
     pub omega: DMatrix<f64>,
     /// E.
     pub stiffness: DMatrix<f64>,
+    /// Λ^θ = T⁻ᵀ Λ T⁻¹.
+    pub lambda_theta: DMatrix<f64>,
+    /// Ω^θ = T⁻ᵀ Ω.
+    pub omega_theta: DMatrix<f64>,
+    /// E^θ = T⁻ᵀ E.
+    pub stiffness_theta: DMatrix<f64>,
     /// M = Λ + H(0).
     pub mass_linear: DMatrix<f64>,
     /// A (2N × 2N).
@@ -129,6 +186,9 @@ impl Constants {
         let lambda = mat(&d.hydro.lambda);
         let omega = mat(&d.hydro.omega);
         let stiffness = mat(&d.hydro.stiffness);
+        let lambda_theta = mat(&d.hydro_theta.lambda);
+        let omega_theta = mat(&d.hydro_theta.omega);
+        let stiffness_theta = mat(&d.hydro_theta.stiffness);
         let mass_linear = &lambda + inertia_at_zero(&mu, &diagonal);
         let chol = mass_linear
             .clone()
@@ -153,6 +213,9 @@ impl Constants {
             lambda,
             omega,
             stiffness,
+            lambda_theta,
+            omega_theta,
+            stiffness_theta,
             mass_linear,
             a,
             b: bm,
@@ -163,6 +226,9 @@ impl Constants {
                 .chain(c.lambda.iter())
                 .chain(c.omega.iter())
                 .chain(c.stiffness.iter())
+                .chain(c.lambda_theta.iter())
+                .chain(c.omega_theta.iter())
+                .chain(c.stiffness_theta.iter())
                 .chain(c.a.iter())
                 .chain(c.b.iter())
                 .all(|x| x.is_finite());

@@ -5,6 +5,14 @@
 //! |x| < 2⁵¹), r = x − k·π/2 in two Cody–Waite parts (the first, 33 bits, makes
 //! k·PIO2_HI exact for |k| < 2²⁰), so r ∈ [−π/4, π/4]. Kernels: fdlibm's
 //! `__kernel_sin`/`__kernel_cos` coefficients (degree 13 / 14 minimax on [−π/4, π/4]).
+//! One call evaluates every joint angle of a function: consecutive angles two at a time
+//! in the two lanes of a vector (SSE2 on x86-64, where it is baseline; a plain pair
+//! elsewhere), an odd last angle with its sine and cosine polynomials as the two lanes,
+//! each polynomial by Estrin's scheme. Lane-wise IEEE arithmetic makes every angle's
+//! result independent of how it was packed. When all the angles of a call lie within
+//! ±π/4 (the usual case for a swimming tail) one branch skips the reduction, which
+//! would give k = 0 and r = x exactly there: the fast path returns bit for bit what the
+//! reduction path returns.
 //! Accuracy (tested against the standard library): within 4·10⁻¹⁶ absolute for
 //! |x| ≤ 10⁵ rad; joint angles of a physical chain are far inside that range.
 
@@ -17,24 +25,77 @@ mod tests {
     // The same source, compiled here so it can be tested against the standard library.
     include!(concat!(env!("CARGO_MANIFEST_DIR"), "/src/sincos_impl.rs"));
 
+    fn deviation(x: f64, s: f64, c: f64) -> f64 {
+        (s - x.sin()).abs().max((c - x.cos()).abs())
+    }
+
     #[test]
     fn matches_std_within_stated_bound() {
         let mut worst: f64 = 0.0;
+        // Reduction path (|x| up to 1e5).
         let mut x = -1.0e5;
         while x <= 1.0e5 {
-            let (s, c) = sin_cos(x);
-            worst = worst.max((s - x.sin()).abs()).max((c - x.cos()).abs());
+            let [[s, c]] = sin_cos_reduced([x]);
+            worst = worst.max(deviation(x, s, c));
             x += 0.37;
         }
+        // Both paths of the array helper and both kernels (a pair of angles in two
+        // lanes, an odd one with its sine and cosine as the lanes), dense near the
+        // origin and the quadrant boundaries (|x| ≤ π/4 for all three: fast path).
         let mut x = -7.0;
         while x <= 7.0 {
-            let (s, c) = sin_cos(x);
-            worst = worst.max((s - x.sin()).abs()).max((c - x.cos()).abs());
+            let angles = [x, -x, 0.5 * x];
+            for (&a, [s, c]) in angles.iter().zip(sin_cos(angles)) {
+                worst = worst.max(deviation(a, s, c));
+            }
             x += 1.0e-4;
         }
         // PIO2_LO carries the next 53 bits of π/2, so the reduction residual is
         // |k|·|π/2 − HI − LO| ≲ 6.4e4 · 2e-21 ≈ 1e-16 at |x| = 1e5, plus about 2 ulp
         // (≤ 2.2e-16 for |sin|, |cos| ≤ 1) of kernel rounding: hence 4e-16.
         assert!(worst <= 4.0e-16, "worst deviation {worst:e}");
+    }
+
+    #[test]
+    fn fast_path_is_the_reduction_with_k_zero() {
+        // Up to π/4 the reduction gives k = 0 and r = x exactly, so skipping it must not
+        // change a bit; sampled densely, including both ends and signed zeros.
+        let q = core::f64::consts::FRAC_PI_4;
+        let mut xs = vec![0.0, -0.0, q, -q, f64::MIN_POSITIVE, 1e-300];
+        let mut x = -q;
+        while x <= q {
+            xs.push(x);
+            x += 1.0e-5;
+        }
+        for x in xs {
+            let [[s, c]] = sin_cos([x]);
+            let [[rs, rc]] = sin_cos_reduced([x]);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (rs.to_bits(), rc.to_bits()),
+                "x = {x:e}"
+            );
+        }
+    }
+
+    #[test]
+    fn array_lanes_are_independent_of_their_neighbours() {
+        // A call with one angle beyond π/4 takes the reduction path for all of them:
+        // every lane must still equal the single-angle result.
+        let angles = [0.3, -0.7, 2.5, 0.05, -4.0, 0.78, 1e3];
+        let all = sin_cos(angles);
+        for (j, &x) in angles.iter().enumerate() {
+            let [[s, c]] = sin_cos([x]);
+            assert_eq!(all[j].map(f64::to_bits), [s.to_bits(), c.to_bits()]);
+        }
+        let small = [0.3, -0.7, 0.05, 0.78];
+        let all = sin_cos(small);
+        for (j, &x) in small.iter().enumerate() {
+            assert_eq!(
+                all[j].map(f64::to_bits),
+                sin_cos_reduced([x])[0].map(f64::to_bits)
+            );
+        }
+        assert!(sin_cos::<0>([]).is_empty());
     }
 }

@@ -8,7 +8,8 @@ use symbolic::{Series, Trig};
 use syn::visit::Visit;
 
 /// Floating-point operations of one function: subtractions count as additions,
-/// negations are free, `trig` counts sin and cos evaluations (a `sin_cos` call is two).
+/// negations are free, `trig` counts sin and cos evaluations (two per angle of a `sin_cos`
+/// call).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct OpCount {
     /// Additions and subtractions.
@@ -40,7 +41,12 @@ impl<'ast> Visit<'ast> for Counter {
         if let syn::Expr::Path(p) = &*call.func
             && p.path.is_ident("sin_cos")
         {
-            self.0.trig += 2;
+            // `sin_cos([x…])`: a sine and a cosine per array element.
+            let angles = match call.args.first() {
+                Some(syn::Expr::Array(a)) => a.elems.len(),
+                _ => 1,
+            };
+            self.0.trig += 2 * angles;
         }
         syn::visit::visit_expr_call(self, call);
     }

@@ -1,6 +1,13 @@
 //! Signed straight-line values for emission: a value is either a known zero (skipped
 //! wherever it would appear) or a token expression with a sign that is pushed into the
 //! enclosing sum, so negative constants never cost a negation.
+//!
+//! Every value also carries an estimate of when it is ready (in cycles from the call:
+//! a multiplication adds [`MUL`], an addition [`ADD`], a division [`DIV`]), and a sum
+//! combines its terms earliest-ready first (Huffman's rule on ready times): the terms
+//! that wait on long chains, such as products of the longest angle sums, enter last,
+//! and equally ready terms pair up in a balanced tree instead of one long chain. The
+//! operation count is unchanged; only the association of the additions is chosen.
 
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
@@ -20,17 +27,43 @@ pub enum Val {
         one: bool,
         /// Whether `tok` is a sum (needs parentheses as an operand of `*` or `-`).
         compound: bool,
+        /// The number, when `±tok` is a folded constant.
+        value: Option<f64>,
+        /// Estimated cycles from the call until the value is ready.
+        ready: u32,
     },
 }
+
+/// Estimated latency of a floating-point multiplication, cycles.
+pub const MUL: u32 = 4;
+/// Estimated latency of a floating-point addition, cycles.
+pub const ADD: u32 = 2;
+/// Estimated latency of a floating-point division, cycles.
+pub const DIV: u32 = 14;
 
 impl Val {
     /// A variable or other non-constant expression.
     pub fn var(tok: TokenStream) -> Val {
+        Val::var_at(tok, 0)
+    }
+
+    /// A variable or other non-constant expression that is ready after `ready` cycles.
+    pub fn var_at(tok: TokenStream, ready: u32) -> Val {
         Val::Term {
             neg: false,
             tok,
             one: false,
             compound: false,
+            value: None,
+            ready,
+        }
+    }
+
+    /// Estimated cycles until the value is ready (0 for zero and constants).
+    pub fn ready(&self) -> u32 {
+        match self {
+            Val::Zero => 0,
+            Val::Term { ready, .. } => *ready,
         }
     }
 
@@ -46,6 +79,32 @@ impl Val {
             tok: quote!(#lit),
             one: mag == 1.0,
             compound: false,
+            value: Some(v),
+            ready: 0,
+        }
+    }
+
+    /// Whether the value is one identifier, unnegated (a variable already bound).
+    pub fn is_plain_variable(&self) -> bool {
+        match self {
+            Val::Term {
+                neg: false, tok, ..
+            } => {
+                let mut it = tok.clone().into_iter();
+                matches!(
+                    (it.next(), it.next()),
+                    (Some(proc_macro2::TokenTree::Ident(_)), None)
+                )
+            }
+            _ => false,
+        }
+    }
+
+    /// The number, if the value is a folded constant (zero included).
+    pub fn constant_value(&self) -> Option<f64> {
+        match self {
+            Val::Zero => Some(0.0),
+            Val::Term { value, .. } => *value,
         }
     }
 
@@ -58,11 +117,15 @@ impl Val {
                 tok,
                 one,
                 compound,
+                value,
+                ready,
             } => Val::Term {
                 neg: !neg,
                 tok,
                 one,
                 compound,
+                value: value.map(|v| -v),
+                ready,
             },
         }
     }
@@ -90,10 +153,11 @@ pub fn lit(i: usize) -> Literal {
     Literal::usize_unsuffixed(i)
 }
 
-/// The product of `factors` (zero if any factor is zero; literal ones dropped).
+/// The product of `factors` (zero if any factor is zero; literal ones dropped),
+/// multiplied left to right.
 pub fn product(factors: Vec<Val>) -> Val {
     let mut neg = false;
-    let mut toks: Vec<TokenStream> = Vec::new();
+    let mut toks: Vec<(TokenStream, u32)> = Vec::new();
     let mut any_one = false;
     for f in factors {
         match f {
@@ -103,14 +167,16 @@ pub fn product(factors: Vec<Val>) -> Val {
                 tok,
                 one,
                 compound,
+                ready,
+                ..
             } => {
                 neg ^= n;
                 if one {
                     any_one = true;
                 } else if compound {
-                    toks.push(quote!((#tok)));
+                    toks.push((quote!((#tok)), ready));
                 } else {
-                    toks.push(tok);
+                    toks.push((tok, ready));
                 }
             }
         }
@@ -122,6 +188,8 @@ pub fn product(factors: Vec<Val>) -> Val {
                 tok: quote!(1.0),
                 one: true,
                 compound: false,
+                value: Some(if neg { -1.0 } else { 1.0 }),
+                ready: 0,
             }
         } else {
             Val::Zero
@@ -129,66 +197,123 @@ pub fn product(factors: Vec<Val>) -> Val {
     }
     let mut it = toks.into_iter();
     let first = it.next().expect("non-empty");
-    let tok = it.fold(first, |acc, t| quote!(#acc * #t));
+    let (tok, ready) = it.fold(first, |(acc, ra), (t, rt)| {
+        (quote!(#acc * #t), ra.max(rt) + MUL)
+    });
     Val::Term {
         neg,
         tok,
         one: false,
         compound: false,
+        value: None,
+        ready,
     }
 }
 
-/// The sum of `terms`, zeros dropped, signs as `+`/`-`.
+/// One operand of a sum being combined: `±tok`, ready at `ready`, `pos` its place
+/// among the terms (ties and the written order follow the caller's order).
+struct Operand {
+    neg: bool,
+    tok: TokenStream,
+    compound: bool,
+    ready: u32,
+    pos: usize,
+}
+
+/// `x ± y` with the sign pushed outwards: `a + b`, `a − b`, `−(a + b)`.
+fn combine(x: Operand, y: Operand) -> Operand {
+    // Written in the caller's order, except that a negative term never leads a
+    // positive one (no negation for `−a + b`: `b − a`).
+    let (l, r) = if x.pos <= y.pos { (x, y) } else { (y, x) };
+    let (l, r) = if l.neg && !r.neg { (r, l) } else { (l, r) };
+    let rt = if r.compound {
+        let t = &r.tok;
+        quote!((#t))
+    } else {
+        r.tok
+    };
+    let lt = l.tok;
+    let tok = if l.neg == r.neg {
+        quote!(#lt + #rt)
+    } else {
+        quote!(#lt - #rt)
+    };
+    Operand {
+        neg: l.neg,
+        tok,
+        compound: true,
+        ready: l.ready.max(r.ready) + ADD,
+        pos: l.pos.min(r.pos),
+    }
+}
+
+/// The sum of `terms`, zeros dropped, signs as `+`/`-`, constants folded, combined
+/// earliest-ready first (see the module docs).
 pub fn sum(terms: Vec<Val>) -> Val {
     let terms: Vec<Val> = terms
         .into_iter()
         .filter(|t| !matches!(t, Val::Zero))
         .collect();
-    if terms.len() == 1 {
-        return terms.into_iter().next().expect("one term");
+    // Two or more folded constants become one, in front (baked mode: parameter-only
+    // sums such as a pivot of M^θ + Λ^θ).
+    let terms: Vec<Val> = if terms
+        .iter()
+        .filter(|t| t.constant_value().is_some())
+        .count()
+        > 1
+    {
+        let (constants, others): (Vec<Val>, Vec<Val>) = terms
+            .into_iter()
+            .partition(|t| t.constant_value().is_some());
+        let total = constants
+            .iter()
+            .filter_map(Val::constant_value)
+            .fold(0.0, |a, b| a + b);
+        std::iter::once(Val::constant(total))
+            .chain(others)
+            .filter(|t| !matches!(t, Val::Zero))
+            .collect()
+    } else {
+        terms
+    };
+    if terms.len() <= 1 {
+        return terms.into_iter().next().unwrap_or(Val::Zero);
     }
-    let live: Vec<(bool, TokenStream)> = terms
+    let mut pending: Vec<Operand> = terms
         .into_iter()
-        .filter_map(|t| match t {
+        .enumerate()
+        .filter_map(|(pos, t)| match t {
             Val::Zero => None,
             Val::Term {
                 neg,
                 tok,
-                compound: true,
+                compound,
+                ready,
                 ..
-            } => Some((neg, quote!((#tok)))),
-            Val::Term { neg, tok, .. } => Some((neg, tok)),
+            } => Some(Operand {
+                neg,
+                tok,
+                compound,
+                ready,
+                pos,
+            }),
         })
         .collect();
-    let Some(((first_neg, first), rest)) = live.split_first() else {
-        return Val::Zero;
-    };
-    if rest.is_empty() {
-        return Val::Term {
-            neg: *first_neg,
-            tok: first.clone(),
-            one: false,
-            compound: false,
-        };
+    while pending.len() > 1 {
+        // The two earliest-ready operands (ties: the caller's order).
+        pending.sort_by_key(|o| (o.ready, o.pos));
+        let x = pending.remove(0);
+        let y = pending.remove(0);
+        pending.push(combine(x, y));
     }
-    // If the first term is negative and a later one is positive, lead with that one.
-    let mut order: Vec<&(bool, TokenStream)> = live.iter().collect();
-    if *first_neg && let Some(pos) = order.iter().position(|t| !t.0) {
-        let p = order.remove(pos);
-        order.insert(0, p);
-    }
-    let lead_neg = order[0].0;
-    let mut out = order[0].1.clone();
-    for (n, t) in &order[1..] {
-        // When every term is negative, emit −(a + b + …) as a negated sum.
-        let op = if *n == lead_neg { quote!(+) } else { quote!(-) };
-        out = quote!(#out #op #t);
-    }
+    let o = pending.pop().expect("two or more terms");
     Val::Term {
-        neg: lead_neg,
-        tok: out,
+        neg: o.neg,
+        tok: o.tok,
         one: false,
         compound: true,
+        value: None,
+        ready: o.ready,
     }
 }
 

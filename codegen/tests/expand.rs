@@ -69,5 +69,7 @@ fn vcuuv_operation_budget() {
     assert!(flops(h) + flops(c) <= 100, "H + c: {h:?} {c:?}");
     assert_eq!(h.trig, 6, "one sin_cos per joint q2..q4");
     assert_eq!(c.trig, 6);
-    assert!(flops(fd) <= 150 && fd.div == 4, "forward dynamics: {fd:?}");
+    // Forward dynamics solves M^θ θ̈ = T⁻ᵀ τ − c^θ: no H or c assembly, and the first
+    // pivot of M^θ is a baked constant, so 3 divisions for 4 links.
+    assert!(flops(fd) <= 130 && fd.div == 3, "forward dynamics: {fd:?}");
 }

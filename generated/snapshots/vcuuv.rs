@@ -15,16 +15,15 @@ pub mod vcuuv {
     #[inline]
     #[must_use]
     pub fn inertia(q: &[f64; 4]) -> Matrix {
-        let (s2, c2) = sin_cos(q[1]);
-        let (s3, c3) = sin_cos(q[2]);
-        let (s4, c4) = sin_cos(q[3]);
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = c2 * c3 - s2 * s3;
         let s2_3 = s2 * c3 + c2 * s3;
-        let c2_4 = c2_3 * c4 - s2_3 * s4;
         let c3_4 = c3 * c4 - s3 * s4;
         let mt1_2 = 0.48045361746662507 * c2;
         let mt1_3 = 0.12319975627231443 * c2_3;
-        let mt1_4 = 0.026728055456577787 * c2_4;
+        let mc1_4 = 0.026728055456577787 * c4;
+        let ms1_4 = 0.026728055456577787 * s4;
+        let mt1_4 = c2_3 * mc1_4 - s2_3 * ms1_4;
         let mt2_3 = 0.12050980526200186 * c3;
         let mt2_4 = 0.026144473459709276 * c3_4;
         let mt3_4 = 0.02411360811060686 * c4;
@@ -55,19 +54,18 @@ pub mod vcuuv {
     #[inline]
     #[must_use]
     pub fn coriolis(q: &[f64; 4], qd: &[f64; 4]) -> [f64; 4] {
-        let (s2, c2) = sin_cos(q[1]);
-        let (s3, c3) = sin_cos(q[2]);
-        let (s4, c4) = sin_cos(q[3]);
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = c2 * c3 - s2 * s3;
         let s2_3 = s2 * c3 + c2 * s3;
-        let s2_4 = s2_3 * c4 + c2_3 * s4;
         let s3_4 = s3 * c4 + c3 * s4;
         let w2 = qd[0] + qd[1];
         let w3 = w2 + qd[2];
         let w4 = w3 + qd[3];
         let p1_2 = 0.48045361746662507 * s2;
         let p1_3 = 0.12319975627231443 * s2_3;
-        let p1_4 = 0.026728055456577787 * s2_4;
+        let mc1_4 = 0.026728055456577787 * c4;
+        let ms1_4 = 0.026728055456577787 * s4;
+        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -77,30 +75,27 @@ pub mod vcuuv {
         let w4_sq = w4 * w4;
         let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
         let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
-        let ctheta3 = p1_3 * w1_sq + p2_3 * w2_sq - p3_4 * w4_sq;
-        let ctheta4 = p1_4 * w1_sq + p2_4 * w2_sq + p3_4 * w3_sq;
-        let cv4 = ctheta4;
-        let cv3 = ctheta3 + cv4;
+        let ctheta3 = p1_3 * w1_sq + (p2_3 * w2_sq - p3_4 * w4_sq);
+        let ctheta4 = p1_4 * w1_sq + (p2_4 * w2_sq + p3_4 * w3_sq);
+        let cv3 = ctheta3 + ctheta4;
         let cv2 = ctheta2 + cv3;
         let cv1 = ctheta1 + cv2;
-        [cv1, cv2, cv3, cv4]
+        [cv1, cv2, cv3, ctheta4]
     }
     /// H(q) and c(q, q̇) together, sharing one set of sin/cos evaluations (kg·m², N·m): the per-step need of a controller or simulator.
     #[inline]
     #[must_use]
     pub fn inertia_and_coriolis(q: &[f64; 4], qd: &[f64; 4]) -> (Matrix, [f64; 4]) {
-        let (s2, c2) = sin_cos(q[1]);
-        let (s3, c3) = sin_cos(q[2]);
-        let (s4, c4) = sin_cos(q[3]);
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = c2 * c3 - s2 * s3;
         let s2_3 = s2 * c3 + c2 * s3;
-        let c2_4 = c2_3 * c4 - s2_3 * s4;
-        let s2_4 = s2_3 * c4 + c2_3 * s4;
         let c3_4 = c3 * c4 - s3 * s4;
         let s3_4 = s3 * c4 + c3 * s4;
         let mt1_2 = 0.48045361746662507 * c2;
         let mt1_3 = 0.12319975627231443 * c2_3;
-        let mt1_4 = 0.026728055456577787 * c2_4;
+        let mc1_4 = 0.026728055456577787 * c4;
+        let ms1_4 = 0.026728055456577787 * s4;
+        let mt1_4 = c2_3 * mc1_4 - s2_3 * ms1_4;
         let mt2_3 = 0.12050980526200186 * c3;
         let mt2_4 = 0.026144473459709276 * c3_4;
         let mt3_4 = 0.02411360811060686 * c4;
@@ -125,7 +120,7 @@ pub mod vcuuv {
         let w4 = w3 + qd[3];
         let p1_2 = 0.48045361746662507 * s2;
         let p1_3 = 0.12319975627231443 * s2_3;
-        let p1_4 = 0.026728055456577787 * s2_4;
+        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -135,10 +130,9 @@ pub mod vcuuv {
         let w4_sq = w4 * w4;
         let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
         let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
-        let ctheta3 = p1_3 * w1_sq + p2_3 * w2_sq - p3_4 * w4_sq;
-        let ctheta4 = p1_4 * w1_sq + p2_4 * w2_sq + p3_4 * w3_sq;
-        let cv4 = ctheta4;
-        let cv3 = ctheta3 + cv4;
+        let ctheta3 = p1_3 * w1_sq + (p2_3 * w2_sq - p3_4 * w4_sq);
+        let ctheta4 = p1_4 * w1_sq + (p2_4 * w2_sq + p3_4 * w3_sq);
+        let cv3 = ctheta3 + ctheta4;
         let cv2 = ctheta2 + cv3;
         let cv1 = ctheta1 + cv2;
         (
@@ -148,26 +142,25 @@ pub mod vcuuv {
                 [h1_3, h2_3, h3_3, h3_4],
                 [h1_4, h2_4, h3_4, h4_4],
             ],
-            [cv1, cv2, cv3, cv4],
+            [cv1, cv2, cv3, ctheta4],
         )
     }
     /// Coriolis matrix C(q, q̇) with C q̇ = c and Ḣ − 2C skew-symmetric (Christoffel symbols), kg·m²/s.
     #[inline]
     #[must_use]
     pub fn coriolis_matrix(q: &[f64; 4], qd: &[f64; 4]) -> Matrix {
-        let (s2, c2) = sin_cos(q[1]);
-        let (s3, c3) = sin_cos(q[2]);
-        let (s4, c4) = sin_cos(q[3]);
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = c2 * c3 - s2 * s3;
         let s2_3 = s2 * c3 + c2 * s3;
-        let s2_4 = s2_3 * c4 + c2_3 * s4;
         let s3_4 = s3 * c4 + c3 * s4;
         let w2 = qd[0] + qd[1];
         let w3 = w2 + qd[2];
         let w4 = w3 + qd[3];
         let p1_2 = 0.48045361746662507 * s2;
         let p1_3 = 0.12319975627231443 * s2_3;
-        let p1_4 = 0.026728055456577787 * s2_4;
+        let mc1_4 = 0.026728055456577787 * c4;
+        let ms1_4 = 0.026728055456577787 * s4;
+        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -185,36 +178,28 @@ pub mod vcuuv {
         let ct4_3 = p3_4 * w3;
         let r1_3 = ct1_3 + ct1_4;
         let r1_2 = ct1_2 + r1_3;
-        let r1_1 = r1_2;
         let r2_3 = ct2_3 + ct2_4;
-        let r2_2 = r2_3;
-        let r2_1 = ct2_1 + r2_2;
-        let r3_3 = ct3_4;
-        let r3_2 = ct3_2 + r3_3;
+        let r2_1 = ct2_1 + r2_3;
+        let r3_2 = ct3_2 + ct3_4;
         let r3_1 = ct3_1 + r3_2;
-        let r4_3 = ct4_3;
-        let r4_2 = ct4_2 + r4_3;
+        let r4_2 = ct4_2 + ct4_3;
         let r4_1 = ct4_1 + r4_2;
-        let cm4_1 = r4_1;
-        let cm3_1 = r3_1 + cm4_1;
+        let cm3_1 = r3_1 + r4_1;
         let cm2_1 = r2_1 + cm3_1;
-        let cm1_1 = r1_1 + cm2_1;
-        let cm4_2 = r4_2;
-        let cm3_2 = r3_2 + cm4_2;
-        let cm2_2 = r2_2 + cm3_2;
+        let cm1_1 = r1_2 + cm2_1;
+        let cm3_2 = r3_2 + r4_2;
+        let cm2_2 = r2_3 + cm3_2;
         let cm1_2 = r1_2 + cm2_2;
-        let cm4_3 = r4_3;
-        let cm3_3 = r3_3 + cm4_3;
+        let cm3_3 = ct3_4 + ct4_3;
         let cm2_3 = r2_3 + cm3_3;
         let cm1_3 = r1_3 + cm2_3;
-        let cm3_4 = ct3_4;
-        let cm2_4 = ct2_4 + cm3_4;
+        let cm2_4 = ct2_4 + ct3_4;
         let cm1_4 = ct1_4 + cm2_4;
         [
             [cm1_1, cm1_2, cm1_3, cm1_4],
             [cm2_1, cm2_2, cm2_3, cm2_4],
-            [cm3_1, cm3_2, cm3_3, cm3_4],
-            [cm4_1, cm4_2, cm4_3, 0.0],
+            [cm3_1, cm3_2, cm3_3, ct3_4],
+            [r4_1, r4_2, ct4_3, 0.0],
         ]
     }
     /// Discrete Lighthill EBT matrices (Λ, Ω, E) of τ_hd = Λ q̈ + Ω q̇ + E q (eq. 3.10): kg·m², kg·m²/s, N·m/rad.
@@ -420,18 +405,16 @@ pub mod vcuuv {
     #[inline]
     #[must_use]
     pub fn inverse_dynamics(q: &[f64; 4], qd: &[f64; 4], qdd: &[f64; 4]) -> [f64; 4] {
-        let (s2, c2) = sin_cos(q[1]);
-        let (s3, c3) = sin_cos(q[2]);
-        let (s4, c4) = sin_cos(q[3]);
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = c2 * c3 - s2 * s3;
         let s2_3 = s2 * c3 + c2 * s3;
-        let c2_4 = c2_3 * c4 - s2_3 * s4;
-        let s2_4 = s2_3 * c4 + c2_3 * s4;
         let c3_4 = c3 * c4 - s3 * s4;
         let s3_4 = s3 * c4 + c3 * s4;
         let mt1_2 = 0.48045361746662507 * c2;
         let mt1_3 = 0.12319975627231443 * c2_3;
-        let mt1_4 = 0.026728055456577787 * c2_4;
+        let mc1_4 = 0.026728055456577787 * c4;
+        let ms1_4 = 0.026728055456577787 * s4;
+        let mt1_4 = c2_3 * mc1_4 - s2_3 * ms1_4;
         let mt2_3 = 0.12050980526200186 * c3;
         let mt2_4 = 0.026144473459709276 * c3_4;
         let mt3_4 = 0.02411360811060686 * c4;
@@ -440,7 +423,7 @@ pub mod vcuuv {
         let w4 = w3 + qd[3];
         let p1_2 = 0.48045361746662507 * s2;
         let p1_3 = 0.12319975627231443 * s2_3;
-        let p1_4 = 0.026728055456577787 * s2_4;
+        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -450,24 +433,23 @@ pub mod vcuuv {
         let w4_sq = w4 * w4;
         let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
         let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
-        let ctheta3 = p1_3 * w1_sq + p2_3 * w2_sq - p3_4 * w4_sq;
-        let ctheta4 = p1_4 * w1_sq + p2_4 * w2_sq + p3_4 * w3_sq;
+        let ctheta3 = p1_3 * w1_sq + (p2_3 * w2_sq - p3_4 * w4_sq);
+        let ctheta4 = p1_4 * w1_sq + (p2_4 * w2_sq + p3_4 * w3_sq);
         let wd2 = qdd[0] + qdd[1];
         let wd3 = wd2 + qdd[2];
         let wd4 = wd3 + qdd[3];
-        let tau_theta1 = (1.5895768626232405 * qdd[0] + mt1_2 * wd2 + mt1_3 * wd3
-            + mt1_4 * wd4) + ctheta1;
-        let tau_theta2 = (mt1_2 * qdd[0] + 0.3678164626891063 * wd2 + mt2_3 * wd3
-            + mt2_4 * wd4) + ctheta2;
-        let tau_theta3 = (mt1_3 * qdd[0] + mt2_3 * wd2 + 0.09091012634242479 * wd3
-            + mt3_4 * wd4) + ctheta3;
-        let tau_theta4 = (mt1_4 * qdd[0] + mt2_4 * wd2 + mt3_4 * wd3
-            + 0.01335914532831108 * wd4) + ctheta4;
-        let tau_rigid4 = tau_theta4;
-        let tau_rigid3 = tau_theta3 + tau_rigid4;
+        let tau_theta1 = 1.5895768626232405 * qdd[0] + mt1_2 * wd2 + mt1_3 * wd3
+            + mt1_4 * wd4 + ctheta1;
+        let tau_theta2 = mt1_2 * qdd[0] + 0.3678164626891063 * wd2 + mt2_3 * wd3
+            + mt2_4 * wd4 + ctheta2;
+        let tau_theta3 = mt1_3 * qdd[0]
+            + (mt2_3 * wd2 + 0.09091012634242479 * wd3 + mt3_4 * wd4) + ctheta3;
+        let tau_theta4 = mt1_4 * qdd[0]
+            + (mt2_4 * wd2 + (mt3_4 * wd3 + 0.01335914532831108 * wd4)) + ctheta4;
+        let tau_rigid3 = tau_theta3 + tau_theta4;
         let tau_rigid2 = tau_theta2 + tau_rigid3;
         let tau_rigid1 = tau_theta1 + tau_rigid2;
-        [tau_rigid1, tau_rigid2, tau_rigid3, tau_rigid4]
+        [tau_rigid1, tau_rigid2, tau_rigid3, tau_theta4]
     }
     /// Inverse dynamics with discrete EBT (blocks A + D): τ = H q̈ + c + Λ q̈ + Ω q̇ + E q, N·m.
     #[inline]
@@ -477,18 +459,16 @@ pub mod vcuuv {
         qd: &[f64; 4],
         qdd: &[f64; 4],
     ) -> [f64; 4] {
-        let (s2, c2) = sin_cos(q[1]);
-        let (s3, c3) = sin_cos(q[2]);
-        let (s4, c4) = sin_cos(q[3]);
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = c2 * c3 - s2 * s3;
         let s2_3 = s2 * c3 + c2 * s3;
-        let c2_4 = c2_3 * c4 - s2_3 * s4;
-        let s2_4 = s2_3 * c4 + c2_3 * s4;
         let c3_4 = c3 * c4 - s3 * s4;
         let s3_4 = s3 * c4 + c3 * s4;
         let mt1_2 = 0.48045361746662507 * c2;
         let mt1_3 = 0.12319975627231443 * c2_3;
-        let mt1_4 = 0.026728055456577787 * c2_4;
+        let mc1_4 = 0.026728055456577787 * c4;
+        let ms1_4 = 0.026728055456577787 * s4;
+        let mt1_4 = c2_3 * mc1_4 - s2_3 * ms1_4;
         let mt2_3 = 0.12050980526200186 * c3;
         let mt2_4 = 0.026144473459709276 * c3_4;
         let mt3_4 = 0.02411360811060686 * c4;
@@ -497,7 +477,7 @@ pub mod vcuuv {
         let w4 = w3 + qd[3];
         let p1_2 = 0.48045361746662507 * s2;
         let p1_3 = 0.12319975627231443 * s2_3;
-        let p1_4 = 0.026728055456577787 * s2_4;
+        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -507,95 +487,76 @@ pub mod vcuuv {
         let w4_sq = w4 * w4;
         let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
         let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
-        let ctheta3 = p1_3 * w1_sq + p2_3 * w2_sq - p3_4 * w4_sq;
-        let ctheta4 = p1_4 * w1_sq + p2_4 * w2_sq + p3_4 * w3_sq;
+        let ctheta3 = p1_3 * w1_sq + (p2_3 * w2_sq - p3_4 * w4_sq);
+        let ctheta4 = p1_4 * w1_sq + (p2_4 * w2_sq + p3_4 * w3_sq);
         let wd2 = qdd[0] + qdd[1];
         let wd3 = wd2 + qdd[2];
         let wd4 = wd3 + qdd[3];
-        let tau_theta1 = (1.5895768626232405 * qdd[0] + mt1_2 * wd2 + mt1_3 * wd3
-            + mt1_4 * wd4) + ctheta1;
-        let tau_theta2 = (mt1_2 * qdd[0] + 0.3678164626891063 * wd2 + mt2_3 * wd3
-            + mt2_4 * wd4) + ctheta2;
-        let tau_theta3 = (mt1_3 * qdd[0] + mt2_3 * wd2 + 0.09091012634242479 * wd3
-            + mt3_4 * wd4) + ctheta3;
-        let tau_theta4 = (mt1_4 * qdd[0] + mt2_4 * wd2 + mt3_4 * wd3
-            + 0.01335914532831108 * wd4) + ctheta4;
-        let tau_rigid4 = tau_theta4;
-        let tau_rigid3 = tau_theta3 + tau_rigid4;
+        let tau_theta1 = 1.5895768626232405 * qdd[0] + mt1_2 * wd2 + mt1_3 * wd3
+            + mt1_4 * wd4 + ctheta1;
+        let tau_theta2 = mt1_2 * qdd[0] + 0.3678164626891063 * wd2 + mt2_3 * wd3
+            + mt2_4 * wd4 + ctheta2;
+        let tau_theta3 = mt1_3 * qdd[0]
+            + (mt2_3 * wd2 + 0.09091012634242479 * wd3 + mt3_4 * wd4) + ctheta3;
+        let tau_theta4 = mt1_4 * qdd[0]
+            + (mt2_4 * wd2 + (mt3_4 * wd3 + 0.01335914532831108 * wd4)) + ctheta4;
+        let tau_rigid3 = tau_theta3 + tau_theta4;
         let tau_rigid2 = tau_theta2 + tau_rigid3;
         let tau_rigid1 = tau_theta1 + tau_rigid2;
         [
             tau_rigid1
                 + (59.72586750907408 * qdd[0] + 41.54859521563401 * qdd[1]
-                    + 26.200220030638636 * qdd[2] + 13.6375804096801 * qdd[3])
-                + (521.6590698011468 * qd[0] + 426.77765107964586 * qd[1]
-                    + 316.05650192193514 * qd[2] + 216.68545535873696 * qd[3])
-                + (377.9064544556038 * q[0] + 396.7754222969745 * q[1]
-                    + 466.7305512572692 * q[2] + 513.6512299768784 * q[3]),
+                    + (26.200220030638636 * qdd[2] + 13.6375804096801 * qdd[3])
+                    + (521.6590698011468 * qd[0] + 426.77765107964586 * qd[1]
+                        + (316.05650192193514 * qd[2] + 216.68545535873696 * qd[3]))
+                    + (377.9064544556038 * q[0] + 396.7754222969745 * q[1]
+                        + (466.7305512572692 * q[2] + 513.6512299768784 * q[3]))),
             tau_rigid2
                 + (41.54859521563401 * qdd[0] + 30.225074305533372 * qdd[1]
-                    + 19.44011462549305 * qdd[2] + 10.170978529516177 * qdd[3])
-                + (370.12974804314564 * qd[0] + 304.34695740013376 * qd[1]
-                    + 231.1436323227593 * qd[2] + 159.96970195701456 * qd[3])
-                + (324.12243815861655 * q[0] + 324.12243815861655 * q[1]
-                    + 346.2966919203369 * q[2] + 373.06907039392615 * q[3]),
+                    + (19.44011462549305 * qdd[2] + 10.170978529516177 * qdd[3])
+                    + (370.12974804314564 * qd[0] + 304.34695740013376 * qd[1]
+                        + (231.1436323227593 * qd[2] + 159.96970195701456 * qd[3]))
+                    + (324.12243815861655 * q[0] + 324.12243815861655 * q[1]
+                        + (346.2966919203369 * q[2] + 373.06907039392615 * q[3]))),
             tau_rigid3
                 + (26.200220030638636 * qdd[0] + 19.44011462549305 * qdd[1]
-                    + 12.827609775044962 * qdd[2] + 6.780066646735744 * qdd[3])
-                + (239.82030389339582 * qd[0] + 193.44626287818357 * qd[1]
-                    + 148.0847555095916 * qd[2] + 104.49228378240402 * qd[3])
-                + (228.4923928309361 * q[0] + 228.4923928309361 * q[1]
-                    + 228.4923928309361 * q[2] + 235.55639027785074 * q[3]),
-            tau_rigid4
+                    + (12.827609775044962 * qdd[2] + 6.780066646735744 * qdd[3])
+                    + (239.82030389339582 * qd[0] + 193.44626287818357 * qd[1]
+                        + (148.0847555095916 * qd[2] + 104.49228378240402 * qd[3]))
+                    + (228.4923928309361 * q[0] + 228.4923928309361 * q[1]
+                        + (228.4923928309361 * q[2] + 235.55639027785074 * q[3]))),
+            tau_theta4
                 + (13.6375804096801 * qdd[0] + 10.170978529516177 * qdd[1]
-                    + 6.780066646735744 * qdd[2] + 3.6525559548498636 * qdd[3])
-                + (116.88366930783795 * qd[0] + 94.81711088133672 * qd[1]
-                    + 73.23235504056693 * qd[2] + 53.32427219814265 * qd[3])
-                + (108.7254987065061 * q[0] + 108.7254987065061 * q[1]
-                    + 108.7254987065061 * q[2] + 108.7254987065061 * q[3]),
+                    + (6.780066646735744 * qdd[2] + 3.6525559548498636 * qdd[3])
+                    + (116.88366930783795 * qd[0] + 94.81711088133672 * qd[1]
+                        + (73.23235504056693 * qd[2] + 53.32427219814265 * qd[3]))
+                    + (108.7254987065061 * q[0] + 108.7254987065061 * q[1]
+                        + (108.7254987065061 * q[2] + 108.7254987065061 * q[3]))),
         ]
     }
-    /// Forward dynamics of the free-flood chain: q̈ = H⁻¹ (τ − c), rad/s², by an unrolled LDLᵀ factorization (H is positive definite for positive masses and inertias).
+    /// Forward dynamics of the free-flood chain: q̈ = H⁻¹ (τ − c), rad/s², solved in absolute angles (M^θ θ̈ = T⁻ᵀ τ − c^θ, q̈ = T⁻¹ θ̈) by an unrolled LDLᵀ factorization (M^θ is positive definite for positive masses and inertias).
     #[inline]
     #[must_use]
     pub fn forward_dynamics(q: &[f64; 4], qd: &[f64; 4], tau: &[f64; 4]) -> [f64; 4] {
-        let (s2, c2) = sin_cos(q[1]);
-        let (s3, c3) = sin_cos(q[2]);
-        let (s4, c4) = sin_cos(q[3]);
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = c2 * c3 - s2 * s3;
         let s2_3 = s2 * c3 + c2 * s3;
-        let c2_4 = c2_3 * c4 - s2_3 * s4;
-        let s2_4 = s2_3 * c4 + c2_3 * s4;
         let c3_4 = c3 * c4 - s3 * s4;
         let s3_4 = s3 * c4 + c3 * s4;
         let mt1_2 = 0.48045361746662507 * c2;
         let mt1_3 = 0.12319975627231443 * c2_3;
-        let mt1_4 = 0.026728055456577787 * c2_4;
+        let mc1_4 = 0.026728055456577787 * c4;
+        let ms1_4 = 0.026728055456577787 * s4;
+        let mt1_4 = c2_3 * mc1_4 - s2_3 * ms1_4;
         let mt2_3 = 0.12050980526200186 * c3;
         let mt2_4 = 0.026144473459709276 * c3_4;
         let mt3_4 = 0.02411360811060686 * c4;
-        let r1_3 = mt1_3 + mt1_4;
-        let r1_2 = mt1_2 + r1_3;
-        let r1_1 = 1.5895768626232405 + r1_2;
-        let r2_3 = mt2_3 + mt2_4;
-        let r2_2 = 0.3678164626891063 + r2_3;
-        let r3_3 = 0.09091012634242479 + mt3_4;
-        let h4_4 = 0.01335914532831108;
-        let h3_4 = mt3_4 + h4_4;
-        let h3_3 = r3_3 + h3_4;
-        let h2_4 = mt2_4 + h3_4;
-        let h2_3 = r2_3 + h3_3;
-        let h2_2 = r2_2 + h2_3;
-        let h1_4 = mt1_4 + h2_4;
-        let h1_3 = r1_3 + h2_3;
-        let h1_2 = r1_2 + h2_2;
-        let h1_1 = r1_1 + h1_2;
         let w2 = qd[0] + qd[1];
         let w3 = w2 + qd[2];
         let w4 = w3 + qd[3];
         let p1_2 = 0.48045361746662507 * s2;
         let p1_3 = 0.12319975627231443 * s2_3;
-        let p1_4 = 0.026728055456577787 * s2_4;
+        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -605,47 +566,37 @@ pub mod vcuuv {
         let w4_sq = w4 * w4;
         let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
         let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
-        let ctheta3 = p1_3 * w1_sq + p2_3 * w2_sq - p3_4 * w4_sq;
-        let ctheta4 = p1_4 * w1_sq + p2_4 * w2_sq + p3_4 * w3_sq;
-        let cv4 = ctheta4;
-        let cv3 = ctheta3 + cv4;
-        let cv2 = ctheta2 + cv3;
-        let cv1 = ctheta1 + cv2;
-        let rhs1 = tau[0] - cv1;
-        let rhs2 = tau[1] - cv2;
-        let rhs3 = tau[2] - cv3;
-        let rhs4 = tau[3] - cv4;
-        let d1 = h1_1;
-        let rd1 = 1.0 / d1;
-        let l2_1 = h1_2 * rd1;
-        let ld2_1 = l2_1 * d1;
-        let l3_1 = h1_3 * rd1;
-        let ld3_1 = l3_1 * d1;
-        let l4_1 = h1_4 * rd1;
-        let ld4_1 = l4_1 * d1;
-        let d2 = h2_2 - l2_1 * ld2_1;
+        let ctheta3 = p1_3 * w1_sq + (p2_3 * w2_sq - p3_4 * w4_sq);
+        let ctheta4 = p1_4 * w1_sq + (p2_4 * w2_sq + p3_4 * w3_sq);
+        let rhs1 = tau[0] - tau[1] - ctheta1;
+        let rhs2 = tau[1] - tau[2] - ctheta2;
+        let rhs3 = tau[2] - tau[3] - ctheta3;
+        let rhs4 = tau[3] - ctheta4;
+        let l2_1 = mt1_2 * 0.6290982358347391;
+        let l3_1 = mt1_3 * 0.6290982358347391;
+        let l4_1 = mt1_4 * 0.6290982358347391;
+        let d2 = 0.3678164626891063 - l2_1 * mt1_2;
         let rd2 = 1.0 / d2;
-        let l3_2 = (h2_3 - l3_1 * ld2_1) * rd2;
-        let ld3_2 = l3_2 * d2;
-        let l4_2 = (h2_4 - l4_1 * ld2_1) * rd2;
-        let ld4_2 = l4_2 * d2;
-        let d3 = h3_3 - l3_1 * ld3_1 - l3_2 * ld3_2;
+        let ld3_2 = mt2_3 - l3_1 * mt1_2;
+        let l3_2 = ld3_2 * rd2;
+        let ld4_2 = mt2_4 - l4_1 * mt1_2;
+        let l4_2 = ld4_2 * rd2;
+        let d3 = 0.09091012634242479 - l3_1 * mt1_3 - l3_2 * ld3_2;
         let rd3 = 1.0 / d3;
-        let l4_3 = (h3_4 - l4_1 * ld3_1 - l4_2 * ld3_2) * rd3;
-        let ld4_3 = l4_3 * d3;
-        let d4 = h4_4 - l4_1 * ld4_1 - l4_2 * ld4_2 - l4_3 * ld4_3;
+        let ld4_3 = mt3_4 - l4_1 * mt1_3 - l4_2 * ld3_2;
+        let l4_3 = ld4_3 * rd3;
+        let d4 = 0.01335914532831108 - l4_1 * mt1_4 - l4_2 * ld4_2 - l4_3 * ld4_3;
         let rd4 = 1.0 / d4;
-        let y1 = rhs1;
-        let y2 = rhs2 - l2_1 * y1;
-        let y3 = rhs3 - l3_1 * y1 - l3_2 * y2;
-        let y4 = rhs4 - l4_1 * y1 - l4_2 * y2 - l4_3 * y3;
+        let y2 = rhs2 - l2_1 * rhs1;
+        let y3 = rhs3 - l3_1 * rhs1 - l3_2 * y2;
+        let y4 = rhs4 - l4_1 * rhs1 - l4_2 * y2 - l4_3 * y3;
         let x4 = y4 * rd4;
         let x3 = y3 * rd3 - l4_3 * x4;
-        let x2 = y2 * rd2 - l3_2 * x3 - l4_2 * x4;
-        let x1 = y1 * rd1 - l2_1 * x2 - l3_1 * x3 - l4_1 * x4;
-        [x1, x2, x3, x4]
+        let x2 = y2 * rd2 - l4_2 * x4 - l3_2 * x3;
+        let x1 = rhs1 * 0.6290982358347391 - l4_1 * x4 - l3_1 * x3 - l2_1 * x2;
+        [x1, x2 - x1, x3 - x2, x4 - x3]
     }
-    /// Forward dynamics of the nonlinear plant (full Lagrange dynamics plus discrete EBT): q̈ = (H + Λ)⁻¹ (τ − c − Ω q̇ − E q), rad/s², by unrolled LDLᵀ.
+    /// Forward dynamics of the nonlinear plant (full Lagrange dynamics plus discrete EBT): q̈ = (H + Λ)⁻¹ (τ − c − Ω q̇ − E q), rad/s², solved in absolute angles by unrolled LDLᵀ.
     #[inline]
     #[must_use]
     pub fn forward_dynamics_hydro(
@@ -653,43 +604,25 @@ pub mod vcuuv {
         qd: &[f64; 4],
         tau: &[f64; 4],
     ) -> [f64; 4] {
-        let (s2, c2) = sin_cos(q[1]);
-        let (s3, c3) = sin_cos(q[2]);
-        let (s4, c4) = sin_cos(q[3]);
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = c2 * c3 - s2 * s3;
         let s2_3 = s2 * c3 + c2 * s3;
-        let c2_4 = c2_3 * c4 - s2_3 * s4;
-        let s2_4 = s2_3 * c4 + c2_3 * s4;
         let c3_4 = c3 * c4 - s3 * s4;
         let s3_4 = s3 * c4 + c3 * s4;
         let mt1_2 = 0.48045361746662507 * c2;
         let mt1_3 = 0.12319975627231443 * c2_3;
-        let mt1_4 = 0.026728055456577787 * c2_4;
+        let mc1_4 = 0.026728055456577787 * c4;
+        let ms1_4 = 0.026728055456577787 * s4;
+        let mt1_4 = c2_3 * mc1_4 - s2_3 * ms1_4;
         let mt2_3 = 0.12050980526200186 * c3;
         let mt2_4 = 0.026144473459709276 * c3_4;
         let mt3_4 = 0.02411360811060686 * c4;
-        let r1_3 = mt1_3 + mt1_4;
-        let r1_2 = mt1_2 + r1_3;
-        let r1_1 = 1.5895768626232405 + r1_2;
-        let r2_3 = mt2_3 + mt2_4;
-        let r2_2 = 0.3678164626891063 + r2_3;
-        let r3_3 = 0.09091012634242479 + mt3_4;
-        let h4_4 = 0.01335914532831108;
-        let h3_4 = mt3_4 + h4_4;
-        let h3_3 = r3_3 + h3_4;
-        let h2_4 = mt2_4 + h3_4;
-        let h2_3 = r2_3 + h3_3;
-        let h2_2 = r2_2 + h2_3;
-        let h1_4 = mt1_4 + h2_4;
-        let h1_3 = r1_3 + h2_3;
-        let h1_2 = r1_2 + h2_2;
-        let h1_1 = r1_1 + h1_2;
         let w2 = qd[0] + qd[1];
         let w3 = w2 + qd[2];
         let w4 = w3 + qd[3];
         let p1_2 = 0.48045361746662507 * s2;
         let p1_3 = 0.12319975627231443 * s2_3;
-        let p1_4 = 0.026728055456577787 * s2_4;
+        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -699,62 +632,54 @@ pub mod vcuuv {
         let w4_sq = w4 * w4;
         let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
         let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
-        let ctheta3 = p1_3 * w1_sq + p2_3 * w2_sq - p3_4 * w4_sq;
-        let ctheta4 = p1_4 * w1_sq + p2_4 * w2_sq + p3_4 * w3_sq;
-        let cv4 = ctheta4;
-        let cv3 = ctheta3 + cv4;
-        let cv2 = ctheta2 + cv3;
-        let cv1 = ctheta1 + cv2;
-        let rhs1 = (tau[0] - cv1)
-            - (521.6590698011468 * qd[0] + 426.77765107964586 * qd[1]
-                + 316.05650192193514 * qd[2] + 216.68545535873696 * qd[3])
-            - (377.9064544556038 * q[0] + 396.7754222969745 * q[1]
-                + 466.7305512572692 * q[2] + 513.6512299768784 * q[3]);
-        let rhs2 = (tau[1] - cv2)
-            - (370.12974804314564 * qd[0] + 304.34695740013376 * qd[1]
-                + 231.1436323227593 * qd[2] + 159.96970195701456 * qd[3])
-            - (324.12243815861655 * q[0] + 324.12243815861655 * q[1]
-                + 346.2966919203369 * q[2] + 373.06907039392615 * q[3]);
-        let rhs3 = (tau[2] - cv3)
-            - (239.82030389339582 * qd[0] + 193.44626287818357 * qd[1]
-                + 148.0847555095916 * qd[2] + 104.49228378240402 * qd[3])
-            - (228.4923928309361 * q[0] + 228.4923928309361 * q[1]
-                + 228.4923928309361 * q[2] + 235.55639027785074 * q[3]);
-        let rhs4 = (tau[3] - cv4)
+        let ctheta3 = p1_3 * w1_sq + (p2_3 * w2_sq - p3_4 * w4_sq);
+        let ctheta4 = p1_4 * w1_sq + (p2_4 * w2_sq + p3_4 * w3_sq);
+        let rhs1 = tau[0] - tau[1] - ctheta1
+            - (151.52932175800117 * qd[0] + 122.43069367951209 * qd[1]
+                + (84.91286959917589 * qd[2] + 56.7157534017224 * qd[3])
+                + (53.78401629698726 * q[0] + 72.65298413835792 * q[1]
+                    + (120.43385933693214 * q[2] + 140.58215958295216 * q[3])));
+        let rhs2 = tau[1] - tau[2] - ctheta2
+            - (130.30944414974982 * qd[0] + 110.90069452195026 * qd[1]
+                + (83.05887681316767 * qd[2] + 55.47741817461056 * qd[3])
+                + (95.63004532768046 * q[0] + 95.63004532768046 * q[1]
+                    + (117.80429908940083 * q[2] + 137.51268011607542 * q[3])));
+        let rhs3 = tau[2] - tau[3] - ctheta3
+            - (122.93663458555791 * qd[0] + 98.62915199684686 * qd[1]
+                + (74.85240046902467 * qd[2] + 51.16801158426136 * qd[3])
+                + (119.76689412443 * q[0] + 119.76689412443 * q[1]
+                    + (119.76689412443 * q[2] + 126.83089157134462 * q[3])));
+        let rhs4 = tau[3] - ctheta4
             - (116.88366930783795 * qd[0] + 94.81711088133672 * qd[1]
-                + 73.23235504056693 * qd[2] + 53.32427219814265 * qd[3])
-            - (108.7254987065061 * q[0] + 108.7254987065061 * q[1]
-                + 108.7254987065061 * q[2] + 108.7254987065061 * q[3]);
-        let d1 = h1_1 + 59.72586750907408;
-        let rd1 = 1.0 / d1;
-        let l2_1 = (h1_2 + 41.54859521563401) * rd1;
-        let ld2_1 = l2_1 * d1;
-        let l3_1 = (h1_3 + 26.200220030638636) * rd1;
-        let ld3_1 = l3_1 * d1;
-        let l4_1 = (h1_4 + 13.6375804096801) * rd1;
-        let ld4_1 = l4_1 * d1;
-        let d2 = (h2_2 + 30.225074305533372) - l2_1 * ld2_1;
+                + (73.23235504056693 * qd[2] + 53.32427219814265 * qd[3])
+                + (108.7254987065061 * q[0] + 108.7254987065061 * q[1]
+                    + (108.7254987065061 * q[2] + 108.7254987065061 * q[3])));
+        let ld2_1 = mt1_2 + 4.563415504955046;
+        let l2_1 = ld2_1 * 0.11843670776132235;
+        let ld3_1 = mt1_3 + 3.293503524981666;
+        let l3_1 = ld3_1 * 0.11843670776132235;
+        let ld4_1 = mt1_4 + 3.4666018801639233;
+        let l4_1 = ld4_1 * 0.11843670776132235;
+        let d2 = 4.540271292281347 - l2_1 * ld2_1;
         let rd2 = 1.0 / d2;
-        let l3_2 = ((h2_3 + 19.44011462549305) - l3_1 * ld2_1) * rd2;
-        let ld3_2 = l3_2 * d2;
-        let l4_2 = ((h2_4 + 10.170978529516177) - l4_1 * ld2_1) * rd2;
-        let ld4_2 = l4_2 * d2;
-        let d3 = (h3_3 + 12.827609775044962) - l3_1 * ld3_1 - l3_2 * ld3_2;
+        let ld3_2 = mt2_3 + 3.2215929676676556 - l3_1 * ld2_1;
+        let l3_2 = ld3_2 * rd2;
+        let ld4_2 = mt2_4 + 3.3909118827804314 - l4_1 * ld2_1;
+        let l4_2 = ld4_2 * rd2;
+        let d3 = 3.010942562765761 - l3_1 * ld3_1 - l3_2 * ld3_2;
         let rd3 = 1.0 / d3;
-        let l4_3 = ((h3_4 + 6.780066646735744) - l4_1 * ld3_1 - l4_2 * ld3_2) * rd3;
-        let ld4_3 = l4_3 * d3;
-        let d4 = (h4_4 + 3.6525559548498636) - l4_1 * ld4_1 - l4_2 * ld4_2
-            - l4_3 * ld4_3;
+        let ld4_3 = mt3_4 + 3.1275106918858806 - l4_1 * ld3_1 - l4_2 * ld3_2;
+        let l4_3 = ld4_3 * rd3;
+        let d4 = 3.6659151001781747 - l4_1 * ld4_1 - l4_2 * ld4_2 - l4_3 * ld4_3;
         let rd4 = 1.0 / d4;
-        let y1 = rhs1;
-        let y2 = rhs2 - l2_1 * y1;
-        let y3 = rhs3 - l3_1 * y1 - l3_2 * y2;
-        let y4 = rhs4 - l4_1 * y1 - l4_2 * y2 - l4_3 * y3;
+        let y2 = rhs2 - l2_1 * rhs1;
+        let y3 = rhs3 - l3_1 * rhs1 - l3_2 * y2;
+        let y4 = rhs4 - l4_1 * rhs1 - l4_2 * y2 - l4_3 * y3;
         let x4 = y4 * rd4;
         let x3 = y3 * rd3 - l4_3 * x4;
-        let x2 = y2 * rd2 - l3_2 * x3 - l4_2 * x4;
-        let x1 = y1 * rd1 - l2_1 * x2 - l3_1 * x3 - l4_1 * x4;
-        [x1, x2, x3, x4]
+        let x2 = y2 * rd2 - l4_2 * x4 - l3_2 * x3;
+        let x1 = rhs1 * 0.11843670776132235 - l4_1 * x4 - l3_1 * x3 - l2_1 * x2;
+        [x1, x2 - x1, x3 - x2, x4 - x3]
     }
     /// Forward dynamics of the linear model F: q̈ = −M⁻¹(E q + Ω q̇) + M⁻¹ τ, rad/s² (the lower rows of A and B).
     #[inline]
@@ -766,66 +691,235 @@ pub mod vcuuv {
     ) -> [f64; 4] {
         [
             8.851109123517043 * q[0] + 1.8013055336479806 * q[1]
-                - 3.479897142653329 * q[2] - 1.5876224514376296 * q[3]
-                - 8.461207207746956 * qd[0] - 3.464157546161511 * qd[1]
-                - 0.21423071592330947 * qd[2] - 0.25341223394830104 * qd[3]
-                + 0.3736189307828578 * tau[0] - 0.9405212925191504 * tau[1]
-                + 0.8150149462843569 * tau[2] - 0.28902856960976187 * tau[3],
+                - (3.479897142653329 * q[2] + 1.5876224514376296 * q[3])
+                - (8.461207207746956 * qd[0] + 3.464157546161511 * qd[1]
+                    + (0.21423071592330947 * qd[2] + 0.25341223394830104 * qd[3]))
+                + (0.3736189307828578 * tau[0] - 0.9405212925191504 * tau[1]
+                    + (0.8150149462843569 * tau[2] - 0.28902856960976187 * tau[3])),
             28.160865207728243 * q[0] + 45.90753123039657 * q[1]
-                + 31.914722138464654 * q[2] + 14.560352597026688 * q[3]
-                + 32.0775354772951 * qd[0] + 9.260785064308878 * qd[1]
-                + 1.96474593700305 * qd[2] + 2.3240862305433034 * qd[3]
-                - 0.9405212925191511 * tau[0] + 3.598186358710716 * tau[1]
-                - 4.933147320494737 * tau[2] + 2.650729636836435 * tau[3],
-            0.8150149462843573 * tau[0] - 186.02897463305612 * q[0]
-                - 201.40746544473225 * q[1] - 149.03308058802057 * q[2]
-                - 138.8556371304908 * q[3] - 118.16736751293192 * qd[0]
-                - 65.592298707067 * qd[1] - 43.259213150483234 * qd[2]
-                - 22.163781552528526 * qd[3] - 4.933147320494736 * tau[1]
-                + 11.8422451105185 * tau[2] - 11.302680908746924 * tau[3],
+                + (31.914722138464654 * q[2] + 14.560352597026688 * q[3])
+                + (32.0775354772951 * qd[0] + 9.260785064308878 * qd[1]
+                    + (1.96474593700305 * qd[2] + 2.3240862305433034 * qd[3]))
+                + (3.598186358710716 * tau[1] - 0.9405212925191511 * tau[0]
+                    + (2.650729636836435 * tau[3] - 4.933147320494737 * tau[2])),
+            0.8150149462843573 * tau[0] - 4.933147320494736 * tau[1]
+                + (11.8422451105185 * tau[2] - 11.302680908746924 * tau[3])
+                - (186.02897463305612 * q[0] + 201.40746544473225 * q[1]
+                    + (149.03308058802057 * q[2] + 138.8556371304908 * q[3])
+                    + (118.16736751293192 * qd[0] + 65.592298707067 * qd[1]
+                        + (43.259213150483234 * qd[2] + 22.163781552528526 * qd[3]))),
             204.53608581941273 * q[0] + 209.98975660461682 * q[1]
-                + 171.43083584395285 * q[2] + 193.8680245135351 * q[3]
-                + 130.00334618879347 * qd[0] + 83.2360454136679 * qd[1]
-                + 55.790053060238094 * qd[2] + 21.132765195177036 * qd[3]
-                - 0.2890285696097621 * tau[0] + 2.650729636836434 * tau[1]
-                - 11.302680908746924 * tau[2] + 14.974457224670852 * tau[3],
+                + (171.43083584395285 * q[2] + 193.8680245135351 * q[3])
+                + (130.00334618879347 * qd[0] + 83.2360454136679 * qd[1]
+                    + (55.790053060238094 * qd[2] + 21.132765195177036 * qd[3]))
+                + (2.650729636836434 * tau[1] - 0.2890285696097621 * tau[0]
+                    + (14.974457224670852 * tau[3] - 11.302680908746924 * tau[2])),
         ]
     }
-    /// sin(x) and cos(x) with one shared range reduction (fdlibm kernels; see the header).
+    /// Sines and cosines of the joint angles `x`, all at once: `[sin x_j, cos x_j]` for each
+    /// angle (fdlibm kernels after a Cody–Waite reduction; see the header).
     #[inline(always)]
-    #[allow(
-        clippy::approx_constant,
-        clippy::excessive_precision,
-        clippy::unreadable_literal
-    )]
-    fn sin_cos(x: f64) -> (f64, f64) {
+    fn sin_cos<const M: usize>(x: [f64; M]) -> [[f64; 2]; M] {
+        let mut small = true;
+        for v in x {
+            small &= v.abs() <= core::f64::consts::FRAC_PI_4;
+        }
+        if small { sin_cos_kernels(x) } else { sin_cos_reduced(x) }
+    }
+    /// sin and cos of any |x| < 2⁵¹: r = x − k·π/2 with |r| ≤ π/4 (k = nearest integer
+    /// to 2x/π, π/2 in two Cody–Waite parts), the kernels on r, then the quadrant k mod 4.
+    #[inline(always)]
+    #[allow(clippy::approx_constant, clippy::excessive_precision)]
+    fn sin_cos_reduced<const M: usize>(x: [f64; M]) -> [[f64; 2]; M] {
         const FRAC_2_PI: f64 = core::f64::consts::FRAC_2_PI;
         const PIO2_HI: f64 = 1.57079632673412561417e+00;
         const PIO2_LO: f64 = 6.07710050650619224932e-11;
         const ROUND: f64 = 6755399441055744.0;
-        const S1: f64 = -1.66666666666666324348e-01;
-        const S2: f64 = 8.33333333332248946124e-03;
-        const S3: f64 = -1.98412698298579493134e-04;
-        const S4: f64 = 2.75573137070700676789e-06;
-        const S5: f64 = -2.50507602534068634195e-08;
-        const S6: f64 = 1.58969099521155010221e-10;
-        const C1: f64 = 4.16666666666666019037e-02;
-        const C2: f64 = -1.38888888888741095749e-03;
-        const C3: f64 = 2.48015872894767294178e-05;
-        const C4: f64 = -2.75573143513906633035e-07;
-        const C5: f64 = 2.08757232129817482790e-09;
-        const C6: f64 = -1.13596475577881948265e-11;
-        let k = (x * FRAC_2_PI + ROUND) - ROUND;
-        let r = (x - k * PIO2_HI) - k * PIO2_LO;
+        let mut r = [0.0; M];
+        let mut quadrant = [0; M];
+        for j in 0..M {
+            let k = (x[j] * FRAC_2_PI + ROUND) - ROUND;
+            r[j] = (x[j] - k * PIO2_HI) - k * PIO2_LO;
+            quadrant[j] = (k as i64) & 3;
+        }
+        let mut out = sin_cos_kernels(r);
+        for j in 0..M {
+            let [s, c] = out[j];
+            out[j] = match quadrant[j] {
+                0 => [s, c],
+                1 => [c, -s],
+                2 => [-s, -c],
+                _ => [-c, s],
+            };
+        }
+        out
+    }
+    /// `[sin r_j, cos r_j]` for |r_j| ≤ π/4: consecutive angles two at a time in the two
+    /// lanes of [`F2`], an odd last one with its sine and cosine polynomials as the lanes.
+    #[inline(always)]
+    fn sin_cos_kernels<const M: usize>(r: [f64; M]) -> [[f64; 2]; M] {
+        let mut out = [[0.0; 2]; M];
+        let mut j = 0;
+        while j + 1 < M {
+            let z = F2::new(r[j], r[j + 1]);
+            let (s, c) = kernel_two(z);
+            out[j] = [s.lo(), c.lo()];
+            out[j + 1] = [s.hi(), c.hi()];
+            j += 2;
+        }
+        if j < M {
+            out[j] = kernel_one(r[j]);
+        }
+        out
+    }
+    /// fdlibm's `__kernel_sin` and `__kernel_cos` minimax coefficients on [−π/4, π/4]:
+    /// sin r = r + r z (S1 + S2 z + … + S6 z⁵), cos r = 1 − z/2 + z² (C1 + C2 z + … + C6 z⁵)
+    /// with z = r², each pair `[S_i, C_i]`.
+    #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
+    const SIN_COS_COEFFICIENTS: [[f64; 2]; 6] = [
+        [-1.66666666666666324348e-01, 4.16666666666666019037e-02],
+        [8.33333333332248946124e-03, -1.38888888888741095749e-03],
+        [-1.98412698298579493134e-04, 2.48015872894767294178e-05],
+        [2.75573137070700676789e-06, -2.75573143513906633035e-07],
+        [-2.50507602534068634195e-08, 2.08757232129817482790e-09],
+        [1.58969099521155010221e-10, -1.13596475577881948265e-11],
+    ];
+    /// A degree-5 polynomial in z by Estrin's scheme: three independent pairs, then z² and
+    /// z⁴ — half the dependency chain of Horner's rule.
+    #[inline(always)]
+    fn estrin(k: [F2; 6], z: F2, z2: F2, z4: F2) -> F2 {
+        (k[0] + z * k[1]) + z2 * (k[2] + z * k[3]) + z4 * (k[4] + z * k[5])
+    }
+    /// sin and cos of two angles, one per lane.
+    #[inline(always)]
+    fn kernel_two(r: F2) -> (F2, F2) {
+        let k = |i: usize| F2::splat(SIN_COS_COEFFICIENTS[i / 2][i % 2]);
         let z = r * r;
-        let s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
-        let c = 1.0 - 0.5 * z
-            + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
-        match (k as i64) & 3 {
-            0 => (s, c),
-            1 => (c, -s),
-            2 => (-s, -c),
-            _ => (-c, s),
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let ps = estrin([k(0), k(2), k(4), k(6), k(8), k(10)], z, z2, z4);
+        let pc = estrin([k(1), k(3), k(5), k(7), k(9), k(11)], z, z2, z4);
+        let s = r + (r * z) * ps;
+        let c = (F2::splat(1.0) - F2::splat(0.5) * z) + z2 * pc;
+        (s, c)
+    }
+    /// `[sin r, cos r]` of one angle, the two polynomials side by side.
+    #[inline(always)]
+    fn kernel_one(r: f64) -> [f64; 2] {
+        let k = |i: usize| F2::new(
+            SIN_COS_COEFFICIENTS[i][0],
+            SIN_COS_COEFFICIENTS[i][1],
+        );
+        let z = r * r;
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let p = estrin(
+            [k(0), k(1), k(2), k(3), k(4), k(5)],
+            F2::splat(z),
+            F2::splat(z2),
+            F2::splat(z4),
+        );
+        let v = F2::new(r, 1.0 - 0.5 * z) + F2::new(r * z, z2) * p;
+        [v.lo(), v.hi()]
+    }
+    /// Two `f64` lanes operated on together: an SSE2 register on x86-64 (where SSE2 is part
+    /// of the baseline), a plain pair elsewhere. Both give the same IEEE results lane by
+    /// lane; only the instruction count differs.
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    #[derive(Clone, Copy)]
+    struct F2(core::arch::x86_64::__m128d);
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    impl F2 {
+        #[inline(always)]
+        fn new(lo: f64, hi: f64) -> F2 {
+            F2(unsafe { core::arch::x86_64::_mm_set_pd(hi, lo) })
+        }
+        #[inline(always)]
+        fn splat(v: f64) -> F2 {
+            F2(unsafe { core::arch::x86_64::_mm_set1_pd(v) })
+        }
+        #[inline(always)]
+        fn lo(self) -> f64 {
+            unsafe { core::arch::x86_64::_mm_cvtsd_f64(self.0) }
+        }
+        #[inline(always)]
+        fn hi(self) -> f64 {
+            unsafe {
+                core::arch::x86_64::_mm_cvtsd_f64(
+                    core::arch::x86_64::_mm_unpackhi_pd(self.0, self.0),
+                )
+            }
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    impl core::ops::Add for F2 {
+        type Output = F2;
+        #[inline(always)]
+        fn add(self, o: F2) -> F2 {
+            F2(unsafe { core::arch::x86_64::_mm_add_pd(self.0, o.0) })
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    impl core::ops::Sub for F2 {
+        type Output = F2;
+        #[inline(always)]
+        fn sub(self, o: F2) -> F2 {
+            F2(unsafe { core::arch::x86_64::_mm_sub_pd(self.0, o.0) })
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    impl core::ops::Mul for F2 {
+        type Output = F2;
+        #[inline(always)]
+        fn mul(self, o: F2) -> F2 {
+            F2(unsafe { core::arch::x86_64::_mm_mul_pd(self.0, o.0) })
+        }
+    }
+    /// Two `f64` lanes operated on together (portable form; see the x86-64 one).
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    #[derive(Clone, Copy)]
+    struct F2([f64; 2]);
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    impl F2 {
+        #[inline(always)]
+        fn new(lo: f64, hi: f64) -> F2 {
+            F2([lo, hi])
+        }
+        #[inline(always)]
+        fn splat(v: f64) -> F2 {
+            F2([v, v])
+        }
+        #[inline(always)]
+        fn lo(self) -> f64 {
+            self.0[0]
+        }
+        #[inline(always)]
+        fn hi(self) -> f64 {
+            self.0[1]
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    impl core::ops::Add for F2 {
+        type Output = F2;
+        #[inline(always)]
+        fn add(self, o: F2) -> F2 {
+            F2([self.0[0] + o.0[0], self.0[1] + o.0[1]])
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    impl core::ops::Sub for F2 {
+        type Output = F2;
+        #[inline(always)]
+        fn sub(self, o: F2) -> F2 {
+            F2([self.0[0] - o.0[0], self.0[1] - o.0[1]])
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    impl core::ops::Mul for F2 {
+        type Output = F2;
+        #[inline(always)]
+        fn mul(self, o: F2) -> F2 {
+            F2([self.0[0] * o.0[0], self.0[1] * o.0[1]])
         }
     }
 }
