@@ -9,7 +9,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use benches::catalogue::{self as cat, BASELINE, GENERATED, SYMBOLIC};
-use benches::controller::rk4_step;
+use benches::controller::{Plant4, rk4_step};
 use benches::setup::{STEP, Vcuuv};
 use criterion::{Criterion, criterion_group, criterion_main};
 use generated::vcuuv;
@@ -59,8 +59,13 @@ fn vcuuv_benches(c: &mut Criterion) {
     ring_bench!(g, SYMBOLIC, ring, |s| sym.coriolis(&s.q, &s.qd));
     g.finish();
 
+    // H and c for one state: the fused function a controller or simulator calls (one
+    // set of sin_cos), and the two separate calls for comparison.
     let mut g = group(c, "vcuuv-hc");
-    ring_bench!(g, GENERATED, ring, |s| (
+    ring_bench!(g, GENERATED, ring, |s| vcuuv::inertia_and_coriolis(
+        &s.q, &s.qd
+    ));
+    ring_bench!(g, cat::GENERATED_SEPARATE, ring, |s| (
         vcuuv::inertia(&s.q),
         vcuuv::coriolis(&s.q, &s.qd)
     ));
@@ -139,7 +144,7 @@ fn vcuuv_benches(c: &mut Criterion) {
     // simulation at 1 kHz tracking the tail motion), so no two calls see the same input.
     let mut g = group(c, "vcuuv-rk4");
     let (q0, qd0) = (s.ring.get(0).q.map(|x| 0.1 * x), [0.0; 4]);
-    let mut rk4 = |name: &str, plant: &dyn Fn(&[f64; 4], &[f64; 4], &[f64; 4]) -> [f64; 4]| {
+    let mut rk4 = |name: &str, plant: &Plant4| {
         let (mut t, mut q, mut qd, mut k) = (0.0, q0, qd0, 0u32);
         g.bench_function(name, |b| {
             b.iter(|| {

@@ -1,5 +1,5 @@
 //! Growth with link count N = 2, 4, 8, 12, 16: derivation time, and evaluation time of
-//! H + c and of forward dynamics for the generated run-time-parameter modules against the
+//! H + c (the fused `inertia_and_coriolis`) and of forward dynamics for the generated run-time-parameter modules against the
 //! CRBA/RNEA baseline, on the tapered chain of `benches::fixtures::tapered_chain`.
 //! The generated 12- and 16-link modules exist only with the `long-chains` feature.
 
@@ -40,7 +40,7 @@ macro_rules! chain_benches {
                 b.iter(|| {
                     i = i.wrapping_add(1);
                     let s = black_box(ring.get(i));
-                    (params.inertia(&s.q), params.coriolis(&s.q, &s.qd))
+                    params.inertia_and_coriolis(&s.q, &s.qd)
                 })
             });
             g.bench_function(BenchmarkId::new(BASELINE, $n), |b| {

@@ -79,15 +79,18 @@ fn spd_all(c: &mut Criterion) {
     spd::<16>(c);
 }
 
+/// (A, B, Q, R, Hamiltonian).
+type RiccatiProblem = (
+    DMatrix<f64>,
+    DMatrix<f64>,
+    DMatrix<f64>,
+    DMatrix<f64>,
+    DMatrix<f64>,
+);
+
 /// The VCUUV's 12-state integral-LQR problem (A, B, Q, R) and its Hamiltonian
 /// [[A, −BR⁻¹Bᵀ], [−Q, −Aᵀ]].
-fn riccati_problem() -> (
-    DMatrix<f64>,
-    DMatrix<f64>,
-    DMatrix<f64>,
-    DMatrix<f64>,
-    DMatrix<f64>,
-) {
+fn riccati_problem() -> RiccatiProblem {
     let (a, b) = generated::vcuuv::state_space();
     let a = DMatrix::from_fn(8, 8, |i, j| a[i][j]);
     let b = DMatrix::from_fn(8, 4, |i, j| b[i][j]);

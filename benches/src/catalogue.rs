@@ -18,6 +18,10 @@ pub struct Quantity {
 
 /// Function name of the generated code in every group.
 pub const GENERATED: &str = "generated";
+/// Function name, in the H + c group only, of the generated `inertia` and `coriolis`
+/// called separately (two sets of `sin_cos`; [`GENERATED`] there is the fused
+/// `inertia_and_coriolis`).
+pub const GENERATED_SEPARATE: &str = "generated-separate";
 /// Function name of the CRBA/RNEA baseline.
 pub const BASELINE: &str = "baseline";
 /// Function name of the symbolic evaluator.

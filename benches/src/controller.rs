@@ -153,6 +153,9 @@ impl<const N: usize> Controller<N> {
     }
 }
 
+/// A plant of the closed loop: q̈ = f(q, q̇, τ) for the 4-link VCUUV, as a trait object.
+pub type Plant4<'a> = dyn Fn(&[f64; 4], &[f64; 4], &[f64; 4]) -> [f64; 4] + 'a;
+
 /// One classical RK4 step of length `h` (s) from time `t` (s) and state (q, q̇) of the
 /// plant q̈ = `plant`(q, q̇, u) under `controller`, returning the new (q, q̇).
 #[inline]

@@ -147,11 +147,7 @@ pub fn growth_ops(links: usize) -> Result<GrowthOps, ReportError> {
         module: format!("chain{links}"),
         links,
         params: ParamMode::Runtime,
-        functions: vec![
-            Function::Inertia,
-            Function::Coriolis,
-            Function::ForwardDynamics,
-        ],
+        functions: vec![Function::InertiaAndCoriolis, Function::ForwardDynamics],
         origin: format!("a generic {links}-link chain"),
     };
     let emitted = codegen::emit(&req).map_err(|e| ReportError::Codegen {
@@ -166,14 +162,8 @@ pub fn growth_ops(links: usize) -> Result<GrowthOps, ReportError> {
             .map(|(_, c)| *c)
             .unwrap_or_default()
     };
-    let (h, c) = (get("inertia"), get("coriolis"));
     Ok(GrowthOps {
-        hc: OpCount {
-            add: h.add + c.add,
-            mul: h.mul + c.mul,
-            div: h.div + c.div,
-            trig: h.trig + c.trig,
-        },
+        hc: get("inertia_and_coriolis"),
         fd: get("forward_dynamics"),
     })
 }
@@ -230,6 +220,9 @@ pub struct Results {
     pub linalg: Vec<LinalgRow>,
     /// The full 12-state CARE of `control::riccati`, ns.
     pub care: Option<f64>,
+    /// H + c of the VCUUV as two calls, `inertia` then `coriolis`, ns (the table's
+    /// H + c is the fused `inertia_and_coriolis`).
+    pub hc_separate: Option<f64>,
 }
 
 impl Results {
@@ -302,12 +295,14 @@ impl Results {
             });
         }
         let care = median_ns(dir, &[cat::CARE_12, cat::CONTROL_CRATE])?;
+        let hc_separate = median_ns(dir, &["vcuuv-hc", cat::GENERATED_SEPARATE])?;
         Ok(Results {
             machine,
             vcuuv,
             growth,
             linalg,
             care,
+            hc_separate,
         })
     }
 
@@ -442,8 +437,11 @@ pub fn markdown(r: &Results, figure: &str) -> String {
     }
     let _ = writeln!(
         w,
-        "\nThe controller step is the same code whichever model is used; the baseline has no \
-         Coriolis-matrix algorithm (a generic library computes c by the RNEA, not C).\n"
+        "\nGenerated H + c is `inertia_and_coriolis` (one set of `sin_cos` for both); as two \
+         calls, `inertia` then `coriolis`, it takes {}. The controller step is the same code \
+         whichever model is used; the baseline has no Coriolis-matrix algorithm (a generic \
+         library computes c by the RNEA, not C).\n",
+        time(r.hc_separate)
     );
     let get = |g: &str| {
         r.vcuuv
@@ -682,9 +680,9 @@ mod tests {
     fn op_counts_grow_with_the_chain() {
         let (a, b) = (growth_ops(2).unwrap(), growth_ops(4).unwrap());
         assert!(total(&b.hc) > total(&a.hc) && total(&b.fd) > total(&a.fd));
-        // Joint 1's angle never appears (H depends on q_2..q_N only): one sin_cos per
-        // remaining joint in each of inertia and coriolis (MODEL.md §4, ENGINE.md §2).
-        assert_eq!(b.hc.trig, 2 * 2 * 3);
+        // Joint 1's angle never appears (H depends on q_2..q_N only): one sine and one
+        // cosine per remaining joint, shared by H and c (MODEL.md §4, ENGINE.md §2).
+        assert_eq!(b.hc.trig, 2 * 3);
         assert!(growth_ops(17).is_err());
     }
 

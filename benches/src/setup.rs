@@ -114,8 +114,11 @@ impl Vcuuv {
     }
 }
 
+/// A 4 × 4 gain matrix, row-major.
+type Gains = [[f64; 4]; 4];
+
 /// K_p (N·m/rad) and K_d (N·m·s/rad) from the LQR of the generated linear model.
-fn lqr_gains() -> Result<([[f64; 4]; 4], [[f64; 4]; 4]), SetupError> {
+fn lqr_gains() -> Result<(Gains, Gains), SetupError> {
     let (a, b) = generated::vcuuv::state_space();
     let a = DMatrix::from_fn(8, 8, |i, j| a[i][j]);
     let b = DMatrix::from_fn(8, 4, |i, j| b[i][j]);
@@ -178,7 +181,7 @@ mod tests {
         // Start on the reference and run 200 steps (0.2 s) with each plant.
         let f = s.vehicle.gait.frequency;
         let (q0, qd0, _) = desired_motion(0.0, f);
-        let run = |plant: &dyn Fn(&[f64; 4], &[f64; 4], &[f64; 4]) -> [f64; 4]| {
+        let run = |plant: &crate::controller::Plant4| {
             let (mut q, mut qd) = (q0, qd0);
             for k in 0..200 {
                 (q, qd) = rk4_step(c, plant, k as f64 * STEP, STEP, &q, &qd);

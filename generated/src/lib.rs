@@ -20,9 +20,9 @@ codegen_macro::planar_chain! { name = chain8, links = 8 }
 // the `long-chains` feature because expanding them costs about two minutes of compile time
 // in a debug build (the proc-macro's derivation runs unoptimized).
 #[cfg(feature = "long-chains")]
-codegen_macro::planar_chain! { name = chain12, links = 12, functions = [inertia, coriolis, forward_dynamics] }
+codegen_macro::planar_chain! { name = chain12, links = 12, functions = [inertia, coriolis, inertia_and_coriolis, forward_dynamics] }
 #[cfg(feature = "long-chains")]
-codegen_macro::planar_chain! { name = chain16, links = 16, functions = [inertia, coriolis, forward_dynamics] }
+codegen_macro::planar_chain! { name = chain16, links = 16, functions = [inertia, coriolis, inertia_and_coriolis, forward_dynamics] }
 
 mod dispatch;
 pub use dispatch::{LinkParams, MAX_RUNTIME_LINKS, Model, ModelError};
