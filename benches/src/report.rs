@@ -398,8 +398,11 @@ fn ops(c: &OpCount) -> String {
     )
 }
 
-/// The command that regenerates the report (documented in the README).
-pub const COMMAND: &str = "cargo bench -p benches --features long-chains && cargo run --profile bench -p benches --bin perf-table";
+/// The command that regenerates the report (documented in the README). Adding
+/// `--features long-chains` to the first half also measures the 12- and 16-link chains, at
+/// the cost of compiling their fully unrolled modules.
+pub const COMMAND: &str =
+    "cargo bench -p benches && cargo run --profile bench -p benches --bin perf-table";
 
 /// The report as Markdown.
 pub fn markdown(r: &Results, figure: &str) -> String {

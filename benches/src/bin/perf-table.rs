@@ -3,7 +3,7 @@
 //! `perf-table` markers.
 //!
 //! ```text
-//! cargo bench -p benches --features long-chains && cargo run --profile bench -p benches --bin perf-table [CRITERION_DIR]
+//! cargo bench -p benches && cargo run --profile bench -p benches --bin perf-table [CRITERION_DIR]
 //! ```
 //!
 //! `CRITERION_DIR` defaults to the workspace's `target/criterion` (or
