@@ -96,22 +96,7 @@ pub fn feedforward(
     }
     let trajectory =
         swim::gait::JointTrajectory::from_gait(&vehicle.links, &vehicle.gait).map_err(numeric)?;
-    let model = if embedded {
-        generated::Model::Vcuuv
-    } else {
-        let links: Vec<generated::LinkParams> = vehicle
-            .links
-            .iter()
-            .map(|l| generated::LinkParams {
-                mass: l.mass,
-                inertia: l.inertia,
-                length: l.length,
-                centroid: l.centroid,
-            })
-            .collect();
-        generated::Model::runtime(&links, &vehicle::moments(vehicle), vehicle.gait.speed)
-            .map_err(numeric)?
-    };
+    let model = vehicle::model(vehicle, embedded)?;
     let n = model.links();
     let (mut m, mut lambda, mut omega, mut e) = (
         vec![0.0; n * n],

@@ -36,13 +36,13 @@ pub const MAX_SAMPLES: usize = 1_000_000;
 const FIGURE_SIZE: (u32, u32) = (1000, 700);
 
 /// MODEL.md §3's chord-fit estimate of the VCUUV's relative joint amplitudes, degrees.
-const MODEL_ESTIMATE_DEG: [f64; 4] = [1.5, 3.7, 6.2, 11.5];
+pub const MODEL_ESTIMATE_DEG: [f64; 4] = [1.5, 3.7, 6.2, 11.5];
 /// The thesis's stated joint amplitudes (text of §2.2: "7–10° and 16°"), degrees, as text.
-const THESIS_STATED_DEG: [&str; 4] = ["7–10", "7–10", "7–10", "16"];
+pub const THESIS_STATED_DEG: [&str; 4] = ["7–10", "7–10", "7–10", "16"];
 /// Table 2.1: peak-to-peak caudal fin tip amplitude, body lengths.
-const TABLE_2_1_TIP: f64 = 0.115;
+pub const TABLE_2_1_TIP: f64 = 0.115;
 /// Table 2.1: maximum angle of attack of the caudal fin, degrees.
-const TABLE_2_1_ALPHA_DEG: f64 = 16.2;
+pub const TABLE_2_1_ALPHA_DEG: f64 = 16.2;
 
 /// Arguments of `fishdyn kinematics`.
 #[derive(clap::Args, Debug)]

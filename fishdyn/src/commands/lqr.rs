@@ -139,11 +139,6 @@ pub fn integrator_study(
     })
 }
 
-/// Joint `j` of a row-major `samples × n` signal.
-fn column(signal: &[f64], n: usize, j: usize) -> Vec<f64> {
-    signal.iter().skip(j).step_by(n).copied().collect()
-}
-
 /// Writes the integrator study into `dir` (created if missing): `lqr_step.csv` and
 /// `fig3-2_lqr_step.png`; `lqr_tracking.csv` (`t_s`, per joint `q{j}_rad`, `qd{j}_rad_s`,
 /// `q_desired{j}_rad`, `qd_desired{j}_rad_s`, `u{j}_Nm`) and `fig3-3_lqr_positions.png`,
@@ -155,6 +150,7 @@ pub fn write_integrator_outputs(
     name: &str,
 ) -> Result<Vec<PathBuf>, CliError> {
     use super::kinematics::{joint_columns, output_dir, write_csv};
+    use super::simulate::{joints_figure, tracking_figure};
     use figures::{Figure, Panel, Series};
     output_dir(dir)?;
     let n = study.step.joints;
@@ -259,41 +255,10 @@ pub fn write_integrator_outputs(
     files.push(path);
     let context = format!("{name}, integrator LQR, swimming command from rest");
     let tracking = |actual: &[f64], desired: &[f64], label: &str, title: String| {
-        let mut f = Figure::new(title, "time (s)");
-        for j in 0..n {
-            f.push(
-                Panel::new(label)
-                    .titled(format!("link {}", j + 1))
-                    .with(
-                        Series::new("desired", tr.time.clone(), column(desired, n, j))
-                            .joint(j + 1)
-                            .dashed(),
-                    )
-                    .with(
-                        Series::new("actual", tr.time.clone(), column(actual, n, j)).joint(j + 1),
-                    ),
-            );
-        }
-        f
+        tracking_figure(&tr.time, n, actual, desired, label, title)
     };
-    let joints = |panels: &[(&[f64], &str, &str)], title: String| {
-        let mut f = Figure::new(title, "time (s)");
-        for (signal, label, caption) in panels {
-            let mut p = Panel::new(*label).titled(*caption);
-            for j in 0..n {
-                p.push(
-                    Series::new(
-                        format!("link {}", j + 1),
-                        tr.time.clone(),
-                        column(signal, n, j),
-                    )
-                    .joint(j + 1),
-                );
-            }
-            f.push(p);
-        }
-        f
-    };
+    let joints =
+        |panels: &[(&[f64], &str, &str)], title: String| joints_figure(&tr.time, n, panels, title);
     let pos_err: Vec<f64> = tr.reference.iter().zip(&tr.q).map(|(d, a)| d - a).collect();
     let vel_err: Vec<f64> = study
         .tracking_rate

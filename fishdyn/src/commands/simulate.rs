@@ -204,43 +204,59 @@ fn title(figure: Option<&str>, what: &str, context: &str) -> String {
     }
 }
 
-/// One panel per joint: actual solid, desired dashed.
-fn tracking_figure(
-    sim: &Simulation,
+/// Joint `joint` (0-based) of a row-major `samples × joints` signal.
+fn column(signal: &[f64], joints: usize, joint: usize) -> Vec<f64> {
+    signal
+        .iter()
+        .skip(joint)
+        .step_by(joints.max(1))
+        .copied()
+        .collect()
+}
+
+/// One panel per joint of row-major `samples × joints` signals sampled at `time` (s):
+/// `actual` solid, `desired` dashed, the y axis labelled `label`.
+pub fn tracking_figure(
+    time: &[f64],
+    joints: usize,
     actual: &[f64],
     desired: &[f64],
     label: &str,
     title: String,
 ) -> Figure {
-    let tr = &sim.trace;
     let mut f = Figure::new(title, "time (s)");
-    for j in 0..tr.joints {
+    for j in 0..joints {
         f.push(
             Panel::new(label)
                 .titled(format!("link {}", j + 1))
                 .with(
-                    Series::new("desired", tr.time.clone(), tr.column(desired, j))
+                    Series::new("desired", time.to_vec(), column(desired, joints, j))
                         .joint(j + 1)
                         .dashed(),
                 )
-                .with(Series::new("actual", tr.time.clone(), tr.column(actual, j)).joint(j + 1)),
+                .with(Series::new("actual", time.to_vec(), column(actual, joints, j)).joint(j + 1)),
         );
     }
     f
 }
 
-/// Panels each holding every joint of one signal.
-fn joints_figure(sim: &Simulation, panels: &[(&[f64], &str, &str)], title: String) -> Figure {
-    let tr = &sim.trace;
+/// Panels `(signal, y label, caption)`, each holding every joint of one row-major
+/// `samples × joints` signal sampled at `time` (s).
+pub fn joints_figure(
+    time: &[f64],
+    joints: usize,
+    panels: &[(&[f64], &str, &str)],
+    title: String,
+) -> Figure {
     let mut f = Figure::new(title, "time (s)");
     for (signal, label, name) in panels {
         let mut p = Panel::new(*label).titled(*name);
-        for j in 0..tr.joints {
+        for j in 0..joints {
             p.push(
                 Series::new(
                     format!("link {}", j + 1),
-                    tr.time.clone(),
-                    tr.column(signal, j),
+                    time.to_vec(),
+                    column(signal, joints, j),
                 )
                 .joint(j + 1),
             );
@@ -308,7 +324,8 @@ pub fn write_outputs(
         (
             "positions",
             tracking_figure(
-                sim,
+                &tr.time,
+                n,
                 &tr.q,
                 &tr.q_desired,
                 "angle (rad)",
@@ -318,7 +335,8 @@ pub fn write_outputs(
         (
             "velocities",
             tracking_figure(
-                sim,
+                &tr.time,
+                n,
                 &tr.qd,
                 &tr.qd_desired,
                 "rate (rad/s)",
@@ -328,7 +346,8 @@ pub fn write_outputs(
         (
             "errors",
             joints_figure(
-                sim,
+                &tr.time,
+                n,
                 &[
                     (&pos_err, "error (rad)", "position error q_d − q"),
                     (&vel_err, "error (rad/s)", "velocity error q′_d − q′"),
@@ -339,7 +358,8 @@ pub fn write_outputs(
         (
             "efforts",
             joints_figure(
-                sim,
+                &tr.time,
+                n,
                 &[(&tr.effort, "torque (N·m)", "total control effort u")],
                 title(figs[3], "control efforts", &context),
             ),
@@ -347,7 +367,8 @@ pub fn write_outputs(
         (
             "feedback",
             joints_figure(
-                sim,
+                &tr.time,
+                n,
                 &[
                     (&tr.proportional, "torque (N·m)", "proportional effort"),
                     (&tr.derivative, "torque (N·m)", "derivative effort"),
@@ -369,7 +390,8 @@ pub fn write_outputs(
         figures.push((
             "noise",
             joints_figure(
-                sim,
+                &tr.time,
+                n,
                 &[
                     (&tr.position_noise, "error (rad)", "position sensor"),
                     (&tr.velocity_noise, "error (rad/s)", "velocity sensor"),
@@ -382,7 +404,8 @@ pub fn write_outputs(
         figures.push((
             "disturbance",
             joints_figure(
-                sim,
+                &tr.time,
+                n,
                 &[(&tr.disturbance, "torque (N·m)", "input torque disturbance")],
                 title(figs[6], "input disturbance", &context),
             ),

@@ -77,21 +77,14 @@ impl Drop for Scratch {
     }
 }
 
-/// Header and numeric rows of a CSV file.
+/// Header and numeric rows of a CSV file whose every field is a number.
 pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut reader = csv::Reader::from_path(path).expect("CSV file opens");
-    let header = reader
-        .headers()
-        .expect("CSV header")
-        .iter()
-        .map(str::to_owned)
-        .collect();
-    let rows = reader
-        .records()
+    let (header, rows) = read_csv_loose(path);
+    let rows = rows
+        .into_iter()
         .map(|r| {
-            r.expect("CSV record")
-                .iter()
-                .map(|v| v.parse::<f64>().expect("numeric CSV field"))
+            r.into_iter()
+                .map(|v| v.unwrap_or_else(|| panic!("{}: empty CSV field", path.display())))
                 .collect()
         })
         .collect();

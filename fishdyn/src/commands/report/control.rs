@@ -11,7 +11,6 @@ use crate::commands::lqr::{
 use crate::commands::simulate::{self, SPEC_POSITION, SPEC_VELOCITY};
 use crate::error::CliError;
 use control::computed_torque::{ComputedTorque, THESIS_K_DERIV_IN_LBF, THESIS_K_PROP_IN_LBF};
-use control::lqr::JointErrorBounds;
 use control::plant::PlantKind;
 use control::simulation::{
     self as simulation, ControllerTiming, DEFAULT_DURATION, DEFAULT_SEED, DIGITAL_RATE, Quantizer,
@@ -84,6 +83,16 @@ pub const RUNS: [Run; 8] = [
     },
 ];
 
+/// |λ| of the controller's fastest closed-loop pole, rad/s.
+fn fastest_pole(controller: &ComputedTorque) -> f64 {
+    controller
+        .lqr()
+        .closed_loop_poles()
+        .iter()
+        .map(|p| p.norm())
+        .fold(0.0, f64::max)
+}
+
 /// `m` (N·m/rad) in in·lbf/rad, rounded, one row per actuator.
 fn gain_rows(m: &DMatrix<f64>) -> Vec<String> {
     (0..m.nrows())
@@ -99,8 +108,7 @@ fn gain_rows(m: &DMatrix<f64>) -> Vec<String> {
 /// Writes the LQR-gain and integrator-LQR sections.
 pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     let n = ctx.trajectory.joints();
-    let design = ComputedTorque::design(&ctx.linear, &ctx.limits, &JointErrorBounds::THESIS)
-        .map_err(|e| CliError::Numeric(e.to_string()))?;
+    let design = &ctx.controller;
     doc.heading(2, "4. LQR design (thesis §3.2–3.5, MODEL.md §7)");
     doc.paragraph(format!(
         "Bryson weights from the allowed errors 0.1 rad and 0.1 rad/s and the actuator limits \
@@ -154,7 +162,7 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     }
     doc.table(table);
     let poles = design.lqr().closed_loop_poles();
-    let fastest = poles.iter().map(|p| p.norm()).fold(0.0, f64::max);
+    let fastest = fastest_pole(design);
     let nyquist = std::f64::consts::PI * DIGITAL_RATE;
     doc.paragraph(format!(
         "Closed-loop poles (rad/s): {}. The fastest has |λ| = {:.0} rad/s, {} the {:.0} rad/s \
@@ -459,13 +467,7 @@ fn digital_rates(
     progress: &dyn Fn(&str),
 ) -> Result<(), CliError> {
     progress("simulating: digital controller at 100 Hz to 4 kHz");
-    let fastest = ComputedTorque::design(&ctx.linear, &ctx.limits, &JointErrorBounds::THESIS)
-        .map_err(|e| CliError::Numeric(e.to_string()))?
-        .lqr()
-        .closed_loop_poles()
-        .iter()
-        .map(|p| p.norm())
-        .fold(0.0, f64::max);
+    let fastest = fastest_pole(&ctx.controller);
     doc.heading(
         3,
         "Beyond the thesis: what sample rate the digital controller needs",

@@ -34,6 +34,8 @@ use crate::commands::lqr::{limits, linear_model};
 use crate::error::CliError;
 use crate::vehicle;
 use ::control::actuator::ActuatorLimits;
+use ::control::computed_torque::ComputedTorque;
+use ::control::lqr::JointErrorBounds;
 use ::control::plant::LinearModel;
 use document::{Document, Table};
 use geometry::Vehicle;
@@ -69,6 +71,8 @@ pub struct Context {
     pub trajectory: JointTrajectory,
     /// Its actuator limits (MODEL.md §7).
     pub limits: ActuatorLimits,
+    /// The computed-torque controller designed on `linear` with the thesis's bounds (§3.6).
+    pub controller: ComputedTorque,
     /// The report's folder.
     pub dir: PathBuf,
     /// One line per headline finding, for the top of the report and the terminal.
@@ -132,22 +136,13 @@ pub fn complex(c: Complex<f64>) -> String {
     }
 }
 
-/// `m` as a table: one row per row of `m` (labelled `{row_label}{i}`), columns `columns`.
-pub fn matrix_table(caption: &str, m: &DMatrix<f64>, row_label: &str, columns: &[String]) -> Table {
-    let states: Vec<String> = (1..=m.nrows() / 2)
-        .map(|j| format!("q{j}"))
-        .chain((1..=m.nrows() / 2).map(|j| format!("q̇{j}")))
-        .collect();
+/// `m` as a table with one row per row of `m`, labelled `rows`, and columns `columns`.
+pub fn matrix_table(caption: &str, m: &DMatrix<f64>, rows: &[String], columns: &[String]) -> Table {
     let mut header = vec![String::new()];
     header.extend(columns.iter().cloned());
     let mut t = Table::with_header(caption, header);
-    for i in 0..m.nrows() {
-        let label = if row_label == "ẋ" && states.len() == m.nrows() {
-            format!("d{}/dt", states[i])
-        } else {
-            format!("{row_label} {}", i + 1)
-        };
-        let mut row = vec![label];
+    for (i, label) in rows.iter().enumerate().take(m.nrows()) {
+        let mut row = vec![label.clone()];
         row.extend((0..m.ncols()).map(|j| num(m[(i, j)])));
         t.row(row);
     }
@@ -241,6 +236,8 @@ fn build(args: &Args, progress: &Progress) -> Result<(Context, usize), CliError>
     let limits = limits(&vehicle)?;
     let (model, linear) = linear_model(&vehicle, embedded)?;
     let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
+    let controller = ComputedTorque::design(&linear, &limits, &JointErrorBounds::THESIS)
+        .map_err(|e| CliError::Numeric(e.to_string()))?;
     output_dir(&args.out)?;
     let mut ctx = Context {
         vehicle,
@@ -249,6 +246,7 @@ fn build(args: &Args, progress: &Progress) -> Result<(Context, usize), CliError>
         linear,
         trajectory,
         limits,
+        controller,
         dir: args.out.clone(),
         findings: Vec::new(),
         files: Vec::new(),

@@ -135,6 +135,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
          joints' equations, columns the joints' coordinates.",
     );
     let joints: Vec<String> = (1..=n).map(|j| format!("q{j}")).collect();
+    let equations: Vec<String> = (1..=n).map(|i| format!("row {i}")).collect();
     for (caption, m) in [
         (
             "H(0), rigid-body inertia at the straight tail (kg·m²)",
@@ -145,23 +146,24 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         ("E, hydrodynamic stiffness (N·m/rad)", square(&e)),
         ("M = Λ + H(0) (kg·m²)", ctx.linear.mass().clone()),
     ] {
-        doc.table(matrix_table(caption, &m, "row", &joints));
+        doc.table(matrix_table(caption, &m, &equations, &joints));
     }
     let states: Vec<String> = (1..=n)
         .map(|j| format!("q{j}"))
         .chain((1..=n).map(|j| format!("q̇{j}")))
         .collect();
     let inputs: Vec<String> = (1..=n).map(|j| format!("τ{j}")).collect();
+    let derivatives: Vec<String> = states.iter().map(|x| format!("d{x}/dt")).collect();
     doc.table(matrix_table(
         "A = [[0, I], [−M⁻¹E, −M⁻¹Ω]] (eq 3.13; 1/s² left, 1/s right)",
         ctx.linear.a(),
-        "ẋ",
+        &derivatives,
         &states,
     ));
     doc.table(matrix_table(
         "B = [0; M⁻¹] (eq 3.14; 1/(kg·m²))",
         ctx.linear.b(),
-        "ẋ",
+        &derivatives,
         &inputs,
     ));
     let poles = ctx

@@ -3,6 +3,9 @@
 
 use super::document::{Document, Table};
 use super::{Context, file_name, num};
+use crate::commands::kinematics::{
+    MODEL_ESTIMATE_DEG, TABLE_2_1_ALPHA_DEG, TABLE_2_1_TIP, THESIS_STATED_DEG,
+};
 use crate::commands::{compare, kinematics};
 use crate::error::CliError;
 use geometry::units::{DEGREE, IN_LBF};
@@ -12,12 +15,6 @@ use swim::lighthill::{ContinuousEbt, Quadrature};
 const RATE: f64 = 200.0;
 /// Gait periods of the torque comparison (the thesis's Figs. 2-15 to 2-18 show two).
 const TORQUE_CYCLES: f64 = 2.0;
-/// Table 2.1: peak-to-peak caudal fin tip excursion, body lengths.
-const TABLE_2_1_TIP: f64 = 0.115;
-/// Table 2.1: maximum angle of attack of the caudal fin, degrees.
-const TABLE_2_1_ALPHA_DEG: f64 = 16.2;
-/// MODEL.md §3's chord-fit estimate of the VCUUV's joint amplitudes, degrees.
-const MODEL_ESTIMATE_DEG: [f64; 4] = [1.5, 3.7, 6.2, 11.5];
 /// Fig. 2-17's torque scale, in·lbf (the plotted range of the hydrodynamic torques).
 const FIG_2_17_SCALE_IN_LBF: f64 = 400.0;
 
@@ -63,7 +60,7 @@ pub fn kinematics(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError>
         let mut row = vec![format!("{}", j + 1), num(*a), num(a / DEGREE)];
         if thesis {
             row.push(num(MODEL_ESTIMATE_DEG[j]));
-            row.push(if j + 1 == n { "16" } else { "7–10" }.to_owned());
+            row.push(THESIS_STATED_DEG[j].to_owned());
         }
         table.row(row);
     }

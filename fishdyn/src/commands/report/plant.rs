@@ -7,14 +7,13 @@ use crate::commands::hydraulics::{
     LIMITS_PRESSURE, feedforward, figures_c1_to_c6, write_instants_csv,
 };
 use crate::error::CliError;
+use control::actuator::THESIS_U_MAX_IN_LBF;
 use geometry::Vehicle;
 use geometry::units::{GPM, IN_LBF, INCH, LBF, MILLIAMPERE, PSI};
 use hydraulics::study::{AppendixC, THESIS_TABLE_C2};
 use hydraulics::{Instant, Plant, actuator_limits};
 use swim::gait::JointTrajectory;
 
-/// MODEL.md §7's actuator limits of the VCUUV at 700 psi, in·lbf.
-const MODEL_U_MAX_IN_LBF: [f64; 4] = [1265.0, 661.8, 163.6, 131.0];
 /// Gait periods and samples per period of the gait-driven plant run.
 const GAIT_PERIODS: usize = 2;
 /// Samples per gait period.
@@ -59,7 +58,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     let n = v.links.len();
     doc.heading(2, "6. Hydraulic plant (thesis §2.4, Appendix C)");
     let limits = actuator_limits(&v, LIMITS_PRESSURE).map_err(numeric)?;
-    let thesis = n == MODEL_U_MAX_IN_LBF.len() && ctx.embedded;
+    let thesis = n == THESIS_U_MAX_IN_LBF.len() && ctx.embedded;
     let mut header = vec![
         "joint",
         "bore (in²)",
@@ -87,8 +86,8 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             format!("{:.1}", l.torque_annulus / IN_LBF),
         ];
         if thesis {
-            row.push(num(MODEL_U_MAX_IN_LBF[k]));
-            row.push(super::percent(l.torque / IN_LBF, MODEL_U_MAX_IN_LBF[k]));
+            row.push(num(THESIS_U_MAX_IN_LBF[k]));
+            row.push(super::percent(l.torque / IN_LBF, THESIS_U_MAX_IN_LBF[k]));
         }
         table.row(row);
     }
