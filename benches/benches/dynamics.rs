@@ -69,6 +69,9 @@ fn vcuuv_benches(c: &mut Criterion) {
         vcuuv::inertia(&s.q),
         vcuuv::coriolis(&s.q, &s.qd)
     ));
+    ring_bench!(g, cat::SYMPY_C, ring, |s| {
+        benches::reference::sympy_inertia_and_coriolis(&s.q, &s.qd)
+    });
     ring_bench!(g, BASELINE, ring, |s| bl
         .mass_and_bias(&v4(&s.q), &v4(&s.qd)));
     ring_bench!(g, SYMBOLIC, ring, |s| (

@@ -22,6 +22,9 @@ pub const GENERATED: &str = "generated";
 /// called separately (two sets of `sin_cos`; [`GENERATED`] there is the fused
 /// `inertia_and_coriolis`).
 pub const GENERATED_SEPARATE: &str = "generated-separate";
+/// Function name, in the H + c group only, of the SymPy-generated C reference
+/// (`-O3 -march=native`; see [`crate::reference`]).
+pub const SYMPY_C: &str = "sympy-c";
 /// Function name of the CRBA/RNEA baseline.
 pub const BASELINE: &str = "baseline";
 /// Function name of the symbolic evaluator.

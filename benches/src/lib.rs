@@ -7,6 +7,8 @@
 //! - [`baseline`]: a generic composite-rigid-body plus recursive Newton–Euler
 //!   implementation on nalgebra's fixed-size types (the honest general-purpose baseline);
 //! - [`symbolic_model`]: the symbolic engine's own series evaluator;
+//! - [`reference`]: the SymPy-generated C that the performance bar is stated against,
+//!   compiled with `-O3 -march=native` and measured in the same run;
 //! - [`controller`]: the control step being costed (periodic feedforward table, 4×4 PD) and
 //!   the RK4 step of the closed loop;
 //! - [`setup`]: the VCUUV scenario tying them together; [`fixtures`]: chains and states;
@@ -18,6 +20,7 @@ pub mod baseline;
 pub mod catalogue;
 pub mod controller;
 pub mod fixtures;
+pub mod reference;
 pub mod report;
 pub mod setup;
 pub mod symbolic_model;

@@ -223,6 +223,9 @@ pub struct Results {
     /// H + c of the VCUUV as two calls, `inertia` then `coriolis`, ns (the table's
     /// H + c is the fused `inertia_and_coriolis`).
     pub hc_separate: Option<f64>,
+    /// H + c of the VCUUV by the SymPy-generated C reference (`-O3 -march=native`),
+    /// measured in the same run, ns.
+    pub hc_sympy: Option<f64>,
 }
 
 impl Results {
@@ -296,6 +299,7 @@ impl Results {
         }
         let care = median_ns(dir, &[cat::CARE_12, cat::CONTROL_CRATE])?;
         let hc_separate = median_ns(dir, &["vcuuv-hc", cat::GENERATED_SEPARATE])?;
+        let hc_sympy = median_ns(dir, &["vcuuv-hc", cat::SYMPY_C])?;
         Ok(Results {
             machine,
             vcuuv,
@@ -303,12 +307,16 @@ impl Results {
             linalg,
             care,
             hc_separate,
+            hc_sympy,
         })
     }
 
     /// Names of the benchmarks without results (to warn about).
     pub fn missing(&self) -> Vec<String> {
         let mut out = Vec::new();
+        if self.hc_sympy.is_none() {
+            out.push(format!("vcuuv-hc/{}", cat::SYMPY_C));
+        }
         for q in &self.vcuuv {
             let want = [
                 (cat::GENERATED, true, q.generated),
@@ -453,43 +461,72 @@ pub fn markdown(r: &Results, figure: &str) -> String {
             .and_then(|q| q.generated)
     };
     let (hc, fd) = (get("vcuuv-hc"), get("vcuuv-fd"));
+    let _ = writeln!(w, "### Against the field\n");
     let _ = writeln!(
         w,
-        "### Against the field (figures quoted for this class of machine)\n"
+        "The SymPy C is measured in this run: `benches/reference/sympy_vcuuv.py` derives H and \
+         c of the VCUUV with SymPy alone (trigsimp, one `cse` over the twenty outputs, `ccode`), \
+         and the C is compiled with `-O3 -march=native` and called through the same ring. The \
+         bar is H + c at least 1.5× faster than it. The other rows are the figures quoted for \
+         this class of machine (2 cores, whole-loop medians), not measured here.\n"
     );
-    let _ = writeln!(w, "| implementation | H + c | forward dynamics |");
-    let _ = writeln!(w, "|---|---:|---:|");
     let _ = writeln!(
         w,
-        "| fishdyn generated (measured here) | {} | {} |",
+        "| implementation | H + c | forward dynamics | H + c ÷ generated |"
+    );
+    let _ = writeln!(w, "|---|---:|---:|---:|");
+    let _ = writeln!(
+        w,
+        "| fishdyn generated (measured here) | {} | {} | 1.00× |",
         time(hc),
         time(fd)
     );
+    let target = r.hc_sympy.map(|t| t / 1.5);
     let _ = writeln!(
         w,
-        "| target | < {} | < {} |",
-        time(Some(TARGET_HC_NS)),
-        time(Some(TARGET_FD_NS))
+        "| SymPy C, CSE, -O3 -march=native (measured here) | {} | — | {} |",
+        time(r.hc_sympy),
+        ratio(r.hc_sympy, hc)
     );
     let _ = writeln!(
         w,
-        "| SymPy C, CSE, -O3 -march=native | {} ({} of generated) | — |",
+        "| bar: 1.5× faster than the SymPy C; forward dynamics | < {} | < {} | ≥ 1.50× |",
+        time(target),
+        time(Some(TARGET_FD_NS))
+    );
+    let verdict = |got: Option<f64>, bar: Option<f64>| match (got, bar) {
+        (Some(g), Some(b)) if g < b => "met",
+        (Some(_), Some(_)) => "**not met**",
+        _ => "not measured",
+    };
+    let _ = writeln!(
+        w,
+        "| SymPy C as quoted (41 ns) and its bar | {} (< {}) | — | {} |",
         time(Some(FIELD_SYMPY_HC_NS)),
+        time(Some(TARGET_HC_NS)),
         ratio(Some(FIELD_SYMPY_HC_NS), hc)
     );
     let _ = writeln!(
         w,
-        "| CasADi C | {} ({}) | — |",
+        "| CasADi C (quoted) | {} | — | {} |",
         time(Some(FIELD_CASADI_HC_NS)),
         ratio(Some(FIELD_CASADI_HC_NS), hc)
     );
     let _ = writeln!(
         w,
-        "| C++ rigid-body library (CRBA + NLE; ABA) | {} ({}) | {} ({}) |",
+        "| C++ rigid-body library, CRBA + NLE; ABA (quoted) | {} | {} ({} of generated) | {} |",
         time(Some(FIELD_CPP_HC_NS)),
-        ratio(Some(FIELD_CPP_HC_NS), hc),
         time(Some(FIELD_CPP_FD_NS)),
-        ratio(Some(FIELD_CPP_FD_NS), fd)
+        ratio(Some(FIELD_CPP_FD_NS), fd),
+        ratio(Some(FIELD_CPP_HC_NS), hc)
+    );
+    let _ = writeln!(
+        w,
+        "\nH + c against the bar from the SymPy C measured here: {}; against the quoted \
+         41 ns: {}. Forward dynamics against 60 ns: {}.",
+        verdict(hc, target),
+        verdict(hc, Some(TARGET_HC_NS)),
+        verdict(fd, Some(TARGET_FD_NS))
     );
     let _ = writeln!(w, "\n## Growth with link count (run-time parameters)\n");
     let _ = writeln!(w, "![growth]({figure})\n");

@@ -95,3 +95,15 @@ chain_agrees!(chain8_matches_baseline, chain8, 8);
 chain_agrees!(chain12_matches_baseline, chain12, 12);
 #[cfg(feature = "long-chains")]
 chain_agrees!(chain16_matches_baseline, chain16, 16);
+
+/// The SymPy C reference computes the same H and c as the generated VCUUV module (and so,
+/// by the test above, as the baseline): the performance comparison is like for like.
+#[test]
+fn sympy_reference_matches_generated() {
+    for s in StateRing::<4>::new(64, 0x5EED).states() {
+        let (h_ref, c_ref) = benches::reference::sympy_inertia_and_coriolis(&s.q, &s.qd);
+        let (h, c) = generated::vcuuv::inertia_and_coriolis(&s.q, &s.qd);
+        assert!(rel(&h_ref.concat(), &h.concat()) < REL, "H at {s:?}");
+        assert!(rel(&c_ref, &c) < REL, "c at {s:?}");
+    }
+}

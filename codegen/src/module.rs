@@ -9,7 +9,7 @@ use crate::{EmitError, Emitted, Function, MAX_LINKS, ParamMode, Request};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::HashMap;
-use symbolic::expr::{ExprId, Node, Pool};
+use symbolic::expr::{ExprId, Node, Pool, Program};
 use symbolic::{Series, Symbol};
 
 fn idents_of(ts: &TokenStream) -> std::collections::HashSet<String> {
@@ -46,22 +46,66 @@ fn doc(text: &str) -> TokenStream {
     quote!(#[doc = #text])
 }
 
-/// Tokens of a parameter-only series, symbols mapped by `names`.
-fn series_tokens(
-    s: &Series,
-    names: &HashMap<Symbol, TokenStream>,
-) -> Result<TokenStream, EmitError> {
-    let mut pool = Pool::new();
-    let root = pool.from_series(s);
-    node_tokens(&pool, root, names)
+/// The parameter-only expressions of `Params::new`, built in one pool so that the
+/// sub-sums they share (suffix masses, moment sums) are bound once: without this the
+/// constructor of a 16-link chain is hundreds of thousands of lines and exhausts the
+/// compiler's memory.
+struct ParamExprs<'a> {
+    pool: Pool,
+    names: &'a HashMap<Symbol, TokenStream>,
+    roots: Vec<ExprId>,
+}
+
+impl<'a> ParamExprs<'a> {
+    fn new(names: &'a HashMap<Symbol, TokenStream>) -> Self {
+        ParamExprs {
+            pool: Pool::new(),
+            names,
+            roots: Vec::new(),
+        }
+    }
+
+    /// Adds `s` and returns its output index.
+    fn push(&mut self, s: &Series) -> usize {
+        let id = self.pool.from_series(s);
+        self.roots.push(id);
+        self.roots.len() - 1
+    }
+
+    /// `let` bindings of the shared subexpressions (`pk0`, `pk1`, …, in dependency order)
+    /// and the tokens of every output, in push order.
+    fn finish(self) -> Result<(TokenStream, Vec<TokenStream>), EmitError> {
+        let program = Program::new(&self.pool, &self.roots);
+        let mut bound: HashMap<ExprId, TokenStream> = HashMap::new();
+        let mut lets = Vec::new();
+        for (k, &id) in program.temporaries.iter().enumerate() {
+            let body = node_tokens(&self.pool, id, self.names, &bound)?;
+            let name = format_ident!("pk{}", k);
+            lets.push(quote!(let #name = #body;));
+            bound.insert(id, quote!(#name));
+        }
+        let outputs = self
+            .roots
+            .iter()
+            .map(|&id| match bound.get(&id) {
+                Some(name) => Ok(name.clone()),
+                None => node_tokens(&self.pool, id, self.names, &bound),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok((quote!(#(#lets)*), outputs))
+    }
 }
 
 fn node_tokens(
     pool: &Pool,
     id: ExprId,
     names: &HashMap<Symbol, TokenStream>,
+    bound: &HashMap<ExprId, TokenStream>,
 ) -> Result<TokenStream, EmitError> {
-    let rec = |c: ExprId| node_tokens(pool, c, names);
+    let rec = |c: ExprId| match bound.get(&c) {
+        Some(name) => Ok(name.clone()),
+        None => node_tokens(pool, c, names, bound),
+    };
     Ok(match pool.node(id) {
         Node::Const(b) => {
             let v = f64::from_bits(*b);
@@ -340,44 +384,48 @@ fn runtime_params(d: &Derivation, n: usize) -> Result<TokenStream, EmitError> {
         names.insert(h.end[k], quote!(hydro.moments[#kl][4]));
     }
     names.insert(h.speed, quote!(hydro.speed));
-    let mut mu_rows = Vec::new();
+    // Every table entry goes into one pool; the outputs come back in push order.
+    let mut exprs = ParamExprs::new(&names);
+    let mut mu_index = Vec::new();
     for l in 0..n {
-        let mut row = Vec::new();
         for k in 0..n {
-            row.push(if l == k {
-                quote!(0.0)
-            } else {
-                series_tokens(&d.absolute.mu[(l, k)], &names)?
-            });
+            mu_index.push((l != k).then(|| exprs.push(&d.absolute.mu[(l, k)])));
         }
-        mu_rows.push(quote!([#(#row),*]));
     }
-    let diag = d
-        .absolute
-        .diagonal
+    let diag_index: Vec<usize> = d.absolute.diagonal.iter().map(|s| exprs.push(s)).collect();
+    // Only the absolute-angle EBT tables are expressions: their relative-angle forms,
+    // Λ = Tᵀ Λ^θ T, Ω = Tᵀ Ω^θ, E = Tᵀ E^θ, are suffix sums of them (computed below),
+    // where as expressions they would grow as N⁴.
+    let tables = [
+        &d.hydro_theta.lambda,
+        &d.hydro_theta.omega,
+        &d.hydro_theta.stiffness,
+    ];
+    let table_index: Vec<Vec<usize>> = tables
         .iter()
-        .map(|s| series_tokens(s, &names))
-        .collect::<Result<Vec<_>, _>>()?;
-    let mat = |m: &symbolic::Matrix<Series>| -> Result<TokenStream, EmitError> {
-        let mut rows = Vec::new();
-        for i in 0..n {
-            let row = (0..n)
-                .map(|j| series_tokens(&m[(i, j)], &names))
-                .collect::<Result<Vec<_>, _>>()?;
-            rows.push(quote!([#(#row),*]));
-        }
-        Ok(quote!([#(#rows),*]))
+        .map(|m| {
+            (0..n * n)
+                .map(|ij| exprs.push(&m[(ij / n, ij % n)]))
+                .collect()
+        })
+        .collect();
+    let (param_lets, out) = exprs.finish()?;
+    let rows = |entries: Vec<TokenStream>| -> TokenStream {
+        let rows = entries.chunks(n).map(|r| quote!([#(#r),*]));
+        quote!([#(#rows),*])
     };
-    let (lambda, omega, stiffness) = (
-        mat(&d.hydro.lambda)?,
-        mat(&d.hydro.omega)?,
-        mat(&d.hydro.stiffness)?,
+    let mu = rows(
+        mu_index
+            .iter()
+            .map(|i| i.map_or_else(|| quote!(0.0), |i| out[i].clone()))
+            .collect(),
     );
-    let (lambda_theta, omega_theta, stiffness_theta) = (
-        mat(&d.hydro_theta.lambda)?,
-        mat(&d.hydro_theta.omega)?,
-        mat(&d.hydro_theta.stiffness)?,
-    );
+    let diag: Vec<TokenStream> = diag_index.iter().map(|&i| out[i].clone()).collect();
+    let mut tables = table_index
+        .into_iter()
+        .map(|t| rows(t.into_iter().map(|i| out[i].clone()).collect()));
+    let mut next = || tables.next().expect("three tables");
+    let (lambda_theta, omega_theta, stiffness_theta) = (next(), next(), next());
     let (nl, n2l) = (lit(n), lit(2 * n));
     Ok(quote! {
         /// Physical parameters of one link, SI.
@@ -478,14 +526,35 @@ fn runtime_params(d: &Derivation, n: usize) -> Result<TokenStream, EmitError> {
                 if !hydro.speed.is_finite() || hydro.speed < 0.0 {
                     return Err(ParamsError::Speed(hydro.speed));
                 }
-                let mu: [[f64; #nl]; #nl] = [#(#mu_rows),*];
+                #param_lets
+                let mu: [[f64; #nl]; #nl] = #mu;
                 let diagonal: [f64; #nl] = [#(#diag),*];
-                let lambda: [[f64; #nl]; #nl] = #lambda;
-                let omega: [[f64; #nl]; #nl] = #omega;
-                let stiffness: [[f64; #nl]; #nl] = #stiffness;
                 let lambda_theta: [[f64; #nl]; #nl] = #lambda_theta;
                 let omega_theta: [[f64; #nl]; #nl] = #omega_theta;
                 let stiffness_theta: [[f64; #nl]; #nl] = #stiffness_theta;
+                // Back to relative angles (θ = T q, T lower triangular of ones):
+                // (Tᵀ X)_ij = Σ_(l≥i) X_lj and (X T)_ij = Σ_(k≥j) X_ik, as suffix sums.
+                let rows_summed = |x: [[f64; #nl]; #nl]| {
+                    let mut y = x;
+                    for i in (0..#nl - 1).rev() {
+                        for j in 0..#nl {
+                            y[i][j] += y[i + 1][j];
+                        }
+                    }
+                    y
+                };
+                let columns_summed = |x: [[f64; #nl]; #nl]| {
+                    let mut y = x;
+                    for row in &mut y {
+                        for j in (0..#nl - 1).rev() {
+                            row[j] += row[j + 1];
+                        }
+                    }
+                    y
+                };
+                let lambda = columns_summed(rows_summed(lambda_theta));
+                let omega = rows_summed(omega_theta);
+                let stiffness = rows_summed(stiffness_theta);
                 // M = Λ + H(0), H(0)_ij = Σ_(l≥i) Σ_(k≥j) M^θ_lk(0).
                 let mut mass_linear = lambda;
                 for (i, row) in mass_linear.iter_mut().enumerate() {
