@@ -1,7 +1,6 @@
 //! Growth with link count N = 2, 4, 8, 12, 16: derivation time, and evaluation time of
 //! H + c (the fused `inertia_and_coriolis`) and of forward dynamics for the generated run-time-parameter modules against the
 //! CRBA/RNEA baseline, on the tapered chain of `benches::fixtures::tapered_chain`.
-//! The generated 12- and 16-link modules exist only with the `long-chains` feature.
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -78,9 +77,7 @@ fn evaluation(c: &mut Criterion) {
     chain_benches!(c, chain2, 2);
     chain_benches!(c, chain4, 4);
     chain_benches!(c, chain8, 8);
-    #[cfg(feature = "long-chains")]
     chain_benches!(c, chain12, 12);
-    #[cfg(feature = "long-chains")]
     chain_benches!(c, chain16, 16);
 }
 

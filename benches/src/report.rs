@@ -406,11 +406,21 @@ fn ops(c: &OpCount) -> String {
     )
 }
 
-/// The command that regenerates the report (documented in the README). Adding
-/// `--features long-chains` to the first half also measures the 12- and 16-link chains, at
-/// the cost of compiling their fully unrolled modules.
+/// The command that regenerates the report (documented in the README).
 pub const COMMAND: &str =
     "cargo bench -p benches && cargo run --profile bench -p benches --bin perf-table";
+
+/// The compile target's SIMD features that the generated code uses, as this binary was
+/// built (the benchmarks are built with the same flags by the same command).
+pub fn target_features() -> String {
+    let yes = |b: bool| if b { "yes" } else { "no" };
+    format!(
+        "compiled with AVX {} and FMA {} (the workspace's `.cargo/config.toml` sets \
+         `-C target-cpu=native`)",
+        yes(cfg!(target_feature = "avx")),
+        yes(cfg!(target_feature = "fma"))
+    )
+}
 
 /// The report as Markdown.
 pub fn markdown(r: &Results, figure: &str) -> String {
@@ -425,8 +435,10 @@ pub fn markdown(r: &Results, figure: &str) -> String {
     );
     let _ = writeln!(
         w,
-        "Machine: **{}**, {} logical cores. Profile `bench` (opt-level 3, no `-C target-cpu`).\n",
-        r.machine.cpu, r.machine.cores
+        "Machine: **{}**, {} logical cores. Profile `bench` (opt-level 3), {}.\n",
+        r.machine.cpu,
+        r.machine.cores,
+        target_features()
     );
     let _ = writeln!(w, "## VCUUV (4 links), per call\n");
     let _ = writeln!(

@@ -91,9 +91,7 @@ macro_rules! chain_agrees {
 chain_agrees!(chain2_matches_baseline, chain2, 2);
 chain_agrees!(chain4_matches_baseline, chain4, 4);
 chain_agrees!(chain8_matches_baseline, chain8, 8);
-#[cfg(feature = "long-chains")]
 chain_agrees!(chain12_matches_baseline, chain12, 12);
-#[cfg(feature = "long-chains")]
 chain_agrees!(chain16_matches_baseline, chain16, 16);
 
 /// The SymPy C reference computes the same H and c as the generated VCUUV module (and so,

@@ -24,6 +24,7 @@
 //! run-time mode they are methods of a generated `Params` built by `Params::new`.
 
 mod emit;
+mod fused;
 mod input;
 mod module;
 mod plan;

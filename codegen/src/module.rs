@@ -206,6 +206,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     let mut items = Vec::new();
     let mut stats = Vec::new();
     let mut uses_trig = false;
+    let mut fused_used: std::collections::HashSet<String> = std::collections::HashSet::new();
     for f in &functions {
         let name = format_ident!("{}", f.name());
         let (docs, body, sig_args, ret): (&str, TokenStream, Vec<&str>, TokenStream) = match f {
@@ -308,10 +309,18 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
                 #body
             }
         };
-        uses_trig |= idents_of(&body).contains("sin_cos");
+        let idents = idents_of(&body);
+        uses_trig |= idents.contains("sin_cos");
+        fused_used.extend(
+            crate::fused::NAMES
+                .iter()
+                .filter(|n| idents.contains(**n))
+                .map(|n| n.to_string()),
+        );
         stats.push((f.name().to_string(), count_function(&body)?));
         items.push(vis_fn);
     }
+    let fused = crate::fused::helpers(&fused_used)?;
     let sin_cos: TokenStream = if uses_trig {
         crate::sincos::SOURCE
             .parse()
@@ -356,6 +365,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
             /// The 2N × N input matrix B.
             pub type InputMatrix = [[f64; #nl]; #n2l];
             #body
+            #fused
             #sin_cos
         }
     };

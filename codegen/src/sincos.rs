@@ -5,11 +5,13 @@
 //! |x| < 2⁵¹), r = x − k·π/2 in two Cody–Waite parts (the first, 33 bits, makes
 //! k·PIO2_HI exact for |k| < 2²⁰), so r ∈ [−π/4, π/4]. Kernels: fdlibm's
 //! `__kernel_sin`/`__kernel_cos` coefficients (degree 13 / 14 minimax on [−π/4, π/4]).
-//! One call evaluates every joint angle of a function: consecutive angles two at a time
-//! in the two lanes of a vector (SSE2 on x86-64, where it is baseline; a plain pair
-//! elsewhere), an odd last angle with its sine and cosine polynomials as the two lanes,
-//! each polynomial by Estrin's scheme. Lane-wise IEEE arithmetic makes every angle's
-//! result independent of how it was packed. When all the angles of a call lie within
+//! One call evaluates every joint angle of a function, each polynomial by Estrin's scheme,
+//! with the widest lanes the compile target has: four angles per AVX register where AVX is
+//! enabled (a last group of two or three padded with zeros), else two per SSE2 register
+//! (x86-64 baseline; a plain pair elsewhere), and a single last angle with its sine and
+//! cosine polynomials as the two lanes of one register. Where the target has FMA each
+//! multiply-add of the polynomials is fused (one rounding). Lane-wise IEEE arithmetic makes
+//! every angle's result independent of how it was packed (tested bit for bit). When all the angles of a call lie within
 //! ±π/4 (the usual case for a swimming tail) one branch skips the reduction, which
 //! would give k = 0 and r = x exactly there: the fast path returns bit for bit what the
 //! reduction path returns.
@@ -97,5 +99,38 @@ mod tests {
             );
         }
         assert!(sin_cos::<0>([]).is_empty());
+    }
+
+    #[test]
+    fn every_packing_gives_the_same_bits() {
+        // Two per F2 with an odd one in `kernel_one`, and (where AVX is enabled) four per
+        // F4 with zero padding: lane-wise the same operations, so the same bits, for
+        // every count of angles a chain of up to 17 links asks for.
+        let angles: Vec<f64> = (0..16).map(|j| 0.77 * ((j as f64) * 1.3).sin()).collect();
+        fn check<const M: usize>(angles: &[f64]) {
+            let r: [f64; M] = core::array::from_fn(|j| angles[j]);
+            let two = sin_cos_by_two(r);
+            for j in 0..M {
+                let [single] = sin_cos_by_two([r[j]]);
+                assert_eq!(two[j].map(f64::to_bits), single.map(f64::to_bits), "M = {M}, j = {j}");
+            }
+            #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+            {
+                let four = sin_cos_by_four(r);
+                for j in 0..M {
+                    assert_eq!(four[j].map(f64::to_bits), two[j].map(f64::to_bits), "M = {M}, j = {j}");
+                }
+            }
+            assert_eq!(sin_cos_kernels(r).map(|v| v.map(f64::to_bits)), two.map(|v| v.map(f64::to_bits)));
+        }
+        check::<1>(&angles);
+        check::<2>(&angles);
+        check::<3>(&angles);
+        check::<4>(&angles);
+        check::<5>(&angles);
+        check::<7>(&angles);
+        check::<8>(&angles);
+        check::<15>(&angles);
+        check::<16>(&angles);
     }
 }

@@ -47,18 +47,57 @@ fn sin_cos_reduced<const M: usize>(x: [f64; M]) -> [[f64; 2]; M] {
     out
 }
 
-/// `[sin r_j, cos r_j]` for |r_j| ≤ π/4: consecutive angles two at a time in the two
-/// lanes of [`F2`], an odd last one with its sine and cosine polynomials as the lanes.
+/// `[sin r_j, cos r_j]` for |r_j| ≤ π/4, with the widest lanes the target has: four
+/// angles per AVX register where AVX is enabled, else two per [`F2`].
 #[inline(always)]
 fn sin_cos_kernels<const M: usize>(r: [f64; M]) -> [[f64; 2]; M] {
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    {
+        sin_cos_by_four(r)
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+    {
+        sin_cos_by_two(r)
+    }
+}
+
+/// The kernels two angles at a time in the lanes of [`F2`], an odd last one with its sine
+/// and cosine polynomials as the two lanes.
+#[inline(always)]
+#[allow(dead_code)] // Unused where AVX is enabled (its tests still call it).
+fn sin_cos_by_two<const M: usize>(r: [f64; M]) -> [[f64; 2]; M] {
     let mut out = [[0.0; 2]; M];
     let mut j = 0;
     while j + 1 < M {
-        let z = F2::new(r[j], r[j + 1]);
-        let (s, c) = kernel_two(z);
+        let (s, c) = kernel(F2::new(r[j], r[j + 1]));
         out[j] = [s.lo(), c.lo()];
         out[j + 1] = [s.hi(), c.hi()];
         j += 2;
+    }
+    if j < M {
+        out[j] = kernel_one(r[j]);
+    }
+    out
+}
+
+/// The kernels four angles at a time in the lanes of [`F4`]: a last group of three or
+/// fewer is padded with zeros (one register still beats two), except that a single
+/// angle takes [`kernel_one`].
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+#[inline(always)]
+fn sin_cos_by_four<const M: usize>(r: [f64; M]) -> [[f64; 2]; M] {
+    let mut out = [[0.0; 2]; M];
+    let mut j = 0;
+    while j + 1 < M {
+        let lane = |l: usize| if j + l < M { r[j + l] } else { 0.0 };
+        let (s, c) = kernel(F4::new([lane(0), lane(1), lane(2), lane(3)]));
+        let (s, c) = (s.lanes(), c.lanes());
+        for l in 0..4 {
+            if j + l < M {
+                out[j + l] = [s[l], c[l]];
+            }
+        }
+        j += 4;
     }
     if j < M {
         out[j] = kernel_one(r[j]);
@@ -80,41 +119,53 @@ const SIN_COS_COEFFICIENTS: [[f64; 2]; 6] = [
     [1.58969099521155010221e-10, -1.13596475577881948265e-11],
 ];
 
+/// Lanes of `f64` operated on together, each lane an independent IEEE computation: what
+/// the kernels need of [`F2`] and [`F4`].
+trait Lanes:
+    Copy + core::ops::Add<Output = Self> + core::ops::Mul<Output = Self>
+{
+    /// Every lane `v`.
+    fn splat(v: f64) -> Self;
+    /// `self · b + c` lane by lane: one fused multiply-add (a single rounding) where the
+    /// target has FMA, a multiplication then an addition elsewhere.
+    fn mul_add(self, b: Self, c: Self) -> Self;
+}
+
 /// A degree-5 polynomial in z by Estrin's scheme: three independent pairs, then z² and
 /// z⁴ — half the dependency chain of Horner's rule.
 #[inline(always)]
-fn estrin(k: [F2; 6], z: F2, z2: F2, z4: F2) -> F2 {
-    (k[0] + z * k[1]) + z2 * (k[2] + z * k[3]) + z4 * (k[4] + z * k[5])
+fn estrin<V: Lanes>(k: [V; 6], z: V, z2: V, z4: V) -> V {
+    let low = z.mul_add(k[1], k[0]);
+    let middle = z.mul_add(k[3], k[2]);
+    let high = z.mul_add(k[5], k[4]);
+    z4.mul_add(high, z2.mul_add(middle, low))
 }
 
-/// sin and cos of two angles, one per lane.
+/// sin and cos of one angle per lane.
 #[inline(always)]
-fn kernel_two(r: F2) -> (F2, F2) {
-    let k = |i: usize| F2::splat(SIN_COS_COEFFICIENTS[i / 2][i % 2]);
+fn kernel<V: Lanes>(r: V) -> (V, V) {
+    let k = |i: usize| V::splat(SIN_COS_COEFFICIENTS[i / 2][i % 2]);
     let z = r * r;
     let z2 = z * z;
     let z4 = z2 * z2;
     let ps = estrin([k(0), k(2), k(4), k(6), k(8), k(10)], z, z2, z4);
     let pc = estrin([k(1), k(3), k(5), k(7), k(9), k(11)], z, z2, z4);
-    let s = r + (r * z) * ps;
-    let c = (F2::splat(1.0) - F2::splat(0.5) * z) + z2 * pc;
+    let s = (r * z).mul_add(ps, r);
+    let c = z2.mul_add(pc, V::splat(-0.5).mul_add(z, V::splat(1.0)));
     (s, c)
 }
 
-/// `[sin r, cos r]` of one angle, the two polynomials side by side.
+/// `[sin r, cos r]` of one angle, the two polynomials side by side: lane by lane the
+/// same operations as [`kernel`], so the same bits.
 #[inline(always)]
 fn kernel_one(r: f64) -> [f64; 2] {
     let k = |i: usize| F2::new(SIN_COS_COEFFICIENTS[i][0], SIN_COS_COEFFICIENTS[i][1]);
-    let z = r * r;
+    let z = F2::splat(r * r);
     let z2 = z * z;
     let z4 = z2 * z2;
-    let p = estrin(
-        [k(0), k(1), k(2), k(3), k(4), k(5)],
-        F2::splat(z),
-        F2::splat(z2),
-        F2::splat(z4),
-    );
-    let v = F2::new(r, 1.0 - 0.5 * z) + F2::new(r * z, z2) * p;
+    let p = estrin([k(0), k(1), k(2), k(3), k(4), k(5)], z, z2, z4);
+    let one_minus_half_z = F2::splat(-0.5).mul_add(z, F2::splat(1.0)).lo();
+    let v = F2::new(r * z.lo(), z2.lo()).mul_add(p, F2::new(r, one_minus_half_z));
     [v.lo(), v.hi()]
 }
 
@@ -150,22 +201,32 @@ impl F2 {
 }
 
 #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+impl Lanes for F2 {
+    #[inline(always)]
+    fn splat(v: f64) -> F2 {
+        F2::splat(v)
+    }
+    #[inline(always)]
+    fn mul_add(self, b: F2, c: F2) -> F2 {
+        #[cfg(target_feature = "fma")]
+        {
+            // SAFETY: FMA is enabled (the `cfg` above).
+            F2(unsafe { core::arch::x86_64::_mm_fmadd_pd(self.0, b.0, c.0) })
+        }
+        #[cfg(not(target_feature = "fma"))]
+        {
+            self * b + c
+        }
+    }
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
 impl core::ops::Add for F2 {
     type Output = F2;
     #[inline(always)]
     fn add(self, o: F2) -> F2 {
         // SAFETY: as in `F2::new`.
         F2(unsafe { core::arch::x86_64::_mm_add_pd(self.0, o.0) })
-    }
-}
-
-#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-impl core::ops::Sub for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn sub(self, o: F2) -> F2 {
-        // SAFETY: as in `F2::new`.
-        F2(unsafe { core::arch::x86_64::_mm_sub_pd(self.0, o.0) })
     }
 }
 
@@ -205,6 +266,18 @@ impl F2 {
 }
 
 #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+impl Lanes for F2 {
+    #[inline(always)]
+    fn splat(v: f64) -> F2 {
+        F2::splat(v)
+    }
+    #[inline(always)]
+    fn mul_add(self, b: F2, c: F2) -> F2 {
+        self * b + c
+    }
+}
+
+#[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
 impl core::ops::Add for F2 {
     type Output = F2;
     #[inline(always)]
@@ -214,19 +287,73 @@ impl core::ops::Add for F2 {
 }
 
 #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-impl core::ops::Sub for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn sub(self, o: F2) -> F2 {
-        F2([self.0[0] - o.0[0], self.0[1] - o.0[1]])
-    }
-}
-
-#[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
 impl core::ops::Mul for F2 {
     type Output = F2;
     #[inline(always)]
     fn mul(self, o: F2) -> F2 {
         F2([self.0[0] * o.0[0], self.0[1] * o.0[1]])
+    }
+}
+
+/// Four `f64` lanes in one AVX register (x86-64 with AVX enabled at compile time, e.g. by
+/// `-C target-cpu=native`): the same IEEE results lane by lane as [`F2`].
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+#[derive(Clone, Copy)]
+struct F4(core::arch::x86_64::__m256d);
+
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+impl F4 {
+    #[inline(always)]
+    fn new(v: [f64; 4]) -> F4 {
+        // SAFETY: AVX is enabled (the `cfg` above), so the intrinsic is available.
+        F4(unsafe { core::arch::x86_64::_mm256_set_pd(v[3], v[2], v[1], v[0]) })
+    }
+    #[inline(always)]
+    fn lanes(self) -> [f64; 4] {
+        let mut out = [0.0; 4];
+        // SAFETY: as in `new`; `out` has room for the four unaligned doubles stored.
+        unsafe { core::arch::x86_64::_mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+        out
+    }
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+impl Lanes for F4 {
+    #[inline(always)]
+    fn splat(v: f64) -> F4 {
+        // SAFETY: as in `F4::new`.
+        F4(unsafe { core::arch::x86_64::_mm256_set1_pd(v) })
+    }
+    #[inline(always)]
+    fn mul_add(self, b: F4, c: F4) -> F4 {
+        #[cfg(target_feature = "fma")]
+        {
+            // SAFETY: FMA is enabled (the `cfg` above).
+            F4(unsafe { core::arch::x86_64::_mm256_fmadd_pd(self.0, b.0, c.0) })
+        }
+        #[cfg(not(target_feature = "fma"))]
+        {
+            self * b + c
+        }
+    }
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+impl core::ops::Add for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn add(self, o: F4) -> F4 {
+        // SAFETY: as in `F4::new`.
+        F4(unsafe { core::arch::x86_64::_mm256_add_pd(self.0, o.0) })
+    }
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+impl core::ops::Mul for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn mul(self, o: F4) -> F4 {
+        // SAFETY: as in `F4::new`.
+        F4(unsafe { core::arch::x86_64::_mm256_mul_pd(self.0, o.0) })
     }
 }

@@ -8,7 +8,7 @@ use symbolic::{Series, Trig};
 use syn::visit::Visit;
 
 /// Floating-point operations of one function: subtractions count as additions,
-/// negations are free, `trig` counts sin and cos evaluations (two per angle of a `sin_cos`
+/// negations are free, a fused multiply-add (`mul_add` and kin) counts one of each, `trig` counts sin and cos evaluations (two per angle of a `sin_cos`
 /// call).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct OpCount {
@@ -38,6 +38,13 @@ impl<'ast> Visit<'ast> for Counter {
     }
 
     fn visit_expr_call(&mut self, call: &'ast syn::ExprCall) {
+        if let syn::Expr::Path(p) = &*call.func
+            && crate::fused::NAMES.iter().any(|n| p.path.is_ident(n))
+        {
+            // A fused multiply-add: one multiplication and one addition.
+            self.0.mul += 1;
+            self.0.add += 1;
+        }
         if let syn::Expr::Path(p) = &*call.func
             && p.path.is_ident("sin_cos")
         {

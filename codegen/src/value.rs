@@ -8,6 +8,11 @@
 //! that wait on long chains, such as products of the longest angle sums, enter last,
 //! and equally ready terms pair up in a balanced tree instead of one long chain. The
 //! operation count is unchanged; only the association of the additions is chosen.
+//!
+//! A product meeting a sum is written as one fused call, `mul_add(a, b, c)` = a·b + c,
+//! `mul_sub(a, b, c)` = a·b − c or `neg_mul_add(a, b, c)` = c − a·b: helpers the module
+//! defines as one FMA instruction where the target has FMA and as the plain operations
+//! elsewhere (so the bits there are those of `a * b + c`).
 
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
@@ -31,7 +36,18 @@ pub enum Val {
         value: Option<f64>,
         /// Estimated cycles from the call until the value is ready.
         ready: u32,
+        /// For a product `l * r` (before its sign): the two operands and when both are
+        /// ready, so that a sum can fuse it into a multiply-add.
+        factors: Option<Box<Factors>>,
     },
+}
+
+/// The last multiplication of a product: `left * right`.
+#[derive(Clone, Debug)]
+pub struct Factors {
+    left: TokenStream,
+    right: TokenStream,
+    ready: u32,
 }
 
 /// Estimated latency of a floating-point multiplication, cycles.
@@ -56,6 +72,7 @@ impl Val {
             compound: false,
             value: None,
             ready,
+            factors: None,
         }
     }
 
@@ -81,6 +98,7 @@ impl Val {
             compound: false,
             value: Some(v),
             ready: 0,
+            factors: None,
         }
     }
 
@@ -119,6 +137,7 @@ impl Val {
                 compound,
                 value,
                 ready,
+                factors,
             } => Val::Term {
                 neg: !neg,
                 tok,
@@ -126,6 +145,7 @@ impl Val {
                 compound,
                 value: value.map(|v| -v),
                 ready,
+                factors,
             },
         }
     }
@@ -190,16 +210,30 @@ pub fn product(factors: Vec<Val>) -> Val {
                 compound: false,
                 value: Some(if neg { -1.0 } else { 1.0 }),
                 ready: 0,
+                factors: None,
             }
         } else {
             Val::Zero
         };
     }
-    let mut it = toks.into_iter();
-    let first = it.next().expect("non-empty");
-    let (tok, ready) = it.fold(first, |(acc, ra), (t, rt)| {
-        (quote!(#acc * #t), ra.max(rt) + MUL)
-    });
+    let (last, last_ready) = toks.pop().expect("non-empty");
+    let factors_and_tok = if toks.is_empty() {
+        (None, last.clone(), last_ready)
+    } else {
+        let mut it = toks.into_iter();
+        let first = it.next().expect("non-empty");
+        let (left, left_ready) = it.fold(first, |(acc, ra), (t, rt)| {
+            (quote!(#acc * #t), ra.max(rt) + MUL)
+        });
+        let ready = left_ready.max(last_ready);
+        let factors = Factors {
+            left: left.clone(),
+            right: last.clone(),
+            ready,
+        };
+        (Some(Box::new(factors)), quote!(#left * #last), ready + MUL)
+    };
+    let (factors, tok, ready) = factors_and_tok;
     Val::Term {
         neg,
         tok,
@@ -207,6 +241,7 @@ pub fn product(factors: Vec<Val>) -> Val {
         compound: false,
         value: None,
         ready,
+        factors,
     }
 }
 
@@ -218,10 +253,38 @@ struct Operand {
     compound: bool,
     ready: u32,
     pos: usize,
+    factors: Option<Box<Factors>>,
 }
 
-/// `x ± y` with the sign pushed outwards: `a + b`, `a − b`, `−(a + b)`.
+/// `x ± y` with the sign pushed outwards: `a + b`, `a − b`, `−(a + b)`, a product among
+/// them fused into a multiply-add (the later-ready one if both are products).
 fn combine(x: Operand, y: Operand) -> Operand {
+    let fuse_x = match (&x.factors, &y.factors) {
+        (Some(fx), Some(fy)) => Some(fx.ready >= fy.ready),
+        (Some(_), None) => Some(true),
+        (None, Some(_)) => Some(false),
+        (None, None) => None,
+    };
+    if let Some(fuse_x) = fuse_x {
+        let (p, c) = if fuse_x { (x, y) } else { (y, x) };
+        let f = p.factors.expect("a product");
+        let (l, r, ct) = (f.left, f.right, c.tok);
+        // ±(l·r) ± c with the outer sign that of the product.
+        let (neg, tok) = match (p.neg, c.neg) {
+            (false, false) => (false, quote!(mul_add(#l, #r, #ct))),
+            (false, true) => (false, quote!(mul_sub(#l, #r, #ct))),
+            (true, false) => (false, quote!(neg_mul_add(#l, #r, #ct))),
+            (true, true) => (true, quote!(mul_add(#l, #r, #ct))),
+        };
+        return Operand {
+            neg,
+            tok,
+            compound: false,
+            ready: f.ready.max(c.ready) + MUL,
+            pos: p.pos.min(c.pos),
+            factors: None,
+        };
+    }
     // Written in the caller's order, except that a negative term never leads a
     // positive one (no negation for `−a + b`: `b − a`).
     let (l, r) = if x.pos <= y.pos { (x, y) } else { (y, x) };
@@ -244,6 +307,7 @@ fn combine(x: Operand, y: Operand) -> Operand {
         compound: true,
         ready: l.ready.max(r.ready) + ADD,
         pos: l.pos.min(r.pos),
+        factors: None,
     }
 }
 
@@ -289,6 +353,7 @@ pub fn sum(terms: Vec<Val>) -> Val {
                 tok,
                 compound,
                 ready,
+                factors,
                 ..
             } => Some(Operand {
                 neg,
@@ -296,6 +361,7 @@ pub fn sum(terms: Vec<Val>) -> Val {
                 compound,
                 ready,
                 pos,
+                factors,
             }),
         })
         .collect();
@@ -311,9 +377,10 @@ pub fn sum(terms: Vec<Val>) -> Val {
         neg: o.neg,
         tok: o.tok,
         one: false,
-        compound: true,
+        compound: o.compound,
         value: None,
         ready: o.ready,
+        factors: None,
     }
 }
 
@@ -339,7 +406,7 @@ mod tests {
                 a.clone(),
                 product(vec![Val::constant(-2.0), b.clone()])
             ])),
-            "a - 2.0 * b"
+            "neg_mul_add (2.0 , b , a)"
         );
         assert_eq!(show(&sum(vec![a.clone().negate(), b.clone()])), "b - a");
         let ab = sum(vec![a.clone(), b.clone()]);
@@ -349,5 +416,29 @@ mod tests {
             "- (a + b)"
         );
         assert_eq!(show(&product(vec![Val::constant(1.0), a])), "a");
+    }
+
+    #[test]
+    fn products_in_sums_become_fused_calls_with_their_signs() {
+        let v = |n: &str| Val::var(n.parse().unwrap());
+        let ab = || product(vec![v("a"), v("b")]);
+        assert_eq!(show(&sum(vec![ab(), v("c")])), "mul_add (a , b , c)");
+        assert_eq!(show(&sum(vec![ab(), v("c").negate()])), "mul_sub (a , b , c)");
+        assert_eq!(show(&sum(vec![ab().negate(), v("c")])), "neg_mul_add (a , b , c)");
+        assert_eq!(
+            show(&sum(vec![ab().negate(), v("c").negate()])),
+            "- mul_add (a , b , c)"
+        );
+        // A longer product fuses its last multiplication; of two products, the one
+        // ready later is fused and the other computed first.
+        let abc = product(vec![v("a"), v("b"), v("c")]);
+        assert_eq!(show(&sum(vec![abc, v("d")])), "mul_add (a * b , c , d)");
+        let late = product(vec![ab(), v("e")]);
+        assert_eq!(
+            show(&sum(vec![product(vec![v("x"), v("y")]), late])),
+            "mul_add (a * b , e , x * y)"
+        );
+        // A plain sum stays a sum.
+        assert_eq!(show(&sum(vec![v("a"), v("b")])), "a + b");
     }
 }

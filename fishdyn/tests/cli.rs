@@ -235,7 +235,20 @@ fn standalone_codegen_file_compiles_and_matches_the_macro() {
     .unwrap();
     let exe = dir.join("standalone");
     let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
-    let c = Command::new(rustc)
+    // The same SIMD features as the macro's code in this build (the workspace builds for the
+    // host CPU), so that both take the same paths and give the same bits.
+    let features: Vec<&str> = [
+        ("+avx", cfg!(target_feature = "avx")),
+        ("+fma", cfg!(target_feature = "fma")),
+    ]
+    .into_iter()
+    .filter_map(|(f, on)| on.then_some(f))
+    .collect();
+    let mut c = Command::new(rustc);
+    if !features.is_empty() {
+        c.arg("-C").arg(format!("target-feature={}", features.join(",")));
+    }
+    let c = c
         .args(["--edition", "2024", "-O", "-o"])
         .arg(&exe)
         .arg(&main)

@@ -16,14 +16,14 @@ pub mod vcuuv {
     #[must_use]
     pub fn inertia(q: &[f64; 4]) -> Matrix {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
-        let c2_3 = c2 * c3 - s2 * s3;
-        let s2_3 = s2 * c3 + c2 * s3;
-        let c3_4 = c3 * c4 - s3 * s4;
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let c3_4 = mul_sub(c3, c4, s3 * s4);
         let mt1_2 = 0.48045361746662507 * c2;
         let mt1_3 = 0.12319975627231443 * c2_3;
         let mc1_4 = 0.026728055456577787 * c4;
         let ms1_4 = 0.026728055456577787 * s4;
-        let mt1_4 = c2_3 * mc1_4 - s2_3 * ms1_4;
+        let mt1_4 = mul_sub(c2_3, mc1_4, s2_3 * ms1_4);
         let mt2_3 = 0.12050980526200186 * c3;
         let mt2_4 = 0.026144473459709276 * c3_4;
         let mt3_4 = 0.02411360811060686 * c4;
@@ -55,9 +55,9 @@ pub mod vcuuv {
     #[must_use]
     pub fn coriolis(q: &[f64; 4], qd: &[f64; 4]) -> [f64; 4] {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
-        let c2_3 = c2 * c3 - s2 * s3;
-        let s2_3 = s2 * c3 + c2 * s3;
-        let s3_4 = s3 * c4 + c3 * s4;
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
         let w2 = qd[0] + qd[1];
         let w3 = w2 + qd[2];
         let w4 = w3 + qd[3];
@@ -65,7 +65,7 @@ pub mod vcuuv {
         let p1_3 = 0.12319975627231443 * s2_3;
         let mc1_4 = 0.026728055456577787 * c4;
         let ms1_4 = 0.026728055456577787 * s4;
-        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
+        let p1_4 = mul_add(s2_3, mc1_4, c2_3 * ms1_4);
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -73,10 +73,10 @@ pub mod vcuuv {
         let w2_sq = w2 * w2;
         let w3_sq = w3 * w3;
         let w4_sq = w4 * w4;
-        let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
-        let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
-        let ctheta3 = p1_3 * w1_sq + (p2_3 * w2_sq - p3_4 * w4_sq);
-        let ctheta4 = p1_4 * w1_sq + (p2_4 * w2_sq + p3_4 * w3_sq);
+        let ctheta1 = -mul_add(p1_4, w4_sq, mul_add(p1_3, w3_sq, p1_2 * w2_sq));
+        let ctheta2 = neg_mul_add(p2_4, w4_sq, mul_sub(p1_2, w1_sq, p2_3 * w3_sq));
+        let ctheta3 = mul_add(p1_3, w1_sq, mul_sub(p2_3, w2_sq, p3_4 * w4_sq));
+        let ctheta4 = mul_add(p1_4, w1_sq, mul_add(p2_4, w2_sq, p3_4 * w3_sq));
         let cv3 = ctheta3 + ctheta4;
         let cv2 = ctheta2 + cv3;
         let cv1 = ctheta1 + cv2;
@@ -87,15 +87,15 @@ pub mod vcuuv {
     #[must_use]
     pub fn inertia_and_coriolis(q: &[f64; 4], qd: &[f64; 4]) -> (Matrix, [f64; 4]) {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
-        let c2_3 = c2 * c3 - s2 * s3;
-        let s2_3 = s2 * c3 + c2 * s3;
-        let c3_4 = c3 * c4 - s3 * s4;
-        let s3_4 = s3 * c4 + c3 * s4;
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let c3_4 = mul_sub(c3, c4, s3 * s4);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
         let mt1_2 = 0.48045361746662507 * c2;
         let mt1_3 = 0.12319975627231443 * c2_3;
         let mc1_4 = 0.026728055456577787 * c4;
         let ms1_4 = 0.026728055456577787 * s4;
-        let mt1_4 = c2_3 * mc1_4 - s2_3 * ms1_4;
+        let mt1_4 = mul_sub(c2_3, mc1_4, s2_3 * ms1_4);
         let mt2_3 = 0.12050980526200186 * c3;
         let mt2_4 = 0.026144473459709276 * c3_4;
         let mt3_4 = 0.02411360811060686 * c4;
@@ -120,7 +120,7 @@ pub mod vcuuv {
         let w4 = w3 + qd[3];
         let p1_2 = 0.48045361746662507 * s2;
         let p1_3 = 0.12319975627231443 * s2_3;
-        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
+        let p1_4 = mul_add(s2_3, mc1_4, c2_3 * ms1_4);
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -128,10 +128,10 @@ pub mod vcuuv {
         let w2_sq = w2 * w2;
         let w3_sq = w3 * w3;
         let w4_sq = w4 * w4;
-        let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
-        let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
-        let ctheta3 = p1_3 * w1_sq + (p2_3 * w2_sq - p3_4 * w4_sq);
-        let ctheta4 = p1_4 * w1_sq + (p2_4 * w2_sq + p3_4 * w3_sq);
+        let ctheta1 = -mul_add(p1_4, w4_sq, mul_add(p1_3, w3_sq, p1_2 * w2_sq));
+        let ctheta2 = neg_mul_add(p2_4, w4_sq, mul_sub(p1_2, w1_sq, p2_3 * w3_sq));
+        let ctheta3 = mul_add(p1_3, w1_sq, mul_sub(p2_3, w2_sq, p3_4 * w4_sq));
+        let ctheta4 = mul_add(p1_4, w1_sq, mul_add(p2_4, w2_sq, p3_4 * w3_sq));
         let cv3 = ctheta3 + ctheta4;
         let cv2 = ctheta2 + cv3;
         let cv1 = ctheta1 + cv2;
@@ -150,9 +150,9 @@ pub mod vcuuv {
     #[must_use]
     pub fn coriolis_matrix(q: &[f64; 4], qd: &[f64; 4]) -> Matrix {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
-        let c2_3 = c2 * c3 - s2 * s3;
-        let s2_3 = s2 * c3 + c2 * s3;
-        let s3_4 = s3 * c4 + c3 * s4;
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
         let w2 = qd[0] + qd[1];
         let w3 = w2 + qd[2];
         let w4 = w3 + qd[3];
@@ -160,7 +160,7 @@ pub mod vcuuv {
         let p1_3 = 0.12319975627231443 * s2_3;
         let mc1_4 = 0.026728055456577787 * c4;
         let ms1_4 = 0.026728055456577787 * s4;
-        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
+        let p1_4 = mul_add(s2_3, mc1_4, c2_3 * ms1_4);
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -406,15 +406,15 @@ pub mod vcuuv {
     #[must_use]
     pub fn inverse_dynamics(q: &[f64; 4], qd: &[f64; 4], qdd: &[f64; 4]) -> [f64; 4] {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
-        let c2_3 = c2 * c3 - s2 * s3;
-        let s2_3 = s2 * c3 + c2 * s3;
-        let c3_4 = c3 * c4 - s3 * s4;
-        let s3_4 = s3 * c4 + c3 * s4;
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let c3_4 = mul_sub(c3, c4, s3 * s4);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
         let mt1_2 = 0.48045361746662507 * c2;
         let mt1_3 = 0.12319975627231443 * c2_3;
         let mc1_4 = 0.026728055456577787 * c4;
         let ms1_4 = 0.026728055456577787 * s4;
-        let mt1_4 = c2_3 * mc1_4 - s2_3 * ms1_4;
+        let mt1_4 = mul_sub(c2_3, mc1_4, s2_3 * ms1_4);
         let mt2_3 = 0.12050980526200186 * c3;
         let mt2_4 = 0.026144473459709276 * c3_4;
         let mt3_4 = 0.02411360811060686 * c4;
@@ -423,7 +423,7 @@ pub mod vcuuv {
         let w4 = w3 + qd[3];
         let p1_2 = 0.48045361746662507 * s2;
         let p1_3 = 0.12319975627231443 * s2_3;
-        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
+        let p1_4 = mul_add(s2_3, mc1_4, c2_3 * ms1_4);
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -431,21 +431,33 @@ pub mod vcuuv {
         let w2_sq = w2 * w2;
         let w3_sq = w3 * w3;
         let w4_sq = w4 * w4;
-        let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
-        let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
-        let ctheta3 = p1_3 * w1_sq + (p2_3 * w2_sq - p3_4 * w4_sq);
-        let ctheta4 = p1_4 * w1_sq + (p2_4 * w2_sq + p3_4 * w3_sq);
+        let ctheta1 = -mul_add(p1_4, w4_sq, mul_add(p1_3, w3_sq, p1_2 * w2_sq));
+        let ctheta2 = neg_mul_add(p2_4, w4_sq, mul_sub(p1_2, w1_sq, p2_3 * w3_sq));
+        let ctheta3 = mul_add(p1_3, w1_sq, mul_sub(p2_3, w2_sq, p3_4 * w4_sq));
+        let ctheta4 = mul_add(p1_4, w1_sq, mul_add(p2_4, w2_sq, p3_4 * w3_sq));
         let wd2 = qdd[0] + qdd[1];
         let wd3 = wd2 + qdd[2];
         let wd4 = wd3 + qdd[3];
-        let tau_theta1 = 1.5895768626232405 * qdd[0] + mt1_2 * wd2 + mt1_3 * wd3
-            + mt1_4 * wd4 + ctheta1;
-        let tau_theta2 = mt1_2 * qdd[0] + 0.3678164626891063 * wd2 + mt2_3 * wd3
-            + mt2_4 * wd4 + ctheta2;
-        let tau_theta3 = mt1_3 * qdd[0]
-            + (mt2_3 * wd2 + 0.09091012634242479 * wd3 + mt3_4 * wd4) + ctheta3;
-        let tau_theta4 = mt1_4 * qdd[0]
-            + (mt2_4 * wd2 + (mt3_4 * wd3 + 0.01335914532831108 * wd4)) + ctheta4;
+        let tau_theta1 = mul_add(
+            mt1_4,
+            wd4,
+            mul_add(mt1_3, wd3, mul_add(mt1_2, wd2, 1.5895768626232405 * qdd[0])),
+        ) + ctheta1;
+        let tau_theta2 = mul_add(
+            mt2_4,
+            wd4,
+            mul_add(mt2_3, wd3, mul_add(mt1_2, qdd[0], 0.3678164626891063 * wd2)),
+        ) + ctheta2;
+        let tau_theta3 = mul_add(
+            mt1_3,
+            qdd[0],
+            mul_add(mt3_4, wd4, mul_add(mt2_3, wd2, 0.09091012634242479 * wd3)),
+        ) + ctheta3;
+        let tau_theta4 = mul_add(
+            mt1_4,
+            qdd[0],
+            mul_add(mt2_4, wd2, mul_add(mt3_4, wd3, 0.01335914532831108 * wd4)),
+        ) + ctheta4;
         let tau_rigid3 = tau_theta3 + tau_theta4;
         let tau_rigid2 = tau_theta2 + tau_rigid3;
         let tau_rigid1 = tau_theta1 + tau_rigid2;
@@ -460,15 +472,15 @@ pub mod vcuuv {
         qdd: &[f64; 4],
     ) -> [f64; 4] {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
-        let c2_3 = c2 * c3 - s2 * s3;
-        let s2_3 = s2 * c3 + c2 * s3;
-        let c3_4 = c3 * c4 - s3 * s4;
-        let s3_4 = s3 * c4 + c3 * s4;
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let c3_4 = mul_sub(c3, c4, s3 * s4);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
         let mt1_2 = 0.48045361746662507 * c2;
         let mt1_3 = 0.12319975627231443 * c2_3;
         let mc1_4 = 0.026728055456577787 * c4;
         let ms1_4 = 0.026728055456577787 * s4;
-        let mt1_4 = c2_3 * mc1_4 - s2_3 * ms1_4;
+        let mt1_4 = mul_sub(c2_3, mc1_4, s2_3 * ms1_4);
         let mt2_3 = 0.12050980526200186 * c3;
         let mt2_4 = 0.026144473459709276 * c3_4;
         let mt3_4 = 0.02411360811060686 * c4;
@@ -477,7 +489,7 @@ pub mod vcuuv {
         let w4 = w3 + qd[3];
         let p1_2 = 0.48045361746662507 * s2;
         let p1_3 = 0.12319975627231443 * s2_3;
-        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
+        let p1_4 = mul_add(s2_3, mc1_4, c2_3 * ms1_4);
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -485,53 +497,65 @@ pub mod vcuuv {
         let w2_sq = w2 * w2;
         let w3_sq = w3 * w3;
         let w4_sq = w4 * w4;
-        let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
-        let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
-        let ctheta3 = p1_3 * w1_sq + (p2_3 * w2_sq - p3_4 * w4_sq);
-        let ctheta4 = p1_4 * w1_sq + (p2_4 * w2_sq + p3_4 * w3_sq);
+        let ctheta1 = -mul_add(p1_4, w4_sq, mul_add(p1_3, w3_sq, p1_2 * w2_sq));
+        let ctheta2 = neg_mul_add(p2_4, w4_sq, mul_sub(p1_2, w1_sq, p2_3 * w3_sq));
+        let ctheta3 = mul_add(p1_3, w1_sq, mul_sub(p2_3, w2_sq, p3_4 * w4_sq));
+        let ctheta4 = mul_add(p1_4, w1_sq, mul_add(p2_4, w2_sq, p3_4 * w3_sq));
         let wd2 = qdd[0] + qdd[1];
         let wd3 = wd2 + qdd[2];
         let wd4 = wd3 + qdd[3];
-        let tau_theta1 = 1.5895768626232405 * qdd[0] + mt1_2 * wd2 + mt1_3 * wd3
-            + mt1_4 * wd4 + ctheta1;
-        let tau_theta2 = mt1_2 * qdd[0] + 0.3678164626891063 * wd2 + mt2_3 * wd3
-            + mt2_4 * wd4 + ctheta2;
-        let tau_theta3 = mt1_3 * qdd[0]
-            + (mt2_3 * wd2 + 0.09091012634242479 * wd3 + mt3_4 * wd4) + ctheta3;
-        let tau_theta4 = mt1_4 * qdd[0]
-            + (mt2_4 * wd2 + (mt3_4 * wd3 + 0.01335914532831108 * wd4)) + ctheta4;
+        let tau_theta1 = mul_add(
+            mt1_4,
+            wd4,
+            mul_add(mt1_3, wd3, mul_add(mt1_2, wd2, 1.5895768626232405 * qdd[0])),
+        ) + ctheta1;
+        let tau_theta2 = mul_add(
+            mt2_4,
+            wd4,
+            mul_add(mt2_3, wd3, mul_add(mt1_2, qdd[0], 0.3678164626891063 * wd2)),
+        ) + ctheta2;
+        let tau_theta3 = mul_add(
+            mt1_3,
+            qdd[0],
+            mul_add(mt3_4, wd4, mul_add(mt2_3, wd2, 0.09091012634242479 * wd3)),
+        ) + ctheta3;
+        let tau_theta4 = mul_add(
+            mt1_4,
+            qdd[0],
+            mul_add(mt2_4, wd2, mul_add(mt3_4, wd3, 0.01335914532831108 * wd4)),
+        ) + ctheta4;
         let tau_rigid3 = tau_theta3 + tau_theta4;
         let tau_rigid2 = tau_theta2 + tau_rigid3;
         let tau_rigid1 = tau_theta1 + tau_rigid2;
         [
             tau_rigid1
-                + (59.72586750907408 * qdd[0] + 41.54859521563401 * qdd[1]
-                    + (26.200220030638636 * qdd[2] + 13.6375804096801 * qdd[3])
-                    + (521.6590698011468 * qd[0] + 426.77765107964586 * qd[1]
-                        + (316.05650192193514 * qd[2] + 216.68545535873696 * qd[3]))
-                    + (377.9064544556038 * q[0] + 396.7754222969745 * q[1]
-                        + (466.7305512572692 * q[2] + 513.6512299768784 * q[3]))),
+                + (mul_add(59.72586750907408, qdd[0], 41.54859521563401 * qdd[1])
+                    + mul_add(26.200220030638636, qdd[2], 13.6375804096801 * qdd[3])
+                    + (mul_add(521.6590698011468, qd[0], 426.77765107964586 * qd[1])
+                        + mul_add(316.05650192193514, qd[2], 216.68545535873696 * qd[3]))
+                    + (mul_add(377.9064544556038, q[0], 396.7754222969745 * q[1])
+                        + mul_add(466.7305512572692, q[2], 513.6512299768784 * q[3]))),
             tau_rigid2
-                + (41.54859521563401 * qdd[0] + 30.225074305533372 * qdd[1]
-                    + (19.44011462549305 * qdd[2] + 10.170978529516177 * qdd[3])
-                    + (370.12974804314564 * qd[0] + 304.34695740013376 * qd[1]
-                        + (231.1436323227593 * qd[2] + 159.96970195701456 * qd[3]))
-                    + (324.12243815861655 * q[0] + 324.12243815861655 * q[1]
-                        + (346.2966919203369 * q[2] + 373.06907039392615 * q[3]))),
+                + (mul_add(41.54859521563401, qdd[0], 30.225074305533372 * qdd[1])
+                    + mul_add(19.44011462549305, qdd[2], 10.170978529516177 * qdd[3])
+                    + (mul_add(370.12974804314564, qd[0], 304.34695740013376 * qd[1])
+                        + mul_add(231.1436323227593, qd[2], 159.96970195701456 * qd[3]))
+                    + (mul_add(324.12243815861655, q[0], 324.12243815861655 * q[1])
+                        + mul_add(346.2966919203369, q[2], 373.06907039392615 * q[3]))),
             tau_rigid3
-                + (26.200220030638636 * qdd[0] + 19.44011462549305 * qdd[1]
-                    + (12.827609775044962 * qdd[2] + 6.780066646735744 * qdd[3])
-                    + (239.82030389339582 * qd[0] + 193.44626287818357 * qd[1]
-                        + (148.0847555095916 * qd[2] + 104.49228378240402 * qd[3]))
-                    + (228.4923928309361 * q[0] + 228.4923928309361 * q[1]
-                        + (228.4923928309361 * q[2] + 235.55639027785074 * q[3]))),
+                + (mul_add(26.200220030638636, qdd[0], 19.44011462549305 * qdd[1])
+                    + mul_add(12.827609775044962, qdd[2], 6.780066646735744 * qdd[3])
+                    + (mul_add(239.82030389339582, qd[0], 193.44626287818357 * qd[1])
+                        + mul_add(148.0847555095916, qd[2], 104.49228378240402 * qd[3]))
+                    + (mul_add(228.4923928309361, q[0], 228.4923928309361 * q[1])
+                        + mul_add(228.4923928309361, q[2], 235.55639027785074 * q[3]))),
             tau_theta4
-                + (13.6375804096801 * qdd[0] + 10.170978529516177 * qdd[1]
-                    + (6.780066646735744 * qdd[2] + 3.6525559548498636 * qdd[3])
-                    + (116.88366930783795 * qd[0] + 94.81711088133672 * qd[1]
-                        + (73.23235504056693 * qd[2] + 53.32427219814265 * qd[3]))
-                    + (108.7254987065061 * q[0] + 108.7254987065061 * q[1]
-                        + (108.7254987065061 * q[2] + 108.7254987065061 * q[3]))),
+                + (mul_add(13.6375804096801, qdd[0], 10.170978529516177 * qdd[1])
+                    + mul_add(6.780066646735744, qdd[2], 3.6525559548498636 * qdd[3])
+                    + (mul_add(116.88366930783795, qd[0], 94.81711088133672 * qd[1])
+                        + mul_add(73.23235504056693, qd[2], 53.32427219814265 * qd[3]))
+                    + (mul_add(108.7254987065061, q[0], 108.7254987065061 * q[1])
+                        + mul_add(108.7254987065061, q[2], 108.7254987065061 * q[3]))),
         ]
     }
     /// Forward dynamics of the free-flood chain: q̈ = H⁻¹ (τ − c), rad/s², solved in absolute angles (M^θ θ̈ = T⁻ᵀ τ − c^θ, q̈ = T⁻¹ θ̈) by an unrolled LDLᵀ factorization (M^θ is positive definite for positive masses and inertias).
@@ -539,15 +563,15 @@ pub mod vcuuv {
     #[must_use]
     pub fn forward_dynamics(q: &[f64; 4], qd: &[f64; 4], tau: &[f64; 4]) -> [f64; 4] {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
-        let c2_3 = c2 * c3 - s2 * s3;
-        let s2_3 = s2 * c3 + c2 * s3;
-        let c3_4 = c3 * c4 - s3 * s4;
-        let s3_4 = s3 * c4 + c3 * s4;
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let c3_4 = mul_sub(c3, c4, s3 * s4);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
         let mt1_2 = 0.48045361746662507 * c2;
         let mt1_3 = 0.12319975627231443 * c2_3;
         let mc1_4 = 0.026728055456577787 * c4;
         let ms1_4 = 0.026728055456577787 * s4;
-        let mt1_4 = c2_3 * mc1_4 - s2_3 * ms1_4;
+        let mt1_4 = mul_sub(c2_3, mc1_4, s2_3 * ms1_4);
         let mt2_3 = 0.12050980526200186 * c3;
         let mt2_4 = 0.026144473459709276 * c3_4;
         let mt3_4 = 0.02411360811060686 * c4;
@@ -556,7 +580,7 @@ pub mod vcuuv {
         let w4 = w3 + qd[3];
         let p1_2 = 0.48045361746662507 * s2;
         let p1_3 = 0.12319975627231443 * s2_3;
-        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
+        let p1_4 = mul_add(s2_3, mc1_4, c2_3 * ms1_4);
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -564,10 +588,10 @@ pub mod vcuuv {
         let w2_sq = w2 * w2;
         let w3_sq = w3 * w3;
         let w4_sq = w4 * w4;
-        let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
-        let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
-        let ctheta3 = p1_3 * w1_sq + (p2_3 * w2_sq - p3_4 * w4_sq);
-        let ctheta4 = p1_4 * w1_sq + (p2_4 * w2_sq + p3_4 * w3_sq);
+        let ctheta1 = -mul_add(p1_4, w4_sq, mul_add(p1_3, w3_sq, p1_2 * w2_sq));
+        let ctheta2 = neg_mul_add(p2_4, w4_sq, mul_sub(p1_2, w1_sq, p2_3 * w3_sq));
+        let ctheta3 = mul_add(p1_3, w1_sq, mul_sub(p2_3, w2_sq, p3_4 * w4_sq));
+        let ctheta4 = mul_add(p1_4, w1_sq, mul_add(p2_4, w2_sq, p3_4 * w3_sq));
         let rhs1 = tau[0] - tau[1] - ctheta1;
         let rhs2 = tau[1] - tau[2] - ctheta2;
         let rhs3 = tau[2] - tau[3] - ctheta3;
@@ -575,25 +599,37 @@ pub mod vcuuv {
         let l2_1 = mt1_2 * 0.6290982358347391;
         let l3_1 = mt1_3 * 0.6290982358347391;
         let l4_1 = mt1_4 * 0.6290982358347391;
-        let d2 = 0.3678164626891063 - l2_1 * mt1_2;
+        let d2 = neg_mul_add(l2_1, mt1_2, 0.3678164626891063);
         let rd2 = 1.0 / d2;
-        let ld3_2 = mt2_3 - l3_1 * mt1_2;
+        let ld3_2 = neg_mul_add(l3_1, mt1_2, mt2_3);
         let l3_2 = ld3_2 * rd2;
-        let ld4_2 = mt2_4 - l4_1 * mt1_2;
+        let ld4_2 = neg_mul_add(l4_1, mt1_2, mt2_4);
         let l4_2 = ld4_2 * rd2;
-        let d3 = 0.09091012634242479 - l3_1 * mt1_3 - l3_2 * ld3_2;
+        let d3 = neg_mul_add(l3_2, ld3_2, neg_mul_add(l3_1, mt1_3, 0.09091012634242479));
         let rd3 = 1.0 / d3;
-        let ld4_3 = mt3_4 - l4_1 * mt1_3 - l4_2 * ld3_2;
+        let ld4_3 = neg_mul_add(l4_2, ld3_2, neg_mul_add(l4_1, mt1_3, mt3_4));
         let l4_3 = ld4_3 * rd3;
-        let d4 = 0.01335914532831108 - l4_1 * mt1_4 - l4_2 * ld4_2 - l4_3 * ld4_3;
+        let d4 = neg_mul_add(
+            l4_3,
+            ld4_3,
+            neg_mul_add(l4_2, ld4_2, neg_mul_add(l4_1, mt1_4, 0.01335914532831108)),
+        );
         let rd4 = 1.0 / d4;
-        let y2 = rhs2 - l2_1 * rhs1;
-        let y3 = rhs3 - l3_1 * rhs1 - l3_2 * y2;
-        let y4 = rhs4 - l4_1 * rhs1 - l4_2 * y2 - l4_3 * y3;
+        let y2 = neg_mul_add(l2_1, rhs1, rhs2);
+        let y3 = neg_mul_add(l3_2, y2, neg_mul_add(l3_1, rhs1, rhs3));
+        let y4 = neg_mul_add(
+            l4_3,
+            y3,
+            neg_mul_add(l4_2, y2, neg_mul_add(l4_1, rhs1, rhs4)),
+        );
         let x4 = y4 * rd4;
-        let x3 = y3 * rd3 - l4_3 * x4;
-        let x2 = y2 * rd2 - l4_2 * x4 - l3_2 * x3;
-        let x1 = rhs1 * 0.6290982358347391 - l4_1 * x4 - l3_1 * x3 - l2_1 * x2;
+        let x3 = neg_mul_add(l4_3, x4, y3 * rd3);
+        let x2 = neg_mul_add(l3_2, x3, neg_mul_add(l4_2, x4, y2 * rd2));
+        let x1 = neg_mul_add(
+            l2_1,
+            x2,
+            neg_mul_add(l3_1, x3, neg_mul_add(l4_1, x4, rhs1 * 0.6290982358347391)),
+        );
         [x1, x2 - x1, x3 - x2, x4 - x3]
     }
     /// Forward dynamics of the nonlinear plant (full Lagrange dynamics plus discrete EBT): q̈ = (H + Λ)⁻¹ (τ − c − Ω q̇ − E q), rad/s², solved in absolute angles by unrolled LDLᵀ.
@@ -605,15 +641,15 @@ pub mod vcuuv {
         tau: &[f64; 4],
     ) -> [f64; 4] {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
-        let c2_3 = c2 * c3 - s2 * s3;
-        let s2_3 = s2 * c3 + c2 * s3;
-        let c3_4 = c3 * c4 - s3 * s4;
-        let s3_4 = s3 * c4 + c3 * s4;
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let c3_4 = mul_sub(c3, c4, s3 * s4);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
         let mt1_2 = 0.48045361746662507 * c2;
         let mt1_3 = 0.12319975627231443 * c2_3;
         let mc1_4 = 0.026728055456577787 * c4;
         let ms1_4 = 0.026728055456577787 * s4;
-        let mt1_4 = c2_3 * mc1_4 - s2_3 * ms1_4;
+        let mt1_4 = mul_sub(c2_3, mc1_4, s2_3 * ms1_4);
         let mt2_3 = 0.12050980526200186 * c3;
         let mt2_4 = 0.026144473459709276 * c3_4;
         let mt3_4 = 0.02411360811060686 * c4;
@@ -622,7 +658,7 @@ pub mod vcuuv {
         let w4 = w3 + qd[3];
         let p1_2 = 0.48045361746662507 * s2;
         let p1_3 = 0.12319975627231443 * s2_3;
-        let p1_4 = s2_3 * mc1_4 + c2_3 * ms1_4;
+        let p1_4 = mul_add(s2_3, mc1_4, c2_3 * ms1_4);
         let p2_3 = 0.12050980526200186 * s3;
         let p2_4 = 0.026144473459709276 * s3_4;
         let p3_4 = 0.02411360811060686 * s4;
@@ -630,55 +666,71 @@ pub mod vcuuv {
         let w2_sq = w2 * w2;
         let w3_sq = w3 * w3;
         let w4_sq = w4 * w4;
-        let ctheta1 = -(p1_2 * w2_sq + p1_3 * w3_sq + p1_4 * w4_sq);
-        let ctheta2 = p1_2 * w1_sq - p2_3 * w3_sq - p2_4 * w4_sq;
-        let ctheta3 = p1_3 * w1_sq + (p2_3 * w2_sq - p3_4 * w4_sq);
-        let ctheta4 = p1_4 * w1_sq + (p2_4 * w2_sq + p3_4 * w3_sq);
+        let ctheta1 = -mul_add(p1_4, w4_sq, mul_add(p1_3, w3_sq, p1_2 * w2_sq));
+        let ctheta2 = neg_mul_add(p2_4, w4_sq, mul_sub(p1_2, w1_sq, p2_3 * w3_sq));
+        let ctheta3 = mul_add(p1_3, w1_sq, mul_sub(p2_3, w2_sq, p3_4 * w4_sq));
+        let ctheta4 = mul_add(p1_4, w1_sq, mul_add(p2_4, w2_sq, p3_4 * w3_sq));
         let rhs1 = tau[0] - tau[1] - ctheta1
-            - (151.52932175800117 * qd[0] + 122.43069367951209 * qd[1]
-                + (84.91286959917589 * qd[2] + 56.7157534017224 * qd[3])
-                + (53.78401629698726 * q[0] + 72.65298413835792 * q[1]
-                    + (120.43385933693214 * q[2] + 140.58215958295216 * q[3])));
+            - (mul_add(151.52932175800117, qd[0], 122.43069367951209 * qd[1])
+                + mul_add(84.91286959917589, qd[2], 56.7157534017224 * qd[3])
+                + (mul_add(53.78401629698726, q[0], 72.65298413835792 * q[1])
+                    + mul_add(120.43385933693214, q[2], 140.58215958295216 * q[3])));
         let rhs2 = tau[1] - tau[2] - ctheta2
-            - (130.30944414974982 * qd[0] + 110.90069452195026 * qd[1]
-                + (83.05887681316767 * qd[2] + 55.47741817461056 * qd[3])
-                + (95.63004532768046 * q[0] + 95.63004532768046 * q[1]
-                    + (117.80429908940083 * q[2] + 137.51268011607542 * q[3])));
+            - (mul_add(130.30944414974982, qd[0], 110.90069452195026 * qd[1])
+                + mul_add(83.05887681316767, qd[2], 55.47741817461056 * qd[3])
+                + (mul_add(95.63004532768046, q[0], 95.63004532768046 * q[1])
+                    + mul_add(117.80429908940083, q[2], 137.51268011607542 * q[3])));
         let rhs3 = tau[2] - tau[3] - ctheta3
-            - (122.93663458555791 * qd[0] + 98.62915199684686 * qd[1]
-                + (74.85240046902467 * qd[2] + 51.16801158426136 * qd[3])
-                + (119.76689412443 * q[0] + 119.76689412443 * q[1]
-                    + (119.76689412443 * q[2] + 126.83089157134462 * q[3])));
+            - (mul_add(122.93663458555791, qd[0], 98.62915199684686 * qd[1])
+                + mul_add(74.85240046902467, qd[2], 51.16801158426136 * qd[3])
+                + (mul_add(119.76689412443, q[0], 119.76689412443 * q[1])
+                    + mul_add(119.76689412443, q[2], 126.83089157134462 * q[3])));
         let rhs4 = tau[3] - ctheta4
-            - (116.88366930783795 * qd[0] + 94.81711088133672 * qd[1]
-                + (73.23235504056693 * qd[2] + 53.32427219814265 * qd[3])
-                + (108.7254987065061 * q[0] + 108.7254987065061 * q[1]
-                    + (108.7254987065061 * q[2] + 108.7254987065061 * q[3])));
+            - (mul_add(116.88366930783795, qd[0], 94.81711088133672 * qd[1])
+                + mul_add(73.23235504056693, qd[2], 53.32427219814265 * qd[3])
+                + (mul_add(108.7254987065061, q[0], 108.7254987065061 * q[1])
+                    + mul_add(108.7254987065061, q[2], 108.7254987065061 * q[3])));
         let ld2_1 = mt1_2 + 4.563415504955046;
         let l2_1 = ld2_1 * 0.11843670776132235;
         let ld3_1 = mt1_3 + 3.293503524981666;
         let l3_1 = ld3_1 * 0.11843670776132235;
         let ld4_1 = mt1_4 + 3.4666018801639233;
         let l4_1 = ld4_1 * 0.11843670776132235;
-        let d2 = 4.540271292281347 - l2_1 * ld2_1;
+        let d2 = neg_mul_add(l2_1, ld2_1, 4.540271292281347);
         let rd2 = 1.0 / d2;
-        let ld3_2 = mt2_3 + 3.2215929676676556 - l3_1 * ld2_1;
+        let ld3_2 = neg_mul_add(l3_1, ld2_1, mt2_3 + 3.2215929676676556);
         let l3_2 = ld3_2 * rd2;
-        let ld4_2 = mt2_4 + 3.3909118827804314 - l4_1 * ld2_1;
+        let ld4_2 = neg_mul_add(l4_1, ld2_1, mt2_4 + 3.3909118827804314);
         let l4_2 = ld4_2 * rd2;
-        let d3 = 3.010942562765761 - l3_1 * ld3_1 - l3_2 * ld3_2;
+        let d3 = neg_mul_add(l3_2, ld3_2, neg_mul_add(l3_1, ld3_1, 3.010942562765761));
         let rd3 = 1.0 / d3;
-        let ld4_3 = mt3_4 + 3.1275106918858806 - l4_1 * ld3_1 - l4_2 * ld3_2;
+        let ld4_3 = neg_mul_add(
+            l4_2,
+            ld3_2,
+            neg_mul_add(l4_1, ld3_1, mt3_4 + 3.1275106918858806),
+        );
         let l4_3 = ld4_3 * rd3;
-        let d4 = 3.6659151001781747 - l4_1 * ld4_1 - l4_2 * ld4_2 - l4_3 * ld4_3;
+        let d4 = neg_mul_add(
+            l4_3,
+            ld4_3,
+            neg_mul_add(l4_2, ld4_2, neg_mul_add(l4_1, ld4_1, 3.6659151001781747)),
+        );
         let rd4 = 1.0 / d4;
-        let y2 = rhs2 - l2_1 * rhs1;
-        let y3 = rhs3 - l3_1 * rhs1 - l3_2 * y2;
-        let y4 = rhs4 - l4_1 * rhs1 - l4_2 * y2 - l4_3 * y3;
+        let y2 = neg_mul_add(l2_1, rhs1, rhs2);
+        let y3 = neg_mul_add(l3_2, y2, neg_mul_add(l3_1, rhs1, rhs3));
+        let y4 = neg_mul_add(
+            l4_3,
+            y3,
+            neg_mul_add(l4_2, y2, neg_mul_add(l4_1, rhs1, rhs4)),
+        );
         let x4 = y4 * rd4;
-        let x3 = y3 * rd3 - l4_3 * x4;
-        let x2 = y2 * rd2 - l4_2 * x4 - l3_2 * x3;
-        let x1 = rhs1 * 0.11843670776132235 - l4_1 * x4 - l3_1 * x3 - l2_1 * x2;
+        let x3 = neg_mul_add(l4_3, x4, y3 * rd3);
+        let x2 = neg_mul_add(l3_2, x3, neg_mul_add(l4_2, x4, y2 * rd2));
+        let x1 = neg_mul_add(
+            l2_1,
+            x2,
+            neg_mul_add(l3_1, x3, neg_mul_add(l4_1, x4, rhs1 * 0.11843670776132235)),
+        );
         [x1, x2 - x1, x3 - x2, x4 - x3]
     }
     /// Forward dynamics of the linear model F: q̈ = −M⁻¹(E q + Ω q̇) + M⁻¹ τ, rad/s² (the lower rows of A and B).
@@ -690,31 +742,80 @@ pub mod vcuuv {
         tau: &[f64; 4],
     ) -> [f64; 4] {
         [
-            8.851109123517043 * q[0] + 1.8013055336479806 * q[1]
-                - (3.479897142653329 * q[2] + 1.5876224514376296 * q[3])
-                - (8.461207207746956 * qd[0] + 3.464157546161511 * qd[1]
-                    + (0.21423071592330947 * qd[2] + 0.25341223394830104 * qd[3]))
-                + (0.3736189307828578 * tau[0] - 0.9405212925191504 * tau[1]
-                    + (0.8150149462843569 * tau[2] - 0.28902856960976187 * tau[3])),
-            28.160865207728243 * q[0] + 45.90753123039657 * q[1]
-                + (31.914722138464654 * q[2] + 14.560352597026688 * q[3])
-                + (32.0775354772951 * qd[0] + 9.260785064308878 * qd[1]
-                    + (1.96474593700305 * qd[2] + 2.3240862305433034 * qd[3]))
-                + (3.598186358710716 * tau[1] - 0.9405212925191511 * tau[0]
-                    + (2.650729636836435 * tau[3] - 4.933147320494737 * tau[2])),
-            0.8150149462843573 * tau[0] - 4.933147320494736 * tau[1]
-                + (11.8422451105185 * tau[2] - 11.302680908746924 * tau[3])
-                - (186.02897463305612 * q[0] + 201.40746544473225 * q[1]
-                    + (149.03308058802057 * q[2] + 138.8556371304908 * q[3])
-                    + (118.16736751293192 * qd[0] + 65.592298707067 * qd[1]
-                        + (43.259213150483234 * qd[2] + 22.163781552528526 * qd[3]))),
-            204.53608581941273 * q[0] + 209.98975660461682 * q[1]
-                + (171.43083584395285 * q[2] + 193.8680245135351 * q[3])
-                + (130.00334618879347 * qd[0] + 83.2360454136679 * qd[1]
-                    + (55.790053060238094 * qd[2] + 21.132765195177036 * qd[3]))
-                + (2.650729636836434 * tau[1] - 0.2890285696097621 * tau[0]
-                    + (14.974457224670852 * tau[3] - 11.302680908746924 * tau[2])),
+            mul_add(8.851109123517043, q[0], 1.8013055336479806 * q[1])
+                - mul_add(3.479897142653329, q[2], 1.5876224514376296 * q[3])
+                - (mul_add(8.461207207746956, qd[0], 3.464157546161511 * qd[1])
+                    + mul_add(0.21423071592330947, qd[2], 0.25341223394830104 * qd[3]))
+                + (mul_sub(0.3736189307828578, tau[0], 0.9405212925191504 * tau[1])
+                    + mul_sub(0.8150149462843569, tau[2], 0.28902856960976187 * tau[3])),
+            mul_add(28.160865207728243, q[0], 45.90753123039657 * q[1])
+                + mul_add(31.914722138464654, q[2], 14.560352597026688 * q[3])
+                + (mul_add(32.0775354772951, qd[0], 9.260785064308878 * qd[1])
+                    + mul_add(1.96474593700305, qd[2], 2.3240862305433034 * qd[3]))
+                + (neg_mul_add(0.9405212925191511, tau[0], 3.598186358710716 * tau[1])
+                    + neg_mul_add(
+                        4.933147320494737,
+                        tau[2],
+                        2.650729636836435 * tau[3],
+                    )),
+            mul_sub(0.8150149462843573, tau[0], 4.933147320494736 * tau[1])
+                + mul_sub(11.8422451105185, tau[2], 11.302680908746924 * tau[3])
+                - (mul_add(186.02897463305612, q[0], 201.40746544473225 * q[1])
+                    + mul_add(149.03308058802057, q[2], 138.8556371304908 * q[3])
+                    + (mul_add(118.16736751293192, qd[0], 65.592298707067 * qd[1])
+                        + mul_add(
+                            43.259213150483234,
+                            qd[2],
+                            22.163781552528526 * qd[3],
+                        ))),
+            mul_add(204.53608581941273, q[0], 209.98975660461682 * q[1])
+                + mul_add(171.43083584395285, q[2], 193.8680245135351 * q[3])
+                + (mul_add(130.00334618879347, qd[0], 83.2360454136679 * qd[1])
+                    + mul_add(55.790053060238094, qd[2], 21.132765195177036 * qd[3]))
+                + (neg_mul_add(0.2890285696097621, tau[0], 2.650729636836434 * tau[1])
+                    + neg_mul_add(
+                        11.302680908746924,
+                        tau[2],
+                        14.974457224670852 * tau[3],
+                    )),
         ]
+    }
+    /// a·b + c: one fused multiply-add (a single rounding) where the target has FMA, a
+    /// multiplication then an addition elsewhere.
+    #[inline(always)]
+    fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+        #[cfg(all(target_arch = "x86_64", target_feature = "fma"))]
+        {
+            use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
+            unsafe {
+                _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(a), _mm_set_sd(b), _mm_set_sd(c)))
+            }
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "fma")))] { a * b + c }
+    }
+    /// a·b − c, fused where the target has FMA (see [`mul_add`]).
+    #[inline(always)]
+    fn mul_sub(a: f64, b: f64, c: f64) -> f64 {
+        #[cfg(all(target_arch = "x86_64", target_feature = "fma"))]
+        {
+            use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmsub_sd, _mm_set_sd};
+            unsafe {
+                _mm_cvtsd_f64(_mm_fmsub_sd(_mm_set_sd(a), _mm_set_sd(b), _mm_set_sd(c)))
+            }
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "fma")))] { a * b - c }
+    }
+    /// c − a·b, fused where the target has FMA (see [`mul_add`]).
+    #[inline(always)]
+    fn neg_mul_add(a: f64, b: f64, c: f64) -> f64 {
+        #[cfg(all(target_arch = "x86_64", target_feature = "fma"))]
+        {
+            use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fnmadd_sd, _mm_set_sd};
+            unsafe {
+                _mm_cvtsd_f64(_mm_fnmadd_sd(_mm_set_sd(a), _mm_set_sd(b), _mm_set_sd(c)))
+            }
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "fma")))] { c - a * b }
     }
     /// Sines and cosines of the joint angles `x`, all at once: `[sin x_j, cos x_j]` for each
     /// angle (fdlibm kernels after a Cody–Waite reduction; see the header).
@@ -754,18 +855,51 @@ pub mod vcuuv {
         }
         out
     }
-    /// `[sin r_j, cos r_j]` for |r_j| ≤ π/4: consecutive angles two at a time in the two
-    /// lanes of [`F2`], an odd last one with its sine and cosine polynomials as the lanes.
+    /// `[sin r_j, cos r_j]` for |r_j| ≤ π/4, with the widest lanes the target has: four
+    /// angles per AVX register where AVX is enabled, else two per [`F2`].
     #[inline(always)]
     fn sin_cos_kernels<const M: usize>(r: [f64; M]) -> [[f64; 2]; M] {
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+        { sin_cos_by_four(r) }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+        { sin_cos_by_two(r) }
+    }
+    /// The kernels two angles at a time in the lanes of [`F2`], an odd last one with its sine
+    /// and cosine polynomials as the two lanes.
+    #[inline(always)]
+    #[allow(dead_code)]
+    fn sin_cos_by_two<const M: usize>(r: [f64; M]) -> [[f64; 2]; M] {
         let mut out = [[0.0; 2]; M];
         let mut j = 0;
         while j + 1 < M {
-            let z = F2::new(r[j], r[j + 1]);
-            let (s, c) = kernel_two(z);
+            let (s, c) = kernel(F2::new(r[j], r[j + 1]));
             out[j] = [s.lo(), c.lo()];
             out[j + 1] = [s.hi(), c.hi()];
             j += 2;
+        }
+        if j < M {
+            out[j] = kernel_one(r[j]);
+        }
+        out
+    }
+    /// The kernels four angles at a time in the lanes of [`F4`]: a last group of three or
+    /// fewer is padded with zeros (one register still beats two), except that a single
+    /// angle takes [`kernel_one`].
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    #[inline(always)]
+    fn sin_cos_by_four<const M: usize>(r: [f64; M]) -> [[f64; 2]; M] {
+        let mut out = [[0.0; 2]; M];
+        let mut j = 0;
+        while j + 1 < M {
+            let lane = |l: usize| if j + l < M { r[j + l] } else { 0.0 };
+            let (s, c) = kernel(F4::new([lane(0), lane(1), lane(2), lane(3)]));
+            let (s, c) = (s.lanes(), c.lanes());
+            for l in 0..4 {
+                if j + l < M {
+                    out[j + l] = [s[l], c[l]];
+                }
+            }
+            j += 4;
         }
         if j < M {
             out[j] = kernel_one(r[j]);
@@ -784,42 +918,51 @@ pub mod vcuuv {
         [-2.50507602534068634195e-08, 2.08757232129817482790e-09],
         [1.58969099521155010221e-10, -1.13596475577881948265e-11],
     ];
+    /// Lanes of `f64` operated on together, each lane an independent IEEE computation: what
+    /// the kernels need of [`F2`] and [`F4`].
+    trait Lanes: Copy + core::ops::Add<Output = Self> + core::ops::Mul<Output = Self> {
+        /// Every lane `v`.
+        fn splat(v: f64) -> Self;
+        /// `self · b + c` lane by lane: one fused multiply-add (a single rounding) where the
+        /// target has FMA, a multiplication then an addition elsewhere.
+        fn mul_add(self, b: Self, c: Self) -> Self;
+    }
     /// A degree-5 polynomial in z by Estrin's scheme: three independent pairs, then z² and
     /// z⁴ — half the dependency chain of Horner's rule.
     #[inline(always)]
-    fn estrin(k: [F2; 6], z: F2, z2: F2, z4: F2) -> F2 {
-        (k[0] + z * k[1]) + z2 * (k[2] + z * k[3]) + z4 * (k[4] + z * k[5])
+    fn estrin<V: Lanes>(k: [V; 6], z: V, z2: V, z4: V) -> V {
+        let low = z.mul_add(k[1], k[0]);
+        let middle = z.mul_add(k[3], k[2]);
+        let high = z.mul_add(k[5], k[4]);
+        z4.mul_add(high, z2.mul_add(middle, low))
     }
-    /// sin and cos of two angles, one per lane.
+    /// sin and cos of one angle per lane.
     #[inline(always)]
-    fn kernel_two(r: F2) -> (F2, F2) {
-        let k = |i: usize| F2::splat(SIN_COS_COEFFICIENTS[i / 2][i % 2]);
+    fn kernel<V: Lanes>(r: V) -> (V, V) {
+        let k = |i: usize| V::splat(SIN_COS_COEFFICIENTS[i / 2][i % 2]);
         let z = r * r;
         let z2 = z * z;
         let z4 = z2 * z2;
         let ps = estrin([k(0), k(2), k(4), k(6), k(8), k(10)], z, z2, z4);
         let pc = estrin([k(1), k(3), k(5), k(7), k(9), k(11)], z, z2, z4);
-        let s = r + (r * z) * ps;
-        let c = (F2::splat(1.0) - F2::splat(0.5) * z) + z2 * pc;
+        let s = (r * z).mul_add(ps, r);
+        let c = z2.mul_add(pc, V::splat(-0.5).mul_add(z, V::splat(1.0)));
         (s, c)
     }
-    /// `[sin r, cos r]` of one angle, the two polynomials side by side.
+    /// `[sin r, cos r]` of one angle, the two polynomials side by side: lane by lane the
+    /// same operations as [`kernel`], so the same bits.
     #[inline(always)]
     fn kernel_one(r: f64) -> [f64; 2] {
         let k = |i: usize| F2::new(
             SIN_COS_COEFFICIENTS[i][0],
             SIN_COS_COEFFICIENTS[i][1],
         );
-        let z = r * r;
+        let z = F2::splat(r * r);
         let z2 = z * z;
         let z4 = z2 * z2;
-        let p = estrin(
-            [k(0), k(1), k(2), k(3), k(4), k(5)],
-            F2::splat(z),
-            F2::splat(z2),
-            F2::splat(z4),
-        );
-        let v = F2::new(r, 1.0 - 0.5 * z) + F2::new(r * z, z2) * p;
+        let p = estrin([k(0), k(1), k(2), k(3), k(4), k(5)], z, z2, z4);
+        let one_minus_half_z = F2::splat(-0.5).mul_add(z, F2::splat(1.0)).lo();
+        let v = F2::new(r * z.lo(), z2.lo()).mul_add(p, F2::new(r, one_minus_half_z));
         [v.lo(), v.hi()]
     }
     /// Two `f64` lanes operated on together: an SSE2 register on x86-64 (where SSE2 is part
@@ -852,19 +995,24 @@ pub mod vcuuv {
         }
     }
     #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    impl Lanes for F2 {
+        #[inline(always)]
+        fn splat(v: f64) -> F2 {
+            F2::splat(v)
+        }
+        #[inline(always)]
+        fn mul_add(self, b: F2, c: F2) -> F2 {
+            #[cfg(target_feature = "fma")]
+            { F2(unsafe { core::arch::x86_64::_mm_fmadd_pd(self.0, b.0, c.0) }) }
+            #[cfg(not(target_feature = "fma"))] { self * b + c }
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
     impl core::ops::Add for F2 {
         type Output = F2;
         #[inline(always)]
         fn add(self, o: F2) -> F2 {
             F2(unsafe { core::arch::x86_64::_mm_add_pd(self.0, o.0) })
-        }
-    }
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-    impl core::ops::Sub for F2 {
-        type Output = F2;
-        #[inline(always)]
-        fn sub(self, o: F2) -> F2 {
-            F2(unsafe { core::arch::x86_64::_mm_sub_pd(self.0, o.0) })
         }
     }
     #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
@@ -899,6 +1047,17 @@ pub mod vcuuv {
         }
     }
     #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    impl Lanes for F2 {
+        #[inline(always)]
+        fn splat(v: f64) -> F2 {
+            F2::splat(v)
+        }
+        #[inline(always)]
+        fn mul_add(self, b: F2, c: F2) -> F2 {
+            self * b + c
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
     impl core::ops::Add for F2 {
         type Output = F2;
         #[inline(always)]
@@ -907,19 +1066,58 @@ pub mod vcuuv {
         }
     }
     #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-    impl core::ops::Sub for F2 {
-        type Output = F2;
-        #[inline(always)]
-        fn sub(self, o: F2) -> F2 {
-            F2([self.0[0] - o.0[0], self.0[1] - o.0[1]])
-        }
-    }
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
     impl core::ops::Mul for F2 {
         type Output = F2;
         #[inline(always)]
         fn mul(self, o: F2) -> F2 {
             F2([self.0[0] * o.0[0], self.0[1] * o.0[1]])
+        }
+    }
+    /// Four `f64` lanes in one AVX register (x86-64 with AVX enabled at compile time, e.g. by
+    /// `-C target-cpu=native`): the same IEEE results lane by lane as [`F2`].
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    #[derive(Clone, Copy)]
+    struct F4(core::arch::x86_64::__m256d);
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    impl F4 {
+        #[inline(always)]
+        fn new(v: [f64; 4]) -> F4 {
+            F4(unsafe { core::arch::x86_64::_mm256_set_pd(v[3], v[2], v[1], v[0]) })
+        }
+        #[inline(always)]
+        fn lanes(self) -> [f64; 4] {
+            let mut out = [0.0; 4];
+            unsafe { core::arch::x86_64::_mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+            out
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    impl Lanes for F4 {
+        #[inline(always)]
+        fn splat(v: f64) -> F4 {
+            F4(unsafe { core::arch::x86_64::_mm256_set1_pd(v) })
+        }
+        #[inline(always)]
+        fn mul_add(self, b: F4, c: F4) -> F4 {
+            #[cfg(target_feature = "fma")]
+            { F4(unsafe { core::arch::x86_64::_mm256_fmadd_pd(self.0, b.0, c.0) }) }
+            #[cfg(not(target_feature = "fma"))] { self * b + c }
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    impl core::ops::Add for F4 {
+        type Output = F4;
+        #[inline(always)]
+        fn add(self, o: F4) -> F4 {
+            F4(unsafe { core::arch::x86_64::_mm256_add_pd(self.0, o.0) })
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    impl core::ops::Mul for F4 {
+        type Output = F4;
+        #[inline(always)]
+        fn mul(self, o: F4) -> F4 {
+            F4(unsafe { core::arch::x86_64::_mm256_mul_pd(self.0, o.0) })
         }
     }
 }

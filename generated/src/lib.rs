@@ -1,7 +1,7 @@
 //! Generated dynamics, produced at compile time by [`codegen_macro::planar_chain!`]:
 //! the VCUUV with its geometry baked into constants, generic chains of 1 to 8
-//! links whose parameters are supplied at run time, and (feature `long-chains`) 12- and
-//! 16-link chains with H, c and forward dynamics only.
+//! links whose parameters are supplied at run time, and 12- and 16-link chains with H, c
+//! and forward dynamics only.
 
 #![no_std]
 
@@ -16,12 +16,8 @@ codegen_macro::planar_chain! { name = chain6, links = 6 }
 codegen_macro::planar_chain! { name = chain7, links = 7 }
 codegen_macro::planar_chain! { name = chain8, links = 8 }
 
-// Longer chains for the growth benchmarks (`benches`), with only what they measure. Behind
-// the `long-chains` feature because expanding them costs about two minutes of compile time
-// in a debug build (the proc-macro's derivation runs unoptimized).
-#[cfg(feature = "long-chains")]
+// Longer chains for the growth benchmarks (`benches`), with only what they measure.
 codegen_macro::planar_chain! { name = chain12, links = 12, functions = [inertia, coriolis, inertia_and_coriolis, forward_dynamics] }
-#[cfg(feature = "long-chains")]
 codegen_macro::planar_chain! { name = chain16, links = 16, functions = [inertia, coriolis, inertia_and_coriolis, forward_dynamics] }
 
 mod dispatch;
