@@ -131,8 +131,8 @@ mod tests {
                 .collect();
             let to_rel = |s: &Series| {
                 let mut r = s.map_harmonics(&absolute_to_relative);
-                for l in 0..n {
-                    r = r.substitute(abs.chain.rate[l], &omega[l]);
+                for (&rate, w) in abs.chain.rate.iter().zip(&omega) {
+                    r = r.substitute(rate, w);
                 }
                 r
             };
