@@ -406,19 +406,16 @@ fn runtime_params(d: &Derivation, n: usize) -> Result<TokenStream, EmitError> {
     // Only the absolute-angle EBT tables are expressions: their relative-angle forms,
     // Λ = Tᵀ Λ^θ T, Ω = Tᵀ Ω^θ, E = Tᵀ E^θ, are suffix sums of them (computed below),
     // where as expressions they would grow as N⁴.
-    let tables = [
+    let table_index = [
         &d.hydro_theta.lambda,
         &d.hydro_theta.omega,
         &d.hydro_theta.stiffness,
-    ];
-    let table_index: Vec<Vec<usize>> = tables
-        .iter()
-        .map(|m| {
-            (0..n * n)
-                .map(|ij| exprs.push(&m[(ij / n, ij % n)]))
-                .collect()
-        })
-        .collect();
+    ]
+    .map(|m| {
+        (0..n * n)
+            .map(|ij| exprs.push(&m[(ij / n, ij % n)]))
+            .collect::<Vec<_>>()
+    });
     let (param_lets, out) = exprs.finish()?;
     let rows = |entries: Vec<TokenStream>| -> TokenStream {
         let rows = entries.chunks(n).map(|r| quote!([#(#r),*]));
@@ -431,11 +428,8 @@ fn runtime_params(d: &Derivation, n: usize) -> Result<TokenStream, EmitError> {
             .collect(),
     );
     let diag: Vec<TokenStream> = diag_index.iter().map(|&i| out[i].clone()).collect();
-    let mut tables = table_index
-        .into_iter()
-        .map(|t| rows(t.into_iter().map(|i| out[i].clone()).collect()));
-    let mut next = || tables.next().expect("three tables");
-    let (lambda_theta, omega_theta, stiffness_theta) = (next(), next(), next());
+    let [lambda_theta, omega_theta, stiffness_theta] =
+        table_index.map(|t| rows(t.into_iter().map(|i| out[i].clone()).collect()));
     let (nl, n2l) = (lit(n), lit(2 * n));
     Ok(quote! {
         /// Physical parameters of one link, SI.
@@ -565,17 +559,14 @@ fn runtime_params(d: &Derivation, n: usize) -> Result<TokenStream, EmitError> {
                 let lambda = columns_summed(rows_summed(lambda_theta));
                 let omega = rows_summed(omega_theta);
                 let stiffness = rows_summed(stiffness_theta);
-                // M = Λ + H(0), H(0)_ij = Σ_(l≥i) Σ_(k≥j) M^θ_lk(0).
-                let mut mass_linear = lambda;
-                for (i, row) in mass_linear.iter_mut().enumerate() {
-                    for (j, m) in row.iter_mut().enumerate() {
-                        for l in i..#nl {
-                            for k in j..#nl {
-                                *m += if l == k { diagonal[l] } else { mu[l][k] };
-                            }
-                        }
+                // M = Λ + H(0) = Tᵀ (Λ^θ + M^θ(0)) T, with M^θ(0) the diagonal and μ.
+                let mut mass_theta = lambda_theta;
+                for (l, row) in mass_theta.iter_mut().enumerate() {
+                    for (k, m) in row.iter_mut().enumerate() {
+                        *m += if l == k { diagonal[l] } else { mu[l][k] };
                     }
                 }
+                let mass_linear = columns_summed(rows_summed(mass_theta));
                 // Cholesky factor of M, then A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹].
                 let mut chol = [[0.0; #nl]; #nl];
                 for j in 0..#nl {

@@ -112,16 +112,27 @@ mod tests {
             let two = sin_cos_by_two(r);
             for j in 0..M {
                 let [single] = sin_cos_by_two([r[j]]);
-                assert_eq!(two[j].map(f64::to_bits), single.map(f64::to_bits), "M = {M}, j = {j}");
+                assert_eq!(
+                    two[j].map(f64::to_bits),
+                    single.map(f64::to_bits),
+                    "M = {M}, j = {j}"
+                );
             }
             #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
             {
                 let four = sin_cos_by_four(r);
                 for j in 0..M {
-                    assert_eq!(four[j].map(f64::to_bits), two[j].map(f64::to_bits), "M = {M}, j = {j}");
+                    assert_eq!(
+                        four[j].map(f64::to_bits),
+                        two[j].map(f64::to_bits),
+                        "M = {M}, j = {j}"
+                    );
                 }
             }
-            assert_eq!(sin_cos_kernels(r).map(|v| v.map(f64::to_bits)), two.map(|v| v.map(f64::to_bits)));
+            assert_eq!(
+                sin_cos_kernels(r).map(|v| v.map(f64::to_bits)),
+                two.map(|v| v.map(f64::to_bits))
+            );
         }
         check::<1>(&angles);
         check::<2>(&angles);

@@ -126,9 +126,12 @@ trait Lanes:
 {
     /// Every lane `v`.
     fn splat(v: f64) -> Self;
-    /// `self · b + c` lane by lane: one fused multiply-add (a single rounding) where the
-    /// target has FMA, a multiplication then an addition elsewhere.
-    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// `self · b + c` lane by lane: a multiplication then an addition, unless the type
+    /// fuses them into one multiply-add (a single rounding) where the target has FMA.
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        self * b + c
+    }
 }
 
 /// A degree-5 polynomial in z by Estrin's scheme: three independent pairs, then z² and
@@ -184,11 +187,6 @@ impl F2 {
         F2(unsafe { core::arch::x86_64::_mm_set_pd(hi, lo) })
     }
     #[inline(always)]
-    fn splat(v: f64) -> F2 {
-        // SAFETY: as in `new`.
-        F2(unsafe { core::arch::x86_64::_mm_set1_pd(v) })
-    }
-    #[inline(always)]
     fn lo(self) -> f64 {
         // SAFETY: as in `new`.
         unsafe { core::arch::x86_64::_mm_cvtsd_f64(self.0) }
@@ -204,19 +202,14 @@ impl F2 {
 impl Lanes for F2 {
     #[inline(always)]
     fn splat(v: f64) -> F2 {
-        F2::splat(v)
+        // SAFETY: as in `F2::new`.
+        F2(unsafe { core::arch::x86_64::_mm_set1_pd(v) })
     }
+    #[cfg(target_feature = "fma")]
     #[inline(always)]
     fn mul_add(self, b: F2, c: F2) -> F2 {
-        #[cfg(target_feature = "fma")]
-        {
-            // SAFETY: FMA is enabled (the `cfg` above).
-            F2(unsafe { core::arch::x86_64::_mm_fmadd_pd(self.0, b.0, c.0) })
-        }
-        #[cfg(not(target_feature = "fma"))]
-        {
-            self * b + c
-        }
+        // SAFETY: FMA is enabled (the `cfg` above).
+        F2(unsafe { core::arch::x86_64::_mm_fmadd_pd(self.0, b.0, c.0) })
     }
 }
 
@@ -252,10 +245,6 @@ impl F2 {
         F2([lo, hi])
     }
     #[inline(always)]
-    fn splat(v: f64) -> F2 {
-        F2([v, v])
-    }
-    #[inline(always)]
     fn lo(self) -> f64 {
         self.0[0]
     }
@@ -269,11 +258,7 @@ impl F2 {
 impl Lanes for F2 {
     #[inline(always)]
     fn splat(v: f64) -> F2 {
-        F2::splat(v)
-    }
-    #[inline(always)]
-    fn mul_add(self, b: F2, c: F2) -> F2 {
-        self * b + c
+        F2([v, v])
     }
 }
 
@@ -324,17 +309,11 @@ impl Lanes for F4 {
         // SAFETY: as in `F4::new`.
         F4(unsafe { core::arch::x86_64::_mm256_set1_pd(v) })
     }
+    #[cfg(target_feature = "fma")]
     #[inline(always)]
     fn mul_add(self, b: F4, c: F4) -> F4 {
-        #[cfg(target_feature = "fma")]
-        {
-            // SAFETY: FMA is enabled (the `cfg` above).
-            F4(unsafe { core::arch::x86_64::_mm256_fmadd_pd(self.0, b.0, c.0) })
-        }
-        #[cfg(not(target_feature = "fma"))]
-        {
-            self * b + c
-        }
+        // SAFETY: FMA is enabled (the `cfg` above).
+        F4(unsafe { core::arch::x86_64::_mm256_fmadd_pd(self.0, b.0, c.0) })
     }
 }
 

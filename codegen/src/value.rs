@@ -217,8 +217,8 @@ pub fn product(factors: Vec<Val>) -> Val {
         };
     }
     let (last, last_ready) = toks.pop().expect("non-empty");
-    let factors_and_tok = if toks.is_empty() {
-        (None, last.clone(), last_ready)
+    let (factors, tok, ready) = if toks.is_empty() {
+        (None, last, last_ready)
     } else {
         let mut it = toks.into_iter();
         let first = it.next().expect("non-empty");
@@ -226,14 +226,14 @@ pub fn product(factors: Vec<Val>) -> Val {
             (quote!(#acc * #t), ra.max(rt) + MUL)
         });
         let ready = left_ready.max(last_ready);
+        let tok = quote!(#left * #last);
         let factors = Factors {
-            left: left.clone(),
-            right: last.clone(),
+            left,
+            right: last,
             ready,
         };
-        (Some(Box::new(factors)), quote!(#left * #last), ready + MUL)
+        (Some(Box::new(factors)), tok, ready + MUL)
     };
-    let (factors, tok, ready) = factors_and_tok;
     Val::Term {
         neg,
         tok,
@@ -423,8 +423,14 @@ mod tests {
         let v = |n: &str| Val::var(n.parse().unwrap());
         let ab = || product(vec![v("a"), v("b")]);
         assert_eq!(show(&sum(vec![ab(), v("c")])), "mul_add (a , b , c)");
-        assert_eq!(show(&sum(vec![ab(), v("c").negate()])), "mul_sub (a , b , c)");
-        assert_eq!(show(&sum(vec![ab().negate(), v("c")])), "neg_mul_add (a , b , c)");
+        assert_eq!(
+            show(&sum(vec![ab(), v("c").negate()])),
+            "mul_sub (a , b , c)"
+        );
+        assert_eq!(
+            show(&sum(vec![ab().negate(), v("c")])),
+            "neg_mul_add (a , b , c)"
+        );
         assert_eq!(
             show(&sum(vec![ab().negate(), v("c").negate()])),
             "- mul_add (a , b , c)"

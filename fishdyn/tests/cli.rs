@@ -246,7 +246,8 @@ fn standalone_codegen_file_compiles_and_matches_the_macro() {
     .collect();
     let mut c = Command::new(rustc);
     if !features.is_empty() {
-        c.arg("-C").arg(format!("target-feature={}", features.join(",")));
+        c.arg("-C")
+            .arg(format!("target-feature={}", features.join(",")));
     }
     let c = c
         .args(["--edition", "2024", "-O", "-o"])

@@ -923,9 +923,12 @@ pub mod vcuuv {
     trait Lanes: Copy + core::ops::Add<Output = Self> + core::ops::Mul<Output = Self> {
         /// Every lane `v`.
         fn splat(v: f64) -> Self;
-        /// `self · b + c` lane by lane: one fused multiply-add (a single rounding) where the
-        /// target has FMA, a multiplication then an addition elsewhere.
-        fn mul_add(self, b: Self, c: Self) -> Self;
+        /// `self · b + c` lane by lane: a multiplication then an addition, unless the type
+        /// fuses them into one multiply-add (a single rounding) where the target has FMA.
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            self * b + c
+        }
     }
     /// A degree-5 polynomial in z by Estrin's scheme: three independent pairs, then z² and
     /// z⁴ — half the dependency chain of Horner's rule.
@@ -978,10 +981,6 @@ pub mod vcuuv {
             F2(unsafe { core::arch::x86_64::_mm_set_pd(hi, lo) })
         }
         #[inline(always)]
-        fn splat(v: f64) -> F2 {
-            F2(unsafe { core::arch::x86_64::_mm_set1_pd(v) })
-        }
-        #[inline(always)]
         fn lo(self) -> f64 {
             unsafe { core::arch::x86_64::_mm_cvtsd_f64(self.0) }
         }
@@ -998,13 +997,12 @@ pub mod vcuuv {
     impl Lanes for F2 {
         #[inline(always)]
         fn splat(v: f64) -> F2 {
-            F2::splat(v)
+            F2(unsafe { core::arch::x86_64::_mm_set1_pd(v) })
         }
+        #[cfg(target_feature = "fma")]
         #[inline(always)]
         fn mul_add(self, b: F2, c: F2) -> F2 {
-            #[cfg(target_feature = "fma")]
-            { F2(unsafe { core::arch::x86_64::_mm_fmadd_pd(self.0, b.0, c.0) }) }
-            #[cfg(not(target_feature = "fma"))] { self * b + c }
+            F2(unsafe { core::arch::x86_64::_mm_fmadd_pd(self.0, b.0, c.0) })
         }
     }
     #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
@@ -1034,10 +1032,6 @@ pub mod vcuuv {
             F2([lo, hi])
         }
         #[inline(always)]
-        fn splat(v: f64) -> F2 {
-            F2([v, v])
-        }
-        #[inline(always)]
         fn lo(self) -> f64 {
             self.0[0]
         }
@@ -1050,11 +1044,7 @@ pub mod vcuuv {
     impl Lanes for F2 {
         #[inline(always)]
         fn splat(v: f64) -> F2 {
-            F2::splat(v)
-        }
-        #[inline(always)]
-        fn mul_add(self, b: F2, c: F2) -> F2 {
-            self * b + c
+            F2([v, v])
         }
     }
     #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
@@ -1097,11 +1087,10 @@ pub mod vcuuv {
         fn splat(v: f64) -> F4 {
             F4(unsafe { core::arch::x86_64::_mm256_set1_pd(v) })
         }
+        #[cfg(target_feature = "fma")]
         #[inline(always)]
         fn mul_add(self, b: F4, c: F4) -> F4 {
-            #[cfg(target_feature = "fma")]
-            { F4(unsafe { core::arch::x86_64::_mm256_fmadd_pd(self.0, b.0, c.0) }) }
-            #[cfg(not(target_feature = "fma"))] { self * b + c }
+            F4(unsafe { core::arch::x86_64::_mm256_fmadd_pd(self.0, b.0, c.0) })
         }
     }
     #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
