@@ -17,21 +17,7 @@ use std::f64::consts::PI;
 
 use crate::model::{DepthProfile, Vehicle};
 
-/// Added-mass moments of one link, in the link's own coordinate ξ measured from its
-/// proximal joint (0 ≤ ξ ≤ l), SI.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LinkMoments {
-    /// Total added mass of the link, ∫ m_a dξ, kg.
-    pub m0: f64,
-    /// First moment about the proximal joint, ∫ ξ m_a dξ, kg·m.
-    pub m1: f64,
-    /// Second moment about the proximal joint, ∫ ξ² m_a dξ, kg·m².
-    pub m2: f64,
-    /// Added mass per unit length at the proximal joint, m_a(0), kg/m.
-    pub start: f64,
-    /// Added mass per unit length at the distal joint (the tip for the last link), m_a(l), kg/m.
-    pub end: f64,
-}
+pub use dynamics::Moments;
 
 /// Abscissae of 3-point Gauss–Legendre quadrature on [−1, 1]: 0 and ±√(3/5).
 const GAUSS_NODES: [f64; 3] = [-0.774_596_669_241_483_4, 0.0, 0.774_596_669_241_483_4];
@@ -71,9 +57,9 @@ impl Vehicle {
     }
 
     /// Added-mass moments of every link, in link order, each in the link's own coordinate
-    /// (see [`LinkMoments`]), computed exactly for the piecewise-linear depth profile.
+    /// (see [`Moments`]), computed exactly for the piecewise-linear depth profile.
     #[must_use]
-    pub fn link_moments(&self) -> Vec<LinkMoments> {
+    pub fn link_moments(&self) -> Vec<Moments> {
         let mut joint = 0.0; // position of the link's proximal joint aft of joint 1, m
         self.links
             .iter()
@@ -86,7 +72,7 @@ impl Vehicle {
     }
 
     /// Moments of m_a over [a, b] (m aft of joint 1), in the coordinate ξ = x − a.
-    fn moments_over(&self, a: f64, b: f64) -> LinkMoments {
+    fn moments_over(&self, a: f64, b: f64) -> Moments {
         let mut breakpoints = vec![a];
         breakpoints.extend(self.depth.x.iter().copied().filter(|&k| a < k && k < b));
         breakpoints.push(b);
@@ -105,7 +91,7 @@ impl Vehicle {
                 m2 += weighted * xi * xi;
             }
         }
-        LinkMoments {
+        Moments {
             m0,
             m1,
             m2,
@@ -196,7 +182,7 @@ mod tests {
         let (s_root, s_tip) = (0.45, 0.05);
         let v = vehicle(&[l1, l2], rho, vec![0.0, l1 + l2], vec![s_root, s_tip]);
         let c = 0.25 * PI * rho;
-        let check = |m: LinkMoments, l: f64, s0: f64, s1: f64| {
+        let check = |m: Moments, l: f64, s0: f64, s1: f64| {
             let d = s1 - s0;
             assert!(rel(m.m0, c * l * (s0 * s0 + s0 * s1 + s1 * s1) / 3.0) < 1e-13);
             assert!(

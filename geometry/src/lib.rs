@@ -15,7 +15,7 @@ pub mod format;
 mod model;
 pub mod units;
 
-pub use added_mass::LinkMoments;
+pub use added_mass::Moments;
 pub use error::{GeometryError, Problem};
 pub use format::{VCUUV_SOURCE_NAME, VCUUV_TOML};
 pub use model::*;

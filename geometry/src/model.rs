@@ -1,18 +1,9 @@
 //! The validated, SI-unit description of a vehicle. Every value here has been
 //! checked by the parser; consumers may rely on the invariants stated per field.
 
-/// One rigid link of the planar serial chain, all values SI.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Link {
-    /// Mass of the link including its free-flood water, kg (> 0).
-    pub mass: f64,
-    /// Moment of inertia about the vertical axis through the link's centroid, kg·m² (> 0).
-    pub inertia: f64,
-    /// Joint-to-joint length, m (> 0).
-    pub length: f64,
-    /// Distance from the link's proximal joint to its centroid along the link, m (0 ≤ Lc ≤ L).
-    pub centroid: f64,
-}
+/// One rigid link of the planar serial chain, SI: the one link-parameter type of the
+/// workspace, defined by the `dynamics` crate that every model is built from.
+pub use dynamics::Link;
 
 /// Barrett's carangiform gait (MODEL.md §3, Table 2.1), SI.
 ///

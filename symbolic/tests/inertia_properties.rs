@@ -4,12 +4,13 @@
 //! factorization must succeed with every pivot positive.
 
 use proptest::prelude::*;
-use symbolic::mechanics::chain::{Chain, LinkValues};
+use dynamics::Link;
+use symbolic::mechanics::chain::Chain;
 use symbolic::mechanics::lagrange::inertia_tensor;
 
-fn link() -> impl Strategy<Value = LinkValues> {
+fn link() -> impl Strategy<Value = Link> {
     (0.01..50.0f64, 1e-4..1.0f64, 0.01..1.0f64, 0.0..=1.0f64).prop_map(
-        |(mass, inertia, length, f)| LinkValues {
+        |(mass, inertia, length, f)| Link {
             mass,
             inertia,
             length,

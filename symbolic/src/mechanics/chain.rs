@@ -8,6 +8,7 @@ use crate::atom::{Harmonic, Symbol};
 use crate::matrix::Matrix;
 use crate::rational::Rational;
 use crate::series::Series;
+use dynamics::Link;
 use std::collections::HashMap;
 use thiserror::Error;
 
@@ -54,19 +55,6 @@ pub struct Chain {
     pub accel: Vec<Symbol>,
     /// The angle basis of every series derived from this chain.
     pub coordinates: Coordinates,
-}
-
-/// Numeric values of a chain's physical parameters, SI.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LinkValues {
-    /// Mass, kg.
-    pub mass: f64,
-    /// Centroidal inertia about the vertical axis, kg·m².
-    pub inertia: f64,
-    /// Joint-to-joint length, m.
-    pub length: f64,
-    /// Centroid offset from the proximal joint, m.
-    pub centroid: f64,
 }
 
 impl Chain {
@@ -131,7 +119,7 @@ impl Chain {
 
     /// Bindings of the parameter symbols to the numeric values of `links`
     /// (one entry per link, in order).
-    pub fn bindings(&self, links: &[LinkValues]) -> HashMap<Symbol, f64> {
+    pub fn bindings(&self, links: &[Link]) -> HashMap<Symbol, f64> {
         let mut b = HashMap::new();
         for (i, l) in links.iter().enumerate().take(self.links()) {
             b.insert(self.mass[i], l.mass);

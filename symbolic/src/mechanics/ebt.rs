@@ -141,21 +141,21 @@ impl Hydrodynamics {
         }
     }
 
-    /// Bindings of the hydrodynamic symbols: per-link moments
-    /// `[∫m_a, ∫x m_a, ∫x² m_a, m_a(0), m_a(l)]` (SI, x local to the link) and speed U (m/s).
+    /// Bindings of the hydrodynamic symbols: per-link added-mass moments (SI, ξ local to
+    /// the link) and speed U (m/s).
     pub fn bindings(
         &self,
-        moments: &[[f64; 5]],
+        moments: &[dynamics::Moments],
         speed: f64,
     ) -> std::collections::HashMap<Symbol, f64> {
         let mut b = std::collections::HashMap::new();
         let s = &self.symbols;
         for (k, m) in moments.iter().enumerate().take(s.moment0.len()) {
-            b.insert(s.moment0[k], m[0]);
-            b.insert(s.moment1[k], m[1]);
-            b.insert(s.moment2[k], m[2]);
-            b.insert(s.start[k], m[3]);
-            b.insert(s.end[k], m[4]);
+            b.insert(s.moment0[k], m.m0);
+            b.insert(s.moment1[k], m.m1);
+            b.insert(s.moment2[k], m.m2);
+            b.insert(s.start[k], m.start);
+            b.insert(s.end[k], m.end);
         }
         b.insert(s.speed, speed);
         b
@@ -198,9 +198,15 @@ mod tests {
         );
         // Uniform section: M0 = m l, M1 = m l²/2, M2 = m l³/3, ends = m.
         let (m, len, speed): (f64, f64, f64) = (3.0, 0.4, 1.5);
-        let moments = [[m * len, m * len * len / 2.0, m * len.powi(3) / 3.0, m, m]];
+        let moments = [dynamics::Moments::from_array([
+            m * len,
+            m * len * len / 2.0,
+            m * len.powi(3) / 3.0,
+            m,
+            m,
+        ])];
         let b = h.bindings(&moments, speed);
-        let mut vals = c.bindings(&[crate::mechanics::chain::LinkValues {
+        let mut vals = c.bindings(&[dynamics::Link {
             mass: 1.0,
             inertia: 1.0,
             length: len,

@@ -18,14 +18,47 @@
 //! Accuracy (tested against the standard library): within 4·10⁻¹⁶ absolute for
 //! |x| ≤ 10⁵ rad; joint angles of a physical chain are far inside that range.
 
-/// Rust source of the emitted `sin_cos` helper: the file `sincos_impl.rs`, which the
-/// tests below also compile, so the emitted text is exactly the tested code.
-pub const SOURCE: &str = include_str!("sincos_impl.rs");
+/// Rust source of the `sin_cos` helper every generated module carries: the file
+/// `sin_cos_impl.rs`, which this module also compiles (for [`sin_cos_into`] and the tests
+/// below), so the emitted text is exactly the tested code.
+pub const SOURCE: &str = include_str!("sin_cos_impl.rs");
+
+include!("sin_cos_impl.rs");
+
+/// `sin[j] = sin x_j`, `cos[j] = cos x_j` for every angle of `x` (rad), four at a time
+/// through the same kernels as the generated code (the same bits for every angle, however
+/// many there are), for models whose joint count is known only at run time.
+///
+/// # Panics
+///
+/// If `sin` or `cos` is shorter than `x`.
+#[track_caller]
+pub fn sin_cos_into(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    assert!(
+        sin.len() >= x.len() && cos.len() >= x.len(),
+        "sin_cos_into: {} sines and {} cosines for {} angles",
+        sin.len(),
+        cos.len(),
+        x.len()
+    );
+    let mut chunks = x.chunks_exact(4);
+    let mut j = 0;
+    for chunk in chunks.by_ref() {
+        for [s, c] in sin_cos([chunk[0], chunk[1], chunk[2], chunk[3]]) {
+            (sin[j], cos[j]) = (s, c);
+            j += 1;
+        }
+    }
+    for &a in chunks.remainder() {
+        let [[s, c]] = sin_cos([a]);
+        (sin[j], cos[j]) = (s, c);
+        j += 1;
+    }
+}
 
 #[cfg(test)]
 mod tests {
-    // The same source, compiled here so it can be tested against the standard library.
-    include!(concat!(env!("CARGO_MANIFEST_DIR"), "/src/sincos_impl.rs"));
+    use super::*;
 
     fn deviation(x: f64, s: f64, c: f64) -> f64 {
         (s - x.sin()).abs().max((c - x.cos()).abs())
@@ -99,6 +132,17 @@ mod tests {
             );
         }
         assert!(sin_cos::<0>([]).is_empty());
+    }
+
+    #[test]
+    fn the_slice_form_matches_the_array_form_bit_for_bit() {
+        let angles: Vec<f64> = (0..11).map(|j| 1.7 * ((j as f64) * 0.9).sin()).collect();
+        let (mut sin, mut cos) = (vec![0.0; angles.len()], vec![0.0; angles.len()]);
+        sin_cos_into(&angles, &mut sin, &mut cos);
+        for (j, &x) in angles.iter().enumerate() {
+            let [[s, c]] = sin_cos([x]);
+            assert_eq!([sin[j].to_bits(), cos[j].to_bits()], [s.to_bits(), c.to_bits()]);
+        }
     }
 
     #[test]

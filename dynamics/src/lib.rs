@@ -1,0 +1,435 @@
+//! # dynamics — one interface for the dynamics of a planar fish-like chain
+//!
+//! Every model fishdyn can evaluate implements [`Dynamics`]: each module that
+//! `planar_chain!` emits (baked or with run-time parameters), the loop-based model for any
+//! link count, and the symbolic reference evaluator. A controller or simulator written
+//! against the trait runs on any of them, whatever the vehicle and its link count.
+//!
+//! The crate is `no_std` and has no dependencies, so a `#![no_std]` controller can depend
+//! on it. Its other job is to be the one home of the physical inputs every model is built
+//! from: [`Link`] (a link's mass, centroidal inertia, length and centroid offset) and
+//! [`Moments`] (a link's added-mass moments of the discrete elongated-body theory), with
+//! one [`validate`] and one [`ParamsError`] for them.
+//!
+//! # Conventions
+//!
+//! SI throughout. For N links, joint angles `q` are the relative angles (rad; the absolute
+//! angle of link i is θ_i = q_1 + … + q_i), rates `qd` in rad/s, accelerations `qdd` in
+//! rad/s², torques `tau` in N·m. Vectors are slices of N values; an N × N matrix is a
+//! row-major slice of N·N values (`m[i * N + j]` is row i, column j); the state matrix A
+//! of x = [q; q̇] is 2N × 2N and the input matrix B is 2N × N, both row-major.
+//!
+//! A slice of the wrong length is a programming error, not an input error: the
+//! implementations check lengths with `#[track_caller]` assertions (the [`shape`] helpers),
+//! so the panic names the caller's line.
+//!
+//! # Example
+//!
+//! Code generic over the interface, here the kinetic energy T = ½ q̇ᵀ H(q) q̇ (J):
+//!
+//! ```
+//! use dynamics::Dynamics;
+//!
+//! fn kinetic_energy<D: Dynamics + ?Sized>(model: &D, q: &[f64], qd: &[f64], h: &mut [f64]) -> f64 {
+//!     let n = model.links();
+//!     model.inertia(q, h);
+//!     let mut t = 0.0;
+//!     for i in 0..n {
+//!         for j in 0..n {
+//!             t += 0.5 * qd[i] * h[i * n + j] * qd[j];
+//!         }
+//!     }
+//!     t
+//! }
+//! # let _ = kinetic_energy::<dyn Dynamics>;
+//! ```
+//!
+//! (`generated`'s crate documentation runs a simulation step of the VCUUV through it.)
+
+#![no_std]
+#![warn(missing_docs)]
+
+/// Physical parameters of one rigid link of the chain, SI.
+///
+/// The link's centroid lies on the line from its proximal joint to its distal joint (the
+/// chain model of the thesis's §2.2, Table 2.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Link {
+    /// Mass including the free-flood water the link carries, kg (> 0).
+    pub mass: f64,
+    /// Moment of inertia about the vertical axis through the centroid, kg·m² (> 0).
+    pub inertia: f64,
+    /// Joint-to-joint length (for the last link, joint to tip), m (> 0).
+    pub length: f64,
+    /// Distance from the proximal joint to the centroid along the link, m (0 ≤ centroid ≤ length).
+    pub centroid: f64,
+}
+
+/// Added-mass moments of one link for the discrete elongated-body theory, in the link's own
+/// coordinate ξ measured from its proximal joint (0 ≤ ξ ≤ l), SI. With m_a(ξ) = (π/4) ρ s(ξ)²
+/// the added mass per unit length (s the body's depth), these are the only numbers of the
+/// water that the discrete model needs (docs/model.md §5).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Moments {
+    /// Total added mass of the link, ∫ m_a dξ, kg (≥ 0).
+    pub m0: f64,
+    /// First moment about the proximal joint, ∫ ξ m_a dξ, kg·m (≥ 0).
+    pub m1: f64,
+    /// Second moment about the proximal joint, ∫ ξ² m_a dξ, kg·m² (≥ 0).
+    pub m2: f64,
+    /// Added mass per unit length at the proximal joint, m_a(0), kg/m (≥ 0).
+    pub start: f64,
+    /// Added mass per unit length at the distal end, m_a(l), kg/m (≥ 0).
+    pub end: f64,
+}
+
+impl Moments {
+    /// The moments as `[m0, m1, m2, start, end]`.
+    #[must_use]
+    pub fn to_array(self) -> [f64; 5] {
+        [self.m0, self.m1, self.m2, self.start, self.end]
+    }
+
+    /// The moments from `[m0, m1, m2, start, end]`.
+    #[must_use]
+    pub fn from_array([m0, m1, m2, start, end]: [f64; 5]) -> Moments {
+        Moments {
+            m0,
+            m1,
+            m2,
+            start,
+            end,
+        }
+    }
+}
+
+/// Why a set of model parameters was rejected. Link indices are 0-based; the messages
+/// print them 1-based, as the thesis numbers its links.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ParamsError {
+    /// The link and moment lists have different lengths, or a model of a fixed link count
+    /// was given another number of links.
+    Shape {
+        /// Links given (or expected, for a fixed-size model).
+        links: usize,
+        /// Rows of added-mass moments given.
+        moments: usize,
+    },
+    /// A link parameter is not finite or out of its range.
+    Link {
+        /// 0-based link index.
+        link: usize,
+        /// The offending [`Link`] field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// An added-mass moment is not finite or negative.
+    Moment {
+        /// 0-based link index.
+        link: usize,
+        /// The offending [`Moments`] field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The swimming speed U (m/s) is not finite or negative.
+    Speed(f64),
+    /// The mass matrix M = Λ + H(0) of the linear model is not positive definite, so the
+    /// linear model has no state space (a property of all the parameters together, not of
+    /// one link).
+    MassNotPositiveDefinite,
+}
+
+impl core::fmt::Display for ParamsError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ParamsError::Shape { links, moments } => {
+                write!(f, "{links} links but {moments} rows of added-mass moments")
+            }
+            ParamsError::Link { link, field, value } => {
+                let rule = match *field {
+                    "centroid" => "must be finite, ≥ 0 and ≤ the link's length",
+                    _ => "must be finite and > 0",
+                };
+                write!(f, "link {}: {field} = {value} {rule}", link + 1)
+            }
+            ParamsError::Moment { link, field, value } => write!(
+                f,
+                "link {}: added-mass moment {field} = {value} must be finite and ≥ 0",
+                link + 1
+            ),
+            ParamsError::Speed(u) => {
+                write!(f, "swimming speed U = {u} m/s must be finite and ≥ 0")
+            }
+            ParamsError::MassNotPositiveDefinite => {
+                write!(f, "the mass matrix M = Λ + H(0) is not positive definite")
+            }
+        }
+    }
+}
+
+impl core::error::Error for ParamsError {}
+
+/// Checks the inputs every model is built from: as many moment rows as links, every link
+/// parameter finite with mass, inertia and length > 0 and 0 ≤ centroid ≤ length, every
+/// moment finite and ≥ 0, and the speed U (m/s) finite and ≥ 0. The first violation is
+/// returned, links in order.
+///
+/// # Errors
+///
+/// [`ParamsError::Shape`], [`ParamsError::Link`], [`ParamsError::Moment`],
+/// [`ParamsError::Speed`].
+pub fn validate(links: &[Link], moments: &[Moments], speed: f64) -> Result<(), ParamsError> {
+    if links.len() != moments.len() {
+        return Err(ParamsError::Shape {
+            links: links.len(),
+            moments: moments.len(),
+        });
+    }
+    for (link, (l, m)) in links.iter().zip(moments).enumerate() {
+        let checks = [
+            ("mass", l.mass, l.mass > 0.0),
+            ("inertia", l.inertia, l.inertia > 0.0),
+            ("length", l.length, l.length > 0.0),
+            (
+                "centroid",
+                l.centroid,
+                l.centroid >= 0.0 && l.centroid <= l.length,
+            ),
+        ];
+        for (field, value, ok) in checks {
+            if !value.is_finite() || !ok {
+                return Err(ParamsError::Link { link, field, value });
+            }
+        }
+        let moments = [
+            ("m0", m.m0),
+            ("m1", m.m1),
+            ("m2", m.m2),
+            ("start", m.start),
+            ("end", m.end),
+        ];
+        for (field, value) in moments {
+            if !value.is_finite() || value < 0.0 {
+                return Err(ParamsError::Moment { link, field, value });
+            }
+        }
+    }
+    if !speed.is_finite() || speed < 0.0 {
+        return Err(ParamsError::Speed(speed));
+    }
+    Ok(())
+}
+
+/// The dynamics of an N-link planar chain swimming at a fixed speed U: the rigid chain
+/// (the thesis's blocks A and B), its discrete elongated-body hydrodynamics (block D) and
+/// the linear model F (docs/model.md §4–§6), behind slices (see the crate docs for the
+/// conventions and units).
+///
+/// - H(q) q̈ + c(q, q̇) = τ is the free-flood rigid chain (eqs 2.14–2.16);
+/// - Λ q̈ + Ω q̇ + E q is the discrete EBT load (eq. 3.10), with constant Λ, Ω, E;
+/// - M q̈ + Ω q̇ + E q = τ with M = Λ + H(0) is the linear model F, ẋ = A x + B τ.
+pub trait Dynamics {
+    /// Link count N.
+    fn links(&self) -> usize;
+
+    /// Which evaluator this is, for messages ("generated module `vcuuv` (baked)", "loop
+    /// model", "symbolic reference", …).
+    fn evaluator(&self) -> &str;
+
+    /// Inertia tensor H(q) into `h` (N·N), kg·m².
+    fn inertia(&self, q: &[f64], h: &mut [f64]);
+
+    /// Coriolis and centrifugal torques c(q, q̇) into `c` (N), N·m.
+    fn coriolis(&self, q: &[f64], qd: &[f64], c: &mut [f64]);
+
+    /// H(q) into `h` (N·N) and c(q, q̇) into `c` (N) at once: the per-step need of a
+    /// controller or simulator (implementations share the trigonometry).
+    fn inertia_and_coriolis(&self, q: &[f64], qd: &[f64], h: &mut [f64], c: &mut [f64]) {
+        self.inertia(q, h);
+        self.coriolis(q, qd, c);
+    }
+
+    /// Coriolis matrix C(q, q̇) into `cm` (N·N), kg·m²/s, with C q̇ = c and Ḣ − 2C skew.
+    fn coriolis_matrix(&self, q: &[f64], qd: &[f64], cm: &mut [f64]);
+
+    /// Inverse dynamics of the rigid chain, τ = H q̈ + c, into `tau` (N), N·m.
+    fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]);
+
+    /// Inverse dynamics with the EBT load, τ = H q̈ + c + Λ q̈ + Ω q̇ + E q, into `tau`, N·m.
+    fn inverse_dynamics_hydro(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]);
+
+    /// Forward dynamics of the rigid chain, q̈ = H⁻¹(τ − c), into `qdd` (N), rad/s².
+    fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]);
+
+    /// Forward dynamics of the nonlinear plant (rigid chain plus EBT),
+    /// q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), into `qdd`, rad/s².
+    fn forward_dynamics_hydro(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]);
+
+    /// Forward dynamics of the linear model F, q̈ = M⁻¹(τ − Ω q̇ − E q), into `qdd`, rad/s².
+    fn forward_dynamics_linear(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]);
+
+    /// The EBT matrices Λ (kg·m²), Ω (kg·m²/s) and E (N·m/rad), each N·N.
+    fn hydro(&self, lambda: &mut [f64], omega: &mut [f64], stiffness: &mut [f64]);
+
+    /// The mass matrix of the linear model, M = Λ + H(0), into `m` (N·N), kg·m².
+    fn mass_linear(&self, m: &mut [f64]);
+
+    /// The state space of model F, A (2N·2N) and B (2N·N), with
+    /// A = [[0, I], [−M⁻¹E, −M⁻¹Ω]] and B = [0; M⁻¹] (SI).
+    fn state_space(&self, a: &mut [f64], b: &mut [f64]);
+}
+
+macro_rules! forward {
+    ($($(#[$m:meta])* fn $f:ident(&self $(, $a:ident: $t:ty)*) $(-> $r:ty)?;)*) => {
+        $( $(#[$m])* fn $f(&self $(, $a: $t)*) $(-> $r)? { (**self).$f($($a),*) } )*
+    };
+}
+
+impl<D: Dynamics + ?Sized> Dynamics for &D {
+    forward! {
+        fn links(&self) -> usize;
+        fn evaluator(&self) -> &str;
+        #[track_caller] fn inertia(&self, q: &[f64], h: &mut [f64]);
+        #[track_caller] fn coriolis(&self, q: &[f64], qd: &[f64], c: &mut [f64]);
+        #[track_caller] fn inertia_and_coriolis(&self, q: &[f64], qd: &[f64], h: &mut [f64], c: &mut [f64]);
+        #[track_caller] fn coriolis_matrix(&self, q: &[f64], qd: &[f64], cm: &mut [f64]);
+        #[track_caller] fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]);
+        #[track_caller] fn inverse_dynamics_hydro(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]);
+        #[track_caller] fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]);
+        #[track_caller] fn forward_dynamics_hydro(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]);
+        #[track_caller] fn forward_dynamics_linear(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]);
+        #[track_caller] fn hydro(&self, lambda: &mut [f64], omega: &mut [f64], stiffness: &mut [f64]);
+        #[track_caller] fn mass_linear(&self, m: &mut [f64]);
+        #[track_caller] fn state_space(&self, a: &mut [f64], b: &mut [f64]);
+    }
+}
+
+/// Slice-shape helpers for implementations of [`Dynamics`] over fixed-size arrays (the
+/// generated modules use them). Each asserts the length with `#[track_caller]`: a wrong
+/// length panics at the caller's line with the expected size.
+pub mod shape {
+    /// The slice `s` as an array of N values.
+    ///
+    /// # Panics
+    ///
+    /// If `s.len() != N`.
+    #[track_caller]
+    #[inline]
+    #[must_use]
+    pub fn array<const N: usize>(s: &[f64]) -> &[f64; N] {
+        match s.try_into() {
+            Ok(a) => a,
+            Err(_) => panic!("expected a slice of {} values, got {}", N, s.len()),
+        }
+    }
+
+    /// Copies the vector `v` into `out`.
+    ///
+    /// # Panics
+    ///
+    /// If `out.len() != N`.
+    #[track_caller]
+    #[inline]
+    pub fn put_vector<const N: usize>(v: &[f64; N], out: &mut [f64]) {
+        assert!(
+            out.len() == N,
+            "expected an output slice of {} values, got {}",
+            N,
+            out.len()
+        );
+        out.copy_from_slice(v);
+    }
+
+    /// Copies the R × C matrix `m` into `out`, row-major.
+    ///
+    /// # Panics
+    ///
+    /// If `out.len() != R * C`.
+    #[track_caller]
+    #[inline]
+    pub fn put_matrix<const R: usize, const C: usize>(m: &[[f64; C]; R], out: &mut [f64]) {
+        assert!(
+            out.len() == R * C,
+            "expected an output slice of {}×{} values, got {}",
+            R,
+            C,
+            out.len()
+        );
+        for (row, chunk) in m.iter().zip(out.chunks_exact_mut(C)) {
+            chunk.copy_from_slice(row);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn link() -> Link {
+        Link {
+            mass: 2.0,
+            inertia: 0.1,
+            length: 0.3,
+            centroid: 0.1,
+        }
+    }
+
+    #[test]
+    fn validate_names_the_first_bad_field_with_its_value() {
+        let good = Moments::from_array([1.0, 0.1, 0.01, 2.0, 3.0]);
+        assert_eq!(validate(&[link(); 2], &[good; 2], 1.0), Ok(()));
+        let mut bad = [link(); 2];
+        bad[1].centroid = 0.4;
+        assert_eq!(
+            validate(&bad, &[good; 2], 1.0),
+            Err(ParamsError::Link {
+                link: 1,
+                field: "centroid",
+                value: 0.4
+            })
+        );
+        bad[1].mass = f64::NAN;
+        assert!(matches!(
+            validate(&bad, &[good; 2], 1.0),
+            Err(ParamsError::Link { link: 1, field: "mass", value }) if value.is_nan()
+        ));
+        let mut m = [good; 2];
+        m[0].end = -1.0;
+        assert_eq!(
+            validate(&[link(); 2], &m, 1.0),
+            Err(ParamsError::Moment {
+                link: 0,
+                field: "end",
+                value: -1.0
+            })
+        );
+        assert_eq!(
+            validate(&[link(); 2], &[good; 2], -0.5),
+            Err(ParamsError::Speed(-0.5))
+        );
+        assert_eq!(
+            validate(&[link(); 2], &[good; 1], 1.0),
+            Err(ParamsError::Shape {
+                links: 2,
+                moments: 1
+            })
+        );
+    }
+
+    #[test]
+    fn shape_helpers_copy_row_major() {
+        let mut out = [0.0; 6];
+        shape::put_matrix(&[[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]], &mut out);
+        assert_eq!(out, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        let a: &[f64; 3] = shape::array(&out[..3]);
+        assert_eq!(a, &[1.0, 2.0, 3.0]);
+    }
+
+    #[test]
+    #[should_panic(expected = "expected a slice of 3 values, got 2")]
+    fn a_wrong_length_is_reported() {
+        let _ = shape::array::<3>(&[1.0, 2.0]);
+    }
+}

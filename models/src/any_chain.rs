@@ -1,0 +1,481 @@
+//! The loop model: the dynamics of a chain of any length from its μ tables, with no
+//! compile-time module (docs/generator.md §2).
+//!
+//! With φ_l = θ_l − q_1 = q_2 + … + q_l (H never depends on q_1, so the loops use angles
+//! that do not contain it) and ω_l = q̇_1 + … + q̇_l:
+//!
+//! - M^θ_ll' = μ_ll' cos(φ_l − φ_l') for l ≠ l' and M^θ_ll = μ_ll + Ic_l, from one sine and
+//!   cosine per link by angle subtraction;
+//! - c^θ_l = Σ_l' μ_ll' sin(φ_l − φ_l') ω_l'², C^θ_ll' = μ_ll' sin(φ_l − φ_l') ω_l';
+//! - H = Tᵀ M^θ T, C = Tᵀ C^θ T and c = Tᵀ c^θ by suffix sums (T lower triangular of ones);
+//! - inverse dynamics τ = Tᵀ (M^θ θ̈ + c^θ) with θ̈ = T q̈ (prefix sums), plus Λ q̈ + Ω q̇ + E q;
+//! - forward dynamics solves (M^θ [+ Λ^θ]) θ̈ = T⁻ᵀ τ − c^θ [− Ω^θ q̇ − E^θ q] by LDLᵀ and
+//!   returns q̈ = T⁻¹ θ̈ (differences), as the generated code does.
+//!
+//! Scratch space lives on the stack up to [`STACK_SCRATCH`] values (forward dynamics needs
+//! N² + 4N: about 21 links), on the heap beyond.
+
+use crate::{Constants, Derivation, ModelError, Parameters};
+use crate::sin_cos::sin_cos_into;
+use dynamics::Dynamics;
+use nalgebra::DMatrix;
+
+/// Values of scratch space a call keeps on the stack before it allocates.
+pub const STACK_SCRATCH: usize = 544;
+
+/// Runs `f` on a zeroed scratch slice of `len` values: on the stack when it fits.
+#[inline]
+fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
+    if len <= STACK_SCRATCH {
+        let mut buf = [0.0; STACK_SCRATCH];
+        f(&mut buf[..len])
+    } else {
+        f(&mut vec![0.0; len])
+    }
+}
+
+#[track_caller]
+fn check(what: &str, got: usize, want: usize) {
+    assert!(
+        got == want,
+        "{what}: expected a slice of {want} values, got {got}"
+    );
+}
+
+/// An N-link chain evaluated by loops over its parameter-only tables (any N ≥ 1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnyChain {
+    n: usize,
+    /// μ_ll' row-major (N·N; the diagonal is not used).
+    mu: Vec<f64>,
+    /// M^θ_ll = μ_ll + Ic_l.
+    diagonal: Vec<f64>,
+    lambda: Vec<f64>,
+    omega: Vec<f64>,
+    stiffness: Vec<f64>,
+    lambda_theta: Vec<f64>,
+    omega_theta: Vec<f64>,
+    stiffness_theta: Vec<f64>,
+    mass_linear: Vec<f64>,
+    a: Vec<f64>,
+    b: Vec<f64>,
+}
+
+fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+    (0..m.nrows())
+        .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
+        .collect()
+}
+
+impl AnyChain {
+    /// Derives the chain's tables symbolically and evaluates them at `params`.
+    ///
+    /// # Errors
+    ///
+    /// [`ModelError::Params`] (M = Λ + H(0) not positive definite) or
+    /// [`ModelError::Derivation`] for a link count the symbolic chain does not support.
+    pub fn new(params: &Parameters) -> Result<AnyChain, ModelError> {
+        let derivation = Derivation::new(params.len())?;
+        Ok(AnyChain::from_constants(&Constants::evaluate(
+            &derivation,
+            params,
+        )?))
+    }
+
+    /// The model on tables already evaluated.
+    #[must_use]
+    pub fn from_constants(c: &Constants) -> AnyChain {
+        AnyChain {
+            n: c.diagonal.len(),
+            mu: row_major(&c.mu),
+            diagonal: c.diagonal.clone(),
+            lambda: row_major(&c.lambda),
+            omega: row_major(&c.omega),
+            stiffness: row_major(&c.stiffness),
+            lambda_theta: row_major(&c.lambda_theta),
+            omega_theta: row_major(&c.omega_theta),
+            stiffness_theta: row_major(&c.stiffness_theta),
+            mass_linear: row_major(&c.mass_linear),
+            a: row_major(&c.a),
+            b: row_major(&c.b),
+        }
+    }
+
+    /// `sc.sin[l] = sin φ_l`, `sc.cos[l] = cos φ_l`, φ_l = q_2 + … + q_l (φ_1 = 0); `phi`
+    /// is scratch.
+    #[inline]
+    fn angles(&self, q: &[f64], phi: &mut [f64], sc: &mut SinCos<'_>) {
+        let mut acc = 0.0;
+        phi[0] = 0.0;
+        for l in 1..self.n {
+            acc += q[l];
+            phi[l] = acc;
+        }
+        sin_cos_into(&phi[1..self.n], &mut sc.sin[1..self.n], &mut sc.cos[1..self.n]);
+        sc.sin[0] = 0.0;
+        sc.cos[0] = 1.0;
+    }
+
+    /// M^θ into `m` (N·N).
+    #[inline]
+    fn inertia_theta(&self, sc: &SinCos<'_>, m: &mut [f64]) {
+        let n = self.n;
+        for l in 0..n {
+            m[l * n + l] = self.diagonal[l];
+            let (sl, cl) = (sc.sin[l], sc.cos[l]);
+            for k in l + 1..n {
+                let (sk, ck) = (sc.sin[k], sc.cos[k]);
+                let v = self.mu[l * n + k] * (cl * ck + sl * sk);
+                m[l * n + k] = v;
+                m[k * n + l] = v;
+            }
+        }
+    }
+
+    /// c^θ into `out` (N) from the sines and cosines and ω_l² in `w_sq`.
+    #[inline]
+    fn coriolis_theta(&self, sc: &SinCos<'_>, w_sq: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        out[..n].fill(0.0);
+        for l in 0..n {
+            let (sl, cl) = (sc.sin[l], sc.cos[l]);
+            for k in l + 1..n {
+                let (sk, ck) = (sc.sin[k], sc.cos[k]);
+                // p = μ_lk sin(φ_k − φ_l): c^θ_l gains −p ω_k², c^θ_k gains +p ω_l².
+                let p = self.mu[l * n + k] * (sk * cl - ck * sl);
+                out[l] -= p * w_sq[k];
+                out[k] += p * w_sq[l];
+            }
+        }
+    }
+
+    /// X ← Tᵀ X T for an N·N row-major matrix (suffix sums along rows, then columns).
+    #[inline]
+    fn congruence(&self, x: &mut [f64]) {
+        let n = self.n;
+        for row in x.chunks_exact_mut(n) {
+            for j in (0..n - 1).rev() {
+                row[j] += row[j + 1];
+            }
+        }
+        for i in (0..n - 1).rev() {
+            for j in 0..n {
+                x[i * n + j] += x[(i + 1) * n + j];
+            }
+        }
+    }
+
+    /// v ← Tᵀ v (suffix sums).
+    #[inline]
+    fn suffix(v: &mut [f64]) {
+        for i in (0..v.len().saturating_sub(1)).rev() {
+            v[i] += v[i + 1];
+        }
+    }
+
+    /// ω_l² into `w_sq`.
+    #[inline]
+    fn rates_squared(qd: &[f64], w_sq: &mut [f64]) {
+        let mut w = 0.0;
+        for (x, &r) in w_sq.iter_mut().zip(qd) {
+            w += r;
+            *x = w * w;
+        }
+    }
+
+    fn coriolis_into(&self, q: &[f64], qd: &[f64], c: &mut [f64], scratch: &mut [f64]) {
+        let n = self.n;
+        let (phi, rest) = scratch.split_at_mut(n);
+        let (w_sq, rest) = rest.split_at_mut(n);
+        let mut sc = SinCos::split(rest, n);
+        self.angles(q, phi, &mut sc);
+        Self::rates_squared(qd, w_sq);
+        self.coriolis_theta(&sc, w_sq, c);
+        Self::suffix(c);
+    }
+
+    /// Solves `m x = rhs` in place for symmetric positive definite `m` (N·N, destroyed) by
+    /// LDLᵀ; a non-positive pivot gives NaN (no panic).
+    fn solve_ldlt(n: usize, m: &mut [f64], rhs: &mut [f64]) {
+        for j in 0..n {
+            let mut d = m[j * n + j];
+            for k in 0..j {
+                d -= m[j * n + k] * m[j * n + k] * m[k * n + k];
+            }
+            if !(d > 0.0) {
+                rhs[..n].fill(f64::NAN);
+                return;
+            }
+            m[j * n + j] = d;
+            for i in j + 1..n {
+                let mut s = m[i * n + j];
+                for k in 0..j {
+                    s -= m[i * n + k] * m[j * n + k] * m[k * n + k];
+                }
+                m[i * n + j] = s / d;
+            }
+        }
+        for i in 0..n {
+            for k in 0..i {
+                rhs[i] -= m[i * n + k] * rhs[k];
+            }
+        }
+        for i in 0..n {
+            rhs[i] /= m[i * n + i];
+        }
+        for i in (0..n).rev() {
+            for k in i + 1..n {
+                rhs[i] -= m[k * n + i] * rhs[k];
+            }
+        }
+    }
+
+    fn forward(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64], hydro: bool) {
+        let n = self.n;
+        check("q", q.len(), n);
+        check("qd", qd.len(), n);
+        check("tau", tau.len(), n);
+        check("qdd", qdd.len(), n);
+        with_scratch(n * n + 4 * n, |s| {
+            let (m, rest) = s.split_at_mut(n * n);
+            let (phi, rest) = rest.split_at_mut(n);
+            let (w_sq, rest) = rest.split_at_mut(n);
+            let mut sc = SinCos::split(rest, n);
+            self.angles(q, phi, &mut sc);
+            Self::rates_squared(qd, w_sq);
+            self.inertia_theta(&sc, m);
+            // rhs = T⁻ᵀ τ − c^θ (into qdd), reusing φ for c^θ.
+            let c_theta = phi;
+            self.coriolis_theta(&sc, w_sq, c_theta);
+            for l in 0..n {
+                let next = if l + 1 < n { tau[l + 1] } else { 0.0 };
+                qdd[l] = tau[l] - next - c_theta[l];
+            }
+            if hydro {
+                for l in 0..n {
+                    let mut load = 0.0;
+                    for k in 0..n {
+                        m[l * n + k] += self.lambda_theta[l * n + k];
+                        load += self.omega_theta[l * n + k] * qd[k]
+                            + self.stiffness_theta[l * n + k] * q[k];
+                    }
+                    qdd[l] -= load;
+                }
+            }
+            Self::solve_ldlt(n, m, qdd);
+            // q̈ = T⁻¹ θ̈.
+            for l in (1..n).rev() {
+                qdd[l] -= qdd[l - 1];
+            }
+        });
+    }
+
+    fn copy(src: &[f64], out: &mut [f64], what: &str) {
+        check(what, out.len(), src.len());
+        out.copy_from_slice(src);
+    }
+}
+
+/// Sines and cosines of the link angles, in scratch space.
+struct SinCos<'a> {
+    sin: &'a mut [f64],
+    cos: &'a mut [f64],
+}
+
+impl<'a> SinCos<'a> {
+    /// The first 2N values of `s` as N sines and N cosines.
+    fn split(s: &'a mut [f64], n: usize) -> SinCos<'a> {
+        let (sin, rest) = s.split_at_mut(n);
+        SinCos {
+            sin,
+            cos: &mut rest[..n],
+        }
+    }
+}
+
+impl Dynamics for AnyChain {
+    fn links(&self) -> usize {
+        self.n
+    }
+
+    fn evaluator(&self) -> &str {
+        "loop model (any link count, run-time parameters)"
+    }
+
+    #[track_caller]
+    fn inertia(&self, q: &[f64], h: &mut [f64]) {
+        let n = self.n;
+        check("q", q.len(), n);
+        check("H", h.len(), n * n);
+        with_scratch(3 * n, |s| {
+            let (phi, rest) = s.split_at_mut(n);
+            let mut sc = SinCos::split(rest, n);
+            self.angles(q, phi, &mut sc);
+            self.inertia_theta(&sc, h);
+        });
+        self.congruence(h);
+        symmetrize(n, h);
+    }
+
+    #[track_caller]
+    fn coriolis(&self, q: &[f64], qd: &[f64], c: &mut [f64]) {
+        let n = self.n;
+        check("q", q.len(), n);
+        check("qd", qd.len(), n);
+        check("c", c.len(), n);
+        with_scratch(4 * n, |s| self.coriolis_into(q, qd, c, s));
+    }
+
+    #[track_caller]
+    fn inertia_and_coriolis(&self, q: &[f64], qd: &[f64], h: &mut [f64], c: &mut [f64]) {
+        let n = self.n;
+        check("q", q.len(), n);
+        check("qd", qd.len(), n);
+        check("H", h.len(), n * n);
+        check("c", c.len(), n);
+        with_scratch(4 * n, |s| {
+            let (phi, rest) = s.split_at_mut(n);
+            let (w_sq, rest) = rest.split_at_mut(n);
+            let mut sc = SinCos::split(rest, n);
+            self.angles(q, phi, &mut sc);
+            Self::rates_squared(qd, w_sq);
+            self.inertia_theta(&sc, h);
+            self.coriolis_theta(&sc, w_sq, c);
+        });
+        self.congruence(h);
+        symmetrize(n, h);
+        Self::suffix(c);
+    }
+
+    #[track_caller]
+    fn coriolis_matrix(&self, q: &[f64], qd: &[f64], cm: &mut [f64]) {
+        let n = self.n;
+        check("q", q.len(), n);
+        check("qd", qd.len(), n);
+        check("C", cm.len(), n * n);
+        with_scratch(4 * n, |s| {
+            let (phi, rest) = s.split_at_mut(n);
+            let (w, rest) = rest.split_at_mut(n);
+            let mut sc = SinCos::split(rest, n);
+            self.angles(q, phi, &mut sc);
+            let mut acc = 0.0;
+            for (x, &r) in w.iter_mut().zip(qd) {
+                acc += r;
+                *x = acc;
+            }
+            for l in 0..n {
+                cm[l * n + l] = 0.0;
+                let (sl, cl) = (sc.sin[l], sc.cos[l]);
+                for k in l + 1..n {
+                    let (sk, ck) = (sc.sin[k], sc.cos[k]);
+                    // C^θ_lk = μ_lk sin(φ_l − φ_k) ω_k = −p ω_k, C^θ_kl = +p ω_l.
+                    let p = self.mu[l * n + k] * (sk * cl - ck * sl);
+                    cm[l * n + k] = -p * w[k];
+                    cm[k * n + l] = p * w[l];
+                }
+            }
+        });
+        self.congruence(cm);
+    }
+
+    #[track_caller]
+    fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+        let n = self.n;
+        check("q", q.len(), n);
+        check("qd", qd.len(), n);
+        check("qdd", qdd.len(), n);
+        check("tau", tau.len(), n);
+        with_scratch(5 * n, |s| {
+            let (phi, rest) = s.split_at_mut(n);
+            let (w_sq, rest) = rest.split_at_mut(n);
+            let (accel, rest) = rest.split_at_mut(n);
+            let mut sc = SinCos::split(rest, n);
+            self.angles(q, phi, &mut sc);
+            Self::rates_squared(qd, w_sq);
+            self.coriolis_theta(&sc, w_sq, tau);
+            let mut acc = 0.0;
+            for (x, &r) in accel.iter_mut().zip(qdd) {
+                acc += r;
+                *x = acc;
+            }
+            for l in 0..n {
+                tau[l] += self.diagonal[l] * accel[l];
+                let (sl, cl) = (sc.sin[l], sc.cos[l]);
+                for k in l + 1..n {
+                    let (sk, ck) = (sc.sin[k], sc.cos[k]);
+                    let m = self.mu[l * n + k] * (cl * ck + sl * sk);
+                    tau[l] += m * accel[k];
+                    tau[k] += m * accel[l];
+                }
+            }
+        });
+        Self::suffix(tau);
+    }
+
+    #[track_caller]
+    fn inverse_dynamics_hydro(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+        self.inverse_dynamics(q, qd, qdd, tau);
+        let n = self.n;
+        for (i, t) in tau.iter_mut().enumerate() {
+            for j in 0..n {
+                *t += self.lambda[i * n + j] * qdd[j]
+                    + self.omega[i * n + j] * qd[j]
+                    + self.stiffness[i * n + j] * q[j];
+            }
+        }
+    }
+
+    #[track_caller]
+    fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) {
+        self.forward(q, qd, tau, qdd, false);
+    }
+
+    #[track_caller]
+    fn forward_dynamics_hydro(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) {
+        self.forward(q, qd, tau, qdd, true);
+    }
+
+    #[track_caller]
+    fn forward_dynamics_linear(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) {
+        let n = self.n;
+        check("q", q.len(), n);
+        check("qd", qd.len(), n);
+        check("tau", tau.len(), n);
+        check("qdd", qdd.len(), n);
+        for (i, out) in qdd.iter_mut().enumerate() {
+            let (a, b) = (&self.a[(n + i) * 2 * n..], &self.b[(n + i) * n..]);
+            let mut v = 0.0;
+            for j in 0..n {
+                v += a[j] * q[j] + a[n + j] * qd[j] + b[j] * tau[j];
+            }
+            *out = v;
+        }
+    }
+
+    #[track_caller]
+    fn hydro(&self, lambda: &mut [f64], omega: &mut [f64], stiffness: &mut [f64]) {
+        Self::copy(&self.lambda, lambda, "Λ");
+        Self::copy(&self.omega, omega, "Ω");
+        Self::copy(&self.stiffness, stiffness, "E");
+    }
+
+    #[track_caller]
+    fn mass_linear(&self, m: &mut [f64]) {
+        Self::copy(&self.mass_linear, m, "M");
+    }
+
+    #[track_caller]
+    fn state_space(&self, a: &mut [f64], b: &mut [f64]) {
+        Self::copy(&self.a, a, "A");
+        Self::copy(&self.b, b, "B");
+    }
+}
+
+/// Copies the upper triangle onto the lower, so H is exactly symmetric.
+fn symmetrize(n: usize, h: &mut [f64]) {
+    for i in 0..n {
+        for j in i + 1..n {
+            h[j * n + i] = h[i * n + j];
+        }
+    }
+}
