@@ -14,6 +14,7 @@ fn main() {
             params: ParamMode::Runtime,
             functions: vec![],
             origin: "timing".into(),
+            support: codegen::Support::Crate,
         };
         let start = Instant::now();
         let mut runs = 0;

@@ -12,6 +12,7 @@ fn main() {
         params: codegen::ParamMode::Runtime,
         functions: vec![],
         origin: format!("a generic {n}-link chain"),
+        support: codegen::Support::Inline,
     };
     match codegen::emit(&req)
         .and_then(|e| codegen::render_file(&e.tokens, &[]).map(|s| (s, e.stats)))

@@ -10,7 +10,7 @@
 //! sin/cos(q_a + … + q_b), `w{l}` = ω_l = θ̇_l, `mt{l}_{k}` = μ_lk cos(θ_k − θ_l),
 //! `p{l}_{k}` = μ_lk sin(θ_k − θ_l) (l < k), `h{i}_{j}` = H_ij.
 
-use crate::plan::Constants;
+use models::Constants;
 use crate::value::{DIV, Val, lit, product, sum};
 
 /// Estimated cycles from the call until the joint sines and cosines are ready (the

@@ -13,7 +13,6 @@
 //! }
 //! ```
 
-use crate::plan::BakedValues;
 use crate::{Function, ParamMode, Request, emit};
 use proc_macro2::{Span, TokenStream};
 use quote::{format_ident, quote};
@@ -116,17 +115,14 @@ fn stub(name: &Ident, runtime: bool) -> TokenStream {
         quote! {
             pub mod #name {
                 pub struct Params;
-                pub struct ParamsError;
-                pub struct Link { pub mass: f64, pub inertia: f64, pub length: f64, pub centroid: f64 }
-                pub struct Hydro;
                 impl Params {
-                    pub fn new<L, H>(_: L, _: H) -> Result<Params, ParamsError> { unreachable!("planar_chain! failed to expand") }
+                    pub fn new<L, M>(_: L, _: M, _: f64) -> Result<Params, ::dynamics::ParamsError> { unreachable!("planar_chain! failed to expand") }
                     #(#fns)*
                 }
             }
         }
     } else {
-        quote!(pub mod #name { #(#fns)* })
+        quote!(pub mod #name { pub struct Model; #(#fns)* })
     }
 }
 
@@ -211,7 +207,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
                 let mode = if runtime {
                     ParamMode::Runtime
                 } else {
-                    ParamMode::Baked(BakedValues::from_vehicle(&v))
+                    ParamMode::Baked(crate::Parameters::from_vehicle(&v))
                 };
                 tracked = Some(path.to_string_lossy().into_owned());
                 request = Some((
@@ -222,6 +218,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
                         params: mode,
                         functions: wanted.clone(),
                         origin: format!("geometry `{}` ({})", g.value(), v.name),
+                        support: crate::Support::Crate,
                     },
                 ));
             }
@@ -241,6 +238,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
                             params: ParamMode::Runtime,
                             functions: wanted.clone(),
                             origin: format!("a generic {n}-link chain"),
+                            support: crate::Support::Crate,
                         },
                     ));
                 }

@@ -27,14 +27,11 @@ mod emit;
 mod fused;
 mod input;
 mod module;
-mod plan;
-mod sincos;
 mod stats;
 mod value;
 
 pub use input::{MacroInput, expand};
-pub use plan::{BakedValues, Constants, Derivation};
-pub use sincos::SOURCE as SIN_COS_SOURCE;
+pub use models::{Constants, Derivation, Parameters};
 pub use stats::{OpCount, expanded_counts};
 
 use proc_macro2::TokenStream;
@@ -114,7 +111,7 @@ impl Function {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ParamMode {
     /// Numbers folded into constants.
-    Baked(BakedValues),
+    Baked(Parameters),
     /// A generated `Params` struct filled at run time.
     Runtime,
 }
@@ -132,6 +129,31 @@ pub struct Request {
     pub functions: Vec<Function>,
     /// Where the model came from, for the header (e.g. a geometry path and name).
     pub origin: String,
+    /// Where the emitted code finds the `dynamics` interface.
+    pub support: Support,
+}
+
+/// Where the emitted module finds the `dynamics` crate's interface (the `Dynamics` trait
+/// it implements, `Link`, `Moments`, `validate`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Support {
+    /// The `dynamics` crate, a dependency of the invoking crate (`::dynamics`): what
+    /// `planar_chain!` emits.
+    #[default]
+    Crate,
+    /// A copy of the crate's source as a sibling module `dynamics`, so that a standalone
+    /// file depends on nothing (`fishdyn codegen`).
+    Inline,
+}
+
+impl Support {
+    /// The path the emitted code names the interface by.
+    pub fn path(self) -> TokenStream {
+        match self {
+            Support::Crate => quote::quote!(::dynamics),
+            Support::Inline => quote::quote!(super::dynamics),
+        }
+    }
 }
 
 /// Why generation failed.
@@ -146,6 +168,9 @@ pub enum EmitError {
     /// The baked parameters give an unusable model.
     #[error("unusable parameters: {0}")]
     Parameters(String),
+    /// The module name is not a Rust identifier (a keyword, or not an identifier at all).
+    #[error("module name `{0}` is not a Rust identifier (keywords are reserved)")]
+    ModuleName(String),
     /// Baked values do not match the link count.
     #[error("expected {expected} links of baked values, got {got}")]
     ValueCount {

@@ -1,6 +1,6 @@
 //! The library side of `planar_chain!`: error reporting and the operation budget.
 
-use codegen::{BakedValues, Function, ParamMode, Request, emit, expand};
+use codegen::{Function, ParamMode, Parameters, Request, Support, emit, expand};
 use quote::quote;
 
 fn error_text(tokens: proc_macro2::TokenStream) -> String {
@@ -40,36 +40,62 @@ fn too_many_links_is_an_emit_error() {
         params: ParamMode::Runtime,
         functions: vec![],
         origin: "test".into(),
+        support: Support::Crate,
     };
     assert!(matches!(emit(&req), Err(codegen::EmitError::Links(17))));
 }
 
-/// ENGINE.md §2: in the absolute-angle basis H + c for the VCUUV costs roughly a
+#[test]
+fn a_keyword_or_non_identifier_module_name_is_an_error_not_a_panic() {
+    for name in ["fn", "self", "match", "2fast", "a-b", ""] {
+        let req = Request {
+            module: name.into(),
+            links: 2,
+            params: ParamMode::Runtime,
+            functions: vec![],
+            origin: "test".into(),
+            support: Support::Crate,
+        };
+        assert!(
+            matches!(emit(&req), Err(codegen::EmitError::ModuleName(ref n)) if n == name),
+            "{name}"
+        );
+    }
+}
+
+/// docs/generator.md §2: in the absolute-angle basis H + c for the VCUUV costs roughly a
 /// hundred floating-point operations (SymPy's best CSE output: about 300), with sin and
-/// cos once per joint that matters (q2, q3, q4). A regression in the generator shows
-/// here before it shows in a benchmark.
+/// cos once per joint that matters (q2, q3, q4). The budgets are the counts the generator
+/// reaches today (README's table), so a regression shows here before it shows in a
+/// benchmark; an improvement should lower them.
 #[test]
 fn vcuuv_operation_budget() {
     let v = geometry::Vehicle::vcuuv();
     let req = Request {
         module: "vcuuv".into(),
         links: 4,
-        params: ParamMode::Baked(BakedValues::from_vehicle(&v)),
+        params: ParamMode::Baked(Parameters::from_vehicle(&v)),
         functions: vec![
             Function::Inertia,
             Function::Coriolis,
+            Function::InertiaAndCoriolis,
             Function::ForwardDynamics,
+            Function::ForwardDynamicsHydro,
         ],
         origin: "test".into(),
+        support: Support::Crate,
     };
     let e = emit(&req).unwrap();
     let get = |name: &str| e.stats.iter().find(|(f, _)| f == name).unwrap().1;
-    let (h, c, fd) = (get("inertia"), get("coriolis"), get("forward_dynamics"));
+    let (h, c, hc) = (get("inertia"), get("coriolis"), get("inertia_and_coriolis"));
+    let (fd, fdh) = (get("forward_dynamics"), get("forward_dynamics_hydro"));
     let flops = |x: codegen::OpCount| x.add + x.mul + x.div;
-    assert!(flops(h) + flops(c) <= 100, "H + c: {h:?} {c:?}");
-    assert_eq!(h.trig, 6, "one sin_cos per joint q2..q4");
-    assert_eq!(c.trig, 6);
+    assert!(flops(h) <= 34, "H: {h:?}");
+    assert!(flops(c) <= 49, "c: {c:?}");
+    assert!(flops(hc) <= 75, "H + c: {hc:?}");
+    assert_eq!((h.trig, c.trig, hc.trig), (6, 6, 6), "one sin_cos per joint q2..q4");
     // Forward dynamics solves M^θ θ̈ = T⁻ᵀ τ − c^θ: no H or c assembly, and the first
     // pivot of M^θ is a baked constant, so 3 divisions for 4 links.
-    assert!(flops(fd) <= 130 && fd.div == 3, "forward dynamics: {fd:?}");
+    assert!(flops(fd) <= 124 && fd.div == 3, "forward dynamics: {fd:?}");
+    assert!(flops(fdh) <= 194 && fdh.div == 3, "forward dynamics + EBT: {fdh:?}");
 }

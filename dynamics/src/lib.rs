@@ -49,6 +49,10 @@
 #![no_std]
 #![warn(missing_docs)]
 
+/// This crate's source, which a standalone generated file embeds as a module so that it
+/// depends on nothing (`fishdyn codegen`).
+pub const SOURCE: &str = include_str!("lib.rs");
+
 /// Physical parameters of one rigid link of the chain, SI.
 ///
 /// The link's centroid lies on the line from its proximal joint to its distal joint (the

@@ -780,6 +780,157 @@ pub mod vcuuv {
                     )),
         ]
     }
+    /// The module's dynamics as a value of the `Dynamics` interface (the functions
+    /// above behind slices).
+    #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+    pub struct Model;
+    impl ::dynamics::Dynamics for Model {
+        #[inline]
+        fn links(&self) -> usize {
+            LINKS
+        }
+        fn evaluator(&self) -> &str {
+            "generated module `vcuuv` (baked parameters)"
+        }
+        #[inline]
+        #[track_caller]
+        fn inertia(&self, q: &[f64], h: &mut [f64]) {
+            ::dynamics::shape::put_matrix(&inertia(::dynamics::shape::array(q)), h)
+        }
+        #[inline]
+        #[track_caller]
+        fn coriolis(&self, q: &[f64], qd: &[f64], c: &mut [f64]) {
+            ::dynamics::shape::put_vector(
+                &coriolis(::dynamics::shape::array(q), ::dynamics::shape::array(qd)),
+                c,
+            )
+        }
+        #[inline]
+        #[track_caller]
+        fn coriolis_matrix(&self, q: &[f64], qd: &[f64], cm: &mut [f64]) {
+            ::dynamics::shape::put_matrix(
+                &coriolis_matrix(
+                    ::dynamics::shape::array(q),
+                    ::dynamics::shape::array(qd),
+                ),
+                cm,
+            )
+        }
+        #[inline]
+        #[track_caller]
+        fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+            ::dynamics::shape::put_vector(
+                &inverse_dynamics(
+                    ::dynamics::shape::array(q),
+                    ::dynamics::shape::array(qd),
+                    ::dynamics::shape::array(qdd),
+                ),
+                tau,
+            )
+        }
+        #[inline]
+        #[track_caller]
+        fn inverse_dynamics_hydro(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            tau: &mut [f64],
+        ) {
+            ::dynamics::shape::put_vector(
+                &inverse_dynamics_hydro(
+                    ::dynamics::shape::array(q),
+                    ::dynamics::shape::array(qd),
+                    ::dynamics::shape::array(qdd),
+                ),
+                tau,
+            )
+        }
+        #[inline]
+        #[track_caller]
+        fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) {
+            ::dynamics::shape::put_vector(
+                &forward_dynamics(
+                    ::dynamics::shape::array(q),
+                    ::dynamics::shape::array(qd),
+                    ::dynamics::shape::array(tau),
+                ),
+                qdd,
+            )
+        }
+        #[inline]
+        #[track_caller]
+        fn forward_dynamics_hydro(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            tau: &[f64],
+            qdd: &mut [f64],
+        ) {
+            ::dynamics::shape::put_vector(
+                &forward_dynamics_hydro(
+                    ::dynamics::shape::array(q),
+                    ::dynamics::shape::array(qd),
+                    ::dynamics::shape::array(tau),
+                ),
+                qdd,
+            )
+        }
+        #[inline]
+        #[track_caller]
+        fn forward_dynamics_linear(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            tau: &[f64],
+            qdd: &mut [f64],
+        ) {
+            ::dynamics::shape::put_vector(
+                &forward_dynamics_linear(
+                    ::dynamics::shape::array(q),
+                    ::dynamics::shape::array(qd),
+                    ::dynamics::shape::array(tau),
+                ),
+                qdd,
+            )
+        }
+        #[inline]
+        #[track_caller]
+        fn mass_linear(&self, m: &mut [f64]) {
+            ::dynamics::shape::put_matrix(&mass_linear(), m)
+        }
+        #[inline]
+        #[track_caller]
+        fn inertia_and_coriolis(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            h: &mut [f64],
+            c: &mut [f64],
+        ) {
+            let (hm, cv) = inertia_and_coriolis(
+                ::dynamics::shape::array(q),
+                ::dynamics::shape::array(qd),
+            );
+            ::dynamics::shape::put_matrix(&hm, h);
+            ::dynamics::shape::put_vector(&cv, c);
+        }
+        #[inline]
+        #[track_caller]
+        fn hydro(&self, lambda: &mut [f64], omega: &mut [f64], stiffness: &mut [f64]) {
+            let (l, o, e) = hydro();
+            ::dynamics::shape::put_matrix(&l, lambda);
+            ::dynamics::shape::put_matrix(&o, omega);
+            ::dynamics::shape::put_matrix(&e, stiffness);
+        }
+        #[inline]
+        #[track_caller]
+        fn state_space(&self, a: &mut [f64], b: &mut [f64]) {
+            let (am, bm) = state_space();
+            ::dynamics::shape::put_matrix(&am, a);
+            ::dynamics::shape::put_matrix(&bm, b);
+        }
+    }
     /// a·b + c: one fused multiply-add (a single rounding) where the target has FMA, a
     /// multiplication then an addition elsewhere.
     #[inline(always)]

@@ -1,7 +1,31 @@
 //! Generated dynamics, produced at compile time by [`codegen_macro::planar_chain!`]:
-//! the VCUUV with its geometry baked into constants, generic chains of 1 to 8
-//! links whose parameters are supplied at run time, and 12- and 16-link chains with H, c
-//! and forward dynamics only.
+//! the VCUUV with its geometry baked into constants ([`vcuuv`]), generic chains of 1 to 8
+//! links whose parameters are supplied at run time (`chain1` … `chain8`), and 12- and
+//! 16-link chains with H, c and forward dynamics only (for the growth benchmarks).
+//!
+//! Every complete module implements the [`dynamics::Dynamics`] interface: the baked one
+//! on its unit struct `Model`, a run-time one on its `Params`. [`Precompiled`] picks the
+//! module for a link count at run time. One explicit-Euler step of the VCUUV's nonlinear
+//! plant (rigid chain plus discrete EBT) under zero torque, through the interface:
+//!
+//! ```
+//! use dynamics::Dynamics;
+//!
+//! fn step<D: Dynamics>(model: &D, q: &mut [f64], qd: &mut [f64], dt: f64) {
+//!     let n = model.links();
+//!     let (tau, mut qdd) = (vec![0.0; n], vec![0.0; n]);
+//!     model.forward_dynamics_hydro(q, qd, &tau, &mut qdd);
+//!     for i in 0..n {
+//!         q[i] += dt * qd[i];
+//!         qd[i] += dt * qdd[i];
+//!     }
+//! }
+//!
+//! let (mut q, mut qd) = ([0.0, 0.1, 0.0, -0.1], [0.0; 4]);
+//! step(&generated::vcuuv::Model, &mut q, &mut qd, 1e-3);
+//! assert!(qd.iter().all(|v| v.is_finite()));
+//! assert_eq!(generated::vcuuv::Model.links(), 4);
+//! ```
 
 #![no_std]
 
@@ -21,4 +45,4 @@ codegen_macro::planar_chain! { name = chain12, links = 12, functions = [inertia,
 codegen_macro::planar_chain! { name = chain16, links = 16, functions = [inertia, coriolis, inertia_and_coriolis, forward_dynamics] }
 
 mod dispatch;
-pub use dispatch::{LinkParams, MAX_RUNTIME_LINKS, Model, ModelError};
+pub use dispatch::{MAX_RUNTIME_LINKS, Precompiled, PrecompiledError};
