@@ -121,6 +121,8 @@ fn derivation(c: &mut Criterion) {
                 Function::ForwardDynamics,
             ],
             origin: format!("a generic {n}-link chain"),
+            support: codegen::Support::Crate,
+            general: vec![],
         };
         let once = std::time::Instant::now();
         black_box(codegen::emit(&req).expect("1 ≤ n ≤ 16").tokens);

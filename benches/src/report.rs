@@ -149,6 +149,8 @@ pub fn growth_ops(links: usize) -> Result<GrowthOps, ReportError> {
         params: ParamMode::Runtime,
         functions: vec![Function::InertiaAndCoriolis, Function::ForwardDynamics],
         origin: format!("a generic {links}-link chain"),
+        support: codegen::Support::Crate,
+        general: vec![],
     };
     let emitted = codegen::emit(&req).map_err(|e| ReportError::Codegen {
         links,

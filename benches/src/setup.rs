@@ -87,12 +87,8 @@ impl Vcuuv {
         let (lambda, omega, stiffness) = generated::vcuuv::hydro();
         let baseline =
             Baseline::<4>::new(&vehicle.links)?.with_hydrodynamics(&lambda, &omega, &stiffness)?;
-        let moments: Vec<[f64; 5]> = vehicle
-            .link_moments()
-            .iter()
-            .map(|m| [m.m0, m.m1, m.m2, m.start, m.end])
-            .collect();
-        let symbolic = SymbolicModel::new(&vehicle.links, &moments, vehicle.gait.speed)?;
+        let symbolic =
+            SymbolicModel::new(&vehicle.links, &vehicle.link_moments(), vehicle.gait.speed)?;
         let f = vehicle.gait.frequency;
         let table = FeedforwardTable::sample(1.0 / f, TABLE_SAMPLES, |t| {
             let (q, qd, qdd) = desired_motion(t, f);

@@ -1,24 +1,19 @@
-//! The symbolic engine used as a numeric model: every quantity evaluated from its Poisson
-//! series ([`symbolic::Series::eval`]) at each call, as the engine's own evaluator does
-//! (the agreement tests of the `generated` crate and `fishdyn eval` use the same route).
-//! Parameter-only constants (Λ, Ω, E) are evaluated once at construction; forward dynamics
-//! solves with nalgebra's Cholesky.
+//! The symbolic engine used as a numeric model: [`models::SymbolicChain`], the workspace's
+//! one reference evaluator (every quantity evaluated from its Poisson series at each call,
+//! as `fishdyn eval --evaluator symbolic` and the agreement tests of the `generated` crate
+//! use it), behind the matrix-returning calls the benchmarks and the baseline's tests make.
 
-use std::collections::HashMap;
-
+use dynamics::{Dynamics, Moments};
+use models::{ModelError, Parameters, SymbolicChain};
 use nalgebra::{DMatrix, DVector};
-use symbolic::mechanics::chain::{Chain, LinkValues};
-use symbolic::mechanics::ebt::Hydrodynamics;
-use symbolic::mechanics::lagrange::Dynamics;
-use symbolic::{Matrix, Series, Symbol};
 use thiserror::Error;
 
 /// Why the symbolic model could not be built or solved.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SymbolicModelError {
-    /// The chain could not be built (the message of the symbolic engine).
-    #[error("chain: {0}")]
-    Chain(String),
+    /// The parameters or the derivation were rejected.
+    #[error(transparent)]
+    Model(#[from] ModelError),
     /// The inputs' lengths disagree with the link count.
     #[error("expected {expected} values, got {got}")]
     Shape {
@@ -33,74 +28,34 @@ pub enum SymbolicModelError {
 }
 
 /// A chain's symbolic dynamics bound to numbers: inertia tensor H (kg·m²), Coriolis vector
-/// c (N·m) and matrix C (kg·m²/s), inverse dynamics τ (N·m), and the constant EBT matrices
-/// Λ (kg·m²), Ω (kg·m²/s), E (N·m/rad).
+/// c (N·m) and matrix C (kg·m²/s), inverse dynamics τ (N·m), forward dynamics (rad/s²).
 #[derive(Debug, Clone)]
 pub struct SymbolicModel {
-    dynamics: Dynamics,
-    values: HashMap<Symbol, f64>,
-    added_mass: DMatrix<f64>,
-    damping: DMatrix<f64>,
-    stiffness: DMatrix<f64>,
+    chain: SymbolicChain,
 }
 
 impl SymbolicModel {
     /// Derives the dynamics of `links.len()` links and binds the link parameters (SI), the
-    /// per-link added-mass moments `[∫m_a, ∫x m_a, ∫x² m_a, m_a(0), m_a(l)]` and the speed U
-    /// (m/s).
+    /// per-link added-mass moments and the speed U (m/s).
     ///
     /// # Errors
     ///
-    /// [`SymbolicModelError::Chain`] for an unsupported link count,
-    /// [`SymbolicModelError::Shape`] if `moments` has the wrong length.
+    /// [`SymbolicModelError::Model`] for an unsupported link count or invalid parameters.
     pub fn new(
-        links: &[geometry::Link],
-        moments: &[[f64; 5]],
+        links: &[dynamics::Link],
+        moments: &[Moments],
         speed: f64,
     ) -> Result<Self, SymbolicModelError> {
-        let n = links.len();
-        if moments.len() != n {
-            return Err(SymbolicModelError::Shape {
-                expected: n,
-                got: moments.len(),
-            });
-        }
-        let chain = Chain::new(n).map_err(|e| SymbolicModelError::Chain(e.to_string()))?;
-        let dynamics = Dynamics::derive(&chain);
-        let hydro = Hydrodynamics::derive(&chain);
-        let lv: Vec<LinkValues> = links
-            .iter()
-            .map(|l| LinkValues {
-                mass: l.mass,
-                inertia: l.inertia,
-                length: l.length,
-                centroid: l.centroid,
-            })
-            .collect();
-        let mut values = chain.bindings(&lv);
-        values.extend(hydro.bindings(moments, speed));
-        let constant = |m: &Matrix<Series>| {
-            DMatrix::from_fn(n, n, |i, j| {
-                m[(i, j)].eval(&[], &|s| values.get(&s).copied().unwrap_or(f64::NAN))
-            })
-        };
-        let (added_mass, damping, stiffness) = (
-            constant(&hydro.lambda),
-            constant(&hydro.omega),
-            constant(&hydro.stiffness),
-        );
+        let params = Parameters::try_new(links.to_vec(), moments.to_vec(), speed)
+            .map_err(ModelError::from)?;
         Ok(SymbolicModel {
-            dynamics,
-            values,
-            added_mass,
-            damping,
-            stiffness,
+            chain: SymbolicChain::new(&params)?,
         })
     }
 
     /// The link count N.
     pub fn links(&self) -> usize {
-        self.dynamics.chain.links()
+        self.chain.links()
     }
 
     fn check(&self, xs: &[&[f64]]) -> Result<(), SymbolicModelError> {
@@ -114,28 +69,17 @@ impl SymbolicModel {
         }
     }
 
-    /// Evaluates `s` at angles `q`, rates `qd` and accelerations `qdd`.
-    fn eval(&self, s: &Series, q: &[f64], qd: &[f64], qdd: &[f64]) -> f64 {
-        let chain = &self.dynamics.chain;
-        s.eval(q, &|x| {
-            if let Some(j) = chain.rate.iter().position(|&r| r == x) {
-                qd[j]
-            } else if let Some(j) = chain.accel.iter().position(|&r| r == x) {
-                qdd[j]
-            } else {
-                // Every other symbol of the derivation is a bound parameter (tested).
-                self.values.get(&x).copied().unwrap_or(f64::NAN)
-            }
-        })
+    fn vector(&self, f: impl FnOnce(&mut [f64])) -> DVector<f64> {
+        let mut v = DVector::zeros(self.links());
+        f(v.as_mut_slice());
+        v
     }
 
-    fn matrix(&self, m: &Matrix<Series>, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
+    fn matrix(&self, f: impl FnOnce(&mut [f64])) -> DMatrix<f64> {
         let n = self.links();
-        DMatrix::from_fn(n, n, |i, j| self.eval(&m[(i, j)], q, qd, &[]))
-    }
-
-    fn vector(&self, v: &[Series], q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
-        DVector::from_iterator(v.len(), v.iter().map(|s| self.eval(s, q, qd, qdd)))
+        let mut buf = vec![0.0; n * n];
+        f(&mut buf);
+        DMatrix::from_row_slice(n, n, &buf)
     }
 
     /// Inertia tensor H(q), kg·m², for angles `q` (rad).
@@ -145,7 +89,7 @@ impl SymbolicModel {
     /// [`SymbolicModelError::Shape`] if `q` does not have N entries.
     pub fn inertia(&self, q: &[f64]) -> Result<DMatrix<f64>, SymbolicModelError> {
         self.check(&[q])?;
-        Ok(self.matrix(&self.dynamics.inertia, q, &[]))
+        Ok(self.matrix(|h| self.chain.inertia(q, h)))
     }
 
     /// Coriolis/centrifugal torques c(q, q̇), N·m.
@@ -155,7 +99,7 @@ impl SymbolicModel {
     /// [`SymbolicModelError::Shape`] on wrong lengths.
     pub fn coriolis(&self, q: &[f64], qd: &[f64]) -> Result<DVector<f64>, SymbolicModelError> {
         self.check(&[q, qd])?;
-        Ok(self.vector(&self.dynamics.coriolis, q, qd, &[]))
+        Ok(self.vector(|c| self.chain.coriolis(q, qd, c)))
     }
 
     /// Coriolis matrix C(q, q̇), kg·m²/s.
@@ -169,7 +113,7 @@ impl SymbolicModel {
         qd: &[f64],
     ) -> Result<DMatrix<f64>, SymbolicModelError> {
         self.check(&[q, qd])?;
-        Ok(self.matrix(&self.dynamics.coriolis_matrix, q, qd))
+        Ok(self.matrix(|c| self.chain.coriolis_matrix(q, qd, c)))
     }
 
     /// Inverse dynamics τ = H q̈ + c, N·m, from the derived torque series.
@@ -184,7 +128,7 @@ impl SymbolicModel {
         qdd: &[f64],
     ) -> Result<DVector<f64>, SymbolicModelError> {
         self.check(&[q, qd, qdd])?;
-        Ok(self.vector(&self.dynamics.torque, q, qd, qdd))
+        Ok(self.vector(|t| self.chain.inverse_dynamics(q, qd, qdd, t)))
     }
 
     /// Inverse dynamics with the EBT loads, τ = H q̈ + c + Λ q̈ + Ω q̇ + E q, N·m.
@@ -198,9 +142,16 @@ impl SymbolicModel {
         qd: &[f64],
         qdd: &[f64],
     ) -> Result<DVector<f64>, SymbolicModelError> {
-        let tau = self.inverse_dynamics(q, qd, qdd)?;
-        let v = DVector::from_column_slice;
-        Ok(tau + &self.added_mass * v(qdd) + &self.damping * v(qd) + &self.stiffness * v(q))
+        self.check(&[q, qd, qdd])?;
+        Ok(self.vector(|t| self.chain.inverse_dynamics_hydro(q, qd, qdd, t)))
+    }
+
+    fn solved(&self, v: DVector<f64>) -> Result<DVector<f64>, SymbolicModelError> {
+        if v.iter().all(|x| x.is_finite()) {
+            Ok(v)
+        } else {
+            Err(SymbolicModelError::NotPositiveDefinite)
+        }
     }
 
     /// Forward dynamics in vacuo q̈ = H⁻¹(τ − c), rad/s².
@@ -215,12 +166,7 @@ impl SymbolicModel {
         tau: &[f64],
     ) -> Result<DVector<f64>, SymbolicModelError> {
         self.check(&[q, qd, tau])?;
-        let h = self.inertia(q)?;
-        let rhs = DVector::from_column_slice(tau) - self.coriolis(q, qd)?;
-        let chol = h
-            .cholesky()
-            .ok_or(SymbolicModelError::NotPositiveDefinite)?;
-        Ok(chol.solve(&rhs))
+        self.solved(self.vector(|a| self.chain.forward_dynamics(q, qd, tau, a)))
     }
 
     /// Forward dynamics with the EBT loads, q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), rad/s².
@@ -235,19 +181,7 @@ impl SymbolicModel {
         tau: &[f64],
     ) -> Result<DVector<f64>, SymbolicModelError> {
         self.check(&[q, qd, tau])?;
-        let h = self.inertia(q)? + &self.added_mass;
-        let (qv, qdv) = (
-            DVector::from_column_slice(q),
-            DVector::from_column_slice(qd),
-        );
-        let rhs = DVector::from_column_slice(tau)
-            - self.coriolis(q, qd)?
-            - &self.damping * qdv
-            - &self.stiffness * qv;
-        let chol = h
-            .cholesky()
-            .ok_or(SymbolicModelError::NotPositiveDefinite)?;
-        Ok(chol.solve(&rhs))
+        self.solved(self.vector(|a| self.chain.forward_dynamics_hydro(q, qd, tau, a)))
     }
 }
 
@@ -258,12 +192,7 @@ mod tests {
 
     fn vcuuv() -> SymbolicModel {
         let v = fixtures::vcuuv();
-        let moments: Vec<[f64; 5]> = v
-            .link_moments()
-            .iter()
-            .map(|m| [m.m0, m.m1, m.m2, m.start, m.end])
-            .collect();
-        SymbolicModel::new(&v.links, &moments, v.gait.speed).unwrap()
+        SymbolicModel::new(&v.links, &v.link_moments(), v.gait.speed).unwrap()
     }
 
     /// Relative max-norm difference.
@@ -345,6 +274,6 @@ mod tests {
                 .is_err()
         );
         let v = fixtures::vcuuv();
-        assert!(SymbolicModel::new(&v.links, &[[0.0; 5]; 3], 1.0).is_err());
+        assert!(SymbolicModel::new(&v.links, &[Moments::default(); 3], 1.0).is_err());
     }
 }

@@ -15,6 +15,7 @@ fn main() {
             functions: vec![],
             origin: "timing".into(),
             support: codegen::Support::Crate,
+            general: vec![],
         };
         let start = Instant::now();
         let mut runs = 0;

@@ -13,6 +13,7 @@ fn main() {
         functions: vec![],
         origin: format!("a generic {n}-link chain"),
         support: codegen::Support::Inline,
+        general: vec![],
     };
     match codegen::emit(&req)
         .and_then(|e| codegen::render_file(&e.tokens, &[]).map(|s| (s, e.stats)))

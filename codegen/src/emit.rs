@@ -15,7 +15,7 @@ use crate::value::{DIV, Val, lit, product, sum};
 
 /// Estimated cycles from the call until the joint sines and cosines are ready (the
 /// latency of the emitted `sin_cos` kernel on the joint angles).
-const SIN_COS: u32 = 26;
+pub(crate) const SIN_COS: u32 = 26;
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::{format_ident, quote};
 
@@ -153,7 +153,7 @@ enum Pattern {
 }
 
 /// Straight-line `let` statements: the names each binds and its right-hand side.
-pub struct Body {
+pub(crate) struct Body {
     stmts: Vec<(Vec<Ident>, Pattern, TokenStream)>,
 }
 
@@ -170,13 +170,13 @@ fn collect_idents(ts: &TokenStream, out: &mut std::collections::HashSet<String>)
 }
 
 impl Body {
-    fn new() -> Body {
+    pub(crate) fn new() -> Body {
         Body { stmts: Vec::new() }
     }
 
     /// Binds `value` to `name` and returns the binding; nothing is emitted for a zero
     /// or for a value that already is a plain variable (no `let a = b;` aliases).
-    fn bind(&mut self, name: &str, value: Val) -> Val {
+    pub(crate) fn bind(&mut self, name: &str, value: Val) -> Val {
         match value {
             Val::Zero => Val::Zero,
             v if v.is_plain_variable() => v,
@@ -191,7 +191,7 @@ impl Body {
     }
 
     /// Binds the pairs `(a_j, b_j)` to a right-hand side of type `[[f64; 2]; M]`.
-    fn bind_pairs(&mut self, pairs: &[(Ident, Ident)], rhs: TokenStream) {
+    pub(crate) fn bind_pairs(&mut self, pairs: &[(Ident, Ident)], rhs: TokenStream) {
         let names = pairs
             .iter()
             .flat_map(|(a, b)| [a.clone(), b.clone()])
@@ -201,7 +201,7 @@ impl Body {
 
     /// The function body: live statements (dead ones dropped, unused tuple members
     /// bound to `_`) followed by `result`.
-    fn finish(self, result: TokenStream) -> TokenStream {
+    pub(crate) fn finish(self, result: TokenStream) -> TokenStream {
         let mut used = std::collections::HashSet::new();
         collect_idents(&result, &mut used);
         let mut live: Vec<TokenStream> = Vec::new();

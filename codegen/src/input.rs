@@ -10,6 +10,7 @@
 //!     links = 4,                          // a chain with run-time parameters
 //!     params = baked,                     // baked (geometry only) | runtime
 //!     functions = [inertia, coriolis],    // default: all
+//!     general = [inertia, coriolis],      // also through the general path, as `*_general`
 //! }
 //! ```
 
@@ -28,6 +29,7 @@ enum Entry {
     Links(LitInt),
     Params(Ident),
     Functions(Punctuated<Ident, Token![,]>),
+    General(Punctuated<Ident, Token![,]>),
 }
 
 /// The parsed macro input, before validation.
@@ -51,11 +53,16 @@ impl Parse for MacroInput {
                     syn::bracketed!(content in input);
                     Entry::Functions(content.parse_terminated(Ident::parse, Token![,])?)
                 }
+                "general" => {
+                    let content;
+                    syn::bracketed!(content in input);
+                    Entry::General(content.parse_terminated(Ident::parse, Token![,])?)
+                }
                 other => {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown key `{other}`; expected one of name, geometry, links, params, functions"
+                            "unknown key `{other}`; expected one of name, geometry, links, params, functions, general"
                         ),
                     ));
                 }
@@ -133,8 +140,8 @@ pub fn expand(input: TokenStream) -> TokenStream {
         Err(e) => return e.to_compile_error(),
     };
     let mut errors = Errors::default();
-    let (mut name, mut geometry, mut links, mut params, mut functions) =
-        (None, None, None, None, None);
+    let (mut name, mut geometry, mut links, mut params, mut functions, mut general) =
+        (None, None, None, None, None, None);
     for (key, entry) in parsed.entries {
         let dup = |errors: &mut Errors| {
             errors.push(syn::Error::new(
@@ -148,6 +155,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
             Entry::Links(v) if links.is_none() => links = Some(v),
             Entry::Params(v) if params.is_none() => params = Some(v),
             Entry::Functions(v) if functions.is_none() => functions = Some(v),
+            Entry::General(v) if general.is_none() => general = Some(v),
             _ => dup(&mut errors),
         }
     }
@@ -187,6 +195,23 @@ pub fn expand(input: TokenStream) -> TokenStream {
             )),
         }
     }
+    let mut general_wanted = Vec::new();
+    for f in general.iter().flatten() {
+        match crate::GeneralFunction::from_name(&f.to_string()) {
+            Some(func) => general_wanted.push(func),
+            None => errors.push(syn::Error::new(
+                f.span(),
+                format!(
+                    "no general-path function `{f}`; available: {}",
+                    crate::GeneralFunction::ALL
+                        .iter()
+                        .map(|f| f.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )),
+        }
+    }
     let mut request = None;
     let mut tracked = None;
     match (&geometry, &links) {
@@ -218,6 +243,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
                         params: mode,
                         functions: wanted.clone(),
                         origin: format!("geometry `{}` ({})", g.value(), v.name),
+                        general: general_wanted.clone(),
                         support: crate::Support::Crate,
                     },
                 ));
@@ -238,6 +264,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
                             params: ParamMode::Runtime,
                             functions: wanted.clone(),
                             origin: format!("a generic {n}-link chain"),
+                            general: general_wanted.clone(),
                             support: crate::Support::Crate,
                         },
                     ));

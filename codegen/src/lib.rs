@@ -25,6 +25,7 @@
 
 mod emit;
 mod fused;
+pub mod general;
 mod input;
 mod module;
 mod stats;
@@ -107,6 +108,50 @@ impl Function {
     }
 }
 
+/// A derived matrix the general emission path can emit ([`general`]), as
+/// `<name>_general(q, qd, qdd)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum GeneralFunction {
+    /// H(q), kg·m².
+    Inertia,
+    /// c(q, q̇), N·m.
+    Coriolis,
+    /// C(q, q̇), kg·m²/s.
+    CoriolisMatrix,
+    /// τ = H q̈ + c, N·m.
+    InverseDynamics,
+    /// τ = H q̈ + c + Λ q̈ + Ω q̇ + E q, N·m.
+    InverseDynamicsHydro,
+}
+
+impl GeneralFunction {
+    /// Every general-path function.
+    pub const ALL: [GeneralFunction; 5] = [
+        GeneralFunction::Inertia,
+        GeneralFunction::Coriolis,
+        GeneralFunction::CoriolisMatrix,
+        GeneralFunction::InverseDynamics,
+        GeneralFunction::InverseDynamicsHydro,
+    ];
+
+    /// The name of the template function it matches (the emitted one has `_general`
+    /// appended).
+    pub fn name(self) -> &'static str {
+        match self {
+            GeneralFunction::Inertia => "inertia",
+            GeneralFunction::Coriolis => "coriolis",
+            GeneralFunction::CoriolisMatrix => "coriolis_matrix",
+            GeneralFunction::InverseDynamics => "inverse_dynamics",
+            GeneralFunction::InverseDynamicsHydro => "inverse_dynamics_hydro",
+        }
+    }
+
+    /// The function with this name.
+    pub fn from_name(name: &str) -> Option<GeneralFunction> {
+        GeneralFunction::ALL.into_iter().find(|f| f.name() == name)
+    }
+}
+
 /// How parameters reach the generated code.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ParamMode {
@@ -131,6 +176,10 @@ pub struct Request {
     pub origin: String,
     /// Where the emitted code finds the `dynamics` interface.
     pub support: Support,
+    /// Derived matrices to emit through the general path as well, each as
+    /// `<name>_general` (for matrices the templates do not know, and to compare the two
+    /// paths on the ones they do).
+    pub general: Vec<GeneralFunction>,
 }
 
 /// Where the emitted module finds the `dynamics` crate's interface (the `Dynamics` trait
@@ -141,17 +190,20 @@ pub enum Support {
     /// `planar_chain!` emits.
     #[default]
     Crate,
-    /// A copy of the crate's source as a sibling module `dynamics`, so that a standalone
-    /// file depends on nothing (`fishdyn codegen`).
+    /// A copy of the crate's source as a sibling module [`INLINE_SUPPORT_MODULE`], so that
+    /// a standalone file depends on nothing (`fishdyn codegen`).
     Inline,
 }
+
+/// The name of the inlined interface module of a standalone file.
+pub const INLINE_SUPPORT_MODULE: &str = "fishdyn_dynamics";
 
 impl Support {
     /// The path the emitted code names the interface by.
     pub fn path(self) -> TokenStream {
         match self {
             Support::Crate => quote::quote!(::dynamics),
-            Support::Inline => quote::quote!(super::dynamics),
+            Support::Inline => quote::quote!(super::fishdyn_dynamics),
         }
     }
 }

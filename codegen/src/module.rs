@@ -161,6 +161,9 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     }
     let module: syn::Ident = syn::parse_str(&req.module)
         .map_err(|_| EmitError::ModuleName(req.module.clone()))?;
+    if req.support == Support::Inline && req.module == crate::INLINE_SUPPORT_MODULE {
+        return Err(EmitError::ModuleName(req.module.clone()));
+    }
     let derivation = Derivation::new(n).map_err(|e| EmitError::Derivation(e.to_string()))?;
     let functions: Vec<Function> = if req.functions.is_empty() {
         Function::ALL.to_vec()
@@ -323,6 +326,55 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         stats.push((f.name().to_string(), count_function(&body)?));
         items.push(vis_fn);
     }
+    // The general path's functions: baked constants folded, run-time ones into `general`.
+    let mut general_constants: Vec<crate::general::Constant> = Vec::new();
+    let mut general_index = HashMap::new();
+    let baked_bindings = match &req.params {
+        ParamMode::Baked(v) => Some(
+            derivation
+                .bindings(v)
+                .map_err(|e| EmitError::Parameters(e.to_string()))?,
+        ),
+        ParamMode::Runtime => None,
+    };
+    for g in &req.general {
+        let derived = crate::general::Derived::of(*g, &derivation.chain, &derivation.hydro);
+        let mut constants = match &baked_bindings {
+            Some(b) => crate::general::Constants::Baked(b),
+            None => crate::general::Constants::Runtime(&mut general_constants),
+        };
+        let body = crate::general::emit_body(&derived, &mut constants, &mut general_index)?;
+        let name = format_ident!("{}", derived.name);
+        let args: Vec<TokenStream> = ["q", "qd", "qdd"]
+            .iter()
+            .map(|a| arg(a, &body, n))
+            .collect();
+        let (rows, cols) = (derived.matrix.rows(), derived.matrix.cols());
+        let ret = if cols == 1 {
+            let r = lit(rows);
+            quote!([f64; #r])
+        } else {
+            matrix_ty(rows, cols)
+        };
+        let d = doc(&derived.doc);
+        let idents = idents_of(&body);
+        uses_trig |= idents.contains("sin_cos");
+        fused_used.extend(
+            crate::fused::NAMES
+                .iter()
+                .filter(|n| idents.contains(**n))
+                .map(|n| n.to_string()),
+        );
+        stats.push((derived.name.clone(), count_function(&body)?));
+        items.push(quote! {
+            #d
+            #[inline]
+            #[must_use]
+            pub fn #name(#receiver #(#args),*) -> #ret {
+                #body
+            }
+        });
+    }
     let fused = crate::fused::helpers(&fused_used)?;
     let sin_cos: TokenStream = if uses_trig {
         models::sin_cos::SOURCE
@@ -352,7 +404,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     );
     let links_doc = doc("Number of links N.");
     let body = if runtime {
-        let params = runtime_params(&derivation, n, &support)?;
+        let params = runtime_params(&derivation, n, &support, &general_constants)?;
         quote! {
             #params
             impl Params {
@@ -391,7 +443,12 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
 
 /// The run-time `Params` type with its constructor (the link and moment types and the
 /// validation are the `dynamics` crate's, at `support`).
-fn runtime_params(d: &Derivation, n: usize, support: &TokenStream) -> Result<TokenStream, EmitError> {
+fn runtime_params(
+    d: &Derivation,
+    n: usize,
+    support: &TokenStream,
+    general: &[crate::general::Constant],
+) -> Result<TokenStream, EmitError> {
     let mut names: HashMap<Symbol, TokenStream> = HashMap::new();
     for chain in [&d.chain, &d.absolute.chain] {
         for i in 0..n {
@@ -434,7 +491,22 @@ fn runtime_params(d: &Derivation, n: usize, support: &TokenStream) -> Result<Tok
             .map(|ij| exprs.push(&m[(ij / n, ij % n)]))
             .collect::<Vec<_>>()
     });
+    let general_index: Vec<usize> = general.iter().map(|c| exprs.push(&c.series)).collect();
     let (param_lets, out) = exprs.finish()?;
+    let general_values: Vec<TokenStream> = general_index.iter().map(|&i| out[i].clone()).collect();
+    let k = lit(general.len());
+    let (general_field, general_let, general_init) = if general.is_empty() {
+        (quote!(), quote!(), quote!())
+    } else {
+        (
+            quote! {
+                /// The constants of the general-path functions (parameter-only series).
+                general: [f64; #k],
+            },
+            quote!(let general: [f64; #k] = [#(#general_values),*];),
+            quote!(general,),
+        )
+    };
     let rows = |entries: Vec<TokenStream>| -> TokenStream {
         let rows = entries.chunks(n).map(|r| quote!([#(#r),*]));
         quote!([#(#rows),*])
@@ -465,6 +537,7 @@ fn runtime_params(d: &Derivation, n: usize, support: &TokenStream) -> Result<Tok
             mass_linear: [[f64; #nl]; #nl],
             a: [[f64; #n2l]; #n2l],
             b: [[f64; #nl]; #n2l],
+            #general_field
         }
 
         impl Params {
@@ -480,6 +553,7 @@ fn runtime_params(d: &Derivation, n: usize, support: &TokenStream) -> Result<Tok
             pub fn new(links: &[#support::Link; #nl], moments: &[#support::Moments; #nl], speed: f64) -> Result<Params, #support::ParamsError> {
                 #support::validate(links, moments, speed)?;
                 #param_lets
+                #general_let
                 let mu: [[f64; #nl]; #nl] = #mu;
                 let diagonal: [f64; #nl] = [#(#diag),*];
                 let lambda_theta: [[f64; #nl]; #nl] = #lambda_theta;
@@ -567,7 +641,7 @@ fn runtime_params(d: &Derivation, n: usize, support: &TokenStream) -> Result<Tok
                         a[#nl + i][#nl + j] = -col_o[i];
                     }
                 }
-                Ok(Params { mu, diagonal, lambda, omega, stiffness, lambda_theta, omega_theta, stiffness_theta, mass_linear, a, b })
+                Ok(Params { mu, diagonal, lambda, omega, stiffness, lambda_theta, omega_theta, stiffness_theta, mass_linear, a, b, #general_init })
             }
         }
 
@@ -683,21 +757,25 @@ fn interface_impl(support: &TokenStream, runtime: bool, module: &str) -> TokenSt
     }
 }
 
-/// The `dynamics` crate's source as a sibling module `dynamics`, for a standalone file
+/// The `dynamics` crate's source as a sibling module `fishdyn_dynamics`, for a standalone file
 /// that depends on nothing: its items without the crate attributes and tests.
 fn inline_support() -> Result<TokenStream, EmitError> {
     let file = syn::parse_file(dynamics::SOURCE)
         .map_err(|e| EmitError::Derivation(format!("dynamics source: {e}")))?;
-    // Not the test module, nor the crate's own copy of its source.
+    // Not the items behind a `cfg` (the tests, the `alloc` feature's), nor the crate's own
+    // copy of its source.
+    let has_cfg = |attrs: &[syn::Attribute]| attrs.iter().any(|a| a.path().is_ident("cfg"));
     let items = file.items.into_iter().filter(|item| match item {
-        syn::Item::Mod(m) => !m.attrs.iter().any(|a| a.path().is_ident("cfg")),
+        syn::Item::Mod(m) => !has_cfg(&m.attrs),
+        syn::Item::Impl(i) => !has_cfg(&i.attrs),
+        syn::Item::ExternCrate(e) => !has_cfg(&e.attrs),
         syn::Item::Const(c) => c.ident != "SOURCE",
         _ => true,
     });
     Ok(quote! {
         /// The dynamics interface (the `dynamics` crate's source, inlined so this file
         /// depends on nothing): the `Dynamics` trait, `Link`, `Moments`, `validate`.
-        pub mod dynamics {
+        pub mod fishdyn_dynamics {
             #(#items)*
         }
     })

@@ -41,6 +41,7 @@ fn too_many_links_is_an_emit_error() {
         functions: vec![],
         origin: "test".into(),
         support: Support::Crate,
+        general: vec![],
     };
     assert!(matches!(emit(&req), Err(codegen::EmitError::Links(17))));
 }
@@ -55,6 +56,7 @@ fn a_keyword_or_non_identifier_module_name_is_an_error_not_a_panic() {
             functions: vec![],
             origin: "test".into(),
             support: Support::Crate,
+            general: vec![],
         };
         assert!(
             matches!(emit(&req), Err(codegen::EmitError::ModuleName(ref n)) if n == name),
@@ -84,6 +86,7 @@ fn vcuuv_operation_budget() {
         ],
         origin: "test".into(),
         support: Support::Crate,
+        general: vec![],
     };
     let e = emit(&req).unwrap();
     let get = |name: &str| e.stats.iter().find(|(f, _)| f == name).unwrap().1;

@@ -151,7 +151,6 @@ impl ComputedTorque {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use generated::Model;
 
     #[test]
     fn error_dynamics_are_the_lqr_closed_loop() {
@@ -159,7 +158,7 @@ mod tests {
         // M q̈ + Ω q̇ + E q = u, the error e = x_d − x satisfies M ë + Ω ė + E e = −K_p e − K_d ė
         // (sign: u − τ_ff = K_p e + K_d ė, so M ë = −Ω ė − E e − K_p e − K_d ė). Check the
         // implied error acceleration against (A − BK) e from the LQR, independently assembled.
-        let model = LinearModel::from_generated(&Model::Vcuuv).unwrap();
+        let model = LinearModel::from_dynamics(&generated::vcuuv::Model).unwrap();
         let ct =
             ComputedTorque::design(&model, &ActuatorLimits::thesis(), &JointErrorBounds::THESIS)
                 .unwrap();
@@ -191,7 +190,7 @@ mod tests {
 
     #[test]
     fn mismatched_limits_are_rejected() {
-        let model = LinearModel::from_generated(&Model::Vcuuv).unwrap();
+        let model = LinearModel::from_dynamics(&generated::vcuuv::Model).unwrap();
         let limits = ActuatorLimits::new(vec![1.0; 3]).unwrap();
         assert!(matches!(
             ComputedTorque::design(&model, &limits, &JointErrorBounds::THESIS),

@@ -336,13 +336,12 @@ impl Feedforward {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use generated::Model;
     use geometry::Vehicle;
 
     fn setup() -> (JointTrajectory, LinearModel) {
         let v = Vehicle::vcuuv();
         let trajectory = JointTrajectory::from_gait(&v.links, &v.gait).unwrap();
-        let model = LinearModel::from_generated(&Model::Vcuuv).unwrap();
+        let model = LinearModel::from_dynamics(&generated::vcuuv::Model).unwrap();
         (trajectory, model)
     }
 

@@ -1,26 +1,35 @@
 //! The plants the controllers act on (MODEL.md §6), built from the generated dynamics.
 //!
+//! - [`dynamics_for`]: the fastest evaluator of a vehicle's dynamics, behind the
+//!   [`Dynamics`] interface: the baked VCUUV module for the VCUUV's parameters, the
+//!   precompiled run-time module of its link count (1 to 8 links), else the loop model
+//!   [`models::AnyChain`] (any link count).
 //! - [`LinearModel`]: block F, `M q̈ + Ω q̇ + E q = τ` with `M = Λ + H(0)` (kg·m²), `Ω`
 //!   (N·m·s/rad) and `E` (N·m/rad) from the discrete elongated-body theory, and its state space
 //!   `x = [q; q̇]`, `A = [[0, I], [−M⁻¹E, −M⁻¹Ω]]`, `B = [0; M⁻¹]`. It is both the controller's
-//!   design model and (through [`generated::Model::forward_dynamics_linear`]) the linear plant.
-//! - [`PlantKind`]: which forward dynamics of a [`generated::Model`] a simulation integrates:
+//!   design model and (through [`Dynamics::forward_dynamics_linear`]) the linear plant.
+//! - [`PlantKind`]: which forward dynamics of a [`Dynamics`] a simulation integrates:
 //!   the linear model F or the nonlinear plant (full Lagrange rigid-chain dynamics `H(q)`,
 //!   `h(q, q̇)` plus the discrete EBT loads).
 //!
 //! The hydrodynamic matrices come from the vehicle's depth profile, which for the VCUUV is an
 //! estimate (MODEL.md §2), not the thesis's hull data.
 
-use generated::{LinkParams, Model};
+use dynamics::{Dynamics, ParamsError};
+use generated::{Precompiled, PrecompiledError};
+use models::{AnyChain, ModelError, Parameters};
 use geometry::Vehicle;
 use nalgebra::{Complex, DMatrix};
 
 /// Why a plant could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlantError {
-    /// The generated code has no model for this vehicle (link count or parameters).
-    #[error("no generated dynamics for this vehicle: {0}")]
-    Generated(String),
+    /// The vehicle's parameters give no usable model (names the link, field and value).
+    #[error("{0}")]
+    Params(#[from] ParamsError),
+    /// The loop model could not be built.
+    #[error("{0}")]
+    Model(#[from] ModelError),
     /// The matrices are not all N×N for one N ≥ 1.
     #[error("M is {m_rows}×{m_cols}, Ω {o_rows}×{o_cols}, E {e_rows}×{e_cols}; all must be N×N")]
     Shape {
@@ -57,14 +66,21 @@ pub enum PlantKind {
     /// Block F: `(Λ + H(0)) q̈ + Ω q̇ + E q = τ`.
     Linear,
     /// Full nonlinear rigid chain `H(q) q̈ + h(q, q̇)` plus the discrete EBT loads
-    /// `Λ q̈ + Ω q̇ + E q` ([`generated::Model::forward_dynamics_hydro`]).
+    /// `Λ q̈ + Ω q̇ + E q` ([`Dynamics::forward_dynamics_hydro`]).
     Nonlinear,
 }
 
 impl PlantKind {
     /// Joint accelerations `q̈` (rad/s²) of this plant under joint torques `tau` (N·m).
     #[inline]
-    pub fn acceleration(self, model: &Model, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) {
+    pub fn acceleration<D: Dynamics + ?Sized>(
+        self,
+        model: &D,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+    ) {
         match self {
             PlantKind::Linear => model.forward_dynamics_linear(q, qd, tau, qdd),
             PlantKind::Nonlinear => model.forward_dynamics_hydro(q, qd, tau, qdd),
@@ -72,31 +88,26 @@ impl PlantKind {
     }
 }
 
-/// The generated dynamics of `vehicle`: the run-time-parameter chain of its link count
-/// (1 to 8 links), with its links, added-mass moments and gait speed.
+/// A vehicle's dynamics behind the [`Dynamics`] interface, from the fastest evaluator
+/// that has it: the baked module [`generated::vcuuv`] when the vehicle's links, added-mass
+/// moments and speed are the embedded VCUUV's; the precompiled run-time module of its link
+/// count for 1 to [`generated::MAX_RUNTIME_LINKS`] links; the loop model
+/// [`models::AnyChain`] beyond. [`Dynamics::evaluator`] names which one it is.
 ///
 /// # Errors
 ///
-/// [`PlantError::Generated`] for an unsupported link count or parameters the generated
-/// constructor rejects.
-pub fn generated_model(vehicle: &Vehicle) -> Result<Model, PlantError> {
-    let links: Vec<LinkParams> = vehicle
-        .links
-        .iter()
-        .map(|l| LinkParams {
-            mass: l.mass,
-            inertia: l.inertia,
-            length: l.length,
-            centroid: l.centroid,
-        })
-        .collect();
-    let moments: Vec<[f64; 5]> = vehicle
-        .link_moments()
-        .iter()
-        .map(|m| [m.m0, m.m1, m.m2, m.start, m.end])
-        .collect();
-    Model::runtime(&links, &moments, vehicle.gait.speed)
-        .map_err(|e| PlantError::Generated(e.to_string()))
+/// [`PlantError::Params`] for parameters a model rejects (M = Λ + H(0) not positive
+/// definite), [`PlantError::Model`] if the loop model's derivation fails.
+pub fn dynamics_for(vehicle: &Vehicle) -> Result<Box<dyn Dynamics + Send + Sync>, PlantError> {
+    let params = Parameters::from_vehicle(vehicle);
+    if params == Parameters::from_vehicle(&Vehicle::vcuuv()) {
+        return Ok(Box::new(generated::vcuuv::Model));
+    }
+    match Precompiled::runtime(params.links(), params.moments(), params.speed()) {
+        Ok(m) => Ok(Box::new(m)),
+        Err(PrecompiledError::Params(e)) => Err(e.into()),
+        Err(PrecompiledError::Unsupported(_)) => Ok(Box::new(AnyChain::new(&params)?)),
+    }
 }
 
 /// Block F of MODEL.md §6, `M q̈ + Ω q̇ + E q = τ`, SI.
@@ -173,13 +184,13 @@ impl LinearModel {
         })
     }
 
-    /// The linear model F of a generated model: `M` from
-    /// [`Model::mass_linear`], `Ω` and `E` from [`Model::hydro`].
+    /// The linear model F of a chain's dynamics: `M` from [`Dynamics::mass_linear`], `Ω`
+    /// and `E` from [`Dynamics::hydro`].
     ///
     /// # Errors
     ///
-    /// As [`LinearModel::new`] (the generated constructor already checked `M ≻ 0`).
-    pub fn from_generated(model: &Model) -> Result<Self, PlantError> {
+    /// As [`LinearModel::new`] (the models' constructors already checked `M ≻ 0`).
+    pub fn from_dynamics<D: Dynamics + ?Sized>(model: &D) -> Result<Self, PlantError> {
         let n = model.links();
         let mut m = vec![0.0; n * n];
         let mut lambda = vec![0.0; n * n];
@@ -277,8 +288,8 @@ mod tests {
         // A and B are assembled here by Cholesky from M, Ω, E; the generated crate emits its
         // own A and B (inverted symbolically/numerically by the code generator). Agreement to
         // 1e-9 relative to the largest entry shows both assemblies read M, Ω, E the same way.
-        let model = Model::Vcuuv;
-        let linear = LinearModel::from_generated(&model).unwrap();
+        let model = generated::vcuuv::Model;
+        let linear = LinearModel::from_dynamics(&model).unwrap();
         let n = 4;
         let mut a = vec![0.0; 4 * n * n];
         let mut b = vec![0.0; 2 * n * n];
@@ -293,9 +304,10 @@ mod tests {
     fn runtime_model_of_the_vcuuv_equals_the_baked_one() {
         // The baked module and the run-time chain4 are generated separately; the embedded
         // vehicle must give the same linear model through both (to round-off).
-        let runtime = generated_model(&Vehicle::vcuuv()).unwrap();
-        let a = LinearModel::from_generated(&runtime).unwrap();
-        let b = LinearModel::from_generated(&Model::Vcuuv).unwrap();
+        let p = Parameters::from_vehicle(&Vehicle::vcuuv());
+        let runtime = Precompiled::runtime(p.links(), p.moments(), p.speed()).unwrap();
+        let a = LinearModel::from_dynamics(&runtime).unwrap();
+        let b = LinearModel::from_dynamics(&generated::vcuuv::Model).unwrap();
         assert!((a.mass() - b.mass()).amax() <= 1e-12 * b.mass().amax());
         assert!((a.damping() - b.damping()).amax() <= 1e-12 * b.damping().amax());
         assert!((a.stiffness() - b.stiffness()).amax() <= 1e-12 * b.stiffness().amax());
@@ -304,7 +316,7 @@ mod tests {
     #[test]
     fn scaling_leaves_a_and_scales_b() {
         // M, Ω, E all × s: M⁻¹E and M⁻¹Ω are unchanged, M⁻¹ is divided by s.
-        let model = LinearModel::from_generated(&Model::Vcuuv).unwrap();
+        let model = LinearModel::from_dynamics(&generated::vcuuv::Model).unwrap();
         let over = model.scaled(1.25).unwrap();
         assert!((over.a() - model.a()).amax() <= 1e-12 * model.a().amax());
         assert!((over.b() * 1.25 - model.b()).amax() <= 1e-12 * model.b().amax());
@@ -314,8 +326,8 @@ mod tests {
     #[test]
     fn linear_plant_inverts_the_linear_torque() {
         // forward_dynamics_linear (generated) must undo M q̈ + Ω q̇ + E q (assembled here).
-        let model = Model::Vcuuv;
-        let linear = LinearModel::from_generated(&model).unwrap();
+        let model = generated::vcuuv::Model;
+        let linear = LinearModel::from_dynamics(&model).unwrap();
         let (q, qd, qdd) = (
             [0.1, -0.2, 0.15, 0.3],
             [1.0, -0.5, 0.7, 2.0],

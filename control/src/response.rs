@@ -345,11 +345,10 @@ mod tests {
     use crate::actuator::ActuatorLimits;
     use crate::lqr::JointErrorBounds;
     use crate::plant::LinearModel;
-    use generated::Model;
     use geometry::Vehicle;
 
     fn design() -> IntegralLqr {
-        let model = LinearModel::from_generated(&Model::Vcuuv).unwrap();
+        let model = LinearModel::from_dynamics(&generated::vcuuv::Model).unwrap();
         let q = JointErrorBounds::THESIS.augmented_state_weight(4).unwrap();
         let r = ActuatorLimits::thesis().input_weight().unwrap();
         IntegralLqr::design(model.a(), model.b(), &q, &r).unwrap()

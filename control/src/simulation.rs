@@ -56,7 +56,7 @@
 //! its cheap-control regime, where the finite closed-loop poles approach the zero of
 //! `q + q̇` at `s = −√(Q_q/Q_q̇) = −1 rad/s`, so an initial error decays as `e^{−t}`.
 
-use generated::Model;
+use dynamics::Dynamics;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use swim::gait::JointTrajectory;
@@ -604,8 +604,8 @@ impl Work {
 /// [`SimulationError::InvalidSetting`] for a bad setting, [`SimulationError::JointMismatch`],
 /// [`SimulationError::DisturbanceJoint`], design failures, and
 /// [`SimulationError::Diverged`] if the state stops being finite.
-pub fn simulate(
-    plant: &Model,
+pub fn simulate<D: Dynamics + ?Sized>(
+    plant: &D,
     trajectory: &JointTrajectory,
     limits: &ActuatorLimits,
     config: &SimulationConfig,
@@ -677,7 +677,7 @@ pub fn simulate(
         }
     }
 
-    let plant_linear = LinearModel::from_generated(plant)?;
+    let plant_linear = LinearModel::from_dynamics(plant)?;
     let controller_model = plant_linear.scaled(config.model_scale)?;
     let controller = ComputedTorque::design(&controller_model, limits, &config.bounds)?;
     let mut feedforward = match config.feedforward {
@@ -953,7 +953,7 @@ mod tests {
 
     fn run(config: &SimulationConfig) -> Simulation {
         let (trajectory, limits) = setup();
-        simulate(&Model::Vcuuv, &trajectory, &limits, config).unwrap()
+        simulate(&generated::vcuuv::Model, &trajectory, &limits, config).unwrap()
     }
 
     #[test]
@@ -1165,7 +1165,7 @@ mod tests {
         let mut c = Scenario::Nominal.config();
         c.step = 0.0;
         assert!(matches!(
-            simulate(&Model::Vcuuv, &trajectory, &limits, &c),
+            simulate(&generated::vcuuv::Model, &trajectory, &limits, &c),
             Err(SimulationError::InvalidSetting { field: "step", .. })
         ));
         let mut c = Scenario::Digital.config();
@@ -1174,16 +1174,16 @@ mod tests {
             quantizer: None,
         };
         assert!(matches!(
-            simulate(&Model::Vcuuv, &trajectory, &limits, &c),
+            simulate(&generated::vcuuv::Model, &trajectory, &limits, &c),
             Err(SimulationError::InvalidSetting { .. })
         ));
         let mut c = Scenario::Nominal.config();
         c.duration = 1.0001;
-        assert!(simulate(&Model::Vcuuv, &trajectory, &limits, &c).is_err());
+        assert!(simulate(&generated::vcuuv::Model, &trajectory, &limits, &c).is_err());
         let mut c = Scenario::NoiseDisturbance.config();
         c.disturbance.as_mut().unwrap().joint = 7;
         assert!(matches!(
-            simulate(&Model::Vcuuv, &trajectory, &limits, &c),
+            simulate(&generated::vcuuv::Model, &trajectory, &limits, &c),
             Err(SimulationError::DisturbanceJoint {
                 joint: 8,
                 joints: 4
@@ -1192,7 +1192,7 @@ mod tests {
         let three = ActuatorLimits::new(vec![1.0; 3]).unwrap();
         assert!(matches!(
             simulate(
-                &Model::Vcuuv,
+                &generated::vcuuv::Model,
                 &trajectory,
                 &three,
                 &Scenario::Nominal.config()

@@ -49,6 +49,9 @@
 #![no_std]
 #![warn(missing_docs)]
 
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
 /// This crate's source, which a standalone generated file embeds as a module so that it
 /// depends on nothing (`fishdyn codegen`).
 pub const SOURCE: &str = include_str!("lib.rs");
@@ -285,29 +288,43 @@ pub trait Dynamics {
     fn state_space(&self, a: &mut [f64], b: &mut [f64]);
 }
 
-macro_rules! forward {
-    ($($(#[$m:meta])* fn $f:ident(&self $(, $a:ident: $t:ty)*) $(-> $r:ty)?;)*) => {
-        $( $(#[$m])* fn $f(&self $(, $a: $t)*) $(-> $r)? { (**self).$f($($a),*) } )*
+/// The methods of [`Dynamics`], each forwarded to `**self`.
+macro_rules! forward_all {
+    () => {
+        forward! {
+            fn links(&self) -> usize;
+            fn evaluator(&self) -> &str;
+            #[track_caller] fn inertia(&self, q: &[f64], h: &mut [f64]);
+            #[track_caller] fn coriolis(&self, q: &[f64], qd: &[f64], c: &mut [f64]);
+            #[track_caller] fn inertia_and_coriolis(&self, q: &[f64], qd: &[f64], h: &mut [f64], c: &mut [f64]);
+            #[track_caller] fn coriolis_matrix(&self, q: &[f64], qd: &[f64], cm: &mut [f64]);
+            #[track_caller] fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]);
+            #[track_caller] fn inverse_dynamics_hydro(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]);
+            #[track_caller] fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]);
+            #[track_caller] fn forward_dynamics_hydro(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]);
+            #[track_caller] fn forward_dynamics_linear(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]);
+            #[track_caller] fn hydro(&self, lambda: &mut [f64], omega: &mut [f64], stiffness: &mut [f64]);
+            #[track_caller] fn mass_linear(&self, m: &mut [f64]);
+            #[track_caller] fn state_space(&self, a: &mut [f64], b: &mut [f64]);
+        }
     };
 }
 
+macro_rules! forward {
+    ($($(#[$m:meta])* fn $f:ident(&self $(, $a:ident: $t:ty)*) $(-> $r:ty)?;)*) => {
+        $( $(#[$m])* #[inline] fn $f(&self $(, $a: $t)*) $(-> $r)? { (**self).$f($($a),*) } )*
+    };
+}
+
+/// A reference to a model is a model.
 impl<D: Dynamics + ?Sized> Dynamics for &D {
-    forward! {
-        fn links(&self) -> usize;
-        fn evaluator(&self) -> &str;
-        #[track_caller] fn inertia(&self, q: &[f64], h: &mut [f64]);
-        #[track_caller] fn coriolis(&self, q: &[f64], qd: &[f64], c: &mut [f64]);
-        #[track_caller] fn inertia_and_coriolis(&self, q: &[f64], qd: &[f64], h: &mut [f64], c: &mut [f64]);
-        #[track_caller] fn coriolis_matrix(&self, q: &[f64], qd: &[f64], cm: &mut [f64]);
-        #[track_caller] fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]);
-        #[track_caller] fn inverse_dynamics_hydro(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]);
-        #[track_caller] fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]);
-        #[track_caller] fn forward_dynamics_hydro(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]);
-        #[track_caller] fn forward_dynamics_linear(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]);
-        #[track_caller] fn hydro(&self, lambda: &mut [f64], omega: &mut [f64], stiffness: &mut [f64]);
-        #[track_caller] fn mass_linear(&self, m: &mut [f64]);
-        #[track_caller] fn state_space(&self, a: &mut [f64], b: &mut [f64]);
-    }
+    forward_all!();
+}
+
+/// A boxed model (one chosen at run time) is a model (feature `alloc`).
+#[cfg(feature = "alloc")]
+impl<D: Dynamics + ?Sized> Dynamics for alloc::boxed::Box<D> {
+    forward_all!();
 }
 
 /// Slice-shape helpers for implementations of [`Dynamics`] over fixed-size arrays (the

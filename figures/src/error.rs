@@ -108,8 +108,8 @@ pub enum FigureError {
         /// Largest data value on that axis.
         max: f64,
     },
-    /// A series asks for the colour of a joint outside the fixed palette.
-    #[error("series \"{series}\" in panel {panel} asks for joint {joint}; the palette covers joints 1 to {}", crate::style::JOINT_PALETTE.len())]
+    /// A series asks for the colour of joint 0 (joints are numbered from 1).
+    #[error("series \"{series}\" in panel {panel} asks for joint {joint}; joints are numbered from 1")]
     UnknownJoint {
         /// 1-based panel number, counted from the top.
         panel: usize,
@@ -117,14 +117,6 @@ pub enum FigureError {
         series: String,
         /// The joint number that was asked for.
         joint: usize,
-    },
-    /// More series in one panel want an automatic colour than the palette has colours.
-    #[error("panel {panel} has {count} series with automatic colours; the palette has {}", crate::style::JOINT_PALETTE.len())]
-    PaletteExhausted {
-        /// 1-based panel number, counted from the top.
-        panel: usize,
-        /// How many series wanted an automatic colour.
-        count: usize,
     },
     /// The requested image size cannot hold a legible figure (too small for the text and
     /// panels, or beyond the renderer's size limit).

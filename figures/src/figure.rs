@@ -179,20 +179,13 @@ pub(crate) fn extent(values: impl IntoIterator<Item = f64>) -> Interval {
 /// The colour of each series of a time-history panel: explicit ones as given, automatic ones
 /// taking joint 1, 2, … colours in order.
 fn palette_colours(series: &[Series], panel: usize) -> Result<Vec<Rgb>, FigureError> {
-    let auto = series
-        .iter()
-        .filter(|s| s.style.colour == Colour::Auto)
-        .count();
-    if auto > JOINT_PALETTE.len() {
-        return Err(FigureError::PaletteExhausted { panel, count: auto });
-    }
     let mut next_auto = 0;
     series
         .iter()
         .map(|s| {
             Ok(fixed_colour(s, panel)?.unwrap_or_else(|| {
                 next_auto += 1;
-                JOINT_PALETTE[next_auto - 1]
+                JOINT_PALETTE[(next_auto - 1) % JOINT_PALETTE.len()]
             }))
         })
         .collect()
@@ -299,7 +292,7 @@ mod tests {
             })
         ));
 
-        for joint in [0, 9] {
+        for joint in [0] {
             let fig =
                 Figure::new("f", "t (s)").with(Panel::new("q (rad)").with(ramp().joint(joint)));
             assert!(matches!(
@@ -308,15 +301,12 @@ mod tests {
             ));
         }
 
+        // A long chain's panel: the automatic colours wrap around the palette.
         let mut panel = Panel::new("q (rad)");
-        for _ in 0..9 {
+        for _ in 0..20 {
             panel.push(ramp());
         }
-        let fig = Figure::new("f", "t (s)").with(panel);
-        assert!(matches!(
-            fig.plot(),
-            Err(FigureError::PaletteExhausted { count: 9, .. })
-        ));
+        assert!(Figure::new("f", "t (s)").with(panel).plot().is_ok());
 
         let fig = Figure::new("f", "t (s)").with(Panel::new("q (rad)").with(Series::new(
             "huge",

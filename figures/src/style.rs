@@ -4,13 +4,15 @@
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Rgb(pub u8, pub u8, pub u8);
 
-/// The colour of joint 1 to 8, in that order, used by every figure of the project so that a
-/// joint keeps its colour from one figure to the next.
+/// The colour of joint 1 to 16, in that order, used by every figure of the project so that a
+/// joint keeps its colour from one figure to the next; joints beyond 16 take the colours
+/// again from the start ([`joint_colour`]).
 ///
-/// These are the first eight colours of the Tableau 10 palette (matplotlib's default cycle):
-/// mutually distinct, dark enough to read as thin lines on white, and familiar to readers of
-/// scientific plots.
-pub const JOINT_PALETTE: [Rgb; 8] = [
+/// Joints 1 to 8 are the first eight colours of the Tableau 10 palette (matplotlib's default
+/// cycle): mutually distinct, dark enough to read as thin lines on white, and familiar to
+/// readers of scientific plots. Joints 9 and 10 are Tableau 10's last two, 11 to 16 the dark
+/// row of d3's category20b and category20c (for long chains).
+pub const JOINT_PALETTE: [Rgb; 16] = [
     Rgb(0x1f, 0x77, 0xb4), // joint 1: blue
     Rgb(0xff, 0x7f, 0x0e), // joint 2: orange
     Rgb(0x2c, 0xa0, 0x2c), // joint 3: green
@@ -19,14 +21,22 @@ pub const JOINT_PALETTE: [Rgb; 8] = [
     Rgb(0x8c, 0x56, 0x4b), // joint 6: brown
     Rgb(0xe3, 0x77, 0xc2), // joint 7: pink
     Rgb(0x7f, 0x7f, 0x7f), // joint 8: grey
+    Rgb(0xa8, 0xa9, 0x1c), // joint 9: olive (Tableau's bcbd22, darkened for contrast)
+    Rgb(0x17, 0xbe, 0xcf), // joint 10: cyan
+    Rgb(0x39, 0x3b, 0x79), // joint 11: navy
+    Rgb(0x63, 0x79, 0x39), // joint 12: moss
+    Rgb(0x8c, 0x6d, 0x31), // joint 13: ochre
+    Rgb(0x84, 0x3c, 0x39), // joint 14: maroon
+    Rgb(0x7b, 0x41, 0x73), // joint 15: plum
+    Rgb(0x31, 0x82, 0xbd), // joint 16: steel blue
 ];
 
-/// The palette colour of 1-based joint `joint`, or `None` outside 1 to 8.
+/// The palette colour of 1-based joint `joint` (joint 17 takes joint 1's colour, and so on),
+/// or `None` for joint 0.
 pub fn joint_colour(joint: usize) -> Option<Rgb> {
     joint
         .checked_sub(1)
-        .and_then(|i| JOINT_PALETTE.get(i))
-        .copied()
+        .map(|i| JOINT_PALETTE[i % JOINT_PALETTE.len()])
 }
 
 /// Nine evenly spaced samples of the viridis colour map (van der Walt and Smith, matplotlib),
@@ -74,7 +84,7 @@ pub enum Colour {
     #[default]
     Auto,
     /// The fixed colour of 1-based joint `n` (see [`JOINT_PALETTE`]); drawing fails with
-    /// [`crate::FigureError::UnknownJoint`] outside 1 to 8.
+    /// [`crate::FigureError::UnknownJoint`] for joint 0.
     Joint(usize),
     /// An explicit sRGB colour.
     Rgb(Rgb),
@@ -104,12 +114,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn joints_one_to_eight_have_distinct_colours_and_others_none() {
-        for j in 1..=8 {
+    fn joints_have_distinct_colours_up_to_sixteen_then_repeat() {
+        for j in 1..=16 {
             assert_eq!(joint_colour(j), Some(JOINT_PALETTE[j - 1]));
         }
         assert_eq!(joint_colour(0), None);
-        assert_eq!(joint_colour(9), None);
+        assert_eq!(joint_colour(17), Some(JOINT_PALETTE[0]));
+        assert_eq!(joint_colour(40), Some(JOINT_PALETTE[7]));
         for (a, first) in JOINT_PALETTE.iter().enumerate() {
             for second in &JOINT_PALETTE[a + 1..] {
                 assert_ne!(first, second);

@@ -1,12 +1,17 @@
-//! Choosing the vehicle a command works on: the embedded VCUUV or a geometry file.
+//! Choosing the vehicle a command works on (the embedded VCUUV or a geometry file) and the
+//! evaluator of its dynamics.
 
 use crate::error::CliError;
+use dynamics::Dynamics;
 use geometry::Vehicle;
 use std::collections::HashMap;
 use std::path::Path;
 use symbolic::Symbol;
-use symbolic::mechanics::chain::{Chain, LinkValues};
+use symbolic::mechanics::chain::Chain;
 use symbolic::mechanics::ebt::Hydrodynamics;
+
+/// A vehicle's dynamics behind the interface, whichever evaluator provides them.
+pub type Model = Box<dyn Dynamics + Send + Sync>;
 
 /// Loads `path`, or the embedded VCUUV when none is given.
 pub fn load(path: Option<&Path>) -> Result<Vehicle, CliError> {
@@ -16,52 +21,17 @@ pub fn load(path: Option<&Path>) -> Result<Vehicle, CliError> {
     })
 }
 
-/// Per-link values of the vehicle in the form the symbolic chain binds.
-pub fn link_values(v: &Vehicle) -> Vec<LinkValues> {
-    v.links
-        .iter()
-        .map(|l| LinkValues {
-            mass: l.mass,
-            inertia: l.inertia,
-            length: l.length,
-            centroid: l.centroid,
-        })
-        .collect()
-}
-
-/// Per-link added-mass moments `[∫m_a, ∫x m_a, ∫x² m_a, m_a(0), m_a(l)]`, SI.
-pub fn moments(v: &Vehicle) -> Vec<[f64; 5]> {
-    v.link_moments()
-        .iter()
-        .map(|m| [m.m0, m.m1, m.m2, m.start, m.end])
-        .collect()
-}
-
 /// Numeric values of every parameter symbol of the chain and its hydrodynamics,
 /// at the vehicle's gait speed.
 pub fn bindings(v: &Vehicle, chain: &Chain, hydro: &Hydrodynamics) -> HashMap<Symbol, f64> {
-    let mut b = chain.bindings(&link_values(v));
-    b.extend(hydro.bindings(&moments(v), v.gait.speed));
+    let mut b = chain.bindings(&v.links);
+    b.extend(hydro.bindings(&v.link_moments(), v.gait.speed));
     b
 }
 
-/// The generated dynamics of the vehicle: the embedded VCUUV's baked module when
-/// `embedded` (no `--geometry` given), otherwise the precompiled run-time chain with the
-/// vehicle's links, added-mass moments and gait speed (SI).
-///
-/// Run-time chains exist for 1 to [`generated::MAX_RUNTIME_LINKS`] links; a longer chain
-/// is reported as an error (`fishdyn codegen` can still emit its module).
-pub fn model(v: &Vehicle, embedded: bool) -> Result<generated::Model, CliError> {
-    if embedded {
-        return Ok(generated::Model::Vcuuv);
-    }
-    let n = v.links.len();
-    if n > generated::MAX_RUNTIME_LINKS {
-        return Err(CliError::Model(format!(
-            "{} has {n} links; the numeric commands evaluate precompiled dynamics for 1 to {} links",
-            v.name,
-            generated::MAX_RUNTIME_LINKS
-        )));
-    }
-    control::plant::generated_model(v).map_err(|e| CliError::Model(format!("{}: {e}", v.name)))
+/// The vehicle's dynamics from the fastest evaluator that has them
+/// ([`control::plant::dynamics_for`]: the baked VCUUV module, a precompiled run-time module
+/// for 1 to 8 links, the loop model beyond); `Dynamics::evaluator` names it.
+pub fn model(v: &Vehicle) -> Result<Model, CliError> {
+    control::plant::dynamics_for(v).map_err(|e| CliError::Model(format!("{}: {e}", v.name)))
 }

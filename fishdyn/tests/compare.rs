@@ -289,18 +289,26 @@ fn three_link_geometry_gives_complete_output() {
 }
 
 #[test]
-fn more_than_eight_links_is_a_clear_error() {
+fn more_than_eight_links_run_on_the_loop_model() {
+    // No module is precompiled for nine links: the loop model evaluates them, and the
+    // output says so.
     let dir = Scratch::new("cmp-nine");
     std::fs::write(dir.join("nine.toml"), nine_link_toml()).unwrap();
-    let out = fishdyn(&dir.0, &["compare", "--geometry", &dir.arg("nine.toml")]);
-    assert_eq!(out.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
-    assert!(
-        stderr.contains("9 links") && stderr.contains("1 to 8"),
-        "{stderr}"
+    let out = dir.arg("out");
+    let result = fishdyn(
+        &dir.0,
+        &["compare", "--geometry", &dir.arg("nine.toml"), "--json", "--out", &out],
     );
-    assert!(!dir.join("compare").exists(), "nothing written on error");
+    assert_eq!(result.status.code(), Some(0), "{result:?}");
+    let json: serde_json::Value = serde_json::from_slice(&result.stdout).unwrap();
+    assert!(json["evaluator"].as_str().unwrap().starts_with("loop model"), "{json}");
+    assert_eq!(json["peak_torque_nm"]["A"].as_array().unwrap().len(), 9);
+    let files = json["files"].as_array().unwrap();
+    assert!(files.iter().any(|f| f.as_str().unwrap().ends_with(".csv")));
+    assert!(files.iter().any(|f| f.as_str().unwrap().ends_with(".png")));
+    for f in files {
+        assert!(std::path::Path::new(f.as_str().unwrap()).exists(), "{f}");
+    }
 }
 
 #[test]

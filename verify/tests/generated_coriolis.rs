@@ -112,7 +112,7 @@ proptest! {
     #[test]
     fn baked_vcuuv_coriolis_terms_follow_from_h(state in common::state(4)) {
         let case = Case::vcuuv();
-        let result = check_coriolis(&generated::Model::Vcuuv, &case.chain, &state.q(), &state.qd());
+        let result = check_coriolis(&common::VCUUV, &case.chain, &state.q(), &state.qd());
         prop_assert!(result.is_ok(), "{}", result.unwrap_err());
     }
 }

@@ -288,7 +288,7 @@ fn baked_vcuuv_energy_balance() {
     let s = vcuuv_state();
     let none = Torque::none(4);
     check_energy_balance(
-        &generated::Model::Vcuuv,
+        &common::VCUUV,
         &case.chain,
         &s.q(),
         &s.qd(),
@@ -297,7 +297,7 @@ fn baked_vcuuv_energy_balance() {
     .unwrap();
     let torque = torque_for(&case, &s, &[0.5, 0.3, 0.8, 0.2], &[0.0, 1.0, 2.0, 3.0]);
     check_energy_balance(
-        &generated::Model::Vcuuv,
+        &common::VCUUV,
         &case.chain,
         &s.q(),
         &s.qd(),
@@ -305,7 +305,7 @@ fn baked_vcuuv_energy_balance() {
     )
     .unwrap();
     let tau = DVector::from_vec(vec![3.0, -1.0, 0.5, 0.2]);
-    check_power(&generated::Model::Vcuuv, &case.chain, &s.q(), &s.qd(), &tau).unwrap();
+    check_power(&common::VCUUV, &case.chain, &s.q(), &s.qd(), &tau).unwrap();
 }
 
 fn vcuuv_state() -> State {

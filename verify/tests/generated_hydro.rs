@@ -229,10 +229,10 @@ proptest! {
     #[test]
     fn baked_vcuuv_hydrodynamics(s in common::state(4)) {
         let case = Case::vcuuv();
-        let result = check_hydro(&generated::Model::Vcuuv, &case, &s);
+        let result = check_hydro(&common::VCUUV, &case, &s);
         prop_assert!(result.is_ok(), "{}", result.unwrap_err());
         let tau = DVector::from_column_slice(&s.qdd);
-        let result = check_state_space(&generated::Model::Vcuuv, &case, &s, &tau);
+        let result = check_state_space(&common::VCUUV, &case, &s, &tau);
         prop_assert!(result.is_ok(), "{}", result.unwrap_err());
     }
 }
@@ -272,7 +272,7 @@ fn hydro_check_rejects_wrong_models() {
     }
     let mut moments = case.moments();
     moments[3][4] = 0.0;
-    let dropped = generated::Model::runtime(&case.links(), &moments, case.speed).unwrap();
+    let dropped = common::runtime(&case.links(), &moments, case.speed);
     common::assert_rejects(
         "fin m_a(l) dropped",
         check_hydro(&dropped, &case, &s),
@@ -280,7 +280,7 @@ fn hydro_check_rejects_wrong_models() {
     );
     let mut moments = case.moments();
     moments[3][1] *= 1.01;
-    let shifted = generated::Model::runtime(&case.links(), &moments, case.speed).unwrap();
+    let shifted = common::runtime(&case.links(), &moments, case.speed);
     common::assert_rejects(
         "fin ∫x m_a 1 % off",
         check_hydro(&shifted, &case, &s),
@@ -316,7 +316,7 @@ fn state_space_check_rejects_wrong_models() {
     }
     let mut moments = case.moments();
     moments[2][2] *= 1.01;
-    let wrong = generated::Model::runtime(&case.links(), &moments, case.speed).unwrap();
+    let wrong = common::runtime(&case.links(), &moments, case.speed);
     common::assert_rejects(
         "link 3 ∫x² m_a 1 % off",
         check_state_space(&wrong, &case, &s, &tau),

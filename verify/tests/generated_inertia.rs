@@ -58,7 +58,7 @@ proptest! {
     #[test]
     fn baked_vcuuv_inertia_is_the_hessian_of_kinetic_energy(state in common::state(4)) {
         let case = Case::vcuuv();
-        let result = check_inertia_is_energy_hessian(&generated::Model::Vcuuv, &case.chain, &state.q());
+        let result = check_inertia_is_energy_hessian(&common::VCUUV, &case.chain, &state.q());
         prop_assert!(result.is_ok(), "{}", result.unwrap_err());
     }
 }

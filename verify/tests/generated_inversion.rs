@@ -117,7 +117,7 @@ proptest! {
     ) {
         let tau = DVector::from_vec(tau);
         for plant in [Plant::Rigid, Plant::Hydro] {
-            let result = check_inversion(&generated::Model::Vcuuv, plant, &s, &tau);
+            let result = check_inversion(&common::VCUUV, plant, &s, &tau);
             prop_assert!(result.is_ok(), "{}", result.unwrap_err());
         }
     }

@@ -135,7 +135,7 @@ proptest! {
     #[test]
     fn baked_vcuuv_satisfies_lagrange(traj in common::trajectory(4)) {
         let case = Case::vcuuv();
-        let result = check_lagrange(&generated::Model::Vcuuv, &case.chain, &traj);
+        let result = check_lagrange(&common::VCUUV, &case.chain, &traj);
         prop_assert!(result.is_ok(), "{}", result.unwrap_err());
     }
 }

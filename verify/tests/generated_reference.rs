@@ -61,7 +61,7 @@ proptest! {
     #[test]
     fn baked_vcuuv_matches_newton_euler_and_crba(s in common::state(4)) {
         let case = Case::vcuuv();
-        let result = check_against_reference(&generated::Model::Vcuuv, &case.chain, &s.q(), &s.qd(), &s.qdd());
+        let result = check_against_reference(&common::VCUUV, &case.chain, &s.q(), &s.qd(), &s.qdd());
         prop_assert!(result.is_ok(), "{}", result.unwrap_err());
     }
 }

@@ -2,7 +2,9 @@
 //! operation counts of every function.
 //!
 //! The file is the same code `planar_chain!` expands to; it depends on nothing (plain
-//! arrays, its own `sin_cos`), compiles with `rustc` and works in `no_std`.
+//! arrays, its own `sin_cos`, and a copy of the `dynamics` interface as the module
+//! `fishdyn_dynamics`, which the emitted module implements), compiles with `rustc` and
+//! works in `no_std`.
 //! `--stats --json` prints one object keyed by function name, each
 //! `{"add", "mul", "div", "trig"}` (subtractions count as additions, negations are
 //! free, a sin and a cos count one each) plus, where it applies, `"expanded"`: the same
@@ -11,7 +13,7 @@
 use crate::error::CliError;
 use crate::vehicle;
 use clap::ValueEnum;
-use codegen::{BakedValues, OpCount, ParamMode, Request, expanded_counts};
+use codegen::{OpCount, ParamMode, Parameters, Request, Support, expanded_counts};
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -62,13 +64,13 @@ fn counts_json(c: &OpCount) -> Value {
 /// its own, every trig factor a fresh call (with the baked `values`, zero terms drop out).
 pub fn expanded(
     n: usize,
-    values: Option<&BakedValues>,
+    values: Option<&Parameters>,
 ) -> Result<Vec<(&'static str, OpCount)>, CliError> {
     let chain = Chain::new(n)?;
     let d = Dynamics::derive(&chain);
     let bind = |s: &Series| match values {
         Some(v) => {
-            let b = chain.bindings(&v.links);
+            let b = chain.bindings(v.links());
             s.bind(&|x| b.get(&x).copied())
         }
         None => s.bind(&|_| None),
@@ -105,6 +107,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 params: ParamMode::Runtime,
                 functions: vec![],
                 origin: format!("a generic {n}-link chain"),
+                general: vec![],
+                support: Support::Inline,
             };
             (req, None)
         }
@@ -114,7 +118,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 Some(p) => format!("geometry `{}` ({})", p.display(), v.name),
                 None => format!("the embedded {} geometry", v.name),
             };
-            let baked = BakedValues::from_vehicle(&v);
+            let baked = Parameters::from_vehicle(&v);
             let runtime = args.params == Some(Params::Runtime);
             let req = Request {
                 module: args.module.clone(),
@@ -126,6 +130,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 },
                 functions: vec![],
                 origin,
+                support: Support::Inline,
+                general: vec![],
             };
             (req, (!runtime).then_some(baked))
         }

@@ -158,7 +158,7 @@ impl Histories {
 
 /// Evaluates every model of [`MODELS`] along the desired trajectory at `times` (s).
 pub fn evaluate(
-    model: &generated::Model,
+    model: &dyn dynamics::Dynamics,
     trajectory: &JointTrajectory,
     ebt: &ContinuousEbt<swim::lighthill::PrescribedBody>,
     times: &[f64],
@@ -330,12 +330,12 @@ pub fn write_outputs(
 /// Runs `fishdyn compare`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let v = vehicle::load(args.geometry.as_deref())?;
-    let model = vehicle::model(&v, args.geometry.is_none())?;
+    let model = vehicle::model(&v)?;
     let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
     let ebt = ContinuousEbt::from_vehicle(&v, Quadrature::default())?;
     let n = trajectory.joints();
     let times = sample_times(trajectory.period(), args.cycles, args.rate)?;
-    let histories = evaluate(&model, &trajectory, &ebt, &times)?;
+    let histories = evaluate(&*model, &trajectory, &ebt, &times)?;
     let frequency = trajectory.spine().frequency();
     let span = format!("{} cycles at {frequency} Hz", args.cycles);
 
@@ -365,6 +365,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "peak_torque_nm": Value::Object(peak),
             "rms_difference_nm": Value::Object(difference),
             "files": files,
+            "evaluator": model.evaluator(),
         });
         return super::print(&format!(
             "{}\n",
@@ -375,9 +376,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let mut text = String::new();
     let _ = writeln!(
         text,
-        "{}: joint torques along the desired trajectory, {span}, {} samples",
+        "{}: joint torques along the desired trajectory, {span}, {} samples (dynamics: {})",
         v.name,
-        times.len()
+        times.len(),
+        model.evaluator()
     );
     let _ = writeln!(text, "\nPeak |τ_j| (N·m and in·lbf)");
     table_header(&mut text, "model", n);

@@ -5,17 +5,15 @@
 //! matrices), `M` = Λ + H(0), `A` (2N×2N) and `B` (2N×N) of the linear model F at the
 //! gait speed, `U` (m/s), `rho` (kg/m³), `depth` (`{"x": […], "s": […]}`, m, x aft of
 //! joint 1 along the straight tail) and `moments` (per link `[∫m_a dx, ∫x m_a dx,
-//! ∫x² m_a dx, m_a(0), m_a(l)]`, x local to the link).
+//! ∫x² m_a dx, m_a(0), m_a(l)]`, x local to the link), and `evaluator` (which model
+//! computed the numbers; `--evaluator` chooses).
 
 use crate::error::CliError;
 use crate::vehicle;
 use nalgebra::DMatrix;
 use serde_json::json;
 use std::path::PathBuf;
-use symbolic::mechanics::chain::Chain;
-use symbolic::mechanics::ebt::Hydrodynamics;
-use symbolic::mechanics::lagrange::Dynamics;
-use symbolic::{Matrix, Series};
+use dynamics::Dynamics;
 
 /// Arguments of `fishdyn eval`.
 #[derive(clap::Args, Debug)]
@@ -38,6 +36,22 @@ pub struct Args {
     /// Joint accelerations (rad/s²); when given, `tau` = H q̈ + c is printed.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, num_args = 1)]
     pub qdd: Option<Vec<f64>>,
+    /// Which evaluator computes the numbers: the fastest available (generated code for the
+    /// VCUUV and 1 to 8 links, the loop model beyond), the loop model, or the symbolic
+    /// reference (the Poisson series evaluated term by term).
+    #[arg(long, value_enum, default_value = "fastest")]
+    pub evaluator: Evaluator,
+}
+
+/// The evaluators `fishdyn eval` offers.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Evaluator {
+    /// Generated code where a module exists, else the loop model.
+    Fastest,
+    /// The loop model (any link count).
+    Loop,
+    /// The symbolic reference.
+    Symbolic,
 }
 
 fn check(flag: &'static str, v: &[f64], n: usize) -> Result<(), CliError> {
@@ -57,33 +71,6 @@ fn check(flag: &'static str, v: &[f64], n: usize) -> Result<(), CliError> {
         });
     }
     Ok(())
-}
-
-/// The continuous-time linear model F (MODEL.md §6): x = [q; q̇],
-/// A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹], with M = Λ + H(0) factored by Cholesky.
-pub fn state_space(
-    m: &DMatrix<f64>,
-    omega: &DMatrix<f64>,
-    e: &DMatrix<f64>,
-) -> Result<(DMatrix<f64>, DMatrix<f64>), CliError> {
-    let n = m.nrows();
-    let chol = m.clone().cholesky().ok_or_else(|| {
-        CliError::Numeric("the linear mass matrix M = Λ + H(0) is not positive definite".into())
-    })?;
-    let minv_e = chol.solve(e);
-    let minv_o = chol.solve(omega);
-    let minv = chol.inverse();
-    let mut a = DMatrix::zeros(2 * n, 2 * n);
-    let mut b = DMatrix::zeros(2 * n, n);
-    for i in 0..n {
-        a[(i, n + i)] = 1.0;
-        for j in 0..n {
-            a[(n + i, j)] = -minv_e[(i, j)];
-            a[(n + i, n + j)] = -minv_o[(i, j)];
-            b[(n + i, j)] = minv[(i, j)];
-        }
-    }
-    Ok((a, b))
 }
 
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
@@ -106,8 +93,8 @@ struct Numbers {
     b: DMatrix<f64>,
 }
 
-/// Evaluates through the generated code (the fast, verified path).
-fn generated_numbers(model: &generated::Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> Numbers {
+/// Evaluates every quantity through one model of the dynamics interface.
+fn numbers(model: &dyn Dynamics, q: &[f64], qd: &[f64], qdd: &[f64]) -> Numbers {
     let n = q.len();
     let mat = |r: usize, c: usize, f: &dyn Fn(&mut [f64])| {
         let mut buf = vec![0.0; r * c];
@@ -137,49 +124,14 @@ fn generated_numbers(model: &generated::Model, q: &[f64], qd: &[f64], qdd: &[f64
     }
 }
 
-/// Evaluates the symbolic series directly: the fallback for chains longer than the
-/// precompiled modules.
-fn symbolic_numbers(
-    v: &geometry::Vehicle,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-) -> Result<Numbers, CliError> {
-    let n = q.len();
-    let chain = Chain::new(n)?;
-    let dynamics = Dynamics::derive(&chain);
-    let hydro = Hydrodynamics::derive(&chain);
-    let mut values = vehicle::bindings(v, &chain, &hydro);
-    for j in 0..n {
-        values.insert(chain.rate[j], qd[j]);
-        values.insert(chain.accel[j], qdd[j]);
-    }
-    let value = |s| values.get(&s).copied().unwrap_or(0.0);
-    let num =
-        |m: &Matrix<Series>| DMatrix::from_fn(m.rows(), m.cols(), |i, j| m[(i, j)].eval(q, &value));
-    let lambda = num(&hydro.lambda);
-    let omega = num(&hydro.omega);
-    let e = num(&hydro.stiffness);
-    let h0 = DMatrix::from_fn(n, n, |i, j| {
-        dynamics.inertia[(i, j)].at_zero_angles().eval(&[], &value)
-    });
-    let m = &lambda + &h0;
-    let (a, b) = state_space(&m, &omega, &e)?;
-    Ok(Numbers {
-        h: num(&dynamics.inertia),
-        c: dynamics
-            .coriolis
-            .iter()
-            .map(|x| x.eval(q, &value))
-            .collect(),
-        cmat: num(&dynamics.coriolis_matrix),
-        tau: dynamics.torque.iter().map(|t| t.eval(q, &value)).collect(),
-        lambda,
-        omega,
-        e,
-        m,
-        a,
-        b,
+/// The model `--evaluator` asks for.
+fn model(v: &geometry::Vehicle, evaluator: Evaluator) -> Result<vehicle::Model, CliError> {
+    let params = || models::Parameters::from_vehicle(v);
+    let failed = |e: models::ModelError| CliError::Model(format!("{}: {e}", v.name));
+    Ok(match evaluator {
+        Evaluator::Fastest => vehicle::model(v)?,
+        Evaluator::Loop => Box::new(models::AnyChain::new(&params()).map_err(failed)?),
+        Evaluator::Symbolic => Box::new(models::SymbolicChain::new(&params()).map_err(failed)?),
     })
 }
 
@@ -192,16 +144,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     check("--qd", &qd, n)?;
     let qdd = args.qdd.clone().unwrap_or_else(|| vec![0.0; n]);
     check("--qdd", &qdd, n)?;
-    let q = &args.q;
-    let x = if n <= generated::MAX_RUNTIME_LINKS {
-        let model = vehicle::model(&v, args.geometry.is_none())?;
-        generated_numbers(&model, q, &qd, &qdd)
-    } else {
-        eprintln!(
-            "fishdyn: note: no precompiled dynamics for {n} links; evaluating the symbolic expressions instead (slower)"
-        );
-        symbolic_numbers(&v, q, &qd, &qdd)?
-    };
+    let model = model(&v, args.evaluator)?;
+    let x = numbers(&*model, &args.q, &qd, &qdd);
     let mut out = json!({
         "H": rows(&x.h),
         "c": x.c,
@@ -215,7 +159,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         "U": v.gait.speed,
         "rho": v.rho,
         "depth": {"x": v.depth.x, "s": v.depth.s},
-        "moments": vehicle::moments(&v),
+        "moments": v.link_moments().iter().map(|m| m.to_array()).collect::<Vec<_>>(),
+        "evaluator": model.evaluator(),
     });
     if args.qdd.is_some() {
         out["tau"] = json!(x.tau);

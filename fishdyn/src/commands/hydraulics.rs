@@ -84,7 +84,6 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 /// `periods` gait periods at `samples` samples per period.
 pub fn feedforward(
     vehicle: &Vehicle,
-    embedded: bool,
     periods: usize,
     samples: usize,
 ) -> Result<History, CliError> {
@@ -96,7 +95,7 @@ pub fn feedforward(
     }
     let trajectory =
         swim::gait::JointTrajectory::from_gait(&vehicle.links, &vehicle.gait).map_err(numeric)?;
-    let model = vehicle::model(vehicle, embedded)?;
+    let model = vehicle::model(vehicle)?;
     let n = model.links();
     let (mut m, mut lambda, mut omega, mut e) = (
         vec![0.0; n * n],
@@ -137,7 +136,7 @@ fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), 
             format!("recorded history {}", path.display()),
         ),
         None => (
-            feedforward(vehicle, args.geometry.is_none(), args.periods, args.samples)?,
+            feedforward(vehicle, args.periods, args.samples)?,
             "feedforward torque τ = M q̈ + Ω q̇ + E q along the desired motion of the gait \
              (computed-torque feedforward; the closed-loop simulation is not used)"
                 .to_string(),

@@ -334,13 +334,10 @@ pub fn limits(v: &Vehicle) -> Result<ActuatorLimits, CliError> {
 }
 
 /// The linear model F of the vehicle from the generated dynamics.
-pub fn linear_model(
-    v: &Vehicle,
-    embedded: bool,
-) -> Result<(generated::Model, LinearModel), CliError> {
-    let model = vehicle::model(v, embedded)?;
+pub fn linear_model(v: &Vehicle) -> Result<(vehicle::Model, LinearModel), CliError> {
+    let model = vehicle::model(v)?;
     let linear =
-        LinearModel::from_generated(&model).map_err(|e| CliError::Numeric(e.to_string()))?;
+        LinearModel::from_dynamics(&*model).map_err(|e| CliError::Numeric(e.to_string()))?;
     Ok((model, linear))
 }
 
@@ -394,7 +391,7 @@ fn gains_table(out: &mut String, title: &str, ours: &DMatrix<f64>, thesis: &[[f6
 /// Runs `fishdyn lqr`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let v = vehicle::load(args.geometry.as_deref())?;
-    let (_, model) = linear_model(&v, args.geometry.is_none())?;
+    let (_, model) = linear_model(&v)?;
     let u = limits(&v)?;
     let n = model.joints();
     let bounds = JointErrorBounds::THESIS;

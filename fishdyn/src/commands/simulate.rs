@@ -424,7 +424,7 @@ pub fn write_outputs(
 /// against the flags that set them.
 #[allow(clippy::too_many_arguments)]
 pub fn run_scenario(
-    model: &generated::Model,
+    model: &dyn dynamics::Dynamics,
     trajectory: &JointTrajectory,
     u: &control::actuator::ActuatorLimits,
     scenario: Scenario,
@@ -475,7 +475,7 @@ pub fn run_scenario(
 pub fn run(args: &Args) -> Result<(), CliError> {
     let seconds = positive("--seconds", args.seconds)?;
     let v = vehicle::load(args.geometry.as_deref())?;
-    let (model, _) = linear_model(&v, args.geometry.is_none())?;
+    let (model, _) = linear_model(&v)?;
     let u = limits(&v)?;
     let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
     let scenario = args.scenario.scenario();

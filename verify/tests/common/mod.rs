@@ -3,7 +3,7 @@
 //! crate. Each test binary uses a different part of it.
 //!
 //! - [`Dynamics`]: the "model-like input" every `check_*` function takes. It is
-//!   implemented by [`generated::Model`] (the code under test) and by [`Mutant`], which
+//!   implemented by [`generated::Precompiled`] (the code under test) and by [`Mutant`], which
 //!   wraps a generated model and perturbs one of its outputs (a coefficient off by 1 %, a
 //!   sign flipped, a term dropped), so that the same check can be shown to reject it.
 //! - [`Case`], [`State`], [`Trajectory`] and their strategies: random chains, depth
@@ -22,7 +22,8 @@
 use std::fmt;
 use std::ops::{Add, Mul, Sub};
 
-use generated::Model;
+use dynamics::Dynamics as Interface;
+use generated::Precompiled as Model;
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use verify::reference::vcuuv;
@@ -109,19 +110,19 @@ fn column(n: usize, f: impl FnOnce(&mut [f64])) -> DVector<f64> {
 
 impl Dynamics for Model {
     fn links(&self) -> usize {
-        Model::links(self)
+        Interface::links(self)
     }
     fn inertia(&self, q: &DVector<f64>) -> DMatrix<f64> {
-        square(q.len(), |h| Model::inertia(self, q.as_slice(), h))
+        square(q.len(), |h| Interface::inertia(self, q.as_slice(), h))
     }
     fn coriolis(&self, q: &DVector<f64>, qd: &DVector<f64>) -> DVector<f64> {
         column(q.len(), |c| {
-            Model::coriolis(self, q.as_slice(), qd.as_slice(), c)
+            Interface::coriolis(self, q.as_slice(), qd.as_slice(), c)
         })
     }
     fn coriolis_matrix(&self, q: &DVector<f64>, qd: &DVector<f64>) -> DMatrix<f64> {
         square(q.len(), |c| {
-            Model::coriolis_matrix(self, q.as_slice(), qd.as_slice(), c)
+            Interface::coriolis_matrix(self, q.as_slice(), qd.as_slice(), c)
         })
     }
     fn inverse_dynamics(
@@ -131,7 +132,7 @@ impl Dynamics for Model {
         qdd: &DVector<f64>,
     ) -> DVector<f64> {
         column(q.len(), |t| {
-            Model::inverse_dynamics(self, q.as_slice(), qd.as_slice(), qdd.as_slice(), t)
+            Interface::inverse_dynamics(self, q.as_slice(), qd.as_slice(), qdd.as_slice(), t)
         })
     }
     fn inverse_dynamics_hydro(
@@ -141,7 +142,7 @@ impl Dynamics for Model {
         qdd: &DVector<f64>,
     ) -> DVector<f64> {
         column(q.len(), |t| {
-            Model::inverse_dynamics_hydro(self, q.as_slice(), qd.as_slice(), qdd.as_slice(), t)
+            Interface::inverse_dynamics_hydro(self, q.as_slice(), qd.as_slice(), qdd.as_slice(), t)
         })
     }
     fn forward_dynamics(
@@ -151,7 +152,7 @@ impl Dynamics for Model {
         tau: &DVector<f64>,
     ) -> DVector<f64> {
         column(q.len(), |a| {
-            Model::forward_dynamics(self, q.as_slice(), qd.as_slice(), tau.as_slice(), a)
+            Interface::forward_dynamics(self, q.as_slice(), qd.as_slice(), tau.as_slice(), a)
         })
     }
     fn forward_dynamics_hydro(
@@ -161,7 +162,7 @@ impl Dynamics for Model {
         tau: &DVector<f64>,
     ) -> DVector<f64> {
         column(q.len(), |a| {
-            Model::forward_dynamics_hydro(self, q.as_slice(), qd.as_slice(), tau.as_slice(), a)
+            Interface::forward_dynamics_hydro(self, q.as_slice(), qd.as_slice(), tau.as_slice(), a)
         })
     }
     fn forward_dynamics_linear(
@@ -171,13 +172,13 @@ impl Dynamics for Model {
         tau: &DVector<f64>,
     ) -> DVector<f64> {
         column(q.len(), |a| {
-            Model::forward_dynamics_linear(self, q.as_slice(), qd.as_slice(), tau.as_slice(), a)
+            Interface::forward_dynamics_linear(self, q.as_slice(), qd.as_slice(), tau.as_slice(), a)
         })
     }
     fn hydro(&self) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
-        let n = Model::links(self);
+        let n = Interface::links(self);
         let (mut l, mut o, mut e) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
-        Model::hydro(self, &mut l, &mut o, &mut e);
+        Interface::hydro(self, &mut l, &mut o, &mut e);
         (
             DMatrix::from_row_slice(n, n, &l),
             DMatrix::from_row_slice(n, n, &o),
@@ -185,12 +186,12 @@ impl Dynamics for Model {
         )
     }
     fn mass_linear(&self) -> DMatrix<f64> {
-        square(Model::links(self), |m| Model::mass_linear(self, m))
+        square(Interface::links(self), |m| Interface::mass_linear(self, m))
     }
     fn state_space(&self) -> (DMatrix<f64>, DMatrix<f64>) {
-        let n = Model::links(self);
+        let n = Interface::links(self);
         let (mut a, mut b) = (vec![0.0; 4 * n * n], vec![0.0; 2 * n * n]);
-        Model::state_space(self, &mut a, &mut b);
+        Interface::state_space(self, &mut a, &mut b);
         (
             DMatrix::from_row_slice(2 * n, 2 * n, &a),
             DMatrix::from_row_slice(2 * n, n, &b),
@@ -452,7 +453,7 @@ impl Case {
         }
     }
 
-    /// The VCUUV as baked into `generated::Model::Vcuuv`: Table 2.2, the MODEL.md §2
+    /// The VCUUV as baked into `generated::vcuuv`: Table 2.2, the MODEL.md §2
     /// estimated depth profile, sea water, and U = 0.656 body lengths/s of an 86 in body
     /// (geometry/vcuuv.toml).
     ///
@@ -485,11 +486,11 @@ impl Case {
     }
 
     /// The link parameters in the generated crate's type.
-    pub fn links(&self) -> Vec<generated::LinkParams> {
+    pub fn links(&self) -> Vec<dynamics::Link> {
         self.chain
             .links()
             .iter()
-            .map(|l| generated::LinkParams {
+            .map(|l| dynamics::Link {
                 mass: l.mass,
                 inertia: l.inertia,
                 length: l.length,
@@ -505,8 +506,7 @@ impl Case {
 
     /// The generated run-time model of this case.
     pub fn model(&self) -> Model {
-        Model::runtime(&self.links(), &self.moments(), self.speed)
-            .unwrap_or_else(|e| panic!("generated model rejected {self:?}: {e}"))
+        runtime(&self.links(), &self.moments(), self.speed)
     }
 
     /// The same case with link `link`'s field scaled by `factor` (for wrong-parameter
@@ -668,8 +668,20 @@ fn added_mass(depth: &Depth, rho: f64, x: f64) -> f64 {
         .expect("x clamped into the profile")
 }
 
+/// The baked VCUUV module, as a [`Model`].
+pub const VCUUV: Model = Model::Vcuuv(generated::vcuuv::Model);
+
+/// The generated run-time module for `links` with per-link moments `[∫ m_a dx, ∫ x m_a dx,
+/// ∫ x² m_a dx, m_a(0), m_a(l)]` and speed U (m/s).
+pub fn runtime(links: &[dynamics::Link], moments: &[[f64; 5]], speed: f64) -> Model {
+    let moments: Vec<dynamics::Moments> =
+        moments.iter().map(|m| dynamics::Moments::from_array(*m)).collect();
+    Model::runtime(links, &moments, speed)
+        .unwrap_or_else(|e| panic!("generated model rejected {links:?}: {e}"))
+}
+
 /// Per-link moments `[∫ m_a dx, ∫ x m_a dx, ∫ x² m_a dx, m_a(0), m_a(l)]` (SI, x local to
-/// the link from its proximal joint), the input `generated::Model::runtime` takes.
+/// the link from its proximal joint), the input of the generated run-time modules.
 ///
 /// Exact to rounding: between consecutive breakpoints (the link ends and the depth knots
 /// inside the link) s is linear, m_a quadratic and xⁿ m_a a polynomial of degree ≤ 4, which

@@ -6,19 +6,21 @@ use super::Context;
 use super::document::{Document, Table};
 use crate::commands::codegen::expanded;
 use crate::error::CliError;
-use codegen::{BakedValues, ParamMode, Request};
+use codegen::{ParamMode, Parameters, Request, Support};
 
 /// Writes the generated-code section.
 pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     let v = &ctx.vehicle;
     let n = v.links.len();
-    let baked = BakedValues::from_vehicle(v);
+    let baked = Parameters::from_vehicle(v);
     let request = Request {
         module: "dynamics".into(),
         links: n,
         params: ParamMode::Baked(baked.clone()),
         functions: vec![],
         origin: format!("the {} geometry", v.name),
+        general: vec![],
+        support: Support::Crate,
     };
     let emitted = codegen::emit(&request).map_err(|e| CliError::Numeric(e.to_string()))?;
     let series = expanded(n, Some(&baked))?;

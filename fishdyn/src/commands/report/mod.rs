@@ -64,7 +64,7 @@ pub struct Context {
     /// Whether it is the embedded VCUUV (its baked module, and the thesis's own tables apply).
     pub embedded: bool,
     /// Its generated dynamics.
-    pub model: ::generated::Model,
+    pub model: crate::vehicle::Model,
     /// Its linear model F.
     pub linear: LinearModel,
     /// The desired joint trajectories of its gait.
@@ -234,7 +234,7 @@ fn build(args: &Args, progress: &Progress) -> Result<(Context, usize), CliError>
         });
     }
     let limits = limits(&vehicle)?;
-    let (model, linear) = linear_model(&vehicle, embedded)?;
+    let (model, linear) = linear_model(&vehicle)?;
     let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
     let controller = ComputedTorque::design(&linear, &limits, &JointErrorBounds::THESIS)
         .map_err(|e| CliError::Numeric(e.to_string()))?;

@@ -95,7 +95,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
 
     // The plant along the gait, driven by the computed-torque feedforward.
     let plant = Plant::new(&v).map_err(numeric)?;
-    let history = feedforward(&v, ctx.embedded, GAIT_PERIODS, GAIT_SAMPLES)?;
+    let history = feedforward(&v, GAIT_PERIODS, GAIT_SAMPLES)?;
     let run = plant.run(&history).map_err(numeric)?;
     let supply = plant.supply();
     doc.heading(3, "Along the gait");
