@@ -8,12 +8,14 @@
 //! `--stats --json` prints one object keyed by function name, each
 //! `{"add", "mul", "div", "trig"}` (subtractions count as additions, negations are
 //! free, a sin and a cos count one each) plus, where it applies, `"expanded"`: the same
-//! counts for the unoptimized term-by-term expansion of the canonical series.
+//! counts for the unoptimized term-by-term expansion of the canonical series, and for
+//! `inertia` and `coriolis` `"general"`: the counts of the same matrices emitted through the
+//! general emission path instead of the hand-shaped templates.
 
 use crate::error::CliError;
 use crate::vehicle;
 use clap::ValueEnum;
-use codegen::{OpCount, ParamMode, Parameters, Request, Support, expanded_counts};
+use codegen::{GeneralFunction, OpCount, ParamMode, Parameters, Request, Support, expanded_counts};
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -136,21 +138,44 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             (req, (!runtime).then_some(baked))
         }
     };
-    if syn_ident_invalid(&args.module) {
-        return Err(CliError::Argument {
+    let emit_error = |e: codegen::EmitError| match e {
+        codegen::EmitError::ModuleName(name) => CliError::Argument {
             flag: "--module",
-            problem: format!("`{}` is not a Rust identifier", args.module),
-        });
-    }
-    let emitted = codegen::emit(&request).map_err(|e| CliError::Numeric(e.to_string()))?;
+            problem: format!(
+                "`{name}` is not a Rust identifier (nor a keyword, nor `{}`)",
+                codegen::INLINE_SUPPORT_MODULE
+            ),
+        },
+        e => CliError::Numeric(e.to_string()),
+    };
+    let mut request = request;
     if args.stats {
+        // The general emission path on H and c, beside the templates.
+        request.general = vec![GeneralFunction::Inertia, GeneralFunction::Coriolis];
+    }
+    let emitted = codegen::emit(&request).map_err(emit_error)?;
+    if args.stats {
+        let general = |name: &str| {
+            emitted
+                .stats
+                .iter()
+                .find(|(f, _)| *f == format!("{name}_general"))
+                .map(|(_, c)| *c)
+        };
+        let templates = emitted
+            .stats
+            .iter()
+            .filter(|(f, _)| !f.ends_with("_general"));
         let exp = expanded(request.links, values.as_ref())?;
         let text = if args.json {
             let mut m = Map::new();
-            for (name, c) in &emitted.stats {
+            for (name, c) in templates {
                 let mut o = counts_json(c);
                 if let Some((_, e)) = exp.iter().find(|(f, _)| f == name) {
                     o["expanded"] = counts_json(e);
+                }
+                if let Some(g) = general(name) {
+                    o["general"] = counts_json(&g);
                 }
                 m.insert(name.clone(), o);
             }
@@ -162,23 +187,26 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             let mut out = String::new();
             let _ = writeln!(
                 out,
-                "# {} — operation counts per call (expanded = term-by-term series)",
+                "# {} — operation counts per call (expanded = term-by-term series; general = \
+                 the general emission path, beside the hand-shaped template)",
                 request.origin
             );
             let _ = writeln!(
                 out,
-                "{:<26} {:>5} {:>5} {:>5} {:>5}   {:>21}",
-                "function", "add", "mul", "div", "trig", "expanded add/mul/trig"
+                "{:<26} {:>5} {:>5} {:>5} {:>5}   {:>21}   {:>20}",
+                "function", "add", "mul", "div", "trig", "expanded add/mul/trig", "general add/mul/trig"
             );
-            for (name, c) in &emitted.stats {
+            let triple = |c: &OpCount| format!("{}/{}/{}", c.add, c.mul, c.trig);
+            for (name, c) in templates {
                 let e = exp
                     .iter()
                     .find(|(f, _)| f == name)
-                    .map(|(_, e)| format!("{}/{}/{}", e.add, e.mul, e.trig))
+                    .map(|(_, e)| triple(e))
                     .unwrap_or_default();
+                let g = general(name).map(|g| triple(&g)).unwrap_or_default();
                 let _ = writeln!(
                     out,
-                    "{name:<26} {:>5} {:>5} {:>5} {:>5}   {e:>21}",
+                    "{name:<26} {:>5} {:>5} {:>5} {:>5}   {e:>21}   {g:>20}",
                     c.add, c.mul, c.div, c.trig
                 );
             }
@@ -204,10 +232,4 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }),
         None => super::print(&text),
     }
-}
-
-fn syn_ident_invalid(name: &str) -> bool {
-    let mut chars = name.chars();
-    !matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
-        || !chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
