@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """SymPy-generated C reference for the VCUUV's H(q) and c(q, q̇): the field's usual route.
 
-The issue that set the performance bar (benches, issue 6) compares fishdyn's generated code
-with "SymPy-generated C with common subexpressions, -O3 -march=native". This script is that
+The benchmarks' performance bar compares fishdyn's generated code with "SymPy-generated C
+with common subexpressions, -O3 -march=native". This script is that
 reference, written the way a SymPy user would write it and independent of fishdyn's engine:
 
 * the model is MODEL.md §4 from scratch: centroids p_i, linear Jacobians J_L(i) = ∂p_i/∂q,

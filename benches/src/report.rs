@@ -34,8 +34,9 @@ pub enum ReportError {
     Figure(#[from] figures::FigureError),
 }
 
-/// SymPy-generated C with CSE, -O3 -march=native: H + c of the VCUUV, ns (field figure
-/// quoted in the issue for this class of machine, 2 cores, whole-loop median).
+/// SymPy-generated C with CSE, -O3 -march=native: H + c of the VCUUV, ns (the reference
+/// figure for this class of machine, 2 cores, whole-loop median, that set the benchmarks'
+/// performance bar).
 pub const FIELD_SYMPY_HC_NS: f64 = 41.0;
 /// CasADi-generated C: H + c of the VCUUV, ns (same source).
 pub const FIELD_CASADI_HC_NS: f64 = 116.0;

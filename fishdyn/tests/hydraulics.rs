@@ -30,7 +30,7 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// MODEL.md §7: 1265, 661.8, 163.6, 131.0 in·lbf at 700 psi, to the 0.5 %.
+/// MODEL.md §7: 1265, 661.8, 163.6, 131.0 in·lbf at 700 psi, to 0.5 % (the thesis rounded).
 fn check_umax(v: &Value) {
     let umax: Vec<f64> = v["umax_inlbf"]
         .as_array()

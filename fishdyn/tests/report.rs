@@ -29,7 +29,7 @@ const HYDRAULIC_FIGURES: [&str; 6] = [
     "fig_c6_total_flow_current.png",
 ];
 
-/// Every file issue 9 lists: tail motion and joint angles, torque comparisons A–F, LQR step
+/// Every file the report promises: tail motion and joint angles, torque comparisons A–F, LQR step
 /// and tracking, computed torque in every scenario, hydraulics, each with its CSV, and the
 /// two documents.
 fn expected_files() -> Vec<String> {
@@ -155,7 +155,7 @@ fn check_report(dir: &Path, links: usize) {
             "anchor {k} missing"
         );
     }
-    // The tables the issue names.
+    // The tables the report promises.
     for section in [
         "Model matrices",
         "Computed-torque feedback gains",

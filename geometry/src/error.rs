@@ -263,7 +263,7 @@ impl fmt::Display for Choices<'_> {
 mod tests {
     use super::*;
 
-    /// The display format is exactly the one the brief and FORMAT.md specify.
+    /// The display format is exactly the one FORMAT.md specifies.
     #[test]
     fn display_layout() {
         let e = GeometryError {

@@ -43,7 +43,7 @@ fn links_match_table_2_2() {
         assert!(rel(link.length, l * INCH) < EXACT);
         assert!(rel(link.centroid, lc * INCH) < EXACT);
     }
-    // The brief's spot value: 58.6 lbm = 26.580513 kg (to the 8 figures quoted).
+    // A spot value by hand: 58.6 lbm × 0.45359237 kg/lbm = 26.580513 kg (8 figures).
     assert!((v.links[0].mass - 26.580513).abs() < 5e-7);
 }
 
@@ -53,7 +53,7 @@ fn water_and_gait_match_table_2_1() {
     assert_eq!(v.rho, 1025.0);
     let g = &v.gait;
     assert_eq!(g.frequency, 1.0);
-    assert!(rel(g.speed, 0.656 * 86.0 * INCH) < EXACT); // 1.4329984 m/s
+    assert!(rel(g.speed, 0.656 * 86.0 * INCH) < EXACT); // 1.4329664 m/s
     assert_eq!(g.c1, 0.00372);
     assert!(rel(g.c2, 0.002 / INCH) < EXACT); // 0.0787 /m
     assert!(rel(g.wavelength, 109.2 * INCH) < EXACT);

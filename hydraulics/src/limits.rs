@@ -77,8 +77,8 @@ mod tests {
     use super::*;
     use geometry::units::{IN_LBF, PSI};
 
-    /// MODEL.md §7: u_max at 700 psi = 1265, 661.8, 163.6, 131.0 in·lbf. The issue asks for
-    /// agreement to 0.5 %. The thesis rounded its inputs: actuator 2 comes out 663.0
+    /// MODEL.md §7: u_max at 700 psi = 1265, 661.8, 163.6, 131.0 in·lbf, held here to 0.5 %,
+    /// since the thesis rounded its inputs: actuator 2 comes out 663.0
     /// in·lbf from 700 · π/4 · 0.75² · 2.144 (0.18 % above the printed 661.8), the others
     /// within 0.05 %.
     #[test]

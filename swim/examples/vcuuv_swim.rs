@@ -56,7 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("A_tip = 0.115 (recommended)", recommended),
         ("alpha_max = 16.2° at pivot", 1.84f64.to_radians()),
         ("zero (rigid fin)", 0.0),
-        ("+20°, geometry's provisional value", 20f64.to_radians()),
+        ("+20°, an arbitrary positive amplitude", 20f64.to_radians()),
     ];
     for (label, theta0) in candidates {
         let g = gait(theta0);

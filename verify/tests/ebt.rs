@@ -156,7 +156,7 @@ fn uniform_two_links_closed_form() {
 /// MODEL.md §6: with the §2 default (estimated) depth profile, the linear open loop
 /// ẋ = [[0, I], [−M⁻¹E, −M⁻¹Ω]] x, M = Λ + H(0), is unstable with eigenvalues "about
 /// 3.2 ± 0.55j and 1.1 rad/s". Here U = 0.65 body lengths/s (Table 2.1) with the 86 in
-/// body length of §2, sea water. The spec gives two significant figures, so we accept
+/// body length of §2, sea water. MODEL.md §6 gives two significant figures, so we accept
 /// ±0.05 rad/s on each; and exactly these three eigenvalues must lie in the right half-plane.
 #[test]
 fn vcuuv_open_loop_eigenvalues_match_the_spec() {
