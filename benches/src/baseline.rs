@@ -156,7 +156,7 @@ fn cross_force(v: &Vector3<f64>, f: &Vector3<f64>) -> Vector3<f64> {
 
 /// A planar serial chain of N revolute links for the numeric CRBA/RNEA baseline,
 /// optionally with the constant discrete-EBT hydrodynamic matrices Λ (kg·m²),
-/// Ω (kg·m²/s) and E (kg·m²/s², i.e. N·m/rad) of MODEL.md §5, τ_hd = Λq̈ + Ωq̇ + Eq.
+/// Ω (kg·m²/s) and E (kg·m²/s², i.e. N·m/rad) of docs/model.md §5, τ_hd = Λq̈ + Ωq̇ + Eq.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Baseline<const N: usize> {
     inertia: [PlanarInertia; N],

@@ -4,7 +4,7 @@
 
 use geometry::{Link, Vehicle};
 
-/// The VCUUV of the thesis (Table 2.2 links, MODEL.md §2 water and depth), SI.
+/// The VCUUV of the thesis (Table 2.2 links, docs/model.md §2 water and depth), SI.
 pub fn vcuuv() -> Vehicle {
     Vehicle::vcuuv()
 }

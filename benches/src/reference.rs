@@ -2,7 +2,7 @@
 //!
 //! The performance bar of the generated code is stated against "SymPy-generated C with
 //! common subexpressions, -O3 -march=native". `reference/sympy_vcuuv.py` writes that C for
-//! the VCUUV from MODEL.md §4 with SymPy alone (trigsimp per entry, one `cse` over all
+//! the VCUUV from docs/model.md §4 with SymPy alone (trigsimp per entry, one `cse` over all
 //! twenty outputs, `ccode`), `build.rs` compiles it with those flags, and this module calls
 //! it, so the ratio in the performance table is between two numbers from one run on one
 //! machine rather than against a figure quoted from elsewhere.

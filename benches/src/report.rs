@@ -734,7 +734,7 @@ mod tests {
         let (a, b) = (growth_ops(2).unwrap(), growth_ops(4).unwrap());
         assert!(total(&b.hc) > total(&a.hc) && total(&b.fd) > total(&a.fd));
         // Joint 1's angle never appears (H depends on q_2..q_N only): one sine and one
-        // cosine per remaining joint, shared by H and c (MODEL.md §4, ENGINE.md §2).
+        // cosine per remaining joint, shared by H and c (docs/model.md §4, docs/generator.md §2).
         assert_eq!(b.hc.trig, 2 * 3);
         assert!(growth_ops(17).is_err());
     }

@@ -1,4 +1,4 @@
-//! Function bodies for the generated module (ENGINE.md §2–§3).
+//! Function bodies for the generated module (docs/generator.md §2–§3).
 //!
 //! Every body is straight-line code built from the absolute-angle form of the chain:
 //! M^θ_ll' = μ_ll' cos(θ_l − θ_l') + δ_ll' Ic_l, C^θ_ll' = μ_ll' sin(θ_l − θ_l') ω_l',

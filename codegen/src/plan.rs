@@ -1,7 +1,7 @@
 //! The derivation a generated module is built from, and its parameter-only constants.
 //!
 //! Everything the hot functions need that depends on parameters alone — μ_ll' and the
-//! diagonal of M^θ (ENGINE.md §2), Λ, Ω, E of the discrete EBT, M = Λ + H(0), A and B —
+//! diagonal of M^θ (docs/generator.md §2), Λ, Ω, E of the discrete EBT, M = Λ + H(0), A and B —
 //! is named here once. In baked mode the constants are numbers folded at generation
 //! time; in run-time mode they become fields of `Params`, computed by its constructor.
 

@@ -44,7 +44,7 @@ fn too_many_links_is_an_emit_error() {
     assert!(matches!(emit(&req), Err(codegen::EmitError::Links(17))));
 }
 
-/// ENGINE.md §2: in the absolute-angle basis H + c for the VCUUV costs roughly a
+/// docs/generator.md §2: in the absolute-angle basis H + c for the VCUUV costs roughly a
 /// hundred floating-point operations (SymPy's best CSE output: about 300), with sin and
 /// cos once per joint that matters (q2, q3, q4). A regression in the generator shows
 /// here before it shows in a benchmark.

@@ -1,13 +1,13 @@
-//! Actuator torque limits `u_max` (MODEL.md §7) and saturation.
+//! Actuator torque limits `u_max` (docs/model.md §7) and saturation.
 //!
 //! The thesis's limits are those of the hydraulic cylinders at 700 psi system pressure:
 //! `u_max,i = P_system × (π/4) d_i² × r_i`, with `d_i` the piston (bore) diameter and `r_i` the
 //! moment arm, taken as the lateral (y) offset of the cylinder's distal attachment point
 //! (Table 2.3: 2.3, 2.144, 1.19, 0.953 in). [`ActuatorLimits::from_hydraulics`] evaluates that
 //! formula from a vehicle's geometry; [`ActuatorLimits::thesis`] is the thesis's printed table
-//! (MODEL.md §7), kept as the reference the formula is checked against. A separate `hydraulics`
+//! (docs/model.md §7), kept as the reference the formula is checked against. A separate `hydraulics`
 //! crate will compute the moment arms from the full cylinder geometry; until then the constant
-//! moment arm `|y_distal|` of MODEL.md §7 is used.
+//! moment arm `|y_distal|` of docs/model.md §7 is used.
 
 use geometry::Hydraulics;
 use geometry::units::IN_LBF;
@@ -15,7 +15,7 @@ use nalgebra::DMatrix;
 
 use crate::lqr::{LqrError, bryson_weight};
 
-/// The thesis's actuator limits at 700 psi (MODEL.md §7 table), in·lbf, joints 1–4.
+/// The thesis's actuator limits at 700 psi (docs/model.md §7 table), in·lbf, joints 1–4.
 pub const THESIS_U_MAX_IN_LBF: [f64; 4] = [1265.0, 661.8, 163.6, 131.0];
 
 /// Why a set of actuator limits was rejected.
@@ -67,7 +67,7 @@ impl ActuatorLimits {
         Ok(Self { u_max })
     }
 
-    /// The thesis's table (MODEL.md §7, [`THESIS_U_MAX_IN_LBF`]) converted to N·m
+    /// The thesis's table (docs/model.md §7, [`THESIS_U_MAX_IN_LBF`]) converted to N·m
     /// (142.93, 74.77, 18.48, 14.80 N·m).
     pub fn thesis() -> Self {
         Self {
@@ -75,7 +75,7 @@ impl ActuatorLimits {
         }
     }
 
-    /// MODEL.md §7's formula `u_max,i = P_system × (π/4) bore_i² × |y_distal,i|` (N·m) from a
+    /// docs/model.md §7's formula `u_max,i = P_system × (π/4) bore_i² × |y_distal,i|` (N·m) from a
     /// vehicle's hydraulic plant. For the VCUUV this gives 1264.5, 663.0, 163.6, 131.0 in·lbf,
     /// the thesis's table to 0.2 % (its 661.8 for joint 2 is the one value that differs in the
     /// fourth digit).
@@ -145,7 +145,7 @@ mod tests {
 
     #[test]
     fn formula_reproduces_the_thesis_table() {
-        // MODEL.md §7: u_max = 700 psi × piston area × moment arm reproduces the table
+        // docs/model.md §7: u_max = 700 psi × piston area × moment arm reproduces the table
         // 1265, 661.8, 163.6, 131.0 in·lbf. Hand values: 700 × π/4 × 1.0² × 2.3 = 1264.5;
         // 700 × π/4 × 0.75² × 2.144 = 663.0; 700 × π/4 × 0.5² × 1.19 = 163.6;
         // 700 × π/4 × 0.5² × 0.953 = 131.0 in·lbf. The thesis rounds to 4 digits and its

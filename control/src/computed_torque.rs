@@ -1,4 +1,4 @@
-//! The computed-torque controller of MODEL.md §8 (thesis §3.6, Fig. 3-7):
+//! The computed-torque controller of docs/model.md §8 (thesis §3.6, Fig. 3-7):
 //!
 //! ```text
 //! u = τ_ff + K_p (q_d − q) + K_d (q̇_d − q̇),      τ_ff = M q̈_d + Ω q̇_d + E q_d,
@@ -17,7 +17,7 @@ use crate::lqr::{JointErrorBounds, Lqr, LqrError};
 use crate::plant::LinearModel;
 
 /// The thesis's proportional gains `K_prop` (in·lbf/rad; rows = actuators, columns = joint
-/// errors), as printed in §3.6 (MODEL.md §8; the OCR's row order is uncertain).
+/// errors), as printed in §3.6 (docs/model.md §8; the OCR's row order is uncertain).
 pub const THESIS_K_PROP_IN_LBF: [[f64; 4]; 4] = [
     [11591.0, -5561.0, -1613.0, 385.0],
     [2241.0, 5209.0, -3828.0, 596.0],
@@ -25,7 +25,7 @@ pub const THESIS_K_PROP_IN_LBF: [[f64; 4]; 4] = [
     [175.0, 161.0, 248.0, 1519.0],
 ];
 
-/// The thesis's derivative gains `K_deriv` (in·lbf·s/rad), as printed in §3.6 (MODEL.md §8).
+/// The thesis's derivative gains `K_deriv` (in·lbf·s/rad), as printed in §3.6 (docs/model.md §8).
 pub const THESIS_K_DERIV_IN_LBF: [[f64; 4]; 4] = [
     [11026.0, -5938.0, -1972.0, 38.0],
     [1991.0, 4859.0, -4130.0, 246.0],

@@ -1,4 +1,4 @@
-//! Computed-torque feedforward (MODEL.md §8, thesis eq 3.17 and §4.1).
+//! Computed-torque feedforward (docs/model.md §8, thesis eq 3.17 and §4.1).
 //!
 //! From the known desired state, `B u_ff = ẋ_d − A x_d`, i.e.
 //!
@@ -408,7 +408,7 @@ mod tests {
         assert!(eq <= bound.position + 1e-14, "{eq} > {}", bound.position);
         assert!(eqd <= bound.velocity + 1e-13, "{eqd} > {}", bound.velocity);
         assert!(et <= bound.torque + 1e-11, "{et} > {}", bound.torque);
-        // And the bound itself is negligible against the 1 % specification of MODEL.md §8
+        // And the bound itself is negligible against the 1 % specification of docs/model.md §8
         // (0.003 rad, 0.019 rad/s): below 1e-6 of it. A torque error δτ moves the closed loop
         // by about δτ/K_p, K_p ≈ 1e3 N·m/rad, so 1e-5 N·m is ≈ 1e-8 rad.
         assert!(bound.position < 0.003e-6, "{bound:?}");

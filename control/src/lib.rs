@@ -1,4 +1,4 @@
-//! Controller design for planar fish-like linkages (MODEL.md §6–§7).
+//! Controller design for planar fish-like linkages (docs/model.md §6–§7).
 //!
 //! - [`riccati`]: the continuous algebraic Riccati equation, solved by the scaled matrix sign
 //!   function of the Hamiltonian with Newton refinement, and independently by Newton–Kleinman.
@@ -7,10 +7,10 @@
 //!   with or without the integrator states `q_I = ∫(q_r − q) dt` of the thesis's eqs 3.15–3.16.
 //! - [`plant`]: the linear model F (`M`, `Ω`, `E`, `A`, `B`) from the generated dynamics, and
 //!   the choice of linear or nonlinear plant for simulation.
-//! - [`actuator`]: actuator torque limits `u_max` (MODEL.md §7) and saturation.
+//! - [`actuator`]: actuator torque limits `u_max` (docs/model.md §7) and saturation.
 //! - [`feedforward`]: the computed-torque feedforward `τ_ff = M q̈_d + Ω q̇_d + E q_d`, directly
 //!   or from a periodic cubic-Hermite look-up table (thesis §4.1).
-//! - [`computed_torque`]: the controller of MODEL.md §8, `u = τ_ff + K_p e + K_d ė`.
+//! - [`computed_torque`]: the controller of docs/model.md §8, `u = τ_ff + K_p e + K_d ė`.
 //! - [`simulation`]: fixed-step RK4 closed-loop runs with sensor noise, quantization, a digital
 //!   controller, disturbances, saturation and model error, and their tracking metrics.
 //! - [`response`]: step and sinusoidal responses of the integrator LQR the thesis rejected.

@@ -1,6 +1,6 @@
-//! LQR designs for joint-space linkage models (MODEL.md §6–§7, thesis §3.3–§3.5).
+//! LQR designs for joint-space linkage models (docs/model.md §6–§7, thesis §3.3–§3.5).
 //!
-//! The plant is the linear model of MODEL.md §6, `M q̈ + Ω q̇ + E q = u` with `N` joint angles
+//! The plant is the linear model of docs/model.md §6, `M q̈ + Ω q̇ + E q = u` with `N` joint angles
 //! `q` (rad) and joint torques `u` (N·m), in state-space form with `x = [q; q̇]`:
 //!
 //! ```text
@@ -11,14 +11,14 @@
 //!
 //! - [`Lqr`]: full-state feedback `u = −K x = −K_p q − K_d q̇` on the 2N states, with `K_p` in
 //!   N·m/rad and `K_d` in N·m·s/rad (the gains used by the computed-torque controller of
-//!   MODEL.md §8).
+//!   docs/model.md §8).
 //! - [`IntegralLqr`]: the integrator augmentation of the thesis's eqs 3.15–3.16
 //!   ([`AugmentedSystem`]), feedback `u = −K_p q − K_d q̇ − K_I q_I` on 3N states, with `K_I` in
 //!   N·m/(rad·s). See [`AugmentedSystem`] for the sign convention and the reference input.
 //!
 //! Weights come from Bryson's rule ([`bryson_weight`], [`JointErrorBounds`]):
 //! `Q_ii = 1/(largest acceptable error of state i)²`, `R_ii = 1/(u_max,i)²`. (The thesis's
-//! OCR text swaps the two; MODEL.md §7's reading is used.) With these weights the integrand
+//! OCR text swaps the two; docs/model.md §7's reading is used.) With these weights the integrand
 //! `xᵀQx + uᵀRu` is dimensionless, so `J` is in seconds and `P` in seconds per squared state
 //! unit.
 
@@ -63,12 +63,12 @@ pub enum LqrError {
 }
 
 /// Bryson's rule: the diagonal weight `diag(1/bᵢ²)` for the largest acceptable magnitudes `bᵢ`
-/// of the weighted quantities (MODEL.md §7).
+/// of the weighted quantities (docs/model.md §7).
 ///
 /// For a state weight `Q`, `bᵢ` is the largest acceptable error of state `i` (rad, rad/s or
 /// rad·s), giving `Q_ii` in rad⁻², (rad/s)⁻², (rad·s)⁻². For an input weight `R`, `bᵢ` is the
 /// actuator limit `u_max,i` in N·m, giving `R_ii` in (N·m)⁻². The thesis's limits at 700 psi
-/// are 1265, 661.8, 163.6 and 131.0 in·lbf (MODEL.md §7), i.e. 142.93, 74.77, 18.48 and
+/// are 1265, 661.8, 163.6 and 131.0 in·lbf (docs/model.md §7), i.e. 142.93, 74.77, 18.48 and
 /// 14.80 N·m after conversion at the edge.
 ///
 /// # Errors
@@ -105,7 +105,7 @@ pub struct JointErrorBounds {
 }
 
 impl JointErrorBounds {
-    /// The thesis's choice (MODEL.md §7): 0.1 rad, 0.1 rad/s and 0.1 for the integral state.
+    /// The thesis's choice (docs/model.md §7): 0.1 rad, 0.1 rad/s and 0.1 for the integral state.
     /// The thesis quotes the integral bound as "0.1 rad"; since `q_I` is a time integral of an
     /// angle it is taken here as 0.1 rad·s.
     pub const THESIS: Self = Self {
@@ -237,7 +237,7 @@ impl Lqr {
     }
 }
 
-/// The integrator augmentation of MODEL.md §6 (thesis eqs 3.15–3.16): N extra states
+/// The integrator augmentation of docs/model.md §6 (thesis eqs 3.15–3.16): N extra states
 /// `q_I = ∫ (q_r − q) dt` (rad·s) for a joint-space model of N joints.
 ///
 /// Sign convention: `q̇_I = q_r − q` (reference minus measurement). With
@@ -429,7 +429,7 @@ mod tests {
         DMatrix::from_row_slice(rows, cols, data)
     }
 
-    /// MODEL.md §6 state space of `M q̈ + Ω q̇ + E q = u`: A = [[0, I], [−M⁻¹E, −M⁻¹Ω]],
+    /// docs/model.md §6 state space of `M q̈ + Ω q̇ + E q = u`: A = [[0, I], [−M⁻¹E, −M⁻¹Ω]],
     /// B = [0; M⁻¹].
     fn joint_space(
         m: &DMatrix<f64>,
@@ -486,7 +486,7 @@ mod tests {
         joint_space(&m, &omega, &e)
     }
 
-    /// MODEL.md §7 actuator limits at 700 psi, in·lbf, converted with MODEL.md §1's factor.
+    /// docs/model.md §7 actuator limits at 700 psi, in·lbf, converted with docs/model.md §1's factor.
     fn thesis_torque_limits() -> Vec<f64> {
         [1265.0, 661.8, 163.6, 131.0]
             .iter()
@@ -507,7 +507,7 @@ mod tests {
 
     #[test]
     fn bryson_rule_numbers() {
-        // Q_ii = 1/0.1² = 100 (MODEL.md §7's 0.1 rad, 0.1 rad/s).
+        // Q_ii = 1/0.1² = 100 (docs/model.md §7's 0.1 rad, 0.1 rad/s).
         let q = bryson_weight(&[0.1, 0.1]).unwrap();
         // 1/(0.1·0.1) rounds within 2 ulps of 100.
         assert!((q[(0, 0)] - 100.0).abs() <= 1e-12 && (q[(1, 1)] - 100.0).abs() <= 1e-12);

@@ -1,4 +1,4 @@
-//! The plants the controllers act on (MODEL.md §6), built from the generated dynamics.
+//! The plants the controllers act on (docs/model.md §6), built from the generated dynamics.
 //!
 //! - [`LinearModel`]: block F, `M q̈ + Ω q̇ + E q = τ` with `M = Λ + H(0)` (kg·m²), `Ω`
 //!   (N·m·s/rad) and `E` (N·m/rad) from the discrete elongated-body theory, and its state space
@@ -9,7 +9,7 @@
 //!   `h(q, q̇)` plus the discrete EBT loads).
 //!
 //! The hydrodynamic matrices come from the vehicle's depth profile, which for the VCUUV is an
-//! estimate (MODEL.md §2), not the thesis's hull data.
+//! estimate (docs/model.md §2), not the thesis's hull data.
 
 use generated::{LinkParams, Model};
 use geometry::Vehicle;
@@ -99,7 +99,7 @@ pub fn generated_model(vehicle: &Vehicle) -> Result<Model, PlantError> {
         .map_err(|e| PlantError::Generated(e.to_string()))
 }
 
-/// Block F of MODEL.md §6, `M q̈ + Ω q̇ + E q = τ`, SI.
+/// Block F of docs/model.md §6, `M q̈ + Ω q̇ + E q = τ`, SI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinearModel {
     mass: DMatrix<f64>,
@@ -244,7 +244,7 @@ impl LinearModel {
 
     /// Open-loop poles: the eigenvalues of `A` (rad/s), sorted by decreasing real part, so a
     /// positive first real part means the uncontrolled chain is unstable (for the VCUUV the
-    /// U² terms of `E` act as the destabilizing Munk moment, MODEL.md §6).
+    /// U² terms of `E` act as the destabilizing Munk moment, docs/model.md §6).
     ///
     /// # Errors
     ///

@@ -1,4 +1,4 @@
-//! Responses of the integrator LQR, the design the thesis rejected (MODEL.md §7, thesis §3.5,
+//! Responses of the integrator LQR, the design the thesis rejected (docs/model.md §7, thesis §3.5,
 //! Figs 3-2 to 3-6).
 //!
 //! The closed loop of [`IntegralLqr`] is `ẋ = (A_aug − B_aug K) x + B_r q_r`, `q = C_aug x`,

@@ -5,8 +5,8 @@
 //! ```
 //!
 //! of the infinite-horizon LQR problem `min ∫ (xᵀQx + uᵀRu) dt` subject to `ẋ = Ax + Bu`,
-//! whose optimal control is `u = −Kx` (MODEL.md §7, thesis eqs 3.6–3.9; the thesis's OCR
-//! prints the gain as `K = −PBR⁻¹`, MODEL.md's `K = R⁻¹BᵀP` with `u = −Kx` is used here).
+//! whose optimal control is `u = −Kx` (docs/model.md §7, thesis eqs 3.6–3.9; the thesis's OCR
+//! prints the gain as `K = −PBR⁻¹`, docs/model.md's `K = R⁻¹BᵀP` with `u = −Kx` is used here).
 //!
 //! `P` is the unique symmetric positive semidefinite *stabilizing* solution: all eigenvalues of
 //! `A − BK` have negative real part. `xᵀPx` is the optimal cost from the initial state `x`, so

@@ -1,4 +1,4 @@
-//! Closed-loop simulation of the computed-torque controller (MODEL.md §8, thesis §3.6).
+//! Closed-loop simulation of the computed-torque controller (docs/model.md §8, thesis §3.6).
 //!
 //! # Integration
 //!
@@ -30,7 +30,7 @@
 //! - [`SensorNoise`]: independent uniform noise on every position and velocity measurement,
 //!   `U[−a, a]` with peak `a`, from a `StdRng` seeded by [`SensorNoise::seed`], resampled every
 //!   [`SensorNoise::interval`] (1 ms by default; a digital controller draws one sample per
-//!   controller sample) and held in between. **Interpretation** (MODEL.md §8): the thesis gives
+//!   controller sample) and held in between. **Interpretation** (docs/model.md §8): the thesis gives
 //!   only "about 20 quantization levels" of a 12-bit converter; over ±0.5 rad that is 20/4096
 //!   rad ≈ 0.005 rad peak, velocity ten times that in rad/s; its "increased noise" is 0.02 rad and
 //!   0.2 rad/s.
@@ -153,7 +153,7 @@ pub struct SensorNoise {
 }
 
 impl SensorNoise {
-    /// MODEL.md §8 scenario 2: 20 levels of a 12-bit converter over ±0.5 rad (20/4096 rad ≈
+    /// docs/model.md §8 scenario 2: 20 levels of a 12-bit converter over ±0.5 rad (20/4096 rad ≈
     /// 0.0049 rad) and ten times that in rad/s.
     pub const QUANTIZATION_LEVELS: Self = Self {
         position: 20.0 / 4096.0,
@@ -162,7 +162,7 @@ impl SensorNoise {
         seed: DEFAULT_SEED,
     };
 
-    /// MODEL.md §8 scenario 3 (thesis Fig. 3-19): 0.02 rad and 0.2 rad/s.
+    /// docs/model.md §8 scenario 3 (thesis Fig. 3-19): 0.02 rad and 0.2 rad/s.
     pub const INCREASED: Self = Self {
         position: 0.02,
         velocity: 0.2,
@@ -323,7 +323,7 @@ impl SimulationConfig {
     }
 }
 
-/// The robustness scenarios of MODEL.md §8 and the thesis §3.6.1–3.6.2, plus the digital
+/// The robustness scenarios of docs/model.md §8 and the thesis §3.6.1–3.6.2, plus the digital
 /// controller the thesis could not simulate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scenario {
@@ -347,7 +347,7 @@ pub enum Scenario {
 }
 
 impl Scenario {
-    /// All scenarios, in MODEL.md §8 order.
+    /// All scenarios, in docs/model.md §8 order.
     pub const ALL: [Scenario; 7] = [
         Scenario::Nominal,
         Scenario::NoiseDisturbance,
@@ -939,7 +939,7 @@ mod tests {
     use super::*;
     use geometry::Vehicle;
 
-    /// MODEL.md §8's 1 % specification at 1.0 Hz: mean |position error| (rad).
+    /// docs/model.md §8's 1 % specification at 1.0 Hz: mean |position error| (rad).
     const SPEC_POSITION: f64 = 0.003;
     /// ... and mean |velocity error| (rad/s).
     const SPEC_VELOCITY: f64 = 0.019;
@@ -958,7 +958,7 @@ mod tests {
 
     #[test]
     fn nominal_tracking_meets_the_one_percent_spec_on_both_plants() {
-        // MODEL.md §8: mean |e_q| ≤ 0.003 rad and mean |e_v| ≤ 0.019 rad/s on every joint at
+        // docs/model.md §8: mean |e_q| ≤ 0.003 rad and mean |e_v| ≤ 0.019 rad/s on every joint at
         // 1.0 Hz, over the whole 5 s run (started on the trajectory, nothing excluded).
         for plant in [PlantKind::Linear, PlantKind::Nonlinear] {
             let mut config = Scenario::Nominal.config();

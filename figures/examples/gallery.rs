@@ -2,7 +2,7 @@
 //!
 //! `cargo run -p figures --example gallery -- OUT_DIR` (default: the system temp directory).
 //! The time histories are made-up sinusoids standing in for simulation output; the shape plot
-//! is the spine wave of MODEL.md §3 with Table 2.1's coefficients.
+//! is the spine wave of docs/model.md §3 with Table 2.1's coefficients.
 
 use std::f64::consts::{PI, TAU};
 use std::path::PathBuf;
@@ -58,7 +58,7 @@ fn main() -> Result<(), FigureError> {
     torques.save_png(dir.join("gallery_torques.png"), 1000, 700)?;
 
     // Spine shape y = a(x) sin(kx − ωt) at ten instants of one period (thesis Fig. 2-2), x in
-    // inches aft of joint 1 as MODEL.md §3 reads Table 2.1, plotted in metres.
+    // inches aft of joint 1 as docs/model.md §3 reads Table 2.1, plotted in metres.
     let inch = 0.0254;
     let (c1, c2, lambda) = (0.00372, 0.002, 109.2);
     let k = TAU / lambda;

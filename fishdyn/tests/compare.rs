@@ -112,7 +112,7 @@ fn json_contract_csv_and_figures() {
 
 #[test]
 fn combined_models_are_sums_of_their_blocks() {
-    // E = A + C by definition; F = (Λ + H(0))q̈ + Ωq̇ + Eq = B + D (MODEL.md §6). F uses the
+    // E = A + C by definition; F = (Λ + H(0))q̈ + Ωq̇ + Eq = B + D (docs/model.md §6). F uses the
     // generated M = Λ + H(0), B and D use H(0) and Λ separately, so they agree to rounding:
     // a few ulps of the largest term, 1e-12 of the peak torque.
     let run = Run::new("cmp-sums", None);
@@ -248,7 +248,7 @@ fn reproduces_the_thesis_findings() {
             j + 1
         );
     }
-    // Thesis Fig. 2-17 (MODEL.md §6): the difference between C and D shows at joint 1.
+    // Thesis Fig. 2-17 (docs/model.md §6): the difference between C and D shows at joint 1.
     let cd = run.array("rms_difference_nm", "C-D");
     assert!(cd[1..].iter().all(|&d| d < cd[0]), "{cd:?}");
 }

@@ -30,7 +30,7 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// MODEL.md §7: 1265, 661.8, 163.6, 131.0 in·lbf at 700 psi, to 0.5 % (the thesis rounded).
+/// docs/model.md §7: 1265, 661.8, 163.6, 131.0 in·lbf at 700 psi, to 0.5 % (the thesis rounded).
 fn check_umax(v: &Value) {
     let umax: Vec<f64> = v["umax_inlbf"]
         .as_array()
@@ -66,7 +66,7 @@ fn default_gait_json_has_the_limits_and_a_summary() {
 }
 
 /// The nine Table C.2 keys are present and finite, and the input power is the header
-/// pressure times the total flow (320 psi × gpm → W with MODEL.md §1's factors), peak and
+/// pressure times the total flow (320 psi × gpm → W with docs/model.md §1's factors), peak and
 /// mean, an identity the thesis's own table satisfies to 1 % (0.46 gpm → 64.0 W vs 64.5 W).
 #[test]
 fn appendix_c_json_has_table_c2() {
@@ -92,7 +92,7 @@ fn appendix_c_json_has_table_c2() {
         get(key);
     }
     let watts_per_gpm = 320.0 * 6894.757 * 6.30901964e-5;
-    // Rounded factors of MODEL.md §1 (7 significant figures): 1e-6 relative.
+    // Rounded factors of docs/model.md §1 (7 significant figures): 1e-6 relative.
     assert!((get("power_in_w_peak") / (get("flow_gpm_max") * watts_per_gpm) - 1.0).abs() < 1e-6);
     assert!((get("power_in_w_avg") / (get("flow_gpm_avg") * watts_per_gpm) - 1.0).abs() < 1e-6);
     let e = get("power_out_w_avg") / get("power_in_w_avg");

@@ -197,7 +197,7 @@ fn the_vcuuv_report_is_complete_and_self_contained() {
     );
     check_report(&dir.join("report"), 4);
     // The thesis's values stand beside ours for its own vehicle: Table 2.2, K_prop's first
-    // entry (MODEL.md §8), Table C.2's 39 % efficiency.
+    // entry (docs/model.md §8), Table C.2's 39 % efficiency.
     let md = std::fs::read_to_string(dir.join("report").join("report.md")).unwrap();
     for thesis in ["Table 2.2", "11591", "| efficiency avg (%) | 39 |"] {
         assert!(md.contains(thesis), "report.md lacks {thesis}");

@@ -1,4 +1,4 @@
-//! Integration tests of `fishdyn simulate` and `fishdyn lqr` (MODEL.md §7–§8).
+//! Integration tests of `fishdyn simulate` and `fishdyn lqr` (docs/model.md §7–§8).
 
 use std::process::Command;
 
@@ -30,7 +30,7 @@ fn array(v: &serde_json::Value, key: &str) -> Vec<f64> {
 
 #[test]
 fn simulate_json_contract_and_nominal_spec() {
-    // Public contract: the five metric keys, each an array over the four joints. MODEL.md §8:
+    // Public contract: the five metric keys, each an array over the four joints. docs/model.md §8:
     // nominal tracking at 1.0 Hz on the linear plant meets the 1 % specification
     // (mean |e_q| ≤ 0.003 rad, mean |e_v| ≤ 0.019 rad/s) on every joint.
     let v = json(&["simulate", "--scenario", "nominal", "--json"]);
@@ -86,7 +86,7 @@ fn simulate_saturation_clamps_at_u_max() {
     for (p, l) in array(&v, "peak_effort").iter().zip(&u_max) {
         assert!(p <= l, "{v}");
     }
-    // MODEL.md §7's u_max at 700 psi: 1265, 661.8, 163.6, 131.0 in·lbf (0.2 % for joint 2).
+    // docs/model.md §7's u_max at 700 psi: 1265, 661.8, 163.6, 131.0 in·lbf (0.2 % for joint 2).
     for (l, t) in u_max.iter().zip([1265.0, 661.8, 163.6, 131.0]) {
         assert!((l / 0.112984829 / t - 1.0).abs() < 2e-3);
     }

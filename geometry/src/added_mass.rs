@@ -1,5 +1,5 @@
 //! Lighthill's added mass per unit length along the tail, and its per-link moments
-//! (MODEL.md §5).
+//! (docs/model.md §5).
 //!
 //! The water a slice of the body carries with it, per unit length, is
 //! m_a(x) = (π/4) ρ s(x)², s the dorso-ventral depth (the fin's span on the last link).
@@ -316,7 +316,7 @@ mod tests {
         }
     }
 
-    /// m_a = (π/4) ρ s²: at joint 1 of the VCUUV, s = 18.5 in (MODEL.md §2 table) and
+    /// m_a = (π/4) ρ s²: at joint 1 of the VCUUV, s = 18.5 in (docs/model.md §2 table) and
     /// ρ = 1025 kg/m³, so m_a = 0.785398… · 1025 · (0.4699 m)² = 177.75… kg/m, computed
     /// here from the table's numbers, not from the code's profile.
     #[test]
@@ -328,7 +328,7 @@ mod tests {
     }
 
     /// Link 1 of the VCUUV spans the knots 0, 5.5, 11.45 in with depths 18.5, 17.2, 15.1 in
-    /// (MODEL.md §2); on each straight piece m0 = c·Δx·(s_a² + s_a s_b + s_b²)/3 (see
+    /// (docs/model.md §2); on each straight piece m0 = c·Δx·(s_a² + s_a s_b + s_b²)/3 (see
     /// `linear_taper_matches_closed_form`). Tolerance: rounding only, 1e-13.
     #[test]
     fn vcuuv_link_1_total_added_mass() {

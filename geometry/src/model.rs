@@ -14,7 +14,7 @@ pub struct Link {
     pub centroid: f64,
 }
 
-/// Barrett's carangiform gait (MODEL.md §3, Table 2.1), SI.
+/// Barrett's carangiform gait (docs/model.md §3, Table 2.1), SI.
 ///
 /// Spine: y(x,t) = a(x) sin(kx − ωt), a(x) = c1·x + c2·x², x measured aft of joint 1.
 /// Caudal fin: θ_tail(t) = θ0 sin(ωt + φ) with φ = (π − k·x_p) + ψ, x_p the fin pivot.
@@ -88,7 +88,7 @@ pub struct Cylinder {
     pub orientation: Orientation,
 }
 
-/// The hydraulic plant (MODEL.md §9), SI.
+/// The hydraulic plant (docs/model.md §9), SI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Hydraulics {
     /// One cylinder per joint, in joint order.

@@ -1,4 +1,4 @@
-//! Conversion factors from the thesis's US customary units to SI (MODEL.md §1).
+//! Conversion factors from the thesis's US customary units to SI (docs/model.md §1).
 //!
 //! Each constant is the number of SI units in one unit of the named quantity, so a value
 //! `v` in that unit is `v * CONSTANT` in SI and an SI value `w` is `w / CONSTANT` in it.
@@ -6,7 +6,7 @@
 //! The factors are built from the exact international definitions (1 in = 0.0254 m,
 //! 1 lbm = 0.45359237 kg, standard gravity 9.80665 m/s², 1 US gallon = 231 in³) rather than
 //! copied as rounded decimals, so that derived units are mutually consistent
-//! (`PSI == LBF / (INCH * INCH)` holds to the last bit of the arithmetic). MODEL.md §1
+//! (`PSI == LBF / (INCH * INCH)` holds to the last bit of the arithmetic). docs/model.md §1
 //! prints them rounded to 7–14 significant figures; the tests check that every constant
 //! agrees with that table to the precision printed there.
 
@@ -55,7 +55,7 @@ mod tests {
         ((a - b) / b).abs()
     }
 
-    /// Every factor agrees with the rounded value printed in MODEL.md §1. The tolerance is
+    /// Every factor agrees with the rounded value printed in docs/model.md §1. The tolerance is
     /// half a unit in the last printed digit, relative to the printed value: e.g.
     /// 2.926397e-4 is printed to 7 significant figures, so the exact value may differ by
     /// up to 0.5e-10 absolute, i.e. 1.7e-7 relative.
@@ -74,12 +74,12 @@ mod tests {
         for (name, value, printed, half_ulp) in table {
             assert!(
                 (value - printed).abs() <= half_ulp,
-                "{name}: {value} vs MODEL.md {printed}"
+                "{name}: {value} vs docs/model.md {printed}"
             );
         }
     }
 
-    /// Torque consistency (MODEL.md §1): m [lbm] · r² [in²] · α [1/s²] / g_c is in in·lbf,
+    /// Torque consistency (docs/model.md §1): m [lbm] · r² [in²] · α [1/s²] / g_c is in in·lbf,
     /// and must equal the same torque computed in SI and converted with IN_LBF. Both sides
     /// are products of the same exact definitions, so only rounding (≈1e-16) separates them.
     #[test]

@@ -1,5 +1,5 @@
 //! Every declared unit is applied to the keys FORMAT.md says it governs. Expected values are
-//! the fixture's numbers times factors written out by hand (MODEL.md §1).
+//! the fixture's numbers times factors written out by hand (docs/model.md §1).
 
 mod common;
 

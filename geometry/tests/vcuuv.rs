@@ -1,13 +1,13 @@
 //! The embedded VCUUV geometry parses to the thesis's numbers in SI. Expected values are
-//! products of the thesis's figures (Tables 2.1–2.3, MODEL.md §2, §7, §9) with the
-//! conversion factors printed in MODEL.md §1, written out here rather than taken from the
+//! products of the thesis's figures (Tables 2.1–2.3, docs/model.md §2, §7, §9) with the
+//! conversion factors printed in docs/model.md §1, written out here rather than taken from the
 //! crate's `units` module.
 
 use std::f64::consts::PI;
 
 use geometry::{Orientation, VCUUV_SOURCE_NAME, VCUUV_TOML, Vehicle};
 
-/// MODEL.md §1 factors, as printed there.
+/// docs/model.md §1 factors, as printed there.
 const LBM: f64 = 0.45359237;
 const INCH: f64 = 0.0254;
 const LBM_IN2: f64 = 2.926397e-4;
@@ -20,9 +20,9 @@ fn rel(a: f64, b: f64) -> f64 {
     ((a - b) / b).abs()
 }
 
-/// Tolerance against exact factors (lbm, in, gpm are exact in MODEL.md): rounding only.
+/// Tolerance against exact factors (lbm, in, gpm are exact in docs/model.md): rounding only.
 const EXACT: f64 = 1e-14;
-/// Tolerance against MODEL.md's rounded lbm·in² (7 significant figures; the exact value
+/// Tolerance against docs/model.md's rounded lbm·in² (7 significant figures; the exact value
 /// differs by 1.6e-7 relative) and psi (6894.757 vs 6894.757293: 4.3e-8 relative).
 const ROUNDED: f64 = 2e-7;
 
@@ -64,10 +64,10 @@ fn water_and_gait_match_table_2_1() {
     assert!(rel(g.psi, 85.0 * PI / 180.0) < EXACT);
 }
 
-/// MODEL.md §3: with x in inches aft of joint 1, a(48.48 in) = 4.88 in, the reading that
+/// docs/model.md §3: with x in inches aft of joint 1, a(48.48 in) = 4.88 in, the reading that
 /// reproduces Table 2.1's tip amplitude. Evaluating a(x) = c1 x + c2 x² in SI from the
 /// parsed (converted) coefficients must give the same length: this checks that c2 was
-/// converted as 1/length. Tolerance: MODEL.md quotes 3 significant figures.
+/// converted as 1/length. Tolerance: docs/model.md quotes 3 significant figures.
 #[test]
 fn tip_amplitude_reproduces_model_section_3() {
     let v = Vehicle::vcuuv();
@@ -102,7 +102,7 @@ fn hydraulics_match_table_2_3_and_section_9() {
     assert!(rel(h.valve_gain, 0.4 * GPM / 0.050) < EXACT);
     assert!(rel(h.valve_reference_pressure, 1000.0 * PSI) < ROUNDED);
     assert!(rel(h.valve_max_current, 0.050) < EXACT);
-    // Table 2.3 with MODEL.md §9's pairing: (A, B), (C, D), (E, F), (G, H).
+    // Table 2.3 with docs/model.md §9's pairing: (A, B), (C, D), (E, F), (G, H).
     let points = [
         ((0.0, 2.3), (10.75, 2.3)),
         ((1.54, -2.144), (0.0, -2.144)),
@@ -130,7 +130,7 @@ fn hydraulics_match_table_2_3_and_section_9() {
     }
 }
 
-/// MODEL.md §7: u_max = 700 psi × piston area × moment arm, with the moment arms the
+/// docs/model.md §7: u_max = 700 psi × piston area × moment arm, with the moment arms the
 /// y-offsets 2.3, 2.144, 1.19, 0.953 in (the distal points B, D, F, H) gives
 /// 1265, 661.8, 163.6, 131.0 in·lbf. Recomputed from the parsed SI plant and converted back.
 /// Tolerance 0.2%: the table's 661.8 corresponds to an arm of 2.14 in rather than 2.144
@@ -165,7 +165,7 @@ fn embedded_text_round_trips_as_a_user_file() {
         "Table 2.2",
         "Table 2.1",
         "Table 2.3",
-        "MODEL.md",
+        "docs/model.md",
         "NOT A MEASUREMENT",
     ] {
         assert!(VCUUV_TOML.contains(needle), "{needle}");

@@ -1,4 +1,4 @@
-//! The hydraulic plant of a fish-like linkage (MODEL.md §9; thesis §2.4 and Appendix C).
+//! The hydraulic plant of a fish-like linkage (docs/model.md §9; thesis §2.4 and Appendix C).
 //!
 //! Each joint of the tail is driven by a servovalve-controlled hydraulic cylinder whose
 //! ends are fixed to the two bodies meeting at the joint. This crate turns the geometry
@@ -11,7 +11,7 @@
 //!   and orientation), flow, valve pressure drop, servovalve current by Darcy's orifice law,
 //!   input and output power and efficiency, with over-pressure and over-current flags, and
 //!   peak/mean summaries;
-//! * [`limits`]: the actuator torque limits of MODEL.md §7 from the geometry;
+//! * [`limits`]: the actuator torque limits of docs/model.md §7 from the geometry;
 //! * [`study`]: the thesis's Appendix C sizing study, a self-contained model with its stated
 //!   inputs, compared with Table C.2;
 //! * [`history`]: a CSV reader for `t, q, q̇, τ` histories.

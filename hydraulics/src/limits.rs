@@ -1,7 +1,7 @@
-//! Actuator torque limits from the geometry (MODEL.md §7): the largest joint torque each
+//! Actuator torque limits from the geometry (docs/model.md §7): the largest joint torque each
 //! cylinder produces at a given supply pressure.
 //!
-//! MODEL.md §7 (thesis Table 3.x, the LQR's Bryson weights) gives 1265, 661.8, 163.6 and
+//! docs/model.md §7 (thesis Table 3.x, the LQR's Bryson weights) gives 1265, 661.8, 163.6 and
 //! 131.0 in·lbf at 700 psi, computed as pressure × full bore area × the constant moment arm
 //! of Table 2.3 (the lateral offset of the distal attachment). [`ActuatorLimit::torque`]
 //! reproduces that convention from the geometry file; the other fields give the exact
@@ -28,7 +28,7 @@ pub struct ActuatorLimit {
     pub lateral_offset: f64,
     /// The exact moment arm at rest, `|∂s/∂q|` at q = 0, m.
     pub moment_arm_at_rest: f64,
-    /// MODEL.md §7's limit: pressure × bore area × lateral offset, N·m.
+    /// docs/model.md §7's limit: pressure × bore area × lateral offset, N·m.
     pub torque: f64,
     /// Pressure × bore area × exact moment arm at rest, N·m.
     pub torque_exact: f64,
@@ -77,7 +77,7 @@ mod tests {
     use super::*;
     use geometry::units::{IN_LBF, PSI};
 
-    /// MODEL.md §7: u_max at 700 psi = 1265, 661.8, 163.6, 131.0 in·lbf, held here to 0.5 %,
+    /// docs/model.md §7: u_max at 700 psi = 1265, 661.8, 163.6, 131.0 in·lbf, held here to 0.5 %,
     /// since the thesis rounded its inputs: actuator 2 comes out 663.0
     /// in·lbf from 700 · π/4 · 0.75² · 2.144 (0.18 % above the printed 661.8), the others
     /// within 0.05 %.

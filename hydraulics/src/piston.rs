@@ -1,5 +1,5 @@
 //! Piston kinematics: extension, extension rate and moment arm of each cylinder as exact
-//! functions of the joint state (MODEL.md §9, thesis §2.4).
+//! functions of the joint state (docs/model.md §9, thesis §2.4).
 //!
 //! **Frames.** Cylinder i spans joint i. Its proximal point `p` is fixed to body i−1 (the
 //! bridge for i = 1) and its distal point `d` to link i, each in the frame of its own body:

@@ -1,4 +1,4 @@
-//! The hydraulic plant along a motion history (MODEL.md §9, thesis §2.4 and Appendix C):
+//! The hydraulic plant along a motion history (docs/model.md §9, thesis §2.4 and Appendix C):
 //! from joint angles, rates and torques to piston force, chamber pressure, flow, valve
 //! pressure drop, servovalve current, power and efficiency, with every instant flagged
 //! where the request exceeds the supply pressure or the valve's current range.
@@ -736,7 +736,7 @@ mod tests {
     #[test]
     fn requests_beyond_pressure_or_current_are_flagged() {
         let p = plant();
-        // 1265 in·lbf is the hip's limit at 700 psi on the bore side (MODEL.md §7); 2000 is over.
+        // 1265 in·lbf is the hip's limit at 700 psi on the bore side (docs/model.md §7); 2000 is over.
         let i = p
             .instant(
                 0.0,

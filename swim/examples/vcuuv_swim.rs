@@ -1,6 +1,6 @@
 //! Prints the VCUUV's swimming kinematics and block C torques at 1.0 Hz for a few fin
 //! amplitudes θ0: joint amplitudes, fit accuracy, fin angle of attack, tip excursion and the
-//! peak continuous EBT torques with MODEL.md §2's default depth profile.
+//! peak continuous EBT torques with docs/model.md §2's default depth profile.
 //!
 //! `cargo run -p swim --example vcuuv_swim`
 

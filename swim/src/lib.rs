@@ -1,5 +1,5 @@
 //! Swimming kinematics and continuous elongated-body hydrodynamics for planar fish-like
-//! linkages (MODEL.md §3 and §5, block C).
+//! linkages (docs/model.md §3 and §5, block C).
 //!
 //! * [`gait`]: Barrett's carangiform gait (spine wave plus pitching caudal fin) turned into
 //!   exact, periodic desired joint trajectories `q_d(t)`, `q̇_d(t)`, `q̈_d(t)` of an N-link chain

@@ -1,5 +1,5 @@
 //! Lighthill's elongated-body theory evaluated along a prescribed continuous body motion:
-//! block C of the thesis (MODEL.md §5, thesis eqs 2.17–2.19, Figs 2-6 and 2-17).
+//! block C of the thesis (docs/model.md §5, thesis eqs 2.17–2.19, Figs 2-6 and 2-17).
 //!
 //! # Model
 //!
@@ -13,7 +13,7 @@
 //!   `τ_J = ∫_(x_J)^(x_tip) (x − x_J) f(x,t) dx` (small angles: `x_J` is the joint's station along
 //!   the straight tail). Positive torques turn from `+x` towards `+y`, the sense of the joint
 //!   angles, so a pure angular acceleration `θ̈ > 0` needs `τ > 0` (positive added inertia), as
-//!   MODEL.md §5 requires.
+//!   docs/model.md §5 requires.
 //!
 //! The lateral motion is a [`BodyMotion`]; block C uses [`PrescribedBody`]: the gait's
 //! continuous spine `y(x,t)` on links 1..N−1 and, on the fin, the rigid segment
@@ -21,7 +21,7 @@
 //!
 //! `f` is integrated as the piecewise-smooth function it is between breakpoints: a slope
 //! discontinuity (at the fin pivot, where `θ_tail ≠ ∂y/∂x`) would in strict EBT also carry a
-//! concentrated force `U m_a(x_p) [w(x_p⁺) − w(x_p⁻)]`. Block C as specified by MODEL.md and
+//! concentrated force `U m_a(x_p) [w(x_p⁺) − w(x_p⁻)]`. Block C as specified by docs/model.md and
 //! block D (which integrates link by link) both leave such terms out, and so does this module.
 //!
 //! # Quadrature
@@ -510,16 +510,16 @@ mod tests {
     use crate::gait::JointTrajectory;
     use crate::gait::fixtures::{IN, THETA0, gait, links};
 
-    /// MODEL.md §2 default depth profile (an estimate, not a measurement), inches.
+    /// docs/model.md §2 default depth profile (an estimate, not a measurement), inches.
     const DEPTH_X_IN: [f64; 14] = [
         0.0, 5.5, 11.45, 14.1, 18.4, 22.65, 27.0, 31.3, 32.98, 35.6, 38.2, 41.6, 45.1, 48.48,
     ];
     const DEPTH_S_IN: [f64; 14] = [
         18.5, 17.2, 15.1, 13.8, 11.2, 8.6, 6.0, 3.6, 3.0, 2.4, 8.6, 15.5, 19.8, 21.5,
     ];
-    /// Sea water, MODEL.md §2.
+    /// Sea water, docs/model.md §2.
     const RHO: f64 = 1025.0;
-    /// in·lbf in N·m (MODEL.md §1).
+    /// in·lbf in N·m (docs/model.md §1).
     const IN_LBF: f64 = 0.112984829;
 
     fn added_mass() -> AddedMass {
@@ -697,7 +697,7 @@ mod tests {
         assert!(ebt.torques(t).unwrap()[0] * thdd > 0.0);
     }
 
-    /// The chord-fitted polyline, linearized as in block D (MODEL.md §5, eq. 2.21):
+    /// The chord-fitted polyline, linearized as in block D (docs/model.md §5, eq. 2.21):
     /// y = Y_(k−1) + θ_k (x − x_k) on link k, Y_(k−1) = Σ_(j<k) l_j θ_j.
     struct Polyline {
         trajectory: JointTrajectory,
@@ -757,7 +757,7 @@ mod tests {
             .sum()
     }
 
-    /// Block D numerically (MODEL.md §5): per-link moments M_n = ∫_0^(l_k) uⁿ m_a du and
+    /// Block D numerically (docs/model.md §5): per-link moments M_n = ∫_0^(l_k) uⁿ m_a du and
     /// N_n = ∫_0^(l_k) uⁿ m_a' du computed exactly from the piecewise-linear depth, then
     /// τ_i = Σ_(k≥i) [(Ÿ + 2Uθ̇_k)(M1 + dM0) + θ̈_k(M2 + dM1) + U(Ẏ + Uθ_k)(N1 + dN0)
     /// + Uθ̇_k(N2 + dN1)], d = d_ik, Y = Y_(k−1).

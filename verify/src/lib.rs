@@ -6,7 +6,7 @@
 //! the hydrodynamic integrals are evaluated directly instead of by parts. The crate's own
 //! tests check these routes against each other and against hand-derived closed forms.
 //!
-//! # Model (MODEL.md §4, §5)
+//! # Model (docs/model.md §4, §5)
 //!
 //! N links (1 to [`MAX_LINKS`]) in a horizontal plane (no gravity), joint 1 fixed at the
 //! origin, relative joint angles q with absolute link angles θ_i = q_1 + … + q_i. Link i has
@@ -39,7 +39,7 @@
 //!   ([`EbtMatrices::stiffness`]) recovered by probing with unit inputs.
 //!
 //! Fixtures and test support:
-//! - [`reference::vcuuv`]: the thesis's Table 2.2 chain and MODEL.md §2's estimated depth
+//! - [`reference::vcuuv`]: the thesis's Table 2.2 chain and docs/model.md §2's estimated depth
 //!   profile in SI;
 //! - [`strategies`]: proptest strategies for random chains, depth profiles, states,
 //!   densities and speeds.

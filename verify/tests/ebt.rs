@@ -153,10 +153,10 @@ fn uniform_two_links_closed_form() {
     assert_eq!(m.stiffness.abs().max(), 0.0);
 }
 
-/// MODEL.md §6: with the §2 default (estimated) depth profile, the linear open loop
+/// docs/model.md §6: with the §2 default (estimated) depth profile, the linear open loop
 /// ẋ = [[0, I], [−M⁻¹E, −M⁻¹Ω]] x, M = Λ + H(0), is unstable with eigenvalues "about
 /// 3.2 ± 0.55j and 1.1 rad/s". Here U = 0.65 body lengths/s (Table 2.1) with the 86 in
-/// body length of §2, sea water. MODEL.md §6 gives two significant figures, so we accept
+/// body length of §2, sea water. docs/model.md §6 gives two significant figures, so we accept
 /// ±0.05 rad/s on each; and exactly these three eigenvalues must lie in the right half-plane.
 #[test]
 fn vcuuv_open_loop_eigenvalues_match_the_spec() {
@@ -184,7 +184,7 @@ fn vcuuv_open_loop_eigenvalues_match_the_spec() {
         "{eigen}"
     );
 
-    // Ω and E are genuinely not symmetric (MODEL.md §5): their antisymmetric parts are a
+    // Ω and E are genuinely not symmetric (docs/model.md §5): their antisymmetric parts are a
     // sizeable fraction of the matrices.
     for (name, x) in [("Ω", &m.damping), ("E", &m.stiffness)] {
         let asym = (x - x.transpose()).norm() / x.norm();
@@ -238,7 +238,7 @@ fn stations(chain: &Chain) -> Vec<f64> {
     x
 }
 
-/// Block D evaluated with the m_a' term integrated by parts on every link, as MODEL.md §5
+/// Block D evaluated with the m_a' term integrated by parts on every link, as docs/model.md §5
 /// prescribes for the symbolic derivation. On link k (local x ∈ [0, l], lever x + d):
 ///
 ///   ∫ (x + d) U m_a' (C + D x) dx = U [(l + d)(C + D l) m_a(l) − d C m_a(0)]

@@ -1,7 +1,7 @@
 //! Property 2: the generated Coriolis terms follow from the generated H alone.
 //!
 //! - c(q, q̇) equals the Christoffel formula c_i = Σ_jk (∂H_ij/∂q_k − ½ ∂H_jk/∂q_i) q̇_j q̇_k
-//!   (MODEL.md eq 2.15–2.16), with ∂H/∂q_k from central finite differences of the
+//!   (docs/model.md §4.3, eq 2.15–2.16), with ∂H/∂q_k from central finite differences of the
 //!   generated H;
 //! - Ḣ − 2C is skew-symmetric, with Ḣ = d/dt H(q + t q̇) from finite differences along q̇;
 //! - C q̇ = c (C is a factorization of the Coriolis vector).

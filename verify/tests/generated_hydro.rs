@@ -2,7 +2,7 @@
 //!
 //! - Λ, Ω, E of the generated model (derived symbolically, m_a' terms integrated by parts,
 //!   fed with per-link moments of m_a) equal the linear map obtained by integrating the EBT
-//!   force density of MODEL.md §5 block D directly over the links
+//!   force density of docs/model.md §5 block D directly over the links
 //!   (`verify::ebt_matrices`), for random depth tables, densities and speeds; the
 //!   hydrodynamic torque at random states equals `verify::ebt_torque`; M = Λ + H(0).
 //! - The linear forward dynamics solves M q̈ + Ω q̇ + E q = τ with the reference matrices,
@@ -225,7 +225,7 @@ proptest! {
         prop_assert!(result.is_ok(), "{}", result.unwrap_err());
     }
 
-    /// The baked VCUUV with the MODEL.md §2 estimated depth profile.
+    /// The baked VCUUV with the docs/model.md §2 estimated depth profile.
     #[test]
     fn baked_vcuuv_hydrodynamics(s in common::state(4)) {
         let case = Case::vcuuv();

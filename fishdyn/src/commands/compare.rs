@@ -1,5 +1,5 @@
 //! `fishdyn compare`: joint torques of the thesis's model blocks along the desired
-//! trajectory (MODEL.md §4–§6, thesis Figs. 2-15 to 2-18).
+//! trajectory (docs/model.md §4–§6, thesis Figs. 2-15 to 2-18).
 //!
 //! Along `q_d(t)` of the gait (see `fishdyn kinematics`), over `--cycles` periods sampled at
 //! `--rate` samples per second, it evaluates the torques the actuators supply (N·m):

@@ -59,7 +59,7 @@ fn check(flag: &'static str, v: &[f64], n: usize) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The continuous-time linear model F (MODEL.md §6): x = [q; q̇],
+/// The continuous-time linear model F (docs/model.md §6): x = [q; q̇],
 /// A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹], with M = Λ + H(0) factored by Cholesky.
 pub fn state_space(
     m: &DMatrix<f64>,

@@ -1,13 +1,13 @@
-//! `fishdyn hydraulics`: the hydraulic plant (MODEL.md §9) along a torque and motion
-//! history, the actuator limits of MODEL.md §7, and the thesis's Appendix C sizing study.
+//! `fishdyn hydraulics`: the hydraulic plant (docs/model.md §9) along a torque and motion
+//! history, the actuator limits of docs/model.md §7, and the thesis's Appendix C sizing study.
 //!
 //! Without `--study`, the plant is driven along the default gait: the desired motion of
 //! the vehicle's gait with the feedforward torque τ = M q̈ + Ω q̇ + E q of the linear model
-//! (the computed-torque controller's feedforward, MODEL.md §8; its feedback adds little
+//! (the computed-torque controller's feedforward, docs/model.md §8; its feedback adds little
 //! when tracking is good), or along a recorded history given with `--history FILE.csv`
 //! (columns `t_s, q1_rad…, qd1_rad_s…, tau1_nm…`).
 //!
-//! JSON keys (a public contract): `umax_inlbf` (per actuator, in·lbf, at 700 psi, MODEL.md
+//! JSON keys (a public contract): `umax_inlbf` (per actuator, in·lbf, at 700 psi, docs/model.md
 //! §7's convention: pressure × bore area × the distal attachment's lateral offset), and with
 //! `--study appendix-c` an object `table_c2` with `flow_gpm_max`, `flow_gpm_avg`,
 //! `power_in_w_peak`, `power_in_w_avg`, `power_out_w_peak`, `power_out_w_avg`,
@@ -24,7 +24,7 @@ use serde_json::{Map, Value, json};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// MODEL.md §7's supply pressure for the actuator limits, Pa (700 psi).
+/// docs/model.md §7's supply pressure for the actuator limits, Pa (700 psi).
 pub const LIMITS_PRESSURE: f64 = 700.0 * PSI;
 
 /// Figure size, pixels.
@@ -169,7 +169,11 @@ fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), 
         return super::print(&format!("{}\n", Value::Object(out)));
     }
     let mut text = String::new();
-    let _ = writeln!(text, "Hydraulic plant of {} (MODEL.md §9)", vehicle.name);
+    let _ = writeln!(
+        text,
+        "Hydraulic plant of {} (docs/model.md §9)",
+        vehicle.name
+    );
     let _ = writeln!(text, "driven by: {source}");
     let _ = writeln!(
         text,
@@ -231,7 +235,7 @@ fn limits_json(limits: &[ActuatorLimit]) -> Map<String, Value> {
 
 fn limits_text(limits: &[ActuatorLimit]) -> String {
     let mut text = String::from(
-        "actuator limits at 700 psi (MODEL.md §7: 1265, 661.8, 163.6, 131.0 in·lbf)\n\
+        "actuator limits at 700 psi (docs/model.md §7: 1265, 661.8, 163.6, 131.0 in·lbf)\n\
          joint  bore in²  offset in  arm(0) in  u_max in·lbf  exact-arm  annulus side\n",
     );
     for l in limits {

@@ -1,4 +1,4 @@
-//! `fishdyn kinematics`: the desired joint trajectories of the gait (MODEL.md §3).
+//! `fishdyn kinematics`: the desired joint trajectories of the gait (docs/model.md §3).
 //!
 //! Fits the chain to Barrett's spine wave and caudal-fin motion ([`swim::gait`]) and writes,
 //! into `--out` (default `./kinematics`, created if needed):
@@ -35,7 +35,7 @@ pub const MAX_SAMPLES: usize = 1_000_000;
 /// Pixel size of the time-history figures.
 const FIGURE_SIZE: (u32, u32) = (1000, 700);
 
-/// MODEL.md §3's chord-fit estimate of the VCUUV's relative joint amplitudes, degrees.
+/// docs/model.md §3's chord-fit estimate of the VCUUV's relative joint amplitudes, degrees.
 pub const MODEL_ESTIMATE_DEG: [f64; 4] = [1.5, 3.7, 6.2, 11.5];
 /// The thesis's stated joint amplitudes (text of §2.2: "7–10° and 16°"), degrees, as text.
 pub const THESIS_STATED_DEG: [&str; 4] = ["7–10", "7–10", "7–10", "16"];
@@ -313,7 +313,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if references {
         let _ = writeln!(
             text,
-            "joint  amplitude (rad)  amplitude (deg)  MODEL.md chord-fit estimate (deg)  thesis text (deg)"
+            "joint  amplitude (rad)  amplitude (deg)  docs/model.md chord-fit estimate (deg)  thesis text (deg)"
         );
     } else {
         let _ = writeln!(text, "joint  amplitude (rad)  amplitude (deg)");
@@ -332,7 +332,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if references {
         let _ = writeln!(
             text,
-            "(the thesis's text states \"7–10° and 16°\"; MODEL.md §3 records the disagreement)"
+            "(the thesis's text states \"7–10° and 16°\"; docs/model.md §3 records the disagreement)"
         );
     }
     let _ = writeln!(

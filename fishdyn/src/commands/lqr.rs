@@ -1,14 +1,14 @@
-//! `fishdyn lqr`: the LQR design of MODEL.md §7 on the linear model F.
+//! `fishdyn lqr`: the LQR design of docs/model.md §7 on the linear model F.
 //!
 //! Prints the state-space `A`, `B`, the Bryson weights `Q`, `R`, the gain `K` (`u = −Kx`) and
 //! the closed-loop poles, all SI. Without `--integrator`: the 2N-state design used by the
-//! computed-torque controller (MODEL.md §8), with `K_p`, `K_d` printed in in·lbf/rad next to
+//! computed-torque controller (docs/model.md §8), with `K_p`, `K_d` printed in in·lbf/rad next to
 //! the thesis's `K_prop`, `K_deriv`. With `--integrator`: the 3N-state integrator design of
 //! eqs 3.15–3.16 the thesis rejected, with its 0.1 rad step response on joint 1 (next to the
 //! thesis's 0.35 s and 22 %) and its amplitude ratio and phase lag on the 1.0 Hz swimming
 //! command.
 //!
-//! Actuator limits `u_max` (the `R` weight) come from the vehicle's hydraulics by MODEL.md
+//! Actuator limits `u_max` (the `R` weight) come from the vehicle's hydraulics by docs/model.md
 //! §7's formula `700 psi × bore area × |distal y offset|` ([`control::actuator`]).
 //!
 //! With `--json`, one JSON object; keys (a public contract, SI): `A`, `B`, `Q`, `R`, `K`
@@ -30,7 +30,7 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 use swim::gait::JointTrajectory;
 
-/// The thesis's integrator-LQR step response (§3.5, MODEL.md §7): rise time, s.
+/// The thesis's integrator-LQR step response (§3.5, docs/model.md §7): rise time, s.
 pub const THESIS_RISE_TIME: f64 = 0.35;
 /// ... overshoot, fraction.
 pub const THESIS_OVERSHOOT: f64 = 0.22;
@@ -311,12 +311,12 @@ pub fn write_integrator_outputs(
     Ok(files)
 }
 
-/// Actuator limits of the vehicle from its hydraulics (MODEL.md §7 formula).
+/// Actuator limits of the vehicle from its hydraulics (docs/model.md §7 formula).
 pub fn limits(v: &Vehicle) -> Result<ActuatorLimits, CliError> {
     let h = v.hydraulics.as_ref().ok_or_else(|| CliError::Argument {
         flag: "--geometry",
         problem: format!(
-            "{} has no [hydraulics] table; the actuator limits u_max (MODEL.md §7) need the cylinders",
+            "{} has no [hydraulics] table; the actuator limits u_max (docs/model.md §7) need the cylinders",
             v.name
         ),
     })?;
@@ -405,7 +405,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let mut text = String::new();
     let _ = writeln!(
         text,
-        "LQR on the linear model F of {} (MODEL.md §6–§7); Bryson bounds 0.1 rad, 0.1 rad/s{}; \
+        "LQR on the linear model F of {} (docs/model.md §6–§7); Bryson bounds 0.1 rad, 0.1 rad/s{}; \
          u_max = {} in·lbf (700 psi × bore area × |distal y|)",
         v.name,
         if args.integrator { ", 0.1 rad·s" } else { "" },
@@ -417,7 +417,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     );
     let _ = writeln!(
         text,
-        "note: Λ, Ω, E come from the estimated depth profile (MODEL.md §2), not the thesis's hull data."
+        "note: Λ, Ω, E come from the estimated depth profile (docs/model.md §2), not the thesis's hull data."
     );
     let out = if args.integrator {
         let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;

@@ -1,4 +1,4 @@
-//! `fishdyn simulate`: closed-loop computed-torque tracking of the gait (MODEL.md §8, thesis
+//! `fishdyn simulate`: closed-loop computed-torque tracking of the gait (docs/model.md §8, thesis
 //! §3.6) in one of the robustness scenarios, on the linear model F or the nonlinear plant.
 //!
 //! Prints, per joint, the tracking metrics next to the thesis's claims for the scenario. With
@@ -33,7 +33,7 @@ use swim::gait::JointTrajectory;
 /// Pixel size of the figures.
 const FIGURE_SIZE: (u32, u32) = (1000, 800);
 
-/// MODEL.md §8's 1 % specification: mean |position error|, rad.
+/// docs/model.md §8's 1 % specification: mean |position error|, rad.
 pub const SPEC_POSITION: f64 = 0.003;
 /// ... mean |velocity error|, rad/s.
 pub const SPEC_VELOCITY: f64 = 0.019;
@@ -95,7 +95,7 @@ pub struct Args {
     /// Geometry file (TOML); default: the embedded VCUUV.
     #[arg(long)]
     pub geometry: Option<PathBuf>,
-    /// Robustness scenario (MODEL.md §8).
+    /// Robustness scenario (docs/model.md §8).
     #[arg(long, value_enum, default_value = "nominal")]
     pub scenario: ScenarioArg,
     /// Plant dynamics.
@@ -118,7 +118,7 @@ pub struct Args {
     pub json: bool,
 }
 
-/// The thesis's statement for the scenario (MODEL.md §8).
+/// The thesis's statement for the scenario (docs/model.md §8).
 pub fn thesis_claim(s: Scenario) -> &'static str {
     match s {
         Scenario::Nominal => {

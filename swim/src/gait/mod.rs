@@ -7,14 +7,14 @@
 //! measured from `+x` towards `+y`. Joint `J` sits at `x_J = l_1 + … + l_(J−1)` along the
 //! straight tail; the fin pivot is joint `N`, at `x_p = x_N`.
 //!
-//! # The gait (MODEL.md §3, thesis eqs 2.1–2.3, Table 2.1)
+//! # The gait (docs/model.md §3, thesis eqs 2.1–2.3, Table 2.1)
 //!
 //! * Spine: `y(x,t) = a(x) sin(kx − ωt)`, `a(x) = c1·x + c2·x²`, `k = 2π/λ`, `ω = 2πf`
-//!   ([`Spine`]). MODEL.md "Interpretation (units of a(x))": the thesis's `x` and `a` are
+//!   ([`Spine`]). docs/model.md §3.2: the thesis's `x` and `a` are
 //!   inches aft of joint 1 and `c2` is in 1/in; [`geometry::Gait`] stores `c2` in 1/m.
 //! * Caudal fin: absolute angle `θ_tail(t) = θ0 sin(ωt + φ)` with `φ = (π − k·x_p) + ψ`
 //!   ([`FinMotion`]). The pivot's heave `y(x_p,t) = a(x_p) sin(ωt + π − k·x_p)`, so the fin
-//!   angle leads the heave by `ψ` (MODEL.md "Interpretation (caudal fin)").
+//!   angle leads the heave by `ψ` (docs/model.md §3.3).
 //! * Links 1..N−1 are chord-fitted to the spine: joint 1 at the origin, joint `k+1` is the point
 //!   of the curve at distance `l_k` from joint `k` ([`ChordFit`]). Relative joint angles are
 //!   `q_i = θ_i − θ_(i−1)`, `θ_0 = 0`.
@@ -25,7 +25,7 @@
 //!
 //! `θ_tail` here is the fin link's *absolute angle* (same convention as every other link).
 //! With `ψ` in 75°–95°, a fin that continues the body wave (tip lagging behind the pivot's heave,
-//! "feathering") has `θ0 < 0`. The flapping-foil literature (and MODEL.md's formula
+//! "feathering") has `θ0 < 0`. The flapping-foil literature (and docs/model.md's formula
 //! `α = atan(ḣ/U) − θ`) uses the nose-up pitch `θ_pitch = −θ_tail`; this crate therefore writes
 //! the same physical angle of attack as `α(t) = atan(ḣ/U) + θ_tail(t)`
 //! (see [`JointTrajectory::angle_of_attack`]).
@@ -175,12 +175,12 @@ pub(crate) fn link_lengths(links: &[geometry::Link]) -> Result<Vec<f64>, GaitErr
 
 #[cfg(test)]
 pub(crate) mod fixtures {
-    //! VCUUV values in SI for the tests (MODEL.md §2, §3; thesis Tables 2.1, 2.2).
+    //! VCUUV values in SI for the tests (docs/model.md §2, §3; thesis Tables 2.1, 2.2).
     use geometry::{Gait, Link};
 
-    /// Inch in metres (MODEL.md §1).
+    /// Inch in metres (docs/model.md §1).
     pub const IN: f64 = 0.0254;
-    /// Body length, 86 in (MODEL.md §2: λ = 1.27 body lengths = 109.2 in).
+    /// Body length, 86 in (docs/model.md §2: λ = 1.27 body lengths = 109.2 in).
     pub const BODY_LENGTH: f64 = 86.0 * IN;
     /// Fin amplitude used by the tests: the recommended default (rounded to 4 decimals), the
     /// value for which the rigid fin reproduces Table 2.1's peak-to-peak tip amplitude of

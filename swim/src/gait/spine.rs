@@ -139,7 +139,7 @@ impl Spine {
 }
 
 /// The caudal fin's prescribed absolute angle `θ_tail(t) = θ0 sin(ωt + φ)`, rad, with
-/// `φ = (π − k·x_p) + ψ` (MODEL.md "Interpretation (caudal fin)"): the fin angle leads the
+/// `φ = (π − k·x_p) + ψ` (docs/model.md §3.3): the fin angle leads the
 /// heave `y(x_p, t)` of its pivot by `ψ`.
 ///
 /// `θ_tail` is an absolute angle in the forebody frame, positive from `+x` (aft) towards `+y`.
@@ -208,9 +208,9 @@ mod tests {
 
     #[test]
     fn tip_amplitude_matches_model_reading_of_table_2_1() {
-        // MODEL.md §3 "Interpretation (units of a(x))": with x in inches aft of joint 1,
+        // docs/model.md §3.2: with x in inches aft of joint 1,
         // a(48.48 in) = 4.88 in and the peak-to-peak tip excursion is 0.1135 body lengths
-        // (Table 2.1 lists 0.115). MODEL quotes 3 significant figures, so half a unit of the
+        // (Table 2.1 lists 0.115). docs/model.md quotes 3 significant figures, so half a unit of the
         // last digit is the tolerance.
         let spine = Spine::new(&gait(THETA0)).unwrap();
         let tip: f64 = links().iter().map(|l| l.length).sum();
@@ -261,7 +261,7 @@ mod tests {
 
     #[test]
     fn fin_angle_leads_pivot_heave_by_psi() {
-        // MODEL.md "Interpretation (caudal fin)": the fin pitches ψ ahead of the pivot's heave.
+        // docs/model.md §3.3: the fin pitches ψ ahead of the pivot's heave.
         // Find the instants of maximum heave and of maximum fin angle independently (as the
         // zero crossings of the rates) and compare their separation with ψ.
         let g = gait(0.3);

@@ -376,19 +376,19 @@ impl JointTrajectory {
     }
 
     /// Peak-to-peak excursion `2|a(x_tip)|` of the *spine wave* at the straight-tail tip station
-    /// `x_tip = l_1 + … + l_N`, body lengths (MODEL.md §3: 0.1135 for the VCUUV).
+    /// `x_tip = l_1 + … + l_N`, body lengths (docs/model.md §3: 0.1135 for the VCUUV).
     pub fn spine_tip_excursion(&self) -> f64 {
         self.fit.spine().peak_to_peak(self.fit.tip()) / self.body_length
     }
 
     /// Angle of attack of the caudal fin at its pivot at time `t` (s), rad:
     /// `α(t) = atan(ḣ/U) + θ_tail(t)`, with `ḣ = ∂y/∂t(x_p, t)` the heave rate of the spine at
-    /// the pivot station (the reference MODEL.md uses for the fin phase; the chord-fit pivot
+    /// the pivot station (the reference docs/model.md uses for the fin phase; the chord-fit pivot
     /// differs from it by O(slope²)).
     ///
     /// **Signs.** The water meets the pivot at the angle `−atan(ḣ/U)` from `+x` (it streams
     /// aft at `U` and laterally at `−ḣ` relative to the pivot); `α` is the fin's absolute angle
-    /// minus that inflow angle. This is MODEL.md's `atan(ḣ/U) − θ` with `θ = −θ_tail` the
+    /// minus that inflow angle. This is docs/model.md's `atan(ḣ/U) − θ` with `θ = −θ_tail` the
     /// flapping-foil nose-up pitch. `α` has the sign of `ḣ` when the fin feathers less than
     /// the inflow (the fin does work on the water at its pivot); the opposite sign means the
     /// fin is over-feathered there. With `U = 0`, `atan(ḣ/U)` is taken as `±π/2` (`atan2`).
@@ -580,7 +580,7 @@ mod tests {
 
     #[test]
     fn vcuuv_joint_amplitudes_match_model() {
-        // MODEL.md §3: "chord-fitting links to this wave gives relative joint amplitudes of
+        // docs/model.md §3: "chord-fitting links to this wave gives relative joint amplitudes of
         // roughly 1.5°, 3.7°, 6.2°" for joints 1–3 (quoted to 0.1° as "roughly": ±0.1°).
         let trajectory = vcuuv();
         let amplitudes: Vec<f64> = trajectory

@@ -1,4 +1,4 @@
-//! The inertia tensor in absolute link angles, where it is smallest (ENGINE.md §2):
+//! The inertia tensor in absolute link angles, where it is smallest (docs/generator.md §2):
 //!
 //! M^θ_ll' = μ_ll' cos(θ_l − θ_l') + δ_ll' Ic_l,  μ_ll' = Σ_(k ≥ max(l,l')) m_k r_kl r_kl',
 //!

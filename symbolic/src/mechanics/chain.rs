@@ -29,7 +29,7 @@ pub enum Coordinates {
     Relative,
     /// Absolute link angles θ_i as the independent angles (harmonic index i is θ_i);
     /// rates are then `w{i}` = θ̇_i and accelerations `wd{i}` = θ̈_i. This basis makes
-    /// the inertia tensor a single harmonic per entry (ENGINE.md §2).
+    /// the inertia tensor a single harmonic per entry (docs/generator.md §2).
     Absolute,
 }
 

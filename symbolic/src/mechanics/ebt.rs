@@ -1,4 +1,4 @@
-//! Lighthill's elongated-body theory, discretized on the links (block D, MODEL.md §5,
+//! Lighthill's elongated-body theory, discretized on the links (block D, docs/model.md §5,
 //! eqs 2.17–2.29; replaces the thesis's Appendix B).
 //!
 //! On link k with local coordinate x ∈ [0, l_k], the linearized lateral displacement

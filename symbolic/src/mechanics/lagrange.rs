@@ -1,4 +1,4 @@
-//! Lagrangian free-flood dynamics of the chain (MODEL.md §4, eqs 2.14–2.16):
+//! Lagrangian free-flood dynamics of the chain (docs/model.md §4, eqs 2.14–2.16):
 //! inertia tensor H(q), Coriolis/centrifugal coefficients h_ijk, the vector
 //! c(q, q̇) = Σ h_ijk q̇_j q̇_k, a Coriolis matrix C with Ḣ − 2C skew-symmetric, and
 //! inverse dynamics τ = H q̈ + c. Gravity is absent (the chain swims in a horizontal plane).

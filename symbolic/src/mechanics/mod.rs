@@ -1,4 +1,4 @@
-//! Symbolic mechanics of a planar serial chain of N revolute links (MODEL.md §4–§5):
+//! Symbolic mechanics of a planar serial chain of N revolute links (docs/model.md §4–§5):
 //! kinematics and Jacobians ([`chain`]), the Lagrangian dynamics ([`lagrange`]) and
 //! Lighthill's elongated-body hydrodynamics ([`ebt`]).
 

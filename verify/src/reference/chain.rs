@@ -1,4 +1,4 @@
-//! The planar revolute chain (MODEL.md §4): parameters, forward kinematics of joints and
+//! The planar revolute chain (docs/model.md §4): parameters, forward kinematics of joints and
 //! centroids, and centroid velocities.
 //!
 //! Conventions. The chain moves in a horizontal plane with fixed axes (x forward-aft,
@@ -17,7 +17,7 @@ use nalgebra::{DVector, Vector2};
 
 use crate::error::{Result, VerifyError};
 
-/// Largest number of links the reference model accepts (MODEL.md: chains of 1 to 16 links).
+/// Largest number of links the reference model accepts (docs/model.md §2.6: chains of 1 to 16 links).
 pub const MAX_LINKS: usize = 16;
 
 /// Physical parameters of one rigid link, SI.

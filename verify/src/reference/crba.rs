@@ -1,5 +1,5 @@
 //! Composite-rigid-body algorithm for the joint-space inertia matrix H(q) of the planar
-//! chain (MODEL.md eq 2.14).
+//! chain (docs/model.md §4.3, eq 2.14).
 //!
 //! # Derivation (planar spatial algebra, everything in the fixed frame at the origin O)
 //!

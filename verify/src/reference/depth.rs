@@ -1,5 +1,5 @@
 //! Dorso-ventral depth profile s(x) of the tail and the added mass per unit length it
-//! implies (MODEL.md §2 and §5).
+//! implies (docs/model.md §2 and §5).
 //!
 //! s(x) is piecewise linear through knots (x_i, s_i), x measured aft of joint 1 along the
 //! straight (q = 0) tail. Lighthill's slender-body added mass per unit length is

@@ -1,4 +1,4 @@
-//! Lighthill elongated-body theory, discrete and linear in the state (MODEL.md §5, block D),
+//! Lighthill elongated-body theory, discrete and linear in the state (docs/model.md §5, block D),
 //! integrated directly.
 //!
 //! # The model
@@ -23,7 +23,7 @@
 //! degree ≤ 5, so each piece is integrated exactly and only rounding error remains. The
 //! jumps of m_a' at the knots are honoured by splitting there.
 //!
-//! This is a genuinely independent check of a by-parts derivation (MODEL.md §5 asks the
+//! This is a genuinely independent check of a by-parts derivation (docs/model.md §5 asks the
 //! symbolic crate to integrate the m_a' terms by parts): by parts,
 //! ∫_0^l g m_a' dx = [g m_a]_0^l − ∫_0^l g' m_a dx, which introduces boundary terms with the
 //! end values m_a(l_k) and m_a(0) of every link. A by-parts formula that drops or mis-signs a
@@ -61,7 +61,7 @@ const GAUSS_NODES: [f64; 3] = [-0.774_596_669_241_483_4, 0.0, 0.774_596_669_241_
 /// Gauss–Legendre weights for three points: 5/9, 8/9, 5/9.
 const GAUSS_WEIGHTS: [f64; 3] = [5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0];
 
-/// Hydrodynamic joint torques τ, N·m, of the linear elongated-body model (MODEL.md §5,
+/// Hydrodynamic joint torques τ, N·m, of the linear elongated-body model (docs/model.md §5,
 /// block D) at joint angles q (rad), rates q̇ (rad/s) and accelerations q̈ (rad/s²), for a
 /// tail with depth profile `depth` in water of density `rho` (kg/m³) swimming forward at
 /// `speed` U (m/s, ≥ 0). The torques are loads the actuators supply.
@@ -125,7 +125,7 @@ pub fn ebt_torque(
     finite("hydrodynamic torque", tau)
 }
 
-/// The matrices of the linear hydrodynamic load τ = Λ q̈ + Ω q̇ + E q (MODEL.md eq 3.10).
+/// The matrices of the linear hydrodynamic load τ = Λ q̈ + Ω q̇ + E q (docs/model.md §5.4, eq 3.10).
 #[derive(Debug, Clone, PartialEq)]
 pub struct EbtMatrices {
     /// Added-mass matrix Λ (the thesis's 𝒜), kg·m² = N·m per rad/s². Symmetric positive

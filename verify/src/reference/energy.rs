@@ -1,4 +1,4 @@
-//! Kinetic energy of the chain, straight from forward kinematics (MODEL.md §4).
+//! Kinetic energy of the chain, straight from forward kinematics (docs/model.md §4).
 //!
 //! T(q, q̇) = Σ_i ½ m_i |ṗ_i|² + ½ Ic_i ω_i², with the centroid velocities ṗ_i and the
 //! absolute rates ω_i of [`Chain`]. No mass matrix is formed: this is the definition the

@@ -1,5 +1,5 @@
-//! The reference model: a planar revolute chain in vacuo (MODEL.md §4) and its linear
-//! elongated-body hydrodynamics (MODEL.md §5, block D), each computed from first principles
+//! The reference model: a planar revolute chain in vacuo (docs/model.md §4) and its linear
+//! elongated-body hydrodynamics (docs/model.md §5, block D), each computed from first principles
 //! and independently of the `symbolic` crate.
 
 pub mod chain;

@@ -28,7 +28,7 @@
 //!
 //! There is no gravity (horizontal plane). The cost is O(N). ID is affine in q̈:
 //! ID(q, q̇, q̈) = H(q) q̈ + c(q, q̇), with the bias c(q, q̇) = ID(q, q̇, 0) holding the
-//! Coriolis and centrifugal torques (MODEL.md eq 2.16's Σ h_ijk q̇_j q̇_k).
+//! Coriolis and centrifugal torques (docs/model.md §4.3, eq 2.16's Σ h_ijk q̇_j q̇_k).
 
 use nalgebra::{DVector, Vector2};
 

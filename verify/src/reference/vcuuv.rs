@@ -1,6 +1,6 @@
-//! The default vehicle (MODEL.md §2), converted to SI, as fixed reference data for tests.
+//! The default vehicle (docs/model.md §2), converted to SI, as fixed reference data for tests.
 //!
-//! The chain is Table 2.2 of the thesis. The depth profile is MODEL.md §2's *estimated*
+//! The chain is Table 2.2 of the thesis. The depth profile is docs/model.md §2's *estimated*
 //! default (yellowfin-tuna proportions pinned to the VCUUV's 19.54 in maximum depth), not a
 //! measurement; it is used here only to exercise the reference model on a realistic shape.
 
@@ -8,13 +8,13 @@ use crate::error::Result;
 use crate::reference::chain::{Chain, LinkParams};
 use crate::reference::depth::Depth;
 
-/// One pound-mass in kilograms (MODEL.md §1).
+/// One pound-mass in kilograms (docs/model.md §1).
 pub const LBM: f64 = 0.453_592_37;
-/// One inch in metres (MODEL.md §1).
+/// One inch in metres (docs/model.md §1).
 pub const INCH: f64 = 0.0254;
-/// One lbm·in² in kg·m² (MODEL.md §1).
+/// One lbm·in² in kg·m² (docs/model.md §1).
 pub const LBM_IN2: f64 = 2.926_397e-4;
-/// Sea-water density, kg/m³ (MODEL.md §2).
+/// Sea-water density, kg/m³ (docs/model.md §2).
 pub const SEA_WATER: f64 = 1025.0;
 
 /// Table 2.2 rows: mass (lbm), inertia about the centroid (lbm·in²), length (in),
@@ -26,11 +26,11 @@ const TABLE_2_2: [[f64; 4]; 4] = [
     [1.69, 8.00, 15.50, 4.72],
 ];
 
-/// MODEL.md §2 default depth profile: knot positions aft of joint 1 (in).
+/// docs/model.md §2 default depth profile: knot positions aft of joint 1 (in).
 const DEPTH_X_IN: [f64; 14] = [
     0.0, 5.5, 11.45, 14.1, 18.4, 22.65, 27.0, 31.3, 32.98, 35.6, 38.2, 41.6, 45.1, 48.48,
 ];
-/// MODEL.md §2 default depth profile: depths (in).
+/// docs/model.md §2 default depth profile: depths (in).
 const DEPTH_S_IN: [f64; 14] = [
     18.5, 17.2, 15.1, 13.8, 11.2, 8.6, 6.0, 3.6, 3.0, 2.4, 8.6, 15.5, 19.8, 21.5,
 ];
@@ -50,7 +50,7 @@ pub fn chain() -> Result<Chain> {
     )
 }
 
-/// The estimated default depth profile of MODEL.md §2 (an estimate, not a measurement), SI.
+/// The estimated default depth profile of docs/model.md §2 (an estimate, not a measurement), SI.
 pub fn depth() -> Result<Depth> {
     Depth::new(
         DEPTH_X_IN.iter().map(|x| x * INCH).collect(),
@@ -63,7 +63,7 @@ mod tests {
     use super::*;
 
     /// The profile ends at the tail tip 48.48 in = 11.45 + 11.20 + 10.33 + 15.50 in, and
-    /// its knots include the joints 11.45, 22.65, 32.98 in (MODEL.md §2).
+    /// its knots include the joints 11.45, 22.65, 32.98 in (docs/model.md §2).
     #[test]
     fn profile_matches_chain() {
         let chain = chain().unwrap();

@@ -452,13 +452,13 @@ impl Case {
         }
     }
 
-    /// The VCUUV as baked into `generated::Model::Vcuuv`: Table 2.2, the MODEL.md §2
+    /// The VCUUV as baked into `generated::Model::Vcuuv`: Table 2.2, the docs/model.md §2
     /// estimated depth profile, sea water, and U = 0.656 body lengths/s of an 86 in body
     /// (geometry/vcuuv.toml).
     ///
     /// The baked model converts lbm·in² with the exact product
     /// 0.45359237 kg × (0.0254 m)² = 2.92639653e-4 kg·m², while `vcuuv::chain` uses the
-    /// 7-figure 2.926397e-4 printed in MODEL.md §1 (1.6e-7 relative, which the rounding-level
+    /// 7-figure 2.926397e-4 printed in docs/model.md §1 (1.6e-7 relative, which the rounding-level
     /// checks resolve), so the inertias are rescaled to the exact factor here.
     pub fn vcuuv() -> Case {
         let exact = vcuuv::LBM * vcuuv::INCH * vcuuv::INCH;
@@ -473,7 +473,7 @@ impl Case {
             .collect();
         Case {
             chain: Chain::new(links).expect("Table 2.2 is valid"),
-            depth: vcuuv::depth().expect("MODEL.md §2 profile is valid"),
+            depth: vcuuv::depth().expect("docs/model.md §2 profile is valid"),
             rho: vcuuv::SEA_WATER,
             speed: 0.656 * 86.0 * vcuuv::INCH,
         }

@@ -1,6 +1,6 @@
-//! Controllers: the LQR gains (thesis §3.5, MODEL.md §7), the rejected integrator LQR
+//! Controllers: the LQR gains (thesis §3.5, docs/model.md §7), the rejected integrator LQR
 //! (Figs. 3-2 to 3-6) and computed-torque tracking in every robustness scenario (§3.6,
-//! Figs. 3-8 to 3-27, MODEL.md §8).
+//! Figs. 3-8 to 3-27, docs/model.md §8).
 
 use super::document::{Document, Table};
 use super::{Context, file_name, num};
@@ -31,7 +31,7 @@ pub struct Run {
     pub label: &'static str,
 }
 
-/// The computed-torque runs, in MODEL.md §8 order, plus the nonlinear plant.
+/// The computed-torque runs, in docs/model.md §8 order, plus the nonlinear plant.
 pub const RUNS: [Run; 8] = [
     Run {
         scenario: Scenario::Nominal,
@@ -109,7 +109,7 @@ fn gain_rows(m: &DMatrix<f64>) -> Vec<String> {
 pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     let n = ctx.trajectory.joints();
     let design = &ctx.controller;
-    doc.heading(2, "4. LQR design (thesis §3.2–3.5, MODEL.md §7)");
+    doc.heading(2, "4. LQR design (thesis §3.2–3.5, docs/model.md §7)");
     doc.paragraph(format!(
         "Bryson weights from the allowed errors 0.1 rad and 0.1 rad/s and the actuator limits \
          u_max = 700 psi × bore area × lateral offset = {} in·lbf; the Riccati equation is \
@@ -135,7 +135,7 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     };
     let mut table = Table::new(
         "Computed-torque feedback gains u = K_p (q_d − q) + K_d (q̇_d − q̇), in·lbf/rad and \
-         in·lbf·s/rad (rows = actuators, columns = joint errors; thesis values as MODEL.md §8 \
+         in·lbf·s/rad (rows = actuators, columns = joint errors; thesis values as docs/model.md §8 \
          reads the scan)",
         header,
     );
@@ -299,7 +299,7 @@ pub fn tracking(
     doc.paragraph(format!(
         "u = τ_ff + K_p (q_d − q) + K_d (q̇_d − q̇) with the LQR gains above and the feedforward \
          τ_ff = M q̈_d + Ω q̇_d + E q_d from a periodic look-up table; RK4 at 0.25 ms over {} s, \
-         starting on the desired trajectory, metrics over the whole run. Specification (MODEL.md \
+         starting on the desired trajectory, metrics over the whole run. Specification (docs/model.md \
          §8, 1 % at 1.0 Hz): mean |position error| ≤ {SPEC_POSITION} rad and mean |velocity \
          error| ≤ {SPEC_VELOCITY} rad/s on every joint. Noise seed {DEFAULT_SEED}.",
         num(DEFAULT_DURATION)

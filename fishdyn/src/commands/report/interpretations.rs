@@ -13,26 +13,26 @@ pub const INTERPRETATIONS: [Interpretation; 22] = [
         "the hull-envelope data behind the added mass are not in the scan",
         "an estimate from yellowfin-tuna proportions pinned to the VCUUV's 19.54 in maximum depth \
          (`[depth]` of the geometry file); a geometry file can replace it",
-        "MODEL.md §2",
+        "docs/model.md §2",
     ),
     (
         "water density",
         "not stated",
         "sea water, 1025 kg/m³",
-        "MODEL.md §2",
+        "docs/model.md §2",
     ),
     (
         "units of a(x) = c1 x + c2 x²",
         "the units of x and a are not given",
         "x and a in inches aft of joint 1, c1 dimensionless, c2 in 1/in: the only reading that \
          reproduces Table 2.1's tip amplitude",
-        "MODEL.md §3",
+        "docs/model.md §3",
     ),
     (
         "forward speed U",
         "Table 2.1's Strouhal number is inconsistent with its own frequency and amplitude",
         "U = 0.656 body lengths/s at 1.0 Hz (Dewar and Graham), 1.433 m/s for the 86 in body",
-        "MODEL.md §3",
+        "docs/model.md §3",
     ),
     (
         "caudal fin motion",
@@ -40,20 +40,20 @@ pub const INTERPRETATIONS: [Interpretation; 22] = [
         "θ0 is the amplitude of the fin's absolute angle, −17.19° (−0.300 rad), chosen so the tip \
          reproduces Table 2.1's 0.115 body-length excursion; φ = (π − k x_p) + ψ with ψ = 85°, \
          the middle of 75–95°; α_max is reported as a diagnostic",
-        "MODEL.md §3",
+        "docs/model.md §3",
     ),
     (
         "joint amplitudes",
         "the text says \"7–10° and 16°\"; the chord fit of Table 2.1's wave gives less at joints 1–3",
         "the chord fit (1.52°, 3.70°, 6.14°, 16.47° for the VCUUV), both printed",
-        "MODEL.md §3",
+        "docs/model.md §3",
     ),
     (
         "hydraulic attachment points",
         "Table 2.3 does not say which body each point is fixed to",
         "A on the bridge, B on link 1; C on link 1, D on link 2; E on link 2, F on link 3; G on \
          link 3, H on link 4, each in its body's frame",
-        "MODEL.md §9",
+        "docs/model.md §9",
     ),
     (
         "rods of the 1.0 and 0.75 in bores",
@@ -72,19 +72,19 @@ pub const INTERPRETATIONS: [Interpretation; 22] = [
         "the moment arm of the 700 psi limits",
         "pressure × bore area × lateral offset of the distal attachment (reproduces the thesis's \
          table within 0.2 %); the exact arm and the annulus side are reported beside it",
-        "MODEL.md §7",
+        "docs/model.md §7",
     ),
     (
         "thesis gains",
         "the OCR order of K_prop and K_deriv is uncertain",
-        "rows = actuators, columns = joint errors, as MODEL.md §8 reads them; compared, never used",
-        "MODEL.md §8",
+        "rows = actuators, columns = joint errors, as docs/model.md §8 reads them; compared, never used",
+        "docs/model.md §8",
     ),
     (
         "integrator LQR weights",
         "the integral-error bound's units",
         "0.1 rad·s, with 0.1 rad and 0.1 rad/s for the other states",
-        "MODEL.md §7",
+        "docs/model.md §7",
     ),
     (
         "initial state and metrics window",
@@ -104,13 +104,13 @@ pub const INTERPRETATIONS: [Interpretation; 22] = [
         "\"about 20 quantization levels\" of a converter whose range is not given",
         "uniform noise of 20 levels of 12 bits over ±0.5 rad = 0.00488 rad, velocity noise ten \
          times that in rad/s, resampled every 1 ms, seed 1998; high noise 0.02 rad and 0.2 rad/s",
-        "MODEL.md §8",
+        "docs/model.md §8",
     ),
     (
         "fin disturbance",
         "the timing of the 150 in·lbf disturbance (Fig. 3-13 shows it rising)",
         "a +150 in·lbf step on joint 4 from 2.5 s, added after the saturation clamp",
-        "MODEL.md §8",
+        "docs/model.md §8",
     ),
     (
         "model error",
@@ -130,7 +130,7 @@ pub const INTERPRETATIONS: [Interpretation; 22] = [
         "not simulated (\"may have a significant effect\")",
         "100 Hz zero-order hold, 12-bit quantizer over ±0.5 rad, velocity by backward difference, \
          with saturation",
-        "MODEL.md §8",
+        "docs/model.md §8",
     ),
     (
         "Appendix C waveforms and amplitudes",
@@ -158,7 +158,7 @@ pub const INTERPRETATIONS: [Interpretation; 22] = [
 pub fn section(doc: &mut Document) {
     doc.heading(2, "8. Interpretations where the thesis is ambiguous");
     doc.paragraph(
-        "Each reading is marked **Interpretation** in `../shared/spec/MODEL.md` or argued in the \
+        "Each reading is marked **Interpretation** in `docs/model.md` or argued in the \
          document named; every number in this report follows from them.",
     );
     let mut table = Table::new(

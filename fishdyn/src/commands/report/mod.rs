@@ -69,7 +69,7 @@ pub struct Context {
     pub linear: LinearModel,
     /// The desired joint trajectories of its gait.
     pub trajectory: JointTrajectory,
-    /// Its actuator limits (MODEL.md §7).
+    /// Its actuator limits (docs/model.md §7).
     pub limits: ActuatorLimits,
     /// The computed-torque controller designed on `linear` with the thesis's bounds (§3.6).
     pub controller: ComputedTorque,
@@ -228,7 +228,7 @@ fn build(args: &Args, progress: &Progress) -> Result<(Context, usize), CliError>
             flag: "--geometry",
             problem: format!(
                 "{} has no [hydraulics] table; the report needs the cylinders for the actuator \
-                 limits of the LQR design (MODEL.md §7) and for the hydraulic plant",
+                 limits of the LQR design (docs/model.md §7) and for the hydraulic plant",
                 vehicle.name
             ),
         });

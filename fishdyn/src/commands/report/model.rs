@@ -1,5 +1,5 @@
 //! The vehicle and its linear model: links, gait, H(0), Λ, Ω, E, M, A, B and the open-loop
-//! poles (thesis §2.2, Table 2.2; MODEL.md §2, §6).
+//! poles (thesis §2.2, Table 2.2; docs/model.md §2, §6).
 
 use super::document::{Document, Table};
 use super::{Context, matrix_table, num};
@@ -79,7 +79,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
 
     let g = &v.gait;
     let mut gait = Table::new(
-        "Gait (Barrett's carangiform motion, thesis Table 2.1, MODEL.md §3)",
+        "Gait (Barrett's carangiform motion, thesis Table 2.1, docs/model.md §3)",
         &["quantity", "value", "thesis units"],
     );
     for (q, value, thesis) in [
@@ -129,7 +129,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     let (mut lambda, mut omega, mut e) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
     ctx.model.hydro(&mut lambda, &mut omega, &mut e);
     let square = |m: &[f64]| DMatrix::from_row_slice(n, n, m);
-    doc.heading(3, "Model matrices (MODEL.md §4–§6)");
+    doc.heading(3, "Model matrices (docs/model.md §4–§6)");
     doc.paragraph(
         "Model F, the design model of every controller: (Λ + H(0)) q̈ + Ω q̇ + E q = τ. Rows are \
          joints' equations, columns the joints' coordinates.",
@@ -188,8 +188,8 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     } else {
         let text = format!(
             "Model F is **open-loop unstable**: {} in the right half-plane. The U² terms of E act \
-             as a negative stiffness (the destabilizing Munk moment of a slender body, MODEL.md \
-             §6); the thesis does not mention it (MODEL.md's estimate for the VCUUV: 3.2 ± 0.55j \
+             as a negative stiffness (the destabilizing Munk moment of a slender body, docs/model.md \
+             §6); the thesis does not mention it (docs/model.md's estimate for the VCUUV: 3.2 ± 0.55j \
              and 1.1 rad/s).",
             unstable.join(", ")
         );

@@ -1,5 +1,5 @@
 //! The swimming motion and the torques it needs: thesis §2.2–2.3, Table 2.1, Figs. 2-2 and
-//! 2-14 to 2-18 (MODEL.md §3–§6).
+//! 2-14 to 2-18 (docs/model.md §3–§6).
 
 use super::document::{Document, Table};
 use super::{Context, file_name, num};
@@ -53,7 +53,10 @@ pub fn kinematics(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError>
     let thesis = n == MODEL_ESTIMATE_DEG.len();
     let mut header = vec!["joint", "amplitude (rad)", "amplitude (deg)"];
     if thesis {
-        header.extend(["MODEL.md §3 chord-fit estimate (deg)", "thesis text (deg)"]);
+        header.extend([
+            "docs/model.md §3 chord-fit estimate (deg)",
+            "thesis text (deg)",
+        ]);
     }
     let mut table = Table::new("Peak relative joint angle |q_i| over a period", &header);
     for (j, a) in tr.amplitudes().iter().enumerate() {
@@ -223,7 +226,7 @@ pub fn torques(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     if c_max / IN_LBF > 1.1 * FIG_2_17_SCALE_IN_LBF {
         doc.paragraph(
             "The hydrodynamic scale is not the thesis's because the depth profile is an estimate \
-             (MODEL.md §2): the lunate fin's span dominates the added mass, and thrust scales \
+             (docs/model.md §2): the lunate fin's span dominates the added mass, and thrust scales \
              with the trailing-edge span squared. See `docs/compare.md`.",
         );
     }

@@ -1,4 +1,4 @@
-//! The hydraulic plant (thesis §2.4 and Appendix C, MODEL.md §7 and §9): actuator limits, the
+//! The hydraulic plant (thesis §2.4 and Appendix C, docs/model.md §7 and §9): actuator limits, the
 //! plant driven along the gait, and the Appendix C sizing study against Table C.2.
 
 use super::document::{Document, Table};
@@ -68,7 +68,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         "u_max, annulus side (in·lbf)",
     ];
     if thesis {
-        header.extend(["MODEL.md §7 (in·lbf)", "difference"]);
+        header.extend(["docs/model.md §7 (in·lbf)", "difference"]);
     }
     let mut table = Table::new(
         "Actuator limits at 700 psi: pressure × bore area × lateral offset of the distal \
