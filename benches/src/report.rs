@@ -34,8 +34,9 @@ pub enum ReportError {
     Figure(#[from] figures::FigureError),
 }
 
-/// SymPy-generated C with CSE, -O3 -march=native: H + c of the VCUUV, ns (field figure
-/// quoted in the issue for this class of machine, 2 cores, whole-loop median).
+/// SymPy-generated C with CSE, -O3 -march=native: H + c of the VCUUV, ns (the reference
+/// figure for this class of machine, 2 cores, whole-loop median, that set the benchmarks'
+/// performance bar).
 pub const FIELD_SYMPY_HC_NS: f64 = 41.0;
 /// CasADi-generated C: H + c of the VCUUV, ns (same source).
 pub const FIELD_CASADI_HC_NS: f64 = 116.0;
@@ -735,7 +736,7 @@ mod tests {
         let (a, b) = (growth_ops(2).unwrap(), growth_ops(4).unwrap());
         assert!(total(&b.hc) > total(&a.hc) && total(&b.fd) > total(&a.fd));
         // Joint 1's angle never appears (H depends on q_2..q_N only): one sine and one
-        // cosine per remaining joint, shared by H and c (MODEL.md §4, ENGINE.md §2).
+        // cosine per remaining joint, shared by H and c (docs/model.md §4, docs/generator.md §2).
         assert_eq!(b.hc.trig, 2 * 3);
         assert!(growth_ops(17).is_err());
     }

@@ -13,7 +13,10 @@ fn main() {
     };
     let e = codegen::emit(&req).expect("emits");
     for (name, c) in &e.stats {
-        println!("{name:32} add {:4} mul {:4} div {:3} trig {:3}", c.add, c.mul, c.div, c.trig);
+        println!(
+            "{name:32} add {:4} mul {:4} div {:3} trig {:3}",
+            c.add, c.mul, c.div, c.trig
+        );
     }
     if std::env::args().any(|a| a == "--code") {
         println!("{}", codegen::render_file(&e.tokens, &[]).expect("renders"));

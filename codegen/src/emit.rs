@@ -1,4 +1,4 @@
-//! Function bodies for the generated module (ENGINE.md §2–§3).
+//! Function bodies for the generated module (docs/generator.md §2–§3).
 //!
 //! Every body is straight-line code built from the absolute-angle form of the chain:
 //! M^θ_ll' = μ_ll' cos(θ_l − θ_l') + δ_ll' Ic_l, C^θ_ll' = μ_ll' sin(θ_l − θ_l') ω_l',
@@ -10,8 +10,8 @@
 //! sin/cos(q_a + … + q_b), `w{l}` = ω_l = θ̇_l, `mt{l}_{k}` = μ_lk cos(θ_k − θ_l),
 //! `p{l}_{k}` = μ_lk sin(θ_k − θ_l) (l < k), `h{i}_{j}` = H_ij.
 
-use models::Constants;
 use crate::value::{DIV, Val, lit, product, sum};
+use models::Constants;
 
 /// Estimated cycles from the call until the joint sines and cosines are ready (the
 /// latency of the emitted `sin_cos` kernel on the joint angles).

@@ -345,7 +345,12 @@ impl TrigBuilder {
             if let Node::Trig(t) = node {
                 let k = t.harmonic().coefficients();
                 width = width.max(k.len());
-                joints.extend(k.iter().enumerate().filter(|(_, c)| **c != 0).map(|(j, _)| j));
+                joints.extend(
+                    k.iter()
+                        .enumerate()
+                        .filter(|(_, c)| **c != 0)
+                        .map(|(j, _)| j),
+                );
             }
             stack.extend(node.operands());
         }
@@ -374,7 +379,10 @@ impl TrigBuilder {
         for (&a, (s, c)) in self.joints.iter().zip(&pairs) {
             self.built.insert(
                 Harmonic::joint(a),
-                (Val::var_at(quote!(#s), SIN_COS), Val::var_at(quote!(#c), SIN_COS)),
+                (
+                    Val::var_at(quote!(#s), SIN_COS),
+                    Val::var_at(quote!(#c), SIN_COS),
+                ),
             );
         }
     }
@@ -395,7 +403,10 @@ impl TrigBuilder {
         }
         let mut k = h.coefficients();
         k.resize(self.width.max(k.len()), 0);
-        let last = k.iter().rposition(|&c| c != 0).expect("a non-constant harmonic");
+        let last = k
+            .iter()
+            .rposition(|&c| c != 0)
+            .expect("a non-constant harmonic");
         k[last] -= 1;
         let (rest, sign) = Harmonic::canonical(&k);
         let (sr, cr) = self.pair(rest, body);

@@ -2,10 +2,10 @@
 //! helper and, in run-time mode, the `Params` type and its constructor.
 
 use crate::emit::{Emitter, RuntimeZeros, Source, Table};
-use models::{Constants, Derivation};
 use crate::stats::count_function;
 use crate::value::lit;
 use crate::{EmitError, Emitted, Function, MAX_LINKS, ParamMode, Request, Support};
+use models::{Constants, Derivation};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::HashMap;
@@ -159,8 +159,8 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     if n == 0 || n > MAX_LINKS {
         return Err(EmitError::Links(n));
     }
-    let module: syn::Ident = syn::parse_str(&req.module)
-        .map_err(|_| EmitError::ModuleName(req.module.clone()))?;
+    let module: syn::Ident =
+        syn::parse_str(&req.module).map_err(|_| EmitError::ModuleName(req.module.clone()))?;
     if req.support == Support::Inline && req.module == crate::INLINE_SUPPORT_MODULE {
         return Err(EmitError::ModuleName(req.module.clone()));
     }
@@ -660,7 +660,11 @@ fn runtime_params(
 /// `impl Dynamics` for the module: on the unit struct `Model` (baked) or on `Params` (run
 /// time), each method a shape check of the slices and a call of the array function.
 fn interface_impl(support: &TokenStream, runtime: bool, module: &str) -> TokenStream {
-    let ty = if runtime { quote!(Params) } else { quote!(Model) };
+    let ty = if runtime {
+        quote!(Params)
+    } else {
+        quote!(Model)
+    };
     let call = |f: &str, args: &[&str]| -> TokenStream {
         let f = format_ident!("{f}");
         let args = args.iter().map(|a| {
@@ -693,10 +697,25 @@ fn interface_impl(support: &TokenStream, runtime: bool, module: &str) -> TokenSt
         method("coriolis", &["q", "qd"], "c", "put_vector"),
         method("coriolis_matrix", &["q", "qd"], "cm", "put_matrix"),
         method("inverse_dynamics", &["q", "qd", "qdd"], "tau", "put_vector"),
-        method("inverse_dynamics_hydro", &["q", "qd", "qdd"], "tau", "put_vector"),
+        method(
+            "inverse_dynamics_hydro",
+            &["q", "qd", "qdd"],
+            "tau",
+            "put_vector",
+        ),
         method("forward_dynamics", &["q", "qd", "tau"], "qdd", "put_vector"),
-        method("forward_dynamics_hydro", &["q", "qd", "tau"], "qdd", "put_vector"),
-        method("forward_dynamics_linear", &["q", "qd", "tau"], "qdd", "put_vector"),
+        method(
+            "forward_dynamics_hydro",
+            &["q", "qd", "tau"],
+            "qdd",
+            "put_vector",
+        ),
+        method(
+            "forward_dynamics_linear",
+            &["q", "qd", "tau"],
+            "qdd",
+            "put_vector",
+        ),
         method("mass_linear", &[], "m", "put_matrix"),
     ];
     let (both, hydro, state_space) = (

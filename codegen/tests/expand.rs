@@ -96,9 +96,16 @@ fn vcuuv_operation_budget() {
     assert!(flops(h) <= 34, "H: {h:?}");
     assert!(flops(c) <= 49, "c: {c:?}");
     assert!(flops(hc) <= 75, "H + c: {hc:?}");
-    assert_eq!((h.trig, c.trig, hc.trig), (6, 6, 6), "one sin_cos per joint q2..q4");
+    assert_eq!(
+        (h.trig, c.trig, hc.trig),
+        (6, 6, 6),
+        "one sin_cos per joint q2..q4"
+    );
     // Forward dynamics solves M^θ θ̈ = T⁻ᵀ τ − c^θ: no H or c assembly, and the first
     // pivot of M^θ is a baked constant, so 3 divisions for 4 links.
     assert!(flops(fd) <= 124 && fd.div == 3, "forward dynamics: {fd:?}");
-    assert!(flops(fdh) <= 194 && fdh.div == 3, "forward dynamics + EBT: {fdh:?}");
+    assert!(
+        flops(fdh) <= 194 && fdh.div == 3,
+        "forward dynamics + EBT: {fdh:?}"
+    );
 }

@@ -1,4 +1,4 @@
-//! The plants the controllers act on (MODEL.md §6), built from the generated dynamics.
+//! The plants the controllers act on (docs/model.md §6), built from the generated dynamics.
 //!
 //! - [`dynamics_for`]: the fastest evaluator of a vehicle's dynamics, behind the
 //!   [`Dynamics`] interface: the baked VCUUV module for the VCUUV's parameters, the
@@ -13,12 +13,12 @@
 //!   `h(q, q̇)` plus the discrete EBT loads).
 //!
 //! The hydrodynamic matrices come from the vehicle's depth profile, which for the VCUUV is an
-//! estimate (MODEL.md §2), not the thesis's hull data.
+//! estimate (docs/model.md §2), not the thesis's hull data.
 
 use dynamics::{Dynamics, ParamsError};
 use generated::{Precompiled, PrecompiledError};
-use models::{AnyChain, ModelError, Parameters};
 use geometry::Vehicle;
+use models::{AnyChain, ModelError, Parameters};
 use nalgebra::{Complex, DMatrix};
 
 /// Why a plant could not be built.
@@ -110,7 +110,7 @@ pub fn dynamics_for(vehicle: &Vehicle) -> Result<Box<dyn Dynamics + Send + Sync>
     }
 }
 
-/// Block F of MODEL.md §6, `M q̈ + Ω q̇ + E q = τ`, SI.
+/// Block F of docs/model.md §6, `M q̈ + Ω q̇ + E q = τ`, SI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinearModel {
     mass: DMatrix<f64>,
@@ -255,7 +255,7 @@ impl LinearModel {
 
     /// Open-loop poles: the eigenvalues of `A` (rad/s), sorted by decreasing real part, so a
     /// positive first real part means the uncontrolled chain is unstable (for the VCUUV the
-    /// U² terms of `E` act as the destabilizing Munk moment, MODEL.md §6).
+    /// U² terms of `E` act as the destabilizing Munk moment, docs/model.md §6).
     ///
     /// # Errors
     ///

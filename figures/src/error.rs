@@ -109,7 +109,9 @@ pub enum FigureError {
         max: f64,
     },
     /// A series asks for the colour of joint 0 (joints are numbered from 1).
-    #[error("series \"{series}\" in panel {panel} asks for joint {joint}; joints are numbered from 1")]
+    #[error(
+        "series \"{series}\" in panel {panel} asks for joint {joint}; joints are numbered from 1"
+    )]
     UnknownJoint {
         /// 1-based panel number, counted from the top.
         panel: usize,

@@ -112,7 +112,7 @@ fn json_contract_csv_and_figures() {
 
 #[test]
 fn combined_models_are_sums_of_their_blocks() {
-    // E = A + C by definition; F = (Λ + H(0))q̈ + Ωq̇ + Eq = B + D (MODEL.md §6). F uses the
+    // E = A + C by definition; F = (Λ + H(0))q̈ + Ωq̇ + Eq = B + D (docs/model.md §6). F uses the
     // generated M = Λ + H(0), B and D use H(0) and Λ separately, so they agree to rounding:
     // a few ulps of the largest term, 1e-12 of the peak torque.
     let run = Run::new("cmp-sums", None);
@@ -248,7 +248,7 @@ fn reproduces_the_thesis_findings() {
             j + 1
         );
     }
-    // Thesis Fig. 2-17 (MODEL.md §6): the difference between C and D shows at joint 1.
+    // Thesis Fig. 2-17 (docs/model.md §6): the difference between C and D shows at joint 1.
     let cd = run.array("rms_difference_nm", "C-D");
     assert!(cd[1..].iter().all(|&d| d < cd[0]), "{cd:?}");
 }
@@ -297,11 +297,24 @@ fn more_than_eight_links_run_on_the_loop_model() {
     let out = dir.arg("out");
     let result = fishdyn(
         &dir.0,
-        &["compare", "--geometry", &dir.arg("nine.toml"), "--json", "--out", &out],
+        &[
+            "compare",
+            "--geometry",
+            &dir.arg("nine.toml"),
+            "--json",
+            "--out",
+            &out,
+        ],
     );
     assert_eq!(result.status.code(), Some(0), "{result:?}");
     let json: serde_json::Value = serde_json::from_slice(&result.stdout).unwrap();
-    assert!(json["evaluator"].as_str().unwrap().starts_with("loop model"), "{json}");
+    assert!(
+        json["evaluator"]
+            .as_str()
+            .unwrap()
+            .starts_with("loop model"),
+        "{json}"
+    );
     assert_eq!(json["peak_torque_nm"]["A"].as_array().unwrap().len(), 9);
     let files = json["files"].as_array().unwrap();
     assert!(files.iter().any(|f| f.as_str().unwrap().ends_with(".csv")));

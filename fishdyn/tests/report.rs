@@ -29,7 +29,7 @@ const HYDRAULIC_FIGURES: [&str; 6] = [
     "fig_c6_total_flow_current.png",
 ];
 
-/// Every file issue 9 lists: tail motion and joint angles, torque comparisons A–F, LQR step
+/// Every file the report promises: tail motion and joint angles, torque comparisons A–F, LQR step
 /// and tracking, computed torque in every scenario, hydraulics, each with its CSV, and the
 /// two documents.
 fn expected_files() -> Vec<String> {
@@ -155,7 +155,7 @@ fn check_report(dir: &Path, links: usize) {
             "anchor {k} missing"
         );
     }
-    // The tables the issue names.
+    // The tables the report promises.
     for section in [
         "Model matrices",
         "Computed-torque feedback gains",
@@ -197,7 +197,7 @@ fn the_vcuuv_report_is_complete_and_self_contained() {
     );
     check_report(&dir.join("report"), 4);
     // The thesis's values stand beside ours for its own vehicle: Table 2.2, K_prop's first
-    // entry (MODEL.md §8), Table C.2's 39 % efficiency.
+    // entry (docs/model.md §8), Table C.2's 39 % efficiency.
     let md = std::fs::read_to_string(dir.join("report").join("report.md")).unwrap();
     for thesis in ["Table 2.2", "11591", "| efficiency avg (%) | 39 |"] {
         assert!(md.contains(thesis), "report.md lacks {thesis}");

@@ -73,7 +73,9 @@ macro_rules! build {
             links: $links.len(),
             moments: $moments.len(),
         })?;
-        Ok(Precompiled::$variant($module::Params::new(links, moments, $speed)?))
+        Ok(Precompiled::$variant($module::Params::new(
+            links, moments, $speed,
+        )?))
     }};
 }
 

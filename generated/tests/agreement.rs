@@ -87,10 +87,20 @@ fn check(model: &dyn Dynamics, r: &SymbolicChain, q: &[f64], qd: &[f64], qdd: &[
     }
     let rel_hydro = solve_tolerance(&hl, n);
     let (fdh, fdh_ref) = both(&|m, o| m.forward_dynamics_hydro(q, qd, &tau_h_ref, o), n);
-    close_to(&fdh, qdd, "forward_dynamics_hydro(inverse_dynamics_hydro)", rel_hydro);
+    close_to(
+        &fdh,
+        qdd,
+        "forward_dynamics_hydro(inverse_dynamics_hydro)",
+        rel_hydro,
+    );
     close_to(&fdh, &fdh_ref, "forward_dynamics_hydro", rel_hydro);
     let (fdl, fdl_ref) = both(&|m, o| m.forward_dynamics_linear(q, qd, &tau_ref, o), n);
-    close_to(&fdl, &fdl_ref, "forward_dynamics_linear", solve_tolerance(&m_ref, n));
+    close_to(
+        &fdl,
+        &fdl_ref,
+        "forward_dynamics_linear",
+        solve_tolerance(&m_ref, n),
+    );
 }
 
 /// max(1e-12, 64 ε κ(X)) for the symmetric positive definite N × N matrix `x`.

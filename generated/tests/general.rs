@@ -34,13 +34,7 @@ fn close(got: &[f64], want: &[f64], what: &str) {
 }
 
 /// The general path's five functions (as row-major vectors) against the reference.
-fn check(
-    general: [Vec<f64>; 5],
-    r: &SymbolicChain,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-) {
+fn check(general: [Vec<f64>; 5], r: &SymbolicChain, q: &[f64], qd: &[f64], qdd: &[f64]) {
     let n = q.len();
     let (mut h, mut c, mut cm) = (vec![0.0; n * n], vec![0.0; n], vec![0.0; n * n]);
     let (mut tau, mut tau_h) = (vec![0.0; n], vec![0.0; n]);

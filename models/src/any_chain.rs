@@ -15,8 +15,8 @@
 //! Scratch space lives on the stack up to [`STACK_SCRATCH`] values (forward dynamics needs
 //! N² + 4N: about 21 links), on the heap beyond.
 
-use crate::{Constants, Derivation, ModelError, Parameters};
 use crate::sin_cos::sin_cos_into;
+use crate::{Constants, Derivation, ModelError, Parameters};
 use dynamics::Dynamics;
 use nalgebra::DMatrix;
 
@@ -111,7 +111,11 @@ impl AnyChain {
             acc += q[l];
             phi[l] = acc;
         }
-        sin_cos_into(&phi[1..self.n], &mut sc.sin[1..self.n], &mut sc.cos[1..self.n]);
+        sin_cos_into(
+            &phi[1..self.n],
+            &mut sc.sin[1..self.n],
+            &mut sc.cos[1..self.n],
+        );
         sc.sin[0] = 0.0;
         sc.cos[0] = 1.0;
     }

@@ -33,7 +33,12 @@ impl Bindings {
 
     /// Adds the hydrodynamic symbols of `hydro`: the per-link moments and the speed U (m/s).
     #[must_use]
-    pub fn with_hydro(mut self, hydro: &Hydrodynamics, moments: &[Moments], speed: f64) -> Bindings {
+    pub fn with_hydro(
+        mut self,
+        hydro: &Hydrodynamics,
+        moments: &[Moments],
+        speed: f64,
+    ) -> Bindings {
         self.values.extend(hydro.bindings(moments, speed));
         self
     }
@@ -111,6 +116,9 @@ mod tests {
     #[test]
     fn a_joint_angle_is_not_a_parameter() {
         let s = Series::<symbolic::Rational>::cos(&[1]);
-        assert!(matches!(Bindings::new().value(&s), Err(ModelError::Unbound(_))));
+        assert!(matches!(
+            Bindings::new().value(&s),
+            Err(ModelError::Unbound(_))
+        ));
     }
 }

@@ -89,7 +89,9 @@ impl SymbolicChain {
             constant(&hydro.omega)?,
             constant(&hydro.stiffness)?,
         );
-        let h0 = DMatrix::from_fn(n, n, |i, j| inertia[i * n + j].eval(&vec![0.0; n], &|_| 0.0));
+        let h0 = DMatrix::from_fn(n, n, |i, j| {
+            inertia[i * n + j].eval(&vec![0.0; n], &|_| 0.0)
+        });
         let mass_linear = &lambda + h0;
         let chol = mass_linear
             .clone()

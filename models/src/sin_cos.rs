@@ -141,7 +141,10 @@ mod tests {
         sin_cos_into(&angles, &mut sin, &mut cos);
         for (j, &x) in angles.iter().enumerate() {
             let [[s, c]] = sin_cos([x]);
-            assert_eq!([sin[j].to_bits(), cos[j].to_bits()], [s.to_bits(), c.to_bits()]);
+            assert_eq!(
+                [sin[j].to_bits(), cos[j].to_bits()],
+                [s.to_bits(), c.to_bits()]
+            );
         }
     }
 

@@ -70,13 +70,25 @@ fn compare(a: &dyn Dynamics, b: &dyn Dynamics, q: &[f64], qd: &[f64], qdd: &[f64
     );
     two(&|m, o| m.coriolis_matrix(q, qd, o), n * n, "C");
     two(&|m, o| m.inverse_dynamics(q, qd, qdd, o), n, "τ");
-    two(&|m, o| m.inverse_dynamics_hydro(q, qd, qdd, o), n, "τ + EBT");
+    two(
+        &|m, o| m.inverse_dynamics_hydro(q, qd, qdd, o),
+        n,
+        "τ + EBT",
+    );
     // Forward dynamics from the reference's own torques: q̈ back, to the conditioning.
     let mut tau = vec![0.0; n];
     b.inverse_dynamics_hydro(q, qd, qdd, &mut tau);
-    two(&|m, o| m.forward_dynamics_hydro(q, qd, &tau, o), n, "FD + EBT");
+    two(
+        &|m, o| m.forward_dynamics_hydro(q, qd, &tau, o),
+        n,
+        "FD + EBT",
+    );
     two(&|m, o| m.forward_dynamics(q, qd, &tau, o), n, "FD");
-    two(&|m, o| m.forward_dynamics_linear(q, qd, &tau, o), n, "FD linear");
+    two(
+        &|m, o| m.forward_dynamics_linear(q, qd, &tau, o),
+        n,
+        "FD linear",
+    );
     two(
         &|m, o| {
             let (l, rest) = o.split_at_mut(n * n);
@@ -118,7 +130,9 @@ proptest! {
 
 #[test]
 fn long_chains_agree_too() {
-    let seed: Vec<f64> = (0..97).map(|k| (0.5 + 0.45 * (k as f64 * 1.7).sin())).collect();
+    let seed: Vec<f64> = (0..97)
+        .map(|k| (0.5 + 0.45 * (k as f64 * 1.7).sin()))
+        .collect();
     for n in [12, 16] {
         let p = params(n, &seed);
         let (fast, slow) = (AnyChain::new(&p).unwrap(), SymbolicChain::new(&p).unwrap());
@@ -137,9 +151,19 @@ fn a_wrong_model_is_caught() {
     let mut links = p.links().to_vec();
     links[2].mass *= 1.01;
     let wrong = Parameters::try_new(links, p.moments().to_vec(), p.speed()).unwrap();
-    let (fast, slow) = (AnyChain::new(&wrong).unwrap(), SymbolicChain::new(&p).unwrap());
+    let (fast, slow) = (
+        AnyChain::new(&wrong).unwrap(),
+        SymbolicChain::new(&p).unwrap(),
+    );
     let result = std::panic::catch_unwind(|| {
-        compare(&fast, &slow, &[0.1, 0.2, 0.3], &[1.0, -1.0, 0.5], &[1.0, 2.0, 3.0], 1e-10)
+        compare(
+            &fast,
+            &slow,
+            &[0.1, 0.2, 0.3],
+            &[1.0, -1.0, 0.5],
+            &[1.0, 2.0, 3.0],
+            1e-10,
+        )
     });
     assert!(result.is_err());
 }

@@ -1,6 +1,6 @@
 //! Prints the VCUUV's swimming kinematics and block C torques at 1.0 Hz for a few fin
 //! amplitudes θ0: joint amplitudes, fit accuracy, fin angle of attack, tip excursion and the
-//! peak continuous EBT torques with MODEL.md §2's default depth profile.
+//! peak continuous EBT torques with docs/model.md §2's default depth profile.
 //!
 //! `cargo run -p swim --example vcuuv_swim`
 
@@ -56,7 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("A_tip = 0.115 (recommended)", recommended),
         ("alpha_max = 16.2° at pivot", 1.84f64.to_radians()),
         ("zero (rigid fin)", 0.0),
-        ("+20°, geometry's provisional value", 20f64.to_radians()),
+        ("+20°, an arbitrary positive amplitude", 20f64.to_radians()),
     ];
     for (label, theta0) in candidates {
         let g = gait(theta0);

@@ -3,8 +3,8 @@
 //! positive masses and inertias has T = ½ q̇ᵀHq̇ ≥ ½ Σ Ic_i ω_i² > 0 for q̇ ≠ 0, so the
 //! factorization must succeed with every pivot positive.
 
-use proptest::prelude::*;
 use dynamics::Link;
+use proptest::prelude::*;
 use symbolic::mechanics::chain::Chain;
 use symbolic::mechanics::lagrange::inertia_tensor;
 

@@ -287,23 +287,9 @@ fn baked_vcuuv_energy_balance() {
     let case = Case::vcuuv();
     let s = vcuuv_state();
     let none = Torque::none(4);
-    check_energy_balance(
-        &common::VCUUV,
-        &case.chain,
-        &s.q(),
-        &s.qd(),
-        &none,
-    )
-    .unwrap();
+    check_energy_balance(&common::VCUUV, &case.chain, &s.q(), &s.qd(), &none).unwrap();
     let torque = torque_for(&case, &s, &[0.5, 0.3, 0.8, 0.2], &[0.0, 1.0, 2.0, 3.0]);
-    check_energy_balance(
-        &common::VCUUV,
-        &case.chain,
-        &s.q(),
-        &s.qd(),
-        &torque,
-    )
-    .unwrap();
+    check_energy_balance(&common::VCUUV, &case.chain, &s.q(), &s.qd(), &torque).unwrap();
     let tau = DVector::from_vec(vec![3.0, -1.0, 0.5, 0.2]);
     check_power(&common::VCUUV, &case.chain, &s.q(), &s.qd(), &tau).unwrap();
 }

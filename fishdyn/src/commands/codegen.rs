@@ -194,7 +194,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             let _ = writeln!(
                 out,
                 "{:<26} {:>5} {:>5} {:>5} {:>5}   {:>21}   {:>20}",
-                "function", "add", "mul", "div", "trig", "expanded add/mul/trig", "general add/mul/trig"
+                "function",
+                "add",
+                "mul",
+                "div",
+                "trig",
+                "expanded add/mul/trig",
+                "general add/mul/trig"
             );
             let triple = |c: &OpCount| format!("{}/{}/{}", c.add, c.mul, c.trig);
             for (name, c) in templates {

@@ -10,10 +10,10 @@
 
 use crate::error::CliError;
 use crate::vehicle;
+use dynamics::Dynamics;
 use nalgebra::DMatrix;
 use serde_json::json;
 use std::path::PathBuf;
-use dynamics::Dynamics;
 
 /// Arguments of `fishdyn eval`.
 #[derive(clap::Args, Debug)]
