@@ -26,7 +26,6 @@
 //! crate.
 
 use nalgebra::DMatrix;
-use nalgebra::linalg::balancing::balance_parlett_reinsch;
 
 use crate::spectrum;
 
@@ -67,6 +66,13 @@ pub enum LyapunovError {
         /// Which argument ("A" or "Q").
         matrix: &'static str,
     },
+    /// The entries of a matrix are so large that the sum of their squares overflows (above
+    /// about 1e154): it cannot be balanced or its norms formed.
+    #[error("{matrix} is too large: the sum of its squared entries overflows")]
+    Overflow {
+        /// Which argument ("A").
+        matrix: &'static str,
+    },
     /// nalgebra's QR iteration for the real Schur form of `A` did not converge.
     #[error("the real Schur decomposition of A did not converge")]
     SchurNotConverged,
@@ -92,8 +98,9 @@ pub enum LyapunovError {
 ///
 /// # Errors
 ///
-/// Shape or finiteness problems, a Schur form that did not converge, a singular equation
-/// (`λᵢ + λⱼ ≈ 0`), or a residual above [`MAX_RELATIVE_RESIDUAL`].
+/// Shape or finiteness problems, an `A` too large to balance, a Schur form that did not
+/// converge, a singular equation (`λᵢ + λⱼ ≈ 0`), or a residual above
+/// [`MAX_RELATIVE_RESIDUAL`].
 pub fn solve_continuous(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>, LyapunovError> {
     let n = a.nrows();
     if n == 0 && a.ncols() == 0 {
@@ -110,7 +117,7 @@ pub fn solve_continuous(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f6
 
     // 1. Balance: Ã = D⁻¹AD, Q̃ = DQD.
     let mut a_bal = a.clone();
-    let d = balance_parlett_reinsch(&mut a_bal);
+    let d = spectrum::balance(&mut a_bal).ok_or(LyapunovError::Overflow { matrix: "A" })?;
     let q_bal = DMatrix::from_fn(n, n, |i, j| q[(i, j)] * d[i] * d[j]);
 
     // 2. Real Schur form.

@@ -18,7 +18,8 @@
 //!
 //! [`Care::try_new`] (the production solver):
 //!
-//! 1. Validate shapes and finiteness, `R = Rᵀ ≻ 0`, `Q = Qᵀ ⪰ 0`, and test stabilizability of
+//! 1. Validate shapes and finiteness (and that `‖A‖_F²` does not overflow, without which
+//!    balancing would not terminate), `R = Rᵀ ≻ 0`, `Q = Qᵀ ⪰ 0`, and test stabilizability of
 //!    `(A, B)` and detectability of `(Q^{1/2}, A)` by the PBH rank test at every eigenvalue of
 //!    `A` with `Re λ ≥ 0` (see [`PBH_TOLERANCE`], [`MARGINAL_EIGENVALUE_TOLERANCE`]).
 //! 2. Scale: Parlett–Reinsch balancing of `A` (a diagonal change of state coordinates by powers
@@ -48,7 +49,6 @@
 //!
 //! The Lyapunov solves use [`crate::lyapunov::solve_continuous`] (Bartels–Stewart).
 
-use nalgebra::linalg::balancing::balance_parlett_reinsch;
 use nalgebra::{Cholesky, Complex, ComplexField, DMatrix, Dyn, SVD, SymmetricEigen};
 
 use crate::lyapunov::{self, LyapunovError};
@@ -141,6 +141,13 @@ pub enum RiccatiError {
     #[error("{matrix} contains a non-finite entry")]
     NonFinite {
         /// Which argument.
+        matrix: &'static str,
+    },
+    /// A state matrix has entries so large (above about 1e154) that the sum of their squares
+    /// overflows, so it can be neither balanced nor have its eigenvalues computed.
+    #[error("{matrix} is too large: the sum of its squared entries overflows")]
+    Overflow {
+        /// Which matrix (`"A"`, or `"A − BK₀"` for the initial closed loop of Newton–Kleinman).
         matrix: &'static str,
     },
     /// `R` is not symmetric (relative asymmetry above [`SYMMETRY_TOLERANCE`]).
@@ -363,6 +370,7 @@ pub fn bass_stabilizing_gain(
     check_shape("B", b, n, m)?;
     check_finite("A", a)?;
     check_finite("B", b)?;
+    check_norm("A", a)?;
     let norm_a = a.norm();
     let beta = if norm_a > 0.0 { 1.5 * norm_a } else { 1.0 };
     // solve_continuous solves ÂᵀW + WÂ + Q = 0; Â = −(A + βI)ᵀ gives the equation above.
@@ -410,6 +418,7 @@ impl Problem {
         check_finite("B", b)?;
         check_finite("Q", q)?;
         check_finite("R", r)?;
+        check_norm("A", a)?;
 
         let r = symmetrised(r)
             .map_err(|relative_asymmetry| RiccatiError::RNotSymmetric { relative_asymmetry })?;
@@ -467,7 +476,7 @@ impl Problem {
     fn check_stabilizable_detectable(&self) -> Result<(), RiccatiError> {
         let n = self.a.nrows();
         let mut a_bal = self.a.clone();
-        let d = balance_parlett_reinsch(&mut a_bal);
+        let d = spectrum::balance(&mut a_bal).ok_or(RiccatiError::Overflow { matrix: "A" })?;
         let l = self.r_chol.l();
         let b_norm = l
             .solve_lower_triangular(&self.b.transpose())
@@ -531,7 +540,7 @@ impl Problem {
         let n = self.a.nrows();
         // Balancing: Ã = D⁻¹AD, G̃ = D⁻¹GD⁻¹, Q̃ = DQD, P̃ = DPD.
         let mut a_w = self.a.clone();
-        let d = balance_parlett_reinsch(&mut a_w);
+        let d = spectrum::balance(&mut a_w).ok_or(RiccatiError::Overflow { matrix: "A" })?;
         let g_bal = DMatrix::from_fn(n, n, |i, j| self.g[(i, j)] / (d[i] * d[j]));
         let q_bal = DMatrix::from_fn(n, n, |i, j| self.q[(i, j)] * d[i] * d[j]);
         // Cost scaling by a power of two α ≈ √(‖G̃‖/‖Q̃‖): P̂ = αP̃.
@@ -563,7 +572,9 @@ impl Problem {
         let (n, m) = (self.a.nrows(), self.b.ncols());
         check_shape("initial gain", k0, m, n)?;
         check_finite("initial gain", k0)?;
-        let initial_poles = spectrum::eigenvalues(&(&self.a - &self.b * k0)).ok_or(
+        let initial_closed_loop = &self.a - &self.b * k0;
+        check_norm("A − BK₀", &initial_closed_loop)?;
+        let initial_poles = spectrum::eigenvalues(&initial_closed_loop).ok_or(
             RiccatiError::DecompositionFailed {
                 what: "Schur (initial closed loop)",
             },
@@ -867,6 +878,16 @@ fn check_finite(matrix: &'static str, m: &DMatrix<f64>) -> Result<(), RiccatiErr
     }
 }
 
+/// [`RiccatiError::Overflow`] unless the sum of the squared entries of `m` is finite (the
+/// precondition of [`spectrum::balance`]).
+fn check_norm(matrix: &'static str, m: &DMatrix<f64>) -> Result<(), RiccatiError> {
+    if m.norm_squared().is_finite() {
+        Ok(())
+    } else {
+        Err(RiccatiError::Overflow { matrix })
+    }
+}
+
 /// `(M + Mᵀ)/2`, or the relative asymmetry if it exceeds [`SYMMETRY_TOLERANCE`].
 fn symmetrised(m: &DMatrix<f64>) -> Result<DMatrix<f64>, f64> {
     let asym = (m - m.transpose()).norm();
@@ -1012,6 +1033,44 @@ mod tests {
         let q = c.transpose() * &c + DMatrix::identity(n, n) * 0.1;
         let r = DMatrix::from_fn(m, m, |i, j| if i == j { 0.5 + i as f64 } else { 0.0 });
         (a, b, q, r)
+    }
+
+    #[test]
+    fn sign_iteration_reports_imaginary_eigenvalues() {
+        // RiccatiError::SignIterationNotConverged cannot be forced through `Care::try_new`:
+        // the Hamiltonian has eigenvalues on the imaginary axis only for an uncontrollable or
+        // unobservable imaginary-axis mode of A, which the PBH tests reject first, and
+        // determinant scaling takes eigenvalues merely near the axis (the accepted nearly
+        // uncontrollable ones) to the real axis in one step (control/tests/riccati.rs). So the
+        // iteration is driven directly: for Z = diag([[0, 1], [−1, 0]], 2, −2) the eigenvalues
+        // ±j stay on the imaginary axis, z = jy ↦ j(μy − 1/(μy))/2, and never converge.
+        // Breaking it: an iteration that gave up silently (returned its last iterate) or
+        // looped without bound would fail or hang here.
+        let z = mat(
+            4,
+            4,
+            &[
+                0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, -2.0,
+            ],
+        );
+        match matrix_sign(z) {
+            Err(RiccatiError::SignIterationNotConverged { iterations, .. }) => {
+                assert_eq!(iterations, MAX_SIGN_ITERATIONS)
+            }
+            other => panic!("expected SignIterationNotConverged, got {other:?}"),
+        }
+        // The same iteration converges when the pair is moved off the axis (±j → 0.5 ± j):
+        // the sign is then diag(I₂, 1, −1) to round-off.
+        let z = mat(
+            4,
+            4,
+            &[
+                0.5, 1.0, 0.0, 0.0, -1.0, 0.5, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, -2.0,
+            ],
+        );
+        let sign = matrix_sign(z).unwrap();
+        // Quadratic convergence ends at a few ε.
+        assert!((sign - diag(&[1.0, 1.0, 1.0, -1.0])).norm() <= 1e-14);
     }
 
     #[test]

@@ -5,11 +5,26 @@
 //! `None` instead of hanging.
 
 use nalgebra::linalg::balancing::balance_parlett_reinsch;
-use nalgebra::{Complex, DMatrix, Schur};
+use nalgebra::{Complex, DMatrix, DVector, Schur};
 
 /// QR sweeps allowed per row of the matrix (LAPACK's `dhseqr` allows 30 per eigenvalue;
 /// nalgebra's iteration has no exceptional shifts, so it gets a wider margin).
 const SWEEPS_PER_ROW: usize = 100;
+
+/// Parlett–Reinsch balancing of `m` in place, `m ← D⁻¹mD` (nalgebra's
+/// `balance_parlett_reinsch`), returning the diagonal of `D` (powers of two), or `None`,
+/// leaving `m` untouched, when the sum of the squared entries of `m` is not finite (NaN, or
+/// overflow from entries above about 1e154). nalgebra's loop compares squared row and column
+/// norms and never terminates once they are infinite, so every balancing in this crate goes
+/// through here. Each balancing step lowers the sum of the squared off-diagonal entries, so a
+/// finite start keeps every later row and column norm finite.
+pub(crate) fn balance(m: &mut DMatrix<f64>) -> Option<DVector<f64>> {
+    if m.norm_squared().is_finite() {
+        Some(balance_parlett_reinsch(m))
+    } else {
+        None
+    }
+}
 
 /// Real Schur decomposition `m = U T Uᵀ` (`U` orthogonal, `T` upper quasi-triangular with 1×1
 /// and 2×2 diagonal blocks, the latter holding complex-conjugate pairs), or `None` if the QR
@@ -22,13 +37,14 @@ pub(crate) fn real_schur(m: DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)
 /// Eigenvalues of the square matrix `m` (same units as the entries of `m`, e.g. rad/s for a
 /// state matrix), computed after Parlett–Reinsch balancing, sorted by decreasing real part
 /// (ties by decreasing imaginary part), so the first entry's real part is the spectral
-/// abscissa. `None` if the QR iteration did not converge.
+/// abscissa. `None` if the QR iteration did not converge, or if `m` cannot be balanced
+/// (non-finite entries or a squared norm that overflows, see [`balance`]).
 pub(crate) fn eigenvalues(m: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
     if m.nrows() == 0 {
         return Some(Vec::new());
     }
     let mut balanced = m.clone();
-    balance_parlett_reinsch(&mut balanced);
+    balance(&mut balanced)?;
     let n = balanced.nrows();
     let schur = Schur::try_new(balanced, f64::EPSILON, SWEEPS_PER_ROW * n)?;
     let mut values: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
