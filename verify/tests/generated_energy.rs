@@ -342,3 +342,44 @@ fn energy_checks_reject_wrong_models() {
         );
     }
 }
+
+/// The work balance has teeth of its own: forward dynamics that drops the joint torque, flips
+/// its sign, or takes one joint's torque 1 % too large is exact when no torque acts (the
+/// torque-free power and conservation checks accept it, so only the torque-driven property can
+/// tell), but breaks dT/dt = q̇·τ pointwise and T(t) − T(0) = ∫ q̇·τ dt along a run driven by
+/// the dissipative torque.
+#[test]
+fn work_balance_checks_reject_wrong_torque_models() {
+    let case = Case::vcuuv();
+    let s = vcuuv_state();
+    let tau = DVector::from_vec(vec![3.0, -1.0, 0.5, 0.2]);
+    let zero = DVector::zeros(4);
+    let none = Torque::none(4);
+    let driven = torque_for(&case, &s, &[0.5, 0.3, 0.8, 0.2], &[0.0, 1.0, 2.0, 3.0]);
+    check_energy_balance(&case.model(), &case.chain, &s.q(), &s.qd(), &driven).unwrap();
+    for mutation in [
+        Mutation::ForwardDynamicsWithoutTorque,
+        Mutation::ForwardDynamicsTorqueSignFlipped,
+        Mutation::ForwardDynamicsTorqueEntry(0),
+        Mutation::ForwardDynamicsTorqueEntry(3),
+    ] {
+        let mutant = Mutant {
+            model: case.model(),
+            mutation,
+        };
+        check_power(&mutant, &case.chain, &s.q(), &s.qd(), &zero)
+            .unwrap_or_else(|e| panic!("{mutation:?} without torque: {e}"));
+        check_energy_balance(&mutant, &case.chain, &s.q(), &s.qd(), &none)
+            .unwrap_or_else(|e| panic!("{mutation:?} without torque: {e}"));
+        common::assert_rejects(
+            &format!("{mutation:?}, power"),
+            check_power(&mutant, &case.chain, &s.q(), &s.qd(), &tau),
+            "power",
+        );
+        common::assert_rejects(
+            &format!("{mutation:?}, driven simulation"),
+            check_energy_balance(&mutant, &case.chain, &s.q(), &s.qd(), &driven),
+            "energy balance",
+        );
+    }
+}

@@ -323,3 +323,30 @@ fn state_space_check_rejects_wrong_models() {
         "linear residual",
     );
 }
+
+/// M = Λ + H(0) has teeth: an M with one entry 1 % off (a coupling and the fin's diagonal),
+/// without its added mass (M = H(0)), or with the added mass's sign flipped (M = H(0) − Λ)
+/// is rejected, and by the M part of the check: Λ, Ω and E, which the mutant leaves alone,
+/// pass before it.
+#[test]
+fn mass_linear_check_rejects_wrong_models() {
+    let case = Case::vcuuv();
+    let s = vcuuv_state();
+    assert!(check_hydro(&case.model(), &case, &s).is_ok());
+    for mutation in [
+        Mutation::MassLinearEntry(0, 1),
+        Mutation::MassLinearEntry(3, 3),
+        Mutation::MassLinearWithoutAddedMass,
+        Mutation::MassLinearAddedMassSignFlipped,
+    ] {
+        let mutant = Mutant {
+            model: case.model(),
+            mutation,
+        };
+        common::assert_rejects(
+            &format!("{mutation:?}"),
+            check_hydro(&mutant, &case, &s),
+            "M − (Λ + H(0))",
+        );
+    }
+}

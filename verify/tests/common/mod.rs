@@ -226,6 +226,12 @@ pub enum Mutation {
     ForwardDynamicsWithoutCoriolis,
     /// Rigid forward dynamics with the Coriolis term's sign flipped: q̈ = H⁻¹ (τ + c).
     ForwardDynamicsCoriolisSignFlipped,
+    /// Rigid forward dynamics that ignores the joint torque: q̈ = −H⁻¹ c.
+    ForwardDynamicsWithoutTorque,
+    /// Rigid forward dynamics with the torque's sign flipped: q̈ = H⁻¹ (−τ − c).
+    ForwardDynamicsTorqueSignFlipped,
+    /// Rigid forward dynamics with τ_i taken 1 % too large.
+    ForwardDynamicsTorqueEntry(usize),
     /// q̈_i of the hydrodynamic forward dynamics 1 % too large.
     ForwardHydroEntry(usize),
     /// Hydrodynamic inverse dynamics without the Ω q̇ term.
@@ -242,6 +248,12 @@ pub enum Mutation {
     InputMatrixEntry(usize, usize),
     /// q̈_i of the linear forward dynamics 1 % too large.
     ForwardLinearEntry(usize),
+    /// M_ij and M_ji of M = Λ + H(0) both 1 % too large (M stays symmetric).
+    MassLinearEntry(usize, usize),
+    /// M without its added mass: M = H(0).
+    MassLinearWithoutAddedMass,
+    /// M with the added mass's sign flipped: M = H(0) − Λ.
+    MassLinearAddedMassSignFlipped,
 }
 
 /// A generated model with one [`Mutation`] applied to its outputs; every other output is
@@ -335,6 +347,15 @@ impl Dynamics for Mutant {
             Mutation::ForwardDynamicsCoriolisSignFlipped => {
                 Dynamics::forward_dynamics(&self.model, q, qd, &(tau + 2.0 * c()))
             }
+            Mutation::ForwardDynamicsWithoutTorque => {
+                Dynamics::forward_dynamics(&self.model, q, qd, &DVector::zeros(tau.len()))
+            }
+            Mutation::ForwardDynamicsTorqueSignFlipped => {
+                Dynamics::forward_dynamics(&self.model, q, qd, &(-tau))
+            }
+            Mutation::ForwardDynamicsTorqueEntry(i) => {
+                Dynamics::forward_dynamics(&self.model, q, qd, &bump_vector(tau.clone(), i))
+            }
             _ => Dynamics::forward_dynamics(&self.model, q, qd, tau),
         }
     }
@@ -375,7 +396,15 @@ impl Dynamics for Mutant {
         }
     }
     fn mass_linear(&self) -> DMatrix<f64> {
-        Dynamics::mass_linear(&self.model)
+        let m = Dynamics::mass_linear(&self.model);
+        let lambda = || Dynamics::hydro(&self.model).0;
+        match self.mutation {
+            Mutation::MassLinearEntry(i, j) if i == j => bump_matrix(m, i, i),
+            Mutation::MassLinearEntry(i, j) => bump_matrix(bump_matrix(m, i, j), j, i),
+            Mutation::MassLinearWithoutAddedMass => m - lambda(),
+            Mutation::MassLinearAddedMassSignFlipped => m - 2.0 * lambda(),
+            _ => m,
+        }
     }
     fn state_space(&self) -> (DMatrix<f64>, DMatrix<f64>) {
         let (a, b) = Dynamics::state_space(&self.model);
