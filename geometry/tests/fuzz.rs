@@ -158,6 +158,27 @@ const LITERALS: &[&str] = &[
     "",
 ];
 
+/// Whole values put in place of a key's value: wrong types, wrong lengths, empty arrays,
+/// nested arrays, inline tables.
+const VALUES: &[&str] = &[
+    "[]",
+    "[0.0]",
+    "[1.0, 2.0, 3.0]",
+    "[[1.0, 2.0]]",
+    "[\"a\", \"b\"]",
+    "\"\"",
+    "\"in\"",
+    "\"rod-proximal\"",
+    "1.0",
+    "-1.0",
+    "0",
+    "nan",
+    "inf",
+    "true",
+    "{ x = 1.0 }",
+    "{}",
+];
+
 /// One edit, with indices taken modulo the number of candidates in the text it is applied
 /// to (so any `usize` is meaningful and shrinking toward 0 stays meaningful).
 #[derive(Debug, Clone)]
@@ -165,6 +186,10 @@ enum Edit {
     DeleteLine(usize),
     DuplicateLine(usize),
     ReplaceNumber(usize, Replacement),
+    /// Remove one element (and its comma) from an array of numbers.
+    DropElement(usize),
+    /// Replace the whole value of a `key = value` line.
+    ReplaceValue(usize, &'static str),
     DropTable(usize),
     RenameKey(usize, String),
     Truncate(usize),
@@ -187,6 +212,9 @@ fn edit() -> impl Strategy<Value = Edit> {
         1 => any::<usize>().prop_map(Edit::DeleteLine),
         1 => any::<usize>().prop_map(Edit::DuplicateLine),
         3 => (any::<usize>(), replacement()).prop_map(|(i, r)| Edit::ReplaceNumber(i, r)),
+        1 => any::<usize>().prop_map(Edit::DropElement),
+        2 => (any::<usize>(), proptest::sample::select(VALUES))
+            .prop_map(|(i, v)| Edit::ReplaceValue(i, v)),
         1 => any::<usize>().prop_map(Edit::DropTable),
         1 => (any::<usize>(), "[a-zA-Z_][a-zA-Z0-9_.-]{0,16}")
             .prop_map(|(i, k)| Edit::RenameKey(i, k)),
@@ -196,16 +224,24 @@ fn edit() -> impl Strategy<Value = Edit> {
     ]
 }
 
-/// Byte ranges of the numbers in `text`: a digit not preceded by an identifier character
-/// (so `c1`, `theta0` are keys, not numbers), with a leading sign or point, through the
-/// following digits, points, exponents and underscores.
+/// Byte ranges of the numbers in `text` outside comments and strings: a digit not preceded by
+/// an identifier character (so `c1`, `theta0` are keys, not numbers), with a leading sign or
+/// point, through the following digits, points, exponents and underscores.
 fn numbers(text: &str) -> Vec<std::ops::Range<usize>> {
     let b = text.as_bytes();
     let ident = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
     let mut out = Vec::new();
-    let mut i = 0;
+    let (mut i, mut in_string, mut in_comment) = (0, false, false);
     while i < b.len() {
-        if b[i].is_ascii_digit() && (i == 0 || !ident(b[i - 1])) {
+        match b[i] {
+            b'\n' => (in_string, in_comment) = (false, false),
+            b'"' if !in_comment => in_string = !in_string,
+            b'#' if !in_string => in_comment = true,
+            _ => {}
+        }
+        if in_string || in_comment {
+            i += 1;
+        } else if b[i].is_ascii_digit() && (i == 0 || !ident(b[i - 1])) {
             let mut start = i;
             while start > 0 && matches!(b[start - 1], b'-' | b'+' | b'.') {
                 start -= 1;
@@ -279,6 +315,46 @@ fn apply(text: &str, edit: &Edit) -> String {
                 Replacement::Literal(s) => (*s).to_owned(),
             };
             splice(range, &new)
+        }
+        Edit::DropElement(i) => {
+            let elements: Vec<std::ops::Range<usize>> = numbers(text)
+                .into_iter()
+                .filter_map(|r| {
+                    if text[r.end..].starts_with(", ") {
+                        Some(r.start..r.end + 2)
+                    } else if text[..r.start].ends_with(", ") {
+                        Some(r.start - 2..r.end)
+                    } else {
+                        None
+                    }
+                })
+                .collect();
+            if elements.is_empty() {
+                return text.to_owned();
+            }
+            splice(elements[i % elements.len()].clone(), "")
+        }
+        Edit::ReplaceValue(i, value) => {
+            let values: Vec<std::ops::Range<usize>> = lines
+                .iter()
+                .filter_map(|l| {
+                    let line = &text[l.clone()];
+                    let trimmed = line.trim_start();
+                    if trimmed.starts_with('#') || trimmed.starts_with('[') {
+                        return None;
+                    }
+                    let eq = line.find('=')?;
+                    let end = line.find('#').unwrap_or(line.len());
+                    let rest = &line[eq + 1..end.max(eq + 1)];
+                    let start = eq + 1 + (rest.len() - rest.trim_start().len());
+                    let stop = eq + 1 + rest.trim_end().len();
+                    (stop > start).then(|| l.start + start..l.start + stop)
+                })
+                .collect();
+            if values.is_empty() {
+                return text.to_owned();
+            }
+            splice(values[i % values.len()].clone(), value)
         }
         Edit::DropTable(i) => {
             let headers: Vec<usize> = lines
@@ -368,8 +444,9 @@ fn edits_act_on_the_vcuuv_file() {
     assert!(Vehicle::from_toml_str(VCUUV_TOML, SOURCE).is_ok());
     check(VCUUV_TOML).unwrap();
     let numbers = numbers(VCUUV_TOML);
-    // `c1`, `c2`, `theta0` are keys: the first number is the `1998` of the header comment.
-    assert_eq!(&VCUUV_TOML[numbers[0].clone()], "1998");
+    // Comments are skipped and `c1`, `c2`, `theta0` are keys: the first number is ρ.
+    assert_eq!(&VCUUV_TOML[numbers[0].clone()], "1025.0");
+    assert!(numbers.iter().all(|r| !VCUUV_TOML[r.clone()].contains('#')));
     assert!(numbers.iter().any(|r| &VCUUV_TOML[r.clone()] == "-17.19"));
     assert!(
         numbers
@@ -399,6 +476,21 @@ fn edits_act_on_the_vcuuv_file() {
     assert_eq!(apply("a\nb", &Edit::DuplicateLine(1)), "a\nb\nb");
     assert_eq!(apply("a\nb\n", &Edit::DeleteLine(0)), "b\n");
     assert_eq!(apply("aé", &Edit::Truncate(2)), "a");
+    assert_eq!(
+        apply("p = [0.0, 2.3] # 1, 2\n", &Edit::DropElement(1)),
+        "p = [0.0] # 1, 2\n"
+    );
+    assert_eq!(
+        apply(
+            "a = 1.0  # x = 2\nb = \"s\"\n",
+            &Edit::ReplaceValue(0, "[]")
+        ),
+        "a = []  # x = 2\nb = \"s\"\n"
+    );
+    assert_eq!(
+        apply("a = 1.0\nb = \"s\"\n", &Edit::ReplaceValue(1, "{}")),
+        "a = 1.0\nb = {}\n"
+    );
 }
 
 /// The located-error check itself rejects an unlocated or multi-line message.

@@ -14,7 +14,10 @@ use std::path::{Path, PathBuf};
 use proptest::test_runner::Config;
 
 /// The settings whose presence would turn persistence off or redirect it.
-const DISABLERS: [&str; 2] = ["failure_persistence", "PROPTEST_DISABLE_FAILURE_PERSISTENCE"];
+const DISABLERS: [&str; 2] = [
+    "failure_persistence",
+    "PROPTEST_DISABLE_FAILURE_PERSISTENCE",
+];
 
 fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
