@@ -264,8 +264,9 @@ fn velocity_estimate_is_the_backward_difference_of_quantized_positions() {
 /// 100 Hz (the fastest closed-loop pole is −6604 rad/s, so T·|λ| = 66; docs/control.md):
 /// without saturation and with an ideal converter the state leaves the finite numbers within
 /// the 5 s run. With the 12-bit converter the readings clip at ±0.5 rad, which bounds the
-/// feedback, so the state stays finite but runs away to errors of hundreds to thousands of radians; with
-/// the saturation clamp as well (the thesis's digital scenario) it tracks nothing either.
+/// feedback, so the state stays finite but runs away to errors of hundreds to thousands of
+/// radians; with the saturation clamp as well (the thesis's digital scenario) it tracks
+/// nothing either.
 ///
 /// Fails if the digital controller were secretly continuous (it would meet the spec, as the
 /// continuous nominal run does), or if sampling were modelled more gently than a zero-order

@@ -739,7 +739,7 @@ fn vcuuv() -> (LinearModel, DMatrix<f64>) {
     let vehicle = geometry::Vehicle::vcuuv();
     let limits = ActuatorLimits::from_hydraulics(vehicle.hydraulics.as_ref().unwrap()).unwrap();
     let r = limits.input_weight().unwrap();
-    // The weights the brief calls "R ≈ 1e-5": the hip's 1/142.9² and the fin's 1/14.80².
+    // Input weights of order 1e-5 to 1e-3: the hip's 1/142.9² and the fin's 1/14.80² (N·m)⁻².
     assert!((r[(0, 0)] / 4.9e-5 - 1.0).abs() < 0.01 && (r[(3, 3)] / 4.56e-3 - 1.0).abs() < 0.01);
     (model, r)
 }
@@ -806,8 +806,8 @@ fn cross_check(
         bound / care.p().norm()
     );
     // The residual is at the floor set by P's own representation: rounding P to doubles
-    // (δP ≈ ε‖P‖) changes 𝓡 by L(δP), up to 2‖Â‖_F ε‖P‖_F; 4× that is allowed. In terms of Q
-    // (the brief's yardstick) this is below 1e-9‖Q‖_F, nine digits of the weight (measured
+    // (δP ≈ ε‖P‖) changes 𝓡 by L(δP), up to 2‖Â‖_F ε‖P‖_F; 4× that is allowed. Relative to the
+    // weight it reproduces, the residual is below 1e-9‖Q‖_F, nine digits of the weight (measured
     // 1.6e-12 for 8 states, 4.0e-11 for 12).
     let floor =
         |p: &DMatrix<f64>, res: &Residual| 8.0 * f64::EPSILON * res.closed_loop.norm() * p.norm();

@@ -408,12 +408,31 @@ fn mutated_vcuuv() -> impl Strategy<Value = String> {
     })
 }
 
+/// Up to 600 arbitrary bytes.
+fn bytes() -> impl Strategy<Value = Vec<u8>> {
+    proptest::collection::vec(any::<u8>(), 0..600)
+}
+
+/// Up to 80 tokens of TOML's punctuation, key-like words, numbers (with exponents), `nan`,
+/// `inf`, short strings, brackets, commas, newlines and spaces.
+const TOML_LIKE: &str = concat!(
+    "(",
+    "[a-z_]{1,8}",
+    "|\\[{1,2}[a-z.]{0,12}\\]{1,2}",
+    "|=",
+    "|-?[0-9]{1,3}(\\.[0-9]{1,3})?(e[+-]?[0-9]{1,3})?",
+    "|nan|inf",
+    "|\"[a-z*^/0-9]{0,6}\"",
+    "|\\[|\\]|,|\\n| ",
+    "){0,80}"
+);
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(1024))]
 
     /// Arbitrary bytes (as text, invalid UTF-8 replaced by U+FFFD).
     #[test]
-    fn arbitrary_bytes_never_panic_the_reader(bytes in proptest::collection::vec(any::<u8>(), 0..600)) {
+    fn arbitrary_bytes_never_panic_the_reader(bytes in bytes()) {
         let text = String::from_utf8_lossy(&bytes);
         let result = check(&text);
         prop_assert!(result.is_ok(), "{}", result.unwrap_err());
@@ -423,7 +442,7 @@ proptest! {
     /// past the tokenizer far more often than random bytes do.
     #[test]
     fn toml_like_text_never_panics_the_reader(
-        text in "([a-z_]{1,8}|\\[{1,2}[a-z.]{0,12}\\]{1,2}|=|-?[0-9]{1,3}(\\.[0-9]{1,3})?(e[+-]?[0-9]{1,3})?|nan|inf|\"[a-z*^/0-9]{0,6}\"|\\[|\\]|,|\\n| ){0,80}"
+        text in TOML_LIKE
     ) {
         let result = check(&text);
         prop_assert!(result.is_ok(), "{}", result.unwrap_err());
