@@ -1,0 +1,242 @@
+//! Writing a [`PlanarChain`] as a geometry file (geometry/FORMAT.md), with the tables a
+//! robot description cannot supply filled with marked placeholders.
+
+use std::fmt::Write as _;
+
+use geometry::Vehicle;
+
+use crate::planar::{JointKind, PlanarChain, Tip};
+
+/// Water density of the placeholder `[water]`, kg/m³: sea water, the format's default.
+const SEA_WATER: f64 = 1025.0;
+
+impl PlanarChain {
+    /// The chain as the text of a geometry file in SI units, which
+    /// `geometry::Vehicle::from_toml_str` reads back to these links.
+    ///
+    /// The `[[links]]` come from the description, each commented with the link and joint
+    /// it was reduced from. A robot description has no water, gait or body depth, so
+    /// `[water]`, `[gait]` and `[depth]` are written as placeholders, marked as such in
+    /// the file: sea water (1025 kg/m³), and the VCUUV's gait and depth profile scaled
+    /// geometrically by k = (this chain's length) / (the VCUUV's tail length): lengths
+    /// (wavelength, body length, depth knots and depths) times k, the quadratic amplitude
+    /// coefficient c2 divided by k, and the frequency, the speed in body lengths per
+    /// second, c1, θ0 and ψ unchanged. For the VCUUV's own chain (k = 1) they are the
+    /// VCUUV's tables. No `[hydraulics]` is written.
+    ///
+    /// Numbers are written rounded to 15 significant digits, below the rounding of any
+    /// value a description holds and of the reduction's own arithmetic.
+    #[must_use]
+    pub fn to_geometry_toml(&self) -> String {
+        let vcuuv = Vehicle::vcuuv();
+        let vcuuv_tail: f64 = vcuuv.links.iter().map(|l| l.length).sum();
+        let tail: f64 = self.links.iter().map(|l| l.params.length).sum();
+        let k = tail / vcuuv_tail;
+        let first_joint = self.links.first().map_or("", |l| l.joint.as_str());
+
+        let mut out = String::new();
+        let mut line = |text: &str| {
+            out.push_str(text);
+            out.push('\n');
+        };
+        line(&format!(
+            "# Geometry imported by `fishdyn import` from the URDF `{}`.",
+            plain(&self.source_name)
+        ));
+        line("#");
+        line(
+            "# FROM THE URDF: the [[links]], reduced to the plane the chain moves in (the rules are",
+        );
+        line("# in import/URDF.md). Joint 1 turns about");
+        line(&format!(
+            "# n = {} and at zero joint angles the chain runs along d = {},",
+            vector(self.normal),
+            vector(self.direction)
+        ));
+        line(&format!(
+            "# both in the frame of the root link. Link '{}' carries joint '{}' and is held",
+            plain(&self.base),
+            plain(first_joint)
+        ));
+        line(
+            "# fixed (the format's bridge): its inertial data, and those of the links fixed to it,",
+        );
+        line("# are not used. Joint limits are listed in comments; the format has none.");
+        line(&format!(
+            "# Axes were accepted within {} rad of parallel, joints and centroids within {} m",
+            num(self.tolerance),
+            num(self.tolerance * tail)
+        ));
+        line(&format!(
+            "# ({} of the chain's length) of its line; smaller offsets were projected away.",
+            num(self.tolerance)
+        ));
+        line("#");
+        line("# NOT FROM THE URDF: a URDF describes no water, gait or body depth. [water], [gait]");
+        line("# and [depth] below are PLACEHOLDERS: sea water, and the VCUUV's gait and depth");
+        line(&format!(
+            "# profile scaled geometrically to this chain's length, k = {} m / {} m = {}:",
+            num(tail),
+            num(vcuuv_tail),
+            num(k)
+        ));
+        line("# lengths and depths times k, c2 divided by k; frequency, speed in body lengths per");
+        line("# second, c1, theta0 and psi as the VCUUV's. Replace them with this vehicle's own");
+        line(
+            "# before trusting a hydrodynamic result. There is no [hydraulics] table: the vehicle",
+        );
+        line("# has no hydraulic plant until one is added (geometry/FORMAT.md).");
+        line("");
+        let name = if self.name.trim().is_empty() {
+            format!("imported from {}", plain(&self.source_name))
+        } else {
+            self.name.clone()
+        };
+        line(&format!("name = {}", string(&name)));
+        line("");
+        line("[units]                # those of URDF: SI");
+        line("mass = \"kg\"");
+        line("length = \"m\"");
+        line("inertia = \"kg*m^2\"");
+        line("angle = \"rad\"");
+        line("");
+        line("[water]                # PLACEHOLDER: sea water");
+        line(&format!("rho = {}", num(SEA_WATER)));
+
+        for (i, link) in self.links.iter().enumerate() {
+            line("");
+            let kind = match link.kind {
+                JointKind::Continuous => "continuous".to_owned(),
+                JointKind::Revolute { lower, upper } if lower.is_finite() && upper.is_finite() => {
+                    format!("revolute, limits {} to {} rad", num(lower), num(upper))
+                }
+                JointKind::Revolute { .. } => "revolute".to_owned(),
+            };
+            line(&format!(
+                "# link {}: '{}', moved by joint '{}' ({kind})",
+                i + 1,
+                plain(&link.link),
+                plain(&link.joint)
+            ));
+            if link.reversed {
+                line(&format!(
+                    "# joint '{}' turns about -n: its angle here is minus its URDF angle",
+                    plain(&link.joint)
+                ));
+            }
+            let distal = match (self.links.get(i + 1), &self.tip) {
+                (Some(next), _) => format!("to joint '{}'", plain(&next.joint)),
+                (None, Tip::Frame { joint, link }) => format!(
+                    "to the tip frame '{}' (fixed joint '{}')",
+                    plain(link),
+                    plain(joint)
+                ),
+                (None, Tip::Length { unused_frame: None }) => "given by --tip-length".to_owned(),
+                (
+                    None,
+                    Tip::Length {
+                        unused_frame: Some(frame),
+                    },
+                ) => format!(
+                    "given by --tip-length (replacing the tip frame '{}')",
+                    plain(frame)
+                ),
+            };
+            let p = &link.params;
+            line("[[links]]");
+            line(&format!("mass = {}", num(p.mass)));
+            line(&format!(
+                "inertia = {}   # about n through the centroid",
+                num(p.inertia)
+            ));
+            line(&format!("length = {}   # {distal}", num(p.length)));
+            line(&format!(
+                "centroid = {}   # from joint '{}' along d",
+                num(p.centroid),
+                plain(&link.joint)
+            ));
+        }
+
+        let g = &vcuuv.gait;
+        line("");
+        line("[gait]                 # PLACEHOLDER: the VCUUV's gait scaled by k");
+        line(&format!("frequency_hz = {}", num(g.frequency)));
+        line(&format!(
+            "speed_body_lengths_per_s = {}",
+            num(g.speed / g.body_length)
+        ));
+        line(&format!("c1 = {}", num(g.c1)));
+        line(&format!("c2 = {}", num(g.c2 / k)));
+        line(&format!("wavelength = {}", num(g.wavelength * k)));
+        line(&format!("body_length = {}", num(g.body_length * k)));
+        line(&format!("theta0 = {}", num(g.theta0)));
+        line(&format!("psi = {}", num(g.psi)));
+        line("");
+        line("[depth]                # PLACEHOLDER: the VCUUV's depth profile scaled by k");
+        let scaled = |v: &[f64]| {
+            let items: Vec<String> = v.iter().map(|x| num(x * k)).collect();
+            format!("[{}]", items.join(", "))
+        };
+        line(&format!("x = {}", scaled(&vcuuv.depth.x)));
+        line(&format!("s = {}", scaled(&vcuuv.depth.s)));
+        out
+    }
+}
+
+/// A number as TOML: rounded to 15 significant digits, then in the shortest form that
+/// reads back to that value (always with a `.` or an exponent, so TOML reads a float).
+fn num(x: f64) -> String {
+    let rounded: f64 = format!("{x:.14e}").parse().unwrap_or(x);
+    format!("{rounded:?}")
+}
+
+/// `(x, y, z)`.
+fn vector(v: [f64; 3]) -> String {
+    format!("({}, {}, {})", num(v[0]), num(v[1]), num(v[2]))
+}
+
+/// A TOML basic string.
+fn string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if c.is_control() => {
+                let _ = write!(out, "\\u{:04X}", u32::from(c));
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// Text safe inside a TOML comment: control characters (a newline in a name) become spaces.
+fn plain(s: &str) -> String {
+    s.chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_toml_floats_rounded_to_15_digits() {
+        assert_eq!(num(0.1 + 0.2), "0.3");
+        assert_eq!(num(0.284_480_000_000_000_04), "0.28448");
+        assert_eq!(num(1025.0), "1025.0");
+        assert_eq!(num(2.926_396_534_292e-4), "0.0002926396534292");
+        assert_eq!(num(1e-20), "1e-20");
+        assert_eq!(num(-0.5), "-0.5");
+    }
+
+    #[test]
+    fn strings_are_escaped() {
+        assert_eq!(string(r#"a "b" \c"#), r#""a \"b\" \\c""#);
+        assert_eq!(string("a\nb"), "\"a\\u000Ab\"");
+        assert_eq!(plain("a\nb"), "a b");
+    }
+}
