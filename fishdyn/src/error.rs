@@ -8,6 +8,9 @@ pub enum CliError {
     /// The geometry file could not be read or is invalid.
     #[error(transparent)]
     Geometry(#[from] geometry::GeometryError),
+    /// A robot description (URDF) was refused by `fishdyn import`.
+    #[error(transparent)]
+    Import(#[from] import::ImportError),
     /// The chain description is unusable (e.g. zero links).
     #[error("{0}")]
     Chain(#[from] symbolic::mechanics::chain::ChainError),

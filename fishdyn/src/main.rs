@@ -25,6 +25,9 @@ enum Command {
     Report(commands::report::Args),
     /// Print the embedded VCUUV geometry file (copy it and edit it for your vehicle).
     Geometry(commands::geometry::Args),
+    /// Convert a URDF of a planar serial chain into a geometry file (water, gait and depth
+    /// written as marked placeholders).
+    Import(commands::import::Args),
     /// Derive the symbolic dynamics: Jacobians, H, h_ijk, c and the EBT matrices.
     Derive(commands::derive::Args),
     /// Evaluate H, c, C, τ and the linear model at one state, as JSON (SI units).
@@ -50,6 +53,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Report(a) => commands::report::run(&a),
         Command::Geometry(a) => commands::geometry::run(&a),
+        Command::Import(a) => commands::import::run(&a),
         Command::Derive(a) => commands::derive::run(&a),
         Command::Eval(a) => commands::eval::run(&a),
         Command::Hydraulics(a) => commands::hydraulics::run(&a),

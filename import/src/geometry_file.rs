@@ -44,41 +44,41 @@ impl PlanarChain {
             plain(&self.source_name)
         ));
         line("#");
-        line(
-            "# FROM THE URDF: the [[links]], reduced to the plane the chain moves in (the rules are",
-        );
-        line("# in import/URDF.md). Joint 1 turns about");
+        line("# FROM THE URDF: the [[links]], reduced to the plane the chain moves in (rules:");
         line(&format!(
-            "# n = {} and at zero joint angles the chain runs along d = {},",
-            vector(self.normal),
+            "# import/URDF.md). In the frame of the root link '{}':",
+            plain(&self.root)
+        ));
+        line(&format!(
+            "#   joint axis, the plane's normal     n = {}",
+            vector(self.normal)
+        ));
+        line(&format!(
+            "#   the chain at zero joint angles     d = {}",
             vector(self.direction)
         ));
         line(&format!(
-            "# both in the frame of the root link. Link '{}' carries joint '{}' and is held",
+            "# Link '{}' carries joint '{}' and is held fixed (the format's bridge): its",
             plain(&self.base),
             plain(first_joint)
         ));
-        line(
-            "# fixed (the format's bridge): its inertial data, and those of the links fixed to it,",
-        );
-        line("# are not used. Joint limits are listed in comments; the format has none.");
+        line("# inertial data, and those of the links fixed to it, are not used. Joint limits are");
+        line("# listed in comments; the format has none. Tolerance (--tolerance):");
         line(&format!(
-            "# Axes were accepted within {} rad of parallel, joints and centroids within {} m",
-            num(self.tolerance),
-            num(self.tolerance * tail)
+            "#   axes within {} rad of parallel; joints and centroids within {} m ({} of",
+            short(self.tolerance),
+            short(self.tolerance * tail),
+            short(self.tolerance)
         ));
-        line(&format!(
-            "# ({} of the chain's length) of its line; smaller offsets were projected away.",
-            num(self.tolerance)
-        ));
+        line("#   the chain's length) of its line. Smaller offsets were projected away.");
         line("#");
         line("# NOT FROM THE URDF: a URDF describes no water, gait or body depth. [water], [gait]");
         line("# and [depth] below are PLACEHOLDERS: sea water, and the VCUUV's gait and depth");
         line(&format!(
-            "# profile scaled geometrically to this chain's length, k = {} m / {} m = {}:",
-            num(tail),
-            num(vcuuv_tail),
-            num(k)
+            "# profile scaled geometrically to this chain's length: k = {} m / {} m = {};",
+            short(tail),
+            short(vcuuv_tail),
+            short(k)
         ));
         line("# lengths and depths times k, c2 divided by k; frequency, speed in body lengths per");
         line("# second, c1, theta0 and psi as the VCUUV's. Replace them with this vehicle's own");
@@ -107,7 +107,11 @@ impl PlanarChain {
             line("");
             let kind = match link.kind {
                 JointKind::Continuous => "continuous".to_owned(),
-                JointKind::Revolute { lower, upper } if lower.is_finite() && upper.is_finite() => {
+                // Limits are shown when the file declares a finite range (URDF before 1.2
+                // reads an absent <limit> as 0 to 0).
+                JointKind::Revolute { lower, upper }
+                    if lower.is_finite() && upper.is_finite() && lower < upper =>
+                {
                     format!("revolute, limits {} to {} rad", num(lower), num(upper))
                 }
                 JointKind::Revolute { .. } => "revolute".to_owned(),
@@ -190,9 +194,15 @@ fn num(x: f64) -> String {
     format!("{rounded:?}")
 }
 
-/// `(x, y, z)`.
+/// A number in a comment: six significant digits.
+fn short(x: f64) -> String {
+    let rounded: f64 = format!("{x:.5e}").parse().unwrap_or(x);
+    format!("{rounded}")
+}
+
+/// `(x, y, z)` in a comment.
 fn vector(v: [f64; 3]) -> String {
-    format!("({}, {}, {})", num(v[0]), num(v[1]), num(v[2]))
+    format!("({}, {}, {})", short(v[0]), short(v[1]), short(v[2]))
 }
 
 /// A TOML basic string.
@@ -231,6 +241,13 @@ mod tests {
         assert_eq!(num(2.926_396_534_292e-4), "0.0002926396534292");
         assert_eq!(num(1e-20), "1e-20");
         assert_eq!(num(-0.5), "-0.5");
+    }
+
+    #[test]
+    fn comments_carry_six_significant_digits() {
+        assert_eq!(short(0.749_999_999_993_254), "0.75");
+        assert_eq!(short(3.673_205_103_194_02e-6), "0.00000367321");
+        assert_eq!(vector([0.0, 1.0, -0.5]), "(0, 1, -0.5)");
     }
 
     #[test]

@@ -14,7 +14,11 @@ pub struct PlanarChain {
     pub source_name: String,
     /// The robot's name, the geometry's `name`.
     pub name: String,
-    /// The link joint 1 is mounted on, held fixed (the geometry format's bridge).
+    /// The root link of the description, whose frame [`normal`](Self::normal) and
+    /// [`direction`](Self::direction) are expressed in.
+    pub root: String,
+    /// The link joint 1 is mounted on, held fixed (the geometry format's bridge): the root
+    /// or a link fixed to it.
     pub base: String,
     /// The common joint axis (the plane's normal), unit vector in the root frame.
     pub normal: [f64; 3],

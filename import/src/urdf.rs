@@ -135,6 +135,7 @@ struct TipFrame<'r> {
 
 /// The chain found by walking the tree from its root.
 struct Walk<'r> {
+    root: &'r Link,
     /// The link joint 1 is mounted on.
     base: &'r Link,
     moving: Vec<Moving<'r>>,
@@ -226,6 +227,7 @@ impl Context<'_> {
         };
 
         let mut walk = Walk {
+            root,
             base: root,
             moving: Vec::new(),
             tip: None,
@@ -577,6 +579,7 @@ impl Context<'_> {
         Ok(PlanarChain {
             source_name: self.source_name.to_owned(),
             name: robot.name.clone(),
+            root: walk.root.name.clone(),
             base: walk.base.name.clone(),
             normal: normal.into(),
             direction: direction.into(),

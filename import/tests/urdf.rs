@@ -77,7 +77,10 @@ fn the_vcuuv_urdf_has_the_links_of_table_2_2() {
     }
     let names: Vec<_> = chain.links.iter().map(|l| l.link.as_str()).collect();
     assert_eq!(names, ["link_1", "link_2", "link_3", "caudal_fin"]);
-    assert_eq!(chain.base, "forebody");
+    assert_eq!(
+        (chain.root.as_str(), chain.base.as_str()),
+        ("forebody", "forebody")
+    );
     assert_eq!(chain.name, "VCUUV");
     assert_eq!(
         chain.tip,
@@ -400,7 +403,10 @@ fn fixed_joints_before_joint_1_belong_to_the_base() {
         1,
     );
     let chain = import(&with_world, &Options::default()).unwrap();
-    assert_eq!(chain.base, "base");
+    assert_eq!(
+        (chain.root.as_str(), chain.base.as_str()),
+        ("world", "base")
+    );
     params_close(
         &chain.links[0].params,
         (2.0, 0.03, 0.5, 0.2),

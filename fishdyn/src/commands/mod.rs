@@ -6,6 +6,7 @@ pub mod derive;
 pub mod eval;
 pub mod geometry;
 pub mod hydraulics;
+pub mod import;
 pub mod kinematics;
 pub mod lqr;
 pub mod report;
