@@ -13,7 +13,7 @@ use control::simulation::{
     ControllerTiming, DEFAULT_STEP, Quantizer, Scenario, Simulation, SimulationConfig,
     SimulationError, Trace, simulate,
 };
-use generated::Model;
+
 use geometry::Vehicle;
 use nalgebra::DVector;
 use swim::gait::JointTrajectory;
@@ -34,7 +34,7 @@ fn setup() -> (JointTrajectory, ActuatorLimits) {
 
 fn run(config: &SimulationConfig) -> Result<Simulation, SimulationError> {
     let (trajectory, limits) = setup();
-    simulate(&Model::Vcuuv, &trajectory, &limits, config)
+    simulate(&generated::vcuuv::Model, &trajectory, &limits, config)
 }
 
 /// The digital scenario at `rate` Hz with `quantizer`, recorded at every integration step.
@@ -80,7 +80,7 @@ fn at(trace: &Trace, s: &[f64], k: usize, i: usize) -> f64 {
 #[test]
 fn torque_is_held_between_samples_and_drives_the_plant() {
     let (_, limits) = setup();
-    let model = LinearModel::from_generated(&Model::Vcuuv).unwrap();
+    let model = LinearModel::from_dynamics(&generated::vcuuv::Model).unwrap();
     for (rate, saturation) in [(100.0, true), (400.0, false)] {
         let config = digital(rate, Some(Quantizer::TWELVE_BIT), saturation, 0.5);
         let every = steps_per_sample(&config);

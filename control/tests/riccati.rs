@@ -735,7 +735,7 @@ fn nearly_uncontrollable_pair_matches_its_closed_form() {
 /// The VCUUV's linear model F, its actuator limits (700 psi, Table 2.3 moment arms) and the
 /// thesis's Bryson bounds: `R = diag(1/u_max²)` = 4.9e-5 … 4.6e-3 (N·m)⁻², `Q = 100·I`.
 fn vcuuv() -> (LinearModel, DMatrix<f64>) {
-    let model = LinearModel::from_generated(&generated::Model::Vcuuv).unwrap();
+    let model = LinearModel::from_dynamics(&generated::vcuuv::Model).unwrap();
     let vehicle = geometry::Vehicle::vcuuv();
     let limits = ActuatorLimits::from_hydraulics(vehicle.hydraulics.as_ref().unwrap()).unwrap();
     let r = limits.input_weight().unwrap();
@@ -839,7 +839,7 @@ fn cross_check(
     }
 }
 
-/// The VCUUV's 8-state computed-torque LQR (`generated::Model::Vcuuv`, thesis weights).
+/// The VCUUV's 8-state computed-torque LQR (`generated::vcuuv::Model`, thesis weights).
 ///
 /// Fails if the sign-function solution is off by more than its a posteriori bound (a wrong
 /// sign convention, a lost scaling factor, a stable subspace taken for the unstable one) or
