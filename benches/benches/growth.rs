@@ -17,16 +17,19 @@ macro_rules! chain_benches {
         use generated::$m as m;
         let links = tapered_chain($n);
         let params = m::Params::new(
-            &core::array::from_fn(|i| m::Link {
-                mass: links[i].mass,
-                inertia: links[i].inertia,
-                length: links[i].length,
-                centroid: links[i].centroid,
-            }),
-            &m::Hydro {
-                moments: [[0.0; 5]; $n],
-                speed: 0.0,
-            },
+            &core::array::from_fn(|i| links[i]),
+            &[dynamics::Moments::default(); $n],
+            0.0,
+        )
+        .expect("valid tapered chain");
+        // The loop model of the same chain (any link count, no compile-time module).
+        let any = models::AnyChain::new(
+            &models::Parameters::try_new(
+                links.clone(),
+                vec![dynamics::Moments::default(); $n],
+                0.0,
+            )
+            .expect("valid tapered chain"),
         )
         .expect("valid tapered chain");
         let baseline = Baseline::<$n>::new(&links).expect("valid tapered chain");
@@ -49,6 +52,21 @@ macro_rules! chain_benches {
                     baseline.mass_and_bias(&v(&s.q), &v(&s.qd))
                 })
             });
+            g.bench_function(BenchmarkId::new(cat::LOOP_MODEL, $n), |b| {
+                let (mut h, mut c) = ([[0.0; $n]; $n], [0.0; $n]);
+                b.iter(|| {
+                    i = i.wrapping_add(1);
+                    let s = black_box(ring.get(i));
+                    dynamics::Dynamics::inertia_and_coriolis(
+                        &any,
+                        &s.q,
+                        &s.qd,
+                        h.as_flattened_mut(),
+                        &mut c,
+                    );
+                    black_box((&h, &c));
+                })
+            });
             g.finish();
         }
         {
@@ -66,6 +84,15 @@ macro_rules! chain_benches {
                     i = i.wrapping_add(1);
                     let s = black_box(ring.get(i));
                     baseline.forward_dynamics(&v(&s.q), &v(&s.qd), &v(&s.tau))
+                })
+            });
+            g.bench_function(BenchmarkId::new(cat::LOOP_MODEL, $n), |b| {
+                let mut qdd = [0.0; $n];
+                b.iter(|| {
+                    i = i.wrapping_add(1);
+                    let s = black_box(ring.get(i));
+                    dynamics::Dynamics::forward_dynamics(&any, &s.q, &s.qd, &s.tau, &mut qdd);
+                    black_box(&qdd);
                 })
             });
             g.finish();

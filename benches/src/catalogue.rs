@@ -29,6 +29,9 @@ pub const SYMPY_C: &str = "sympy-c";
 pub const BASELINE: &str = "baseline";
 /// Function name of the symbolic evaluator.
 pub const SYMBOLIC: &str = "symbolic";
+/// Function name, in the growth groups, of the loop model `models::AnyChain` (any link
+/// count, no compile-time module).
+pub const LOOP_MODEL: &str = "loop-model";
 
 /// The VCUUV quantities, in table order.
 pub const VCUUV: [Quantity; 10] = [

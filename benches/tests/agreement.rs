@@ -59,16 +59,9 @@ macro_rules! chain_agrees {
             use generated::$m as m;
             let links = tapered_chain($n);
             let params = m::Params::new(
-                &core::array::from_fn(|i| m::Link {
-                    mass: links[i].mass,
-                    inertia: links[i].inertia,
-                    length: links[i].length,
-                    centroid: links[i].centroid,
-                }),
-                &m::Hydro {
-                    moments: [[0.0; 5]; $n],
-                    speed: 0.0,
-                },
+                &core::array::from_fn(|i| links[i]),
+                &[dynamics::Moments::default(); $n],
+                0.0,
             )
             .unwrap();
             let bl = Baseline::<$n>::new(&links).unwrap();

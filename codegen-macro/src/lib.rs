@@ -3,19 +3,29 @@
 //! that stops follow-on errors, is in [`codegen::expand`].
 //!
 //! ```
-//! codegen_macro::planar_chain! { name = two_link, links = 2, functions = [inertia, forward_dynamics] }
+//! codegen_macro::planar_chain! { name = two_link, links = 2 }
 //!
-//! let links = [two_link::Link { mass: 1.0, inertia: 0.1, length: 0.5, centroid: 0.25 }; 2];
-//! let hydro = two_link::Hydro { moments: [[0.0; 5]; 2], speed: 0.0 };
-//! let p = two_link::Params::new(&links, &hydro).unwrap();
+//! use dynamics::{Dynamics, Link, Moments};
+//! let links = [Link { mass: 1.0, inertia: 0.1, length: 0.5, centroid: 0.25 }; 2];
+//! let p = two_link::Params::new(&links, &[Moments::default(); 2], 0.0).unwrap();
 //! let h = p.inertia(&[0.0, 0.3]);
 //! assert_eq!(h[0][1], h[1][0]);
+//! // The same module through the dynamics interface, as generic code sees it:
+//! let mut flat = [0.0; 4];
+//! Dynamics::inertia(&p, &[0.0, 0.3], &mut flat);
+//! assert_eq!(flat, [h[0][0], h[0][1], h[1][0], h[1][1]]);
 //! ```
 //!
 //! Keys: `name` (module name), `geometry = "file.toml"` (relative to the invoking
 //! crate's `CARGO_MANIFEST_DIR`; the crate rebuilds when it changes) or `links = N`,
 //! `params = baked | runtime` (default: baked with a geometry, runtime with `links`),
-//! `functions = [...]` (default: all; see the `codegen` crate docs).
+//! `functions = [...]` (default: all; see the `codegen` crate docs), `general = [...]`
+//! (matrices also emitted through the general emission path, as `<name>_general`).
+//!
+//! A module with every function implements the `dynamics::Dynamics` interface (a baked one
+//! on its unit struct `Model`, a run-time one on `Params`) and takes `dynamics::Link` and
+//! `dynamics::Moments`: the invoking crate depends on the `dynamics` crate (`no_std`, no
+//! dependencies) as well as on this one.
 //!
 //! The emitted code uses only `core`: to use it in a `no_std` controller, invoke the
 //! macro in the `#![no_std]` crate itself, or copy the file written by

@@ -122,8 +122,9 @@ fn stub(name: &Ident, runtime: bool) -> TokenStream {
         quote! {
             pub mod #name {
                 pub struct Params;
+                pub struct ParamsError;
                 impl Params {
-                    pub fn new<L, M>(_: L, _: M, _: f64) -> Result<Params, ::dynamics::ParamsError> { unreachable!("planar_chain! failed to expand") }
+                    pub fn new<L, M>(_: L, _: M, _: f64) -> Result<Params, ParamsError> { unreachable!("planar_chain! failed to expand") }
                     #(#fns)*
                 }
             }

@@ -208,6 +208,44 @@ fn codegen_stats_json_contract() {
     assert!(v["coriolis"]["trig"].as_u64() < v["coriolis"]["expanded"]["trig"].as_u64());
 }
 
+/// README's operation-count table is what `fishdyn codegen --stats` computes: every row's
+/// template, expanded and general-path counts (the README's numbers are not typed by hand
+/// but checked here).
+#[test]
+fn readme_operation_counts_are_the_generators() {
+    let v = json(&fishdyn(&["codegen", "--stats", "--json"]));
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();
+    let mut rows = 0;
+    for line in readme.lines().filter(|l| l.starts_with("| `")) {
+        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
+        let name = cells[0].trim_matches('`');
+        let Some(counts) = v.get(name) else { continue };
+        if cells.len() < 5 || !counts.is_object() {
+            continue;
+        }
+        rows += 1;
+        let want = |c: &serde_json::Value| {
+            [
+                c["add"].as_u64(),
+                c["mul"].as_u64(),
+                c["div"].as_u64(),
+                c["trig"].as_u64(),
+            ]
+            .map(|x| x.unwrap().to_string())
+        };
+        assert_eq!(&cells[1..5], &want(counts)[..], "README row `{name}`");
+        let triple = |c: &serde_json::Value| format!("{} / {} / {}", c["add"], c["mul"], c["trig"]);
+        if let Some(e) = counts.get("expanded") {
+            assert_eq!(cells[5], triple(e), "README expansion of `{name}`");
+        }
+        if let Some(g) = counts.get("general") {
+            assert_eq!(cells[6], triple(g), "README general path of `{name}`");
+        }
+    }
+    assert_eq!(rows, 9, "README's table lists the nine evaluated functions");
+}
+
 /// The standalone file compiles with plain `rustc` (no dependency) and gives the same
 /// numbers as the macro's output.
 #[test]
