@@ -1,10 +1,18 @@
-//! Compiles the SymPy-generated C reference (`reference/sympy_vcuuv.c`) the way the
+//! Compiles the two SymPy-generated C references (`reference/sympy_vcuuv.c`, the trigsimp
+//! form, and `reference/sympy_vcuuv_lagranges.c`, the LagrangesMethod form) the way the
 //! performance bar was set: `-O3 -march=native` (see `src/reference.rs`).
 
+const SOURCES: [&str; 2] = [
+    "reference/sympy_vcuuv.c",
+    "reference/sympy_vcuuv_lagranges.c",
+];
+
 fn main() {
-    println!("cargo::rerun-if-changed=reference/sympy_vcuuv.c");
+    for source in SOURCES {
+        println!("cargo::rerun-if-changed={source}");
+    }
     cc::Build::new()
-        .file("reference/sympy_vcuuv.c")
+        .files(SOURCES)
         .opt_level(3)
         .flag_if_supported("-march=native")
         .warnings(true)

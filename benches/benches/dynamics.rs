@@ -10,6 +10,7 @@ use std::time::Duration;
 
 use benches::catalogue::{self as cat, BASELINE, GENERATED, SYMBOLIC};
 use benches::controller::{Plant4, rk4_step};
+use benches::reference::SympyForm;
 use benches::setup::{STEP, Vcuuv};
 use criterion::{Criterion, criterion_group, criterion_main};
 use generated::vcuuv;
@@ -69,8 +70,13 @@ fn vcuuv_benches(c: &mut Criterion) {
         vcuuv::inertia(&s.q),
         vcuuv::coriolis(&s.q, &s.qd)
     ));
-    ring_bench!(g, cat::SYMPY_C, ring, |s| {
-        benches::reference::sympy_inertia_and_coriolis(&s.q, &s.qd)
+    // The two SymPy C references (benches/reference): trigsimp's composite angles, and
+    // LagrangesMethod's single-angle products, the stronger form.
+    ring_bench!(g, cat::SYMPY_C_TRIGSIMP, ring, |s| {
+        SympyForm::Trigsimp.inertia_and_coriolis(&s.q, &s.qd)
+    });
+    ring_bench!(g, cat::SYMPY_C_LAGRANGES, ring, |s| {
+        SympyForm::Lagranges.inertia_and_coriolis(&s.q, &s.qd)
     });
     ring_bench!(g, BASELINE, ring, |s| bl
         .mass_and_bias(&v4(&s.q), &v4(&s.qd)));

@@ -22,9 +22,12 @@ pub const GENERATED: &str = "generated";
 /// called separately (two sets of `sin_cos`; [`GENERATED`] there is the fused
 /// `inertia_and_coriolis`).
 pub const GENERATED_SEPARATE: &str = "generated-separate";
-/// Function name, in the H + c group only, of the SymPy-generated C reference
-/// (`-O3 -march=native`; see [`crate::reference`]).
-pub const SYMPY_C: &str = "sympy-c";
+/// Function name, in the H + c group only, of the SymPy-generated C reference in the
+/// trigsimp form (`-O3 -march=native`; see [`crate::reference::SympyForm::Trigsimp`]).
+pub const SYMPY_C_TRIGSIMP: &str = "sympy-c-trigsimp";
+/// Function name, in the H + c group only, of the SymPy-generated C reference in the
+/// LagrangesMethod form (see [`crate::reference::SympyForm::Lagranges`]).
+pub const SYMPY_C_LAGRANGES: &str = "sympy-c-lagranges";
 /// Function name of the CRBA/RNEA baseline.
 pub const BASELINE: &str = "baseline";
 /// Function name of the symbolic evaluator.

@@ -7,8 +7,9 @@
 //! - [`baseline`]: a generic composite-rigid-body plus recursive Newton–Euler
 //!   implementation on nalgebra's fixed-size types (the honest general-purpose baseline);
 //! - [`symbolic_model`]: the symbolic engine's own series evaluator;
-//! - [`reference`]: the SymPy-generated C that the performance bar is stated against,
-//!   compiled with `-O3 -march=native` and measured in the same run;
+//! - [`reference`](mod@reference): the SymPy-generated C that the performance bar is stated against, in
+//!   two forms (trigsimp, and the faster LagrangesMethod one that sets the bar), compiled
+//!   with `-O3 -march=native` and measured in the same run;
 //! - [`controller`]: the control step being costed (periodic feedforward table, 4×4 PD) and
 //!   the RK4 step of the closed loop;
 //! - [`setup`]: the VCUUV scenario tying them together; [`fixtures`]: chains and states;

@@ -9,6 +9,7 @@ use codegen::{Function, OpCount, ParamMode, Request};
 use thiserror::Error;
 
 use crate::catalogue::{self as cat, Quantity};
+use crate::reference::SympyForm;
 
 /// Why the report could not be produced.
 #[derive(Debug, Error)]
@@ -34,8 +35,9 @@ pub enum ReportError {
     Figure(#[from] figures::FigureError),
 }
 
-/// SymPy-generated C with CSE, -O3 -march=native: H + c of the VCUUV, ns (field figure
-/// quoted in the issue for this class of machine, 2 cores, whole-loop median).
+/// SymPy-generated C with CSE, -O3 -march=native: H + c of the VCUUV, ns (the low end of
+/// the 41–63 ns quoted for this class of machine, 2 cores, whole-loop median; the table
+/// sets its bar against the SymPy C measured in the same run, this figure is shown beside).
 pub const FIELD_SYMPY_HC_NS: f64 = 41.0;
 /// CasADi-generated C: H + c of the VCUUV, ns (same source).
 pub const FIELD_CASADI_HC_NS: f64 = 116.0;
@@ -223,9 +225,12 @@ pub struct Results {
     /// H + c of the VCUUV as two calls, `inertia` then `coriolis`, ns (the table's
     /// H + c is the fused `inertia_and_coriolis`).
     pub hc_separate: Option<f64>,
-    /// H + c of the VCUUV by the SymPy-generated C reference (`-O3 -march=native`),
-    /// measured in the same run, ns.
-    pub hc_sympy: Option<f64>,
+    /// H + c of the VCUUV by the SymPy-generated C reference in the trigsimp form
+    /// (`-O3 -march=native`), measured in the same run, ns.
+    pub hc_sympy_trigsimp: Option<f64>,
+    /// H + c of the VCUUV by the SymPy-generated C reference in the LagrangesMethod form
+    /// (`-O3 -march=native`), measured in the same run, ns.
+    pub hc_sympy_lagranges: Option<f64>,
 }
 
 impl Results {
@@ -299,7 +304,8 @@ impl Results {
         }
         let care = median_ns(dir, &[cat::CARE_12, cat::CONTROL_CRATE])?;
         let hc_separate = median_ns(dir, &["vcuuv-hc", cat::GENERATED_SEPARATE])?;
-        let hc_sympy = median_ns(dir, &["vcuuv-hc", cat::SYMPY_C])?;
+        let hc_sympy_trigsimp = median_ns(dir, &["vcuuv-hc", cat::SYMPY_C_TRIGSIMP])?;
+        let hc_sympy_lagranges = median_ns(dir, &["vcuuv-hc", cat::SYMPY_C_LAGRANGES])?;
         Ok(Results {
             machine,
             vcuuv,
@@ -307,15 +313,38 @@ impl Results {
             linalg,
             care,
             hc_separate,
-            hc_sympy,
+            hc_sympy_trigsimp,
+            hc_sympy_lagranges,
         })
+    }
+
+    /// H + c of one SymPy C form, ns, if measured.
+    pub fn hc_sympy(&self, form: SympyForm) -> Option<f64> {
+        match form {
+            SympyForm::Trigsimp => self.hc_sympy_trigsimp,
+            SympyForm::Lagranges => self.hc_sympy_lagranges,
+        }
+    }
+
+    /// The faster of the measured SymPy C forms and its H + c, ns: the strongest form of
+    /// the peer, which the bar is set against. `None` if neither was measured.
+    pub fn stronger_sympy(&self) -> Option<(SympyForm, f64)> {
+        SympyForm::ALL
+            .into_iter()
+            .filter_map(|f| self.hc_sympy(f).map(|t| (f, t)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
     }
 
     /// Names of the benchmarks without results (to warn about).
     pub fn missing(&self) -> Vec<String> {
         let mut out = Vec::new();
-        if self.hc_sympy.is_none() {
-            out.push(format!("vcuuv-hc/{}", cat::SYMPY_C));
+        for (name, t) in [
+            (cat::SYMPY_C_TRIGSIMP, self.hc_sympy_trigsimp),
+            (cat::SYMPY_C_LAGRANGES, self.hc_sympy_lagranges),
+        ] {
+            if t.is_none() {
+                out.push(format!("vcuuv-hc/{name}"));
+            }
         }
         for q in &self.vcuuv {
             let want = [
@@ -476,11 +505,15 @@ pub fn markdown(r: &Results, figure: &str) -> String {
     let _ = writeln!(w, "### Against the field\n");
     let _ = writeln!(
         w,
-        "The SymPy C is measured in this run: `benches/reference/sympy_vcuuv.py` derives H and \
-         c of the VCUUV with SymPy alone (trigsimp, one `cse` over the twenty outputs, `ccode`), \
-         and the C is compiled with `-O3 -march=native` and called through the same ring. The \
-         bar is H + c at least 1.5× faster than it. The other rows are the figures quoted for \
-         this class of machine (2 cores, whole-loop medians), not measured here.\n"
+        "Both SymPy C references are measured in this run. `benches/reference/sympy_vcuuv.py` \
+         derives H and c of the VCUUV with SymPy alone, in two forms, each with one `cse` over \
+         the twenty outputs, the parameters baked in and `ccode`; both are compiled with \
+         `-O3 -march=native` and called through the same ring. The trigsimp form simplifies \
+         every entry into composite angles (six `sincos` calls); the LagrangesMethod form \
+         (`sympy.physics.mechanics`, no trigsimp) keeps products of sine and cosine of the \
+         single joint angles (three `sincos` calls). The bar is H + c at least 1.5× faster \
+         than the faster of the two. The other rows are the figures quoted for this class of \
+         machine (2 cores, whole-loop medians), not measured here.\n"
     );
     let _ = writeln!(
         w,
@@ -493,24 +526,25 @@ pub fn markdown(r: &Results, figure: &str) -> String {
         time(hc),
         time(fd)
     );
-    let target = r.hc_sympy.map(|t| t / 1.5);
+    for form in SympyForm::ALL {
+        let t = r.hc_sympy(form);
+        let _ = writeln!(
+            w,
+            "| SymPy C, {}, CSE, -O3 -march=native (measured here) | {} | — | {} |",
+            sympy_label(form),
+            time(t),
+            ratio(t, hc)
+        );
+    }
+    let stronger = r.stronger_sympy();
+    let target = stronger.map(|(_, t)| t / 1.5);
+    let stronger_name = stronger.map_or("none measured", |(f, _)| sympy_name(f));
     let _ = writeln!(
         w,
-        "| SymPy C, CSE, -O3 -march=native (measured here) | {} | — | {} |",
-        time(r.hc_sympy),
-        ratio(r.hc_sympy, hc)
-    );
-    let _ = writeln!(
-        w,
-        "| bar: 1.5× faster than the SymPy C; forward dynamics | < {} | < {} | ≥ 1.50× |",
+        "| bar: 1.5× faster than the faster SymPy C ({stronger_name}); forward dynamics | < {} | < {} | ≥ 1.50× |",
         time(target),
         time(Some(TARGET_FD_NS))
     );
-    let verdict = |got: Option<f64>, bar: Option<f64>| match (got, bar) {
-        (Some(g), Some(b)) if g < b => "met",
-        (Some(_), Some(_)) => "**not met**",
-        _ => "not measured",
-    };
     let _ = writeln!(
         w,
         "| SymPy C as quoted (41 ns) and its bar | {} (< {}) | — | {} |",
@@ -534,8 +568,8 @@ pub fn markdown(r: &Results, figure: &str) -> String {
     );
     let _ = writeln!(
         w,
-        "\nH + c against the bar from the SymPy C measured here: {}; against the quoted \
-         41 ns: {}. Forward dynamics against 60 ns: {}.",
+        "\nH + c against the bar from the faster SymPy C measured here ({stronger_name}): {}; \
+         against the quoted 41 ns: {}. Forward dynamics against 60 ns: {}.",
         verdict(hc, target),
         verdict(hc, Some(TARGET_HC_NS)),
         verdict(fd, Some(TARGET_FD_NS))
@@ -595,6 +629,31 @@ pub fn markdown(r: &Results, figure: &str) -> String {
         time(r.care)
     );
     s
+}
+
+/// "met" if `got` is under `bar`, "**not met**" if not, "not measured" if either is absent.
+fn verdict(got: Option<f64>, bar: Option<f64>) -> &'static str {
+    match (got, bar) {
+        (Some(g), Some(b)) if g < b => "met",
+        (Some(_), Some(_)) => "**not met**",
+        _ => "not measured",
+    }
+}
+
+/// The short name of a SymPy form in the table.
+fn sympy_name(form: SympyForm) -> &'static str {
+    match form {
+        SympyForm::Trigsimp => "trigsimp",
+        SympyForm::Lagranges => "LagrangesMethod",
+    }
+}
+
+/// A SymPy form's row label: its name and the angles its trigonometry takes.
+fn sympy_label(form: SympyForm) -> &'static str {
+    match form {
+        SympyForm::Trigsimp => "trigsimp (composite angles, 6 `sincos`)",
+        SympyForm::Lagranges => "LagrangesMethod (single angles, 3 `sincos`)",
+    }
 }
 
 /// Marker lines around the generated section of the README.
@@ -736,6 +795,54 @@ mod tests {
         // cosine per remaining joint, shared by H and c (MODEL.md §4, ENGINE.md §2).
         assert_eq!(b.hc.trig, 2 * 3);
         assert!(growth_ops(17).is_err());
+    }
+
+    /// Results with only the H + c row: generated `hc`, the SymPy forms as given.
+    fn hc_only(hc: f64, trigsimp: Option<f64>, lagranges: Option<f64>) -> Results {
+        let dir = std::env::temp_dir().join("benches-report-empty-dir-that-does-not-exist");
+        let mut r = Results::collect(&dir, Machine::detect()).unwrap();
+        for q in &mut r.vcuuv {
+            if q.quantity.group == "vcuuv-hc" {
+                q.generated = Some(hc);
+            }
+        }
+        r.hc_sympy_trigsimp = trigsimp;
+        r.hc_sympy_lagranges = lagranges;
+        r
+    }
+
+    #[test]
+    fn the_bar_is_set_by_the_faster_sympy_form() {
+        let r = hc_only(30.0, Some(160.0), Some(50.0));
+        assert_eq!(r.stronger_sympy(), Some((SympyForm::Lagranges, 50.0)));
+        let md = markdown(&r, "growth.png");
+        // 50 / 1.5 = 33.3 ns, and 30 ns is under it.
+        assert!(md.contains("| < 33.3 ns |"), "{md}");
+        assert!(md.contains("faster SymPy C measured here (LagrangesMethod): met;"));
+        // Were the trigsimp form the faster, it would set the bar instead.
+        let r = hc_only(30.0, Some(40.0), Some(50.0));
+        assert_eq!(r.stronger_sympy(), Some((SympyForm::Trigsimp, 40.0)));
+        assert!(markdown(&r, "growth.png").contains("(trigsimp): **not met**;"));
+        // One form missing: the other sets the bar; both missing: not measured.
+        assert_eq!(
+            hc_only(30.0, Some(160.0), None).stronger_sympy(),
+            Some((SympyForm::Trigsimp, 160.0))
+        );
+        let r = hc_only(30.0, None, None);
+        assert_eq!(r.stronger_sympy(), None);
+        assert!(markdown(&r, "growth.png").contains("(none measured): not measured;"));
+        assert!(
+            r.missing()
+                .iter()
+                .any(|m| m == "vcuuv-hc/sympy-c-lagranges")
+        );
+    }
+
+    #[test]
+    fn both_sympy_rows_are_shown() {
+        let md = markdown(&hc_only(30.0, Some(160.0), Some(50.0)), "growth.png");
+        assert!(md.contains("| SymPy C, trigsimp (composite angles, 6 `sincos`), CSE, -O3 -march=native (measured here) | 160 ns | — | 5.33× |"), "{md}");
+        assert!(md.contains("| SymPy C, LagrangesMethod (single angles, 3 `sincos`), CSE, -O3 -march=native (measured here) | 50.0 ns | — | 1.67× |"), "{md}");
     }
 
     #[test]

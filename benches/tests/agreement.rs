@@ -4,6 +4,7 @@
 
 use benches::baseline::Baseline;
 use benches::fixtures::{StateRing, tapered_chain, vcuuv};
+use benches::reference::SympyForm;
 use nalgebra::SVector;
 
 /// Relative max-norm difference.
@@ -94,14 +95,33 @@ chain_agrees!(chain8_matches_baseline, chain8, 8);
 chain_agrees!(chain12_matches_baseline, chain12, 12);
 chain_agrees!(chain16_matches_baseline, chain16, 16);
 
-/// The SymPy C reference computes the same H and c as the generated VCUUV module (and so,
+/// Both SymPy C references compute the same H and c as the generated VCUUV module (and so,
 /// by the test above, as the baseline): the performance comparison is like for like.
 #[test]
-fn sympy_reference_matches_generated() {
-    for s in StateRing::<4>::new(64, 0x5EED).states() {
-        let (h_ref, c_ref) = benches::reference::sympy_inertia_and_coriolis(&s.q, &s.qd);
-        let (h, c) = generated::vcuuv::inertia_and_coriolis(&s.q, &s.qd);
-        assert!(rel(&h_ref.concat(), &h.concat()) < REL, "H at {s:?}");
-        assert!(rel(&c_ref, &c) < REL, "c at {s:?}");
+fn sympy_references_match_generated() {
+    for form in SympyForm::ALL {
+        for s in StateRing::<4>::new(64, 0x5EED).states() {
+            let (h_ref, c_ref) = form.inertia_and_coriolis(&s.q, &s.qd);
+            let (h, c) = generated::vcuuv::inertia_and_coriolis(&s.q, &s.qd);
+            assert!(
+                rel(&h_ref.concat(), &h.concat()) < REL,
+                "{form:?}: H at {s:?}"
+            );
+            assert!(rel(&c_ref, &c) < REL, "{form:?}: c at {s:?}");
+        }
     }
+}
+
+/// The twin of the test above: the comparison detects a reference that is wrong by a
+/// relative 1e-10 in one H entry or one c component.
+#[test]
+fn sympy_reference_check_detects_a_perturbed_entry() {
+    let ring = StateRing::<4>::new(1, 0x5EED);
+    let s = ring.get(0);
+    let (h, c) = generated::vcuuv::inertia_and_coriolis(&s.q, &s.qd);
+    let (mut h_bad, mut c_bad) = SympyForm::Lagranges.inertia_and_coriolis(&s.q, &s.qd);
+    h_bad[1][2] *= 1.0 + 1e-10;
+    assert!(rel(&h_bad.concat(), &h.concat()) > REL);
+    c_bad[3] += 1e-10 * c.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    assert!(rel(&c_bad, &c) > REL);
 }
