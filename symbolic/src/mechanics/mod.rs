@@ -1,8 +1,12 @@
 //! Symbolic mechanics of a planar serial chain of N revolute links (docs/model.md §4–§5):
 //! kinematics and Jacobians ([`chain`]), the Lagrangian dynamics ([`lagrange`]) and
-//! Lighthill's elongated-body hydrodynamics ([`ebt`]).
+//! Lighthill's elongated-body hydrodynamics ([`ebt`]), and for identification the
+//! torque regressor in the standard parameters ([`regressor`]) and its exact base
+//! parameters ([`base_parameters`]).
 
 pub mod absolute;
+pub mod base_parameters;
 pub mod chain;
 pub mod ebt;
 pub mod lagrange;
+pub mod regressor;
