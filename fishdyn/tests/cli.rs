@@ -41,6 +41,74 @@ fn fails_with(o: &Output, needles: &[&str]) {
     }
 }
 
+/// `eval` through each evaluator: the baked module, the loop model and the symbolic
+/// reference give the same numbers for the VCUUV (the symbolic path is the one a chain
+/// without a precompiled module once took), and each names itself.
+#[test]
+fn eval_agrees_across_evaluators() {
+    let state = [
+        "--q",
+        "0.2,-0.4,0.3,0.5",
+        "--qd",
+        "1,-2,0.5,3",
+        "--qdd",
+        "2,1,-4,6",
+    ];
+    let run = |evaluator: &str| {
+        let mut args = vec!["eval", "--evaluator", evaluator];
+        args.extend(state);
+        json(&fishdyn(&args))
+    };
+    let (fast, looped, symbolic) = (run("fastest"), run("loop"), run("symbolic"));
+    assert!(
+        fast["evaluator"].as_str().unwrap().contains("`vcuuv`"),
+        "{}",
+        fast["evaluator"]
+    );
+    assert!(
+        looped["evaluator"]
+            .as_str()
+            .unwrap()
+            .starts_with("loop model")
+    );
+    assert!(
+        symbolic["evaluator"]
+            .as_str()
+            .unwrap()
+            .starts_with("symbolic reference")
+    );
+    for key in ["H", "c", "C", "tau", "Lambda", "Omega", "E", "M", "A", "B"] {
+        let flat = |v: &serde_json::Value| -> Vec<f64> {
+            match v {
+                serde_json::Value::Array(a) => a
+                    .iter()
+                    .flat_map(|x| match x {
+                        serde_json::Value::Array(r) => {
+                            r.iter().map(|y| y.as_f64().unwrap()).collect()
+                        }
+                        y => vec![y.as_f64().unwrap()],
+                    })
+                    .collect(),
+                _ => panic!("{key} is not an array"),
+            }
+        };
+        let want = flat(&symbolic[key]);
+        let scale = want.iter().fold(1e-300_f64, |m, x| m.max(x.abs()));
+        for other in [&fast, &looped] {
+            let got = flat(&other[key]);
+            assert_eq!(got.len(), want.len(), "{key}");
+            for (g, w) in got.iter().zip(&want) {
+                // A and B pass through M⁻¹ (κ(M) ≈ 1e2): 1e-10 of the largest entry.
+                assert!(
+                    (g - w).abs() <= 1e-10 * scale,
+                    "{key}: {g} vs {w} ({})",
+                    other["evaluator"]
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn geometry_prints_the_embedded_file_verbatim() {
     let o = fishdyn(&["geometry"]);

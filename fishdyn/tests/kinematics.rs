@@ -145,6 +145,22 @@ fn three_link_geometry_gives_complete_output() {
 }
 
 #[test]
+fn json_on_stdout_writes_no_files_unless_out_is_given() {
+    for command in ["kinematics", "compare"] {
+        let dir = Scratch::new(&format!("{command}-json-only"));
+        let stdout = fishdyn_ok(&dir.0, &[command, "--json"]);
+        let v: Value = serde_json::from_str(&stdout).expect("JSON");
+        assert_eq!(
+            v["files"].as_array().map(Vec::len),
+            Some(0),
+            "{command}: {v}"
+        );
+        let written: Vec<_> = std::fs::read_dir(&dir.0).unwrap().collect();
+        assert!(written.is_empty(), "{command} --json wrote {written:?}");
+    }
+}
+
+#[test]
 fn nine_link_geometry_is_not_limited_by_the_generated_dynamics() {
     // Kinematics needs no generated dynamics, so chains longer than eight links work; the
     // joint-angle figure then uses one panel per eight joints.

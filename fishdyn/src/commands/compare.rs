@@ -92,9 +92,10 @@ pub struct Args {
         allow_hyphen_values = true
     )]
     pub rate: f64,
-    /// Output directory (created if missing).
-    #[arg(long, value_name = "DIR", default_value = "compare")]
-    pub out: PathBuf,
+    /// Output directory (created if missing); default `./compare`, and with `--json` no
+    /// files unless given.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     /// Print one JSON object instead of the tables.
     #[arg(long)]
     pub json: bool,
@@ -339,10 +340,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let frequency = trajectory.spine().frequency();
     let span = format!("{} cycles at {frequency} Hz", args.cycles);
 
-    let files: Vec<String> = write_outputs(&args.out, &histories, &v.name, &span)?
-        .iter()
-        .map(|p| p.display().to_string())
-        .collect();
+    let out_dir = match (&args.out, args.json) {
+        (Some(dir), _) => Some(dir.clone()),
+        (None, false) => Some(PathBuf::from("compare")),
+        (None, true) => None,
+    };
+    let files: Vec<String> = match &out_dir {
+        Some(dir) => write_outputs(dir, &histories, &v.name, &span)?
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect(),
+        None => Vec::new(),
+    };
 
     let peaks: Vec<Vec<f64>> = (0..MODELS.len()).map(|m| histories.peak(m)).collect();
     let rms: Vec<Vec<f64>> = PAIRS

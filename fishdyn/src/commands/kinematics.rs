@@ -12,8 +12,8 @@
 //! It prints each joint's amplitude (peak `|q_i|`) next to the thesis's stated values, the
 //! spectral fit's truncation bound, the fin's peak angle of attack and the tip excursion.
 //!
-//! With `--json` it prints one JSON object instead of the table (the files are still
-//! written). Keys (a public contract): `frequency_hz` (Hz), `amplitude_rad` (peak relative
+//! With `--json` it prints one JSON object instead of the table and writes no files unless
+//! `--out` names a folder (`files` then lists them; it is empty otherwise). Keys (a public contract): `frequency_hz` (Hz), `amplitude_rad` (peak relative
 //! joint angle per joint, rad), and also `period_s`, `harmonics`, `truncation_bound`
 //! (`{"position_rad", "velocity_rad_s", "acceleration_rad_s2"}`),
 //! `max_angle_of_attack_rad`, `tip_excursion_body_lengths` (peak-to-peak, linkage tip),
@@ -67,8 +67,9 @@ pub struct Args {
     )]
     pub rate: f64,
     /// Output directory (created if missing).
-    #[arg(long, value_name = "DIR", default_value = "kinematics")]
-    pub out: PathBuf,
+    /// Default `./kinematics`; with `--json`, no files unless given.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -265,10 +266,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
     let n = trajectory.joints();
     let times = sample_times(trajectory.period(), args.cycles, args.rate)?;
-    let files: Vec<String> = write_outputs(&args.out, &trajectory, &v.name, &times)?
-        .iter()
-        .map(|p| p.display().to_string())
-        .collect();
+    let out_dir = match (&args.out, args.json) {
+        (Some(dir), _) => Some(dir.clone()),
+        (None, false) => Some(PathBuf::from("kinematics")),
+        (None, true) => None,
+    };
+    let files: Vec<String> = match &out_dir {
+        Some(dir) => write_outputs(dir, &trajectory, &v.name, &times)?
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect(),
+        None => Vec::new(),
+    };
 
     let bound = trajectory.truncation_error_bound();
     let amplitudes = trajectory.amplitudes();
