@@ -206,7 +206,7 @@ impl AnyChain {
             for k in 0..j {
                 d -= m[j * n + k] * m[j * n + k] * m[k * n + k];
             }
-            if !(d > 0.0) {
+            if d.is_nan() || d <= 0.0 {
                 rhs[..n].fill(f64::NAN);
                 return;
             }
