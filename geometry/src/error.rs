@@ -172,6 +172,20 @@ pub enum Problem {
         /// Number of links in the file.
         links: usize,
     },
+    /// An `[actuators]` array does not have one entry per link.
+    #[error("there must be one value per joint: {links} links but {values} values")]
+    ActuatorCount {
+        /// Number of values in the array.
+        values: usize,
+        /// Number of links in the file.
+        links: usize,
+    },
+    /// `[actuators]` has no `torque_limit` and the file has no `[hydraulics]` to give one.
+    #[error(
+        "missing (required without a [hydraulics] table, whose cylinders would otherwise \
+         give the torque limits)"
+    )]
+    TorqueLimitMissing,
     /// A cylinder's rod is not thinner than its bore.
     #[error(
         "the rod must be thinner than the bore {}, got {}",

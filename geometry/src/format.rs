@@ -20,7 +20,7 @@ use toml::de::{DeTable, DeValue};
 
 use crate::error::{GeometryError, Problem};
 use crate::model::{
-    Attachment, Cylinder, DepthProfile, Gait, Hydraulics, Link, Orientation, Vehicle,
+    Actuators, Attachment, Cylinder, DepthProfile, Gait, Hydraulics, Link, Orientation, Vehicle,
 };
 use crate::units;
 
@@ -30,6 +30,11 @@ pub const VCUUV_TOML: &str = include_str!("../vcuuv.toml");
 
 /// Source name used in errors about [`VCUUV_TOML`].
 pub const VCUUV_SOURCE_NAME: &str = "<embedded VCUUV>";
+
+/// A small electric-servo robot fish (three links, SI, its own `[gait]` and `[depth]`, an
+/// `[actuators]` table and no `[hydraulics]`): the example of FORMAT.md, verbatim, printed by
+/// `fishdyn geometry --example servo-robot`.
+pub const SERVO_ROBOT_TOML: &str = include_str!("../servo-robot.toml");
 
 /// Relative tolerance with which the depth table must reach the tail tip. The tip is a sum
 /// of link lengths and the last knot a number typed separately; both are decimal numbers
@@ -42,7 +47,7 @@ impl Vehicle {
     /// Reads a geometry file from TOML text (format: [`crate::format`]). `source_name`
     /// names the text in errors (typically its path). Tables `[water]`, `[gait]` and
     /// `[depth]` left out of the file take the VCUUV values; `[hydraulics]` left out means
-    /// no hydraulic plant.
+    /// no hydraulic plant, `[actuators]` left out means no stated actuator limits.
     ///
     /// # Errors
     /// The first problem found, located by field path and line: malformed TOML, unknown or
@@ -109,6 +114,7 @@ struct RawFile {
     gait: Option<Spanned<RawGait>>,
     depth: Option<Spanned<RawDepth>>,
     hydraulics: Option<Spanned<RawHydraulics>>,
+    actuators: Option<Spanned<RawActuators>>,
 }
 
 /// `[units]`.
@@ -122,6 +128,7 @@ struct RawUnits {
     pressure: Option<Spanned<String>>,
     flow: Option<Spanned<String>>,
     current: Option<Spanned<String>>,
+    torque: Option<Spanned<String>>,
 }
 
 /// `[water]`.
@@ -172,6 +179,14 @@ struct RawHydraulics {
     valve_reference_pressure: Option<Spanned<f64>>,
     valve_max_current: Option<Spanned<f64>>,
     cylinders: Option<Spanned<Vec<Spanned<RawCylinder>>>>,
+}
+
+/// `[actuators]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawActuators {
+    torque_limit: Option<Spanned<Vec<Spanned<f64>>>>,
+    bandwidth_hz: Option<Spanned<Vec<Spanned<f64>>>>,
 }
 
 /// One `[[hydraulics.cylinders]]` entry.
@@ -252,6 +267,11 @@ const CURRENT_UNITS: UnitChoices = UnitChoices {
     names: &["A", "mA"],
     factors: &[1.0, units::MILLIAMPERE],
 };
+const TORQUE_UNITS: UnitChoices = UnitChoices {
+    key: "torque",
+    names: &["N*m", "in*lbf"],
+    factors: &[1.0, units::IN_LBF],
+};
 
 /// The units the file declared, one per kind of quantity.
 struct FileUnits {
@@ -262,6 +282,7 @@ struct FileUnits {
     pressure: Unit,
     flow: Unit,
     current: Unit,
+    torque: Unit,
 }
 
 /// The accepted `orientation` spellings, in the order of [`ORIENTATIONS`].
@@ -348,6 +369,10 @@ impl<'a> Reader<'a> {
             Some(h) => Some(self.hydraulics(h, &units, links.len())?),
             None => None,
         };
+        let actuators = match &raw.actuators {
+            Some(a) => Some(self.actuators(a, &units, links.len(), hydraulics.is_some())?),
+            None => None,
+        };
         Ok(Vehicle {
             name,
             links,
@@ -355,6 +380,7 @@ impl<'a> Reader<'a> {
             gait,
             depth,
             hydraulics,
+            actuators,
         })
     }
 
@@ -494,6 +520,7 @@ impl<'a> Reader<'a> {
             pressure: pick(u.and_then(|u| u.pressure.as_ref()), &PRESSURE_UNITS)?,
             flow: pick(u.and_then(|u| u.flow.as_ref()), &FLOW_UNITS)?,
             current: pick(u.and_then(|u| u.current.as_ref()), &CURRENT_UNITS)?,
+            torque: pick(u.and_then(|u| u.torque.as_ref()), &TORQUE_UNITS)?,
         })
     }
 
@@ -737,6 +764,57 @@ impl<'a> Reader<'a> {
             valve_gain,
             valve_reference_pressure,
             valve_max_current,
+        })
+    }
+
+    /// `[actuators]`: one positive torque limit per link (required unless the file has
+    /// `[hydraulics]`, whose cylinders then give the limits) and optionally one positive
+    /// bandwidth per link, Hz.
+    fn actuators(
+        &self,
+        table: &Spanned<RawActuators>,
+        units: &FileUnits,
+        links: usize,
+        has_hydraulics: bool,
+    ) -> Result<Actuators, GeometryError> {
+        let a = table.get_ref();
+        let per_joint = |raw: &Spanned<Vec<Spanned<f64>>>, key: &str, unit: &Unit| {
+            let field = format!("actuators.{key}");
+            let values = raw.get_ref();
+            if values.len() != links {
+                return Err(self.error(
+                    Some(raw.span()),
+                    field,
+                    Problem::ActuatorCount {
+                        values: values.len(),
+                        links,
+                    },
+                ));
+            }
+            values
+                .iter()
+                .enumerate()
+                .map(|(i, v)| self.positive(v, &format!("{field}[{i}]"), unit))
+                .collect::<Result<Vec<_>, _>>()
+        };
+        let torque_limit = match (&a.torque_limit, has_hydraulics) {
+            (Some(raw), _) => Some(per_joint(raw, "torque_limit", &units.torque)?),
+            (None, true) => None,
+            (None, false) => {
+                return Err(self.error(
+                    Some(table.span()),
+                    "actuators.torque_limit",
+                    Problem::TorqueLimitMissing,
+                ));
+            }
+        };
+        let bandwidth = match &a.bandwidth_hz {
+            Some(raw) => Some(per_joint(raw, "bandwidth_hz", &Unit::fixed("Hz", 1.0))?),
+            None => None,
+        };
+        Ok(Actuators {
+            torque_limit,
+            bandwidth,
         })
     }
 

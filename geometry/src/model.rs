@@ -103,8 +103,25 @@ pub struct Hydraulics {
     pub valve_max_current: f64,
 }
 
+/// The actuators' stated capabilities (`[actuators]` of the geometry file), SI.
+///
+/// Electric servos, or any actuator described by its ratings rather than by a hydraulic
+/// plant. Where the file also has `[hydraulics]`, a stated `torque_limit` wins over the limits
+/// the cylinders imply (see FORMAT.md, `[actuators]`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Actuators {
+    /// Largest torque each actuator can apply, one per joint in joint order, N·m (each > 0;
+    /// symmetric, `|u_i| ≤ torque_limit[i]`). `None` only when the file has `[hydraulics]`,
+    /// whose cylinders then give the limits.
+    pub torque_limit: Option<Vec<f64>>,
+    /// Small-signal bandwidth of each actuator, one per joint, Hz (each > 0): the frequency
+    /// up to which it follows a commanded torque (its −3 dB corner, read as a first-order
+    /// lag). `None` when the file does not state it.
+    pub bandwidth: Option<Vec<f64>>,
+}
+
 /// A complete vehicle: the chain, the water, the gait, the depth profile and optionally
-/// the hydraulics.
+/// the hydraulics and the actuators' ratings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
     /// Human-readable name of the geometry (e.g. "VCUUV").
@@ -119,4 +136,6 @@ pub struct Vehicle {
     pub depth: DepthProfile,
     /// Hydraulic plant, if the file describes one.
     pub hydraulics: Option<Hydraulics>,
+    /// Actuator ratings, if the file states them.
+    pub actuators: Option<Actuators>,
 }

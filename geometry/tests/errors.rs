@@ -89,7 +89,7 @@ fn unknown_field_at_top_level() {
         e.to_string(),
         format!(
             "rig.toml:{}: colour: unknown field `colour`, expected one of `name`, `units`, \
-             `water`, `links`, `gait`, `depth`, `hydraulics`",
+             `water`, `links`, `gait`, `depth`, `hydraulics`, `actuators`",
             line_of(&text, "colour", 0)
         )
     );

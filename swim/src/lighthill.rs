@@ -550,6 +550,7 @@ mod tests {
                 s: DEPTH_S_IN.iter().map(|v| v * IN).collect(),
             },
             hydraulics: None,
+            actuators: None,
         }
     }
 
