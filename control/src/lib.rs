@@ -7,12 +7,15 @@
 //!   with or without the integrator states `q_I = ∫(q_r − q) dt` of the thesis's eqs 3.15–3.16.
 //! - [`plant`]: the linear model F (`M`, `Ω`, `E`, `A`, `B`) from the generated dynamics, and
 //!   the choice of linear or nonlinear plant for simulation.
-//! - [`actuator`]: actuator torque limits `u_max` (MODEL.md §7) and saturation.
+//! - [`actuator`]: actuator torque limits `u_max` (MODEL.md §7) from `[actuators]` or the
+//!   `[hydraulics]` cylinders, their source, the actuators' bandwidths, and saturation.
 //! - [`feedforward`]: the computed-torque feedforward `τ_ff = M q̈_d + Ω q̇_d + E q_d`, directly
 //!   or from a periodic cubic-Hermite look-up table (thesis §4.1).
 //! - [`computed_torque`]: the controller of MODEL.md §8, `u = τ_ff + K_p e + K_d ė`.
-//! - [`simulation`]: fixed-step RK4 closed-loop runs with sensor noise, quantization, a digital
+//! - [`simulation`]: RK4 closed-loop runs with sensor noise, quantization, a digital
 //!   controller, disturbances, saturation and model error, and their tracking metrics.
+//! - [`stability`]: the RK4 step the closed loop can bear (chosen from its eigenvalues), the
+//!   sampled and actuator-lagged loops, and why a run diverged (physical or numerical).
 //! - [`response`]: step and sinusoidal responses of the integrator LQR the thesis rejected.
 //!
 //! Everything is in SI: joint angles in rad, rates in rad/s, torques in N·m. Matrices are
@@ -31,3 +34,4 @@ pub mod response;
 pub mod riccati;
 pub mod simulation;
 mod spectrum;
+pub mod stability;

@@ -2,13 +2,35 @@
 //!
 //! # Integration
 //!
-//! Fixed-step classical Runge–Kutta (RK4) on the plant state `x = [q; q̇]` (rad, rad/s), the
-//! plant being the linear model F or the nonlinear plant ([`PlantKind`]), both from the
-//! generated dynamics. [`DEFAULT_STEP`] is fine enough that halving it changes every reported
-//! error metric by less than 1 % (tested). Piecewise-constant inputs (sensor noise samples, the
+//! Classical Runge–Kutta (RK4) at a constant step on the plant state `x = [q; q̇]` (rad,
+//! rad/s), the plant being the linear model F or the nonlinear plant ([`PlantKind`]), both
+//! from the generated dynamics. Piecewise-constant inputs (sensor noise samples, the
 //! disturbance step, a digital controller's held torque) are evaluated once per step at the
 //! step's midpoint and change only on step boundaries, so RK4 keeps its order; every switching
-//! instant must therefore be a multiple of the step (checked).
+//! instant must therefore be a multiple of the step grid [`SimulationConfig::step`]
+//! ([`DEFAULT_STEP`] = 0.25 ms; checked).
+//!
+//! The step is chosen from the eigenvalues of the loop being integrated
+//! ([`StepRule::Stable`], the default; [`crate::stability`] explains the choice, its margin,
+//! its accuracy and its cost): the grid step divided into the fewest equal parts that put
+//! every eigenvalue within half of RK4's stability boundary. The eigenvalues are those of the
+//! plant's linear model F closed by the designed gains (the plant's, so a model-error study
+//! sees its own faster loop); with saturation, those of every pattern of clamped joints; for
+//! the digital controller, the open-loop plant's (the torque is held between samples); for
+//! the nonlinear plant, also the loop's Jacobian at eight points of the desired motion.
+//! [`StepRule::Fixed`] integrates at exactly the configured step. [`Simulation::step`] says
+//! which step was used and why. Halving the chosen step changes every reported error metric by
+//! less than 1 % (tested, on the VCUUV and on its stiff variant with the depth profile scaled
+//! by 0.385, whose poles reach −18191 rad/s).
+//!
+//! # Divergence
+//!
+//! A run whose state stops being finite, or moves more than [`RUNAWAY_ERROR`] from the
+//! desired angles, ends in [`SimulationError::Diverged`] with a [`Divergence`] that says
+//! whether the closed loop itself diverged (unstable loop, unstable sampled loop, saturation
+//! that lost control of an unstable plant, a nonlinear run-away confirmed at a quarter of the
+//! step) or only its integration (a step beyond RK4's stability region, or one that a quarter
+//! of it cures), and what to do about it.
 //!
 //! # Controller
 //!
@@ -66,6 +88,10 @@ use crate::computed_torque::{ComputedTorque, ComputedTorqueError};
 use crate::feedforward::{DEFAULT_TABLE_SAMPLES, Feedforward, FeedforwardError, FeedforwardTable};
 use crate::lqr::JointErrorBounds;
 use crate::plant::{LinearModel, PlantError, PlantKind};
+use crate::stability::{self, Divergence, StepChoice};
+use nalgebra::{Complex, DMatrix};
+
+pub use crate::stability::StepRule;
 
 /// Default integration step, s (0.25 ms: 40 steps per 100 Hz controller sample).
 pub const DEFAULT_STEP: f64 = 2.5e-4;
@@ -87,6 +113,16 @@ pub const DEFAULT_SEED: u64 = 1998;
 
 /// Relative tolerance for "is a multiple of the step".
 const GRID_TOLERANCE: f64 = 1e-9;
+
+/// A joint this far from its desired angle, rad (π: half a turn), is no longer tracked at all:
+/// the run is stopped as diverged and its cause diagnosed. A stable loop's responses to the
+/// scenarios' noise, disturbance (scaled to the vehicle, [`TorqueDisturbance::thesis_share`]),
+/// model error and saturation stay far below it (the VCUUV's largest is 0.10 rad, under
+/// saturation).
+pub const RUNAWAY_ERROR: f64 = std::f64::consts::PI;
+
+/// Points per gait period at which the nonlinear loop's Jacobian is evaluated for the step.
+const JACOBIAN_POINTS: usize = 8;
 
 /// Why a simulation could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -130,11 +166,15 @@ pub enum SimulationError {
     /// The desired trajectory or feedforward failed.
     #[error("{0}")]
     Feedforward(#[from] FeedforwardError),
-    /// The state left the finite numbers (the closed loop went unstable).
-    #[error("the closed loop diverged at t = {time} s (state no longer finite)")]
+    /// The state ran away (stopped being finite, or moved more than [`RUNAWAY_ERROR`] from
+    /// the desired angles); `cause` says whether the closed loop or only its integration
+    /// diverged.
+    #[error("the run diverged at t = {time} s; {cause}")]
     Diverged {
-        /// Time of the first non-finite state, s.
+        /// Time at which the run-away was detected, s.
         time: f64,
+        /// Physical or numerical, and what to do about it.
+        cause: Divergence,
     },
 }
 
@@ -171,6 +211,10 @@ impl SensorNoise {
     };
 }
 
+/// The thesis's fin disturbance, 150 in·lbf, as a share of the VCUUV fin actuator's limit in the
+/// thesis's table (131.0 in·lbf, [`crate::actuator::THESIS_U_MAX_IN_LBF`]): 1.145.
+pub const THESIS_DISTURBANCE_SHARE: f64 = 150.0 / 131.0;
+
 /// A torque step on one joint's plant input.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TorqueDisturbance {
@@ -188,6 +232,19 @@ impl TorqueDisturbance {
         Self {
             joint: 3,
             torque: 150.0 * geometry::units::IN_LBF,
+            onset: 2.5,
+        }
+    }
+
+    /// The thesis's disturbance carried over to another vehicle: on `joint` (0-based, the
+    /// caudal fin is the last), the same share [`THESIS_DISTURBANCE_SHARE`] of that joint's
+    /// actuator limit `u_max` (N·m) as 150 in·lbf is of the VCUUV fin's 131.0 in·lbf, from
+    /// 2.5 s. For the VCUUV (computed limit 130.99 in·lbf) it is 149.99 in·lbf; for a servo
+    /// robot whose fin servo gives 0.25 N·m it is 0.29 N·m instead of an absurd 16.9 N·m.
+    pub fn thesis_share(joint: usize, u_max: f64) -> Self {
+        Self {
+            joint,
+            torque: THESIS_DISTURBANCE_SHARE * u_max,
             onset: 2.5,
         }
     }
@@ -264,8 +321,13 @@ pub struct SimulationConfig {
     pub plant: PlantKind,
     /// Run length, s (a multiple of `step`).
     pub duration: f64,
-    /// RK4 step, s.
+    /// RK4 step with [`StepRule::Fixed`]; with [`StepRule::Stable`] the grid step that the
+    /// simulator divides into as many equal parts as the closed loop needs. Every switching
+    /// instant (record, noise, digital sample, disturbance onset, duration) is a multiple of
+    /// it. s.
     pub step: f64,
+    /// How the integration step follows from `step`.
+    pub step_rule: StepRule,
     /// Continuous or digital controller.
     pub timing: ControllerTiming,
     /// Sensor noise, if any.
@@ -299,6 +361,7 @@ impl SimulationConfig {
             plant: PlantKind::Linear,
             duration: DEFAULT_DURATION,
             step: DEFAULT_STEP,
+            step_rule: StepRule::Stable,
             timing: ControllerTiming::Continuous,
             noise: None,
             disturbance: None,
@@ -486,6 +549,8 @@ pub struct Simulation {
     /// Per joint, the fraction of integration steps (whole run) at which the actuator torque
     /// was clamped at `±u_max`.
     pub saturated_fraction: Vec<f64>,
+    /// The integration step used and why.
+    pub step: StepChoice,
 }
 
 /// Number of whole steps in `interval`, or an error naming `field` if it is not a positive
@@ -603,13 +668,205 @@ impl Work {
 ///
 /// [`SimulationError::InvalidSetting`] for a bad setting, [`SimulationError::JointMismatch`],
 /// [`SimulationError::DisturbanceJoint`], design failures, and
-/// [`SimulationError::Diverged`] if the state stops being finite.
+/// [`SimulationError::Diverged`] if the state runs away, with its physical or numerical cause.
 pub fn simulate(
     plant: &Model,
     trajectory: &JointTrajectory,
     limits: &ActuatorLimits,
     config: &SimulationConfig,
 ) -> Result<Simulation, SimulationError> {
+    match integrate(plant, trajectory, limits, config)? {
+        Outcome::Completed(sim) => Ok(*sim),
+        Outcome::RanAway(r) => {
+            let cause = diagnose(plant, trajectory, limits, config, &r)?;
+            Err(SimulationError::Diverged {
+                time: r.time,
+                cause,
+            })
+        }
+    }
+}
+
+/// How one integration ended.
+enum Outcome {
+    Completed(Box<Simulation>),
+    RanAway(Box<RunAway>),
+}
+
+/// What is known about a run that ran away.
+struct RunAway {
+    /// Detection time, s.
+    time: f64,
+    /// Per joint, share of the steps so far at which the torque was clamped.
+    clamped: Vec<f64>,
+    /// The step and its eigenvalue judgement.
+    step: StepChoice,
+    /// The plant's linear model F (for the loop analyses).
+    plant_linear: LinearModel,
+    /// The designed gain `K = [K_p, K_d]`.
+    gain: DMatrix<f64>,
+}
+
+/// The physical or numerical cause of a run-away (see the module docs, "Divergence").
+fn diagnose(
+    plant: &Model,
+    trajectory: &JointTrajectory,
+    limits: &ActuatorLimits,
+    config: &SimulationConfig,
+    r: &RunAway,
+) -> Result<Divergence, SimulationError> {
+    let eig =
+        |m: Option<Vec<Complex<f64>>>| m.ok_or(SimulationError::Plant(PlantError::Eigenvalues));
+    let (a, b, k) = (r.plant_linear.a(), r.plant_linear.b(), &r.gain);
+    let free = eig(stability::clamped_loop_eigenvalues(
+        a,
+        b,
+        k,
+        &vec![true; b.ncols()],
+    ))?;
+    match config.timing {
+        ControllerTiming::Digital { rate, .. } => {
+            let z = eig(stability::sampled_loop_eigenvalues(a, b, k, rate))?;
+            if let Some((eigenvalue, radius)) = stability::spectral_radius(&z)
+                && radius >= 1.0
+            {
+                let nyquist = std::f64::consts::PI * rate;
+                let mut beyond: Vec<Complex<f64>> = free
+                    .iter()
+                    .filter(|l| l.norm() > nyquist && l.im >= 0.0)
+                    .copied()
+                    .collect();
+                beyond.sort_by(|x, y| y.re.total_cmp(&x.re));
+                return Ok(Divergence::SampledUnstable {
+                    eigenvalue,
+                    rate,
+                    beyond_nyquist: beyond,
+                    stable_from: stability::lowest_stable_rate(a, b, k, rate),
+                });
+            }
+        }
+        ControllerTiming::Continuous => {
+            if let Some(l) = stability::rightmost(&free)
+                && l.re > 0.0
+            {
+                return Ok(Divergence::Unstable {
+                    eigenvalue: l,
+                    model_error: config.model_scale != 1.0,
+                });
+            }
+        }
+    }
+    if !r.step.within_region()
+        && let Some(eigenvalue) = r.step.limiting
+    {
+        return Ok(Divergence::StepBeyondRegion {
+            step: r.step.step,
+            eigenvalue,
+            amplification: stability::rk4_amplification(eigenvalue * r.step.step),
+            stable_step: r.step.stable_step,
+        });
+    }
+    if config.saturation && r.clamped.iter().any(|&c| c > 0.0) {
+        let open = eig(stability::clamped_loop_eigenvalues(
+            a,
+            b,
+            k,
+            &vec![false; b.ncols()],
+        ))?;
+        if let Some(l) = stability::rightmost(&open)
+            && l.re > 0.0
+        {
+            return Ok(Divergence::SaturationLostControl {
+                clamped: r.clamped.clone(),
+                open_loop: l,
+            });
+        }
+    }
+    // Nothing linear explains it: the same run at a quarter of the step decides.
+    let finer = r.step.step / 4.0;
+    let mut fine = config.clone();
+    fine.step = finer;
+    fine.step_rule = StepRule::Fixed;
+    Ok(match integrate(plant, trajectory, limits, &fine)? {
+        Outcome::Completed(_) => Divergence::StepTooCoarse {
+            step: r.step.step,
+            finer,
+        },
+        Outcome::RanAway(_) => Divergence::Nonlinear {
+            confirmed_at: finer,
+        },
+    })
+}
+
+/// Eigenvalues (rad/s) of the loop the integrator sees, for the step choice (see the module
+/// docs, "Integration").
+#[allow(clippy::too_many_arguments)]
+fn integrated_loop_eigenvalues(
+    plant: &Model,
+    config: &SimulationConfig,
+    plant_linear: &LinearModel,
+    gain: &DMatrix<f64>,
+    feedforward: &mut Feedforward,
+    trajectory: &JointTrajectory,
+) -> Result<Vec<Complex<f64>>, SimulationError> {
+    let eig =
+        |m: Option<Vec<Complex<f64>>>| m.ok_or(SimulationError::Plant(PlantError::Eigenvalues));
+    let (a, b) = (plant_linear.a(), plant_linear.b());
+    let n = b.ncols();
+    let digital = matches!(config.timing, ControllerTiming::Digital { .. });
+    let mut values = if digital {
+        eig(stability::clamped_loop_eigenvalues(
+            a,
+            b,
+            gain,
+            &vec![false; n],
+        ))?
+    } else if config.saturation {
+        eig(stability::saturation_eigenvalues(a, b, gain))?
+    } else {
+        eig(stability::clamped_loop_eigenvalues(
+            a,
+            b,
+            gain,
+            &vec![true; n],
+        ))?
+    };
+    if config.plant == PlantKind::Nonlinear {
+        let (mut q_d, mut qd_d, mut tau_ff) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut u, mut qdd) = (vec![0.0; n], vec![0.0; n]);
+        for j in 0..JACOBIAN_POINTS {
+            let t = trajectory.period() * j as f64 / JACOBIAN_POINTS as f64;
+            feedforward.eval_into(t, &mut q_d, &mut qd_d, &mut tau_ff)?;
+            let x_d: Vec<f64> = q_d.iter().chain(&qd_d).copied().collect();
+            let rhs = |x: &[f64], dx: &mut [f64]| {
+                for i in 0..n {
+                    let mut ui = tau_ff[i];
+                    if !digital {
+                        for c in 0..2 * n {
+                            ui += gain[(i, c)] * (x_d[c] - x[c]);
+                        }
+                    }
+                    u[i] = ui;
+                }
+                config
+                    .plant
+                    .acceleration(plant, &x[..n], &x[n..], &u, &mut qdd);
+                dx[..n].copy_from_slice(&x[n..]);
+                dx[n..].copy_from_slice(&qdd);
+            };
+            values.extend(eig(stability::jacobian_eigenvalues(&x_d, rhs))?);
+        }
+    }
+    Ok(values)
+}
+
+/// One run: validation, design, step choice and the RK4 loop.
+fn integrate(
+    plant: &Model,
+    trajectory: &JointTrajectory,
+    limits: &ActuatorLimits,
+    config: &SimulationConfig,
+) -> Result<Outcome, SimulationError> {
     let n = plant.links();
     if trajectory.joints() != n || limits.joints() != n {
         return Err(SimulationError::JointMismatch {
@@ -618,11 +875,12 @@ pub fn simulate(
             limits: limits.joints(),
         });
     }
-    let h = positive(config.step, "step")?;
-    let steps = steps_in(config.duration, h, "duration")?;
-    let record_every = steps_in(config.record_interval, h, "record_interval")?;
+    // Every switching instant on the grid of `config.step`; the integration step divides it.
+    let grid = positive(config.step, "step")?;
+    let grid_steps = steps_in(config.duration, grid, "duration")?;
+    let record_grid = steps_in(config.record_interval, grid, "record_interval")?;
     let metrics_start = non_negative(config.metrics_start, "metrics_start")?;
-    let duration = steps as f64 * h;
+    let duration = grid_steps as f64 * grid;
     if metrics_start >= duration {
         return Err(SimulationError::InvalidSetting {
             field: "metrics_start",
@@ -644,7 +902,7 @@ pub fn simulate(
                     });
                 }
             }
-            Some(steps_in(1.0 / rate, h, "timing.rate (its period)")?)
+            Some(steps_in(1.0 / rate, grid, "timing.rate (its period)")?)
         }
     };
     let noise_every = match (&config.noise, sample_every) {
@@ -654,7 +912,7 @@ pub fn simulate(
             non_negative(noise.velocity, "noise.velocity")?;
             Some(match every {
                 Some(e) => e,
-                None => steps_in(noise.interval, h, "noise.interval")?,
+                None => steps_in(noise.interval, grid, "noise.interval")?,
             })
         }
     };
@@ -673,7 +931,7 @@ pub fn simulate(
             });
         }
         if d.onset != 0.0 {
-            steps_in(d.onset, h, "disturbance.onset")?;
+            steps_in(d.onset, grid, "disturbance.onset")?;
         }
     }
 
@@ -688,6 +946,21 @@ pub fn simulate(
             samples,
         )?),
     };
+    let gain = controller.lqr().gain().clone();
+    let eigenvalues = integrated_loop_eigenvalues(
+        plant,
+        config,
+        &plant_linear,
+        &gain,
+        &mut feedforward,
+        trajectory,
+    )?;
+    let choice = StepChoice::choose(grid, config.step_rule, &eigenvalues);
+    let (h, k) = (choice.step, choice.divisions);
+    let steps = grid_steps * k;
+    let record_every = record_grid * k;
+    let sample_every = sample_every.map(|e| e * k);
+    let noise_every = noise_every.map(|e| e * k);
     let noise = match (&config.noise, noise_every) {
         (Some(noise), Some(every)) => draw_noise(noise, n, steps / every + 2),
         _ => Vec::new(),
@@ -744,10 +1017,22 @@ pub fn simulate(
     let mut first_sample = true;
 
     let mut mask_total = 0u64;
+    let ran_away = |t: f64, s: usize, saturated: &[usize]| {
+        Outcome::RanAway(Box::new(RunAway {
+            time: t,
+            clamped: saturated
+                .iter()
+                .map(|&c| c as f64 / (s.max(1)) as f64)
+                .collect(),
+            step: choice.clone(),
+            plant_linear: plant_linear.clone(),
+            gain: gain.clone(),
+        }))
+    };
     for s in 0..=steps {
         let t = s as f64 * h;
         if x.iter().any(|v| !v.is_finite()) {
-            return Err(SimulationError::Diverged { time: t });
+            return Ok(ran_away(t, s, &saturated));
         }
         let mid = t + 0.5 * h;
         // Piecewise-constant inputs of this step.
@@ -838,6 +1123,9 @@ pub fn simulate(
         trajectory
             .eval_into(t, &mut w.q_d, &mut w.qd_d, &mut w.qdd_d)
             .map_err(FeedforwardError::from)?;
+        if (0..n).any(|i| (w.q_d[i] - x[i]).abs() > RUNAWAY_ERROR) {
+            return Ok(ran_away(t, s, &saturated));
+        }
         if t >= metrics_start - 0.5 * h {
             count += 1;
             for i in 0..n {
@@ -915,7 +1203,7 @@ pub fn simulate(
     }
 
     let c = count.max(1) as f64;
-    Ok(Simulation {
+    Ok(Outcome::Completed(Box::new(Simulation {
         controller,
         metrics: TrackingMetrics {
             window_start: metrics_start,
@@ -931,13 +1219,33 @@ pub fn simulate(
             .iter()
             .map(|&k| k as f64 / (steps + 1) as f64)
             .collect(),
-    })
+        step: choice,
+    })))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use geometry::Vehicle;
+
+    /// The time and cause of a run that must diverge (a completed run panics with its
+    /// metrics only: its trace would flood the output).
+    fn diverged(result: Result<Simulation, SimulationError>) -> (f64, Divergence, String) {
+        match result {
+            Ok(sim) => panic!(
+                "expected a divergence, the run completed: {:?}",
+                sim.metrics
+            ),
+            Err(e @ SimulationError::Diverged { .. }) => {
+                let text = e.to_string();
+                let SimulationError::Diverged { time, cause } = e else {
+                    unreachable!()
+                };
+                (time, cause, text)
+            }
+            Err(e) => panic!("expected a divergence, got: {e}"),
+        }
+    }
 
     /// MODEL.md §8's 1 % specification at 1.0 Hz: mean |position error| (rad).
     const SPEC_POSITION: f64 = 0.003;
@@ -1013,57 +1321,263 @@ mod tests {
         assert!(at(3.0) < at(1.0) / 4.0, "{} vs {}", at(3.0), at(1.0));
     }
 
+    /// The VCUUV with its depth profile scaled by `factor` (0.385: model C peaks at the
+    /// ±400 in·lbf of the thesis's Fig. 2-17, and the closed loop reaches −18191 rad/s), its
+    /// generated run-time model, trajectory and limits.
+    fn scaled_depth(factor: f64) -> (Model, JointTrajectory, ActuatorLimits) {
+        let mut v = Vehicle::vcuuv();
+        for s in &mut v.depth.s {
+            *s *= factor;
+        }
+        let model = crate::plant::generated_model(&v).unwrap();
+        let trajectory = JointTrajectory::from_gait(&v.links, &v.gait).unwrap();
+        let limits = ActuatorLimits::of_vehicle(&v).unwrap();
+        (model, trajectory, limits)
+    }
+
+    /// Runs `config` at its chosen step and at half of it; asserts every metric changes by
+    /// less than 1 % (relative), or by less than `floor` absolute (rad, rad/s, N·m) where the
+    /// metric is itself round-off (the exact linear nominal run).
+    fn assert_halving_is_below_one_percent(
+        model: &Model,
+        trajectory: &JointTrajectory,
+        limits: &ActuatorLimits,
+        config: &SimulationConfig,
+        floor: f64,
+    ) -> StepChoice {
+        let coarse = simulate(model, trajectory, limits, config).unwrap();
+        let mut fine_config = config.clone();
+        fine_config.step = coarse.step.step / 2.0;
+        fine_config.step_rule = StepRule::Fixed;
+        let fine = simulate(model, trajectory, limits, &fine_config).unwrap();
+        let (a, b) = (&coarse.metrics, &fine.metrics);
+        for (name, x, y) in [
+            ("mean |e_q|", &a.mean_pos_err, &b.mean_pos_err),
+            ("max |e_q|", &a.max_pos_err, &b.max_pos_err),
+            ("mean |e_v|", &a.mean_vel_err, &b.mean_vel_err),
+            ("max |e_v|", &a.max_vel_err, &b.max_vel_err),
+            ("peak |u|", &a.peak_effort, &b.peak_effort),
+        ] {
+            for (u, v) in x.iter().zip(y) {
+                assert!(
+                    (u - v).abs() <= (0.01 * v.abs()).max(floor),
+                    "{config:?}, {name}: {u} at {} vs {v} at half",
+                    coarse.step.step
+                );
+            }
+        }
+        coarse.step
+    }
+
     #[test]
     fn halving_the_step_changes_the_metrics_by_less_than_one_percent() {
         // Scenarios whose errors are physical (not round-off): the nonlinear plant, model
-        // error, noise with the disturbance, and the start from rest. The nominal linear run's
-        // errors are ≈ 1e-10 rad, pure integration error, and are checked on an absolute
-        // scale instead (1e-7 rad, 1e-6 rad/s: ≤ 5e-5 of the spec).
+        // error, noise with and without the disturbance, saturation and the start from rest.
+        // The nominal linear run's errors are ≈ 1e-10 rad, pure integration error, and are
+        // checked on an absolute scale instead (1e-7: ≤ 5e-5 of the spec).
+        let (trajectory, limits) = setup();
         let mut cases = Vec::new();
         let mut c = Scenario::Nominal.config();
         c.plant = PlantKind::Nonlinear;
         cases.push(c);
-        cases.push(Scenario::ModelOver.config());
-        cases.push(Scenario::NoiseDisturbance.config());
+        for s in [
+            Scenario::ModelOver,
+            Scenario::NoiseDisturbance,
+            Scenario::HighNoise,
+            Scenario::Saturation,
+        ] {
+            cases.push(s.config());
+        }
         cases.push(Scenario::Nominal.config().from_rest(1.0));
         for config in cases {
-            let coarse = run(&config);
-            let mut fine_config = config.clone();
-            fine_config.step = config.step / 2.0;
-            let fine = run(&fine_config);
-            let (a, b) = (&coarse.metrics, &fine.metrics);
-            for (x, y) in [
-                (&a.mean_pos_err, &b.mean_pos_err),
-                (&a.max_pos_err, &b.max_pos_err),
-                (&a.mean_vel_err, &b.mean_vel_err),
-                (&a.max_vel_err, &b.max_vel_err),
-                (&a.peak_effort, &b.peak_effort),
-            ] {
-                for (u, v) in x.iter().zip(y) {
-                    assert!((u - v).abs() <= 0.01 * v.abs(), "{config:?}: {u} vs {v}");
-                }
+            let step = assert_halving_is_below_one_percent(
+                &Model::Vcuuv,
+                &trajectory,
+                &limits,
+                &config,
+                0.0,
+            );
+            // The VCUUV's −6604 rad/s pole needs half the 0.25 ms grid.
+            assert_eq!((step.divisions, step.step), (2, 1.25e-4), "{config:?}");
+        }
+        assert_halving_is_below_one_percent(
+            &Model::Vcuuv,
+            &trajectory,
+            &limits,
+            &Scenario::Nominal.config(),
+            1e-7,
+        );
+    }
+
+    #[test]
+    fn the_stiff_vehicle_gets_a_step_it_can_bear_and_halving_it_changes_little() {
+        // Depth × 0.385: the fastest closed-loop pole is −18191 rad/s, so the former fixed
+        // 0.25 ms step had h|λ| = 4.5, beyond RK4's 2.785, and every run but saturation blew
+        // up at t ≈ 0.08 s. The chosen step is 0.25 ms / 4 = 62.5 µs (h|λ| = 1.14).
+        let (model, trajectory, limits) = scaled_depth(0.385);
+        let sim = simulate(&model, &trajectory, &limits, &Scenario::Nominal.config()).unwrap();
+        assert_eq!(sim.step.divisions, 4);
+        let fastest = sim.step.limiting.unwrap();
+        assert!(
+            (fastest.re + 18191.4).abs() < 1.0 && fastest.im == 0.0,
+            "{fastest}"
+        );
+        assert!(sim.step.within_region());
+        // Nominal tracking meets the 1 % spec on both plants.
+        for plant in [PlantKind::Linear, PlantKind::Nonlinear] {
+            let mut c = Scenario::Nominal.config();
+            c.plant = plant;
+            let m = simulate(&model, &trajectory, &limits, &c).unwrap().metrics;
+            assert!(
+                m.mean_pos_err.iter().all(|&e| e <= SPEC_POSITION)
+                    && m.mean_vel_err.iter().all(|&e| e <= SPEC_VELOCITY),
+                "{plant:?}: {m:?}"
+            );
+        }
+        let mut cases = Vec::new();
+        let mut c = Scenario::Nominal.config();
+        c.plant = PlantKind::Nonlinear;
+        cases.push(c);
+        for s in [
+            Scenario::NoiseDisturbance,
+            Scenario::HighNoise,
+            Scenario::ModelOver,
+            Scenario::Saturation,
+        ] {
+            cases.push(s.config());
+        }
+        for config in cases {
+            assert_halving_is_below_one_percent(&model, &trajectory, &limits, &config, 0.0);
+        }
+        assert_halving_is_below_one_percent(
+            &model,
+            &trajectory,
+            &limits,
+            &Scenario::Nominal.config(),
+            1e-7,
+        );
+    }
+
+    #[test]
+    fn a_step_beyond_rk4s_region_is_reported_as_numerical() {
+        // 0.5 ms against the VCUUV's −6604 rad/s: h|λ| = 3.3 > 2.785.
+        let (trajectory, limits) = setup();
+        let mut c = Scenario::Nominal.config();
+        c.step = 5e-4;
+        c.step_rule = StepRule::Fixed;
+        let (time, cause, text) = diverged(simulate(&Model::Vcuuv, &trajectory, &limits, &c));
+        assert!(!cause.is_physical(), "{cause}");
+        let Divergence::StepBeyondRegion {
+            step,
+            eigenvalue,
+            amplification,
+            stable_step,
+        } = cause
+        else {
+            panic!("{cause}")
+        };
+        assert_eq!(step, 5e-4);
+        assert!((eigenvalue.re + 6604.4).abs() < 1.0, "{eigenvalue}");
+        assert!(amplification > 1.0);
+        assert!((stable_step * 6604.4 / stability::RK4_REAL_BOUNDARY - 1.0).abs() < 1e-4);
+        // |R(−3.3)| = 1.95 per step: from 1e-10 rad to π within a few hundred steps.
+        assert!(time < 0.5, "{time}");
+        assert!(text.contains("numerical, not the closed loop"), "{text}");
+        assert!(!text.contains("the closed loop diverged"), "{text}");
+    }
+
+    #[test]
+    fn saturation_far_too_low_loses_control_physically() {
+        // 0.01 N·m on every joint cannot hold the open-loop plant, unstable through the
+        // Munk moment of E (+3.2 rad/s).
+        let (trajectory, _) = setup();
+        let tiny = ActuatorLimits::new(vec![0.01; 4]).unwrap();
+        let (_, cause, text) = diverged(simulate(
+            &Model::Vcuuv,
+            &trajectory,
+            &tiny,
+            &Scenario::Saturation.config(),
+        ));
+        assert!(cause.is_physical());
+        let Divergence::SaturationLostControl {
+            ref clamped,
+            open_loop,
+        } = cause
+        else {
+            panic!("{cause}")
+        };
+        assert!(clamped.iter().all(|&c| c > 0.5), "{clamped:?}");
+        assert!(open_loop.re > 3.0, "{open_loop}");
+        assert!(text.contains("physical: saturation lost control"), "{text}");
+    }
+
+    #[test]
+    fn the_100_hz_digital_loop_is_physically_unstable_and_says_why() {
+        // The fastest poles −1778 and −6604 rad/s lie beyond π · 100 = 314 rad/s.
+        let (trajectory, limits) = setup();
+        let (_, cause, text) = diverged(simulate(
+            &Model::Vcuuv,
+            &trajectory,
+            &limits,
+            &Scenario::Digital.config(),
+        ));
+        let Divergence::SampledUnstable {
+            eigenvalue,
+            rate,
+            ref beyond_nyquist,
+            stable_from,
+        } = cause
+        else {
+            panic!("{cause}")
+        };
+        assert_eq!(rate, DIGITAL_RATE);
+        assert!(eigenvalue.norm() > 1.0);
+        assert!(beyond_nyquist.iter().any(|l| (l.re + 6604.4).abs() < 1.0));
+        // The report's rate sweep meets the spec at 4 kHz with an ideal converter and
+        // diverges at 2 kHz: the sampled loop's stability boundary lies between.
+        let from = stable_from.unwrap();
+        assert!((2000.0..4000.0).contains(&from), "{from}");
+        assert!(
+            text.contains("physical: the 100 Hz sampled loop is unstable"),
+            "{text}"
+        );
+        assert!(text.contains("Nyquist"), "{text}");
+    }
+
+    #[test]
+    fn an_unstable_loop_is_diagnosed_before_the_step() {
+        // LQR gains with Bryson's weights keep the VCUUV stable even when designed on a
+        // model 100× too light (K_p ≈ u_max/0.1 rad dwarfs the Munk stiffness), so no
+        // scenario produces an unstable continuous loop; the diagnosis is checked on a
+        // run-away record of a loop without feedback (K = 0: the open-loop plant, unstable at
+        // +3.2 rad/s) and a step beyond RK4's region: the physical cause is named first.
+        let (trajectory, limits) = setup();
+        let plant_linear = LinearModel::from_generated(&Model::Vcuuv).unwrap();
+        let open = plant_linear.open_loop_poles().unwrap();
+        let record = RunAway {
+            time: 0.5,
+            clamped: vec![0.0; 4],
+            step: StepChoice::choose(1.0, StepRule::Fixed, &[Complex::new(-10.0, 0.0)]),
+            plant_linear,
+            gain: DMatrix::zeros(4, 8),
+        };
+        assert!(!record.step.within_region());
+        let mut config = Scenario::Nominal.config();
+        config.model_scale = 1.25;
+        let cause = diagnose(&Model::Vcuuv, &trajectory, &limits, &config, &record).unwrap();
+        assert_eq!(
+            cause,
+            Divergence::Unstable {
+                eigenvalue: open[0],
+                model_error: true
             }
-        }
-        let coarse = run(&Scenario::Nominal.config());
-        let mut fine = Scenario::Nominal.config();
-        fine.step /= 2.0;
-        let fine = run(&fine);
-        for (u, v) in coarse
-            .metrics
-            .max_pos_err
-            .iter()
-            .zip(&fine.metrics.max_pos_err)
-        {
-            assert!((u - v).abs() < 1e-7);
-        }
-        for (u, v) in coarse
-            .metrics
-            .max_vel_err
-            .iter()
-            .zip(&fine.metrics.max_vel_err)
-        {
-            assert!((u - v).abs() < 1e-6);
-        }
+        );
+        assert!(open[0].re > 3.0);
+        assert!(
+            cause
+                .to_string()
+                .starts_with("physical: the closed loop is unstable")
+        );
     }
 
     #[test]

@@ -78,7 +78,10 @@ fn with_hydraulics_the_torque_limit_may_be_left_to_the_cylinders() {
 
 #[test]
 fn without_hydraulics_the_torque_limit_is_required() {
-    let text = format!("{}\n[actuators]\nbandwidth_hz = [10.0, 12.0]\n", without_hydraulics());
+    let text = format!(
+        "{}\n[actuators]\nbandwidth_hz = [10.0, 12.0]\n",
+        without_hydraulics()
+    );
     let line = line_of(&text, "[actuators]", 0);
     assert_fails(
         &text,
@@ -91,7 +94,10 @@ fn without_hydraulics_the_torque_limit_is_required() {
 
 #[test]
 fn one_value_per_joint() {
-    let text = format!("{}\n[actuators]\ntorque_limit = [1.0]\n", without_hydraulics());
+    let text = format!(
+        "{}\n[actuators]\ntorque_limit = [1.0]\n",
+        without_hydraulics()
+    );
     let line = line_of(&text, "torque_limit", 0);
     assert_fails(
         &text,
