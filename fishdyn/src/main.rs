@@ -23,7 +23,7 @@ enum Command {
     /// The thesis's analysis reproduced in one folder: every figure with its CSV, report.md
     /// and a self-contained report.html.
     Report(commands::report::Args),
-    /// Print the embedded VCUUV geometry file (copy it and edit it for your vehicle).
+    /// Print the embedded VCUUV geometry file, or `--example servo-robot` (copy it and edit it).
     Geometry(commands::geometry::Args),
     /// Derive the symbolic dynamics: Jacobians, H, h_ijk, c and the EBT matrices.
     Derive(commands::derive::Args),

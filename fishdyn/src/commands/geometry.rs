@@ -1,12 +1,33 @@
-//! `fishdyn geometry`: print the embedded default geometry.
+//! `fishdyn geometry`: print an embedded geometry file, to copy and edit.
+//!
+//! The default is the VCUUV (hydraulic cylinders; its comments document every table,
+//! `[actuators]` included); `--example servo-robot` prints a small electric-servo robot with
+//! an `[actuators]` table and no `[hydraulics]` (the example of `geometry/FORMAT.md`).
 
 use crate::error::CliError;
 
+/// Which embedded file to print.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Example {
+    /// The VCUUV of the thesis, in its units, with its hydraulic plant.
+    #[default]
+    Vcuuv,
+    /// A three-link electric-servo robot in SI, limits in `[actuators]`, no `[hydraulics]`.
+    ServoRobot,
+}
+
 /// Arguments of `fishdyn geometry`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// The file to print.
+    #[arg(long, value_enum, default_value = "vcuuv")]
+    pub example: Example,
+}
 
-/// Prints the embedded VCUUV geometry file verbatim.
-pub fn run(_: &Args) -> Result<(), CliError> {
-    super::print(geometry::VCUUV_TOML)
+/// Prints the chosen embedded geometry file verbatim.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    super::print(match args.example {
+        Example::Vcuuv => geometry::VCUUV_TOML,
+        Example::ServoRobot => geometry::SERVO_ROBOT_TOML,
+    })
 }

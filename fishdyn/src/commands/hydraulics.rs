@@ -7,8 +7,9 @@
 //! when tracking is good), or along a recorded history given with `--history FILE.csv`
 //! (columns `t_s, q1_rad…, qd1_rad_s…, tau1_nm…`).
 //!
-//! JSON keys (a public contract): `umax_inlbf` (per actuator, in·lbf, at 700 psi, MODEL.md
-//! §7's convention: pressure × bore area × the distal attachment's lateral offset), and with
+//! JSON keys (a public contract): `umax_inlbf` (per actuator, in·lbf, at the file's
+//! `system_pressure` — 700 psi for the VCUUV — by MODEL.md §7's convention: pressure × bore
+//! area × the distal attachment's lateral offset), and with
 //! `--study appendix-c` an object `table_c2` with `flow_gpm_max`, `flow_gpm_avg`,
 //! `power_in_w_peak`, `power_in_w_avg`, `power_out_w_peak`, `power_out_w_avg`,
 //! `efficiency_avg`, `current_ma_peak`, `current_ma_avg`.
@@ -23,9 +24,6 @@ use hydraulics::{ActuatorLimit, History, Instant, Plant, Summary, actuator_limit
 use serde_json::{Map, Value, json};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-/// MODEL.md §7's supply pressure for the actuator limits, Pa (700 psi).
-pub const LIMITS_PRESSURE: f64 = 700.0 * PSI;
 
 /// Figure size, pixels.
 const FIGURE_SIZE: (u32, u32) = (1000, 800);
@@ -73,7 +71,13 @@ fn numeric(e: impl std::fmt::Display) -> CliError {
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let vehicle = vehicle::load(args.geometry.as_deref())?;
-    let limits = actuator_limits(&vehicle, LIMITS_PRESSURE).map_err(numeric)?;
+    // The limits at the file's own supply pressure: the one value the label also prints.
+    let pressure = vehicle
+        .hydraulics
+        .as_ref()
+        .map(|h| h.system_pressure)
+        .ok_or_else(|| numeric(hydraulics::HydraulicsError::NoPlant(vehicle.name.clone())))?;
+    let limits = actuator_limits(&vehicle, pressure).map_err(numeric)?;
     match args.study {
         Some(Study::AppendixC) => appendix_c(args, &vehicle, &limits),
         None => gait(args, &vehicle, &limits),
@@ -182,6 +186,22 @@ fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), 
         supply.max_current / MILLIAMPERE
     );
     text.push_str(&limits_text(limits));
+    if let Some(stated) = vehicle
+        .actuators
+        .as_ref()
+        .and_then(|a| a.torque_limit.as_ref())
+    {
+        let _ = writeln!(
+            text,
+            "note: the controller uses the [actuators] torque_limit = {} in·lbf instead (a stated \
+             limit wins over the cylinders')",
+            stated
+                .iter()
+                .map(|u| format!("{:.1}", u / IN_LBF))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     let _ = writeln!(
         text,
         "\nper cylinder        peak |flow| gpm  peak |I| mA  peak P psi  min ΔP_valve psi  peak |F| lbf"
@@ -230,9 +250,12 @@ fn limits_json(limits: &[ActuatorLimit]) -> Map<String, Value> {
 }
 
 fn limits_text(limits: &[ActuatorLimit]) -> String {
-    let mut text = String::from(
-        "actuator limits at 700 psi (MODEL.md §7: 1265, 661.8, 163.6, 131.0 in·lbf)\n\
+    let pressure = limits.first().map_or(0.0, |l| l.pressure);
+    let mut text = format!(
+        "actuator limits at {:.0} psi, the file's system_pressure (MODEL.md §7, at 700 psi: 1265, \
+         661.8, 163.6, 131.0 in·lbf)\n\
          joint  bore in²  offset in  arm(0) in  u_max in·lbf  exact-arm  annulus side\n",
+        pressure / PSI
     );
     for l in limits {
         let _ = writeln!(

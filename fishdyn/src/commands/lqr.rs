@@ -8,20 +8,31 @@
 //! thesis's 0.35 s and 22 %) and its amplitude ratio and phase lag on the 1.0 Hz swimming
 //! command.
 //!
-//! Actuator limits `u_max` (the `R` weight) come from the vehicle's hydraulics by MODEL.md
-//! §7's formula `700 psi × bore area × |distal y offset|` ([`control::actuator`]).
+//! Actuator limits `u_max` (the `R` weight) come from the vehicle's `[actuators]` table, or
+//! from its `[hydraulics]` cylinders by MODEL.md §7's formula `system_pressure × bore area ×
+//! |distal y offset|` at the file's own pressure ([`control::actuator`]); the output names
+//! the source. Without `--integrator` it also judges realism ([`control::stability::Realism`]):
+//! the closed-loop bandwidth against the actuators' stated bandwidths (a design they cannot
+//! follow is flagged, and checked again with their lags in the loop) and against the 100 Hz
+//! digital controller's Nyquist frequency and sampled loop.
 //!
 //! With `--json`, one JSON object; keys (a public contract, SI): `A`, `B`, `Q`, `R`, `K`
-//! (row arrays) and `poles` (`[re, im]` pairs, rad/s); also `u_max` (N·m) and, with
-//! `--integrator`, `step_response` and `sinusoid_tracking`.
+//! (row arrays) and `poles` (`[re, im]` pairs, rad/s); also `u_max` (N·m), `u_max_source`
+//! (text), with `--integrator` `step_response` and `sinusoid_tracking`, without it
+//! `realism`: `closed_loop_bandwidth_rad_s`, `fastest_pole`, `actuator_bandwidth_rad_s`
+//! (null when not stated), `followable` and `lagged_stable` (null when not stated),
+//! `lagged_poles`, and `digital` (`rate_hz`, `spectral_radius`, `eigenvalue`, `stable`,
+//! `poles_beyond_nyquist`, `stable_from_hz`).
 
 use crate::error::CliError;
 use crate::vehicle;
-use control::actuator::ActuatorLimits;
+use control::actuator::{ActuatorError, ActuatorLimits};
 use control::computed_torque::{THESIS_K_DERIV_IN_LBF, THESIS_K_PROP_IN_LBF};
 use control::lqr::{IntegralLqr, JointErrorBounds, Lqr};
 use control::plant::LinearModel;
 use control::response::{self, DEFAULT_RESPONSE_STEP, Response, SinusoidTracking, StepMetrics};
+use control::simulation::DIGITAL_RATE;
+use control::stability::Realism;
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
 use nalgebra::{Complex, DMatrix};
@@ -311,26 +322,74 @@ pub fn write_integrator_outputs(
     Ok(files)
 }
 
-/// Actuator limits of the vehicle from its hydraulics (MODEL.md §7 formula).
+/// Actuator limits of the vehicle: its `[actuators]` torque limits, or its cylinders' at its
+/// `system_pressure` ([`ActuatorLimits::of_vehicle`]); a vehicle with neither is refused
+/// against `--geometry`, naming both ways to supply them.
 pub fn limits(v: &Vehicle) -> Result<ActuatorLimits, CliError> {
-    let h = v.hydraulics.as_ref().ok_or_else(|| CliError::Argument {
-        flag: "--geometry",
-        problem: format!(
-            "{} has no [hydraulics] table; the actuator limits u_max (MODEL.md §7) need the cylinders",
-            v.name
-        ),
-    })?;
-    if h.cylinders.len() != v.links.len() {
-        return Err(CliError::Argument {
-            flag: "--geometry",
-            problem: format!(
-                "{} cylinders for {} joints",
-                h.cylinders.len(),
-                v.links.len()
-            ),
-        });
-    }
-    ActuatorLimits::from_hydraulics(h).map_err(|e| CliError::Numeric(e.to_string()))
+    ActuatorLimits::of_vehicle(v).map_err(|e| match e {
+        ActuatorError::NoLimits { .. } | ActuatorError::JointMismatch { .. } => {
+            CliError::Argument {
+                flag: "--geometry",
+                problem: format!(
+                    "{e} (`fishdyn geometry --example servo-robot` prints a file with \
+                     [actuators])"
+                ),
+            }
+        }
+        other => CliError::Numeric(other.to_string()),
+    })
+}
+
+/// `u_max` as text: N·m and in·lbf, and where the limits came from.
+pub fn limits_label(u: &ActuatorLimits) -> String {
+    let list = |scale: f64, decimals: usize| {
+        u.u_max()
+            .iter()
+            .map(|x| format!("{:.decimals$}", x / scale))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    format!(
+        "u_max = {} N·m = {} in·lbf, from {}",
+        list(1.0, 3),
+        list(IN_LBF, 1),
+        u.source()
+    )
+}
+
+/// The realism of the 2N-state design `design` on `model` with the actuators of `u`
+/// ([`Realism`]), at the thesis's 100 Hz digital rate.
+pub fn realism(model: &LinearModel, design: &Lqr, u: &ActuatorLimits) -> Result<Realism, CliError> {
+    Realism::assess(
+        model.a(),
+        model.b(),
+        design.gain(),
+        design.closed_loop_poles(),
+        u.bandwidth(),
+        DIGITAL_RATE,
+    )
+    .ok_or_else(|| CliError::Numeric("the eigenvalues of the closed loop did not converge".into()))
+}
+
+/// [`Realism`] as the `realism` JSON object (see the module docs).
+pub fn realism_json(r: &Realism) -> serde_json::Value {
+    let pair = |c: Complex<f64>| [c.re, c.im];
+    json!({
+        "closed_loop_bandwidth_rad_s": r.closed_loop_bandwidth,
+        "fastest_pole": pair(r.fastest),
+        "actuator_bandwidth_rad_s": r.actuator_bandwidth,
+        "followable": r.followable(),
+        "lagged_stable": r.lagged_stable(),
+        "lagged_poles": r.lagged.as_ref().map(|l| poles_json(l)),
+        "digital": {
+            "rate_hz": r.digital.rate,
+            "spectral_radius": r.digital.radius,
+            "eigenvalue": pair(r.digital.eigenvalue),
+            "stable": r.digital.is_stable(),
+            "poles_beyond_nyquist": poles_json(&r.digital.beyond_nyquist),
+            "stable_from_hz": r.digital.stable_from,
+        },
+    })
 }
 
 /// The linear model F of the vehicle from the generated dynamics.
@@ -406,14 +465,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let _ = writeln!(
         text,
         "LQR on the linear model F of {} (MODEL.md §6–§7); Bryson bounds 0.1 rad, 0.1 rad/s{}; \
-         u_max = {} in·lbf (700 psi × bore area × |distal y|)",
+         {}",
         v.name,
         if args.integrator { ", 0.1 rad·s" } else { "" },
-        u.u_max()
-            .iter()
-            .map(|x| format!("{:.1}", x / IN_LBF))
-            .collect::<Vec<_>>()
-            .join(", ")
+        limits_label(&u)
     );
     let _ = writeln!(
         text,
@@ -506,6 +561,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "K": rows(design.gain()),
             "poles": poles_json(design.closed_loop_poles()),
             "u_max": u.u_max(),
+            "u_max_source": u.source().to_string(),
             "step_response": {
                 "joint": 1, "amplitude_rad": STEP_AMPLITUDE,
                 "rise_time_10_90_s": step.rise_time, "peak_time_s": step.peak_time,
@@ -545,6 +601,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             &design.velocity_gain(),
             &THESIS_K_DERIV_IN_LBF,
         );
+        let realism = realism(&model, &design, &u)?;
+        let _ = writeln!(text, "realism of the design:");
+        for finding in realism.findings() {
+            let _ = writeln!(text, "  {finding}");
+        }
         json!({
             "A": rows(model.a()),
             "B": rows(model.b()),
@@ -553,6 +614,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "K": rows(design.gain()),
             "poles": poles_json(design.closed_loop_poles()),
             "u_max": u.u_max(),
+            "u_max_source": u.source().to_string(),
+            "realism": realism_json(&realism),
         })
     };
     if args.json {

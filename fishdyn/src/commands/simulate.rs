@@ -12,17 +12,28 @@
 //! `--start rest`, which starts at `q = q̇ = 0` and excludes the first gait period from the
 //! metrics (the output says so). See [`control::simulation`] for every modelling choice.
 //!
+//! The RK4 step is chosen from the eigenvalues of the loop being integrated
+//! ([`control::stability`]): the 0.25 ms grid divided into the fewest equal parts that keep
+//! every pole within half of RK4's stability boundary. `--step H` integrates at exactly `H`
+//! instead (every switching instant must be a multiple of it). The output states the step and
+//! why. A run that diverges exits with status 2 and says whether the closed loop diverged
+//! (physical) or only its integration (numerical), and what to do.
+//!
 //! With `--json`, one JSON object; keys (a public contract): `mean_pos_err`, `max_pos_err`
 //! (rad), `mean_vel_err`, `max_vel_err` (rad/s), `peak_effort` (N·m), each an array over
 //! joints; also `scenario`, `plant`, `seconds`, `start`, `metrics_window_s`, `u_max` (N·m),
-//! `saturated_fraction` and `files`.
+//! `u_max_source`, `saturated_fraction`, `files`, and the step: `step_s`, `step_grid_s`,
+//! `step_divisions`, `step_rule` (`"stable"` or `"fixed"`), `step_reason`,
+//! `step_limiting_pole` (`[re, im]`, rad/s, or null) and `step_h_lambda`.
 
 use crate::commands::kinematics::{joint_columns, output_dir, positive, write_csv};
-use crate::commands::lqr::{limits, linear_model};
+use crate::commands::lqr::{limits, limits_label, linear_model};
 use crate::error::CliError;
 use crate::vehicle;
 use control::plant::PlantKind;
-use control::simulation::{self, Scenario, Simulation, SimulationConfig};
+use control::simulation::{
+    self, Scenario, Simulation, SimulationConfig, SimulationError, StepRule, TorqueDisturbance,
+};
 use figures::{Figure, Panel, Series};
 use geometry::units::IN_LBF;
 use serde_json::json;
@@ -101,7 +112,7 @@ pub struct Args {
     /// Plant dynamics.
     #[arg(long, value_enum, default_value = "linear")]
     pub plant: PlantArg,
-    /// Length of the run, s (a multiple of the 0.25 ms integration step).
+    /// Length of the run, s (a multiple of the 0.25 ms step grid, or of `--step`).
     #[arg(long, value_name = "T", default_value_t = simulation::DEFAULT_DURATION, allow_hyphen_values = true)]
     pub seconds: f64,
     /// Initial state.
@@ -110,6 +121,11 @@ pub struct Args {
     /// Seed of the sensor-noise generator.
     #[arg(long, default_value_t = simulation::DEFAULT_SEED)]
     pub seed: u64,
+    /// Integrate at exactly this RK4 step, s, instead of the one chosen from the closed loop's
+    /// eigenvalues (it must divide the 2.5 ms record interval, the 1 ms noise interval, the
+    /// digital controller's period and the run length).
+    #[arg(long, value_name = "H")]
+    pub step: Option<f64>,
     /// Directory for the CSV trace and PNG figures (created if missing); none written without it.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -127,7 +143,8 @@ pub fn thesis_claim(s: Scenario) -> &'static str {
         }
         Scenario::NoiseDisturbance => {
             "thesis Figs 3-14–3-16: errors on the order of 0.006 rad and 0.13 rad/s, peaks from the \
-             150 in·lbf fin disturbance; §4.1: < 1 % average error"
+             150 in·lbf fin disturbance (here 1.145 × the fin actuator's limit); §4.1: < 1 % \
+             average error"
         }
         Scenario::HighNoise => {
             "thesis Figs 3-20–3-21: performance degrades visibly (no numbers given)"
@@ -420,8 +437,9 @@ pub fn write_outputs(
 }
 
 /// One closed-loop run of `scenario` on `plant` for `seconds` s (noise seeded with `seed`;
-/// from rest with the first period excluded when `from_rest`), reporting bad settings
-/// against the flags that set them.
+/// from rest with the first period excluded when `from_rest`; at exactly `step` s if given,
+/// otherwise at the step the closed loop can bear), reporting bad settings against the flags
+/// that set them.
 #[allow(clippy::too_many_arguments)]
 pub fn run_scenario(
     model: &generated::Model,
@@ -432,10 +450,35 @@ pub fn run_scenario(
     seconds: f64,
     seed: u64,
     from_rest: bool,
+    step: Option<f64>,
 ) -> Result<Simulation, CliError> {
+    let config = scenario_config(
+        trajectory, u, scenario, plant, seconds, seed, from_rest, step,
+    );
+    simulation::simulate(model, trajectory, u, &config)
+        .map_err(|e| setting_error(e, &config, seconds, step.is_some()))
+}
+
+/// The settings of [`run_scenario`]: the scenario's, with the thesis's fin disturbance carried
+/// over to this vehicle's last joint and limit ([`TorqueDisturbance::thesis_share`]).
+#[allow(clippy::too_many_arguments)]
+pub fn scenario_config(
+    trajectory: &JointTrajectory,
+    u: &control::actuator::ActuatorLimits,
+    scenario: Scenario,
+    plant: PlantKind,
+    seconds: f64,
+    seed: u64,
+    from_rest: bool,
+    step: Option<f64>,
+) -> SimulationConfig {
     let mut config: SimulationConfig = scenario.config();
     config.duration = seconds;
     config.plant = plant;
+    if let Some(h) = step {
+        config.step = h;
+        config.step_rule = StepRule::Fixed;
+    }
     if let Some(noise) = config.noise.as_mut() {
         noise.seed = seed;
     }
@@ -443,37 +486,66 @@ pub fn run_scenario(
         config = config.from_rest(trajectory.period());
     }
     if let Some(d) = config.disturbance.as_mut() {
-        // The thesis's disturbance acts on the caudal fin: the last joint of any chain.
-        d.joint = trajectory.joints().saturating_sub(1);
+        // The thesis's disturbance acts on the caudal fin, the last joint of any chain, with the
+        // same share of that actuator's limit as 150 in·lbf of the VCUUV fin's 131 in·lbf.
+        let fin = trajectory.joints().saturating_sub(1);
+        let onset = d.onset;
+        *d = TorqueDisturbance {
+            onset,
+            ..TorqueDisturbance::thesis_share(fin, u.u_max()[fin])
+        };
         if d.onset >= seconds {
             // Keep the disturbance inside short runs: half-way, on the step grid.
             d.onset = ((0.5 * seconds / config.step).round() * config.step).max(0.0);
         }
     }
-    simulation::simulate(model, trajectory, u, &config).map_err(|e| match e {
-        simulation::SimulationError::InvalidSetting {
+    config
+}
+
+/// A simulation error as the command line reports it: a bad setting against the flag that set
+/// it (`--seconds`, `--step` when `fixed_step`), anything else as one line.
+pub fn setting_error(
+    e: SimulationError,
+    config: &SimulationConfig,
+    seconds: f64,
+    fixed_step: bool,
+) -> CliError {
+    match e {
+        SimulationError::InvalidSetting {
             field: "duration", ..
         } => CliError::Argument {
             flag: "--seconds",
             problem: format!(
-                "must be a positive multiple of the {} s integration step, got {seconds}",
+                "must be a positive multiple of the {} s step grid, got {seconds}",
                 config.step
             ),
         },
-        simulation::SimulationError::InvalidSetting {
+        SimulationError::InvalidSetting {
             field: "metrics_start",
             ..
         } => CliError::Argument {
             flag: "--seconds",
             problem: "with --start rest the run must be longer than one gait period".into(),
         },
+        SimulationError::InvalidSetting {
+            field,
+            value,
+            requirement,
+        } if fixed_step => CliError::Argument {
+            flag: "--step",
+            problem: format!(
+                "{} s does not fit the run: {field} = {value} s {requirement}",
+                config.step
+            ),
+        },
         other => CliError::Numeric(other.to_string()),
-    })
+    }
 }
 
 /// Runs `fishdyn simulate`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let seconds = positive("--seconds", args.seconds)?;
+    let step = args.step.map(|h| positive("--step", h)).transpose()?;
     let v = vehicle::load(args.geometry.as_deref())?;
     let (model, _) = linear_model(&v, args.geometry.is_none())?;
     let u = limits(&v)?;
@@ -492,6 +564,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         seconds,
         args.seed,
         args.start == StartArg::Rest,
+        step,
     )?;
     let plant = match args.plant {
         PlantArg::Linear => "linear",
@@ -528,8 +601,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "start": start,
             "metrics_window_s": [m.window_start, m.window_end],
             "u_max": u.u_max(),
+            "u_max_source": u.source().to_string(),
             "saturated_fraction": sim.saturated_fraction,
             "files": files,
+            "step_s": sim.step.step,
+            "step_grid_s": sim.step.grid,
+            "step_divisions": sim.step.divisions,
+            "step_rule": match sim.step.rule {
+                StepRule::Stable => "stable",
+                StepRule::Fixed => "fixed",
+            },
+            "step_reason": sim.step.reason(),
+            "step_limiting_pole": sim.step.limiting.map(|l| [l.re, l.im]),
+            "step_h_lambda": sim.step.h_lambda(),
         });
         return super::print(&format!(
             "{}\n",
@@ -559,6 +643,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         );
     }
     let _ = writeln!(text, "{}", thesis_claim(scenario));
+    let _ = writeln!(text, "{}", limits_label(&u));
+    let _ = writeln!(
+        text,
+        "RK4 step {}{}",
+        sim.step.reason(),
+        if args.step.is_some() { " [--step]" } else { "" }
+    );
     let _ = writeln!(
         text,
         "joint  mean|e_q| (rad)  max|e_q| (rad)  mean|e_v| (rad/s)  max|e_v| (rad/s)  peak |u| (N·m)  u_max (N·m)  saturated  1% spec"

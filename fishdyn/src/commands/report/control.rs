@@ -14,8 +14,9 @@ use control::computed_torque::{ComputedTorque, THESIS_K_DERIV_IN_LBF, THESIS_K_P
 use control::plant::PlantKind;
 use control::simulation::{
     self as simulation, ControllerTiming, DEFAULT_DURATION, DEFAULT_SEED, DIGITAL_RATE, Quantizer,
-    Scenario, SimulationError,
+    Scenario, Simulation, SimulationConfig, SimulationError,
 };
+use control::stability::{self, Divergence};
 use geometry::units::IN_LBF;
 use nalgebra::DMatrix;
 
@@ -112,14 +113,9 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     doc.heading(2, "4. LQR design (thesis §3.2–3.5, MODEL.md §7)");
     doc.paragraph(format!(
         "Bryson weights from the allowed errors 0.1 rad and 0.1 rad/s and the actuator limits \
-         u_max = 700 psi × bore area × lateral offset = {} in·lbf; the Riccati equation is \
-         solved by the matrix sign function with Newton–Kleinman refinement and checked.",
-        ctx.limits
-            .u_max()
-            .iter()
-            .map(|u| format!("{:.1}", u / IN_LBF))
-            .collect::<Vec<_>>()
-            .join(", ")
+         {}; the Riccati equation is solved by the matrix sign function with Newton–Kleinman \
+         refinement and checked.",
+        lqr::limits_label(&ctx.limits)
     ));
     let thesis = n == 4;
     let header: &[&str] = if thesis {
@@ -162,23 +158,47 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     }
     doc.table(table);
     let poles = design.lqr().closed_loop_poles();
-    let fastest = fastest_pole(design);
-    let nyquist = std::f64::consts::PI * DIGITAL_RATE;
     doc.paragraph(format!(
-        "Closed-loop poles (rad/s): {}. The fastest has |λ| = {:.0} rad/s, {} the {:.0} rad/s \
-         Nyquist frequency of the thesis's 100 Hz digital controller.",
+        "Closed-loop poles (rad/s): {}.",
         poles
             .iter()
             .map(|p| super::complex(*p))
             .collect::<Vec<_>>()
             .join(", "),
-        fastest,
-        if fastest > nyquist {
-            "beyond"
+    ));
+    doc.heading(3, "Realism: can the hardware run this design?");
+    let realism = lqr::realism(&ctx.linear, design.lqr(), &ctx.limits)?;
+    let findings = realism.findings();
+    doc.paragraph(format!(
+        "Bryson's cheap-control weights put the fast poles where the actuator limits allow, not \
+         where actuators or a digital controller can follow. {}",
+        findings.join(" ")
+    ));
+    ctx.findings.push(format!(
+        "Realism: {}",
+        match realism.followable() {
+            Some(true) => "the actuators can follow the design".to_owned(),
+            Some(false) => format!(
+                "the actuators cannot follow the design (fastest pole {:.0} rad/s against the \
+                 slowest actuator's {:.0} rad/s)",
+                realism.closed_loop_bandwidth,
+                realism.slowest_actuator().map_or(0.0, |(_, w)| w)
+            ),
+            None => format!(
+                "no actuator bandwidth stated; the fastest pole is {:.0} rad/s",
+                realism.closed_loop_bandwidth
+            ),
+        } + &if realism.digital.is_stable() {
+            format!("; a {} Hz digital loop is stable.", DIGITAL_RATE)
         } else {
-            "inside"
-        },
-        nyquist
+            format!(
+                "; a {} Hz digital loop is unstable (|z| = {:.1}), its Nyquist frequency being \
+                 {:.0} rad/s.",
+                DIGITAL_RATE,
+                realism.digital.radius,
+                std::f64::consts::PI * DIGITAL_RATE
+            )
+        }
     ));
 
     let study = lqr::integrator_study(&ctx.linear, &ctx.limits, &ctx.trajectory)?;
@@ -286,6 +306,41 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Runs `run` of [`RUNS`]. A run that diverges is run again up to just before its divergence,
+/// so that its figures show how it diverged: returns that shorter run (`None` when it diverged
+/// within the first ten record intervals) with the divergence's time and cause.
+#[allow(clippy::type_complexity)]
+fn run_or_show_divergence(
+    ctx: &Context,
+    run: &Run,
+) -> Result<(Option<Simulation>, Option<(f64, Divergence)>), CliError> {
+    let mut config = simulate::scenario_config(
+        &ctx.trajectory,
+        &ctx.limits,
+        run.scenario,
+        run.plant,
+        DEFAULT_DURATION,
+        DEFAULT_SEED,
+        false,
+        None,
+    );
+    let error = |e, c: &SimulationConfig| simulate::setting_error(e, c, DEFAULT_DURATION, false);
+    match simulation::simulate(&ctx.model, &ctx.trajectory, &ctx.limits, &config) {
+        Ok(sim) => Ok((Some(sim), None)),
+        Err(SimulationError::Diverged { time, cause }) => {
+            let records = (time / config.record_interval).floor() - 1.0;
+            if records < 10.0 {
+                return Ok((None, Some((time, cause))));
+            }
+            config.duration = records * config.record_interval;
+            let sim = simulation::simulate(&ctx.model, &ctx.trajectory, &ctx.limits, &config)
+                .map_err(|e| error(e, &config))?;
+            Ok((Some(sim), Some((time, cause))))
+        }
+        Err(e) => Err(error(e, &config)),
+    }
+}
+
 /// Writes the computed-torque section: every run of [`RUNS`].
 pub fn tracking(
     ctx: &mut Context,
@@ -298,10 +353,15 @@ pub fn tracking(
     );
     doc.paragraph(format!(
         "u = τ_ff + K_p (q_d − q) + K_d (q̇_d − q̇) with the LQR gains above and the feedforward \
-         τ_ff = M q̈_d + Ω q̇_d + E q_d from a periodic look-up table; RK4 at 0.25 ms over {} s, \
-         starting on the desired trajectory, metrics over the whole run. Specification (MODEL.md \
-         §8, 1 % at 1.0 Hz): mean |position error| ≤ {SPEC_POSITION} rad and mean |velocity \
-         error| ≤ {SPEC_VELOCITY} rad/s on every joint. Noise seed {DEFAULT_SEED}.",
+         τ_ff = M q̈_d + Ω q̇_d + E q_d from a periodic look-up table; RK4 over {} s, starting on \
+         the desired trajectory, metrics over the whole run. The RK4 step of each run is chosen \
+         from the eigenvalues of the loop it integrates: the 0.25 ms grid divided into the \
+         fewest equal parts that keep every pole within half of RK4's stability boundary \
+         (column \"RK4 step\"; `docs/control.md`). A run whose state runs away is stopped and \
+         its cause, physical or numerical, stated; its figures show it up to just before. \
+         Specification (MODEL.md §8, 1 % at 1.0 Hz): mean |position error| ≤ {SPEC_POSITION} \
+         rad and mean |velocity error| ≤ {SPEC_VELOCITY} rad/s on every joint. Noise seed \
+         {DEFAULT_SEED}.",
         num(DEFAULT_DURATION)
     ));
     let mut summary = Table::new(
@@ -313,6 +373,7 @@ pub fn tracking(
             "mean |e_v| (rad/s)",
             "peak |u| / u_max",
             "saturated",
+            "RK4 step",
             "thesis",
             "1 % spec",
         ],
@@ -321,22 +382,43 @@ pub fn tracking(
     let mut spec_met = Vec::new();
     for run in &RUNS {
         progress(&format!("simulating: {}", run.label));
-        let sim = simulate::run_scenario(
-            &ctx.model,
-            &ctx.trajectory,
-            &ctx.limits,
-            run.scenario,
-            run.plant,
-            DEFAULT_DURATION,
-            DEFAULT_SEED,
-            false,
-        )?;
+        let (sim, diverged) = run_or_show_divergence(ctx, run)?;
         let plant = match run.plant {
             PlantKind::Linear => "linear",
             PlantKind::Nonlinear => "nonlinear",
         };
-        let files = simulate::write_outputs(&ctx.dir, run.stem, run.scenario, plant, &sim)?;
+        let files = match &sim {
+            Some(sim) => simulate::write_outputs(&ctx.dir, run.stem, run.scenario, plant, sim)?,
+            None => Vec::new(),
+        };
         ctx.record(&files);
+        if let Some((time, cause)) = &diverged {
+            spec_met.push((run.label, false));
+            summary.row(vec![
+                run.label.to_owned(),
+                format!("diverged at t = {time:.3} s"),
+                "—".into(),
+                "—".into(),
+                "—".into(),
+                "—".into(),
+                sim.as_ref()
+                    .map_or("—".into(), |s| stability::duration(s.step.step)),
+                simulate::thesis_claim(run.scenario).to_owned(),
+                format!(
+                    "**not met** ({})",
+                    if cause.is_physical() {
+                        "diverged, physical"
+                    } else {
+                        "diverged, numerical"
+                    }
+                ),
+            ]);
+            sections.push((run, files, diverged));
+            continue;
+        }
+        let Some(sim) = sim else {
+            continue;
+        };
         let m = &sim.metrics;
         let list = |v: &[f64]| {
             v.iter()
@@ -367,6 +449,7 @@ pub fn tracking(
             list(&m.mean_vel_err),
             format!("{usage:.2}"),
             format!("{:.0} %", 100.0 * saturated),
+            stability::duration(sim.step.step),
             simulate::thesis_claim(run.scenario).to_owned(),
             if met {
                 "met".into()
@@ -374,14 +457,14 @@ pub fn tracking(
                 "**not met**".into()
             },
         ]);
-        sections.push((run, files));
+        sections.push((run, files, None));
     }
     doc.table(summary);
     doc.paragraph(
         "Where a claim does not reproduce, the cause is documented in `docs/control.md`: the \
          hydrodynamic loads come from the estimated depth profile, so the feedforward alone \
-         exceeds the 700 psi actuator limits, and the gains' fastest poles lie beyond what a \
-         100 Hz controller can sample.",
+         exceeds the actuator limits, and the gains' fastest poles lie beyond what a 100 Hz \
+         controller can sample.",
     );
     let what = [
         (
@@ -401,8 +484,21 @@ pub fn tracking(
         ),
         ("disturbance", "input torque disturbance, N·m"),
     ];
-    for (run, files) in sections {
+    for (run, files, diverged) in sections {
         doc.heading(3, format!("Run: {}", run.label));
+        if let Some((time, cause)) = &diverged {
+            doc.paragraph(format!(
+                "This run diverged at t = {time:.3} s: {cause}.{}",
+                if files.is_empty() {
+                    " It diverged too early to plot."
+                } else {
+                    " The figures show it up to just before."
+                }
+            ));
+        }
+        if files.is_empty() {
+            continue;
+        }
         let figures = simulate::thesis_figures(run.scenario);
         let csv = file_name(&files[0]);
         for file in &files[1..] {
@@ -514,8 +610,17 @@ fn digital_rates(
                         "**not met**".into()
                     });
                 }
-                Err(SimulationError::Diverged { time }) => {
-                    row.push(format!("diverges at {time:.2} s"));
+                Err(SimulationError::Diverged { time, cause }) => {
+                    row.push(format!(
+                        "diverges at {time:.2} s ({})",
+                        match &cause {
+                            Divergence::SampledUnstable { eigenvalue, .. } => {
+                                format!("sampled loop |z| = {:.1}", eigenvalue.norm())
+                            }
+                            c if c.is_physical() => "physical".to_owned(),
+                            _ => "numerical".to_owned(),
+                        }
+                    ));
                     row.push("—".into());
                     row.push("**not met**".into());
                 }

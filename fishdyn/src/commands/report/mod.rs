@@ -14,8 +14,8 @@
 //! | kinematics | `kinematics.csv`, `tail_shape.csv`, `fig2-2_tail_shape.png`, `fig2-14_joint_angles.png` |
 //! | torques A–F | `compare.csv`, `fig2-15_A_vs_B.png`, `fig2-16_coriolis.png`, `fig2-17_C_vs_D.png`, `fig2-18_E_vs_F.png` |
 //! | integrator LQR | `lqr_step.csv`, `fig3-2_lqr_step.png`, `lqr_tracking.csv`, `fig3-3_lqr_positions.png` … `fig3-6_lqr_errors.png` |
-//! | computed torque | per run of [`control::RUNS`], `{stem}.csv` and `{stem}_{positions,velocities,errors,efforts,feedback}.png`, with `_noise`/`_disturbance` where they apply |
-//! | hydraulics | `gait_hydraulics.csv`, `gait_fig_c1_…png` … `gait_fig_c6_…png`, and the same with prefix `appendix_c_` |
+//! | computed torque | per run of [`control::RUNS`], `{stem}.csv` and `{stem}_{positions,velocities,errors,efforts,feedback}.png`, with `_noise`/`_disturbance` where they apply (a run that diverges is shown up to just before its divergence) |
+//! | hydraulics (with a `[hydraulics]` table) | `gait_hydraulics.csv`, `gait_fig_c1_…png` … `gait_fig_c6_…png`, and the same with prefix `appendix_c_` |
 //! | documents | `report.md`, `report.html` |
 //!
 //! A progress bar is drawn on standard error while it runs, only when that is a terminal.
@@ -49,7 +49,8 @@ use swim::gait::JointTrajectory;
 /// Arguments of `fishdyn report`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Geometry file (TOML, with a [hydraulics] table); default: the embedded VCUUV.
+    /// Geometry file (TOML, with an [actuators] or a [hydraulics] table for the actuator
+    /// limits); default: the embedded VCUUV.
     #[arg(long)]
     pub geometry: Option<PathBuf>,
     /// Output directory (created if missing; files of an earlier report are overwritten).
@@ -223,16 +224,7 @@ fn build(args: &Args, progress: &Progress) -> Result<(Context, usize), CliError>
     progress.step("model");
     let vehicle = vehicle::load(args.geometry.as_deref())?;
     let embedded = args.geometry.is_none();
-    if vehicle.hydraulics.is_none() {
-        return Err(CliError::Argument {
-            flag: "--geometry",
-            problem: format!(
-                "{} has no [hydraulics] table; the report needs the cylinders for the actuator \
-                 limits of the LQR design (MODEL.md §7) and for the hydraulic plant",
-                vehicle.name
-            ),
-        });
-    }
+    // From [actuators] or the cylinders; with neither, refused before anything is written.
     let limits = limits(&vehicle)?;
     let (model, linear) = linear_model(&vehicle, embedded)?;
     let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;

@@ -3,9 +3,7 @@
 
 use super::document::{Document, Table};
 use super::{Context, file_name, num};
-use crate::commands::hydraulics::{
-    LIMITS_PRESSURE, feedforward, figures_c1_to_c6, write_instants_csv,
-};
+use crate::commands::hydraulics::{feedforward, figures_c1_to_c6, write_instants_csv};
 use crate::error::CliError;
 use control::actuator::THESIS_U_MAX_IN_LBF;
 use geometry::Vehicle;
@@ -57,7 +55,17 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     let v = ctx.vehicle.clone();
     let n = v.links.len();
     doc.heading(2, "6. Hydraulic plant (thesis §2.4, Appendix C)");
-    let limits = actuator_limits(&v, LIMITS_PRESSURE).map_err(numeric)?;
+    let Some(hydraulic) = &v.hydraulics else {
+        doc.paragraph(format!(
+            "{} has no [hydraulics] table: its actuator limits come from its [actuators] table \
+             ({}), and there is no hydraulic plant to study.",
+            v.name,
+            ctx.limits.source()
+        ));
+        return Ok(());
+    };
+    let pressure = hydraulic.system_pressure;
+    let limits = actuator_limits(&v, pressure).map_err(numeric)?;
     let thesis = n == THESIS_U_MAX_IN_LBF.len() && ctx.embedded;
     let mut header = vec![
         "joint",
@@ -71,9 +79,12 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         header.extend(["MODEL.md §7 (in·lbf)", "difference"]);
     }
     let mut table = Table::new(
-        "Actuator limits at 700 psi: pressure × bore area × lateral offset of the distal \
-         attachment (the thesis's moment arm); exact arm uses |∂s/∂q| at q = 0, the annulus \
-         side is the weaker direction",
+        format!(
+            "Actuator limits at the file's system_pressure, {} psi: pressure × bore area × \
+             lateral offset of the distal attachment (the thesis's moment arm); exact arm uses \
+             |∂s/∂q| at q = 0, the annulus side is the weaker direction",
+            num(pressure / PSI)
+        ),
         &header,
     );
     for (k, l) in limits.iter().enumerate() {
@@ -92,6 +103,12 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         table.row(row);
     }
     doc.table(table);
+    if ctx.limits.source() == control::actuator::LimitSource::Table {
+        doc.paragraph(
+            "The controller does not use these limits: the file's [actuators] torque_limit \
+             states the limits, and a stated limit wins over what the cylinders imply.",
+        );
+    }
 
     // The plant along the gait, driven by the computed-torque feedforward.
     let plant = Plant::new(&v).map_err(numeric)?;
