@@ -36,8 +36,10 @@
 //!    `(A − GP)ᵀΔ + Δ(A − GP) + 𝓡(P) = 0` for the correction `Δ`, where
 //!    `𝓡(P) = AᵀP + PA + Q − PGP`; accept while the residual drops. One or two steps take the
 //!    sign-function result to round-off level.
-//! 5. Undo the scaling, then verify: relative residual ≤ [`MAX_RELATIVE_RESIDUAL`] and
-//!    `A − BK` Hurwitz. Failing either gives an error, never a wrong gain.
+//! 5. Undo the scaling, refine once more in the caller's coordinates (where the residual is
+//!    judged), then verify: relative residual ≤ [`MAX_RELATIVE_RESIDUAL`], or within the
+//!    rounding error of its own evaluation ([`ROUNDING_FLOOR_FACTOR`]), and `A − BK` Hurwitz.
+//!    Failing either gives an error, never a wrong gain.
 //!
 //! [`Care::try_new_newton_kleinman`] (the independent cross-check): Kleinman's original
 //! iteration `P_{k+1}` from `(A − BK_k)ᵀP + P(A − BK_k) + Q + K_kᵀRK_k = 0`,
@@ -80,6 +82,18 @@ pub const MARGINAL_EIGENVALUE_TOLERANCE: f64 = 1e-6;
 /// reaches a small multiple of ε (≈ 1e-16); 1e-10 leaves room for ill-conditioned but valid
 /// problems while refusing anything that is not a solution to at least ten digits.
 pub const MAX_RELATIVE_RESIDUAL: f64 = 1e-10;
+
+/// A residual is also accepted when `‖𝓡(P)‖_F ≤ ROUNDING_FLOOR_FACTOR · ε · (‖|Aᵀ||P|‖_F +
+/// ‖|P||A|‖_F + ‖Q‖_F + ‖|P||G||P|‖_F)`: the size of the rounding error of evaluating `𝓡(P)`
+/// itself in floating point (Higham, *Accuracy and Stability of Numerical Algorithms*, §3.5:
+/// a product's error is bounded by `nε` times the product of the absolute values; one `ε`
+/// without the `n` is its typical size, errors adding like a random walk). Near that level the
+/// residual no longer tells a better `P` from a worse one. It matters only for badly scaled
+/// loops: for a stiff 8-link vehicle whose poles span −1 to −7·10⁵ rad/s the products inside
+/// `AᵀP` cancel eight digits, the refined relative residual stops at ≈ 1e-9 and this bound sits
+/// near 4e-8 (a solution wrong in its seventh digit, 6e-7, is still refused); for the VCUUV
+/// the first test decides (residual ≈ 1e-16).
+pub const ROUNDING_FLOOR_FACTOR: f64 = 1.0;
 
 /// Upper bound on sign-function Newton iterations. With determinant scaling the problems of
 /// this crate's tests (Hamiltonian eigenvalues spread over four decades) take 3–8; reaching
@@ -603,8 +617,10 @@ impl Problem {
     /// Step 5: residual and closed-loop stability, in the caller's coordinates.
     fn verify(&self, p: DMatrix<f64>) -> Result<Care, RiccatiError> {
         let p = (&p + p.transpose()) * 0.5;
-        let (_, residual) = residual(&self.a, &self.g, &self.q, &p);
-        let within_tolerance = residual <= MAX_RELATIVE_RESIDUAL; // false for NaN
+        // The sign function and its refinement work in balanced, cost-scaled coordinates; the
+        // residual is judged in the caller's, where one more refinement can still help.
+        let p = refine(&self.a, &self.g, &self.q, p);
+        let (residual, within_tolerance) = verified_residual(&self.a, &self.g, &self.q, &p);
         if !within_tolerance {
             return Err(RiccatiError::ResidualTooLarge {
                 residual,
@@ -838,6 +854,33 @@ fn residual(
     let rel = if num == 0.0 { 0.0 } else { num / den };
     let res = (&res + res.transpose()) * 0.5;
     (res, rel)
+}
+
+/// The relative residual of `p` and whether it passes: at most [`MAX_RELATIVE_RESIDUAL`], or
+/// within the rounding error of its own evaluation ([`ROUNDING_FLOOR_FACTOR`]). False for NaN.
+fn verified_residual(
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    p: &DMatrix<f64>,
+) -> (f64, bool) {
+    let (res, rel) = residual(a, g, q, p);
+    let floor = ROUNDING_FLOOR_FACTOR * f64::EPSILON * componentwise_scale(a, g, q, p);
+    (rel, rel <= MAX_RELATIVE_RESIDUAL || res.norm() <= floor)
+}
+
+/// `‖|Aᵀ||P|‖_F + ‖|P||A|‖_F + ‖Q‖_F + ‖|P||G||P|‖_F`: the scale of the rounding error in
+/// evaluating `𝓡(P)` ([`ROUNDING_FLOOR_FACTOR`]).
+fn componentwise_scale(
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    p: &DMatrix<f64>,
+) -> f64 {
+    let abs = |m: &DMatrix<f64>| m.map(f64::abs);
+    let (a, g, p) = (abs(a), abs(g), abs(p));
+    let atp = a.transpose() * &p;
+    2.0 * atp.norm() + q.norm() + (&p * g * &p).norm()
 }
 
 fn check_shape(
@@ -1161,6 +1204,92 @@ mod tests {
             }
         }
         assert!(independent_residual(&a_s, &b_s, &q_s, &r_s, care_s.p()) <= 1e-12);
+    }
+
+    /// An 8-link vehicle of 5–10 cm links with torque limits far above their size (a random
+    /// vehicle of `fishdyn/tests/actuators.rs`, rounded): its LQR loop spans −1 to −7·10⁵ rad/s.
+    const STIFF_EIGHT_LINKS: &str = r#"
+name = "stiff 8-link"
+[[links]]
+mass = 1.155
+inertia = 1.530e-3
+length = 0.1021
+centroid = 0.0389
+[[links]]
+mass = 0.391
+inertia = 2.393e-4
+length = 0.0792
+centroid = 0.0283
+[[links]]
+mass = 0.228
+inertia = 5.434e-5
+length = 0.0483
+centroid = 0.0273
+[[links]]
+mass = 0.347
+inertia = 3.141e-4
+length = 0.0863
+centroid = 0.0478
+[[links]]
+mass = 0.247
+inertia = 2.284e-4
+length = 0.0763
+centroid = 0.0356
+[[links]]
+mass = 0.279
+inertia = 2.142e-4
+length = 0.0720
+centroid = 0.0423
+[[links]]
+mass = 1.033
+inertia = 5.297e-4
+length = 0.1082
+centroid = 0.0382
+[[links]]
+mass = 1.066
+inertia = 1.308e-3
+length = 0.0987
+centroid = 0.0460
+[depth]
+x = [0.0, 0.134, 0.268, 0.403, 0.537, 0.672]
+s = [0.1785, 0.1409, 0.0846, 0.0282, 0.1409, 0.2067]
+[actuators]
+torque_limit = [72.7, 73.8, 46.7, 74.8, 64.0, 25.6, 25.0, 6.65]
+"#;
+
+    #[test]
+    fn a_stiff_loop_is_accepted_at_the_rounding_floor_and_a_wrong_solution_is_not() {
+        let v = geometry::Vehicle::from_toml_str(STIFF_EIGHT_LINKS, "stiff.toml").unwrap();
+        let model = crate::plant::generated_model(&v).unwrap();
+        let linear = crate::plant::LinearModel::from_generated(&model).unwrap();
+        let limits = crate::actuator::ActuatorLimits::of_vehicle(&v).unwrap();
+        let q = crate::lqr::JointErrorBounds::THESIS
+            .state_weight(8)
+            .unwrap();
+        let r = limits.input_weight().unwrap();
+        let (a, b) = (linear.a(), linear.b());
+        let care = Care::try_new(a, b, &q, &r).unwrap();
+        let fastest = care
+            .closed_loop_poles()
+            .iter()
+            .map(|p| p.norm())
+            .fold(0.0, f64::max);
+        assert!(fastest > 1e5, "{fastest}");
+        // The relative residual is above 1e-10, so the rounding-floor test is what accepts it;
+        // Lyapunov's theorem certifies the gain independently of any eigenvalue routine.
+        assert!(
+            care.residual() > MAX_RELATIVE_RESIDUAL,
+            "{:e}",
+            care.residual()
+        );
+        assert_lyapunov_certificate(a, b, &care);
+        // The twin: a solution wrong in its seventh digit is refused by the same test.
+        let g = b * r.clone().cholesky().unwrap().inverse() * b.transpose();
+        let q_sym = q.clone();
+        assert!(verified_residual(a, &g, &q_sym, care.p()).1);
+        let wrong = care.p() * (1.0 + 1e-6);
+        let (rel, accepted) = verified_residual(a, &g, &q_sym, &wrong);
+        assert!(!accepted, "a 1e-6 error passed with residual {rel:e}");
     }
 
     #[test]

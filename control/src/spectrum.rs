@@ -11,12 +11,24 @@ use nalgebra::{Complex, DMatrix, Schur};
 /// nalgebra's iteration has no exceptional shifts, so it gets a wider margin).
 const SWEEPS_PER_ROW: usize = 100;
 
+/// The budget of a second attempt when the first runs out. Without exceptional shifts the
+/// iteration converges only linearly on a tight cluster: the N cheap-control poles at
+/// ≈ −1 rad/s of a stiff loop whose fastest pole is 10⁵–10⁶ rad/s sit within 1e-10 of each
+/// other relative to the matrix norm, and a 12-state example needed ≈ 400 sweeps per row.
+const RETRY_SWEEPS_PER_ROW: usize = 5000;
+
+/// Real Schur form with the usual budget, then the retry budget.
+fn schur(m: DMatrix<f64>) -> Option<Schur<f64, nalgebra::Dyn>> {
+    let n = m.nrows().max(1);
+    Schur::try_new(m.clone(), f64::EPSILON, SWEEPS_PER_ROW * n)
+        .or_else(|| Schur::try_new(m, f64::EPSILON, RETRY_SWEEPS_PER_ROW * n))
+}
+
 /// Real Schur decomposition `m = U T Uᵀ` (`U` orthogonal, `T` upper quasi-triangular with 1×1
 /// and 2×2 diagonal blocks, the latter holding complex-conjugate pairs), or `None` if the QR
 /// iteration did not converge within its budget.
 pub(crate) fn real_schur(m: DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
-    let n = m.nrows();
-    Schur::try_new(m, f64::EPSILON, SWEEPS_PER_ROW * n.max(1)).map(Schur::unpack)
+    schur(m).map(Schur::unpack)
 }
 
 /// Eigenvalues of the square matrix `m` (same units as the entries of `m`, e.g. rad/s for a
@@ -29,8 +41,7 @@ pub(crate) fn eigenvalues(m: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
     }
     let mut balanced = m.clone();
     balance_parlett_reinsch(&mut balanced);
-    let n = balanced.nrows();
-    let schur = Schur::try_new(balanced, f64::EPSILON, SWEEPS_PER_ROW * n)?;
+    let schur = schur(balanced)?;
     let mut values: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
     values.sort_by(|x, y| y.re.total_cmp(&x.re).then(y.im.total_cmp(&x.im)));
     Some(values)
