@@ -2,26 +2,34 @@
 //!
 //! # Integration
 //!
-//! Classical Runge–Kutta (RK4) at a constant step on the plant state `x = [q; q̇]` (rad,
-//! rad/s), the plant being the linear model F or the nonlinear plant ([`PlantKind`]), both
-//! from the generated dynamics. Piecewise-constant inputs (sensor noise samples, the
-//! disturbance step, a digital controller's held torque) are evaluated once per step at the
-//! step's midpoint and change only on step boundaries, so RK4 keeps its order; every switching
-//! instant must therefore be a multiple of the step grid [`SimulationConfig::step`]
-//! ([`DEFAULT_STEP`] = 0.25 ms; checked).
+//! The plant state is `x = [q; q̇]` (rad, rad/s), the plant the linear model F or the
+//! nonlinear plant ([`PlantKind`]), both from the generated dynamics. Piecewise-constant inputs
+//! (sensor noise samples, the disturbance step, a digital controller's held torque) are
+//! evaluated once per step at the step's midpoint and change only on step boundaries; every
+//! switching instant must therefore be a multiple of the step grid [`SimulationConfig::step`]
+//! ([`DEFAULT_STEP`] = 0.25 ms; checked). Two integrators ([`crate::stability`] explains
+//! both, their accuracy and their cost):
 //!
-//! The step is chosen from the eigenvalues of the loop being integrated
-//! ([`StepRule::Stable`], the default; [`crate::stability`] explains the choice, its margin,
-//! its accuracy and its cost): the grid step divided into the fewest equal parts that put
-//! every eigenvalue within half of RK4's stability boundary. The eigenvalues are those of the
-//! plant's linear model F closed by the designed gains (the plant's, so a model-error study
-//! sees its own faster loop); with saturation, those of every pattern of clamped joints; for
-//! the digital controller, the open-loop plant's (the torque is held between samples); for
-//! the nonlinear plant, also the loop's Jacobian at eight points of the desired motion.
-//! [`StepRule::Fixed`] integrates at exactly the configured step. [`Simulation::step`] says
-//! which step was used and why. Halving the chosen step changes every reported error metric by
-//! less than 1 % (tested, on the VCUUV and on its stiff variant with the depth profile scaled
-//! by 0.385, whose poles reach −18191 rad/s).
+//! - **A linear loop** (linear plant, continuous controller, no saturation: nominal, noise,
+//!   disturbance and model-error runs) is `ẋ = (A − BK) x + B g(t)` with `g = τ_ff + K(x_d −
+//!   noise) + load`, and is integrated exactly over each step ([`ExponentialStep`]: the
+//!   matrix exponential of the closed loop, `g` interpolated quadratically through the step's
+//!   start, middle and end). It is stable at any step, so it runs at the grid step however
+//!   stiff the loop.
+//! - **Otherwise** (saturation, the nonlinear plant, the digital controller): classical RK4,
+//!   at a step chosen from the eigenvalues of the loop being integrated ([`StepRule::Stable`],
+//!   the default): the grid step divided into the fewest equal parts that put every eigenvalue
+//!   within half of RK4's stability boundary. The eigenvalues are those of the plant's linear
+//!   model F closed by the designed gains (the plant's, so a model-error study sees its own
+//!   faster loop); with saturation, those of every pattern of clamped joints; for the digital
+//!   controller, the open-loop plant's (the torque is held between samples); for the
+//!   nonlinear plant, also the loop's Jacobian at eight points of the desired motion.
+//!
+//! [`StepRule::Fixed`] takes exactly the configured step (with either integrator).
+//! [`Simulation::step`] says which step and integrator were used and why. The metrics are
+//! sampled every [`SimulationConfig::metrics_interval`] (0.25 ms) whatever the step, and
+//! halving the step changes every one of them by less than 1 % (tested, on the VCUUV and on
+//! its stiff variant with the depth profile scaled by 0.385, whose poles reach −18191 rad/s).
 //!
 //! # Divergence
 //!
@@ -65,7 +73,7 @@
 //! # Metrics
 //!
 //! Errors are the true plant state against the exact desired trajectory (the series, not the
-//! table or the noisy measurements), sampled at every integration step from
+//! table or the noisy measurements), sampled every [`SimulationConfig::metrics_interval`] from
 //! [`SimulationConfig::metrics_start`] to the end: per joint, mean and max `|q_d − q|` (rad),
 //! mean and max `|q̇_d − q̇|` (rad/s), and the peak applied actuator torque `|u|` (N·m).
 //!
@@ -88,7 +96,7 @@ use crate::computed_torque::{ComputedTorque, ComputedTorqueError};
 use crate::feedforward::{DEFAULT_TABLE_SAMPLES, Feedforward, FeedforwardError, FeedforwardTable};
 use crate::lqr::JointErrorBounds;
 use crate::plant::{LinearModel, PlantError, PlantKind};
-use crate::stability::{self, Divergence, StepChoice};
+use crate::stability::{self, Divergence, ExponentialStep, StepChoice};
 use nalgebra::{Complex, DMatrix};
 
 pub use crate::stability::StepRule;
@@ -349,6 +357,13 @@ pub struct SimulationConfig {
     pub metrics_start: f64,
     /// Interval between trace samples, s (a multiple of `step`).
     pub record_interval: f64,
+    /// Interval between the samples the metrics average and maximise over, s (default
+    /// [`DEFAULT_STEP`]: a 4 kHz logger). Fixed, so that a finer integration step changes
+    /// the metrics only through its accuracy, not through where they are sampled: right after
+    /// each noise sample the fast modes ring for ≈ 1/|λ_fast|, and a mean sampled at every
+    /// step would move with the step by more than 1 %. When the step does not divide it, the
+    /// metrics are sampled at every step.
+    pub metrics_interval: f64,
 }
 
 impl SimulationConfig {
@@ -374,6 +389,7 @@ impl SimulationConfig {
             initial: InitialState::Desired,
             metrics_start: 0.0,
             record_interval: DEFAULT_RECORD_INTERVAL,
+            metrics_interval: DEFAULT_STEP,
         }
     }
 
@@ -956,7 +972,23 @@ fn integrate(
         trajectory,
     )?;
     let choice = StepChoice::choose(grid, config.step_rule, &eigenvalues);
+    // A linear loop is integrated exactly, at the grid step or the fixed one (module docs).
+    let linear_loop = config.plant == PlantKind::Linear
+        && !config.saturation
+        && config.timing == ControllerTiming::Continuous;
+    let choice = if linear_loop {
+        choice.exponential()
+    } else {
+        choice
+    };
+    let exponential = linear_loop.then(|| {
+        let a_cl = plant_linear.a() - plant_linear.b() * &gain;
+        ExponentialStep::new(&a_cl, plant_linear.b(), choice.step)
+    });
+    let zero_state = vec![0.0; 2 * n];
     let (h, k) = (choice.step, choice.divisions);
+    let metrics_interval = positive(config.metrics_interval, "metrics_interval")?;
+    let metrics_every = steps_in(metrics_interval, h, "metrics_interval").unwrap_or(1);
     let steps = grid_steps * k;
     let record_every = record_grid * k;
     let sample_every = sample_every.map(|e| e * k);
@@ -1126,7 +1158,7 @@ fn integrate(
         if (0..n).any(|i| (w.q_d[i] - x[i]).abs() > RUNAWAY_ERROR) {
             return Ok(ran_away(t, s, &saturated));
         }
-        if t >= metrics_start - 0.5 * h {
+        if s % metrics_every == 0 && t >= metrics_start - 0.5 * h {
             count += 1;
             for i in 0..n {
                 let ep = (w.q_d[i] - x[i]).abs();
@@ -1168,6 +1200,20 @@ fn integrate(
         }
         if s == steps {
             break;
+        }
+
+        // The exact step of a linear loop: its input g = τ_ff + K(x_d − noise) + load (the
+        // control law at the zero state, plus the load) at the step's start, middle and end.
+        if let Some(step) = &exponential {
+            for (slot, tau) in [t, t + 0.5 * h, t + h].into_iter().enumerate() {
+                control(tau, &zero_state, &mut w)?;
+                for i in 0..n {
+                    w.k[slot][i] = w.u[i] + w.load[i];
+                }
+            }
+            step.advance(&x, &w.k[0][..n], &w.k[1][..n], &w.k[2][..n], &mut w.stage);
+            x.copy_from_slice(&w.stage);
+            continue;
         }
 
         // One RK4 step from (t, x).
@@ -1397,8 +1443,20 @@ mod tests {
                 &config,
                 0.0,
             );
-            // The VCUUV's −6604 rad/s pole needs half the 0.25 ms grid.
-            assert_eq!((step.divisions, step.step), (2, 1.25e-4), "{config:?}");
+            // The VCUUV's −6604 rad/s pole needs half the 0.25 ms grid with RK4; a linear loop
+            // is integrated exactly at the grid step (the halved run is RK4 at 0.125 ms, so the
+            // comparison is also one of the two integrators).
+            let linear = config.plant == PlantKind::Linear && !config.saturation;
+            let expected = if linear {
+                (stability::Integrator::Exponential, 1, 2.5e-4)
+            } else {
+                (stability::Integrator::Rk4, 2, 1.25e-4)
+            };
+            assert_eq!(
+                (step.method, step.divisions, step.step),
+                expected,
+                "{config:?}"
+            );
         }
         assert_halving_is_below_one_percent(
             &Model::Vcuuv,
@@ -1413,9 +1471,12 @@ mod tests {
     fn the_stiff_vehicle_gets_a_step_it_can_bear_and_halving_it_changes_little() {
         // Depth × 0.385: the fastest closed-loop pole is −18191 rad/s, so the former fixed
         // 0.25 ms step had h|λ| = 4.5, beyond RK4's 2.785, and every run but saturation blew
-        // up at t ≈ 0.08 s. The chosen step is 0.25 ms / 4 = 62.5 µs (h|λ| = 1.14).
+        // up at t ≈ 0.08 s. RK4's chosen step is 0.25 ms / 4 = 62.5 µs (h|λ| = 1.14); the linear
+        // loops are integrated exactly at the 0.25 ms grid step.
         let (model, trajectory, limits) = scaled_depth(0.385);
-        let sim = simulate(&model, &trajectory, &limits, &Scenario::Nominal.config()).unwrap();
+        let mut nonlinear = Scenario::Nominal.config();
+        nonlinear.plant = PlantKind::Nonlinear;
+        let sim = simulate(&model, &trajectory, &limits, &nonlinear).unwrap();
         assert_eq!(sim.step.divisions, 4);
         let fastest = sim.step.limiting.unwrap();
         assert!(
@@ -1460,11 +1521,22 @@ mod tests {
 
     #[test]
     fn a_step_beyond_rk4s_region_is_reported_as_numerical() {
-        // 0.5 ms against the VCUUV's −6604 rad/s: h|λ| = 3.3 > 2.785.
+        // 0.5 ms against the VCUUV's −6604 rad/s: h|λ| = 3.3 > 2.785, for RK4 on the nonlinear
+        // plant. The linear loop at the same step is integrated exactly and meets the spec.
         let (trajectory, limits) = setup();
         let mut c = Scenario::Nominal.config();
         c.step = 5e-4;
         c.step_rule = StepRule::Fixed;
+        let linear = simulate(&Model::Vcuuv, &trajectory, &limits, &c).unwrap();
+        assert_eq!(linear.step.method, stability::Integrator::Exponential);
+        assert!(
+            linear
+                .metrics
+                .mean_pos_err
+                .iter()
+                .all(|&e| e <= SPEC_POSITION)
+        );
+        c.plant = PlantKind::Nonlinear;
         let (time, cause, text) = diverged(simulate(&Model::Vcuuv, &trajectory, &limits, &c));
         assert!(!cause.is_physical(), "{cause}");
         let Divergence::StepBeyondRegion {

@@ -1,7 +1,20 @@
-//! Stability of the simulated closed loop and of its numerical integration: the RK4 step the
-//! closed loop can bear, the eigenvalues that decide it, and why a run diverged.
+//! Stability of the simulated closed loop and of its numerical integration: the exact step of
+//! a linear loop, the RK4 step a nonlinear or saturated loop can bear, the eigenvalues that
+//! decide it, and why a run diverged.
 //!
-//! # The step
+//! # Linear loops: exact steps
+//!
+//! A loop that is linear (linear plant, continuous controller, no saturation) is
+//! `ẋ = A_cl x + B g(t)` with a smooth input `g` (feedforward and desired state) plus inputs
+//! that are constant within each step (noise samples, the disturbance). [`ExponentialStep`]
+//! integrates it exactly over a step for `g` quadratic within the step: the fast modes are
+//! damped by their exact `e^{hλ}`, so the step is set by the smoothness of the 1 Hz gait,
+//! not by the fastest pole, and the simulation runs at the 0.25 ms grid step whatever the
+//! vehicle. Its error is that of interpolating `g` quadratically, `O(h³)` per unit time in the
+//! input and filtered by the loop: halving the step changes the metrics by about 1e-10
+//! relative (VCUUV and depth × 0.385), the runs' own round-off.
+//!
+//! # Other loops: the RK4 step
 //!
 //! [`crate::simulation`] integrates with classical RK4, whose one-step amplification of a
 //! linear mode `ẋ = λx` is `R(hλ)`, `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24`. The mode is
@@ -28,24 +41,27 @@
 //! motion, switches between saturated and free joints within a step). A larger fraction fails
 //! the accuracy test below: the sensor noise is piecewise constant, every jump excites the
 //! fast modes, and at 0.6 (`h|λ| = 1.65`, the former fixed 0.25 ms step on the VCUUV) the
-//! peak velocity error under the thesis's increased noise changes by 1.5 % when the step is
-//! halved, against 0.23 % at one half. The VCUUV's own loop now runs at 0.125 ms.
+//! mean velocity error of the nonlinear plant under the thesis's increased noise changes by
+//! 2.5 % when the step is halved, against 0.09 % at one half. The VCUUV's nonlinear and
+//! saturated runs now take 0.125 ms steps.
 //!
 //! **Accuracy.** RK4 is fourth order for the slow, physical modes, which carry the tracking
 //! errors (`h|λ| ≤ 10⁻³` for the −1 rad/s poles). The fast modes are not resolved in time
 //! but they are damped and reproduce their quasi-static response to the slowly varying
 //! feedforward exactly (RK4 preserves the equilibrium of a linear mode under constant
 //! forcing). The consequence is tested: halving the chosen step changes every tracking metric
-//! by less than 1 %, also for the stiff 0.385 case (`control::simulation` tests; the largest
-//! change measured is 0.74 %, the peak velocity error of the 0.385 case under increased noise).
+//! by less than 1 %, also for the stiff 0.385 case (`control::simulation` tests; over every
+//! scenario on both plants the largest change measured is 0.16 %, the peak velocity error of
+//! the 0.385 case's nonlinear plant under increased noise).
 //!
-//! **Cost.** The number of steps grows with the fastest pole: 40 000 per 5 s for the VCUUV
-//! (−6604 rad/s), 80 000 at depth × 0.385 (−18191 rad/s), 120 000 at depth × 0.1
-//! (−29532 rad/s). An exponential or
-//! L-stable integrator would not depend on the fastest pole, but the saturation clamp and the
-//! nonlinear plant change the loop's Jacobian within every gait cycle, which an exact
-//! zero-order-hold of one linear loop cannot follow; explicit RK4 at a step chosen from the
-//! eigenvalues stays exact in its assumptions and simple to check.
+//! **Cost.** The number of RK4 steps grows with the fastest pole: 40 000 per 5 s for the
+//! VCUUV (−6604 rad/s), 80 000 at depth × 0.385 (−18191 rad/s), 120 000 at depth × 0.1
+//! (−29532 rad/s). The saturation clamp and the nonlinear plant change the loop's Jacobian
+//! within every gait cycle, which one exact exponential cannot follow; an implicit
+//! (L-stable) method would need a Jacobian and a solve per step. Explicit RK4 at a step chosen
+//! from the eigenvalues keeps these runs simple to check; the linear loops, which are most of
+//! the scenarios and what a Monte-Carlo sweep of model error and noise runs, cost 20 000 exact
+//! steps per 5 s whatever the stiffness.
 //!
 //! # Why a run diverged
 //!
@@ -92,6 +108,16 @@ pub enum StepRule {
     /// the integrated loop within [`STEP_MARGIN`] of RK4's stability boundary
     /// ([`StepChoice::choose`]).
     Stable,
+}
+
+/// How a run's steps are integrated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Integrator {
+    /// Classical RK4 ([`StepChoice::choose`] sets its step).
+    Rk4,
+    /// The exact solution of a linear loop over each step ([`ExponentialStep`]), used when the
+    /// loop is linear (linear plant, continuous controller, no saturation): stable at any step.
+    Exponential,
 }
 
 /// RK4's stability function `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24` (dimensionless `z = hλ`).
@@ -157,6 +183,8 @@ pub struct StepChoice {
     pub limiting: Option<Complex<f64>>,
     /// RK4's stability boundary for `limiting`, s ([`rk4_stable_step`]; ∞ without one).
     pub stable_step: f64,
+    /// The integrator.
+    pub method: Integrator,
 }
 
 impl StepChoice {
@@ -196,12 +224,25 @@ impl StepChoice {
             rule,
             limiting,
             stable_step,
+            method: Integrator::Rk4,
         }
     }
 
-    /// Whether every decaying eigenvalue is integrated stably at this step.
+    /// The same run integrated by [`ExponentialStep`] at the grid step instead (a linear loop:
+    /// stable at any step); `limiting` and `stable_step` still say what RK4 would need.
+    pub fn exponential(self) -> Self {
+        Self {
+            step: self.grid,
+            divisions: 1,
+            method: Integrator::Exponential,
+            ..self
+        }
+    }
+
+    /// Whether every decaying eigenvalue is integrated stably at this step (always, for the
+    /// exact exponential step).
     pub fn within_region(&self) -> bool {
-        self.step <= self.stable_step
+        self.method == Integrator::Exponential || self.step <= self.stable_step
     }
 
     /// `h|λ|` of the limiting eigenvalue (0 without one).
@@ -220,6 +261,24 @@ impl StepChoice {
             ),
             None => "no decaying pole limits it".into(),
         };
+        if self.method == Integrator::Exponential {
+            return format!(
+                "{}, {}, integrated exactly: the loop is linear (linear plant, continuous \
+                 controller, no saturation), so each step applies its matrix exponential with \
+                 the forcing interpolated quadratically, stable at any step (RK4 would need {} \
+                 for {})",
+                duration(self.step),
+                match self.rule {
+                    StepRule::Stable => "the grid step",
+                    StepRule::Fixed => "as given",
+                },
+                duration(STEP_MARGIN * self.stable_step),
+                match self.limiting {
+                    Some(l) => format!("the pole {} rad/s", complex(l)),
+                    None => "its poles".into(),
+                }
+            );
+        }
         match (self.rule, self.divisions) {
             (StepRule::Fixed, _) if self.within_region() => {
                 format!("{} as given ({pole})", duration(self.step))
@@ -240,6 +299,77 @@ impl StepChoice {
                 duration(self.step),
                 duration(self.grid)
             ),
+        }
+    }
+}
+
+/// The exact solution over one step `h` of the linear loop `ẋ = A x + B g(t)` whose input `g`
+/// (N entries) is interpolated by the quadratic through its values at the step's start,
+/// middle and end: `x(t + h) = e^{hA} x + h B-weighted φ-functions of the interpolant`,
+///
+/// ```text
+/// x₊ = φ₀ x + hφ₁B a₀ + hφ₂B a₁ + 2hφ₃B a₂,   φ_k = φ_k(hA) = Σ_j (hA)^j/(j+k)!,
+/// a₀ = g₀,   a₁ = −3g₀ + 4g_½ − g₁,   a₂ = 2g₀ − 4g_½ + 2g₁,
+/// ```
+///
+/// from `∫₀¹ e^{(1−θ)Z} θ^k/k! dθ = φ_{k+1}(Z)`. The four matrices come from one exponential of
+/// the block matrix `[[hA, hB, 0, 0], [0, 0, I, 0], [0, 0, 0, I], [0, 0, 0, 0]]`, whose first
+/// block row is `[φ₀, hφ₁B, hφ₂B, hφ₃B]` (Sidje, *Expokit*, 1998, Theorem 1). Exact for
+/// inputs quadratic within the step, stable for any `h` when `A` is Hurwitz: the fast modes
+/// of a stiff loop are damped by `e^{hλ}` exactly, so the step is set by the forcing's
+/// smoothness, not by the fastest pole.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExponentialStep {
+    phi0: DMatrix<f64>,
+    p1: DMatrix<f64>,
+    p2: DMatrix<f64>,
+    p3: DMatrix<f64>,
+}
+
+impl ExponentialStep {
+    /// The step of length `h` (s) for `a` (S×S, 1/s) and `b` (S×N).
+    #[track_caller]
+    pub fn new(a: &DMatrix<f64>, b: &DMatrix<f64>, h: f64) -> Self {
+        let (s, n) = (a.nrows(), b.ncols());
+        assert_eq!(b.nrows(), s, "B must have a row per state");
+        let dim = s + 3 * n;
+        let mut m = DMatrix::zeros(dim, dim);
+        m.view_mut((0, 0), (s, s)).copy_from(&(a * h));
+        m.view_mut((0, s), (s, n)).copy_from(&(b * h));
+        for i in 0..n {
+            m[(s + i, s + n + i)] = 1.0;
+            m[(s + n + i, s + 2 * n + i)] = 1.0;
+        }
+        let e = m.exp();
+        Self {
+            phi0: e.view((0, 0), (s, s)).into_owned(),
+            p1: e.view((0, s), (s, n)).into_owned(),
+            p2: e.view((0, s + n), (s, n)).into_owned(),
+            p3: e.view((0, s + 2 * n), (s, n)).into_owned() * 2.0,
+        }
+    }
+
+    /// Advances `x` by one step, given the input at the step's start `g0`, middle `g_mid`
+    /// and end `g1`; writes into `out` (all slices sized as the matrices).
+    #[track_caller]
+    pub fn advance(&self, x: &[f64], g0: &[f64], g_mid: &[f64], g1: &[f64], out: &mut [f64]) {
+        let (s, n) = (self.p1.nrows(), self.p1.ncols());
+        assert!(
+            x.len() == s && out.len() == s && g0.len() == n,
+            "state or input size"
+        );
+        for (i, o) in out.iter_mut().enumerate() {
+            let mut v = 0.0;
+            for (j, xj) in x.iter().enumerate() {
+                v += self.phi0[(i, j)] * xj;
+            }
+            for j in 0..n {
+                let a0 = g0[j];
+                let a1 = -3.0 * g0[j] + 4.0 * g_mid[j] - g1[j];
+                let a2 = 2.0 * g0[j] - 4.0 * g_mid[j] + 2.0 * g1[j];
+                v += self.p1[(i, j)] * a0 + self.p2[(i, j)] * a1 + self.p3[(i, j)] * a2;
+            }
+            *o = v;
         }
     }
 }
@@ -1128,6 +1258,43 @@ mod tests {
         assert!(none.findings()[1].contains("No actuator bandwidth"));
         // 100 rad/s inside the 314 rad/s Nyquist of 100 Hz: nothing beyond it.
         assert!(none.digital.beyond_nyquist.is_empty());
+    }
+
+    #[test]
+    fn the_exponential_step_is_exact_for_quadratic_inputs_and_stable_when_stiff() {
+        // ẋ = λx + g(t), g = 1 + 2t + 3t²: x(t) = e^{λt}x₀ + ∫₀ᵗ e^{λ(t−s)} g(s) ds, in closed
+        // form with ∫ e^{−λs} s^k ds by parts (computed here for λ = −5 and λ = −1e6).
+        for lambda in [-5.0f64, -1e6] {
+            let a = DMatrix::from_element(1, 1, lambda);
+            let b = DMatrix::from_element(1, 1, 1.0);
+            let h = 1e-3;
+            let step = ExponentialStep::new(&a, &b, h);
+            let g = |t: f64| 1.0 + 2.0 * t + 3.0 * t * t;
+            // x(t) for x₀ = 0.7 by the antiderivative of e^{λ(t−s)} (c₀ + c₁s + c₂s²):
+            // particular solution x_p = α + βt + γt² with λx_p + g = ẋ_p.
+            let gamma = -3.0 / lambda;
+            let beta = (2.0 * gamma - 2.0) / lambda;
+            let alpha = (beta - 1.0) / lambda;
+            let exact = |t: f64| {
+                let xp = alpha + beta * t + gamma * t * t;
+                (0.7 - alpha) * (lambda * t).exp() + xp
+            };
+            let mut x = [0.7];
+            let mut t = 0.0;
+            for _ in 0..20 {
+                let mut out = [0.0];
+                step.advance(&x, &[g(t)], &[g(t + 0.5 * h)], &[g(t + h)], &mut out);
+                x = out;
+                t += h;
+            }
+            // Padé exponential and 20 steps of round-off: 1e-12 relative.
+            assert!(
+                (x[0] - exact(t)).abs() <= 1e-12 * exact(t).abs(),
+                "λ = {lambda}: {} vs {}",
+                x[0],
+                exact(t)
+            );
+        }
     }
 
     #[test]

@@ -175,15 +175,28 @@ fn a_servo_robot_without_hydraulics_is_designed_for_and_simulated() {
         );
         let k = v["step_divisions"].as_f64().unwrap();
         assert!((grid / step - k).abs() < 1e-9 && k >= 1.0, "{v}");
-        // The step keeps the limiting pole within half of RK4's real-axis boundary 2.785.
-        assert!(v["step_h_lambda"].as_f64().unwrap() <= 0.5 * 2.7853, "{v}");
         assert!(v["step_reason"].as_str().unwrap().contains("RK4"), "{v}");
+        if plant == "linear" {
+            // A linear loop: exact steps at the 0.25 ms grid, however stiff.
+            assert_eq!(
+                (v["integrator"].as_str(), k),
+                (Some("exponential"), 1.0),
+                "{v}"
+            );
+        } else {
+            // RK4 keeps the limiting pole within half of its real-axis boundary 2.785.
+            assert_eq!(v["integrator"], "rk4");
+            assert!(v["step_h_lambda"].as_f64().unwrap() <= 0.5 * 2.7853, "{v}");
+        }
     }
     let text = fishdyn_ok(
         &dir.0,
         &["simulate", "--geometry", &geometry, "--seconds", "1"],
     );
-    assert!(text.contains("RK4 step "), "{text}");
+    assert!(
+        text.contains("step 250.0 µs, the grid step, integrated exactly"),
+        "{text}"
+    );
     assert!(text.contains("from [actuators] torque_limit"), "{text}");
 }
 
@@ -288,7 +301,18 @@ fn the_stiff_vcuuv_runs_every_scenario_with_a_step_it_can_bear() {
     for scenario in SCENARIOS {
         match simulate(&dir.0, &geometry, scenario, &[]) {
             Ok(v) => {
-                assert_eq!(v["step_divisions"], 4, "{scenario}: {v}");
+                // RK4 (saturation) needs 0.25 ms / 4 for −18191 rad/s; the linear loops are
+                // integrated exactly at 0.25 ms.
+                let expected = if scenario == "saturation" {
+                    ("rk4", 4)
+                } else {
+                    ("exponential", 1)
+                };
+                let got = (
+                    v["integrator"].as_str().unwrap(),
+                    v["step_divisions"].as_u64().unwrap(),
+                );
+                assert_eq!(got, expected, "{scenario}: {v}");
                 if scenario == "nominal" {
                     assert_meets_spec(&v, scenario);
                 }
@@ -307,6 +331,8 @@ fn the_stiff_vcuuv_runs_every_scenario_with_a_step_it_can_bear() {
     );
     let v = simulate(&dir.0, &geometry, "nominal", &["--plant", "nonlinear"]).unwrap();
     assert_meets_spec(&v, "nonlinear");
+    assert_eq!(v["integrator"], "rk4");
+    assert_eq!(v["step_divisions"], 4);
 }
 
 #[test]
@@ -395,7 +421,7 @@ fn random_vehicle(rng: &mut Rng, links: usize, depth_scale: f64) -> String {
         })
         .collect();
     text += &format!("[actuators]\ntorque_limit = [{}]\n", limits.join(", "));
-    if links % 2 == 0 {
+    if links.is_multiple_of(2) {
         let hz: Vec<String> = (0..links)
             .map(|_| format!("{}", rng.between(2.0, 50.0)))
             .collect();
@@ -428,8 +454,12 @@ fn random_vehicles_get_stabilizing_gains_and_honest_runs() {
 #[test]
 fn a_step_beyond_rk4s_region_is_numerical_and_saturation_far_too_low_is_physical() {
     let dir = Scratch::new("divergence");
-    // 0.5 ms against the VCUUV's −6604 rad/s pole: h|λ| = 3.3, outside RK4's region.
-    let out = fishdyn(&dir.0, &["simulate", "--step", "5e-4"]);
+    // 0.5 ms against the VCUUV's −6604 rad/s pole: h|λ| = 3.3, outside RK4's region (RK4 runs
+    // the nonlinear plant; the linear loop is integrated exactly and would not diverge).
+    let out = fishdyn(
+        &dir.0,
+        &["simulate", "--step", "5e-4", "--plant", "nonlinear"],
+    );
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
@@ -446,7 +476,16 @@ fn a_step_beyond_rk4s_region_is_numerical_and_saturation_far_too_low_is_physical
     // The same step inside the region (0.125 ms) runs and says it was given.
     let v = json(&fishdyn_ok(
         &dir.0,
-        &["simulate", "--step", "1.25e-4", "--seconds", "1", "--json"],
+        &[
+            "simulate",
+            "--step",
+            "1.25e-4",
+            "--seconds",
+            "1",
+            "--plant",
+            "nonlinear",
+            "--json",
+        ],
     ));
     assert_eq!(
         (v["step_rule"].as_str(), v["step_s"].as_f64()),

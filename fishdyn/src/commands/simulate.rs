@@ -12,19 +12,21 @@
 //! `--start rest`, which starts at `q = q̇ = 0` and excludes the first gait period from the
 //! metrics (the output says so). See [`control::simulation`] for every modelling choice.
 //!
-//! The RK4 step is chosen from the eigenvalues of the loop being integrated
-//! ([`control::stability`]): the 0.25 ms grid divided into the fewest equal parts that keep
-//! every pole within half of RK4's stability boundary. `--step H` integrates at exactly `H`
-//! instead (every switching instant must be a multiple of it). The output states the step and
-//! why. A run that diverges exits with status 2 and says whether the closed loop diverged
+//! A linear loop (linear plant, continuous controller, no saturation) is integrated exactly at
+//! the 0.25 ms grid step; any other with RK4 at a step chosen from the eigenvalues of the loop
+//! ([`control::stability`]): the grid divided into the fewest equal parts that keep every pole
+//! within half of RK4's stability boundary. `--step H` takes exactly `H` instead (every
+//! switching instant must be a multiple of it). The output states the step, the integrator
+//! and why. A run that diverges exits with status 2 and says whether the closed loop diverged
 //! (physical) or only its integration (numerical), and what to do.
 //!
 //! With `--json`, one JSON object; keys (a public contract): `mean_pos_err`, `max_pos_err`
 //! (rad), `mean_vel_err`, `max_vel_err` (rad/s), `peak_effort` (N·m), each an array over
 //! joints; also `scenario`, `plant`, `seconds`, `start`, `metrics_window_s`, `u_max` (N·m),
 //! `u_max_source`, `saturated_fraction`, `files`, and the step: `step_s`, `step_grid_s`,
-//! `step_divisions`, `step_rule` (`"stable"` or `"fixed"`), `step_reason`,
-//! `step_limiting_pole` (`[re, im]`, rad/s, or null) and `step_h_lambda`.
+//! `step_divisions`, `step_rule` (`"stable"` or `"fixed"`), `integrator` (`"exponential"` or
+//! `"rk4"`), `step_reason`, `step_limiting_pole` (`[re, im]`, rad/s, or null) and
+//! `step_h_lambda` (`h·|λ|` of that pole).
 
 use crate::commands::kinematics::{joint_columns, output_dir, positive, write_csv};
 use crate::commands::lqr::{limits, limits_label, linear_model};
@@ -34,6 +36,7 @@ use control::plant::PlantKind;
 use control::simulation::{
     self, Scenario, Simulation, SimulationConfig, SimulationError, StepRule, TorqueDisturbance,
 };
+use control::stability::Integrator;
 use figures::{Figure, Panel, Series};
 use geometry::units::IN_LBF;
 use serde_json::json;
@@ -121,9 +124,9 @@ pub struct Args {
     /// Seed of the sensor-noise generator.
     #[arg(long, default_value_t = simulation::DEFAULT_SEED)]
     pub seed: u64,
-    /// Integrate at exactly this RK4 step, s, instead of the one chosen from the closed loop's
-    /// eigenvalues (it must divide the 2.5 ms record interval, the 1 ms noise interval, the
-    /// digital controller's period and the run length).
+    /// Integrate at exactly this step, s, instead of the one chosen for the loop (it must
+    /// divide the 2.5 ms record interval, the 1 ms noise interval, the digital controller's
+    /// period and the run length).
     #[arg(long, value_name = "H")]
     pub step: Option<f64>,
     /// Directory for the CSV trace and PNG figures (created if missing); none written without it.
@@ -611,6 +614,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 StepRule::Stable => "stable",
                 StepRule::Fixed => "fixed",
             },
+            "integrator": match sim.step.method {
+                Integrator::Exponential => "exponential",
+                Integrator::Rk4 => "rk4",
+            },
             "step_reason": sim.step.reason(),
             "step_limiting_pole": sim.step.limiting.map(|l| [l.re, l.im]),
             "step_h_lambda": sim.step.h_lambda(),
@@ -646,7 +653,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let _ = writeln!(text, "{}", limits_label(&u));
     let _ = writeln!(
         text,
-        "RK4 step {}{}",
+        "step {}{}",
         sim.step.reason(),
         if args.step.is_some() { " [--step]" } else { "" }
     );
