@@ -731,18 +731,14 @@ fn diagnose(
     config: &SimulationConfig,
     r: &RunAway,
 ) -> Result<Divergence, SimulationError> {
-    let eig =
-        |m: Option<Vec<Complex<f64>>>| m.ok_or(SimulationError::Plant(PlantError::Eigenvalues));
+    // An eigenvalue problem that does not converge answers nothing here; the checks that
+    // follow, and in the end the run at a quarter of the step, still decide.
     let (a, b, k) = (r.plant_linear.a(), r.plant_linear.b(), &r.gain);
-    let free = eig(stability::clamped_loop_eigenvalues(
-        a,
-        b,
-        k,
-        &vec![true; b.ncols()],
-    ))?;
+    let free =
+        stability::clamped_loop_eigenvalues(a, b, k, &vec![true; b.ncols()]).unwrap_or_default();
     match config.timing {
         ControllerTiming::Digital { rate, .. } => {
-            let z = eig(stability::sampled_loop_eigenvalues(a, b, k, rate))?;
+            let z = stability::sampled_loop_eigenvalues(a, b, k, rate).unwrap_or_default();
             if let Some((eigenvalue, radius)) = stability::spectral_radius(&z)
                 && radius >= 1.0
             {
@@ -783,12 +779,8 @@ fn diagnose(
         });
     }
     if config.saturation && r.clamped.iter().any(|&c| c > 0.0) {
-        let open = eig(stability::clamped_loop_eigenvalues(
-            a,
-            b,
-            k,
-            &vec![false; b.ncols()],
-        ))?;
+        let open = stability::clamped_loop_eigenvalues(a, b, k, &vec![false; b.ncols()])
+            .unwrap_or_default();
         if let Some(l) = stability::rightmost(&open)
             && l.re > 0.0
         {
@@ -831,21 +823,11 @@ fn integrated_loop_eigenvalues(
     let n = b.ncols();
     let digital = matches!(config.timing, ControllerTiming::Digital { .. });
     let mut values = if digital {
-        eig(stability::clamped_loop_eigenvalues(
-            a,
-            b,
-            gain,
-            &vec![false; n],
-        ))?
+        stability::step_eigenvalues(a)
     } else if config.saturation {
-        eig(stability::saturation_eigenvalues(a, b, gain))?
+        stability::saturation_eigenvalues(a, b, gain)
     } else {
-        eig(stability::clamped_loop_eigenvalues(
-            a,
-            b,
-            gain,
-            &vec![true; n],
-        ))?
+        stability::step_eigenvalues(&(a - b * gain))
     };
     if config.plant == PlantKind::Nonlinear {
         let (mut q_d, mut qd_d, mut tau_ff) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);

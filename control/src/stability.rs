@@ -433,6 +433,17 @@ pub fn clamped_loop_eigenvalues(
     k: &DMatrix<f64>,
     active: &[bool],
 ) -> Option<Vec<Complex<f64>>> {
+    spectrum::eigenvalues(&clamped_loop_matrix(a, b, k, active))
+}
+
+/// `A − B D K` of [`clamped_loop_eigenvalues`].
+#[track_caller]
+fn clamped_loop_matrix(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    k: &DMatrix<f64>,
+    active: &[bool],
+) -> DMatrix<f64> {
     let n = b.ncols();
     assert_eq!(active.len(), n, "one flag per joint");
     let mut bk = b.clone();
@@ -441,7 +452,29 @@ pub fn clamped_loop_eigenvalues(
             bk.column_mut(j).fill(0.0);
         }
     }
-    spectrum::eigenvalues(&(a - bk * k))
+    a - bk * k
+}
+
+/// Direction (from the positive real axis) in which RK4's stability region reaches least far
+/// into the left half-plane: radius 2.6156 at 122.76°, so the region holds the left half-disc
+/// of that radius (by the bisection of [`rk4_stable_step`] over directions in steps of 0.05°).
+const RK4_SHORTEST_DIRECTION_DEG: f64 = 122.76;
+
+/// Eigenvalues (rad/s) of `m` for choosing a step. When the QR iteration does not converge,
+/// the stand-in pair `ρ e^{±i·122.76°}` with `ρ = ‖D⁻¹mD‖_∞` (after balancing), a bound on
+/// every eigenvalue's modulus: a step that RK4 integrates stably for it lies within the left
+/// half-disc that RK4's region contains, so it is stable for every decaying eigenvalue.
+pub fn step_eigenvalues(m: &DMatrix<f64>) -> Vec<Complex<f64>> {
+    spectrum::eigenvalues(m).unwrap_or_else(|| {
+        let mut balanced = m.clone();
+        nalgebra::linalg::balancing::balance_parlett_reinsch(&mut balanced);
+        let rho = balanced
+            .row_iter()
+            .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        let z = Complex::from_polar(rho, RK4_SHORTEST_DIRECTION_DEG.to_radians());
+        vec![z, z.conj()]
+    })
 }
 
 /// Largest joint count for which [`saturation_eigenvalues`] enumerates every pattern.
@@ -458,7 +491,7 @@ pub fn saturation_eigenvalues(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
     k: &DMatrix<f64>,
-) -> Option<Vec<Complex<f64>>> {
+) -> Vec<Complex<f64>> {
     let n = b.ncols();
     let patterns: Vec<Vec<bool>> = if n <= EXHAUSTIVE_PATTERNS {
         (0..1usize << n)
@@ -474,15 +507,15 @@ pub fn saturation_eigenvalues(
     };
     let mut all = Vec::new();
     for active in &patterns {
-        all.extend(clamped_loop_eigenvalues(a, b, k, active)?);
+        all.extend(step_eigenvalues(&clamped_loop_matrix(a, b, k, active)));
     }
-    Some(all)
+    all
 }
 
 /// Eigenvalues of the Jacobian of `ẋ = f(x)` at `x` (2N states, rad and rad/s) by central
 /// differences, `rhs(x, ẋ)` evaluating `f`; steps of 10⁻⁶ relative (at least 10⁻⁶ absolute)
-/// give the Jacobian to about 10⁻⁶ relative, ample for choosing a step. `None` if the QR
-/// iteration fails or `f` is not finite there.
+/// give the Jacobian to about 10⁻⁶ relative, ample for choosing a step ([`step_eigenvalues`]
+/// when the QR iteration fails). `None` if `f` is not finite there.
 pub fn jacobian_eigenvalues(
     x: &[f64],
     mut rhs: impl FnMut(&[f64], &mut [f64]),
@@ -505,7 +538,7 @@ pub fn jacobian_eigenvalues(
     if jac.iter().any(|v| !v.is_finite()) {
         return None;
     }
-    spectrum::eigenvalues(&jac)
+    Some(step_eigenvalues(&jac))
 }
 
 /// Zero-order-hold discretization of `ẋ = A x + B u` over `period` s: `(Φ, Γ)` with
@@ -1114,6 +1147,24 @@ mod tests {
     }
 
     #[test]
+    fn the_stand_in_for_a_failed_eigenvalue_bounds_the_step_safely() {
+        // RK4's region holds the left half-disc of radius 2.6156, shortest at 122.76°: the
+        // stand-in at that angle has that boundary, and every direction reaches at least as far.
+        let z = Complex::from_polar(1.0, RK4_SHORTEST_DIRECTION_DEG.to_radians());
+        let shortest = rk4_stable_step(z).unwrap();
+        assert!((shortest - 2.6156).abs() < 1e-4, "{shortest}");
+        for deg in (90..=180).map(|d| d as f64).filter(|d| *d > 90.0) {
+            let h = rk4_stable_step(Complex::from_polar(1.0, deg.to_radians())).unwrap();
+            assert!(h >= shortest - 1e-12, "{deg}°: {h}");
+        }
+        // A converging matrix gives its eigenvalues; ρ bounds them for the stand-in.
+        let m = DMatrix::from_row_slice(2, 2, &[-3.0, 1.0, 0.0, -2.0]);
+        let mut values = step_eigenvalues(&m);
+        values.sort_by(|a, b| a.re.total_cmp(&b.re));
+        assert!((values[0].re + 3.0).abs() < 1e-14 && (values[1].re + 2.0).abs() < 1e-14);
+    }
+
+    #[test]
     fn the_grid_is_divided_just_enough() {
         // VCUUV: −6604 rad/s needs h ≤ 0.5 · 2.785 / 6604 = 210.9 µs: 0.25 ms / 2.
         let vcuuv = [Complex::new(-1.0, 0.0), Complex::new(-6604.4, 0.0)];
@@ -1169,7 +1220,7 @@ mod tests {
         assert!((fastest(&one) - 2.0 * d).abs() < 1e-9 * d);
         assert!(fastest(&none) < 1e-6);
         // The enumeration holds the four patterns' four eigenvalues each.
-        let all = saturation_eigenvalues(&a, &b, &k).unwrap();
+        let all = saturation_eigenvalues(&a, &b, &k);
         assert_eq!(all.len(), 4 * 4);
         assert!((fastest(&all) - golden).abs() < 1e-9 * golden);
     }

@@ -19,7 +19,7 @@
 //! With `--json`, one JSON object; keys (a public contract, SI): `A`, `B`, `Q`, `R`, `K`
 //! (row arrays) and `poles` (`[re, im]` pairs, rad/s); also `u_max` (N·m), `u_max_source`
 //! (text), with `--integrator` `step_response` and `sinusoid_tracking`, without it
-//! `realism`: `closed_loop_bandwidth_rad_s`, `fastest_pole`, `actuator_bandwidth_rad_s`
+//! `realism` (null if it could not be computed): `closed_loop_bandwidth_rad_s`, `fastest_pole`, `actuator_bandwidth_rad_s`
 //! (null when not stated), `followable` and `lagged_stable` (null when not stated),
 //! `lagged_poles`, and `digital` (`rate_hz`, `spectral_radius`, `eigenvalue`, `stable`,
 //! `poles_beyond_nyquist`, `stable_from_hz`).
@@ -601,10 +601,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             &design.velocity_gain(),
             &THESIS_K_DERIV_IN_LBF,
         );
-        let realism = realism(&model, &design, &u)?;
-        let _ = writeln!(text, "realism of the design:");
-        for finding in realism.findings() {
-            let _ = writeln!(text, "  {finding}");
+        // The gain stands on its own; a realism check that cannot be computed says so.
+        let realism = realism(&model, &design, &u);
+        match &realism {
+            Ok(r) => {
+                let _ = writeln!(text, "realism of the design:");
+                for finding in r.findings() {
+                    let _ = writeln!(text, "  {finding}");
+                }
+            }
+            Err(e) => {
+                let _ = writeln!(text, "realism of the design: not assessed ({e})");
+            }
         }
         json!({
             "A": rows(model.a()),
@@ -615,7 +623,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "poles": poles_json(design.closed_loop_poles()),
             "u_max": u.u_max(),
             "u_max_source": u.source().to_string(),
-            "realism": realism_json(&realism),
+            "realism": realism.as_ref().ok().map(realism_json),
         })
     };
     if args.json {

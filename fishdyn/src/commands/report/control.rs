@@ -167,39 +167,13 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             .join(", "),
     ));
     doc.heading(3, "Realism: can the hardware run this design?");
-    let realism = lqr::realism(&ctx.linear, design.lqr(), &ctx.limits)?;
-    let findings = realism.findings();
-    doc.paragraph(format!(
-        "Bryson's cheap-control weights put the fast poles where the actuator limits allow, not \
-         where actuators or a digital controller can follow. {}",
-        findings.join(" ")
-    ));
-    ctx.findings.push(format!(
-        "Realism: {}",
-        match realism.followable() {
-            Some(true) => "the actuators can follow the design".to_owned(),
-            Some(false) => format!(
-                "the actuators cannot follow the design (fastest pole {:.0} rad/s against the \
-                 slowest actuator's {:.0} rad/s)",
-                realism.closed_loop_bandwidth,
-                realism.slowest_actuator().map_or(0.0, |(_, w)| w)
-            ),
-            None => format!(
-                "no actuator bandwidth stated; the fastest pole is {:.0} rad/s",
-                realism.closed_loop_bandwidth
-            ),
-        } + &if realism.digital.is_stable() {
-            format!("; a {} Hz digital loop is stable.", DIGITAL_RATE)
-        } else {
-            format!(
-                "; a {} Hz digital loop is unstable (|z| = {:.1}), its Nyquist frequency being \
-                 {:.0} rad/s.",
-                DIGITAL_RATE,
-                realism.digital.radius,
-                std::f64::consts::PI * DIGITAL_RATE
-            )
+    match lqr::realism(&ctx.linear, design.lqr(), &ctx.limits) {
+        Ok(realism) => realism_section(ctx, doc, &realism),
+        Err(e) => {
+            doc.paragraph(format!("Not assessed: {e}."));
+            ctx.findings.push(format!("Realism: not assessed ({e})."));
         }
-    ));
+    }
 
     let study = lqr::integrator_study(&ctx.linear, &ctx.limits, &ctx.trajectory)?;
     let files = lqr::write_integrator_outputs(&ctx.dir, &study, &ctx.vehicle.name)?;
@@ -306,6 +280,54 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The realism paragraph and finding ([`control::stability::Realism`]).
+fn realism_section(ctx: &mut Context, doc: &mut Document, realism: &control::stability::Realism) {
+    let findings = realism.findings();
+    doc.paragraph(format!(
+        "Bryson's cheap-control weights put the fast poles where the actuator limits allow, not \
+         where actuators or a digital controller can follow. {}",
+        findings.join(" ")
+    ));
+    ctx.findings.push(format!(
+        "Realism: {}",
+        match realism.followable() {
+            Some(true) => "the actuators can follow the design".to_owned(),
+            Some(false) => format!(
+                "the actuators cannot follow the design (fastest pole {:.0} rad/s against the \
+                 slowest actuator's {:.0} rad/s)",
+                realism.closed_loop_bandwidth,
+                realism.slowest_actuator().map_or(0.0, |(_, w)| w)
+            ),
+            None => format!(
+                "no actuator bandwidth stated; the fastest pole is {:.0} rad/s",
+                realism.closed_loop_bandwidth
+            ),
+        } + &if realism.digital.is_stable() {
+            format!("; a {} Hz digital loop is stable.", DIGITAL_RATE)
+        } else {
+            format!(
+                "; a {} Hz digital loop is unstable (|z| = {:.1}), its Nyquist frequency being \
+                 {:.0} rad/s.",
+                DIGITAL_RATE,
+                realism.digital.radius,
+                std::f64::consts::PI * DIGITAL_RATE
+            )
+        }
+    ));
+}
+
+/// The step of a run and its integrator: `250.0 µs exact`, `62.50 µs RK4`.
+fn step_label(step: &stability::StepChoice) -> String {
+    format!(
+        "{} {}",
+        stability::duration(step.step),
+        match step.method {
+            stability::Integrator::Exponential => "exact",
+            stability::Integrator::Rk4 => "RK4",
+        }
+    )
+}
+
 /// Runs `run` of [`RUNS`]. A run that diverges is run again up to just before its divergence,
 /// so that its figures show how it diverged: returns that shorter run (`None` when it diverged
 /// within the first ten record intervals) with the divergence's time and cause.
@@ -353,12 +375,13 @@ pub fn tracking(
     );
     doc.paragraph(format!(
         "u = τ_ff + K_p (q_d − q) + K_d (q̇_d − q̇) with the LQR gains above and the feedforward \
-         τ_ff = M q̈_d + Ω q̇_d + E q_d from a periodic look-up table; RK4 over {} s, starting on \
-         the desired trajectory, metrics over the whole run. The RK4 step of each run is chosen \
-         from the eigenvalues of the loop it integrates: the 0.25 ms grid divided into the \
-         fewest equal parts that keep every pole within half of RK4's stability boundary \
-         (column \"RK4 step\"; `docs/control.md`). A run whose state runs away is stopped and \
-         its cause, physical or numerical, stated; its figures show it up to just before. \
+         τ_ff = M q̈_d + Ω q̇_d + E q_d from a periodic look-up table, over {} s, starting on \
+         the desired trajectory, metrics over the whole run (sampled every 0.25 ms). A linear \
+         loop is integrated exactly at 0.25 ms steps; saturated, nonlinear and digital runs by \
+         RK4 at a step chosen from the eigenvalues of the loop: the 0.25 ms grid divided into \
+         the fewest equal parts that keep every pole within half of RK4's stability boundary \
+         (column \"step\"; `docs/control.md`). A run whose state runs away is stopped and its \
+         cause, physical or numerical, stated; its figures show it up to just before. \
          Specification (MODEL.md §8, 1 % at 1.0 Hz): mean |position error| ≤ {SPEC_POSITION} \
          rad and mean |velocity error| ≤ {SPEC_VELOCITY} rad/s on every joint. Noise seed \
          {DEFAULT_SEED}.",
@@ -373,7 +396,7 @@ pub fn tracking(
             "mean |e_v| (rad/s)",
             "peak |u| / u_max",
             "saturated",
-            "RK4 step",
+            "step",
             "thesis",
             "1 % spec",
         ],
@@ -401,8 +424,7 @@ pub fn tracking(
                 "—".into(),
                 "—".into(),
                 "—".into(),
-                sim.as_ref()
-                    .map_or("—".into(), |s| stability::duration(s.step.step)),
+                sim.as_ref().map_or("—".into(), |s| step_label(&s.step)),
                 simulate::thesis_claim(run.scenario).to_owned(),
                 format!(
                     "**not met** ({})",
@@ -449,7 +471,7 @@ pub fn tracking(
             list(&m.mean_vel_err),
             format!("{usage:.2}"),
             format!("{:.0} %", 100.0 * saturated),
-            stability::duration(sim.step.step),
+            step_label(&sim.step),
             simulate::thesis_claim(run.scenario).to_owned(),
             if met {
                 "met".into()
