@@ -26,7 +26,8 @@
 //! `u_max_source`, `saturated_fraction`, `files`, and the step: `step_s`, `step_grid_s`,
 //! `step_divisions`, `step_rule` (`"stable"` or `"fixed"`), `integrator` (`"exponential"` or
 //! `"rk4"`), `step_reason`, `step_limiting_pole` (`[re, im]`, rad/s, or null) and
-//! `step_h_lambda` (`h·|λ|` of that pole).
+//! `step_h_lambda` (`h·|λ|` of that pole); `sampled_loop_spectral_radius` for the digital
+//! controller (null otherwise).
 
 use crate::commands::kinematics::{joint_columns, output_dir, positive, write_csv};
 use crate::commands::lqr::{limits, limits_label, linear_model};
@@ -34,7 +35,8 @@ use crate::error::CliError;
 use crate::vehicle;
 use control::plant::PlantKind;
 use control::simulation::{
-    self, Scenario, Simulation, SimulationConfig, SimulationError, StepRule, TorqueDisturbance,
+    self, ControllerTiming, Scenario, Simulation, SimulationConfig, SimulationError, StepRule,
+    TorqueDisturbance,
 };
 use control::stability::Integrator;
 use figures::{Figure, Panel, Series};
@@ -550,7 +552,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let seconds = positive("--seconds", args.seconds)?;
     let step = args.step.map(|h| positive("--step", h)).transpose()?;
     let v = vehicle::load(args.geometry.as_deref())?;
-    let (model, _) = linear_model(&v, args.geometry.is_none())?;
+    let (model, linear) = linear_model(&v, args.geometry.is_none())?;
     let u = limits(&v)?;
     let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
     let scenario = args.scenario.scenario();
@@ -585,6 +587,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         .map(|p| p.display().to_string())
         .collect(),
         None => Vec::new(),
+    };
+    // A digital run that completes although its sampled loop is unstable was held bounded
+    // only by saturation and the converter's clip.
+    let sampled_radius = match scenario.config().timing {
+        ControllerTiming::Digital { rate, .. } => control::stability::sampled_loop_eigenvalues(
+            linear.a(),
+            linear.b(),
+            sim.controller.lqr().gain(),
+            rate,
+        )
+        .and_then(|z| control::stability::spectral_radius(&z))
+        .map(|(_, r)| r),
+        ControllerTiming::Continuous => None,
     };
     let m = &sim.metrics;
     let start = match args.start {
@@ -621,6 +636,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "step_reason": sim.step.reason(),
             "step_limiting_pole": sim.step.limiting.map(|l| [l.re, l.im]),
             "step_h_lambda": sim.step.h_lambda(),
+            "sampled_loop_spectral_radius": sampled_radius,
         });
         return super::print(&format!(
             "{}\n",
@@ -651,6 +667,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     let _ = writeln!(text, "{}", thesis_claim(scenario));
     let _ = writeln!(text, "{}", limits_label(&u));
+    if let Some(r) = sampled_radius.filter(|r| *r >= 1.0) {
+        let _ = writeln!(
+            text,
+            "warning: the sampled loop is unstable (|z| = {r:.3} > 1); this run stayed bounded \
+             only through saturation and the converter's clip, so its numbers describe a loop \
+             out of control"
+        );
+    }
     let _ = writeln!(
         text,
         "step {}{}",

@@ -626,10 +626,23 @@ fn digital_rates(
                     }
                     row.push(format!("{p:.2e}"));
                     row.push(format!("{v:.2e}"));
-                    row.push(if met {
-                        "met".into()
-                    } else {
-                        "**not met**".into()
+                    // A run that completes although its sampled loop is unstable was held
+                    // bounded only by the converter's ±0.5 rad clip: say so.
+                    let radius = stability::sampled_loop_eigenvalues(
+                        ctx.linear.a(),
+                        ctx.linear.b(),
+                        ctx.controller.lqr().gain(),
+                        rate,
+                    )
+                    .and_then(|z| stability::spectral_radius(&z))
+                    .map(|(_, r)| r);
+                    row.push(match (met, radius) {
+                        (true, _) => "met".into(),
+                        (false, Some(r)) if r >= 1.0 => format!(
+                            "**not met** (sampled loop unstable, |z| = {r:.1}: bounded by the \
+                             converter's clip)"
+                        ),
+                        (false, _) => "**not met**".into(),
                     });
                 }
                 Err(SimulationError::Diverged { time, cause }) => {
