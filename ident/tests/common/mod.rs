@@ -1,0 +1,94 @@
+//! Shared fixtures: random chains the other tests never see, trajectories, and the
+//! independent model-D torques (the loop model `models::AnyChain`, absolute-angle form).
+
+#![allow(dead_code)]
+
+use dynamics::{Dynamics, Link, Moments};
+use ident::data::Sample;
+use ident::trajectory::Fourier;
+use models::{AnyChain, Parameters};
+use rand::rngs::StdRng;
+use rand::Rng;
+
+/// A random chain of `n` links: links and moments of a linearly tapering added mass.
+pub fn random_chain(rng: &mut StdRng, n: usize) -> (Vec<Link>, Vec<Moments>) {
+    let mut links = Vec::new();
+    let mut moments = Vec::new();
+    for _ in 0..n {
+        let length = rng.random_range(0.1..0.5);
+        let mass = rng.random_range(1.0..10.0);
+        links.push(Link {
+            mass,
+            inertia: mass * length * length / 12.0 * rng.random_range(0.5..1.5),
+            length,
+            centroid: length * rng.random_range(0.2..0.8),
+        });
+        let (a, b): (f64, f64) = (rng.random_range(1.0..30.0), rng.random_range(1.0..30.0));
+        let l = length;
+        moments.push(Moments {
+            m0: l * (a + b) / 2.0,
+            m1: l * l * (a / 6.0 + b / 3.0),
+            m2: l.powi(3) * (a / 12.0 + b / 4.0),
+            start: a,
+            end: b,
+        });
+    }
+    (links, moments)
+}
+
+/// The loop model at speed `u`.
+pub fn model_d(links: &[Link], moments: &[Moments], u: f64) -> AnyChain {
+    AnyChain::new(&Parameters::try_new(links.to_vec(), moments.to_vec(), u).unwrap()).unwrap()
+}
+
+/// A random Fourier trajectory: `h` harmonics at `f` Hz, amplitudes up to `amp` rad.
+pub fn random_fourier(rng: &mut StdRng, n: usize, h: usize, f: f64, amp: f64) -> Fourier {
+    let r = |rng: &mut StdRng| rng.random_range(-amp..amp) / h as f64;
+    Fourier {
+        frequency: f,
+        offset: (0..n).map(|_| rng.random_range(-0.1..0.1)).collect(),
+        sine: (0..n * h).map(|_| r(rng)).collect(),
+        cosine: (0..n * h).map(|_| r(rng)).collect(),
+        harmonics: h,
+    }
+}
+
+/// A standard normal deviate (Box–Muller).
+pub fn normal(rng: &mut StdRng) -> f64 {
+    let (u1, u2): (f64, f64) = (rng.random_range(f64::EPSILON..1.0), rng.random());
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+/// Samples of `traj` at `rate` Hz over `periods` periods at speed `u`, with torques of
+/// model D plus Gaussian noise of `noise` × each joint's RMS torque.
+pub fn simulate(
+    model: &AnyChain,
+    traj: &Fourier,
+    rate: f64,
+    periods: usize,
+    u: f64,
+    noise: f64,
+    rng: &mut StdRng,
+) -> Vec<Sample> {
+    let n = traj.joints();
+    let mut samples: Vec<Sample> = traj
+        .sample(rate, periods)
+        .into_iter()
+        .map(|(t, [q, qd, qdd])| {
+            let mut tau = vec![0.0; n];
+            model.inverse_dynamics_hydro(&q, &qd, &qdd, &mut tau);
+            Sample { t, q, qd, qdd, u, tau }
+        })
+        .collect();
+    let rms: Vec<f64> = (0..n)
+        .map(|i| {
+            (samples.iter().map(|s| s.tau[i].powi(2)).sum::<f64>() / samples.len() as f64).sqrt()
+        })
+        .collect();
+    for s in &mut samples {
+        for i in 0..n {
+            s.tau[i] += noise * rms[i] * normal(rng);
+        }
+    }
+    samples
+}
