@@ -35,6 +35,7 @@ pub mod data;
 pub mod excite;
 pub mod filter;
 pub mod fit;
+pub mod identification;
 pub mod regressor;
 pub mod trajectory;
 

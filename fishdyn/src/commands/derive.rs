@@ -40,6 +40,10 @@ pub struct Args {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+    /// Print the identification model instead: the standard parameters of the regressor
+    /// τ = Y π and the exact base parameters β = K π as formulas (docs/model.md §9).
+    #[arg(long)]
+    pub regressor: bool,
 }
 
 /// Every derived quantity rendered in one syntax.
@@ -168,8 +172,86 @@ fn to_text(r: &Rendered, header: &str, latex: bool) -> String {
     out
 }
 
+/// The base parameters of an N-link chain: text, LaTeX or JSON.
+fn regressor(n: usize, format: Format) -> Result<String, CliError> {
+    use symbolic::mechanics::base_parameters::{BaseParameters, Part, expected_count};
+    use symbolic::mechanics::regressor::Regressor;
+    let chain = Chain::new(n)?;
+    let failed = |e: String| CliError::Model(format!("{n}-link regressor: {e}"));
+    let y = Regressor::derive(&chain).map_err(|e| failed(e.to_string()))?;
+    let base = BaseParameters::of(&y).map_err(|e| failed(e.to_string()))?;
+    let b = base.count();
+    let header = format!(
+        "{n}-link chain: {} standard parameters, {b} base parameters (theory 6N - 3 = {})",
+        y.parameters.len(),
+        expected_count(n, Part::Combined)
+    );
+    let dependent: Vec<String> = base
+        .dependent()
+        .iter()
+        .map(|&d| base.parameters[d].name())
+        .collect();
+    Ok(match format {
+        Format::Json => {
+            let v = json!({
+                "links": n,
+                "standard_parameters": y.parameters.iter().map(|p| json!({
+                    "name": p.name(), "unit": p.kind.unit(), "meaning": p.kind.meaning(),
+                })).collect::<Vec<_>>(),
+                "base_parameters": (0..b).map(|i| json!({
+                    "name": base.name(i),
+                    "formula": render(&base.formula(i), Syntax::Text),
+                    "latex": render(&base.formula(i), Syntax::Latex),
+                    "leading": base.parameters[base.kept[i]].name(),
+                })).collect::<Vec<_>>(),
+                "count": b,
+                "expected_count": expected_count(n, Part::Combined),
+                "regrouped_or_unidentifiable": dependent,
+            });
+            format!(
+                "{}\n",
+                serde_json::to_string_pretty(&v).expect("JSON of strings serializes")
+            )
+        }
+        Format::Text => {
+            let mut out = format!("# {header}\n");
+            for i in 0..b {
+                let _ = writeln!(
+                    out,
+                    "{} = {}",
+                    base.name(i),
+                    render(&base.formula(i), Syntax::Text)
+                );
+            }
+            let _ = writeln!(out, "# regrouped or without effect: {}", dependent.join(", "));
+            out
+        }
+        Format::Latex => {
+            let mut out = format!("% {header}\n\\begin{{align*}}\n");
+            for i in 0..b {
+                let name = base.name(i);
+                let _ = writeln!(
+                    out,
+                    "\\beta_{{{}}} &= {} \\\\",
+                    name.replace('_', ""),
+                    render(&base.formula(i), Syntax::Latex)
+                );
+            }
+            out.push_str("\\end{align*}\n");
+            out
+        }
+    })
+}
+
 /// Runs `fishdyn derive`.
 pub fn run(args: &Args) -> Result<(), CliError> {
+    if args.regressor {
+        let n = match args.links {
+            Some(n) => n,
+            None => vehicle::load(args.geometry.as_deref())?.links.len(),
+        };
+        return super::print(&regressor(n, args.format)?);
+    }
     let (chain, values, header) = match args.links {
         Some(n) => {
             let chain = Chain::new(n)?;

@@ -6,7 +6,10 @@
 //! gait speed, `U` (m/s), `rho` (kg/m³), `depth` (`{"x": […], "s": […]}`, m, x aft of
 //! joint 1 along the straight tail) and `moments` (per link `[∫m_a dx, ∫x m_a dx,
 //! ∫x² m_a dx, m_a(0), m_a(l)]`, x local to the link), and `evaluator` (which model
-//! computed the numbers; `--evaluator` chooses).
+//! computed the numbers; `--evaluator` chooses). For identification: `Y` (N×P, the
+//! regressor in the standard parameters at the state and gait speed, N·m per unit of
+//! each parameter), `pi` (the geometry's P standard parameters, SI) and `pi_names`
+//! (their symbols, docs/model.md §9.1), with Y·pi = the torque of model D.
 
 use crate::error::CliError;
 use crate::vehicle;
@@ -165,6 +168,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if args.qdd.is_some() {
         out["tau"] = json!(x.tau);
     }
+    let lengths: Vec<f64> = v.links.iter().map(|l| l.length).collect();
+    let y = ident::NumericRegressor::new(&lengths)
+        .map_err(|e| CliError::Model(format!("{}: {e}", v.name)))?;
+    let p = y.standard_count();
+    let mut ym = vec![0.0; n * p];
+    y.standard(&args.q, &qd, &qdd, v.gait.speed, &mut ym);
+    out["Y"] = json!(ym.chunks(p).collect::<Vec<_>>());
+    out["pi"] = json!(symbolic::mechanics::regressor::standard_values(
+        &v.links,
+        &v.link_moments()
+    ));
+    out["pi_names"] = json!(y.standard_names());
     super::print(&format!(
         "{}\n",
         serde_json::to_string(&out).expect("finite numbers serialize")

@@ -1,0 +1,150 @@
+//! Round trips: data simulated from chains the other tests never see (model D, the
+//! independent loop model), 1 % torque noise, identified and validated on a separate
+//! trajectory; and the fit's refusals of bad data.
+
+mod common;
+
+use common::{model_d, random_chain, random_fourier, simulate};
+use ident::data::{self, Sample};
+use ident::fit::{self, FitError};
+use ident::identification::{self, Options};
+use ident::NumericRegressor;
+use rand::rngs::StdRng;
+use rand::SeedableRng;
+use symbolic::mechanics::regressor::standard_values;
+
+/// From model-D data with 1 % noise (given q̇, q̈), every base parameter comes back
+/// within 3σ, and the fit predicts a separate validation trajectory within 2 % RMS.
+#[test]
+fn model_d_parameters_come_back_within_three_sigma() {
+    for (seed, n) in [(101u64, 2usize), (202, 3), (303, 4)] {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let (links, moments) = random_chain(&mut rng, n);
+        let u = 0.8;
+        let model = model_d(&links, &moments, u);
+        let y = NumericRegressor::new(&links.iter().map(|l| l.length).collect::<Vec<_>>()).unwrap();
+        let truth = y.base_values(&standard_values(&links, &moments));
+        let excitation = random_fourier(&mut rng, n, 4, 0.5, 0.8);
+        let data = simulate(&model, &excitation, 100.0, 4, u, 0.01, &mut rng);
+        let f = fit::fit(&y, &data).unwrap();
+        for b in 0..y.base_count() {
+            let z = (f.beta[b] - truth[b]) / f.std[b];
+            assert!(
+                z.abs() < 3.0,
+                "n = {n}: {} = {} ± {} against {} (z = {z})",
+                y.base_parameters()[b].name,
+                f.beta[b],
+                f.std[b],
+                truth[b]
+            );
+        }
+        let other = random_fourier(&mut rng, n, 3, 0.7, 0.6);
+        let validation = simulate(&model, &other, 100.0, 3, u, 0.01, &mut rng);
+        let p = fit::predict(&y, &f.beta, &validation);
+        assert!(p.relative < 0.02, "n = {n}: validation {}", p.relative);
+        // The per-joint noise estimates find the 1 % noise (within 20 %).
+        for i in 0..n {
+            let rms = (data.iter().map(|s| s.tau[i].powi(2)).sum::<f64>() / data.len() as f64).sqrt();
+            let ratio = f.noise[i] / (0.01 * rms);
+            assert!((ratio - 1.0).abs() < 0.2, "n = {n}, joint {i}: noise ratio {ratio}");
+        }
+    }
+}
+
+/// The twin: with one base parameter of the truth perturbed by 10σ the 3σ test fails,
+/// and a model fitted at the wrong speed mispredicts.
+#[test]
+fn the_round_trip_can_fail() {
+    let mut rng = StdRng::seed_from_u64(404);
+    let (links, moments) = random_chain(&mut rng, 3);
+    let model = model_d(&links, &moments, 0.8);
+    let y = NumericRegressor::new(&links.iter().map(|l| l.length).collect::<Vec<_>>()).unwrap();
+    let truth = y.base_values(&standard_values(&links, &moments));
+    let data = simulate(&model, &random_fourier(&mut rng, 3, 4, 0.5, 0.8), 100.0, 4, 0.8, 0.01, &mut rng);
+    let f = fit::fit(&y, &data).unwrap();
+    let z = (f.beta[0] - (truth[0] + 10.0 * f.std[0])) / f.std[0];
+    assert!(z.abs() > 3.0);
+    let wrong: Vec<Sample> = data.iter().map(|s| Sample { u: 0.0, ..s.clone() }).collect();
+    assert!(matches!(fit::fit(&y, &wrong), Err(FitError::RankDeficient { .. })));
+    let fast: Vec<Sample> = data.iter().map(|s| Sample { u: 1.6, ..s.clone() }).collect();
+    let g = fit::fit(&y, &fast).unwrap();
+    assert!(fit::predict(&y, &g.beta, &data).relative > 0.02);
+}
+
+/// Only q and τ in the file: derivatives from the zero-phase filter, identified and
+/// validated within 2 % through the files.
+#[test]
+fn angles_only_through_the_filter() {
+    let mut rng = StdRng::seed_from_u64(505);
+    let (links, moments) = random_chain(&mut rng, 3);
+    let u = 1.1;
+    let model = model_d(&links, &moments, u);
+    let dir = std::env::temp_dir().join(format!("ident-filter-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, samples: &[Sample]| {
+        let mut text = String::from("t,q1,q2,q3,tau1,tau2,tau3\n");
+        for s in samples {
+            text.push_str(&format!(
+                "{},{},{},{},{},{},{}\n",
+                s.t, s.q[0], s.q[1], s.q[2], s.tau[0], s.tau[1], s.tau[2]
+            ));
+        }
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let d = simulate(&model, &random_fourier(&mut rng, 3, 4, 0.5, 0.8), 500.0, 4, u, 0.01, &mut rng);
+    let v = simulate(&model, &random_fourier(&mut rng, 3, 3, 0.6, 0.6), 500.0, 3, u, 0.01, &mut rng);
+    let options = Options {
+        data: write("data.csv", &d),
+        validate: Some(write("validate.csv", &v)),
+        speed: Some(u),
+        half_width: None,
+    };
+    let lengths: Vec<f64> = links.iter().map(|l| l.length).collect();
+    let id = identification::identify(&lengths, &options).unwrap();
+    let p = id.validation.unwrap();
+    assert!(p.relative < 0.02, "validation {}", p.relative);
+    assert!(id.violations.iter().all(|v| !v.significant), "{:?}", id.violations);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_data_is_refused_with_a_reason() {
+    let y = NumericRegressor::new(&[0.3, 0.2]).unwrap();
+    let s = Sample {
+        t: 0.0,
+        q: vec![0.1, 0.2],
+        qd: vec![0.3, 0.4],
+        qdd: vec![0.5, 0.6],
+        u: 1.0,
+        tau: vec![1.0, 2.0],
+    };
+    let e = fit::fit(&y, &vec![s.clone(); 5]).unwrap_err();
+    assert_eq!(e.to_string(), "5 samples are too few: identifying 9 base parameters needs at least 10");
+    let mut bad = vec![s.clone(); 20];
+    bad[7].qd[1] = f64::NAN;
+    assert!(matches!(fit::fit(&y, &bad), Err(FitError::NonFinite { sample: 8, .. })));
+    // Only joint 2 moves: joint 1's own parameters are not excited.
+    let mut rng = StdRng::seed_from_u64(9);
+    let mut traj = random_fourier(&mut rng, 2, 3, 0.5, 0.5);
+    for l in 0..3 {
+        traj.sine[l] = 0.0;
+        traj.cosine[l] = 0.0;
+    }
+    let still: Vec<Sample> = traj
+        .sample(50.0, 2)
+        .into_iter()
+        .map(|(t, [q, qd, qdd])| Sample { t, tau: y.torque(&[1.0; 9], &q, &qd, &qdd, 1.0), q, qd, qdd, u: 1.0 })
+        .collect();
+    match fit::fit(&y, &still) {
+        Err(FitError::RankDeficient { combinations }) => {
+            assert!(!combinations.is_empty());
+            let text = combinations.join(" ");
+            assert!(text.contains("J1R") || text.contains("Ma0_1"), "{text}");
+        }
+        other => panic!("expected rank deficiency, got {other:?}"),
+    }
+    let csv = data::to_csv(&still, true);
+    assert!(data::parse(&csv, "x", 2).is_ok());
+}
