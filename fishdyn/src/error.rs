@@ -37,6 +37,12 @@ pub enum CliError {
     /// A numerical step failed (e.g. a singular mass matrix).
     #[error("{0}")]
     Numeric(String),
+    /// An identification was refused (bad data, too few samples, rank deficiency).
+    #[error(transparent)]
+    Identify(#[from] ident::identification::IdentError),
+    /// No excitation could be designed.
+    #[error(transparent)]
+    Excite(#[from] ident::excite::ExciteError),
     /// Writing output failed.
     #[error("cannot write {path}: {source}")]
     Io {

@@ -44,6 +44,11 @@ enum Command {
     /// LQR design on the linear model F: A, B, Q, R, K, closed-loop poles (`--integrator`:
     /// the 12-state design with its step and sinusoid responses).
     Lqr(commands::lqr::Args),
+    /// Fit the base parameters of the regressor to measured torques (CSV), with standard
+    /// deviations, validation and a physical-consistency check.
+    Identify(commands::identify::Args),
+    /// Design a periodic excitation trajectory for identification (CSV t, q, qd, qdd, U).
+    Excite(commands::excite::Args),
     /// Closed-loop computed-torque tracking in a robustness scenario: metrics, CSV, Figs. 3-8 to 3-27.
     Simulate(commands::simulate::Args),
 }
@@ -62,6 +67,8 @@ fn main() -> ExitCode {
         Command::Compare(a) => commands::compare::run(&a),
         Command::Lqr(a) => commands::lqr::run(&a),
         Command::Simulate(a) => commands::simulate::run(&a),
+        Command::Identify(a) => commands::identify::run(&a),
+        Command::Excite(a) => commands::excite::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

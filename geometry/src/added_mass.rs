@@ -57,9 +57,13 @@ impl Vehicle {
     }
 
     /// Added-mass moments of every link, in link order, each in the link's own coordinate
-    /// (see [`Moments`]), computed exactly for the piecewise-linear depth profile.
+    /// (see [`Moments`]): the file's stated `added_mass` moments when it has them, else
+    /// computed exactly for the piecewise-linear depth profile.
     #[must_use]
     pub fn link_moments(&self) -> Vec<Moments> {
+        if let Some(stated) = &self.added_mass {
+            return stated.clone();
+        }
         let mut joint = 0.0; // position of the link's proximal joint aft of joint 1, m
         self.links
             .iter()

@@ -172,6 +172,9 @@ pub enum Problem {
         /// Number of links in the file.
         links: usize,
     },
+    /// A link's `added_mass` array does not have its five moments.
+    #[error("must list the five added-mass moments [M0, M1, M2, m_a(0), m_a(l)], got {0} values")]
+    AddedMassCount(usize),
     /// An `[actuators]` array does not have one entry per link.
     #[error("there must be one value per joint: {links} links but {values} values")]
     ActuatorCount {

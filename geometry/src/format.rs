@@ -23,6 +23,7 @@ use crate::model::{
     Actuators, Attachment, Cylinder, DepthProfile, Gait, Hydraulics, Link, Orientation, Vehicle,
 };
 use crate::units;
+use dynamics::Moments;
 
 /// The built-in VCUUV geometry file (thesis units, commented with its sources), ready to
 /// print, copy and edit. Parsed by [`Vehicle::vcuuv`].
@@ -146,6 +147,7 @@ struct RawLink {
     inertia: Option<Spanned<f64>>,
     length: Option<Spanned<f64>>,
     centroid: Option<Spanned<f64>>,
+    added_mass: Option<Spanned<Vec<Spanned<f64>>>>,
 }
 
 /// `[gait]`.
@@ -339,6 +341,7 @@ impl<'a> Reader<'a> {
         };
         let links_raw = self.required(&raw.links, None, "links")?;
         let links = self.links(links_raw, &units)?;
+        let added_mass = self.added_mass(links_raw, &units)?;
         let gait = match &raw.gait {
             Some(gait) => self.gait(gait, &units)?,
             None => self.default_of("gait", |v| v.gait.clone())?,
@@ -381,6 +384,7 @@ impl<'a> Reader<'a> {
             depth,
             hydraulics,
             actuators,
+            added_mass,
         })
     }
 
@@ -594,6 +598,61 @@ impl<'a> Reader<'a> {
                 })
             })
             .collect()
+    }
+
+    /// The links' `added_mass = [M0, M1, M2, m_a(0), m_a(l)]` (file mass and length
+    /// units: M, M·L, M·L², M/L, M/L; each ≥ 0): on every link or on none.
+    fn added_mass(
+        &self,
+        raw: &Spanned<Vec<Spanned<RawLink>>>,
+        units: &FileUnits,
+    ) -> Result<Option<Vec<Moments>>, GeometryError> {
+        let tables = raw.get_ref();
+        let given = tables
+            .iter()
+            .filter(|t| t.get_ref().added_mass.is_some())
+            .count();
+        if given == 0 {
+            return Ok(None);
+        }
+        let (m, l) = (&units.mass, &units.length);
+        let unit = |suffix: &str, power: i32| Unit {
+            symbol: format!("{}{suffix}", m.symbol),
+            to_si: m.to_si * l.to_si.powi(power),
+        };
+        let kinds = [
+            unit("", 0),
+            unit(&format!("*{}", l.symbol), 1),
+            unit(&format!("*{}^2", l.symbol), 2),
+            unit(&format!("/{}", l.symbol), -1),
+            unit(&format!("/{}", l.symbol), -1),
+        ];
+        tables
+            .iter()
+            .enumerate()
+            .map(|(i, table)| {
+                let field = format!("links[{i}].added_mass");
+                let values = match &table.get_ref().added_mass {
+                    Some(v) => v,
+                    None => {
+                        return Err(self.error(Some(table.span()), field, Problem::Missing));
+                    }
+                };
+                if values.get_ref().len() != 5 {
+                    return Err(self.error(
+                        Some(values.span()),
+                        field,
+                        Problem::AddedMassCount(values.get_ref().len()),
+                    ));
+                }
+                let mut out = [0.0; 5];
+                for (k, v) in values.get_ref().iter().enumerate() {
+                    out[k] = self.non_negative(v, &format!("{field}[{k}]"), &kinds[k])?;
+                }
+                Ok(Moments::from_array(out))
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map(Some)
     }
 
     /// `[gait]`.

@@ -129,4 +129,73 @@ pub struct Vehicle {
     pub hydraulics: Option<Hydraulics>,
     /// Actuator ratings, if the file states them.
     pub actuators: Option<Actuators>,
+    /// Per-link added-mass moments stated in the file (`added_mass` on every link, e.g.
+    /// written by `fishdyn identify --out`); when present they replace the moments of the
+    /// depth profile in the discrete model (block D), and the depth profile serves the
+    /// continuous model (block C) only.
+    pub added_mass: Option<Vec<dynamics::Moments>>,
+}
+
+impl Vehicle {
+    /// The vehicle as a geometry file in SI units that [`Vehicle::from_toml_str`] reads
+    /// back to the same links, water, gait, depth, stated added-mass moments and
+    /// actuator ratings (geometry/FORMAT.md, "Writing a vehicle"). A `[hydraulics]`
+    /// table is not written: its limits are carried over as a stated `torque_limit` by
+    /// the caller if wanted.
+    #[must_use]
+    pub fn to_toml(&self) -> String {
+        use std::fmt::Write;
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:e}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let mut out = String::new();
+        let _ = writeln!(out, "name = {:?}\n", self.name);
+        out.push_str(
+            "[units]\nmass = \"kg\"\nlength = \"m\"\ninertia = \"kg*m^2\"\nangle = \"rad\"\ntorque = \"N*m\"\n\n",
+        );
+        let _ = writeln!(out, "[water]\nrho = {:e}\n", self.rho);
+        for (k, l) in self.links.iter().enumerate() {
+            let _ = writeln!(
+                out,
+                "[[links]]\nmass = {:e}\ninertia = {:e}\nlength = {:e}\ncentroid = {:e}",
+                l.mass, l.inertia, l.length, l.centroid
+            );
+            if let Some(m) = self.added_mass.as_ref().and_then(|m| m.get(k)) {
+                let _ = writeln!(out, "added_mass = [{}]", list(&m.to_array()));
+            }
+            out.push('\n');
+        }
+        let g = &self.gait;
+        let _ = writeln!(
+            out,
+            "[gait]\nfrequency_hz = {:e}\nspeed_body_lengths_per_s = {:e}\nc1 = {:e}\nc2 = {:e}\nwavelength = {:e}\nbody_length = {:e}\ntheta0 = {:e}\npsi = {:e}\n",
+            g.frequency,
+            g.speed / g.body_length,
+            g.c1,
+            g.c2,
+            g.wavelength,
+            g.body_length,
+            g.theta0,
+            g.psi
+        );
+        let _ = writeln!(
+            out,
+            "[depth]\nx = [{}]\ns = [{}]",
+            list(&self.depth.x),
+            list(&self.depth.s)
+        );
+        if let Some(a) = &self.actuators {
+            out.push_str("\n[actuators]\n");
+            if let Some(t) = &a.torque_limit {
+                let _ = writeln!(out, "torque_limit = [{}]", list(t));
+            }
+            if let Some(b) = &a.bandwidth {
+                let _ = writeln!(out, "bandwidth_hz = [{}]", list(b));
+            }
+        }
+        out
+    }
 }

@@ -1,4 +1,4 @@
-//! The physical-consistency check of fitted base parameters (docs/model.md §9.7).
+//! The physical-consistency check of fitted base parameters (docs/model.md §12.7).
 //!
 //! Every standard parameter of a real chain in water is non-negative: masses, first
 //! moments about the proximal joint (the centroid lies between the joints), inertias
@@ -33,7 +33,10 @@ pub fn check(model: &NumericRegressor, beta: &[f64], std: &[f64]) -> Vec<Violati
         if nonnegative && beta[b] < 0.0 {
             out.push(Violation {
                 name: x.name.clone(),
-                rule: format!("{} = {} ≥ 0 (a sum of non-negative parameters)", x.name, x.formula),
+                rule: format!(
+                    "{} = {} ≥ 0 (a sum of non-negative parameters)",
+                    x.name, x.formula
+                ),
                 excess: -beta[b],
                 significant: -beta[b] > 3.0 * std[b],
             });

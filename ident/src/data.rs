@@ -1,4 +1,4 @@
-//! Measurement files (docs/model.md §9.5): a CSV with a header row naming the columns
+//! Measurement files (docs/model.md §12.5): a CSV with a header row naming the columns
 //! `t, q1..qN, tau1..tauN` (SI: s, rad, N·m), optionally `qd1..qdN` (rad/s),
 //! `qdd1..qddN` (rad/s²) and `U` (m/s), in any order. Missing derivatives come from the
 //! zero-phase differentiating filter ([`crate::filter`]), which drops the first and last
@@ -305,12 +305,12 @@ impl Record {
         let mut joints = Vec::with_capacity(n);
         for j in 0..n {
             let q: Vec<f64> = self.q.iter().map(|r| r[j]).collect();
-            joints.push(
-                filter::differentiate(&self.t, &q, h).map_err(|source| DataError::Filter {
+            joints.push(filter::differentiate(&self.t, &q, h).map_err(|source| {
+                DataError::Filter {
                     path: self.source.clone(),
                     source,
-                })?,
-            );
+                }
+            })?);
         }
         Ok((h..s - h)
             .enumerate()
@@ -390,7 +390,10 @@ mod tests {
             "d.csv: line 3: column `q1`: `nan` is not a finite number"
         );
         let e = parse("t,q1,tau1\n0,0.1,0.5\n0,0.2,0.2\n", "d.csv", 1).unwrap_err();
-        assert!(e.to_string().starts_with("d.csv: line 3: t = 0 s does not increase"));
+        assert!(
+            e.to_string()
+                .starts_with("d.csv: line 3: t = 0 s does not increase")
+        );
         let e = parse("t,q1\n0,0.1\n", "d.csv", 1).unwrap_err();
         assert!(e.to_string().contains("missing column `tau1`"), "{e}");
         let e = parse("t,q1,tau1,q3\n", "d.csv", 2).unwrap_err();
@@ -398,7 +401,10 @@ mod tests {
         let e = parse("t,q1,q2,tau1,tau2,qd1\n", "d.csv", 2).unwrap_err();
         assert!(e.to_string().contains("missing column `qd2`"), "{e}");
         let r = parse("t,q1,tau1\n0,0,0\n", "d.csv", 1).unwrap();
-        assert!(matches!(r.samples(None, None), Err(DataError::NoSpeed { .. })));
+        assert!(matches!(
+            r.samples(None, None),
+            Err(DataError::NoSpeed { .. })
+        ));
     }
 
     #[test]

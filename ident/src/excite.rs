@@ -1,4 +1,4 @@
-//! Excitation design (docs/model.md §9.8): a periodic finite-Fourier trajectory
+//! Excitation design (docs/model.md §12.8): a periodic finite-Fourier trajectory
 //! ([`crate::trajectory::Fourier`]) whose stacked base regressor is as well conditioned
 //! as the search finds, within joint-angle, rate and torque limits.
 //!
@@ -35,7 +35,9 @@ pub enum ExciteError {
         problem: String,
     },
     /// No candidate satisfied the limits with a regular regressor.
-    #[error("no excitation within the limits determines every base parameter (best condition number {best})")]
+    #[error(
+        "no excitation within the limits determines every base parameter (best condition number {best})"
+    )]
     Infeasible {
         /// The best condition number seen.
         best: f64,
@@ -161,9 +163,16 @@ pub fn design(
         return Err(bad("frequency", "must be finite and > 0 Hz"));
     }
     if settings.harmonics == 0 || settings.grid < 4 || settings.speeds.is_empty() {
-        return Err(bad("settings", "need ≥ 1 harmonic, ≥ 4 grid points and ≥ 1 speed"));
+        return Err(bad(
+            "settings",
+            "need ≥ 1 harmonic, ≥ 4 grid points and ≥ 1 speed",
+        ));
     }
-    if settings.speeds.iter().any(|u| !(u.is_finite() && *u >= 0.0)) {
+    if settings
+        .speeds
+        .iter()
+        .any(|u| !(u.is_finite() && *u >= 0.0))
+    {
         return Err(bad("speed", "speeds must be finite and ≥ 0 m/s"));
     }
     let beta = model.base_values(prior);
@@ -188,7 +197,10 @@ pub fn design(
                     break;
                 }
                 let t = &mut ex.trajectory;
-                t.sine.iter_mut().chain(t.cosine.iter_mut()).for_each(|a| *a *= 0.8);
+                t.sine
+                    .iter_mut()
+                    .chain(t.cosine.iter_mut())
+                    .for_each(|a| *a *= 0.8);
             }
         }
         let cond = condition_number(model, &ex.samples(rate, 1));
@@ -205,7 +217,12 @@ pub fn design(
     let mut step = 0.5;
     for _ in 0..settings.iterations {
         let mut c = best.clone();
-        let size = c.sine.iter().chain(&c.cosine).fold(0.0f64, |m, x| m.max(x.abs())).max(1e-6);
+        let size = c
+            .sine
+            .iter()
+            .chain(&c.cosine)
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+            .max(1e-6);
         for a in c.sine.iter_mut().chain(c.cosine.iter_mut()) {
             *a += step * size * rng.uniform();
         }
@@ -275,7 +292,16 @@ mod tests {
             torque: None,
         };
         let ex = design(&y, &prior, &limits, &settings()).unwrap();
-        let few = design(&y, &prior, &limits, &Settings { iterations: 0, ..settings() }).unwrap();
+        let few = design(
+            &y,
+            &prior,
+            &limits,
+            &Settings {
+                iterations: 0,
+                ..settings()
+            },
+        )
+        .unwrap();
         assert!(ex.condition_number <= few.condition_number);
         for s in ex.samples(200.0, 1) {
             for i in 0..2 {
@@ -301,7 +327,15 @@ mod tests {
             let tau = y.torque(&beta, &s.q, &s.qd, &s.qdd, s.u);
             assert!(tau[0].abs() <= 0.5 && tau[1].abs() <= 0.2, "{tau:?}");
         }
-        let e = design(&y, &prior, &Limits { angle: vec![0.4], ..limits }, &settings());
+        let e = design(
+            &y,
+            &prior,
+            &Limits {
+                angle: vec![0.4],
+                ..limits
+            },
+            &settings(),
+        );
         assert!(matches!(e, Err(ExciteError::Setting { .. })));
     }
 }

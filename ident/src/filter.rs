@@ -1,4 +1,4 @@
-//! The zero-phase differentiating filter (docs/model.md §9.5): q̇ and q̈ from sampled q
+//! The zero-phase differentiating filter (docs/model.md §12.5): q̇ and q̈ from sampled q
 //! by a centred local polynomial fit (Savitzky–Golay).
 //!
 //! At each sample k the quartic that best fits q over the 2h + 1 samples k − h … k + h in
@@ -24,6 +24,9 @@ pub enum FilterError {
         /// 2h + 1.
         window: usize,
     },
+    /// The half-width is too small for the quartic fit.
+    #[error("the filter half-width {0} is too small: a quartic fit needs at least 2 (5 samples)")]
+    HalfWidth(usize),
     /// The sampling is not uniform (the kernels assume a constant step).
     #[error(
         "the time step is not constant: {step} s at sample {sample} against a mean of {mean} s \
@@ -72,6 +75,9 @@ pub fn differentiate(
     q: &[f64],
     h: usize,
 ) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), FilterError> {
+    if h < 2 {
+        return Err(FilterError::HalfWidth(h));
+    }
     let w = 2 * h + 1;
     if t.len() < w || q.len() != t.len() {
         return Err(FilterError::TooShort {
@@ -150,5 +156,6 @@ mod tests {
             differentiate(&t[..5], &q[..5], 3),
             Err(FilterError::TooShort { .. })
         ));
+        assert_eq!(differentiate(&t, &q, 1), Err(FilterError::HalfWidth(1)));
     }
 }

@@ -1,4 +1,4 @@
-//! Weighted least squares on the base parameters (docs/model.md §9.6).
+//! Weighted least squares on the base parameters (docs/model.md §12.6).
 //!
 //! The base regressor of every sample is stacked into A (N·S × B) and the torques into
 //! y. A first ordinary fit gives per-joint residuals, whose mean squares (corrected for
@@ -22,7 +22,9 @@ pub const RANK_TOLERANCE: f64 = 1e-9;
 #[derive(Debug, Error, PartialEq)]
 pub enum FitError {
     /// Too few samples for B parameters and per-joint noise estimates.
-    #[error("{samples} samples are too few: identifying {parameters} base parameters needs at least {needed}")]
+    #[error(
+        "{samples} samples are too few: identifying {parameters} base parameters needs at least {needed}"
+    )]
     TooFewSamples {
         /// Samples given.
         samples: usize,
@@ -170,10 +172,17 @@ pub fn fit(model: &NumericRegressor, samples: &[Sample]) -> Result<Fit, FitError
             && s.u.is_finite()
             && s.t.is_finite();
         if !finite {
-            return Err(FitError::NonFinite { sample: k + 1, t: s.t });
+            return Err(FitError::NonFinite {
+                sample: k + 1,
+                t: s.t,
+            });
         }
     }
-    let names: Vec<String> = model.base_parameters().iter().map(|p| p.name.clone()).collect();
+    let names: Vec<String> = model
+        .base_parameters()
+        .iter()
+        .map(|p| p.name.clone())
+        .collect();
     let (a, y) = stack(model, samples);
     let ordinary = solve(&a, &y, &names)?;
     let beta0 = unscale(&ordinary.x, &ordinary.scale);
@@ -255,5 +264,9 @@ pub fn condition_number(model: &NumericRegressor, samples: &[Sample]) -> f64 {
     }
     let sv = s.singular_values();
     let min = sv.min();
-    if min <= 0.0 { f64::INFINITY } else { sv.max() / min }
+    if min <= 0.0 {
+        f64::INFINITY
+    } else {
+        sv.max() / min
+    }
 }

@@ -1,4 +1,4 @@
-//! One identification run (docs/model.md §9): read the data, fill in derivatives,
+//! One identification run (docs/model.md §12): read the data, fill in derivatives,
 //! fit the base parameters, check them, and predict a validation record.
 
 use crate::consistency::{self, Violation};

@@ -9,7 +9,7 @@
 //! sampled angles without phase lag ([`filter`]), fits β by weighted least squares with
 //! standard deviations ([`fit`]), checks the fit for physical consistency
 //! ([`consistency`]) and designs periodic excitation trajectories ([`trajectory`],
-//! [`excite`]). docs/model.md §9 states the formulas.
+//! [`excite`]). docs/model.md §12 states the formulas.
 //!
 //! ```
 //! use ident::{NumericRegressor, data::Sample, fit};
@@ -35,6 +35,7 @@ pub mod data;
 pub mod excite;
 pub mod filter;
 pub mod fit;
+pub mod fitted;
 pub mod identification;
 pub mod regressor;
 pub mod trajectory;

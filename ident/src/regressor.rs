@@ -1,5 +1,5 @@
 //! The regressor with the link lengths bound to numbers, ready to evaluate at states
-//! (docs/model.md §9.1–§9.2): Y (N × P, standard parameters) and the base regressor
+//! (docs/model.md §12.1–§12.3): Y (N × P, standard parameters) and the base regressor
 //! Y_B (N × B), with Y π = Y_B β and β = K π.
 //!
 //! The symbolic derivation ([`symbolic::mechanics::regressor`],
@@ -108,7 +108,13 @@ impl NumericRegressor {
     fn compile(y: &Regressor, base: BaseParameters, lengths: &[f64]) -> NumericRegressor {
         let n = y.links();
         let state = y.state();
-        let length_of = |s: Symbol| y.chain.length.iter().position(|&l| l == s).map(|k| lengths[k]);
+        let length_of = |s: Symbol| {
+            y.chain
+                .length
+                .iter()
+                .position(|&l| l == s)
+                .map(|k| lengths[k])
+        };
         let mut trig: Vec<Trig> = Vec::new();
         let entries = y
             .matrix
@@ -218,7 +224,12 @@ impl NumericRegressor {
     #[track_caller]
     pub fn base_values(&self, pi: &[f64]) -> Vec<f64> {
         let p = self.standard_count();
-        assert_eq!(pi.len(), p, "{} standard parameters, expected {p}", pi.len());
+        assert_eq!(
+            pi.len(),
+            p,
+            "{} standard parameters, expected {p}",
+            pi.len()
+        );
         (0..self.base_count())
             .map(|b| (0..p).map(|j| self.k[b * p + j] * pi[j]).sum())
             .collect()
@@ -312,7 +323,10 @@ mod tests {
     fn lengths_must_be_positive() {
         assert_eq!(
             NumericRegressor::new(&[0.3, -1.0]).unwrap_err(),
-            ModelError::Length { link: 2, value: -1.0 }
+            ModelError::Length {
+                link: 2,
+                value: -1.0
+            }
         );
         assert!(NumericRegressor::new(&[0.3, f64::NAN]).is_err());
     }

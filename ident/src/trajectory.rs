@@ -1,4 +1,4 @@
-//! Periodic joint trajectories as finite Fourier series (docs/model.md §9.4):
+//! Periodic joint trajectories as finite Fourier series (docs/model.md §12.4):
 //! q_i(t) = q0_i + Σ_{l=1..H} (a_il sin(l ω t) + b_il cos(l ω t)), ω = 2π f,
 //! with q̇ and q̈ by exact differentiation. Periodic, so a record of whole periods has
 //! no start-up transient and averaging over periods reduces noise.

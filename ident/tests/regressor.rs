@@ -9,12 +9,16 @@ use ident::NumericRegressor;
 use nalgebra::DMatrix;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
-use symbolic::mechanics::base_parameters::expected_count;
 use symbolic::mechanics::base_parameters::Part;
+use symbolic::mechanics::base_parameters::expected_count;
 use symbolic::mechanics::regressor::standard_values;
 
 fn random_state(rng: &mut StdRng, n: usize) -> [Vec<f64>; 3] {
-    let mut v = || (0..n).map(|_| rng.random_range(-2.0..2.0)).collect::<Vec<f64>>();
+    let mut v = || {
+        (0..n)
+            .map(|_| rng.random_range(-2.0..2.0))
+            .collect::<Vec<f64>>()
+    };
     [v(), v(), v()]
 }
 
@@ -43,7 +47,11 @@ fn y_pi_is_inverse_dynamics_hydro() {
                 let scale = tau.iter().fold(1.0f64, |m, x| m.max(x.abs()));
                 for i in 0..n {
                     let ypi: f64 = (0..p).map(|c| ym[i * p + c] * pi[c]).sum();
-                    assert!((ypi - tau[i]).abs() <= 1e-12 * scale, "n={n} joint {i}: {ypi} vs {}", tau[i]);
+                    assert!(
+                        (ypi - tau[i]).abs() <= 1e-12 * scale,
+                        "n={n} joint {i}: {ypi} vs {}",
+                        tau[i]
+                    );
                     assert!((tb[i] - tau[i]).abs() <= 1e-12 * scale, "Y_B β, n={n}");
                 }
             }
@@ -119,6 +127,10 @@ fn numeric_rank_agrees_with_the_exact_count() {
         // Each dropped column is the exact combination K gives: Y = Y_B K.
         let k = DMatrix::from_row_slice(b, p, y.k());
         let diff = &full - &base * k;
-        assert!(diff.amax() < 1e-12 * full.amax().max(1.0), "n = {n}: {}", diff.amax());
+        assert!(
+            diff.amax() < 1e-12 * full.amax().max(1.0),
+            "n = {n}: {}",
+            diff.amax()
+        );
     }
 }

@@ -5,12 +5,12 @@
 mod common;
 
 use common::{model_d, random_chain, random_fourier, simulate};
+use ident::NumericRegressor;
 use ident::data::{self, Sample};
 use ident::fit::{self, FitError};
 use ident::identification::{self, Options};
-use ident::NumericRegressor;
-use rand::rngs::StdRng;
 use rand::SeedableRng;
+use rand::rngs::StdRng;
 use symbolic::mechanics::regressor::standard_values;
 
 /// From model-D data with 1 % noise (given q̇, q̈), every base parameter comes back
@@ -44,9 +44,13 @@ fn model_d_parameters_come_back_within_three_sigma() {
         assert!(p.relative < 0.02, "n = {n}: validation {}", p.relative);
         // The per-joint noise estimates find the 1 % noise (within 20 %).
         for i in 0..n {
-            let rms = (data.iter().map(|s| s.tau[i].powi(2)).sum::<f64>() / data.len() as f64).sqrt();
+            let rms =
+                (data.iter().map(|s| s.tau[i].powi(2)).sum::<f64>() / data.len() as f64).sqrt();
             let ratio = f.noise[i] / (0.01 * rms);
-            assert!((ratio - 1.0).abs() < 0.2, "n = {n}, joint {i}: noise ratio {ratio}");
+            assert!(
+                (ratio - 1.0).abs() < 0.2,
+                "n = {n}, joint {i}: noise ratio {ratio}"
+            );
         }
     }
 }
@@ -60,13 +64,36 @@ fn the_round_trip_can_fail() {
     let model = model_d(&links, &moments, 0.8);
     let y = NumericRegressor::new(&links.iter().map(|l| l.length).collect::<Vec<_>>()).unwrap();
     let truth = y.base_values(&standard_values(&links, &moments));
-    let data = simulate(&model, &random_fourier(&mut rng, 3, 4, 0.5, 0.8), 100.0, 4, 0.8, 0.01, &mut rng);
+    let data = simulate(
+        &model,
+        &random_fourier(&mut rng, 3, 4, 0.5, 0.8),
+        100.0,
+        4,
+        0.8,
+        0.01,
+        &mut rng,
+    );
     let f = fit::fit(&y, &data).unwrap();
     let z = (f.beta[0] - (truth[0] + 10.0 * f.std[0])) / f.std[0];
     assert!(z.abs() > 3.0);
-    let wrong: Vec<Sample> = data.iter().map(|s| Sample { u: 0.0, ..s.clone() }).collect();
-    assert!(matches!(fit::fit(&y, &wrong), Err(FitError::RankDeficient { .. })));
-    let fast: Vec<Sample> = data.iter().map(|s| Sample { u: 1.6, ..s.clone() }).collect();
+    let wrong: Vec<Sample> = data
+        .iter()
+        .map(|s| Sample {
+            u: 0.0,
+            ..s.clone()
+        })
+        .collect();
+    assert!(matches!(
+        fit::fit(&y, &wrong),
+        Err(FitError::RankDeficient { .. })
+    ));
+    let fast: Vec<Sample> = data
+        .iter()
+        .map(|s| Sample {
+            u: 1.6,
+            ..s.clone()
+        })
+        .collect();
     let g = fit::fit(&y, &fast).unwrap();
     assert!(fit::predict(&y, &g.beta, &data).relative > 0.02);
 }
@@ -93,8 +120,24 @@ fn angles_only_through_the_filter() {
         std::fs::write(&p, text).unwrap();
         p
     };
-    let d = simulate(&model, &random_fourier(&mut rng, 3, 4, 0.5, 0.8), 500.0, 4, u, 0.01, &mut rng);
-    let v = simulate(&model, &random_fourier(&mut rng, 3, 3, 0.6, 0.6), 500.0, 3, u, 0.01, &mut rng);
+    let d = simulate(
+        &model,
+        &random_fourier(&mut rng, 3, 4, 0.5, 0.8),
+        500.0,
+        4,
+        u,
+        0.01,
+        &mut rng,
+    );
+    let v = simulate(
+        &model,
+        &random_fourier(&mut rng, 3, 3, 0.6, 0.6),
+        500.0,
+        3,
+        u,
+        0.01,
+        &mut rng,
+    );
     let options = Options {
         data: write("data.csv", &d),
         validate: Some(write("validate.csv", &v)),
@@ -105,7 +148,11 @@ fn angles_only_through_the_filter() {
     let id = identification::identify(&lengths, &options).unwrap();
     let p = id.validation.unwrap();
     assert!(p.relative < 0.02, "validation {}", p.relative);
-    assert!(id.violations.iter().all(|v| !v.significant), "{:?}", id.violations);
+    assert!(
+        id.violations.iter().all(|v| !v.significant),
+        "{:?}",
+        id.violations
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -121,10 +168,16 @@ fn bad_data_is_refused_with_a_reason() {
         tau: vec![1.0, 2.0],
     };
     let e = fit::fit(&y, &vec![s.clone(); 5]).unwrap_err();
-    assert_eq!(e.to_string(), "5 samples are too few: identifying 9 base parameters needs at least 10");
+    assert_eq!(
+        e.to_string(),
+        "5 samples are too few: identifying 9 base parameters needs at least 10"
+    );
     let mut bad = vec![s.clone(); 20];
     bad[7].qd[1] = f64::NAN;
-    assert!(matches!(fit::fit(&y, &bad), Err(FitError::NonFinite { sample: 8, .. })));
+    assert!(matches!(
+        fit::fit(&y, &bad),
+        Err(FitError::NonFinite { sample: 8, .. })
+    ));
     // Only joint 2 moves: joint 1's own parameters are not excited.
     let mut rng = StdRng::seed_from_u64(9);
     let mut traj = random_fourier(&mut rng, 2, 3, 0.5, 0.5);
@@ -135,7 +188,14 @@ fn bad_data_is_refused_with_a_reason() {
     let still: Vec<Sample> = traj
         .sample(50.0, 2)
         .into_iter()
-        .map(|(t, [q, qd, qdd])| Sample { t, tau: y.torque(&[1.0; 9], &q, &qd, &qdd, 1.0), q, qd, qdd, u: 1.0 })
+        .map(|(t, [q, qd, qdd])| Sample {
+            t,
+            tau: y.torque(&[1.0; 9], &q, &qd, &qdd, 1.0),
+            q,
+            qd,
+            qdd,
+            u: 1.0,
+        })
         .collect();
     match fit::fit(&y, &still) {
         Err(FitError::RankDeficient { combinations }) => {

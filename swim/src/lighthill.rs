@@ -551,6 +551,7 @@ mod tests {
             },
             hydraulics: None,
             actuators: None,
+            added_mass: None,
         }
     }
 

@@ -41,7 +41,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
     /// Print the identification model instead: the standard parameters of the regressor
-    /// τ = Y π and the exact base parameters β = K π as formulas (docs/model.md §9).
+    /// τ = Y π and the exact base parameters β = K π as formulas (docs/model.md §12).
     #[arg(long)]
     pub regressor: bool,
 }
@@ -223,7 +223,11 @@ fn regressor(n: usize, format: Format) -> Result<String, CliError> {
                     render(&base.formula(i), Syntax::Text)
                 );
             }
-            let _ = writeln!(out, "# regrouped or without effect: {}", dependent.join(", "));
+            let _ = writeln!(
+                out,
+                "# regrouped or without effect: {}",
+                dependent.join(", ")
+            );
             out
         }
         Format::Latex => {

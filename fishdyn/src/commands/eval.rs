@@ -9,7 +9,7 @@
 //! computed the numbers; `--evaluator` chooses). For identification: `Y` (N×P, the
 //! regressor in the standard parameters at the state and gait speed, N·m per unit of
 //! each parameter), `pi` (the geometry's P standard parameters, SI) and `pi_names`
-//! (their symbols, docs/model.md §9.1), with Y·pi = the torque of model D.
+//! (their symbols, docs/model.md §12.1), with Y·pi = the torque of model D.
 
 use crate::error::CliError;
 use crate::vehicle;

@@ -7,8 +7,8 @@ use dynamics::{Dynamics, Link, Moments};
 use ident::data::Sample;
 use ident::trajectory::Fourier;
 use models::{AnyChain, Parameters};
-use rand::rngs::StdRng;
 use rand::Rng;
+use rand::rngs::StdRng;
 
 /// A random chain of `n` links: links and moments of a linearly tapering added mass.
 pub fn random_chain(rng: &mut StdRng, n: usize) -> (Vec<Link>, Vec<Moments>) {
@@ -77,7 +77,14 @@ pub fn simulate(
         .map(|(t, [q, qd, qdd])| {
             let mut tau = vec![0.0; n];
             model.inverse_dynamics_hydro(&q, &qd, &qdd, &mut tau);
-            Sample { t, q, qd, qdd, u, tau }
+            Sample {
+                t,
+                q,
+                qd,
+                qdd,
+                u,
+                tau,
+            }
         })
         .collect();
     let rms: Vec<f64> = (0..n)

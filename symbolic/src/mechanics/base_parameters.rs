@@ -1,4 +1,4 @@
-//! Exact base parameters of the regressor (docs/identification.md §3): the combinations
+//! Exact base parameters of the regressor (docs/model.md §12.2): the combinations
 //! β = K π of the standard parameters that the torques determine, found by exact linear
 //! dependence among the columns of Y in the canonical form, not by numeric rank.
 //!
@@ -77,7 +77,7 @@ impl Part {
 }
 
 /// The number of base parameters theory predicts for an N-link horizontal planar chain
-/// with a fixed base and its centroids on the link lines (docs/identification.md §3):
+/// with a fixed base and its centroids on the link lines (docs/model.md §12.2):
 ///
 /// - rigid body, 2N − 1: a link's mass acts on the links before it only as a point mass
 ///   at its proximal joint, so every m_k regroups into the inertias J_l and first moments
@@ -513,7 +513,7 @@ mod tests {
         }
     }
 
-    /// Three links, rigid body, by hand (docs/identification.md §3.1): the μ of
+    /// Three links, rigid body, by hand (docs/model.md §12.2): the μ of
     /// docs/model.md §4.4 written in J, mLc and m give
     /// J1 + L1²(m2 + m3), J2 + L2² m3, J3, mLc2 + L2 m3, mLc3.
     #[test]

@@ -1,4 +1,4 @@
-//! The joint-torque regressor of the chain in water (docs/identification.md §2):
+//! The joint-torque regressor of the chain in water (docs/model.md §12.1):
 //! τ = Y(q, q̇, q̈; U) π, with τ the torque of the rigid chain plus the discrete
 //! elongated-body load (blocks A + D, [`super::lagrange`] + [`super::ebt`]) and π the
 //! *standard parameters*, in which τ is linear once the link lengths L are known.
