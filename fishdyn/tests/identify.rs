@@ -152,16 +152,37 @@ fn excite_then_identify_round_trip() {
             * 3f64.sqrt()
     };
     for path in [&a, &b] {
-        let record = ident::data::read(path, n).unwrap();
-        let mut samples = record.samples(None, None).unwrap();
+        // `excite` writes t, q1..qN, qd1..qdN, qdd1..qddN, U (no torques yet).
+        let text = std::fs::read_to_string(path).unwrap();
+        let mut lines = text.lines();
+        let mut header = vec!["t".to_string()];
+        for prefix in ["q", "qd", "qdd"] {
+            header.extend((1..=n).map(|j| format!("{prefix}{j}")));
+        }
+        header.push("U".into());
+        assert_eq!(lines.next().unwrap(), header.join(","));
+        let mut samples: Vec<ident::data::Sample> = lines
+            .map(|l| {
+                let x: Vec<f64> = l.split(',').map(|f| f.parse().unwrap()).collect();
+                ident::data::Sample {
+                    t: x[0],
+                    q: x[1..=n].to_vec(),
+                    qd: x[n + 1..=2 * n].to_vec(),
+                    qdd: x[2 * n + 1..=3 * n].to_vec(),
+                    u: x[3 * n + 1],
+                    tau: vec![0.0; n],
+                }
+            })
+            .collect();
         let mut rms = vec![0.0; n];
+        let count = samples.len() as f64;
         for s in &mut samples {
             let p = models::Parameters::try_new(vehicle.links.clone(), vehicle.link_moments(), s.u)
                 .unwrap();
             let model = models::AnyChain::new(&p).unwrap();
             model.inverse_dynamics_hydro(&s.q, &s.qd, &s.qdd, &mut s.tau);
             for i in 0..n {
-                rms[i] += s.tau[i] * s.tau[i] / samples.len() as f64;
+                rms[i] += s.tau[i] * s.tau[i] / count;
             }
         }
         for s in &mut samples {

@@ -4,7 +4,10 @@
 //! mLc_1, Ma1_1, m_a(0) of link 1, the Ma2_k merged into J_k) are taken from a prior π₀;
 //! each leading parameter is then solved from its base parameter,
 //! π_kept(b) = β_b − Σ_(p not kept) K_bp π₀_p, so that K π = β and Y π = Y_B β exactly.
-//! The links follow as m, Lc = mLc/m and Ic = J − m Lc², the moments as they are.
+//! J_k and Ma2_k enter only as their sum, so the split is a choice: the prior's
+//! centroidal inertia Ic_k is kept and the rest goes to Ma2_k (unless that would be
+//! negative, when the prior's Ma2_k is kept). The links follow as m, Lc = mLc/m and
+//! Ic = J − m Lc², the moments as they are.
 
 use crate::regressor::NumericRegressor;
 use dynamics::{Link, Moments};
@@ -38,6 +41,26 @@ pub fn standard_parameters(model: &NumericRegressor, beta: &[f64], prior: &[f64]
             .map(|c| model.k()[row * p + c] * prior[c])
             .sum();
         pi[lead] = beta[row] - others;
+    }
+    // J_k and Ma2_k share one base parameter: keep the prior's centroidal inertia
+    // Ic_k = J − m Lc² with the solved first moment, and give the rest to Ma2_k, unless
+    // that would make Ma2_k negative.
+    let n = model.links();
+    for k in 0..n {
+        let (m, mlc, j) = (3 * k, 3 * k + 1, 3 * k + 2);
+        let ma2 = 3 * n + 5 * k + 2;
+        let rows: Vec<usize> = (0..b).filter(|&r| model.k()[r * p + ma2] != 0.0).collect();
+        let [row] = rows[..] else { continue };
+        if kept[row] != j || kept.contains(&ma2) || prior[m] <= 0.0 || pi[m] <= 0.0 {
+            continue;
+        }
+        let ic_prior = prior[j] - prior[mlc] * prior[mlc] / prior[m];
+        let j_new = ic_prior + pi[mlc] * pi[mlc] / pi[m];
+        let ma2_new = pi[ma2] + (pi[j] - j_new) / model.k()[row * p + ma2];
+        if ma2_new >= 0.0 {
+            pi[j] = j_new;
+            pi[ma2] = ma2_new;
+        }
     }
     pi
 }
@@ -87,6 +110,14 @@ mod tests {
         let back = y.base_values(&pi);
         for b in 0..beta.len() {
             assert!((back[b] - beta[b]).abs() < 1e-12, "{b}");
+        }
+        // The prior's centroidal inertia is kept where the Ma2 split allows it.
+        for k in 0..3 {
+            let ic = |v: &[f64]| v[3 * k + 2] - v[3 * k + 1] * v[3 * k + 1] / v[3 * k];
+            let ma2 = pi[9 + 5 * k + 2];
+            if ma2 != prior[9 + 5 * k + 2] {
+                assert!((ic(&pi) - ic(&prior)).abs() < 1e-12, "link {k}");
+            }
         }
     }
 
