@@ -102,7 +102,7 @@ fn unknown_field_inside_tables() {
         &text,
         &format!(
             "rig.toml:{}: links[1].masss: unknown field `masss`, expected one of `mass`, \
-             `inertia`, `length`, `centroid`",
+             `inertia`, `length`, `centroid`, `added_mass`",
             line_of(&text, "masss", 0)
         ),
     );
