@@ -95,6 +95,13 @@ pub const MAX_RELATIVE_RESIDUAL: f64 = 1e-10;
 /// the first test decides (residual ≈ 1e-16).
 pub const ROUNDING_FLOOR_FACTOR: f64 = 1.0;
 
+/// The rounding floor ([`ROUNDING_FLOOR_FACTOR`]) excuses a relative residual only up to this
+/// bound. Where `P` is huge and `PGP` cancels (an uncontrollable mode with a time constant of
+/// days beside a fast one), the floor itself grows without limit and would accept a `P` wrong
+/// by orders of magnitude (relative residual O(1)); the stiff loops the floor exists for stop
+/// near 1e-9.
+pub const MAX_FLOOR_RELATIVE_RESIDUAL: f64 = 1e-6;
+
 /// Upper bound on sign-function Newton iterations. With determinant scaling the problems of
 /// this crate's tests (Hamiltonian eigenvalues spread over four decades) take 3–8; reaching
 /// 100 means the Hamiltonian has (nearly) imaginary eigenvalues.
@@ -868,7 +875,8 @@ fn residual(
 }
 
 /// The relative residual of `p` and whether it passes: at most [`MAX_RELATIVE_RESIDUAL`], or
-/// within the rounding error of its own evaluation ([`ROUNDING_FLOOR_FACTOR`]). False for NaN.
+/// within the rounding error of its own evaluation ([`ROUNDING_FLOOR_FACTOR`]) and at most
+/// [`MAX_FLOOR_RELATIVE_RESIDUAL`]. False for NaN.
 fn verified_residual(
     a: &DMatrix<f64>,
     g: &DMatrix<f64>,
@@ -877,7 +885,10 @@ fn verified_residual(
 ) -> (f64, bool) {
     let (res, rel) = residual(a, g, q, p);
     let floor = ROUNDING_FLOOR_FACTOR * f64::EPSILON * componentwise_scale(a, g, q, p);
-    (rel, rel <= MAX_RELATIVE_RESIDUAL || res.norm() <= floor)
+    (
+        rel,
+        rel <= MAX_RELATIVE_RESIDUAL || (rel <= MAX_FLOOR_RELATIVE_RESIDUAL && res.norm() <= floor),
+    )
 }
 
 /// `‖|Aᵀ||P|‖_F + ‖|P||A|‖_F + ‖Q‖_F + ‖|P||G||P|‖_F`: the scale of the rounding error in

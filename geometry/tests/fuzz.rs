@@ -486,7 +486,9 @@ fn edits_act_on_the_vcuuv_file() {
     let neg = apply(VCUUV_TOML, &Edit::ReplaceNumber(k, Replacement::Negated));
     assert!(neg.contains("mass = -58.6"));
     let dropped = apply(VCUUV_TOML, &Edit::DropTable(0));
-    assert!(!dropped.contains("[units]") && dropped.contains("[water]"));
+    let header = |text: &str, table: &str| text.lines().any(|l| l.starts_with(table));
+    assert!(header(VCUUV_TOML, "[units]"));
+    assert!(!header(&dropped, "[units]") && header(&dropped, "[water]"));
     let renamed = apply(VCUUV_TOML, &Edit::RenameKey(0, "nom".into()));
     assert!(renamed.contains("nom = \"VCUUV\""), "{renamed}");
     let e = Vehicle::from_toml_str(&renamed, SOURCE).unwrap_err();
