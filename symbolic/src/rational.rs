@@ -16,15 +16,50 @@ pub struct Rational {
     den: i128,
 }
 
-fn gcd(mut a: i128, mut b: i128) -> i128 {
-    a = a.abs();
-    b = b.abs();
-    while b != 0 {
-        let t = a % b;
-        a = b;
-        b = t;
+/// gcd(|a|, |b|), with gcd(0, 0) = 0. Coefficients fit in 64 bits almost always, and
+/// there the binary algorithm on `u64` runs several times faster than Euclid's on `i128`,
+/// whose every `%` is a library call; the 128-bit path remains for the rest.
+#[track_caller]
+fn gcd(a: i128, b: i128) -> i128 {
+    let (a, b) = (a.unsigned_abs(), b.unsigned_abs());
+    let g = match (u64::try_from(a), u64::try_from(b)) {
+        (Ok(a), Ok(b)) => u128::from(binary_gcd(a, b)),
+        _ => {
+            let (mut a, mut b) = (a, b);
+            while b != 0 {
+                (a, b) = (b, a % b);
+            }
+            a
+        }
+    };
+    checked(i128::try_from(g).ok())
+}
+
+/// Stein's binary gcd: strips common factors of two, then subtracts odd from odd.
+fn binary_gcd(mut a: u64, mut b: u64) -> u64 {
+    if a == 0 || b == 0 {
+        return a | b;
     }
-    a
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
+/// `a / g` for a positive divisor `g` of `a`, in 64-bit arithmetic when both fit.
+fn div_exact(a: i128, g: i128) -> i128 {
+    match (i64::try_from(a), i64::try_from(g)) {
+        (Ok(a), Ok(g)) => i128::from(a / g),
+        _ => a / g,
+    }
 }
 
 #[track_caller]
@@ -48,7 +83,7 @@ impl Rational {
     pub fn new(num: i128, den: i128) -> Rational {
         assert!(den != 0, "rational with zero denominator");
         let g = gcd(num, den).max(1);
-        let (mut n, mut d) = (num / g, den / g);
+        let (mut n, mut d) = (div_exact(num, g), div_exact(den, g));
         if d < 0 {
             n = -n;
             d = -d;
@@ -117,8 +152,8 @@ impl Add for Rational {
             return Rational::new(checked(self.num.checked_add(o.num)), self.den);
         }
         let g = gcd(self.den, o.den);
-        let l = self.den / g;
-        let r = o.den / g;
+        let l = div_exact(self.den, g);
+        let r = div_exact(o.den, g);
         let n =
             checked(checked(self.num.checked_mul(r)).checked_add(checked(o.num.checked_mul(l))));
         Rational::new(n, checked(self.den.checked_mul(r)))
@@ -145,14 +180,16 @@ impl Neg for Rational {
 
 impl Mul for Rational {
     type Output = Rational;
+    /// (a/b)(c/d) = (a/g₁)(c/g₂) / ((b/g₂)(d/g₁)) with g₁ = gcd(a, d), g₂ = gcd(c, b): for
+    /// reduced operands this is reduced already (and zero comes out as 0/1).
     #[track_caller]
     fn mul(self, o: Rational) -> Rational {
         let g1 = gcd(self.num, o.den).max(1);
         let g2 = gcd(o.num, self.den).max(1);
-        Rational::new(
-            checked((self.num / g1).checked_mul(o.num / g2)),
-            checked((self.den / g2).checked_mul(o.den / g1)),
-        )
+        Rational {
+            num: checked(div_exact(self.num, g1).checked_mul(div_exact(o.num, g2))),
+            den: checked(div_exact(self.den, g2).checked_mul(div_exact(o.den, g1))),
+        }
     }
 }
 
@@ -184,11 +221,14 @@ impl From<i64> for Rational {
 }
 
 impl fmt::Display for Rational {
+    /// `num` or `num/den`. Coefficients of mechanics fit in 64 bits, whose formatting
+    /// is several times cheaper than 128-bit formatting: printers write millions.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.den == 1 {
-            write!(f, "{}", self.num)
-        } else {
-            write!(f, "{}/{}", self.num, self.den)
+        match (i64::try_from(self.num), i64::try_from(self.den)) {
+            (Ok(n), Ok(1)) => write!(f, "{n}"),
+            (Ok(n), Ok(d)) => write!(f, "{n}/{d}"),
+            _ if self.den == 1 => write!(f, "{}", self.num),
+            _ => write!(f, "{}/{}", self.num, self.den),
         }
     }
 }
@@ -215,6 +255,89 @@ mod tests {
         assert_eq!(Rational::new(-2, 3).pow(3), Rational::new(-8, 27));
         assert!(Rational::new(1, 3) < Rational::new(1, 2));
         assert_eq!(format!("{}", Rational::new(-3, 4)), "-3/4");
+    }
+
+    /// The arithmetic as first written: Euclid on `i128`, every result through `new`.
+    fn reference_new(num: i128, den: i128) -> Option<(i128, i128)> {
+        let (mut a, mut b) = (num.checked_abs()?, den.checked_abs()?);
+        while b != 0 {
+            (a, b) = (b, a % b);
+        }
+        let g = a.max(1);
+        let (n, d) = (num / g, den / g);
+        Some(if d < 0 { (-n, -d) } else { (n, d) })
+    }
+
+    fn parts(r: Rational) -> (i128, i128) {
+        (r.numer(), r.denom())
+    }
+
+    /// Integers of every size the fast paths distinguish: small, near 2⁶³, past 2⁶⁴.
+    fn integer() -> impl proptest::strategy::Strategy<Value = i128> {
+        use proptest::prelude::*;
+        prop_oneof![
+            -1000i128..=1000,
+            -(1i128 << 63)..=(1i128 << 63),
+            -(1i128 << 90)..=(1i128 << 90),
+        ]
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn fast_paths_agree_with_the_reference(
+            a in integer(), b in integer(), c in integer(), d in integer(),
+        ) {
+            proptest::prop_assume!(b != 0 && d != 0);
+            let x = Rational::new(a, b);
+            let y = Rational::new(c, d);
+            proptest::prop_assert_eq!(Some(parts(x)), reference_new(a, b));
+            let product = x.numer().checked_mul(y.numer()).zip(x.denom().checked_mul(y.denom()));
+            if let Some((n, m)) = product {
+                proptest::prop_assert_eq!(Some(parts(x * y)), reference_new(n, m));
+            }
+            let sum = x
+                .numer()
+                .checked_mul(y.denom())
+                .zip(y.numer().checked_mul(x.denom()))
+                .and_then(|(p, q)| p.checked_add(q))
+                .zip(x.denom().checked_mul(y.denom()));
+            if let Some((n, m)) = sum {
+                proptest::prop_assert_eq!(Some(parts(x + y)), reference_new(n, m));
+            }
+        }
+    }
+
+    #[test]
+    fn zero_products_are_canonical() {
+        let z = Rational::ZERO * Rational::new(3, 7);
+        assert_eq!(z, Rational::ZERO);
+        assert_eq!(Rational::new(-5, 9) * Rational::ZERO, Rational::ZERO);
+        assert_eq!(Rational::new(2, 3) * Rational::new(3, 2), Rational::ONE);
+        assert_eq!(
+            Rational::new(-2, 3) * Rational::new(9, -4),
+            Rational::new(3, 2)
+        );
+    }
+
+    /// Display has a 64-bit fast path; past 64 bits it prints the same way.
+    #[test]
+    fn display_beyond_64_bits() {
+        let big = 1i128 << 70; // 2⁷⁰ = 1180591620717411303424
+        assert_eq!(
+            Rational::integer(-big).to_string(),
+            "-1180591620717411303424"
+        );
+        assert_eq!(
+            Rational::new(3, big).to_string(),
+            "3/1180591620717411303424"
+        );
+        assert_eq!(
+            Rational::new(big + 1, 2).to_string(),
+            "1180591620717411303425/2"
+        );
+        let edge = i128::from(i64::MIN);
+        assert_eq!(Rational::integer(edge).to_string(), "-9223372036854775808");
+        assert_eq!(Rational::integer(1).to_string(), "1");
     }
 
     #[test]
