@@ -222,6 +222,46 @@ impl<C: Coeff> Series<C> {
         Self::from_terms(out)
     }
 
+    /// The gradient with respect to `vars` in one pass over the terms: entry `j` is
+    /// `self.diff_symbol(vars[j])` (∂/∂vars[j]), for all j at the cost of about one.
+    pub fn gradient(&self, vars: &[Symbol]) -> Vec<Self> {
+        let mut parts: Vec<Vec<Term<C>>> = vec![Vec::new(); vars.len()];
+        // (monomial, symbol) → the monomial with that symbol's exponent lowered by one.
+        let mut lowered: HashMap<(u32, u32), u32> = HashMap::new();
+        let mut positions: HashMap<u32, Vec<usize>> = HashMap::new();
+        for (j, v) in vars.iter().enumerate() {
+            positions.entry(v.0).or_default().push(j);
+        }
+        let mut st = store();
+        for t in &self.terms {
+            let factors = st.monomials.get(t.mono.0).clone();
+            for (f, &(s, e)) in factors.iter().enumerate() {
+                let Some(at) = positions.get(&s) else {
+                    continue;
+                };
+                let mono = *lowered.entry((t.mono.0, s)).or_insert_with(|| {
+                    let mut rest = factors.as_ref().clone();
+                    if e == 1 {
+                        rest.remove(f);
+                    } else {
+                        rest[f].1 = e - 1;
+                    }
+                    st.monomials.intern(rest)
+                });
+                let coeff = t.coeff.mul(C::from_rational(Rational::integer(e as i128)));
+                for &j in at {
+                    parts[j].push(Term {
+                        trig: t.trig,
+                        mono: Monomial(mono),
+                        coeff,
+                    });
+                }
+            }
+        }
+        drop(st);
+        parts.into_iter().map(Self::from_terms).collect()
+    }
+
     /// Total time derivative along a trajectory: Σ_j q̇_j ∂/∂q_j + Σ_s ṡ ∂/∂s, where
     /// `angle_rates[j]` is the symbol for q̇_j and `symbol_rates` maps each
     /// time-varying symbol to its rate (e.g. q̇_j ↦ q̈_j). Other symbols are constant.
@@ -548,5 +588,64 @@ impl From<Rational> for Series<Rational> {
 impl From<Symbol> for Series<Rational> {
     fn from(s: Symbol) -> Self {
         Series::symbol(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    const NAMES: [&str; 4] = ["grad_a", "grad_b", "grad_c", "grad_d"];
+
+    fn arbitrary_series() -> impl Strategy<Value = Series> {
+        let term = (
+            -5i128..=5,
+            proptest::collection::vec((0..NAMES.len(), 1u32..=3), 0..4),
+            proptest::collection::vec(-2i32..=2, 0..3),
+        );
+        proptest::collection::vec(term, 0..10).prop_map(|terms| {
+            let mut s = Series::zero();
+            for (c, factors, k) in terms {
+                let f: Vec<(Symbol, u32)> = factors
+                    .iter()
+                    .map(|&(i, e)| (Symbol::new(NAMES[i]), e))
+                    .collect();
+                s += &Series::cos(&k)
+                    .mul_monomial(Monomial::from_factors(&f))
+                    .scale(Rational::integer(c));
+            }
+            s
+        })
+    }
+
+    proptest! {
+        /// One pass gives every partial derivative, for repeated and absent symbols too.
+        #[test]
+        fn gradient_is_every_partial_derivative(s in arbitrary_series()) {
+            let vars: Vec<Symbol> = ["grad_c", "grad_a", "grad_x", "grad_c", "grad_b"]
+                .iter()
+                .map(|n| Symbol::new(n))
+                .collect();
+            let g = s.gradient(&vars);
+            prop_assert_eq!(g.len(), vars.len());
+            for (d, &v) in g.iter().zip(&vars) {
+                prop_assert_eq!(d, &s.diff_symbol(v));
+            }
+        }
+    }
+
+    #[test]
+    fn gradient_of_a_product() {
+        let (a, b) = (Symbol::new("grad_a"), Symbol::new("grad_b"));
+        // a³b cos q1 → (3a²b cos q1, a³ cos q1)
+        let s =
+            Series::<Rational>::cos(&[1]).mul_monomial(Monomial::from_factors(&[(a, 3), (b, 1)]));
+        let g = s.gradient(&[a, b]);
+        let cos = Series::<Rational>::cos(&[1]);
+        let da = cos
+            .mul_monomial(Monomial::from_factors(&[(a, 2), (b, 1)]))
+            .scale(Rational::integer(3));
+        assert_eq!(g, vec![da, cos.mul_monomial(Monomial::power(a, 3))]);
     }
 }

@@ -66,6 +66,25 @@ impl HydroSymbols {
             angle: syms("q"),
         }
     }
+
+    /// Bindings of these symbols: per-link moments `[∫m_a, ∫x m_a, ∫x² m_a, m_a(0),
+    /// m_a(l)]` (SI, x local to the link) and speed U (m/s).
+    pub fn bindings(
+        &self,
+        moments: &[[f64; 5]],
+        speed: f64,
+    ) -> std::collections::HashMap<Symbol, f64> {
+        let mut b = std::collections::HashMap::new();
+        for (k, m) in moments.iter().enumerate().take(self.moment0.len()) {
+            b.insert(self.moment0[k], m[0]);
+            b.insert(self.moment1[k], m[1]);
+            b.insert(self.moment2[k], m[2]);
+            b.insert(self.start[k], m[3]);
+            b.insert(self.end[k], m[4]);
+        }
+        b.insert(self.speed, speed);
+        b
+    }
 }
 
 /// The discrete EBT model: τ_hd = Λ q̈ + Ω q̇ + E q.
@@ -105,6 +124,8 @@ impl Hydrodynamics {
                     .collect::<Vec<_>>(),
             )
         };
+        let lateral_dd: Vec<Series> = (0..n).map(|k| lateral(&theta_dd, k)).collect();
+        let lateral_d: Vec<Series> = (0..n).map(|k| lateral(&theta_d, k)).collect();
         let two = Rational::integer(2);
         let torque: Vec<Series> = (0..n)
             .map(|i| {
@@ -115,12 +136,12 @@ impl Hydrodynamics {
                     let (m0, m1, m2) = (sym(s.moment0[k]), sym(s.moment1[k]), sym(s.moment2[k]));
                     let (ma0, mal) = (sym(s.start[k]), sym(s.end[k]));
                     // m_a part: α1 = Ÿ + 2U θ̇_k, β1 = θ̈_k.
-                    let a1 = &lateral(&theta_dd, k) + &(&u * &theta_d[k]).scale(two);
+                    let a1 = &lateral_dd[k] + &(&u * &theta_d[k]).scale(two);
                     let b1 = theta_dd[k].clone();
                     parts.push(&a1 * &(&m1 + &(&d * &m0)));
                     parts.push(&b1 * &(&m2 + &(&d * &m1)));
                     // U m_a' part, by parts: α2 = U (Ẏ + U θ_k), β2 = U θ̇_k.
-                    let a2 = &u * &(&lateral(&theta_d, k) + &(&u * &theta[k]));
+                    let a2 = &u * &(&lateral_d[k] + &(&u * &theta[k]));
                     let b2 = &u * &theta_d[k];
                     let ld = &l + &d;
                     parts.push(&(&ld * &(&a2 + &(&b2 * &l))) * &mal);
@@ -131,11 +152,18 @@ impl Hydrodynamics {
                 Series::sum(&parts)
             })
             .collect();
-        let jac = |vars: &[Symbol]| Matrix::from_fn(n, n, |i, j| torque[i].diff_symbol(vars[j]));
+        // Row i of Λ, Ω, E: τ_i's gradient in (q̈, q̇, q), taken in one pass.
+        let vars: Vec<Symbol> = [&chain.accel, &chain.rate, &s.angle]
+            .into_iter()
+            .flatten()
+            .copied()
+            .collect();
+        let rows: Vec<Vec<Series>> = torque.iter().map(|t| t.gradient(&vars)).collect();
+        let jac = |block: usize| Matrix::from_fn(n, n, |i, j| rows[i][block * n + j].clone());
         Hydrodynamics {
-            lambda: jac(&chain.accel),
-            omega: jac(&chain.rate),
-            stiffness: jac(&s.angle),
+            lambda: jac(0),
+            omega: jac(1),
+            stiffness: jac(2),
             torque,
             symbols: s,
         }
@@ -148,17 +176,7 @@ impl Hydrodynamics {
         moments: &[[f64; 5]],
         speed: f64,
     ) -> std::collections::HashMap<Symbol, f64> {
-        let mut b = std::collections::HashMap::new();
-        let s = &self.symbols;
-        for (k, m) in moments.iter().enumerate().take(s.moment0.len()) {
-            b.insert(s.moment0[k], m[0]);
-            b.insert(s.moment1[k], m[1]);
-            b.insert(s.moment2[k], m[2]);
-            b.insert(s.start[k], m[3]);
-            b.insert(s.end[k], m[4]);
-        }
-        b.insert(s.speed, speed);
-        b
+        self.symbols.bindings(moments, speed)
     }
 }
 
