@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use std::path::Path;
 use symbolic::Symbol;
 use symbolic::mechanics::chain::{Chain, LinkValues};
-use symbolic::mechanics::ebt::Hydrodynamics;
+use symbolic::mechanics::ebt::HydroSymbols;
 
 /// Loads `path`, or the embedded VCUUV when none is given.
 pub fn load(path: Option<&Path>) -> Result<Vehicle, CliError> {
@@ -39,9 +39,9 @@ pub fn moments(v: &Vehicle) -> Vec<[f64; 5]> {
 
 /// Numeric values of every parameter symbol of the chain and its hydrodynamics,
 /// at the vehicle's gait speed.
-pub fn bindings(v: &Vehicle, chain: &Chain, hydro: &Hydrodynamics) -> HashMap<Symbol, f64> {
+pub fn bindings(v: &Vehicle, chain: &Chain) -> HashMap<Symbol, f64> {
     let mut b = chain.bindings(&link_values(v));
-    b.extend(hydro.bindings(&moments(v), v.gait.speed));
+    b.extend(HydroSymbols::new(chain.links()).bindings(&moments(v), v.gait.speed));
     b
 }
 

@@ -23,6 +23,15 @@ pub trait Coeff: Copy + PartialEq + Debug + Display + Send + Sync + 'static {
     fn from_rational(r: Rational) -> Self;
     /// Nearest `f64`.
     fn to_f64(self) -> f64;
+    /// Whether the coefficient is below zero (its nearest `f64` is, by default).
+    fn is_negative(self) -> bool {
+        self.to_f64() < 0.0
+    }
+    /// The reduced fraction (numerator, positive denominator) of an exact coefficient,
+    /// for printers that typeset fractions; `None` (the default) for a floating-point one.
+    fn fraction(self) -> Option<(i128, i128)> {
+        None
+    }
 }
 
 impl Coeff for Rational {
@@ -49,6 +58,12 @@ impl Coeff for Rational {
     }
     fn to_f64(self) -> f64 {
         Rational::to_f64(self)
+    }
+    fn is_negative(self) -> bool {
+        self.numer() < 0
+    }
+    fn fraction(self) -> Option<(i128, i128)> {
+        Some((self.numer(), self.denom()))
     }
 }
 

@@ -42,6 +42,11 @@ impl<T: std::hash::Hash + Eq> Interner<T> {
     pub(crate) fn get(&self, id: u32) -> &Arc<T> {
         &self.items[id as usize]
     }
+
+    /// Number of interned values (ids are `0..len`).
+    pub(crate) fn len(&self) -> usize {
+        self.items.len()
+    }
 }
 
 /// All interned tables plus memo caches for the two hot binary operations.

@@ -2,20 +2,17 @@
 //!
 //! With `--links N` the parameters stay symbolic (`m1…mN`, `Ic1…`, `L1…`, `Lc1…`, the
 //! added-mass moments `Ma0_k`, `Ma1_k`, `Ma2_k`, end values `mas_k`, `mae_k`, speed `U`);
-//! otherwise the geometry's numbers (SI) are folded into the coefficients.
+//! otherwise the geometry's numbers (SI) are folded into the coefficients. `--only`
+//! picks quantities by the names the output uses. The listing itself (layout, JSON keys,
+//! streaming) is `symbolic::mechanics::derivation`.
 
 use crate::error::CliError;
 use crate::vehicle;
 use clap::ValueEnum;
-use serde_json::{Value, json};
-use std::collections::HashMap;
-use std::fmt::Write;
+use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use symbolic::mechanics::chain::Chain;
-use symbolic::mechanics::ebt::Hydrodynamics;
-use symbolic::mechanics::lagrange::Dynamics;
-use symbolic::print::{Syntax, render};
-use symbolic::{Matrix, Series, Symbol};
+use symbolic::mechanics::derivation::{Derivation, Listing, Quantity, Selection};
 
 /// Output format.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -40,187 +37,57 @@ pub struct Args {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
-}
-
-/// Every derived quantity rendered in one syntax.
-struct Rendered {
-    jl: Vec<Vec<Vec<String>>>,
-    ja: Vec<Vec<String>>,
-    h: Vec<Vec<String>>,
-    hijk: Vec<(usize, usize, usize, String)>,
-    c: Vec<String>,
-    lambda: Vec<Vec<String>>,
-    omega: Vec<Vec<String>>,
-    e: Vec<Vec<String>>,
-}
-
-fn render_all(
-    chain: &Chain,
-    dynamics: &Dynamics,
-    hydro: &Hydrodynamics,
-    values: Option<&HashMap<Symbol, f64>>,
-    syntax: Syntax,
-) -> Rendered {
-    let show = |s: &Series| match values {
-        Some(v) => render(&s.bind(&|x| v.get(&x).copied()), syntax),
-        None => render(s, syntax),
-    };
-    let mat = |m: &Matrix<Series>| m.map(show).to_rows();
-    let n = chain.links();
-    let hijk = (0..n)
-        .flat_map(|i| (0..n).flat_map(move |j| (0..n).map(move |k| (i, j, k))))
-        .filter_map(|(i, j, k)| {
-            let e = &dynamics.coriolis_coefficients[(i * n + j) * n + k];
-            (!e.is_zero()).then(|| (i, j, k, show(e)))
-        })
-        .collect();
-    Rendered {
-        jl: (0..n).map(|i| mat(&chain.linear_jacobian(i))).collect(),
-        ja: (0..n)
-            .map(|i| {
-                chain
-                    .angular_jacobian(i)
-                    .iter()
-                    .map(|r| r.to_string())
-                    .collect()
-            })
-            .collect(),
-        h: mat(&dynamics.inertia),
-        hijk,
-        c: dynamics.coriolis.iter().map(show).collect(),
-        lambda: mat(&hydro.lambda),
-        omega: mat(&hydro.omega),
-        e: mat(&hydro.stiffness),
-    }
-}
-
-fn to_json(r: &Rendered) -> Value {
-    json!({
-        "J_L": r.jl,
-        "J_A": r.ja,
-        "H": r.h,
-        "h": r.hijk.iter().map(|(i, j, k, s)| json!({"i": i + 1, "j": j + 1, "k": k + 1, "value": s})).collect::<Vec<_>>(),
-        "c": r.c,
-        "Lambda": r.lambda,
-        "Omega": r.omega,
-        "E": r.e,
-    })
-}
-
-fn text_matrix(out: &mut String, name: &str, m: &[Vec<String>], latex: bool) {
-    for (i, row) in m.iter().enumerate() {
-        for (j, e) in row.iter().enumerate() {
-            if e == "0" {
-                continue;
-            }
-            if latex {
-                let _ = writeln!(out, "{name}_{{{}{}}} &= {e} \\\\", i + 1, j + 1);
-            } else {
-                let _ = writeln!(out, "{name}[{},{}] = {e}", i + 1, j + 1);
-            }
-        }
-    }
-}
-
-fn to_text(r: &Rendered, header: &str, latex: bool) -> String {
-    let mut out = String::new();
-    let comment = if latex { "%" } else { "#" };
-    let _ = writeln!(out, "{comment} {header}");
-    let (jl, ja, h, lam, om, e) = if latex {
-        (r"J_{L}", r"J_{A}", "H", r"\Lambda", r"\Omega", "E")
-    } else {
-        ("J_L", "J_A", "H", "Lambda", "Omega", "E")
-    };
-    if latex {
-        out.push_str("\\begin{align*}\n");
-    }
-    for (i, m) in r.jl.iter().enumerate() {
-        text_matrix(&mut out, &format!("{jl}({})", i + 1), m, latex);
-    }
-    for (i, row) in r.ja.iter().enumerate() {
-        if latex {
-            let _ = writeln!(out, "{ja}({}) &= [{}] \\\\", i + 1, row.join(",\\ "));
-        } else {
-            let _ = writeln!(out, "{ja}({}) = [{}]", i + 1, row.join(", "));
-        }
-    }
-    text_matrix(&mut out, h, &r.h, latex);
-    for (i, j, k, s) in &r.hijk {
-        if latex {
-            let _ = writeln!(out, "h_{{{}{}{}}} &= {s} \\\\", i + 1, j + 1, k + 1);
-        } else {
-            let _ = writeln!(out, "h[{},{},{}] = {s}", i + 1, j + 1, k + 1);
-        }
-    }
-    for (i, s) in r.c.iter().enumerate() {
-        if latex {
-            let _ = writeln!(out, "c_{{{}}} &= {s} \\\\", i + 1);
-        } else {
-            let _ = writeln!(out, "c[{}] = {s}", i + 1);
-        }
-    }
-    text_matrix(&mut out, lam, &r.lambda, latex);
-    text_matrix(&mut out, om, &r.omega, latex);
-    text_matrix(&mut out, e, &r.e, latex);
-    if latex {
-        out.push_str("\\end{align*}\n");
-    }
-    out
+    /// Print only these quantities, comma-separated: J_L, J_A, H, h, c, Lambda, Omega, E
+    /// (default: all).
+    #[arg(long, value_name = "NAMES", value_delimiter = ',', num_args = 1)]
+    pub only: Option<Vec<String>>,
 }
 
 /// Runs `fishdyn derive`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let (chain, values, header) = match args.links {
-        Some(n) => {
-            let chain = Chain::new(n)?;
-            (
-                chain,
-                None,
-                format!("{n}-link chain, symbolic parameters (SI)"),
-            )
-        }
+    let selection = match &args.only {
+        Some(names) => names
+            .iter()
+            .map(|s| s.parse::<Quantity>())
+            .collect::<Result<Selection, _>>()
+            .map_err(|e| CliError::Argument {
+                flag: "--only",
+                problem: e.to_string(),
+            })?,
+        None => Selection::ALL,
+    };
+    let (derivation, values, description) = match args.links {
+        Some(n) => (
+            Derivation::derive(&Chain::new(n)?, selection),
+            None,
+            format!("{n}-link chain, symbolic parameters (SI)"),
+        ),
         None => {
             let v = vehicle::load(args.geometry.as_deref())?;
-            let chain = Chain::new(v.links.len())?;
-            let hydro = Hydrodynamics::derive(&chain);
-            let b = vehicle::bindings(&v, &chain, &hydro);
-            let header = format!(
+            let derivation = Derivation::derive(&Chain::new(v.links.len())?, selection);
+            let values = vehicle::bindings(&v, derivation.chain());
+            let description = format!(
                 "{} ({} links), parameters in SI folded into coefficients, U = {} m/s",
                 v.name,
                 v.links.len(),
                 v.gait.speed
             );
-            (chain, Some(b), header)
+            (derivation, Some(values), description)
         }
     };
-    let dynamics = Dynamics::derive(&chain);
-    let hydro = Hydrodynamics::derive(&chain);
-    let text = match args.format {
-        Format::Text => to_text(
-            &render_all(&chain, &dynamics, &hydro, values.as_ref(), Syntax::Text),
-            &header,
-            false,
-        ),
-        Format::Latex => to_text(
-            &render_all(&chain, &dynamics, &hydro, values.as_ref(), Syntax::Latex),
-            &header,
-            true,
-        ),
-        Format::Json => {
-            let t = render_all(&chain, &dynamics, &hydro, values.as_ref(), Syntax::Text);
-            let l = render_all(&chain, &dynamics, &hydro, values.as_ref(), Syntax::Latex);
-            let v = json!({
-                "links": chain.links(),
-                "parameters": if values.is_some() { "numeric" } else { "symbolic" },
-                "description": header,
-                "text": to_json(&t),
-                "latex": to_json(&l),
-            });
-            format!(
-                "{}\n",
-                serde_json::to_string_pretty(&v).expect("JSON of strings serializes")
-            )
-        }
-    };
-    super::print(&text)
+    let mut listing = Listing::new(&derivation, &description);
+    if let Some(values) = &values {
+        listing = listing.bind(values);
+    }
+    let mut out = BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    match args.format {
+        Format::Text => listing.write_text(&mut out),
+        Format::Latex => listing.write_latex(&mut out),
+        Format::Json => listing.write_json(&mut out),
+    }
+    .and_then(|()| out.flush())
+    .map_err(|source| CliError::Io {
+        path: "<stdout>".into(),
+        source,
+    })
 }

@@ -149,7 +149,7 @@ fn symbolic_numbers(
     let chain = Chain::new(n)?;
     let dynamics = Dynamics::derive(&chain);
     let hydro = Hydrodynamics::derive(&chain);
-    let mut values = vehicle::bindings(v, &chain, &hydro);
+    let mut values = vehicle::bindings(v, &chain);
     for j in 0..n {
         values.insert(chain.rate[j], qd[j]);
         values.insert(chain.accel[j], qdd[j]);

@@ -4,5 +4,6 @@
 
 pub mod absolute;
 pub mod chain;
+pub mod derivation;
 pub mod ebt;
 pub mod lagrange;
