@@ -48,9 +48,29 @@ fn split_index(name: &str) -> (&str, &str) {
     name.split_at(cut)
 }
 
-/// LaTeX for a symbol name under the naming convention of this module.
+/// LaTeX for a symbol name under the naming convention of this module. A name whose
+/// index follows an underscore (`Ma0_2`, `mae_3`: a stem that ends in a digit, or several
+/// letters) prints its stem upright with the index as the one subscript:
+/// `\mathrm{Ma0}_{2}`, `\mathrm{mae}_{3}` (`x_2` gives `x_{2}`).
+///
+/// ```
+/// use symbolic::print::latex_symbol;
+/// assert_eq!(latex_symbol("Lc3"), "L_{c3}");
+/// assert_eq!(latex_symbol("qd2"), r"\dot{q}_{2}");
+/// assert_eq!(latex_symbol("Ma0_2"), r"\mathrm{Ma0}_{2}");
+/// ```
 pub fn latex_symbol(name: &str) -> String {
     let (base, idx) = split_index(name);
+    if let Some(stem) = base.strip_suffix('_')
+        && !stem.is_empty()
+        && !idx.is_empty()
+    {
+        return if stem.chars().count() == 1 {
+            format!("{stem}_{{{idx}}}")
+        } else {
+            format!(r"\mathrm{{{stem}}}_{{{idx}}}")
+        };
+    }
     let sub = |b: &str, extra: &str| {
         if idx.is_empty() && extra.is_empty() {
             b.to_string()
@@ -171,6 +191,21 @@ impl Printer {
         if series.is_zero() {
             return out.write_str("0");
         }
+        let mut order = std::mem::take(&mut self.order);
+        self.content_order(series, &mut order);
+        let terms = series.terms();
+        let result = order
+            .iter()
+            .enumerate()
+            .try_for_each(|(n, &i)| self.write_term(out, &terms[i], n == 0, syntax));
+        self.order = order;
+        result
+    }
+
+    /// Sets `order` to the indices of `series`' terms (as [`Series::terms`] holds them)
+    /// in content order, the order in which [`Printer::write`] prints them.
+    pub fn content_order<C: Coeff>(&mut self, series: &Series<C>, order: &mut Vec<usize>) {
+        order.clear();
         let terms = series.terms();
         let ranked = loop {
             if let Some(ranked) = self.prepare(terms) {
@@ -184,22 +219,11 @@ impl Printer {
             keys.clear();
             keys.extend(terms.iter().zip(0u32..).map(|(t, i)| (self.rank_key(t), i)));
             keys.sort_unstable();
-            let result = keys.iter().enumerate().try_for_each(|(n, &(_, i))| {
-                self.write_term(out, &terms[i as usize], n == 0, syntax)
-            });
+            order.extend(keys.iter().map(|&(_, i)| i as usize));
             self.ranked = keys;
-            result
         } else {
-            let mut order = std::mem::take(&mut self.order);
-            order.clear();
             order.extend(0..terms.len());
             order.sort_unstable_by(|&a, &b| self.cmp_content(&terms[a], &terms[b]));
-            let result = order
-                .iter()
-                .enumerate()
-                .try_for_each(|(n, &i)| self.write_term(out, &terms[i], n == 0, syntax));
-            self.order = order;
-            result
         }
     }
 
@@ -626,6 +650,26 @@ mod tests {
         );
         assert_eq!(latex_symbol("Lc3"), "L_{c3}");
         assert_eq!(latex_symbol("qdd2"), r"\ddot{q}_{2}");
+    }
+
+    /// Names with an underscore before the index: one subscript, never the double
+    /// subscript `Ma0__{1}` (a TeX error) of the first implementation.
+    #[test]
+    fn underscored_names_have_one_subscript() {
+        for (name, latex) in [
+            ("Ma0_1", r"\mathrm{Ma0}_{1}"),
+            ("Ma2_16", r"\mathrm{Ma2}_{16}"),
+            ("mas_3", r"\mathrm{mas}_{3}"),
+            ("mae_12", r"\mathrm{mae}_{12}"),
+            ("x_2", "x_{2}"),
+            ("m2", "m_{2}"),
+            ("U", "U"),
+            ("rho", r"\rho"),
+            ("grad_a", r"grad_a"),
+        ] {
+            assert_eq!(latex_symbol(name), latex, "{name}");
+            assert!(!latex_symbol(name).contains("__"), "{name}");
+        }
     }
 
     #[test]

@@ -3,10 +3,15 @@
 //! Coriolis vector c, and the elongated-body matrices Λ, Ω and E, printed as plain text,
 //! LaTeX or JSON (what `fishdyn derive` writes).
 //!
-//! The listing streams: every series is written term by term into the output through a
-//! [`Printer`], so the document is never held in memory and printing costs about as much
-//! as writing the bytes. With numbers bound ([`Listing::bind`]) each series is folded to
-//! `f64` coefficients just before it is written.
+//! The listing streams: every series is written term by term into the output through one
+//! [`Printer`], which ranks the atoms of the whole derivation once, so the document is
+//! never held in memory and no term costs an allocation. With numbers bound
+//! ([`Listing::bind`]) each series is folded to `f64` coefficients just before it is
+//! written: its terms are visited in print order, each coefficient is multiplied by its
+//! bound factors in symbol-name order, and the terms that fall together (same
+//! trigonometric factor, same remaining monomial) are summed in print order, so the digits
+//! depend on the series and the numbers only, never on the order in which the process
+//! created its symbols and monomials.
 //!
 //! # Layout
 //!
@@ -25,11 +30,11 @@
 use super::chain::Chain;
 use super::ebt::Hydrodynamics;
 use super::lagrange;
-use crate::atom::Symbol;
+use crate::atom::{Monomial, Symbol};
 use crate::matrix::Matrix;
 use crate::print::{Printer, Syntax};
 use crate::rational::Rational;
-use crate::series::Series;
+use crate::series::{Series, Term};
 use std::collections::HashMap;
 use std::fmt;
 use std::io;
@@ -37,9 +42,9 @@ use std::str::FromStr;
 use thiserror::Error;
 
 /// The quantities of the listing derived for one chain, with symbolic parameters: those
-/// of a [`Selection`] only (H, h and c derive H's gradient on the way; the Coriolis
-/// matrix C and the torques τ that [`Dynamics`](lagrange::Dynamics) also derives are not printed, so not
-/// derived).
+/// of a [`Selection`] only (h and c go through H and its gradient; the Coriolis matrix C
+/// and the torques τ that [`Dynamics`](lagrange::Dynamics) also derives are not listed,
+/// so not derived).
 #[derive(Clone, Debug)]
 pub struct Derivation {
     chain: Chain,
@@ -147,6 +152,9 @@ impl Derivation {
 
     /// The entries of `q`, if derived.
     fn data(&self, q: Quantity) -> Option<Data<'_>> {
+        if !self.selection.contains(q) {
+            return None;
+        }
         let hydro = self.hydrodynamics.as_ref();
         match q {
             Quantity::LinearJacobian => self.linear_jacobians.as_deref().map(Data::PerLink),
@@ -165,16 +173,17 @@ impl Derivation {
 
     /// Every series the listing prints.
     fn series(&self) -> impl Iterator<Item = &Series> {
-        let matrices = self.linear_jacobians.iter().flatten();
-        let matrices = matrices.chain(&self.inertia).chain(
-            self.hydrodynamics
-                .iter()
-                .flat_map(|h| [&h.lambda, &h.omega, &h.stiffness]),
-        );
-        let vectors = self.coriolis_coefficients.iter().chain(&self.coriolis);
-        matrices
-            .flat_map(Matrix::iter)
-            .chain(vectors.flat_map(|v| v.iter()))
+        Quantity::ALL
+            .into_iter()
+            .filter_map(|q| self.data(q))
+            .flat_map(|data| -> Box<dyn Iterator<Item = &Series> + '_> {
+                match data {
+                    Data::PerLink(ms) => Box::new(ms.iter().flat_map(Matrix::iter)),
+                    Data::Numbers(_) => Box::new(std::iter::empty()),
+                    Data::Matrix(m) => Box::new(m.iter()),
+                    Data::Coefficients(v) | Data::Vector(v) => Box::new(v.iter()),
+                }
+            })
     }
 }
 
@@ -350,17 +359,103 @@ impl Entry<'_> {
             Entry::Bound(s) => s.is_zero(),
         }
     }
+}
 
-    fn write(
-        &self,
-        p: &mut Printer,
+/// The printer of a listing and, with numbers bound, the folding of them.
+struct Expressions<'v> {
+    printer: Printer,
+    folding: Option<Folding<'v>>,
+}
+
+impl Expressions<'_> {
+    /// `s` as it is printed.
+    fn entry<'s>(&mut self, s: &'s Series) -> Entry<'s> {
+        match &mut self.folding {
+            Some(f) => Entry::Bound(f.fold(&mut self.printer, s)),
+            None => Entry::Exact(s),
+        }
+    }
+
+    fn print(
+        &mut self,
         out: &mut (impl fmt::Write + ?Sized),
+        e: &Entry<'_>,
         syntax: Syntax,
     ) -> fmt::Result {
-        match self {
-            Entry::Exact(s) => p.write(out, *s, syntax),
-            Entry::Bound(s) => p.write(out, s, syntax),
+        match e {
+            Entry::Exact(s) => self.printer.write(out, *s, syntax),
+            Entry::Bound(s) => self.printer.write(out, s, syntax),
         }
+    }
+
+    /// Prints `s` (folded, with numbers bound).
+    fn write(
+        &mut self,
+        out: &mut (impl fmt::Write + ?Sized),
+        s: &Series,
+        syntax: Syntax,
+    ) -> fmt::Result {
+        let e = self.entry(s);
+        self.print(out, &e, syntax)
+    }
+}
+
+/// Binding numbers to symbols canonically (see the module documentation): the digits of
+/// the folded coefficients depend only on the series and the numbers.
+struct Folding<'v> {
+    values: &'v HashMap<Symbol, f64>,
+    /// Per monomial: its bound factors' product and the monomial of the others.
+    monomials: HashMap<Monomial, (f64, Monomial)>,
+    /// Scratch: term indices in print order.
+    order: Vec<usize>,
+}
+
+impl Folding<'_> {
+    fn fold(&mut self, printer: &mut Printer, s: &Series) -> Series<f64> {
+        let mut order = std::mem::take(&mut self.order);
+        printer.content_order(s, &mut order);
+        let mut terms: Vec<Term<f64>> = Vec::with_capacity(order.len());
+        for &i in &order {
+            let t = s.terms()[i];
+            let (factor, mono) = self.monomial(t.mono);
+            terms.push(Term {
+                trig: t.trig,
+                mono,
+                coeff: t.coeff.to_f64() * factor,
+            });
+        }
+        self.order = order;
+        // A stable sort: the terms that fall together keep print order.
+        terms.sort_by_key(|t| (t.trig, t.mono));
+        terms.dedup_by(|later, kept| {
+            let same = (later.trig, later.mono) == (kept.trig, kept.mono);
+            if same {
+                kept.coeff += later.coeff;
+            }
+            same
+        });
+        Series::from_terms(terms)
+    }
+
+    fn monomial(&mut self, m: Monomial) -> (f64, Monomial) {
+        let values = self.values;
+        *self.monomials.entry(m).or_insert_with(|| {
+            let mut factors: Vec<(String, Symbol, u32)> = m
+                .factors()
+                .into_iter()
+                .map(|(s, e)| (s.name(), s, e))
+                .collect();
+            factors.sort_unstable();
+            let mut product = 1.0;
+            let mut kept = Vec::new();
+            for (_, s, e) in factors {
+                match values.get(&s) {
+                    Some(v) => product *= v.powi(e as i32),
+                    None => kept.push((s, e)),
+                }
+            }
+            (product, Monomial::from_factors(&kept))
+        })
     }
 }
 
@@ -383,21 +478,19 @@ impl<'a> Listing<'a> {
         }
     }
 
-    fn entry<'s>(&self, s: &'s Series) -> Entry<'s> {
-        match self.values {
-            Some(v) => Entry::Bound(s.bind(&|x| v.get(&x).copied())),
-            None => Entry::Exact(s),
+    /// The printer and folding for this listing, every exact atom ranked (a bound
+    /// listing folds in the exact series' print order).
+    fn expressions(&self) -> Expressions<'a> {
+        let mut printer = Printer::new();
+        printer.rank(self.derivation.series());
+        Expressions {
+            printer,
+            folding: self.values.map(|values| Folding {
+                values,
+                monomials: HashMap::new(),
+                order: Vec::new(),
+            }),
         }
-    }
-
-    /// A printer for this listing: with every atom ranked when the series print as
-    /// they are (bound series have atoms of their own).
-    fn printer(&self) -> Printer {
-        let mut p = Printer::new();
-        if self.values.is_none() {
-            p.rank(self.derivation.series());
-        }
-        p
     }
 
     /// Writes the plain-text listing (see the module documentation for the layout).
@@ -436,7 +529,7 @@ impl<'a> Listing<'a> {
 
     fn lines(&self, out: &mut impl fmt::Write, syntax: Syntax) -> fmt::Result {
         let latex = syntax == Syntax::Latex;
-        let mut p = self.printer();
+        let mut x = self.expressions();
         let d = self.derivation;
         let n = d.links();
         writeln!(
@@ -455,7 +548,7 @@ impl<'a> Listing<'a> {
                 Data::PerLink(matrices) => {
                     for (i, m) in matrices.iter().enumerate() {
                         let name = format!("{name}({})", i + 1);
-                        self.matrix_lines(out, &mut p, &name, m, syntax)?;
+                        self.matrix_lines(out, &mut x, &name, m, syntax)?;
                     }
                 }
                 Data::Numbers(rows) => {
@@ -472,18 +565,18 @@ impl<'a> Listing<'a> {
                         end_line(out, syntax)?;
                     }
                 }
-                Data::Matrix(m) => self.matrix_lines(out, &mut p, name, m, syntax)?,
+                Data::Matrix(m) => self.matrix_lines(out, &mut x, name, m, syntax)?,
                 Data::Coefficients(h) => {
                     for (idx, e) in h.iter().enumerate().filter(|(_, e)| !e.is_zero()) {
                         indexed(out, name, &[idx / (n * n), idx / n % n, idx % n], syntax)?;
-                        self.entry(e).write(&mut p, out, syntax)?;
+                        x.write(out, e, syntax)?;
                         end_line(out, syntax)?;
                     }
                 }
                 Data::Vector(v) => {
                     for (i, e) in v.iter().enumerate() {
                         indexed(out, name, &[i], syntax)?;
-                        self.entry(e).write(&mut p, out, syntax)?;
+                        x.write(out, e, syntax)?;
                         end_line(out, syntax)?;
                     }
                 }
@@ -499,19 +592,19 @@ impl<'a> Listing<'a> {
     fn matrix_lines(
         &self,
         out: &mut impl fmt::Write,
-        p: &mut Printer,
+        x: &mut Expressions<'_>,
         name: &str,
         m: &Matrix<Series>,
         syntax: Syntax,
     ) -> fmt::Result {
         for i in 0..m.rows() {
             for (j, e) in m.row(i).iter().enumerate() {
-                let e = self.entry(e);
+                let e = x.entry(e);
                 if e.is_zero() {
                     continue;
                 }
                 indexed(out, name, &[i, j], syntax)?;
-                e.write(p, out, syntax)?;
+                x.print(out, &e, syntax)?;
                 end_line(out, syntax)?;
             }
         }
@@ -580,9 +673,9 @@ mod json {
     //! pretty printer. Each expression is printed into one reused buffer and serialized
     //! from there as a string (escaped as `serde_json` escapes every string).
 
-    use super::{Data, Listing, Quantity};
+    use super::{Data, Expressions, Listing, Quantity};
     use crate::matrix::Matrix;
-    use crate::print::{Printer, Syntax};
+    use crate::print::Syntax;
     use crate::rational::Rational;
     use crate::series::Series;
     use serde::ser::{Error as _, Serialize, SerializeMap, SerializeSeq, Serializer};
@@ -592,7 +685,7 @@ mod json {
     /// The listing with the printer and the buffer every expression shares.
     struct Document<'l, 'a> {
         listing: &'l Listing<'a>,
-        printer: RefCell<Printer>,
+        expressions: RefCell<Expressions<'a>>,
         buffer: RefCell<String>,
     }
 
@@ -712,9 +805,9 @@ mod json {
             let doc = self.doc;
             let mut buffer = doc.buffer.borrow_mut();
             buffer.clear();
-            doc.listing
-                .entry(self.part)
-                .write(&mut doc.printer.borrow_mut(), &mut *buffer, self.syntax)
+            doc.expressions
+                .borrow_mut()
+                .write(&mut *buffer, self.part, self.syntax)
                 .map_err(|_| S::Error::custom("an expression could not be formatted"))?;
             s.serialize_str(&buffer)
         }
@@ -796,12 +889,198 @@ mod json {
         pub fn write_json<W: Write>(&self, mut out: W) -> io::Result<()> {
             let doc = Document {
                 listing: self,
-                printer: RefCell::new(self.printer()),
+                expressions: RefCell::new(self.expressions()),
                 buffer: RefCell::new(String::new()),
             };
             let mut ser = serde_json::Serializer::pretty(&mut out);
             doc.serialize(&mut ser).map_err(io::Error::from)?;
             out.write_all(b"\n")
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::atom::{Harmonic, Trig};
+
+    #[test]
+    fn quantities_parse_by_name_and_unknown_names_list_the_valid_ones() {
+        for q in Quantity::ALL {
+            assert_eq!(q.name().parse::<Quantity>(), Ok(q));
+            assert_eq!(format!(" {q} ").parse::<Quantity>(), Ok(q));
+        }
+        let e = "Lamda".parse::<Quantity>().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "unknown quantity `Lamda`; valid names are J_L, J_A, H, h, c, Lambda, Omega, E"
+        );
+        assert!("h".parse::<Quantity>() != "H".parse::<Quantity>());
+        let s: Selection = "c,H,c".parse().unwrap();
+        for q in Quantity::ALL {
+            let named = matches!(q, Quantity::Inertia | Quantity::Coriolis);
+            assert_eq!(s.contains(q), named, "{q}");
+            assert!(Selection::ALL.contains(q));
+        }
+        assert!("".parse::<Selection>().is_err());
+        assert!("H,".parse::<Selection>().is_err());
+    }
+
+    #[test]
+    fn only_the_selected_quantities_are_derived() {
+        let chain = Chain::new(2).unwrap();
+        let d = Derivation::derive(&chain, "c,Omega".parse().unwrap());
+        assert!(d.coriolis().is_some() && d.hydrodynamics().is_some());
+        assert!(d.inertia().is_none() && d.coriolis_coefficients().is_none());
+        assert!(d.linear_jacobians().is_none() && d.angular_jacobians().is_none());
+        let full = Derivation::derive(&chain, Selection::ALL);
+        assert_eq!(d.coriolis(), full.coriolis());
+        let dynamics = lagrange::Dynamics::derive(&chain);
+        assert_eq!(full.inertia(), Some(&dynamics.inertia));
+        assert_eq!(full.coriolis(), Some(dynamics.coriolis.as_slice()));
+        assert_eq!(
+            full.coriolis_coefficients(),
+            Some(dynamics.coriolis_coefficients.as_slice())
+        );
+        let mut out = Vec::new();
+        Listing::new(&d, "x").write_text(&mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        assert!(text.contains("\nc[2] = ") && text.contains("\nOmega[2,2] = "));
+        assert!(!text.contains("\nH[") && !text.contains("\nLambda["));
+    }
+
+    /// Folding sums in print order whatever order the symbols were created in: the
+    /// values make the order of summation visible (1e16 − 1e16 + 1 is 1 only in that
+    /// order), and two isomorphic series, one with its symbols created in reverse, fold to
+    /// the same number.
+    #[test]
+    fn folded_numbers_do_not_depend_on_the_order_symbols_were_created() {
+        assert_eq!((1.0 + -1e16) + 1e16, 0.0, "the values are order-sensitive");
+        assert_eq!((1e16 + -1e16) + 1.0, 1.0);
+        let forward = ["fold_fwd_a", "fold_fwd_b", "fold_fwd_c"].map(Symbol::new);
+        let mut reverse = ["fold_rev_c", "fold_rev_b", "fold_rev_a"].map(Symbol::new);
+        reverse.reverse();
+        let cos = Series::<Rational>::cos(&[1]);
+        for symbols in [forward, reverse] {
+            // Built from the last name to the first, so handles run against name order.
+            let mut s = Series::zero();
+            for &x in symbols.iter().rev() {
+                s += &cos.mul_monomial(Monomial::power(x, 1));
+            }
+            let values: HashMap<Symbol, f64> =
+                symbols.into_iter().zip([1e16, -1e16, 1.0]).collect();
+            let mut folding = Folding {
+                values: &values,
+                monomials: HashMap::new(),
+                order: Vec::new(),
+            };
+            let folded = folding.fold(&mut Printer::new(), &s);
+            assert_eq!(
+                folded,
+                Series::term(1.0, Monomial::ONE, Trig::Cos(Harmonic::joint(0)))
+            );
+        }
+    }
+
+    /// A writer that fails once `room` bytes have been written.
+    struct Full {
+        room: usize,
+    }
+
+    impl io::Write for Full {
+        fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+            if buf.len() > self.room {
+                return Err(io::Error::new(io::ErrorKind::StorageFull, "full"));
+            }
+            self.room -= buf.len();
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn write_errors_come_back_as_they_were() {
+        let d = Derivation::derive(&Chain::new(2).unwrap(), Selection::ALL);
+        let l = Listing::new(&d, "two links");
+        for room in [0, 10, 500] {
+            let e = l.write_text(Full { room }).unwrap_err();
+            assert_eq!(e.kind(), io::ErrorKind::StorageFull);
+            let e = l.write_latex(Full { room }).unwrap_err();
+            assert_eq!(e.kind(), io::ErrorKind::StorageFull);
+            #[cfg(feature = "json")]
+            {
+                let e = l.write_json(Full { room }).unwrap_err();
+                assert_eq!(e.kind(), io::ErrorKind::StorageFull);
+            }
+        }
+    }
+
+    /// The streamed JSON is exactly what `serde_json` pretty-prints for the value it
+    /// parses to (keys sorted, as a `Value` orders them), and every text line carries the
+    /// JSON's expression for the same entry.
+    #[cfg(feature = "json")]
+    #[test]
+    fn json_is_serde_json_pretty_printing_of_its_value_and_agrees_with_the_text() {
+        let values: HashMap<Symbol, f64> = Chain::new(3)
+            .unwrap()
+            .parameters()
+            .into_iter()
+            .zip(1..)
+            .map(|(s, i)| (s, 0.25 * f64::from(i) - 1.0))
+            .collect();
+        for n in 1..=3 {
+            let chain = Chain::new(n).unwrap();
+            for selection in [
+                Selection::ALL,
+                "h".parse().unwrap(),
+                "J_A,E".parse().unwrap(),
+            ] {
+                let d = Derivation::derive(&chain, selection);
+                for listing in [
+                    Listing::new(&d, "a \"quoted\" \\ title"),
+                    Listing::new(&d, "numbers").bind(&values),
+                ] {
+                    let mut out = Vec::new();
+                    listing.write_json(&mut out).unwrap();
+                    let out = String::from_utf8(out).unwrap();
+                    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+                    assert_eq!(out, serde_json::to_string_pretty(&v).unwrap() + "\n");
+                    let mut text = Vec::new();
+                    listing.write_text(&mut text).unwrap();
+                    for line in String::from_utf8(text).unwrap().lines().skip(1) {
+                        let (lhs, rhs) = line.split_once(" = ").unwrap();
+                        let (name, index) = lhs.split_once('[').unwrap_or((lhs, ""));
+                        let index: Vec<usize> = index
+                            .trim_end_matches(']')
+                            .split(',')
+                            .filter_map(|i| i.parse::<usize>().ok())
+                            .map(|i| i - 1)
+                            .collect();
+                        let t = &v["text"];
+                        let expected = match (name, index.as_slice()) {
+                            ("h", &[i, j, k]) => t["h"]
+                                .as_array()
+                                .unwrap()
+                                .iter()
+                                .find(|e| e["i"] == i + 1 && e["j"] == j + 1 && e["k"] == k + 1)
+                                .map(|e| e["value"].clone())
+                                .unwrap(),
+                            (_, &[i]) => t[name][i].clone(),
+                            (_, &[i, j]) => {
+                                let (q, link) = name.split_once('(').unwrap_or((name, ""));
+                                match link.trim_end_matches(')').parse::<usize>() {
+                                    Ok(l) => t[q][l - 1][i][j].clone(),
+                                    Err(_) => t[q][i][j].clone(),
+                                }
+                            }
+                            _ => continue, // J_A(i) = [..]: rows of numbers
+                        };
+                        assert_eq!(expected, rhs, "{line}");
+                    }
+                }
+            }
         }
     }
 }
