@@ -184,6 +184,26 @@ impl Mul for Rational {
     /// reduced operands this is reduced already (and zero comes out as 0/1).
     #[track_caller]
     fn mul(self, o: Rational) -> Rational {
+        // All four parts in 64 bits (the usual case): 64-bit gcds, divisions only by a
+        // common factor other than one, and a 128-bit product that cannot overflow.
+        let narrow = |x: i128| i64::try_from(x).ok();
+        if let (Some(a), Some(b), Some(c), Some(d)) = (
+            narrow(self.num),
+            narrow(self.den),
+            narrow(o.num),
+            narrow(o.den),
+        ) {
+            let cancel = |x: i64, y: i64| {
+                // y is a positive denominator, so the gcd is in 1..=y.
+                let g = binary_gcd(x.unsigned_abs(), y.unsigned_abs()) as i64;
+                if g > 1 { (x / g, y / g) } else { (x, y) }
+            };
+            let ((a, d), (c, b)) = (cancel(a, d), cancel(c, b));
+            return Rational {
+                num: i128::from(a) * i128::from(c),
+                den: i128::from(b) * i128::from(d),
+            };
+        }
         let g1 = gcd(self.num, o.den).max(1);
         let g2 = gcd(o.num, self.den).max(1);
         Rational {

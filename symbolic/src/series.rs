@@ -9,6 +9,7 @@ use crate::atom::{Harmonic, Monomial, Symbol, Trig};
 use crate::coeff::Coeff;
 use crate::rational::Rational;
 use crate::store::{Store, store};
+use rustc_hash::FxHashMap;
 use std::collections::HashMap;
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
@@ -227,8 +228,8 @@ impl<C: Coeff> Series<C> {
     pub fn gradient(&self, vars: &[Symbol]) -> Vec<Self> {
         let mut parts: Vec<Vec<Term<C>>> = vec![Vec::new(); vars.len()];
         // (monomial, symbol) → the monomial with that symbol's exponent lowered by one.
-        let mut lowered: HashMap<(u32, u32), u32> = HashMap::new();
-        let mut positions: HashMap<u32, Vec<usize>> = HashMap::new();
+        let mut lowered: FxHashMap<(u32, u32), u32> = FxHashMap::default();
+        let mut positions: FxHashMap<u32, Vec<usize>> = FxHashMap::default();
         for (j, v) in vars.iter().enumerate() {
             positions.entry(v.0).or_default().push(j);
         }

@@ -6,11 +6,15 @@
 //! handles is equality of content, and products of monomials and sums of harmonics
 //! are memoized, so repeated subterms of a derivation share storage.
 //!
+//! The tables hash with `rustc-hash`'s Fx hash: keys are small integers and short integer
+//! vectors made by the engine itself (no untrusted input, so no need for SipHash's
+//! resistance to collision attacks), and hashing was an eighth of a 16-link derivation.
+//!
 //! The store is process-global (behind a mutex) so that expressions can be combined
 //! with ordinary operators and moved between threads. Entries are never freed: a
 //! derivation's vocabulary is small and bounded.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 use std::sync::{Arc, Mutex, MutexGuard, OnceLock};
 
 /// Interned content: a bijection between values and dense `u32` ids.
@@ -22,7 +26,7 @@ pub(crate) struct Interner<T> {
 impl<T: std::hash::Hash + Eq> Interner<T> {
     fn new() -> Self {
         Interner {
-            ids: HashMap::new(),
+            ids: HashMap::default(),
             items: Vec::new(),
         }
     }
@@ -66,8 +70,8 @@ impl Store {
             symbols: Interner::new(),
             monomials: Interner::new(),
             harmonics: Interner::new(),
-            mono_products: HashMap::new(),
-            harmonic_sums: HashMap::new(),
+            mono_products: HashMap::default(),
+            harmonic_sums: HashMap::default(),
         };
         // id 0 is the unit monomial and the zero harmonic.
         s.monomials.intern(Vec::new());
