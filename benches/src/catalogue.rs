@@ -110,6 +110,22 @@ pub const DERIVE_LAGRANGE: &str = "lagrange";
 /// compile time).
 pub const DERIVE_EMIT: &str = "emit";
 
+/// Link counts of the listing study (`fishdyn derive --links N`).
+pub const LISTING_LINKS: [usize; 2] = [8, 16];
+/// Group of the listing study: the derivation of everything `fishdyn derive` lists, and
+/// that derivation with its text or JSON listing written into a buffered sink.
+pub const DERIVE_LISTING: &str = "derive-listing";
+/// Function: `symbolic::mechanics::derivation::Derivation::derive` of every quantity.
+pub const LISTING_DERIVE: &str = "derive";
+/// Function: the derivation plus `Listing::write_text` into a buffered sink.
+pub const LISTING_TEXT: &str = "derive+text";
+/// Function: the derivation plus `Listing::write_json` into a buffered sink.
+pub const LISTING_JSON: &str = "derive+json";
+/// Function: `Listing::write_text` alone, of a finished derivation.
+pub const PRINT_TEXT: &str = "text";
+/// Function: `Listing::write_json` alone, of a finished derivation.
+pub const PRINT_JSON: &str = "json";
+
 /// Sizes of the SPD solve comparison (the linear algebra of forward dynamics).
 pub const SPD_SIZES: [usize; 5] = [2, 4, 8, 12, 16];
 /// Group: Cholesky factorization and solve of an N × N SPD system, one right-hand side.

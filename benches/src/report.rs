@@ -29,6 +29,14 @@ pub enum ReportError {
         /// The generator's message.
         message: String,
     },
+    /// A listing could not be derived or written for a link count of the listing study.
+    #[error("listing of {links} links: {message}")]
+    Listing {
+        /// Link count.
+        links: usize,
+        /// What went wrong.
+        message: String,
+    },
     /// The figure could not be drawn or written.
     #[error(transparent)]
     Figure(#[from] figures::FigureError),
@@ -198,6 +206,59 @@ pub struct GrowthRow {
     pub fd: (Option<f64>, Option<f64>),
 }
 
+/// One row of the listing study (`fishdyn derive --links N` into a sink).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ListingRow {
+    /// Link count N.
+    pub links: usize,
+    /// Derivation of every listed quantity, ns.
+    pub derive: Option<f64>,
+    /// Derivation plus the text listing, ns.
+    pub derive_text: Option<f64>,
+    /// Derivation plus the JSON listing, ns.
+    pub derive_json: Option<f64>,
+    /// The text listing of a finished derivation, ns.
+    pub text: Option<f64>,
+    /// The JSON listing of a finished derivation, ns.
+    pub json: Option<f64>,
+    /// Size of the text and of the JSON listing, bytes.
+    pub bytes: (u64, u64),
+}
+
+/// Sizes in bytes of the text and JSON listings of `links` links (what
+/// `fishdyn derive --links N` writes), counted without keeping them.
+pub fn listing_bytes(links: usize) -> Result<(u64, u64), ReportError> {
+    use symbolic::mechanics::chain::Chain;
+    use symbolic::mechanics::derivation::{Derivation, Listing, Selection};
+    /// A writer that only counts.
+    struct Count(u64);
+    impl std::io::Write for Count {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            self.0 += buf.len() as u64;
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    let chain = Chain::new(links).map_err(|e| ReportError::Listing {
+        links,
+        message: e.to_string(),
+    })?;
+    let d = Derivation::derive(&chain, Selection::ALL);
+    let description = format!("{links}-link chain, symbolic parameters (SI)");
+    let listing = Listing::new(&d, &description);
+    let (mut text, mut json) = (Count(0), Count(0));
+    listing
+        .write_text(&mut text)
+        .and_then(|()| listing.write_json(&mut json))
+        .map_err(|e| ReportError::Listing {
+            links,
+            message: e.to_string(),
+        })?;
+    Ok((text.0, json.0))
+}
+
 /// One row of the linear-algebra comparison.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinalgRow {
@@ -216,6 +277,8 @@ pub struct Results {
     pub vcuuv: Vec<QuantityTimes>,
     /// Growth with link count.
     pub growth: Vec<GrowthRow>,
+    /// The listing of `fishdyn derive --links N`.
+    pub listing: Vec<ListingRow>,
     /// Linear algebra, nalgebra versus faer.
     pub linalg: Vec<LinalgRow>,
     /// The full 12-state CARE of `control::riccati`, ns.
@@ -268,6 +331,22 @@ impl Results {
                 })
             })
             .collect::<Result<Vec<_>, ReportError>>()?;
+        let listing = cat::LISTING_LINKS
+            .iter()
+            .map(|&n| {
+                let p = n.to_string();
+                let get = |f: &str| median_ns(dir, &[cat::DERIVE_LISTING, f, &p]);
+                Ok(ListingRow {
+                    links: n,
+                    derive: get(cat::LISTING_DERIVE)?,
+                    derive_text: get(cat::LISTING_TEXT)?,
+                    derive_json: get(cat::LISTING_JSON)?,
+                    text: get(cat::PRINT_TEXT)?,
+                    json: get(cat::PRINT_JSON)?,
+                    bytes: listing_bytes(n)?,
+                })
+            })
+            .collect::<Result<Vec<_>, ReportError>>()?;
         let libs = [cat::NALGEBRA_STATIC, cat::NALGEBRA_DYNAMIC, cat::FAER];
         let mut linalg = Vec::new();
         for n in cat::SPD_SIZES {
@@ -304,6 +383,7 @@ impl Results {
             machine,
             vcuuv,
             growth,
+            listing,
             linalg,
             care,
             hc_separate,
@@ -342,6 +422,12 @@ impl Results {
                 out.push(format!("growth, {} links", g.links));
             }
         }
+        for l in &self.listing {
+            let all = [l.derive, l.derive_text, l.derive_json, l.text, l.json];
+            if all.iter().any(Option::is_none) {
+                out.push(format!("{}, {} links", cat::DERIVE_LISTING, l.links));
+            }
+        }
         for l in &self.linalg {
             if l.times.iter().any(Option::is_none) {
                 out.push(l.label.clone());
@@ -376,6 +462,18 @@ pub fn time(ns: Option<f64>) -> String {
         0
     };
     format!("{v:.digits$} {unit}")
+}
+
+/// A size in bytes as megabytes (10⁶ bytes) with three significant digits.
+pub fn megabytes(bytes: u64) -> String {
+    let mb = bytes as f64 / 1e6;
+    if mb >= 100.0 {
+        format!("{mb:.0} MB")
+    } else if mb >= 10.0 {
+        format!("{mb:.1} MB")
+    } else {
+        format!("{mb:.2} MB")
+    }
 }
 
 /// `slow / fast` as "12.3×"; "—" if either is absent.
@@ -569,6 +667,36 @@ pub fn markdown(r: &Results, figure: &str) -> String {
         "\nOperation counts are of the emitted code as `codegen` reports them (a `sin_cos` \
          counts as two trig evaluations).\n"
     );
+    let _ = writeln!(
+        w,
+        "## Printing the derivation (`fishdyn derive --links N`)\n"
+    );
+    let _ = writeln!(
+        w,
+        "| N | derive | derive + text | derive + JSON | text alone | JSON alone | text | JSON |"
+    );
+    let _ = writeln!(w, "|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for l in &r.listing {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            l.links,
+            time(l.derive),
+            time(l.derive_text),
+            time(l.derive_json),
+            time(l.text),
+            time(l.json),
+            megabytes(l.bytes.0),
+            megabytes(l.bytes.1),
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\nThe derivation of every quantity the command lists (J_L, J_A, H, h_ijk, c, Λ, Ω, \
+         E), alone and with its listing written through a 64 KiB buffer into a sink \
+         (`benches/derive.rs`); the last two columns are the sizes of the listings. The \
+         derivations run in one process, so the symbolic store's memo tables are warm.\n"
+    );
     let _ = writeln!(w, "## Linear algebra: nalgebra versus faer\n");
     let _ = writeln!(
         w,
@@ -715,6 +843,9 @@ mod tests {
         assert_eq!(time(None), "—");
         assert_eq!(ratio(Some(100.0), Some(8.0)), "12.5×");
         assert_eq!(ratio(Some(1.0), None), "—");
+        assert_eq!(megabytes(71_010_917), "71.0 MB");
+        assert_eq!(megabytes(480_096), "0.48 MB");
+        assert_eq!(megabytes(250_000_000), "250 MB");
     }
 
     #[test]
@@ -745,6 +876,10 @@ mod tests {
         assert!(r.missing().len() > 10);
         let md = markdown(&r, "growth.png");
         assert!(md.contains("| H + c (one state) | — |"));
+        assert!(
+            md.contains("| 16 | — | — | — | — | — | 25.2 MB | 71.0 MB |"),
+            "{md}"
+        );
         assert!(md.contains(COMMAND));
     }
 }

@@ -819,7 +819,7 @@ mod json {
 
     impl Serialize for View<'_, '_, '_, Numbers<'_>> {
         fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-            seq(s, self.part.0.iter(), |r| Collected(r))
+            seq(s, self.part.0.iter(), Collected)
         }
     }
 
