@@ -9,7 +9,6 @@ use crate::atom::{Harmonic, Monomial, Symbol, Trig};
 use crate::coeff::Coeff;
 use crate::rational::Rational;
 use crate::store::{Store, store};
-use rustc_hash::FxHashMap;
 use std::collections::HashMap;
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
@@ -209,58 +208,31 @@ impl<C: Coeff> Series<C> {
     /// ∂/∂s, the derivative with respect to symbol `s`.
     pub fn diff_symbol(&self, s: Symbol) -> Self {
         let mut out = Vec::new();
-        for t in &self.terms {
-            let e = t.mono.degree_in(s);
-            if e == 0 {
-                continue;
-            }
-            out.push(Term {
-                trig: t.trig,
-                mono: t.mono.with_degree(s, e - 1),
-                coeff: t.coeff.mul(C::from_rational(Rational::integer(e as i128))),
-            });
-        }
-        Self::from_terms(out)
-    }
-
-    /// The gradient with respect to `vars` in one pass over the terms: entry `j` is
-    /// `self.diff_symbol(vars[j])` (∂/∂vars[j]), for all j at the cost of about one.
-    pub fn gradient(&self, vars: &[Symbol]) -> Vec<Self> {
-        let mut parts: Vec<Vec<Term<C>>> = vec![Vec::new(); vars.len()];
-        // (monomial, symbol) → the monomial with that symbol's exponent lowered by one.
-        let mut lowered: FxHashMap<(u32, u32), u32> = FxHashMap::default();
-        let mut positions: FxHashMap<u32, Vec<usize>> = FxHashMap::default();
-        for (j, v) in vars.iter().enumerate() {
-            positions.entry(v.0).or_default().push(j);
-        }
         let mut st = store();
         for t in &self.terms {
             let factors = st.monomials.get(t.mono.0).clone();
-            for (f, &(s, e)) in factors.iter().enumerate() {
-                let Some(at) = positions.get(&s) else {
-                    continue;
-                };
-                let mono = *lowered.entry((t.mono.0, s)).or_insert_with(|| {
-                    let mut rest = factors.as_ref().clone();
-                    if e == 1 {
-                        rest.remove(f);
-                    } else {
-                        rest[f].1 = e - 1;
-                    }
-                    st.monomials.intern(rest)
-                });
-                let coeff = t.coeff.mul(C::from_rational(Rational::integer(e as i128)));
-                for &j in at {
-                    parts[j].push(Term {
-                        trig: t.trig,
-                        mono: Monomial(mono),
-                        coeff,
-                    });
-                }
-            }
+            let Some(&(_, e)) = factors.iter().find(|f| f.0 == s.0) else {
+                continue;
+            };
+            // The monomial over s^e, made as `Monomial::with_degree(s, e − 1)` makes it
+            // (the rest, then s^(e−1), then their product), so the store hands out the
+            // same handles as ever, under one lock for the whole series.
+            let rest = factors.iter().copied().filter(|f| f.0 != s.0).collect();
+            let base = st.monomials.intern(rest);
+            let mono = if e > 1 {
+                let power = st.monomials.intern(vec![(s.0, e - 1)]);
+                st.mono_mul(base, power)
+            } else {
+                base
+            };
+            out.push(Term {
+                trig: t.trig,
+                mono: Monomial(mono),
+                coeff: t.coeff.mul(C::from_rational(Rational::integer(e as i128))),
+            });
         }
         drop(st);
-        parts.into_iter().map(Self::from_terms).collect()
+        Self::from_terms(out)
     }
 
     /// Total time derivative along a trajectory: Σ_j q̇_j ∂/∂q_j + Σ_s ṡ ∂/∂s, where
@@ -597,7 +569,7 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    const NAMES: [&str; 4] = ["grad_a", "grad_b", "grad_c", "grad_d"];
+    const NAMES: [&str; 4] = ["diff_a", "diff_b", "diff_c", "diff_d"];
 
     fn arbitrary_series() -> impl Strategy<Value = Series> {
         let term = (
@@ -620,33 +592,46 @@ mod tests {
         })
     }
 
-    proptest! {
-        /// One pass gives every partial derivative, for repeated and absent symbols too.
-        #[test]
-        fn gradient_is_every_partial_derivative(s in arbitrary_series()) {
-            let vars: Vec<Symbol> = ["grad_c", "grad_a", "grad_x", "grad_c", "grad_b"]
+    /// ∂/∂s term by term through the public monomial operations (the first
+    /// implementation).
+    fn reference_diff(s: &Series, x: Symbol) -> Series {
+        Series::from_terms(
+            s.terms()
                 .iter()
-                .map(|n| Symbol::new(n))
-                .collect();
-            let g = s.gradient(&vars);
-            prop_assert_eq!(g.len(), vars.len());
-            for (d, &v) in g.iter().zip(&vars) {
-                prop_assert_eq!(d, &s.diff_symbol(v));
+                .filter(|t| t.mono.degree_in(x) > 0)
+                .map(|t| {
+                    let e = t.mono.degree_in(x);
+                    Term {
+                        trig: t.trig,
+                        mono: t.mono.with_degree(x, e - 1),
+                        coeff: t.coeff * Rational::integer(i128::from(e)),
+                    }
+                })
+                .collect(),
+        )
+    }
+
+    proptest! {
+        #[test]
+        fn diff_symbol_is_the_term_by_term_derivative(s in arbitrary_series()) {
+            for name in ["diff_a", "diff_c", "diff_x"] {
+                let x = Symbol::new(name);
+                prop_assert_eq!(s.diff_symbol(x), reference_diff(&s, x));
             }
         }
     }
 
     #[test]
-    fn gradient_of_a_product() {
-        let (a, b) = (Symbol::new("grad_a"), Symbol::new("grad_b"));
-        // a³b cos q1 → (3a²b cos q1, a³ cos q1)
-        let s =
-            Series::<Rational>::cos(&[1]).mul_monomial(Monomial::from_factors(&[(a, 3), (b, 1)]));
-        let g = s.gradient(&[a, b]);
+    fn diff_symbol_of_a_product() {
+        let (a, b) = (Symbol::new("diff_a"), Symbol::new("diff_b"));
+        // ∂/∂a of a³b cos q1 = 3a²b cos q1; ∂/∂b = a³ cos q1.
         let cos = Series::<Rational>::cos(&[1]);
+        let s = cos.mul_monomial(Monomial::from_factors(&[(a, 3), (b, 1)]));
         let da = cos
             .mul_monomial(Monomial::from_factors(&[(a, 2), (b, 1)]))
             .scale(Rational::integer(3));
-        assert_eq!(g, vec![da, cos.mul_monomial(Monomial::power(a, 3))]);
+        assert_eq!(s.diff_symbol(a), da);
+        assert_eq!(s.diff_symbol(b), cos.mul_monomial(Monomial::power(a, 3)));
+        assert!(s.diff_symbol(Symbol::new("diff_x")).is_zero());
     }
 }

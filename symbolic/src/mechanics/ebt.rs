@@ -124,46 +124,43 @@ impl Hydrodynamics {
                     .collect::<Vec<_>>(),
             )
         };
-        let lateral_dd: Vec<Series> = (0..n).map(|k| lateral(&theta_dd, k)).collect();
-        let lateral_d: Vec<Series> = (0..n).map(|k| lateral(&theta_d, k)).collect();
+        // Y_(k−1) and Ẏ_(k−1) are computed once each, when first needed: in the order the
+        // derivation has always met them, so the monomials it creates get the same handles,
+        // and the generated code (which folds numbers in handle order) keeps its digits.
+        let mut lateral_dd: Vec<Option<Series>> = vec![None; n];
+        let mut lateral_d: Vec<Option<Series>> = vec![None; n];
         let two = Rational::integer(2);
-        let torque: Vec<Series> = (0..n)
-            .map(|i| {
-                let mut parts = Vec::new();
-                for k in i..n {
-                    let d = Series::sum(&(i..k).map(|j| sym(chain.length[j])).collect::<Vec<_>>());
-                    let l = sym(chain.length[k]);
-                    let (m0, m1, m2) = (sym(s.moment0[k]), sym(s.moment1[k]), sym(s.moment2[k]));
-                    let (ma0, mal) = (sym(s.start[k]), sym(s.end[k]));
-                    // m_a part: α1 = Ÿ + 2U θ̇_k, β1 = θ̈_k.
-                    let a1 = &lateral_dd[k] + &(&u * &theta_d[k]).scale(two);
-                    let b1 = theta_dd[k].clone();
-                    parts.push(&a1 * &(&m1 + &(&d * &m0)));
-                    parts.push(&b1 * &(&m2 + &(&d * &m1)));
-                    // U m_a' part, by parts: α2 = U (Ẏ + U θ_k), β2 = U θ̇_k.
-                    let a2 = &u * &(&lateral_d[k] + &(&u * &theta[k]));
-                    let b2 = &u * &theta_d[k];
-                    let ld = &l + &d;
-                    parts.push(&(&ld * &(&a2 + &(&b2 * &l))) * &mal);
-                    parts.push(-&(&(&d * &a2) * &ma0));
-                    parts.push(-&(&(&a2 + &(&b2 * &d)) * &m0));
-                    parts.push(-&(&b2 * &m1).scale(two));
-                }
-                Series::sum(&parts)
-            })
-            .collect();
-        // Row i of Λ, Ω, E: τ_i's gradient in (q̈, q̇, q), taken in one pass.
-        let vars: Vec<Symbol> = [&chain.accel, &chain.rate, &s.angle]
-            .into_iter()
-            .flatten()
-            .copied()
-            .collect();
-        let rows: Vec<Vec<Series>> = torque.iter().map(|t| t.gradient(&vars)).collect();
-        let jac = |block: usize| Matrix::from_fn(n, n, |i, j| rows[i][block * n + j].clone());
+        let mut torque: Vec<Series> = Vec::with_capacity(n);
+        for i in 0..n {
+            let mut parts = Vec::new();
+            for k in i..n {
+                let d = Series::sum(&(i..k).map(|j| sym(chain.length[j])).collect::<Vec<_>>());
+                let l = sym(chain.length[k]);
+                let (m0, m1, m2) = (sym(s.moment0[k]), sym(s.moment1[k]), sym(s.moment2[k]));
+                let (ma0, mal) = (sym(s.start[k]), sym(s.end[k]));
+                // m_a part: α1 = Ÿ + 2U θ̇_k, β1 = θ̈_k.
+                let ydd = lateral_dd[k].get_or_insert_with(|| lateral(&theta_dd, k));
+                let a1 = &*ydd + &(&u * &theta_d[k]).scale(two);
+                let b1 = theta_dd[k].clone();
+                parts.push(&a1 * &(&m1 + &(&d * &m0)));
+                parts.push(&b1 * &(&m2 + &(&d * &m1)));
+                // U m_a' part, by parts: α2 = U (Ẏ + U θ_k), β2 = U θ̇_k.
+                let yd = lateral_d[k].get_or_insert_with(|| lateral(&theta_d, k));
+                let a2 = &u * &(&*yd + &(&u * &theta[k]));
+                let b2 = &u * &theta_d[k];
+                let ld = &l + &d;
+                parts.push(&(&ld * &(&a2 + &(&b2 * &l))) * &mal);
+                parts.push(-&(&(&d * &a2) * &ma0));
+                parts.push(-&(&(&a2 + &(&b2 * &d)) * &m0));
+                parts.push(-&(&b2 * &m1).scale(two));
+            }
+            torque.push(Series::sum(&parts));
+        }
+        let jac = |vars: &[Symbol]| Matrix::from_fn(n, n, |i, j| torque[i].diff_symbol(vars[j]));
         Hydrodynamics {
-            lambda: jac(0),
-            omega: jac(1),
-            stiffness: jac(2),
+            lambda: jac(&chain.accel),
+            omega: jac(&chain.rate),
+            stiffness: jac(&s.angle),
             torque,
             symbols: s,
         }
