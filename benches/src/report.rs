@@ -877,7 +877,7 @@ mod tests {
         let md = markdown(&r, "growth.png");
         assert!(md.contains("| H + c (one state) | — |"));
         assert!(
-            md.contains("| 16 | — | — | — | — | — | 25.2 MB | 71.0 MB |"),
+            md.contains("| 16 | — | — | — | — | — | 25.2 MB | 72.5 MB |"),
             "{md}"
         );
         assert!(md.contains(COMMAND));
