@@ -8,7 +8,7 @@ use std::collections::HashMap;
 use std::path::Path;
 use symbolic::Symbol;
 use symbolic::mechanics::chain::Chain;
-use symbolic::mechanics::ebt::Hydrodynamics;
+use symbolic::mechanics::ebt::HydroSymbols;
 
 /// A vehicle's dynamics behind the interface, whichever evaluator provides them.
 pub type Model = Box<dyn Dynamics + Send + Sync>;
@@ -23,9 +23,9 @@ pub fn load(path: Option<&Path>) -> Result<Vehicle, CliError> {
 
 /// Numeric values of every parameter symbol of the chain and its hydrodynamics,
 /// at the vehicle's gait speed.
-pub fn bindings(v: &Vehicle, chain: &Chain, hydro: &Hydrodynamics) -> HashMap<Symbol, f64> {
+pub fn bindings(v: &Vehicle, chain: &Chain) -> HashMap<Symbol, f64> {
     let mut b = chain.bindings(&v.links);
-    b.extend(hydro.bindings(&v.link_moments(), v.gait.speed));
+    b.extend(HydroSymbols::new(chain.links()).bindings(&v.link_moments(), v.gait.speed));
     b
 }
 

@@ -208,17 +208,30 @@ impl<C: Coeff> Series<C> {
     /// ∂/∂s, the derivative with respect to symbol `s`.
     pub fn diff_symbol(&self, s: Symbol) -> Self {
         let mut out = Vec::new();
+        let mut st = store();
         for t in &self.terms {
-            let e = t.mono.degree_in(s);
-            if e == 0 {
+            let factors = st.monomials.get(t.mono.0).clone();
+            let Some(&(_, e)) = factors.iter().find(|f| f.0 == s.0) else {
                 continue;
-            }
+            };
+            // The monomial over s^e, made as `Monomial::with_degree(s, e − 1)` makes it
+            // (the rest, then s^(e−1), then their product), so the store hands out the
+            // same handles as ever, under one lock for the whole series.
+            let rest = factors.iter().copied().filter(|f| f.0 != s.0).collect();
+            let base = st.monomials.intern(rest);
+            let mono = if e > 1 {
+                let power = st.monomials.intern(vec![(s.0, e - 1)]);
+                st.mono_mul(base, power)
+            } else {
+                base
+            };
             out.push(Term {
                 trig: t.trig,
-                mono: t.mono.with_degree(s, e - 1),
+                mono: Monomial(mono),
                 coeff: t.coeff.mul(C::from_rational(Rational::integer(e as i128))),
             });
         }
+        drop(st);
         Self::from_terms(out)
     }
 
@@ -548,5 +561,77 @@ impl From<Rational> for Series<Rational> {
 impl From<Symbol> for Series<Rational> {
     fn from(s: Symbol) -> Self {
         Series::symbol(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    const NAMES: [&str; 4] = ["diff_a", "diff_b", "diff_c", "diff_d"];
+
+    fn arbitrary_series() -> impl Strategy<Value = Series> {
+        let term = (
+            -5i128..=5,
+            proptest::collection::vec((0..NAMES.len(), 1u32..=3), 0..4),
+            proptest::collection::vec(-2i32..=2, 0..3),
+        );
+        proptest::collection::vec(term, 0..10).prop_map(|terms| {
+            let mut s = Series::zero();
+            for (c, factors, k) in terms {
+                let f: Vec<(Symbol, u32)> = factors
+                    .iter()
+                    .map(|&(i, e)| (Symbol::new(NAMES[i]), e))
+                    .collect();
+                s += &Series::cos(&k)
+                    .mul_monomial(Monomial::from_factors(&f))
+                    .scale(Rational::integer(c));
+            }
+            s
+        })
+    }
+
+    /// ∂/∂s term by term through the public monomial operations (the first
+    /// implementation).
+    fn reference_diff(s: &Series, x: Symbol) -> Series {
+        Series::from_terms(
+            s.terms()
+                .iter()
+                .filter(|t| t.mono.degree_in(x) > 0)
+                .map(|t| {
+                    let e = t.mono.degree_in(x);
+                    Term {
+                        trig: t.trig,
+                        mono: t.mono.with_degree(x, e - 1),
+                        coeff: t.coeff * Rational::integer(i128::from(e)),
+                    }
+                })
+                .collect(),
+        )
+    }
+
+    proptest! {
+        #[test]
+        fn diff_symbol_is_the_term_by_term_derivative(s in arbitrary_series()) {
+            for name in ["diff_a", "diff_c", "diff_x"] {
+                let x = Symbol::new(name);
+                prop_assert_eq!(s.diff_symbol(x), reference_diff(&s, x));
+            }
+        }
+    }
+
+    #[test]
+    fn diff_symbol_of_a_product() {
+        let (a, b) = (Symbol::new("diff_a"), Symbol::new("diff_b"));
+        // ∂/∂a of a³b cos q1 = 3a²b cos q1; ∂/∂b = a³ cos q1.
+        let cos = Series::<Rational>::cos(&[1]);
+        let s = cos.mul_monomial(Monomial::from_factors(&[(a, 3), (b, 1)]));
+        let da = cos
+            .mul_monomial(Monomial::from_factors(&[(a, 2), (b, 1)]))
+            .scale(Rational::integer(3));
+        assert_eq!(s.diff_symbol(a), da);
+        assert_eq!(s.diff_symbol(b), cos.mul_monomial(Monomial::power(a, 3)));
+        assert!(s.diff_symbol(Symbol::new("diff_x")).is_zero());
     }
 }
