@@ -66,6 +66,25 @@ impl HydroSymbols {
             angle: syms("q"),
         }
     }
+
+    /// Bindings of these symbols: per-link added-mass moments (SI, ξ local to the link) and
+    /// speed U (m/s).
+    pub fn bindings(
+        &self,
+        moments: &[dynamics::Moments],
+        speed: f64,
+    ) -> std::collections::HashMap<Symbol, f64> {
+        let mut b = std::collections::HashMap::new();
+        for (k, m) in moments.iter().enumerate().take(self.moment0.len()) {
+            b.insert(self.moment0[k], m.m0);
+            b.insert(self.moment1[k], m.m1);
+            b.insert(self.moment2[k], m.m2);
+            b.insert(self.start[k], m.start);
+            b.insert(self.end[k], m.end);
+        }
+        b.insert(self.speed, speed);
+        b
+    }
 }
 
 /// The discrete EBT model: τ_hd = Λ q̈ + Ω q̇ + E q.
@@ -105,32 +124,38 @@ impl Hydrodynamics {
                     .collect::<Vec<_>>(),
             )
         };
+        // Y_(k−1) and Ẏ_(k−1) are computed once each, when first needed: in the order the
+        // derivation has always met them, so the monomials it creates get the same handles,
+        // and the generated code (which folds numbers in handle order) keeps its digits.
+        let mut lateral_dd: Vec<Option<Series>> = vec![None; n];
+        let mut lateral_d: Vec<Option<Series>> = vec![None; n];
         let two = Rational::integer(2);
-        let torque: Vec<Series> = (0..n)
-            .map(|i| {
-                let mut parts = Vec::new();
-                for k in i..n {
-                    let d = Series::sum(&(i..k).map(|j| sym(chain.length[j])).collect::<Vec<_>>());
-                    let l = sym(chain.length[k]);
-                    let (m0, m1, m2) = (sym(s.moment0[k]), sym(s.moment1[k]), sym(s.moment2[k]));
-                    let (ma0, mal) = (sym(s.start[k]), sym(s.end[k]));
-                    // m_a part: α1 = Ÿ + 2U θ̇_k, β1 = θ̈_k.
-                    let a1 = &lateral(&theta_dd, k) + &(&u * &theta_d[k]).scale(two);
-                    let b1 = theta_dd[k].clone();
-                    parts.push(&a1 * &(&m1 + &(&d * &m0)));
-                    parts.push(&b1 * &(&m2 + &(&d * &m1)));
-                    // U m_a' part, by parts: α2 = U (Ẏ + U θ_k), β2 = U θ̇_k.
-                    let a2 = &u * &(&lateral(&theta_d, k) + &(&u * &theta[k]));
-                    let b2 = &u * &theta_d[k];
-                    let ld = &l + &d;
-                    parts.push(&(&ld * &(&a2 + &(&b2 * &l))) * &mal);
-                    parts.push(-&(&(&d * &a2) * &ma0));
-                    parts.push(-&(&(&a2 + &(&b2 * &d)) * &m0));
-                    parts.push(-&(&b2 * &m1).scale(two));
-                }
-                Series::sum(&parts)
-            })
-            .collect();
+        let mut torque: Vec<Series> = Vec::with_capacity(n);
+        for i in 0..n {
+            let mut parts = Vec::new();
+            for k in i..n {
+                let d = Series::sum(&(i..k).map(|j| sym(chain.length[j])).collect::<Vec<_>>());
+                let l = sym(chain.length[k]);
+                let (m0, m1, m2) = (sym(s.moment0[k]), sym(s.moment1[k]), sym(s.moment2[k]));
+                let (ma0, mal) = (sym(s.start[k]), sym(s.end[k]));
+                // m_a part: α1 = Ÿ + 2U θ̇_k, β1 = θ̈_k.
+                let ydd = lateral_dd[k].get_or_insert_with(|| lateral(&theta_dd, k));
+                let a1 = &*ydd + &(&u * &theta_d[k]).scale(two);
+                let b1 = theta_dd[k].clone();
+                parts.push(&a1 * &(&m1 + &(&d * &m0)));
+                parts.push(&b1 * &(&m2 + &(&d * &m1)));
+                // U m_a' part, by parts: α2 = U (Ẏ + U θ_k), β2 = U θ̇_k.
+                let yd = lateral_d[k].get_or_insert_with(|| lateral(&theta_d, k));
+                let a2 = &u * &(&*yd + &(&u * &theta[k]));
+                let b2 = &u * &theta_d[k];
+                let ld = &l + &d;
+                parts.push(&(&ld * &(&a2 + &(&b2 * &l))) * &mal);
+                parts.push(-&(&(&d * &a2) * &ma0));
+                parts.push(-&(&(&a2 + &(&b2 * &d)) * &m0));
+                parts.push(-&(&b2 * &m1).scale(two));
+            }
+            torque.push(Series::sum(&parts));
+        }
         let jac = |vars: &[Symbol]| Matrix::from_fn(n, n, |i, j| torque[i].diff_symbol(vars[j]));
         Hydrodynamics {
             lambda: jac(&chain.accel),
@@ -148,17 +173,7 @@ impl Hydrodynamics {
         moments: &[dynamics::Moments],
         speed: f64,
     ) -> std::collections::HashMap<Symbol, f64> {
-        let mut b = std::collections::HashMap::new();
-        let s = &self.symbols;
-        for (k, m) in moments.iter().enumerate().take(s.moment0.len()) {
-            b.insert(s.moment0[k], m.m0);
-            b.insert(s.moment1[k], m.m1);
-            b.insert(s.moment2[k], m.m2);
-            b.insert(s.start[k], m.start);
-            b.insert(s.end[k], m.end);
-        }
-        b.insert(s.speed, speed);
-        b
+        self.symbols.bindings(moments, speed)
     }
 }
 

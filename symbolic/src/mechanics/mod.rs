@@ -7,6 +7,7 @@
 pub mod absolute;
 pub mod base_parameters;
 pub mod chain;
+pub mod derivation;
 pub mod ebt;
 pub mod lagrange;
 pub mod regressor;
