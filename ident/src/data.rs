@@ -216,15 +216,15 @@ pub fn parse(text: &str, source: &str, n: usize) -> Result<Record, DataError> {
                 (kind, j) => v[kind - 1][j] = x,
             }
         }
-        if let Some(&previous) = rec.t.last() {
-            if t <= previous {
-                return Err(DataError::NonMonotone {
-                    path,
-                    line,
-                    t,
-                    previous,
-                });
-            }
+        if let Some(&previous) = rec.t.last()
+            && t <= previous
+        {
+            return Err(DataError::NonMonotone {
+                path,
+                line,
+                t,
+                previous,
+            });
         }
         let [q, tau, qd, qdd] = v;
         rec.t.push(t);

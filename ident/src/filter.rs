@@ -42,6 +42,9 @@ pub enum FilterError {
     },
 }
 
+/// Filtered (q, q̇, q̈) of one joint at the kept samples (rad, rad/s, rad/s²).
+pub type Filtered = (Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// The polynomial degree of the local fit.
 pub const DEGREE: usize = 4;
 
@@ -70,11 +73,7 @@ fn kernels(h: usize, dt: f64) -> [Vec<f64>; 3] {
 ///
 /// [`FilterError::TooShort`], [`FilterError::NonUniform`] (step deviating by more than
 /// 1 % from the mean).
-pub fn differentiate(
-    t: &[f64],
-    q: &[f64],
-    h: usize,
-) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), FilterError> {
+pub fn differentiate(t: &[f64], q: &[f64], h: usize) -> Result<Filtered, FilterError> {
     if h < 2 {
         return Err(FilterError::HalfWidth(h));
     }

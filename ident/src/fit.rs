@@ -103,8 +103,8 @@ fn solve(a: &DMatrix<f64>, y: &DVector<f64>, names: &[String]) -> Result<Solved,
         return Err(FitError::RankDeficient { combinations: zero });
     }
     let mut s = a.clone();
-    for c in 0..b {
-        s.column_mut(c).scale_mut(1.0 / scale[c]);
+    for (c, k) in scale.iter().enumerate() {
+        s.column_mut(c).scale_mut(1.0 / k);
     }
     let svd = s.svd(true, true);
     let v_t = svd.v_t.as_ref().expect("V requested");

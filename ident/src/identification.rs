@@ -5,7 +5,7 @@ use crate::consistency::{self, Violation};
 use crate::data::{self, DataError, Sample};
 use crate::fit::{self, Fit, FitError, Prediction};
 use crate::regressor::{ModelError, NumericRegressor};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 /// Why an identification failed: one readable line each.
@@ -53,7 +53,7 @@ pub struct Identification {
     pub violations: Vec<Violation>,
 }
 
-fn samples(path: &PathBuf, n: usize, o: &Options) -> Result<Vec<Sample>, DataError> {
+fn samples(path: &Path, n: usize, o: &Options) -> Result<Vec<Sample>, DataError> {
     data::read(path, n)?.samples(o.speed, o.half_width)
 }
 

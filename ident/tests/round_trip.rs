@@ -27,15 +27,15 @@ fn model_d_parameters_come_back_within_three_sigma() {
         let excitation = random_fourier(&mut rng, n, 4, 0.5, 0.8);
         let data = simulate(&model, &excitation, 100.0, 4, u, 0.01, &mut rng);
         let f = fit::fit(&y, &data).unwrap();
-        for b in 0..y.base_count() {
-            let z = (f.beta[b] - truth[b]) / f.std[b];
+        for (b, t) in truth.iter().enumerate() {
+            let z = (f.beta[b] - t) / f.std[b];
             assert!(
                 z.abs() < 3.0,
                 "n = {n}: {} = {} ± {} against {} (z = {z})",
                 y.base_parameters()[b].name,
                 f.beta[b],
                 f.std[b],
-                truth[b]
+                t
             );
         }
         let other = random_fourier(&mut rng, n, 3, 0.7, 0.6);

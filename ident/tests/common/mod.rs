@@ -93,8 +93,8 @@ pub fn simulate(
         })
         .collect();
     for s in &mut samples {
-        for i in 0..n {
-            s.tau[i] += noise * rms[i] * normal(rng);
+        for (t, r) in s.tau.iter_mut().zip(&rms) {
+            *t += noise * r * normal(rng);
         }
     }
     samples
