@@ -99,14 +99,27 @@ impl PlantKind {
 /// [`PlantError::Params`] for parameters a model rejects (M = Λ + H(0) not positive
 /// definite), [`PlantError::Model`] if the loop model's derivation fails.
 pub fn dynamics_for(vehicle: &Vehicle) -> Result<Box<dyn Dynamics + Send + Sync>, PlantError> {
-    let params = Parameters::from_vehicle(vehicle);
-    if params == Parameters::from_vehicle(&Vehicle::vcuuv()) {
+    dynamics_of(&Parameters::from_vehicle(vehicle))
+}
+
+/// The dynamics of a parameter set (links, added-mass moments, speed; for instance a
+/// vehicle's with every parameter perturbed), from the fastest evaluator that has them, as
+/// [`dynamics_for`] chooses.
+///
+/// # Errors
+///
+/// As [`dynamics_for`].
+pub fn dynamics_of(params: &Parameters) -> Result<Box<dyn Dynamics + Send + Sync>, PlantError> {
+    // The embedded VCUUV's parameters, derived once (its file is parsed and its depth
+    // profile integrated only on the first call).
+    static VCUUV: std::sync::OnceLock<Parameters> = std::sync::OnceLock::new();
+    if params == VCUUV.get_or_init(|| Parameters::from_vehicle(&Vehicle::vcuuv())) {
         return Ok(Box::new(generated::vcuuv::Model));
     }
     match Precompiled::runtime(params.links(), params.moments(), params.speed()) {
         Ok(m) => Ok(Box::new(m)),
         Err(PrecompiledError::Params(e)) => Err(e.into()),
-        Err(PrecompiledError::Unsupported(_)) => Ok(Box::new(AnyChain::new(&params)?)),
+        Err(PrecompiledError::Unsupported(_)) => Ok(Box::new(AnyChain::new(params)?)),
     }
 }
 

@@ -119,6 +119,14 @@ pub const DEFAULT_NOISE_INTERVAL: f64 = 1e-3;
 /// Default seed of the sensor-noise generator.
 pub const DEFAULT_SEED: u64 = 1998;
 
+/// docs/model.md §8.3's 1 % specification (thesis §3.6): 1 % of the caudal fin's maximum
+/// angle of about 0.3 rad in mean |position error|, rad, on every joint over the run.
+pub const SPEC_POSITION: f64 = 0.003;
+
+/// docs/model.md §8.3's 1 % specification: 0.3 rad × 2π rad/s × 1 % in mean |velocity
+/// error|, rad/s, on every joint over the run.
+pub const SPEC_VELOCITY: f64 = 0.019;
+
 /// Relative tolerance for "is a multiple of the step".
 const GRID_TOLERANCE: f64 = 1e-9;
 
@@ -691,10 +699,47 @@ pub fn simulate<D: Dynamics + ?Sized>(
     limits: &ActuatorLimits,
     config: &SimulationConfig,
 ) -> Result<Simulation, SimulationError> {
-    match integrate(plant, trajectory, limits, config)? {
+    run(plant, None, trajectory, limits, config)
+}
+
+/// As [`simulate`], but with the controller (gains and feedforward) designed on `design`, the
+/// linear model F the designer believes in (for instance that of a vehicle whose every mass,
+/// inertia, centroid and added-mass moment is mis-estimated), while the loop runs on `plant`.
+/// [`SimulationConfig::model_scale`] still multiplies `design`'s `M`, `Ω`, `E` (1 leaves it
+/// as given).
+///
+/// # Errors
+///
+/// As [`simulate`]; a `design` with another joint count than `plant` is
+/// [`SimulationError::JointMismatch`] (its `plant` field is the design's joint count).
+pub fn simulate_designed_on<D: Dynamics + ?Sized>(
+    plant: &D,
+    design: &LinearModel,
+    trajectory: &JointTrajectory,
+    limits: &ActuatorLimits,
+    config: &SimulationConfig,
+) -> Result<Simulation, SimulationError> {
+    if design.joints() != plant.links() {
+        return Err(SimulationError::JointMismatch {
+            plant: design.joints(),
+            trajectory: trajectory.joints(),
+            limits: limits.joints(),
+        });
+    }
+    run(plant, Some(design), trajectory, limits, config)
+}
+
+fn run<D: Dynamics + ?Sized>(
+    plant: &D,
+    design: Option<&LinearModel>,
+    trajectory: &JointTrajectory,
+    limits: &ActuatorLimits,
+    config: &SimulationConfig,
+) -> Result<Simulation, SimulationError> {
+    match integrate(plant, design, trajectory, limits, config)? {
         Outcome::Completed(sim) => Ok(*sim),
         Outcome::RanAway(r) => {
-            let cause = diagnose(plant, trajectory, limits, config, &r)?;
+            let cause = diagnose(plant, design, trajectory, limits, config, &r)?;
             Err(SimulationError::Diverged {
                 time: r.time,
                 cause,
@@ -726,6 +771,7 @@ struct RunAway {
 /// The physical or numerical cause of a run-away (see the module docs, "Divergence").
 fn diagnose<D: Dynamics + ?Sized>(
     plant: &D,
+    design: Option<&LinearModel>,
     trajectory: &JointTrajectory,
     limits: &ActuatorLimits,
     config: &SimulationConfig,
@@ -763,7 +809,7 @@ fn diagnose<D: Dynamics + ?Sized>(
             {
                 return Ok(Divergence::Unstable {
                     eigenvalue: l,
-                    model_error: config.model_scale != 1.0,
+                    model_error: config.model_scale != 1.0 || design.is_some(),
                 });
             }
         }
@@ -795,7 +841,7 @@ fn diagnose<D: Dynamics + ?Sized>(
     let mut fine = config.clone();
     fine.step = finer;
     fine.step_rule = StepRule::Fixed;
-    Ok(match integrate(plant, trajectory, limits, &fine)? {
+    Ok(match integrate(plant, design, trajectory, limits, &fine)? {
         Outcome::Completed(_) => Divergence::StepTooCoarse {
             step: r.step.step,
             finer,
@@ -861,6 +907,7 @@ fn integrated_loop_eigenvalues<D: Dynamics + ?Sized>(
 /// One run: validation, design, step choice and the RK4 loop.
 fn integrate<D: Dynamics + ?Sized>(
     plant: &D,
+    design: Option<&LinearModel>,
     trajectory: &JointTrajectory,
     limits: &ActuatorLimits,
     config: &SimulationConfig,
@@ -934,7 +981,7 @@ fn integrate<D: Dynamics + ?Sized>(
     }
 
     let plant_linear = LinearModel::from_dynamics(plant)?;
-    let controller_model = plant_linear.scaled(config.model_scale)?;
+    let controller_model = design.unwrap_or(&plant_linear).scaled(config.model_scale)?;
     let controller = ComputedTorque::design(&controller_model, limits, &config.bounds)?;
     let mut feedforward = match config.feedforward {
         FeedforwardSource::Direct => Feedforward::direct(trajectory, &controller_model)?,
