@@ -46,6 +46,9 @@ enum Command {
     Lqr(commands::lqr::Args),
     /// Closed-loop computed-torque tracking in a robustness scenario: metrics, CSV, Figs. 3-8 to 3-27.
     Simulate(commands::simulate::Args),
+    /// Monte-Carlo robustness: every parameter of the controller's model wrong by an
+    /// independent factor, thousands of closed loops, quantiles; `sweep merge` joins shards.
+    Sweep(commands::sweep::Args),
 }
 
 fn main() -> ExitCode {
@@ -62,6 +65,7 @@ fn main() -> ExitCode {
         Command::Compare(a) => commands::compare::run(&a),
         Command::Lqr(a) => commands::lqr::run(&a),
         Command::Simulate(a) => commands::simulate::run(&a),
+        Command::Sweep(a) => commands::sweep::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

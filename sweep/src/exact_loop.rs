@@ -100,8 +100,8 @@ impl Reference {
         let n = self.plant.joints();
         let h = self.step;
         let design_error = |e: &dyn std::fmt::Display| Failure::Design(e.to_string());
-        let controller = ComputedTorque::design(design, limits, &config.bounds)
-            .map_err(|e| design_error(&e))?;
+        let controller =
+            ComputedTorque::design(design, limits, &config.bounds).map_err(|e| design_error(&e))?;
         let table = FeedforwardTable::build(trajectory, design, self.table_samples)
             .map_err(|e| design_error(&e))?;
         let gain = controller.lqr().gain();

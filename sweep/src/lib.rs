@@ -34,14 +34,14 @@ mod output;
 pub mod perturbation;
 pub mod quantile;
 mod shard;
-mod study;
+pub mod study;
 mod summary;
 
 pub use output::OutputError;
 pub use perturbation::Perturbation;
 pub use shard::{Shard, ShardError};
 pub use study::{
-    DEFAULT_SEED, DEFAULT_SPREAD, FORMAT, Metrics, Parameter, SampleRecord, Settings, Study,
-    Sweep, SweepError, SweepScenario,
+    DEFAULT_SEED, DEFAULT_SPREAD, FORMAT, MAX_DRAWS, Metrics, Parameter, SampleRecord, Settings,
+    Study, Sweep, SweepError, SweepScenario,
 };
 pub use summary::{MergeError, Spec, Summary, WorstParameter, WorstSample};

@@ -3,7 +3,8 @@
 //!
 //! - `{stem}_samples.json`: the [`Sweep`] itself (format [`crate::FORMAT`]), what
 //!   `fishdyn sweep merge` reads.
-//! - `{stem}.csv`: one row per sample: `sample`, `meets_spec` (0/1), `failure` (empty if the
+//! - `{stem}.csv`: one row per sample: `sample`, `draws` (see [`crate::MAX_DRAWS`]),
+//!   `meets_spec` (0/1), `failure` (empty if the
 //!   run completed), per joint `mean_pos_err{j}_rad`, `max_pos_err{j}_rad`,
 //!   `mean_vel_err{j}_rad_s`, `max_vel_err{j}_rad_s` (empty for a failed sample), then the
 //!   factor of every parameter, `{name}_factor` (dimensionless).
@@ -85,7 +86,12 @@ impl Sweep {
     fn write_csv(&self, path: &Path) -> std::io::Result<()> {
         let mut w = csv::Writer::from_path(path)?;
         let n = self.joints;
-        let mut header = vec!["sample".into(), "meets_spec".into(), "failure".into()];
+        let mut header = vec![
+            "sample".into(),
+            "draws".into(),
+            "meets_spec".into(),
+            "failure".into(),
+        ];
         for (metric, unit) in [
             ("mean_pos_err", "rad"),
             ("max_pos_err", "rad"),
@@ -99,12 +105,18 @@ impl Sweep {
         for r in &self.records {
             let mut row = vec![
                 r.index.to_string(),
+                r.draws.to_string(),
                 u8::from(r.meets_spec()).to_string(),
                 r.failure.clone().unwrap_or_default(),
             ];
             match &r.metrics {
                 Some(m) => {
-                    for v in [&m.mean_pos_err, &m.max_pos_err, &m.mean_vel_err, &m.max_vel_err] {
+                    for v in [
+                        &m.mean_pos_err,
+                        &m.max_pos_err,
+                        &m.mean_vel_err,
+                        &m.max_vel_err,
+                    ] {
                         row.extend(v.iter().map(f64::to_string));
                     }
                 }
@@ -121,7 +133,11 @@ impl Sweep {
     /// [`BINS`] bins, and the specification (1) as a vertical line.
     pub fn histogram(&self) -> Figure {
         let n = self.joints;
-        let completed: Vec<_> = self.records.iter().filter_map(|r| r.metrics.as_ref()).collect();
+        let completed: Vec<_> = self
+            .records
+            .iter()
+            .filter_map(|r| r.metrics.as_ref())
+            .collect();
         let failed = self.records.len() - completed.len();
         let title = format!(
             "{}: mean tracking errors of {} samples, every parameter ±{} % ({} failed)",
@@ -172,9 +188,13 @@ impl Sweep {
                 panel.push(Series::new(format!("link {}", j + 1), xs, ys).joint(j + 1));
             }
             panel.push(
-                Series::new("1 % specification", vec![1.0, 1.0], vec![0.0, tallest.max(1) as f64])
-                    .rgb(Rgb(0, 0, 0))
-                    .dashed(),
+                Series::new(
+                    "1 % specification",
+                    vec![1.0, 1.0],
+                    vec![0.0, tallest.max(1) as f64],
+                )
+                .rgb(Rgb(0, 0, 0))
+                .dashed(),
             );
             figure.push(panel);
         }

@@ -80,12 +80,27 @@ impl Perturbation {
     /// so a sample depends on nothing but `(seed, index)`: not on the thread that draws it,
     /// the order of drawing, or the shard it belongs to.
     pub fn draw(links: usize, spread: f64, seed: u64, index: u64) -> Self {
+        Self::draws(links, spread, seed, index)
+            .next()
+            .expect("the draws never end")
+    }
+
+    /// The successive draws of sample `index` from the same stream as [`Perturbation::draw`]
+    /// (which is the first): a sample whose draw is not a physical model is drawn again from
+    /// the next one, so the accepted draw still depends on `(seed, index)` alone.
+    pub fn draws(
+        links: usize,
+        spread: f64,
+        seed: u64,
+        index: u64,
+    ) -> impl Iterator<Item = Perturbation> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(index);
-        let factors = (0..parameter_count(links))
-            .map(|_| 1.0 + rng.random_range(-spread..=spread))
-            .collect();
-        Self { factors }
+        std::iter::repeat_with(move || Self {
+            factors: (0..parameter_count(links))
+                .map(|_| 1.0 + rng.random_range(-spread..=spread))
+                .collect(),
+        })
     }
 
     /// The factors as given (for instance read back from a sweep file).

@@ -9,7 +9,8 @@
 use serde::{Deserialize, Serialize};
 
 /// The probabilities reported, with their JSON keys.
-pub const PROBABILITIES: [(&str, f64); 4] = [("p50", 0.5), ("p90", 0.9), ("p99", 0.99), ("max", 1.0)];
+pub const PROBABILITIES: [(&str, f64); 4] =
+    [("p50", 0.5), ("p90", 0.9), ("p99", 0.99), ("max", 1.0)];
 
 /// Quantile `p` (0 ≤ p ≤ 1) of `sorted` (ascending, finite, non-empty).
 ///
@@ -70,7 +71,10 @@ mod tests {
         // R: quantile(c(3, 1, 4, 1, 5), c(.5, .9, .99, 1), type = 7) = 3, 4.6, 4.96, 5.
         let mut v = vec![3.0, 1.0, 4.0, 1.0, 5.0];
         v.sort_by(f64::total_cmp);
-        let q: Vec<f64> = PROBABILITIES.iter().map(|(_, p)| quantile(&v, *p)).collect();
+        let q: Vec<f64> = PROBABILITIES
+            .iter()
+            .map(|(_, p)| quantile(&v, *p))
+            .collect();
         let expected = [3.0, 4.6, 4.96, 5.0];
         for (a, b) in q.iter().zip(expected) {
             assert!((a - b).abs() < 1e-12, "{q:?}");

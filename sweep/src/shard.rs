@@ -111,10 +111,19 @@ mod tests {
     #[test]
     fn parsing() {
         assert_eq!("3/8".parse(), Ok(Shard { index: 3, count: 8 }));
-        assert_eq!("8/8".parse::<Shard>(), Err(ShardError::Range { index: 8, count: 8 }));
-        assert_eq!("0/0".parse::<Shard>(), Err(ShardError::Range { index: 0, count: 0 }));
+        assert_eq!(
+            "8/8".parse::<Shard>(),
+            Err(ShardError::Range { index: 8, count: 8 })
+        );
+        assert_eq!(
+            "0/0".parse::<Shard>(),
+            Err(ShardError::Range { index: 0, count: 0 })
+        );
         assert!(matches!("3".parse::<Shard>(), Err(ShardError::Syntax(_))));
-        assert!(matches!("-1/4".parse::<Shard>(), Err(ShardError::Syntax(_))));
+        assert!(matches!(
+            "-1/4".parse::<Shard>(),
+            Err(ShardError::Syntax(_))
+        ));
         assert_eq!(Shard { index: 3, count: 8 }.to_string(), "3/8");
     }
 }

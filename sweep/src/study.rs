@@ -119,6 +119,14 @@ pub enum SweepError {
     },
 }
 
+/// Draws a sample may take before it is recorded as failed. A draw is redrawn when the
+/// perturbed parameters are no physical model: independent errors on a link's added-mass
+/// moments `m0`, `m1`, `m2` can describe no non-negative added-mass distribution, and then the
+/// design model's `M = Λ + H(0)` is not positive definite (for the VCUUV at ±25 % about a
+/// third of the draws). Redrawing samples the cube of factors uniformly on its physical part;
+/// [`SampleRecord::draws`] and [`crate::Summary::rejected_draws`] say how often it happened.
+pub const MAX_DRAWS: u32 = 1000;
+
 /// Per-joint tracking metrics of one completed sample (docs/model.md §8.4 "Metrics").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -178,6 +186,8 @@ impl Metrics {
 pub struct SampleRecord {
     /// Sample index in the whole sweep.
     pub index: u64,
+    /// Draws taken (1: the first was a physical model; see [`MAX_DRAWS`]).
+    pub draws: u32,
     /// Factor on each parameter (dimensionless), in `parameters` order of the [`Sweep`].
     pub factors: Perturbation,
     /// The closed loop's metrics, if it completed.
@@ -288,10 +298,11 @@ impl Study {
                 });
             }
         }
-        let limits = ActuatorLimits::of_vehicle(vehicle).map_err(|source| SweepError::Actuators {
-            vehicle: name.clone(),
-            source,
-        })?;
+        let limits =
+            ActuatorLimits::of_vehicle(vehicle).map_err(|source| SweepError::Actuators {
+                vehicle: name.clone(),
+                source,
+            })?;
         let trajectory =
             JointTrajectory::from_gait(&vehicle.links, &vehicle.gait).map_err(|source| {
                 SweepError::Gait {
@@ -319,13 +330,13 @@ impl Study {
                 _ => nominal_error(e.to_string()),
             });
         }
-        let plant_linear = LinearModel::from_dynamics(&*plant).map_err(|source| {
-            SweepError::Plant {
+        let plant_linear =
+            LinearModel::from_dynamics(&*plant).map_err(|source| SweepError::Plant {
                 vehicle: name.clone(),
                 source,
-            }
-        })?;
-        let reference = Reference::new(plant_linear, &trajectory, &config).map_err(nominal_error)?;
+            })?;
+        let reference =
+            Reference::new(plant_linear, &trajectory, &config).map_err(nominal_error)?;
         Ok(Self {
             vehicle: name.clone(),
             plant,
@@ -343,49 +354,55 @@ impl Study {
         &self.settings
     }
 
-    /// Sample `index`: its factors drawn from `(seed, index)`, the controller designed on the
+    /// Sample `index`: its factors drawn from `(seed, index)` (redrawn, from the same stream,
+    /// while they give no physical model: see [`MAX_DRAWS`]), the controller designed on the
     /// perturbed vehicle's linear model F, the loop simulated on the true plant.
     pub fn sample(&self, index: u64) -> SampleRecord {
-        let factors = Perturbation::draw(
-            self.nominal.len(),
-            self.settings.spread,
-            self.settings.seed,
-            index,
-        );
-        let (metrics, failure) = match self.run(&factors) {
-            Ok(m) => (Some(m), None),
-            Err(e) => (None, Some(e)),
-        };
-        SampleRecord {
-            index,
-            factors,
-            metrics,
-            failure,
-        }
+        self.sample_by(index, |s, d| s.run_designed(d))
     }
 
     /// Sample `index` run through control's general simulation
     /// ([`simulation::simulate_designed_on`]) instead of the sweep's specialised exact loop:
     /// the same metrics to round-off, several times slower (for checking).
     pub fn sample_with_control(&self, index: u64) -> SampleRecord {
-        let factors = Perturbation::draw(
+        self.sample_by(index, |s, d| s.run_control(d))
+    }
+
+    fn sample_by(
+        &self,
+        index: u64,
+        run: impl Fn(&Self, &LinearModel) -> Result<Metrics, String>,
+    ) -> SampleRecord {
+        let mut draws = Perturbation::draws(
             self.nominal.len(),
             self.settings.spread,
             self.settings.seed,
             index,
         );
-        let (metrics, failure) = match self
-            .design_model(&factors)
-            .and_then(|d| self.run_control(&d))
-        {
-            Ok(m) => (Some(m), None),
-            Err(e) => (None, Some(e)),
-        };
-        SampleRecord {
-            index,
-            factors,
-            metrics,
-            failure,
+        let mut draw = 1;
+        loop {
+            let factors = draws.next().expect("the draws never end");
+            let (metrics, failure) = match self.design_model(&factors) {
+                Ok(design) => match run(self, &design) {
+                    Ok(m) => (Some(m), None),
+                    Err(e) => (None, Some(e)),
+                },
+                Err(_) if draw < MAX_DRAWS => {
+                    draw += 1;
+                    continue;
+                }
+                Err(e) => (
+                    None,
+                    Some(format!("no physical model in {MAX_DRAWS} draws: {e}")),
+                ),
+            };
+            return SampleRecord {
+                index,
+                draws: draw,
+                factors,
+                metrics,
+                failure,
+            };
         }
     }
 
@@ -399,16 +416,29 @@ impl Study {
             .map_err(|e| format!("design model: {e}"))
     }
 
+    /// The closed loop with the controller designed on the vehicle with `factors` applied
+    /// (the step [`Study::sample`] takes after drawing them).
+    ///
+    /// # Errors
+    ///
+    /// Why the design or the loop failed, in words (a diverged loop says why).
+    pub fn run_factors(&self, factors: &Perturbation) -> Result<Metrics, String> {
+        self.run(factors)
+    }
+
     fn run(&self, factors: &Perturbation) -> Result<Metrics, String> {
-        let design = self.design_model(factors)?;
+        self.run_designed(&self.design_model(factors)?)
+    }
+
+    fn run_designed(&self, design: &LinearModel) -> Result<Metrics, String> {
         match self
             .reference
-            .run(&design, &self.trajectory, &self.limits, &self.config)
+            .run(design, &self.trajectory, &self.limits, &self.config)
         {
             Ok(m) => Ok(m),
             Err(Failure::Design(e)) => Err(e),
             // control's simulation diagnoses the run-away (physical or numerical, and why).
-            Err(Failure::RanAway) => self.run_control(&design),
+            Err(Failure::RanAway) => self.run_control(design),
         }
     }
 

@@ -80,6 +80,9 @@ pub struct Summary {
     pub meeting_spec: u64,
     /// Samples whose design or closed loop failed.
     pub failed: u64,
+    /// Draws rejected as no physical model and drawn again, over all samples
+    /// ([`crate::study::MAX_DRAWS`]).
+    pub rejected_draws: u64,
     /// Quantiles of the mean |position error|, rad, per joint.
     pub mean_pos_err_quantiles: Option<Quantiles>,
     /// Quantiles of the mean |velocity error|, rad/s, per joint.
@@ -187,7 +190,13 @@ impl Sweep {
         let worst = self
             .records
             .iter()
-            .reduce(|w, r| if r.spec_ratio() > w.spec_ratio() { r } else { w })
+            .reduce(|w, r| {
+                if r.spec_ratio() > w.spec_ratio() {
+                    r
+                } else {
+                    w
+                }
+            })
             .map(|r| self.worst(r));
         Summary {
             vehicle: self.vehicle.clone(),
@@ -209,6 +218,7 @@ impl Sweep {
             },
             meeting_spec: meeting,
             failed: samples - completed.len() as u64,
+            rejected_draws: self.records.iter().map(|r| u64::from(r.draws - 1)).sum(),
             mean_pos_err_quantiles: column(|m| &m.mean_pos_err),
             mean_vel_err_quantiles: column(|m| &m.mean_vel_err),
             max_pos_err_quantiles: column(|m| &m.max_pos_err),
@@ -300,7 +310,10 @@ impl Sweep {
             }
             let range = s.shard.range(s.settings.samples);
             let indices_match = s.records.len() as u64 == range.end - range.start
-                && s.records.iter().zip(range.clone()).all(|(r, i)| r.index == i);
+                && s.records
+                    .iter()
+                    .zip(range.clone())
+                    .all(|(r, i)| r.index == i);
             if !indices_match {
                 return Err(MergeError::Incomplete {
                     path,
