@@ -121,9 +121,9 @@ pub enum SweepError {
 
 /// Draws a sample may take before it is recorded as failed. A draw is redrawn when the
 /// perturbed parameters are no physical model: independent errors on a link's added-mass
-/// moments `m0`, `m1`, `m2` can describe no non-negative added-mass distribution, and then the
-/// design model's `M = Λ + H(0)` is not positive definite (for the VCUUV at ±25 % about a
-/// third of the draws). Redrawing samples the cube of factors uniformly on its physical part;
+/// moments `m0`, `m1`, `m2` can describe no non-negative added-mass distribution, and the
+/// design model's `M = Λ + H(0)` is then not always positive definite (for the VCUUV at
+/// ±25 %, about a third of the draws). Redrawing samples the cube of factors uniformly on its physical part;
 /// [`SampleRecord::draws`] and [`crate::Summary::rejected_draws`] say how often it happened.
 pub const MAX_DRAWS: u32 = 1000;
 
