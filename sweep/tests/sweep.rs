@@ -145,7 +145,11 @@ fn merged_shards_equal_the_whole_sweep_and_quantiles_are_ordered() {
             .rev()
             .map(|k| {
                 let shard = Shard::try_new(k, count).unwrap();
-                (PathBuf::from(format!("{k}")), s.run_shard(shard, &|| {}))
+                // Through the sweep file's text, as `fishdyn sweep merge` reads it: floats
+                // must come back bit for bit.
+                let text = serde_json::to_string(&s.run_shard(shard, &|| {})).unwrap();
+                let read: Sweep = serde_json::from_str(&text).unwrap();
+                (PathBuf::from(format!("{k}")), read)
             })
             .collect();
         let merged = Sweep::merge(parts).unwrap();
