@@ -51,6 +51,9 @@ enum Command {
     Excite(commands::excite::Args),
     /// Closed-loop computed-torque tracking in a robustness scenario: metrics, CSV, Figs. 3-8 to 3-27.
     Simulate(commands::simulate::Args),
+    /// Monte-Carlo robustness: every parameter of the controller's model wrong by an
+    /// independent factor, thousands of closed loops, quantiles; `sweep merge` joins shards.
+    Sweep(commands::sweep::Args),
 }
 
 fn main() -> ExitCode {
@@ -69,6 +72,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => commands::simulate::run(&a),
         Command::Identify(a) => commands::identify::run(&a),
         Command::Excite(a) => commands::excite::run(&a),
+        Command::Sweep(a) => commands::sweep::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -13,6 +13,7 @@ pub mod kinematics;
 pub mod lqr;
 pub mod report;
 pub mod simulate;
+pub mod sweep;
 
 use crate::error::CliError;
 use std::io::Write;
