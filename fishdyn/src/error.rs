@@ -46,3 +46,15 @@ pub enum CliError {
         source: std::io::Error,
     },
 }
+
+/// Checks that a command-line number is finite and positive.
+pub fn positive(flag: &'static str, value: f64) -> Result<f64, CliError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(CliError::Argument {
+            flag,
+            problem: format!("must be a positive number, got {value}"),
+        })
+    }
+}

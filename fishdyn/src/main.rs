@@ -1,11 +1,11 @@
 //! `fishdyn`: derive, evaluate and analyse the dynamics of fish-like planar linkages.
 //!
 //! Every command works on the VCUUV geometry embedded in the binary unless
-//! `--geometry FILE` names another. Errors print one line and exit with status 2.
+//! `--geometry FILE` names another ([`fishdyn::GeometryArgs`]). Errors print one line and exit
+//! with status 2. The binary is only the command line: parsing, dispatch and printing live in
+//! [`commands`], the analyses in the `fishdyn` library.
 
 mod commands;
-mod error;
-mod vehicle;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -48,8 +48,29 @@ enum Command {
     Simulate(commands::simulate::Args),
 }
 
+/// A command-line usage error as one line: clap's message without its usage and `--help`
+/// hint, continuation lines (possible values, missing arguments) joined onto it.
+fn usage_line(e: &clap::Error) -> String {
+    let rendered = e.render().to_string();
+    let text = rendered.strip_prefix("error: ").unwrap_or(&rendered);
+    text.lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // `--help` and `--version` print on standard output and succeed.
+        Err(e) if !e.use_stderr() => e.exit(),
+        Err(e) => {
+            eprintln!("fishdyn: error: {}", usage_line(&e));
+            return ExitCode::from(2);
+        }
+    };
     let result = match cli.command {
         Command::Report(a) => commands::report::run(&a),
         Command::Geometry(a) => commands::geometry::run(&a),

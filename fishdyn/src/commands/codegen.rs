@@ -12,16 +12,14 @@
 //! `inertia` and `coriolis` `"general"`: the counts of the same matrices emitted through the
 //! general emission path instead of the hand-shaped templates.
 
-use crate::error::CliError;
-use crate::vehicle;
 use clap::ValueEnum;
-use codegen::{GeneralFunction, OpCount, ParamMode, Parameters, Request, Support, expanded_counts};
+use codegen::{GeneralFunction, OpCount, ParamMode, Parameters, Request, Support};
+use fishdyn::operations::expanded;
+use fishdyn::output::print;
+use fishdyn::{CliError, GeometryArgs};
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
 use std::path::PathBuf;
-use symbolic::Series;
-use symbolic::mechanics::chain::Chain;
-use symbolic::mechanics::lagrange::Dynamics;
 
 /// Parameter mode of the emitted code.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -35,11 +33,11 @@ pub enum Params {
 /// Arguments of `fishdyn codegen`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Geometry file (TOML); default: the embedded VCUUV.
-    #[arg(long, conflicts_with = "links")]
-    pub geometry: Option<PathBuf>,
+    /// The vehicle.
+    #[command(flatten)]
+    pub geometry: GeometryArgs,
     /// Generate for a generic N-link chain (implies `--params runtime`).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", conflicts_with = "geometry")]
     pub links: Option<usize>,
     /// Parameter mode; default baked for a geometry, runtime for `--links`.
     #[arg(long, value_enum)]
@@ -60,35 +58,6 @@ pub struct Args {
 
 fn counts_json(c: &OpCount) -> Value {
     json!({"add": c.add, "mul": c.mul, "div": c.div, "trig": c.trig})
-}
-
-/// Unoptimized counts of the functions that are plain series: every term evaluated on
-/// its own, every trig factor a fresh call (with the baked `values`, zero terms drop out).
-pub fn expanded(
-    n: usize,
-    values: Option<&Parameters>,
-) -> Result<Vec<(&'static str, OpCount)>, CliError> {
-    let chain = Chain::new(n)?;
-    let d = Dynamics::derive(&chain);
-    let bind = |s: &Series| match values {
-        Some(v) => {
-            let b = chain.bindings(v.links());
-            s.bind(&|x| b.get(&x).copied())
-        }
-        None => s.bind(&|_| None),
-    };
-    let upper: Vec<Series<f64>> = (0..n)
-        .flat_map(|i| (i..n).map(move |j| (i, j)))
-        .map(|(i, j)| bind(&d.inertia[(i, j)]))
-        .collect();
-    let all = |v: &[Series]| v.iter().map(bind).collect::<Vec<_>>();
-    let cm: Vec<Series> = d.coriolis_matrix.iter().cloned().collect();
-    Ok(vec![
-        ("inertia", expanded_counts(&upper)),
-        ("coriolis", expanded_counts(&all(&d.coriolis))),
-        ("coriolis_matrix", expanded_counts(&all(&cm))),
-        ("inverse_dynamics", expanded_counts(&all(&d.torque))),
-    ])
 }
 
 /// Runs `fishdyn codegen`.
@@ -115,8 +84,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             (req, None)
         }
         None => {
-            let v = vehicle::load(args.geometry.as_deref())?;
-            let origin = match &args.geometry {
+            let v = args.geometry.load()?;
+            let origin = match args.geometry.path() {
                 Some(p) => format!("geometry `{}` ({})", p.display(), v.name),
                 None => format!("the embedded {} geometry", v.name),
             };
@@ -218,7 +187,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             }
             out
         };
-        return super::print(&text);
+        return print(&text);
     }
     let header = vec![
         format!(
@@ -236,6 +205,6 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             path: path.display().to_string(),
             source,
         }),
-        None => super::print(&text),
+        None => print(&text),
     }
 }

@@ -4,13 +4,13 @@
 //! added-mass moments `Ma0_k`, `Ma1_k`, `Ma2_k`, end values `mas_k`, `mae_k`, speed `U`);
 //! otherwise the geometry's numbers (SI) are folded into the coefficients.
 
-use crate::error::CliError;
-use crate::vehicle;
 use clap::ValueEnum;
+use fishdyn::output::print;
+use fishdyn::vehicle;
+use fishdyn::{CliError, GeometryArgs};
 use serde_json::{Value, json};
 use std::collections::HashMap;
 use std::fmt::Write;
-use std::path::PathBuf;
 use symbolic::mechanics::chain::Chain;
 use symbolic::mechanics::ebt::Hydrodynamics;
 use symbolic::mechanics::lagrange::Dynamics;
@@ -31,11 +31,11 @@ pub enum Format {
 /// Arguments of `fishdyn derive`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Geometry file (TOML); default: the embedded VCUUV.
-    #[arg(long, conflicts_with = "links")]
-    pub geometry: Option<PathBuf>,
+    /// The vehicle.
+    #[command(flatten)]
+    pub geometry: GeometryArgs,
     /// Derive for N links with symbolic parameters instead of a geometry's numbers.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", conflicts_with = "geometry")]
     pub links: Option<usize>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -180,7 +180,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             )
         }
         None => {
-            let v = vehicle::load(args.geometry.as_deref())?;
+            let v = args.geometry.load()?;
             let chain = Chain::new(v.links.len())?;
             let hydro = Hydrodynamics::derive(&chain);
             let b = vehicle::bindings(&v, &chain, &hydro);
@@ -222,5 +222,5 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             )
         }
     };
-    super::print(&text)
+    print(&text)
 }

@@ -8,19 +8,20 @@
 //! ∫x² m_a dx, m_a(0), m_a(l)]`, x local to the link), and `evaluator` (which model
 //! computed the numbers; `--evaluator` chooses).
 
-use crate::error::CliError;
-use crate::vehicle;
 use dynamics::Dynamics;
+use fishdyn::output::print;
+use fishdyn::output::rows;
+use fishdyn::vehicle;
+use fishdyn::{CliError, GeometryArgs};
 use nalgebra::DMatrix;
 use serde_json::json;
-use std::path::PathBuf;
 
 /// Arguments of `fishdyn eval`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Geometry file (TOML); default: the embedded VCUUV.
-    #[arg(long)]
-    pub geometry: Option<PathBuf>,
+    /// The vehicle.
+    #[command(flatten)]
+    pub geometry: GeometryArgs,
     /// Joint angles q1,q2,… (rad), relative.
     #[arg(
         long,
@@ -71,12 +72,6 @@ fn check(flag: &'static str, v: &[f64], n: usize) -> Result<(), CliError> {
         });
     }
     Ok(())
-}
-
-fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows())
-        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
-        .collect()
 }
 
 /// The numbers `eval` prints, row-major matrices.
@@ -137,7 +132,7 @@ fn model(v: &geometry::Vehicle, evaluator: Evaluator) -> Result<vehicle::Model, 
 
 /// Runs `fishdyn eval`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let v = vehicle::load(args.geometry.as_deref())?;
+    let v = args.geometry.load()?;
     let n = v.links.len();
     check("--q", &args.q, n)?;
     let qd = args.qd.clone().unwrap_or_else(|| vec![0.0; n]);
@@ -165,7 +160,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if args.qdd.is_some() {
         out["tau"] = json!(x.tau);
     }
-    super::print(&format!(
+    print(&format!(
         "{}\n",
         serde_json::to_string(&out).expect("finite numbers serialize")
     ))

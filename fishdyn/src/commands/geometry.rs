@@ -4,7 +4,8 @@
 //! `[actuators]` included); `--example servo-robot` prints a small electric-servo robot with
 //! an `[actuators]` table and no `[hydraulics]` (the example of `geometry/FORMAT.md`).
 
-use crate::error::CliError;
+use fishdyn::CliError;
+use fishdyn::output::print;
 
 /// Which embedded file to print.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -26,7 +27,7 @@ pub struct Args {
 
 /// Prints the chosen embedded geometry file verbatim.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    super::print(match args.example {
+    print(match args.example {
         Example::Vcuuv => geometry::VCUUV_TOML,
         Example::ServoRobot => geometry::SERVO_ROBOT_TOML,
     })

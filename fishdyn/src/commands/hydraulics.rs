@@ -14,19 +14,16 @@
 //! `power_in_w_peak`, `power_in_w_avg`, `power_out_w_peak`, `power_out_w_avg`,
 //! `efficiency_avg`, `current_ma_peak`, `current_ma_avg`.
 
-use crate::error::CliError;
-use crate::vehicle;
-use figures::{Figure, Panel, Series};
+use fishdyn::output::print;
+use fishdyn::plant::{feedforward, figures_c1_to_c6, write_instants_csv};
+use fishdyn::{CliError, GeometryArgs};
 use geometry::Vehicle;
 use geometry::units::{GPM, IN_LBF, INCH, LBF, MILLIAMPERE, PSI};
 use hydraulics::study::{AppendixC, THESIS_TABLE_C2, TableC2};
-use hydraulics::{ActuatorLimit, History, Instant, Plant, Summary, actuator_limits};
+use hydraulics::{ActuatorLimit, Plant, Summary, actuator_limits};
 use serde_json::{Map, Value, json};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
-
-/// Figure size, pixels.
-const FIGURE_SIZE: (u32, u32) = (1000, 800);
+use std::path::PathBuf;
 
 /// Which study to run instead of the default gait.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,9 +36,9 @@ pub enum Study {
 /// Arguments of `fishdyn hydraulics`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Geometry file (TOML) with a [hydraulics] table; default: the embedded VCUUV.
-    #[arg(long)]
-    pub geometry: Option<PathBuf>,
+    /// The vehicle.
+    #[command(flatten)]
+    pub geometry: GeometryArgs,
     /// Print one JSON object instead of the text report.
     #[arg(long)]
     pub json: bool,
@@ -70,7 +67,7 @@ fn numeric(e: impl std::fmt::Display) -> CliError {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let vehicle = vehicle::load(args.geometry.as_deref())?;
+    let vehicle = args.geometry.load()?;
     // The limits at the file's own supply pressure: the one value the label also prints.
     let pressure = vehicle
         .hydraulics
@@ -82,50 +79,6 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         Some(Study::AppendixC) => appendix_c(args, &vehicle, &limits),
         None => gait(args, &vehicle, &limits),
     }
-}
-
-/// The feedforward history τ = M q̈ + Ω q̇ + E q (N·m) along the vehicle's desired gait,
-/// `periods` gait periods at `samples` samples per period.
-pub fn feedforward(vehicle: &Vehicle, periods: usize, samples: usize) -> Result<History, CliError> {
-    if periods == 0 || samples < 2 {
-        return Err(CliError::Argument {
-            flag: "--periods/--samples",
-            problem: "need at least one period and two samples per period".into(),
-        });
-    }
-    let trajectory =
-        swim::gait::JointTrajectory::from_gait(&vehicle.links, &vehicle.gait).map_err(numeric)?;
-    let model = vehicle::model(vehicle)?;
-    let n = model.links();
-    let (mut m, mut lambda, mut omega, mut e) = (
-        vec![0.0; n * n],
-        vec![0.0; n * n],
-        vec![0.0; n * n],
-        vec![0.0; n * n],
-    );
-    model.mass_linear(&mut m);
-    model.hydro(&mut lambda, &mut omega, &mut e);
-    let steps = periods * samples;
-    let duration = periods as f64 * trajectory.period();
-    let mut history = History::default();
-    for k in 0..=steps {
-        let t = duration * k as f64 / steps as f64;
-        let s = trajectory.eval(t).map_err(numeric)?;
-        let tau: Vec<f64> = (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|j| {
-                        m[i * n + j] * s.qdd[j] + omega[i * n + j] * s.qd[j] + e[i * n + j] * s.q[j]
-                    })
-                    .sum()
-            })
-            .collect();
-        history.t.push(t);
-        history.q.push(s.q);
-        history.qd.push(s.qd);
-        history.tau.push(tau);
-    }
-    Ok(history)
 }
 
 fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), CliError> {
@@ -165,7 +118,7 @@ fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), 
             ),
         );
         out.insert("summary".into(), summary_json(s));
-        return super::print(&format!("{}\n", Value::Object(out)));
+        return print(&format!("{}\n", Value::Object(out)));
     }
     let mut text = String::new();
     let _ = writeln!(
@@ -222,7 +175,7 @@ fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), 
     if let Some(dir) = &args.out {
         let _ = writeln!(text, "\nfigures C-1 to C-6 written to {}", dir.display());
     }
-    super::print(&text)
+    print(&text)
 }
 
 fn limits_json(limits: &[ActuatorLimit]) -> Map<String, Value> {
@@ -438,7 +391,7 @@ fn appendix_c(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Resul
             ),
         );
         out.insert("summary".into(), summary_json(&run.summary));
-        return super::print(&format!("{}\n", Value::Object(out)));
+        return print(&format!("{}\n", Value::Object(out)));
     }
     let mut text = String::new();
     let _ = writeln!(text, "Appendix C hydraulic sizing study (thesis Table C.2)");
@@ -502,236 +455,5 @@ fn appendix_c(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Resul
     if let Some(dir) = &args.out {
         let _ = writeln!(text, "\nfigures C-1 to C-6 written to {}", dir.display());
     }
-    super::print(&text)
-}
-
-/// Writes the per-instant states of a plant run as CSV: `t_s`, per cylinder `extension{k}_in`,
-/// `rate{k}_in_s`, `pressure{k}_psi`, `valve_drop{k}_psi`, `flow{k}_gpm`, `current{k}_mA`
-/// (empty where the request exceeds the supply pressure), `force{k}_lbf`,
-/// `moment{k}_inlbf`, then `total_flow_gpm`, `total_current_mA`, `power_in_W`,
-/// `power_out_W` — the data of Figs. C-1 to C-6, in the thesis's units.
-pub fn write_instants_csv(path: &Path, instants: &[Instant]) -> Result<(), CliError> {
-    let io = |source: std::io::Error| CliError::Io {
-        path: path.display().to_string(),
-        source,
-    };
-    let n = instants.first().map_or(0, |i| i.cylinders.len());
-    let mut header = vec!["t_s".to_owned()];
-    for k in 1..=n {
-        for (name, unit) in [
-            ("extension", "in"),
-            ("rate", "in_s"),
-            ("pressure", "psi"),
-            ("valve_drop", "psi"),
-            ("flow", "gpm"),
-            ("current", "mA"),
-            ("force", "lbf"),
-            ("moment", "inlbf"),
-        ] {
-            header.push(format!("{name}{k}_{unit}"));
-        }
-    }
-    header.extend(
-        [
-            "total_flow_gpm",
-            "total_current_mA",
-            "power_in_W",
-            "power_out_W",
-        ]
-        .map(String::from),
-    );
-    let mut w = csv::Writer::from_path(path).map_err(|e| io(e.into()))?;
-    w.write_record(&header).map_err(|e| io(e.into()))?;
-    let optional = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
-    for i in instants {
-        let mut row = vec![i.t.to_string()];
-        for c in &i.cylinders {
-            row.extend(
-                [
-                    c.extension / INCH,
-                    c.rate / INCH,
-                    c.pressure / PSI,
-                    c.valve_drop / PSI,
-                    c.flow / GPM,
-                ]
-                .map(|v| v.to_string()),
-            );
-            row.push(optional(c.current.map(|v| v / MILLIAMPERE)));
-            row.extend([c.force / LBF, c.torque / IN_LBF].map(|v| v.to_string()));
-        }
-        row.push((i.total_flow / GPM).to_string());
-        row.push(optional(i.total_current.map(|v| v / MILLIAMPERE)));
-        row.push(i.power_in.to_string());
-        row.push(i.power_out.to_string());
-        w.write_record(&row).map_err(|e| io(e.into()))?;
-    }
-    w.flush().map_err(io)
-}
-
-/// Draws the thesis's Figs. C-1 to C-6 from a run into `dir` (created if missing), as
-/// `{prefix}fig_c1_piston_displacement_velocity.png` … `{prefix}fig_c6_total_flow_current.png`;
-/// `what` names the run in the titles. Returns the paths written.
-pub fn figures_c1_to_c6(
-    dir: &Path,
-    prefix: &str,
-    instants: &[Instant],
-    what: &str,
-) -> Result<Vec<PathBuf>, CliError> {
-    std::fs::create_dir_all(dir).map_err(|source| CliError::Io {
-        path: dir.display().to_string(),
-        source,
-    })?;
-    let t: Vec<f64> = instants.iter().map(|i| i.t).collect();
-    let n = instants.first().map_or(0, |i| i.cylinders.len());
-    // Per joint, one line per stretch of constant chamber: the chamber switch is a jump
-    // (Fig. C-2's "obvious nonlinearity"), drawn as a break rather than a steep segment.
-    let per_joint = |label: &str, f: &dyn Fn(&hydraulics::CylinderState) -> Option<f64>| {
-        let mut panel = Panel::new(label);
-        for k in 0..n {
-            let mut segments: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
-            let mut previous = None;
-            for i in instants {
-                let c = &i.cylinders[k];
-                match f(c) {
-                    Some(v) => {
-                        if previous != Some(c.chamber) {
-                            segments.push((Vec::new(), Vec::new()));
-                        }
-                        if let Some((xs, ys)) = segments.last_mut() {
-                            xs.push(i.t);
-                            ys.push(v);
-                        }
-                        previous = Some(c.chamber);
-                    }
-                    None => previous = None,
-                }
-            }
-            for (m, (xs, ys)) in segments.into_iter().enumerate() {
-                let legend = if m == 0 {
-                    format!("link {}", k + 1)
-                } else {
-                    String::new()
-                };
-                panel.push(Series::new(legend, xs, ys).joint(k + 1));
-            }
-        }
-        panel
-    };
-    // Totals, broken where the quantity is undefined (current at over-pressure instants).
-    let total = |label: &str, legend: &str, f: &dyn Fn(&Instant) -> Option<f64>| {
-        let mut panel = Panel::new(label);
-        let mut segment: (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
-        let flush = |segment: &mut (Vec<f64>, Vec<f64>), panel: &mut Panel| {
-            if !segment.0.is_empty() {
-                let name = if panel.series.is_empty() { legend } else { "" };
-                // Every piece in the palette's first colour, so the pieces read as one line.
-                let (xs, ys) = (
-                    std::mem::take(&mut segment.0),
-                    std::mem::take(&mut segment.1),
-                );
-                panel.push(Series::new(name, xs, ys).joint(1));
-            }
-        };
-        for i in instants {
-            match f(i) {
-                Some(v) => {
-                    segment.0.push(i.t);
-                    segment.1.push(v);
-                }
-                None => flush(&mut segment, &mut panel),
-            }
-        }
-        flush(&mut segment, &mut panel);
-        panel
-    };
-    let time = "time (s)";
-    let figures = [
-        (
-            "fig_c1_piston_displacement_velocity.png",
-            Figure::new(
-                format!("Fig. C-1: piston displacement and velocity — {what}"),
-                time,
-            )
-            .with(per_joint("ram displacement (in)", &|c| {
-                Some(c.extension / INCH)
-            }))
-            .with(per_joint("ram velocity (in/s)", &|c| Some(c.rate / INCH))),
-        ),
-        (
-            "fig_c2_pressure_drops.png",
-            Figure::new(
-                format!("Fig. C-2: pressure drop across servovalve and piston — {what}"),
-                time,
-            )
-            .with(per_joint("valve drop (psi)", &|c| Some(c.valve_drop / PSI)))
-            .with(per_joint("cylinder pressure (psi)", &|c| {
-                Some(c.pressure / PSI)
-            })),
-        ),
-        (
-            "fig_c3_flow_current.png",
-            Figure::new(
-                format!("Fig. C-3: fluid flow and servovalve current — {what}"),
-                time,
-            )
-            .with(per_joint("flow (gpm)", &|c| Some(c.flow / GPM)))
-            .with(per_joint("servo current (mA)", &|c| {
-                c.current.map(|i| i / MILLIAMPERE)
-            })),
-        ),
-        (
-            "fig_c4_force_moment.png",
-            Figure::new(
-                format!("Fig. C-4: piston force and joint moment — {what}"),
-                time,
-            )
-            .with(per_joint("ram force (lbf)", &|c| Some(c.force / LBF)))
-            .with(per_joint("joint moment (in·lbf)", &|c| {
-                Some(c.torque / IN_LBF)
-            })),
-        ),
-        (
-            "fig_c5_power_efficiency.png",
-            Figure::new(
-                format!("Fig. C-5: total system power and efficiency — {what}"),
-                time,
-            )
-            .with(
-                total("power (W)", "power in", &|i| Some(i.power_in)).with(
-                    Series::new(
-                        "power out",
-                        t.clone(),
-                        instants.iter().map(|i| i.power_out).collect::<Vec<_>>(),
-                    )
-                    .joint(2),
-                ),
-            )
-            .with(total("efficiency (%)", "out / in", &|i| {
-                i.efficiency().map(|e| 100.0 * e)
-            })),
-        ),
-        (
-            "fig_c6_total_flow_current.png",
-            Figure::new(
-                format!("Fig. C-6: total flow and total servovalve current — {what}"),
-                time,
-            )
-            .with(total("total flow (gpm)", "Σ|f|", &|i| {
-                Some(i.total_flow / GPM)
-            }))
-            .with(total("total current (mA)", "Σ|I|", &|i| {
-                i.total_current.map(|c| c / MILLIAMPERE)
-            })),
-        ),
-    ];
-    let mut files = Vec::with_capacity(figures.len());
-    for (name, mut figure) in figures {
-        // A quantity undefined at every instant (current where every request exceeds the
-        // supply pressure) leaves its panel empty: drop the panel rather than draw nothing.
-        figure.panels.retain(|p| !p.series.is_empty());
-        let path = dir.join(format!("{prefix}{name}"));
-        figure.save_png(&path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
-        files.push(path);
-    }
-    Ok(files)
+    print(&text)
 }

@@ -7,7 +7,8 @@
 
 use std::path::PathBuf;
 
-use crate::error::CliError;
+use fishdyn::CliError;
+use fishdyn::output::print;
 
 /// Arguments of `fishdyn import`.
 #[derive(clap::Args, Debug)]
@@ -43,6 +44,6 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             path: path.display().to_string(),
             source,
         }),
-        None => super::print(&text),
+        None => print(&text),
     }
 }

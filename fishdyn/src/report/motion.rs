@@ -3,11 +3,11 @@
 
 use super::document::{Document, Table};
 use super::{Context, file_name, num};
-use crate::commands::kinematics::{
+use crate::error::CliError;
+use crate::kinematics::{
     MODEL_ESTIMATE_DEG, TABLE_2_1_ALPHA_DEG, TABLE_2_1_TIP, THESIS_STATED_DEG,
 };
-use crate::commands::{compare, kinematics};
-use crate::error::CliError;
+use crate::{kinematics, torques};
 use geometry::units::{DEGREE, IN_LBF};
 use swim::lighthill::{ContinuousEbt, Quadrature};
 
@@ -105,12 +105,12 @@ pub fn torques(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     let n = tr.joints();
     let ebt = ContinuousEbt::from_vehicle(&ctx.vehicle, Quadrature::default())?;
     let times = kinematics::sample_times(tr.period(), TORQUE_CYCLES, RATE)?;
-    let histories = compare::evaluate(&ctx.model, tr, &ebt, &times)?;
+    let histories = torques::evaluate(&ctx.model, tr, &ebt, &times)?;
     let span = format!(
         "{TORQUE_CYCLES} cycles at {} Hz",
         num(tr.spine().frequency())
     );
-    let files = compare::write_outputs(&ctx.dir, &histories, &ctx.vehicle.name, &span)?;
+    let files = torques::write_outputs(&ctx.dir, &histories, &ctx.vehicle.name, &span)?;
     ctx.files.extend_from_slice(&files);
     doc.heading(
         2,
@@ -151,7 +151,7 @@ pub fn torques(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         header.push(format!("joint {j} (in·lbf)"));
     }
     let mut peaks = Table::with_header("Peak |τ_j| over the run", header.clone());
-    for (m, (key, formula, _)) in compare::MODELS.iter().enumerate() {
+    for (m, (key, formula, _)) in torques::MODELS.iter().enumerate() {
         let mut row = vec![format!("{key}: {formula}")];
         for p in histories.peak(m) {
             row.push(num(p));
@@ -164,11 +164,11 @@ pub fn torques(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         "RMS difference between the paired models over the run",
         header,
     );
-    for &(a, b) in &compare::PAIRS {
+    for &(a, b) in &torques::PAIRS {
         let mut row = vec![format!(
             "{} − {}",
-            compare::MODELS[a].0,
-            compare::MODELS[b].0
+            torques::MODELS[a].0,
+            torques::MODELS[b].0
         )];
         for p in histories.rms_difference(a, b) {
             row.push(num(p));
@@ -182,21 +182,21 @@ pub fn torques(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     // so compare the largest RMS difference with the panel's largest peak. Below 1 % of the
     // axis range the two curves lie within a line width of each other on a 350 px panel.
     let panel_scale = histories
-        .peak(compare::A)
+        .peak(torques::A)
         .iter()
         .fold(0.0, |m: f64, v| m.max(*v));
     let ab_relative = histories
-        .rms_difference(compare::A, compare::B)
+        .rms_difference(torques::A, torques::B)
         .iter()
         .fold(0.0, |m: f64, v| m.max(*v))
         / panel_scale.max(f64::MIN_POSITIVE);
-    let cd = histories.rms_difference(compare::C, compare::D);
+    let cd = histories.rms_difference(torques::C, torques::D);
     let cd_largest = cd
         .iter()
         .enumerate()
         .max_by(|x, y| x.1.total_cmp(y.1))
         .map_or(1, |(j, _)| j + 1);
-    let peak_c = histories.peak(compare::C);
+    let peak_c = histories.peak(torques::C);
     let c_max = peak_c.iter().fold(0.0, |m: f64, v| m.max(*v));
     let mut claims = Table::new(
         "The thesis's findings about the models, checked",

@@ -4,12 +4,12 @@
 
 use super::document::{Document, Table};
 use super::{Context, file_name, num};
-use crate::commands::lqr::{
+use crate::design::{
     self, STEP_AMPLITUDE, THESIS_DAMPING, THESIS_NATURAL_FREQUENCY, THESIS_OVERSHOOT,
     THESIS_RISE_TIME,
 };
-use crate::commands::simulate::{self, SPEC_POSITION, SPEC_VELOCITY};
 use crate::error::CliError;
+use crate::tracking::{SPEC_POSITION, SPEC_VELOCITY};
 use control::computed_torque::{ComputedTorque, THESIS_K_DERIV_IN_LBF, THESIS_K_PROP_IN_LBF};
 use control::plant::PlantKind;
 use control::simulation::{
@@ -115,7 +115,7 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         "Bryson weights from the allowed errors 0.1 rad and 0.1 rad/s and the actuator limits \
          {}; the Riccati equation is solved by the matrix sign function with Newton–Kleinman \
          refinement and checked.",
-        lqr::limits_label(&ctx.limits)
+        design::limits_label(&ctx.limits)
     ));
     let thesis = n == 4;
     let header: &[&str] = if thesis {
@@ -167,7 +167,7 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             .join(", "),
     ));
     doc.heading(3, "Realism: can the hardware run this design?");
-    match lqr::realism(&ctx.linear, design.lqr(), &ctx.limits) {
+    match design::realism(&ctx.linear, design.lqr(), &ctx.limits) {
         Ok(realism) => realism_section(ctx, doc, &realism),
         Err(e) => {
             doc.paragraph(format!("Not assessed: {e}."));
@@ -175,8 +175,8 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         }
     }
 
-    let study = lqr::integrator_study(&ctx.linear, &ctx.limits, &ctx.trajectory)?;
-    let files = lqr::write_integrator_outputs(&ctx.dir, &study, &ctx.vehicle.name)?;
+    let study = design::integrator_study(&ctx.linear, &ctx.limits, &ctx.trajectory)?;
+    let files = design::write_integrator_outputs(&ctx.dir, &study, &ctx.vehicle.name)?;
     ctx.record(&files);
     doc.heading(
         3,
@@ -336,7 +336,7 @@ fn run_or_show_divergence(
     ctx: &Context,
     run: &Run,
 ) -> Result<(Option<Simulation>, Option<(f64, Divergence)>), CliError> {
-    let mut config = simulate::scenario_config(
+    let mut config = crate::tracking::scenario_config(
         &ctx.trajectory,
         &ctx.limits,
         run.scenario,
@@ -346,7 +346,8 @@ fn run_or_show_divergence(
         false,
         None,
     );
-    let error = |e, c: &SimulationConfig| simulate::setting_error(e, c, DEFAULT_DURATION, false);
+    let error =
+        |e, c: &SimulationConfig| crate::tracking::setting_error(e, c, DEFAULT_DURATION, false);
     match simulation::simulate(&ctx.model, &ctx.trajectory, &ctx.limits, &config) {
         Ok(sim) => Ok((Some(sim), None)),
         Err(SimulationError::Diverged { time, cause }) => {
@@ -411,7 +412,9 @@ pub fn tracking(
             PlantKind::Nonlinear => "nonlinear",
         };
         let files = match &sim {
-            Some(sim) => simulate::write_outputs(&ctx.dir, run.stem, run.scenario, plant, sim)?,
+            Some(sim) => {
+                crate::tracking::write_outputs(&ctx.dir, run.stem, run.scenario, plant, sim)?
+            }
             None => Vec::new(),
         };
         ctx.record(&files);
@@ -425,7 +428,7 @@ pub fn tracking(
                 "—".into(),
                 "—".into(),
                 sim.as_ref().map_or("—".into(), |s| step_label(&s.step)),
-                simulate::thesis_claim(run.scenario).to_owned(),
+                crate::tracking::thesis_claim(run.scenario).to_owned(),
                 format!(
                     "**not met** ({})",
                     if cause.is_physical() {
@@ -472,7 +475,7 @@ pub fn tracking(
             format!("{usage:.2}"),
             format!("{:.0} %", 100.0 * saturated),
             step_label(&sim.step),
-            simulate::thesis_claim(run.scenario).to_owned(),
+            crate::tracking::thesis_claim(run.scenario).to_owned(),
             if met {
                 "met".into()
             } else {
@@ -521,7 +524,7 @@ pub fn tracking(
         if files.is_empty() {
             continue;
         }
-        let figures = simulate::thesis_figures(run.scenario);
+        let figures = crate::tracking::thesis_figures(run.scenario);
         let csv = file_name(&files[0]);
         for file in &files[1..] {
             let name = file_name(file);

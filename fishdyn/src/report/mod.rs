@@ -1,6 +1,6 @@
-//! `fishdyn report`: the thesis's analysis reproduced on one geometry, in one folder.
+//! The thesis's analysis reproduced on one geometry, in one folder (`fishdyn report`).
 //!
-//! Writes into `--out` (default `./report`, created if missing) every figure the project
+//! [`write`] writes into a folder (`fishdyn report --out`, default `./report`) every figure the project
 //! reproduces, each with the CSV behind it, and `report.md` plus a self-contained
 //! `report.html` (figures embedded, styles inline, nothing loaded from elsewhere) with the
 //! tables: the model matrices, the gains next to the thesis's, tracking metrics next to the
@@ -29,10 +29,10 @@ mod model;
 mod motion;
 mod plant;
 
-use crate::commands::kinematics::output_dir;
-use crate::commands::lqr::{limits, linear_model};
+use crate::design::{limits, linear_model};
 use crate::error::CliError;
-use crate::vehicle;
+use crate::output::output_dir;
+use crate::vehicle::GeometryArgs;
 use ::control::actuator::ActuatorLimits;
 use ::control::computed_torque::ComputedTorque;
 use ::control::lqr::JointErrorBounds;
@@ -45,18 +45,6 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use swim::gait::JointTrajectory;
-
-/// Arguments of `fishdyn report`.
-#[derive(clap::Args, Debug)]
-pub struct Args {
-    /// Geometry file (TOML, with an [actuators] or a [hydraulics] table for the actuator
-    /// limits); default: the embedded VCUUV.
-    #[arg(long)]
-    pub geometry: Option<PathBuf>,
-    /// Output directory (created if missing; files of an earlier report are overwritten).
-    #[arg(long, value_name = "DIR", default_value = "report")]
-    pub out: PathBuf,
-}
 
 /// What every section works from.
 pub struct Context {
@@ -187,50 +175,47 @@ impl Progress {
 /// digital-rate study, hydraulics, generated code, documents.
 const STEPS: u64 = 8 + control::RUNS.len() as u64;
 
-/// Runs `fishdyn report`.
-pub fn run(args: &Args) -> Result<(), CliError> {
+/// The report written: what it found and how many files it wrote, for the terminal.
+pub struct Written {
+    /// Everything the sections worked from, with the headline findings and the data files.
+    pub context: Context,
+    /// Files written, `report.md` and `report.html` included.
+    pub files: usize,
+    /// Wall-clock time of the whole report, s.
+    pub seconds: f64,
+}
+
+/// Writes the whole report on the vehicle of `geometry` into `out` (created if missing; files
+/// of an earlier report are overwritten), with a progress bar on a terminal.
+pub fn write(geometry: &GeometryArgs, out: &Path) -> Result<Written, CliError> {
     let started = Instant::now();
     let progress = Progress::new(STEPS);
-    let result = build(args, &progress);
+    let result = build(geometry, out, &progress);
     progress.finish();
-    let (ctx, written) = result?;
-    let mut text = format!(
-        "fishdyn report: {} ({} links{}) — {} files in {} ({:.1} s)\n\n",
-        ctx.vehicle.name,
-        ctx.vehicle.links.len(),
-        match &args.geometry {
-            Some(p) => format!(", {}", p.display()),
-            None => ", embedded geometry".into(),
-        },
-        written,
-        args.out.display(),
-        started.elapsed().as_secs_f64()
-    );
-    for f in &ctx.findings {
-        text.push_str("- ");
-        text.push_str(f);
-        text.push('\n');
-    }
-    text.push_str(&format!(
-        "\nOpen {} (self-contained) or {}.\n",
-        args.out.join("report.html").display(),
-        args.out.join("report.md").display()
-    ));
-    super::print(&text)
+    let (context, files) = result?;
+    Ok(Written {
+        context,
+        files,
+        seconds: started.elapsed().as_secs_f64(),
+    })
 }
 
 /// Builds the whole report; returns the context and the number of files written.
-fn build(args: &Args, progress: &Progress) -> Result<(Context, usize), CliError> {
+fn build(
+    geometry: &GeometryArgs,
+    out: &Path,
+    progress: &Progress,
+) -> Result<(Context, usize), CliError> {
     progress.step("model");
-    let vehicle = vehicle::load(args.geometry.as_deref())?;
-    let embedded = args.geometry.is_none();
+    let vehicle = geometry.load()?;
+    let embedded = geometry.is_embedded();
     // From [actuators] or the cylinders; with neither, refused before anything is written.
     let limits = limits(&vehicle)?;
     let (model, linear) = linear_model(&vehicle)?;
     let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
     let controller = ComputedTorque::design(&linear, &limits, &JointErrorBounds::THESIS)
         .map_err(|e| CliError::Numeric(e.to_string()))?;
-    output_dir(&args.out)?;
+    output_dir(out)?;
     let mut ctx = Context {
         vehicle,
         embedded,
@@ -239,7 +224,7 @@ fn build(args: &Args, progress: &Progress) -> Result<(Context, usize), CliError>
         trajectory,
         limits,
         controller,
-        dir: args.out.clone(),
+        dir: out.to_path_buf(),
         findings: Vec::new(),
         files: Vec::new(),
     };
@@ -272,7 +257,7 @@ fn build(args: &Args, progress: &Progress) -> Result<(Context, usize), CliError>
          simulation — and says where the result agrees with the thesis and where it does not. \
          SI units, with the thesis's units beside them where it used them.",
         env!("CARGO_PKG_VERSION"),
-        match &args.geometry {
+        match geometry.path() {
             Some(p) => format!("the geometry file `{}`", p.display()),
             None => "the embedded VCUUV geometry".into(),
         }
@@ -282,13 +267,13 @@ fn build(args: &Args, progress: &Progress) -> Result<(Context, usize), CliError>
     doc.blocks.extend(body.blocks);
     files_section(&mut doc, &ctx);
 
-    let md = args.out.join("report.md");
-    write(&md, &doc.to_markdown())?;
+    let md = out.join("report.md");
+    write_file(&md, &doc.to_markdown())?;
     let html = doc
-        .to_html(&title, &args.out)
+        .to_html(&title, out)
         .map_err(|(path, source)| CliError::Io { path, source })?;
-    let html_path = args.out.join("report.html");
-    write(&html_path, &html)?;
+    let html_path = out.join("report.html");
+    write_file(&html_path, &html)?;
     let written = ctx.files.len() + 2;
     Ok((ctx, written))
 }
@@ -309,7 +294,7 @@ fn files_section(doc: &mut Document, ctx: &Context) {
     );
 }
 
-fn write(path: &Path, text: &str) -> Result<(), CliError> {
+fn write_file(path: &Path, text: &str) -> Result<(), CliError> {
     std::fs::write(path, text).map_err(|source| CliError::Io {
         path: path.display().to_string(),
         source,

@@ -4,8 +4,8 @@
 
 use super::Context;
 use super::document::{Document, Table};
-use crate::commands::codegen::expanded;
 use crate::error::CliError;
+use crate::operations::expanded;
 use codegen::{ParamMode, Parameters, Request, Support};
 
 /// Writes the generated-code section.

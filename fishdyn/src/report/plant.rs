@@ -3,8 +3,8 @@
 
 use super::document::{Document, Table};
 use super::{Context, file_name, num};
-use crate::commands::hydraulics::{feedforward, figures_c1_to_c6, write_instants_csv};
 use crate::error::CliError;
+use crate::plant::{feedforward, figures_c1_to_c6, write_instants_csv};
 use control::actuator::THESIS_U_MAX_IN_LBF;
 use geometry::Vehicle;
 use geometry::units::{GPM, IN_LBF, INCH, LBF, MILLIAMPERE, PSI};
