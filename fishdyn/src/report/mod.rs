@@ -241,7 +241,7 @@ fn build(
     plant::section(&mut ctx, &mut body)?;
     progress.step("generated code");
     generated::section(&mut ctx, &mut body)?;
-    interpretations::section(&mut body);
+    interpretations::section(&mut body)?;
     progress.step("documents");
 
     let mut doc = Document::default();
