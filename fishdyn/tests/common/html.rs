@@ -191,11 +191,8 @@ pub fn check(html: &str) -> Result<Page, String> {
         };
         let parent = stack.last().map(String::as_str);
         match (parents, parent) {
-            (Some(allowed), p) if allowed.is_empty() => {
-                if p.is_some() {
-                    return Err(format!("byte {at}: <{name}> inside <{}>", p.unwrap()));
-                }
-            }
+            (Some([]), Some(p)) => return Err(format!("byte {at}: <{name}> inside <{p}>")),
+            (Some([]), None) => {}
             (Some(allowed), Some(p)) if !allowed.contains(&p) => {
                 return Err(format!("byte {at}: <{name}> inside <{p}>"));
             }
@@ -219,7 +216,7 @@ pub fn check(html: &str) -> Result<Page, String> {
         {
             return Err(format!("byte {at}: block <{name}> inside <{p}>"));
         }
-        if name == "body" && counts.get("head").is_none() {
+        if name == "body" && !counts.contains_key("head") {
             body_seen_before_head = true;
         }
         *counts.entry(name.clone()).or_default() += 1;
