@@ -47,9 +47,15 @@ fn same_json_on_one_and_two_threads_with_ordered_quantiles() {
             assert!(at("p50") <= at("p90") && at("p90") <= at("p99") && at("p99") <= at("max"));
         }
     }
-    assert_eq!(v["worst_sample"]["parameters"].as_array().unwrap().len(), 32);
+    assert_eq!(
+        v["worst_sample"]["parameters"].as_array().unwrap().len(),
+        32
+    );
     // Another seed is another sweep.
-    let other = stdout(&fishdyn(&["sweep", "--samples", SAMPLES, "--json", "--seed", "7"], None));
+    let other = stdout(&fishdyn(
+        &["sweep", "--samples", SAMPLES, "--json", "--seed", "7"],
+        None,
+    ));
     assert_ne!(one, other);
 }
 
@@ -62,14 +68,26 @@ fn merged_shards_print_the_whole_sweep() {
         let shard = format!("{k}/3");
         let d = dir.to_str().unwrap();
         let out = stdout(&fishdyn(
-            &["sweep", "--samples", SAMPLES, "--shard", &shard, "--out", d, "--json"],
+            &[
+                "sweep",
+                "--samples",
+                SAMPLES,
+                "--shard",
+                &shard,
+                "--out",
+                d,
+                "--json",
+            ],
             None,
         ));
         let v: serde_json::Value = serde_json::from_str(&out).unwrap();
         assert_eq!(v["samples"], 8);
         files.push(dir.join(format!("sweep_shard{k}of3_samples.json")));
         assert!(dir.join(format!("sweep_shard{k}of3.csv")).is_file());
-        assert!(dir.join(format!("sweep_shard{k}of3_histogram.png")).is_file());
+        assert!(
+            dir.join(format!("sweep_shard{k}of3_histogram.png"))
+                .is_file()
+        );
     }
     let mut args = vec!["sweep", "merge", "--json"];
     args.extend(files.iter().rev().map(|f| f.to_str().unwrap()));

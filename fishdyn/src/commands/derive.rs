@@ -6,11 +6,10 @@
 //! picks quantities by the names the output uses. The listing itself (layout, JSON keys,
 //! streaming) is `symbolic::mechanics::derivation`.
 
-use crate::error::CliError;
-use crate::vehicle;
 use clap::ValueEnum;
+use fishdyn::vehicle;
+use fishdyn::{CliError, GeometryArgs};
 use std::io::{BufWriter, Write};
-use std::path::PathBuf;
 use symbolic::mechanics::chain::Chain;
 use symbolic::mechanics::derivation::{Derivation, Listing, Quantity, Selection};
 
@@ -28,11 +27,11 @@ pub enum Format {
 /// Arguments of `fishdyn derive`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Geometry file (TOML); default: the embedded VCUUV.
-    #[arg(long, conflicts_with = "links")]
-    pub geometry: Option<PathBuf>,
+    /// The vehicle.
+    #[command(flatten)]
+    pub geometry: GeometryArgs,
     /// Derive for N links with symbolic parameters instead of a geometry's numbers.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", conflicts_with = "geometry")]
     pub links: Option<usize>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -130,9 +129,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if args.regressor {
         let n = match args.links {
             Some(n) => n,
-            None => vehicle::load(args.geometry.as_deref())?.links.len(),
+            None => args.geometry.load()?.links.len(),
         };
-        return super::print(&regressor(n, args.format)?);
+        return fishdyn::output::print(&regressor(n, args.format)?);
     }
     let selection = match &args.only {
         Some(names) => names
@@ -152,7 +151,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             format!("{n}-link chain, symbolic parameters (SI)"),
         ),
         None => {
-            let v = vehicle::load(args.geometry.as_deref())?;
+            let v = args.geometry.load()?;
             let derivation = Derivation::derive(&Chain::new(v.links.len())?, selection);
             let values = vehicle::bindings(&v, derivation.chain());
             let description = format!(

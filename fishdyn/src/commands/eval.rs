@@ -11,19 +11,19 @@
 //! each parameter), `pi` (the geometry's P standard parameters, SI) and `pi_names`
 //! (their symbols, docs/model.md §12.1), with Y·pi = the torque of model D.
 
-use crate::error::CliError;
-use crate::vehicle;
 use dynamics::Dynamics;
+use fishdyn::output::rows;
+use fishdyn::vehicle;
+use fishdyn::{CliError, GeometryArgs};
 use nalgebra::DMatrix;
 use serde_json::json;
-use std::path::PathBuf;
 
 /// Arguments of `fishdyn eval`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Geometry file (TOML); default: the embedded VCUUV.
-    #[arg(long)]
-    pub geometry: Option<PathBuf>,
+    /// The vehicle.
+    #[command(flatten)]
+    pub geometry: GeometryArgs,
     /// Joint angles q1,q2,… (rad), relative.
     #[arg(
         long,
@@ -74,12 +74,6 @@ fn check(flag: &'static str, v: &[f64], n: usize) -> Result<(), CliError> {
         });
     }
     Ok(())
-}
-
-fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows())
-        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
-        .collect()
 }
 
 /// The numbers `eval` prints, row-major matrices.
@@ -140,7 +134,7 @@ fn model(v: &geometry::Vehicle, evaluator: Evaluator) -> Result<vehicle::Model, 
 
 /// Runs `fishdyn eval`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let v = vehicle::load(args.geometry.as_deref())?;
+    let v = args.geometry.load()?;
     let n = v.links.len();
     check("--q", &args.q, n)?;
     let qd = args.qd.clone().unwrap_or_else(|| vec![0.0; n]);
@@ -180,7 +174,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         &v.link_moments()
     ));
     out["pi_names"] = json!(y.standard_names());
-    super::print(&format!(
+    fishdyn::output::print(&format!(
         "{}\n",
         serde_json::to_string(&out).expect("finite numbers serialize")
     ))

@@ -1,17 +1,16 @@
 //! `fishdyn excite`: design a periodic excitation trajectory for identification
 //! (`ident::excite`; docs/model.md §12.8) and write it as CSV t, q, qd, qdd, U.
 
-use crate::error::CliError;
-use crate::vehicle;
+use fishdyn::{CliError, GeometryArgs};
 use ident::excite::{self, Limits, Settings};
 use std::path::PathBuf;
 
 /// Arguments of `fishdyn excite`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Geometry file (TOML); default: the embedded VCUUV.
-    #[arg(long)]
-    pub geometry: Option<PathBuf>,
+    /// The vehicle.
+    #[command(flatten)]
+    pub geometry: GeometryArgs,
     /// Write the trajectory CSV here (default: standard output).
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
@@ -47,7 +46,7 @@ pub struct Args {
 
 /// Runs `fishdyn excite`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let v = vehicle::load(args.geometry.as_deref())?;
+    let v = args.geometry.load()?;
     let n = v.links.len();
     if !(args.rate.is_finite() && args.rate > 0.0) || args.periods == 0 {
         return Err(CliError::Argument {
@@ -98,6 +97,6 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             path: path.display().to_string(),
             source,
         }),
-        None => super::print(&text),
+        None => fishdyn::output::print(&text),
     }
 }

@@ -7,8 +7,7 @@
 //! σ, N·m), `samples`, `consistency` (broken rules: {`name`, `rule`, `excess`,
 //! `significant`}).
 
-use crate::error::CliError;
-use crate::vehicle;
+use fishdyn::{CliError, GeometryArgs};
 use ident::identification::{self, Options};
 use serde_json::json;
 use std::fmt::Write;
@@ -27,10 +26,9 @@ pub struct Args {
     /// Swimming speed U (m/s) when the files have no U column.
     #[arg(long, value_name = "M_PER_S")]
     pub speed: Option<f64>,
-    /// Prior geometry (TOML): its link count and lengths define the model; default the
-    /// embedded VCUUV.
-    #[arg(long, value_name = "PRIOR")]
-    pub geometry: Option<PathBuf>,
+    /// The vehicle.
+    #[command(flatten)]
+    pub geometry: GeometryArgs,
     /// Half-width of the differentiating filter in samples (default: about 10 ms).
     #[arg(long)]
     pub half_width: Option<usize>,
@@ -45,7 +43,7 @@ pub struct Args {
 
 /// Runs `fishdyn identify`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let v = vehicle::load(args.geometry.as_deref())?;
+    let v = args.geometry.load()?;
     if let Some(u) = args.speed {
         if !(u.is_finite() && u >= 0.0) {
             return Err(CliError::Argument {
@@ -112,7 +110,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 "name": x.name, "rule": x.rule, "excess": x.excess, "significant": x.significant,
             })).collect::<Vec<_>>(),
         });
-        return super::print(&format!(
+        return fishdyn::output::print(&format!(
             "{}\n",
             serde_json::to_string_pretty(&out).expect("finite numbers serialize")
         ));
@@ -159,5 +157,5 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             }
         );
     }
-    super::print(&out)
+    fishdyn::output::print(&out)
 }

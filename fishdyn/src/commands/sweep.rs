@@ -18,8 +18,7 @@
 //! `files`. The same seed gives the same JSON whatever `RAYON_NUM_THREADS` is, and merged
 //! shards give the JSON of the whole sweep.
 
-use crate::error::CliError;
-use crate::vehicle;
+use fishdyn::{CliError, GeometryArgs};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write;
 use std::io::IsTerminal;
@@ -71,9 +70,9 @@ pub struct MergeArgs {
 /// Arguments of a sweep run.
 #[derive(clap::Args, Debug)]
 pub struct RunArgs {
-    /// Geometry file (TOML); default: the embedded VCUUV.
-    #[arg(long)]
-    pub geometry: Option<PathBuf>,
+    /// The vehicle.
+    #[command(flatten)]
+    pub geometry: GeometryArgs,
     /// What is swept.
     #[arg(long, value_enum, default_value = "model-error")]
     pub scenario: ScenarioArg,
@@ -109,7 +108,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 }
 
 fn sweep(args: &RunArgs) -> Result<(), CliError> {
-    let v = vehicle::load(args.geometry.as_deref())?;
+    let v = args.geometry.load()?;
     let settings = Settings {
         scenario: match args.scenario {
             ScenarioArg::ModelError => SweepScenario::ModelError,
@@ -184,9 +183,9 @@ fn finish(
     if json {
         let text =
             serde_json::to_string_pretty(&summary).map_err(|e| CliError::Numeric(e.to_string()))?;
-        return super::print(&(text + "\n"));
+        return fishdyn::output::print(&(text + "\n"));
     }
-    super::print(&table(&summary, elapsed))
+    fishdyn::output::print(&table(&summary, elapsed))
 }
 
 fn table(s: &Summary, elapsed: Option<f64>) -> String {
