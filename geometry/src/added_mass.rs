@@ -71,6 +71,31 @@ impl Vehicle {
             .collect()
     }
 
+    /// Added-mass moments of the forebody, the part of the profile forward of joint 1 (from
+    /// the nose, the first knot, to joint 1), in the coordinate ξ = −x measured *forward*
+    /// from joint 1 (docs/swimming.md §3): m0 = ∫ m_a, m1 = ∫ ξ m_a, m2 = ∫ ξ² m_a over
+    /// 0 ≤ ξ ≤ −x[0], `start` = m_a at joint 1 and `end` = m_a at the nose. `None` when the
+    /// profile does not reach forward of joint 1. Exact for the piecewise-linear profile, as
+    /// the link moments are.
+    #[must_use]
+    pub fn forebody_moments(&self) -> Option<Moments> {
+        let nose = *self.depth.x.first()?;
+        if nose >= 0.0 {
+            return None;
+        }
+        let m = self.moments_over(nose, 0.0);
+        // Over [nose, 0] in ξ' = x − nose: with ξ = −x = −nose − ξ' and l = −nose,
+        // ∫ ξ m_a = l m0 − m1', ∫ ξ² m_a = l² m0 − 2 l m1' + m2'.
+        let l = -nose;
+        Some(Moments {
+            m0: m.m0,
+            m1: l * m.m0 - m.m1,
+            m2: l * l * m.m0 - 2.0 * l * m.m1 + m.m2,
+            start: m.end,
+            end: m.start,
+        })
+    }
+
     /// Moments of m_a over [a, b] (m aft of joint 1), in the coordinate ξ = x − a.
     fn moments_over(&self, a: f64, b: f64) -> Moments {
         let mut breakpoints = vec![a];
@@ -132,7 +157,34 @@ mod tests {
         v.rho = rho;
         v.depth = DepthProfile { x, s };
         v.hydraulics = None;
+        v.forebody = None;
         v
+    }
+
+    /// A forebody of constant depth s0 over [−l, 0]: m_a = c s0² constant, so in ξ = −x
+    /// forward of joint 1, m0 = c s0² l, m1 = c s0² l²/2, m2 = c s0² l³/3 (as for a link);
+    /// a profile that starts at joint 1 has no forebody.
+    #[test]
+    fn forebody_moments_are_taken_forward_of_joint_1() {
+        let (rho, s0, l) = (1000.0, 0.2, 0.6);
+        let v = vehicle(&[0.3], rho, vec![-l, 0.0, 0.3], vec![s0, s0, 0.1]);
+        let ma = 0.25 * PI * rho * s0 * s0;
+        let m = v.forebody_moments().unwrap();
+        assert!(rel(m.m0, ma * l) < 1e-13);
+        assert!(rel(m.m1, ma * l * l / 2.0) < 1e-13);
+        assert!(rel(m.m2, ma * l.powi(3) / 3.0) < 1e-13);
+        assert!(rel(m.start, ma) < 1e-13 && rel(m.end, ma) < 1e-13);
+        // A linear taper to a point at the nose, s = s0 (1 − ξ/l): with t = ξ/l,
+        // m_a = c s0² (1 − t)², so m0 = c s0² l/3, m1 = c s0² l² ∫ t(1 − t)² dt = c s0² l²/12,
+        // m2 = c s0² l³ ∫ t²(1 − t)² dt = c s0² l³/30, and end (the nose) = 0.
+        let v = vehicle(&[0.3], rho, vec![-l, 0.0, 0.3], vec![0.0, s0, 0.1]);
+        let m = v.forebody_moments().unwrap();
+        assert!(rel(m.m0, ma * l / 3.0) < 1e-13);
+        assert!(rel(m.m1, ma * l * l / 12.0) < 1e-13);
+        assert!(rel(m.m2, ma * l.powi(3) / 30.0) < 1e-13);
+        assert_eq!(m.end, 0.0);
+        let v = vehicle(&[0.3], rho, vec![0.0, 0.3], vec![s0, s0]);
+        assert_eq!(v.forebody_moments(), None);
     }
 
     /// Linear interpolation, clamping outside, on a hand-checkable table.

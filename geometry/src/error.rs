@@ -164,6 +164,33 @@ pub enum Problem {
         /// The file's length unit symbol.
         unit: String,
     },
+    /// A `[forebody]` is given but the depth table does not reach forward of joint 1: the
+    /// forebody's extent (and its added mass) is the profile from the nose to joint 1.
+    #[error(
+        "a forebody needs the depth table to reach forward to the nose (depth.x[0] < 0), \
+         but its first knot is at {}",
+        WithUnit(*.first, .unit)
+    )]
+    NoNose {
+        /// The first knot position, in the file's length unit.
+        first: f64,
+        /// The file's length unit symbol.
+        unit: String,
+    },
+    /// The forebody's centroid lies forward of the nose.
+    #[error(
+        "must lie between joint 1 and the nose, 0 to {} forward of joint 1, got {}",
+        WithUnit(*.nose, .unit),
+        WithUnit(*.value, .unit)
+    )]
+    CentroidOutsideForebody {
+        /// The centroid distance found, in the file's length unit.
+        value: f64,
+        /// The nose's distance forward of joint 1, in the file's length unit.
+        nose: f64,
+        /// The file's length unit symbol.
+        unit: String,
+    },
     /// The number of cylinders differs from the number of links (one cylinder per joint).
     #[error("there must be one cylinder per link: {links} links but {cylinders} cylinders")]
     CylinderCount {

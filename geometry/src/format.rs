@@ -20,7 +20,8 @@ use toml::de::{DeTable, DeValue};
 
 use crate::error::{GeometryError, Problem};
 use crate::model::{
-    Attachment, Cylinder, DepthProfile, Gait, Hydraulics, Link, Orientation, Vehicle,
+    Attachment, Cylinder, DepthProfile, Drag, Forebody, Gait, Hydraulics, Link, Orientation,
+    Vehicle,
 };
 use crate::units;
 
@@ -109,6 +110,26 @@ struct RawFile {
     gait: Option<Spanned<RawGait>>,
     depth: Option<Spanned<RawDepth>>,
     hydraulics: Option<Spanned<RawHydraulics>>,
+    forebody: Option<Spanned<RawForebody>>,
+    drag: Option<Spanned<RawDrag>>,
+}
+
+/// `[forebody]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawForebody {
+    mass: Option<Spanned<f64>>,
+    inertia: Option<Spanned<f64>>,
+    centroid: Option<Spanned<f64>>,
+}
+
+/// `[drag]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDrag {
+    axial_coefficient: Option<Spanned<f64>>,
+    wetted_area: Option<Spanned<f64>>,
+    crossflow_coefficient: Option<Spanned<f64>>,
 }
 
 /// `[units]`.
@@ -348,6 +369,20 @@ impl<'a> Reader<'a> {
             Some(h) => Some(self.hydraulics(h, &units, links.len())?),
             None => None,
         };
+        // The nose's distance forward of joint 1 in the file's length unit, as written (the
+        // default profile's in SI, converted).
+        let nose = match raw.depth.as_ref().and_then(|d| d.get_ref().x.as_ref()) {
+            Some(x) => -x.get_ref().first().map_or(0.0, |v| *v.get_ref()),
+            None => -depth.x[0] / units.length.to_si,
+        };
+        let forebody = match &raw.forebody {
+            Some(f) => Some(self.forebody(f, &units, nose)?),
+            None => None,
+        };
+        let drag = match &raw.drag {
+            Some(d) => Some(self.drag(d, &units)?),
+            None => None,
+        };
         Ok(Vehicle {
             name,
             links,
@@ -355,6 +390,8 @@ impl<'a> Reader<'a> {
             gait,
             depth,
             hydraulics,
+            forebody,
+            drag,
         })
     }
 
@@ -686,6 +723,81 @@ impl<'a> Reader<'a> {
             ));
         }
         Ok(DepthProfile { x, s })
+    }
+
+    /// `[forebody]`: positive mass and inertia, the centroid between joint 1 and the nose; the
+    /// depth table (already validated) must reach forward of joint 1 to the nose, `nose` (in
+    /// the file's length unit) forward of it.
+    fn forebody(
+        &self,
+        table: &Spanned<RawForebody>,
+        units: &FileUnits,
+        nose: f64,
+    ) -> Result<Forebody, GeometryError> {
+        let f = table.get_ref();
+        let req = |v: &Option<Spanned<f64>>, key: &str| {
+            self.required(v, Some(table.span()), &format!("forebody.{key}"))
+                .cloned()
+                .map(|v| (v, format!("forebody.{key}")))
+        };
+        let (v, field) = req(&f.mass, "mass")?;
+        let mass = self.positive(&v, &field, &units.mass)?;
+        let (v, field) = req(&f.inertia, "inertia")?;
+        let inertia = self.positive(&v, &field, &units.inertia)?;
+        let (centroid_raw, centroid_field) = req(&f.centroid, "centroid")?;
+        let centroid = self.non_negative(&centroid_raw, &centroid_field, &units.length)?;
+        if nose <= 0.0 {
+            return Err(self.error(
+                Some(table.span()),
+                "forebody",
+                Problem::NoNose {
+                    first: -nose,
+                    unit: units.length.symbol.clone(),
+                },
+            ));
+        }
+        if *centroid_raw.get_ref() > nose {
+            return Err(self.error(
+                Some(centroid_raw.span()),
+                centroid_field,
+                Problem::CentroidOutsideForebody {
+                    value: *centroid_raw.get_ref(),
+                    nose,
+                    unit: units.length.symbol.clone(),
+                },
+            ));
+        }
+        Ok(Forebody {
+            mass,
+            inertia,
+            centroid,
+        })
+    }
+
+    /// `[drag]`: coefficients ≥ 0 (dimensionless), a positive wetted area in the length unit
+    /// squared.
+    fn drag(&self, table: &Spanned<RawDrag>, units: &FileUnits) -> Result<Drag, GeometryError> {
+        let d = table.get_ref();
+        let req = |v: &Option<Spanned<f64>>, key: &str| {
+            self.required(v, Some(table.span()), &format!("drag.{key}"))
+                .cloned()
+                .map(|v| (v, format!("drag.{key}")))
+        };
+        let area = Unit {
+            symbol: format!("{}^2", units.length.symbol),
+            to_si: units.length.to_si * units.length.to_si,
+        };
+        let (v, field) = req(&d.axial_coefficient, "axial_coefficient")?;
+        let axial_coefficient = self.non_negative(&v, &field, &Unit::dimensionless())?;
+        let (v, field) = req(&d.wetted_area, "wetted_area")?;
+        let wetted_area = self.positive(&v, &field, &area)?;
+        let (v, field) = req(&d.crossflow_coefficient, "crossflow_coefficient")?;
+        let crossflow_coefficient = self.non_negative(&v, &field, &Unit::dimensionless())?;
+        Ok(Drag {
+            axial_coefficient,
+            wetted_area,
+            crossflow_coefficient,
+        })
     }
 
     /// `[hydraulics]`: positive pressures, gain and current, one valid cylinder per link.

@@ -5,12 +5,13 @@
 //! declares. The reader ([`Vehicle::from_toml_str`], [`Vehicle::from_path`]) validates it
 //! and converts it to the SI [`Vehicle`], reporting problems as located [`GeometryError`]s.
 //! The VCUUV of the thesis is built in ([`VCUUV_TOML`], [`Vehicle::vcuuv`]).
-//! [`added_mass`] gives Lighthill's added mass along the tail and its exact per-link
-//! moments; [`units`] holds the conversion factors of the thesis's units.
+//! [`added_mass`] gives Lighthill's added mass along the body and its exact per-link (and
+//! forebody) moments; [`estimate`] the documented estimates of the forebody and the drag; [`units`] holds the conversion factors of the thesis's units.
 #![warn(missing_docs)]
 
 pub mod added_mass;
 mod error;
+pub mod estimate;
 pub mod format;
 mod model;
 pub mod units;

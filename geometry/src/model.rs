@@ -94,8 +94,37 @@ pub struct Hydraulics {
     pub valve_max_current: f64,
 }
 
+/// The rigid forebody the tail hangs from (docs/swimming.md §2), SI: what a floating-base
+/// (free-swimming) model needs beyond the tail. Its extent is the part of the depth profile
+/// forward of joint 1, from the nose (the profile's first knot, x < 0) to joint 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Forebody {
+    /// Mass of the hull with everything rigidly attached to it (batteries, electronics,
+    /// ballast, the hydraulic power unit), kg (> 0).
+    pub mass: f64,
+    /// Moment of inertia about the vertical axis through the forebody's centroid, kg·m² (> 0).
+    pub inertia: f64,
+    /// Distance from joint 1 forward to the forebody's centroid along its axis, m
+    /// (0 ≤ centroid ≤ the nose's distance from joint 1).
+    pub centroid: f64,
+}
+
+/// The resistive (viscous) drag of the free-swimming body (docs/swimming.md §4), SI and
+/// dimensionless.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drag {
+    /// Axial drag coefficient C_D on the wetted area: the axial drag is
+    /// ½ ρ C_D S U|U| along the forebody's axis (≥ 0).
+    pub axial_coefficient: f64,
+    /// Wetted area S of the whole body, fin included, m² (> 0).
+    pub wetted_area: f64,
+    /// Cross-flow drag coefficient C_Dc: a slice of depth s moving sideways through the water
+    /// at w feels ½ ρ C_Dc s |w| w per unit length (≥ 0).
+    pub crossflow_coefficient: f64,
+}
+
 /// A complete vehicle: the chain, the water, the gait, the depth profile and optionally
-/// the hydraulics.
+/// the hydraulics, the forebody and the drag of the free-swimming body.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
     /// Human-readable name of the geometry (e.g. "VCUUV").
@@ -110,4 +139,8 @@ pub struct Vehicle {
     pub depth: DepthProfile,
     /// Hydraulic plant, if the file describes one.
     pub hydraulics: Option<Hydraulics>,
+    /// The rigid forebody, if the file describes one (needed to swim free).
+    pub forebody: Option<Forebody>,
+    /// The body's resistive drag, if the file describes it (needed to swim free in water).
+    pub drag: Option<Drag>,
 }

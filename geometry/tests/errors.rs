@@ -89,7 +89,7 @@ fn unknown_field_at_top_level() {
         e.to_string(),
         format!(
             "rig.toml:{}: colour: unknown field `colour`, expected one of `name`, `units`, \
-             `water`, `links`, `gait`, `depth`, `hydraulics`",
+             `water`, `links`, `gait`, `depth`, `hydraulics`, `forebody`, `drag`",
             line_of(&text, "colour", 0)
         )
     );
@@ -586,6 +586,111 @@ fn overflow_of_the_speed() {
             "rig.toml:{}: gait.speed_body_lengths_per_s: is too large: its SI value overflows, \
              got 1e300 body lengths/s",
             line_of(&text, "speed_body", 0)
+        ),
+    );
+}
+
+/// The fixture with a forebody (the depth table reaching forward to a nose at −12 in) and
+/// the drag of the free-swimming body.
+fn with_forebody(forebody: &str, drag: &str) -> String {
+    let text = edit("x = [0.0, 9.0, 18.0]", "x = [-12.0, 0.0, 9.0, 18.0]");
+    let text = text.replacen("s = [6.0, 4.0, 5.0]", "s = [0.0, 6.0, 4.0, 5.0]", 1);
+    format!("{text}\n[forebody]\n{forebody}\n\n[drag]\n{drag}\n")
+}
+
+const FOREBODY: &str = "mass = 20.0\ninertia = 400.0\ncentroid = 5.0";
+const DRAG: &str = "axial_coefficient = 0.005\nwetted_area = 900.0\ncrossflow_coefficient = 1.0";
+
+#[test]
+fn forebody_and_drag_in_file_units() {
+    let v = Vehicle::from_toml_str(&with_forebody(FOREBODY, DRAG), "rig.toml").unwrap();
+    let f = v.forebody.unwrap();
+    assert!((f.mass - 20.0 * 0.45359237).abs() < 1e-12);
+    assert!((f.inertia - 400.0 * 0.45359237 * 0.0254 * 0.0254).abs() < 1e-12);
+    assert!((f.centroid - 5.0 * 0.0254).abs() < 1e-15);
+    let d = v.drag.unwrap();
+    assert_eq!(d.axial_coefficient, 0.005);
+    assert!((d.wetted_area - 900.0 * 0.0254 * 0.0254).abs() < 1e-15);
+    assert_eq!(d.crossflow_coefficient, 1.0);
+}
+
+#[test]
+fn forebody_needs_a_nose() {
+    // The fixture's own depth table starts at joint 1.
+    let text = format!("{BASE}\n[forebody]\n{FOREBODY}\n");
+    assert_fails(
+        &text,
+        &format!(
+            "rig.toml:{}: forebody: a forebody needs the depth table to reach forward to the \
+             nose (depth.x[0] < 0), but its first knot is at 0 in",
+            line_of(&text, "[forebody]", 0)
+        ),
+    );
+}
+
+#[test]
+fn forebody_values_are_checked() {
+    let text = with_forebody("mass = 20.0\ninertia = 400.0\ncentroid = 12.5", DRAG);
+    assert_fails(
+        &text,
+        &format!(
+            "rig.toml:{}: forebody.centroid: must lie between joint 1 and the nose, 0 to 12 in \
+             forward of joint 1, got 12.5 in",
+            line_of(&text, "centroid = 12.5", 0)
+        ),
+    );
+    let text = with_forebody("mass = -1.0\ninertia = 400.0\ncentroid = 5.0", DRAG);
+    assert_fails(
+        &text,
+        &format!(
+            "rig.toml:{}: forebody.mass: must be positive, got -1 lbm",
+            line_of(&text, "mass = -1.0", 0)
+        ),
+    );
+    let text = with_forebody("mass = 20.0\ncentroid = 5.0", DRAG);
+    assert_fails(
+        &text,
+        &format!(
+            "rig.toml:{}: forebody.inertia: missing (required)",
+            line_of(&text, "[forebody]", 0)
+        ),
+    );
+    let text = with_forebody(&format!("{FOREBODY}\nlength = 3.0"), DRAG);
+    let e = fail(&text);
+    assert_eq!(e.field, "forebody.length", "{e}");
+    assert!(matches!(e.problem, Problem::Schema(_)), "{e}");
+}
+
+#[test]
+fn drag_values_are_checked() {
+    let text = with_forebody(
+        FOREBODY,
+        "axial_coefficient = 0.005\nwetted_area = 0.0\ncrossflow_coefficient = 1.0",
+    );
+    assert_fails(
+        &text,
+        &format!(
+            "rig.toml:{}: drag.wetted_area: must be positive, got 0 in^2",
+            line_of(&text, "wetted_area = 0.0", 0)
+        ),
+    );
+    let text = with_forebody(
+        FOREBODY,
+        "axial_coefficient = -0.005\nwetted_area = 900.0\ncrossflow_coefficient = 1.0",
+    );
+    assert_fails(
+        &text,
+        &format!(
+            "rig.toml:{}: drag.axial_coefficient: must not be negative, got -0.005",
+            line_of(&text, "axial_coefficient = -0.005", 0)
+        ),
+    );
+    let text = with_forebody(FOREBODY, "axial_coefficient = 0.005\nwetted_area = 900.0");
+    assert_fails(
+        &text,
+        &format!(
+            "rig.toml:{}: drag.crossflow_coefficient: missing (required)",
+            line_of(&text, "[drag]", 0)
         ),
     );
 }

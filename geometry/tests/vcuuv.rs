@@ -76,20 +76,53 @@ fn tip_amplitude_reproduces_model_section_3() {
     assert!((a / INCH - 4.88).abs() < 0.005, "a(tip) = {} in", a / INCH);
 }
 
+/// The tail's knots are docs/model.md §2.4's table; the forebody's (x < 0) are
+/// docs/swimming.md §2's, an elliptical nose at −37.5 in rising to the 19.54 in maximum.
 #[test]
 fn depth_is_the_model_section_2_table() {
     let v = Vehicle::vcuuv();
     let x = [
-        0.0, 5.5, 11.45, 14.1, 18.4, 22.65, 27.0, 31.3, 32.98, 35.6, 38.2, 41.6, 45.1, 48.48,
+        -37.5, -36.0, -33.5, -29.5, -24.5, -18.5, -11.5, -4.8, 0.0, 5.5, 11.45, 14.1, 18.4,
+        22.65, 27.0, 31.3, 32.98, 35.6, 38.2, 41.6, 45.1, 48.48,
     ];
     let s = [
-        18.5, 17.2, 15.1, 13.8, 11.2, 8.6, 6.0, 3.6, 3.0, 2.4, 8.6, 15.5, 19.8, 21.5,
+        0.0, 5.85, 9.36, 12.80, 15.60, 17.74, 19.13, 19.54, 18.5, 17.2, 15.1, 13.8, 11.2, 8.6,
+        6.0, 3.6, 3.0, 2.4, 8.6, 15.5, 19.8, 21.5,
     ];
     assert_eq!(v.depth.x.len(), x.len());
     for i in 0..x.len() {
         assert!((v.depth.x[i] - x[i] * INCH).abs() < 1e-15);
         assert!((v.depth.s[i] - s[i] * INCH).abs() < 1e-15);
     }
+    // The maximum depth is the thesis's 19.54 in (§2.3), on the forebody.
+    let max = v.depth.s.iter().fold(0.0_f64, |m, s| m.max(*s));
+    assert!(rel(max, 19.54 * INCH) < EXACT);
+}
+
+/// The forebody and drag tables are the documented estimates (geometry::estimate), to the
+/// figures printed in the file: recomputed here from the depth profile, link 1 and the
+/// formulas of docs/swimming.md §2 and §4.
+#[test]
+fn forebody_and_drag_are_the_documented_estimates() {
+    use geometry::estimate::{
+        SEA_WATER_VISCOSITY, form_factor, ittc_friction, neutral_buoyancy_forebody, wetted_area,
+        width_ratio,
+    };
+    let v = Vehicle::vcuuv();
+    let f = v.forebody.expect("the VCUUV has a forebody");
+    let kappa = width_ratio(&v).unwrap();
+    assert!((kappa - 0.609).abs() < 5e-4, "κ = {kappa}");
+    let e = neutral_buoyancy_forebody(&v.depth, v.rho, kappa).unwrap();
+    // Printed to 4 significant figures: 176.5 lbm, 15890 lbm·in², 14.47 in.
+    assert!(rel(f.mass, e.mass) < 5e-4, "{} vs {}", f.mass, e.mass);
+    assert!(rel(f.inertia, e.inertia) < 5e-4, "{} vs {}", f.inertia, e.inertia);
+    assert!(rel(f.centroid, e.centroid) < 5e-4, "{} vs {}", f.centroid, e.centroid);
+    let d = v.drag.expect("the VCUUV has drag coefficients");
+    assert!(rel(d.wetted_area, wetted_area(&v, kappa)) < 5e-4);
+    let re = v.gait.speed * v.gait.body_length / SEA_WATER_VISCOSITY;
+    let cd = ittc_friction(re) * form_factor(19.54 / 86.0);
+    assert!((d.axial_coefficient - cd).abs() < 5e-5, "{cd}");
+    assert_eq!(d.crossflow_coefficient, 1.2);
 }
 
 #[test]
@@ -203,6 +236,8 @@ centroid = 6.0
     assert_eq!(v.gait, d.gait);
     assert_eq!(v.depth, d.depth);
     assert_eq!(v.hydraulics, None);
+    assert_eq!(v.forebody, None);
+    assert_eq!(v.drag, None);
     // SI by default for the keys [units] leaves out: mass in kg, inertia in kg·m².
     assert_eq!(v.links[0].mass, 3.0);
     assert_eq!(v.links[0].inertia, 0.02);

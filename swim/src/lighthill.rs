@@ -550,6 +550,8 @@ mod tests {
                 s: DEPTH_S_IN.iter().map(|v| v * IN).collect(),
             },
             hydraulics: None,
+            forebody: None,
+            drag: None,
         }
     }
 
