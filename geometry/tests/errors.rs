@@ -89,7 +89,7 @@ fn unknown_field_at_top_level() {
         e.to_string(),
         format!(
             "rig.toml:{}: colour: unknown field `colour`, expected one of `name`, `units`, \
-             `water`, `links`, `gait`, `depth`, `hydraulics`, `forebody`, `drag`",
+             `water`, `links`, `gait`, `depth`, `hydraulics`, `actuators`, `forebody`, `drag`",
             line_of(&text, "colour", 0)
         )
     );

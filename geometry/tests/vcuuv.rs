@@ -94,8 +94,15 @@ fn depth_is_the_model_section_2_table() {
         assert!((v.depth.x[i] - x[i] * INCH).abs() < 1e-15);
         assert!((v.depth.s[i] - s[i] * INCH).abs() < 1e-15);
     }
-    // The maximum depth is the thesis's 19.54 in (§2.3), on the forebody.
-    let max = v.depth.s.iter().fold(0.0_f64, |m, s| m.max(*s));
+    // The body's maximum depth is the thesis's 19.54 in (§2.3), on the forebody (the fin's
+    // 21.5 in span at the tip is not the body's depth).
+    let max = v
+        .depth
+        .x
+        .iter()
+        .zip(&v.depth.s)
+        .filter(|(x, _)| **x <= 0.0)
+        .fold(0.0_f64, |m, (_, s)| m.max(*s));
     assert!(rel(max, 19.54 * INCH) < EXACT);
 }
 
