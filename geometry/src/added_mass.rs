@@ -73,7 +73,7 @@ impl Vehicle {
 
     /// Added-mass moments of the forebody, the part of the profile forward of joint 1 (from
     /// the nose, the first knot, to joint 1), in the coordinate ξ = −x measured *forward*
-    /// from joint 1 (docs/swimming.md §3): m0 = ∫ m_a, m1 = ∫ ξ m_a, m2 = ∫ ξ² m_a over
+    /// from joint 1 (docs/model.md §11.2): m0 = ∫ m_a, m1 = ∫ ξ m_a, m2 = ∫ ξ² m_a over
     /// 0 ≤ ξ ≤ −x[0], `start` = m_a at joint 1 and `end` = m_a at the nose. `None` when the
     /// profile does not reach forward of joint 1. Exact for the piecewise-linear profile, as
     /// the link moments are.

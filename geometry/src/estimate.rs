@@ -1,6 +1,6 @@
 //! Documented estimates of what the thesis does not give: the forebody's mass, centroid and
 //! yaw inertia from neutral buoyancy, the body's wetted area, and its friction drag
-//! (docs/swimming.md §2 and §4). The VCUUV's `[forebody]` and `[drag]` tables hold the
+//! (docs/model.md §11.2 and §11.4). The VCUUV's `[forebody]` and `[drag]` tables hold the
 //! numbers these functions give, rounded; the tests recompute them, so the file's values are
 //! reproducible rather than typed.
 //!
@@ -14,7 +14,7 @@
 
 use std::f64::consts::PI;
 
-use crate::model::{DepthProfile, Forebody, Vehicle};
+use crate::model::{DepthProfile, Drag, Forebody, Vehicle};
 
 /// 3-point Gauss–Legendre on [−1, 1], exact for polynomials of degree ≤ 5.
 const GAUSS: [(f64, f64); 3] = [
@@ -125,6 +125,40 @@ pub fn form_factor(thickness_ratio: f64) -> f64 {
 /// value of the ITTC's fresh- and sea-water property tables (ITTC Recommended Procedure
 /// 7.5-02-01-03, 2011).
 pub const SEA_WATER_VISCOSITY: f64 = 1.1892e-6;
+
+/// Cross-flow drag coefficient of a circular cylinder in subcritical flow, 1.2 (Hoerner,
+/// Fluid-Dynamic Drag, 1965, chapter 3): the default of `[drag].crossflow_coefficient`.
+pub const CROSSFLOW_COEFFICIENT: f64 = 1.2;
+
+/// The documented default drag of a vehicle whose file has no `[drag]` table
+/// (docs/model.md §11.4): the axial coefficient is the ITTC 1957 friction line at the gait's
+/// Reynolds number U L / ν (sea water, [`SEA_WATER_VISCOSITY`]) times Hoerner's form factor
+/// of the body's thickness ratio (largest depth forward of the fin over the body length), on
+/// the [`wetted_area`] of sections [`width_ratio`] wide; the cross-flow coefficient is
+/// [`CROSSFLOW_COEFFICIENT`]. `None` when link 1 gives no width ratio or the gait speed is
+/// zero (no Reynolds number).
+#[must_use]
+pub fn default_drag(vehicle: &Vehicle) -> Option<Drag> {
+    let kappa = width_ratio(vehicle)?;
+    let re = vehicle.gait.speed * vehicle.gait.body_length / SEA_WATER_VISCOSITY;
+    if !(re > 100.0 && re.is_finite()) {
+        return None;
+    }
+    let tip: f64 = vehicle.links.iter().map(|l| l.length).sum();
+    let pivot = tip - vehicle.links.last().map_or(0.0, |l| l.length);
+    let depth = vehicle
+        .depth
+        .x
+        .iter()
+        .zip(&vehicle.depth.s)
+        .filter(|(x, _)| **x <= pivot)
+        .fold(0.0_f64, |m, (_, s)| m.max(*s));
+    Some(Drag {
+        axial_coefficient: ittc_friction(re) * form_factor(depth / vehicle.gait.body_length),
+        wetted_area: wetted_area(vehicle, kappa),
+        crossflow_coefficient: CROSSFLOW_COEFFICIENT,
+    })
+}
 
 #[cfg(test)]
 mod tests {

@@ -111,7 +111,7 @@ pub struct Actuators {
     pub bandwidth: Option<Vec<f64>>,
 }
 
-/// The rigid forebody the tail hangs from (docs/swimming.md §2), SI: what a floating-base
+/// The rigid forebody the tail hangs from (docs/model.md §11.2), SI: what a floating-base
 /// (free-swimming) model needs beyond the tail. Its extent is the part of the depth profile
 /// forward of joint 1, from the nose (the profile's first knot, x < 0) to joint 1.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,7 +126,7 @@ pub struct Forebody {
     pub centroid: f64,
 }
 
-/// The resistive (viscous) drag of the free-swimming body (docs/swimming.md §4), SI and
+/// The resistive (viscous) drag of the free-swimming body (docs/model.md §11.4), SI and
 /// dimensionless.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Drag {

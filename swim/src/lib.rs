@@ -17,4 +17,4 @@
 pub mod gait;
 pub mod lighthill;
 mod periodic;
-mod quadrature;
+pub mod quadrature;

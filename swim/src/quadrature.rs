@@ -4,7 +4,7 @@
 /// of degree `2n − 1`. Nodes are the roots of the Legendre polynomial `P_n`, found by Newton's
 /// method from Tricomi's approximation `cos(π(i − ¼)/(n + ½))`; weights are
 /// `2 / ((1 − x²) P_n'(x)²)`. Accurate to a few ulps for `n ≤ 64`.
-pub(crate) fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
     let mut rule = Vec::with_capacity(n);
     for i in 1..=n {
         let mut x = (std::f64::consts::PI * (i as f64 - 0.25) / (n as f64 + 0.5)).cos();

@@ -1,0 +1,208 @@
+//! The water's forces on the free body (docs/model.md §11.3–§11.4).
+//!
+//! **Reactive (Lighthill's large-amplitude elongated-body theory).** Every cross-section of
+//! the body, nose to tail tip, carries the fluid momentum `m_a w n` per unit length, with
+//! `m_a = (π/4) ρ s²` the sway added mass of a section of depth s, `n` the section's normal
+//! and `w = v·n` its lateral velocity through the water. The fluid's kinetic energy
+//! `T_f = ½ ∫ m_a w² dx` joins the bodies' in Lagrange's equations, which for the base rows
+//! are the fluid-momentum balance `−d/dt ∫ m_a w n dx` of Lighthill (1971). Its generalized
+//! inertial force is, per unit length (`u = v·τ` the tangential velocity, `τ` the forward
+//! tangent, `b = Jᵀ n`, `t = Jᵀ τ`, `a` the section's angle Jacobian):
+//! `m_a [(n·r̈ − φ̇ u) b − w φ̇ t + w u a]` with `r̈ = J Q̈ + J̇ Q̇`. At the trailing edge the
+//! body sheds its fluid momentum into the wake; the force on the body there is
+//! `F_TE = −[m_a w u n − ½ m_a w² τ]` at the tip (Lighthill 1971, eq. 9), applied at the tip
+//! point. In the small-amplitude limit at a fixed speed U its mean is Lighthill's (1970)
+//! thrust `[½ m_a (ẏ² − U² y'²)]` at the tail.
+//!
+//! **Resistive.** An axial friction drag `−½ ρ C_D S u₀|u₀| τ₀` at joint 1 on the forebody's
+//! axial speed `u₀`, and a cross-flow drag `−½ ρ C_Dc s |w| w n` per unit length on every
+//! section (the coefficients of `[drag]` or [`geometry::estimate::default_drag`]).
+
+use std::f64::consts::PI;
+
+use geometry::{Drag, Vehicle};
+
+use crate::FreeSwimError;
+use crate::body::{FreeBody, Frame};
+
+/// Widest quadrature panel along the body, m: the cross-flow drag `|w| w` is not a
+/// polynomial; everything else is integrated exactly by the 4-point rule on each piece
+/// between depth knots and joints (degree ≤ 4 in the distance along a rigid link).
+const MAX_PANEL: f64 = 0.02;
+/// Gauss–Legendre points per panel.
+const POINTS: usize = 4;
+
+/// One quadrature node: a cross-section of the body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Section {
+    body: usize,
+    d: f64,
+    /// Quadrature weight times the added mass per unit length, kg.
+    added_mass: f64,
+    /// Quadrature weight times the depth, m².
+    area: f64,
+}
+
+/// The water around the free body: its added mass along the body, the trailing edge and the
+/// resistive drag.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Water {
+    sections: Vec<Section>,
+    tip_added_mass: f64,
+    tip_length: f64,
+    rho: f64,
+    drag: Drag,
+}
+
+impl Water {
+    /// The water of a vehicle: its depth profile from the nose (the first knot; a profile
+    /// starting at joint 1 gives the forebody no added mass) to the tail tip, its density and
+    /// its `[drag]` table, or the documented default when the file has none.
+    ///
+    /// # Errors
+    ///
+    /// [`FreeSwimError::NoDrag`] when the file has no `[drag]` and no default can be formed.
+    pub fn new(vehicle: &Vehicle) -> Result<Self, FreeSwimError> {
+        let drag = match vehicle.drag {
+            Some(d) => d,
+            None => geometry::estimate::default_drag(vehicle).ok_or_else(|| {
+                FreeSwimError::NoDrag {
+                    vehicle: vehicle.name.clone(),
+                }
+            })?,
+        };
+        let rho = vehicle.rho;
+        let depth = &vehicle.depth;
+        let mut stations = vec![0.0];
+        for l in &vehicle.links {
+            stations.push(stations.last().copied().unwrap_or(0.0) + l.length);
+        }
+        let tip = *stations.last().unwrap_or(&0.0);
+        let nose = depth.x.first().copied().unwrap_or(0.0).min(0.0);
+        let mut cuts: Vec<f64> = depth
+            .x
+            .iter()
+            .copied()
+            .chain(stations.iter().copied())
+            .filter(|&x| (nose..=tip).contains(&x))
+            .collect();
+        cuts.push(nose);
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        let rule = swim::quadrature::gauss_legendre(POINTS);
+        let mut sections = Vec::new();
+        for w in cuts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let panels = ((b - a) / MAX_PANEL).ceil().max(1.0) as usize;
+            let h = (b - a) / panels as f64;
+            for p in 0..panels {
+                let mid = a + (p as f64 + 0.5) * h;
+                for &(t, wt) in &rule {
+                    let x = mid + 0.5 * h * t;
+                    let weight = 0.5 * h * wt;
+                    let s = depth.depth_at(x);
+                    let (body, d) = if x < 0.0 {
+                        (0, x)
+                    } else {
+                        let k = stations[1..]
+                            .iter()
+                            .position(|&end| x < end)
+                            .unwrap_or(vehicle.links.len() - 1);
+                        (k + 1, x - stations[k])
+                    };
+                    sections.push(Section {
+                        body,
+                        d,
+                        added_mass: weight * 0.25 * PI * rho * s * s,
+                        area: weight * s,
+                    });
+                }
+            }
+        }
+        let s_tip = depth.depth_at(tip);
+        Ok(Self {
+            sections,
+            tip_added_mass: 0.25 * PI * rho * s_tip * s_tip,
+            tip_length: vehicle.links.last().map_or(0.0, |l| l.length),
+            rho,
+            drag,
+        })
+    }
+
+    /// The drag coefficients in use.
+    #[must_use]
+    pub fn drag(&self) -> &Drag {
+        &self.drag
+    }
+
+    /// Total added mass of the body's sections, ∫ m_a dx, kg.
+    #[must_use]
+    pub fn added_mass(&self) -> f64 {
+        self.sections.iter().map(|s| s.added_mass).sum()
+    }
+
+    /// Adds the fluid's generalized mass to `m` ((3+N)², row-major) and its velocity-product
+    /// inertial forces to `c` (3+N), N and N·m; `external` (3+N) gains the trailing-edge
+    /// force and the drag.
+    #[track_caller]
+    pub fn add(
+        &self,
+        body: &FreeBody,
+        frame: &Frame,
+        m: &mut [f64],
+        c: &mut [f64],
+        external: &mut [f64],
+    ) {
+        let n = body.dof();
+        let mut b = vec![0.0; n];
+        let mut t = vec![0.0; n];
+        let crossflow = 0.5 * self.rho * self.drag.crossflow_coefficient;
+        for s in &self.sections {
+            let p = frame.point(s.body, s.d);
+            let phi = frame.phi[s.body];
+            let phid = frame.phid[s.body];
+            let (tau, nor) = ([phi.cos(), phi.sin()], [-phi.sin(), phi.cos()]);
+            let w = p.velocity[0] * nor[0] + p.velocity[1] * nor[1];
+            let u = p.velocity[0] * tau[0] + p.velocity[1] * tau[1];
+            for j in 0..n {
+                let col = p.column(frame, j);
+                b[j] = col[0] * nor[0] + col[1] * nor[1];
+                t[j] = col[0] * tau[0] + col[1] * tau[1];
+            }
+            let nb = p.bias[0] * nor[0] + p.bias[1] * nor[1];
+            let drag = -crossflow * s.area * w.abs() * w;
+            for i in 0..n {
+                let a = frame.angle_jacobian(s.body, i);
+                c[i] += s.added_mass * ((nb - phid * u) * b[i] - w * phid * t[i] + w * u * a);
+                external[i] += drag * b[i];
+                for j in 0..n {
+                    m[i * n + j] += s.added_mass * b[i] * b[j];
+                }
+            }
+        }
+        // Trailing edge: the fluid momentum shed into the wake.
+        let last = body.joints();
+        let p = frame.point(last, self.tip_length);
+        let phi = frame.phi[last];
+        let (tau, nor) = ([phi.cos(), phi.sin()], [-phi.sin(), phi.cos()]);
+        let w = p.velocity[0] * nor[0] + p.velocity[1] * nor[1];
+        let u = p.velocity[0] * tau[0] + p.velocity[1] * tau[1];
+        let ma = self.tip_added_mass;
+        let force = [
+            -(ma * w * u * nor[0] - 0.5 * ma * w * w * tau[0]),
+            -(ma * w * u * nor[1] - 0.5 * ma * w * w * tau[1]),
+        ];
+        for (j, e) in external.iter_mut().enumerate() {
+            let col = p.column(frame, j);
+            *e += col[0] * force[0] + col[1] * force[1];
+        }
+        // Axial friction drag on the forebody's axial speed, at joint 1.
+        let psi = frame.phi[0];
+        let tau = [psi.cos(), psi.sin()];
+        let v = frame.origin_velocity[0];
+        let u0 = v[0] * tau[0] + v[1] * tau[1];
+        let axial = -0.5 * self.rho * self.drag.axial_coefficient * self.drag.wetted_area * u0 * u0.abs();
+        external[0] += axial * tau[0];
+        external[1] += axial * tau[1];
+    }
+}
