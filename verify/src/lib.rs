@@ -59,5 +59,6 @@ pub use reference::crba::mass_matrix;
 pub use reference::depth::Depth;
 pub use reference::ebt::{EbtMatrices, ebt_matrices, ebt_torque};
 pub use reference::energy::kinetic_energy;
+pub use reference::floating::FloatingChain;
 pub use reference::integrate::{Sample, forward_dynamics, simulate};
 pub use reference::rnea::{bias_torque, inverse_dynamics};

@@ -7,6 +7,7 @@ pub mod crba;
 pub mod depth;
 pub mod ebt;
 pub mod energy;
+pub mod floating;
 pub mod integrate;
 pub mod rnea;
 pub mod vcuuv;
