@@ -37,6 +37,9 @@ pub enum CliError {
     /// A numerical step failed (e.g. a singular mass matrix).
     #[error("{0}")]
     Numeric(String),
+    /// The free-swimming model or run was refused.
+    #[error("{0}")]
+    FreeSwim(#[from] freeswim::FreeSwimError),
     /// Writing output failed.
     #[error("cannot write {path}: {source}")]
     Io {

@@ -39,6 +39,9 @@ enum Command {
     Codegen(commands::codegen::Args),
     /// Desired joint trajectories of the gait: CSV, Figs. 2-2 and 2-14, amplitudes.
     Kinematics(commands::kinematics::Args),
+    /// Swim free: the gait (plus a tail bias or a heading step) drives the floating forebody;
+    /// speed, turn, recoil, torques; CSV and figures.
+    Swim(commands::swim::Args),
     /// Torques of the model blocks A–F along the gait: CSV, Figs. 2-15 to 2-18, peaks, RMS.
     Compare(commands::compare::Args),
     /// LQR design on the linear model F: A, B, Q, R, K, closed-loop poles (`--integrator`:
@@ -59,6 +62,7 @@ fn main() -> ExitCode {
         Command::Hydraulics(a) => commands::hydraulics::run(&a),
         Command::Codegen(a) => commands::codegen::run(&a),
         Command::Kinematics(a) => commands::kinematics::run(&a),
+        Command::Swim(a) => commands::swim::run(&a),
         Command::Compare(a) => commands::compare::run(&a),
         Command::Lqr(a) => commands::lqr::run(&a),
         Command::Simulate(a) => commands::simulate::run(&a),

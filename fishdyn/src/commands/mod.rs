@@ -11,6 +11,7 @@ pub mod kinematics;
 pub mod lqr;
 pub mod report;
 pub mod simulate;
+pub mod swim;
 
 use crate::error::CliError;
 use std::io::Write;

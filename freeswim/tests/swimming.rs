@@ -1,0 +1,59 @@
+//! The free body swimming in water (docs/model.md §11.5): the judged behaviour of issue 16.
+
+use freeswim::Medium;
+use freeswim::swimming::{Settings, Steering, swim};
+use geometry::Vehicle;
+
+/// The VCUUV gait drives the body forward at a speed between 0.2 and 3 body lengths/s, straight
+/// (no mean turn without a bias), with the forebody recoiling in yaw and sway.
+#[test]
+fn the_gait_swims_forward_and_straight() {
+    let v = Vehicle::vcuuv();
+    let s = Settings::of_vehicle(&v, Medium::Water);
+    let o = swim(&v, &s).unwrap();
+    let m = &o.summary;
+    assert!(
+        m.speed_body_lengths > 0.2 && m.speed_body_lengths < 3.0,
+        "{} BL/s",
+        m.speed_body_lengths
+    );
+    assert!(m.turn_rate.to_degrees().abs() < 0.5, "{}", m.turn_rate.to_degrees());
+    assert!(m.yaw_recoil > 0.0 && m.sway_recoil > 0.0);
+}
+
+/// A tail bias of +10° and one of −10° turn the vehicle opposite ways, each between 5 and
+/// 150 °/s (issue 16).
+#[test]
+fn opposite_biases_turn_opposite_ways() {
+    let v = Vehicle::vcuuv();
+    let mut rates = Vec::new();
+    for b in [10.0_f64, -10.0] {
+        let mut s = Settings::of_vehicle(&v, Medium::Water);
+        s.steering = Steering::Bias(b.to_radians());
+        let o = swim(&v, &s).unwrap();
+        let r = o.summary.turn_rate.to_degrees();
+        assert!(r.abs() > 5.0 && r.abs() < 150.0, "bias {b}: {r} °/s");
+        rates.push(r);
+    }
+    assert!(rates[0] * rates[1] < 0.0, "{rates:?}");
+    // A positive bias turns clockwise (docs/model.md §11.5).
+    assert!(rates[0] < 0.0);
+}
+
+/// A 30° heading step settles within 2° (steady state), the controller holding the bias
+/// within its limit.
+#[test]
+fn a_heading_step_settles() {
+    let v = Vehicle::vcuuv();
+    let mut s = Settings::of_vehicle(&v, Medium::Water);
+    s.steering = Steering::HeadingStep {
+        step: 30f64.to_radians(),
+        at: 2.0,
+    };
+    s.duration = 30.0;
+    let o = swim(&v, &s).unwrap();
+    let h = o.summary.heading.unwrap();
+    assert!(h.error.to_degrees() < 2.0, "{}", h.error.to_degrees());
+    assert!(h.rise.is_some());
+    println!("{h:?}");
+}
