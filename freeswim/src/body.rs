@@ -200,7 +200,10 @@ impl Point {
     pub fn column(&self, frame: &Frame, j: usize) -> [f64; 2] {
         let g = frame.jacobian[self.body * (frame.n + 3) + j];
         let a = frame.angle_jacobian(self.body, j);
-        [g[0] + self.d * self.rate[0] * a, g[1] + self.d * self.rate[1] * a]
+        [
+            g[0] + self.d * self.rate[0] * a,
+            g[1] + self.d * self.rate[1] * a,
+        ]
     }
 }
 

@@ -23,7 +23,7 @@ use std::f64::consts::PI;
 use geometry::{Drag, Vehicle};
 
 use crate::FreeSwimError;
-use crate::body::{FreeBody, Frame};
+use crate::body::{Frame, FreeBody};
 
 /// Widest quadrature panel along the body, m: the cross-flow drag `|w| w` is not a
 /// polynomial; everything else is integrated exactly by the 4-point rule on each piece
@@ -65,11 +65,11 @@ impl Water {
     pub fn new(vehicle: &Vehicle) -> Result<Self, FreeSwimError> {
         let drag = match vehicle.drag {
             Some(d) => d,
-            None => geometry::estimate::default_drag(vehicle).ok_or_else(|| {
-                FreeSwimError::NoDrag {
+            None => {
+                geometry::estimate::default_drag(vehicle).ok_or_else(|| FreeSwimError::NoDrag {
                     vehicle: vehicle.name.clone(),
-                }
-            })?,
+                })?
+            }
         };
         let rho = vehicle.rho;
         let depth = &vehicle.depth;
@@ -201,7 +201,8 @@ impl Water {
         let tau = [psi.cos(), psi.sin()];
         let v = frame.origin_velocity[0];
         let u0 = v[0] * tau[0] + v[1] * tau[1];
-        let axial = -0.5 * self.rho * self.drag.axial_coefficient * self.drag.wetted_area * u0 * u0.abs();
+        let axial =
+            -0.5 * self.rho * self.drag.axial_coefficient * self.drag.wetted_area * u0 * u0.abs();
         external[0] += axial * tau[0];
         external[1] += axial * tau[1];
     }

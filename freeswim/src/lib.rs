@@ -167,8 +167,8 @@ impl Swimmer {
         let mbb = Matrix3::from_fn(|i, j| e.mass[(i, j)]);
         let mut rhs = Vector3::from_fn(|i, _| e.force[i]);
         for i in 0..3 {
-            for j in 3..n {
-                rhs[i] -= e.mass[(i, j)] * qdd[j];
+            for (j, a) in qdd.iter().enumerate().skip(3) {
+                rhs[i] -= e.mass[(i, j)] * a;
             }
         }
         let base = mbb

@@ -31,6 +31,9 @@ pub const BIAS_LIMIT_DEG: f64 = 15.0;
 pub const HEADING_KP: f64 = 1.5;
 /// Heading controller's integral gain, degrees of bias per degree-second of error.
 pub const HEADING_KI: f64 = 0.3;
+/// Below this mean turn rate, rad/s (0.057 °/s, a radius beyond 1 km at 1 m/s), the path
+/// is reported straight (no radius).
+pub const NOT_TURNING: f64 = 1e-3;
 /// RK4 steps per gait period.
 pub const STEPS_PER_PERIOD: usize = 400;
 /// Recorded samples per gait period.
@@ -126,13 +129,21 @@ pub struct Summary {
     pub sway_recoil: f64,
     /// Mean turn rate over the window, rad/s (positive towards +Y, counter-clockwise).
     pub turn_rate: f64,
-    /// Radius of the mean path, speed / |turn rate|, m; `None` when not turning.
+    /// Radius of the mean path, speed / |turn rate|, m; `None` when not turning (|turn rate| ≤
+    /// [`NOT_TURNING`]).
     pub path_radius: Option<f64>,
     /// Largest relative momentum drift (vacuum), `max |ΔP| / scale, |ΔL| / (scale · body
     /// length)` with scale the largest Σ m_k |v_k|.
     pub momentum_drift: f64,
     /// Peak |τ_i| over the whole run, N·m per joint.
     pub peak_torque: Vec<f64>,
+    /// Peak |τ_i| over the steady window with the forebody clamped instead (the thesis's
+    /// model): towed straight at the run's mean speed, the same joint motion (gait plus the
+    /// constant bias), N·m per joint. `None` when steering by heading.
+    pub clamped_peak_torque: Option<Vec<f64>>,
+    /// The peak |τ_i| of the free body over the steady window, N·m per joint (to compare
+    /// with `clamped_peak_torque`).
+    pub window_peak_torque: Vec<f64>,
     /// Start of the steady window, s.
     pub window_start: f64,
     /// Heading step response, when steering by heading.
@@ -250,18 +261,57 @@ impl Run<'_> {
         })
     }
 
+    /// Peak joint torques over the samples from `start` with the base clamped: towed along
+    /// ψ = 0 at `speed`, joints on the gait plus the constant `bias`.
+    fn clamped_peaks(
+        &self,
+        trace: &Trace,
+        start: f64,
+        speed: f64,
+        bias: f64,
+    ) -> Result<Vec<f64>, FreeSwimError> {
+        let n = self.joints;
+        let dof = n + 3;
+        let mut peaks = vec![0.0_f64; n];
+        for &t in trace.time.iter().filter(|&&t| t >= start) {
+            let (mut q, mut qd, mut qdd) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
+            self.gait
+                .eval_into(t, &mut q[3..], &mut qd[3..], &mut qdd[3..])?;
+            for v in &mut q[3..] {
+                *v += bias / n as f64;
+            }
+            qd[0] = speed;
+            let e = self.swimmer.equations(&q, &qd);
+            for (i, p) in peaks.iter_mut().enumerate() {
+                let tau =
+                    (0..dof).map(|j| e.mass[(3 + i, j)] * qdd[j]).sum::<f64>() - e.force[3 + i];
+                *p = p.max(tau.abs());
+            }
+        }
+        Ok(peaks)
+    }
+
     fn derivative(&self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), FreeSwimError> {
         let e = self.evaluate(t, y)?;
         dy[..3].copy_from_slice(&y[3..6]);
         dy[3..6].copy_from_slice(&e.qdd[..3]);
         dy[6] = y[7];
         dy[7] = e.bias_command;
-        dy[8] = if e.integrating { e.reference - y[2] } else { 0.0 };
+        dy[8] = if e.integrating {
+            e.reference - y[2]
+        } else {
+            0.0
+        };
         Ok(())
     }
 }
 
-fn check(name: &'static str, value: f64, ok: bool, expected: &'static str) -> Result<f64, FreeSwimError> {
+fn check(
+    name: &'static str,
+    value: f64,
+    ok: bool,
+    expected: &'static str,
+) -> Result<f64, FreeSwimError> {
     if value.is_finite() && ok {
         Ok(value)
     } else {
@@ -280,9 +330,24 @@ fn check(name: &'static str, value: f64, ok: bool, expected: &'static str) -> Re
 /// A [`FreeSwimError`]: the vehicle lacks a forebody or drag, a setting is out of range, the
 /// gait cannot be fitted, or the run diverges.
 pub fn swim(vehicle: &Vehicle, settings: &Settings) -> Result<Outcome, FreeSwimError> {
-    let frequency = check("frequency", settings.frequency, settings.frequency > 0.0, "positive (Hz)")?;
-    let duration = check("duration", settings.duration, settings.duration > 0.0 && settings.duration <= 3600.0, "positive and at most 3600 (s)")?;
-    check("initial speed", settings.initial_speed, settings.initial_speed >= 0.0, "non-negative (m/s)")?;
+    let frequency = check(
+        "frequency",
+        settings.frequency,
+        settings.frequency > 0.0,
+        "positive (Hz)",
+    )?;
+    let duration = check(
+        "duration",
+        settings.duration,
+        settings.duration > 0.0 && settings.duration <= 3600.0,
+        "positive and at most 3600 (s)",
+    )?;
+    check(
+        "initial speed",
+        settings.initial_speed,
+        settings.initial_speed >= 0.0,
+        "non-negative (m/s)",
+    )?;
     match settings.steering {
         Steering::Bias(b) => {
             check("bias", b, b.abs() < 0.5 * PI, "within ±90° (rad)")?;
@@ -342,7 +407,17 @@ pub fn swim(vehicle: &Vehicle, settings: &Settings) -> Result<Outcome, FreeSwimE
         }
     }
     record(steps as f64 * h, &y, &mut trace)?;
-    let summary = summarize(&trace, period, vehicle.gait.body_length, n, settings.steering);
+    let mut summary = summarize(
+        &trace,
+        period,
+        vehicle.gait.body_length,
+        n,
+        settings.steering,
+    );
+    if let Steering::Bias(b) = settings.steering {
+        summary.clamped_peak_torque =
+            Some(run.clamped_peaks(&trace, summary.window_start, summary.speed, b)?);
+    }
     Ok(Outcome {
         trace,
         summary,
@@ -373,7 +448,9 @@ fn detrended_peak_to_peak(t: &[f64], v: &[f64]) -> f64 {
     let den: f64 = t.iter().map(|a| (a - tm) * (a - tm)).sum();
     let slope = if den > 0.0 { num / den } else { 0.0 };
     let r = t.iter().zip(v).map(|(a, b)| b - vm - slope * (a - tm));
-    let (lo, hi) = r.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
+    let (lo, hi) = r.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+        (lo.min(x), hi.max(x))
+    });
     if hi >= lo { hi - lo } else { 0.0 }
 }
 
@@ -388,7 +465,24 @@ fn period_average(v: &[f64], per: usize, i: usize) -> Option<f64> {
     Some((w.iter().sum::<f64>() - 0.5 * (w[0] + w[w.len() - 1])) / per as f64)
 }
 
-fn summarize(trace: &Trace, period: f64, body_length: f64, joints: usize, steering: Steering) -> Summary {
+/// Peak |τ_i| over rows of `joints` torques.
+fn peaks(torque: &[f64], joints: usize) -> Vec<f64> {
+    let mut peak = vec![0.0_f64; joints];
+    for row in torque.chunks(joints) {
+        for (p, v) in peak.iter_mut().zip(row) {
+            *p = p.max(v.abs());
+        }
+    }
+    peak
+}
+
+fn summarize(
+    trace: &Trace,
+    period: f64,
+    body_length: f64,
+    joints: usize,
+    steering: Steering,
+) -> Summary {
     let samples = trace.time.len();
     let per = SAMPLES_PER_PERIOD;
     let duration = trace.time.last().copied().unwrap_or(0.0);
@@ -422,7 +516,11 @@ fn summarize(trace: &Trace, period: f64, body_length: f64, joints: usize, steeri
             sway_t.push(trace.time[i]);
         }
     }
-    let sway_recoil = if sway.is_empty() { 0.0 } else { detrended_peak_to_peak(&sway_t, &sway) };
+    let sway_recoil = if sway.is_empty() {
+        0.0
+    } else {
+        detrended_peak_to_peak(&sway_t, &sway)
+    };
     let scale = trace.momentum_scale.iter().fold(0.0_f64, |m, v| m.max(*v));
     let p0 = trace.momentum[0];
     let momentum_drift = if scale > 0.0 {
@@ -434,12 +532,6 @@ fn summarize(trace: &Trace, period: f64, body_length: f64, joints: usize, steeri
     } else {
         0.0
     };
-    let mut peak_torque = vec![0.0_f64; joints];
-    for row in trace.torque.chunks(joints) {
-        for (p, v) in peak_torque.iter_mut().zip(row) {
-            *p = p.max(v.abs());
-        }
-    }
     let heading = match steering {
         Steering::HeadingStep { step, at } => Some(heading_metrics(trace, step, at, per)),
         Steering::Bias(_) => None,
@@ -450,9 +542,11 @@ fn summarize(trace: &Trace, period: f64, body_length: f64, joints: usize, steeri
         yaw_recoil,
         sway_recoil,
         turn_rate,
-        path_radius: (turn_rate.abs() > 1e-4).then(|| speed.abs() / turn_rate.abs()),
+        path_radius: (turn_rate.abs() > NOT_TURNING).then(|| speed.abs() / turn_rate.abs()),
         momentum_drift,
-        peak_torque,
+        window_peak_torque: peaks(&trace.torque[first * joints..], joints),
+        peak_torque: peaks(&trace.torque, joints),
+        clamped_peak_torque: None,
         window_start: trace.time[first],
         heading,
     }

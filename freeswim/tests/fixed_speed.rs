@@ -21,9 +21,7 @@ fn towed(s: &Swimmer, speed: f64, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64
     big_qd.extend_from_slice(qd);
     let e = s.equations(&big_q, &big_qd);
     (0..n)
-        .map(|i| {
-            (0..n).map(|j| e.mass[(3 + i, 3 + j)] * qdd[j]).sum::<f64>() - e.force[3 + i]
-        })
+        .map(|i| (0..n).map(|j| e.mass[(3 + i, 3 + j)] * qdd[j]).sum::<f64>() - e.force[3 + i])
         .collect()
 }
 
@@ -32,8 +30,17 @@ fn linear(s: &Swimmer, speed: f64, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f6
     let eps = 1e-4;
     let scale = |v: &[f64], k: f64| v.iter().map(|x| k * x).collect::<Vec<f64>>();
     let plus = towed(s, speed, &scale(q, eps), &scale(qd, eps), &scale(qdd, eps));
-    let minus = towed(s, speed, &scale(q, -eps), &scale(qd, -eps), &scale(qdd, -eps));
-    plus.iter().zip(&minus).map(|(p, m)| (p - m) / (2.0 * eps)).collect()
+    let minus = towed(
+        s,
+        speed,
+        &scale(q, -eps),
+        &scale(qd, -eps),
+        &scale(qdd, -eps),
+    );
+    plus.iter()
+        .zip(&minus)
+        .map(|(p, m)| (p - m) / (2.0 * eps))
+        .collect()
 }
 
 fn setup() -> (Vehicle, Swimmer) {
@@ -72,7 +79,10 @@ fn towed_at_fixed_speed_the_load_is_the_thesis_discrete_ebt() {
             kink[i * n + j] = u * u * ma * (stations[j] - stations[i]);
         }
     }
-    let lscale = lambda.iter().chain(&h0).fold(0.0_f64, |m, x| m.max(x.abs()));
+    let lscale = lambda
+        .iter()
+        .chain(&h0)
+        .fold(0.0_f64, |m, x| m.max(x.abs()));
     let oscale = omega.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
     let escale = stiff.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
     for j in 0..n {
@@ -84,11 +94,24 @@ fn towed_at_fixed_speed_the_load_is_the_thesis_discrete_ebt() {
         let c = linear(&s, u, &unit, &z, &z);
         for i in 0..n {
             let m = lambda[i * n + j] + h0[i * n + j];
-            assert!((a[i] - m).abs() / lscale < 1e-7, "Λ+H [{i}][{j}]: {} vs {m}", a[i]);
+            assert!(
+                (a[i] - m).abs() / lscale < 1e-7,
+                "Λ+H [{i}][{j}]: {} vs {m}",
+                a[i]
+            );
             let o = omega[i * n + j];
-            assert!((b[i] - o).abs() / oscale < 1e-7, "Ω [{i}][{j}]: {} vs {o}", b[i]);
+            assert!(
+                (b[i] - o).abs() / oscale < 1e-7,
+                "Ω [{i}][{j}]: {} vs {o}",
+                b[i]
+            );
             let e = stiff[i * n + j] + kink[i * n + j];
-            assert!((c[i] - e).abs() / escale < 1e-7, "E [{i}][{j}]: {} vs {e} (E {})", c[i], stiff[i * n + j]);
+            assert!(
+                (c[i] - e).abs() / escale < 1e-7,
+                "E [{i}][{j}]: {} vs {e} (E {})",
+                c[i],
+                stiff[i * n + j]
+            );
         }
     }
 }

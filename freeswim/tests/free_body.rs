@@ -52,7 +52,13 @@ fn clamping_the_base_recovers_the_fixed_base_h_and_c() {
                 }
                 // force = −c in vacuum.
                 let d = rel(-e.force[3 + i], c[i], cs);
-                assert!(d < 1e-13, "{}: c[{i}] {} vs {}", model.evaluator(), -e.force[3 + i], c[i]);
+                assert!(
+                    d < 1e-13,
+                    "{}: c[{i}] {} vs {}",
+                    model.evaluator(),
+                    -e.force[3 + i],
+                    c[i]
+                );
             }
         }
     }
@@ -87,7 +93,11 @@ fn vacuum_momentum_is_conserved_along_the_gait() {
     settings.duration = 5.0;
     settings.steering = Steering::Bias(10f64.to_radians());
     let out = swim(&v, &settings).unwrap();
-    assert!(out.summary.momentum_drift < 1e-6, "{}", out.summary.momentum_drift);
+    assert!(
+        out.summary.momentum_drift < 1e-6,
+        "{}",
+        out.summary.momentum_drift
+    );
     // The check sees the motion: the parts carry momentum and the base recoils.
     assert!(out.trace.momentum_scale.iter().any(|s| *s > 1.0));
     assert!(out.summary.yaw_recoil > 1e-3);
@@ -102,5 +112,9 @@ fn momentum_drift_sees_an_external_force() {
     let mut settings = Settings::of_vehicle(&v, Medium::Water);
     settings.duration = 2.0;
     let out = swim(&v, &settings).unwrap();
-    assert!(out.summary.momentum_drift > 1e-3, "{}", out.summary.momentum_drift);
+    assert!(
+        out.summary.momentum_drift > 1e-3,
+        "{}",
+        out.summary.momentum_drift
+    );
 }

@@ -17,7 +17,11 @@ fn the_gait_swims_forward_and_straight() {
         "{} BL/s",
         m.speed_body_lengths
     );
-    assert!(m.turn_rate.to_degrees().abs() < 0.5, "{}", m.turn_rate.to_degrees());
+    assert!(
+        m.turn_rate.to_degrees().abs() < 0.5,
+        "{}",
+        m.turn_rate.to_degrees()
+    );
     assert!(m.yaw_recoil > 0.0 && m.sway_recoil > 0.0);
 }
 

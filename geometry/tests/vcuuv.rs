@@ -77,17 +77,17 @@ fn tip_amplitude_reproduces_model_section_3() {
 }
 
 /// The tail's knots are docs/model.md §2.4's table; the forebody's (x < 0) are
-/// docs/swimming.md §2's, an elliptical nose at −37.5 in rising to the 19.54 in maximum.
+/// docs/model.md §11.2's, an elliptical nose at −37.5 in rising to the 19.54 in maximum.
 #[test]
 fn depth_is_the_model_section_2_table() {
     let v = Vehicle::vcuuv();
     let x = [
-        -37.5, -36.0, -33.5, -29.5, -24.5, -18.5, -11.5, -4.8, 0.0, 5.5, 11.45, 14.1, 18.4,
-        22.65, 27.0, 31.3, 32.98, 35.6, 38.2, 41.6, 45.1, 48.48,
+        -37.5, -36.0, -33.5, -29.5, -24.5, -18.5, -11.5, -4.8, 0.0, 5.5, 11.45, 14.1, 18.4, 22.65,
+        27.0, 31.3, 32.98, 35.6, 38.2, 41.6, 45.1, 48.48,
     ];
     let s = [
-        0.0, 5.85, 9.36, 12.80, 15.60, 17.74, 19.13, 19.54, 18.5, 17.2, 15.1, 13.8, 11.2, 8.6,
-        6.0, 3.6, 3.0, 2.4, 8.6, 15.5, 19.8, 21.5,
+        0.0, 5.85, 9.36, 12.80, 15.60, 17.74, 19.13, 19.54, 18.5, 17.2, 15.1, 13.8, 11.2, 8.6, 6.0,
+        3.6, 3.0, 2.4, 8.6, 15.5, 19.8, 21.5,
     ];
     assert_eq!(v.depth.x.len(), x.len());
     for i in 0..x.len() {
@@ -108,7 +108,7 @@ fn depth_is_the_model_section_2_table() {
 
 /// The forebody and drag tables are the documented estimates (geometry::estimate), to the
 /// figures printed in the file: recomputed here from the depth profile, link 1 and the
-/// formulas of docs/swimming.md §2 and §4.
+/// formulas of docs/model.md §11.2 and §11.4.
 #[test]
 fn forebody_and_drag_are_the_documented_estimates() {
     use geometry::estimate::{
@@ -122,8 +122,18 @@ fn forebody_and_drag_are_the_documented_estimates() {
     let e = neutral_buoyancy_forebody(&v.depth, v.rho, kappa).unwrap();
     // Printed to 4 significant figures: 176.5 lbm, 15890 lbm·in², 14.47 in.
     assert!(rel(f.mass, e.mass) < 5e-4, "{} vs {}", f.mass, e.mass);
-    assert!(rel(f.inertia, e.inertia) < 5e-4, "{} vs {}", f.inertia, e.inertia);
-    assert!(rel(f.centroid, e.centroid) < 5e-4, "{} vs {}", f.centroid, e.centroid);
+    assert!(
+        rel(f.inertia, e.inertia) < 5e-4,
+        "{} vs {}",
+        f.inertia,
+        e.inertia
+    );
+    assert!(
+        rel(f.centroid, e.centroid) < 5e-4,
+        "{} vs {}",
+        f.centroid,
+        e.centroid
+    );
     let d = v.drag.expect("the VCUUV has drag coefficients");
     assert!(rel(d.wetted_area, wetted_area(&v, kappa)) < 5e-4);
     let re = v.gait.speed * v.gait.body_length / SEA_WATER_VISCOSITY;

@@ -45,7 +45,9 @@ fn worst(v: &Vehicle, r: &FloatingChain, count: usize) -> f64 {
     let mut rng = Lcg(17);
     let mut worst = 0.0_f64;
     for _ in 0..count {
-        let q: Vec<f64> = (0..dof).map(|i| if i < 2 { 5.0 } else { 3.0 } * rng.next()).collect();
+        let q: Vec<f64> = (0..dof)
+            .map(|i| if i < 2 { 5.0 } else { 3.0 } * rng.next())
+            .collect();
         let qd: Vec<f64> = (0..dof).map(|_| 4.0 * rng.next()).collect();
         let qdd: Vec<f64> = (0..dof).map(|_| 10.0 * rng.next()).collect();
         let e = s.equations(&q, &qd);

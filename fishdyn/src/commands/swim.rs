@@ -16,6 +16,9 @@
 //! `momentum_drift_relative`, with `--heading-step` `heading_rise_s`,
 //! `heading_overshoot_pct`, `heading_error_deg`; and `torque_peak_n_m`,
 //! `torque_limit_n_m`, `torque_over_limit` (joints 1-based whose peak exceeds the limit),
+//! `torque_window_peak_n_m` (steady window), `clamped_torque_peak_n_m` (the same joint motion
+//! with the forebody clamped and towed at the mean speed; `null` with `--heading-step`),
+//! `torque_change_clamped_to_free_pct`,
 //! `frequency_hz`, `duration_s`, `window_start_s`, `medium`, `comparison` (Dewar and
 //! Graham's 0.656 BL/s, the VCUUV's 1.2 m/s and 75°/s) and `files`.
 
@@ -47,13 +50,23 @@ pub struct Args {
     #[arg(long, value_name = "HZ", allow_hyphen_values = true)]
     pub frequency: Option<f64>,
     /// Constant tail bias, degrees (positive turns clockwise).
-    #[arg(long, value_name = "DEG", default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
     pub bias: f64,
     /// Heading step commanded at 2 s, degrees (replaces --bias by the heading controller).
     #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     pub heading_step: Option<f64>,
     /// Duration, s.
-    #[arg(long, value_name = "S", default_value_t = 20.0, allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 20.0,
+        allow_hyphen_values = true
+    )]
     pub duration: f64,
     /// Swim in vacuum: no water; reports the momentum drift.
     #[arg(long)]
@@ -108,6 +121,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             .collect(),
         None => Vec::new(),
     };
+    // Steady-window peak torques of the free body relative to the clamped forebody's.
+    let change: Option<Vec<f64>> = out.summary.clamped_peak_torque.as_ref().map(|c| {
+        c.iter()
+            .zip(&out.summary.window_peak_torque)
+            .map(|(c, f)| 100.0 * (f - c) / c)
+            .collect()
+    });
     let dir = match (&args.out, args.json) {
         (Some(d), _) => Some(d.clone()),
         (None, false) => Some(PathBuf::from("swim")),
@@ -132,6 +152,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "torque_peak_n_m": s.peak_torque,
             "torque_limit_n_m": limits,
             "torque_over_limit": over,
+            "torque_window_peak_n_m": s.window_peak_torque,
+            "clamped_torque_peak_n_m": s.clamped_peak_torque,
+            "torque_change_clamped_to_free_pct": change,
             "frequency_hz": settings.frequency,
             "duration_s": settings.duration,
             "window_start_s": s.window_start,
@@ -182,7 +205,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if let Some(h) = &s.heading {
         t += &format!(
             "  heading step    rise {}, overshoot {:.1} %, steady error {:.2}°\n",
-            h.rise.map_or("— (90 % not reached)".to_owned(), |r| format!("{r:.2} s")),
+            h.rise
+                .map_or("— (90 % not reached)".to_owned(), |r| format!("{r:.2} s")),
             h.overshoot_pct,
             h.error.to_degrees()
         );
@@ -199,6 +223,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 None => String::new(),
             }
         );
+    }
+    if let (Some(c), Some(ch)) = (&s.clamped_peak_torque, &change) {
+        t += "  clamped forebody (the thesis's model), steady-window peak torques:\n";
+        for (i, (c, ch)) in c.iter().zip(ch).enumerate() {
+            t += &format!(
+                "    joint {}: clamped {c:.1} N·m, free {:.1} N·m ({ch:+.1} %)\n",
+                i + 1,
+                s.window_peak_torque[i]
+            );
+        }
     }
     for f in &files {
         t += &format!("  wrote {f}\n");
@@ -262,7 +296,11 @@ fn write_outputs(dir: &Path, out: &Outcome, name: &str) -> Result<Vec<PathBuf>, 
                 .with(Series::new("heading", tr.time.clone(), deg(&tr.heading)))
                 .with(Series::new("reference", tr.time.clone(), deg(&tr.reference)).dashed()),
         )
-        .with(Panel::new("tail bias b (°)").with(Series::new("bias", tr.time.clone(), deg(&tr.bias))))
+        .with(Panel::new("tail bias b (°)").with(Series::new(
+            "bias",
+            tr.time.clone(),
+            deg(&tr.bias),
+        )))
         .save_png(&heading, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
     let speed = dir.join("swim_speed.png");
     Figure::new(format!("{name} forward speed"), "time, t (s)")

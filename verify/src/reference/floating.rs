@@ -47,11 +47,7 @@ fn inertia(m: f64, ic: f64, c: [f64; 2]) -> Matrix3<f64> {
 
 /// Motion cross product `a ×_m b`.
 fn cross_motion(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
-    Vector3::new(
-        0.0,
-        -a[0] * b[2] + b[0] * a[2],
-        a[0] * b[1] - b[0] * a[1],
-    )
+    Vector3::new(0.0, -a[0] * b[2] + b[0] * a[2], a[0] * b[1] - b[0] * a[1])
 }
 
 /// Force cross product `v ×_f f`.
@@ -95,7 +91,10 @@ impl FloatingChain {
             if i > 0 {
                 axes.push(revolute(joint));
             }
-            let c = [joint[0] + l.centroid * dir[0], joint[1] + l.centroid * dir[1]];
+            let c = [
+                joint[0] + l.centroid * dir[0],
+                joint[1] + l.centroid * dir[1],
+            ];
             bodies.push(inertia(l.mass, l.inertia, c));
             if i == 0 {
                 // Joint 1 sits where the base's ψ joint does.
@@ -157,6 +156,8 @@ impl FloatingChain {
         for b in (0..nb).rev() {
             subtree[b] = subtree[b + 1] + forces[b];
         }
-        DVector::from_fn(dof, |k, _| (axes[k].transpose() * subtree[Self::body_of(k)])[0])
+        DVector::from_fn(dof, |k, _| {
+            (axes[k].transpose() * subtree[Self::body_of(k)])[0]
+        })
     }
 }
