@@ -32,6 +32,9 @@
 //!   [`simulate`]`(chain, q0, q̇0, step, steps, torque) -> Result<Vec<Sample>>` (RK4 that also
 //!   integrates the actuator work W = ∫ q̇·τ dt).
 //!
+//! Floating base (docs/model.md §11.1, §11.3): [`FloatingChain`] (forebody + links) with
+//! `mass_matrix(Q)` (CRBA) and `inverse_dynamics(Q, Q̇, Q̈)` (RNEA) in planar spatial vectors.
+//!
 //! Hydrodynamics (linear elongated-body theory, block D):
 //! - [`ebt_torque`]`(chain, depth, ρ, U, q, q̇, q̈) -> Result<DVector>`;
 //! - [`ebt_matrices`]`(chain, depth, ρ, U) -> Result<EbtMatrices>` with Λ
