@@ -43,6 +43,9 @@ pub enum CliError {
     /// No excitation could be designed.
     #[error(transparent)]
     Excite(#[from] ident::excite::ExciteError),
+    /// The free-swimming model or run was refused.
+    #[error("{0}")]
+    FreeSwim(#[from] freeswim::FreeSwimError),
     /// Writing output failed.
     #[error("cannot write {path}: {source}")]
     Io {

@@ -6,12 +6,14 @@
 //! and converts it to the SI [`Vehicle`], reporting problems as located [`GeometryError`]s.
 //! The VCUUV of the thesis is built in ([`VCUUV_TOML`], [`Vehicle::vcuuv`]), and so is a
 //! small electric-servo robot ([`SERVO_ROBOT_TOML`]).
-//! [`added_mass`] gives Lighthill's added mass along the tail and its exact per-link
-//! moments; [`units`] holds the conversion factors of the thesis's units.
+//! [`added_mass`] gives Lighthill's added mass along the body and its exact per-link (and
+//! forebody) moments; [`estimate`] the documented estimates of the forebody and the drag;
+//! [`units`] holds the conversion factors of the thesis's units.
 #![warn(missing_docs)]
 
 pub mod added_mass;
 mod error;
+pub mod estimate;
 pub mod format;
 mod model;
 pub mod units;

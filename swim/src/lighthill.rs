@@ -552,6 +552,8 @@ mod tests {
             hydraulics: None,
             actuators: None,
             added_mass: None,
+            forebody: None,
+            drag: None,
         }
     }
 

@@ -49,3 +49,4 @@ pub mod lqr;
 pub mod report;
 pub mod simulate;
 pub mod sweep;
+pub mod swim;
