@@ -20,9 +20,14 @@
 //! | `forward_dynamics_hydro(q, qd, tau) -> qdd` | (H + Λ)⁻¹(τ − c − Ω q̇ − E q) |
 //! | `forward_dynamics_linear(q, qd, tau) -> qdd` | model F |
 //!
+//! `inertia_and_coriolis`, `forward_dynamics` and `forward_dynamics_hydro` also come as
+//! eight-state variants (`_x8`, structure of arrays, bit for bit the scalar results per
+//! state; docs/generator.md §16).
+//!
 //! In baked mode they are free functions with the geometry's numbers folded in; in
 //! run-time mode they are methods of a generated `Params` built by `Params::new`.
 
+mod batch;
 mod emit;
 mod fused;
 pub mod general;
@@ -240,7 +245,8 @@ pub const MAX_LINKS: usize = 16;
 pub struct Emitted {
     /// The module.
     pub tokens: TokenStream,
-    /// Operation counts per emitted function, in emission order.
+    /// Operation counts per emitted function, in emission order (the `_x8` variants are
+    /// not listed: each performs its scalar twin's operations on eight lanes).
     pub stats: Vec<(String, OpCount)>,
 }
 

@@ -375,6 +375,11 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
             }
         });
     }
+    // The eight-state variants of H + c and forward dynamics, after the scalar functions.
+    let batched = crate::batch::emit(&em, &functions, &receiver)?;
+    items.extend(batched.items);
+    uses_trig |= batched.uses_trig;
+    let batch_support = batched.support;
     let fused = crate::fused::helpers(&fused_used)?;
     let sin_cos: TokenStream = if uses_trig {
         models::sin_cos::SOURCE
@@ -429,6 +434,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
             #interface
             #fused
             #sin_cos
+            #batch_support
         }
     };
     let tokens = match req.support {

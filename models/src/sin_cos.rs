@@ -25,6 +25,17 @@ pub const SOURCE: &str = include_str!("sin_cos_impl.rs");
 
 include!("sin_cos_impl.rs");
 
+/// Rust source of the eight-lane value type `F64x8` of the batched (`_x8`) generated
+/// functions: one AVX-512 register, two AVX registers or a plain array, per target
+/// (`cfg(target_feature)`), every operation lane-wise IEEE arithmetic. The file
+/// `f64x8_impl.rs`, compiled by the tests below.
+pub const F64X8_SOURCE: &str = include_str!("f64x8_impl.rs");
+
+/// Rust source of `sin_cos_x8`, the batched form of the helper above (the same kernels on
+/// [`F64X8_SOURCE`]'s lanes; emitted after both): the file `sin_cos_x8_impl.rs`, compiled
+/// by the tests below.
+pub const SIN_COS_X8_SOURCE: &str = include_str!("sin_cos_x8_impl.rs");
+
 /// `sin[j] = sin x_j`, `cos[j] = cos x_j` for every angle of `x` (rad), four at a time
 /// through the same kernels as the generated code (the same bits for every angle, however
 /// many there are), for models whose joint count is known only at run time.
@@ -53,6 +64,101 @@ pub fn sin_cos_into(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
         let [[s, c]] = sin_cos([a]);
         (sin[j], cos[j]) = (s, c);
         j += 1;
+    }
+}
+
+/// The batched helper, compiled beside the scalar one only for its tests (the generated
+/// code is its only user).
+#[cfg(test)]
+mod x8 {
+    use super::*;
+
+    include!("f64x8_impl.rs");
+    include!("sin_cos_x8_impl.rs");
+
+    fn lanes(v: [f64; 8]) -> F64x8 {
+        F64x8::load(&v)
+    }
+
+    /// Every lane of `sin_cos_x8` against the scalar `sin_cos` of that lane's angles.
+    fn check<const M: usize>(states: [[f64; M]; 8]) {
+        let x: [F64x8; M] = core::array::from_fn(|j| lanes(states.map(|s| s[j])));
+        let got = sin_cos_x8(x);
+        for (k, state) in states.iter().enumerate() {
+            let want = sin_cos(*state);
+            for j in 0..M {
+                let [s, c] = got[j].map(|v| v.to_array()[k]);
+                assert_eq!(
+                    [s.to_bits(), c.to_bits()],
+                    want[j].map(f64::to_bits),
+                    "state {k}, angle {j}: {}",
+                    state[j]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn every_lane_is_the_scalar_result_bit_for_bit() {
+        // Small angles only (the batch's fast path), one lane beyond π/4 (the reduction for
+        // the whole batch while most states would take the scalar fast path), and angles of
+        // every quadrant with signed zeros and the π/4 edge.
+        let q = core::f64::consts::FRAC_PI_4;
+        let mut seed = 0x2545_F491_4F6C_DD1D_u64;
+        let mut draw = |scale: f64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            scale * ((seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0)
+        };
+        for _ in 0..200 {
+            let small: [[f64; 3]; 8] = core::array::from_fn(|_| [0; 3].map(|_| draw(q)));
+            check(small);
+            let mut one_large = small;
+            one_large[5][1] = draw(40.0);
+            check(one_large);
+            check::<7>(core::array::from_fn(|_| [0; 7].map(|_| draw(1e3))));
+            check::<1>(core::array::from_fn(|_| [draw(7.0)]));
+        }
+        check([[0.0, -0.0, q, -q]; 8]);
+        check([[q, 1.5 * q, -3.0 * q, 2.0 * q]; 8]);
+    }
+
+    #[test]
+    fn the_lane_operations_are_the_scalar_ones() {
+        let a = [1.5, -2.25, 0.1, 3.0, -0.0, 1e-300, 7.0, -1e300];
+        let b = [0.75, 4.0, 0.3, -3.0, 2.0, 1e-10, 0.1, 1e-300];
+        let c = [-1.0, 0.5, 1e-17, 9.0, 0.0, -1.0, 0.7, 2.0];
+        let (x, y, z) = (lanes(a), lanes(b), lanes(c));
+        let each = |v: F64x8, f: &dyn Fn(usize) -> f64| {
+            let v = v.to_array();
+            (0..8).for_each(|k| assert_eq!(v[k].to_bits(), f(k).to_bits(), "lane {k}"));
+        };
+        each(x + y, &|k| a[k] + b[k]);
+        each(x - y, &|k| a[k] - b[k]);
+        each(x * y, &|k| a[k] * b[k]);
+        each(x / y, &|k| a[k] / b[k]);
+        each(-x, &|k| -a[k]);
+        each(F64x8::splat(0.3), &|_| 0.3);
+        // The fused forms round as the scalar helpers do: once with FMA, twice without.
+        let fused = cfg!(all(target_arch = "x86_64", target_feature = "fma"));
+        let fma = |a: f64, b: f64, c: f64| {
+            if fused {
+                // Exact product and sum, one rounding: the standard library's fused form.
+                a.mul_add(b, c)
+            } else {
+                a * b + c
+            }
+        };
+        each(x.mul_add(y, z), &|k| fma(a[k], b[k], c[k]));
+        each(x.mul_sub(y, z), &|k| fma(a[k], b[k], -c[k]));
+        each(x.neg_mul_add(y, z), &|k| fma(-a[k], b[k], c[k]));
+        assert!(lanes([0.5; 8]).all_within(0.5));
+        let mut one_out = [0.1; 8];
+        one_out[7] = -0.6;
+        assert!(!lanes(one_out).all_within(0.5));
+        one_out[7] = f64::NAN;
+        assert!(!lanes(one_out).all_within(0.5));
     }
 }
 
