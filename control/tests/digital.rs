@@ -11,8 +11,9 @@ use control::actuator::ActuatorLimits;
 use control::plant::{LinearModel, PlantKind};
 use control::simulation::{
     ControllerTiming, DEFAULT_STEP, Quantizer, Scenario, Simulation, SimulationConfig,
-    SimulationError, Trace, simulate,
+    SimulationError, StepRule, Trace, simulate,
 };
+use control::stability::Divergence;
 
 use geometry::Vehicle;
 use nalgebra::DVector;
@@ -81,8 +82,14 @@ fn at(trace: &Trace, s: &[f64], k: usize, i: usize) -> f64 {
 fn torque_is_held_between_samples_and_drives_the_plant() {
     let (_, limits) = setup();
     let model = LinearModel::from_dynamics(&generated::vcuuv::Model).unwrap();
-    for (rate, saturation) in [(100.0, true), (400.0, false)] {
-        let config = digital(rate, Some(Quantizer::TWELVE_BIT), saturation, 0.5);
+    // Rates above the ≈ 3.3 kHz where the thesis's gains become stable when sampled (at
+    // 100 Hz the loop runs away within 30 ms: `thesis_gains_diverge_at_100_hz`), integrated at
+    // a quarter of the sample period so that every hold spans four steps.
+    for (rate, saturation) in [(4000.0, true), (5000.0, false)] {
+        let mut config = digital(rate, Some(Quantizer::TWELVE_BIT), saturation, 0.5);
+        config.step = 0.25 / rate;
+        config.step_rule = StepRule::Fixed;
+        config.record_interval = config.step;
         let every = steps_per_sample(&config);
         let sim = run(&config).unwrap();
         let tr = &sim.trace;
@@ -285,21 +292,41 @@ fn thesis_gains_diverge_at_100_hz() {
     let mut config = digital(100.0, None, false, 5.0);
     config.record_interval = 2.5e-3;
     match run(&config) {
-        Err(SimulationError::Diverged { time }) => assert!(time > 0.0 && time < 5.0, "{time}"),
+        Err(SimulationError::Diverged { time, .. }) => assert!(time > 0.0 && time < 5.0, "{time}"),
         Ok(sim) => panic!("100 Hz did not diverge: {:?}", sim.metrics),
         Err(e) => panic!("{e}"),
     }
-    // Tracking nothing: mean errors of at least 10 rad, over 3000 times the specification.
+    // With the 12-bit converter and with or without saturation, the run also runs away (a
+    // tracking error beyond π rad), and the diagnosis is the sampled loop itself: a z-plane
+    // eigenvalue outside the unit circle at 100 Hz, and a lowest stable rate between 100 Hz
+    // and the 4 kHz at which `thesis_gains_meet_the_spec_at_4_khz_with_an_ideal_converter`
+    // passes.
     for saturation in [false, true] {
         let mut config = digital(100.0, Some(Quantizer::TWELVE_BIT), saturation, 5.0);
         config.record_interval = 2.5e-3;
-        let sim = run(&config).unwrap();
-        let worst = sim
-            .metrics
-            .mean_pos_err
-            .iter()
-            .fold(0.0, |a: f64, &b| a.max(b));
-        assert!(worst > 10.0, "saturation {saturation}: {:?}", sim.metrics);
+        match run(&config) {
+            Err(SimulationError::Diverged {
+                time,
+                cause:
+                    Divergence::SampledUnstable {
+                        eigenvalue,
+                        rate,
+                        stable_from,
+                        ..
+                    },
+            }) => {
+                assert!(time > 0.0 && time < 5.0, "saturation {saturation}: {time}");
+                assert!(
+                    eigenvalue.norm() > 1.0,
+                    "saturation {saturation}: {eigenvalue}"
+                );
+                assert_eq!(rate, 100.0);
+                let from = stable_from.expect("a stable rate exists");
+                assert!(from > 100.0 && from < 4000.0, "stable from {from} Hz");
+            }
+            Ok(sim) => panic!("saturation {saturation}: no divergence, {:?}", sim.metrics),
+            Err(e) => panic!("saturation {saturation}: {e}"),
+        }
     }
 }
 

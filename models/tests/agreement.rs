@@ -131,7 +131,7 @@ proptest! {
 #[test]
 fn long_chains_agree_too() {
     let seed: Vec<f64> = (0..97)
-        .map(|k| (0.5 + 0.45 * (k as f64 * 1.7).sin()))
+        .map(|k| 0.5 + 0.45 * (k as f64 * 1.7).sin())
         .collect();
     for n in [12, 16] {
         let p = params(n, &seed);
