@@ -28,6 +28,9 @@ pub const SYMPY_C_TRIGSIMP: &str = "sympy-c-trigsimp";
 /// Function name, in the H + c group only, of the SymPy-generated C reference in the
 /// LagrangesMethod form (see [`crate::reference::SympyForm::Lagranges`]).
 pub const SYMPY_C_LAGRANGES: &str = "sympy-c-lagranges";
+/// Function name, in the batched groups, of one eight-state (`_x8`) call of the generated
+/// code ([`GENERATED`] there is the scalar function called on the same eight states).
+pub const GENERATED_X8: &str = "generated-x8";
 /// Function name of the CRBA/RNEA baseline.
 pub const BASELINE: &str = "baseline";
 /// Function name of the symbolic evaluator.
@@ -98,6 +101,21 @@ pub const VCUUV: [Quantity; 10] = [
         baseline: false,
         symbolic: false,
     },
+];
+
+/// States per batched call (the lanes of the `_x8` functions).
+pub const BATCH: usize = 8;
+/// Group: H + c of one batch of [`BATCH`] VCUUV states, scalar and batched.
+pub const VCUUV_HC_X8: &str = "vcuuv-hc-x8";
+/// Group: forward dynamics of one batch, scalar and batched.
+pub const VCUUV_FD_X8: &str = "vcuuv-fd-x8";
+/// Group: forward dynamics + EBT of one batch, scalar and batched.
+pub const VCUUV_FD_HYDRO_X8: &str = "vcuuv-fd-hydro-x8";
+/// The batched groups and their table labels, in table order.
+pub const VCUUV_BATCHED: [(&str, &str); 3] = [
+    (VCUUV_HC_X8, "H + c"),
+    (VCUUV_FD_X8, "forward dynamics H⁻¹(τ − c)"),
+    (VCUUV_FD_HYDRO_X8, "forward dynamics + EBT"),
 ];
 
 /// Link counts of the growth study.

@@ -185,6 +185,38 @@ pub struct QuantityTimes {
     pub symbolic: Option<f64>,
 }
 
+/// Medians (ns) of one batched VCUUV quantity: one batch of [`cat::BATCH`] states,
+/// through the scalar function state by state and through its `_x8` variant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BatchedTimes {
+    /// Criterion group.
+    pub group: &'static str,
+    /// What is computed, for the table.
+    pub label: &'static str,
+    /// The scalar function on the batch's states, one call each, ns per batch.
+    pub scalar: Option<f64>,
+    /// One `_x8` call on the batch, ns per batch.
+    pub batched: Option<f64>,
+}
+
+impl BatchedTimes {
+    /// The scalar time per state, ns.
+    pub fn scalar_per_state(&self) -> Option<f64> {
+        self.scalar.map(|t| t / cat::BATCH as f64)
+    }
+    /// The batched time per state, ns.
+    pub fn batched_per_state(&self) -> Option<f64> {
+        self.batched.map(|t| t / cat::BATCH as f64)
+    }
+}
+
+/// Goal for batched H + c of the VCUUV, ns per state.
+pub const TARGET_HC_X8_NS: f64 = 6.0;
+/// Goal for batched forward dynamics + EBT of the VCUUV, ns per state.
+pub const TARGET_FD_HYDRO_X8_NS: f64 = 10.0;
+/// Goal for the batched H + c throughput against the scalar call measured in the same run.
+pub const TARGET_HC_X8_SPEEDUP: f64 = 3.5;
+
 /// One row of the growth study.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GrowthRow {
@@ -218,6 +250,8 @@ pub struct Results {
     pub machine: Machine,
     /// VCUUV quantities.
     pub vcuuv: Vec<QuantityTimes>,
+    /// VCUUV quantities over batches of eight states, scalar and `_x8`.
+    pub batched: Vec<BatchedTimes>,
     /// Growth with link count.
     pub growth: Vec<GrowthRow>,
     /// Linear algebra, nalgebra versus faer.
@@ -251,6 +285,17 @@ impl Results {
                     generated: get(cat::GENERATED)?,
                     baseline: get(cat::BASELINE)?,
                     symbolic: get(cat::SYMBOLIC)?,
+                })
+            })
+            .collect::<Result<Vec<_>, ReportError>>()?;
+        let batched = cat::VCUUV_BATCHED
+            .iter()
+            .map(|&(group, label)| {
+                Ok(BatchedTimes {
+                    group,
+                    label,
+                    scalar: median_ns(dir, &[group, cat::GENERATED])?,
+                    batched: median_ns(dir, &[group, cat::GENERATED_X8])?,
                 })
             })
             .collect::<Result<Vec<_>, ReportError>>()?;
@@ -311,6 +356,7 @@ impl Results {
         Ok(Results {
             machine,
             vcuuv,
+            batched,
             growth,
             linalg,
             care,
@@ -357,6 +403,13 @@ impl Results {
             for (f, expected, got) in want {
                 if expected && got.is_none() {
                     out.push(format!("{}/{f}", q.quantity.group));
+                }
+            }
+        }
+        for b in &self.batched {
+            for (f, t) in [(cat::GENERATED, b.scalar), (cat::GENERATED_X8, b.batched)] {
+                if t.is_none() {
+                    out.push(format!("{}/{f}", b.group));
                 }
             }
         }
@@ -497,6 +550,7 @@ pub fn markdown(r: &Results, figure: &str) -> String {
          library computes c by the RNEA, not C).\n",
         time(r.hc_separate)
     );
+    batched_section(w, r);
     let get = |g: &str| {
         r.vcuuv
             .iter()
@@ -631,6 +685,70 @@ pub fn markdown(r: &Results, figure: &str) -> String {
         time(r.care)
     );
     s
+}
+
+/// The batched (`_x8`) table: per state, scalar and batched, and the goals.
+fn batched_section(w: &mut String, r: &Results) {
+    let _ = writeln!(w, "### Eight states per call (`_x8`)\n");
+    let _ = writeln!(
+        w,
+        "The same quantities over batches of {n} states (`benches/benches/batched.rs`): the \
+         scalar function called on each state of a batch, and one `_x8` call on the batch in \
+         structure-of-arrays layout (docs/generator.md §16; lane k is bit for bit the scalar \
+         result). Times are per state (a batch's median ÷ {n}); throughput is scalar ÷ batched.\n",
+        n = cat::BATCH
+    );
+    let _ = writeln!(
+        w,
+        "| quantity | scalar, per state | `_x8`, per state | throughput ÷ scalar |"
+    );
+    let _ = writeln!(w, "|---|---:|---:|---:|");
+    for b in &r.batched {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} |",
+            b.label,
+            time(b.scalar_per_state()),
+            time(b.batched_per_state()),
+            ratio(b.scalar, b.batched)
+        );
+    }
+    let row = |g: &str| r.batched.iter().find(|b| b.group == g);
+    let hc = row(cat::VCUUV_HC_X8);
+    let fdh = row(cat::VCUUV_FD_HYDRO_X8);
+    let hc_ns = hc.and_then(BatchedTimes::batched_per_state);
+    let speedup = hc.and_then(|b| Some(b.scalar? / b.batched?));
+    let _ = writeln!(
+        w,
+        "\nGoals: H + c ≤ {} per state: {}; at least {TARGET_HC_X8_SPEEDUP:.1}× the scalar \
+         throughput: {}; forward dynamics + EBT ≤ {} per state: {}.\n",
+        time(Some(TARGET_HC_X8_NS)),
+        at_most(hc_ns, TARGET_HC_X8_NS),
+        at_least(speedup, TARGET_HC_X8_SPEEDUP),
+        time(Some(TARGET_FD_HYDRO_X8_NS)),
+        at_most(
+            fdh.and_then(BatchedTimes::batched_per_state),
+            TARGET_FD_HYDRO_X8_NS
+        ),
+    );
+}
+
+/// "met" if `got` ≤ `goal`, "**not met**" if not, "not measured" if absent.
+fn at_most(got: Option<f64>, goal: f64) -> &'static str {
+    match got {
+        Some(g) if g <= goal => "met",
+        Some(_) => "**not met**",
+        None => "not measured",
+    }
+}
+
+/// "met" if `got` ≥ `goal`, "**not met**" if not, "not measured" if absent.
+fn at_least(got: Option<f64>, goal: f64) -> &'static str {
+    match got {
+        Some(g) if g >= goal => "met",
+        Some(_) => "**not met**",
+        None => "not measured",
+    }
 }
 
 /// "met" if `got` is under `bar`, "**not met**" if not, "not measured" if either is absent.
@@ -845,6 +963,27 @@ mod tests {
         let md = markdown(&hc_only(30.0, Some(160.0), Some(50.0)), "growth.png");
         assert!(md.contains("| SymPy C, trigsimp (composite angles, 6 `sincos`), CSE, -O3 -march=native (measured here) | 160 ns | — | 5.33× |"), "{md}");
         assert!(md.contains("| SymPy C, LagrangesMethod (single angles, 3 `sincos`), CSE, -O3 -march=native (measured here) | 50.0 ns | — | 1.67× |"), "{md}");
+    }
+
+    #[test]
+    fn batched_rows_are_per_state_and_judged_against_the_goals() {
+        let dir = std::env::temp_dir().join("benches-report-empty-dir-that-does-not-exist");
+        let mut r = Results::collect(&dir, Machine::detect()).unwrap();
+        assert!(r.missing().iter().any(|m| m == "vcuuv-hc-x8/generated-x8"));
+        for b in &mut r.batched {
+            (b.scalar, b.batched) = match b.group {
+                cat::VCUUV_HC_X8 => (Some(160.0), Some(40.0)),
+                cat::VCUUV_FD_HYDRO_X8 => (Some(400.0), Some(96.0)),
+                _ => (None, None),
+            };
+        }
+        let md = markdown(&r, "growth.png");
+        // 160 / 8 = 20 ns scalar, 40 / 8 = 5 ns batched, 4× the throughput.
+        assert!(md.contains("| H + c | 20.0 ns | 5.00 ns | 4.00× |"), "{md}");
+        assert!(md.contains("| forward dynamics + EBT | 50.0 ns | 12.0 ns | 4.17× |"), "{md}");
+        assert!(md.contains("per state: met; at least 3.5× the scalar throughput: met;"), "{md}");
+        assert!(md.contains("forward dynamics + EBT ≤ 10.0 ns per state: **not met**."), "{md}");
+        assert!(md.contains("| forward dynamics H⁻¹(τ − c) | — | — | — |"), "{md}");
     }
 
     #[test]

@@ -47,6 +47,8 @@ pub const TABLE_SAMPLES: usize = 64;
 pub const TORQUE_BOUND: f64 = 10.0;
 /// RK4 step of the closed-loop simulation, s (a 1 kHz control rate).
 pub const STEP: f64 = 1e-3;
+/// Seed of the 64-state benchmark ring (the per-call and the batched benchmarks share it).
+pub const RING_SEED: u64 = 0x5EED;
 
 /// The VCUUV scenario.
 #[derive(Debug, Clone)]
@@ -105,7 +107,7 @@ impl Vcuuv {
             baseline,
             symbolic,
             controller,
-            ring: StateRing::new(64, 0x5EED),
+            ring: StateRing::new(64, RING_SEED),
         })
     }
 }

@@ -117,6 +117,15 @@ fn stub(name: &Ident, runtime: bool) -> TokenStream {
             let recv = if runtime { quote!(&self,) } else { quote!() };
             quote!(pub fn #id(#recv #(#args),*) -> ! { unreachable!("planar_chain! failed to expand") })
         })
+        .chain(crate::batch::BATCHED.iter().map(|&f| {
+            // The eight-state variants (docs/generator.md §16), so that uses of them do not
+            // cascade either.
+            let id = format_ident!("{}", crate::batch::name(f));
+            let arity = if f == Function::InertiaAndCoriolis { 2 } else { 3 };
+            let args = (0..arity).map(|_| quote!(_: &[[f64; 8]]));
+            let recv = if runtime { quote!(&self,) } else { quote!() };
+            quote!(pub fn #id(#recv #(#args),*) -> ! { unreachable!("planar_chain! failed to expand") })
+        }))
         .collect();
     if runtime {
         quote! {
