@@ -780,6 +780,345 @@ pub mod vcuuv {
                     )),
         ]
     }
+    /// H(q) and c(q, q̇) of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and so is every output (`h[i][j][k]` = H_ij of state k). Lane k is bit for bit what `inertia_and_coriolis` gives for state k (the same operations in the same order, eight lanes wide: AVX-512, AVX or plain arrays per target).
+    #[inline]
+    #[must_use]
+    pub fn inertia_and_coriolis_x8(
+        q: &[[f64; 8]; 4],
+        qd: &[[f64; 8]; 4],
+    ) -> ([[[f64; 8]; 4]; 4], [[f64; 8]; 4]) {
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos_x8([
+            F64x8::load(&q[1]),
+            F64x8::load(&q[2]),
+            F64x8::load(&q[3]),
+        ]);
+        let c2_3 = c2.mul_sub(c3, s2 * s3);
+        let s2_3 = s2.mul_add(c3, c2 * s3);
+        let c3_4 = c3.mul_sub(c4, s3 * s4);
+        let s3_4 = s3.mul_add(c4, c3 * s4);
+        let mt1_2 = F64x8::splat(0.48045361746662507) * c2;
+        let mt1_3 = F64x8::splat(0.12319975627231443) * c2_3;
+        let mc1_4 = F64x8::splat(0.026728055456577787) * c4;
+        let ms1_4 = F64x8::splat(0.026728055456577787) * s4;
+        let mt1_4 = c2_3.mul_sub(mc1_4, s2_3 * ms1_4);
+        let mt2_3 = F64x8::splat(0.12050980526200186) * c3;
+        let mt2_4 = F64x8::splat(0.026144473459709276) * c3_4;
+        let mt3_4 = F64x8::splat(0.02411360811060686) * c4;
+        let r1_3 = mt1_3 + mt1_4;
+        let r1_2 = mt1_2 + r1_3;
+        let r1_1 = F64x8::splat(1.5895768626232405) + r1_2;
+        let r2_3 = mt2_3 + mt2_4;
+        let r2_2 = F64x8::splat(0.3678164626891063) + r2_3;
+        let r3_3 = F64x8::splat(0.09091012634242479) + mt3_4;
+        let h4_4 = F64x8::splat(0.01335914532831108);
+        let h3_4 = mt3_4 + h4_4;
+        let h3_3 = r3_3 + h3_4;
+        let h2_4 = mt2_4 + h3_4;
+        let h2_3 = r2_3 + h3_3;
+        let h2_2 = r2_2 + h2_3;
+        let h1_4 = mt1_4 + h2_4;
+        let h1_3 = r1_3 + h2_3;
+        let h1_2 = r1_2 + h2_2;
+        let h1_1 = r1_1 + h1_2;
+        let w2 = F64x8::load(&qd[0]) + F64x8::load(&qd[1]);
+        let w3 = w2 + F64x8::load(&qd[2]);
+        let w4 = w3 + F64x8::load(&qd[3]);
+        let p1_2 = F64x8::splat(0.48045361746662507) * s2;
+        let p1_3 = F64x8::splat(0.12319975627231443) * s2_3;
+        let p1_4 = s2_3.mul_add(mc1_4, c2_3 * ms1_4);
+        let p2_3 = F64x8::splat(0.12050980526200186) * s3;
+        let p2_4 = F64x8::splat(0.026144473459709276) * s3_4;
+        let p3_4 = F64x8::splat(0.02411360811060686) * s4;
+        let w1_sq = F64x8::load(&qd[0]) * F64x8::load(&qd[0]);
+        let w2_sq = w2 * w2;
+        let w3_sq = w3 * w3;
+        let w4_sq = w4 * w4;
+        let ctheta1 = -p1_4.mul_add(w4_sq, p1_3.mul_add(w3_sq, p1_2 * w2_sq));
+        let ctheta2 = p2_4.neg_mul_add(w4_sq, p1_2.mul_sub(w1_sq, p2_3 * w3_sq));
+        let ctheta3 = p1_3.mul_add(w1_sq, p2_3.mul_sub(w2_sq, p3_4 * w4_sq));
+        let ctheta4 = p1_4.mul_add(w1_sq, p2_4.mul_add(w2_sq, p3_4 * w3_sq));
+        let cv3 = ctheta3 + ctheta4;
+        let cv2 = ctheta2 + cv3;
+        let cv1 = ctheta1 + cv2;
+        (
+            [
+                [h1_1.to_array(), h1_2.to_array(), h1_3.to_array(), h1_4.to_array()],
+                [h1_2.to_array(), h2_2.to_array(), h2_3.to_array(), h2_4.to_array()],
+                [h1_3.to_array(), h2_3.to_array(), h3_3.to_array(), h3_4.to_array()],
+                [h1_4.to_array(), h2_4.to_array(), h3_4.to_array(), h4_4.to_array()],
+            ],
+            [cv1.to_array(), cv2.to_array(), cv3.to_array(), ctheta4.to_array()],
+        )
+    }
+    /// Forward dynamics q̈ = H⁻¹ (τ − c) of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and so is every output (`h[i][j][k]` = H_ij of state k). Lane k is bit for bit what `forward_dynamics` gives for state k (the same operations in the same order, eight lanes wide: AVX-512, AVX or plain arrays per target).
+    #[inline]
+    #[must_use]
+    pub fn forward_dynamics_x8(
+        q: &[[f64; 8]; 4],
+        qd: &[[f64; 8]; 4],
+        tau: &[[f64; 8]; 4],
+    ) -> [[f64; 8]; 4] {
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos_x8([
+            F64x8::load(&q[1]),
+            F64x8::load(&q[2]),
+            F64x8::load(&q[3]),
+        ]);
+        let c2_3 = c2.mul_sub(c3, s2 * s3);
+        let s2_3 = s2.mul_add(c3, c2 * s3);
+        let c3_4 = c3.mul_sub(c4, s3 * s4);
+        let s3_4 = s3.mul_add(c4, c3 * s4);
+        let mt1_2 = F64x8::splat(0.48045361746662507) * c2;
+        let mt1_3 = F64x8::splat(0.12319975627231443) * c2_3;
+        let mc1_4 = F64x8::splat(0.026728055456577787) * c4;
+        let ms1_4 = F64x8::splat(0.026728055456577787) * s4;
+        let mt1_4 = c2_3.mul_sub(mc1_4, s2_3 * ms1_4);
+        let mt2_3 = F64x8::splat(0.12050980526200186) * c3;
+        let mt2_4 = F64x8::splat(0.026144473459709276) * c3_4;
+        let mt3_4 = F64x8::splat(0.02411360811060686) * c4;
+        let w2 = F64x8::load(&qd[0]) + F64x8::load(&qd[1]);
+        let w3 = w2 + F64x8::load(&qd[2]);
+        let w4 = w3 + F64x8::load(&qd[3]);
+        let p1_2 = F64x8::splat(0.48045361746662507) * s2;
+        let p1_3 = F64x8::splat(0.12319975627231443) * s2_3;
+        let p1_4 = s2_3.mul_add(mc1_4, c2_3 * ms1_4);
+        let p2_3 = F64x8::splat(0.12050980526200186) * s3;
+        let p2_4 = F64x8::splat(0.026144473459709276) * s3_4;
+        let p3_4 = F64x8::splat(0.02411360811060686) * s4;
+        let w1_sq = F64x8::load(&qd[0]) * F64x8::load(&qd[0]);
+        let w2_sq = w2 * w2;
+        let w3_sq = w3 * w3;
+        let w4_sq = w4 * w4;
+        let ctheta1 = -p1_4.mul_add(w4_sq, p1_3.mul_add(w3_sq, p1_2 * w2_sq));
+        let ctheta2 = p2_4.neg_mul_add(w4_sq, p1_2.mul_sub(w1_sq, p2_3 * w3_sq));
+        let ctheta3 = p1_3.mul_add(w1_sq, p2_3.mul_sub(w2_sq, p3_4 * w4_sq));
+        let ctheta4 = p1_4.mul_add(w1_sq, p2_4.mul_add(w2_sq, p3_4 * w3_sq));
+        let rhs1 = F64x8::load(&tau[0]) - F64x8::load(&tau[1]) - ctheta1;
+        let rhs2 = F64x8::load(&tau[1]) - F64x8::load(&tau[2]) - ctheta2;
+        let rhs3 = F64x8::load(&tau[2]) - F64x8::load(&tau[3]) - ctheta3;
+        let rhs4 = F64x8::load(&tau[3]) - ctheta4;
+        let l2_1 = mt1_2 * F64x8::splat(0.6290982358347391);
+        let l3_1 = mt1_3 * F64x8::splat(0.6290982358347391);
+        let l4_1 = mt1_4 * F64x8::splat(0.6290982358347391);
+        let d2 = l2_1.neg_mul_add(mt1_2, F64x8::splat(0.3678164626891063));
+        let rd2 = F64x8::splat(1.0) / d2;
+        let ld3_2 = l3_1.neg_mul_add(mt1_2, mt2_3);
+        let l3_2 = ld3_2 * rd2;
+        let ld4_2 = l4_1.neg_mul_add(mt1_2, mt2_4);
+        let l4_2 = ld4_2 * rd2;
+        let d3 = l3_2
+            .neg_mul_add(
+                ld3_2,
+                l3_1.neg_mul_add(mt1_3, F64x8::splat(0.09091012634242479)),
+            );
+        let rd3 = F64x8::splat(1.0) / d3;
+        let ld4_3 = l4_2.neg_mul_add(ld3_2, l4_1.neg_mul_add(mt1_3, mt3_4));
+        let l4_3 = ld4_3 * rd3;
+        let d4 = l4_3
+            .neg_mul_add(
+                ld4_3,
+                l4_2
+                    .neg_mul_add(
+                        ld4_2,
+                        l4_1.neg_mul_add(mt1_4, F64x8::splat(0.01335914532831108)),
+                    ),
+            );
+        let rd4 = F64x8::splat(1.0) / d4;
+        let y2 = l2_1.neg_mul_add(rhs1, rhs2);
+        let y3 = l3_2.neg_mul_add(y2, l3_1.neg_mul_add(rhs1, rhs3));
+        let y4 = l4_3
+            .neg_mul_add(y3, l4_2.neg_mul_add(y2, l4_1.neg_mul_add(rhs1, rhs4)));
+        let x4 = y4 * rd4;
+        let x3 = l4_3.neg_mul_add(x4, y3 * rd3);
+        let x2 = l3_2.neg_mul_add(x3, l4_2.neg_mul_add(x4, y2 * rd2));
+        let x1 = l2_1
+            .neg_mul_add(
+                x2,
+                l3_1
+                    .neg_mul_add(
+                        x3,
+                        l4_1.neg_mul_add(x4, rhs1 * F64x8::splat(0.6290982358347391)),
+                    ),
+            );
+        [x1.to_array(), (x2 - x1).to_array(), (x3 - x2).to_array(), (x4 - x3).to_array()]
+    }
+    /// Forward dynamics with discrete EBT, q̈ = (H + Λ)⁻¹ (τ − c − Ω q̇ − E q), of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and so is every output (`h[i][j][k]` = H_ij of state k). Lane k is bit for bit what `forward_dynamics_hydro` gives for state k (the same operations in the same order, eight lanes wide: AVX-512, AVX or plain arrays per target).
+    #[inline]
+    #[must_use]
+    pub fn forward_dynamics_hydro_x8(
+        q: &[[f64; 8]; 4],
+        qd: &[[f64; 8]; 4],
+        tau: &[[f64; 8]; 4],
+    ) -> [[f64; 8]; 4] {
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos_x8([
+            F64x8::load(&q[1]),
+            F64x8::load(&q[2]),
+            F64x8::load(&q[3]),
+        ]);
+        let c2_3 = c2.mul_sub(c3, s2 * s3);
+        let s2_3 = s2.mul_add(c3, c2 * s3);
+        let c3_4 = c3.mul_sub(c4, s3 * s4);
+        let s3_4 = s3.mul_add(c4, c3 * s4);
+        let mt1_2 = F64x8::splat(0.48045361746662507) * c2;
+        let mt1_3 = F64x8::splat(0.12319975627231443) * c2_3;
+        let mc1_4 = F64x8::splat(0.026728055456577787) * c4;
+        let ms1_4 = F64x8::splat(0.026728055456577787) * s4;
+        let mt1_4 = c2_3.mul_sub(mc1_4, s2_3 * ms1_4);
+        let mt2_3 = F64x8::splat(0.12050980526200186) * c3;
+        let mt2_4 = F64x8::splat(0.026144473459709276) * c3_4;
+        let mt3_4 = F64x8::splat(0.02411360811060686) * c4;
+        let w2 = F64x8::load(&qd[0]) + F64x8::load(&qd[1]);
+        let w3 = w2 + F64x8::load(&qd[2]);
+        let w4 = w3 + F64x8::load(&qd[3]);
+        let p1_2 = F64x8::splat(0.48045361746662507) * s2;
+        let p1_3 = F64x8::splat(0.12319975627231443) * s2_3;
+        let p1_4 = s2_3.mul_add(mc1_4, c2_3 * ms1_4);
+        let p2_3 = F64x8::splat(0.12050980526200186) * s3;
+        let p2_4 = F64x8::splat(0.026144473459709276) * s3_4;
+        let p3_4 = F64x8::splat(0.02411360811060686) * s4;
+        let w1_sq = F64x8::load(&qd[0]) * F64x8::load(&qd[0]);
+        let w2_sq = w2 * w2;
+        let w3_sq = w3 * w3;
+        let w4_sq = w4 * w4;
+        let ctheta1 = -p1_4.mul_add(w4_sq, p1_3.mul_add(w3_sq, p1_2 * w2_sq));
+        let ctheta2 = p2_4.neg_mul_add(w4_sq, p1_2.mul_sub(w1_sq, p2_3 * w3_sq));
+        let ctheta3 = p1_3.mul_add(w1_sq, p2_3.mul_sub(w2_sq, p3_4 * w4_sq));
+        let ctheta4 = p1_4.mul_add(w1_sq, p2_4.mul_add(w2_sq, p3_4 * w3_sq));
+        let rhs1 = F64x8::load(&tau[0]) - F64x8::load(&tau[1]) - ctheta1
+            - (F64x8::splat(151.52932175800117)
+                .mul_add(
+                    F64x8::load(&qd[0]),
+                    F64x8::splat(122.43069367951209) * F64x8::load(&qd[1]),
+                )
+                + F64x8::splat(84.91286959917589)
+                    .mul_add(
+                        F64x8::load(&qd[2]),
+                        F64x8::splat(56.7157534017224) * F64x8::load(&qd[3]),
+                    )
+                + (F64x8::splat(53.78401629698726)
+                    .mul_add(
+                        F64x8::load(&q[0]),
+                        F64x8::splat(72.65298413835792) * F64x8::load(&q[1]),
+                    )
+                    + F64x8::splat(120.43385933693214)
+                        .mul_add(
+                            F64x8::load(&q[2]),
+                            F64x8::splat(140.58215958295216) * F64x8::load(&q[3]),
+                        )));
+        let rhs2 = F64x8::load(&tau[1]) - F64x8::load(&tau[2]) - ctheta2
+            - (F64x8::splat(130.30944414974982)
+                .mul_add(
+                    F64x8::load(&qd[0]),
+                    F64x8::splat(110.90069452195026) * F64x8::load(&qd[1]),
+                )
+                + F64x8::splat(83.05887681316767)
+                    .mul_add(
+                        F64x8::load(&qd[2]),
+                        F64x8::splat(55.47741817461056) * F64x8::load(&qd[3]),
+                    )
+                + (F64x8::splat(95.63004532768046)
+                    .mul_add(
+                        F64x8::load(&q[0]),
+                        F64x8::splat(95.63004532768046) * F64x8::load(&q[1]),
+                    )
+                    + F64x8::splat(117.80429908940083)
+                        .mul_add(
+                            F64x8::load(&q[2]),
+                            F64x8::splat(137.51268011607542) * F64x8::load(&q[3]),
+                        )));
+        let rhs3 = F64x8::load(&tau[2]) - F64x8::load(&tau[3]) - ctheta3
+            - (F64x8::splat(122.93663458555791)
+                .mul_add(
+                    F64x8::load(&qd[0]),
+                    F64x8::splat(98.62915199684686) * F64x8::load(&qd[1]),
+                )
+                + F64x8::splat(74.85240046902467)
+                    .mul_add(
+                        F64x8::load(&qd[2]),
+                        F64x8::splat(51.16801158426136) * F64x8::load(&qd[3]),
+                    )
+                + (F64x8::splat(119.76689412443)
+                    .mul_add(
+                        F64x8::load(&q[0]),
+                        F64x8::splat(119.76689412443) * F64x8::load(&q[1]),
+                    )
+                    + F64x8::splat(119.76689412443)
+                        .mul_add(
+                            F64x8::load(&q[2]),
+                            F64x8::splat(126.83089157134462) * F64x8::load(&q[3]),
+                        )));
+        let rhs4 = F64x8::load(&tau[3]) - ctheta4
+            - (F64x8::splat(116.88366930783795)
+                .mul_add(
+                    F64x8::load(&qd[0]),
+                    F64x8::splat(94.81711088133672) * F64x8::load(&qd[1]),
+                )
+                + F64x8::splat(73.23235504056693)
+                    .mul_add(
+                        F64x8::load(&qd[2]),
+                        F64x8::splat(53.32427219814265) * F64x8::load(&qd[3]),
+                    )
+                + (F64x8::splat(108.7254987065061)
+                    .mul_add(
+                        F64x8::load(&q[0]),
+                        F64x8::splat(108.7254987065061) * F64x8::load(&q[1]),
+                    )
+                    + F64x8::splat(108.7254987065061)
+                        .mul_add(
+                            F64x8::load(&q[2]),
+                            F64x8::splat(108.7254987065061) * F64x8::load(&q[3]),
+                        )));
+        let ld2_1 = mt1_2 + F64x8::splat(4.563415504955046);
+        let l2_1 = ld2_1 * F64x8::splat(0.11843670776132235);
+        let ld3_1 = mt1_3 + F64x8::splat(3.293503524981666);
+        let l3_1 = ld3_1 * F64x8::splat(0.11843670776132235);
+        let ld4_1 = mt1_4 + F64x8::splat(3.4666018801639233);
+        let l4_1 = ld4_1 * F64x8::splat(0.11843670776132235);
+        let d2 = l2_1.neg_mul_add(ld2_1, F64x8::splat(4.540271292281347));
+        let rd2 = F64x8::splat(1.0) / d2;
+        let ld3_2 = l3_1.neg_mul_add(ld2_1, mt2_3 + F64x8::splat(3.2215929676676556));
+        let l3_2 = ld3_2 * rd2;
+        let ld4_2 = l4_1.neg_mul_add(ld2_1, mt2_4 + F64x8::splat(3.3909118827804314));
+        let l4_2 = ld4_2 * rd2;
+        let d3 = l3_2
+            .neg_mul_add(
+                ld3_2,
+                l3_1.neg_mul_add(ld3_1, F64x8::splat(3.010942562765761)),
+            );
+        let rd3 = F64x8::splat(1.0) / d3;
+        let ld4_3 = l4_2
+            .neg_mul_add(
+                ld3_2,
+                l4_1.neg_mul_add(ld3_1, mt3_4 + F64x8::splat(3.1275106918858806)),
+            );
+        let l4_3 = ld4_3 * rd3;
+        let d4 = l4_3
+            .neg_mul_add(
+                ld4_3,
+                l4_2
+                    .neg_mul_add(
+                        ld4_2,
+                        l4_1.neg_mul_add(ld4_1, F64x8::splat(3.6659151001781747)),
+                    ),
+            );
+        let rd4 = F64x8::splat(1.0) / d4;
+        let y2 = l2_1.neg_mul_add(rhs1, rhs2);
+        let y3 = l3_2.neg_mul_add(y2, l3_1.neg_mul_add(rhs1, rhs3));
+        let y4 = l4_3
+            .neg_mul_add(y3, l4_2.neg_mul_add(y2, l4_1.neg_mul_add(rhs1, rhs4)));
+        let x4 = y4 * rd4;
+        let x3 = l4_3.neg_mul_add(x4, y3 * rd3);
+        let x2 = l3_2.neg_mul_add(x3, l4_2.neg_mul_add(x4, y2 * rd2));
+        let x1 = l2_1
+            .neg_mul_add(
+                x2,
+                l3_1
+                    .neg_mul_add(
+                        x3,
+                        l4_1.neg_mul_add(x4, rhs1 * F64x8::splat(0.11843670776132235)),
+                    ),
+            );
+        [x1.to_array(), (x2 - x1).to_array(), (x3 - x2).to_array(), (x4 - x3).to_array()]
+    }
     /// The module's dynamics as a value of the `Dynamics` interface (the functions
     /// above behind slices).
     #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -1258,6 +1597,451 @@ pub mod vcuuv {
         #[inline(always)]
         fn mul(self, o: F4) -> F4 {
             F4(unsafe { core::arch::x86_64::_mm256_mul_pd(self.0, o.0) })
+        }
+    }
+    /// Eight `f64` lanes, one per state of a batch: the value type of the `_x8` functions. One
+    /// AVX-512 register where the target has AVX-512F, two AVX registers where it has AVX, a
+    /// plain array elsewhere; every operation is lane-wise IEEE arithmetic, the same on all three,
+    /// so lane k of a result is bit for bit what the scalar code computes for state k.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+    #[derive(Clone, Copy)]
+    #[repr(align(64))]
+    struct F64x8(core::arch::x86_64::__m512d);
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+    impl F64x8 {
+        /// The eight lanes of `a`.
+        #[inline(always)]
+        fn load(a: &[f64; 8]) -> F64x8 {
+            F64x8(unsafe { core::arch::x86_64::_mm512_loadu_pd(a.as_ptr()) })
+        }
+        /// The lanes as an array.
+        #[inline(always)]
+        fn to_array(self) -> [f64; 8] {
+            let mut out = [0.0; 8];
+            unsafe { core::arch::x86_64::_mm512_storeu_pd(out.as_mut_ptr(), self.0) };
+            out
+        }
+        /// Every lane `v`.
+        #[inline(always)]
+        fn splat(v: f64) -> F64x8 {
+            F64x8(unsafe { core::arch::x86_64::_mm512_set1_pd(v) })
+        }
+        /// `self · b + c`, one rounding (AVX-512F implies FMA, as the scalar `mul_add` uses).
+        #[inline(always)]
+        fn mul_add(self, b: F64x8, c: F64x8) -> F64x8 {
+            F64x8(unsafe { core::arch::x86_64::_mm512_fmadd_pd(self.0, b.0, c.0) })
+        }
+        /// `self · b − c`, one rounding.
+        #[inline(always)]
+        fn mul_sub(self, b: F64x8, c: F64x8) -> F64x8 {
+            F64x8(unsafe { core::arch::x86_64::_mm512_fmsub_pd(self.0, b.0, c.0) })
+        }
+        /// `c − self · b`, one rounding.
+        #[inline(always)]
+        fn neg_mul_add(self, b: F64x8, c: F64x8) -> F64x8 {
+            F64x8(unsafe { core::arch::x86_64::_mm512_fnmadd_pd(self.0, b.0, c.0) })
+        }
+        /// Whether |x| ≤ `bound` in every lane (false where a lane is NaN).
+        #[inline(always)]
+        fn all_within(self, bound: f64) -> bool {
+            use core::arch::x86_64::{
+                _CMP_LE_OQ, _mm512_abs_pd, _mm512_cmp_pd_mask, _mm512_set1_pd,
+            };
+            let mask = unsafe {
+                _mm512_cmp_pd_mask::<
+                    _CMP_LE_OQ,
+                >(_mm512_abs_pd(self.0), _mm512_set1_pd(bound))
+            };
+            mask == 0xFF
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+    impl core::ops::Add for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn add(self, o: F64x8) -> F64x8 {
+            F64x8(unsafe { core::arch::x86_64::_mm512_add_pd(self.0, o.0) })
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+    impl core::ops::Sub for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn sub(self, o: F64x8) -> F64x8 {
+            F64x8(unsafe { core::arch::x86_64::_mm512_sub_pd(self.0, o.0) })
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+    impl core::ops::Mul for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn mul(self, o: F64x8) -> F64x8 {
+            F64x8(unsafe { core::arch::x86_64::_mm512_mul_pd(self.0, o.0) })
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+    impl core::ops::Div for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn div(self, o: F64x8) -> F64x8 {
+            F64x8(unsafe { core::arch::x86_64::_mm512_div_pd(self.0, o.0) })
+        }
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+    impl core::ops::Neg for F64x8 {
+        type Output = F64x8;
+        /// The sign bit flipped in every lane, as scalar negation does.
+        #[inline(always)]
+        fn neg(self) -> F64x8 {
+            use core::arch::x86_64::{
+                _mm512_castpd_si512, _mm512_castsi512_pd, _mm512_set1_pd,
+                _mm512_xor_si512,
+            };
+            F64x8(unsafe {
+                _mm512_castsi512_pd(
+                    _mm512_xor_si512(
+                        _mm512_castpd_si512(self.0),
+                        _mm512_castpd_si512(_mm512_set1_pd(-0.0)),
+                    ),
+                )
+            })
+        }
+    }
+    /// Eight `f64` lanes in two AVX registers (low four, high four): see the AVX-512 form.
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            target_feature = "avx",
+            not(target_feature = "avx512f")
+        )
+    )]
+    #[derive(Clone, Copy)]
+    #[repr(align(64))]
+    struct F64x8([core::arch::x86_64::__m256d; 2]);
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            target_feature = "avx",
+            not(target_feature = "avx512f")
+        )
+    )]
+    impl F64x8 {
+        /// The eight lanes of `a`.
+        #[inline(always)]
+        fn load(a: &[f64; 8]) -> F64x8 {
+            use core::arch::x86_64::_mm256_loadu_pd;
+            unsafe {
+                F64x8([_mm256_loadu_pd(a.as_ptr()), _mm256_loadu_pd(a.as_ptr().add(4))])
+            }
+        }
+        /// The lanes as an array.
+        #[inline(always)]
+        fn to_array(self) -> [f64; 8] {
+            use core::arch::x86_64::_mm256_storeu_pd;
+            let mut out = [0.0; 8];
+            unsafe {
+                _mm256_storeu_pd(out.as_mut_ptr(), self.0[0]);
+                _mm256_storeu_pd(out.as_mut_ptr().add(4), self.0[1]);
+            }
+            out
+        }
+        /// Every lane `v`.
+        #[inline(always)]
+        fn splat(v: f64) -> F64x8 {
+            let half = unsafe { core::arch::x86_64::_mm256_set1_pd(v) };
+            F64x8([half, half])
+        }
+        /// `self · b + c`: one rounding where the target has FMA (as the scalar `mul_add`), a
+        /// multiplication then an addition elsewhere.
+        #[inline(always)]
+        fn mul_add(self, b: F64x8, c: F64x8) -> F64x8 {
+            #[cfg(target_feature = "fma")]
+            {
+                use core::arch::x86_64::_mm256_fmadd_pd;
+                unsafe {
+                    F64x8([
+                        _mm256_fmadd_pd(self.0[0], b.0[0], c.0[0]),
+                        _mm256_fmadd_pd(self.0[1], b.0[1], c.0[1]),
+                    ])
+                }
+            }
+            #[cfg(not(target_feature = "fma"))] { self * b + c }
+        }
+        /// `self · b − c`, fused where the target has FMA (see `mul_add`).
+        #[inline(always)]
+        fn mul_sub(self, b: F64x8, c: F64x8) -> F64x8 {
+            #[cfg(target_feature = "fma")]
+            {
+                use core::arch::x86_64::_mm256_fmsub_pd;
+                unsafe {
+                    F64x8([
+                        _mm256_fmsub_pd(self.0[0], b.0[0], c.0[0]),
+                        _mm256_fmsub_pd(self.0[1], b.0[1], c.0[1]),
+                    ])
+                }
+            }
+            #[cfg(not(target_feature = "fma"))] { self * b - c }
+        }
+        /// `c − self · b`, fused where the target has FMA (see `mul_add`).
+        #[inline(always)]
+        fn neg_mul_add(self, b: F64x8, c: F64x8) -> F64x8 {
+            #[cfg(target_feature = "fma")]
+            {
+                use core::arch::x86_64::_mm256_fnmadd_pd;
+                unsafe {
+                    F64x8([
+                        _mm256_fnmadd_pd(self.0[0], b.0[0], c.0[0]),
+                        _mm256_fnmadd_pd(self.0[1], b.0[1], c.0[1]),
+                    ])
+                }
+            }
+            #[cfg(not(target_feature = "fma"))] { c - self * b }
+        }
+        /// Whether |x| ≤ `bound` in every lane (false where a lane is NaN).
+        #[inline(always)]
+        fn all_within(self, bound: f64) -> bool {
+            use core::arch::x86_64::{
+                _CMP_LE_OQ, _mm256_and_pd, _mm256_andnot_pd, _mm256_cmp_pd,
+                _mm256_movemask_pd, _mm256_set1_pd,
+            };
+            unsafe {
+                let (sign, bound) = (_mm256_set1_pd(-0.0), _mm256_set1_pd(bound));
+                let within = |x| _mm256_cmp_pd::<
+                    _CMP_LE_OQ,
+                >(_mm256_andnot_pd(sign, x), bound);
+                _mm256_movemask_pd(_mm256_and_pd(within(self.0[0]), within(self.0[1])))
+                    == 0xF
+            }
+        }
+    }
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            target_feature = "avx",
+            not(target_feature = "avx512f")
+        )
+    )]
+    impl core::ops::Add for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn add(self, o: F64x8) -> F64x8 {
+            use core::arch::x86_64::_mm256_add_pd;
+            unsafe {
+                F64x8([
+                    _mm256_add_pd(self.0[0], o.0[0]),
+                    _mm256_add_pd(self.0[1], o.0[1]),
+                ])
+            }
+        }
+    }
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            target_feature = "avx",
+            not(target_feature = "avx512f")
+        )
+    )]
+    impl core::ops::Sub for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn sub(self, o: F64x8) -> F64x8 {
+            use core::arch::x86_64::_mm256_sub_pd;
+            unsafe {
+                F64x8([
+                    _mm256_sub_pd(self.0[0], o.0[0]),
+                    _mm256_sub_pd(self.0[1], o.0[1]),
+                ])
+            }
+        }
+    }
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            target_feature = "avx",
+            not(target_feature = "avx512f")
+        )
+    )]
+    impl core::ops::Mul for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn mul(self, o: F64x8) -> F64x8 {
+            use core::arch::x86_64::_mm256_mul_pd;
+            unsafe {
+                F64x8([
+                    _mm256_mul_pd(self.0[0], o.0[0]),
+                    _mm256_mul_pd(self.0[1], o.0[1]),
+                ])
+            }
+        }
+    }
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            target_feature = "avx",
+            not(target_feature = "avx512f")
+        )
+    )]
+    impl core::ops::Div for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn div(self, o: F64x8) -> F64x8 {
+            use core::arch::x86_64::_mm256_div_pd;
+            unsafe {
+                F64x8([
+                    _mm256_div_pd(self.0[0], o.0[0]),
+                    _mm256_div_pd(self.0[1], o.0[1]),
+                ])
+            }
+        }
+    }
+    #[cfg(
+        all(
+            target_arch = "x86_64",
+            target_feature = "avx",
+            not(target_feature = "avx512f")
+        )
+    )]
+    impl core::ops::Neg for F64x8 {
+        type Output = F64x8;
+        /// The sign bit flipped in every lane, as scalar negation does.
+        #[inline(always)]
+        fn neg(self) -> F64x8 {
+            use core::arch::x86_64::{_mm256_set1_pd, _mm256_xor_pd};
+            unsafe {
+                let sign = _mm256_set1_pd(-0.0);
+                F64x8([_mm256_xor_pd(self.0[0], sign), _mm256_xor_pd(self.0[1], sign)])
+            }
+        }
+    }
+    /// Eight `f64` lanes as a plain array (targets without AVX; the compiler vectorizes the
+    /// lane loops with what the target has): see the AVX-512 form.
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+    #[derive(Clone, Copy)]
+    #[repr(align(64))]
+    struct F64x8([f64; 8]);
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+    impl F64x8 {
+        /// The eight lanes of `a`.
+        #[inline(always)]
+        fn load(a: &[f64; 8]) -> F64x8 {
+            F64x8(*a)
+        }
+        /// The lanes as an array.
+        #[inline(always)]
+        fn to_array(self) -> [f64; 8] {
+            self.0
+        }
+        /// Every lane `v`.
+        #[inline(always)]
+        fn splat(v: f64) -> F64x8 {
+            F64x8([v; 8])
+        }
+        /// `f` lane by lane.
+        #[inline(always)]
+        fn lanewise(self, o: F64x8, f: impl Fn(f64, f64) -> f64) -> F64x8 {
+            F64x8(core::array::from_fn(|k| f(self.0[k], o.0[k])))
+        }
+        /// `self · b + c`: a multiplication then an addition, as the scalar `mul_add` without
+        /// FMA (x86-64 has FMA only with AVX, and the scalar helper fuses only on x86-64).
+        #[inline(always)]
+        fn mul_add(self, b: F64x8, c: F64x8) -> F64x8 {
+            self * b + c
+        }
+        /// `self · b − c` (see `mul_add`).
+        #[inline(always)]
+        fn mul_sub(self, b: F64x8, c: F64x8) -> F64x8 {
+            self * b - c
+        }
+        /// `c − self · b` (see `mul_add`).
+        #[inline(always)]
+        fn neg_mul_add(self, b: F64x8, c: F64x8) -> F64x8 {
+            c - self * b
+        }
+        /// Whether |x| ≤ `bound` in every lane (false where a lane is NaN).
+        #[inline(always)]
+        fn all_within(self, bound: f64) -> bool {
+            self.0.iter().all(|x| x.abs() <= bound)
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+    impl core::ops::Add for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn add(self, o: F64x8) -> F64x8 {
+            self.lanewise(o, |a, b| a + b)
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+    impl core::ops::Sub for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn sub(self, o: F64x8) -> F64x8 {
+            self.lanewise(o, |a, b| a - b)
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+    impl core::ops::Mul for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn mul(self, o: F64x8) -> F64x8 {
+            self.lanewise(o, |a, b| a * b)
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+    impl core::ops::Div for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn div(self, o: F64x8) -> F64x8 {
+            self.lanewise(o, |a, b| a / b)
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+    impl core::ops::Neg for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn neg(self) -> F64x8 {
+            F64x8(self.0.map(|a| -a))
+        }
+    }
+    /// The sine/cosine kernels of [`sin_cos`] on eight lanes at once.
+    impl Lanes for F64x8 {
+        #[inline(always)]
+        fn splat(v: f64) -> F64x8 {
+            F64x8::splat(v)
+        }
+        #[inline(always)]
+        fn mul_add(self, b: F64x8, c: F64x8) -> F64x8 {
+            F64x8::mul_add(self, b, c)
+        }
+    }
+    /// Sines and cosines of eight states' joint angles at once, `[sin x_j, cos x_j]` lane by
+    /// lane: lane k is bit for bit what [`sin_cos`] gives for state k's angles.
+    ///
+    /// The scalar fast path is kept, decided for the whole batch: when every lane of every angle
+    /// lies within ±π/4 the kernels run on the lanes directly (there the reduction gives k = 0
+    /// and r = x exactly, so the bits are those of either scalar path). Otherwise each angle's
+    /// eight lanes go through the scalar reduction path itself, four at a time, so the result is
+    /// again the scalar one; that path is not vectorized across the batch (a swimming tail's
+    /// joint angles rarely leave ±π/4).
+    #[inline(always)]
+    fn sin_cos_x8<const M: usize>(x: [F64x8; M]) -> [[F64x8; 2]; M] {
+        let mut small = true;
+        for v in x {
+            small &= v.all_within(core::f64::consts::FRAC_PI_4);
+        }
+        if small {
+            x.map(|v| {
+                let (s, c) = kernel(v);
+                [s, c]
+            })
+        } else {
+            x.map(|v| {
+                let pairs = sin_cos_reduced(v.to_array());
+                [
+                    F64x8::load(&pairs.map(|[s, _]| s)),
+                    F64x8::load(&pairs.map(|[_, c]| c)),
+                ]
+            })
         }
     }
 }
