@@ -3,6 +3,23 @@
 //! links whose parameters are supplied at run time (`chain1` … `chain8`), and 12- and
 //! 16-link chains with H, c and forward dynamics only (for the growth benchmarks).
 //!
+//! Every module with `inertia_and_coriolis`, `forward_dynamics` or `forward_dynamics_hydro`
+//! also has its eight-state variant (`vcuuv::inertia_and_coriolis_x8` and so on;
+//! structure of arrays, `q[i][k]` = joint i of state k, lane k bit for bit the scalar
+//! result; docs/generator.md §16):
+//!
+//! ```
+//! use generated::vcuuv;
+//!
+//! // Eight states: joint 2 at 0.1 rad · k in state k, all at rest.
+//! let mut q = [[0.0; 8]; 4];
+//! q[1] = core::array::from_fn(|k| 0.1 * k as f64);
+//! let (h, c) = vcuuv::inertia_and_coriolis_x8(&q, &[[0.0; 8]; 4]);
+//! let (h5, c5) = vcuuv::inertia_and_coriolis(&[0.0, 0.5, 0.0, 0.0], &[0.0; 4]);
+//! assert_eq!(h[0][1][5], h5[0][1]);
+//! assert_eq!(c[3][5], c5[3]);
+//! ```
+//!
 //! Every complete module implements the [`dynamics::Dynamics`] interface: the baked one
 //! on its unit struct `Model`, a run-time one on its `Params`. [`Precompiled`] picks the
 //! module for a link count at run time. One explicit-Euler step of the VCUUV's nonlinear
