@@ -1674,6 +1674,7 @@ mod tests {
         config.model_scale = 1.25;
         let cause = diagnose(
             &generated::vcuuv::Model,
+            None,
             &trajectory,
             &limits,
             &config,
