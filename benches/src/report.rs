@@ -1111,10 +1111,22 @@ mod tests {
         let md = markdown(&r, "growth.png");
         // 160 / 8 = 20 ns scalar, 40 / 8 = 5 ns batched, 4× the throughput.
         assert!(md.contains("| H + c | 20.0 ns | 5.00 ns | 4.00× |"), "{md}");
-        assert!(md.contains("| forward dynamics + EBT | 50.0 ns | 12.0 ns | 4.17× |"), "{md}");
-        assert!(md.contains("per state: met; at least 3.5× the scalar throughput: met;"), "{md}");
-        assert!(md.contains("forward dynamics + EBT ≤ 10.0 ns per state: **not met**."), "{md}");
-        assert!(md.contains("| forward dynamics H⁻¹(τ − c) | — | — | — |"), "{md}");
+        assert!(
+            md.contains("| forward dynamics + EBT | 50.0 ns | 12.0 ns | 4.17× |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("per state: met; at least 3.5× the scalar throughput: met;"),
+            "{md}"
+        );
+        assert!(
+            md.contains("forward dynamics + EBT ≤ 10.0 ns per state: **not met**."),
+            "{md}"
+        );
+        assert!(
+            md.contains("| forward dynamics H⁻¹(τ − c) | — | — | — |"),
+            "{md}"
+        );
     }
 
     #[test]

@@ -272,7 +272,10 @@ fn lift(e: &Expr, inputs: &[&str]) -> Result<Lifted, EmitError> {
                 BinOp::Add(_) | BinOp::Sub(_) | BinOp::Mul(_) | BinOp::Div(_)
             ) =>
         {
-            let (l, r) = (lift(&b.left, inputs)?.tokens, lift(&b.right, inputs)?.tokens);
+            let (l, r) = (
+                lift(&b.left, inputs)?.tokens,
+                lift(&b.right, inputs)?.tokens,
+            );
             let op = &b.op;
             Lifted {
                 tokens: quote!(#l #op #r),
@@ -413,6 +416,9 @@ mod tests {
         .unwrap();
         let kept = used_items(file, ["b".to_string()].into()).to_string();
         assert!(kept.contains("fn b") && kept.contains("fn c") && kept.contains("fn neg"));
-        assert!(!kept.contains("fn a") && !kept.contains("fn free"), "{kept}");
+        assert!(
+            !kept.contains("fn a") && !kept.contains("fn free"),
+            "{kept}"
+        );
     }
 }

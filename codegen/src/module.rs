@@ -79,7 +79,7 @@ impl<'a> ParamExprs<'a> {
         let mut bound: HashMap<ExprId, TokenStream> = HashMap::new();
         let mut lets = Vec::new();
         for (k, &id) in program.temporaries.iter().enumerate() {
-            let body = node_tokens(&self.pool, id, self.names, &bound)?;
+            let body = without_outer_parens(node_tokens(&self.pool, id, self.names, &bound)?);
             let name = format_ident!("pk{}", k);
             lets.push(quote!(let #name = #body;));
             bound.insert(id, quote!(#name));
@@ -93,6 +93,20 @@ impl<'a> ParamExprs<'a> {
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok((quote!(#(#lets)*), outputs))
+    }
+}
+
+/// `tokens` without one enclosing pair of parentheses, if that is all it is: a `let`
+/// initializer needs none (`let pk0 = (a + b);` draws `unused_parens`).
+fn without_outer_parens(tokens: TokenStream) -> TokenStream {
+    let mut trees = tokens.clone().into_iter();
+    match (trees.next(), trees.next()) {
+        (Some(proc_macro2::TokenTree::Group(g)), None)
+            if g.delimiter() == proc_macro2::Delimiter::Parenthesis =>
+        {
+            g.stream()
+        }
+        _ => tokens,
     }
 }
 
@@ -366,10 +380,14 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
                 .map(|n| n.to_string()),
         );
         stats.push((derived.name.clone(), count_function(&body)?));
+        // Every token of the expansion carries the macro's call-site span, so clippy's
+        // `possible_missing_comma` (a binary minus at the start of a line inside an array
+        // literal, judged by spans) cannot tell the matrix rows' `a - b` from `a, -b`.
         items.push(quote! {
             #d
             #[inline]
             #[must_use]
+            #[allow(clippy::possible_missing_comma)]
             pub fn #name(#receiver #(#args),*) -> #ret {
                 #body
             }

@@ -51,3 +51,15 @@ pub fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
         .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
         .collect()
 }
+
+/// Height (px) for `figure`: at least `base`, and enough that each stacked panel keeps a
+/// readable plot (100 px) and room for its legend (25 px an entry), so that a 16-link
+/// vehicle's one-panel-per-joint and one-curve-per-joint figures still render.
+pub fn figure_height(figure: &figures::Figure, base: u32) -> u32 {
+    let per_panel = figure
+        .panels
+        .iter()
+        .map(|p| (25 * p.series.len() as u32).max(100))
+        .fold(0, u32::max);
+    base.max(400 + per_panel * figure.panels.len() as u32)
+}

@@ -287,7 +287,11 @@ pub fn figures_c1_to_c6(
         // supply pressure) leaves its panel empty: drop the panel rather than draw nothing.
         figure.panels.retain(|p| !p.series.is_empty());
         let path = dir.join(format!("{prefix}{name}"));
-        figure.save_png(&path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
+        figure.save_png(
+            &path,
+            FIGURE_SIZE.0,
+            crate::output::figure_height(&figure, FIGURE_SIZE.1),
+        )?;
         files.push(path);
     }
     Ok(files)

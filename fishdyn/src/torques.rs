@@ -237,7 +237,11 @@ pub fn write_outputs(
             figure.push(histories.panel(m));
         }
         let path = dir.join(file);
-        figure.save_png(&path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
+        figure.save_png(
+            &path,
+            FIGURE_SIZE.0,
+            crate::output::figure_height(&figure, FIGURE_SIZE.1),
+        )?;
         files.push(path);
     }
 

@@ -318,7 +318,11 @@ pub fn write_outputs(
     }
     for (what, fig) in figures {
         let path = dir.join(format!("{stem}_{what}.png"));
-        fig.save_png(&path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
+        fig.save_png(
+            &path,
+            FIGURE_SIZE.0,
+            crate::output::figure_height(&fig, FIGURE_SIZE.1),
+        )?;
         files.push(path);
     }
     Ok(files)

@@ -252,11 +252,8 @@ fn the_table_check_refuses_a_success() {
     fails_with("geometry", &fishdyn(&dir.0, &["geometry"]), &[]);
 }
 
-/// The one warning the run-time files still draw: `Params::new` binds its precomputed
-/// constants as `let pk0 = (a + b);` (`codegen/src/module.rs`, `finish`). Allowed here so the
-/// compile and agreement checks run; `the_run_time_standalone_files_draw_no_warning` below
-/// holds the defect until the emitter drops the parentheses.
-const KNOWN_RUNTIME_WARNING: &[&str] = &["-A", "unused_parens"];
+/// No warning is allowed in the run-time files (`the_run_time_standalone_files_draw_no_warning`).
+const KNOWN_RUNTIME_WARNING: &[&str] = &[];
 
 /// Compiles `source` with `rustc -D warnings` (and `allow`, e.g. [`KNOWN_RUNTIME_WARNING`]);
 /// panics with its diagnostics.
@@ -358,11 +355,9 @@ fn the_run_time_standalone_files_compile_and_agree_with_the_baked_module() {
     }
 }
 
-/// The run-time file compiles without any warning at all. Ignored while the emitter's
-/// `unused_parens` in `Params::new` stands (see [`KNOWN_RUNTIME_WARNING`]); run it with
-/// `cargo test -p fishdyn --test bad_input -- --ignored`.
+/// The run-time file compiles without any warning at all (`Params::new` once bound its
+/// constants as `let pk0 = (a + b);`, an `unused_parens` warning).
 #[test]
-#[ignore = "codegen emits `let pk0 = (…);` in Params::new: unused_parens (codegen/src/module.rs)"]
 fn the_run_time_standalone_files_draw_no_warning() {
     let dir = Scratch::new("runtime-warnings");
     let path = dir.join("links6.rs");

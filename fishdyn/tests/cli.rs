@@ -381,3 +381,55 @@ fn standalone_codegen_file_compiles_and_matches_the_macro() {
     );
     assert_eq!(String::from_utf8_lossy(&run.stdout), want);
 }
+
+/// `lqr` and `simulate` name the evaluator that ran: the baked VCUUV module for the embedded
+/// vehicle, the loop model for a chain longer than the precompiled modules (9 links here).
+#[test]
+fn lqr_and_simulate_name_the_evaluator() {
+    let dir = temp_dir("evaluator");
+    let mut nine = String::from("name = \"nine links\"\n");
+    for k in 0..9 {
+        let l = 0.05 + 0.002 * k as f64;
+        nine.push_str(&format!(
+            "[[links]]\nmass = {}\ninertia = {:e}\nlength = {l}\ncentroid = {}\n",
+            0.3 - 0.02 * k as f64,
+            2.0e-4 - 1.0e-5 * k as f64,
+            0.4 * l
+        ));
+    }
+    let total: f64 = (0..9).map(|k| 0.05 + 0.002 * k as f64).sum();
+    nine.push_str(&format!(
+        "[gait]\nfrequency_hz = 1.0\nspeed_body_lengths_per_s = 0.6\nc1 = 0.02\nc2 = 0.08\n\
+         wavelength = {:.4}\nbody_length = {:.4}\ntheta0 = -0.2\npsi = 1.48\n\
+         [depth]\nx = [0.0, {:.4}, {:.4}]\ns = [0.08, 0.05, 0.07]\n\
+         [actuators]\ntorque_limit = [2, 2, 2, 2, 2, 1, 1, 1, 1]\n",
+        1.2 * total,
+        1.6 * total,
+        total / 2.0,
+        total + 1e-3
+    ));
+    let file = dir.join("nine.toml");
+    std::fs::write(&file, nine).unwrap();
+    let file = file.to_str().unwrap();
+    for (geometry, expected) in [(None, "vcuuv"), (Some(file), "loop model")] {
+        for command in [
+            &["lqr", "--json"][..],
+            &["simulate", "--scenario", "nominal", "--json"],
+        ] {
+            let mut args = command.to_vec();
+            if let Some(g) = geometry {
+                args.extend(["--geometry", g]);
+            }
+            if command[0] == "simulate" {
+                args.extend(["--out", dir.to_str().unwrap()]);
+            }
+            let o = fishdyn(&args);
+            assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+            let evaluator = json(&o)["evaluator"].as_str().unwrap().to_owned();
+            assert!(
+                evaluator.contains(expected),
+                "{args:?}: evaluator {evaluator:?}, expected {expected:?}"
+            );
+        }
+    }
+}

@@ -158,8 +158,7 @@ macro_rules! check_runtime {
             (
                 |q: &[f64; $n], qd: &[f64; $n]| p.inertia_and_coriolis(q, qd),
                 |q: &[f64; $n], qd: &[f64; $n], t: &[f64; $n]| p.forward_dynamics(q, qd, t),
-                |q: &[f64; $n], qd: &[f64; $n], t: &[f64; $n]| p
-                    .forward_dynamics_hydro(q, qd, t)
+                |q: &[f64; $n], qd: &[f64; $n], t: &[f64; $n]| p.forward_dynamics_hydro(q, qd, t)
             ),
             (
                 |q: &[[f64; LANES]; $n], qd: &[[f64; LANES]; $n]| p.inertia_and_coriolis_x8(q, qd),
@@ -215,7 +214,10 @@ fn runtime_vcuuv_batch_is_the_baked_batch() {
             ] {
                 let scale = want.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
                 for (w, g) in want.iter().zip(&got) {
-                    assert!((w - g).abs() <= 1e-12 * scale, "{what} of state {k}: {w} vs {g}");
+                    assert!(
+                        (w - g).abs() <= 1e-12 * scale,
+                        "{what} of state {k}: {w} vs {g}"
+                    );
                 }
             }
         }

@@ -15,7 +15,11 @@ fn data(name: &str) -> PathBuf {
 
 #[track_caller]
 fn rel_close(got: f64, want: f64, rtol: f64, what: &str) {
-    let err = (got - want).abs() / want.abs();
+    let err = if got == want {
+        0.0
+    } else {
+        (got - want).abs() / want.abs()
+    };
     assert!(
         err <= rtol,
         "{what}: got {got}, want {want} (relative error {err:e} > {rtol:e})"

@@ -18,7 +18,7 @@
 //!
 //! With `--json`, one JSON object; keys (a public contract, SI): `A`, `B`, `Q`, `R`, `K`
 //! (row arrays) and `poles` (`[re, im]` pairs, rad/s); also `u_max` (N·m), `u_max_source`
-//! (text), with `--integrator` `step_response` and `sinusoid_tracking`, without it
+//! (text), `evaluator` (the model that evaluated the dynamics), with `--integrator` `step_response` and `sinusoid_tracking`, without it
 //! `realism` (null if it could not be computed): `closed_loop_bandwidth_rad_s`, `fastest_pole`, `actuator_bandwidth_rad_s`
 //! (null when not stated), `followable` and `lagged_stable` (null when not stated),
 //! `lagged_poles`, and `digital` (`rate_hz`, `spectral_radius`, `eigenvalue`, `stable`,
@@ -98,7 +98,8 @@ fn gains_table(out: &mut String, title: &str, ours: &DMatrix<f64>, thesis: &[[f6
 /// Runs `fishdyn lqr`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let v = args.geometry.load()?;
-    let (_, model) = linear_model(&v)?;
+    let (evaluator, model) = linear_model(&v)?;
+    let evaluator = evaluator.evaluator();
     let u = limits(&v)?;
     let n = model.joints();
     let bounds = JointErrorBounds::THESIS;
@@ -207,6 +208,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "poles": poles_json(design.closed_loop_poles()),
             "u_max": u.u_max(),
             "u_max_source": u.source().to_string(),
+            "evaluator": evaluator,
             "step_response": {
                 "joint": 1, "amplitude_rad": STEP_AMPLITUDE,
                 "rise_time_10_90_s": step.rise_time, "peak_time_s": step.peak_time,
@@ -268,6 +270,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "poles": poles_json(design.closed_loop_poles()),
             "u_max": u.u_max(),
             "u_max_source": u.source().to_string(),
+            "evaluator": evaluator,
             "realism": realism.as_ref().ok().map(realism_json),
         })
     };

@@ -23,7 +23,7 @@
 //! With `--json`, one JSON object; keys (a public contract): `mean_pos_err`, `max_pos_err`
 //! (rad), `mean_vel_err`, `max_vel_err` (rad/s), `peak_effort` (N·m), each an array over
 //! joints; also `scenario`, `plant`, `seconds`, `start`, `metrics_window_s`, `u_max` (N·m),
-//! `u_max_source`, `saturated_fraction`, `files`, and the step: `step_s`, `step_grid_s`,
+//! `u_max_source`, `evaluator` (which model evaluated the dynamics), `saturated_fraction`, `files`, and the step: `step_s`, `step_grid_s`,
 //! `step_divisions`, `step_rule` (`"stable"` or `"fixed"`), `integrator` (`"exponential"` or
 //! `"rk4"`), `step_reason`, `step_limiting_pole` (`[re, im]`, rad/s, or null) and
 //! `step_h_lambda` (`h·|λ|` of that pole); `sampled_loop_spectral_radius` for the digital
@@ -201,6 +201,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "metrics_window_s": [m.window_start, m.window_end],
             "u_max": u.u_max(),
             "u_max_source": u.source().to_string(),
+            "evaluator": model.evaluator(),
             "saturated_fraction": sim.saturated_fraction,
             "files": files,
             "step_s": sim.step.step,

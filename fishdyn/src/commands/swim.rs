@@ -22,8 +22,8 @@
 //! `frequency_hz`, `duration_s`, `window_start_s`, `medium`, `comparison` (Dewar and
 //! Graham's 0.656 BL/s, the VCUUV's 1.2 m/s and 75°/s) and `files`.
 
-use fishdyn::{CliError, GeometryArgs};
 use figures::{Aspect, Figure, Panel, Series, ShapePlot};
+use fishdyn::{CliError, GeometryArgs};
 use freeswim::Medium;
 use freeswim::swimming::{Outcome, Settings, Steering, swim};
 use serde_json::json;
