@@ -139,7 +139,7 @@ impl Reference {
                 let ep = (x_d[i] - x[i]).abs();
                 let ev = (x_d[n + i] - x[n + i]).abs();
                 // Also false for NaN: a non-finite state is a run-away.
-                if !(ep <= simulation::RUNAWAY_ERROR) || !ev.is_finite() {
+                if ep.is_nan() || ep > simulation::RUNAWAY_ERROR || !ev.is_finite() {
                     return Err(Failure::RanAway);
                 }
                 sum_pos[i] += ep;

@@ -147,7 +147,7 @@ impl Sweep {
             failed
         );
         let mut figure = Figure::new(title, "mean |error| ÷ 1 % specification");
-        let panels: [(&str, f64, fn(&crate::Metrics) -> &[f64]); 2] = [
+        let panels: [(&str, f64, MetricOf); 2] = [
             ("position", simulation::SPEC_POSITION, |m| &m.mean_pos_err),
             ("velocity", simulation::SPEC_VELOCITY, |m| &m.mean_vel_err),
         ];
@@ -201,3 +201,6 @@ impl Sweep {
         figure
     }
 }
+
+/// Reads one per-joint metric (rad or rad/s) of a sample.
+type MetricOf = fn(&crate::Metrics) -> &[f64];
