@@ -527,7 +527,11 @@ fn runtime_params(
                 /// The constants of the general-path functions (parameter-only series).
                 general: [f64; #k],
             },
-            quote!(let general: [f64; #k] = [#(#general_values),*];),
+            // Call-site spans: see the general functions' `possible_missing_comma` note.
+            quote! {
+                #[allow(clippy::possible_missing_comma)]
+                let general: [f64; #k] = [#(#general_values),*];
+            },
             quote!(general,),
         )
     };

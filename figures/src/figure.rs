@@ -292,14 +292,12 @@ mod tests {
             })
         ));
 
-        for joint in [0] {
-            let fig =
-                Figure::new("f", "t (s)").with(Panel::new("q (rad)").with(ramp().joint(joint)));
-            assert!(matches!(
-                fig.plot(),
-                Err(FigureError::UnknownJoint { joint: j, .. }) if j == joint
-            ));
-        }
+        let joint = 0;
+        let fig = Figure::new("f", "t (s)").with(Panel::new("q (rad)").with(ramp().joint(joint)));
+        assert!(matches!(
+            fig.plot(),
+            Err(FigureError::UnknownJoint { joint: j, .. }) if j == joint
+        ));
 
         // A long chain's panel: the automatic colours wrap around the palette.
         let mut panel = Panel::new("q (rad)");

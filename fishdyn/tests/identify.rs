@@ -181,13 +181,13 @@ fn excite_then_identify_round_trip() {
                 .unwrap();
             let model = models::AnyChain::new(&p).unwrap();
             model.inverse_dynamics_hydro(&s.q, &s.qd, &s.qdd, &mut s.tau);
-            for i in 0..n {
-                rms[i] += s.tau[i] * s.tau[i] / count;
+            for (r, t) in rms.iter_mut().zip(&s.tau) {
+                *r += t * t / count;
             }
         }
         for s in &mut samples {
-            for i in 0..n {
-                s.tau[i] += 0.01 * rms[i].sqrt() * noise();
+            for (t, r) in s.tau.iter_mut().zip(&rms) {
+                *t += 0.01 * r.sqrt() * noise();
             }
         }
         std::fs::write(path, ident::data::to_csv(&samples, true)).unwrap();

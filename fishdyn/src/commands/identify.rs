@@ -44,13 +44,13 @@ pub struct Args {
 /// Runs `fishdyn identify`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let v = args.geometry.load()?;
-    if let Some(u) = args.speed {
-        if !(u.is_finite() && u >= 0.0) {
-            return Err(CliError::Argument {
-                flag: "--speed",
-                problem: format!("must be finite and ≥ 0 m/s, got {u}"),
-            });
-        }
+    if let Some(u) = args.speed
+        && !(u.is_finite() && u >= 0.0)
+    {
+        return Err(CliError::Argument {
+            flag: "--speed",
+            problem: format!("must be finite and ≥ 0 m/s, got {u}"),
+        });
     }
     let lengths: Vec<f64> = v.links.iter().map(|l| l.length).collect();
     let options = Options {

@@ -255,7 +255,7 @@ mod tests {
 
     #[test]
     fn single_link_chain_is_the_fin_alone() {
-        let fin_only = vec![links()[3].clone()];
+        let fin_only = vec![links()[3]];
         let fit = ChordFit::new(&fin_only, &gait(THETA0)).unwrap();
         assert_eq!(fit.pivot(), 0.0);
         let shape = fit.shape(0.2).unwrap();
