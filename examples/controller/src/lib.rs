@@ -56,7 +56,8 @@ impl ComputedTorque {
         let mut command = *qdd_desired;
         for (i, c) in command.iter_mut().enumerate() {
             for j in 0..JOINTS {
-                *c += self.kp[i][j] * (q_desired[j] - q[j]) + self.kd[i][j] * (qd_desired[j] - qd[j]);
+                *c +=
+                    self.kp[i][j] * (q_desired[j] - q[j]) + self.kd[i][j] * (qd_desired[j] - qd[j]);
             }
         }
         model.inverse_dynamics_hydro(q, qd, &command, tau);

@@ -97,7 +97,10 @@ fn worst_difference(links: &[Link]) -> f64 {
         let (h, c) = robot::inertia_and_coriolis(&q, &qd);
         let (h_ref, c_ref) = reference(links, &q, &qd);
         let scale_h = h_ref.iter().flatten().fold(0.0_f64, |m, v| m.max(v.abs()));
-        let scale_c = c_ref.iter().fold(0.0_f64, |m, v| m.max(v.abs())).max(1e-300);
+        let scale_c = c_ref
+            .iter()
+            .fold(0.0_f64, |m, v| m.max(v.abs()))
+            .max(1e-300);
         for i in 0..JOINTS {
             worst = worst.max((c[i] - c_ref[i]).abs() / scale_c);
             for j in 0..JOINTS {
