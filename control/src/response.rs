@@ -17,7 +17,8 @@
 //!   first-harmonic phasors (all joints are commanded at once, so the coupling between joints
 //!   is included).
 
-use nalgebra::{Complex, DMatrix, DVector};
+use dynamics::integrate::{RK4_WORK, rk4_step};
+use nalgebra::{Complex, DMatrix, DVector, DVectorView, DVectorViewMut};
 use swim::gait::JointTrajectory;
 
 use crate::lqr::IntegralLqr;
@@ -137,19 +138,12 @@ pub fn closed_loop_response(
         effort: Vec::new(),
     };
     // ẋ = A_cl x + B_r q_r(t); B_r q_r puts q_r into the integrator rows 2N..3N.
-    let mut derivative =
-        |t: f64, x: &DVector<f64>, r: &mut [f64]| -> Result<DVector<f64>, ResponseError> {
-            reference(t, r)?;
-            let mut dx = &a * x;
-            for i in 0..n {
-                dx[2 * n + i] += r[i];
-            }
-            Ok(dx)
-        };
+    let mut stage_reference = vec![0.0; n];
+    let mut work = vec![0.0; RK4_WORK * states];
     for s in 0..=steps {
         let t = s as f64 * step;
         if s % record_every == 0 {
-            derivative(t, &x, &mut r)?;
+            reference(t, &mut r)?;
             out.time.push(t);
             out.q.extend(x.rows(0, n).iter());
             out.qd.extend(x.rows(n, n).iter());
@@ -162,11 +156,16 @@ pub fn closed_loop_response(
         if x.iter().any(|v| !v.is_finite()) {
             return Err(ResponseError::Diverged(t));
         }
-        let k1 = derivative(t, &x, &mut r)?;
-        let k2 = derivative(t + 0.5 * step, &(&x + &k1 * (0.5 * step)), &mut r)?;
-        let k3 = derivative(t + 0.5 * step, &(&x + &k2 * (0.5 * step)), &mut r)?;
-        let k4 = derivative(t + step, &(&x + &k3 * step), &mut r)?;
-        x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (step / 6.0);
+        let mut field = |t: f64, x: &[f64], dx: &mut [f64]| -> Result<(), ResponseError> {
+            reference(t, &mut stage_reference)?;
+            let mut dx = DVectorViewMut::from_slice(dx, states);
+            dx.gemv(1.0, &a, &DVectorView::from_slice(x, states), 0.0);
+            for i in 0..n {
+                dx[2 * n + i] += stage_reference[i];
+            }
+            Ok(())
+        };
+        rk4_step(&mut field, t, step, x.as_mut_slice(), &mut work)?;
     }
     Ok(out)
 }

@@ -87,6 +87,7 @@
 //! `q + q̇` at `s = −√(Q_q/Q_q̇) = −1 rad/s`, so an initial error decays as `e^{−t}`.
 
 use dynamics::Dynamics;
+use dynamics::integrate::{RK4_WORK, rk4_step};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use swim::gait::JointTrajectory;
@@ -1032,6 +1033,7 @@ fn integrate<D: Dynamics + ?Sized>(
     };
 
     let mut w = Work::new(n);
+    let mut rk4_work = vec![0.0; RK4_WORK * 2 * n];
     let mut x = vec![0.0; 2 * n];
     if config.initial == InitialState::Desired {
         let (q, qd) = x.split_at_mut(n);
@@ -1245,36 +1247,19 @@ fn integrate<D: Dynamics + ?Sized>(
             continue;
         }
 
-        // One RK4 step from (t, x).
-        for stage in 0..4 {
-            let (tau, weight) = match stage {
-                0 => (t, 0.0),
-                1 | 2 => (t + 0.5 * h, 0.5 * h),
-                _ => (t + h, h),
-            };
-            if stage == 0 {
-                w.stage.copy_from_slice(&x);
-            } else {
-                let prev = &w.k[stage - 1];
-                for (j, v) in w.stage.iter_mut().enumerate() {
-                    *v = x[j] + weight * prev[j];
-                }
-            }
-            let state = std::mem::take(&mut w.stage);
-            control(tau, &state, &mut w)?;
+        // One RK4 step from (t, x) of ẋ = [q̇; q̈(q, q̇, u(t, x) + load)].
+        let mut field = |tau: f64, state: &[f64], dx: &mut [f64]| -> Result<(), SimulationError> {
+            control(tau, state, &mut w)?;
             for i in 0..n {
                 w.u[i] += w.load[i];
             }
             let (q, qd) = state.split_at(n);
             config.plant.acceleration(plant, q, qd, &w.u, &mut w.qdd);
-            let k = &mut w.k[stage];
-            k[..n].copy_from_slice(qd);
-            k[n..].copy_from_slice(&w.qdd);
-            w.stage = state;
-        }
-        for (j, v) in x.iter_mut().enumerate() {
-            *v += h / 6.0 * (w.k[0][j] + 2.0 * w.k[1][j] + 2.0 * w.k[2][j] + w.k[3][j]);
-        }
+            dx[..n].copy_from_slice(qd);
+            dx[n..].copy_from_slice(&w.qdd);
+            Ok(())
+        };
+        rk4_step(&mut field, t, h, &mut x, &mut rk4_work)?;
     }
 
     let c = count.max(1) as f64;

@@ -327,6 +327,8 @@ impl<D: Dynamics + ?Sized> Dynamics for alloc::boxed::Box<D> {
     forward_all!();
 }
 
+pub mod integrate;
+
 /// Slice-shape helpers for implementations of [`Dynamics`] over fixed-size arrays (the
 /// generated modules use them). Each asserts the length with `#[track_caller]`: a wrong
 /// length panics at the caller's line with the expected size.

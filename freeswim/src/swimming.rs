@@ -16,6 +16,7 @@
 
 use std::f64::consts::PI;
 
+use dynamics::integrate::{RK4_WORK, rk4_step};
 use geometry::Vehicle;
 use swim::gait::JointTrajectory;
 
@@ -170,35 +171,6 @@ pub struct Outcome {
     pub summary: Summary,
     /// The gait period, s.
     pub period: f64,
-}
-
-/// One classical RK4 step of `ẏ = f(t, y)` over `h`.
-fn rk4_step<E>(
-    f: &mut impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
-    t: f64,
-    y: &mut [f64],
-    h: f64,
-) -> Result<(), E> {
-    let n = y.len();
-    let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    let mut tmp = vec![0.0; n];
-    f(t, y, &mut k1)?;
-    for i in 0..n {
-        tmp[i] = y[i] + 0.5 * h * k1[i];
-    }
-    f(t + 0.5 * h, &tmp, &mut k2)?;
-    for i in 0..n {
-        tmp[i] = y[i] + 0.5 * h * k2[i];
-    }
-    f(t + 0.5 * h, &tmp, &mut k3)?;
-    for i in 0..n {
-        tmp[i] = y[i] + h * k3[i];
-    }
-    f(t + h, &tmp, &mut k4)?;
-    for i in 0..n {
-        y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
-    Ok(())
 }
 
 /// The state: base pose, base rates, bias, bias rate, heading-error integral.
@@ -396,12 +368,13 @@ pub fn swim(vehicle: &Vehicle, settings: &Settings) -> Result<Outcome, FreeSwimE
         Ok(())
     };
     let mut f = |t: f64, y: &[f64], dy: &mut [f64]| run.derivative(t, y, dy);
+    let mut work = [0.0; STATE * RK4_WORK];
     for s in 0..steps {
         let t = s as f64 * h;
         if s % record_every == 0 {
             record(t, &y, &mut trace)?;
         }
-        rk4_step(&mut f, t, &mut y, h)?;
+        rk4_step(&mut f, t, h, &mut y, &mut work)?;
         if y.iter().any(|v| !v.is_finite()) {
             return Err(FreeSwimError::Diverged { time: t + h });
         }

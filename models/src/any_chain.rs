@@ -23,15 +23,105 @@ use nalgebra::DMatrix;
 /// Values of scratch space a call keeps on the stack before it allocates.
 pub const STACK_SCRATCH: usize = 544;
 
-/// Runs `f` on a zeroed scratch slice of `len` values: on the stack when it fits.
-#[inline]
-fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
-    if len <= STACK_SCRATCH {
-        let mut buf = [0.0; STACK_SCRATCH];
-        f(&mut buf[..len])
-    } else {
-        f(&mut vec![0.0; len])
-    }
+/// Runs `$body` with `$n` bound to the link count: for 1 to 16 links as a constant, so
+/// that the one body of each hot routine (inlined into every arm) is compiled with its
+/// loops unrolled and vectorized for that size; beyond 16 links with the run-time value.
+/// One algorithm, compiled seventeen times.
+macro_rules! specialize {
+    ($links:expr, |$n:ident| $body:expr) => {
+        match $links {
+            1 => {
+                let $n = 1;
+                $body
+            }
+            2 => {
+                let $n = 2;
+                $body
+            }
+            3 => {
+                let $n = 3;
+                $body
+            }
+            4 => {
+                let $n = 4;
+                $body
+            }
+            5 => {
+                let $n = 5;
+                $body
+            }
+            6 => {
+                let $n = 6;
+                $body
+            }
+            7 => {
+                let $n = 7;
+                $body
+            }
+            8 => {
+                let $n = 8;
+                $body
+            }
+            9 => {
+                let $n = 9;
+                $body
+            }
+            10 => {
+                let $n = 10;
+                $body
+            }
+            11 => {
+                let $n = 11;
+                $body
+            }
+            12 => {
+                let $n = 12;
+                $body
+            }
+            13 => {
+                let $n = 13;
+                $body
+            }
+            14 => {
+                let $n = 14;
+                $body
+            }
+            15 => {
+                let $n = 15;
+                $body
+            }
+            16 => {
+                let $n = 16;
+                $body
+            }
+            $n => $body,
+        }
+    };
+}
+
+/// Runs `$body` with `$s` a zeroed scratch slice of `$len` values: on the stack when it
+/// fits, in the smallest of three buffers that holds it (so a short chain does not pay for
+/// zeroing [`STACK_SCRATCH`] values on every call), on the heap beyond. A macro, not a
+/// function taking a closure, so that the body is compiled in place: with the link count
+/// a constant (the [`specialize!`] arms) two of the three branches fold away and the
+/// body's loops are unrolled for that size.
+macro_rules! with_scratch {
+    ($len:expr, |$s:ident| $body:expr) => {{
+        let len = $len;
+        if len <= 64 {
+            let $s = &mut [0.0; 64][..len];
+            $body
+        } else if len <= 192 {
+            let $s = &mut [0.0; 192][..len];
+            $body
+        } else if len <= STACK_SCRATCH {
+            let $s = &mut [0.0; STACK_SCRATCH][..len];
+            $body
+        } else {
+            let $s = &mut vec![0.0; len][..];
+            $body
+        }
+    }};
 }
 
 #[track_caller]
@@ -103,27 +193,22 @@ impl AnyChain {
 
     /// `sc.sin[l] = sin φ_l`, `sc.cos[l] = cos φ_l`, φ_l = q_2 + … + q_l (φ_1 = 0); `phi`
     /// is scratch.
-    #[inline]
-    fn angles(&self, q: &[f64], phi: &mut [f64], sc: &mut SinCos<'_>) {
+    #[inline(always)]
+    fn angles(&self, n: usize, q: &[f64], phi: &mut [f64], sc: &mut SinCos<'_>) {
         let mut acc = 0.0;
         phi[0] = 0.0;
-        for l in 1..self.n {
+        for l in 1..n {
             acc += q[l];
             phi[l] = acc;
         }
-        sin_cos_into(
-            &phi[1..self.n],
-            &mut sc.sin[1..self.n],
-            &mut sc.cos[1..self.n],
-        );
+        sin_cos_into(&phi[1..n], &mut sc.sin[1..n], &mut sc.cos[1..n]);
         sc.sin[0] = 0.0;
         sc.cos[0] = 1.0;
     }
 
     /// M^θ into `m` (N·N).
-    #[inline]
-    fn inertia_theta(&self, sc: &SinCos<'_>, m: &mut [f64]) {
-        let n = self.n;
+    #[inline(always)]
+    fn inertia_theta(&self, n: usize, sc: &SinCos<'_>, m: &mut [f64]) {
         for l in 0..n {
             m[l * n + l] = self.diagonal[l];
             let (sl, cl) = (sc.sin[l], sc.cos[l]);
@@ -136,10 +221,73 @@ impl AnyChain {
         }
     }
 
+    /// M^θ into the upper triangle of `m` (N·N) and c^θ into `c` (N) in one pass over the
+    /// pairs l < k, each pair's cos(φ_k − φ_l) and sin(φ_k − φ_l) formed once.
+    #[inline(always)]
+    fn inertia_and_coriolis_theta(
+        &self,
+        n: usize,
+        sc: &SinCos<'_>,
+        w_sq: &[f64],
+        m: &mut [f64],
+        c: &mut [f64],
+    ) {
+        let (sin, cos) = (&sc.sin[..n], &sc.cos[..n]);
+        let w_sq = &w_sq[..n];
+        let c = &mut c[..n];
+        c.fill(0.0);
+        for l in 0..n {
+            let (sl, cl) = (sin[l], cos[l]);
+            let mu = &self.mu[l * n..(l + 1) * n];
+            let row = &mut m[l * n..(l + 1) * n];
+            row[l] = self.diagonal[l];
+            let mut c_l = 0.0;
+            let w_l = w_sq[l];
+            for k in l + 1..n {
+                let (sk, ck) = (sin[k], cos[k]);
+                row[k] = mu[k] * (cl * ck + sl * sk);
+                // p = μ_lk sin(φ_k − φ_l): c^θ_l gains −p ω_k², c^θ_k gains +p ω_l².
+                let p = mu[k] * (sk * cl - ck * sl);
+                c_l -= p * w_sq[k];
+                c[k] += p * w_l;
+            }
+            c[l] += c_l;
+        }
+    }
+
+    /// X ← Tᵀ X T for a symmetric N·N row-major matrix given by its upper triangle, by
+    /// two passes of column suffix sums (row i += row i+1, contiguous and vectorized)
+    /// around one transpose: with C the column suffix sums of X, Cᵀ is the row suffix sums
+    /// of X (X symmetric), and the column suffix sums of Cᵀ are Tᵀ X T. The upper
+    /// triangle of the result is then mirrored onto the lower, so it is exactly symmetric.
+    #[inline(always)]
+    fn congruence_symmetric(&self, n: usize, x: &mut [f64]) {
+        let x = &mut x[..n * n];
+        symmetrize(n, x);
+        Self::column_suffix(n, x);
+        for i in 0..n {
+            for j in i + 1..n {
+                x.swap(i * n + j, j * n + i);
+            }
+        }
+        Self::column_suffix(n, x);
+        symmetrize(n, x);
+    }
+
+    /// Row i ← Σ_{a ≥ i} row a of an N·N row-major matrix.
+    #[inline(always)]
+    fn column_suffix(n: usize, x: &mut [f64]) {
+        for i in (0..n.saturating_sub(1)).rev() {
+            let (upper, lower) = x.split_at_mut((i + 1) * n);
+            for (v, &below) in upper[i * n..].iter_mut().zip(&lower[..n]) {
+                *v += below;
+            }
+        }
+    }
+
     /// c^θ into `out` (N) from the sines and cosines and ω_l² in `w_sq`.
-    #[inline]
-    fn coriolis_theta(&self, sc: &SinCos<'_>, w_sq: &[f64], out: &mut [f64]) {
-        let n = self.n;
+    #[inline(always)]
+    fn coriolis_theta(&self, n: usize, sc: &SinCos<'_>, w_sq: &[f64], out: &mut [f64]) {
         out[..n].fill(0.0);
         for l in 0..n {
             let (sl, cl) = (sc.sin[l], sc.cos[l]);
@@ -155,8 +303,7 @@ impl AnyChain {
 
     /// X ← Tᵀ X T for an N·N row-major matrix (suffix sums along rows, then columns).
     #[inline]
-    fn congruence(&self, x: &mut [f64]) {
-        let n = self.n;
+    fn congruence(&self, n: usize, x: &mut [f64]) {
         for row in x.chunks_exact_mut(n) {
             for j in (0..n - 1).rev() {
                 row[j] += row[j + 1];
@@ -170,7 +317,7 @@ impl AnyChain {
     }
 
     /// v ← Tᵀ v (suffix sums).
-    #[inline]
+    #[inline(always)]
     fn suffix(v: &mut [f64]) {
         for i in (0..v.len().saturating_sub(1)).rev() {
             v[i] += v[i + 1];
@@ -178,7 +325,7 @@ impl AnyChain {
     }
 
     /// ω_l² into `w_sq`.
-    #[inline]
+    #[inline(always)]
     fn rates_squared(qd: &[f64], w_sq: &mut [f64]) {
         let mut w = 0.0;
         for (x, &r) in w_sq.iter_mut().zip(qd) {
@@ -187,19 +334,19 @@ impl AnyChain {
         }
     }
 
-    fn coriolis_into(&self, q: &[f64], qd: &[f64], c: &mut [f64], scratch: &mut [f64]) {
-        let n = self.n;
+    fn coriolis_into(&self, n: usize, q: &[f64], qd: &[f64], c: &mut [f64], scratch: &mut [f64]) {
         let (phi, rest) = scratch.split_at_mut(n);
         let (w_sq, rest) = rest.split_at_mut(n);
         let mut sc = SinCos::split(rest, n);
-        self.angles(q, phi, &mut sc);
+        self.angles(n, q, phi, &mut sc);
         Self::rates_squared(qd, w_sq);
-        self.coriolis_theta(&sc, w_sq, c);
+        self.coriolis_theta(n, &sc, w_sq, c);
         Self::suffix(c);
     }
 
     /// Solves `m x = rhs` in place for symmetric positive definite `m` (N·N, destroyed) by
     /// LDLᵀ; a non-positive pivot gives NaN (no panic).
+    #[inline(always)]
     fn solve_ldlt(n: usize, m: &mut [f64], rhs: &mut [f64]) {
         for j in 0..n {
             let mut d = m[j * n + j];
@@ -234,23 +381,23 @@ impl AnyChain {
         }
     }
 
-    fn forward(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64], hydro: bool) {
-        let n = self.n;
+    #[inline(always)]
+    fn forward(&self, n: usize, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64], hydro: bool) {
         check("q", q.len(), n);
         check("qd", qd.len(), n);
         check("tau", tau.len(), n);
         check("qdd", qdd.len(), n);
-        with_scratch(n * n + 4 * n, |s| {
+        with_scratch!(n * n + 4 * n, |s| {
             let (m, rest) = s.split_at_mut(n * n);
             let (phi, rest) = rest.split_at_mut(n);
             let (w_sq, rest) = rest.split_at_mut(n);
             let mut sc = SinCos::split(rest, n);
-            self.angles(q, phi, &mut sc);
+            self.angles(n, q, phi, &mut sc);
             Self::rates_squared(qd, w_sq);
-            self.inertia_theta(&sc, m);
+            self.inertia_theta(n, &sc, m);
             // rhs = T⁻ᵀ τ − c^θ (into qdd), reusing φ for c^θ.
             let c_theta = phi;
-            self.coriolis_theta(&sc, w_sq, c_theta);
+            self.coriolis_theta(n, &sc, w_sq, c_theta);
             for l in 0..n {
                 let next = if l + 1 < n { tau[l + 1] } else { 0.0 };
                 qdd[l] = tau[l] - next - c_theta[l];
@@ -272,6 +419,28 @@ impl AnyChain {
                 qdd[l] -= qdd[l - 1];
             }
         });
+    }
+
+    /// H and c for `n` links (the shapes checked by the caller).
+    #[inline(always)]
+    fn inertia_and_coriolis_n(
+        &self,
+        n: usize,
+        q: &[f64],
+        qd: &[f64],
+        h: &mut [f64],
+        c: &mut [f64],
+    ) {
+        with_scratch!(4 * n, |s| {
+            let (phi, rest) = s.split_at_mut(n);
+            let (w_sq, rest) = rest.split_at_mut(n);
+            let mut sc = SinCos::split(rest, n);
+            self.angles(n, q, phi, &mut sc);
+            Self::rates_squared(&qd[..n], w_sq);
+            self.inertia_and_coriolis_theta(n, &sc, w_sq, h, c);
+        });
+        self.congruence_symmetric(n, h);
+        Self::suffix(&mut c[..n]);
     }
 
     fn copy(src: &[f64], out: &mut [f64], what: &str) {
@@ -311,14 +480,13 @@ impl Dynamics for AnyChain {
         let n = self.n;
         check("q", q.len(), n);
         check("H", h.len(), n * n);
-        with_scratch(3 * n, |s| {
+        with_scratch!(3 * n, |s| {
             let (phi, rest) = s.split_at_mut(n);
             let mut sc = SinCos::split(rest, n);
-            self.angles(q, phi, &mut sc);
-            self.inertia_theta(&sc, h);
+            self.angles(n, q, phi, &mut sc);
+            self.inertia_theta(n, &sc, h);
         });
-        self.congruence(h);
-        symmetrize(n, h);
+        self.congruence_symmetric(n, h);
     }
 
     #[track_caller]
@@ -327,7 +495,7 @@ impl Dynamics for AnyChain {
         check("q", q.len(), n);
         check("qd", qd.len(), n);
         check("c", c.len(), n);
-        with_scratch(4 * n, |s| self.coriolis_into(q, qd, c, s));
+        with_scratch!(4 * n, |s| self.coriolis_into(n, q, qd, c, s));
     }
 
     #[track_caller]
@@ -337,18 +505,7 @@ impl Dynamics for AnyChain {
         check("qd", qd.len(), n);
         check("H", h.len(), n * n);
         check("c", c.len(), n);
-        with_scratch(4 * n, |s| {
-            let (phi, rest) = s.split_at_mut(n);
-            let (w_sq, rest) = rest.split_at_mut(n);
-            let mut sc = SinCos::split(rest, n);
-            self.angles(q, phi, &mut sc);
-            Self::rates_squared(qd, w_sq);
-            self.inertia_theta(&sc, h);
-            self.coriolis_theta(&sc, w_sq, c);
-        });
-        self.congruence(h);
-        symmetrize(n, h);
-        Self::suffix(c);
+        specialize!(n, |n| self.inertia_and_coriolis_n(n, q, qd, h, c));
     }
 
     #[track_caller]
@@ -357,11 +514,11 @@ impl Dynamics for AnyChain {
         check("q", q.len(), n);
         check("qd", qd.len(), n);
         check("C", cm.len(), n * n);
-        with_scratch(4 * n, |s| {
+        with_scratch!(4 * n, |s| {
             let (phi, rest) = s.split_at_mut(n);
             let (w, rest) = rest.split_at_mut(n);
             let mut sc = SinCos::split(rest, n);
-            self.angles(q, phi, &mut sc);
+            self.angles(n, q, phi, &mut sc);
             let mut acc = 0.0;
             for (x, &r) in w.iter_mut().zip(qd) {
                 acc += r;
@@ -379,7 +536,7 @@ impl Dynamics for AnyChain {
                 }
             }
         });
-        self.congruence(cm);
+        self.congruence(n, cm);
     }
 
     #[track_caller]
@@ -389,14 +546,14 @@ impl Dynamics for AnyChain {
         check("qd", qd.len(), n);
         check("qdd", qdd.len(), n);
         check("tau", tau.len(), n);
-        with_scratch(5 * n, |s| {
+        with_scratch!(5 * n, |s| {
             let (phi, rest) = s.split_at_mut(n);
             let (w_sq, rest) = rest.split_at_mut(n);
             let (accel, rest) = rest.split_at_mut(n);
             let mut sc = SinCos::split(rest, n);
-            self.angles(q, phi, &mut sc);
+            self.angles(n, q, phi, &mut sc);
             Self::rates_squared(qd, w_sq);
-            self.coriolis_theta(&sc, w_sq, tau);
+            self.coriolis_theta(n, &sc, w_sq, tau);
             let mut acc = 0.0;
             for (x, &r) in accel.iter_mut().zip(qdd) {
                 acc += r;
@@ -431,12 +588,12 @@ impl Dynamics for AnyChain {
 
     #[track_caller]
     fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) {
-        self.forward(q, qd, tau, qdd, false);
+        specialize!(self.n, |n| self.forward(n, q, qd, tau, qdd, false));
     }
 
     #[track_caller]
     fn forward_dynamics_hydro(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) {
-        self.forward(q, qd, tau, qdd, true);
+        specialize!(self.n, |n| self.forward(n, q, qd, tau, qdd, true));
     }
 
     #[track_caller]

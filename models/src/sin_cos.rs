@@ -44,6 +44,7 @@ pub const SIN_COS_X8_SOURCE: &str = include_str!("sin_cos_x8_impl.rs");
 ///
 /// If `sin` or `cos` is shorter than `x`.
 #[track_caller]
+#[inline]
 pub fn sin_cos_into(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     assert!(
         sin.len() >= x.len() && cos.len() >= x.len(),
@@ -60,10 +61,16 @@ pub fn sin_cos_into(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
             j += 1;
         }
     }
-    for &a in chunks.remainder() {
-        let [[s, c]] = sin_cos([a]);
-        (sin[j], cos[j]) = (s, c);
-        j += 1;
+    // One batch for the one to three angles left, padded with zeros (cheaper than a
+    // scalar call per angle).
+    let rest = chunks.remainder();
+    if !rest.is_empty() {
+        let mut padded = [0.0; 4];
+        padded[..rest.len()].copy_from_slice(rest);
+        for [s, c] in sin_cos(padded).into_iter().take(rest.len()) {
+            (sin[j], cos[j]) = (s, c);
+            j += 1;
+        }
     }
 }
 
