@@ -240,6 +240,9 @@ pub struct GrowthRow {
     pub hc: (Option<f64>, Option<f64>),
     /// Forward dynamics, generated / baseline, ns.
     pub fd: (Option<f64>, Option<f64>),
+    /// The loop model `models::AnyChain` of the same chain (no compile-time module):
+    /// H + c and forward dynamics, ns.
+    pub loop_model: (Option<f64>, Option<f64>),
 }
 
 /// One row of the listing study (`fishdyn derive --links N` into a sink).
@@ -379,6 +382,10 @@ impl Results {
                     fd: (
                         get(cat::GROWTH_FD, cat::GENERATED)?,
                         get(cat::GROWTH_FD, cat::BASELINE)?,
+                    ),
+                    loop_model: (
+                        get(cat::GROWTH_HC, cat::LOOP_MODEL)?,
+                        get(cat::GROWTH_FD, cat::LOOP_MODEL)?,
                     ),
                 })
             })
@@ -757,6 +764,7 @@ pub fn markdown(r: &Results, figure: &str) -> String {
         "\nOperation counts are of the emitted code as `codegen` reports them (a `sin_cos` \
          counts as two trig evaluations).\n"
     );
+    loop_model_section(w, r);
     let _ = writeln!(
         w,
         "## Printing the derivation (`fishdyn derive --links N`)\n"
@@ -862,6 +870,52 @@ fn batched_section(w: &mut String, r: &Results) {
 }
 
 /// "met" if `got` ≤ `goal`, "**not met**" if not, "not measured" if absent.
+/// The loop model (any link count, no compile-time module) against the generated module of
+/// the same chain, in the same run; the goal is H + c within 3× at 8 links.
+fn loop_model_section(w: &mut String, r: &Results) {
+    let _ = writeln!(
+        w,
+        "### The loop model: any link count without a compiled module\n"
+    );
+    let _ = writeln!(
+        w,
+        "`models::AnyChain` evaluates a chain of any length by loops over its tables \
+         (docs/generator.md §15); commands use it beyond the precompiled link counts. Same \
+         chains and states as above.\n"
+    );
+    let _ = writeln!(
+        w,
+        "| N | H + c loop model | H + c generated | loop ÷ generated | FD loop model | FD generated | loop ÷ generated |"
+    );
+    let _ = writeln!(w, "|---:|---:|---:|---:|---:|---:|---:|");
+    for g in &r.growth {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            g.links,
+            time(g.loop_model.0),
+            time(g.hc.0),
+            ratio(g.loop_model.0, g.hc.0),
+            time(g.loop_model.1),
+            time(g.fd.0),
+            ratio(g.loop_model.1, g.fd.0),
+        );
+    }
+    if let Some(g) = r.growth.iter().find(|g| g.links == 8) {
+        let within = match (g.loop_model.0, g.hc.0) {
+            (Some(l), Some(h)) if l <= 3.0 * h => "met",
+            (Some(_), Some(_)) => "NOT met",
+            _ => "not measured",
+        };
+        let _ = writeln!(
+            w,
+            "\nGoal, H + c of the loop model within 3× of the generated module at 8 links: \
+             {within} ({}).\n",
+            ratio(g.loop_model.0, g.hc.0)
+        );
+    }
+}
+
 fn at_most(got: Option<f64>, goal: f64) -> &'static str {
     match got {
         Some(g) if g <= goal => "met",
@@ -920,6 +974,36 @@ pub fn splice_readme(readme: &str, table: &str) -> Option<String> {
         table.trim_end(),
         &readme[end..]
     ))
+}
+
+/// The root README's summary of the table `markdown` wrote: the VCUUV per call, its `_x8`
+/// throughput and the field (everything from `## VCUUV` up to the growth section), and the
+/// loop model's verdict line, headings one level down, with a pointer to the full table.
+pub fn readme_summary(table: &str) -> String {
+    let start = table.find("## VCUUV").unwrap_or(0);
+    let end = table[start..]
+        .find("## Growth")
+        .map_or(table.len(), |e| start + e);
+    let mut out = String::new();
+    for line in table[start..end].lines() {
+        if line.starts_with('#') {
+            out.push('#');
+        }
+        out.push_str(line);
+        out.push('\n');
+    }
+    if let Some(goal) = table
+        .lines()
+        .find(|l| l.starts_with("Goal, H + c of the loop model"))
+    {
+        out.push_str(goal);
+        out.push_str("\n\n");
+    }
+    out.push_str(
+        "Growth with link count, the loop model at every N, the derivation listing and \
+         linear algebra: [benches/PERFORMANCE.md](benches/PERFORMANCE.md).\n",
+    );
+    out
 }
 
 /// The growth figure: derivation time, operation count and evaluation times against N.
@@ -1012,6 +1096,17 @@ mod tests {
             splice_readme(&format!("{README_END}{README_BEGIN}"), "x"),
             None
         );
+    }
+
+    #[test]
+    fn the_readme_summary_takes_the_vcuuv_sections_and_the_loop_model_goal() {
+        let table = "# Performance\nintro\n## VCUUV (4 links)\n| a |\n### Eight states\n| b |\n\
+                     ## Growth with link count\n| g |\nGoal, H + c of the loop model within 3×: met.\n\
+                     ## Linear algebra\n";
+        let s = readme_summary(table);
+        assert!(s.starts_with("### VCUUV (4 links)\n| a |\n#### Eight states\n| b |\n"));
+        assert!(!s.contains("| g |") && !s.contains("intro") && !s.contains("Linear"));
+        assert!(s.contains("Goal, H + c of the loop model within 3×: met.\n"));
     }
 
     #[test]

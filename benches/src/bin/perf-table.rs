@@ -1,6 +1,6 @@
 //! Writes `benches/PERFORMANCE.md` and `benches/growth.png` from the criterion results of
-//! `cargo bench -p benches`, and the same table into `benches/README.md` between its
-//! `perf-table` markers.
+//! `cargo bench -p benches`, the same table into `benches/README.md` between its
+//! `perf-table` markers, and its VCUUV summary between the workspace README's markers.
 //!
 //! ```text
 //! cargo bench -p benches && cargo run --profile bench -p benches --bin perf-table [CRITERION_DIR]
@@ -53,6 +53,17 @@ fn run(dir: &Path, out: &Path) -> Result<(), Box<dyn std::error::Error>> {
     let spliced =
         report::splice_readme(&readme, body).ok_or("README.md has no perf-table markers")?;
     std::fs::write(&readme_path, spliced)?;
-    println!("wrote {} and {}", md.display(), out.join(figure).display());
+    // The workspace README's summary (its links are relative to the root).
+    let root_readme = out.join("../README.md");
+    let root = std::fs::read_to_string(&root_readme)?;
+    let summary = report::readme_summary(&table).replace("](growth.png)", "](benches/growth.png)");
+    let spliced = report::splice_readme(&root, &summary)
+        .ok_or("the workspace README.md has no perf-table markers")?;
+    std::fs::write(&root_readme, spliced)?;
+    println!(
+        "wrote {}, {} and the summaries in benches/README.md and README.md",
+        md.display(),
+        out.join(figure).display()
+    );
     Ok(())
 }
