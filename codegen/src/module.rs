@@ -809,11 +809,12 @@ fn interface_impl(support: &TokenStream, runtime: bool, module: &str) -> TokenSt
 fn inline_support() -> Result<TokenStream, EmitError> {
     let file = syn::parse_file(dynamics::SOURCE)
         .map_err(|e| EmitError::Derivation(format!("dynamics source: {e}")))?;
-    // Not the items behind a `cfg` (the tests, the `alloc` feature's), nor the crate's own
-    // copy of its source.
+    // Not the items behind a `cfg` (the tests, the `alloc` feature's), nor the modules kept
+    // in files of their own (`integrate`: a simulator's, not the interface's), nor the
+    // crate's own copy of its source.
     let has_cfg = |attrs: &[syn::Attribute]| attrs.iter().any(|a| a.path().is_ident("cfg"));
     let items = file.items.into_iter().filter(|item| match item {
-        syn::Item::Mod(m) => !has_cfg(&m.attrs),
+        syn::Item::Mod(m) => !has_cfg(&m.attrs) && m.content.is_some(),
         syn::Item::Impl(i) => !has_cfg(&i.attrs),
         syn::Item::ExternCrate(e) => !has_cfg(&e.attrs),
         syn::Item::Const(c) => c.ident != "SOURCE",

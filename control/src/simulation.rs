@@ -508,6 +508,16 @@ pub struct TrackingMetrics {
     pub peak_effort: Vec<f64>,
 }
 
+impl TrackingMetrics {
+    /// Whether every joint meets the 1 % specification (docs/model.md §8.3): mean |position
+    /// error| ≤ [`SPEC_POSITION`] rad and mean |velocity error| ≤ [`SPEC_VELOCITY`] rad/s.
+    #[must_use]
+    pub fn meets_spec(&self) -> bool {
+        self.mean_pos_err.iter().all(|&e| e <= SPEC_POSITION)
+            && self.mean_vel_err.iter().all(|&e| e <= SPEC_VELOCITY)
+    }
+}
+
 /// Time histories, sampled every [`SimulationConfig::record_interval`]; every signal is
 /// row-major `samples × N` (sample `k`, joint `i` at `k·N + i`).
 #[derive(Debug, Clone, PartialEq, Default)]

@@ -17,10 +17,9 @@ use swim::gait::JointTrajectory;
 /// Pixel size of the figures.
 const FIGURE_SIZE: (u32, u32) = (1000, 800);
 
-/// docs/model.md §8's 1 % specification: mean |position error|, rad.
-pub const SPEC_POSITION: f64 = 0.003;
-/// ... mean |velocity error|, rad/s.
-pub const SPEC_VELOCITY: f64 = 0.019;
+/// docs/model.md §8.3's 1 % specification: mean |position error| (rad) and mean |velocity
+/// error| (rad/s), defined once in `control`.
+pub use control::simulation::{SPEC_POSITION, SPEC_VELOCITY};
 
 /// The thesis's statement for the scenario (docs/model.md §8).
 pub fn thesis_claim(s: Scenario) -> &'static str {

@@ -1,45 +1,11 @@
 //! The command line's contract: `geometry`, `derive`, `eval`, `codegen`, and one
 //! readable line with exit status 2 for every bad input.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn fishdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fishdyn"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use std::process::Command;
 
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("fishdyn-cli-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    assert!(o.status.success(), "failed: {}", stderr(o));
-    serde_json::from_str(&stdout(o)).expect("stdout is one JSON object")
-}
-
-/// A failing command prints exactly one line on stderr and exits with status 2.
-#[track_caller]
-fn fails_with(o: &Output, needles: &[&str]) {
-    assert_eq!(o.status.code(), Some(2), "stderr: {}", stderr(o));
-    let err = stderr(o);
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    for n in needles {
-        assert!(err.contains(n), "`{n}` missing from: {err}");
-    }
-}
+use common::{fails_with, json, nine_link_si_toml, run as fishdyn, stderr, stdout, temp_dir};
 
 /// `eval` through each evaluator: the baked module, the loop model and the symbolic
 /// reference give the same numbers for the VCUUV (the symbolic path is the one a chain
@@ -387,29 +353,8 @@ fn standalone_codegen_file_compiles_and_matches_the_macro() {
 #[test]
 fn lqr_and_simulate_name_the_evaluator() {
     let dir = temp_dir("evaluator");
-    let mut nine = String::from("name = \"nine links\"\n");
-    for k in 0..9 {
-        let l = 0.05 + 0.002 * k as f64;
-        nine.push_str(&format!(
-            "[[links]]\nmass = {}\ninertia = {:e}\nlength = {l}\ncentroid = {}\n",
-            0.3 - 0.02 * k as f64,
-            2.0e-4 - 1.0e-5 * k as f64,
-            0.4 * l
-        ));
-    }
-    let total: f64 = (0..9).map(|k| 0.05 + 0.002 * k as f64).sum();
-    nine.push_str(&format!(
-        "[gait]\nfrequency_hz = 1.0\nspeed_body_lengths_per_s = 0.6\nc1 = 0.02\nc2 = 0.08\n\
-         wavelength = {:.4}\nbody_length = {:.4}\ntheta0 = -0.2\npsi = 1.48\n\
-         [depth]\nx = [0.0, {:.4}, {:.4}]\ns = [0.08, 0.05, 0.07]\n\
-         [actuators]\ntorque_limit = [2, 2, 2, 2, 2, 1, 1, 1, 1]\n",
-        1.2 * total,
-        1.6 * total,
-        total / 2.0,
-        total + 1e-3
-    ));
     let file = dir.join("nine.toml");
-    std::fs::write(&file, nine).unwrap();
+    std::fs::write(&file, nine_link_si_toml()).unwrap();
     let file = file.to_str().unwrap();
     for (geometry, expected) in [(None, "vcuuv"), (Some(file), "loop model")] {
         for command in [
@@ -425,11 +370,57 @@ fn lqr_and_simulate_name_the_evaluator() {
             }
             let o = fishdyn(&args);
             assert!(o.status.success(), "{args:?}: {}", stderr(&o));
-            let evaluator = json(&o)["evaluator"].as_str().unwrap().to_owned();
+            let out = json(&o);
+            if command[0] == "simulate" {
+                assert_eq!(
+                    out["meets_spec"], true,
+                    "{args:?}: nominal meets the 1 % spec"
+                );
+                assert_spec_verdict(&out);
+            }
+            let evaluator = out["evaluator"].as_str().unwrap().to_owned();
             assert!(
                 evaluator.contains(expected),
                 "{args:?}: evaluator {evaluator:?}, expected {expected:?}"
             );
         }
     }
+}
+
+/// `simulate`'s `meets_spec` is the verdict of its own mean errors against its `spec`
+/// (docs/model.md §8.3: 0.003 rad, 0.019 rad/s on every joint).
+#[track_caller]
+fn assert_spec_verdict(out: &serde_json::Value) {
+    let (pos, vel) = (
+        out["spec"]["mean_pos_err_rad"].as_f64().unwrap(),
+        out["spec"]["mean_vel_err_rad_s"].as_f64().unwrap(),
+    );
+    assert_eq!((pos, vel), (0.003, 0.019));
+    let within = |key: &str, bound: f64| {
+        out[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|e| e.as_f64().unwrap() <= bound)
+    };
+    let verdict = within("mean_pos_err", pos) && within("mean_vel_err", vel);
+    assert_eq!(out["meets_spec"].as_bool(), Some(verdict), "{out}");
+}
+
+/// The twin of the nominal verdict: the noise-and-disturbance case misses the spec on the
+/// VCUUV (its mean position errors are several times 0.003 rad), and says so.
+#[test]
+fn simulate_says_when_the_spec_is_missed() {
+    let dir = temp_dir("spec");
+    let o = fishdyn(&[
+        "simulate",
+        "--scenario",
+        "noise-disturbance",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let out = json(&o);
+    assert_eq!(out["meets_spec"], false, "{out}");
+    assert_spec_verdict(&out);
 }

@@ -1,41 +1,11 @@
 //! `fishdyn derive --regressor`, `eval`'s `Y`/`pi`/`pi_names`, `excite` and `identify`
 //! end to end, and `identify`'s one-line refusals of bad data.
 
+mod common;
+
+use common::{fails_with, json, run as fishdyn, stderr, temp_dir};
 use dynamics::Dynamics;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn fishdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fishdyn"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    assert!(o.status.success(), "failed: {}", stderr(o));
-    serde_json::from_slice(&o.stdout).expect("stdout is one JSON object")
-}
-
-#[track_caller]
-fn fails_with(o: &Output, needles: &[&str]) {
-    assert_eq!(o.status.code(), Some(2), "stderr: {}", stderr(o));
-    let err = stderr(o);
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    for n in needles {
-        assert!(err.contains(n), "`{n}` missing from: {err}");
-    }
-}
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("fishdyn-ident-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn servo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../geometry/servo-robot.toml")

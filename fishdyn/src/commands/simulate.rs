@@ -27,7 +27,8 @@
 //! `step_divisions`, `step_rule` (`"stable"` or `"fixed"`), `integrator` (`"exponential"` or
 //! `"rk4"`), `step_reason`, `step_limiting_pole` (`[re, im]`, rad/s, or null) and
 //! `step_h_lambda` (`h·|λ|` of that pole); `sampled_loop_spectral_radius` for the digital
-//! controller (null otherwise).
+//! controller (null otherwise); `meets_spec` (every joint within docs/model.md §8.3's 1 %
+//! specification) and `spec` (`mean_pos_err_rad`, `mean_vel_err_rad_s`: its bounds).
 
 use control::plant::PlantKind;
 use control::simulation::{self, ControllerTiming, Scenario, StepRule};
@@ -219,6 +220,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "step_limiting_pole": sim.step.limiting.map(|l| [l.re, l.im]),
             "step_h_lambda": sim.step.h_lambda(),
             "sampled_loop_spectral_radius": sampled_radius,
+            "meets_spec": m.meets_spec(),
+            "spec": {
+                "mean_pos_err_rad": SPEC_POSITION,
+                "mean_vel_err_rad_s": SPEC_VELOCITY,
+            },
         });
         return print(&format!(
             "{}\n",

@@ -19,6 +19,51 @@ pub fn fishdyn(cwd: &Path, args: &[&str]) -> Output {
         .expect("the fishdyn binary runs")
 }
 
+/// Runs the built `fishdyn` binary with `args` in the test's own working directory.
+pub fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fishdyn"))
+        .args(args)
+        .output()
+        .expect("the fishdyn binary runs")
+}
+
+/// Standard output of a run, lossily decoded.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Standard error of a run, lossily decoded.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The one JSON object a successful run printed.
+#[track_caller]
+pub fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "failed: {}", stderr(o));
+    serde_json::from_slice(&o.stdout).expect("stdout is one JSON object")
+}
+
+/// Asserts that a run failed the way bad input must: exit status 2 and exactly one line on
+/// standard error, containing every one of `needles`.
+#[track_caller]
+pub fn fails_with(o: &Output, needles: &[&str]) {
+    assert_eq!(o.status.code(), Some(2), "stderr: {}", stderr(o));
+    let err = stderr(o);
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    for n in needles {
+        assert!(err.contains(n), "`{n}` missing from: {err}");
+    }
+}
+
+/// A directory under the system temp directory named after `tag` and the process id,
+/// created if missing and kept after the test (for outputs worth looking at).
+pub fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("fishdyn-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).expect("temp directory");
+    d
+}
+
 /// Runs `fishdyn` and asserts it succeeded; returns its standard output.
 pub fn fishdyn_ok(cwd: &Path, args: &[&str]) -> String {
     let out = fishdyn(cwd, args);
@@ -137,6 +182,33 @@ pub fn three_link_toml() -> String {
 pub fn nine_link_toml() -> String {
     let link = "[[links]]\nmass = 2.0\ninertia = 10.0\nlength = 5.0\ncentroid = 2.5\n\n";
     with_links(&link.repeat(9))
+}
+
+/// A nine-link chain in SI units with its own gait, `[depth]` and `[actuators]`: every
+/// command that needs a plant runs on it through the loop model (no precompiled module).
+pub fn nine_link_si_toml() -> String {
+    let mut nine = String::from("name = \"nine links\"\n");
+    for k in 0..9 {
+        let l = 0.05 + 0.002 * k as f64;
+        nine.push_str(&format!(
+            "[[links]]\nmass = {}\ninertia = {:e}\nlength = {l}\ncentroid = {}\n",
+            0.3 - 0.02 * k as f64,
+            2.0e-4 - 1.0e-5 * k as f64,
+            0.4 * l
+        ));
+    }
+    let total: f64 = (0..9).map(|k| 0.05 + 0.002 * k as f64).sum();
+    nine.push_str(&format!(
+        "[gait]\nfrequency_hz = 1.0\nspeed_body_lengths_per_s = 0.6\nc1 = 0.02\nc2 = 0.08\n\
+         wavelength = {:.4}\nbody_length = {:.4}\ntheta0 = -0.2\npsi = 1.48\n\
+         [depth]\nx = [0.0, {:.4}, {:.4}]\ns = [0.08, 0.05, 0.07]\n\
+         [actuators]\ntorque_limit = [2, 2, 2, 2, 2, 1, 1, 1, 1]\n",
+        1.2 * total,
+        1.6 * total,
+        total / 2.0,
+        total + 1e-3
+    ));
+    nine
 }
 
 /// A copy of the embedded VCUUV (without hydraulics), to run the run-time-parameter path.
