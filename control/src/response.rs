@@ -6,7 +6,7 @@
 //!
 //! - [`step_response`]: a step `q_r = a·e_j` on one joint (the thesis: 0.1 rad on joint 1, "rise
 //!   time about .35 seconds and the overshoot is 22 %, natural frequency approximately 10 rad/s
-//!   and damping ratio ζ = .43"). Integrated by RK4; [`StepMetrics`] gives the 10–90 % rise
+//!   and damping ratio ζ = .43"). Integrated exactly (the loop's matrix exponential); [`StepMetrics`] gives the 10–90 % rise
 //!   time, the peak time, the overshoot, the 2 % settling time, and the second-order `ωn`, `ζ`
 //!   implied by the overshoot and peak time. For `ωn = 10`, `ζ = 0.43` the peak time is
 //!   `π/(ωn√(1−ζ²)) = 0.348 s` and the 10–90 % rise time 0.14 s, so the thesis's "rise time" of
@@ -17,14 +17,16 @@
 //!   first-harmonic phasors (all joints are commanded at once, so the coupling between joints
 //!   is included).
 
-use dynamics::integrate::{RK4_WORK, rk4_step};
-use nalgebra::{Complex, DMatrix, DVector, DVectorView, DVectorViewMut};
+use nalgebra::{Complex, DMatrix, DVector};
 use swim::gait::JointTrajectory;
 
 use crate::lqr::IntegralLqr;
+use crate::stability::ExponentialStep;
 
-/// Default RK4 step for the responses, s. The VCUUV's fastest closed-loop pole is at
-/// ≈ −6600 rad/s; RK4 is stable for `h|λ| < 2.78`, so 1e-4 s (`h|λ|` ≈ 0.66) is needed.
+/// Default step of the responses, s. The exact step is stable at any length; 1e-4 s keeps
+/// the quadratic interpolation of a 1 Hz reference within the step far below every
+/// tolerance (of order (ωh)³/16, about 10⁻¹¹ of the amplitude) and samples the fast
+/// transients finely for the figures.
 pub const DEFAULT_RESPONSE_STEP: f64 = 1e-4;
 
 /// Settling band of [`StepMetrics::settling_time`], fraction of the final value.
@@ -104,7 +106,9 @@ pub struct Response {
 }
 
 /// Integrates the closed loop of `lqr` from rest under the reference `reference(t, q_r)` for
-/// `duration` s with RK4 steps of `step` s, recording every `record_every` steps.
+/// `duration` s in exact steps of `step` s (the matrix exponential of the linear loop, the
+/// reference interpolated quadratically within each step; `stability::ExponentialStep`),
+/// recording every `record_every` steps.
 ///
 /// # Errors
 ///
@@ -137,13 +141,21 @@ pub fn closed_loop_response(
         reference: Vec::new(),
         effort: Vec::new(),
     };
-    // ẋ = A_cl x + B_r q_r(t); B_r q_r puts q_r into the integrator rows 2N..3N.
-    let mut stage_reference = vec![0.0; n];
-    let mut work = vec![0.0; RK4_WORK * states];
+    // ẋ = A_cl x + B_r q_r(t); B_r q_r puts q_r into the integrator rows 2N..3N. The loop
+    // is linear, so each step applies its matrix exponential with q_r interpolated
+    // quadratically through the step's start, middle and end (stable at any step, however
+    // stiff the loop: a 16-link design has poles near −10⁶ rad/s, beyond any RK4 step).
+    let mut b_r = DMatrix::<f64>::zeros(states, n);
+    for i in 0..n {
+        b_r[(2 * n + i, i)] = 1.0;
+    }
+    let exact = ExponentialStep::new(&a, &b_r, step);
+    let (mut r_mid, mut r_end) = (vec![0.0; n], vec![0.0; n]);
+    let mut next = vec![0.0; states];
     for s in 0..=steps {
         let t = s as f64 * step;
+        reference(t, &mut r)?;
         if s % record_every == 0 {
-            reference(t, &mut r)?;
             out.time.push(t);
             out.q.extend(x.rows(0, n).iter());
             out.qd.extend(x.rows(n, n).iter());
@@ -156,16 +168,10 @@ pub fn closed_loop_response(
         if x.iter().any(|v| !v.is_finite()) {
             return Err(ResponseError::Diverged(t));
         }
-        let mut field = |t: f64, x: &[f64], dx: &mut [f64]| -> Result<(), ResponseError> {
-            reference(t, &mut stage_reference)?;
-            let mut dx = DVectorViewMut::from_slice(dx, states);
-            dx.gemv(1.0, &a, &DVectorView::from_slice(x, states), 0.0);
-            for i in 0..n {
-                dx[2 * n + i] += stage_reference[i];
-            }
-            Ok(())
-        };
-        rk4_step(&mut field, t, step, x.as_mut_slice(), &mut work)?;
+        reference(t + 0.5 * step, &mut r_mid)?;
+        reference(t + step, &mut r_end)?;
+        exact.advance(x.as_slice(), &r, &r_mid, &r_end, &mut next);
+        x.as_mut_slice().copy_from_slice(&next);
     }
     Ok(out)
 }
@@ -399,7 +405,8 @@ mod tests {
             let lag = (inp.arg() - out.arg()).rem_euclid(std::f64::consts::TAU);
             let expected_lag = predicted.phase_lag[i].rem_euclid(std::f64::consts::TAU);
             // Rectangle rule on a whole period of a trigonometric polynomial is exact; the
-            // remaining error is the decayed transient (≈ 3e-6 relative) and RK4 (h = 1e-4 s):
+            // remaining error is the decayed transient (≈ 3e-6 relative); the exact step adds only
+            // its quadratic interpolation of the command (below 1e-10 relative at h = 1e-4 s):
             // 1e-4 relative on the ratio and 1e-3 rad on the lag are generous.
             assert!(
                 (ratio / predicted.amplitude_ratio[i] - 1.0).abs() < 1e-3,

@@ -359,6 +359,9 @@ fn lqr_and_simulate_name_the_evaluator() {
     for (geometry, expected) in [(None, "vcuuv"), (Some(file), "loop model")] {
         for command in [
             &["lqr", "--json"][..],
+            // The integrator design's responses are integrated exactly: with RK4 at the
+            // default step the nine-link loop (poles near −10⁶ rad/s) diverged at 7 ms.
+            &["lqr", "--integrator", "--json"],
             &["simulate", "--scenario", "nominal", "--json"],
         ] {
             let mut args = command.to_vec();
