@@ -3,9 +3,10 @@
 //! allocates nothing and runs in `no_std`.
 //!
 //! Every simulation that steps a nonlinear model calls [`rk4_step`]: the closed loop of
-//! `control::simulation`, the linear responses of `control::response` and the free swimmer
-//! of `freeswim`. (`verify` keeps its own integrator on purpose: it is the independent
-//! reference the others are checked against.)
+//! `control::simulation` and the free swimmer of `freeswim`. Linear loops are not
+//! integrated but stepped exactly by their matrix exponential (`control::stability`).
+//! (`verify` keeps its own integrator on purpose: it is the independent reference the
+//! others are checked against.)
 //!
 //! ```
 //! use dynamics::integrate::{rk4_step, RK4_WORK};
