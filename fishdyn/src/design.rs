@@ -196,7 +196,7 @@ pub fn write_integrator_outputs(
     .with(angles)
     .with(efforts);
     let path = dir.join("fig3-2_lqr_step.png");
-    figure.save_png(&path, 1000, 700)?;
+    figure.save_png(&path, 1000, crate::output::figure_height(&figure, 700))?;
     files.push(path);
 
     let tr = &study.tracking;
@@ -276,7 +276,7 @@ pub fn write_integrator_outputs(
     ];
     for (file, figure) in figures {
         let path = dir.join(file);
-        figure.save_png(&path, 1000, 800)?;
+        figure.save_png(&path, 1000, crate::output::figure_height(&figure, 800))?;
         files.push(path);
     }
     Ok(files)

@@ -107,7 +107,9 @@ pub fn write_outputs(
     let shape_path = dir.join("fig2-2_tail_shape.png");
     shape_figure(trajectory, name)?.save_png(&shape_path, 1000, 600)?;
     let angles_path = dir.join("fig2-14_joint_angles.png");
-    angles_figure(trajectory, name)?.save_png(&angles_path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
+    let angles = angles_figure(trajectory, name)?;
+    let height = crate::output::figure_height(&angles, FIGURE_SIZE.1);
+    angles.save_png(&angles_path, FIGURE_SIZE.0, height)?;
     Ok(vec![csv_path, shape_path, angles_path, shape_csv])
 }
 

@@ -32,6 +32,15 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
         .map(|a| degrees(*a))
         .collect::<Vec<_>>()
         .join(", ");
+    let (_, linear) = crate::design::linear_model(&v)?;
+    let table = control::feedforward::FeedforwardTable::build(
+        &trajectory,
+        &linear,
+        control::feedforward::DEFAULT_TABLE_SAMPLES,
+    )
+    .map_err(|e| CliError::Numeric(e.to_string()))?;
+    let study = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())
+        .map_err(|e| CliError::Numeric(e.to_string()))?;
     let hydraulics = v
         .hydraulics
         .as_ref()
@@ -177,7 +186,12 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
         (
             "feedforward",
             "\"may be precomputed into a periodic look-up table\"".into(),
-            "a 256-sample periodic cubic-Hermite table with exact slopes, 3·10⁻¹⁰ rad from the series".into(),
+            format!(
+                "a {}-sample periodic cubic-Hermite table with exact slopes, within {} rad of \
+                 the series (its a priori bound h⁴/384 · max|q_d⁗|)",
+                table.samples(),
+                num(table.error_bound().position)
+            ),
             "docs/control.md",
         ),
         (
@@ -240,15 +254,29 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
         (
             "Appendix C waveforms and amplitudes",
             "the joint amplitudes and the torque–motion phase of the sizing study".into(),
-            "sinusoids with 30° lag; amplitudes the peak joint angles of the default gait; torque \
-             leading displacement by 45° (the efficiency depends almost only on this phase)".into(),
+            format!(
+                "sinusoids with {} lag; amplitudes the peak joint angles of the default gait; \
+                 torque leading displacement by {} (the efficiency depends almost only on this \
+                 phase)",
+                degrees(study.phase_lag),
+                degrees(study.torque_phase)
+            ),
             "docs/hydraulics.md",
         ),
         (
             "Appendix C rods and current",
             "the rods of the 1 in and 0.75 in bores of the study; what \"control current\" totals".into(),
-            "3/8 in and 5/16 in rods (the largest that let 320 psi drive the stated torques); the \
-             total Σ|I| of the four valves, as Fig. C-6 plots".into(),
+            format!(
+                "{} in rods (the largest fractional-inch rods that let {} psi drive the stated \
+                 torques); the total Σ|I| of the four valves, as Fig. C-6 plots",
+                study
+                    .rods
+                    .iter()
+                    .map(|r| num(r / INCH))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                num(study.supply.pressure / PSI)
+            ),
             "docs/hydraulics.md",
         ),
         (
@@ -308,6 +336,13 @@ mod tests {
             "a +150 in·lbf step on joint 4 from 2.5 s",
             "scaled by 1.25 or 0.75",
             "100 Hz zero-order hold, 12-bit quantizer over ±0.5 rad",
+            // docs/model.md §8.3's bound (3.1e-10 rad), Appendix C's 30° lag and 320 psi
+            // (thesis), docs/hydraulics.md's 45° phase and 3/8, 5/16 in rods.
+            "within 3.058e-10 rad of the series",
+            "sinusoids with 30.00° lag",
+            "leading displacement by 45.00°",
+            "0.375, 0.3125, 0.3125, 0.3125 in rods",
+            "let 320 psi drive",
         ] {
             assert!(text.contains(stated), "`{stated}` not in:\n{text}");
         }
