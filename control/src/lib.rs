@@ -21,6 +21,22 @@
 //! Everything is in SI: joint angles in rad, rates in rad/s, torques in N·m. Matrices are
 //! nalgebra `DMatrix<f64>` because the state dimension depends on the linkage (2N or 3N states
 //! for N links).
+//!
+//! ```
+//! use control::actuator::ActuatorLimits;
+//! use control::simulation::{SimulationConfig, simulate};
+//! use swim::gait::JointTrajectory;
+//!
+//! // The thesis's computed-torque loop on the VCUUV's generated dynamics, one second of
+//! // swimming: the nominal case tracks within the 1 % specification (docs/model.md §8.3).
+//! let vcuuv = geometry::Vehicle::vcuuv();
+//! let q_d = JointTrajectory::from_gait(&vcuuv.links, &vcuuv.gait).unwrap();
+//! let limits = ActuatorLimits::of_vehicle(&vcuuv).unwrap();
+//! let mut config = SimulationConfig::nominal();
+//! config.duration = 1.0;
+//! let run = simulate(&generated::vcuuv::Model, &q_d, &limits, &config).unwrap();
+//! assert!(run.metrics.meets_spec());
+//! ```
 
 #![warn(missing_docs)]
 

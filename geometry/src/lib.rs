@@ -9,6 +9,20 @@
 //! [`added_mass`] gives Lighthill's added mass along the body and its exact per-link (and
 //! forebody) moments; [`estimate`] the documented estimates of the forebody and the drag;
 //! [`units`] holds the conversion factors of the thesis's units.
+//!
+//! ```
+//! use geometry::Vehicle;
+//!
+//! // The embedded VCUUV: four links, SI inside (Table 2.2's 86 in vehicle in metres).
+//! let vcuuv = Vehicle::vcuuv();
+//! assert_eq!(vcuuv.links.len(), 4);
+//! assert!((vcuuv.gait.body_length - 86.0 * geometry::units::INCH).abs() < 1e-12);
+//!
+//! // A bad value is refused with the file, the line and the field.
+//! let text = geometry::SERVO_ROBOT_TOML.replacen("mass = 0.35", "mass = -0.35", 1);
+//! let err = Vehicle::from_toml_str(&text, "robot.toml").unwrap_err().to_string();
+//! assert!(err.starts_with("robot.toml:") && err.contains("mass"), "{err}");
+//! ```
 #![warn(missing_docs)]
 
 pub mod added_mass;

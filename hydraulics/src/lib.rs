@@ -18,6 +18,16 @@
 //!
 //! Everything is SI inside; the thesis's units (psi, gpm, mA, in·lbf) belong at the edges,
 //! through [`geometry::units`].
+//!
+//! ```
+//! use hydraulics::study::AppendixC;
+//!
+//! // Appendix C's sizing study at the default gait's joint amplitudes (1.52°, 3.70°, 6.14°,
+//! // 16.47°): the mean efficiency comes out near the thesis's 39 % (Table C.2).
+//! let amplitudes = [1.52f64, 3.70, 6.14, 16.47].map(f64::to_radians);
+//! let run = AppendixC::thesis(&amplitudes).unwrap().run().unwrap();
+//! assert!((run.table.efficiency_avg - 0.39).abs() < 0.01);
+//! ```
 #![warn(missing_docs)]
 
 mod error;
