@@ -10,6 +10,8 @@
 //! | [`design`] | the LQR designs on the linear model F, the actuator limits, realism | §3.5, eqs 3.15–3.16 |
 //! | [`tracking`] | closed-loop computed-torque runs of the robustness scenarios | §3.6, Figs. 3-8 to 3-27 |
 //! | [`plant`] | the hydraulic plant along the gait | Appendix C, Figs. C-1 to C-6 |
+//! | [`thesis_scale`] | the VCUUV at the thesis's own load scale: the added-mass scale fitted to Table C.2 and Fig. 2-17 | Table C.2, Fig. 2-17 |
+//! | [`swimming`] | the vehicle swimming free: speed, turning, recoil, heading control, the clamped forebody checked | beyond the thesis (§2.5, §4.3) |
 //! | [`operations`] | operation counts of the generated code against the term-by-term expansion | Appendices A, B |
 //! | [`report`] | all of them in one folder, `report.md` and `report.html` | the whole thesis |
 //! | [`output`] | the files and the stream the analyses write | |
@@ -31,6 +33,8 @@ pub mod operations;
 pub mod output;
 pub mod plant;
 pub mod report;
+pub mod swimming;
+pub mod thesis_scale;
 pub mod torques;
 pub mod tracking;
 pub mod vehicle;

@@ -67,6 +67,22 @@ fn expected_files() -> Vec<String> {
             files.push(format!("{stem}_disturbance.png"));
         }
     }
+    // Beyond the thesis: the Monte-Carlo model-error sweep and the free-swimming vehicle.
+    for f in [
+        "sweep.csv",
+        "sweep_samples.json",
+        "sweep_histogram.png",
+        "free_gait.csv",
+        "free_bias_plus10.csv",
+        "free_bias_minus10.csv",
+        "free_heading_step.csv",
+        "free_paths.png",
+        "free_heading_speed.png",
+        "free_recoil.png",
+        "free_heading_step.png",
+    ] {
+        files.push(f.to_owned());
+    }
     for prefix in ["gait_", "appendix_c_"] {
         files.push(format!("{prefix}hydraulics.csv"));
         for f in HYDRAULIC_FIGURES {
@@ -97,7 +113,16 @@ fn check_report(dir: &Path, links: usize) {
                 "{name} is tiny"
             );
         }
-        if name.ends_with(".csv") {
+        if name == "sweep.csv" {
+            // One row per sample; its `failure` column is text (empty when the run completed).
+            let mut reader = csv::Reader::from_path(&path).unwrap();
+            let header = reader.headers().unwrap().clone();
+            assert!(header.iter().any(|h| h == "meets_spec"), "{header:?}");
+            assert!(
+                reader.records().count() >= 100,
+                "sweep.csv: too few samples"
+            );
+        } else if name.ends_with(".csv") {
             let (header, rows) = common::read_csv_loose(&path);
             assert!(header.len() >= 2, "{name}: {header:?}");
             assert!(rows.len() >= 10, "{name} has {} rows", rows.len());
@@ -164,6 +189,15 @@ fn check_report(dir: &Path, links: usize) {
         "Table C.2",
         "Operation counts per call",
         "Interpretations and choices",
+        "Monte-Carlo model error",
+        "Mean |position error| per joint",
+        "Mean |velocity error| per joint",
+        "swimming free and turning",
+        "Speed and turning beside the published figures",
+        "Heading control",
+        "The clamped forebody, checked",
+        "clamped against free forebody",
+        "The thesis's claims at its own load scale",
     ] {
         assert!(md.contains(section), "report.md lacks {section}");
         assert!(html.contains(section), "report.html lacks {section}");
@@ -199,7 +233,24 @@ fn the_vcuuv_report_is_complete_and_self_contained() {
     // The thesis's values stand beside ours for its own vehicle: Table 2.2, K_prop's first
     // entry (docs/model.md §8), Table C.2's 39 % efficiency.
     let md = std::fs::read_to_string(dir.join("report").join("report.md")).unwrap();
-    for thesis in ["Table 2.2", "11591", "| efficiency avg (%) | 39 |"] {
+    // Beside the free-swimming results: Dewar and Graham's speed, the VCUUV's trials; beside
+    // the sweep: the thesis's two cases.
+    for thesis in [
+        "Table 2.2",
+        "11591",
+        "| efficiency avg (%) | 39 |",
+        "0.656 at 1 Hz",
+        "up to 1.2 (",
+        "up to 75 |",
+        "model +25 % (thesis)",
+        "model −25 % (thesis)",
+        // The thesis-scale VCUUV: Table C.2's four maxima and the side-by-side scenarios.
+        "| 1 | 950 |",
+        "| 4 | 150 |",
+        "fitted to Table C.2",
+        "at the three load scales",
+        "Fig. 2-17 scale",
+    ] {
         assert!(md.contains(thesis), "report.md lacks {thesis}");
     }
 }

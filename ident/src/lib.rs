@@ -9,7 +9,8 @@
 //! sampled angles without phase lag ([`filter`]), fits β by weighted least squares with
 //! standard deviations ([`fit`]), checks the fit for physical consistency
 //! ([`consistency`]) and designs periodic excitation trajectories ([`trajectory`],
-//! [`excite`]). docs/model.md §12 states the formulas.
+//! [`excite`]). When all that is known is a peak torque per joint, [`load_scale`] fits one
+//! scale on the hydrodynamic load to it. docs/model.md §12 states the formulas.
 //!
 //! ```
 //! use ident::{NumericRegressor, data::Sample, fit};
@@ -37,6 +38,7 @@ pub mod filter;
 pub mod fit;
 pub mod fitted;
 pub mod identification;
+pub mod load_scale;
 pub mod regressor;
 pub mod trajectory;
 

@@ -103,6 +103,26 @@ impl Perturbation {
         })
     }
 
+    /// The thesis's model-error case (§3.6.2; docs/model.md §8.4, scenario 4) as a corner of
+    /// the cube: every mass, inertia and added-mass moment of an `links`-link chain × `factor`
+    /// (1.25 for the model 25 % over, 0.75 for 25 % under), every centroid kept. H(0), Λ, Ω
+    /// and E then all scale by `factor`, which is how control scales the model in those
+    /// scenarios (docs/sweep.md §1).
+    pub fn thesis_case(links: usize, factor: f64) -> Self {
+        Self {
+            factors: parameter_names(links)
+                .iter()
+                .map(|(name, _)| {
+                    if name.ends_with(".centroid") {
+                        1.0
+                    } else {
+                        factor
+                    }
+                })
+                .collect(),
+        }
+    }
+
     /// The factors as given (for instance read back from a sweep file).
     pub fn from_factors(factors: Vec<f64>) -> Self {
         Self { factors }

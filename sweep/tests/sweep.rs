@@ -73,6 +73,10 @@ fn uniform_factors_reproduce_the_thesis_s_over_model_case() {
             })
             .collect();
         assert_eq!(factors.len(), parameter_count(n));
+        assert_eq!(
+            Perturbation::thesis_case(n, factor),
+            Perturbation::from_factors(factors.clone())
+        );
         let ours = s.run_factors(&Perturbation::from_factors(factors)).unwrap();
         let plant = dynamics_for(&vehicle).unwrap();
         let limits = control::actuator::ActuatorLimits::of_vehicle(&vehicle).unwrap();

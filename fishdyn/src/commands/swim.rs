@@ -22,22 +22,15 @@
 //! `frequency_hz`, `duration_s`, `window_start_s`, `medium`, `comparison` (Dewar and
 //! Graham's 0.656 BL/s, the VCUUV's 1.2 m/s and 75°/s) and `files`.
 
-use figures::{Aspect, Figure, Panel, Series, ShapePlot};
+use fishdyn::swimming::{
+    DEWAR_GRAHAM_BL_S, HEADING_STEP_AT_S, TorqueCheck, VCUUV_SPEED_M_S, VCUUV_TURN_DEG_S,
+    write_outputs,
+};
 use fishdyn::{CliError, GeometryArgs};
 use freeswim::Medium;
-use freeswim::swimming::{Outcome, Settings, Steering, swim};
+use freeswim::swimming::{Settings, Steering, swim};
 use serde_json::json;
-use std::path::{Path, PathBuf};
-
-/// Time of the commanded heading step, s.
-pub const HEADING_STEP_AT_S: f64 = 2.0;
-/// Dewar and Graham's speed of the yellowfin tuna at 1 Hz, body lengths/s (thesis ref. [5]).
-pub const DEWAR_GRAHAM_BL_S: f64 = 0.656;
-/// The VCUUV's top speed in trials, m/s (Anderson and Chhabra 2002).
-pub const VCUUV_SPEED_M_S: f64 = 1.2;
-/// The VCUUV's top turn rate in trials, °/s (Anderson and Chhabra 2002).
-pub const VCUUV_TURN_DEG_S: f64 = 75.0;
-const FIGURE_SIZE: (u32, u32) = (1000, 700);
+use std::path::PathBuf;
 
 /// Arguments of `fishdyn swim`.
 #[derive(clap::Args, Debug)]
@@ -110,23 +103,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         None => Steering::Bias(finite("--bias", args.bias)?.to_radians()),
     };
     let out = swim(&v, &settings)?;
-    let limits = control::actuator::ActuatorLimits::of_vehicle(&v)
-        .ok()
-        .map(|l| l.u_max().to_vec());
-    let over: Vec<usize> = match &limits {
-        Some(l) => (0..l.len())
-            .filter(|&i| out.summary.peak_torque[i] > l[i])
-            .map(|i| i + 1)
-            .collect(),
-        None => Vec::new(),
-    };
-    // Steady-window peak torques of the free body relative to the clamped forebody's.
-    let change: Option<Vec<f64>> = out.summary.clamped_peak_torque.as_ref().map(|c| {
-        c.iter()
-            .zip(&out.summary.window_peak_torque)
-            .map(|(c, f)| 100.0 * (f - c) / c)
-            .collect()
-    });
+    let TorqueCheck {
+        limits,
+        over_limit: over,
+        change_clamped_to_free_pct: change,
+    } = TorqueCheck::of(&v, &out.summary);
     let dir = match (&args.out, args.json) {
         (Some(d), _) => Some(d.clone()),
         (None, false) => Some(PathBuf::from("swim")),
@@ -237,90 +218,4 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         t += &format!("  wrote {f}\n");
     }
     fishdyn::output::print(&t)
-}
-
-fn write_outputs(dir: &Path, out: &Outcome, name: &str) -> Result<Vec<PathBuf>, CliError> {
-    use fishdyn::output::{joint_columns, output_dir, write_csv};
-    output_dir(dir)?;
-    let tr = &out.trace;
-    let n = tr.torque.len() / tr.time.len().max(1);
-    let mut header: Vec<String> = [
-        "t_s",
-        "x_m",
-        "y_m",
-        "heading_deg",
-        "surge_m_s",
-        "sway_m_s",
-        "yaw_rate_deg_s",
-        "bias_deg",
-        "heading_ref_deg",
-    ]
-    .iter()
-    .map(|s| (*s).to_owned())
-    .collect();
-    header.extend(joint_columns("tau", "_n_m", n));
-    let rows: Vec<Vec<f64>> = (0..tr.time.len())
-        .map(|k| {
-            let mut r = vec![
-                tr.time[k],
-                tr.x[k],
-                tr.y[k],
-                tr.heading[k].to_degrees(),
-                tr.surge[k],
-                tr.sway[k],
-                tr.yaw_rate[k].to_degrees(),
-                tr.bias[k].to_degrees(),
-                tr.reference[k].to_degrees(),
-            ];
-            r.extend_from_slice(&tr.torque[k * n..(k + 1) * n]);
-            r
-        })
-        .collect();
-    let csv = dir.join("swim.csv");
-    write_csv(&csv, &header, &rows)?;
-    let deg = |v: &[f64]| v.iter().map(|x| x.to_degrees()).collect::<Vec<f64>>();
-    let path = dir.join("swim_path.png");
-    ShapePlot::new(
-        format!("{name} swimming free: path of joint 1"),
-        "X (m)",
-        "Y (m)",
-    )
-    .aspect(Aspect::Equal)
-    .with(Series::new("joint 1", tr.x.clone(), tr.y.clone()))
-    .save_png(&path, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
-    let heading = dir.join("swim_heading.png");
-    Figure::new(format!("{name} heading and tail bias"), "time, t (s)")
-        .with(
-            Panel::new("heading ψ (°)")
-                .with(Series::new("heading", tr.time.clone(), deg(&tr.heading)))
-                .with(Series::new("reference", tr.time.clone(), deg(&tr.reference)).dashed()),
-        )
-        .with(Panel::new("tail bias b (°)").with(Series::new(
-            "bias",
-            tr.time.clone(),
-            deg(&tr.bias),
-        )))
-        .save_png(&heading, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
-    let speed = dir.join("swim_speed.png");
-    Figure::new(format!("{name} forward speed"), "time, t (s)")
-        .with(Panel::new("surge speed of joint 1 (m/s)").with(Series::new(
-            "surge",
-            tr.time.clone(),
-            tr.surge.clone(),
-        )))
-        .save_png(&speed, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
-    let recoil = dir.join("swim_recoil.png");
-    Figure::new(format!("{name} recoil of the forebody"), "time, t (s)")
-        .with(Panel::new("sway speed of joint 1 (m/s)").with(Series::new(
-            "sway",
-            tr.time.clone(),
-            tr.sway.clone(),
-        )))
-        .with(Panel::new("yaw rate ψ̇ (°/s)").with(Series::new(
-            "yaw rate",
-            tr.time.clone(),
-            deg(&tr.yaw_rate),
-        )))
-        .save_png(&recoil, FIGURE_SIZE.0, FIGURE_SIZE.1)?;
-    Ok(vec![csv, path, heading, speed, recoil])
 }

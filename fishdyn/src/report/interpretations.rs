@@ -262,7 +262,7 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
 
 /// Writes the interpretations section.
 pub fn section(doc: &mut Document) -> Result<(), CliError> {
-    doc.heading(2, "8. Interpretations where the thesis is ambiguous");
+    doc.heading(2, "10. Interpretations where the thesis is ambiguous");
     doc.paragraph(
         "Each reading is marked **Interpretation** in `docs/model.md` or argued in the \
          document named; every number in this report follows from them.",

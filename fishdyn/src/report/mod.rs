@@ -15,7 +15,9 @@
 //! | torques A–F | `compare.csv`, `fig2-15_A_vs_B.png`, `fig2-16_coriolis.png`, `fig2-17_C_vs_D.png`, `fig2-18_E_vs_F.png` |
 //! | integrator LQR | `lqr_step.csv`, `fig3-2_lqr_step.png`, `lqr_tracking.csv`, `fig3-3_lqr_positions.png` … `fig3-6_lqr_errors.png` |
 //! | computed torque | per run of [`control::RUNS`], `{stem}.csv` and `{stem}_{positions,velocities,errors,efforts,feedback}.png`, with `_noise`/`_disturbance` where they apply (a run that diverges is shown up to just before its divergence) |
+//! | Monte-Carlo model error (`robustness::SAMPLES` samples, seed `sweep::DEFAULT_SEED`) | `sweep.csv`, `sweep_samples.json`, `sweep_histogram.png` |
 //! | hydraulics (with a `[hydraulics]` table) | `gait_hydraulics.csv`, `gait_fig_c1_…png` … `gait_fig_c6_…png`, and the same with prefix `appendix_c_` |
+//! | swimming free (with a `[forebody]` table) | `free_gait.csv`, `free_bias_plus10.csv`, `free_bias_minus10.csv`, `free_heading_step.csv`, `free_paths.png`, `free_heading_speed.png`, `free_recoil.png`, `free_heading_step.png` |
 //! | documents | `report.md`, `report.html` |
 //!
 //! A progress bar is drawn on standard error while it runs, only when that is a terminal.
@@ -23,11 +25,14 @@
 
 mod control;
 mod document;
+mod free;
 mod generated;
 mod interpretations;
 mod model;
 mod motion;
 mod plant;
+mod robustness;
+mod thesis_scale;
 
 use crate::design::{limits, linear_model};
 use crate::error::CliError;
@@ -172,8 +177,9 @@ impl Progress {
 }
 
 /// Steps of the progress bar: model, kinematics, torques, LQR, each computed-torque run, the
-/// digital-rate study, hydraulics, generated code, documents.
-const STEPS: u64 = 8 + control::RUNS.len() as u64;
+/// digital-rate study, the Monte-Carlo sweep, hydraulics, generated code, swimming free, the
+/// thesis's load scale, documents.
+const STEPS: u64 = 11 + control::RUNS.len() as u64;
 
 /// The report written: what it found and how many files it wrote, for the terminal.
 pub struct Written {
@@ -237,10 +243,16 @@ fn build(
     progress.step("LQR designs");
     control::lqr(&mut ctx, &mut body)?;
     control::tracking(&mut ctx, &mut body, &|what| progress.step(what))?;
+    progress.step("Monte-Carlo model error");
+    robustness::section(&mut ctx, &mut body)?;
     progress.step("hydraulics");
     plant::section(&mut ctx, &mut body)?;
     progress.step("generated code");
     generated::section(&mut ctx, &mut body)?;
+    progress.step("swimming free");
+    free::section(&mut ctx, &mut body)?;
+    progress.step("the thesis's load scale");
+    thesis_scale::section(&mut ctx, &mut body)?;
     interpretations::section(&mut body)?;
     progress.step("documents");
 

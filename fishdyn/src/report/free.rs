@@ -1,0 +1,420 @@
+//! Beyond the thesis: the vehicle swimming free and turning (docs/model.md §11, the
+//! `freeswim` crate, issue 16): the gait and a tail bias each way with the forebody floating,
+//! a heading step under the heading controller, the speed and turn rates beside the published
+//! ones, and the thesis's clamped forebody checked (its yaw recoil, and how much the joint
+//! torques change between the clamped and the free forebody).
+
+use super::document::{Document, Table};
+use super::{Context, file_name, num};
+use crate::error::CliError;
+use crate::swimming::{
+    self, DEWAR_GRAHAM_BL_S, DEWAR_GRAHAM_HZ, HEADING_STEP_AT_S, TorqueCheck, VCUUV_SPEED_M_S,
+    VCUUV_TURN_DEG_S,
+};
+use freeswim::Medium;
+use freeswim::swimming::{Outcome, Settings, Steering, swim};
+use geometry::units::IN_LBF;
+
+/// Tail bias of the two turning runs, degrees (positive turns clockwise).
+pub const BIAS_DEG: f64 = 10.0;
+/// The commanded heading step, degrees.
+pub const HEADING_STEP_DEG: f64 = 30.0;
+
+/// One free-swimming run of the section.
+struct FreeRun {
+    /// File stem of its CSV.
+    stem: &'static str,
+    /// Short description.
+    label: String,
+    /// How the tail is steered.
+    steering: Steering,
+}
+
+fn runs() -> [FreeRun; 4] {
+    [
+        FreeRun {
+            stem: "free_gait",
+            label: "gait, no bias".into(),
+            steering: Steering::Bias(0.0),
+        },
+        FreeRun {
+            stem: "free_bias_plus10",
+            label: format!("tail bias +{BIAS_DEG}°"),
+            steering: Steering::Bias(BIAS_DEG.to_radians()),
+        },
+        FreeRun {
+            stem: "free_bias_minus10",
+            label: format!("tail bias −{BIAS_DEG}°"),
+            steering: Steering::Bias(-BIAS_DEG.to_radians()),
+        },
+        FreeRun {
+            stem: "free_heading_step",
+            label: format!("heading step {HEADING_STEP_DEG}° at {HEADING_STEP_AT_S} s"),
+            steering: Steering::HeadingStep {
+                step: HEADING_STEP_DEG.to_radians(),
+                at: HEADING_STEP_AT_S,
+            },
+        },
+    ]
+}
+
+/// Swims every run of [`runs`], each on its own thread (they are independent).
+fn swim_all(ctx: &Context, base: &Settings, runs: &[FreeRun]) -> Result<Vec<Outcome>, String> {
+    let vehicle = &ctx.vehicle;
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = runs
+            .iter()
+            .map(|r| {
+                let settings = Settings {
+                    steering: r.steering,
+                    ..*base
+                };
+                scope.spawn(move || swim(vehicle, &settings))
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| match h.join() {
+                Ok(r) => r.map_err(|e| e.to_string()),
+                Err(_) => Err("a free-swimming run stopped unexpectedly".to_owned()),
+            })
+            .collect()
+    })
+}
+
+/// Joints as a list, `1, 3`, or `none`.
+fn joint_list(joints: &[usize]) -> String {
+    if joints.is_empty() {
+        "none".into()
+    } else {
+        joints
+            .iter()
+            .map(usize::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+/// Writes the free-swimming section.
+pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
+    doc.heading(
+        2,
+        "8. Beyond the thesis: swimming free and turning (docs/model.md §11)",
+    );
+    let v = ctx.vehicle.clone();
+    let base = Settings::of_vehicle(&v, Medium::Water);
+    let runs = runs();
+    let outcomes = match swim_all(ctx, &base, &runs) {
+        Ok(o) => o,
+        Err(e) => {
+            doc.paragraph(format!("Not assessed: {e}."));
+            ctx.findings
+                .push(format!("Swimming free: not assessed ({e})."));
+            return Ok(());
+        }
+    };
+    doc.paragraph(format!(
+        "The thesis clamps the forebody, assumes the speed U and leaves heading control to \
+         future work (§2.5, §4.3). Here the forebody floats (`freeswim`, docs/model.md §11): the \
+         joints follow the gait at {} Hz exactly, plus a tail bias shared by the joints, and \
+         the forward speed, heading and recoil follow from Lighthill's large-amplitude reactive \
+         forces on the whole body and the resistive drag. Four runs of {} s each, the duration \
+         `fishdyn swim` uses, from the gait's U = {} m/s: the gait alone, a constant tail bias \
+         of +{BIAS_DEG}° and −{BIAS_DEG}° (a positive bias turns clockwise), and a \
+         {HEADING_STEP_DEG}° heading step commanded at {HEADING_STEP_AT_S} s and tracked by the \
+         heading controller. RK4 at {} steps per period; steady-state figures over the whole \
+         periods of each run's second half.",
+        num(base.frequency),
+        num(base.duration),
+        num(base.initial_speed),
+        freeswim::swimming::STEPS_PER_PERIOD
+    ));
+
+    let mut csv = Vec::new();
+    for (run, out) in runs.iter().zip(&outcomes) {
+        let path = ctx.dir.join(format!("{}.csv", run.stem));
+        swimming::write_trace_csv(&path, &out.trace)?;
+        ctx.record(std::slice::from_ref(&path));
+        csv.push(file_name(&path));
+    }
+    let checks: Vec<TorqueCheck> = outcomes
+        .iter()
+        .map(|o| TorqueCheck::of(&v, &o.summary))
+        .collect();
+
+    let mut table = Table::new(
+        "Steady state of each run: mean forward speed, mean turn rate (positive counter-\
+         clockwise), path radius, recoil (peak-to-peak about the trend), joints whose peak \
+         torque exceeds the actuator limit",
+        &[
+            "run",
+            "speed (m/s)",
+            "speed (body lengths/s)",
+            "turn rate (°/s)",
+            "path radius (m)",
+            "yaw recoil (° p-p)",
+            "sway recoil (m p-p)",
+            "over the torque limit (joints)",
+        ],
+    );
+    for ((run, out), check) in runs.iter().zip(&outcomes).zip(&checks) {
+        let s = &out.summary;
+        table.row(vec![
+            run.label.clone(),
+            format!("{:.3}", s.speed),
+            format!("{:.3}", s.speed_body_lengths),
+            format!("{:.2}", s.turn_rate.to_degrees()),
+            s.path_radius
+                .map_or("— (straight)".to_owned(), |r| format!("{r:.2}")),
+            format!("{:.3}", s.yaw_recoil.to_degrees()),
+            format!("{:.4}", s.sway_recoil),
+            match &check.limits {
+                Some(_) => joint_list(&check.over_limit),
+                None => "— (no limits stated)".into(),
+            },
+        ]);
+    }
+    doc.table(table);
+
+    let gait = &outcomes[0].summary;
+    let (plus, minus) = (&outcomes[1].summary, &outcomes[2].summary);
+    let body_length = v.gait.body_length;
+    let mut table = Table::new(
+        "Speed and turning beside the published figures (Dewar and Graham, thesis ref. [5]; \
+         the VCUUV's trials, Anderson and Chhabra 2002, docs/model.md §11)",
+        &["quantity", "this model", "published"],
+    );
+    table.row(vec![
+        format!(
+            "forward speed at {} Hz (body lengths/s)",
+            num(base.frequency)
+        ),
+        format!("{:.3}", gait.speed_body_lengths),
+        format!(
+            "{DEWAR_GRAHAM_BL_S} at {DEWAR_GRAHAM_HZ} Hz (yellowfin tuna; the thesis's assumed \
+             U, {} m/s for this body length of {} m)",
+            num(DEWAR_GRAHAM_BL_S * body_length),
+            num(body_length)
+        ),
+    ]);
+    table.row(vec![
+        format!("forward speed at {} Hz (m/s)", num(base.frequency)),
+        format!("{:.3}", gait.speed),
+        format!(
+            "the VCUUV swam at up to {VCUUV_SPEED_M_S} ({} body lengths/s)",
+            num(VCUUV_SPEED_M_S / body_length)
+        ),
+    ]);
+    table.row(vec![
+        format!("turn rate with ±{BIAS_DEG}° tail bias (°/s)"),
+        format!(
+            "{:+.2} and {:+.2}",
+            plus.turn_rate.to_degrees(),
+            minus.turn_rate.to_degrees()
+        ),
+        format!("the VCUUV turned at up to {VCUUV_TURN_DEG_S}"),
+    ]);
+    doc.table(table);
+    let opposite = plus.turn_rate * minus.turn_rate < 0.0;
+    doc.paragraph(format!(
+        "At {} Hz the free body settles at {:.3} body lengths/s, {} Dewar and Graham's \
+         {DEWAR_GRAHAM_BL_S} at {DEWAR_GRAHAM_HZ} Hz that the thesis assumes, and {} the \
+         VCUUV's {VCUUV_SPEED_M_S} m/s. A tail bias of ±{BIAS_DEG}° turns it at {:.1} and \
+         {:.1} °/s ({}), {} the {VCUUV_TURN_DEG_S} °/s the VCUUV reached. The drag and the \
+         forebody's mass are estimates (docs/model.md §11.2, §11.4), so the speed is an \
+         estimate too.",
+        num(base.frequency),
+        gait.speed_body_lengths,
+        relation(gait.speed_body_lengths, DEWAR_GRAHAM_BL_S),
+        relation(gait.speed, VCUUV_SPEED_M_S),
+        plus.turn_rate.to_degrees(),
+        minus.turn_rate.to_degrees(),
+        if opposite {
+            "opposite senses, as they must be"
+        } else {
+            "**not** of opposite sense"
+        },
+        relation(
+            plus.turn_rate.abs().max(minus.turn_rate.abs()).to_degrees(),
+            VCUUV_TURN_DEG_S
+        ),
+    ));
+
+    // The figures.
+    let traces: Vec<(&str, &freeswim::swimming::Trace)> = runs[..3]
+        .iter()
+        .zip(&outcomes)
+        .map(|(r, o)| (r.label.as_str(), &o.trace))
+        .collect();
+    let paths = ctx.dir.join("free_paths.png");
+    swimming::save_shape(&swimming::path_figure(&v.name, &traces), &paths)?;
+    let heading_speed = ctx.dir.join("free_heading_speed.png");
+    swimming::save(
+        &swimming::heading_and_speed_figure(&v.name, &traces),
+        &heading_speed,
+    )?;
+    let recoil = ctx.dir.join("free_recoil.png");
+    swimming::save(
+        &swimming::recoil_figure(&v.name, &outcomes[0].trace),
+        &recoil,
+    )?;
+    let step = ctx.dir.join("free_heading_step.png");
+    swimming::save(
+        &swimming::heading_figure(&v.name, &outcomes[3].trace),
+        &step,
+    )?;
+    ctx.record(&[
+        paths.clone(),
+        heading_speed.clone(),
+        recoil.clone(),
+        step.clone(),
+    ]);
+    let three: Vec<&str> = csv[..3].iter().map(String::as_str).collect();
+    doc.figure(
+        file_name(&paths),
+        format!(
+            "No thesis counterpart (the thesis clamps the forebody): the path of joint 1 in the \
+             plane, m, for the gait and for ±{BIAS_DEG}° tail bias."
+        ),
+        &three,
+    );
+    doc.figure(
+        file_name(&heading_speed),
+        "No thesis counterpart: heading (°) and forward speed of joint 1 (m/s) against time, \
+         for the same three runs; the speed starts at the gait's U and settles where the mean \
+         thrust balances the drag.",
+        &three,
+    );
+    doc.figure(
+        file_name(&recoil),
+        "No thesis counterpart: the recoil of the free forebody along the gait, joint 1's sway \
+         speed (m/s) and the yaw rate (°/s).",
+        &[csv[0].as_str()],
+    );
+
+    // The heading step.
+    let step_out = &outcomes[3].summary;
+    doc.heading(3, "Heading control (thesis §4.3, future work there)");
+    let peak_bias = outcomes[3]
+        .trace
+        .bias
+        .iter()
+        .fold(0.0_f64, |m, b| m.max(b.abs()))
+        .to_degrees();
+    match &step_out.heading {
+        Some(h) => {
+            doc.paragraph(format!(
+                "The controller sets the tail bias b = −(K_p e + K_i ∫e), K_p = {}, K_i = {} /s, \
+                 clamped to ±{}° (docs/model.md §11.5). After the {HEADING_STEP_DEG}° step the \
+                 heading (averaged over one period) rises from 10 % to 90 % in {}, overshoots \
+                 by {:.1} % and settles {:.2}° from the command over the last two periods; the \
+                 bias peaks at {:.1}°. Joints whose peak torque exceeds the actuator limit in \
+                 this run: {}.",
+                freeswim::swimming::HEADING_KP,
+                freeswim::swimming::HEADING_KI,
+                freeswim::swimming::BIAS_LIMIT_DEG,
+                h.rise
+                    .map_or("— (90 % not reached)".to_owned(), |r| format!("{r:.2} s")),
+                h.overshoot_pct,
+                h.error.to_degrees(),
+                peak_bias,
+                match &checks[3].limits {
+                    Some(_) => joint_list(&checks[3].over_limit),
+                    None => "— (no limits stated)".into(),
+                }
+            ));
+        }
+        None => doc.paragraph("The heading step returned no step metrics."),
+    }
+    doc.figure(
+        file_name(&step),
+        format!(
+            "No thesis counterpart: the {HEADING_STEP_DEG}° heading step — heading and its \
+             reference (dashed), °, and the tail bias the controller sets, °."
+        ),
+        &[csv[3].as_str()],
+    );
+
+    // The clamped forebody, checked.
+    doc.heading(3, "The clamped forebody, checked (thesis §2.5)");
+    doc.paragraph(format!(
+        "The thesis neglects the forebody's yawing: it \"should be very small\", and initial \
+         tests showed it \"extremely small at 1.0 Hz\" (§2.5). With the forebody free, the gait \
+         at {} Hz gives a yaw recoil of {:.3}° peak-to-peak and a sway recoil of joint 1 of {:.1} \
+         mm peak-to-peak. The joint torques the same joint motion needs with the forebody \
+         clamped and towed straight at the run's mean speed (the thesis's model) are set beside \
+         the free body's below, both the peaks over the steady window.",
+        num(base.frequency),
+        gait.yaw_recoil.to_degrees(),
+        1000.0 * gait.sway_recoil
+    ));
+    let mut table = Table::new(
+        "Peak joint torques over the steady window of the gait, clamped against free \
+         forebody, N·m (in·lbf)",
+        &[
+            "joint",
+            "clamped forebody",
+            "free forebody",
+            "free vs clamped",
+            "actuator limit",
+        ],
+    );
+    let changes = checks[0].change_clamped_to_free_pct.clone();
+    if let (Some(clamped), Some(change)) = (&gait.clamped_peak_torque, &changes) {
+        for (i, (c, ch)) in clamped.iter().zip(change).enumerate() {
+            let f = gait.window_peak_torque[i];
+            table.row(vec![
+                format!("{}", i + 1),
+                format!("{c:.1} ({:.0})", c / IN_LBF),
+                format!("{f:.1} ({:.0})", f / IN_LBF),
+                format!("{ch:+.1} %"),
+                checks[0].limits.as_ref().map_or("—".into(), |l| {
+                    format!("{:.1} ({:.0})", l[i], l[i] / IN_LBF)
+                }),
+            ]);
+        }
+        doc.table(table);
+        let largest = change.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
+        let text = format!(
+            "freeing the forebody changes the peak joint torques by at most {largest:.1} % and \
+             gives {:.3}° of yaw recoil at {} Hz",
+            gait.yaw_recoil.to_degrees(),
+            num(base.frequency)
+        );
+        doc.paragraph(format!(
+            "So {text}: {}",
+            if largest < 10.0 {
+                "the thesis's clamped forebody is a fair model of the tail's loads (with \
+                 the estimated forebody of docs/model.md §11.2)."
+            } else {
+                "the clamped forebody misstates the tail's loads by more than 10 %. The \
+                 forebody's mass and yaw inertia are estimates (docs/model.md §11.2): a heavier \
+                 hull would recoil less."
+            }
+        ));
+        ctx.findings.push(format!(
+            "Swimming free (beyond the thesis): {:.3} body lengths/s at {} Hz (Dewar and Graham \
+             {DEWAR_GRAHAM_BL_S}); ±{BIAS_DEG}° tail bias turns at {:+.1}/{:+.1} °/s (VCUUV up \
+             to {VCUUV_TURN_DEG_S}); a {HEADING_STEP_DEG}° heading step settles {}; {text}.",
+            gait.speed_body_lengths,
+            num(base.frequency),
+            plus.turn_rate.to_degrees(),
+            minus.turn_rate.to_degrees(),
+            step_out
+                .heading
+                .as_ref()
+                .map_or("—".to_owned(), |h| format!(
+                    "{:.2}° from the command",
+                    h.error.to_degrees()
+                )),
+        ));
+    } else {
+        doc.paragraph("The gait run returned no clamped comparison.");
+    }
+    Ok(())
+}
+
+/// `ours / reference` in words: `0.76 times`.
+fn relation(ours: f64, reference: f64) -> String {
+    format!("{:.2} times", ours / reference)
+}

@@ -1,0 +1,201 @@
+//! Beyond the thesis: Monte-Carlo model error (issue 18, the `sweep` crate, docs/sweep.md),
+//! beside the thesis's two ±25 % cases (§3.6.2), which are two corners of the cube the sweep
+//! samples.
+
+use super::Context;
+use super::document::{Document, Table};
+use super::file_name;
+use crate::error::CliError;
+use crate::tracking::{SPEC_POSITION, SPEC_VELOCITY};
+use sweep::{Metrics, Perturbation, Settings, Shard, Study};
+
+/// Samples of the report's sweep (`fishdyn sweep` defaults to 1000; the report keeps its run
+/// time modest).
+pub const SAMPLES: u64 = 400;
+
+/// The thesis's two model-error cases (§3.6.2) and the factor on every mass, inertia and
+/// added-mass moment that makes each.
+const CORNERS: [(&str, f64); 2] = [("model +25 %", 1.25), ("model −25 %", 0.75)];
+
+/// `v` per joint in scientific notation.
+fn sci(v: f64) -> String {
+    format!("{v:.2e}")
+}
+
+/// Writes the Monte-Carlo subsection of the tracking section.
+pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
+    let settings = Settings::model_error(SAMPLES);
+    doc.heading(
+        3,
+        "Beyond the thesis: Monte-Carlo model error, every parameter drawn independently \
+         (docs/sweep.md)",
+    );
+    let study = match Study::new(&ctx.vehicle, &settings) {
+        Ok(s) => s,
+        Err(e) => {
+            doc.paragraph(format!("Not assessed: {e}."));
+            ctx.findings
+                .push(format!("Monte-Carlo model error: not assessed ({e})."));
+            return Ok(());
+        }
+    };
+    let n = ctx.vehicle.links.len();
+    let sweep = study.run_shard(Shard::WHOLE, &|| {});
+    let summary = sweep.summary();
+    let files = sweep
+        .write(&ctx.dir)
+        .map_err(|e| CliError::Model(e.to_string()))?;
+    ctx.record(&files);
+    // The thesis's two cases, as the corners of the cube (docs/sweep.md §1).
+    let corners: Vec<(&str, Result<Metrics, String>)> = CORNERS
+        .into_iter()
+        .map(|(label, f)| (label, study.run_factors(&Perturbation::thesis_case(n, f))))
+        .collect();
+    doc.paragraph(format!(
+        "The thesis tested model error with two cases, every matrix of the controller's model \
+         25 % over and 25 % under the plant's (§3.6.2, the runs above). Here each of {} \
+         samples draws every physical parameter's error independently, uniform within ±{} % \
+         (per link its mass, inertia and centroid, and the five added-mass moments: {} \
+         parameters), designs the LQR gains and the feedforward table on the perturbed model \
+         and runs the closed loop on the true plant with the settings of the thesis's cases \
+         (linear plant, continuous controller, {} s from the desired state). A draw that is no \
+         physical model is drawn again (docs/sweep.md §1). The sweep is deterministic: seed \
+         {}, sample i drawn from (seed, i) alone, the same result at any thread count (`fishdyn \
+         sweep --samples {} --seed {}` reproduces it). The thesis's cases are the corners of \
+         the same cube with every mass, inertia and moment × {} or × {} and the centroids \
+         kept, run here through the sweep's own loop.",
+        summary.samples,
+        100.0 * settings.spread,
+        sweep.parameters.len(),
+        super::num(settings.seconds),
+        settings.seed,
+        settings.samples,
+        settings.seed,
+        CORNERS[0].1,
+        CORNERS[1].1,
+    ));
+    for (what, unit, spec, quantiles, pick) in [
+        (
+            "position",
+            "rad",
+            SPEC_POSITION,
+            &summary.mean_pos_err_quantiles,
+            (|m: &Metrics| m.mean_pos_err.clone()) as fn(&Metrics) -> Vec<f64>,
+        ),
+        (
+            "velocity",
+            "rad/s",
+            SPEC_VELOCITY,
+            &summary.mean_vel_err_quantiles,
+            |m: &Metrics| m.mean_vel_err.clone(),
+        ),
+    ] {
+        let Some(q) = quantiles else {
+            doc.paragraph(format!("No sample completed: no {what} quantiles."));
+            continue;
+        };
+        let mut table = Table::new(
+            format!(
+                "Mean |{what} error| per joint ({unit}) over the {} samples (quantiles, \
+                 Hyndman and Fan's definition 7), beside the thesis's two ±25 % cases; the 1 % \
+                 specification is {spec} {unit}",
+                summary.samples
+            ),
+            &[
+                "joint",
+                "p50",
+                "p90",
+                "p99",
+                "max",
+                "model +25 % (thesis)",
+                "model −25 % (thesis)",
+            ],
+        );
+        for j in 0..n {
+            let mut row = vec![
+                format!("{}", j + 1),
+                sci(q.p50[j]),
+                sci(q.p90[j]),
+                sci(q.p99[j]),
+                sci(q.max[j]),
+            ];
+            for (_, corner) in &corners {
+                row.push(match corner {
+                    Ok(m) => sci(pick(m)[j]),
+                    Err(_) => "failed".into(),
+                });
+            }
+            table.row(row);
+        }
+        doc.table(table);
+    }
+    // Where the thesis's cases fall among the samples: the fraction of samples whose worst
+    // mean error (as a fraction of its specification) is at most the case's.
+    let ratios: Vec<f64> = sweep.records.iter().map(|r| r.spec_ratio()).collect();
+    let corner_text: Vec<String> = corners
+        .iter()
+        .map(|(label, m)| match m {
+            Ok(m) => {
+                let r = m.spec_ratio();
+                let below = ratios.iter().filter(|&&x| x <= r).count();
+                format!(
+                    "the {label} case's worst mean error is {r:.2} × its specification ({}), \
+                     at or above that of {:.0} % of the samples",
+                    if m.meets_spec() { "met" } else { "**not met**" },
+                    100.0 * below as f64 / ratios.len().max(1) as f64
+                )
+            }
+            Err(e) => format!("the {label} case failed: {e}"),
+        })
+        .collect();
+    let worst = summary.worst_sample.as_ref().map_or_else(
+        || "There is no worst sample".to_owned(),
+        |w| match (&w.spec_ratio, &w.failure) {
+            (Some(r), _) => format!(
+                "The worst sample, {}, reaches {r:.2} × the specification",
+                w.index
+            ),
+            (None, Some(f)) => format!("The worst sample, {}, failed ({f})", w.index),
+            (None, None) => format!("The worst sample is {}", w.index),
+        },
+    );
+    let headline = format!(
+        "{:.1} % of {} independent ±{} % draws meet the 1 % specification ({} failed)",
+        100.0 * summary.fraction_meeting_spec,
+        summary.samples,
+        100.0 * settings.spread,
+        summary.failed,
+    );
+    doc.paragraph(format!(
+        "{headline}; {} draws were rejected as no physical model and drawn again. {}. Of the \
+         thesis's cases, {}. The per-sample errors, factors and failures are in `{}`; the \
+         whole sweep, mergeable with `fishdyn sweep merge`, in `{}`.",
+        summary.rejected_draws,
+        worst,
+        corner_text.join("; "),
+        file_name(&files[1]),
+        file_name(&files[0]),
+    ));
+    doc.figure(
+        file_name(&files[2]),
+        format!(
+            "No thesis counterpart (the thesis ran two cases): every joint's mean position \
+             (top) and velocity (bottom) error over the {} samples as a fraction of the 1 % \
+             specification (dashed line at 1).",
+            summary.samples
+        ),
+        &[file_name(&files[1]).as_str()],
+    );
+    ctx.findings.push(format!(
+        "Monte-Carlo model error (beyond the thesis): {headline}; the thesis's +25 % and −25 % \
+         cases reach {} × the specification.",
+        corners
+            .iter()
+            .map(|(_, m)| m
+                .as_ref()
+                .map_or("failed".to_owned(), |m| format!("{:.2}", m.spec_ratio())))
+            .collect::<Vec<_>>()
+            .join(" and ")
+    ));
+    Ok(())
+}
