@@ -209,7 +209,11 @@ mod tests {
         let fit = fit(&rigid, &hydro, 4, &targets).unwrap();
         let x: Vec<f64> = a.iter().zip(&targets).map(|(a, t)| a / t).collect();
         let expected = x.iter().sum::<f64>() / x.iter().map(|x| x * x).sum::<f64>();
-        assert!((fit.scale - expected).abs() < 1e-9 * expected, "{fit:?}");
+        // A search that compares values of J locates a smooth minimum to about √ε relative.
+        assert!(
+            (fit.scale - expected).abs() < 1e-7 * expected,
+            "{fit:?} vs {expected}"
+        );
         assert!(fit.rms_relative > 0.1, "the targets are inconsistent");
     }
 
@@ -252,10 +256,7 @@ mod tests {
             fit(&w, &w, 1, &[0.0]),
             Err(LoadScaleError::Target { joint: 1, .. })
         ));
-        assert_eq!(
-            fit(&w, &vec![0.0; 10], 1, &[1.0]),
-            Err(LoadScaleError::NoLoad)
-        );
+        assert_eq!(fit(&w, &[0.0; 10], 1, &[1.0]), Err(LoadScaleError::NoLoad));
         let mut bad = w.clone();
         bad[3] = f64::NAN;
         assert_eq!(fit(&w, &bad, 1, &[1.0]), Err(LoadScaleError::NotFinite));
