@@ -44,6 +44,9 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             .map(|c| num(c.rod / INCH))
             .unwrap_or_else(|| "—".into())
     };
+    let c2_frequency = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())
+        .map_err(|e| CliError::Numeric(e.to_string()))?
+        .frequency;
     let bounds = JointErrorBounds::THESIS;
     let noise = SensorNoise::QUANTIZATION_LEVELS;
     let high = SensorNoise::INCREASED;
@@ -250,6 +253,17 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             "3/8 in and 5/16 in rods (the largest that let 320 psi drive the stated torques); the \
              total Σ|I| of the four valves, as Fig. C-6 plots".into(),
             "docs/hydraulics.md",
+        ),
+        (
+            "Table C.2's torques",
+            "the speed at which its maximum torques at 0.5 Hz hold".into(),
+            format!(
+                "the speed scaled with the frequency, {} m/s at {} Hz (the gait's shape kept, \
+                 so every torque scales as f²), for the fit of the thesis's load scale",
+                num(g.speed * c2_frequency / g.frequency),
+                num(c2_frequency)
+            ),
+            "docs/model.md §12.10",
         ),
         (
             "plant along the gait",
