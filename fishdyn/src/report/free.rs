@@ -239,6 +239,36 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             VCUUV_TURN_DEG_S
         ),
     ));
+    // Whether the speed has settled: the mean surge over the window's first and last period.
+    let tr = &outcomes[0].trace;
+    let per = freeswim::swimming::SAMPLES_PER_PERIOD;
+    let first = tr
+        .time
+        .iter()
+        .position(|&t| t >= gait.window_start)
+        .unwrap_or(0);
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let (early, late) = (
+        mean(&tr.surge[first..(first + per).min(tr.surge.len())]),
+        mean(&tr.surge[tr.surge.len().saturating_sub(per)..]),
+    );
+    let rise = (late - early) / early;
+    if rise.abs() > 0.01 {
+        doc.paragraph(format!(
+            "The gait run has not reached its terminal speed in {} s: over the steady window its \
+             mean speed per period still changes by {:+.1} %, from {:.3} to {:.3} m/s, so the \
+             mean above {} it.",
+            num(base.duration),
+            100.0 * rise,
+            early,
+            late,
+            if rise > 0.0 {
+                "understates"
+            } else {
+                "overstates"
+            }
+        ));
+    }
 
     // The figures.
     let traces: Vec<(&str, &freeswim::swimming::Trace)> = runs[..3]
