@@ -53,6 +53,9 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             .map(|c| num(c.rod / INCH))
             .unwrap_or_else(|| "—".into())
     };
+    let c2_frequency = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())
+        .map_err(|e| CliError::Numeric(e.to_string()))?
+        .frequency;
     let bounds = JointErrorBounds::THESIS;
     let noise = SensorNoise::QUANTIZATION_LEVELS;
     let high = SensorNoise::INCREASED;
@@ -280,6 +283,17 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             "docs/hydraulics.md",
         ),
         (
+            "Table C.2's torques",
+            "the speed at which its maximum torques at 0.5 Hz hold".into(),
+            format!(
+                "the speed scaled with the frequency, {} m/s at {} Hz (the gait's shape kept, \
+                 so every torque scales as f²), for the fit of the thesis's load scale",
+                num(g.speed * c2_frequency / g.frequency),
+                num(c2_frequency)
+            ),
+            "docs/model.md §12.10",
+        ),
+        (
             "plant along the gait",
             "the thesis sizes the plant on estimated torques, not on a closed-loop run".into(),
             "the computed-torque feedforward τ = M q̈ + Ω q̇ + E q along the desired motion".into(),
@@ -290,7 +304,7 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
 
 /// Writes the interpretations section.
 pub fn section(doc: &mut Document) -> Result<(), CliError> {
-    doc.heading(2, "8. Interpretations where the thesis is ambiguous");
+    doc.heading(2, "10. Interpretations where the thesis is ambiguous");
     doc.paragraph(
         "Each reading is marked **Interpretation** in `docs/model.md` or argued in the \
          document named; every number in this report follows from them.",
