@@ -16,6 +16,10 @@
 //! 5. The DAG is emitted with the templates' value machinery ([`crate::value`]): common
 //!    subexpressions bound once, sums associated by estimated latency, products meeting
 //!    sums fused into multiply-adds.
+//!
+//! The identification regressors (docs/model.md §12) come from here: their entries are
+//! polynomials in the link lengths times the state, and the swimming speed U is a state
+//! input too (the argument `u`), since identification data are taken at several speeds.
 
 use crate::emit::{Body, SIN_COS};
 use crate::value::{Val, lit, product, sum};
@@ -25,9 +29,11 @@ use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::HashMap;
 use symbolic::expr::{ExprId, Node, Pool, Program};
+use symbolic::mechanics::base_parameters::BaseParameters;
 use symbolic::mechanics::chain::Chain;
 use symbolic::mechanics::ebt::Hydrodynamics;
 use symbolic::mechanics::lagrange::Dynamics as Lagrange;
+use symbolic::mechanics::regressor::Regressor;
 use symbolic::{Harmonic, Matrix, Monomial, Rational, Series, Symbol, Term, Trig};
 
 /// A matrix to emit: its entries, which symbols are joint rates and accelerations, and
@@ -46,51 +52,131 @@ pub struct Derived {
     /// Symbols standing for q_j itself where an entry is linear in the angle rather than
     /// a function of its sine and cosine (index j; the EBT stiffness term E q).
     pub angles: Vec<Symbol>,
+    /// The symbol of the swimming speed U where the function takes it as its argument
+    /// `u: f64` (m/s) instead of a parameter (the regressors); `None` binds U with the
+    /// other parameters.
+    pub speed: Option<Symbol>,
 }
 
-impl Derived {
-    /// The derived matrix that `f` names, from the relative-angle derivation of `chain`.
-    pub fn of(f: GeneralFunction, chain: &Chain, hydro: &Hydrodynamics) -> Derived {
-        let n = chain.links();
-        let lagrange = Lagrange::derive(chain);
+/// The derivations the general path's matrices come from, each derived once on first use
+/// (the Lagrangian tables; the regressor and its exact base parameters).
+pub struct Sources<'a> {
+    chain: &'a Chain,
+    hydro: &'a Hydrodynamics,
+    lagrange: Option<Lagrange>,
+    identification: Option<(Regressor, BaseParameters)>,
+}
+
+impl<'a> Sources<'a> {
+    /// The sources of `chain` (relative angles) with its discrete EBT `hydro`.
+    pub fn new(chain: &'a Chain, hydro: &'a Hydrodynamics) -> Sources<'a> {
+        Sources {
+            chain,
+            hydro,
+            lagrange: None,
+            identification: None,
+        }
+    }
+
+    fn lagrange(&mut self) -> &Lagrange {
+        let chain = self.chain;
+        self.lagrange.get_or_insert_with(|| Lagrange::derive(chain))
+    }
+
+    /// The regressor Y and its exact base parameters (docs/model.md §12.1–§12.2).
+    ///
+    /// # Errors
+    ///
+    /// [`EmitError::Derivation`] if the derivation fails (an internal invariant).
+    pub fn identification(&mut self) -> Result<&(Regressor, BaseParameters), EmitError> {
+        if self.identification.is_none() {
+            let y = Regressor::derive(self.chain)
+                .map_err(|e| EmitError::Derivation(format!("regressor: {e}")))?;
+            let base = BaseParameters::of(&y)
+                .map_err(|e| EmitError::Derivation(format!("base parameters: {e}")))?;
+            self.identification = Some((y, base));
+        }
+        Ok(self.identification.as_ref().expect("just derived"))
+    }
+
+    /// The derived matrix that `f` names.
+    ///
+    /// # Errors
+    ///
+    /// As [`Sources::identification`] for the regressors.
+    pub fn derived(&mut self, f: GeneralFunction) -> Result<Derived, EmitError> {
+        let n = self.chain.links();
         let column = |v: Vec<Series>| Matrix::from_fn(v.len(), 1, |i, _| v[i].clone());
+        let mut speed = None;
         let (doc, matrix) = match f {
             GeneralFunction::Inertia => (
-                "Inertia tensor H(q), kg·m² (general emission path).",
-                lagrange.inertia,
+                "Inertia tensor H(q), kg·m² (general emission path).".to_string(),
+                self.lagrange().inertia.clone(),
             ),
             GeneralFunction::Coriolis => (
-                "Coriolis and centrifugal torques c(q, q̇), N·m (general emission path).",
-                column(lagrange.coriolis),
+                "Coriolis and centrifugal torques c(q, q̇), N·m (general emission path).".into(),
+                column(self.lagrange().coriolis.clone()),
             ),
             GeneralFunction::CoriolisMatrix => (
-                "Coriolis matrix C(q, q̇), kg·m²/s (general emission path).",
-                lagrange.coriolis_matrix,
+                "Coriolis matrix C(q, q̇), kg·m²/s (general emission path).".into(),
+                self.lagrange().coriolis_matrix.clone(),
             ),
             GeneralFunction::InverseDynamics => (
-                "Inverse dynamics τ = H q̈ + c, N·m (general emission path).",
-                column(lagrange.torque),
+                "Inverse dynamics τ = H q̈ + c, N·m (general emission path).".into(),
+                column(self.lagrange().torque.clone()),
             ),
             GeneralFunction::InverseDynamicsHydro => {
                 // The EBT torque reads the joint angles linearly (E q) through the
                 // hydrodynamics' angle symbols, bound to `q[j]` by the emitter.
-                let hydro_torque: Vec<Series> = (0..n)
-                    .map(|i| &lagrange.torque[i] + &hydro.torque[i])
-                    .collect();
+                let hydro = self.hydro;
+                let torque = &self.lagrange().torque;
+                let hydro_torque: Vec<Series> =
+                    (0..n).map(|i| &torque[i] + &hydro.torque[i]).collect();
                 (
-                    "Inverse dynamics with the discrete EBT, τ = H q̈ + c + Λ q̈ + Ω q̇ + E q, N·m (general emission path).",
+                    "Inverse dynamics with the discrete EBT, τ = H q̈ + c + Λ q̈ + Ω q̇ + E q, N·m (general emission path).".into(),
                     column(hydro_torque),
                 )
             }
+            GeneralFunction::Regressor => {
+                let (y, _) = self.identification()?;
+                speed = Some(y.hydro.speed);
+                (
+                    format!(
+                        "Joint-torque regressor Y(q, q̇, q̈; U) of the chain in water (docs/model.md §12.1): \
+                         τ = Y π = H q̈ + c + Λ q̈ + Ω q̇ + E q, N·m, an N × {p} matrix whose column p is \
+                         N·m per unit of the standard parameter π_p, in the order of \
+                         `REGRESSOR_PARAMETERS` (per link m kg, mLc kg·m, J kg·m²; then Ma0 kg, Ma1 kg·m, \
+                         Ma2 kg·m², mas and mae kg/m). It depends on the link lengths only; `q` rad, \
+                         `qd` rad/s, `qdd` rad/s², `u` the swimming speed U, m/s (at the module's own \
+                         speed, Y π is `inverse_dynamics_hydro`).",
+                        p = y.parameters.len()
+                    ),
+                    y.matrix.clone(),
+                )
+            }
+            GeneralFunction::BaseRegressor => {
+                let (y, base) = self.identification()?;
+                speed = Some(y.hydro.speed);
+                (
+                    format!(
+                        "Base regressor Y_B(q, q̇, q̈; U) (docs/model.md §12.2): the N × {b} columns of \
+                         `regressor` that lead the base parameters β = K π (`BASE_PARAMETERS`, \
+                         `BASE_FORMULAS`), so τ = Y_B β = Y π, N·m. Arguments as for `regressor`.",
+                        b = base.count()
+                    ),
+                    base.base_regressor(y),
+                )
+            }
         };
-        Derived {
-            name: format!("{}_general", f.name()),
-            doc: doc.to_string(),
+        Ok(Derived {
+            name: f.emitted_name(),
+            doc,
             matrix,
-            rates: chain.rate.clone(),
-            accels: chain.accel.clone(),
-            angles: hydro.symbols.angle.clone(),
-        }
+            rates: self.chain.rate.clone(),
+            accels: self.chain.accel.clone(),
+            angles: self.hydro.symbols.angle.clone(),
+            speed,
+        })
     }
 }
 
@@ -99,6 +185,7 @@ struct Inputs<'a> {
     rates: &'a [Symbol],
     accels: &'a [Symbol],
     angles: &'a [Symbol],
+    speed: Option<Symbol>,
 }
 
 impl Inputs<'_> {
@@ -107,17 +194,20 @@ impl Inputs<'_> {
             .iter()
             .chain(self.accels)
             .chain(self.angles)
+            .chain(&self.speed)
             .copied()
             .collect()
     }
 
-    /// `qd[j]`, `qdd[j]` or `q[j]` for a state symbol.
+    /// `qd[j]`, `qdd[j]`, `q[j]` or `u` for a state symbol.
     fn tokens(&self, s: Symbol) -> Option<TokenStream> {
         let find = |v: &[Symbol]| v.iter().position(|&x| x == s).map(lit);
         if let Some(j) = find(self.rates) {
             Some(quote!(qd[#j]))
         } else if let Some(j) = find(self.accels) {
             Some(quote!(qdd[#j]))
+        } else if self.speed == Some(s) {
+            Some(quote!(u))
         } else {
             find(self.angles).map(|j| quote!(q[#j]))
         }
@@ -169,6 +259,7 @@ pub fn emit_body(
         rates: &derived.rates,
         accels: &derived.accels,
         angles: &derived.angles,
+        speed: derived.speed,
     };
     let state = inputs.all();
     let mut pool = Pool::new();
@@ -184,6 +275,16 @@ pub fn emit_body(
                     .group_by(&state)
                     .into_iter()
                     .map(|((mono, trig), coeff)| {
+                        // A pure number (the regressors' 1, 2, ½) stays a literal.
+                        if let [t] = coeff.terms()
+                            && t.mono.degree() == 0
+                        {
+                            return Term {
+                                trig,
+                                mono,
+                                coeff: t.coeff.to_f64(),
+                            };
+                        }
                         let (norm, negative) = normalized(&coeff);
                         let k = *index.entry(key(&norm)).or_insert_with(|| {
                             table.push(Constant { series: norm });

@@ -10,9 +10,18 @@
 //!     links = 4,                          // a chain with run-time parameters
 //!     params = baked,                     // baked (geometry only) | runtime
 //!     functions = [inertia, coriolis],    // default: all
-//!     general = [inertia, coriolis],      // also through the general path, as `*_general`
+//!     general = [inertia, regressor],     // through the general path: a template matrix
+//!                                         // again as `*_general`, a regressor by its name
 //! }
 //! ```
+//!
+//! `general` lists matrices for the general emission path: the template matrices again
+//! (`inertia`, `coriolis`, `coriolis_matrix`, `inverse_dynamics`, `inverse_dynamics_hydro`,
+//! emitted as `<name>_general`), and the identification regressors `regressor` and
+//! `base_regressor`, emitted under their own names with the swimming speed as an argument
+//! (`regressor(q, qd, qdd, u)`) and the constants naming their columns
+//! (`REGRESSOR_PARAMETERS`, `BASE_PARAMETERS`, `BASE_FORMULAS`; baked: `SPEED`,
+//! `STANDARD_VALUES`, `BASE_VALUES`).
 
 use crate::{Function, ParamMode, Request, emit};
 use proc_macro2::{Span, TokenStream};

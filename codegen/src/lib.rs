@@ -20,6 +20,15 @@
 //! | `forward_dynamics_hydro(q, qd, tau) -> qdd` | (H + Λ)⁻¹(τ − c − Ω q̇ − E q) |
 //! | `forward_dynamics_linear(q, qd, tau) -> qdd` | model F |
 //!
+//! Through the general emission path ([`general`], requested by
+//! `general = [...]` in `planar_chain!`) it also emits the identification regressors
+//! (docs/model.md §12):
+//!
+//! | function | meaning (SI) |
+//! |---|---|
+//! | `regressor(q, qd, qdd, u) -> Y` | τ = Y π, N × P (P = 8N), π the standard parameters in the order of `REGRESSOR_PARAMETERS`; `u` is the swimming speed U, m/s |
+//! | `base_regressor(q, qd, qdd, u) -> Y_B` | τ = Y_B β, N × B (B = 6N − 3), β the exact base parameters (`BASE_PARAMETERS`, `BASE_FORMULAS`) |
+//!
 //! `inertia_and_coriolis`, `forward_dynamics` and `forward_dynamics_hydro` also come as
 //! eight-state variants (`_x8`, structure of arrays, bit for bit the scalar results per
 //! state; docs/generator.md §16).
@@ -113,8 +122,10 @@ impl Function {
     }
 }
 
-/// A derived matrix the general emission path can emit ([`general`]), as
-/// `<name>_general(q, qd, qdd)`.
+/// A derived matrix the general emission path can emit ([`general`]). The matrices the
+/// templates also emit come as `<name>_general(q, qd, qdd)`, to compare the two paths;
+/// the identification regressors, which only the general path emits, keep their names and
+/// take the swimming speed as an argument: `regressor(q, qd, qdd, u)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum GeneralFunction {
     /// H(q), kg·m².
@@ -127,20 +138,28 @@ pub enum GeneralFunction {
     InverseDynamics,
     /// τ = H q̈ + c + Λ q̈ + Ω q̇ + E q, N·m.
     InverseDynamicsHydro,
+    /// The joint-torque regressor Y(q, q̇, q̈; U), N × P: τ = Y π with π the standard
+    /// parameters (docs/model.md §12.1), N·m per unit of each parameter.
+    Regressor,
+    /// The base regressor Y_B(q, q̇, q̈; U), N × B: τ = Y_B β with β the exact base
+    /// parameters (docs/model.md §12.2).
+    BaseRegressor,
 }
 
 impl GeneralFunction {
     /// Every general-path function.
-    pub const ALL: [GeneralFunction; 5] = [
+    pub const ALL: [GeneralFunction; 7] = [
         GeneralFunction::Inertia,
         GeneralFunction::Coriolis,
         GeneralFunction::CoriolisMatrix,
         GeneralFunction::InverseDynamics,
         GeneralFunction::InverseDynamicsHydro,
+        GeneralFunction::Regressor,
+        GeneralFunction::BaseRegressor,
     ];
 
-    /// The name of the template function it matches (the emitted one has `_general`
-    /// appended).
+    /// The name it is requested by: for a matrix the templates also emit, the template
+    /// function's name (the emitted one has `_general` appended, [`Self::emitted_name`]).
     pub fn name(self) -> &'static str {
         match self {
             GeneralFunction::Inertia => "inertia",
@@ -148,7 +167,36 @@ impl GeneralFunction {
             GeneralFunction::CoriolisMatrix => "coriolis_matrix",
             GeneralFunction::InverseDynamics => "inverse_dynamics",
             GeneralFunction::InverseDynamicsHydro => "inverse_dynamics_hydro",
+            GeneralFunction::Regressor => "regressor",
+            GeneralFunction::BaseRegressor => "base_regressor",
         }
+    }
+
+    /// Whether the templates emit the same matrix (so the general one is named
+    /// `<name>_general` beside it).
+    pub fn has_template(self) -> bool {
+        !matches!(
+            self,
+            GeneralFunction::Regressor | GeneralFunction::BaseRegressor
+        )
+    }
+
+    /// The emitted function's name: `inertia_general` and so on for the matrices the
+    /// templates also emit, `regressor` and `base_regressor` for the identification
+    /// regressors.
+    pub fn emitted_name(self) -> String {
+        if self.has_template() {
+            format!("{}_general", self.name())
+        } else {
+            self.name().to_string()
+        }
+    }
+
+    /// Whether the emitted function takes the swimming speed U (m/s) as its argument `u`
+    /// (the regressors, whose added-mass columns depend on it), rather than reading it from
+    /// the module's parameters.
+    pub fn takes_speed(self) -> bool {
+        !self.has_template()
     }
 
     /// The function with this name.
@@ -181,9 +229,9 @@ pub struct Request {
     pub origin: String,
     /// Where the emitted code finds the `dynamics` interface.
     pub support: Support,
-    /// Derived matrices to emit through the general path as well, each as
-    /// `<name>_general` (for matrices the templates do not know, and to compare the two
-    /// paths on the ones they do).
+    /// Derived matrices to emit through the general path: the identification regressors
+    /// (which only this path emits), and the template matrices again as `<name>_general`
+    /// to compare the two paths.
     pub general: Vec<GeneralFunction>,
 }
 

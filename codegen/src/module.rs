@@ -351,18 +351,29 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         ),
         ParamMode::Runtime => None,
     };
-    for g in &req.general {
-        let derived = crate::general::Derived::of(*g, &derivation.chain, &derivation.hydro);
+    let mut general_functions = req.general.clone();
+    general_functions.sort();
+    general_functions.dedup();
+    let mut sources = crate::general::Sources::new(&derivation.chain, &derivation.hydro);
+    for g in &general_functions {
+        let derived = sources.derived(*g)?;
         let mut constants = match &baked_bindings {
             Some(b) => crate::general::Constants::Baked(b),
             None => crate::general::Constants::Runtime(&mut general_constants),
         };
         let body = crate::general::emit_body(&derived, &mut constants, &mut general_index)?;
         let name = format_ident!("{}", derived.name);
-        let args: Vec<TokenStream> = ["q", "qd", "qdd"]
+        let mut args: Vec<TokenStream> = ["q", "qd", "qdd"]
             .iter()
             .map(|a| arg(a, &body, n))
             .collect();
+        if derived.speed.is_some() {
+            args.push(if idents_of(&body).contains("u") {
+                quote!(u: f64)
+            } else {
+                quote!(_u: f64)
+            });
+        }
         let (rows, cols) = (derived.matrix.rows(), derived.matrix.cols());
         let ret = if cols == 1 {
             let r = lit(rows);
@@ -393,6 +404,11 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
             }
         });
     }
+    let identification = if general_functions.iter().any(|g| !g.has_template()) {
+        identification_constants(&mut sources, &req.params)?
+    } else {
+        TokenStream::new()
+    };
     // The eight-state variants of H + c and forward dynamics, after the scalar functions.
     let batched = crate::batch::emit(&em, &functions, &receiver)?;
     items.extend(batched.items);
@@ -449,6 +465,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
             /// The 2N × N input matrix B.
             pub type InputMatrix = [[f64; #nl]; #n2l];
             #body
+            #identification
             #interface
             #fused
             #sin_cos
@@ -463,6 +480,75 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         }
     };
     Ok(Emitted { tokens, stats })
+}
+
+/// The names (and, baked, the values) of the regressors' parameters: `REGRESSOR_PARAMETERS`
+/// (π, the columns of `regressor`), `BASE_PARAMETERS` and `BASE_FORMULAS` (β = K π, the
+/// columns of `base_regressor`), and in baked mode `SPEED`, `STANDARD_VALUES` and
+/// `BASE_VALUES`, the geometry's U, π and β.
+fn identification_constants(
+    sources: &mut crate::general::Sources<'_>,
+    params: &ParamMode,
+) -> Result<TokenStream, EmitError> {
+    use symbolic::print::{Syntax, render};
+    let (y, base) = sources.identification()?;
+    let names: Vec<String> = y.parameters.iter().map(|p| p.name()).collect();
+    let base_names: Vec<String> = (0..base.count()).map(|b| base.name(b)).collect();
+    let formulas: Vec<String> = (0..base.count())
+        .map(|b| render(&base.formula(b), Syntax::Text))
+        .collect();
+    let (p, b) = (lit(names.len()), lit(base_names.len()));
+    let values = match params {
+        ParamMode::Baked(v) => {
+            let pi = symbolic::mechanics::regressor::standard_values(v.links(), v.moments());
+            let lengths: Vec<f64> = v.links().iter().map(|l| l.length).collect();
+            let beta = base.values(&lengths, &pi);
+            if let Some(x) = pi.iter().chain(&beta).find(|x| !x.is_finite()) {
+                return Err(EmitError::Parameters(format!(
+                    "a standard or base parameter is not finite ({x})"
+                )));
+            }
+            let pi = pi.iter().map(|&x| value_literal(x));
+            let beta = beta.iter().map(|&x| value_literal(x));
+            let speed = value_literal(v.speed());
+            quote! {
+                /// The geometry's swimming speed U, m/s: the speed of
+                /// `inverse_dynamics_hydro`, at which `regressor(q, qd, qdd, SPEED)` times
+                /// `STANDARD_VALUES` reproduces it.
+                pub const SPEED: f64 = #speed;
+                /// The standard parameters π of this geometry (SI, the order of
+                /// `REGRESSOR_PARAMETERS`): `regressor(q, qd, qdd, u)` times these is
+                /// `inverse_dynamics_hydro(q, qd, qdd)` at the geometry's speed.
+                pub const STANDARD_VALUES: [f64; #p] = [#(#pi),*];
+                /// The base parameters β = K π of this geometry (SI, the order of
+                /// `BASE_PARAMETERS`): `base_regressor(q, qd, qdd, u)` times these is the
+                /// same torque.
+                pub const BASE_VALUES: [f64; #b] = [#(#beta),*];
+            }
+        }
+        ParamMode::Runtime => TokenStream::new(),
+    };
+    Ok(quote! {
+        /// The standard parameters π, the columns of `regressor` in order (docs/model.md
+        /// §12.1): per link `m` (kg), `mLc` = m·Lc (kg·m), `J` = Ic + m·Lc² (kg·m²), then
+        /// per link the added-mass moments `Ma0` (kg), `Ma1` (kg·m), `Ma2` (kg·m²) and the
+        /// added mass per unit length at the link's ends, `mas` and `mae` (kg/m).
+        pub const REGRESSOR_PARAMETERS: [&str; #p] = [#(#names),*];
+        /// The base parameters β, the columns of `base_regressor` in order (docs/model.md
+        /// §12.2): each named after the standard parameter that leads it, with `R` when
+        /// others are regrouped into it.
+        pub const BASE_PARAMETERS: [&str; #b] = [#(#base_names),*];
+        /// β = K π: each base parameter as a formula in the standard parameters and the
+        /// link lengths `L1` … (m), in the order of `BASE_PARAMETERS`.
+        pub const BASE_FORMULAS: [&str; #b] = [#(#formulas),*];
+        #values
+    })
+}
+
+/// A finite `f64` as a literal token, negative values as `-x` (shortest round-trip digits).
+fn value_literal(x: f64) -> TokenStream {
+    let l = Literal::f64_unsuffixed(x.abs());
+    if x < 0.0 { quote!(-#l) } else { quote!(#l) }
 }
 
 /// The run-time `Params` type with its constructor (the link and moment types and the
@@ -519,20 +605,22 @@ fn runtime_params(
     let (param_lets, out) = exprs.finish()?;
     let general_values: Vec<TokenStream> = general_index.iter().map(|&i| out[i].clone()).collect();
     let k = lit(general.len());
-    let (general_field, general_let, general_init) = if general.is_empty() {
-        (quote!(), quote!(), quote!())
+    let (general_field, general_let, general_init, general_allow) = if general.is_empty() {
+        (quote!(), quote!(), quote!(), quote!())
     } else {
         (
             quote! {
                 /// The constants of the general-path functions (parameter-only series).
                 general: [f64; #k],
             },
-            // Call-site spans: see the general functions' `possible_missing_comma` note.
             quote! {
-                #[allow(clippy::possible_missing_comma)]
                 let general: [f64; #k] = [#(#general_values),*];
             },
             quote!(general,),
+            // Call-site spans: see the general functions' `possible_missing_comma` note.
+            // The products of the `general` array's entries draw it too, and clippy's
+            // early lint pass honours the allowance on the function, not on the `let`.
+            quote!(#[allow(clippy::possible_missing_comma)]),
         )
     };
     let rows = |entries: Vec<TokenStream>| -> TokenStream {
@@ -578,6 +666,7 @@ fn runtime_params(
             /// The first invalid value (the `validate` of the `dynamics` interface, naming
             /// the link, field and value), or `MassNotPositiveDefinite` when M = Λ + H(0) is not positive
             /// definite.
+            #general_allow
             pub fn new(links: &[#support::Link; #nl], moments: &[#support::Moments; #nl], speed: f64) -> Result<Params, #support::ParamsError> {
                 #support::validate(links, moments, speed)?;
                 #param_lets

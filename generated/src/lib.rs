@@ -20,6 +20,28 @@
 //! assert_eq!(c[3][5], c5[3]);
 //! ```
 //!
+//! [`vcuuv_regressor`] holds the VCUUV's identification regressors (docs/model.md §12):
+//! `regressor(q, qd, qdd, u)`, the N × 8N matrix Y of τ = Y π in the standard parameters
+//! named by `REGRESSOR_PARAMETERS`, and `base_regressor`, the N × (6N − 3) matrix Y_B of
+//! τ = Y_B β in the exact base parameters (`BASE_PARAMETERS`, `BASE_FORMULAS`); `u` is the
+//! swimming speed, m/s. With the geometry's own values both give model D's torque:
+//!
+//! ```
+//! use generated::vcuuv_regressor as v;
+//!
+//! let (q, qd, qdd) = ([0.1, -0.2, 0.3, -0.4], [0.5, 0.1, -0.3, 0.8], [1.0, -2.0, 0.5, 3.0]);
+//! let y = v::regressor(&q, &qd, &qdd, v::SPEED);
+//! let yb = v::base_regressor(&q, &qd, &qdd, v::SPEED);
+//! let tau = v::inverse_dynamics_hydro(&q, &qd, &qdd);
+//! for i in 0..4 {
+//!     let y_pi: f64 = (0..32).map(|p| y[i][p] * v::STANDARD_VALUES[p]).sum();
+//!     let yb_beta: f64 = (0..21).map(|b| yb[i][b] * v::BASE_VALUES[b]).sum();
+//!     assert!((y_pi - tau[i]).abs() < 1e-9 * tau[i].abs().max(1.0));
+//!     assert!((yb_beta - tau[i]).abs() < 1e-9 * tau[i].abs().max(1.0));
+//! }
+//! assert_eq!(v::BASE_PARAMETERS[0], "J1R");
+//! ```
+//!
 //! Every complete module implements the [`dynamics::Dynamics`] interface: the baked one
 //! on its unit struct `Model`, a run-time one on its `Params`. [`Precompiled`] picks the
 //! module for a link count at run time. One explicit-Euler step of the VCUUV's nonlinear
@@ -56,6 +78,13 @@ codegen_macro::planar_chain! { name = chain5, links = 5 }
 codegen_macro::planar_chain! { name = chain6, links = 6 }
 codegen_macro::planar_chain! { name = chain7, links = 7 }
 codegen_macro::planar_chain! { name = chain8, links = 8 }
+
+// The VCUUV's identification regressors (docs/model.md §12), through the general emission
+// path: Y and Y_B with the lengths baked in, beside the model-D torque they reproduce.
+codegen_macro::planar_chain! {
+    name = vcuuv_regressor, geometry = "../geometry/vcuuv.toml", params = baked,
+    functions = [inverse_dynamics_hydro], general = [regressor, base_regressor],
+}
 
 // Longer chains for the growth benchmarks (`benches`), with only what they measure.
 codegen_macro::planar_chain! { name = chain12, links = 12, functions = [inertia, coriolis, inertia_and_coriolis, forward_dynamics] }

@@ -4,12 +4,6 @@
 //! term by term to 1e-12 relative, in both parameter modes, at random states and random
 //! geometries.
 
-// Every token of a run-time general module carries the macro's call-site span, so clippy's
-// span-based `possible_missing_comma` reads the matrix entries' `a - b` as `a, -b`; the
-// emitter allows it on the functions and constants it knows of, and this remaining case
-// (run-time modules with general functions only) is allowed here until it is found.
-#![allow(clippy::possible_missing_comma)]
-
 use dynamics::{Dynamics, Link, Moments};
 use models::{Parameters, SymbolicChain};
 use proptest::prelude::*;

@@ -1,0 +1,354 @@
+//! The emitted identification regressors (`general = [regressor, base_regressor]`,
+//! docs/generator.md §14, docs/model.md §12) held to independent evaluations at random
+//! states of random geometries, in both parameter modes:
+//!
+//! - Y against `ident::NumericRegressor` (the symbolic series with the lengths bound,
+//!   evaluated term by term), to 1e-12 of each entry's size, measured as the sum of the
+//!   magnitudes of its terms (the size rounding errors scale with, so an entry that
+//!   cancels to nearly zero at some state is held to what its terms allow);
+//! - Y π against the module's own `inverse_dynamics_hydro` (the hand-shaped template, a
+//!   different form of the same torque), to 1e-12 of Σ_p |Y_ip π_p|;
+//! - Y_B β against Y π, with β = K π from the exact base parameters (`ident`), likewise.
+//!
+//! Each comparison has a twin showing that it fails on a wrong geometry or parameter.
+
+use dynamics::{Link, Moments};
+use generated::vcuuv_regressor;
+use ident::NumericRegressor;
+use proptest::prelude::*;
+use std::sync::OnceLock;
+use symbolic::mechanics::chain::Chain;
+use symbolic::mechanics::regressor::{Regressor, standard_values};
+
+codegen_macro::planar_chain! {
+    name = chain2_regressor, links = 2,
+    functions = [inverse_dynamics_hydro], general = [regressor, base_regressor],
+}
+codegen_macro::planar_chain! {
+    name = chain3_regressor, links = 3,
+    functions = [inverse_dynamics_hydro], general = [regressor, base_regressor],
+}
+codegen_macro::planar_chain! {
+    name = chain5_regressor, links = 5,
+    functions = [inverse_dynamics_hydro], general = [regressor, base_regressor],
+}
+
+/// Agreement tolerance, relative to the size of the compared quantity.
+const REL: f64 = 1e-12;
+
+/// The largest |got − want| / (REL · scale) over the entries: at most 1 when they agree.
+#[track_caller]
+fn worst(got: &[f64], want: &[f64], scale: &[f64]) -> f64 {
+    assert!(got.len() == want.len() && want.len() == scale.len());
+    got.iter()
+        .zip(want)
+        .zip(scale)
+        .map(|((g, w), s)| {
+            let d = (g - w).abs();
+            if d == 0.0 { 0.0 } else { d / (REL * s) }
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The symbolic regressor of `n` links, derived once per link count.
+fn symbolic(n: usize) -> &'static Regressor {
+    static DERIVED: OnceLock<Vec<Regressor>> = OnceLock::new();
+    &DERIVED.get_or_init(|| {
+        (1..=5)
+            .map(|n| Regressor::derive(&Chain::new(n).unwrap()).unwrap())
+            .collect()
+    })[n - 1]
+}
+
+/// Σ |term| of every entry of Y (N × P row-major) at one state: the scale of its rounding.
+fn magnitudes(lengths: &[f64], q: &[f64], qd: &[f64], qdd: &[f64], u: f64) -> Vec<f64> {
+    let y = symbolic(lengths.len());
+    let state = y.state();
+    let z: Vec<f64> = qd.iter().chain(qdd).chain(q).chain([&u]).copied().collect();
+    let length = |s: symbolic::Symbol| {
+        y.chain
+            .length
+            .iter()
+            .position(|&l| l == s)
+            .map(|k| lengths[k])
+    };
+    y.matrix
+        .iter()
+        .map(|e| {
+            e.bind(&length)
+                .terms()
+                .iter()
+                .map(|t| {
+                    let mut m = t.coeff.abs() * t.trig.eval(q).abs();
+                    for (s, p) in t.mono.factors() {
+                        let i = state.iter().position(|&x| x == s).unwrap();
+                        m *= z[i].abs().powi(p as i32);
+                    }
+                    m
+                })
+                .sum::<f64>()
+                .max(f64::MIN_POSITIVE)
+        })
+        .collect()
+}
+
+/// A matrix as its rows laid end to end.
+fn flat<const C: usize>(m: &[[f64; C]]) -> Vec<f64> {
+    m.iter().flatten().copied().collect()
+}
+
+/// One evaluation of an emitted module: Y, Y_B (row-major) and `inverse_dynamics_hydro`.
+struct Emitted {
+    y: Vec<f64>,
+    yb: Vec<f64>,
+    tau: Vec<f64>,
+}
+
+/// The emitted functions at one state: `$call` is `module $m` (baked) or `params $p`.
+macro_rules! emitted {
+    (@call $f:ident, params $p:expr, $($a:expr),*) => { $p.$f($($a),*) };
+    (@call $f:ident, module $m:ident, $($a:expr),*) => { $m::$f($($a),*) };
+    ($kind:ident $m:tt, $q:expr, $qd:expr, $qdd:expr, $u:expr) => {{
+        let (q, qd, qdd, u) = (&$q, &$qd, &$qdd, $u);
+        Emitted {
+            y: flat(&emitted!(@call regressor, $kind $m, q, qd, qdd, u)),
+            yb: flat(&emitted!(@call base_regressor, $kind $m, q, qd, qdd, u)),
+            tau: emitted!(@call inverse_dynamics_hydro, $kind $m, q, qd, qdd).to_vec(),
+        }
+    }};
+}
+
+/// What a comparison found: the worst ratio to the tolerance of each of the three checks.
+#[derive(Debug)]
+struct Agreement {
+    /// Y against the numeric regressor.
+    y: f64,
+    /// Y π against `inverse_dynamics_hydro`.
+    y_pi: f64,
+    /// Y_B β against Y π.
+    yb_beta: f64,
+}
+
+/// Compares an emitted evaluation at one state with the references for `lengths`, π and
+/// β (π order and β order, SI).
+#[allow(clippy::too_many_arguments)]
+fn compare(
+    e: &Emitted,
+    reference: &NumericRegressor,
+    pi: &[f64],
+    beta: &[f64],
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    u: f64,
+) -> Agreement {
+    let n = q.len();
+    let (p, b) = (reference.standard_count(), reference.base_count());
+    let mut y_ref = vec![0.0; n * p];
+    reference.standard(q, qd, qdd, u, &mut y_ref);
+    let y_scale = magnitudes(reference.lengths(), q, qd, qdd, u);
+    let y_pi: Vec<f64> = (0..n)
+        .map(|i| (0..p).map(|c| e.y[i * p + c] * pi[c]).sum())
+        .collect();
+    let y_pi_scale: Vec<f64> = (0..n)
+        .map(|i| (0..p).map(|c| (e.y[i * p + c] * pi[c]).abs()).sum::<f64>())
+        .collect();
+    let yb_beta: Vec<f64> = (0..n)
+        .map(|i| (0..b).map(|c| e.yb[i * b + c] * beta[c]).sum())
+        .collect();
+    let yb_scale: Vec<f64> = (0..n)
+        .map(|i| {
+            let s: f64 = (0..b).map(|c| (e.yb[i * b + c] * beta[c]).abs()).sum();
+            s.max(y_pi_scale[i])
+        })
+        .collect();
+    Agreement {
+        y: worst(&e.y, &y_ref, &y_scale),
+        y_pi: worst(&y_pi, &e.tau, &y_pi_scale),
+        yb_beta: worst(&yb_beta, &y_pi, &yb_scale),
+    }
+}
+
+fn link() -> impl Strategy<Value = Link> {
+    (0.1..30.0f64, 0.001..0.5f64, 0.05..0.5f64, 0.0..1.0f64).prop_map(
+        |(mass, inertia, length, f)| Link {
+            mass,
+            inertia,
+            length,
+            centroid: f * length,
+        },
+    )
+}
+
+/// Moments of an added mass linear along each link, m_a(0) = a, m_a(l) = e.
+fn moments(links: &[Link], ends: &[(f64, f64)]) -> Vec<Moments> {
+    links
+        .iter()
+        .zip(ends)
+        .map(|(l, &(a, e))| {
+            let (len, b) = (l.length, (e - a) / l.length);
+            Moments::from_array([
+                a * len + b * len.powi(2) / 2.0,
+                a * len.powi(2) / 2.0 + b * len.powi(3) / 3.0,
+                a * len.powi(3) / 3.0 + b * len.powi(4) / 4.0,
+                a,
+                e,
+            ])
+        })
+        .collect()
+}
+
+/// The run-time module of `n` links (2, 3 or 5) at one state.
+fn runtime(
+    links: &[Link],
+    moments: &[Moments],
+    speed: f64,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    u: f64,
+) -> Emitted {
+    macro_rules! at {
+        ($m:ident, $n:literal) => {{
+            let p = $m::Params::new(
+                links.try_into().unwrap(),
+                moments.try_into().unwrap(),
+                speed,
+            )
+            .unwrap();
+            let arr = |v: &[f64]| <[f64; $n]>::try_from(v).unwrap();
+            emitted!(params p, arr(q), arr(qd), arr(qdd), u)
+        }};
+    }
+    match links.len() {
+        2 => at!(chain2_regressor, 2),
+        3 => at!(chain3_regressor, 3),
+        5 => at!(chain5_regressor, 5),
+        n => panic!("no {n}-link regressor module in this test"),
+    }
+}
+
+/// The references of a geometry: the numeric regressor at its lengths, π and β.
+fn references(links: &[Link], moments: &[Moments]) -> (NumericRegressor, Vec<f64>, Vec<f64>) {
+    let lengths: Vec<f64> = links.iter().map(|l| l.length).collect();
+    let reference = NumericRegressor::new(&lengths).unwrap();
+    let pi = standard_values(links, moments);
+    let beta = reference.base_values(&pi);
+    (reference, pi, beta)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// Run-time modules of 2, 3 and 5 links: random links, added masses, speeds and states.
+    #[test]
+    fn runtime_regressors_agree_with_the_references(
+        links in prop::collection::vec(link(), 5),
+        ends in prop::collection::vec((0.0..30.0f64, 0.0..30.0f64), 5),
+        state in prop::collection::vec((-1.5..1.5f64, -3.0..3.0f64, -10.0..10.0f64), 5),
+        speed in 0.0..2.0f64,
+    ) {
+        for n in [2usize, 3, 5] {
+            let (links, mom) = (&links[..n], moments(&links[..n], &ends[..n]));
+            let q: Vec<f64> = state[..n].iter().map(|s| s.0).collect();
+            let qd: Vec<f64> = state[..n].iter().map(|s| s.1).collect();
+            let qdd: Vec<f64> = state[..n].iter().map(|s| s.2).collect();
+            let e = runtime(links, &mom, speed, &q, &qd, &qdd, speed);
+            let (reference, pi, beta) = references(links, &mom);
+            let a = compare(&e, &reference, &pi, &beta, &q, &qd, &qdd, speed);
+            prop_assert!(a.y <= 1.0 && a.y_pi <= 1.0 && a.yb_beta <= 1.0, "n = {}: {:?}", n, a);
+        }
+    }
+
+    /// The baked VCUUV module of `generated` at random states.
+    #[test]
+    fn baked_vcuuv_regressors_agree_with_the_references(
+        state in prop::collection::vec((-1.5..1.5f64, -3.0..3.0f64, -10.0..10.0f64), 4),
+    ) {
+        let v = geometry::Vehicle::vcuuv();
+        let moments = v.link_moments();
+        let (reference, pi, beta) = references(&v.links, &moments);
+        let q: [f64; 4] = core::array::from_fn(|j| state[j].0);
+        let qd: [f64; 4] = core::array::from_fn(|j| state[j].1);
+        let qdd: [f64; 4] = core::array::from_fn(|j| state[j].2);
+        let u = v.gait.speed;
+        let e = emitted!(module vcuuv_regressor, q, qd, qdd, u);
+        let a = compare(&e, &reference, &pi, &beta, &q, &qd, &qdd, u);
+        prop_assert!(a.y <= 1.0 && a.y_pi <= 1.0 && a.yb_beta <= 1.0, "{:?}", a);
+    }
+}
+
+/// The baked module's constants are the geometry's: the names in π and β order, U, π and
+/// β (computed here from the geometry and the exact base parameters).
+#[test]
+fn baked_constants_are_the_geometrys() {
+    use vcuuv_regressor as m;
+    let v = geometry::Vehicle::vcuuv();
+    let moments = v.link_moments();
+    let (reference, pi, beta) = references(&v.links, &moments);
+    assert_eq!(m::REGRESSOR_PARAMETERS.to_vec(), reference.standard_names());
+    let names: Vec<&str> = reference
+        .base_parameters()
+        .iter()
+        .map(|b| b.name.as_str())
+        .collect();
+    assert_eq!(m::BASE_PARAMETERS.to_vec(), names);
+    assert_eq!(m::BASE_FORMULAS[0], reference.base_parameters()[0].formula);
+    assert_eq!(m::SPEED, v.gait.speed);
+    assert_eq!(m::STANDARD_VALUES.to_vec(), pi);
+    for (got, want) in m::BASE_VALUES.iter().zip(&beta) {
+        assert!((got - want).abs() <= 1e-14 * want.abs(), "{got} vs {want}");
+    }
+}
+
+/// The twins: each of the three comparisons fails when the reference is wrong by a little,
+/// so the agreement above is not vacuous. A module evaluated against the reference of
+/// lengths 0.1 % off fails the Y check; π with one inertia 0.1 % off fails Y π; β from K at
+/// lengths 0.1 % off (its regrouped masses weighted by the wrong L²) fails Y_B β.
+#[test]
+fn the_comparisons_can_fail() {
+    let links = [
+        Link {
+            mass: 4.0,
+            inertia: 0.05,
+            length: 0.3,
+            centroid: 0.12,
+        },
+        Link {
+            mass: 2.5,
+            inertia: 0.02,
+            length: 0.25,
+            centroid: 0.1,
+        },
+        Link {
+            mass: 1.5,
+            inertia: 0.01,
+            length: 0.2,
+            centroid: 0.08,
+        },
+    ];
+    let mom = moments(&links, &[(20.0, 15.0), (15.0, 8.0), (8.0, 12.0)]);
+    let (q, qd, qdd, u) = ([0.3, -0.5, 0.7], [1.1, -0.4, 2.0], [-3.0, 5.0, 1.5], 0.9);
+    let e = runtime(&links, &mom, u, &q, &qd, &qdd, u);
+    let (reference, pi, beta) = references(&links, &mom);
+    let right = compare(&e, &reference, &pi, &beta, &q, &qd, &qdd, u);
+    assert!(
+        right.y <= 1.0 && right.y_pi <= 1.0 && right.yb_beta <= 1.0,
+        "{right:?}"
+    );
+
+    let mut longer = links;
+    longer[1].length *= 1.001;
+    let (other, _, other_beta) = references(&longer, &mom);
+    assert!(compare(&e, &other, &pi, &beta, &q, &qd, &qdd, u).y > 1.0);
+    assert!(compare(&e, &reference, &pi, &other_beta, &q, &qd, &qdd, u).yb_beta > 1.0);
+
+    let mut wrong_pi = pi.clone();
+    let j2 = reference
+        .standard_names()
+        .iter()
+        .position(|p| p == "J2")
+        .unwrap();
+    wrong_pi[j2] *= 1.001;
+    assert!(compare(&e, &reference, &wrong_pi, &beta, &q, &qd, &qdd, u).y_pi > 1.0);
+}
