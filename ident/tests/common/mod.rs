@@ -99,3 +99,5 @@ pub fn simulate(
     }
     samples
 }
+
+pub mod model_c;
