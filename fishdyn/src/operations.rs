@@ -6,8 +6,10 @@
 use crate::error::CliError;
 use codegen::{OpCount, Parameters, expanded_counts};
 use symbolic::Series;
+use symbolic::mechanics::base_parameters::BaseParameters;
 use symbolic::mechanics::chain::Chain;
 use symbolic::mechanics::lagrange::Dynamics;
+use symbolic::mechanics::regressor::Regressor;
 
 /// Unoptimized counts of the functions that are plain series: every term evaluated on
 /// its own, every trig factor a fresh call (with the baked `values`, zero terms drop out).
@@ -35,5 +37,42 @@ pub fn expanded(
         ("coriolis", expanded_counts(&all(&d.coriolis))),
         ("coriolis_matrix", expanded_counts(&all(&cm))),
         ("inverse_dynamics", expanded_counts(&all(&d.torque))),
+    ])
+}
+
+/// Unoptimized counts of the identification regressors Y and Y_B (docs/model.md §12): every
+/// term of every entry evaluated on its own, with the baked lengths of `values` bound (the
+/// state and the speed U stay variables).
+pub fn expanded_regressors(
+    n: usize,
+    values: Option<&Parameters>,
+) -> Result<Vec<(&'static str, OpCount)>, CliError> {
+    let chain = Chain::new(n)?;
+    let y = Regressor::derive(&chain).map_err(|e| CliError::Numeric(e.to_string()))?;
+    let base = BaseParameters::of(&y).map_err(|e| CliError::Numeric(e.to_string()))?;
+    let lengths: Vec<(symbolic::Symbol, f64)> = match values {
+        Some(v) => chain
+            .length
+            .iter()
+            .zip(v.links())
+            .map(|(&s, l)| (s, l.length))
+            .collect(),
+        None => Vec::new(),
+    };
+    let bind = |s: &Series| {
+        s.bind(&|x| {
+            lengths
+                .iter()
+                .find(|(l, _)| *l == x)
+                .map(|&(_, value)| value)
+        })
+    };
+    let all = |m: &symbolic::Matrix<Series>| m.iter().map(bind).collect::<Vec<_>>();
+    Ok(vec![
+        ("regressor", expanded_counts(&all(&y.matrix))),
+        (
+            "base_regressor",
+            expanded_counts(&all(&base.base_regressor(&y))),
+        ),
     ])
 }

@@ -270,6 +270,18 @@ fn codegen_stats_json_contract() {
             assert!(v[f][k].is_u64(), "{f}.{k}");
         }
     }
+    // The identification regressors, which only the general path emits, under their own
+    // names with their expansions.
+    for f in ["regressor", "base_regressor"] {
+        for k in ["add", "mul", "div", "trig"] {
+            assert!(v[f][k].is_u64(), "{f}.{k}");
+            assert!(v[f]["expanded"][k].is_u64(), "{f}.expanded.{k}");
+        }
+        assert!(
+            v[f]["mul"].as_u64() < v[f]["expanded"]["mul"].as_u64(),
+            "{f}"
+        );
+    }
     // The optimized code is cheaper than the term-by-term expansion.
     let e = &v["inertia"]["expanded"];
     assert!(v["inertia"]["mul"].as_u64() < e["mul"].as_u64());
@@ -311,7 +323,10 @@ fn readme_operation_counts_are_the_generators() {
             assert_eq!(cells[6], triple(g), "README general path of `{name}`");
         }
     }
-    assert_eq!(rows, 9, "README's table lists the nine evaluated functions");
+    assert_eq!(
+        rows, 11,
+        "README's table lists the nine evaluated functions and the two regressors"
+    );
 }
 
 /// The standalone file compiles with plain `rustc` (no dependency) and gives the same

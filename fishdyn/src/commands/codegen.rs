@@ -10,11 +10,14 @@
 //! free, a sin and a cos count one each) plus, where it applies, `"expanded"`: the same
 //! counts for the unoptimized term-by-term expansion of the canonical series, and for
 //! `inertia` and `coriolis` `"general"`: the counts of the same matrices emitted through the
-//! general emission path instead of the hand-shaped templates.
+//! general emission path instead of the hand-shaped templates. The identification
+//! regressors, which only the general path emits, are listed under their own names,
+//! `"regressor"` (Y, N × 8N) and `"base_regressor"` (Y_B, N × (6N − 3)), each with its
+//! `"expanded"` counts.
 
 use clap::ValueEnum;
 use codegen::{GeneralFunction, OpCount, ParamMode, Parameters, Request, Support};
-use fishdyn::operations::expanded;
+use fishdyn::operations::{expanded, expanded_regressors};
 use fishdyn::output::print;
 use fishdyn::{CliError, GeometryArgs};
 use serde_json::{Map, Value, json};
@@ -119,8 +122,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     };
     let mut request = request;
     if args.stats {
-        // The general emission path on H and c, beside the templates.
-        request.general = vec![GeneralFunction::Inertia, GeneralFunction::Coriolis];
+        // The general emission path on H and c, beside the templates, and the
+        // identification regressors, which only it emits.
+        request.general = vec![
+            GeneralFunction::Inertia,
+            GeneralFunction::Coriolis,
+            GeneralFunction::Regressor,
+            GeneralFunction::BaseRegressor,
+        ];
     }
     let emitted = codegen::emit(&request).map_err(emit_error)?;
     if args.stats {
@@ -135,7 +144,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             .stats
             .iter()
             .filter(|(f, _)| !f.ends_with("_general"));
-        let exp = expanded(request.links, values.as_ref())?;
+        let mut exp = expanded(request.links, values.as_ref())?;
+        exp.extend(expanded_regressors(request.links, values.as_ref())?);
         let text = if args.json {
             let mut m = Map::new();
             for (name, c) in templates {
