@@ -4,7 +4,7 @@
 //! inverse dynamics τ = H q̈ + c. Gravity is absent (the chain swims in a horizontal plane).
 
 use super::chain::Chain;
-use crate::atom::Monomial;
+use crate::atom::{Monomial, Symbol};
 use crate::matrix::Matrix;
 use crate::rational::Rational;
 use crate::series::Series;
@@ -123,18 +123,25 @@ pub fn coriolis_coefficients(dh: &[Matrix<Series>]) -> Vec<Series> {
 
 /// c_i = Σ_jk h_ijk q̇_j q̇_k (the second sum of 2.16).
 pub fn coriolis_vector(chain: &Chain, coeffs: &[Series]) -> Vec<Series> {
-    let n = chain.links();
+    contract_coriolis(&chain.rate, coeffs)
+}
+
+/// c_i = Σ_jk h_ijk ṡ_j ṡ_k for coordinates of any kind whose rate symbols are `rates`
+/// (the joint rates of [`coriolis_vector`], or the base and joint rates of a floating base),
+/// from coefficients indexed `(i·n + j)·n + k` with n = `rates.len()`.
+pub fn contract_coriolis(rates: &[Symbol], coeffs: &[Series]) -> Vec<Series> {
+    let n = rates.len();
     (0..n)
         .map(|i| {
             let mut parts = Vec::with_capacity(n * (n + 1) / 2);
             for j in 0..n {
                 for k in j..n {
-                    // h_ijk and h_ikj multiply the same q̇_j q̇_k.
+                    // h_ijk and h_ikj multiply the same ṡ_j ṡ_k.
                     let mut coeff = coeffs[(i * n + j) * n + k].clone();
                     if k != j {
                         coeff += &coeffs[(i * n + k) * n + j];
                     }
-                    let m = Monomial::power(chain.rate[j], 1) * Monomial::power(chain.rate[k], 1);
+                    let m = Monomial::power(rates[j], 1) * Monomial::power(rates[k], 1);
                     parts.push(coeff.mul_monomial(m));
                 }
             }
@@ -208,7 +215,6 @@ impl Dynamics {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::atom::Symbol;
 
     fn s(name: &str) -> Series {
         Series::symbol(Symbol::new(name))
