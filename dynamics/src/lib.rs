@@ -7,9 +7,10 @@
 //!
 //! The crate is `no_std` and has no dependencies, so a `#![no_std]` controller can depend
 //! on it. Its other job is to be the one home of the physical inputs every model is built
-//! from: [`Link`] (a link's mass, centroidal inertia, length and centroid offset) and
-//! [`Moments`] (a link's added-mass moments of the discrete elongated-body theory), with
-//! one [`validate`] and one [`ParamsError`] for them.
+//! from: [`Link`] (a link's mass, centroidal inertia, length and centroid offset),
+//! [`Moments`] (a link's added-mass moments of the discrete elongated-body theory) and, for
+//! a chain on a floating base, [`Forebody`], with one [`validate`] (and
+//! [`validate_forebody`]) and one [`ParamsError`] for them.
 //!
 //! # Conventions
 //!
@@ -69,6 +70,20 @@ pub struct Link {
     /// Joint-to-joint length (for the last link, joint to tip), m (> 0).
     pub length: f64,
     /// Distance from the proximal joint to the centroid along the link, m (0 ≤ centroid ≤ length).
+    pub centroid: f64,
+}
+
+/// The rigid forebody a floating-base (free-swimming) chain hangs from at joint 1, SI
+/// (docs/model.md §11.2). Its axis points forward from joint 1 to the nose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Forebody {
+    /// Mass of the hull with everything rigidly attached to it (batteries, electronics,
+    /// ballast, the hydraulic power unit), kg (> 0).
+    pub mass: f64,
+    /// Moment of inertia about the vertical axis through the forebody's centroid, kg·m² (> 0).
+    pub inertia: f64,
+    /// Distance from joint 1 forward to the forebody's centroid along its axis, m (≥ 0; a
+    /// geometry file also bounds it by the nose's distance from joint 1).
     pub centroid: f64,
 }
 
@@ -142,6 +157,13 @@ pub enum ParamsError {
     },
     /// The swimming speed U (m/s) is not finite or negative.
     Speed(f64),
+    /// A forebody parameter is not finite or out of its range.
+    Forebody {
+        /// The offending [`Forebody`] field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// The mass matrix M = Λ + H(0) of the linear model is not positive definite, so the
     /// linear model has no state space (a property of all the parameters together, not of
     /// one link).
@@ -168,6 +190,13 @@ impl core::fmt::Display for ParamsError {
             ),
             ParamsError::Speed(u) => {
                 write!(f, "swimming speed U = {u} m/s must be finite and ≥ 0")
+            }
+            ParamsError::Forebody { field, value } => {
+                let rule = match *field {
+                    "centroid" => "must be finite and ≥ 0",
+                    _ => "must be finite and > 0",
+                };
+                write!(f, "forebody: {field} = {value} {rule}")
             }
             ParamsError::MassNotPositiveDefinite => {
                 write!(f, "the mass matrix M = Λ + H(0) is not positive definite")
@@ -225,6 +254,25 @@ pub fn validate(links: &[Link], moments: &[Moments], speed: f64) -> Result<(), P
     }
     if !speed.is_finite() || speed < 0.0 {
         return Err(ParamsError::Speed(speed));
+    }
+    Ok(())
+}
+
+/// Checks a forebody: mass and inertia finite and > 0, the centroid finite and ≥ 0.
+///
+/// # Errors
+///
+/// [`ParamsError::Forebody`] naming the first offending field.
+pub fn validate_forebody(forebody: &Forebody) -> Result<(), ParamsError> {
+    let checks = [
+        ("mass", forebody.mass, forebody.mass > 0.0),
+        ("inertia", forebody.inertia, forebody.inertia > 0.0),
+        ("centroid", forebody.centroid, forebody.centroid >= 0.0),
+    ];
+    for (field, value, ok) in checks {
+        if !value.is_finite() || !ok {
+            return Err(ParamsError::Forebody { field, value });
+        }
     }
     Ok(())
 }
@@ -437,6 +485,56 @@ mod tests {
                 moments: 1
             })
         );
+    }
+
+    #[test]
+    fn validate_forebody_names_the_bad_field() {
+        let good = Forebody {
+            mass: 80.0,
+            inertia: 4.6,
+            centroid: 0.37,
+        };
+        assert_eq!(validate_forebody(&good), Ok(()));
+        let zero_centroid = Forebody {
+            centroid: 0.0,
+            ..good
+        };
+        assert_eq!(validate_forebody(&zero_centroid), Ok(()));
+        for (bad, field, value) in [
+            (Forebody { mass: 0.0, ..good }, "mass", 0.0),
+            (
+                Forebody {
+                    inertia: -1.0,
+                    ..good
+                },
+                "inertia",
+                -1.0,
+            ),
+            (
+                Forebody {
+                    centroid: -0.1,
+                    ..good
+                },
+                "centroid",
+                -0.1,
+            ),
+        ] {
+            assert_eq!(
+                validate_forebody(&bad),
+                Err(ParamsError::Forebody { field, value })
+            );
+        }
+        let nan = Forebody {
+            inertia: f64::NAN,
+            ..good
+        };
+        assert!(matches!(
+            validate_forebody(&nan),
+            Err(ParamsError::Forebody {
+                field: "inertia",
+                ..
+            })
+        ));
     }
 
     #[test]

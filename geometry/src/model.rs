@@ -112,19 +112,11 @@ pub struct Actuators {
 }
 
 /// The rigid forebody the tail hangs from (docs/model.md §11.2), SI: what a floating-base
-/// (free-swimming) model needs beyond the tail. Its extent is the part of the depth profile
-/// forward of joint 1, from the nose (the profile's first knot, x < 0) to joint 1.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Forebody {
-    /// Mass of the hull with everything rigidly attached to it (batteries, electronics,
-    /// ballast, the hydraulic power unit), kg (> 0).
-    pub mass: f64,
-    /// Moment of inertia about the vertical axis through the forebody's centroid, kg·m² (> 0).
-    pub inertia: f64,
-    /// Distance from joint 1 forward to the forebody's centroid along its axis, m
-    /// (0 ≤ centroid ≤ the nose's distance from joint 1).
-    pub centroid: f64,
-}
+/// (free-swimming) model needs beyond the tail, defined by the `dynamics` crate like
+/// [`Link`] so that generated floating-base code takes it too. Its extent is the part of the
+/// depth profile forward of joint 1, from the nose (the profile's first knot, x < 0) to
+/// joint 1, and the reader keeps the centroid between joint 1 and the nose.
+pub use dynamics::Forebody;
 
 /// The resistive (viscous) drag of the free-swimming body (docs/model.md §11.4), SI and
 /// dimensionless.
@@ -171,8 +163,8 @@ pub struct Vehicle {
 
 impl Vehicle {
     /// The vehicle as a geometry file in SI units that [`Vehicle::from_toml_str`] reads
-    /// back to the same links, water, gait, depth, stated added-mass moments and
-    /// actuator ratings (geometry/FORMAT.md, "Writing a vehicle"). A `[hydraulics]`
+    /// back to the same links, water, gait, depth, stated added-mass moments, actuator
+    /// ratings, forebody and drag (geometry/FORMAT.md, "Writing a vehicle"). A `[hydraulics]`
     /// table is not written: its limits are carried over as a stated `torque_limit` by
     /// the caller if wanted.
     #[must_use]
@@ -229,6 +221,48 @@ impl Vehicle {
                 let _ = writeln!(out, "bandwidth_hz = [{}]", list(b));
             }
         }
+        if let Some(f) = &self.forebody {
+            let _ = writeln!(
+                out,
+                "\n[forebody]\nmass = {:e}\ninertia = {:e}\ncentroid = {:e}",
+                f.mass, f.inertia, f.centroid
+            );
+        }
+        if let Some(d) = &self.drag {
+            let _ = writeln!(
+                out,
+                "\n[drag]\naxial_coefficient = {:e}\nwetted_area = {:e}\ncrossflow_coefficient = {:e}",
+                d.axial_coefficient, d.wetted_area, d.crossflow_coefficient
+            );
+        }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn to_toml_round_trips_the_forebody_and_the_drag() {
+        // The VCUUV without its hydraulics (which the writer leaves out) reads back equal.
+        let v = Vehicle {
+            hydraulics: None,
+            ..Vehicle::vcuuv()
+        };
+        assert!(v.forebody.is_some() && v.drag.is_some());
+        let back = Vehicle::from_toml_str(&v.to_toml(), "written").unwrap();
+        assert_eq!(back, v);
+        // The twin: without them, neither table is written nor read back.
+        let bare = Vehicle {
+            forebody: None,
+            drag: None,
+            ..v.clone()
+        };
+        let text = bare.to_toml();
+        assert!(!text.contains("[forebody]") && !text.contains("[drag]"));
+        let back = Vehicle::from_toml_str(&text, "bare").unwrap();
+        assert_eq!(back, bare);
+        assert_ne!(back, v);
     }
 }
