@@ -150,6 +150,7 @@ fn derivation(c: &mut Criterion) {
             origin: format!("a generic {n}-link chain"),
             support: codegen::Support::Crate,
             general: vec![],
+            base: codegen::Base::Fixed,
         };
         let once = std::time::Instant::now();
         black_box(codegen::emit(&req).expect("1 ≤ n ≤ 16").tokens);

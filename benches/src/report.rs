@@ -161,6 +161,7 @@ pub fn growth_ops(links: usize) -> Result<GrowthOps, ReportError> {
         origin: format!("a generic {links}-link chain"),
         support: codegen::Support::Crate,
         general: vec![],
+        base: codegen::Base::Fixed,
     };
     let emitted = codegen::emit(&req).map_err(|e| ReportError::Codegen {
         links,

@@ -16,6 +16,7 @@ fn main() {
             origin: "timing".into(),
             support: codegen::Support::Crate,
             general: vec![],
+            base: codegen::Base::Fixed,
         };
         let start = Instant::now();
         let mut runs = 0;

@@ -10,6 +10,7 @@ fn main() {
         origin: "the embedded VCUUV".into(),
         support: codegen::Support::Crate,
         general: codegen::GeneralFunction::ALL.to_vec(),
+        base: codegen::Base::Fixed,
     };
     let e = codegen::emit(&req).expect("emits");
     for (name, c) in &e.stats {

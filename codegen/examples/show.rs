@@ -14,6 +14,7 @@ fn main() {
         origin: format!("a generic {n}-link chain"),
         support: codegen::Support::Inline,
         general: vec![],
+        base: codegen::Base::Fixed,
     };
     match codegen::emit(&req)
         .and_then(|e| codegen::render_file(&e.tokens, &[]).map(|s| (s, e.stats)))

@@ -27,6 +27,7 @@ use std::collections::HashMap;
 use symbolic::expr::{ExprId, Node, Pool, Program};
 use symbolic::mechanics::chain::Chain;
 use symbolic::mechanics::ebt::Hydrodynamics;
+use symbolic::mechanics::floating::FloatingDynamics;
 use symbolic::mechanics::lagrange::Dynamics as Lagrange;
 use symbolic::{Harmonic, Matrix, Monomial, Rational, Series, Symbol, Term, Trig};
 
@@ -92,6 +93,40 @@ impl Derived {
             angles: hydro.symbols.angle.clone(),
         }
     }
+}
+
+/// The floating-base model's two functions (docs/model.md §11.6) from its derivation:
+/// `floating_inertia`, H_f(Q), and `floating_coriolis`, c_f(Q, Q̇), over the N + 3
+/// coordinates Q = (x, y, ψ, q): harmonic j and rate j are `q[j]` and `qd[j]`.
+pub fn floating(d: &FloatingDynamics) -> [Derived; 2] {
+    let column = Matrix::from_fn(d.coriolis.len(), 1, |i, _| d.coriolis[i].clone());
+    let derived = |name: &str, doc: &str, matrix: Matrix<Series>| Derived {
+        name: name.to_string(),
+        doc: doc.to_string(),
+        matrix,
+        rates: d.chain.rate.clone(),
+        accels: Vec::new(),
+        angles: Vec::new(),
+    };
+    [
+        derived(
+            "floating_inertia",
+            "Mass matrix H_f(Q) of the chain on a free forebody (docs/model.md §11.6), in \
+             Q = (x, y, ψ, q_1 … q_N): `q[0]`, `q[1]` joint 1's world position (m, not read: \
+             H_f does not depend on it), `q[2]` the heading ψ (rad), `q[3..]` the relative \
+             joint angles (rad). Units kg in the (x, y) block, kg·m between (x, y) and the \
+             angles, kg·m² among the angles. Rigid bodies only (no added mass).",
+            d.inertia.clone(),
+        ),
+        derived(
+            "floating_coriolis",
+            "Velocity-product forces c_f(Q, Q̇) of the chain on a free forebody \
+             (docs/model.md §11.6), with H_f Q̈ + c_f = (F_x, F_y, M_ψ, τ): N in the x and y \
+             rows, N·m in the heading and joint rows; `qd` = (ẋ, ẏ, ψ̇, q̇) in m/s and rad/s. \
+             Rigid bodies only (no water).",
+            column,
+        ),
+    ]
 }
 
 /// The state symbols of an entry and how the emitted code reads them.

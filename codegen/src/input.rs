@@ -11,10 +11,12 @@
 //!     params = baked,                     // baked (geometry only) | runtime
 //!     functions = [inertia, coriolis],    // default: all
 //!     general = [inertia, coriolis],      // also through the general path, as `*_general`
+//!     base = floating,                    // fixed (default) | floating: also the model on a
+//!                                         // free forebody, floating_inertia/floating_coriolis
 //! }
 //! ```
 
-use crate::{Function, ParamMode, Request, emit};
+use crate::{Base, Function, ParamMode, Request, emit};
 use proc_macro2::{Span, TokenStream};
 use quote::{format_ident, quote};
 use std::path::PathBuf;
@@ -30,6 +32,7 @@ enum Entry {
     Params(Ident),
     Functions(Punctuated<Ident, Token![,]>),
     General(Punctuated<Ident, Token![,]>),
+    Base(Ident),
 }
 
 /// The parsed macro input, before validation.
@@ -48,6 +51,7 @@ impl Parse for MacroInput {
                 "geometry" => Entry::Geometry(input.parse()?),
                 "links" => Entry::Links(input.parse()?),
                 "params" => Entry::Params(input.parse()?),
+                "base" => Entry::Base(input.parse()?),
                 "functions" => {
                     let content;
                     syn::bracketed!(content in input);
@@ -62,7 +66,7 @@ impl Parse for MacroInput {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown key `{other}`; expected one of name, geometry, links, params, functions, general"
+                            "unknown key `{other}`; expected one of name, geometry, links, params, functions, general, base"
                         ),
                     ));
                 }
@@ -127,6 +131,12 @@ fn stub(name: &Ident, runtime: bool) -> TokenStream {
             quote!(pub fn #id(#recv #(#args),*) -> ! { unreachable!("planar_chain! failed to expand") })
         }))
         .collect();
+    // The floating-base functions (`base = floating`), for the same reason.
+    let recv = if runtime { quote!(&self,) } else { quote!() };
+    let floating = quote! {
+        pub fn floating_inertia(#recv _: &[f64]) -> ! { unreachable!("planar_chain! failed to expand") }
+        pub fn floating_coriolis(#recv _: &[f64], _: &[f64]) -> ! { unreachable!("planar_chain! failed to expand") }
+    };
     if runtime {
         quote! {
             pub mod #name {
@@ -136,10 +146,15 @@ fn stub(name: &Ident, runtime: bool) -> TokenStream {
                     pub fn new<L, M>(_: L, _: M, _: f64) -> Result<Params, ParamsError> { unreachable!("planar_chain! failed to expand") }
                     #(#fns)*
                 }
+                pub struct FloatingParams;
+                impl FloatingParams {
+                    pub fn new<F, L>(_: F, _: L) -> Result<FloatingParams, ParamsError> { unreachable!("planar_chain! failed to expand") }
+                    #floating
+                }
             }
         }
     } else {
-        quote!(pub mod #name { pub struct Model; #(#fns)* })
+        quote!(pub mod #name { pub struct Model; #(#fns)* #floating })
     }
 }
 
@@ -152,6 +167,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
     let mut errors = Errors::default();
     let (mut name, mut geometry, mut links, mut params, mut functions, mut general) =
         (None, None, None, None, None, None);
+    let mut base = None;
     for (key, entry) in parsed.entries {
         let dup = |errors: &mut Errors| {
             errors.push(syn::Error::new(
@@ -166,6 +182,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
             Entry::Params(v) if params.is_none() => params = Some(v),
             Entry::Functions(v) if functions.is_none() => functions = Some(v),
             Entry::General(v) if general.is_none() => general = Some(v),
+            Entry::Base(v) if base.is_none() => base = Some(v),
             _ => dup(&mut errors),
         }
     }
@@ -205,6 +222,19 @@ pub fn expand(input: TokenStream) -> TokenStream {
             )),
         }
     }
+    // `base = floating`: the forebody comes from the geometry when baked, at run time otherwise.
+    let floating = match &base {
+        Some(b) if b == "floating" => Some(b),
+        Some(b) if b == "fixed" => None,
+        Some(b) => {
+            errors.push(syn::Error::new(
+                b.span(),
+                "`base` must be `fixed` or `floating`",
+            ));
+            None
+        }
+        None => None,
+    };
     let mut general_wanted = Vec::new();
     for f in general.iter().flatten() {
         match crate::GeneralFunction::from_name(&f.to_string()) {
@@ -239,6 +269,16 @@ pub fn expand(input: TokenStream) -> TokenStream {
         (Some(g), None) => match load_geometry(g) {
             Ok((path, v)) => {
                 let n = v.links.len();
+                if let (Some(b), None, false) = (floating, v.forebody, runtime) {
+                    errors.push(syn::Error::new(
+                        b.span(),
+                        format!(
+                            "`base = floating` with baked parameters needs the forebody's mass, inertia and centroid, and geometry `{}` ({}) has no [forebody] table (geometry/FORMAT.md)",
+                            g.value(),
+                            v.name
+                        ),
+                    ));
+                }
                 let mode = if runtime {
                     ParamMode::Runtime
                 } else {
@@ -255,6 +295,10 @@ pub fn expand(input: TokenStream) -> TokenStream {
                         origin: format!("geometry `{}` ({})", g.value(), v.name),
                         general: general_wanted.clone(),
                         support: crate::Support::Crate,
+                        base: match floating {
+                            Some(_) => Base::Floating(v.forebody),
+                            None => Base::Fixed,
+                        },
                     },
                 ));
             }
@@ -276,6 +320,10 @@ pub fn expand(input: TokenStream) -> TokenStream {
                             origin: format!("a generic {n}-link chain"),
                             general: general_wanted.clone(),
                             support: crate::Support::Crate,
+                            base: match floating {
+                                Some(_) => Base::Floating(None),
+                                None => Base::Fixed,
+                            },
                         },
                     ));
                 }

@@ -20,6 +20,15 @@
 //! | `forward_dynamics_hydro(q, qd, tau) -> qdd` | (H + Λ)⁻¹(τ − c − Ω q̇ − E q) |
 //! | `forward_dynamics_linear(q, qd, tau) -> qdd` | model F |
 //!
+//! With [`Base::Floating`] (`planar_chain!{ …, base = floating }`) the module also has the
+//! rigid-body model of the chain on a free forebody in Q = (x, y, ψ, q) (docs/model.md
+//! §11.6), emitted through the general path:
+//!
+//! | function | meaning (SI) |
+//! |---|---|
+//! | `floating_inertia(q) -> H_f` | (N+3)² mass matrix: kg (x, y), kg·m (x, y against ψ, q), kg·m² (ψ, q) |
+//! | `floating_coriolis(q, qd) -> c_f` | velocity-product forces: N (x, y), N·m (ψ, q) |
+//!
 //! `inertia_and_coriolis`, `forward_dynamics` and `forward_dynamics_hydro` also come as
 //! eight-state variants (`_x8`, structure of arrays, bit for bit the scalar results per
 //! state; docs/generator.md §16).
@@ -166,6 +175,21 @@ pub enum ParamMode {
     Runtime,
 }
 
+/// What the chain hangs from.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum Base {
+    /// Joint 1 fixed in the world (the thesis's clamped forebody): the fixed-base functions
+    /// only.
+    #[default]
+    Fixed,
+    /// Also the rigid-body model of the chain on a free forebody, in the coordinates
+    /// Q = (x, y, ψ, q_1 … q_N) (docs/model.md §11.6), through the general emission path:
+    /// `floating_inertia(q) -> H_f` and `floating_coriolis(q, qd) -> c_f`. Baked mode folds
+    /// in this forebody (it must be given there); run-time mode ignores it and emits
+    /// `FloatingParams::new(forebody, links)` instead.
+    Floating(Option<geometry::Forebody>),
+}
+
 /// What to generate.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Request {
@@ -185,6 +209,8 @@ pub struct Request {
     /// `<name>_general` (for matrices the templates do not know, and to compare the two
     /// paths on the ones they do).
     pub general: Vec<GeneralFunction>,
+    /// Fixed base only, or the floating-base functions as well.
+    pub base: Base,
 }
 
 /// Where the emitted module finds the `dynamics` crate's interface (the `Dynamics` trait

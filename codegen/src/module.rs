@@ -10,6 +10,7 @@ use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::HashMap;
 use symbolic::expr::{ExprId, Node, Pool, Program};
+use symbolic::mechanics::floating::FloatingDynamics;
 use symbolic::{Series, Symbol};
 
 fn idents_of(ts: &TokenStream) -> std::collections::HashSet<String> {
@@ -393,6 +394,71 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
             }
         });
     }
+    // The floating-base functions (docs/model.md §11.6), through the general path as well:
+    // free functions when baked, methods of `FloatingParams` at run time.
+    let floating_dof = n + symbolic::mechanics::floating::BASE;
+    let mut floating_items = Vec::new();
+    let mut floating_constants: Vec<crate::general::Constant> = Vec::new();
+    let floating_model = match req.base {
+        crate::Base::Fixed => None,
+        crate::Base::Floating(forebody) => {
+            let fd =
+                FloatingDynamics::derive(n).map_err(|e| EmitError::Derivation(e.to_string()))?;
+            let bindings = match (&baked_bindings, forebody) {
+                (Some(b), Some(f)) => Some(
+                    b.clone()
+                        .with(fd.chain.mass, f.mass)
+                        .with(fd.chain.inertia, f.inertia)
+                        .with(fd.chain.centroid, f.centroid),
+                ),
+                (Some(_), None) => {
+                    return Err(EmitError::Parameters(
+                        "a floating base with baked parameters needs the forebody's mass, inertia and centroid".into(),
+                    ));
+                }
+                (None, _) => None,
+            };
+            let mut index = HashMap::new();
+            let signatures: [&[&str]; 2] = [&["q"], &["q", "qd"]];
+            for (derived, sig) in crate::general::floating(&fd).iter().zip(signatures) {
+                let mut constants = match &bindings {
+                    Some(b) => crate::general::Constants::Baked(b),
+                    None => crate::general::Constants::Runtime(&mut floating_constants),
+                };
+                let body = crate::general::emit_body(derived, &mut constants, &mut index)?;
+                let name = format_ident!("{}", derived.name);
+                let args: Vec<TokenStream> =
+                    sig.iter().map(|a| arg(a, &body, floating_dof)).collect();
+                let ret = if derived.matrix.cols() == 1 {
+                    let r = lit(floating_dof);
+                    quote!([f64; #r])
+                } else {
+                    quote!(FloatingMatrix)
+                };
+                let d = doc(&derived.doc);
+                let idents = idents_of(&body);
+                uses_trig |= idents.contains("sin_cos");
+                fused_used.extend(
+                    crate::fused::NAMES
+                        .iter()
+                        .filter(|n| idents.contains(**n))
+                        .map(|n| n.to_string()),
+                );
+                stats.push((derived.name.clone(), count_function(&body)?));
+                // See the general functions' `possible_missing_comma` note.
+                floating_items.push(quote! {
+                    #d
+                    #[inline]
+                    #[must_use]
+                    #[allow(clippy::possible_missing_comma)]
+                    pub fn #name(#receiver #(#args),*) -> #ret {
+                        #body
+                    }
+                });
+            }
+            Some(fd)
+        }
+    };
     // The eight-state variants of H + c and forward dynamics, after the scalar functions.
     let batched = crate::batch::emit(&em, &functions, &receiver)?;
     items.extend(batched.items);
@@ -437,6 +503,24 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     } else {
         quote!(#(#items)*)
     };
+    let floating = match &floating_model {
+        None => TokenStream::new(),
+        Some(fd) => {
+            let dof = lit(floating_dof);
+            let functions = if runtime {
+                floating_params(fd, &support, &floating_constants, &floating_items)?
+            } else {
+                quote!(#(#floating_items)*)
+            };
+            quote! {
+                /// Degrees of freedom of the floating-base model, N + 3: Q = (x, y, ψ, q_1 … q_N).
+                pub const FLOATING_DOF: usize = #dof;
+                /// An (N + 3) × (N + 3) matrix of the floating-base model, row-major.
+                pub type FloatingMatrix = [[f64; #dof]; #dof];
+                #functions
+            }
+        }
+    };
     let tokens = quote! {
         #[doc = #header]
         pub mod #module {
@@ -449,6 +533,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
             /// The 2N × N input matrix B.
             pub type InputMatrix = [[f64; #nl]; #n2l];
             #body
+            #floating
             #interface
             #fused
             #sin_cos
@@ -681,6 +766,64 @@ fn runtime_params(
                 r = 0.5 * (r + x / r);
             }
             r
+        }
+    })
+}
+
+/// The run-time `FloatingParams` type: the floating-base functions' constants, computed by
+/// its constructor from a forebody and the links, and the functions as its methods.
+fn floating_params(
+    fd: &FloatingDynamics,
+    support: &TokenStream,
+    general: &[crate::general::Constant],
+    items: &[TokenStream],
+) -> Result<TokenStream, EmitError> {
+    let chain = &fd.chain;
+    let n = chain.links();
+    let mut names: HashMap<Symbol, TokenStream> = HashMap::new();
+    for i in 0..n {
+        let il = lit(i);
+        names.insert(chain.tail.mass[i], quote!(links[#il].mass));
+        names.insert(chain.tail.inertia[i], quote!(links[#il].inertia));
+        names.insert(chain.tail.length[i], quote!(links[#il].length));
+        names.insert(chain.tail.centroid[i], quote!(links[#il].centroid));
+    }
+    names.insert(chain.mass, quote!(forebody.mass));
+    names.insert(chain.inertia, quote!(forebody.inertia));
+    names.insert(chain.centroid, quote!(forebody.centroid));
+    let mut exprs = ParamExprs::new(&names);
+    let index: Vec<usize> = general.iter().map(|c| exprs.push(&c.series)).collect();
+    let (lets, out) = exprs.finish()?;
+    let values = index.iter().map(|&i| out[i].clone());
+    let (k, nl) = (lit(general.len()), lit(n));
+    Ok(quote! {
+        /// The floating-base model's parameters (docs/model.md §11.6): every parameter-only
+        /// constant of H_f and c_f, computed once from the forebody and the links.
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct FloatingParams {
+            general: [f64; #k],
+        }
+
+        impl FloatingParams {
+            /// Validates the forebody and the links (SI) and precomputes the constants.
+            ///
+            /// # Errors
+            ///
+            /// The first invalid value, naming its field: the forebody's
+            /// (`validate_forebody` of the `dynamics` interface), then the links'.
+            pub fn new(forebody: &#support::Forebody, links: &[#support::Link; #nl]) -> Result<FloatingParams, #support::ParamsError> {
+                #support::validate_forebody(forebody)?;
+                // The links' ranges; the rigid floating base has no water, so no added-mass
+                // moments or speed to check.
+                #support::validate(links, &[#support::Moments::default(); #nl], 0.0)?;
+                #lets
+                // Call-site spans: see the general functions' `possible_missing_comma` note.
+                #[allow(clippy::possible_missing_comma)]
+                let general: [f64; #k] = [#(#values),*];
+                Ok(FloatingParams { general })
+            }
+
+            #(#items)*
         }
     })
 }

@@ -42,6 +42,7 @@ fn too_many_links_is_an_emit_error() {
         origin: "test".into(),
         support: Support::Crate,
         general: vec![],
+        base: codegen::Base::Fixed,
     };
     assert!(matches!(emit(&req), Err(codegen::EmitError::Links(17))));
 }
@@ -57,6 +58,7 @@ fn a_keyword_or_non_identifier_module_name_is_an_error_not_a_panic() {
             origin: "test".into(),
             support: Support::Crate,
             general: vec![],
+            base: codegen::Base::Fixed,
         };
         assert!(
             matches!(emit(&req), Err(codegen::EmitError::ModuleName(ref n)) if n == name),
@@ -87,6 +89,7 @@ fn vcuuv_operation_budget() {
         origin: "test".into(),
         support: Support::Crate,
         general: vec![],
+        base: codegen::Base::Fixed,
     };
     let e = emit(&req).unwrap();
     let get = |name: &str| e.stats.iter().find(|(f, _)| f == name).unwrap().1;
@@ -108,4 +111,73 @@ fn vcuuv_operation_budget() {
         flops(fdh) <= 194 && fdh.div == 3,
         "forward dynamics + EBT: {fdh:?}"
     );
+}
+
+/// `base = floating`: a bad value and a geometry without `[forebody]` are compile errors;
+/// baked emission without the forebody's values is an emit error; a floating module has
+/// the two functions, reads the heading and the joints but never the position.
+#[test]
+fn floating_base_inputs_and_emission() {
+    let out = error_text(expand(quote! { name = a, links = 2, base = free }));
+    assert!(
+        out.contains("`base` must be `fixed` or `floating`"),
+        "{out}"
+    );
+    let servo = concat!(env!("CARGO_MANIFEST_DIR"), "/../geometry/servo-robot.toml");
+    let out = error_text(expand(
+        quote! { name = s, geometry = #servo, base = floating },
+    ));
+    assert!(out.contains("has no [forebody] table"), "{out}");
+    assert!(
+        out.contains("fn floating_inertia"),
+        "the stub has the floating functions"
+    );
+    let v = geometry::Vehicle::vcuuv();
+    let request = |base| Request {
+        module: "vcuuv".into(),
+        links: 4,
+        params: ParamMode::Baked(Parameters::from_vehicle(&v)),
+        functions: vec![Function::Inertia],
+        origin: "test".into(),
+        support: Support::Crate,
+        general: vec![],
+        base,
+    };
+    assert!(matches!(
+        emit(&request(codegen::Base::Floating(None))),
+        Err(codegen::EmitError::Parameters(_))
+    ));
+    let e = emit(&request(codegen::Base::Floating(v.forebody))).unwrap();
+    let text = e.tokens.to_string();
+    let (start, end) = (
+        text.find("pub fn floating_inertia")
+            .expect("floating_inertia"),
+        text.find("pub fn floating_coriolis")
+            .expect("floating_coriolis"),
+    );
+    let inertia = &text[start..end];
+    assert!(
+        inertia.starts_with("pub fn floating_inertia (q : & [f64 ; 7]) -> FloatingMatrix"),
+        "{inertia}"
+    );
+    assert!(
+        text[end..].starts_with(
+            "pub fn floating_coriolis (q : & [f64 ; 7] , qd : & [f64 ; 7]) -> [f64 ; 7]"
+        )
+    );
+    // The heading and joint 1 are read, the position never.
+    assert!(
+        inertia.contains("q [2]") && inertia.contains("q [3]"),
+        "{inertia}"
+    );
+    assert!(
+        !inertia.contains("q [0]") && !inertia.contains("q [1]"),
+        "{inertia}"
+    );
+    // Fixed base: nothing of it.
+    let fixed = emit(&request(codegen::Base::Fixed))
+        .unwrap()
+        .tokens
+        .to_string();
+    assert!(!fixed.contains("floating"));
 }

@@ -80,6 +80,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 origin: format!("a generic {n}-link chain"),
                 general: vec![],
                 support: Support::Inline,
+                base: codegen::Base::Fixed,
             };
             (req, None)
         }
@@ -103,6 +104,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 origin,
                 support: Support::Inline,
                 general: vec![],
+                base: codegen::Base::Fixed,
             };
             (req, (!runtime).then_some(baked))
         }

@@ -21,6 +21,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         origin: format!("the {} geometry", v.name),
         general: vec![],
         support: Support::Crate,
+        base: codegen::Base::Fixed,
     };
     let emitted = codegen::emit(&request).map_err(|e| CliError::Numeric(e.to_string()))?;
     let series = expanded(n, Some(&baked))?;

@@ -1,0 +1,3 @@
+codegen_macro::planar_chain! { name = arm, links = 2, base = free }
+
+fn main() {}

@@ -1,0 +1,213 @@
+//! The floating-base functions `planar_chain!{…, base = floating}` emits (docs/model.md
+//! §11.3), baked and with run-time parameters, against `freeswim`'s numeric rigid-body model
+//! (Kane's form of Newton–Euler) and the independent floating-base CRBA/RNEA of
+//! `verify::FloatingChain`, at random states and random geometries, to 1e-12 relative.
+
+use freeswim::FreeBody;
+use geometry::{Forebody, Link, Vehicle};
+use nalgebra::{DMatrix, DVector};
+use verify::{FloatingChain, LinkParams};
+
+codegen_macro::planar_chain! {
+    name = vcuuv_floating,
+    geometry = "../geometry/vcuuv.toml",
+    functions = [inertia],
+    base = floating,
+}
+codegen_macro::planar_chain! { name = floating1, links = 1, functions = [inertia], base = floating }
+codegen_macro::planar_chain! { name = floating3, links = 3, functions = [inertia], base = floating }
+
+/// Deterministic pseudo-random numbers in [0, 1) (a 64-bit LCG).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+/// A random forebody and `n` random links (SI, within the ranges the validation accepts).
+fn random_geometry(rng: &mut Lcg, n: usize) -> (Forebody, Vec<Link>) {
+    let forebody = Forebody {
+        mass: rng.range(5.0, 120.0),
+        inertia: rng.range(0.2, 10.0),
+        centroid: rng.range(0.0, 0.8),
+    };
+    let links = (0..n)
+        .map(|_| {
+            let length = rng.range(0.05, 0.6);
+            Link {
+                mass: rng.range(0.2, 30.0),
+                inertia: rng.range(0.005, 2.0),
+                length,
+                centroid: rng.range(0.0, length),
+            }
+        })
+        .collect();
+    (forebody, links)
+}
+
+/// The two numeric references, M and c at (Q, Q̇): freeswim's and the CRBA/RNEA's.
+fn references(
+    forebody: Forebody,
+    links: &[Link],
+    q: &[f64],
+    qd: &[f64],
+) -> [(DMatrix<f64>, DVector<f64>); 2] {
+    let dof = links.len() + 3;
+    let body = FreeBody::from_parts(forebody, links.to_vec());
+    let (mut m, mut c) = (vec![0.0; dof * dof], vec![0.0; dof]);
+    body.rigid(&body.frame(q, qd), &mut m, &mut c);
+    let crba = FloatingChain {
+        base_mass: forebody.mass,
+        base_inertia: forebody.inertia,
+        base_centroid: forebody.centroid,
+        links: links
+            .iter()
+            .map(|l| LinkParams {
+                mass: l.mass,
+                inertia: l.inertia,
+                length: l.length,
+                centroid: l.centroid,
+            })
+            .collect(),
+    };
+    [
+        (DMatrix::from_row_slice(dof, dof, &m), DVector::from_vec(c)),
+        (
+            crba.mass_matrix(q),
+            crba.inverse_dynamics(q, qd, &vec![0.0; dof]),
+        ),
+    ]
+}
+
+/// Largest disagreement of generated (H_f, c_f) with both references: H_f relative to the
+/// reference's largest entry, c_f relative to the size of its terms, the larger of its
+/// largest entry and |H_f|max |Q̇|max² (c_f = Σ h_ijk Q̇_j Q̇_k with |h_ijk| of the order of
+/// H_f's entries; at states where the terms cancel, the two references themselves differ by
+/// rounding of that size, not of |c_f|'s).
+fn disagreement<const D: usize>(
+    generated: ([[f64; D]; D], [f64; D]),
+    forebody: Forebody,
+    links: &[Link],
+    q: &[f64; D],
+    qd: &[f64; D],
+) -> f64 {
+    let h = DMatrix::from_fn(D, D, |i, j| generated.0[i][j]);
+    let c = DVector::from_column_slice(&generated.1);
+    let rate = qd.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    references(forebody, links, q, qd)
+        .iter()
+        .map(|(m, cr)| {
+            let c_scale = cr.amax().max(m.amax() * rate * rate);
+            ((&h - m).amax() / m.amax()).max((&c - cr).amax() / c_scale)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// A random state: positions up to ±5 m, angles up to ±3 rad, rates up to ±4.
+fn random_state<const D: usize>(rng: &mut Lcg) -> ([f64; D], [f64; D]) {
+    let q = core::array::from_fn(|i| if i < 2 { 5.0 } else { 3.0 } * rng.range(-1.0, 1.0));
+    let qd = core::array::from_fn(|_| 4.0 * rng.range(-1.0, 1.0));
+    (q, qd)
+}
+
+/// The run-time modules at random geometries, and what a wrong geometry gives (the twin).
+fn worst_runtime<const N: usize, const D: usize>(
+    eval: impl Fn(Forebody, &[Link; N], &[f64; D], &[f64; D]) -> ([[f64; D]; D], [f64; D]),
+    seed: u64,
+) -> (f64, f64) {
+    let mut rng = Lcg(seed);
+    let (mut worst, mut twin) = (0.0_f64, f64::INFINITY);
+    for _ in 0..40 {
+        let (forebody, links) = random_geometry(&mut rng, N);
+        let links: [Link; N] = links.try_into().unwrap();
+        for _ in 0..10 {
+            let (q, qd) = random_state::<D>(&mut rng);
+            let g = eval(forebody, &links, &q, &qd);
+            worst = worst.max(disagreement(g, forebody, &links, &q, &qd));
+            // The twin: the references on a forebody whose centroid is 1 % further forward.
+            let shifted = Forebody {
+                centroid: forebody.centroid * 1.01 + 1e-3,
+                ..forebody
+            };
+            twin = twin.min(disagreement(g, shifted, &links, &q, &qd));
+        }
+    }
+    (worst, twin)
+}
+
+#[test]
+fn runtime_floating_functions_agree_with_both_references_at_random_geometries() {
+    let (worst, twin) = worst_runtime::<1, 4>(
+        |f, l, q, qd| {
+            let p = floating1::FloatingParams::new(&f, l).unwrap();
+            (p.floating_inertia(q), p.floating_coriolis(q, qd))
+        },
+        3,
+    );
+    eprintln!("1 link: worst {worst:e}, twin {twin:e}");
+    assert!(worst < 1e-12, "1 link: {worst:e}");
+    assert!(twin > 1e-6, "1 link twin: {twin:e}");
+    let (worst, twin) = worst_runtime::<3, 6>(
+        |f, l, q, qd| {
+            let p = floating3::FloatingParams::new(&f, l).unwrap();
+            (p.floating_inertia(q), p.floating_coriolis(q, qd))
+        },
+        11,
+    );
+    eprintln!("3 links: worst {worst:e}, twin {twin:e}");
+    assert!(worst < 1e-12, "3 links: {worst:e}");
+    assert!(twin > 1e-6, "3 links twin: {twin:e}");
+}
+
+#[test]
+fn baked_vcuuv_floating_functions_agree_with_both_references() {
+    let v = Vehicle::vcuuv();
+    let forebody = v.forebody.expect("the VCUUV geometry has a forebody");
+    let mut other = forebody;
+    other.mass *= 1.001;
+    let mut rng = Lcg(29);
+    let (mut worst, mut twin) = (0.0_f64, f64::INFINITY);
+    for _ in 0..300 {
+        let (q, qd) = random_state::<{ vcuuv_floating::FLOATING_DOF }>(&mut rng);
+        let g = (
+            vcuuv_floating::floating_inertia(&q),
+            vcuuv_floating::floating_coriolis(&q, &qd),
+        );
+        worst = worst.max(disagreement(g, forebody, &v.links, &q, &qd));
+        twin = twin.min(disagreement(g, other, &v.links, &q, &qd));
+    }
+    eprintln!("VCUUV: worst {worst:e}, twin {twin:e}");
+    assert!(worst < 1e-12, "{worst:e}");
+    // The twin: a forebody 0.1 % heavier is told apart.
+    assert!(twin > 1e-5, "twin: {twin:e}");
+}
+
+#[test]
+fn floating_params_reject_a_bad_forebody_naming_the_field() {
+    let link = Link {
+        mass: 1.0,
+        inertia: 0.1,
+        length: 0.3,
+        centroid: 0.1,
+    };
+    let bad = Forebody {
+        mass: 10.0,
+        inertia: -1.0,
+        centroid: 0.2,
+    };
+    assert_eq!(
+        floating1::FloatingParams::new(&bad, &[link]),
+        Err(dynamics::ParamsError::Forebody {
+            field: "inertia",
+            value: -1.0
+        })
+    );
+}
