@@ -7,9 +7,12 @@
 //! motion — the gait plus a tail bias, or a heading controller that sets the bias
 //! ([`swimming`]).
 //!
-//! The derivation is numeric (Kane's form of Newton–Euler, evaluated per state), not
-//! symbolic: `verify` checks it against an independent floating-base CRBA/RNEA, and its
-//! clamped-base rows against the fixed-base models.
+//! The derivation here is numeric (Kane's form of Newton–Euler, evaluated per state):
+//! `verify` checks it against an independent floating-base CRBA/RNEA, and its clamped-base
+//! rows against the fixed-base models. The rigid-body part is also derived symbolically
+//! (`symbolic::mechanics::floating`, docs/model.md §11.6) and emitted by
+//! `planar_chain!{…, base = floating}`; `verify` holds that code to the same references. The
+//! water (added mass, Lighthill's reactive forces, drag) is numeric only, here.
 //!
 //! ```
 //! use freeswim::{Medium, Swimmer};
