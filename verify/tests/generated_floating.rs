@@ -211,3 +211,95 @@ fn floating_params_reject_a_bad_forebody_naming_the_field() {
         })
     );
 }
+
+/// Integrates the baked VCUUV's free base in vacuum with the emitted H_f and c_f along a
+/// prescribed joint motion, by RK4 with `steps` steps over `duration` s; `with_coriolis`
+/// false drops c_f (the twin). Returns the largest drift of the linear momentum
+/// (P_X, P_Y) and of the angular momentum about the world origin, L_O = (H_f Q̇)_ψ + x P_Y −
+/// y P_X, each relative to its initial size.
+fn momentum_drift(steps: usize, duration: f64, with_coriolis: bool) -> (f64, f64) {
+    const D: usize = vcuuv_floating::FLOATING_DOF;
+    let (amplitude, omega) = ([0.1, 0.2, 0.3, 0.4], 2.0 * std::f64::consts::PI);
+    let joints = |t: f64| -> ([f64; 4], [f64; 4], [f64; 4]) {
+        let phase = |j: usize| omega * t - 0.8 * j as f64;
+        (
+            core::array::from_fn(|j| amplitude[j] * phase(j).sin()),
+            core::array::from_fn(|j| amplitude[j] * omega * phase(j).cos()),
+            core::array::from_fn(|j| -amplitude[j] * omega * omega * phase(j).sin()),
+        )
+    };
+    let full = |base: &[f64; 6], t: f64| -> ([f64; D], [f64; D], [f64; 4]) {
+        let (q, qd, qdd) = joints(t);
+        let mut big_q = [0.0; D];
+        let mut big_qd = [0.0; D];
+        big_q[..3].copy_from_slice(&base[..3]);
+        big_qd[..3].copy_from_slice(&base[3..]);
+        big_q[3..].copy_from_slice(&q);
+        big_qd[3..].copy_from_slice(&qd);
+        (big_q, big_qd, qdd)
+    };
+    // d/dt (x, y, ψ, ẋ, ẏ, ψ̇): H_bb ü_b = −(H_bq q̈ + c_b).
+    let rate = |base: &[f64; 6], t: f64| -> [f64; 6] {
+        let (q, qd, qdd) = full(base, t);
+        let h = vcuuv_floating::floating_inertia(&q);
+        let c = if with_coriolis {
+            vcuuv_floating::floating_coriolis(&q, &qd)
+        } else {
+            [0.0; D]
+        };
+        let hbb = nalgebra::Matrix3::from_fn(|i, j| h[i][j]);
+        let rhs = nalgebra::Vector3::from_fn(|i, _| {
+            -c[i] - (0..4).map(|j| h[i][3 + j] * qdd[j]).sum::<f64>()
+        });
+        let a = hbb
+            .lu()
+            .solve(&rhs)
+            .expect("the base's mass is positive definite");
+        [base[3], base[4], base[5], a[0], a[1], a[2]]
+    };
+    let momentum = |base: &[f64; 6], t: f64| -> [f64; 3] {
+        let (q, qd, _) = full(base, t);
+        let h = vcuuv_floating::floating_inertia(&q);
+        let p: [f64; 3] = core::array::from_fn(|i| (0..D).map(|j| h[i][j] * qd[j]).sum());
+        [p[0], p[1], p[2] + base[0] * p[1] - base[1] * p[0]]
+    };
+    // Moving and turning at the start, so that both momenta are far from zero.
+    let mut base = [0.3, -0.2, 0.5, 0.8, 0.1, 0.4];
+    let p0 = momentum(&base, 0.0);
+    let dt = duration / steps as f64;
+    let (mut linear, mut angular) = (0.0_f64, 0.0_f64);
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        let add = |y: &[f64; 6], d: &[f64; 6], s: f64| -> [f64; 6] {
+            core::array::from_fn(|i| y[i] + s * d[i])
+        };
+        let k1 = rate(&base, t);
+        let k2 = rate(&add(&base, &k1, dt / 2.0), t + dt / 2.0);
+        let k3 = rate(&add(&base, &k2, dt / 2.0), t + dt / 2.0);
+        let k4 = rate(&add(&base, &k3, dt), t + dt);
+        base = core::array::from_fn(|i| {
+            base[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        });
+        let p = momentum(&base, t + dt);
+        let size = p0[0].hypot(p0[1]);
+        linear = linear.max((p[0] - p0[0]).hypot(p[1] - p0[1]) / size);
+        angular = angular.max((p[2] - p0[2]).abs() / p0[2].abs());
+    }
+    (linear, angular)
+}
+
+/// Issue 16's vacuum property on the emitted model: with no external force, the linear and
+/// angular momentum stay constant along a prescribed joint motion, to the integrator's order
+/// (halving the step divides the drift by about 2⁴); without c_f they do not.
+#[test]
+fn emitted_floating_model_conserves_momentum_in_vacuum() {
+    let coarse = momentum_drift(500, 2.0, true);
+    let fine = momentum_drift(1000, 2.0, true);
+    eprintln!("momentum drift: dt = 4 ms {coarse:?}, dt = 2 ms {fine:?}");
+    assert!(fine.0 < 1e-8 && fine.1 < 1e-8, "{fine:?}");
+    for (c, f) in [(coarse.0, fine.0), (coarse.1, fine.1)] {
+        assert!(c / f > 8.0, "fourth order: {c:e} → {f:e}");
+    }
+    let wrong = momentum_drift(1000, 2.0, false);
+    assert!(wrong.0 > 1e-3 && wrong.1 > 1e-3, "without c_f: {wrong:?}");
+}

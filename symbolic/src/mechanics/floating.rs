@@ -442,22 +442,39 @@ mod tests {
         }
     }
 
-    /// In vacuum the conjugate momentum of x and y is the linear momentum Σ m ṙ.
+    /// The conjugate momenta of x, y and ψ are the linear momentum Σ m ṙ and the angular
+    /// momentum about joint 1, Σ m (r − r_J1) × ṙ + Ic φ̇, from the centroid velocities.
     #[test]
-    fn translation_rows_of_h_qd_are_the_linear_momentum() {
+    fn base_rows_of_h_qd_are_the_linear_and_angular_momentum() {
         let f = FloatingDynamics::derive(3).unwrap();
         let p = f.momentum();
-        for r in [X, Y] {
-            let mut expected = Series::zero();
-            for body in 0..=f.chain.links() {
-                let (m, _) = f.chain.body(body);
-                let v = &Series::symbol(f.chain.rate[r])
-                    + &f.chain.centroid_offset(body)[r].time_derivative(&f.chain.rate, &[]);
-                expected += &(&m * &v);
+        let mut linear = [Series::zero(), Series::zero()];
+        let mut angular = Series::zero();
+        for body in 0..=f.chain.links() {
+            let (m, ic) = f.chain.body(body);
+            let o = f.chain.centroid_offset(body);
+            let v: Vec<Series> = (0..2)
+                .map(|r| {
+                    &Series::symbol(f.chain.rate[r]) + &o[r].time_derivative(&f.chain.rate, &[])
+                })
+                .collect();
+            for r in [X, Y] {
+                linear[r] += &(&m * &v[r]);
             }
-            assert_eq!(p[r], expected);
+            let w = Series::sum(
+                &f.chain.rate[HEADING..BASE + body]
+                    .iter()
+                    .map(|&s| Series::symbol(s))
+                    .collect::<Vec<_>>(),
+            );
+            angular += &(&m * &(&(&o[0] * &v[1]) - &(&o[1] * &v[0])));
+            angular += &(&ic * &w);
         }
-        // A series with a trig factor is never the momentum of the translation alone.
+        assert_eq!(p[X], linear[0]);
+        assert_eq!(p[Y], linear[1]);
+        assert_eq!(p[HEADING], angular);
+        // Not vacuous: the momenta depend on the shape and heading through trig factors.
         assert!(p[X].terms().iter().any(|t| t.trig != Trig::One));
+        assert!(p[HEADING].terms().iter().any(|t| t.trig != Trig::One));
     }
 }
