@@ -83,6 +83,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 origin: format!("a generic {n}-link chain"),
                 general: vec![],
                 support: Support::Inline,
+                base: codegen::Base::Fixed,
             };
             (req, None)
         }
@@ -106,6 +107,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 origin,
                 support: Support::Inline,
                 general: vec![],
+                base: codegen::Base::Fixed,
             };
             (req, (!runtime).then_some(baked))
         }
