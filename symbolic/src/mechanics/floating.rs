@@ -39,7 +39,9 @@
 //! ```
 
 use super::chain::{Chain, ChainError};
-use super::lagrange::{contract_coriolis, coriolis_coefficients, inertia_gradient};
+use super::lagrange::{
+    Body, contract_coriolis, coriolis_coefficients, inertia_gradient, inertia_of_bodies,
+};
 use crate::atom::{Monomial, Symbol};
 use crate::matrix::Matrix;
 use crate::rational::Rational;
@@ -255,30 +257,17 @@ impl FloatingDynamics {
 /// computed, mirrored).
 pub fn floating_inertia(chain: &FloatingChain) -> Matrix<Series> {
     let n = chain.dof();
-    let mut parts: Matrix<Vec<Series>> = Matrix::from_fn(n, n, |_, _| Vec::new());
-    for body in 0..=chain.links() {
-        let (m, ic) = chain.body(body);
-        let jl = chain.linear_jacobian(body);
-        let ja = chain.angular_jacobian(body);
-        for a in 0..n {
-            for b in a..n {
-                let e = &(&jl[(0, a)] * &jl[(0, b)]) + &(&jl[(1, a)] * &jl[(1, b)]);
-                let mut entry = &m * &e;
-                let rot = ja[a] * ja[b];
-                if !rot.is_zero() {
-                    entry += &ic.scale(rot);
-                }
-                parts[(a, b)].push(entry);
-            }
+    let bodies = (0..=chain.links()).map(|body| {
+        let (mass, inertia) = chain.body(body);
+        Body {
+            mass,
+            inertia,
+            linear: chain.linear_jacobian(body),
+            angular: chain.angular_jacobian(body),
+            reach: n - 1,
         }
-    }
-    let mut h = parts.map(|p| Series::sum(p));
-    for a in 0..n {
-        for b in 0..a {
-            h[(a, b)] = h[(b, a)].clone();
-        }
-    }
-    h
+    });
+    inertia_of_bodies(n, bodies)
 }
 
 #[cfg(test)]

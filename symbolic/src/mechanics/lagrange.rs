@@ -29,21 +29,45 @@ pub struct Dynamics {
 
 /// Inertia tensor (2.14): H = Σ_i m_i J_L(i)ᵀ J_L(i) + Ic_i J_A(i)ᵀ J_A(i).
 pub fn inertia_tensor(chain: &Chain) -> Matrix<Series> {
-    let n = chain.links();
+    let bodies = (0..chain.links()).map(|i| Body {
+        mass: Series::symbol(chain.mass[i]),
+        inertia: Series::symbol(chain.inertia[i]),
+        linear: chain.linear_jacobian(i),
+        angular: chain.angular_jacobian(i),
+        // Link i moves with the joints up to its own only.
+        reach: i,
+    });
+    inertia_of_bodies(chain.links(), bodies)
+}
+
+/// One rigid body's part of a mass matrix: its mass (kg) and centroidal inertia (kg·m²)
+/// as series, the Jacobians of its centroid (2 × n) and of its angle (n), and `reach`,
+/// the last coordinate either Jacobian depends on (the columns after it are zero).
+pub(crate) struct Body {
+    pub mass: Series,
+    pub inertia: Series,
+    pub linear: Matrix<Series>,
+    pub angular: Vec<Rational>,
+    pub reach: usize,
+}
+
+/// The n × n mass matrix Σ_k m_k J_kᵀ J_k + I_k a_k a_kᵀ of `bodies` (upper triangle
+/// summed term by term, then mirrored): the fixed-base chain's and the floating base's.
+pub(crate) fn inertia_of_bodies(
+    n: usize,
+    bodies: impl IntoIterator<Item = Body>,
+) -> Matrix<Series> {
     let mut parts: Matrix<Vec<Series>> = Matrix::from_fn(n, n, |_, _| Vec::new());
-    for i in 0..n {
-        let jl = chain.linear_jacobian(i);
-        let ja = chain.angular_jacobian(i);
-        let m = Series::symbol(chain.mass[i]);
-        let ic = Series::symbol(chain.inertia[i]);
-        for a in 0..=i {
-            for b in a..=i {
+    for body in bodies {
+        let (jl, ja) = (&body.linear, &body.angular);
+        for a in 0..=body.reach {
+            for b in a..=body.reach {
                 let mut e = &jl[(0, a)] * &jl[(0, b)];
                 e += &(&jl[(1, a)] * &jl[(1, b)]);
-                let mut entry = &m * &e;
+                let mut entry = &body.mass * &e;
                 let rot = ja[a] * ja[b];
                 if !rot.is_zero() {
-                    entry += &ic.scale(rot);
+                    entry += &body.inertia.scale(rot);
                 }
                 parts[(a, b)].push(entry);
             }
