@@ -363,7 +363,6 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
             None => crate::general::Constants::Runtime(&mut general_constants),
         };
         let body = crate::general::emit_body(&derived, &mut constants, &mut general_index)?;
-        let name = format_ident!("{}", derived.name);
         let mut args: Vec<TokenStream> = ["q", "qd", "qdd"]
             .iter()
             .map(|a| arg(a, &body, n))
@@ -382,28 +381,14 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         } else {
             matrix_ty(rows, cols)
         };
-        let d = doc(&derived.doc);
-        let idents = idents_of(&body);
-        uses_trig |= idents.contains("sin_cos");
-        fused_used.extend(
-            crate::fused::NAMES
-                .iter()
-                .filter(|n| idents.contains(**n))
-                .map(|n| n.to_string()),
-        );
-        stats.push((derived.name.clone(), count_function(&body)?));
-        // Every token of the expansion carries the macro's call-site span, so clippy's
-        // `possible_missing_comma` (a binary minus at the start of a line inside an array
-        // literal, judged by spans) cannot tell the matrix rows' `a - b` from `a, -b`.
-        items.push(quote! {
-            #d
-            #[inline]
-            #[must_use]
-            #[allow(clippy::possible_missing_comma)]
-            pub fn #name(#receiver #(#args),*) -> #ret {
-                #body
-            }
-        });
+        let mut used = Used {
+            trig: &mut uses_trig,
+            fused: &mut fused_used,
+            stats: &mut stats,
+        };
+        items.push(general_item(
+            &derived, &body, &args, &ret, &receiver, &mut used,
+        )?);
     }
     let identification = if general_functions.iter().any(|g| !g.has_template()) {
         identification_constants(&mut sources, &req.params)?
@@ -442,7 +427,6 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
                     None => crate::general::Constants::Runtime(&mut floating_constants),
                 };
                 let body = crate::general::emit_body(derived, &mut constants, &mut index)?;
-                let name = format_ident!("{}", derived.name);
                 let args: Vec<TokenStream> =
                     sig.iter().map(|a| arg(a, &body, floating_dof)).collect();
                 let ret = if derived.matrix.cols() == 1 {
@@ -451,26 +435,14 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
                 } else {
                     quote!(FloatingMatrix)
                 };
-                let d = doc(&derived.doc);
-                let idents = idents_of(&body);
-                uses_trig |= idents.contains("sin_cos");
-                fused_used.extend(
-                    crate::fused::NAMES
-                        .iter()
-                        .filter(|n| idents.contains(**n))
-                        .map(|n| n.to_string()),
-                );
-                stats.push((derived.name.clone(), count_function(&body)?));
-                // See the general functions' `possible_missing_comma` note.
-                floating_items.push(quote! {
-                    #d
-                    #[inline]
-                    #[must_use]
-                    #[allow(clippy::possible_missing_comma)]
-                    pub fn #name(#receiver #(#args),*) -> #ret {
-                        #body
-                    }
-                });
+                let mut used = Used {
+                    trig: &mut uses_trig,
+                    fused: &mut fused_used,
+                    stats: &mut stats,
+                };
+                floating_items.push(general_item(
+                    derived, &body, &args, &ret, &receiver, &mut used,
+                )?);
             }
             Some(fd)
         }
@@ -855,6 +827,50 @@ fn runtime_params(
                 r = 0.5 * (r + x / r);
             }
             r
+        }
+    })
+}
+
+/// What the module's emitted functions use, gathered as each is emitted: whether any
+/// calls `sin_cos`, which fused helpers, and the operation counts.
+struct Used<'a> {
+    trig: &'a mut bool,
+    fused: &'a mut std::collections::HashSet<String>,
+    stats: &'a mut Vec<(String, crate::OpCount)>,
+}
+
+/// One function of the general path (`derived`, its emitted `body`, arguments and return
+/// type) as a module item, its uses recorded in `used`.
+fn general_item(
+    derived: &crate::general::Derived,
+    body: &TokenStream,
+    args: &[TokenStream],
+    ret: &TokenStream,
+    receiver: &TokenStream,
+    used: &mut Used<'_>,
+) -> Result<TokenStream, EmitError> {
+    let name = format_ident!("{}", derived.name);
+    let d = doc(&derived.doc);
+    let idents = idents_of(body);
+    *used.trig |= idents.contains("sin_cos");
+    used.fused.extend(
+        crate::fused::NAMES
+            .iter()
+            .filter(|n| idents.contains(**n))
+            .map(|n| n.to_string()),
+    );
+    used.stats
+        .push((derived.name.clone(), count_function(body)?));
+    // Every token of the expansion carries the macro's call-site span, so clippy's
+    // `possible_missing_comma` (a binary minus at the start of a line inside an array
+    // literal, judged by spans) cannot tell the matrix rows' `a - b` from `a, -b`.
+    Ok(quote! {
+        #d
+        #[inline]
+        #[must_use]
+        #[allow(clippy::possible_missing_comma)]
+        pub fn #name(#receiver #(#args),*) -> #ret {
+            #body
         }
     })
 }
