@@ -5,7 +5,7 @@
 //! ```
 //! codegen_macro::planar_chain! { name = two_link, links = 2 }
 //!
-//! use dynamics::{Dynamics, Link, Moments};
+//! use planar_chain::{Dynamics, Link, Moments};
 //! let links = [Link { mass: 1.0, inertia: 0.1, length: 0.5, centroid: 0.25 }; 2];
 //! let p = two_link::Params::new(&links, &[Moments::default(); 2], 0.0).unwrap();
 //! let h = p.inertia(&[0.0, 0.3]);
@@ -24,8 +24,9 @@
 //!
 //! A module with every function implements the `dynamics::Dynamics` interface (a baked one
 //! on its unit struct `Model`, a run-time one on `Params`) and takes `dynamics::Link` and
-//! `dynamics::Moments`: the invoking crate depends on the `dynamics` crate (`no_std`, no
-//! dependencies) as well as on this one.
+//! `dynamics::Moments`, which it names through the `planar-chain` crate
+//! (`::planar_chain::…`): a user's crate depends on `planar-chain` alone, which re-exports
+//! this macro beside the interface (`no_std`, no run-time dependencies).
 //!
 //! The emitted code uses only `core`: to use it in a `no_std` controller, invoke the
 //! macro in the `#![no_std]` crate itself, or copy the file written by

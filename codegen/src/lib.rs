@@ -285,8 +285,8 @@ pub struct Request {
 /// it implements, `Link`, `Moments`, `validate`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Support {
-    /// The `dynamics` crate, a dependency of the invoking crate (`::dynamics`): what
-    /// `planar_chain!` emits.
+    /// The `planar-chain` crate, the invoking crate's one dependency, which re-exports the
+    /// `dynamics` interface beside the macro (`::planar_chain`): what `planar_chain!` emits.
     #[default]
     Crate,
     /// A copy of the crate's source as a sibling module [`INLINE_SUPPORT_MODULE`], so that
@@ -301,7 +301,7 @@ impl Support {
     /// The path the emitted code names the interface by.
     pub fn path(self) -> TokenStream {
         match self {
-            Support::Crate => quote::quote!(::dynamics),
+            Support::Crate => quote::quote!(::planar_chain),
             Support::Inline => quote::quote!(super::fishdyn_dynamics),
         }
     }

@@ -1123,7 +1123,7 @@ pub mod vcuuv {
     /// above behind slices).
     #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
     pub struct Model;
-    impl ::dynamics::Dynamics for Model {
+    impl ::planar_chain::Dynamics for Model {
         #[inline]
         fn links(&self) -> usize {
             LINKS
@@ -1134,23 +1134,29 @@ pub mod vcuuv {
         #[inline]
         #[track_caller]
         fn inertia(&self, q: &[f64], h: &mut [f64]) {
-            ::dynamics::shape::put_matrix(&inertia(::dynamics::shape::array(q)), h)
+            ::planar_chain::shape::put_matrix(
+                &inertia(::planar_chain::shape::array(q)),
+                h,
+            )
         }
         #[inline]
         #[track_caller]
         fn coriolis(&self, q: &[f64], qd: &[f64], c: &mut [f64]) {
-            ::dynamics::shape::put_vector(
-                &coriolis(::dynamics::shape::array(q), ::dynamics::shape::array(qd)),
+            ::planar_chain::shape::put_vector(
+                &coriolis(
+                    ::planar_chain::shape::array(q),
+                    ::planar_chain::shape::array(qd),
+                ),
                 c,
             )
         }
         #[inline]
         #[track_caller]
         fn coriolis_matrix(&self, q: &[f64], qd: &[f64], cm: &mut [f64]) {
-            ::dynamics::shape::put_matrix(
+            ::planar_chain::shape::put_matrix(
                 &coriolis_matrix(
-                    ::dynamics::shape::array(q),
-                    ::dynamics::shape::array(qd),
+                    ::planar_chain::shape::array(q),
+                    ::planar_chain::shape::array(qd),
                 ),
                 cm,
             )
@@ -1158,11 +1164,11 @@ pub mod vcuuv {
         #[inline]
         #[track_caller]
         fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
-            ::dynamics::shape::put_vector(
+            ::planar_chain::shape::put_vector(
                 &inverse_dynamics(
-                    ::dynamics::shape::array(q),
-                    ::dynamics::shape::array(qd),
-                    ::dynamics::shape::array(qdd),
+                    ::planar_chain::shape::array(q),
+                    ::planar_chain::shape::array(qd),
+                    ::planar_chain::shape::array(qdd),
                 ),
                 tau,
             )
@@ -1176,11 +1182,11 @@ pub mod vcuuv {
             qdd: &[f64],
             tau: &mut [f64],
         ) {
-            ::dynamics::shape::put_vector(
+            ::planar_chain::shape::put_vector(
                 &inverse_dynamics_hydro(
-                    ::dynamics::shape::array(q),
-                    ::dynamics::shape::array(qd),
-                    ::dynamics::shape::array(qdd),
+                    ::planar_chain::shape::array(q),
+                    ::planar_chain::shape::array(qd),
+                    ::planar_chain::shape::array(qdd),
                 ),
                 tau,
             )
@@ -1188,11 +1194,11 @@ pub mod vcuuv {
         #[inline]
         #[track_caller]
         fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) {
-            ::dynamics::shape::put_vector(
+            ::planar_chain::shape::put_vector(
                 &forward_dynamics(
-                    ::dynamics::shape::array(q),
-                    ::dynamics::shape::array(qd),
-                    ::dynamics::shape::array(tau),
+                    ::planar_chain::shape::array(q),
+                    ::planar_chain::shape::array(qd),
+                    ::planar_chain::shape::array(tau),
                 ),
                 qdd,
             )
@@ -1206,11 +1212,11 @@ pub mod vcuuv {
             tau: &[f64],
             qdd: &mut [f64],
         ) {
-            ::dynamics::shape::put_vector(
+            ::planar_chain::shape::put_vector(
                 &forward_dynamics_hydro(
-                    ::dynamics::shape::array(q),
-                    ::dynamics::shape::array(qd),
-                    ::dynamics::shape::array(tau),
+                    ::planar_chain::shape::array(q),
+                    ::planar_chain::shape::array(qd),
+                    ::planar_chain::shape::array(tau),
                 ),
                 qdd,
             )
@@ -1224,11 +1230,11 @@ pub mod vcuuv {
             tau: &[f64],
             qdd: &mut [f64],
         ) {
-            ::dynamics::shape::put_vector(
+            ::planar_chain::shape::put_vector(
                 &forward_dynamics_linear(
-                    ::dynamics::shape::array(q),
-                    ::dynamics::shape::array(qd),
-                    ::dynamics::shape::array(tau),
+                    ::planar_chain::shape::array(q),
+                    ::planar_chain::shape::array(qd),
+                    ::planar_chain::shape::array(tau),
                 ),
                 qdd,
             )
@@ -1236,7 +1242,7 @@ pub mod vcuuv {
         #[inline]
         #[track_caller]
         fn mass_linear(&self, m: &mut [f64]) {
-            ::dynamics::shape::put_matrix(&mass_linear(), m)
+            ::planar_chain::shape::put_matrix(&mass_linear(), m)
         }
         #[inline]
         #[track_caller]
@@ -1248,26 +1254,26 @@ pub mod vcuuv {
             c: &mut [f64],
         ) {
             let (hm, cv) = inertia_and_coriolis(
-                ::dynamics::shape::array(q),
-                ::dynamics::shape::array(qd),
+                ::planar_chain::shape::array(q),
+                ::planar_chain::shape::array(qd),
             );
-            ::dynamics::shape::put_matrix(&hm, h);
-            ::dynamics::shape::put_vector(&cv, c);
+            ::planar_chain::shape::put_matrix(&hm, h);
+            ::planar_chain::shape::put_vector(&cv, c);
         }
         #[inline]
         #[track_caller]
         fn hydro(&self, lambda: &mut [f64], omega: &mut [f64], stiffness: &mut [f64]) {
             let (l, o, e) = hydro();
-            ::dynamics::shape::put_matrix(&l, lambda);
-            ::dynamics::shape::put_matrix(&o, omega);
-            ::dynamics::shape::put_matrix(&e, stiffness);
+            ::planar_chain::shape::put_matrix(&l, lambda);
+            ::planar_chain::shape::put_matrix(&o, omega);
+            ::planar_chain::shape::put_matrix(&e, stiffness);
         }
         #[inline]
         #[track_caller]
         fn state_space(&self, a: &mut [f64], b: &mut [f64]) {
             let (am, bm) = state_space();
-            ::dynamics::shape::put_matrix(&am, a);
-            ::dynamics::shape::put_matrix(&bm, b);
+            ::planar_chain::shape::put_matrix(&am, a);
+            ::planar_chain::shape::put_matrix(&bm, b);
         }
     }
     /// a·b + c: one fused multiply-add (a single rounding) where the target has FMA, a

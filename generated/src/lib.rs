@@ -1,4 +1,4 @@
-//! Generated dynamics, produced at compile time by [`codegen_macro::planar_chain!`]:
+//! Generated dynamics, produced at compile time by [`planar_chain::planar_chain!`]:
 //! the VCUUV with its geometry baked into constants ([`vcuuv`]), generic chains of 1 to 8
 //! links whose parameters are supplied at run time (`chain1` … `chain8`), and 12- and
 //! 16-link chains with H, c and forward dynamics only (for the growth benchmarks).
@@ -68,27 +68,27 @@
 
 #![no_std]
 
-codegen_macro::planar_chain! { name = vcuuv, geometry = "../geometry/vcuuv.toml", params = baked }
+planar_chain::planar_chain! { name = vcuuv, geometry = "../geometry/vcuuv.toml", params = baked }
 
-codegen_macro::planar_chain! { name = chain1, links = 1 }
-codegen_macro::planar_chain! { name = chain2, links = 2 }
-codegen_macro::planar_chain! { name = chain3, links = 3 }
-codegen_macro::planar_chain! { name = chain4, links = 4 }
-codegen_macro::planar_chain! { name = chain5, links = 5 }
-codegen_macro::planar_chain! { name = chain6, links = 6 }
-codegen_macro::planar_chain! { name = chain7, links = 7 }
-codegen_macro::planar_chain! { name = chain8, links = 8 }
+planar_chain::planar_chain! { name = chain1, links = 1 }
+planar_chain::planar_chain! { name = chain2, links = 2 }
+planar_chain::planar_chain! { name = chain3, links = 3 }
+planar_chain::planar_chain! { name = chain4, links = 4 }
+planar_chain::planar_chain! { name = chain5, links = 5 }
+planar_chain::planar_chain! { name = chain6, links = 6 }
+planar_chain::planar_chain! { name = chain7, links = 7 }
+planar_chain::planar_chain! { name = chain8, links = 8 }
 
 // The VCUUV's identification regressors (docs/model.md §12), through the general emission
 // path: Y and Y_B with the lengths baked in, beside the model-D torque they reproduce.
-codegen_macro::planar_chain! {
+planar_chain::planar_chain! {
     name = vcuuv_regressor, geometry = "../geometry/vcuuv.toml", params = baked,
     functions = [inverse_dynamics_hydro], general = [regressor, base_regressor],
 }
 
 // Longer chains for the growth benchmarks (`benches`), with only what they measure.
-codegen_macro::planar_chain! { name = chain12, links = 12, functions = [inertia, coriolis, inertia_and_coriolis, forward_dynamics] }
-codegen_macro::planar_chain! { name = chain16, links = 16, functions = [inertia, coriolis, inertia_and_coriolis, forward_dynamics] }
+planar_chain::planar_chain! { name = chain12, links = 12, functions = [inertia, coriolis, inertia_and_coriolis, forward_dynamics] }
+planar_chain::planar_chain! { name = chain16, links = 16, functions = [inertia, coriolis, inertia_and_coriolis, forward_dynamics] }
 
 mod dispatch;
 pub use dispatch::{MAX_RUNTIME_LINKS, Precompiled, PrecompiledError};

@@ -8,14 +8,14 @@ use geometry::{Forebody, Link, Vehicle};
 use nalgebra::{DMatrix, DVector};
 use verify::{FloatingChain, LinkParams};
 
-codegen_macro::planar_chain! {
+planar_chain::planar_chain! {
     name = vcuuv_floating,
     geometry = "../geometry/vcuuv.toml",
     functions = [inertia],
     base = floating,
 }
-codegen_macro::planar_chain! { name = floating1, links = 1, functions = [inertia], base = floating }
-codegen_macro::planar_chain! { name = floating3, links = 3, functions = [inertia], base = floating }
+planar_chain::planar_chain! { name = floating1, links = 1, functions = [inertia], base = floating }
+planar_chain::planar_chain! { name = floating3, links = 3, functions = [inertia], base = floating }
 
 /// Deterministic pseudo-random numbers in [0, 1) (a 64-bit LCG).
 struct Lcg(u64);

@@ -2,7 +2,7 @@
 //! `planar_chain!` generates from this crate's own geometry file: `#![no_std]`, no
 //! allocation, nothing but `core`, so it runs on a microcontroller as it is.
 //!
-//! The controller is written against the `dynamics::Dynamics` interface, so the same code
+//! The controller is written against the `planar_chain::Dynamics` interface (the `dynamics` crate's, re-exported), so the same code
 //! drives the baked module below, a run-time-parameter module, or any other model.
 //!
 //! ```
@@ -16,9 +16,9 @@
 
 #![no_std]
 
-codegen_macro::planar_chain! { name = robot, geometry = "robot.toml", params = baked }
+planar_chain::planar_chain! { name = robot, geometry = "robot.toml", params = baked }
 
-use dynamics::Dynamics;
+use planar_chain::Dynamics;
 
 /// Joints of the robot.
 pub const JOINTS: usize = robot::LINKS;

@@ -1,11 +1,11 @@
 //! The host side of the example: one control step of the no_std controller, H and c of the
 //! generated module at a state (JSON, SI, for comparison with any rigid-body library), and a
 //! closed-loop run of fishdyn's simulation on the generated module through the
-//! `dynamics::Dynamics` interface.
+//! `planar_chain::Dynamics` interface (the `dynamics` crate's, re-exported).
 //!
 //! `cargo run --release` in `examples/controller/` prints one JSON object.
 
-use dynamics::Dynamics;
+use planar_chain::Dynamics;
 use fish_controller::{ComputedTorque, JOINTS, robot};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
