@@ -121,7 +121,7 @@ fn link() -> impl Strategy<Value = Link> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").map_or(48, |v| v.parse().expect("PROPTEST_CASES is a number of cases")), ..ProptestConfig::default() })]
 
     #[test]
     fn runtime_modules_agree_with_the_symbolic_expressions(

@@ -99,7 +99,7 @@ fn moments(links: &[Link], ends: &[(f64, f64)]) -> Vec<Moments> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").map_or(32, |v| v.parse().expect("PROPTEST_CASES is a number of cases")), ..ProptestConfig::default() })]
 
     #[test]
     fn runtime_general_path_agrees_with_the_reference(

@@ -8,7 +8,15 @@
 //!   cancels to nearly zero at some state is held to what its terms allow);
 //! - Y π against the module's own `inverse_dynamics_hydro` (the hand-shaped template, a
 //!   different form of the same torque), to 1e-12 of Σ_p |Y_ip π_p|;
-//! - Y_B β against Y π, with β = K π from the exact base parameters (`ident`), likewise.
+//! - Y_B β against Y π, with β = K π from the exact base parameters (`ident`), likewise;
+//! - Y against a regressor that shares nothing with the symbolic series: `verify`'s
+//!   Newton–Euler and direct EBT integration, by the linearity of τ in π. For each link,
+//!   three parameter changes (mass doubled at fixed centroid and inertia, centroid moved,
+//!   inertia raised) span its (m, m·Lc, J) columns: Y Δπ must equal the difference of the
+//!   Newton–Euler torques. For the water, τ_hydro = Y_h μ for the moments μ of random
+//!   depth profiles (direct integration of the EBT force density); a continuous m_a has
+//!   m_a(0) of link k+1 equal to m_a(l) of link k, so those two columns are held as their
+//!   sum and the 4N + 1 other combinations one by one, by 4N + 1 random profiles.
 //!
 //! Each comparison has a twin showing that it fails on a wrong geometry or parameter.
 
@@ -238,7 +246,7 @@ fn references(links: &[Link], moments: &[Moments]) -> (NumericRegressor, Vec<f64
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").map_or(24, |v| v.parse().expect("PROPTEST_CASES is a number of cases")), ..ProptestConfig::default() })]
 
     /// Run-time modules of 2, 3 and 5 links: random links, added masses, speeds and states.
     #[test]
@@ -351,4 +359,218 @@ fn the_comparisons_can_fail() {
         .unwrap();
     wrong_pi[j2] *= 1.001;
     assert!(compare(&e, &reference, &wrong_pi, &beta, &q, &qd, &qdd, u).y_pi > 1.0);
+}
+
+/// Gauss–Legendre nodes on [−1, 1], three points (exact to degree 5).
+const GAUSS: [(f64, f64); 3] = [
+    (-0.774_596_669_241_483_4, 5.0 / 9.0),
+    (0.0, 8.0 / 9.0),
+    (0.774_596_669_241_483_4, 5.0 / 9.0),
+];
+
+/// The reference chain of `links`.
+fn reference_chain(links: &[Link]) -> verify::Chain {
+    verify::Chain::new(
+        links
+            .iter()
+            .map(|l| verify::LinkParams {
+                mass: l.mass,
+                inertia: l.inertia,
+                length: l.length,
+                centroid: l.centroid,
+            })
+            .collect(),
+    )
+    .unwrap()
+}
+
+/// Per-link moments [∫ m_a, ∫ x m_a, ∫ x² m_a, m_a(0), m_a(l)] of a depth profile (x local
+/// to each link), exact: m_a is quadratic between breakpoints, xⁿ m_a of degree ≤ 4.
+fn profile_moments(links: &[Link], depth: &verify::Depth, rho: f64) -> Vec<Moments> {
+    let ma = |x: f64| {
+        let p = depth.positions();
+        depth.added_mass_at(x.clamp(p[0], p[p.len() - 1]), rho).unwrap()
+    };
+    let mut start = 0.0;
+    links
+        .iter()
+        .map(|l| {
+            let end = start + l.length;
+            let mut cuts = vec![start];
+            cuts.extend(depth.positions().iter().copied().filter(|&k| k > start && k < end));
+            cuts.push(end);
+            let mut m = [0.0; 5];
+            for w in cuts.windows(2) {
+                let (mid, half) = (0.5 * (w[0] + w[1]), 0.5 * (w[1] - w[0]));
+                for (node, weight) in GAUSS {
+                    let x = mid + half * node;
+                    let f = weight * half * ma(x);
+                    let local = x - start;
+                    m[0] += f;
+                    m[1] += f * local;
+                    m[2] += f * local * local;
+                }
+            }
+            m[3] = ma(start);
+            m[4] = ma(end);
+            start = end;
+            Moments::from_array(m)
+        })
+        .collect()
+}
+
+/// The worst ratio to its tolerance of Y (N × P row-major, π order) held to Newton–Euler and
+/// direct EBT integration (`verify`) for `links` at one state; at most 1 when they agree.
+///
+/// Mechanics: for link k and each change Δπ of its (m, m·Lc, J), Y Δπ against
+/// τ_NE(changed) − τ_NE(links). Both sides are exact formulas in floating point, each
+/// within 1e-12 of the size of its terms, Σ_p |Y_ip π_p| of each chain, so the tolerance is
+/// 1e-12 of the sum of the two chains' sizes, twice (both sides). Water: Y_h μ against the
+/// direct EBT torque of random depth profiles, to 1e-12 of Σ_p |Y_ip μ_p|, twice.
+#[allow(clippy::too_many_arguments)]
+fn against_independent(
+    y: &[f64],
+    links: &[Link],
+    profiles: &[verify::Depth],
+    rho: f64,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    u: f64,
+) -> f64 {
+    let n = links.len();
+    let p = 8 * n;
+    let vec = |v: &[f64]| nalgebra::DVector::from_column_slice(v);
+    let (qv, qdv, qddv) = (vec(q), vec(qd), vec(qdd));
+    let newton_euler = |l: &[Link]| {
+        verify::inverse_dynamics(&reference_chain(l), &qv, &qdv, &qddv).unwrap()
+    };
+    let size = |pi: &[f64], i: usize| (0..p).map(|c| (y[i * p + c] * pi[c]).abs()).sum::<f64>();
+    let none = vec![Moments::from_array([0.0; 5]); n];
+    let base_pi = standard_values(links, &none);
+    let base_tau = newton_euler(links);
+    let mut worst_ratio = 0.0_f64;
+    for k in 0..n {
+        let l = links[k];
+        let changes = [
+            Link { mass: 2.0 * l.mass, ..l },
+            Link { centroid: 0.5 * l.centroid + 0.25 * l.length, ..l },
+            Link { inertia: 1.5 * l.inertia, ..l },
+        ];
+        for change in changes {
+            let mut other = links.to_vec();
+            other[k] = change;
+            let pi = standard_values(&other, &none);
+            let tau = newton_euler(&other);
+            for i in 0..n {
+                let y_dpi: f64 = (0..p).map(|c| y[i * p + c] * (pi[c] - base_pi[c])).sum();
+                let want = tau[i] - base_tau[i];
+                let tol = 2.0 * REL * (size(&pi, i) + size(&base_pi, i));
+                worst_ratio = worst_ratio.max((y_dpi - want).abs() / tol);
+            }
+        }
+    }
+    let chain = reference_chain(links);
+    for depth in profiles {
+        let mu = standard_values(
+            &vec![Link { mass: 0.0, inertia: 0.0, length: 1.0, centroid: 0.0 }; n],
+            &profile_moments(links, depth, rho),
+        );
+        let tau = verify::ebt_torque(&chain, depth, rho, u, &qv, &qdv, &qddv).unwrap();
+        for i in 0..n {
+            let y_mu: f64 = (0..p).map(|c| y[i * p + c] * mu[c]).sum();
+            let tol = 2.0 * REL * size(&mu, i);
+            worst_ratio = worst_ratio.max((y_mu - tau[i]).abs() / tol);
+        }
+    }
+    worst_ratio
+}
+
+/// 4N + 1 depth profiles over the tail of `links`: knots at the joints, at the tip and at
+/// two points inside each link, depths from a fixed pseudo-random sequence. The m_a they
+/// give span 6N + 1 functions (the squares and neighbouring products of the 3N + 1 hat
+/// functions of s), so their per-link moments reach every combination a continuous m_a
+/// can.
+fn profiles(links: &[Link], seed: f64) -> Vec<verify::Depth> {
+    let mut x = Vec::new();
+    let mut start = 0.0;
+    for l in links {
+        x.extend([start, start + 0.34 * l.length, start + 0.7 * l.length]);
+        start += l.length;
+    }
+    x.push(start);
+    let n = links.len();
+    (0..4 * n + 1)
+        .map(|j| {
+            let s = (0..x.len())
+                .map(|k| 0.05 + 0.2 * (0.5 + 0.5 * ((j * x.len() + k) as f64 * 1.618 + seed).sin()))
+                .collect();
+            verify::Depth::new(x.clone(), s).unwrap()
+        })
+        .collect()
+}
+
+/// The emitted Y of the run-time modules of 2, 3 and 5 links against Newton–Euler and the
+/// direct EBT integration, at a few random geometries and states.
+#[test]
+fn y_agrees_with_newton_euler_and_direct_ebt() {
+    let mut seed = 0.37_f64;
+    let mut next = || {
+        seed = (seed * 9301.0 + 0.4927).fract();
+        seed
+    };
+    for n in [2usize, 3, 5] {
+        for _ in 0..3 {
+            let links: Vec<Link> = (0..n)
+                .map(|_| {
+                    let length = 0.05 + 0.45 * next();
+                    Link {
+                        mass: 0.1 + 30.0 * next(),
+                        inertia: 0.001 + 0.5 * next(),
+                        length,
+                        centroid: length * next(),
+                    }
+                })
+                .collect();
+            let mom = moments(&links, &vec![(10.0, 5.0); n]);
+            let q: Vec<f64> = (0..n).map(|_| 3.0 * next() - 1.5).collect();
+            let qd: Vec<f64> = (0..n).map(|_| 6.0 * next() - 3.0).collect();
+            let qdd: Vec<f64> = (0..n).map(|_| 20.0 * next() - 10.0).collect();
+            let u = 2.0 * next();
+            let e = runtime(&links, &mom, u, &q, &qd, &qdd, u);
+            let ratio = against_independent(
+                &e.y,
+                &links,
+                &profiles(&links, next()),
+                1000.0 + 30.0 * next(),
+                &q,
+                &qd,
+                &qdd,
+                u,
+            );
+            assert!(ratio <= 1.0, "n = {n}: {ratio} × the tolerance");
+        }
+    }
+}
+
+/// The twin: Y of the same module held to the references of a chain with one link 0.1 %
+/// longer, or at a speed 1 % off, fails the independent comparison.
+#[test]
+fn the_independent_comparison_can_fail() {
+    let links = [
+        Link { mass: 4.0, inertia: 0.05, length: 0.3, centroid: 0.12 },
+        Link { mass: 2.5, inertia: 0.02, length: 0.25, centroid: 0.1 },
+        Link { mass: 1.5, inertia: 0.01, length: 0.2, centroid: 0.08 },
+    ];
+    let mom = moments(&links, &[(20.0, 15.0), (15.0, 8.0), (8.0, 12.0)]);
+    let (q, qd, qdd, u) = ([0.3, -0.5, 0.7], [1.1, -0.4, 2.0], [-3.0, 5.0, 1.5], 0.9);
+    let e = runtime(&links, &mom, u, &q, &qd, &qdd, u);
+    let right = against_independent(&e.y, &links, &profiles(&links, 0.2), 1025.0, &q, &qd, &qdd, u);
+    assert!(right <= 1.0, "{right}");
+    let mut longer = links;
+    longer[1].length *= 1.001;
+    let wrong = against_independent(&e.y, &longer, &profiles(&longer, 0.2), 1025.0, &q, &qd, &qdd, u);
+    assert!(wrong > 1.0, "a 0.1 % longer link 2 passed: {wrong}");
+    let fast = against_independent(&e.y, &links, &profiles(&links, 0.2), 1025.0, &q, &qd, &qdd, 1.01 * u);
+    assert!(fast > 1.0, "a speed 1 % off passed: {fast}");
 }

@@ -428,7 +428,7 @@ const TOML_LIKE: &str = concat!(
 );
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(1024))]
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").map_or(1024, |v| v.parse().expect("PROPTEST_CASES is a number of cases")), ..ProptestConfig::default() })]
 
     /// Arbitrary bytes (as text, invalid UTF-8 replaced by U+FFFD).
     #[test]

@@ -240,6 +240,10 @@ mod tests {
         let doubled = [2.0 * targets[0], 2.0 * targets[1]];
         let other = super::fit(&rigid, &hydro, 2, &doubled).unwrap();
         assert!(other.scale > 2.0 * k0, "{other:?}");
+        // Not both: joint 2 alone would need k = (40 − 5)/100 = 0.35, at which joint 1's
+        // peak is √(20² + (0.35·300)²) = 106.9 against its target 98.6 (8 % over), so no
+        // scale meets both and the fit's residual stays far above the exact fit's 1e-5.
+        assert!(other.rms_relative > 1e-2, "{other:?}");
     }
 
     #[test]

@@ -6,7 +6,11 @@
 
 mod common;
 
-use common::model_c::{Water, round_trip};
+use common::model_c::{Outcome, Water, noise_draws, round_trip};
+use common::{chi_square_quantile, sidak_z, three_sigma_level};
+use ident::NumericRegressor;
+use ident::data::Sample;
+use ident::fit;
 
 /// The seed of the noise (the example's).
 const SEED: u64 = 0x00c0_ffee;
@@ -48,4 +52,190 @@ fn continuous_ebt_data_fitted_with_the_discrete_regressor() {
         c.validation_model,
         c.prior
     );
+    let lengths: Vec<f64> = v.links.iter().map(|l| l.length).collect();
+    let y = NumericRegressor::new(&lengths).unwrap();
+    documented_numbers_hold(&y, &c, &d);
+    a_model_error_of_1_7_percent_is_caught(&y, &c);
+}
+
+/// The documented model error, 0.22 % (docs/model.md §12.11), as printed: two figures.
+const DOCUMENTED_MODEL_ERROR: f64 = 0.0022;
+/// Half a unit of its last printed digit.
+const PRINTED_HALF_DIGIT: f64 = 0.00005;
+
+/// The validation error of `beta` on the measured torques beyond their noise floor,
+/// against the documented model error.
+///
+/// With r = τ_clean − Y_B β (the model error), n the noise and τ_m = τ_clean + n, the
+/// measured relative error v satisfies v² |τ_m|² = |r|² + 2 r·n + |n|², so the excess over
+/// the noise floor f = |n|/|τ_m| is e² = v² − f² = |r|²/|τ_m|² + 2 r·n/|τ_m|². The noise is
+/// independent of r (the validation gait is not fitted), so r·n has standard deviation at
+/// most |r| σ_max: e² lies within 6 |r| σ_max/|τ_m|² of |r|²/|τ_m|² at 3σ. `excess` holds
+/// e to the documented 0.22 % within that and the printed rounding; a model error of 1.7 %,
+/// which `validation < 2 %` let through on the 1 % noise floor, fails it.
+fn excess_check(
+    y: &NumericRegressor,
+    beta: &[f64],
+    measured: &[Sample],
+    clean: &[Sample],
+    sigma: &[f64],
+) -> Result<f64, String> {
+    let (mut rr, mut nn, mut mm, mut vv) = (0.0, 0.0, 0.0, 0.0);
+    for (m, c) in measured.iter().zip(clean) {
+        let p = y.torque(beta, &c.q, &c.qd, &c.qdd, c.u);
+        for i in 0..p.len() {
+            rr += (c.tau[i] - p[i]).powi(2);
+            nn += (m.tau[i] - c.tau[i]).powi(2);
+            mm += m.tau[i].powi(2);
+            vv += (m.tau[i] - p[i]).powi(2);
+        }
+    }
+    let sigma_max = sigma.iter().copied().fold(0.0, f64::max);
+    let excess2 = (vv - nn) / mm;
+    let excess = excess2.max(0.0).sqrt();
+    let cross = 6.0 * rr.sqrt() * sigma_max / mm;
+    let doc = DOCUMENTED_MODEL_ERROR;
+    let slack = cross + 2.0 * doc * PRINTED_HALF_DIGIT + PRINTED_HALF_DIGIT.powi(2);
+    if (excess2 - doc * doc).abs() <= slack {
+        Ok(excess)
+    } else {
+        Err(format!(
+            "validation {:.4} % on a noise floor of {:.4} %: excess {:.4} % against the \
+             documented {:.2} % (e² off by {:.3e}, allowed {slack:.3e})",
+            100.0 * (vv / mm).sqrt(),
+            100.0 * (nn / mm).sqrt(),
+            100.0 * excess,
+            100.0 * doc,
+            (excess2 - doc * doc).abs()
+        ))
+    }
+}
+
+/// The model-C fit's numbers as docs/model.md §12.11 states them: validation on measured
+/// torques is the noise floor plus the documented 0.22 % model error (`excess_check`),
+/// the noise-free model error is 0.22 % as printed, 18 of the 21 base parameters lie
+/// more than 3σ from the depth profile's values (|z| from 3.6 to 26), and five
+/// physical-consistency rules break (mLc2R and mLc3R negative, link 2's m_a(l) negative,
+/// the added mass's first moment beyond l·M0 on links 2 and 3). The control's parameters
+/// are held at the family level: Šidák's 3.83σ for 21 tests at a family-wise 0.27 %.
+fn documented_numbers_hold(y: &NumericRegressor, c: &Outcome, d: &Outcome) {
+    let excess = excess_check(y, &c.fit.beta, &c.measured, &c.clean, &c.sigma);
+    assert!(excess.is_ok(), "{}", excess.unwrap_err());
+    assert!(
+        (c.validation_model - DOCUMENTED_MODEL_ERROR).abs() <= PRINTED_HALF_DIGIT,
+        "noise-free model error {} % against the documented 0.22 %",
+        100.0 * c.validation_model
+    );
+    assert_eq!(y.base_count(), 21);
+    assert_eq!(c.shifted.len(), 18, "shifted: {:?}", c.shifted);
+    let (lo, hi) = c
+        .shifted
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), (_, z)| {
+            (lo.min(z.abs()), hi.max(z.abs()))
+        });
+    assert!(
+        (lo * 10.0).round() == 36.0 && hi.round() == 26.0,
+        "|z| from {lo} to {hi}, documented 3.6 to 26"
+    );
+    assert_eq!(c.violations.len(), 5, "violations: {:?}", c.violations);
+    for name in ["mLc2R", "mLc3R"] {
+        assert!(
+            c.violations.iter().any(|v| v.starts_with(&format!("{name}:"))),
+            "{name} not among {:?}",
+            c.violations
+        );
+    }
+
+    let z = sidak_z(three_sigma_level(), y.base_count());
+    assert!((z - 3.83).abs() < 0.01, "Šidák threshold for 21 tests: {z}");
+    for (b, t) in d.prior_beta.iter().enumerate() {
+        let zb = (d.fit.beta[b] - t) / d.fit.std[b];
+        assert!(
+            zb.abs() <= z,
+            "control: {} at z = {zb}",
+            y.base_parameters()[b].name
+        );
+    }
+}
+
+/// The twin of the excess check: predictions with a 1.7 % model error (the fitted β moved
+/// along its own prediction error's direction until the noise-free error is 1.7 %) pass the
+/// old `validation < 2 %` on the 1 % noise floor and fail `excess_check`.
+fn a_model_error_of_1_7_percent_is_caught(y: &NumericRegressor, c: &Outcome) {
+    // β(s) = β̂ + s (β_prior − β̂): its error grows from the fit's to the prior's 2.2 %.
+    let at = |s: f64| -> Vec<f64> {
+        c.fit
+            .beta
+            .iter()
+            .zip(&c.prior_beta)
+            .map(|(b, p)| b + s * (p - b))
+            .collect()
+    };
+    let error = |s: f64| fit::predict(y, &at(s), &c.clean).relative;
+    let (mut lo, mut hi) = (0.0, 1.0);
+    assert!(error(hi) > 0.017);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if error(mid) < 0.017 { lo = mid } else { hi = mid }
+    }
+    let wrong = at(hi);
+    assert!((error(hi) - 0.017).abs() < 1e-4);
+    let measured = fit::predict(y, &wrong, &c.measured).relative;
+    assert!(measured < 0.02, "the old bound accepts it: {measured}");
+    let result = excess_check(y, &wrong, &c.measured, &c.clean, &c.sigma);
+    assert!(result.is_err(), "excess check accepted a 1.7 % model error: {result:?}");
+}
+
+/// Number of noise draws for the σ check.
+const DRAWS: usize = 30;
+
+/// Checks the fit's σ against the scatter of β̂ over noise draws: for each base parameter,
+/// r = s²/σ̄² (s² the sample variance of β̂ over the K draws, σ̄² the mean of the fit's
+/// σ²) is distributed as χ²_(K−1)/(K−1) when σ is right (the noise level is estimated from
+/// over 15 000 residuals, so σ̄ varies by well under 1 %). Each of the 21 ratios must lie
+/// within the two-sided chi-square quantiles at Šidák's level for a family-wise 0.27 %
+/// (Wilson–Hilferty, `common::chi_square_quantile`). `scale` multiplies the fit's σ (1 for
+/// the check; 2 and ½ for its twins).
+fn sigma_check(fits: &[ident::fit::Fit], scale: f64) -> Result<(), String> {
+    let k = fits.len();
+    let b = fits[0].beta.len();
+    let z = sidak_z(three_sigma_level(), b);
+    let lower = chi_square_quantile(k - 1, -z) / (k - 1) as f64;
+    let upper = chi_square_quantile(k - 1, z) / (k - 1) as f64;
+    let mut bad = Vec::new();
+    for p in 0..b {
+        let mean = fits.iter().map(|f| f.beta[p]).sum::<f64>() / k as f64;
+        let s2 = fits.iter().map(|f| (f.beta[p] - mean).powi(2)).sum::<f64>() / (k - 1) as f64;
+        let sigma2 = fits.iter().map(|f| (scale * f.std[p]).powi(2)).sum::<f64>() / k as f64;
+        let r = s2 / sigma2;
+        if !(lower..=upper).contains(&r) {
+            bad.push(format!("β{}: s²/σ² = {r:.3}", p + 1));
+        }
+    }
+    if bad.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "outside [{lower:.3}, {upper:.3}] (K = {k}): {}",
+            bad.join(", ")
+        ))
+    }
+}
+
+/// The fit's own σ is the scatter of β̂ over repeated noise draws (model-D data of the
+/// same gaits, where the model is right), and the check fails when σ is inflated or
+/// deflated by 2×.
+#[test]
+fn the_fits_sigma_is_the_scatter_over_noise_draws() {
+    let v = geometry::Vehicle::vcuuv();
+    let fits = noise_draws(&v, Water::Discrete, DRAWS, SEED);
+    let result = sigma_check(&fits, 1.0);
+    assert!(result.is_ok(), "{}", result.unwrap_err());
+    for scale in [2.0, 0.5] {
+        assert!(
+            sigma_check(&fits, scale).is_err(),
+            "σ × {scale} passed the scatter check"
+        );
+    }
 }

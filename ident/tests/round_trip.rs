@@ -4,19 +4,46 @@
 
 mod common;
 
-use common::{model_d, random_chain, random_fourier, simulate};
+use common::{model_d, random_chain, random_fourier, sidak_z, simulate, three_sigma_level};
 use ident::NumericRegressor;
 use ident::data::{self, Sample};
-use ident::fit::{self, FitError};
+use ident::fit::{self, Fit, FitError};
 use ident::identification::{self, Options};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 use symbolic::mechanics::regressor::standard_values;
 
+/// The base parameters of `f` farther than `z_max` standard deviations from `truth`, as
+/// `name = β̂ ± σ against truth (z)`.
+fn outliers(y: &NumericRegressor, f: &Fit, truth: &[f64], z_max: f64) -> Vec<String> {
+    truth
+        .iter()
+        .enumerate()
+        .filter_map(|(b, t)| {
+            let z = (f.beta[b] - t) / f.std[b];
+            (z.abs() > z_max).then(|| {
+                format!(
+                    "{} = {} ± {} against {t} (z = {z:.2})",
+                    y.base_parameters()[b].name,
+                    f.beta[b],
+                    f.std[b]
+                )
+            })
+        })
+        .collect()
+}
+
 /// From model-D data with 1 % noise (given q̇, q̈), every base parameter comes back
-/// within 3σ, and the fit predicts a separate validation trajectory within 2 % RMS.
+/// within the 3σ family level of the truth, and the fit predicts a separate validation
+/// trajectory within 2 % RMS.
+///
+/// The three chains have 9 + 15 + 21 = 45 base parameters. Tested one by one at 3σ, a
+/// correct fit would raise a false alarm somewhere with probability 1 − (1 − 0.27 %)^45 ≈
+/// 11 %, so the per-parameter threshold is Šidák's for a family-wise 0.27 % (the level of
+/// one 3σ test): 4.0σ for 45 parameters (`common::sidak_z`).
 #[test]
 fn model_d_parameters_come_back_within_three_sigma() {
+    let mut fits = Vec::new();
     for (seed, n) in [(101u64, 2usize), (202, 3), (303, 4)] {
         let mut rng = StdRng::seed_from_u64(seed);
         let (links, moments) = random_chain(&mut rng, n);
@@ -27,17 +54,6 @@ fn model_d_parameters_come_back_within_three_sigma() {
         let excitation = random_fourier(&mut rng, n, 4, 0.5, 0.8);
         let data = simulate(&model, &excitation, 100.0, 4, u, 0.01, &mut rng);
         let f = fit::fit(&y, &data).unwrap();
-        for (b, t) in truth.iter().enumerate() {
-            let z = (f.beta[b] - t) / f.std[b];
-            assert!(
-                z.abs() < 3.0,
-                "n = {n}: {} = {} ± {} against {} (z = {z})",
-                y.base_parameters()[b].name,
-                f.beta[b],
-                f.std[b],
-                t
-            );
-        }
         let other = random_fourier(&mut rng, n, 3, 0.7, 0.6);
         let validation = simulate(&model, &other, 100.0, 3, u, 0.01, &mut rng);
         let p = fit::predict(&y, &f.beta, &validation);
@@ -52,11 +68,22 @@ fn model_d_parameters_come_back_within_three_sigma() {
                 "n = {n}, joint {i}: noise ratio {ratio}"
             );
         }
+        fits.push((n, y, f, truth));
+    }
+    let m: usize = fits.iter().map(|(_, y, _, _)| y.base_count()).sum();
+    assert_eq!(m, 45, "base parameters of the 2-, 3- and 4-link chains");
+    let z = sidak_z(three_sigma_level(), m);
+    assert!((z - 4.0).abs() < 0.02, "Šidák threshold for 45 tests: {z}");
+    for (n, y, f, truth) in &fits {
+        let out = outliers(y, f, truth, z);
+        assert!(out.is_empty(), "n = {n}: outside {z:.2}σ: {out:?}");
     }
 }
 
-/// The twin: with one base parameter of the truth perturbed by 10σ the 3σ test fails,
-/// and a model fitted at the wrong speed mispredicts.
+/// The twin: data from a perturbed model (link 3's centroidal inertia raised so that its
+/// base parameter moves by 6σ of the fit) fail the family-level 3σ check against the
+/// unperturbed truth, and pass it against their own; a fit with the speed zeroed is
+/// refused; a model fitted at the wrong speed mispredicts.
 #[test]
 fn the_round_trip_can_fail() {
     let mut rng = StdRng::seed_from_u64(404);
@@ -64,19 +91,44 @@ fn the_round_trip_can_fail() {
     let model = model_d(&links, &moments, 0.8);
     let y = NumericRegressor::new(&links.iter().map(|l| l.length).collect::<Vec<_>>()).unwrap();
     let truth = y.base_values(&standard_values(&links, &moments));
-    let data = simulate(
-        &model,
-        &random_fourier(&mut rng, 3, 4, 0.5, 0.8),
+    let excitation = random_fourier(&mut rng, 3, 4, 0.5, 0.8);
+    let data = simulate(&model, &excitation, 100.0, 4, 0.8, 0.01, &mut rng);
+    let f = fit::fit(&y, &data).unwrap();
+    let z = sidak_z(three_sigma_level(), y.base_count());
+    assert_eq!(outliers(&y, &f, &truth, z), Vec::<String>::new());
+
+    // The perturbation: ΔIc on link 3 moves β linearly; scale it to 6σ at its largest.
+    let shifted = |delta: f64| {
+        let mut l = links.clone();
+        l[2].inertia += delta;
+        l
+    };
+    let probe = 1e-3 * links[2].inertia;
+    let moved = y.base_values(&standard_values(&shifted(probe), &moments));
+    let sigmas = (0..truth.len())
+        .map(|b| (moved[b] - truth[b]).abs() / f.std[b])
+        .fold(0.0, f64::max);
+    let wrong = shifted(6.0 * probe / sigmas);
+    let wrong_truth = y.base_values(&standard_values(&wrong, &moments));
+    let mut rng = StdRng::seed_from_u64(405);
+    let wrong_data = simulate(
+        &model_d(&wrong, &moments, 0.8),
+        &excitation,
         100.0,
         4,
         0.8,
         0.01,
         &mut rng,
     );
-    let f = fit::fit(&y, &data).unwrap();
-    let z = (f.beta[0] - (truth[0] + 10.0 * f.std[0])) / f.std[0];
-    assert!(z.abs() > 3.0);
-    let wrong: Vec<Sample> = data
+    let g = fit::fit(&y, &wrong_data).unwrap();
+    let caught = outliers(&y, &g, &truth, z);
+    assert!(
+        !caught.is_empty(),
+        "a 6σ shift of link 3's inertia passed the {z:.2}σ check"
+    );
+    assert_eq!(outliers(&y, &g, &wrong_truth, z), Vec::<String>::new());
+
+    let zeroed: Vec<Sample> = data
         .iter()
         .map(|s| Sample {
             u: 0.0,
@@ -84,7 +136,7 @@ fn the_round_trip_can_fail() {
         })
         .collect();
     assert!(matches!(
-        fit::fit(&y, &wrong),
+        fit::fit(&y, &zeroed),
         Err(FitError::RankDeficient { .. })
     ));
     let fast: Vec<Sample> = data
@@ -205,6 +257,20 @@ fn bad_data_is_refused_with_a_reason() {
         }
         other => panic!("expected rank deficiency, got {other:?}"),
     }
+    // The samples written as CSV read back as they were (`{:e}` prints the shortest
+    // representation that reads back to the same f64).
     let csv = data::to_csv(&still, true);
-    assert!(data::parse(&csv, "x", 2).is_ok());
+    let record = data::parse(&csv, "x", 2).unwrap();
+    assert_eq!(record.t, still.iter().map(|s| s.t).collect::<Vec<_>>());
+    assert_eq!(record.q, still.iter().map(|s| s.q.clone()).collect::<Vec<_>>());
+    assert_eq!(record.tau, still.iter().map(|s| s.tau.clone()).collect::<Vec<_>>());
+    assert_eq!(
+        record.qd,
+        Some(still.iter().map(|s| s.qd.clone()).collect::<Vec<_>>())
+    );
+    assert_eq!(
+        record.qdd,
+        Some(still.iter().map(|s| s.qdd.clone()).collect::<Vec<_>>())
+    );
+    assert_eq!(record.u, Some(vec![1.0; still.len()]));
 }

@@ -110,7 +110,7 @@ fn compare(a: &dyn Dynamics, b: &dyn Dynamics, q: &[f64], qd: &[f64], qdd: &[f64
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").map_or(24, |v| v.parse().expect("PROPTEST_CASES is a number of cases")), ..ProptestConfig::default() })]
 
     #[test]
     fn the_loop_model_equals_the_reference(

@@ -489,3 +489,49 @@ impl Study {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exact_loop::Defect;
+
+    /// `a` and `b` agree to `rel` of the larger magnitude (plus 1e-15): the comparison of
+    /// `tests/sweep.rs`'s `the_fast_loop_equals_control_s_simulation`.
+    fn close(a: &Metrics, b: &Metrics, rel: f64) -> bool {
+        let near = |x: &[f64], y: &[f64]| {
+            x.iter()
+                .zip(y)
+                .all(|(x, y)| (x - y).abs() <= rel * x.abs().max(y.abs()) + 1e-15)
+        };
+        near(&a.mean_pos_err, &b.mean_pos_err)
+            && near(&a.max_pos_err, &b.max_pos_err)
+            && near(&a.mean_vel_err, &b.mean_vel_err)
+            && near(&a.max_vel_err, &b.max_vel_err)
+    }
+
+    /// The twin of the fast loop's equality with control's simulation: the same
+    /// comparison, at the same 1e-9, rejects a fast loop whose desired state is tabulated
+    /// one step late or whose periodic read-back of g uses a period one step too long,
+    /// while the intact loop passes it.
+    #[test]
+    fn a_broken_fast_loop_is_told_from_control_s_simulation() {
+        let study = Study::new(&Vehicle::vcuuv(), &Settings::model_error(1)).unwrap();
+        let factors = Perturbation::draws(study.nominal.len(), 0.25, 7, 0)
+            .find(|f| study.design_model(f).is_ok())
+            .unwrap();
+        let design = study.design_model(&factors).unwrap();
+        let slow = study.run_control(&design).unwrap();
+        let fast = study.run_designed(&design).unwrap();
+        assert!(close(&fast, &slow, 1e-9), "{fast:?} vs {slow:?}");
+        assert!(
+            study.reference.is_periodic(),
+            "the VCUUV's gait period is a whole number of half steps"
+        );
+        for defect in [Defect::DesiredOneStepLate, Defect::PeriodOneStepLong] {
+            let mut broken = Study::new(&Vehicle::vcuuv(), &Settings::model_error(1)).unwrap();
+            broken.reference.break_with(defect);
+            let wrong = broken.run_designed(&design).unwrap();
+            assert!(!close(&wrong, &slow, 1e-9), "{defect:?}: {wrong:?} vs {slow:?}");
+        }
+    }
+}

@@ -47,7 +47,7 @@ fn cholesky_pivots(a: &[f64], n: usize) -> Result<Vec<f64>, usize> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").map_or(64, |v| v.parse().expect("PROPTEST_CASES is a number of cases")), ..ProptestConfig::default() })]
 
     #[test]
     fn inertia_is_symmetric_positive_definite(

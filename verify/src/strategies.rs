@@ -132,3 +132,32 @@ pub fn density() -> impl Strategy<Value = f64> {
 pub fn speed() -> impl Strategy<Value = f64> {
     0.0..=3.0_f64
 }
+
+/// A proptest configuration running `default` cases unless the environment variable
+/// `PROPTEST_CASES` asks for another count (so CI can raise every property test at once).
+///
+/// # Panics
+///
+/// When `PROPTEST_CASES` is set but is not a whole number: a mistyped count must not
+/// silently run the default.
+pub fn config(default: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases: cases(default),
+        ..ProptestConfig::default()
+    }
+}
+
+/// The number of property-test cases: `PROPTEST_CASES` when set, else `default`.
+///
+/// # Panics
+///
+/// When `PROPTEST_CASES` is set but is not a whole number.
+pub fn cases(default: u32) -> u32 {
+    match std::env::var("PROPTEST_CASES") {
+        Ok(v) => v
+            .trim()
+            .parse()
+            .unwrap_or_else(|_| panic!("PROPTEST_CASES = {v:?} is not a number of cases")),
+        Err(_) => default,
+    }
+}

@@ -345,7 +345,7 @@ fn hydro_case() -> impl Strategy<Value = (Chain, Depth, f64, f64, strategies::Jo
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(verify::strategies::config(64))]
 
     /// The direct integral equals the per-link by-parts form for random chains, profiles
     /// and states. Both sides are exact quadratures (Gauss 3-point vs Boole 5-point, each

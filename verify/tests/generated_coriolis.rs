@@ -97,7 +97,7 @@ fn check_coriolis(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(verify::strategies::config(64))]
 
     /// Random chains of 1 to 8 links at random states.
     #[test]

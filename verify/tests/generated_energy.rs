@@ -253,7 +253,7 @@ fn case_state_coefficients() -> impl Strategy<Value = (Case, State, Vec<f64>, Ve
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(verify::strategies::config(48))]
 
     /// Pointwise power balance: random chains, states and torques (τ = H q̈ + c of the
     /// random q̈, so the accelerations are those of the state strategy).

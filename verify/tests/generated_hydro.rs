@@ -7,6 +7,9 @@
 //!   hydrodynamic torque at random states equals `verify::ebt_torque`; M = Λ + H(0).
 //! - The linear forward dynamics solves M q̈ + Ω q̇ + E q = τ with the reference matrices,
 //!   and A, B equal its numerical Jacobian.
+//!
+//! Both hold the loop model (`models::AnyChain`) at 1 to 16 links and the committed
+//! snapshot `generated/snapshots/vcuuv.rs`, compiled here from its text, too.
 
 mod common;
 
@@ -16,7 +19,13 @@ use common::{
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use std::f64::consts::FRAC_PI_4;
-use verify::{ebt_matrices, ebt_torque, mass_matrix};
+use verify::{Chain, LinkParams, ebt_matrices, ebt_torque, mass_matrix};
+
+/// The committed snapshot of the baked VCUUV module, compiled from its text.
+#[allow(dead_code, clippy::all)] // only the `Dynamics` value is exercised here
+mod snapshot {
+    include!("../../generated/snapshots/vcuuv.rs");
+}
 
 /// Relative rounding allowed for one evaluation of an EBT quantity against its bound
 /// ([`HydroBounds`]). tests/ebt.rs shows the direct integral and an independent by-parts
@@ -206,7 +215,7 @@ fn hydro_case_and_state() -> impl Strategy<Value = (Case, State)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(verify::strategies::config(64))]
 
     /// Random chains, depth tables, densities, speeds and states.
     #[test]
@@ -235,6 +244,111 @@ proptest! {
         let result = check_state_space(&common::VCUUV, &case, &s, &tau);
         prop_assert!(result.is_ok(), "{}", result.unwrap_err());
     }
+
+    /// The loop model: random chains of 1 to 16 links, depth tables, densities, speeds
+    /// and states; Λ, Ω, E, M, the hydrodynamic torque and model F with A, B.
+    #[test]
+    fn loop_model_hydrodynamics_equal_direct_ebt_integration(
+        (case, s) in common::with_state(common::hydro_case(1..=16))
+    ) {
+        let model = case.loop_model();
+        let result = check_hydro(&model, &case, &s);
+        prop_assert!(result.is_ok(), "{}", result.unwrap_err());
+        let tau = Dynamics::inverse_dynamics_hydro(&model, &s.q(), &s.qd(), &s.qdd());
+        let result = check_state_space(&model, &case, &s, &tau);
+        prop_assert!(result.is_ok(), "{}", result.unwrap_err());
+    }
+
+    /// The committed snapshot with the docs/model.md §2 estimated depth profile.
+    #[test]
+    fn committed_snapshot_hydrodynamics(s in common::state(4)) {
+        let case = Case::vcuuv();
+        let result = check_hydro(&snapshot::vcuuv::Model, &case, &s);
+        prop_assert!(result.is_ok(), "{}", result.unwrap_err());
+        let tau = DVector::from_column_slice(&s.qdd);
+        let result = check_state_space(&snapshot::vcuuv::Model, &case, &s, &tau);
+        prop_assert!(result.is_ok(), "{}", result.unwrap_err());
+    }
+}
+
+/// A 12-link tail (beyond the precompiled modules) in sea water at 1.4 m/s, its depth
+/// growing linearly from 0.05 m to 0.3 m.
+fn twelve_link_tail() -> Case {
+    let links: Vec<LinkParams> = (0..12)
+        .map(|i| {
+            let x = i as f64;
+            LinkParams {
+                mass: 1.5 + 0.5 * (x * 0.7).cos(),
+                inertia: 0.01 + 0.004 * (x * 0.9).sin(),
+                length: 0.12,
+                centroid: 0.05,
+            }
+        })
+        .collect();
+    let chain = Chain::new(links).expect("valid chain");
+    let tail = chain.tail_length();
+    let depth = verify::Depth::new(vec![0.0, 0.5 * tail, tail], vec![0.05, 0.2, 0.3])
+        .expect("valid profile");
+    Case {
+        chain,
+        depth,
+        rho: 1025.0,
+        speed: 1.4,
+    }
+}
+
+/// The hydrodynamics checks have teeth on the loop model: a 12-link loop model built with
+/// link 12's first moment ∫x m_a 1 % off, or with its trailing-edge m_a(l) dropped, or at a
+/// speed 1 % off, is rejected by the direct EBT integration or by model F.
+#[test]
+fn hydro_checks_reject_wrong_loop_models() {
+    let case = twelve_link_tail();
+    let n = case.joints();
+    let s = State::new(
+        &(0..n).map(|i| 0.2 * (i as f64).sin()).collect::<Vec<_>>(),
+        &(0..n).map(|i| 1.5 * (i as f64 * 0.5).cos()).collect::<Vec<_>>(),
+        &(0..n).map(|i| 4.0 * (i as f64 * 0.3).sin()).collect::<Vec<_>>(),
+    );
+    let tau = DVector::from_fn(n, |i, _| 10.0 * (i as f64 * 0.8).cos());
+    let right = case.loop_model();
+    assert_eq!(check_hydro(&right, &case, &s), Ok(()));
+    assert_eq!(check_state_space(&right, &case, &s, &tau), Ok(()));
+    // A loop model built from given moments and speed, everything else as `case`.
+    let built = |moments: Vec<[f64; 5]>, speed: f64| {
+        let moments = moments
+            .into_iter()
+            .map(dynamics::Moments::from_array)
+            .collect();
+        let p = models::Parameters::try_new(case.links(), moments, speed).expect("valid");
+        models::AnyChain::from_constants(
+            &models::Constants::evaluate(common::derivation(n), &p).expect("tables"),
+        )
+    };
+    let mut moments = case.moments();
+    moments[11][1] *= 1.01;
+    let shifted = built(moments, case.speed);
+    common::assert_rejects(
+        "link 12 ∫x m_a 1 % off",
+        check_hydro(&shifted, &case, &s),
+        "direct EBT",
+    );
+    common::assert_rejects(
+        "link 12 ∫x m_a 1 % off (model F)",
+        check_state_space(&shifted, &case, &s, &tau),
+        "linear residual",
+    );
+    let mut moments = case.moments();
+    moments[11][4] = 0.0;
+    common::assert_rejects(
+        "link 12 m_a(l) dropped",
+        check_hydro(&built(moments, case.speed), &case, &s),
+        "direct EBT",
+    );
+    common::assert_rejects(
+        "speed 1 % off",
+        check_hydro(&built(case.moments(), 1.01 * case.speed), &case, &s),
+        "direct EBT",
+    );
 }
 
 fn vcuuv_state() -> State {

@@ -43,7 +43,7 @@ fn check_inertia_is_energy_hessian(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(verify::strategies::config(64))]
 
     /// Random chains of 1 to 8 links at random angles.
     #[test]

@@ -8,12 +8,23 @@
 //! - forward: q̈ → τ = ID(q̈) → FD(τ) reproduces q̈ to max(1e-10, 64 n ε κ) of |q̈|∞, κ the
 //!   2-norm condition number of the solved matrix (H or H + Λ): no solver can do better
 //!   than ε κ, and random chains reach κ ≈ 1e8 (a 50 kg link next to a 1e-4 kg·m² fin).
+//!
+//! The same round trips hold the loop model (`models::AnyChain`) at 1 to 16 links and
+//! the committed snapshot `generated/snapshots/vcuuv.rs`; with the inverse dynamics held
+//! to Newton–Euler and the EBT integration (`generated_reference.rs`,
+//! `generated_hydro.rs`), they pin the forward dynamics to the references.
 
 mod common;
 
 use common::{Case, Dynamics, EPS, Mutant, Mutation, State, compare_vectors};
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
+
+/// The committed snapshot of the baked VCUUV module, compiled from its text.
+#[allow(dead_code, clippy::all)] // only the `Dynamics` value is exercised here
+mod snapshot {
+    include!("../../generated/snapshots/vcuuv.rs");
+}
 
 /// Required relative accuracy of the round trips.
 const REL: f64 = 1e-10;
@@ -85,7 +96,13 @@ fn check_inversion(
 }
 
 fn case_state_torque() -> impl Strategy<Value = (Case, State, Vec<f64>)> {
-    common::with_state(common::hydro_case(1..=8)).prop_flat_map(|(c, s)| {
+    cases_states_torques(1..=8)
+}
+
+fn cases_states_torques(
+    links: std::ops::RangeInclusive<usize>,
+) -> impl Strategy<Value = (Case, State, Vec<f64>)> {
+    common::with_state(common::hydro_case(links)).prop_flat_map(|(c, s)| {
         let n = c.joints();
         (
             Just(c),
@@ -96,7 +113,34 @@ fn case_state_torque() -> impl Strategy<Value = (Case, State, Vec<f64>)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(verify::strategies::config(64))]
+
+    /// The loop model: random chains of 1 to 16 links, depth tables, speeds, states and
+    /// torques (N·m).
+    #[test]
+    fn loop_model_forward_dynamics_inverts_inverse_dynamics(
+        (case, s, tau) in cases_states_torques(1..=16)
+    ) {
+        let model = case.loop_model();
+        let tau = DVector::from_vec(tau);
+        for plant in [Plant::Rigid, Plant::Hydro] {
+            let result = check_inversion(&model, plant, &s, &tau);
+            prop_assert!(result.is_ok(), "{}", result.unwrap_err());
+        }
+    }
+
+    /// The committed snapshot.
+    #[test]
+    fn committed_snapshot_forward_dynamics_inverts_inverse_dynamics(
+        s in common::state(4),
+        tau in proptest::collection::vec(-50.0..=50.0_f64, 4),
+    ) {
+        let tau = DVector::from_vec(tau);
+        for plant in [Plant::Rigid, Plant::Hydro] {
+            let result = check_inversion(&snapshot::vcuuv::Model, plant, &s, &tau);
+            prop_assert!(result.is_ok(), "{}", result.unwrap_err());
+        }
+    }
 
     /// Random chains (with random depth tables and speeds), states and torques (N·m).
     #[test]
@@ -147,6 +191,58 @@ fn inversion_check_rejects_wrong_models() {
     ] {
         let mutant = Mutant {
             model: case.model(),
+            mutation,
+        };
+        common::assert_rejects(
+            &format!("{mutation:?}"),
+            check_inversion(&mutant, plant, &s, &tau),
+            &format!("{plant:?}"),
+        );
+    }
+}
+
+/// The round trips have teeth on the loop model: a 12-link loop model with one
+/// acceleration 1 % off, the Coriolis term dropped from its rigid forward dynamics, or
+/// Ω q̇ dropped from its hydrodynamic inverse dynamics is rejected.
+#[test]
+fn inversion_check_rejects_wrong_loop_models() {
+    let links = (0..12)
+        .map(|i| {
+            let x = i as f64;
+            verify::LinkParams {
+                mass: 1.5 + 0.5 * (x * 0.7).cos(),
+                inertia: 0.01 + 0.004 * (x * 0.9).sin(),
+                length: 0.12,
+                centroid: 0.05,
+            }
+        })
+        .collect();
+    let chain = verify::Chain::new(links).expect("valid chain");
+    let tail = chain.tail_length();
+    let case = Case {
+        depth: verify::Depth::new(vec![0.0, tail], vec![0.05, 0.3]).expect("valid profile"),
+        chain,
+        rho: 1025.0,
+        speed: 1.4,
+    };
+    let n = case.joints();
+    let s = State::new(
+        &(0..n).map(|i| 0.2 * (i as f64).sin()).collect::<Vec<_>>(),
+        &(0..n).map(|i| 1.5 * (i as f64 * 0.5).cos()).collect::<Vec<_>>(),
+        &(0..n).map(|i| 4.0 * (i as f64 * 0.3).sin()).collect::<Vec<_>>(),
+    );
+    let tau = DVector::from_fn(n, |i, _| 10.0 * (i as f64 * 0.8).cos());
+    for plant in [Plant::Rigid, Plant::Hydro] {
+        assert_eq!(check_inversion(&case.loop_model(), plant, &s, &tau), Ok(()));
+    }
+    for (mutation, plant) in [
+        (Mutation::ForwardDynamicsEntry(7), Plant::Rigid),
+        (Mutation::ForwardDynamicsWithoutCoriolis, Plant::Rigid),
+        (Mutation::ForwardHydroEntry(11), Plant::Hydro),
+        (Mutation::InverseHydroWithoutDamping, Plant::Hydro),
+    ] {
+        let mutant = Mutant {
+            model: case.loop_model(),
             mutation,
         };
         common::assert_rejects(

@@ -122,7 +122,7 @@ fn case_and_trajectory() -> impl Strategy<Value = (Case, Trajectory)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(verify::strategies::config(48))]
 
     /// Random chains of 1 to 8 links on random trajectories.
     #[test]

@@ -27,7 +27,7 @@ fn energy(chain: &Chain, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(verify::strategies::config(64))]
 
     /// H from CRBA equals ∂²T/∂q̇² with T from forward kinematics.
     ///

@@ -43,11 +43,12 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// The two ways the workspace's `proptest!` blocks are configured both keep the default,
+/// The ways the workspace's `proptest!` blocks are configured all keep the default,
 /// file persistence parallel to the source file.
 #[test]
 fn configured_runs_persist_failures() {
     for config in [
+        verify::strategies::config(64),
         Config::with_cases(48),
         Config {
             cases: 64,

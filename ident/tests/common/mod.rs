@@ -101,3 +101,62 @@ pub fn simulate(
 }
 
 pub mod model_c;
+
+/// The complementary error function erfc(x), by the Chebyshev fit of Press et al.,
+/// *Numerical Recipes* (2nd ed., §6.2, `erfcc`): fractional error below 1.2e-7 for every x,
+/// far finer than the thresholds it sets here.
+pub fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let poly = -z * z - 1.265_512_23
+        + t * (1.000_023_68
+            + t * (0.374_091_96
+                + t * (0.096_784_18
+                    + t * (-0.186_288_06
+                        + t * (0.278_868_07
+                            + t * (-1.135_203_98
+                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+    let r = t * poly.exp();
+    if x >= 0.0 { r } else { 2.0 - r }
+}
+
+/// The two-sided normal threshold z with P(|Z| > z) = `p` (Z standard normal), by
+/// bisection on [`erfc`]: P(|Z| > z) = erfc(z/√2).
+pub fn two_sided_z(p: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0_f64, 40.0_f64);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if erfc(mid / std::f64::consts::SQRT_2) > p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The family-wise false-alarm probability of one two-sided 3σ test, P(|Z| > 3) = 0.27 %:
+/// the level every multiple-parameter check here is held to as a family.
+pub fn three_sigma_level() -> f64 {
+    erfc(3.0 / std::f64::consts::SQRT_2)
+}
+
+/// Šidák's threshold for `m` two-sided z-tests that together raise a false alarm with
+/// probability `family` when every null holds and the tests are independent (for
+/// dependent tests it is conservative for the usual positively dependent estimates, and
+/// Bonferroni's α/m, which holds for any dependence, differs from it by under 0.1 % of z
+/// here): each test runs at α' = 1 − (1 − family)^(1/m).
+pub fn sidak_z(family: f64, m: usize) -> f64 {
+    let per_test = 1.0 - (1.0 - family).powf(1.0 / m as f64);
+    two_sided_z(per_test)
+}
+
+/// Wilson and Hilferty's approximation to the chi-square quantile with `k` degrees of
+/// freedom at standard-normal deviate `z`: k (1 − 2/(9k) + z √(2/(9k)))³ (relative
+/// error under 1 % for k ≥ 20 and |z| ≤ 4, Johnson, Kotz and Balakrishnan, *Continuous
+/// Univariate Distributions*, vol. 1, §18.8).
+pub fn chi_square_quantile(k: usize, z: f64) -> f64 {
+    let k = k as f64;
+    let a = 2.0 / (9.0 * k);
+    k * (1.0 - a + z * a.sqrt()).powi(3)
+}

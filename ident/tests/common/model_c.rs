@@ -64,6 +64,14 @@ pub struct Outcome {
     /// The physical-consistency rules (docs/model.md §12.7) the fit breaks by more than 3σ,
     /// as `name: rule`.
     pub violations: Vec<String>,
+    /// The depth profile's base parameters β (the prior), SI.
+    pub prior_beta: Vec<f64>,
+    /// The measured (noisy) validation samples.
+    pub measured: Vec<Sample>,
+    /// The same samples without their noise.
+    pub clean: Vec<Sample>,
+    /// The standard deviation of the torque noise per joint, N·m.
+    pub sigma: Vec<f64>,
 }
 
 /// The training gaits: the vehicle's gait at 0.6 and 1.4 times its frequency, 0.5 and 1.25
@@ -205,6 +213,8 @@ pub fn round_trip(vehicle: &Vehicle, water: Water, seed: u64) -> Outcome {
         .map(|v| format!("{}: {}", v.name, v.rule))
         .collect();
     Outcome {
+        prior_beta: prior.clone(),
+        sigma: sigma.clone(),
         violations,
         samples: data.len(),
         validation: fit::predict(&y, &f.beta, &validation).relative,
@@ -213,5 +223,28 @@ pub fn round_trip(vehicle: &Vehicle, water: Water, seed: u64) -> Outcome {
         per_joint,
         shifted,
         fit: f,
+        measured: validation,
+        clean,
     }
+}
+
+/// The training fit of [`round_trip`] repeated over `draws` independent noise draws of the
+/// same noise level (seeds `seed`, `seed + 1`, …) on the same noise-free training torques:
+/// the scatter of β̂ over the draws is what the fit's own σ claims to be.
+pub fn noise_draws(vehicle: &Vehicle, water: Water, draws: usize, seed: u64) -> Vec<Fit> {
+    let (rate, periods) = (100.0, 4);
+    let training: Vec<Sample> = training_gaits(&vehicle.gait)
+        .iter()
+        .flat_map(|g| swim(vehicle, g, water, rate, periods))
+        .collect();
+    let sigma: Vec<f64> = rms(&training).iter().map(|r| 0.01 * r).collect();
+    let lengths: Vec<f64> = vehicle.links.iter().map(|l| l.length).collect();
+    let y = NumericRegressor::new(&lengths).expect("a valid chain");
+    (0..draws as u64)
+        .map(|k| {
+            let mut rng = StdRng::seed_from_u64(seed + k);
+            let data = noisy(&training, &sigma, &mut rng);
+            fit::fit(&y, &data).expect("the swimming gaits determine every base parameter")
+        })
+        .collect()
 }

@@ -108,7 +108,9 @@ fn column(n: usize, f: impl FnOnce(&mut [f64])) -> DVector<f64> {
     DVector::from_vec(buf)
 }
 
-impl Dynamics for Model {
+/// Every evaluator of the interface: the generated modules ([`Model`]), the loop model
+/// ([`models::AnyChain`]) and the committed snapshot module the tests include.
+impl<T: Interface + fmt::Debug> Dynamics for T {
     fn links(&self) -> usize {
         Interface::links(self)
     }
@@ -260,9 +262,9 @@ pub enum Mutation {
 /// A generated model with one [`Mutation`] applied to its outputs; every other output is
 /// passed through unchanged.
 #[derive(Debug, Clone)]
-pub struct Mutant {
-    /// The correct generated model.
-    pub model: Model,
+pub struct Mutant<M = Model> {
+    /// The correct model (generated, or the loop model).
+    pub model: M,
     /// The error introduced.
     pub mutation: Mutation,
 }
@@ -277,7 +279,7 @@ fn bump_matrix(mut m: DMatrix<f64>, i: usize, j: usize) -> DMatrix<f64> {
     m
 }
 
-impl Dynamics for Mutant {
+impl<M: Dynamics> Dynamics for Mutant<M> {
     fn links(&self) -> usize {
         Dynamics::links(&self.model)
     }
@@ -538,6 +540,22 @@ impl Case {
         runtime(&self.links(), &self.moments(), self.speed)
     }
 
+    /// The loop model (`models::AnyChain`, the evaluator commands use beyond
+    /// [`generated::Precompiled`]'s 8 links) of this case, on a derivation built once per
+    /// link count.
+    pub fn loop_model(&self) -> models::AnyChain {
+        let moments = self
+            .moments()
+            .iter()
+            .map(|m| dynamics::Moments::from_array(*m))
+            .collect();
+        let params = models::Parameters::try_new(self.links(), moments, self.speed)
+            .unwrap_or_else(|e| panic!("loop model rejected {self:?}: {e}"));
+        let constants = models::Constants::evaluate(derivation(self.joints()), &params)
+            .unwrap_or_else(|e| panic!("loop model tables for {self:?}: {e}"));
+        models::AnyChain::from_constants(&constants)
+    }
+
     /// The same case with link `link`'s field scaled by `factor` (for wrong-parameter
     /// mutants; the caller keeps the centroid within the link).
     pub fn with_link(&self, link: usize, change: impl FnOnce(&mut LinkParams)) -> Case {
@@ -548,6 +566,17 @@ impl Case {
             ..self.clone()
         }
     }
+}
+
+/// The symbolic derivation of an `n`-link chain (1 ≤ n ≤ [`verify::MAX_LINKS`]), derived
+/// on first use and kept for the process (a 16-link derivation takes a noticeable fraction
+/// of a second; property tests ask for it at every case).
+pub fn derivation(n: usize) -> &'static models::Derivation {
+    static CACHE: [std::sync::OnceLock<models::Derivation>; verify::MAX_LINKS + 1] =
+        [const { std::sync::OnceLock::new() }; verify::MAX_LINKS + 1];
+    CACHE[n].get_or_init(|| {
+        models::Derivation::new(n).unwrap_or_else(|e| panic!("{n}-link derivation: {e}"))
+    })
 }
 
 /// A joint state as plain vectors (readable in counterexamples): angles q (rad), rates q̇
