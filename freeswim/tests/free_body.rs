@@ -87,10 +87,17 @@ fn clamping_check_has_teeth() {
     // forebody's mass now sits farther from joint 1) and leaves the clamped joint rows the
     // fixed-base H, since the joints do not move the forebody.
     let mut forward = v.clone();
-    forward.forebody.as_mut().expect("the VCUUV has a forebody").centroid += 0.05;
+    forward
+        .forebody
+        .as_mut()
+        .expect("the VCUUV has a forebody")
+        .centroid += 0.05;
     let moved = Swimmer::new(&forward, Medium::Vacuum).unwrap();
     let right = Swimmer::new(&v, Medium::Vacuum).unwrap();
-    let (e_moved, e_right) = (moved.equations(&q, &[0.0; 7]), right.equations(&q, &[0.0; 7]));
+    let (e_moved, e_right) = (
+        moved.equations(&q, &[0.0; 7]),
+        right.equations(&q, &[0.0; 7]),
+    );
     let scale = e_right.mass.amax();
     let joints = (0..16)
         .map(|k| (e_moved.mass[(3 + k / 4, 3 + k % 4)] - h[k]).abs() / h[0])
@@ -100,7 +107,10 @@ fn clamping_check_has_teeth() {
         .flat_map(|i| (0..7).map(move |j| (i, j)))
         .map(|(i, j)| (e_moved.mass[(i, j)] - e_right.mass[(i, j)]).abs() / scale)
         .fold(0.0_f64, f64::max);
-    assert!(base > 1e-3, "the base rows did not see the forebody centroid: {base}");
+    assert!(
+        base > 1e-3,
+        "the base rows did not see the forebody centroid: {base}"
+    );
 }
 
 /// In vacuum, with the joints moving along the gait and no external force, linear and angular
@@ -210,6 +220,9 @@ fn momentum_drift_sees_a_broken_vacuum_model() {
     let right = vacuum_drift(1.0);
     assert!(right < 1e-6, "true model drifts: {right}");
     let broken = vacuum_drift(0.9);
-    assert!(broken > 1e-3, "a broken velocity-product force conserves momentum: {broken}");
+    assert!(
+        broken > 1e-3,
+        "a broken velocity-product force conserves momentum: {broken}"
+    );
     println!("vacuum drift: true {right:e}, broken {broken:e}");
 }

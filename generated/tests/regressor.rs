@@ -389,7 +389,9 @@ fn reference_chain(links: &[Link]) -> verify::Chain {
 fn profile_moments(links: &[Link], depth: &verify::Depth, rho: f64) -> Vec<Moments> {
     let ma = |x: f64| {
         let p = depth.positions();
-        depth.added_mass_at(x.clamp(p[0], p[p.len() - 1]), rho).unwrap()
+        depth
+            .added_mass_at(x.clamp(p[0], p[p.len() - 1]), rho)
+            .unwrap()
     };
     let mut start = 0.0;
     links
@@ -397,7 +399,13 @@ fn profile_moments(links: &[Link], depth: &verify::Depth, rho: f64) -> Vec<Momen
         .map(|l| {
             let end = start + l.length;
             let mut cuts = vec![start];
-            cuts.extend(depth.positions().iter().copied().filter(|&k| k > start && k < end));
+            cuts.extend(
+                depth
+                    .positions()
+                    .iter()
+                    .copied()
+                    .filter(|&k| k > start && k < end),
+            );
             cuts.push(end);
             let mut m = [0.0; 5];
             for w in cuts.windows(2) {
@@ -442,9 +450,8 @@ fn against_independent(
     let p = 8 * n;
     let vec = |v: &[f64]| nalgebra::DVector::from_column_slice(v);
     let (qv, qdv, qddv) = (vec(q), vec(qd), vec(qdd));
-    let newton_euler = |l: &[Link]| {
-        verify::inverse_dynamics(&reference_chain(l), &qv, &qdv, &qddv).unwrap()
-    };
+    let newton_euler =
+        |l: &[Link]| verify::inverse_dynamics(&reference_chain(l), &qv, &qdv, &qddv).unwrap();
     let size = |pi: &[f64], i: usize| (0..p).map(|c| (y[i * p + c] * pi[c]).abs()).sum::<f64>();
     let none = vec![Moments::from_array([0.0; 5]); n];
     let base_pi = standard_values(links, &none);
@@ -453,9 +460,18 @@ fn against_independent(
     for k in 0..n {
         let l = links[k];
         let changes = [
-            Link { mass: 2.0 * l.mass, ..l },
-            Link { centroid: 0.5 * l.centroid + 0.25 * l.length, ..l },
-            Link { inertia: 1.5 * l.inertia, ..l },
+            Link {
+                mass: 2.0 * l.mass,
+                ..l
+            },
+            Link {
+                centroid: 0.5 * l.centroid + 0.25 * l.length,
+                ..l
+            },
+            Link {
+                inertia: 1.5 * l.inertia,
+                ..l
+            },
         ];
         for change in changes {
             let mut other = links.to_vec();
@@ -473,7 +489,15 @@ fn against_independent(
     let chain = reference_chain(links);
     for depth in profiles {
         let mu = standard_values(
-            &vec![Link { mass: 0.0, inertia: 0.0, length: 1.0, centroid: 0.0 }; n],
+            &vec![
+                Link {
+                    mass: 0.0,
+                    inertia: 0.0,
+                    length: 1.0,
+                    centroid: 0.0
+                };
+                n
+            ],
             &profile_moments(links, depth, rho),
         );
         let tau = verify::ebt_torque(&chain, depth, rho, u, &qv, &qdv, &qddv).unwrap();
@@ -558,19 +582,61 @@ fn y_agrees_with_newton_euler_and_direct_ebt() {
 #[test]
 fn the_independent_comparison_can_fail() {
     let links = [
-        Link { mass: 4.0, inertia: 0.05, length: 0.3, centroid: 0.12 },
-        Link { mass: 2.5, inertia: 0.02, length: 0.25, centroid: 0.1 },
-        Link { mass: 1.5, inertia: 0.01, length: 0.2, centroid: 0.08 },
+        Link {
+            mass: 4.0,
+            inertia: 0.05,
+            length: 0.3,
+            centroid: 0.12,
+        },
+        Link {
+            mass: 2.5,
+            inertia: 0.02,
+            length: 0.25,
+            centroid: 0.1,
+        },
+        Link {
+            mass: 1.5,
+            inertia: 0.01,
+            length: 0.2,
+            centroid: 0.08,
+        },
     ];
     let mom = moments(&links, &[(20.0, 15.0), (15.0, 8.0), (8.0, 12.0)]);
     let (q, qd, qdd, u) = ([0.3, -0.5, 0.7], [1.1, -0.4, 2.0], [-3.0, 5.0, 1.5], 0.9);
     let e = runtime(&links, &mom, u, &q, &qd, &qdd, u);
-    let right = against_independent(&e.y, &links, &profiles(&links, 0.2), 1025.0, &q, &qd, &qdd, u);
+    let right = against_independent(
+        &e.y,
+        &links,
+        &profiles(&links, 0.2),
+        1025.0,
+        &q,
+        &qd,
+        &qdd,
+        u,
+    );
     assert!(right <= 1.0, "{right}");
     let mut longer = links;
     longer[1].length *= 1.001;
-    let wrong = against_independent(&e.y, &longer, &profiles(&longer, 0.2), 1025.0, &q, &qd, &qdd, u);
+    let wrong = against_independent(
+        &e.y,
+        &longer,
+        &profiles(&longer, 0.2),
+        1025.0,
+        &q,
+        &qd,
+        &qdd,
+        u,
+    );
     assert!(wrong > 1.0, "a 0.1 % longer link 2 passed: {wrong}");
-    let fast = against_independent(&e.y, &links, &profiles(&links, 0.2), 1025.0, &q, &qd, &qdd, 1.01 * u);
+    let fast = against_independent(
+        &e.y,
+        &links,
+        &profiles(&links, 0.2),
+        1025.0,
+        &q,
+        &qd,
+        &qdd,
+        1.01 * u,
+    );
     assert!(fast > 1.0, "a speed 1 % off passed: {fast}");
 }

@@ -141,7 +141,9 @@ fn documented_numbers_hold(y: &NumericRegressor, c: &Outcome, d: &Outcome) {
     assert_eq!(c.violations.len(), 5, "violations: {:?}", c.violations);
     for name in ["mLc2R", "mLc3R"] {
         assert!(
-            c.violations.iter().any(|v| v.starts_with(&format!("{name}:"))),
+            c.violations
+                .iter()
+                .any(|v| v.starts_with(&format!("{name}:"))),
             "{name} not among {:?}",
             c.violations
         );
@@ -177,14 +179,21 @@ fn a_model_error_of_1_7_percent_is_caught(y: &NumericRegressor, c: &Outcome) {
     assert!(error(hi) > 0.017);
     for _ in 0..40 {
         let mid = 0.5 * (lo + hi);
-        if error(mid) < 0.017 { lo = mid } else { hi = mid }
+        if error(mid) < 0.017 {
+            lo = mid
+        } else {
+            hi = mid
+        }
     }
     let wrong = at(hi);
     assert!((error(hi) - 0.017).abs() < 1e-4);
     let measured = fit::predict(y, &wrong, &c.measured).relative;
     assert!(measured < 0.02, "the old bound accepts it: {measured}");
     let result = excess_check(y, &wrong, &c.measured, &c.clean, &c.sigma);
-    assert!(result.is_err(), "excess check accepted a 1.7 % model error: {result:?}");
+    assert!(
+        result.is_err(),
+        "excess check accepted a 1.7 % model error: {result:?}"
+    );
 }
 
 /// Number of noise draws for the σ check.

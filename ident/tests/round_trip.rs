@@ -262,8 +262,14 @@ fn bad_data_is_refused_with_a_reason() {
     let csv = data::to_csv(&still, true);
     let record = data::parse(&csv, "x", 2).unwrap();
     assert_eq!(record.t, still.iter().map(|s| s.t).collect::<Vec<_>>());
-    assert_eq!(record.q, still.iter().map(|s| s.q.clone()).collect::<Vec<_>>());
-    assert_eq!(record.tau, still.iter().map(|s| s.tau.clone()).collect::<Vec<_>>());
+    assert_eq!(
+        record.q,
+        still.iter().map(|s| s.q.clone()).collect::<Vec<_>>()
+    );
+    assert_eq!(
+        record.tau,
+        still.iter().map(|s| s.tau.clone()).collect::<Vec<_>>()
+    );
     assert_eq!(
         record.qd,
         Some(still.iter().map(|s| s.qd.clone()).collect::<Vec<_>>())

@@ -531,7 +531,10 @@ mod tests {
             let mut broken = Study::new(&Vehicle::vcuuv(), &Settings::model_error(1)).unwrap();
             broken.reference.break_with(defect);
             let wrong = broken.run_designed(&design).unwrap();
-            assert!(!close(&wrong, &slow, 1e-9), "{defect:?}: {wrong:?} vs {slow:?}");
+            assert!(
+                !close(&wrong, &slow, 1e-9),
+                "{defect:?}: {wrong:?} vs {slow:?}"
+            );
         }
     }
 }

@@ -306,8 +306,12 @@ fn hydro_checks_reject_wrong_loop_models() {
     let n = case.joints();
     let s = State::new(
         &(0..n).map(|i| 0.2 * (i as f64).sin()).collect::<Vec<_>>(),
-        &(0..n).map(|i| 1.5 * (i as f64 * 0.5).cos()).collect::<Vec<_>>(),
-        &(0..n).map(|i| 4.0 * (i as f64 * 0.3).sin()).collect::<Vec<_>>(),
+        &(0..n)
+            .map(|i| 1.5 * (i as f64 * 0.5).cos())
+            .collect::<Vec<_>>(),
+        &(0..n)
+            .map(|i| 4.0 * (i as f64 * 0.3).sin())
+            .collect::<Vec<_>>(),
     );
     let tau = DVector::from_fn(n, |i, _| 10.0 * (i as f64 * 0.8).cos());
     let right = case.loop_model();

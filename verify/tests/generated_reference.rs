@@ -120,8 +120,12 @@ fn reference_check_rejects_wrong_loop_models() {
     let n = case.joints();
     let s = State::new(
         &(0..n).map(|i| 0.3 * (i as f64).sin()).collect::<Vec<_>>(),
-        &(0..n).map(|i| 2.0 * (i as f64 * 0.5).cos()).collect::<Vec<_>>(),
-        &(0..n).map(|i| 5.0 * (i as f64 * 0.3).sin()).collect::<Vec<_>>(),
+        &(0..n)
+            .map(|i| 2.0 * (i as f64 * 0.5).cos())
+            .collect::<Vec<_>>(),
+        &(0..n)
+            .map(|i| 5.0 * (i as f64 * 0.3).sin())
+            .collect::<Vec<_>>(),
     );
     let check = |model: &dyn Dynamics| {
         check_against_reference(model, &case.chain, &s.q(), &s.qd(), &s.qdd())
