@@ -162,37 +162,3 @@ impl Reference {
         })
     }
 }
-
-/// Deliberate defects of the fast loop, for the tests that show its comparison with
-/// control's simulation can fail.
-#[cfg(test)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Defect {
-    /// The desired state tabulated one step late (`x_d((k − 1) h)` at step k).
-    DesiredOneStepLate,
-    /// `g` read back with a period one step too long.
-    PeriodOneStepLong,
-}
-
-#[cfg(test)]
-impl Reference {
-    /// Whether `g` is read back over one period.
-    pub(crate) fn is_periodic(&self) -> bool {
-        self.period_halves.is_some()
-    }
-
-    /// Applies `defect` to this reference.
-    pub(crate) fn break_with(&mut self, defect: Defect) {
-        let n = self.plant.joints();
-        match defect {
-            Defect::DesiredOneStepLate => {
-                let first = self.desired[..2 * n].to_vec();
-                self.desired.rotate_right(2 * n);
-                self.desired[..2 * n].copy_from_slice(&first);
-            }
-            Defect::PeriodOneStepLong => {
-                self.period_halves = self.period_halves.map(|p| p + 2);
-            }
-        }
-    }
-}

@@ -44,10 +44,8 @@ fn the_fast_loop_equals_control_s_simulation() {
 
 #[test]
 fn the_fast_loop_can_tell_a_wrong_design_from_the_true_one() {
-    // A sample's metrics differ from another sample's by far more than that tolerance, so
-    // the comparison is not vacuous. The twin proper, the same comparison rejecting a
-    // broken fast loop, is `a_broken_fast_loop_is_told_from_control_s_simulation` in
-    // src/study.rs (the loop is private to the crate).
+    // Twin of the equality above: a sample's metrics differ from another sample's by far
+    // more than that tolerance, so the comparison is not vacuous.
     let s = study(2);
     let (a, b) = (s.sample(0).metrics.unwrap(), s.sample(1).metrics.unwrap());
     assert!(!metrics_close(&a, &b, 1e-3), "{a:?} vs {b:?}");
