@@ -4,7 +4,9 @@
 //! The two share only the symbolic engine's canonical series: the reference evaluates the
 //! relative-angle Lagrange derivation term by term, the loop model the absolute-angle μ
 //! tables with suffix sums and an LDLᵀ solve, so an error in either form shows here.
-//! (Both are held to independent physics in `verify/`.)
+//! The loop model is also held to independent physics at 1 to 16 links in `verify/`
+//! (`generated_reference.rs`, `generated_hydro.rs`, `generated_inversion.rs`: CRBA, RNEA,
+//! the direct EBT integration); the reference evaluator only through this comparison.
 
 use dynamics::{Dynamics, Link, Moments};
 use models::{AnyChain, Parameters, SymbolicChain};
