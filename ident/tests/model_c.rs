@@ -83,11 +83,11 @@ fn excess_check(
     let (mut rr, mut nn, mut mm, mut vv) = (0.0, 0.0, 0.0, 0.0);
     for (m, c) in measured.iter().zip(clean) {
         let p = y.torque(beta, &c.q, &c.qd, &c.qdd, c.u);
-        for i in 0..p.len() {
-            rr += (c.tau[i] - p[i]).powi(2);
-            nn += (m.tau[i] - c.tau[i]).powi(2);
-            mm += m.tau[i].powi(2);
-            vv += (m.tau[i] - p[i]).powi(2);
+        for ((pred, clean), meas) in p.iter().zip(&c.tau).zip(&m.tau) {
+            rr += (clean - pred).powi(2);
+            nn += (meas - clean).powi(2);
+            mm += meas.powi(2);
+            vv += (meas - pred).powi(2);
         }
     }
     let sigma_max = sigma.iter().copied().fold(0.0, f64::max);
