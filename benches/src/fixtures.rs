@@ -30,6 +30,7 @@ pub fn tapered_chain(n: usize) -> Vec<Link> {
                 inertia: mass * length * length / 12.0,
                 length,
                 centroid: 0.4 * length,
+                lateral_centroid: 0.0,
             }
         })
         .collect()

@@ -6,7 +6,7 @@
 //! codegen_macro::planar_chain! { name = two_link, links = 2 }
 //!
 //! use dynamics::{Dynamics, Link, Moments};
-//! let links = [Link { mass: 1.0, inertia: 0.1, length: 0.5, centroid: 0.25 }; 2];
+//! let links = [Link { mass: 1.0, inertia: 0.1, length: 0.5, centroid: 0.25, lateral_centroid: 0.0 }; 2];
 //! let p = two_link::Params::new(&links, &[Moments::default(); 2], 0.0).unwrap();
 //! let h = p.inertia(&[0.0, 0.3]);
 //! assert_eq!(h[0][1], h[1][0]);

@@ -376,6 +376,7 @@ mod tests {
         v.actuators = Some(geometry::Actuators {
             torque_limit: Some(vec![1.0, 2.0, 3.0, 4.0]),
             bandwidth: Some(vec![10.0; 4]),
+            velocity_limit: None,
         });
         let stated = ActuatorLimits::of_vehicle(&v).unwrap();
         assert_eq!(stated.u_max(), &[1.0, 2.0, 3.0, 4.0]);

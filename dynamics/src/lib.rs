@@ -59,8 +59,10 @@ pub const SOURCE: &str = include_str!("lib.rs");
 
 /// Physical parameters of one rigid link of the chain, SI.
 ///
-/// The link's centroid lies on the line from its proximal joint to its distal joint (the
-/// chain model of the thesis's §2.2, Table 2.2).
+/// The link's frame has its origin at the proximal joint, x along the link toward the distal
+/// joint and y 90° counter-clockwise from x. The centroid is at (`centroid`,
+/// `lateral_centroid`) in that frame; the thesis's chain (§2.2, Table 2.2) has it on the
+/// line (`lateral_centroid` = 0, [`Link::new`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Link {
     /// Mass including the free-flood water the link carries, kg (> 0).
@@ -69,8 +71,74 @@ pub struct Link {
     pub inertia: f64,
     /// Joint-to-joint length (for the last link, joint to tip), m (> 0).
     pub length: f64,
-    /// Distance from the proximal joint to the centroid along the link, m (0 ≤ centroid ≤ length).
+    /// Distance from the proximal joint to the centroid along the link, m (any finite
+    /// value: a centroid behind the joint or beyond the distal joint is allowed).
     pub centroid: f64,
+    /// Offset of the centroid across the link, m, positive toward the link frame's +y (90°
+    /// counter-clockwise from the link axis); 0 for a centroid on the line (finite).
+    pub lateral_centroid: f64,
+}
+
+impl Link {
+    /// A link with its centroid on the line from its proximal to its distal joint: mass
+    /// (kg), inertia about the centroid (kg·m²), length (m) and the centroid's distance from
+    /// the proximal joint (m).
+    #[must_use]
+    pub const fn new(mass: f64, inertia: f64, length: f64, centroid: f64) -> Link {
+        Link {
+            mass,
+            inertia,
+            length,
+            centroid,
+            lateral_centroid: 0.0,
+        }
+    }
+
+    /// The same link with its centroid moved `lateral_centroid` (m) across the link, toward
+    /// the link frame's +y.
+    #[must_use]
+    pub const fn with_lateral_centroid(self, lateral_centroid: f64) -> Link {
+        Link {
+            lateral_centroid,
+            ..self
+        }
+    }
+
+    /// Whether the centroid lies on the link's line (`lateral_centroid` = 0).
+    #[must_use]
+    pub fn on_line(&self) -> bool {
+        self.lateral_centroid == 0.0
+    }
+}
+
+/// The joint and environment terms of one link besides its rigid-body parameters, SI
+/// (docs/model.md §13): the proximal joint's viscous damping, Coulomb friction and
+/// armature, and the water the link displaces. [`LinkTerms::default`] is all zero: no
+/// friction, no armature, no buoyancy.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LinkTerms {
+    /// Viscous damping d of the proximal joint, N·m·s/rad (≥ 0): torque d q̇.
+    pub damping: f64,
+    /// Coulomb friction torque f of the proximal joint, N·m (≥ 0): torque f sign(q̇).
+    pub friction: f64,
+    /// Reflected rotor inertia at the proximal joint (rotor inertia × gear ratio²), kg·m²
+    /// (≥ 0): added to the joint's diagonal entry of H.
+    pub armature: f64,
+    /// Volume of water the link displaces, m³ (≥ 0): buoyancy ρ V opposite to gravity.
+    pub displaced_volume: f64,
+    /// Centre of buoyancy in the link frame, [along, across] the link, m.
+    pub buoyancy_centroid: [f64; 2],
+}
+
+impl LinkTerms {
+    /// Whether every term is zero (the buoyancy centre does not matter without volume).
+    #[must_use]
+    pub fn is_zero(&self) -> bool {
+        self.damping == 0.0
+            && self.friction == 0.0
+            && self.armature == 0.0
+            && self.displaced_volume == 0.0
+    }
 }
 
 /// The rigid forebody a floating-base (free-swimming) chain hangs from at joint 1, SI
@@ -178,7 +246,7 @@ impl core::fmt::Display for ParamsError {
             }
             ParamsError::Link { link, field, value } => {
                 let rule = match *field {
-                    "centroid" => "must be finite, ≥ 0 and ≤ the link's length",
+                    "centroid" | "lateral_centroid" => "must be finite",
                     _ => "must be finite and > 0",
                 };
                 write!(f, "link {}: {field} = {value} {rule}", link + 1)
@@ -208,7 +276,7 @@ impl core::fmt::Display for ParamsError {
 impl core::error::Error for ParamsError {}
 
 /// Checks the inputs every model is built from: as many moment rows as links, every link
-/// parameter finite with mass, inertia and length > 0 and 0 ≤ centroid ≤ length, every
+/// parameter finite with mass, inertia and length > 0, every
 /// moment finite and ≥ 0, and the speed U (m/s) finite and ≥ 0. The first violation is
 /// returned, links in order.
 ///
@@ -228,11 +296,8 @@ pub fn validate(links: &[Link], moments: &[Moments], speed: f64) -> Result<(), P
             ("mass", l.mass, l.mass > 0.0),
             ("inertia", l.inertia, l.inertia > 0.0),
             ("length", l.length, l.length > 0.0),
-            (
-                "centroid",
-                l.centroid,
-                l.centroid >= 0.0 && l.centroid <= l.length,
-            ),
+            ("centroid", l.centroid, true),
+            ("lateral_centroid", l.lateral_centroid, true),
         ];
         for (field, value, ok) in checks {
             if !value.is_finite() || !ok {
@@ -334,6 +399,43 @@ pub trait Dynamics {
     /// The state space of model F, A (2N·2N) and B (2N·N), with
     /// A = [[0, I], [−M⁻¹E, −M⁻¹Ω]] and B = [0; M⁻¹] (SI).
     fn state_space(&self, a: &mut [f64], b: &mut [f64]);
+
+    /// The generalized gravity and buoyancy torque g(q) = ∂V/∂q into `g` (N), N·m: the
+    /// torque that holds the chain still at q ([`loads`]). It enters every inverse and
+    /// forward dynamics of a model that carries it, τ = H q̈ + c + g + τ_f.
+    ///
+    /// The default writes zero: a model built from links and added-mass moments alone (the
+    /// generated modules, the loop model, the symbolic reference) has no gravity. A model
+    /// built from a geometry with gravity, buoyancy or joint friction carries them by
+    /// overriding this and [`Dynamics::joint_friction`] (`models::Loaded`, which
+    /// `control::plant::dynamics_for` returns for such a geometry).
+    #[track_caller]
+    fn gravity(&self, q: &[f64], g: &mut [f64]) {
+        assert!(
+            q.len() == self.links() && g.len() == self.links(),
+            "expected slices of {} values, got {} and {}",
+            self.links(),
+            q.len(),
+            g.len()
+        );
+        g.fill(0.0);
+    }
+
+    /// The joint friction τ_f(q̇) into `f` (N), N·m, with the exact Coulomb law,
+    /// τ_f,i = d_i q̇_i + f_i sign(q̇_i), sign(0) = 0 (what inverse dynamics adds; forward
+    /// dynamics of a model carrying friction uses the smooth law of
+    /// [`loads::friction_smooth`]). The default writes zero, as [`Dynamics::gravity`].
+    #[track_caller]
+    fn joint_friction(&self, qd: &[f64], f: &mut [f64]) {
+        assert!(
+            qd.len() == self.links() && f.len() == self.links(),
+            "expected slices of {} values, got {} and {}",
+            self.links(),
+            qd.len(),
+            f.len()
+        );
+        f.fill(0.0);
+    }
 }
 
 /// The methods of [`Dynamics`], each forwarded to `**self`.
@@ -354,6 +456,8 @@ macro_rules! forward_all {
             #[track_caller] fn hydro(&self, lambda: &mut [f64], omega: &mut [f64], stiffness: &mut [f64]);
             #[track_caller] fn mass_linear(&self, m: &mut [f64]);
             #[track_caller] fn state_space(&self, a: &mut [f64], b: &mut [f64]);
+            #[track_caller] fn gravity(&self, q: &[f64], g: &mut [f64]);
+            #[track_caller] fn joint_friction(&self, qd: &[f64], f: &mut [f64]);
         }
     };
 }
@@ -376,6 +480,7 @@ impl<D: Dynamics + ?Sized> Dynamics for alloc::boxed::Box<D> {
 }
 
 pub mod integrate;
+pub mod loads;
 
 /// Slice-shape helpers for implementations of [`Dynamics`] over fixed-size arrays (the
 /// generated modules use them). Each asserts the length with `#[track_caller]`: a wrong
@@ -439,12 +544,7 @@ mod tests {
     use super::*;
 
     fn link() -> Link {
-        Link {
-            mass: 2.0,
-            inertia: 0.1,
-            length: 0.3,
-            centroid: 0.1,
-        }
+        Link::new(2.0, 0.1, 0.3, 0.1)
     }
 
     #[test]
@@ -452,13 +552,16 @@ mod tests {
         let good = Moments::from_array([1.0, 0.1, 0.01, 2.0, 3.0]);
         assert_eq!(validate(&[link(); 2], &[good; 2], 1.0), Ok(()));
         let mut bad = [link(); 2];
-        bad[1].centroid = 0.4;
+        bad[0].centroid = 0.4;
+        bad[0].lateral_centroid = -0.05;
+        assert_eq!(validate(&bad, &[good; 2], 1.0), Ok(()));
+        bad[1].lateral_centroid = f64::INFINITY;
         assert_eq!(
             validate(&bad, &[good; 2], 1.0),
             Err(ParamsError::Link {
                 link: 1,
-                field: "centroid",
-                value: 0.4
+                field: "lateral_centroid",
+                value: f64::INFINITY
             })
         );
         bad[1].mass = f64::NAN;

@@ -132,6 +132,7 @@ fn random_chain<const N: usize>(draw: &mut Draw) -> ([Link; N], [Moments; N], f6
             inertia: 0.2505 + draw.next(0.2495),
             length,
             centroid: (0.5 + draw.next(0.5)) * length,
+            lateral_centroid: 0.0,
         }
     });
     let moments = links.map(|l| {

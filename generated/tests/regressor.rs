@@ -176,6 +176,7 @@ fn link() -> impl Strategy<Value = Link> {
             inertia,
             length,
             centroid: f * length,
+            lateral_centroid: 0.0,
         },
     )
 }
@@ -313,18 +314,21 @@ fn the_comparisons_can_fail() {
             inertia: 0.05,
             length: 0.3,
             centroid: 0.12,
+            lateral_centroid: 0.0,
         },
         Link {
             mass: 2.5,
             inertia: 0.02,
             length: 0.25,
             centroid: 0.1,
+            lateral_centroid: 0.0,
         },
         Link {
             mass: 1.5,
             inertia: 0.01,
             length: 0.2,
             centroid: 0.08,
+            lateral_centroid: 0.0,
         },
     ];
     let mom = moments(&links, &[(20.0, 15.0), (15.0, 8.0), (8.0, 12.0)]);

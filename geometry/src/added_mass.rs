@@ -156,6 +156,7 @@ mod tests {
                 inertia: 1.0,
                 length,
                 centroid: 0.5 * length,
+                lateral_centroid: 0.0,
             })
             .collect();
         v.rho = rho;

@@ -20,11 +20,11 @@ use toml::de::{DeTable, DeValue};
 
 use crate::error::{GeometryError, Problem};
 use crate::model::{
-    Actuators, Attachment, Cylinder, DepthProfile, Drag, Forebody, Gait, Hydraulics, Link,
-    Orientation, Vehicle,
+    Actuators, Attachment, Cylinder, DepthProfile, Drag, Environment, Forebody, Gait, Hydraulics,
+    Link, Orientation, Vehicle,
 };
 use crate::units;
-use dynamics::Moments;
+use dynamics::{LinkTerms, Moments};
 
 /// The built-in VCUUV geometry file (thesis units, commented with its sources), ready to
 /// print, copy and edit. Parsed by [`Vehicle::vcuuv`].
@@ -119,6 +119,14 @@ struct RawFile {
     actuators: Option<Spanned<RawActuators>>,
     forebody: Option<Spanned<RawForebody>>,
     drag: Option<Spanned<RawDrag>>,
+    environment: Option<Spanned<RawEnvironment>>,
+}
+
+/// `[environment]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEnvironment {
+    gravity: Option<Spanned<Vec<Spanned<f64>>>>,
 }
 
 /// `[forebody]`.
@@ -169,6 +177,12 @@ struct RawLink {
     length: Option<Spanned<f64>>,
     centroid: Option<Spanned<f64>>,
     added_mass: Option<Spanned<Vec<Spanned<f64>>>>,
+    lateral_centroid: Option<Spanned<f64>>,
+    joint_damping: Option<Spanned<f64>>,
+    joint_friction: Option<Spanned<f64>>,
+    armature: Option<Spanned<f64>>,
+    displaced_volume: Option<Spanned<f64>>,
+    buoyancy_centroid: Option<Spanned<Vec<Spanned<f64>>>>,
 }
 
 /// `[gait]`.
@@ -210,6 +224,7 @@ struct RawHydraulics {
 struct RawActuators {
     torque_limit: Option<Spanned<Vec<Spanned<f64>>>>,
     bandwidth_hz: Option<Spanned<Vec<Spanned<f64>>>>,
+    velocity_limit: Option<Spanned<Vec<Spanned<f64>>>>,
 }
 
 /// One `[[hydraulics.cylinders]]` entry.
@@ -306,6 +321,16 @@ struct FileUnits {
     flow: Unit,
     current: Unit,
     torque: Unit,
+}
+
+impl FileUnits {
+    /// The file's angle unit per second (rad/s or deg/s).
+    fn angle_rate(&self) -> Unit {
+        Unit {
+            symbol: format!("{}/s", self.angle.symbol),
+            to_si: self.angle.to_si,
+        }
+    }
 }
 
 /// The accepted `orientation` spellings, in the order of [`ORIENTATIONS`].
@@ -411,6 +436,7 @@ impl<'a> Reader<'a> {
             Some(d) => Some(self.drag(d, &units)?),
             None => None,
         };
+        let environment = self.environment(raw.environment.as_ref(), links_raw, &links, &units)?;
         Ok(Vehicle {
             name,
             links,
@@ -422,7 +448,84 @@ impl<'a> Reader<'a> {
             added_mass,
             forebody,
             drag,
+            environment,
         })
+    }
+
+    /// `[environment] gravity` and the links' joint and buoyancy terms (`joint_damping`,
+    /// `joint_friction`, `armature`, `displaced_volume`, `buoyancy_centroid`; each ≥ 0 but
+    /// the centre of buoyancy, which defaults to the link's centroid). The terms are kept
+    /// only when some link has one.
+    fn environment(
+        &self,
+        table: Option<&Spanned<RawEnvironment>>,
+        raw: &Spanned<Vec<Spanned<RawLink>>>,
+        links: &[Link],
+        units: &FileUnits,
+    ) -> Result<Environment, GeometryError> {
+        let (l, t) = (&units.length, &units.torque);
+        let gravity = match table.and_then(|e| e.get_ref().gravity.as_ref()) {
+            Some(g) => {
+                let unit = Unit {
+                    symbol: format!("{}/s^2", l.symbol),
+                    to_si: l.to_si,
+                };
+                self.pair(g, "environment.gravity", &unit)?
+            }
+            None => [0.0; 2],
+        };
+        let damping_unit = Unit {
+            symbol: format!("{}*s/rad", t.symbol),
+            to_si: t.to_si,
+        };
+        let volume_unit = Unit {
+            symbol: format!("{}^3", l.symbol),
+            to_si: l.to_si.powi(3),
+        };
+        let mut terms = Vec::with_capacity(links.len());
+        for (i, (table, link)) in raw.get_ref().iter().zip(links).enumerate() {
+            let r = table.get_ref();
+            let field = |key: &str| format!("links[{i}].{key}");
+            let opt = |v: &Option<Spanned<f64>>, key: &str, unit: &Unit| match v {
+                Some(v) => self.non_negative(v, &field(key), unit),
+                None => Ok(0.0),
+            };
+            let buoyancy_centroid = match &r.buoyancy_centroid {
+                Some(c) => self.pair(c, &field("buoyancy_centroid"), l)?,
+                None => [link.centroid, link.lateral_centroid],
+            };
+            terms.push(LinkTerms {
+                damping: opt(&r.joint_damping, "joint_damping", &damping_unit)?,
+                friction: opt(&r.joint_friction, "joint_friction", t)?,
+                armature: opt(&r.armature, "armature", &units.inertia)?,
+                displaced_volume: opt(&r.displaced_volume, "displaced_volume", &volume_unit)?,
+                buoyancy_centroid,
+            });
+        }
+        if terms.iter().all(LinkTerms::is_zero) {
+            terms.clear();
+        }
+        Ok(Environment {
+            gravity,
+            links: terms,
+        })
+    }
+
+    /// A pair `[x, y]` of finite numbers, converted to SI with `unit`.
+    fn pair(
+        &self,
+        raw: &Spanned<Vec<Spanned<f64>>>,
+        field: &str,
+        unit: &Unit,
+    ) -> Result<[f64; 2], GeometryError> {
+        let values = raw.get_ref();
+        if values.len() != 2 {
+            return Err(self.error(Some(raw.span()), field, Problem::NotAPoint(values.len())));
+        }
+        Ok([
+            self.finite(&values[0], &format!("{field}[0]"), unit)?,
+            self.finite(&values[1], &format!("{field}[1]"), unit)?,
+        ])
     }
 
     /// Deserializes the text into the raw structs, turning TOML and serde errors into
@@ -587,8 +690,8 @@ impl<'a> Reader<'a> {
             })
     }
 
-    /// `[[links]]`: at least one, each with positive mass, inertia and length and its
-    /// centroid on the link.
+    /// `[[links]]`: at least one, each with positive mass, inertia and length and a finite
+    /// centroid (along and, optionally, across the link).
     fn links(
         &self,
         raw: &Spanned<Vec<Spanned<RawLink>>>,
@@ -615,23 +718,16 @@ impl<'a> Reader<'a> {
                 let centroid_raw =
                     self.required(&link.centroid, Some(table.span()), &field("centroid"))?;
                 let centroid = self.finite(centroid_raw, &field("centroid"), &units.length)?;
-                let (lc, l) = (*centroid_raw.get_ref(), *length_raw.get_ref());
-                if !(0.0..=l).contains(&lc) {
-                    return Err(self.error(
-                        Some(centroid_raw.span()),
-                        field("centroid"),
-                        Problem::CentroidOutsideLink {
-                            value: lc,
-                            length: l,
-                            unit: units.length.symbol.clone(),
-                        },
-                    ));
-                }
+                let lateral_centroid = match &link.lateral_centroid {
+                    Some(v) => self.finite(v, &field("lateral_centroid"), &units.length)?,
+                    None => 0.0,
+                };
                 Ok(Link {
                     mass,
                     inertia,
                     length,
                     centroid,
+                    lateral_centroid,
                 })
             })
             .collect()
@@ -983,9 +1079,14 @@ impl<'a> Reader<'a> {
             Some(raw) => Some(per_joint(raw, "bandwidth_hz", &Unit::fixed("Hz", 1.0))?),
             None => None,
         };
+        let velocity_limit = match &a.velocity_limit {
+            Some(raw) => Some(per_joint(raw, "velocity_limit", &units.angle_rate())?),
+            None => None,
+        };
         Ok(Actuators {
             torque_limit,
             bandwidth,
+            velocity_limit,
         })
     }
 

@@ -3,7 +3,7 @@
 
 /// One rigid link of the planar serial chain, SI: the one link-parameter type of the
 /// workspace, defined by the `dynamics` crate that every model is built from.
-pub use dynamics::Link;
+pub use dynamics::{Link, LinkTerms};
 
 /// Barrett's carangiform gait (docs/model.md §3, Table 2.1), SI.
 ///
@@ -109,6 +109,9 @@ pub struct Actuators {
     /// up to which it follows a commanded torque (its −3 dB corner, read as a first-order
     /// lag). `None` when the file does not state it.
     pub bandwidth: Option<Vec<f64>>,
+    /// Joint velocity limit of each joint, rad/s (> 0), if the file states one
+    /// (`velocity_limit`).
+    pub velocity_limit: Option<Vec<f64>>,
 }
 
 /// The rigid forebody the tail hangs from (docs/model.md §11.2), SI: what a floating-base
@@ -159,6 +162,37 @@ pub struct Vehicle {
     pub forebody: Option<Forebody>,
     /// The body's resistive drag, if the file describes it (needed to swim free in water).
     pub drag: Option<Drag>,
+    /// Gravity in the chain's plane and the links' joint friction, armature and buoyancy
+    /// (`[environment]` and the optional link keys; [`Environment::none`] when absent).
+    pub environment: Environment,
+}
+
+/// Gravity in the chain's plane and the per-link joint and buoyancy terms, SI
+/// (docs/model.md §13). The default, [`Environment::none`], is the horizontal chain of the
+/// thesis: no gravity, no friction, no armature, no buoyancy.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Environment {
+    /// Gravitational acceleration in the base frame (x along the straight chain at q = 0,
+    /// from joint 1 toward the tip; y 90° counter-clockwise from x), m/s².
+    pub gravity: [f64; 2],
+    /// One [`LinkTerms`] per link (joint damping, Coulomb friction, armature, displaced
+    /// volume and centre of buoyancy), or empty when no link has any.
+    pub links: Vec<LinkTerms>,
+}
+
+impl Environment {
+    /// No gravity and no joint or buoyancy terms.
+    #[must_use]
+    pub fn none() -> Environment {
+        Environment::default()
+    }
+
+    /// Whether there is no gravity and no link term: the rigid-body (and hydrodynamic)
+    /// dynamics are then the whole model.
+    #[must_use]
+    pub fn is_none(&self) -> bool {
+        self.gravity == [0.0; 2] && self.links.iter().all(LinkTerms::is_zero)
+    }
 }
 
 impl Vehicle {
@@ -188,6 +222,20 @@ impl Vehicle {
                 "[[links]]\nmass = {:e}\ninertia = {:e}\nlength = {:e}\ncentroid = {:e}",
                 l.mass, l.inertia, l.length, l.centroid
             );
+            if l.lateral_centroid != 0.0 {
+                let _ = writeln!(out, "lateral_centroid = {:e}", l.lateral_centroid);
+            }
+            if let Some(t) = self.environment.links.get(k) {
+                let _ = writeln!(
+                    out,
+                    "joint_damping = {:e}\njoint_friction = {:e}\narmature = {:e}\ndisplaced_volume = {:e}\nbuoyancy_centroid = [{}]",
+                    t.damping,
+                    t.friction,
+                    t.armature,
+                    t.displaced_volume,
+                    list(&t.buoyancy_centroid)
+                );
+            }
             if let Some(m) = self.added_mass.as_ref().and_then(|m| m.get(k)) {
                 let _ = writeln!(out, "added_mass = [{}]", list(&m.to_array()));
             }
@@ -220,6 +268,16 @@ impl Vehicle {
             if let Some(b) = &a.bandwidth {
                 let _ = writeln!(out, "bandwidth_hz = [{}]", list(b));
             }
+            if let Some(v) = &a.velocity_limit {
+                let _ = writeln!(out, "velocity_limit = [{}]", list(v));
+            }
+        }
+        if self.environment.gravity != [0.0; 2] {
+            let _ = writeln!(
+                out,
+                "\n[environment]\ngravity = [{}]",
+                list(&self.environment.gravity)
+            );
         }
         if let Some(f) = &self.forebody {
             let _ = writeln!(

@@ -149,7 +149,7 @@ fn values_must_be_positive_and_keys_known() {
         &text,
         &format!(
             "rig.toml:{line}: actuators.rate_limit: unknown field `rate_limit`, expected \
-             `torque_limit` or `bandwidth_hz`"
+             one of `torque_limit`, `bandwidth_hz`, `velocity_limit`"
         ),
     );
     let text = format!(

@@ -89,7 +89,8 @@ fn unknown_field_at_top_level() {
         e.to_string(),
         format!(
             "rig.toml:{}: colour: unknown field `colour`, expected one of `name`, `units`, \
-             `water`, `links`, `gait`, `depth`, `hydraulics`, `actuators`, `forebody`, `drag`",
+             `water`, `links`, `gait`, `depth`, `hydraulics`, `actuators`, `forebody`, `drag`, \
+             `environment`",
             line_of(&text, "colour", 0)
         )
     );
@@ -102,7 +103,8 @@ fn unknown_field_inside_tables() {
         &text,
         &format!(
             "rig.toml:{}: links[1].masss: unknown field `masss`, expected one of `mass`, \
-             `inertia`, `length`, `centroid`, `added_mass`",
+             `inertia`, `length`, `centroid`, `added_mass`, `lateral_centroid`, `joint_damping`, \
+             `joint_friction`, `armature`, `displaced_volume`, `buoyancy_centroid`",
             line_of(&text, "masss", 0)
         ),
     );
@@ -186,21 +188,31 @@ fn non_positive_mass_inertia_length() {
 }
 
 #[test]
-fn centroid_outside_its_link() {
-    for (to, shown) in [("centroid = -0.5", "-0.5 in"), ("centroid = 8.5", "8.5 in")] {
-        let text = edit("centroid = 3.0", to);
-        assert_fails(
-            &text,
-            &format!(
-                "rig.toml:{}: links[1].centroid: must lie on the link, between 0 and its \
-                 length 8 in, got {shown}",
-                line_of(&text, to, 0)
-            ),
-        );
+fn a_centroid_may_lie_anywhere_in_the_links_plane() {
+    // Behind the proximal joint, beyond the distal one, and across the line (8 in link).
+    for to in [
+        "centroid = -0.5",
+        "centroid = 8.5",
+        "centroid = 3.0\nlateral_centroid = -0.25",
+    ] {
+        let v = Vehicle::from_toml_str(&edit("centroid = 3.0", to), "rig.toml").unwrap();
+        assert!(v.links[1].centroid < 0.0 || v.links[1].centroid > 0.0);
     }
-    // The ends themselves are allowed.
-    Vehicle::from_toml_str(&edit("centroid = 3.0", "centroid = 8.0"), "rig.toml").unwrap();
-    Vehicle::from_toml_str(&edit("centroid = 3.0", "centroid = 0"), "rig.toml").unwrap();
+    let v = Vehicle::from_toml_str(
+        &edit("centroid = 3.0", "centroid = 3.0\nlateral_centroid = -0.25"),
+        "rig.toml",
+    )
+    .unwrap();
+    assert!((v.links[1].lateral_centroid + 0.25 * 0.0254).abs() < 1e-15);
+    assert_eq!(v.links[0].lateral_centroid, 0.0);
+    let text = edit("centroid = 3.0", "centroid = 3.0\nlateral_centroid = inf");
+    assert_fails(
+        &text,
+        &format!(
+            "rig.toml:{}: links[1].lateral_centroid: must be a finite number, got inf",
+            line_of(&text, "lateral_centroid", 0)
+        ),
+    );
 }
 
 #[test]

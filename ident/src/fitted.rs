@@ -81,6 +81,7 @@ pub fn physical(pi: &[f64], lengths: &[f64]) -> Result<(Vec<Link>, Vec<Moments>)
             inertia: j - m * centroid * centroid,
             length,
             centroid,
+            lateral_centroid: 0.0,
         };
         links.push(link);
     }

@@ -563,6 +563,7 @@ impl Context<'_> {
                     length,
                     // Within the tolerance, a centroid just outside the link is on its end.
                     centroid: centroid.clamp(0.0, length),
+                    lateral_centroid: 0.0,
                 },
             });
         }

@@ -158,6 +158,7 @@ impl Perturbation {
                 inertia: l.inertia * f[1],
                 length: l.length,
                 centroid: l.centroid * f[2],
+                lateral_centroid: 0.0,
             })
             .collect();
         let moments = nominal

@@ -19,6 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             inertia: 1.0,
             length: l * IN,
             centroid: 0.0,
+            lateral_centroid: 0.0,
         })
         .collect();
     let body_length = 86.0 * IN;

@@ -554,6 +554,7 @@ mod tests {
             added_mass: None,
             forebody: None,
             drag: None,
+            environment: geometry::Environment::none(),
         }
     }
 
@@ -656,6 +657,7 @@ mod tests {
             inertia: 0.01,
             length: l,
             centroid: 0.1,
+            lateral_centroid: 0.0,
         }];
         let g = gait(0.25);
         let motion = PrescribedBody::new(&fin, &g).unwrap();

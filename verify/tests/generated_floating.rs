@@ -47,6 +47,7 @@ fn random_geometry(rng: &mut Lcg, n: usize) -> (Forebody, Vec<Link>) {
                 inertia: rng.range(0.005, 2.0),
                 length,
                 centroid: rng.range(0.0, length),
+                lateral_centroid: 0.0,
             }
         })
         .collect();
@@ -197,6 +198,7 @@ fn floating_params_reject_a_bad_forebody_naming_the_field() {
         inertia: 0.1,
         length: 0.3,
         centroid: 0.1,
+        lateral_centroid: 0.0,
     };
     let bad = Forebody {
         mass: 10.0,

@@ -72,6 +72,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             Ok(l) => Some(geometry::Actuators {
                 torque_limit: Some(l.u_max().to_vec()),
                 bandwidth: v.actuators.as_ref().and_then(|a| a.bandwidth.clone()),
+                velocity_limit: v.actuators.as_ref().and_then(|a| a.velocity_limit.clone()),
             }),
             Err(_) => v.actuators.clone(),
         };

@@ -22,6 +22,7 @@ pub fn random_chain(rng: &mut StdRng, n: usize) -> (Vec<Link>, Vec<Moments>) {
             inertia: mass * length * length / 12.0 * rng.random_range(0.5..1.5),
             length,
             centroid: length * rng.random_range(0.2..0.8),
+            lateral_centroid: 0.0,
         });
         let (a, b): (f64, f64) = (rng.random_range(1.0..30.0), rng.random_range(1.0..30.0));
         let l = length;

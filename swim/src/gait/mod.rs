@@ -205,6 +205,7 @@ pub(crate) mod fixtures {
                 inertia: i * lbm_in2,
                 length: l * IN,
                 centroid: lc * IN,
+                lateral_centroid: 0.0,
             })
             .collect()
     }

@@ -226,6 +226,7 @@ mod tests {
             inertia: 1.0,
             length: len,
             centroid: 0.2,
+            lateral_centroid: 0.0,
         }]);
         vals.extend(b);
         let v = |x: Symbol| vals[&x];

@@ -467,6 +467,7 @@ mod tests {
             inertia: 0.1,
             length: 0.5,
             centroid: 0.2,
+            lateral_centroid: 0.0,
         };
         let m = Moments::from_array([1.0, 2.0, 3.0, 4.0, 5.0]);
         let v = standard_values(&[link, link], &[m, m]);

@@ -524,6 +524,7 @@ impl Case {
                 inertia: l.inertia,
                 length: l.length,
                 centroid: l.centroid,
+                lateral_centroid: 0.0,
             })
             .collect()
     }
