@@ -91,15 +91,37 @@ impl PlantKind {
 /// A vehicle's dynamics behind the [`Dynamics`] interface, from the fastest evaluator
 /// that has it: the baked module [`generated::vcuuv`] when the vehicle's links, added-mass
 /// moments and speed are the embedded VCUUV's; the precompiled run-time module of its link
-/// count for 1 to [`generated::MAX_RUNTIME_LINKS`] links; the loop model
-/// [`models::AnyChain`] beyond. [`Dynamics::evaluator`] names which one it is.
+/// count for 1 to [`generated::MAX_RUNTIME_LINKS`] links with every centroid on its link's
+/// line; the loop model [`models::AnyChain`] beyond, or for a centroid off the line. With
+/// gravity, buoyancy or joint terms in the geometry the model is wrapped in
+/// [`models::Loaded`] ([`with_loads`]). [`Dynamics::evaluator`] names which one it is.
 ///
 /// # Errors
 ///
 /// [`PlantError::Params`] for parameters a model rejects (M = Λ + H(0) not positive
 /// definite), [`PlantError::Model`] if the loop model's derivation fails.
 pub fn dynamics_for(vehicle: &Vehicle) -> Result<Box<dyn Dynamics + Send + Sync>, PlantError> {
-    dynamics_of(&Parameters::from_vehicle(vehicle))
+    with_loads(
+        dynamics_of(&Parameters::from_vehicle(vehicle))?,
+        models::Loads::from_vehicle(vehicle),
+    )
+}
+
+/// `model` with `loads` (gravity, buoyancy, joint friction, armature) added by
+/// [`models::Loaded`], or `model` itself when there are none (docs/model.md §13).
+///
+/// # Errors
+///
+/// [`PlantError::Params`] if the loads do not fit the model or M + diag(armature) is not
+/// positive definite.
+pub fn with_loads(
+    model: Box<dyn Dynamics + Send + Sync>,
+    loads: models::Loads,
+) -> Result<Box<dyn Dynamics + Send + Sync>, PlantError> {
+    if loads.is_none() {
+        return Ok(model);
+    }
+    Ok(Box::new(models::Loaded::new(model, loads)?))
 }
 
 /// The dynamics of a parameter set (links, added-mass moments, speed; for instance a
@@ -119,7 +141,9 @@ pub fn dynamics_of(params: &Parameters) -> Result<Box<dyn Dynamics + Send + Sync
     match Precompiled::runtime(params.links(), params.moments(), params.speed()) {
         Ok(m) => Ok(Box::new(m)),
         Err(PrecompiledError::Params(e)) => Err(e.into()),
-        Err(PrecompiledError::Unsupported(_)) => Ok(Box::new(AnyChain::new(params)?)),
+        Err(PrecompiledError::Unsupported(_) | PrecompiledError::OffLine(_)) => {
+            Ok(Box::new(AnyChain::new(params)?))
+        }
     }
 }
 

@@ -15,6 +15,9 @@ pub enum PrecompiledError {
     /// No module of this crate has this link count (1 to [`MAX_RUNTIME_LINKS`] do): use
     /// the loop model of the `models` crate, or emit a module with `planar_chain!`.
     Unsupported(usize),
+    /// The modules' templates carry centroids on the links' lines only, and this link
+    /// (0-based) has one off its line: use the loop model of the `models` crate.
+    OffLine(usize),
     /// The module's constructor rejected the parameters.
     Params(ParamsError),
 }
@@ -25,6 +28,11 @@ impl core::fmt::Display for PrecompiledError {
             PrecompiledError::Unsupported(n) => write!(
                 f,
                 "no precompiled module for {n} links (1 to {MAX_RUNTIME_LINKS} are built in)"
+            ),
+            PrecompiledError::OffLine(k) => write!(
+                f,
+                "link {}: the precompiled modules carry centroids on the links' lines only",
+                k + 1
             ),
             PrecompiledError::Params(e) => write!(f, "{e}"),
         }
@@ -98,6 +106,9 @@ impl Precompiled {
                 moments: moments.len(),
             }
             .into());
+        }
+        if let Some(k) = links.iter().position(|l| !l.on_line()) {
+            return Err(PrecompiledError::OffLine(k));
         }
         match links.len() {
             1 => build!(chain1, Chain1, links, moments, speed),

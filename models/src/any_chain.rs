@@ -138,8 +138,11 @@ pub struct AnyChain {
     n: usize,
     /// μ_ll' row-major (N·N; the diagonal is not used).
     mu: Vec<f64>,
-    /// M^θ_ll = μ_ll + Ic_l.
+    /// M^θ_ll = μ_ll + Ic_l (+ m_l b_l²).
     diagonal: Vec<f64>,
+    /// ν_ll' row-major (N·N, antisymmetric) of the off-line centroids; empty when every
+    /// centroid is on the line, so that the on-line chain runs the loops it always ran.
+    nu: Vec<f64>,
     lambda: Vec<f64>,
     omega: Vec<f64>,
     stiffness: Vec<f64>,
@@ -179,6 +182,11 @@ impl AnyChain {
             n: c.diagonal.len(),
             mu: row_major(&c.mu),
             diagonal: c.diagonal.clone(),
+            nu: if c.nu.iter().all(|v| *v == 0.0) {
+                Vec::new()
+            } else {
+                row_major(&c.nu)
+            },
             lambda: row_major(&c.lambda),
             omega: row_major(&c.omega),
             stiffness: row_major(&c.stiffness),
@@ -219,6 +227,57 @@ impl AnyChain {
                 m[k * n + l] = v;
             }
         }
+        self.add_off_line(n, sc, m, None, &[]);
+    }
+
+    /// Adds the off-line centroids' terms (nothing when every centroid is on the line): to
+    /// M^θ (both triangles) ν_lk sin(φ_l − φ_k), and, with `c` and `w_sq`, to c^θ
+    /// −ν_ll' cos(φ_l − φ_l') ω_l'².
+    #[inline(always)]
+    fn add_off_line(
+        &self,
+        n: usize,
+        sc: &SinCos<'_>,
+        m: &mut [f64],
+        mut c: Option<&mut [f64]>,
+        w_sq: &[f64],
+    ) {
+        if self.nu.is_empty() {
+            return;
+        }
+        for l in 0..n {
+            let (sl, cl) = (sc.sin[l], sc.cos[l]);
+            for k in l + 1..n {
+                let (sk, ck) = (sc.sin[k], sc.cos[k]);
+                let nu = self.nu[l * n + k];
+                let v = nu * (sl * ck - cl * sk);
+                m[l * n + k] += v;
+                m[k * n + l] += v;
+                if let Some(c) = c.as_deref_mut() {
+                    // r = ν_lk cos(φ_k − φ_l): c^θ_l gains −r ω_k², c^θ_k gains +r ω_l².
+                    let r = nu * (cl * ck + sl * sk);
+                    c[l] -= r * w_sq[k];
+                    c[k] += r * w_sq[l];
+                }
+            }
+        }
+    }
+
+    /// Adds the off-line centroids' −ν_ll' cos(φ_l − φ_l') ω_l'² to c^θ in `c`.
+    #[inline(always)]
+    fn add_off_line_coriolis(&self, n: usize, sc: &SinCos<'_>, w_sq: &[f64], c: &mut [f64]) {
+        if self.nu.is_empty() {
+            return;
+        }
+        for l in 0..n {
+            let (sl, cl) = (sc.sin[l], sc.cos[l]);
+            for k in l + 1..n {
+                let (sk, ck) = (sc.sin[k], sc.cos[k]);
+                let r = self.nu[l * n + k] * (cl * ck + sl * sk);
+                c[l] -= r * w_sq[k];
+                c[k] += r * w_sq[l];
+            }
+        }
     }
 
     /// M^θ into the upper triangle of `m` (N·N) and c^θ into `c` (N) in one pass over the
@@ -252,6 +311,10 @@ impl AnyChain {
                 c[k] += p * w_l;
             }
             c[l] += c_l;
+        }
+        if !self.nu.is_empty() {
+            // The upper triangle is what the caller reads; the lower one is scratch here.
+            self.add_off_line(n, sc, m, Some(c), w_sq);
         }
     }
 
@@ -299,6 +362,7 @@ impl AnyChain {
                 out[k] += p * w_sq[l];
             }
         }
+        self.add_off_line_coriolis(n, sc, w_sq, out);
     }
 
     /// X ← Tᵀ X T for an N·N row-major matrix (suffix sums along rows, then columns).
@@ -533,6 +597,12 @@ impl Dynamics for AnyChain {
                     let p = self.mu[l * n + k] * (sk * cl - ck * sl);
                     cm[l * n + k] = -p * w[k];
                     cm[k * n + l] = p * w[l];
+                    if !self.nu.is_empty() {
+                        // C^θ_lk gains −ν_lk cos(φ_l − φ_k) ω_k, C^θ_kl −ν_kl cos ω_l.
+                        let r = self.nu[l * n + k] * (cl * ck + sl * sk);
+                        cm[l * n + k] -= r * w[k];
+                        cm[k * n + l] += r * w[l];
+                    }
                 }
             }
         });
@@ -564,7 +634,11 @@ impl Dynamics for AnyChain {
                 let (sl, cl) = (sc.sin[l], sc.cos[l]);
                 for k in l + 1..n {
                     let (sk, ck) = (sc.sin[k], sc.cos[k]);
-                    let m = self.mu[l * n + k] * (cl * ck + sl * sk);
+                    let mut m = self.mu[l * n + k] * (cl * ck + sl * sk);
+                    if !self.nu.is_empty() {
+                        // M^θ_lk = M^θ_kl = μ_lk cos + ν_lk sin(φ_l − φ_k).
+                        m += self.nu[l * n + k] * (sl * ck - cl * sk);
+                    }
                     tau[l] += m * accel[k];
                     tau[k] += m * accel[l];
                 }

@@ -11,8 +11,12 @@ use symbolic::{Matrix, Series};
 pub struct Constants {
     /// μ_ll' (symmetric, kg·m²; the diagonal is unused by the hot code).
     pub mu: DMatrix<f64>,
-    /// M^θ_ll = μ_ll + Ic_l, kg·m².
+    /// M^θ_ll = μ_ll + Ic_l (+ m_l b_l² for a centroid b_l off the line), kg·m².
     pub diagonal: Vec<f64>,
+    /// ν_ll' of the off-line centroids (antisymmetric, kg·m²): M^θ_ll' gains
+    /// ν_ll' sin(θ_l − θ_l'), with ν_lk = l_l m_k b_k for l < k (docs/model.md §13.3); all
+    /// zero when every centroid is on its link's line.
+    pub nu: DMatrix<f64>,
     /// Λ, kg·m².
     pub lambda: DMatrix<f64>,
     /// Ω, kg·m²/s.
@@ -48,6 +52,28 @@ pub fn inertia_at_zero(mu: &DMatrix<f64>, diagonal: &[f64]) -> DMatrix<f64> {
             .map(|(l, lp)| m[(l, lp)])
             .sum()
     })
+}
+
+/// The symbolic diagonal of M^θ (centroids on the line) with m_l b_l² added for each
+/// centroid b_l off its link's line, and the antisymmetric ν table (ν_lk = l_l m_k b_k for
+/// l < k). With every b_l = 0 the diagonal is returned bit for bit and ν is zero.
+#[must_use]
+pub fn off_line(links: &[dynamics::Link], mut diagonal: Vec<f64>) -> (Vec<f64>, DMatrix<f64>) {
+    let n = links.len();
+    let mut nu = DMatrix::zeros(n, n);
+    for (k, link) in links.iter().enumerate() {
+        let b = link.lateral_centroid;
+        if b == 0.0 {
+            continue;
+        }
+        diagonal[k] += link.mass * b * b;
+        for l in 0..k {
+            let v = links[l].length * link.mass * b;
+            nu[(l, k)] = v;
+            nu[(k, l)] = -v;
+        }
+    }
+    (diagonal, nu)
 }
 
 impl Constants {
@@ -86,6 +112,7 @@ impl Constants {
         if diagonal.iter().any(|v| !v.is_finite()) {
             return Err(ModelError::NonFinite("diag M^θ"));
         }
+        let (diagonal, nu) = off_line(params.links(), diagonal);
         let lambda = mat(&d.hydro.lambda, "Λ")?;
         let omega = mat(&d.hydro.omega, "Ω")?;
         let stiffness = mat(&d.hydro.stiffness, "E")?;
@@ -116,6 +143,7 @@ impl Constants {
         Ok(Constants {
             mu,
             diagonal,
+            nu,
             lambda,
             omega,
             stiffness,

@@ -33,6 +33,7 @@ mod any_chain;
 mod bindings;
 mod constants;
 mod derivation;
+mod loaded;
 mod parameters;
 mod reference;
 pub mod sin_cos;
@@ -41,6 +42,7 @@ pub use any_chain::AnyChain;
 pub use bindings::Bindings;
 pub use constants::{Constants, inertia_at_zero};
 pub use derivation::{Derivation, HydroTheta};
+pub use loaded::{Loaded, Loads};
 pub use parameters::Parameters;
 pub use reference::SymbolicChain;
 

@@ -55,11 +55,23 @@ impl SymbolicChain {
     ///
     /// # Errors
     ///
-    /// [`ModelError::Derivation`] for an unsupported link count, [`ModelError::Params`] if
+    /// [`ModelError::Derivation`] for an unsupported link count or a centroid off its
+    /// link's line, [`ModelError::Params`] if
     /// M = Λ + H(0) is not positive definite, [`ModelError::Unbound`] if the derivation uses
     /// a symbol the parameters do not bind (an internal invariant).
     pub fn new(params: &Parameters) -> Result<SymbolicChain, ModelError> {
         let n = params.len();
+        if let Some(k) = params.links().iter().position(|l| !l.on_line()) {
+            return Err(ModelError::Derivation {
+                links: n,
+                reason: format!(
+                    "the symbolic reference carries centroids on the links' lines only, and \
+                     link {} has lateral_centroid = {} m; use the loop model",
+                    k + 1,
+                    params.links()[k].lateral_centroid
+                ),
+            });
+        }
         let chain = Chain::new(n).map_err(|e| ModelError::Derivation {
             links: n,
             reason: e.to_string(),

@@ -10,6 +10,10 @@
 //! regressor in the standard parameters at the state and gait speed, N·m per unit of
 //! each parameter), `pi` (the geometry's P standard parameters, SI) and `pi_names`
 //! (their symbols, docs/model.md §12.1), with Y·pi = the torque of model D.
+//! `g` (N, N·m): the gravity and buoyancy torque g(q) = ∂V/∂q; `friction` (N, N·m): the
+//! joint friction d q̇ + f sign(q̇) (sign(0) = 0); both zero without `[environment]` gravity
+//! or joint terms (docs/model.md §13). `tau` = (H + diag(armature)) q̈ + c + g + friction,
+//! and `H` includes the armature.
 
 use dynamics::Dynamics;
 use fishdyn::output::rows;
@@ -36,7 +40,7 @@ pub struct Args {
     /// Joint rates (rad/s); default zero.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, num_args = 1)]
     pub qd: Option<Vec<f64>>,
-    /// Joint accelerations (rad/s²); when given, `tau` = H q̈ + c is printed.
+    /// Joint accelerations (rad/s²); when given, `tau` = H q̈ + c + g + friction is printed.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, num_args = 1)]
     pub qdd: Option<Vec<f64>>,
     /// Which evaluator computes the numbers: the fastest available (generated code for the
@@ -82,6 +86,8 @@ struct Numbers {
     c: Vec<f64>,
     cmat: DMatrix<f64>,
     tau: Vec<f64>,
+    g: Vec<f64>,
+    friction: Vec<f64>,
     lambda: DMatrix<f64>,
     omega: DMatrix<f64>,
     e: DMatrix<f64>,
@@ -112,6 +118,8 @@ fn numbers(model: &dyn Dynamics, q: &[f64], qd: &[f64], qdd: &[f64]) -> Numbers 
         c: vec(&|out| model.coriolis(q, qd, out)),
         cmat: mat(n, n, &|out| model.coriolis_matrix(q, qd, out)),
         tau: vec(&|out| model.inverse_dynamics(q, qd, qdd, out)),
+        g: vec(&|out| model.gravity(q, out)),
+        friction: vec(&|out| model.joint_friction(qd, out)),
         lambda: DMatrix::from_row_slice(n, n, &l),
         omega: DMatrix::from_row_slice(n, n, &o),
         e: DMatrix::from_row_slice(n, n, &e),
@@ -125,11 +133,13 @@ fn numbers(model: &dyn Dynamics, q: &[f64], qd: &[f64], qdd: &[f64]) -> Numbers 
 fn model(v: &geometry::Vehicle, evaluator: Evaluator) -> Result<vehicle::Model, CliError> {
     let params = || models::Parameters::from_vehicle(v);
     let failed = |e: models::ModelError| CliError::Model(format!("{}: {e}", v.name));
-    Ok(match evaluator {
-        Evaluator::Fastest => vehicle::model(v)?,
+    let rigid: vehicle::Model = match evaluator {
+        Evaluator::Fastest => return vehicle::model(v),
         Evaluator::Loop => Box::new(models::AnyChain::new(&params()).map_err(failed)?),
         Evaluator::Symbolic => Box::new(models::SymbolicChain::new(&params()).map_err(failed)?),
-    })
+    };
+    control::plant::with_loads(rigid, models::Loads::from_vehicle(v))
+        .map_err(|e| CliError::Model(format!("{}: {e}", v.name)))
 }
 
 /// Runs `fishdyn eval`.
@@ -146,6 +156,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let mut out = json!({
         "H": rows(&x.h),
         "c": x.c,
+        "g": x.g,
+        "friction": x.friction,
         "C": rows(&x.cmat),
         "Lambda": rows(&x.lambda),
         "Omega": rows(&x.omega),

@@ -1,0 +1,341 @@
+//! A model with gravity, buoyancy, joint friction and armature added to a rigid-chain model
+//! (docs/model.md §13).
+
+use dynamics::{Dynamics, Link, LinkTerms, ParamsError, loads};
+use nalgebra::{DMatrix, DVector};
+
+/// Gravity in the chain's plane, the water density and each link's rigid-body parameters
+/// and joint/buoyancy terms: what [`Loaded`] adds to a rigid-chain model, SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Loads {
+    /// Gravitational acceleration in the base frame (docs/model.md §13.1), m/s².
+    pub gravity: [f64; 2],
+    /// Water density ρ for the buoyancy, kg/m³.
+    pub rho: f64,
+    /// The links (mass and centroid enter the weight).
+    pub links: Vec<Link>,
+    /// One [`LinkTerms`] per link, or empty for none.
+    pub terms: Vec<LinkTerms>,
+}
+
+impl Loads {
+    /// A vehicle's loads: its `[environment]` gravity, water density, links and link terms.
+    #[must_use]
+    pub fn from_vehicle(v: &geometry::Vehicle) -> Loads {
+        Loads {
+            gravity: v.environment.gravity,
+            rho: v.rho,
+            links: v.links.clone(),
+            terms: v.environment.links.clone(),
+        }
+    }
+
+    /// Whether there is nothing to add: no gravity and no link term.
+    #[must_use]
+    pub fn is_none(&self) -> bool {
+        self.gravity == [0.0; 2] && self.terms.iter().all(LinkTerms::is_zero)
+    }
+
+    fn armature(&self, i: usize) -> f64 {
+        self.terms.get(i).map_or(0.0, |t| t.armature)
+    }
+
+    fn damping(&self, i: usize) -> f64 {
+        self.terms.get(i).map_or(0.0, |t| t.damping)
+    }
+}
+
+/// A rigid-chain model `D` with [`Loads`]: τ = (H + diag(armature)) q̈ + c + g(q) + τ_f(q̇)
+/// (plus the EBT load in the `_hydro` methods). Inverse dynamics adds the exact Coulomb
+/// friction (`loads::friction`), forward dynamics the smooth one (`loads::friction_smooth`);
+/// the linear model F is the first-order model about q = 0,
+/// M' q̈ + Ω' q̇ + E' q + g(0) = τ with M' = M + diag(armature), Ω' = Ω + diag(d) and
+/// E' = E + ∂g/∂q(0), and its state space A, B is built from M', Ω', E'.
+#[derive(Debug, Clone)]
+pub struct Loaded<D> {
+    inner: D,
+    loads: Loads,
+    name: String,
+    g0: Vec<f64>,
+    a: Vec<f64>,
+    b: Vec<f64>,
+    m_inv: Vec<f64>,
+}
+
+impl<D: Dynamics> Loaded<D> {
+    /// `inner` with `loads` (one link per link of `inner`).
+    ///
+    /// # Errors
+    ///
+    /// [`ParamsError::Shape`] if the loads' links or terms do not match `inner`'s link
+    /// count, [`ParamsError::MassNotPositiveDefinite`] if M' is not positive definite.
+    pub fn new(inner: D, loads: Loads) -> Result<Loaded<D>, ParamsError> {
+        let n = inner.links();
+        if loads.links.len() != n || !(loads.terms.is_empty() || loads.terms.len() == n) {
+            return Err(ParamsError::Shape {
+                links: n,
+                moments: loads.links.len(),
+            });
+        }
+        let (mut lambda, mut omega, mut e) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+        inner.hydro(&mut lambda, &mut omega, &mut e);
+        let mut m = vec![0.0; n * n];
+        inner.mass_linear(&mut m);
+        let mut k = vec![0.0; n * n];
+        let zero = vec![0.0; n];
+        loads::gravity_stiffness(
+            &loads.links,
+            &loads.terms,
+            loads.gravity,
+            loads.rho,
+            &zero,
+            &mut k,
+        );
+        let mut g0 = vec![0.0; n];
+        loads::gravity(
+            &loads.links,
+            &loads.terms,
+            loads.gravity,
+            loads.rho,
+            &zero,
+            &mut g0,
+        );
+        let mm = DMatrix::from_fn(n, n, |i, j| {
+            m[i * n + j] + if i == j { loads.armature(i) } else { 0.0 }
+        });
+        let chol = mm.cholesky().ok_or(ParamsError::MassNotPositiveDefinite)?;
+        let minv = chol.inverse();
+        let ee = DMatrix::from_fn(n, n, |i, j| e[i * n + j] + k[i * n + j]);
+        let oo = DMatrix::from_fn(n, n, |i, j| {
+            omega[i * n + j] + if i == j { loads.damping(i) } else { 0.0 }
+        });
+        let (me, mo) = (&minv * ee, &minv * oo);
+        let mut a = vec![0.0; 4 * n * n];
+        let mut b = vec![0.0; 2 * n * n];
+        for i in 0..n {
+            a[i * 2 * n + n + i] = 1.0;
+            for j in 0..n {
+                a[(n + i) * 2 * n + j] = -me[(i, j)];
+                a[(n + i) * 2 * n + n + j] = -mo[(i, j)];
+                b[(n + i) * n + j] = minv[(i, j)];
+            }
+        }
+        if a.iter().chain(&b).any(|x| !x.is_finite()) {
+            return Err(ParamsError::MassNotPositiveDefinite);
+        }
+        let name = format!(
+            "{} with gravity, buoyancy, joint friction and armature",
+            inner.evaluator()
+        );
+        Ok(Loaded {
+            m_inv: minv.iter().copied().collect(),
+            inner,
+            loads,
+            name,
+            g0,
+            a,
+            b,
+        })
+    }
+
+    /// The rigid-chain model inside.
+    pub fn inner(&self) -> &D {
+        &self.inner
+    }
+
+    /// The loads added.
+    pub fn loads(&self) -> &Loads {
+        &self.loads
+    }
+
+    fn add_armature(&self, h: &mut [f64]) {
+        let n = self.inner.links();
+        for i in 0..n {
+            h[i * n + i] += self.loads.armature(i);
+        }
+    }
+
+    fn has_armature(&self) -> bool {
+        self.loads.terms.iter().any(|t| t.armature != 0.0)
+    }
+
+    /// τ minus g(q) and the smooth friction, into `out`.
+    fn net_torque(&self, q: &[f64], qd: &[f64], tau: &[f64], out: &mut [f64]) {
+        let n = q.len();
+        let mut g = vec![0.0; n];
+        self.gravity(q, &mut g);
+        let mut f = vec![0.0; n];
+        loads::friction_smooth(&self.loads.terms, qd, &mut f);
+        for i in 0..n {
+            out[i] = tau[i] - g[i] - f[i];
+        }
+    }
+
+    /// Forward dynamics with armature: (H + diag(a) [+ Λ]) q̈ = τ' − c [− Ω q̇ − E q].
+    fn forward_with_armature(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        hydro: bool,
+    ) {
+        let n = q.len();
+        let (mut h, mut c) = (vec![0.0; n * n], vec![0.0; n]);
+        self.inner.inertia_and_coriolis(q, qd, &mut h, &mut c);
+        self.add_armature(&mut h);
+        let mut rhs = DVector::from_fn(n, |i, _| tau[i] - c[i]);
+        if hydro {
+            let (mut l, mut o, mut e) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+            self.inner.hydro(&mut l, &mut o, &mut e);
+            for i in 0..n {
+                for j in 0..n {
+                    h[i * n + j] += l[i * n + j];
+                    rhs[i] -= o[i * n + j] * qd[j] + e[i * n + j] * q[j];
+                }
+            }
+        }
+        let hm = DMatrix::from_row_slice(n, n, &h);
+        match hm.cholesky() {
+            Some(ch) => qdd.copy_from_slice(ch.solve(&rhs).as_slice()),
+            None => qdd.fill(f64::NAN),
+        }
+    }
+}
+
+impl<D: Dynamics> Dynamics for Loaded<D> {
+    fn links(&self) -> usize {
+        self.inner.links()
+    }
+
+    fn evaluator(&self) -> &str {
+        &self.name
+    }
+
+    #[track_caller]
+    fn inertia(&self, q: &[f64], h: &mut [f64]) {
+        self.inner.inertia(q, h);
+        self.add_armature(h);
+    }
+
+    #[track_caller]
+    fn coriolis(&self, q: &[f64], qd: &[f64], c: &mut [f64]) {
+        self.inner.coriolis(q, qd, c);
+    }
+
+    #[track_caller]
+    fn inertia_and_coriolis(&self, q: &[f64], qd: &[f64], h: &mut [f64], c: &mut [f64]) {
+        self.inner.inertia_and_coriolis(q, qd, h, c);
+        self.add_armature(h);
+    }
+
+    #[track_caller]
+    fn coriolis_matrix(&self, q: &[f64], qd: &[f64], cm: &mut [f64]) {
+        self.inner.coriolis_matrix(q, qd, cm);
+    }
+
+    #[track_caller]
+    fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+        self.inner.inverse_dynamics(q, qd, qdd, tau);
+        self.add_loads(q, qd, qdd, tau);
+    }
+
+    #[track_caller]
+    fn inverse_dynamics_hydro(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+        self.inner.inverse_dynamics_hydro(q, qd, qdd, tau);
+        self.add_loads(q, qd, qdd, tau);
+    }
+
+    #[track_caller]
+    fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) {
+        let mut net = vec![0.0; q.len()];
+        self.net_torque(q, qd, tau, &mut net);
+        if self.has_armature() {
+            self.forward_with_armature(q, qd, &net, qdd, false);
+        } else {
+            self.inner.forward_dynamics(q, qd, &net, qdd);
+        }
+    }
+
+    #[track_caller]
+    fn forward_dynamics_hydro(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) {
+        let mut net = vec![0.0; q.len()];
+        self.net_torque(q, qd, tau, &mut net);
+        if self.has_armature() {
+            self.forward_with_armature(q, qd, &net, qdd, true);
+        } else {
+            self.inner.forward_dynamics_hydro(q, qd, &net, qdd);
+        }
+    }
+
+    #[track_caller]
+    fn forward_dynamics_linear(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) {
+        let n = self.links();
+        assert!(
+            q.len() == n && qd.len() == n && tau.len() == n && qdd.len() == n,
+            "expected slices of {n} values"
+        );
+        for i in 0..n {
+            let (a, b) = (&self.a[(n + i) * 2 * n..], &self.b[(n + i) * n..]);
+            let mut v = 0.0;
+            for j in 0..n {
+                // B (τ − g(0)): the constant of the first-order model.
+                v += a[j] * q[j] + a[n + j] * qd[j] + b[j] * (tau[j] - self.g0[j]);
+            }
+            qdd[i] = v;
+        }
+    }
+
+    #[track_caller]
+    fn hydro(&self, lambda: &mut [f64], omega: &mut [f64], stiffness: &mut [f64]) {
+        self.inner.hydro(lambda, omega, stiffness);
+    }
+
+    #[track_caller]
+    fn mass_linear(&self, m: &mut [f64]) {
+        self.inner.mass_linear(m);
+        self.add_armature(m);
+    }
+
+    #[track_caller]
+    fn state_space(&self, a: &mut [f64], b: &mut [f64]) {
+        assert!(
+            a.len() == self.a.len() && b.len() == self.b.len(),
+            "expected A of {} and B of {} values",
+            self.a.len(),
+            self.b.len()
+        );
+        a.copy_from_slice(&self.a);
+        b.copy_from_slice(&self.b);
+    }
+
+    #[track_caller]
+    fn gravity(&self, q: &[f64], g: &mut [f64]) {
+        let l = &self.loads;
+        loads::gravity(&l.links, &l.terms, l.gravity, l.rho, q, g);
+    }
+
+    #[track_caller]
+    fn joint_friction(&self, qd: &[f64], f: &mut [f64]) {
+        loads::friction(&self.loads.terms, qd, f);
+    }
+}
+
+impl<D: Dynamics> Loaded<D> {
+    /// Adds diag(armature) q̈ + g(q) + τ_f(q̇) (exact Coulomb) to `tau`.
+    fn add_loads(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+        let n = q.len();
+        let (mut g, mut f) = (vec![0.0; n], vec![0.0; n]);
+        self.gravity(q, &mut g);
+        self.joint_friction(qd, &mut f);
+        for i in 0..n {
+            tau[i] += self.loads.armature(i) * qdd[i] + g[i] + f[i];
+        }
+    }
+
+    /// M'⁻¹ of the first-order model (N·N row-major), kg⁻¹·m⁻².
+    #[must_use]
+    pub fn mass_linear_inverse(&self) -> &[f64] {
+        &self.m_inv
+    }
+}
