@@ -9,5 +9,6 @@ pub mod ebt;
 pub mod energy;
 pub mod floating;
 pub mod integrate;
+pub mod loaded;
 pub mod rnea;
 pub mod vcuuv;
