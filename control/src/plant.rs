@@ -222,7 +222,10 @@ impl LinearModel {
     }
 
     /// The linear model F of a chain's dynamics: `M` from [`Dynamics::mass_linear`], `Ω`
-    /// and `E` from [`Dynamics::hydro`].
+    /// and `E` from [`Dynamics::hydro`], with the joints' viscous damping
+    /// ([`Dynamics::joint_damping`]) added to `Ω`'s diagonal and the gravity stiffness at
+    /// q = 0 ([`Dynamics::gravity_stiffness`]) to `E` (docs/model.md §13.2; both zero for a
+    /// horizontal chain with frictionless joints).
     ///
     /// # Errors
     ///
@@ -235,6 +238,17 @@ impl LinearModel {
         let mut e = vec![0.0; n * n];
         model.mass_linear(&mut m);
         model.hydro(&mut lambda, &mut omega, &mut e);
+        let (mut k, mut d) = (vec![0.0; n * n], vec![0.0; n]);
+        model.gravity_stiffness(&vec![0.0; n], &mut k);
+        model.joint_damping(&mut d);
+        if k.iter().chain(&d).any(|x| *x != 0.0) {
+            for i in 0..n {
+                omega[i * n + i] += d[i];
+                for j in 0..n {
+                    e[i * n + j] += k[i * n + j];
+                }
+            }
+        }
         Self::new(
             DMatrix::from_row_slice(n, n, &m),
             DMatrix::from_row_slice(n, n, &omega),

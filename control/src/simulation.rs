@@ -863,6 +863,48 @@ fn diagnose<D: Dynamics + ?Sized>(
     })
 }
 
+/// The nonlinear part of the computed-torque feedforward of a plant with gravity or joint
+/// friction (docs/model.md §13.2): the linear feedforward M q̈_d + Ω' q̇_d + E' q_d already
+/// holds the damping and the gravity stiffness at q = 0, so this adds
+/// g(q_d) − ∂g/∂q(0) q_d + (τ_f(q̇_d) − d q̇_d), from the plant's own gravity and friction
+/// (the model-error study scales M, Ω, E only). Nothing for a plant without them.
+struct Compensation {
+    /// ∂g/∂q(0), row-major, and the damping coefficients; `None` without gravity or friction.
+    terms: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+impl Compensation {
+    fn of<D: Dynamics + ?Sized>(plant: &D) -> Compensation {
+        let n = plant.links();
+        let (mut k, mut d) = (vec![0.0; n * n], vec![0.0; n]);
+        plant.gravity_stiffness(&vec![0.0; n], &mut k);
+        plant.joint_damping(&mut d);
+        // A plant has gravity or friction when g or τ_f is non-zero at a generic state.
+        let probe: Vec<f64> = (0..n).map(|i| 0.3 + 0.1 * i as f64).collect();
+        let (mut g, mut f) = (vec![0.0; n], vec![0.0; n]);
+        plant.gravity(&probe, &mut g);
+        plant.joint_friction(&probe, &mut f);
+        let active = g.iter().chain(&f).chain(&k).chain(&d).any(|x| *x != 0.0);
+        Compensation {
+            terms: active.then_some((k, d)),
+        }
+    }
+
+    fn apply<D: Dynamics + ?Sized>(&self, plant: &D, q_d: &[f64], qd_d: &[f64], tau: &mut [f64]) {
+        let Some((k, d)) = &self.terms else {
+            return;
+        };
+        let n = q_d.len();
+        let (mut g, mut f) = (vec![0.0; n], vec![0.0; n]);
+        plant.gravity(q_d, &mut g);
+        plant.joint_friction(qd_d, &mut f);
+        for i in 0..n {
+            let kq: f64 = (0..n).map(|j| k[i * n + j] * q_d[j]).sum();
+            tau[i] += g[i] - kq + f[i] - d[i] * qd_d[i];
+        }
+    }
+}
+
 /// Eigenvalues (rad/s) of the loop the integrator sees, for the step choice (see the module
 /// docs, "Integration").
 #[allow(clippy::too_many_arguments)]
@@ -892,6 +934,7 @@ fn integrated_loop_eigenvalues<D: Dynamics + ?Sized>(
         for j in 0..JACOBIAN_POINTS {
             let t = trajectory.period() * j as f64 / JACOBIAN_POINTS as f64;
             feedforward.eval_into(t, &mut q_d, &mut qd_d, &mut tau_ff)?;
+            Compensation::of(plant).apply(plant, &q_d, &qd_d, &mut tau_ff);
             let x_d: Vec<f64> = q_d.iter().chain(&qd_d).copied().collect();
             let rhs = |x: &[f64], dx: &mut [f64]| {
                 for i in 0..n {
@@ -1002,6 +1045,7 @@ fn integrate<D: Dynamics + ?Sized>(
             samples,
         )?),
     };
+    let compensation = Compensation::of(plant);
     let gain = controller.lqr().gain().clone();
     let eigenvalues = integrated_loop_eigenvalues(
         plant,
@@ -1142,6 +1186,7 @@ fn integrate<D: Dynamics + ?Sized>(
             }
             first_sample = false;
             feedforward.eval_into(t, &mut w.q_d, &mut w.qd_d, &mut w.tau_ff)?;
+            compensation.apply(plant, &w.q_d, &w.qd_d, &mut w.tau_ff);
             controller.feedback_into(&w.q_d, &w.qd_d, &w.q_meas, &w.qd_meas, &mut w.up, &mut w.ud);
             for i in 0..n {
                 w.u[i] = w.tau_ff[i] + w.up[i] + w.ud[i];
@@ -1165,6 +1210,7 @@ fn integrate<D: Dynamics + ?Sized>(
                 return Ok(0);
             }
             feedforward.eval_into(tau, &mut w.q_d, &mut w.qd_d, &mut w.tau_ff)?;
+            compensation.apply(plant, &w.q_d, &w.qd_d, &mut w.tau_ff);
             for i in 0..n {
                 w.q_meas[i] = state[i] + noise_row.map_or(0.0, |r| r[i]);
                 w.qd_meas[i] = state[n + i] + noise_row.map_or(0.0, |r| r[n + i]);

@@ -421,6 +421,34 @@ pub trait Dynamics {
         g.fill(0.0);
     }
 
+    /// The gravity stiffness ∂g/∂q at q into `k` (N·N), N·m/rad (the default, as
+    /// [`Dynamics::gravity`], writes zero).
+    #[track_caller]
+    fn gravity_stiffness(&self, q: &[f64], k: &mut [f64]) {
+        let n = self.links();
+        assert!(
+            q.len() == n && k.len() == n * n,
+            "expected {n} angles and an output of {} values, got {} and {}",
+            n * n,
+            q.len(),
+            k.len()
+        );
+        k.fill(0.0);
+    }
+
+    /// The joints' viscous damping coefficients d_i into `d` (N), N·m·s/rad (the default,
+    /// as [`Dynamics::gravity`], writes zero).
+    #[track_caller]
+    fn joint_damping(&self, d: &mut [f64]) {
+        assert!(
+            d.len() == self.links(),
+            "expected an output of {} values, got {}",
+            self.links(),
+            d.len()
+        );
+        d.fill(0.0);
+    }
+
     /// The joint friction τ_f(q̇) into `f` (N), N·m, with the exact Coulomb law,
     /// τ_f,i = d_i q̇_i + f_i sign(q̇_i), sign(0) = 0 (what inverse dynamics adds; forward
     /// dynamics of a model carrying friction uses the smooth law of
@@ -458,6 +486,8 @@ macro_rules! forward_all {
             #[track_caller] fn state_space(&self, a: &mut [f64], b: &mut [f64]);
             #[track_caller] fn gravity(&self, q: &[f64], g: &mut [f64]);
             #[track_caller] fn joint_friction(&self, qd: &[f64], f: &mut [f64]);
+            #[track_caller] fn gravity_stiffness(&self, q: &[f64], k: &mut [f64]);
+            #[track_caller] fn joint_damping(&self, d: &mut [f64]);
         }
     };
 }

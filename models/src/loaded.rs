@@ -319,6 +319,20 @@ impl<D: Dynamics> Dynamics for Loaded<D> {
     fn joint_friction(&self, qd: &[f64], f: &mut [f64]) {
         loads::friction(&self.loads.terms, qd, f);
     }
+
+    #[track_caller]
+    fn gravity_stiffness(&self, q: &[f64], k: &mut [f64]) {
+        let l = &self.loads;
+        loads::gravity_stiffness(&l.links, &l.terms, l.gravity, l.rho, q, k);
+    }
+
+    #[track_caller]
+    fn joint_damping(&self, d: &mut [f64]) {
+        assert!(d.len() == self.links(), "expected {} values", self.links());
+        for (i, x) in d.iter_mut().enumerate() {
+            *x = self.loads.damping(i);
+        }
+    }
 }
 
 impl<D: Dynamics> Loaded<D> {
