@@ -199,7 +199,7 @@ fn friction_with(terms: &[LinkTerms], qd: &[f64], f: &mut [f64], sigma: impl Fn(
 /// Taylor polynomials to degree 17 and 16 there (truncation below 3e-19 at |x| ≤ π/4; the
 /// reduction by the two-part π/2 adds a few ulps for |x| below 1e5).
 fn sin_cos(x: f64) -> (f64, f64) {
-    const PI_2_HI: f64 = 1.570_796_326_794_896_6;
+    const PI_2_HI: f64 = core::f64::consts::FRAC_PI_2;
     const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
     let k = round(x / PI_2_HI);
     let r = (x - k * PI_2_HI) - k * PI_2_LO;

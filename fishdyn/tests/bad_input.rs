@@ -312,8 +312,8 @@ fn the_run_time_standalone_files_compile_and_agree_with_the_baked_module() {
         .iter()
         .map(|l| {
             format!(
-                "fishdyn_dynamics::Link {{ mass: {:?}, inertia: {:?}, length: {:?}, centroid: {:?} }}",
-                l.mass, l.inertia, l.length, l.centroid
+                "fishdyn_dynamics::Link {{ mass: {:?}, inertia: {:?}, length: {:?}, centroid: {:?}, lateral_centroid: {:?} }}",
+                l.mass, l.inertia, l.length, l.centroid, l.lateral_centroid
             )
         })
         .collect();

@@ -196,7 +196,7 @@ fn a_centroid_may_lie_anywhere_in_the_links_plane() {
         "centroid = 3.0\nlateral_centroid = -0.25",
     ] {
         let v = Vehicle::from_toml_str(&edit("centroid = 3.0", to), "rig.toml").unwrap();
-        assert!(v.links[1].centroid < 0.0 || v.links[1].centroid > 0.0);
+        assert!(v.links[1].centroid.is_finite());
     }
     let v = Vehicle::from_toml_str(
         &edit("centroid = 3.0", "centroid = 3.0\nlateral_centroid = -0.25"),

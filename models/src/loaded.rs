@@ -275,14 +275,14 @@ impl<D: Dynamics> Dynamics for Loaded<D> {
             q.len() == n && qd.len() == n && tau.len() == n && qdd.len() == n,
             "expected slices of {n} values"
         );
-        for i in 0..n {
+        for (i, out) in qdd.iter_mut().enumerate() {
             let (a, b) = (&self.a[(n + i) * 2 * n..], &self.b[(n + i) * n..]);
             let mut v = 0.0;
             for j in 0..n {
                 // B (τ − g(0)): the constant of the first-order model.
                 v += a[j] * q[j] + a[n + j] * qd[j] + b[j] * (tau[j] - self.g0[j]);
             }
-            qdd[i] = v;
+            *out = v;
         }
     }
 
