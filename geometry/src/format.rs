@@ -365,7 +365,12 @@ impl<'a> Reader<'a> {
         let added_mass = self.added_mass(links_raw, &units)?;
         let gait = match &raw.gait {
             Some(gait) => self.gait(gait, &units)?,
-            None => self.default_of("gait", |v| v.gait.clone())?,
+            // The VCUUV's gait scaled to this chain: Table 2.1 is in body lengths.
+            None => self.default_of("gait", |v| {
+                let tail: f64 = links.iter().map(|l| l.length).sum();
+                let vcuuv_tail: f64 = v.links.iter().map(|l| l.length).sum();
+                v.gait.scaled(tail / vcuuv_tail)
+            })?,
         };
         // Distance from joint 1 to the tail tip, in the file's length unit and in SI.
         let tip_file: f64 = links_raw.get_ref().iter().map(raw_length).sum();

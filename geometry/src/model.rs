@@ -29,6 +29,28 @@ pub struct Gait {
     pub psi: f64,
 }
 
+impl Gait {
+    /// This gait scaled geometrically by `k` (a length ratio, > 0): the wavelength and the
+    /// body length times k, the quadratic amplitude coefficient c2 (1/m) divided by k so that
+    /// a(x) = c1·x + c2·x² scales with the body, and the speed times k, so that the speed in
+    /// body lengths per second stays. The frequency, c1, θ0 and ψ are dimensionless or in
+    /// Hz and rad and stay. Table 2.1 states the gait in body lengths, so this is the gait of
+    /// a geometrically similar swimmer k times as long; `k = 1` returns the gait unchanged.
+    #[must_use]
+    pub fn scaled(&self, k: f64) -> Gait {
+        if k == 1.0 {
+            return self.clone();
+        }
+        Gait {
+            speed: self.speed * k,
+            c2: self.c2 / k,
+            wavelength: self.wavelength * k,
+            body_length: self.body_length * k,
+            ..self.clone()
+        }
+    }
+}
+
 /// Dorso-ventral depth s(x) of the body (fin span on the last link), piecewise linear
 /// through the knots, x measured aft of joint 1 along the straight tail. SI (m).
 ///

@@ -81,6 +81,9 @@ pub enum Problem {
         /// The value given.
         value: f64,
     },
+    /// The gravity option is negative or not finite.
+    #[error("--gravity must be a finite number >= 0 m/s^2, got {0}")]
+    InvalidGravity(f64),
     /// Two links, or two joints, have the same name.
     #[error("is declared twice; names must be unique")]
     DuplicateName,
@@ -128,26 +131,14 @@ pub enum Problem {
     /// A joint mimics another, so it does not move independently.
     #[error("mimics joint '{0}'; every joint of the chain must move independently")]
     Mimic(String),
-    /// A joint declares damping or friction, which the geometry format cannot hold.
-    #[error(
-        "has damping {damping} N*m*s/rad and friction {friction} N*m; the geometry format has no joint damping or friction"
-    )]
-    JointDynamics {
-        /// Viscous damping, N·m·s/rad.
-        damping: f64,
-        /// Coulomb friction, N·m.
-        friction: f64,
+    /// A joint declares negative damping or friction.
+    #[error("has {what} {value}; joint damping and friction must be >= 0")]
+    NegativeJointDynamics {
+        /// `"damping"` (N·m·s/rad) or `"friction"` (N·m).
+        what: &'static str,
+        /// The value given.
+        value: f64,
     },
-    /// A fixed joint after the first moving joint whose child has children of its own.
-    #[error(
-        "is a fixed joint inside the chain (link '{0}' has joints after it); merge the links it joins into one"
-    )]
-    FixedInChain(String),
-    /// The last link ends in a fixed joint to a link that has mass.
-    #[error(
-        "fixes link '{0}', which has <inertial> data, to the last moving link; merge the two links, or remove the <inertial> of a frame that only marks the tip"
-    )]
-    FixedWithMass(String),
     /// The robot has no revolute or continuous joint.
     #[error("has no revolute or continuous joint; there is no chain to import")]
     NoJoints,
@@ -185,34 +176,24 @@ pub enum Problem {
         /// The signed distance along the chain, m (≤ 0 or below the tolerance).
         distance: f64,
     },
-    /// A moving link without `<inertial>`.
-    #[error("has no <inertial>; every moving link needs its mass, centroid and inertia")]
-    MissingInertial,
-    /// Zero or negative mass.
-    #[error("has mass {} kg; it must be positive", number(*.0))]
-    NotPositiveMass(f64),
+    /// A negative `<mass>`.
+    #[error("has mass {} kg; a mass cannot be negative", number(*.0))]
+    NegativeMass(f64),
+    /// A negative moment of inertia about the joint axis.
+    #[error("has inertia {} kg*m^2 about the joint axis; an inertia cannot be negative", number(*.0))]
+    NegativeInertia(f64),
+    /// A moving link without mass, even with its fixed children.
+    #[error("has no mass: its <inertial> is missing or of mass 0, and the links fixed to it ({folded}) add none; the geometry format needs a positive mass for every moving link")]
+    NoMass {
+        /// How many fixed links were folded into it.
+        folded: usize,
+    },
     /// Zero or negative inertia about the joint axis through the centroid.
     #[error("has inertia {} kg*m^2 about the joint axis through its centroid; it must be positive", number(*.0))]
     NotPositiveInertia(f64),
-    /// The centroid lies off the link's joint-to-joint line.
-    #[error("has its centroid {} m off the line from its joint to the next (tolerance {} m); the geometry format puts every centroid on its link's axis", number(*.offset), number(*.tolerance))]
-    CentroidOffLine {
-        /// The in-plane distance of the centroid from the link's line, m.
-        offset: f64,
-        /// The largest distance accepted, m.
-        tolerance: f64,
-    },
-    /// The centroid projects outside the link.
-    #[error("has its centroid {} m from its joint along the chain, outside the link (length {} m)", number(*.centroid), number(*.length))]
-    CentroidOutside {
-        /// Distance of the centroid from the link's joint along the chain, m.
-        centroid: f64,
-        /// The link's length, m.
-        length: f64,
-    },
-    /// The last link's far end is not marked.
+    /// The last link's far end is not marked and no placeholder length can be chosen.
     #[error(
-        "is the last link and nothing marks its far end; add a fixed joint from it to a link without <inertial> at its tip, or give its length with --tip-length"
+        "is the last link and nothing marks its far end, no shape of it reaches beyond its joint and no placeholder length follows from its centroid; give its length with --tip-length"
     )]
     NoTip,
     /// A one-link chain whose direction cannot be told.

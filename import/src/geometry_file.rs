@@ -102,6 +102,25 @@ impl PlanarChain {
         line("");
         line("[water]                # PLACEHOLDER: sea water");
         line(&format!("rho = {}", num(SEA_WATER)));
+        let [gx, gy] = self.gravity;
+        line("");
+        if gx != 0.0 || gy != 0.0 {
+            line(&format!(
+                "# The world's gravity, {} m/s^2 along the root frame's -z (a URDF states none;",
+                short(self.gravity_magnitude)
+            ));
+            line("# --gravity sets it), in the base frame: x along d, y = n x d.");
+            line("[environment]");
+            line(&format!("gravity = [{}, {}]", num(gx), num(gy)));
+        } else if self.gravity_magnitude > 0.0 {
+            line(&format!(
+                "# The world's gravity, {} m/s^2 along the root frame's -z, is along n: none in",
+                short(self.gravity_magnitude)
+            ));
+            line("# the chain's plane, so no [environment].");
+        } else {
+            line("# No gravity (--gravity 0), so no [environment].");
+        }
 
         for (i, link) in self.links.iter().enumerate() {
             line("");
@@ -145,7 +164,26 @@ impl PlanarChain {
                     "given by --tip-length (replacing the tip frame '{}')",
                     plain(frame)
                 ),
+                (None, Tip::Shape { link, shape }) => format!(
+                    "to the far end of the {} of link '{}'",
+                    plain(shape),
+                    plain(link)
+                ),
+                (None, Tip::Placeholder) => {
+                    "PLACEHOLDER: nothing in the URDF marks the tip".to_owned()
+                }
             };
+            if !link.folded.is_empty() {
+                let names: Vec<String> = link
+                    .folded
+                    .iter()
+                    .map(|n| format!("'{}'", plain(n)))
+                    .collect();
+                line(&format!(
+                    "# with the links fixed to it folded in (parallel-axis theorem): {}",
+                    names.join(", ")
+                ));
+            }
             let p = &link.params;
             line("[[links]]");
             line(&format!("mass = {}", num(p.mass)));
@@ -154,14 +192,56 @@ impl PlanarChain {
                 num(p.inertia)
             ));
             line(&format!("length = {}   # {distal}", num(p.length)));
+            if self.tip == Tip::Placeholder && i + 1 == self.links.len() {
+                line("length_placeholder = true   # hydrodynamics refuse this length");
+            }
             line(&format!(
                 "centroid = {}   # from joint '{}' along d",
                 num(p.centroid),
                 plain(&link.joint)
             ));
+            if link.lateral_centroid != 0.0 {
+                line(&format!(
+                    "lateral_centroid = {}   # across the link, toward n x d",
+                    num(link.lateral_centroid)
+                ));
+            }
+            if link.damping != 0.0 {
+                line(&format!(
+                    "joint_damping = {}   # N*m*s/rad, <dynamics damping>",
+                    num(link.damping)
+                ));
+            }
+            if link.friction != 0.0 {
+                line(&format!(
+                    "joint_friction = {}   # N*m, <dynamics friction>",
+                    num(link.friction)
+                ));
+            }
         }
 
-        let g = &vcuuv.gait;
+        let efforts: Option<Vec<f64>> = self.links.iter().map(|l| l.effort).collect();
+        let velocities: Option<Vec<f64>> = self.links.iter().map(|l| l.velocity).collect();
+        let list = |v: &[f64]| {
+            let items: Vec<String> = v.iter().map(|x| num(*x)).collect();
+            format!("[{}]", items.join(", "))
+        };
+        line("");
+        match (&efforts, &velocities) {
+            (Some(efforts), velocities) => {
+                line("[actuators]            # from the joints' <limit effort> and <limit velocity>");
+                line(&format!("torque_limit = {}   # N*m", list(efforts)));
+                match velocities {
+                    Some(v) => line(&format!("velocity_limit = {}   # rad/s", list(v))),
+                    None => line("# not every joint states <limit velocity>: no velocity_limit"),
+                }
+            }
+            (None, _) => {
+                line("# Not every joint states a positive <limit effort>: no [actuators].");
+            }
+        }
+
+        let g = vcuuv.gait.scaled(k);
         line("");
         line("[gait]                 # PLACEHOLDER: the VCUUV's gait scaled by k");
         line(&format!("frequency_hz = {}", num(g.frequency)));
@@ -170,9 +250,9 @@ impl PlanarChain {
             num(g.speed / g.body_length)
         ));
         line(&format!("c1 = {}", num(g.c1)));
-        line(&format!("c2 = {}", num(g.c2 / k)));
-        line(&format!("wavelength = {}", num(g.wavelength * k)));
-        line(&format!("body_length = {}", num(g.body_length * k)));
+        line(&format!("c2 = {}", num(g.c2)));
+        line(&format!("wavelength = {}", num(g.wavelength)));
+        line(&format!("body_length = {}", num(g.body_length)));
         line(&format!("theta0 = {}", num(g.theta0)));
         line(&format!("psi = {}", num(g.psi)));
         line("");

@@ -31,6 +31,14 @@ pub struct PlanarChain {
     pub tolerance: f64,
     /// The moving links, from joint 1 outward; at least one.
     pub links: Vec<PlanarLink>,
+    /// The magnitude of the world's gravity the import assumed, m/s², pointing along the
+    /// root frame's −z (a URDF states none: standard gravity 9.80665 m/s² unless the import
+    /// was told otherwise; 0 for none).
+    pub gravity_magnitude: f64,
+    /// That gravity in the chain's plane, m/s², in the base frame: `[g·d, g·(n × d)]`,
+    /// x along [`direction`](Self::direction) and y 90° counter-clockwise from it about
+    /// [`normal`](Self::normal). Its component along the normal does no work on the chain.
+    pub gravity: [f64; 2],
 }
 
 /// Where the last link's far end came from.
@@ -48,6 +56,17 @@ pub enum Tip {
         /// A tip frame the description has but the option replaced.
         unused_frame: Option<String>,
     },
+    /// The far end of the last link's `<visual>` or `<collision>` shapes along the chain.
+    Shape {
+        /// The link whose shape reaches furthest (the last moving link or a link fixed to it).
+        link: String,
+        /// The element and shape, e.g. `visual box`.
+        shape: String,
+    },
+    /// Nothing marks the far end: the length is a placeholder (twice the centroid's
+    /// distance from the joint, or the mean of the other links' lengths), written marked as
+    /// such. Rigid-body dynamics do not depend on it; hydrodynamics refuse it.
+    Placeholder,
 }
 
 /// One moving link of the chain.
@@ -62,8 +81,24 @@ pub struct PlanarLink {
     /// Whether the joint's axis points opposite to joint 1's: then its geometry-file angle
     /// (measured about joint 1's axis) is minus the description's joint angle.
     pub reversed: bool,
-    /// Mass, centroidal inertia about the normal, length and centroid offset, SI.
+    /// Mass, centroidal inertia about the normal, length and centroid offset along the
+    /// chain, SI. With fixed children folded in: their masses added, the centroid the
+    /// combined one and the inertia about it by the parallel-axis theorem. The centroid
+    /// may lie outside `[0, length]`.
     pub params: geometry::Link,
+    /// The centroid's offset across the link, m, positive toward n × d (90°
+    /// counter-clockwise from the link's axis about joint 1's axis).
+    pub lateral_centroid: f64,
+    /// Viscous damping of the link's joint (`<dynamics damping>`), N·m·s/rad (≥ 0).
+    pub damping: f64,
+    /// Coulomb friction torque of the link's joint (`<dynamics friction>`), N·m (≥ 0).
+    pub friction: f64,
+    /// The joint's `<limit effort>`, N·m, when stated and positive.
+    pub effort: Option<f64>,
+    /// The joint's `<limit velocity>`, rad/s, when stated and positive.
+    pub velocity: Option<f64>,
+    /// The fixed links folded into this one (their mass data added), in chain order.
+    pub folded: Vec<String>,
 }
 
 /// The kind of a moving joint.

@@ -25,13 +25,21 @@ pub struct Options {
     pub tip_length: Option<f64>,
     /// Relative tolerance of the reduction (see [`DEFAULT_TOLERANCE`]), > 0.
     pub tolerance: f64,
+    /// The magnitude of the world's gravity, m/s² (≥ 0), pointing along the root frame's
+    /// −z, the convention of URDF tools (a URDF states no gravity; Pinocchio's default is
+    /// (0, 0, −9.81)). Default [`STANDARD_GRAVITY`]; 0 for a robot without gravity.
+    pub gravity: f64,
 }
+
+/// Standard gravity, m/s² (CGPM 1901), the default magnitude of [`Options::gravity`].
+pub const STANDARD_GRAVITY: f64 = 9.806_65;
 
 impl Default for Options {
     fn default() -> Options {
         Options {
             tip_length: None,
             tolerance: DEFAULT_TOLERANCE,
+            gravity: STANDARD_GRAVITY,
         }
     }
 }
@@ -104,6 +112,9 @@ pub fn read_str(
             return Err(whole(Problem::InvalidOption { option, value }));
         }
     }
+    if !(options.gravity.is_finite() && options.gravity >= 0.0) {
+        return Err(whole(Problem::InvalidGravity(options.gravity)));
+    }
     let robot =
         urdf_rs::read_from_string(text).map_err(|e| whole(Problem::Parse(e.to_string())))?;
     let index = Index::new(text).map_err(|e| whole(Problem::Parse(e)))?;
@@ -119,11 +130,13 @@ struct Context<'a> {
 }
 
 /// A moving joint and the link it moves, with that link's frame at zero joint angles
-/// (in the root frame).
+/// (in the root frame), and the links fixed to it that move with it.
 struct Moving<'r> {
     joint: &'r Joint,
     link: &'r Link,
     frame: Isometry3<f64>,
+    /// The links after this joint held by fixed joints, with their frames (root frame).
+    fixed: Vec<(&'r Link, Isometry3<f64>)>,
 }
 
 /// The fixed joint and frame link that mark the last link's far end.
@@ -142,7 +155,8 @@ struct Walk<'r> {
     tip: Option<TipFrame<'r>>,
 }
 
-/// The mass data of one moving link, reduced to the plane.
+/// The mass data of one moving link (with its fixed children), reduced to the plane.
+#[derive(Clone, Copy)]
 struct Mass {
     mass: f64,
     /// Inertia about the normal through the centroid, kg·m².
@@ -175,8 +189,9 @@ impl Context<'_> {
     }
 
     /// Checks that the links and joints form one tree and walks it from the root: fixed
-    /// joints up to the first moving joint (their links are the fixed base), then one
-    /// moving joint per link, then optionally one fixed joint to a tip frame.
+    /// joints up to the first moving joint (their links are the fixed base), then moving
+    /// joints, each link possibly followed by fixed joints to links that move with it. A
+    /// massless link at the end, fixed to the last moving link, is the tip frame.
     fn walk<'r>(&self, robot: &'r Robot) -> Result<Walk<'r>, ImportError> {
         let mut links: HashMap<&str, &Link> = HashMap::new();
         for link in &robot.links {
@@ -235,6 +250,8 @@ impl Context<'_> {
         let mut link = root;
         let mut frame = Isometry3::identity();
         let mut visited = HashSet::from([root.name.as_str()]);
+        // The last link, when a fixed joint after the last moving joint reached it.
+        let mut last_fixed: Option<TipFrame<'r>> = None;
         loop {
             let joint = match children.get(link.name.as_str()).map(Vec::as_slice) {
                 None | Some([]) => break,
@@ -251,18 +268,10 @@ impl Context<'_> {
             match joint.joint_type {
                 JointType::Fixed if walk.moving.is_empty() => walk.base = child,
                 JointType::Fixed => {
-                    if children
-                        .get(child.name.as_str())
-                        .is_some_and(|k| !k.is_empty())
-                    {
-                        let problem = Problem::FixedInChain(child.name.clone());
-                        return Err(self.at_joint(&joint.name, problem));
+                    if let Some(last) = walk.moving.last_mut() {
+                        last.fixed.push((child, child_frame));
                     }
-                    if self.index.has_inertial(&child.name) {
-                        let problem = Problem::FixedWithMass(child.name.clone());
-                        return Err(self.at_joint(&joint.name, problem));
-                    }
-                    walk.tip = Some(TipFrame {
+                    last_fixed = Some(TipFrame {
                         joint,
                         link: child,
                         frame: child_frame,
@@ -274,7 +283,9 @@ impl Context<'_> {
                         joint,
                         link: child,
                         frame: child_frame,
+                        fixed: Vec::new(),
                     });
+                    last_fixed = None;
                 }
                 ref other => {
                     let kind = match other {
@@ -307,22 +318,35 @@ impl Context<'_> {
         if walk.moving.is_empty() {
             return Err(self.error(Element::Robot, Problem::NoJoints));
         }
+        // A massless end link only marks the tip (its mass data, if any, are zero).
+        walk.tip = last_fixed.filter(|t| {
+            !self.index.has_inertial(&t.link.name) || t.link.inertial.mass.value == 0.0
+        });
         Ok(walk)
     }
 
-    /// Refuses what a moving joint may declare but the geometry format cannot hold.
+    /// Refuses what a moving joint may declare but the geometry format cannot hold: a
+    /// mimic, negative or non-finite damping or friction, non-finite limits.
     fn check_moving(&self, joint: &Joint) -> Result<(), ImportError> {
         if let Some(mimic) = &joint.mimic {
             return Err(self.at_joint(&joint.name, Problem::Mimic(mimic.joint.clone())));
         }
-        if let Some(d) = &joint.dynamics
-            && (d.damping != 0.0 || d.friction != 0.0)
-        {
-            let problem = Problem::JointDynamics {
-                damping: d.damping,
-                friction: d.friction,
-            };
-            return Err(self.at_joint(&joint.name, problem));
+        if let Some(d) = &joint.dynamics {
+            for (what, value) in [("damping", d.damping), ("friction", d.friction)] {
+                if !value.is_finite() {
+                    return Err(self.at_joint(&joint.name, Problem::NotFinite(what)));
+                }
+                if value < 0.0 {
+                    let problem = Problem::NegativeJointDynamics { what, value };
+                    return Err(self.at_joint(&joint.name, problem));
+                }
+            }
+        }
+        let limit = &joint.limit;
+        for (what, value) in [("limit effort", limit.effort), ("limit velocity", limit.velocity)] {
+            if !value.is_finite() {
+                return Err(self.at_joint(&joint.name, Problem::NotFinite(what)));
+            }
         }
         Ok(())
     }
@@ -352,13 +376,16 @@ impl Context<'_> {
         Ok(m.frame.rotation * (a / norm))
     }
 
-    /// A moving link's mass, centroid and inertia about `normal` through the centroid.
-    fn mass(&self, m: &Moving<'_>, normal: &Vector3<f64>) -> Result<Mass, ImportError> {
-        let name = m.link.name.as_str();
-        if !self.index.has_inertial(name) {
-            return Err(self.at_link(name, Problem::MissingInertial));
-        }
-        let inertial = &m.link.inertial;
+    /// The mass, centroid and inertia about `normal` through the centroid of one link's
+    /// `<inertial>` (zero when it has none, as URDF reads it), its frame `frame`.
+    fn part(
+        &self,
+        link: &Link,
+        frame: &Isometry3<f64>,
+        normal: &Vector3<f64>,
+    ) -> Result<Mass, ImportError> {
+        let name = link.name.as_str();
+        let inertial = &link.inertial;
         let [x, y, z] = *inertial.origin.xyz;
         let rpy = *inertial.origin.rpy;
         if ![x, y, z].iter().chain(&rpy).all(|v| v.is_finite()) {
@@ -368,8 +395,8 @@ impl Context<'_> {
         if !mass.is_finite() {
             return Err(self.at_link(name, Problem::NotFinite("mass")));
         }
-        if mass <= 0.0 {
-            return Err(self.at_link(name, Problem::NotPositiveMass(mass)));
+        if mass < 0.0 {
+            return Err(self.at_link(name, Problem::NegativeMass(mass)));
         }
         let i = &inertial.inertia;
         #[rustfmt::skip]
@@ -383,16 +410,65 @@ impl Context<'_> {
         }
         // The tensor is given in the inertial frame, rotated by the inertial rpy from the
         // link frame; the normal in that frame is R⁻¹ n, and the moment about it nᵀ I n.
-        let rotation = m.frame.rotation * rigid([0.0; 3], rpy).rotation;
+        let rotation = frame.rotation * rigid([0.0; 3], rpy).rotation;
         let n = rotation.inverse() * normal;
         let inertia = n.dot(&(tensor * n));
-        if inertia <= 0.0 {
-            return Err(self.at_link(name, Problem::NotPositiveInertia(inertia)));
+        if inertia < 0.0 {
+            return Err(self.at_link(name, Problem::NegativeInertia(inertia)));
         }
         Ok(Mass {
             mass,
             inertia,
-            centroid: m.frame * Point3::new(x, y, z),
+            centroid: frame * Point3::new(x, y, z),
+        })
+    }
+
+    /// A moving link's mass, centroid and inertia about `normal` through the centroid,
+    /// with the links fixed to it folded in: masses add, the centroid is the mass-weighted
+    /// mean, and each part's inertia is moved to the common centroid by the parallel-axis
+    /// theorem, I = Σ (I_k + m_k |r_k|²), r_k the in-plane offset of part k's centroid.
+    fn mass(&self, m: &Moving<'_>, normal: &Vector3<f64>) -> Result<Mass, ImportError> {
+        let mut parts = vec![self.part(m.link, &m.frame, normal)?];
+        for (link, frame) in &m.fixed {
+            parts.push(self.part(link, frame, normal)?);
+        }
+        // Massless frames add nothing; a link alone keeps its own numbers exactly.
+        parts.retain(|p| p.mass > 0.0 || p.inertia > 0.0);
+        if let [only] = parts.as_slice()
+            && only.mass > 0.0
+            && only.inertia > 0.0
+        {
+            return Ok(*only);
+        }
+        let total: f64 = parts.iter().map(|p| p.mass).sum();
+        if total <= 0.0 {
+            let problem = Problem::NoMass {
+                folded: m.fixed.len(),
+            };
+            return Err(self.at_link(&m.link.name, problem));
+        }
+        let centroid = Point3::from(
+            parts
+                .iter()
+                .map(|p| p.centroid.coords * p.mass)
+                .sum::<Vector3<f64>>()
+                / total,
+        );
+        let inertia: f64 = parts
+            .iter()
+            .map(|p| {
+                let r = p.centroid - centroid;
+                let r = r - normal * r.dot(normal);
+                p.inertia + p.mass * r.norm_squared()
+            })
+            .sum();
+        if inertia <= 0.0 {
+            return Err(self.at_link(&m.link.name, Problem::NotPositiveInertia(inertia)));
+        }
+        Ok(Mass {
+            mass: total,
+            inertia,
+            centroid,
         })
     }
 
@@ -447,12 +523,9 @@ impl Context<'_> {
             _ => None,
         };
         let last = moving.len() - 1;
-        if tip_frame.is_none() && options.tip_length.is_none() {
-            return Err(self.at_link(&moving[last].link.name, Problem::NoTip));
-        }
 
         // 4. The chain's line: from joint 1 towards joint 2 (or the tip frame, or the
-        //    centroid of a single link whose tip is only a length).
+        //    centroid of a single link whose tip is not a frame).
         let toward = if moving.len() > 1 {
             Some((joints[1], moving[1].joint.name.as_str()))
         } else {
@@ -478,21 +551,94 @@ impl Context<'_> {
                 centroid.normalize()
             }
         };
+        // The in-plane axis 90° counter-clockwise from the chain about the normal.
+        let across_axis = normal.cross(&direction);
 
-        // 5. The chain's length in the plane (path length), the scale of the offsets.
+        // Along-chain coordinate and in-plane distance from the line.
+        let along = |v: &Vector3<f64>| v.dot(&direction);
+        let off = |v: &Vector3<f64>| (v - direction * along(v)).norm();
+
+        // 5. The last link's length when no tip frame or option gives it: the furthest
+        //    reach of its shapes along the chain, else a placeholder.
+        let mut tip = match (&walk.tip, options.tip_length) {
+            (Some(tip), None) => Tip::Frame {
+                joint: tip.joint.name.clone(),
+                link: tip.link.name.clone(),
+            },
+            (unused, Some(_)) => Tip::Length {
+                unused_frame: unused.as_ref().map(|t| t.link.name.clone()),
+            },
+            (None, None) => Tip::Placeholder,
+        };
+        let mut last_length = options.tip_length;
+        if tip == Tip::Placeholder {
+            let end = &moving[last];
+            let bodies = std::iter::once((end.link, end.frame)).chain(end.fixed.iter().copied());
+            let mut best: Option<(f64, String, String)> = None;
+            for (link, frame) in bodies {
+                let shapes = link
+                    .visual
+                    .iter()
+                    .map(|v| ("visual", &v.origin, &v.geometry))
+                    .chain(
+                        link.collision
+                            .iter()
+                            .map(|c| ("collision", &c.origin, &c.geometry)),
+                    );
+                for (element, origin, shape) in shapes {
+                    let (xyz, rpy) = (*origin.xyz, *origin.rpy);
+                    if !xyz.iter().chain(&rpy).all(|v| v.is_finite()) {
+                        return Err(self.at_link(&link.name, Problem::NotFinite("shape origin")));
+                    }
+                    let placed = frame * rigid(xyz, rpy);
+                    let Some((reach, kind)) = reach(shape, &placed, &direction) else {
+                        continue;
+                    };
+                    let distance = reach - (joint1.coords + joints[last]).dot(&direction);
+                    if !distance.is_finite() {
+                        return Err(self.at_link(&link.name, Problem::NotFinite("shape size")));
+                    }
+                    if best.as_ref().is_none_or(|b| distance > b.0) {
+                        best = Some((distance, link.name.clone(), format!("{element} {kind}")));
+                    }
+                }
+            }
+            if let Some((distance, link, shape)) = best
+                && distance > 0.0
+            {
+                last_length = Some(distance);
+                tip = Tip::Shape { link, shape };
+            }
+        }
+        if tip == Tip::Placeholder {
+            let c = along(&plane(&masses[last].centroid)) - along(&joints[last]);
+            let others: Vec<f64> = joints
+                .windows(2)
+                .map(|w| along(&w[1]) - along(&w[0]))
+                .collect();
+            let length = if c > 0.0 {
+                2.0 * c
+            } else if !others.is_empty() {
+                others.iter().sum::<f64>() / others.len() as f64
+            } else {
+                2.0 * c.abs()
+            };
+            if !(length.is_finite() && length > 0.0) {
+                return Err(self.at_link(&moving[last].link.name, Problem::NoTip));
+            }
+            last_length = Some(length);
+        }
+
+        // 6. The chain's length in the plane (path length), the scale of the offsets.
         let mut scale: f64 = joints.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
-        scale += match (&tip_frame, options.tip_length) {
+        scale += match (&tip_frame, last_length) {
             (Some((_, point)), _) => (point - joints[last]).norm(),
             (None, Some(length)) => length,
             (None, None) => 0.0,
         };
         let offset_tol = tol * scale;
 
-        // Along-chain coordinate and in-plane distance from the line.
-        let along = |v: &Vector3<f64>| v.dot(&direction);
-        let off = |v: &Vector3<f64>| (v - direction * along(v)).norm();
-
-        // 6. Joints and the tip frame on the line, each beyond the one before: the
+        // 7. Joints and the tip frame on the line, each beyond the one before: the
         //    lengths. A tip given as a length is the last link's length.
         let mut lengths = Vec::with_capacity(moving.len());
         for i in 0..moving.len() {
@@ -504,7 +650,7 @@ impl Context<'_> {
                     .map(|(tip, p)| (tip.joint.name.as_str(), *p))
             };
             let Some((joint, point)) = distal else {
-                lengths.push(options.tip_length.unwrap_or_default());
+                lengths.push(last_length.unwrap_or_default());
                 continue;
             };
             let offset = off(&point);
@@ -527,24 +673,19 @@ impl Context<'_> {
             lengths.push(distance);
         }
 
-        // 7. Centroids on their link's line, within the link.
+        // 8. Centroids along and across their link's line, anywhere in the plane.
         let mut links = Vec::with_capacity(moving.len());
         for (i, (m, mass)) in moving.iter().zip(&masses).enumerate() {
-            let c = plane(&mass.centroid);
-            let offset = off(&c);
-            if offset > offset_tol {
-                let problem = Problem::CentroidOffLine {
-                    offset,
-                    tolerance: offset_tol,
-                };
-                return Err(self.at_link(&m.link.name, problem));
-            }
-            let centroid = along(&c) - along(&joints[i]);
-            let length = lengths[i];
-            if centroid < -offset_tol || centroid > length + offset_tol {
-                let problem = Problem::CentroidOutside { centroid, length };
-                return Err(self.at_link(&m.link.name, problem));
-            }
+            let c = plane(&mass.centroid) - joints[i];
+            let centroid = along(&c);
+            let lateral = c.dot(&across_axis);
+            // Rotations by rounded angles leave offsets of order 1e-16 of the chain's
+            // length where the file states none; below 1e-12 of it an offset is zero.
+            let lateral = if lateral.abs() <= 1e-12 * scale {
+                0.0
+            } else {
+                lateral
+            };
             let kind = match m.joint.joint_type {
                 JointType::Continuous => JointKind::Continuous,
                 _ => JointKind::Revolute {
@@ -552,6 +693,12 @@ impl Context<'_> {
                     upper: m.joint.limit.upper,
                 },
             };
+            let (damping, friction) = m
+                .joint
+                .dynamics
+                .as_ref()
+                .map_or((0.0, 0.0), |d| (d.damping, d.friction));
+            let positive = |x: f64| (x > 0.0).then_some(x);
             links.push(PlanarLink {
                 link: m.link.name.clone(),
                 joint: m.joint.name.clone(),
@@ -560,22 +707,27 @@ impl Context<'_> {
                 params: geometry::Link {
                     mass: mass.mass,
                     inertia: mass.inertia,
-                    length,
-                    // Within the tolerance, a centroid just outside the link is on its end.
-                    centroid: centroid.clamp(0.0, length),
+                    length: lengths[i],
+                    centroid,
                 },
+                lateral_centroid: lateral,
+                damping,
+                friction,
+                effort: positive(m.joint.limit.effort),
+                velocity: positive(m.joint.limit.velocity),
+                folded: m.fixed.iter().map(|(l, _)| l.name.clone()).collect(),
             });
         }
 
-        let tip = match (tip_frame, &walk.tip) {
-            (Some((tip, _)), _) => Tip::Frame {
-                joint: tip.joint.name.clone(),
-                link: tip.link.name.clone(),
-            },
-            (None, unused) => Tip::Length {
-                unused_frame: unused.as_ref().map(|t| t.link.name.clone()),
-            },
+        // 9. The world's gravity, along the root frame's −z, in the base frame.
+        let g = Vector3::new(0.0, 0.0, -options.gravity);
+        let small = 1e-12 * options.gravity;
+        let component = |axis: &Vector3<f64>| {
+            let x = g.dot(axis);
+            if x.abs() <= small { 0.0 } else { x }
         };
+        let gravity = [component(&direction), component(&across_axis)];
+
         Ok(PlanarChain {
             source_name: self.source_name.to_owned(),
             name: robot.name.clone(),
@@ -586,7 +738,40 @@ impl Context<'_> {
             tip,
             tolerance: tol,
             links,
+            gravity_magnitude: options.gravity,
+            gravity,
         })
+    }
+}
+
+/// The furthest point of a `<visual>` or `<collision>` shape along the unit vector `d`,
+/// as its coordinate `p·d` (root frame, m), and the shape's kind; `None` for a mesh, whose
+/// file is not read. The shape's frame is `placed`: a box is centred on its origin with
+/// edges along the frame's axes, a cylinder (and a capsule, a cylinder with hemispherical
+/// ends) has its axis along the frame's z, a sphere is centred on the origin.
+fn reach(
+    shape: &urdf_rs::Geometry,
+    placed: &Isometry3<f64>,
+    d: &Vector3<f64>,
+) -> Option<(f64, &'static str)> {
+    let centre = placed.translation.vector.dot(d);
+    // `d` in the shape's frame.
+    let local = placed.rotation.inverse() * d;
+    let radial = |r: f64| r * (1.0 - local.z * local.z).max(0.0).sqrt();
+    match shape {
+        urdf_rs::Geometry::Box { size } => {
+            let half: f64 = (0..3).map(|k| local[k].abs() * size[k] / 2.0).sum();
+            Some((centre + half, "box"))
+        }
+        urdf_rs::Geometry::Cylinder { radius, length } => Some((
+            centre + local.z.abs() * length / 2.0 + radial(*radius),
+            "cylinder",
+        )),
+        urdf_rs::Geometry::Capsule { radius, length } => {
+            Some((centre + local.z.abs() * length / 2.0 + radius, "capsule"))
+        }
+        urdf_rs::Geometry::Sphere { radius } => Some((centre + radius, "sphere")),
+        urdf_rs::Geometry::Mesh { .. } => None,
     }
 }
 
