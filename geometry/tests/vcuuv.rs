@@ -222,7 +222,8 @@ fn embedded_text_round_trips_as_a_user_file() {
     }
 }
 
-/// Leaving out [water], [gait] and [depth] takes the VCUUV's values; leaving out
+/// Leaving out [water], [gait] and [depth] takes the VCUUV's values (the gait scaled to
+/// the chain's length); leaving out
 /// [hydraulics] means none. Also with a number of links other than four.
 #[test]
 fn absent_tables_take_documented_defaults() {
@@ -250,7 +251,17 @@ centroid = 6.0
     let d = Vehicle::vcuuv();
     assert_eq!(v.links.len(), 3);
     assert_eq!(v.rho, 1025.0);
-    assert_eq!(v.gait, d.gait);
+    // The VCUUV's gait scaled to this 36 in chain (Table 2.1 is in body lengths):
+    // k = 36 / 48.48, lengths times k, c2 divided by k, speed 0.656 body lengths/s.
+    let k = 36.0 / 48.48;
+    assert!(rel(v.gait.wavelength, 109.2 * INCH * k) < 1e-14);
+    assert!(rel(v.gait.body_length, 86.0 * INCH * k) < 1e-14);
+    assert!(rel(v.gait.c2, d.gait.c2 / k) < 1e-14);
+    assert!(rel(v.gait.speed, 0.656 * 86.0 * INCH * k) < 1e-14);
+    assert_eq!(
+        (v.gait.frequency, v.gait.c1, v.gait.theta0, v.gait.psi),
+        (d.gait.frequency, d.gait.c1, d.gait.theta0, d.gait.psi)
+    );
     assert_eq!(v.depth, d.depth);
     assert_eq!(v.hydraulics, None);
     assert_eq!(v.forebody, None);
