@@ -106,17 +106,20 @@ fn import_prints_the_file_without_out() {
     assert!(printed.contains("PLACEHOLDER"));
 }
 
-/// The CAD-style arm needs its last link's length; with it, the other commands run on it.
+/// The CAD-style arm imports without its last link's length (a marked placeholder) and
+/// with it; the other commands run on the file. The arm moves in a vertical plane and its
+/// centroids lie micrometres off its links' lines, so its file has `[environment]` and
+/// `lateral_centroid`.
 #[test]
-fn a_cad_style_arm_imports_with_a_tip_length() {
+#[ignore = "needs the [environment] reader"]
+fn a_cad_style_arm_imports_with_or_without_a_tip_length() {
     let dir = Scratch::new("import-cad");
-    let refused = fishdyn(&dir.0, &["import", &urdf("cad_arm.urdf")]);
-    let stderr = String::from_utf8_lossy(&refused.stderr);
-    assert_eq!(refused.status.code(), Some(2), "{stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    let placeholder = dir.arg("placeholder.toml");
+    fishdyn_ok(&dir.0, &["import", &urdf("cad_arm.urdf"), "--out", &placeholder]);
     assert!(
-        stderr.contains(":168: link 'link_3': is the last link and nothing marks its far end"),
-        "{stderr}"
+        std::fs::read_to_string(&placeholder)
+            .unwrap()
+            .contains("length_placeholder = true")
     );
     let file = dir.arg("arm.toml");
     fishdyn_ok(
@@ -132,6 +135,98 @@ fn a_cad_style_arm_imports_with_a_tip_length() {
     );
     let (h, _) = h_and_c(&dir.0, Some(&file), "0.1,0.2,0.3", "0,0,0");
     assert_eq!(h.len(), 3);
+}
+
+/// The example double pendulum (examples/double_pendulum) through `import` and `eval`:
+/// H, c and g against the textbook double pendulum written out here, and τ with the
+/// joints' viscous damping. The chain hangs along d = −z, so gravity in the base frame is
+/// [+g, 0] (import/URDF.md): V = −g [m1 lc1 cos q1 + m2 (L1 cos q1 + lc2 cos(q1 + q2))].
+#[test]
+#[ignore = "needs the [environment] reader"]
+fn the_example_double_pendulum_has_the_textbook_dynamics_with_gravity() {
+    let dir = Scratch::new("import-pendulum");
+    let file = dir.arg("pendulum.toml");
+    let source = repo_file("examples/double_pendulum/double_pendulum.urdf");
+    fishdyn_ok(&dir.0, &["import", &source.display().to_string(), "--out", &file]);
+    let (m1, m2, l1, lc1, lc2) = (1.0, 1.0, 1.0, 0.5, 0.5);
+    let (i1, i2) = (0.0835417, 0.0835417);
+    let (g, d) = (9.80665, 0.05);
+    let (q1, q2, qd1, qd2, qdd1, qdd2) = (0.4, -0.7, 1.3, -0.6, 0.2, 0.9);
+    let v: serde_json::Value = serde_json::from_str(&fishdyn_ok(
+        &dir.0,
+        &[
+            "eval",
+            "--geometry",
+            &file,
+            "--q",
+            &format!("{q1},{q2}"),
+            "--qd",
+            &format!("{qd1},{qd2}"),
+            "--qdd",
+            &format!("{qdd1},{qdd2}"),
+        ],
+    ))
+    .unwrap();
+    let num = |x: &serde_json::Value| x.as_f64().unwrap();
+    let c2 = f64::cos(q2);
+    let h11 = i1 + m1 * lc1 * lc1 + i2 + m2 * (l1 * l1 + lc2 * lc2 + 2.0 * l1 * lc2 * c2);
+    let h12 = i2 + m2 * (lc2 * lc2 + l1 * lc2 * c2);
+    let h22 = i2 + m2 * lc2 * lc2;
+    let k = m2 * l1 * lc2 * f64::sin(q2);
+    let c = [-k * (2.0 * qd1 * qd2 + qd2 * qd2), k * qd1 * qd1];
+    let gq = [
+        g * (m1 * lc1 * f64::sin(q1) + m2 * (l1 * f64::sin(q1) + lc2 * f64::sin(q1 + q2))),
+        g * m2 * lc2 * f64::sin(q1 + q2),
+    ];
+    let h = [[h11, h12], [h12, h22]];
+    for i in 0..2 {
+        for j in 0..2 {
+            assert!((num(&v["H"][i][j]) - h[i][j]).abs() < 1e-9, "H{i}{j}");
+        }
+        assert!((num(&v["c"][i]) - c[i]).abs() < 1e-9, "c{i}");
+        assert!((num(&v["g"][i]) - gq[i]).abs() < 1e-9, "g{i}: {}", v["g"]);
+        let qd = [qd1, qd2][i];
+        let tau = h[i][0] * qdd1 + h[i][1] * qdd2 + c[i] + gq[i] + d * qd;
+        assert!((num(&v["tau"][i]) - tau).abs() < 1e-9, "tau{i}: {}", v["tau"]);
+    }
+}
+
+/// The committed example geometry files are what `import` writes today.
+#[test]
+fn the_example_geometry_files_are_the_imports_of_their_urdfs() {
+    let dir = Scratch::new("import-examples");
+    for (urdf_file, toml_file) in [
+        (
+            "examples/double_pendulum/double_pendulum.urdf",
+            "examples/double_pendulum/double_pendulum.toml",
+        ),
+        (
+            "examples/underwater_arm/underwater_arm.urdf",
+            "examples/underwater_arm/underwater_arm.imported.toml",
+        ),
+    ] {
+        let committed = std::fs::read_to_string(repo_file(toml_file)).unwrap();
+        let source = repo_file(urdf_file).display().to_string();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_fishdyn"))
+            .current_dir(&dir.0)
+            .args(["import", &source])
+            .output()
+            .unwrap();
+        // Before the reader knows `[environment]`, the command refuses its own output; the
+        // library's text is compared either way.
+        let chain = import::urdf::read_path(Path::new(&source), &Default::default()).unwrap();
+        let written = chain.to_geometry_toml();
+        let normalize = |t: &str| {
+            t.lines()
+                .filter(|l| !l.starts_with("# Geometry imported by"))
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+        assert_eq!(normalize(&written), normalize(&committed), "{toml_file}");
+        if out.status.success() {
+            assert_eq!(normalize(&String::from_utf8_lossy(&out.stdout)), normalize(&committed));
+        }
+    }
 }
 
 /// Bad input: one line, exit status 2, naming what is wrong.

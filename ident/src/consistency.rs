@@ -1,10 +1,11 @@
 //! The physical-consistency check of fitted base parameters (docs/model.md §12.7).
 //!
-//! Every standard parameter of a real chain in water is non-negative: masses, first
-//! moments about the proximal joint (the centroid lies between the joints), inertias
-//! about the joint, and the added-mass moments and end values (m_a ≥ 0). For the planar
-//! chain every entry of K is a non-negative polynomial in the lengths, so every base
-//! parameter is non-negative too. Where a link's Ma0 and Ma1 are both identified alone,
+//! Every standard parameter of a real chain in water but the first moments is
+//! non-negative: masses, inertias about the joint, and the added-mass moments and end
+//! values (m_a ≥ 0). A first moment m·Lc has the sign of the centroid's distance along the
+//! link, which may be negative (a counterweight behind the joint). For the planar chain
+//! every entry of K is a non-negative polynomial in the lengths, so every base parameter
+//! that holds no first moment is non-negative too. Where a link's Ma0 and Ma1 are both identified alone,
 //! 0 ≤ ξ ≤ l gives Ma1 ≤ l·Ma0. A value that breaks a rule by more than three standard
 //! deviations is one no real vehicle could have; within three it may be noise.
 
@@ -27,9 +28,15 @@ pub struct Violation {
 pub fn check(model: &NumericRegressor, beta: &[f64], std: &[f64]) -> Vec<Violation> {
     let p = model.standard_count();
     let names = model.base_parameters();
+    let standard = model.standard_names();
     let mut out = Vec::new();
     for (b, x) in names.iter().enumerate() {
-        let nonnegative = model.k()[b * p..(b + 1) * p].iter().all(|&k| k >= 0.0);
+        let row = &model.k()[b * p..(b + 1) * p];
+        let first_moment = row
+            .iter()
+            .zip(standard)
+            .any(|(&k, name)| k != 0.0 && name.starts_with("mLc"));
+        let nonnegative = !first_moment && row.iter().all(|&k| k >= 0.0);
         if nonnegative && beta[b] < 0.0 {
             out.push(Violation {
                 name: x.name.clone(),

@@ -51,6 +51,9 @@ pub struct Identification {
     pub validation: Option<Prediction>,
     /// Broken physical-consistency rules.
     pub violations: Vec<Violation>,
+    /// The mean swimming speed U of the fitted record, m/s (its `U` column, or the speed
+    /// given): the speed a model of the fit must swim at to reproduce the record.
+    pub speed: f64,
 }
 
 fn samples(path: &Path, n: usize, o: &Options) -> Result<Vec<Sample>, DataError> {
@@ -75,10 +78,12 @@ pub fn identify(lengths: &[f64], options: &Options) -> Result<Identification, Id
         None => None,
     };
     let violations = consistency::check(&model, &fit.beta, &fit.std);
+    let speed = data.iter().map(|s| s.u).sum::<f64>() / data.len().max(1) as f64;
     Ok(Identification {
         model,
         fit,
         validation,
         violations,
+        speed,
     })
 }

@@ -8,7 +8,8 @@
 //! link lengths ([`NumericRegressor`]), reads measurement files ([`data`]), differentiates
 //! sampled angles without phase lag ([`filter`]), fits β by weighted least squares with
 //! standard deviations ([`fit`]), checks the fit for physical consistency
-//! ([`consistency`]) and designs periodic excitation trajectories ([`trajectory`],
+//! ([`consistency`]), chooses the consistent standard parameters nearest a prior
+//! ([`nearest`]) and designs periodic excitation trajectories ([`trajectory`],
 //! [`excite`]). When all that is known is a peak torque per joint, [`load_scale`] fits one
 //! scale on the hydrodynamic load to it. docs/model.md §12 states the formulas.
 //!
@@ -39,6 +40,7 @@ pub mod fit;
 pub mod fitted;
 pub mod identification;
 pub mod load_scale;
+pub mod nearest;
 pub mod regressor;
 pub mod trajectory;
 

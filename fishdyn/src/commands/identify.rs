@@ -33,7 +33,9 @@ pub struct Args {
     #[arg(long)]
     pub half_width: Option<usize>,
     /// Write a geometry file whose dynamics (model D) equal the fitted model: the prior
-    /// with the fitted links and per-link added-mass moments (docs/model.md §12.9).
+    /// with the fitted links and per-link added-mass moments, chosen among those that
+    /// reproduce the fitted base parameters as the physically consistent ones nearest the
+    /// prior, and the record's mean speed U as the gait's speed (docs/model.md §12.9).
     #[arg(long, value_name = "FITTED.toml")]
     pub out: Option<PathBuf>,
     /// Print JSON instead of text.
@@ -64,8 +66,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let params = id.model.base_parameters();
     if let Some(path) = &args.out {
         let prior = symbolic::mechanics::regressor::standard_values(&v.links, &v.link_moments());
-        let pi = ident::fitted::standard_parameters(&id.model, &f.beta, &prior);
-        let (links, moments) = ident::fitted::physical(&pi, &lengths)
+        let nearest = ident::nearest::nearest_consistent(&id.model, &f.beta, &prior);
+        if !nearest.consistent {
+            eprintln!(
+                "identify: no physically consistent parameters reproduce the fit (positive mass and centroidal inertia per link, positive added-mass moments); {} carries the nearest to the prior",
+                path.display()
+            );
+        }
+        let (links, moments) = ident::fitted::physical(&nearest.pi, &lengths)
             .map_err(|e| CliError::Model(format!("--out {}: {e}", path.display())))?;
         // The file carries no [hydraulics]: their limits are kept as stated limits.
         let actuators = match control::actuator::ActuatorLimits::of_vehicle(&v) {
@@ -81,12 +89,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             added_mass: Some(moments),
             hydraulics: None,
             actuators,
+            gait: geometry::Gait {
+                speed: id.speed,
+                ..v.gait.clone()
+            },
             ..v.clone()
         };
         let text = format!(
             "# Written by `fishdyn identify`: the prior {:?} with the links and added-mass\n\
-             # moments of the fit (docs/model.md §12.9); [depth] serves model C only.\n{}",
+             # moments of the fit (docs/model.md §12.9), the consistent ones nearest the prior,\n\
+             # and the gait speed of the record, U = {} m/s; [depth] serves model C only.\n{}",
             v.name,
+            id.speed,
             fitted.to_toml()
         );
         geometry::Vehicle::from_toml_str(&text, "<fitted geometry>")?;

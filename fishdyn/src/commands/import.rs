@@ -27,6 +27,11 @@ pub struct Args {
     /// chain's length for offsets off its line.
     #[arg(long, default_value_t = import::urdf::DEFAULT_TOLERANCE)]
     pub tolerance: f64,
+    /// Magnitude of the world's gravity (m/s²), pointing along the URDF root frame's −z
+    /// (a URDF states none); its component in the chain's plane is written as
+    /// `[environment] gravity`. 0 for none.
+    #[arg(long, value_name = "M_PER_S2", default_value_t = import::urdf::STANDARD_GRAVITY)]
+    pub gravity: f64,
 }
 
 /// Imports `args.urdf` and writes the geometry file.
@@ -34,6 +39,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let options = import::urdf::Options {
         tip_length: args.tip_length,
         tolerance: args.tolerance,
+        gravity: args.gravity,
     };
     let chain = import::urdf::read_path(&args.urdf, &options)?;
     let text = chain.to_geometry_toml();
