@@ -172,7 +172,9 @@ fn eval_error(geometry: &Path, record: &[Sample]) -> f64 {
         for i in 0..n {
             let mut tau = v["tau"][i].as_f64().unwrap();
             for j in 0..n {
-                tau += m("Lambda", i, j) * s.qdd[j] + m("Omega", i, j) * s.qd[j] + m("E", i, j) * s.q[j];
+                tau += m("Lambda", i, j) * s.qdd[j]
+                    + m("Omega", i, j) * s.qd[j]
+                    + m("E", i, j) * s.q[j];
             }
             err += (tau - s.tau[i]).powi(2);
             norm += s.tau[i].powi(2);
@@ -191,7 +193,10 @@ fn identify_out_reproduces_unseen_records_of_random_chains() {
         let (prior_links, prior_moments) = prior_of(&mut rng, &links, &moments);
         let prior = dir.join(format!("prior{n}.toml"));
         geometry_file(&prior, &prior_links, &prior_moments);
-        let (fit, unseen) = (dir.join(format!("fit{n}.csv")), dir.join(format!("unseen{n}.csv")));
+        let (fit, unseen) = (
+            dir.join(format!("fit{n}.csv")),
+            dir.join(format!("unseen{n}.csv")),
+        );
         let fit_record = record(&mut rng, &links, &moments, speed);
         let unseen_record = record(&mut rng, &links, &moments, speed);
         // No U column: the speed comes from --speed.
@@ -211,9 +216,16 @@ fn identify_out_reproduces_unseen_records_of_random_chains() {
         ]);
         assert!(o.status.success(), "{n} links: {}", stderr(&o));
         let written = geometry::Vehicle::from_path(&fitted).unwrap();
-        assert!((written.gait.speed - speed).abs() < 1e-12, "{}", written.gait.speed);
+        assert!(
+            (written.gait.speed - speed).abs() < 1e-12,
+            "{}",
+            written.gait.speed
+        );
         let error = eval_error(&fitted, &unseen_record);
-        assert!(error < 0.02, "{n} links: eval on the written file is {error} off");
+        assert!(
+            error < 0.02,
+            "{n} links: eval on the written file is {error} off"
+        );
 
         // Twin: the same parameters at the prior's gait speed do not reproduce the record.
         if n == 3 {

@@ -115,7 +115,10 @@ fn import_prints_the_file_without_out() {
 fn a_cad_style_arm_imports_with_or_without_a_tip_length() {
     let dir = Scratch::new("import-cad");
     let placeholder = dir.arg("placeholder.toml");
-    fishdyn_ok(&dir.0, &["import", &urdf("cad_arm.urdf"), "--out", &placeholder]);
+    fishdyn_ok(
+        &dir.0,
+        &["import", &urdf("cad_arm.urdf"), "--out", &placeholder],
+    );
     assert!(
         std::fs::read_to_string(&placeholder)
             .unwrap()
@@ -147,7 +150,10 @@ fn the_example_double_pendulum_has_the_textbook_dynamics_with_gravity() {
     let dir = Scratch::new("import-pendulum");
     let file = dir.arg("pendulum.toml");
     let source = repo_file("examples/double_pendulum/double_pendulum.urdf");
-    fishdyn_ok(&dir.0, &["import", &source.display().to_string(), "--out", &file]);
+    fishdyn_ok(
+        &dir.0,
+        &["import", &source.display().to_string(), "--out", &file],
+    );
     let (m1, m2, l1, lc1, lc2) = (1.0, 1.0, 1.0, 0.5, 0.5);
     let (i1, i2) = (0.0835417, 0.0835417);
     let (g, d) = (9.80665, 0.05);
@@ -187,7 +193,11 @@ fn the_example_double_pendulum_has_the_textbook_dynamics_with_gravity() {
         assert!((num(&v["g"][i]) - gq[i]).abs() < 1e-9, "g{i}: {}", v["g"]);
         let qd = [qd1, qd2][i];
         let tau = h[i][0] * qdd1 + h[i][1] * qdd2 + c[i] + gq[i] + d * qd;
-        assert!((num(&v["tau"][i]) - tau).abs() < 1e-9, "tau{i}: {}", v["tau"]);
+        assert!(
+            (num(&v["tau"][i]) - tau).abs() < 1e-9,
+            "tau{i}: {}",
+            v["tau"]
+        );
     }
 }
 
@@ -224,7 +234,10 @@ fn the_example_geometry_files_are_the_imports_of_their_urdfs() {
         };
         assert_eq!(normalize(&written), normalize(&committed), "{toml_file}");
         if out.status.success() {
-            assert_eq!(normalize(&String::from_utf8_lossy(&out.stdout)), normalize(&committed));
+            assert_eq!(
+                normalize(&String::from_utf8_lossy(&out.stdout)),
+                normalize(&committed)
+            );
         }
     }
 }

@@ -30,8 +30,16 @@ fn a_chain_without_gait_takes_the_vcuuv_gait_scaled_to_its_length() {
     let v = Vehicle::from_toml_str(&twelve_links_seven_metres(), "eel.toml").unwrap();
     let k = 7.0 / (48.48 * INCH);
     let g = &v.gait;
-    assert!(rel(g.wavelength, 109.2 * INCH * k) < 1e-14, "{}", g.wavelength);
-    assert!(rel(g.body_length, 86.0 * INCH * k) < 1e-14, "{}", g.body_length);
+    assert!(
+        rel(g.wavelength, 109.2 * INCH * k) < 1e-14,
+        "{}",
+        g.wavelength
+    );
+    assert!(
+        rel(g.body_length, 86.0 * INCH * k) < 1e-14,
+        "{}",
+        g.body_length
+    );
     assert!(rel(g.c2, 0.002 / INCH / k) < 1e-14, "{}", g.c2);
     assert!(rel(g.speed / g.body_length, 0.656) < 1e-14, "{}", g.speed);
     assert_eq!(g.frequency, 1.0);

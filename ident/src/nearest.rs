@@ -239,7 +239,10 @@ fn newton(
 #[track_caller]
 pub fn nearest_consistent(model: &NumericRegressor, beta: &[f64], prior: &[f64]) -> Nearest {
     let (b, p) = (model.base_count(), model.standard_count());
-    assert!(beta.len() == b && prior.len() == p, "β has B entries and π₀ P");
+    assert!(
+        beta.len() == b && prior.len() == p,
+        "β has B entries and π₀ P"
+    );
     let particular = crate::fitted::standard_parameters(model, beta, prior);
     let kept = model.kept();
     let k = model.k();
@@ -410,12 +413,20 @@ mod tests {
             *x *= 1.4;
         }
         let particular = crate::fitted::standard_parameters(&y, &beta, &pi0);
-        let worst = (0..3).map(|k| centroidal(&particular, k)).fold(f64::INFINITY, f64::min);
-        assert!(worst < 0.0, "the test needs an inconsistent particular solution: {worst}");
+        let worst = (0..3)
+            .map(|k| centroidal(&particular, k))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            worst < 0.0,
+            "the test needs an inconsistent particular solution: {worst}"
+        );
         let got = nearest_consistent(&y, &beta, &pi0);
         assert!(got.consistent);
         for k in 0..3 {
-            assert!(got.pi[3 * k] > 0.0 && centroidal(&got.pi, k) > 0.0, "link {k}");
+            assert!(
+                got.pi[3 * k] > 0.0 && centroidal(&got.pi, k) > 0.0,
+                "link {k}"
+            );
         }
         let back = y.base_values(&got.pi);
         for (a, b) in back.iter().zip(&beta) {

@@ -183,7 +183,9 @@ pub enum Problem {
     #[error("has inertia {} kg*m^2 about the joint axis; an inertia cannot be negative", number(*.0))]
     NegativeInertia(f64),
     /// A moving link without mass, even with its fixed children.
-    #[error("has no mass: its <inertial> is missing or of mass 0, and the links fixed to it ({folded}) add none; the geometry format needs a positive mass for every moving link")]
+    #[error(
+        "has no mass: its <inertial> is missing or of mass 0, and the links fixed to it ({folded}) add none; the geometry format needs a positive mass for every moving link"
+    )]
     NoMass {
         /// How many fixed links were folded into it.
         folded: usize,

@@ -229,7 +229,9 @@ impl PlanarChain {
         line("");
         match (&efforts, &velocities) {
             (Some(efforts), velocities) => {
-                line("[actuators]            # from the joints' <limit effort> and <limit velocity>");
+                line(
+                    "[actuators]            # from the joints' <limit effort> and <limit velocity>",
+                );
                 line(&format!("torque_limit = {}   # N*m", list(efforts)));
                 match velocities {
                     Some(v) => line(&format!("velocity_limit = {}   # rad/s", list(v))),

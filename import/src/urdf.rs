@@ -343,7 +343,10 @@ impl Context<'_> {
             }
         }
         let limit = &joint.limit;
-        for (what, value) in [("limit effort", limit.effort), ("limit velocity", limit.velocity)] {
+        for (what, value) in [
+            ("limit effort", limit.effort),
+            ("limit velocity", limit.velocity),
+        ] {
             if !value.is_finite() {
                 return Err(self.at_joint(&joint.name, Problem::NotFinite(what)));
             }

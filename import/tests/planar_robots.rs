@@ -156,7 +156,10 @@ fn the_double_pendulum_imports_with_gravity_along_the_chain() {
     let links = t["links"].as_array().unwrap();
     for link in links {
         assert_eq!(float(&link["joint_damping"]), 0.05);
-        assert!(link.get("joint_friction").is_none(), "friction 0 adds no key");
+        assert!(
+            link.get("joint_friction").is_none(),
+            "friction 0 adds no key"
+        );
         assert!(link.get("lateral_centroid").is_none());
         assert!(link.get("length_placeholder").is_none());
     }
@@ -219,7 +222,11 @@ fn the_last_length_comes_from_the_shapes_when_no_frame_marks_it() {
     );
     assert_ne!(longer, without_tip);
     let chain = import(&longer, &Options::default());
-    close(chain.links[1].params.length, 1.1, "length from the cylinder");
+    close(
+        chain.links[1].params.length,
+        1.1,
+        "length from the cylinder",
+    );
     assert_eq!(
         chain.tip,
         Tip::Shape {
@@ -328,21 +335,25 @@ fn a_horizontal_arm_has_no_gravity_and_keeps_its_off_line_centroid() {
     let text = chain.to_geometry_toml();
     assert!(text.contains("is along n: none in"), "{text}");
     let links = t["links"].as_array().unwrap();
-    close(float(&links[0]["lateral_centroid"]), 0.03, "written lateral");
+    close(
+        float(&links[0]["lateral_centroid"]),
+        0.03,
+        "written lateral",
+    );
     close(float(&links[1]["centroid"]), 0.7, "written centroid");
     assert_eq!(float(&links[0]["joint_damping"]), 0.01);
     assert_eq!(float(&links[0]["joint_friction"]), 0.2);
     assert!(links[1].get("joint_damping").is_none());
-    let list = |v: &toml::Value| -> Vec<f64> {
-        v.as_array().unwrap().iter().map(float).collect()
-    };
+    let list = |v: &toml::Value| -> Vec<f64> { v.as_array().unwrap().iter().map(float).collect() };
     assert_eq!(list(&t["actuators"]["torque_limit"]), [5.0, 3.0]);
     assert_eq!(list(&t["actuators"]["velocity_limit"]), [2.0, 4.0]);
 
     // A centroid behind the joint is kept too.
     let behind = arm("0 0 0", "0 0 1").replace(r#"xyz="0.7 0 0""#, r#"xyz="-0.1 0 0""#);
     close(
-        import(&behind, &Options::default()).links[1].params.centroid,
+        import(&behind, &Options::default()).links[1]
+            .params
+            .centroid,
         -0.1,
         "centroid behind",
     );
@@ -471,7 +482,8 @@ fn fixed_links_fold_into_their_parent_by_the_parallel_axis_theorem() {
 /// refused naming the link, unless a fixed link gives it mass.
 #[test]
 fn a_massless_moving_link_is_refused_unless_a_fixed_child_gives_it_mass() {
-    let massless = arm("0 0 0", "0 0 1").replacen(r#"<mass value="0.5"/>"#, r#"<mass value="0"/>"#, 1);
+    let massless =
+        arm("0 0 0", "0 0 1").replacen(r#"<mass value="0.5"/>"#, r#"<mass value="0"/>"#, 1);
     let err = urdf::read_str(&massless, "robot.urdf", &Options::default()).unwrap_err();
     assert!(
         err.to_string()
@@ -509,7 +521,8 @@ fn a_non_planar_arm_is_refused_naming_the_joint() {
     );
     let err = urdf::read_str(&text, "robot.urdf", &Options::default()).unwrap_err();
     assert!(
-        err.to_string().contains("joint 'joint2': turns about an axis 1.571 rad"),
+        err.to_string()
+            .contains("joint 'joint2': turns about an axis 1.571 rad"),
         "{err}"
     );
 }

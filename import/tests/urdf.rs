@@ -634,9 +634,17 @@ fn text_that_is_not_urdf_is_refused_as_such() {
 fn a_cad_file_without_a_tip_gets_a_marked_placeholder() {
     let chain = urdf::read_path(&data("cad_arm.urdf"), &Options::default()).unwrap();
     assert_eq!(chain.tip, Tip::Placeholder);
-    rel_close(chain.links[2].params.length, 2.0 * 0.085, 1e-8, "placeholder");
+    rel_close(
+        chain.links[2].params.length,
+        2.0 * 0.085,
+        1e-8,
+        "placeholder",
+    );
     let toml = chain.to_geometry_toml();
-    assert!(toml.contains("PLACEHOLDER: nothing in the URDF marks the tip"), "{toml}");
+    assert!(
+        toml.contains("PLACEHOLDER: nothing in the URDF marks the tip"),
+        "{toml}"
+    );
     let table: toml::Table = toml.parse().unwrap();
     let links = table["links"].as_array().unwrap();
     assert_eq!(links[2]["length_placeholder"].as_bool(), Some(true));
@@ -660,7 +668,10 @@ fn the_cad_arm_limits_are_its_actuators() {
             .collect()
     };
     assert_eq!(floats(&actuators["torque_limit"]), [12.0, 8.0, 4.0]);
-    assert_eq!(floats(&actuators["velocity_limit"]), [3.1416, 3.1416, 6.2832]);
+    assert_eq!(
+        floats(&actuators["velocity_limit"]),
+        [3.1416, 3.1416, 6.2832]
+    );
     for link in table["links"].as_array().unwrap() {
         assert!(link.get("joint_damping").is_none() && link.get("joint_friction").is_none());
     }

@@ -35,7 +35,10 @@ fn the_default_gait_of_a_seven_metre_chain_is_chord_fitted() {
     let bound = slope_bound(k, x_p);
     assert!(bound < 1.0, "{bound}");
     let fit = ChordFit::new(&v.links, &v.gait).expect("the scaled gait fits");
-    let q = fit.shape(0.3).expect("the chord fit solves").relative_angles();
+    let q = fit
+        .shape(0.3)
+        .expect("the chord fit solves")
+        .relative_angles();
     assert_eq!(q.len(), 12);
     assert!(q.iter().all(|x| x.is_finite() && x.abs() < 1.0), "{q:?}");
     // Twin: the VCUUV's absolute gait on the same chain is refused, with the bound of the
