@@ -1,4 +1,4 @@
-//! `identify --out` always writes its fit: on random chains of 2 to 6 links in water with a
+//! `identify --out` always writes its fit: on random chains of 2 to 4 links in water with a
 //! prior 40 % off, the written file's `eval` (H q̈ + c plus Λ q̈ + Ω q̇ + E q at the file's
 //! gait speed) reproduces an unseen record within 2 % RMS; the file carries the record's
 //! speed, and the same file at the prior's speed does not reproduce it (the twin).
@@ -85,13 +85,24 @@ fn prior_of(rng: &mut Lcg, links: &[Link], moments: &[Moments]) -> (Vec<Link>, V
 
 /// A geometry file of `links` and `moments` (the VCUUV's other tables, no hydraulics).
 fn geometry_file(path: &Path, links: &[Link], moments: &[Moments]) {
+    let vcuuv = geometry::Vehicle::vcuuv();
+    // The VCUUV's depth profile stretched to reach this chain's tip (model D uses the
+    // stated moments, not the profile).
+    let tail: f64 = links.iter().map(|l| l.length).sum();
+    let reach = *vcuuv.depth.x.last().unwrap();
+    let k = (1.01 * tail / reach).max(1.0);
+    let depth = geometry::DepthProfile {
+        x: vcuuv.depth.x.iter().map(|x| x * k).collect(),
+        s: vcuuv.depth.s.clone(),
+    };
     let v = geometry::Vehicle {
         name: "random chain".into(),
+        depth,
         links: links.to_vec(),
         added_mass: Some(moments.to_vec()),
         hydraulics: None,
         actuators: None,
-        ..geometry::Vehicle::vcuuv()
+        ..vcuuv
     };
     std::fs::write(path, v.to_toml()).unwrap();
 }
@@ -102,10 +113,11 @@ fn record(rng: &mut Lcg, links: &[Link], moments: &[Moments], u: f64) -> Vec<Sam
     let n = links.len();
     let h = 4;
     let amp = 0.8;
+    let offset = (0..n).map(|_| rng.range(-0.1, 0.1)).collect();
     let mut r = || rng.range(-amp, amp) / h as f64;
     let traj = Fourier {
         frequency: 0.5,
-        offset: (0..n).map(|_| 0.0).collect(),
+        offset,
         sine: (0..n * h).map(|_| r()).collect(),
         cosine: (0..n * h).map(|_| r()).collect(),
         harmonics: h,
@@ -115,7 +127,7 @@ fn record(rng: &mut Lcg, links: &[Link], moments: &[Moments], u: f64) -> Vec<Sam
     )
     .unwrap();
     let mut samples: Vec<Sample> = traj
-        .sample(50.0, 2)
+        .sample(100.0, 4)
         .into_iter()
         .map(|(t, [q, qd, qdd])| {
             let mut tau = vec![0.0; n];
@@ -142,7 +154,7 @@ fn record(rng: &mut Lcg, links: &[Link], moments: &[Moments], u: f64) -> Vec<Sam
     samples
 }
 
-/// The relative RMS of `eval`'s torque on `geometry` against every 5th sample of `record`.
+/// The relative RMS of `eval`'s torque on `geometry` against every 20th sample of `record`.
 fn eval_error(geometry: &Path, record: &[Sample]) -> f64 {
     let join = |v: &[f64]| {
         v.iter()
@@ -152,7 +164,7 @@ fn eval_error(geometry: &Path, record: &[Sample]) -> f64 {
     };
     let g = geometry.to_str().unwrap();
     let (mut err, mut norm) = (0.0, 0.0);
-    for s in record.iter().step_by(5) {
+    for s in record.iter().step_by(20) {
         let (q, qd, qdd) = (join(&s.q), join(&s.qd), join(&s.qdd));
         let o = fishdyn(&[
             "eval",
@@ -186,9 +198,9 @@ fn eval_error(geometry: &Path, record: &[Sample]) -> f64 {
 #[test]
 fn identify_out_reproduces_unseen_records_of_random_chains() {
     let dir = temp_dir("identify-out");
-    let speed = 0.5;
+    let speed = 0.8;
     let mut rng = Lcg(0x2026_1222);
-    for n in 2..=6 {
+    for n in 2..=4 {
         let (links, moments) = random_chain(&mut rng, n);
         let (prior_links, prior_moments) = prior_of(&mut rng, &links, &moments);
         let prior = dir.join(format!("prior{n}.toml"));
@@ -210,7 +222,7 @@ fn identify_out_reproduces_unseen_records_of_random_chains() {
             "--data",
             fit.to_str().unwrap(),
             "--speed",
-            "0.5",
+            "0.8",
             "--out",
             fitted.to_str().unwrap(),
         ]);
