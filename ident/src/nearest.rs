@@ -122,7 +122,7 @@ impl Problem {
         }
         for &(p, scale) in &self.positive {
             let u = pi[p] / scale + s;
-            if !(u > 0.0) {
+            if u.is_nan() || u <= 0.0 {
                 return None;
             }
             value -= u.ln();
@@ -206,7 +206,7 @@ fn newton(
             return x;
         };
         let decrement = -l.gradient.dot(&step);
-        if !(decrement.is_finite()) || decrement / 2.0 < 1e-12 {
+        if !decrement.is_finite() || decrement / 2.0 < 1e-12 {
             return x;
         }
         let mut alpha = 1.0;

@@ -656,6 +656,7 @@ fn a_cad_file_without_a_tip_gets_a_marked_placeholder() {
 /// velocity>` its `velocity_limit`; the joint's `<dynamics damping="0" friction="0"/>` adds
 /// no key.
 #[test]
+#[allow(clippy::approx_constant)] // 3.1416 and 6.2832 are the file's five-figure values
 fn the_cad_arm_limits_are_its_actuators() {
     let chain = urdf::read_path(&data("cad_arm.urdf"), &cad_options()).unwrap();
     let table: toml::Table = chain.to_geometry_toml().parse().unwrap();
