@@ -43,18 +43,6 @@ pub enum ReportError {
     Figure(#[from] figures::FigureError),
 }
 
-/// SymPy-generated C with CSE, -O3 -march=native: H + c of the VCUUV, ns (the low end of
-/// the 41–63 ns quoted for this class of machine, 2 cores, whole-loop median; the table
-/// sets its bar against the SymPy C measured in the same run, this figure is shown beside).
-pub const FIELD_SYMPY_HC_NS: f64 = 41.0;
-/// CasADi-generated C: H + c of the VCUUV, ns (same source).
-pub const FIELD_CASADI_HC_NS: f64 = 116.0;
-/// A leading C++ rigid-body library, CRBA plus nonlinear effects: H + c, ns (same source).
-pub const FIELD_CPP_HC_NS: f64 = 630.0;
-/// The same library's articulated-body forward dynamics, ns (same source).
-pub const FIELD_CPP_FD_NS: f64 = 840.0;
-/// Target for generated H + c: 1.5 × faster than the SymPy C, ns.
-pub const TARGET_HC_NS: f64 = FIELD_SYMPY_HC_NS / 1.5;
 /// Target for generated forward dynamics, ns.
 pub const TARGET_FD_NS: f64 = 60.0;
 
@@ -674,8 +662,7 @@ pub fn markdown(r: &Results, figure: &str) -> String {
          every entry into composite angles (six `sincos` calls); the LagrangesMethod form \
          (`sympy.physics.mechanics`, no trigsimp) keeps products of sine and cosine of the \
          single joint angles (three `sincos` calls). The bar is H + c at least 1.5× faster \
-         than the faster of the two. The other rows are the figures quoted for this class of \
-         machine (2 cores, whole-loop medians), not measured here.\n"
+         than the faster of the two.\n"
     );
     let _ = writeln!(
         w,
@@ -709,31 +696,9 @@ pub fn markdown(r: &Results, figure: &str) -> String {
     );
     let _ = writeln!(
         w,
-        "| SymPy C as quoted (41 ns) and its bar | {} (< {}) | — | {} |",
-        time(Some(FIELD_SYMPY_HC_NS)),
-        time(Some(TARGET_HC_NS)),
-        ratio(Some(FIELD_SYMPY_HC_NS), hc)
-    );
-    let _ = writeln!(
-        w,
-        "| CasADi C (quoted) | {} | — | {} |",
-        time(Some(FIELD_CASADI_HC_NS)),
-        ratio(Some(FIELD_CASADI_HC_NS), hc)
-    );
-    let _ = writeln!(
-        w,
-        "| C++ rigid-body library, CRBA + NLE; ABA (quoted) | {} | {} ({} of generated) | {} |",
-        time(Some(FIELD_CPP_HC_NS)),
-        time(Some(FIELD_CPP_FD_NS)),
-        ratio(Some(FIELD_CPP_FD_NS), fd),
-        ratio(Some(FIELD_CPP_HC_NS), hc)
-    );
-    let _ = writeln!(
-        w,
-        "\nH + c against the bar from the faster SymPy C measured here ({stronger_name}): {}; \
-         against the quoted 41 ns: {}. Forward dynamics against 60 ns: {}.",
+        "\nH + c against the bar from the faster SymPy C measured here ({stronger_name}): {}. \
+         Forward dynamics against 60 ns: {}.",
         verdict(hc, target),
-        verdict(hc, Some(TARGET_HC_NS)),
         verdict(fd, Some(TARGET_FD_NS))
     );
     let _ = writeln!(w, "\n## Growth with link count (run-time parameters)\n");

@@ -16,9 +16,10 @@
 //! moment arm, taken as the lateral (y) offset of the cylinder's distal attachment point
 //! (Table 2.3: 2.3, 2.144, 1.19, 0.953 in). [`ActuatorLimits::from_hydraulics`] evaluates that
 //! formula from a vehicle's geometry; [`ActuatorLimits::thesis`] is the thesis's printed table
-//! (docs/model.md §7), kept as the reference the formula is checked against. A separate `hydraulics`
-//! crate will compute the moment arms from the full cylinder geometry; until then the constant
-//! moment arm `|y_distal|` of docs/model.md §7 is used.
+//! (docs/model.md §7), kept as the reference the formula is checked against. The formula is
+//! written once, `hydraulics::limits::torque_limit`, which `hydraulics::actuator_limits` shares
+//! (it also gives the exact moment arm at rest and the rod-side limit); the constant moment arm
+//! `|y_distal|` of docs/model.md §7 is used here.
 
 use geometry::units::{IN_LBF, PSI};
 use geometry::{Hydraulics, Vehicle};
@@ -261,8 +262,11 @@ impl ActuatorLimits {
             .map(|(i, c)| {
                 let arm = c.distal.y.abs();
                 if arm > 0.0 {
-                    let area = std::f64::consts::FRAC_PI_4 * c.bore * c.bore;
-                    Ok(hydraulics.system_pressure * area * arm)
+                    Ok(::hydraulics::limits::torque_limit(
+                        hydraulics.system_pressure,
+                        c.bore,
+                        arm,
+                    ))
                 } else {
                     Err(ActuatorError::ZeroMomentArm { joint: i + 1 })
                 }

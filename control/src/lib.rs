@@ -16,6 +16,8 @@
 //!   controller, disturbances, saturation and model error, and their tracking metrics.
 //! - [`stability`]: the RK4 step the closed loop can bear (chosen from its eigenvalues), the
 //!   sampled and actuator-lagged loops, and why a run diverged (physical or numerical).
+//! - [`exact_loop`]: the fast path of the exact linear loop, for many controllers on one
+//!   plant and motion (a sweep of model error).
 //! - [`response`]: step and sinusoidal responses of the integrator LQR the thesis rejected.
 //!
 //! Everything is in SI: joint angles in rad, rates in rad/s, torques in N·m. Matrices are
@@ -42,6 +44,7 @@
 
 pub mod actuator;
 pub mod computed_torque;
+pub mod exact_loop;
 pub mod feedforward;
 pub mod lqr;
 pub mod lyapunov;

@@ -1,9 +1,6 @@
-//! The plants the controllers act on (docs/model.md §6), built from the generated dynamics.
+//! The plants the controllers act on (docs/model.md §6), built from any [`Dynamics`]
+//! (the fastest evaluator of a vehicle is `generated::dynamics_for`).
 //!
-//! - [`dynamics_for`]: the fastest evaluator of a vehicle's dynamics, behind the
-//!   [`Dynamics`] interface: the baked VCUUV module for the VCUUV's parameters, the
-//!   precompiled run-time module of its link count (1 to 8 links), else the loop model
-//!   [`models::AnyChain`] (any link count).
 //! - [`LinearModel`]: block F, `M q̈ + Ω q̇ + E q = τ` with `M = Λ + H(0)` (kg·m²), `Ω`
 //!   (N·m·s/rad) and `E` (N·m/rad) from the discrete elongated-body theory, and its state space
 //!   `x = [q; q̇]`, `A = [[0, I], [−M⁻¹E, −M⁻¹Ω]]`, `B = [0; M⁻¹]`. It is both the controller's
@@ -16,10 +13,11 @@
 //! estimate (docs/model.md §2), not the thesis's hull data.
 
 use dynamics::{Dynamics, ParamsError};
-use generated::{Precompiled, PrecompiledError};
-use geometry::Vehicle;
-use models::{AnyChain, ModelError, Parameters};
 use nalgebra::{Complex, DMatrix};
+
+// The tests of this crate's modules build their plants through the one chooser.
+#[cfg(test)]
+pub(crate) use generated::dynamics_for;
 
 /// Why a plant could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -27,9 +25,6 @@ pub enum PlantError {
     /// The vehicle's parameters give no usable model (names the link, field and value).
     #[error("{0}")]
     Params(#[from] ParamsError),
-    /// The loop model could not be built.
-    #[error("{0}")]
-    Model(#[from] ModelError),
     /// The matrices are not all N×N for one N ≥ 1.
     #[error("M is {m_rows}×{m_cols}, Ω {o_rows}×{o_cols}, E {e_rows}×{e_cols}; all must be N×N")]
     Shape {
@@ -85,41 +80,6 @@ impl PlantKind {
             PlantKind::Linear => model.forward_dynamics_linear(q, qd, tau, qdd),
             PlantKind::Nonlinear => model.forward_dynamics_hydro(q, qd, tau, qdd),
         }
-    }
-}
-
-/// A vehicle's dynamics behind the [`Dynamics`] interface, from the fastest evaluator
-/// that has it: the baked module [`generated::vcuuv`] when the vehicle's links, added-mass
-/// moments and speed are the embedded VCUUV's; the precompiled run-time module of its link
-/// count for 1 to [`generated::MAX_RUNTIME_LINKS`] links; the loop model
-/// [`models::AnyChain`] beyond. [`Dynamics::evaluator`] names which one it is.
-///
-/// # Errors
-///
-/// [`PlantError::Params`] for parameters a model rejects (M = Λ + H(0) not positive
-/// definite), [`PlantError::Model`] if the loop model's derivation fails.
-pub fn dynamics_for(vehicle: &Vehicle) -> Result<Box<dyn Dynamics + Send + Sync>, PlantError> {
-    dynamics_of(&Parameters::from_vehicle(vehicle))
-}
-
-/// The dynamics of a parameter set (links, added-mass moments, speed; for instance a
-/// vehicle's with every parameter perturbed), from the fastest evaluator that has them, as
-/// [`dynamics_for`] chooses.
-///
-/// # Errors
-///
-/// As [`dynamics_for`].
-pub fn dynamics_of(params: &Parameters) -> Result<Box<dyn Dynamics + Send + Sync>, PlantError> {
-    // The embedded VCUUV's parameters, derived once (its file is parsed and its depth
-    // profile integrated only on the first call).
-    static VCUUV: std::sync::OnceLock<Parameters> = std::sync::OnceLock::new();
-    if params == VCUUV.get_or_init(|| Parameters::from_vehicle(&Vehicle::vcuuv())) {
-        return Ok(Box::new(generated::vcuuv::Model));
-    }
-    match Precompiled::runtime(params.links(), params.moments(), params.speed()) {
-        Ok(m) => Ok(Box::new(m)),
-        Err(PrecompiledError::Params(e)) => Err(e.into()),
-        Err(PrecompiledError::Unsupported(_)) => Ok(Box::new(AnyChain::new(params)?)),
     }
 }
 
@@ -295,6 +255,9 @@ impl LinearModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use generated::Precompiled;
+    use geometry::Vehicle;
+    use models::Parameters;
 
     #[test]
     fn state_space_matches_the_generated_code() {

@@ -375,6 +375,7 @@ impl<D: Dynamics + ?Sized> Dynamics for alloc::boxed::Box<D> {
     forward_all!();
 }
 
+pub mod golden_section;
 pub mod integrate;
 
 /// Slice-shape helpers for implementations of [`Dynamics`] over fixed-size arrays (the

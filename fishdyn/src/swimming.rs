@@ -1,6 +1,6 @@
 //! The vehicle swimming free (docs/model.md §11): a run of [`freeswim::swimming::swim`], its
 //! joint torques set beside the actuator limits and beside the clamped forebody's, the
-//! comparisons the issue names (Dewar and Graham's speed, the VCUUV's trials), and the CSV and
+//! published comparisons of docs/model.md §11.5 (Dewar and Graham's speed, the VCUUV's trials), and the CSV and
 //! figures of a run. `fishdyn swim` prints one run; section 8 of the report
 //! ([`crate::report`]) swims the gait, a tail bias each way and a heading step.
 

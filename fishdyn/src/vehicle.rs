@@ -60,8 +60,8 @@ pub fn bindings(v: &Vehicle, chain: &Chain) -> HashMap<Symbol, f64> {
 }
 
 /// The vehicle's dynamics from the fastest evaluator that has them
-/// ([`control::plant::dynamics_for`]: the baked VCUUV module, a precompiled run-time module
+/// ([`generated::dynamics_for`]: the baked VCUUV module, a precompiled run-time module
 /// for 1 to 8 links, the loop model beyond); `Dynamics::evaluator` names it.
 pub fn model(v: &Vehicle) -> Result<Model, CliError> {
-    control::plant::dynamics_for(v).map_err(|e| CliError::Model(format!("{}: {e}", v.name)))
+    generated::dynamics_for(v).map_err(|e| CliError::Model(format!("{}: {e}", v.name)))
 }

@@ -18,8 +18,7 @@
 //! axial speed `u₀`, and a cross-flow drag `−½ ρ C_Dc s |w| w n` per unit length on every
 //! section (the coefficients of `[drag]` or [`geometry::estimate::default_drag`]).
 
-use std::f64::consts::PI;
-
+use geometry::added_mass::{added_mass, weighted_added_mass};
 use geometry::{Drag, Vehicle};
 
 use crate::FreeSwimError;
@@ -113,7 +112,7 @@ impl Water {
                     sections.push(Section {
                         body,
                         d,
-                        added_mass: weight * 0.25 * PI * rho * s * s,
+                        added_mass: weighted_added_mass(weight, rho, s),
                         area: weight * s,
                     });
                 }
@@ -122,7 +121,7 @@ impl Water {
         let s_tip = depth.depth_at(tip);
         Ok(Self {
             sections,
-            tip_added_mass: 0.25 * PI * rho * s_tip * s_tip,
+            tip_added_mass: added_mass(rho, s_tip),
             tip_length: vehicle.links.last().map_or(0.0, |l| l.length),
             rho,
             drag,

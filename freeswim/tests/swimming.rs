@@ -1,4 +1,4 @@
-//! The free body swimming in water (docs/model.md §11.5): the judged behaviour of issue 16.
+//! The free body swimming in water (docs/model.md §11.5): speed, turning and recoil against the published ranges.
 
 use freeswim::Medium;
 use freeswim::swimming::{Settings, Steering, swim};
@@ -26,7 +26,7 @@ fn the_gait_swims_forward_and_straight() {
 }
 
 /// A tail bias of +10° and one of −10° turn the vehicle opposite ways, each between 5 and
-/// 150 °/s (issue 16).
+/// 150 °/s.
 #[test]
 fn opposite_biases_turn_opposite_ways() {
     let v = Vehicle::vcuuv();

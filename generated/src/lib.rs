@@ -44,7 +44,8 @@
 //!
 //! Every complete module implements the [`dynamics::Dynamics`] interface: the baked one
 //! on its unit struct `Model`, a run-time one on its `Params`. [`Precompiled`] picks the
-//! module for a link count at run time. One explicit-Euler step of the VCUUV's nonlinear
+//! module for a link count at run time; with the feature `choose`, [`dynamics_for`] picks
+//! the fastest evaluator of a vehicle (this crate's modules, else `models`' loop model). One explicit-Euler step of the VCUUV's nonlinear
 //! plant (rigid chain plus discrete EBT) under zero torque, through the interface:
 //!
 //! ```
@@ -92,3 +93,8 @@ codegen_macro::planar_chain! { name = chain16, links = 16, functions = [inertia,
 
 mod dispatch;
 pub use dispatch::{MAX_RUNTIME_LINKS, Precompiled, PrecompiledError};
+
+#[cfg(feature = "choose")]
+mod choose;
+#[cfg(feature = "choose")]
+pub use choose::{ChooseError, dynamics_for, dynamics_of};

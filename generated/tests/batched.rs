@@ -3,7 +3,7 @@
 //! `forward_dynamics_hydro_x8` equals the scalar function on state k, for the baked VCUUV
 //! and the run-time modules, at random states. The generator lifts the scalar statement
 //! list lane by lane without re-association, so the expected agreement is bit for bit;
-//! the assertion allows 1e-15 relative to the quantity's size (the bound) and a
+//! the assertion allows 1e-15 relative to the quantity's size (a few roundings of headroom) and a
 //! second check counts how many entries differ in any bit at all (none expected).
 //!
 //! Angles are drawn both inside ±π/4 (the batch's fast sine/cosine path) and beyond it in

@@ -24,8 +24,58 @@ const GAUSS_NODES: [f64; 3] = [-0.774_596_669_241_483_4, 0.0, 0.774_596_669_241_
 /// Weights of 3-point Gauss–Legendre quadrature on [−1, 1]: 5/9, 8/9, 5/9.
 const GAUSS_WEIGHTS: [f64; 3] = [5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0];
 
+/// What [`DepthProfile::depth`] does outside the knots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outside {
+    /// Hold the end depth ([`DepthProfile::depth_at`]): the added-mass moments of the links,
+    /// the forebody and the free swimmer's sections.
+    Clamp,
+    /// Continue the end interval's line ([`DepthProfile::line_at`]): Lighthill's continuous
+    /// EBT (`swim::lighthill`), whose body ends exactly at the knots it was validated
+    /// against, so it differs from [`Outside::Clamp`] only at rounding-level overshoots.
+    Extrapolate,
+}
+
 impl DepthProfile {
-    /// Depth s(x), m, at `x` metres aft of joint 1, by linear interpolation between knots.
+    /// Depth s(x), m, at `x` metres aft of joint 1, by linear interpolation between knots,
+    /// held or continued outside them as `outside` says.
+    ///
+    /// The two are written in two rounding orders, each bit for bit what its callers have
+    /// always computed: [`Outside::Clamp`] interpolates `s₀ + (s₁ − s₀)(x − x₀)/(x₁ − x₀)`,
+    /// [`Outside::Extrapolate`] forms the interval's slope first, `s₀ + s'(x − x₀)`, because
+    /// its caller needs that slope as well (the gradient of the added mass).
+    #[must_use]
+    pub fn depth(&self, x: f64, outside: Outside) -> f64 {
+        match outside {
+            Outside::Clamp => self.depth_at(x),
+            Outside::Extrapolate => self.line_at(x).0,
+        }
+    }
+
+    /// Index `i` of the knot interval `[x_i, x_(i+1)]` whose line gives the depth at `x`:
+    /// the one with `x_i ≤ x < x_(i+1)`, the first before the knots and the last from the last
+    /// knot on. Needs at least two knots (a validated profile has them).
+    #[must_use]
+    pub fn interval(&self, x: f64) -> usize {
+        self.x
+            .partition_point(|&knot| knot <= x)
+            .saturating_sub(1)
+            .min(self.x.len() - 2)
+    }
+
+    /// Depth `s(x)` (m) and its slope `s'(x)` (dimensionless) on the line of the knot interval
+    /// [`DepthProfile::interval`] picks: linear interpolation inside the knots, the end
+    /// intervals continued outside ([`Outside::Extrapolate`]). At a knot, the interval aft of
+    /// it. Needs at least two knots.
+    #[must_use]
+    pub fn line_at(&self, x: f64) -> (f64, f64) {
+        let i = self.interval(x);
+        let slope = (self.s[i + 1] - self.s[i]) / (self.x[i + 1] - self.x[i]);
+        (self.s[i] + slope * (x - self.x[i]), slope)
+    }
+
+    /// Depth s(x), m, at `x` metres aft of joint 1, by linear interpolation between knots
+    /// ([`Outside::Clamp`]).
     ///
     /// Outside the table the end depth is held constant; a validated profile covers the
     /// whole tail, so this only matters for rounding-level overshoots at the tip. A NaN `x`
@@ -130,9 +180,29 @@ impl Vehicle {
     }
 }
 
-/// (π/4) ρ s², kg/m, for density ρ (kg/m³) and depth s (m).
-fn added_mass(rho: f64, s: f64) -> f64 {
-    0.25 * PI * rho * s * s
+/// Two-dimensional added mass per unit length of a section, `m_a = (π/4) ρ s²`, kg/m, for
+/// water density ρ (kg/m³) and section depth s (m): the one place this formula is written
+/// (the link moments here, Lighthill's continuous EBT in `swim`, the free swimmer's sections
+/// in `freeswim`).
+#[must_use]
+pub fn added_mass(rho: f64, s: f64) -> f64 {
+    weighted_added_mass(1.0, rho, s)
+}
+
+/// `w · (π/4) ρ s²`: the added mass [`added_mass`] of a section of depth s (m) in water of
+/// density ρ (kg/m³) times a quadrature weight `w` (m for a section's length, so kg),
+/// multiplied in the order written (`w` first), so that a weight of 1 gives [`added_mass`]'s
+/// bits exactly.
+#[must_use]
+pub fn weighted_added_mass(w: f64, rho: f64, s: f64) -> f64 {
+    w * 0.25 * PI * rho * s * s
+}
+
+/// Gradient of [`added_mass`] along the body, `m_a' = (π/2) ρ s s'`, kg/m², for density ρ
+/// (kg/m³), depth s (m) and depth slope s' (dimensionless).
+#[must_use]
+pub fn added_mass_gradient(rho: f64, s: f64, slope: f64) -> f64 {
+    0.5 * PI * rho * s * slope
 }
 
 #[cfg(test)]

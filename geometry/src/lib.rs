@@ -32,7 +32,7 @@ pub mod format;
 mod model;
 pub mod units;
 
-pub use added_mass::Moments;
+pub use added_mass::{Moments, Outside};
 pub use error::{GeometryError, Problem};
 pub use format::{SERVO_ROBOT_TOML, VCUUV_SOURCE_NAME, VCUUV_TOML};
 pub use model::*;

@@ -13,6 +13,19 @@ use geometry::Vehicle;
 use crate::error::{HydraulicsError, positive};
 use crate::piston::{Piston, areas};
 
+/// Full bore (piston) area `(π/4) bore²`, m², of a cylinder of diameter `bore` (m).
+pub fn bore_area(bore: f64) -> f64 {
+    std::f64::consts::FRAC_PI_4 * bore * bore
+}
+
+/// docs/model.md §7's actuator limit `u_max = P · (π/4) bore² · |y|`, N·m: supply pressure
+/// `pressure` (Pa) on the full bore of diameter `bore` (m) at the constant moment arm `arm`
+/// (m, the distal attachment's lateral offset |y|). The one place this formula is written:
+/// [`actuator_limits`] and `control::actuator::ActuatorLimits::from_hydraulics` both call it.
+pub fn torque_limit(pressure: f64, bore: f64, arm: f64) -> f64 {
+    pressure * bore_area(bore) * arm
+}
+
 /// The torque capacity of one actuator at one supply pressure, SI.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActuatorLimit {
@@ -64,7 +77,7 @@ pub fn actuator_limits(
                 annulus_area,
                 lateral_offset: piston.lateral_offset(),
                 moment_arm_at_rest: arm,
-                torque: pressure * bore_area * piston.lateral_offset(),
+                torque: torque_limit(pressure, cylinder.bore, piston.lateral_offset()),
                 torque_exact: pressure * bore_area * arm,
                 torque_annulus: pressure * annulus_area * arm,
             })

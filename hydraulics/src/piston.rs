@@ -195,7 +195,7 @@ pub(crate) fn areas(cylinder: usize, bore: f64, rod: f64) -> Result<(f64, f64), 
     }
     let quarter_pi = std::f64::consts::FRAC_PI_4;
     Ok((
-        quarter_pi * bore * bore,
+        crate::limits::bore_area(bore),
         quarter_pi * (bore * bore - rod * rod),
     ))
 }

@@ -13,7 +13,8 @@
 //!
 //! relative errors, so that the fin's 150 in·lbf counts as much as the hip's 950. Each P_i is
 //! a maximum of absolute values of affine functions of k, hence convex; J is searched on a
-//! logarithmic grid over [`SCALE_RANGE`] and the best grid interval refined by golden section.
+//! logarithmic grid over [`SCALE_RANGE`] and the best grid interval refined by golden section
+//! ([`dynamics::golden_section`]).
 //!
 //! ```
 //! // Two joints, torques in phase: P_i(k) = r_i + k h_i, so targets made with k = 0.2 give 0.2.
@@ -26,6 +27,8 @@
 //! let fit = ident::load_scale::fit(&rigid, &hydro, 2, &targets).unwrap();
 //! assert!((fit.scale - 0.2).abs() < 1e-9);
 //! ```
+
+use dynamics::golden_section::{Extremum, Stop, golden_section};
 
 /// The range of scales searched, dimensionless.
 pub const SCALE_RANGE: (f64, f64) = (1e-4, 1e4);
@@ -152,29 +155,14 @@ pub fn fit(
         .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a })
         .0;
     // Golden section on the grid interval either side of the best point.
-    let (mut a, mut b) = (
+    let bracket = golden_section(
         grid[best.saturating_sub(1)],
         grid[(best + 1).min(points - 1)],
+        Extremum::Minimum,
+        Stop::RelativeWidth(1e-12),
+        j,
     );
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut fc, mut fd) = (j(c), j(d));
-    while (b - a) > 1e-12 * b {
-        if fc < fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            fc = j(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            fd = j(d);
-        }
-    }
-    let scale = 0.5 * (a + b);
+    let scale = 0.5 * (bracket.a + bracket.b);
     let p = peaks(rigid, hydro, joints, scale);
     let relative_errors: Vec<f64> = p.iter().zip(targets).map(|(p, t)| p / t - 1.0).collect();
     let rms_relative = (relative_errors.iter().map(|e| e * e).sum::<f64>() / joints as f64).sqrt();

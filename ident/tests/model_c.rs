@@ -19,8 +19,8 @@ const SEED: u64 = 0x00c0_ffee;
 /// - Model-C data come from a body the discrete model does not describe, so the fitted
 ///   model's error on noise-free validation torques is larger than the control's (which is
 ///   only the noise propagated through the fit): the mismatch is structural.
-/// - The issue's own criterion for identified models (issue 15, "How it will be judged"):
-///   the fitted model predicts the measured validation torques within 2 % RMS relative.
+/// - The acceptance criterion for identified models (docs/model.md §12.11): the fitted
+///   model predicts the measured validation torques within 2 % RMS relative.
 /// - The prior is one member of the discrete model's family, and the fit minimizes the
 ///   error over the family on the training gaits, so on a gait between them identification
 ///   must predict model C better than the unfitted depth-profile model does.

@@ -1,5 +1,5 @@
-//! Cost of the Monte-Carlo sweep on the VCUUV (issue 18: 10,000 five-second samples within
-//! 120 s on a 2-core machine).
+//! Cost of the Monte-Carlo sweep on the VCUUV (its target, docs/sweep.md §5: 10,000 five-second
+//! samples within 120 s on a 2-core machine).
 //!
 //! - `sample`: one sample on one thread (draw, design on the perturbed model, 5 s closed loop
 //!   on the true plant), cycling through sample indices;

@@ -8,7 +8,7 @@
 
 use std::path::{Path, PathBuf};
 
-/// The samples of the sweep the issue sets the bar for, and the bar, s.
+/// The sweep size the cost target is stated for (docs/sweep.md §5), and the target, s.
 const TARGET_SAMPLES: f64 = 10_000.0;
 const TARGET_SECONDS: f64 = 120.0;
 

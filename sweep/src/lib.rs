@@ -1,4 +1,4 @@
-//! Monte-Carlo robustness of the computed-torque controller (issue 18, docs/sweep.md).
+//! Monte-Carlo robustness of the computed-torque controller (docs/sweep.md).
 //!
 //! The thesis tested model error with two cases, every matrix of the controller's model 25 %
 //! over and 25 % under the plant's (§3.6.2, docs/model.md §8.4 scenario 4). A sweep draws
@@ -29,7 +29,6 @@
 
 #![warn(missing_docs)]
 
-mod exact_loop;
 mod output;
 pub mod perturbation;
 pub mod quantile;

@@ -1,12 +1,13 @@
 //! The sweep itself: draw, design, simulate, for every sample of a shard.
 
-use crate::exact_loop::{Failure, Reference};
 use crate::perturbation::{Perturbation, PerturbationError, parameter_names};
 use crate::shard::Shard;
 use control::actuator::{ActuatorError, ActuatorLimits};
-use control::plant::{self, LinearModel, PlantError};
+use control::exact_loop::{ExactLoop, Failure, LoopErrors};
+use control::plant::LinearModel;
 use control::simulation::{self, Scenario, SimulationConfig, TrackingMetrics};
 use dynamics::Dynamics;
+use generated::ChooseError;
 use geometry::Vehicle;
 use models::Parameters;
 use rayon::prelude::*;
@@ -107,7 +108,7 @@ pub enum SweepError {
         /// The vehicle's name.
         vehicle: String,
         /// Why.
-        source: PlantError,
+        source: ChooseError,
     },
     /// The nominal (unperturbed) closed loop already fails: a sweep around it says nothing.
     #[error("{vehicle}: the nominal closed loop fails before any model error: {reason}")]
@@ -148,6 +149,15 @@ impl Metrics {
             max_pos_err: m.max_pos_err.clone(),
             mean_vel_err: m.mean_vel_err.clone(),
             max_vel_err: m.max_vel_err.clone(),
+        }
+    }
+
+    fn of_errors(e: LoopErrors) -> Self {
+        Self {
+            mean_pos_err: e.mean_pos_err,
+            max_pos_err: e.max_pos_err,
+            mean_vel_err: e.mean_vel_err,
+            max_vel_err: e.max_vel_err,
         }
     }
 
@@ -253,7 +263,7 @@ pub struct Study {
     limits: ActuatorLimits,
     config: SimulationConfig,
     settings: Settings,
-    reference: Reference,
+    reference: ExactLoop,
 }
 
 impl Study {
@@ -310,7 +320,7 @@ impl Study {
                     source,
                 }
             })?;
-        let plant = plant::dynamics_for(vehicle).map_err(|source| SweepError::Plant {
+        let plant = generated::dynamics_for(vehicle).map_err(|source| SweepError::Plant {
             vehicle: name.clone(),
             source,
         })?;
@@ -336,7 +346,7 @@ impl Study {
                 source,
             })?;
         let reference =
-            Reference::new(plant_linear, &trajectory, &config).map_err(nominal_error)?;
+            ExactLoop::new(plant_linear, &trajectory, &config).map_err(nominal_error)?;
         Ok(Self {
             vehicle: name.clone(),
             plant,
@@ -411,9 +421,9 @@ impl Study {
         let perturbed = factors
             .apply(&self.nominal)
             .map_err(|e: PerturbationError| e.to_string())?;
-        plant::dynamics_of(&perturbed)
-            .and_then(|d| LinearModel::from_dynamics(&*d))
-            .map_err(|e| format!("design model: {e}"))
+        let dynamics =
+            generated::dynamics_of(&perturbed).map_err(|e| format!("design model: {e}"))?;
+        LinearModel::from_dynamics(&*dynamics).map_err(|e| format!("design model: {e}"))
     }
 
     /// The closed loop with the controller designed on the vehicle with `factors` applied
@@ -435,7 +445,7 @@ impl Study {
             .reference
             .run(design, &self.trajectory, &self.limits, &self.config)
         {
-            Ok(m) => Ok(m),
+            Ok(m) => Ok(Metrics::of_errors(m)),
             Err(Failure::Design(e)) => Err(e),
             // control's simulation diagnoses the run-away (physical or numerical, and why).
             Err(Failure::RanAway) => self.run_control(design),

@@ -1,7 +1,7 @@
 //! The sweep against control's own simulation, and its determinism across threads and shards.
 
-use control::plant::dynamics_for;
 use control::simulation::{self, Scenario};
+use generated::dynamics_for;
 use geometry::Vehicle;
 use std::path::PathBuf;
 use sweep::perturbation::{parameter_count, parameter_names};
@@ -111,7 +111,7 @@ fn only_unphysical_draws_are_redrawn() {
             .collect();
         assert_eq!(draws.last(), Some(&r.factors));
         let physical =
-            |p: &Perturbation| control::plant::dynamics_of(&p.apply(&nominal).unwrap()).is_ok();
+            |p: &Perturbation| generated::dynamics_of(&p.apply(&nominal).unwrap()).is_ok();
         assert!(draws[..draws.len() - 1].iter().all(|p| !physical(p)));
         assert!(physical(&r.factors));
         redrawn += usize::from(r.draws > 1);

@@ -34,9 +34,8 @@
 //! `(kh/2)^(2p)/(2p)!` relative for the spine's wavenumber `k`; the default (8 points, 5 cm
 //! panels) is at rounding level, which the tests confirm by halving the panels.
 
-use std::f64::consts::PI;
-
-use geometry::{DepthProfile, Gait, Link, Vehicle};
+use geometry::added_mass::{added_mass, added_mass_gradient};
+use geometry::{DepthProfile, Gait, Link, Outside, Vehicle};
 use thiserror::Error;
 
 use crate::gait::{FinMotion, GaitError, LateralKinematics, Spine};
@@ -111,8 +110,7 @@ pub enum LighthillError {
 /// `s(x)` (m) is piecewise linear through knots `x` (m aft of joint 1), in water of density `ρ`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AddedMass {
-    x: Vec<f64>,
-    s: Vec<f64>,
+    profile: DepthProfile,
     rho: f64,
 }
 
@@ -143,8 +141,10 @@ impl AddedMass {
             return Err(LighthillError::InvalidDepthProfile("negative depth"));
         }
         Ok(Self {
-            x: x.to_vec(),
-            s: s.to_vec(),
+            profile: DepthProfile {
+                x: x.to_vec(),
+                s: s.to_vec(),
+            },
             rho,
         })
     }
@@ -156,7 +156,7 @@ impl AddedMass {
 
     /// Knot stations, m aft of joint 1.
     pub fn knots(&self) -> &[f64] {
-        &self.x
+        &self.profile.x
     }
 
     /// Water density ρ, kg/m³.
@@ -164,41 +164,22 @@ impl AddedMass {
         self.rho
     }
 
-    /// Index of the knot interval used at `x`: `x_i ≤ x < x_(i+1)`, clamped to the end
-    /// intervals outside the knots (linear extrapolation).
-    fn segment(&self, x: f64) -> usize {
-        self.x
-            .partition_point(|&knot| knot <= x)
-            .saturating_sub(1)
-            .min(self.x.len() - 2)
-    }
-
-    /// `(m_a, m_a')` at `x` using the depth line of interval `i`.
-    fn on_segment(&self, i: usize, x: f64) -> (f64, f64) {
-        let slope = (self.s[i + 1] - self.s[i]) / (self.x[i + 1] - self.x[i]);
-        let s = self.s[i] + slope * (x - self.x[i]);
-        (
-            0.25 * PI * self.rho * s * s,
-            0.5 * PI * self.rho * s * slope,
-        )
-    }
-
     /// Depth `s(x)` at station `x` (m), m (linear interpolation; linear extrapolation of the
-    /// end intervals outside the knots).
+    /// end intervals outside the knots, [`Outside::Extrapolate`]).
     pub fn depth(&self, x: f64) -> f64 {
-        let i = self.segment(x);
-        let slope = (self.s[i + 1] - self.s[i]) / (self.x[i + 1] - self.x[i]);
-        self.s[i] + slope * (x - self.x[i])
+        self.profile.depth(x, Outside::Extrapolate)
     }
 
-    /// Added mass per unit length `m_a(x)`, kg/m.
+    /// Added mass per unit length `m_a(x)`, kg/m ([`geometry::added_mass::added_mass`] of
+    /// the extrapolated depth).
     pub fn per_length(&self, x: f64) -> f64 {
-        self.on_segment(self.segment(x), x).0
+        added_mass(self.rho, self.profile.line_at(x).0)
     }
 
     /// Gradient `m_a'(x) = (π/2) ρ s s'`, kg/m²; at a knot, the value of the interval aft of it.
     pub fn slope(&self, x: f64) -> f64 {
-        self.on_segment(self.segment(x), x).1
+        let (s, slope) = self.profile.line_at(x);
+        added_mass_gradient(self.rho, s, slope)
     }
 }
 
@@ -509,6 +490,7 @@ mod tests {
     use super::*;
     use crate::gait::JointTrajectory;
     use crate::gait::fixtures::{IN, THETA0, gait, links};
+    use std::f64::consts::PI;
 
     /// docs/model.md §2 default depth profile (an estimate, not a measurement), inches.
     const DEPTH_X_IN: [f64; 14] = [

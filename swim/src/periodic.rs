@@ -1,5 +1,7 @@
 //! Extremes of smooth periodic functions.
 
+use dynamics::golden_section::{Extremum, Stop, golden_section};
+
 /// Golden-section iterations per bracket: the bracket `2T/grid` shrinks by 0.618 per step,
 /// 80 steps reach `1e-16·T`, below the resolution of `t` itself; the extreme *value* is then
 /// exact to rounding because the function is flat (quadratic) at its extremum.
@@ -32,28 +34,11 @@ pub(crate) fn range(period: f64, grid: usize, mut f: impl FnMut(f64) -> f64) -> 
     (lo, hi)
 }
 
-/// Maximum of a unimodal `f` on `[a, b]` by golden-section search.
-fn golden(mut a: f64, mut b: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let mut c = b - r * (b - a);
-    let mut d = a + r * (b - a);
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..GOLDEN_STEPS {
-        if fc >= fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - r * (b - a);
-            fc = f(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + r * (b - a);
-            fd = f(d);
-        }
-    }
-    fc.max(fd)
+/// Maximum of a unimodal `f` on `[a, b]` by golden-section search
+/// ([`dynamics::golden_section`]).
+fn golden(a: f64, b: f64, f: impl FnMut(f64) -> f64) -> f64 {
+    let bracket = golden_section(a, b, Extremum::Maximum, Stop::Steps(GOLDEN_STEPS), f);
+    bracket.fc.max(bracket.fd)
 }
 
 #[cfg(test)]

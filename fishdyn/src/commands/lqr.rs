@@ -24,8 +24,11 @@
 //! `lagged_poles`, and `digital` (`rate_hz`, `spectral_radius`, `eigenvalue`, `stable`,
 //! `poles_beyond_nyquist`, `stable_from_hz`).
 
+use control::actuator::ActuatorLimits;
 use control::computed_torque::{THESIS_K_DERIV_IN_LBF, THESIS_K_PROP_IN_LBF};
 use control::lqr::{JointErrorBounds, Lqr};
+use control::plant::LinearModel;
+use control::response::StepMetrics;
 use fishdyn::design::{
     STEP_AMPLITUDE, STEP_DURATION, THESIS_DAMPING, THESIS_NATURAL_FREQUENCY, THESIS_OVERSHOOT,
     THESIS_RISE_TIME, integrator_study, limits, limits_label, linear_model, poles_json, realism,
@@ -34,6 +37,7 @@ use fishdyn::design::{
 use fishdyn::output::print;
 use fishdyn::output::rows;
 use fishdyn::{CliError, GeometryArgs};
+use geometry::Vehicle;
 use geometry::units::IN_LBF;
 use nalgebra::{Complex, DMatrix};
 use serde_json::json;
@@ -95,18 +99,15 @@ fn gains_table(out: &mut String, title: &str, ours: &DMatrix<f64>, thesis: &[[f6
     }
 }
 
-/// Runs `fishdyn lqr`.
+/// Runs `fishdyn lqr`: parse, design, print the tables or the JSON object.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let v = args.geometry.load()?;
     let (evaluator, model) = linear_model(&v)?;
     let evaluator = evaluator.evaluator();
     let u = limits(&v)?;
-    let n = model.joints();
-    let bounds = JointErrorBounds::THESIS;
     let r = u
         .input_weight()
         .map_err(|e| CliError::Numeric(e.to_string()))?;
-    let numeric = |e: control::lqr::LqrError| CliError::Numeric(e.to_string());
     let mut text = String::new();
     let _ = writeln!(
         text,
@@ -121,158 +122,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         "note: Λ, Ω, E come from the estimated depth profile (docs/model.md §2), not the thesis's hull data."
     );
     let out = if args.integrator {
-        let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
-        let study = integrator_study(&model, &u, &trajectory)?;
-        if let Some(dir) = &args.out {
-            for f in write_integrator_outputs(dir, &study, &v.name)? {
-                let _ = writeln!(text, "wrote {}", f.display());
-            }
-        }
-        let (q, design, step, sine) = (&study.q, &study.design, &study.step_metrics, &study.sine);
-        matrix_text(&mut text, "A_aug", "1/s, 1/s²", design.system().a());
-        matrix_text(&mut text, "B_aug", "1/(kg·m²)", design.system().b());
-        matrix_text(&mut text, "Q", "Bryson, 1/state²", q);
-        matrix_text(&mut text, "R", "1/(N·m)²", &r);
-        matrix_text(
-            &mut text,
-            "K = [K_p K_d K_I]",
-            "N·m/rad, N·m·s/rad, N·m/(rad·s)",
-            design.gain(),
-        );
-        poles_text(&mut text, design.closed_loop_poles());
-        let _ = writeln!(
-            text,
-            "step of {STEP_AMPLITUDE} rad on joint 1 (thesis Fig. 3-2):   ours | thesis"
-        );
-        let _ = writeln!(
-            text,
-            "  10–90 % rise time (s)   {:>8.3} | {THESIS_RISE_TIME} (\"rise time\")",
-            step.rise_time
-        );
-        let thesis_peak = std::f64::consts::PI
-            / (THESIS_NATURAL_FREQUENCY * (1.0 - THESIS_DAMPING * THESIS_DAMPING).sqrt());
-        if step.overshoot > 0.0 {
-            let _ = writeln!(
-                text,
-                "  peak time (s)           {:>8.3} | {thesis_peak:.3} (π/ωd of its ωn, ζ)",
-                step.peak_time
-            );
-        } else {
-            let _ = writeln!(
-                text,
-                "  peak time (s)           monotone (no overshoot) | {thesis_peak:.3} (π/ωd of its ωn, ζ)"
-            );
-        }
-        let _ = writeln!(
-            text,
-            "  overshoot (%)           {:>8.1} | {:.0}",
-            100.0 * step.overshoot,
-            100.0 * THESIS_OVERSHOOT
-        );
-        let _ = writeln!(
-            text,
-            "  2 % settling time (s)   {:>8.3} | —",
-            step.settling_time
-        );
-        let _ = writeln!(
-            text,
-            "  implied ωn (rad/s), ζ   {:>8.2}, {:.2} | {THESIS_NATURAL_FREQUENCY}, {THESIS_DAMPING}",
-            step.natural_frequency, step.damping_ratio
-        );
-        let _ = writeln!(
-            text,
-            "  q1 at {STEP_DURATION} s (rad)       {:>8.4}",
-            step.final_value
-        );
-        let _ = writeln!(
-            text,
-            "swimming command at {} Hz (thesis Figs 3-3, 3-4: attenuated, lagging):",
-            sine.frequency
-        );
-        let _ = writeln!(text, "  joint  amplitude ratio  phase lag (deg)");
-        for i in 0..n {
-            let _ = writeln!(
-                text,
-                "  {:>5}  {:>15.4}  {:>15.1}",
-                i + 1,
-                sine.amplitude_ratio[i],
-                sine.phase_lag[i].to_degrees()
-            );
-        }
-        json!({
-            "A": rows(design.system().a()),
-            "B": rows(design.system().b()),
-            "Q": rows(q),
-            "R": rows(&r),
-            "K": rows(design.gain()),
-            "poles": poles_json(design.closed_loop_poles()),
-            "u_max": u.u_max(),
-            "u_max_source": u.source().to_string(),
-            "evaluator": evaluator,
-            "step_response": {
-                "joint": 1, "amplitude_rad": STEP_AMPLITUDE,
-                "rise_time_10_90_s": step.rise_time, "peak_time_s": step.peak_time,
-                "overshoot": step.overshoot, "settling_time_2pct_s": step.settling_time,
-                "natural_frequency_rad_s": step.natural_frequency, "damping_ratio": step.damping_ratio,
-                "final_value_rad": step.final_value,
-            },
-            "sinusoid_tracking": {
-                "frequency_hz": sine.frequency,
-                "amplitude_ratio": sine.amplitude_ratio,
-                "phase_lag_rad": sine.phase_lag,
-            },
-        })
+        integrator_design(&mut text, args, &v, &model, &u, &r, evaluator)?
     } else {
-        let q = bounds.state_weight(n).map_err(numeric)?;
-        let design = Lqr::design(model.a(), model.b(), &q, &r).map_err(numeric)?;
-        matrix_text(&mut text, "A", "1/s, 1/s²", model.a());
-        matrix_text(&mut text, "B", "1/(kg·m²)", model.b());
-        matrix_text(&mut text, "Q", "Bryson, 1/state²", &q);
-        matrix_text(&mut text, "R", "1/(N·m)²", &r);
-        matrix_text(
-            &mut text,
-            "K = [K_p K_d]",
-            "N·m/rad, N·m·s/rad",
-            design.gain(),
-        );
-        poles_text(&mut text, design.closed_loop_poles());
-        gains_table(
-            &mut text,
-            "K_p (in·lbf/rad)",
-            &design.position_gain(),
-            &THESIS_K_PROP_IN_LBF,
-        );
-        gains_table(
-            &mut text,
-            "K_d (in·lbf·s/rad)",
-            &design.velocity_gain(),
-            &THESIS_K_DERIV_IN_LBF,
-        );
-        // The gain stands on its own; a realism check that cannot be computed says so.
-        let realism = realism(&model, &design, &u);
-        match &realism {
-            Ok(r) => {
-                let _ = writeln!(text, "realism of the design:");
-                for finding in r.findings() {
-                    let _ = writeln!(text, "  {finding}");
-                }
-            }
-            Err(e) => {
-                let _ = writeln!(text, "realism of the design: not assessed ({e})");
-            }
-        }
-        json!({
-            "A": rows(model.a()),
-            "B": rows(model.b()),
-            "Q": rows(&q),
-            "R": rows(&r),
-            "K": rows(design.gain()),
-            "poles": poles_json(design.closed_loop_poles()),
-            "u_max": u.u_max(),
-            "u_max_source": u.source().to_string(),
-            "evaluator": evaluator,
-            "realism": realism.as_ref().ok().map(realism_json),
-        })
+        plain_design(&mut text, &model, &u, &r, evaluator)?
     };
     if args.json {
         print(&format!(
@@ -282,4 +134,182 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     } else {
         print(&text)
     }
+}
+
+/// The 3N-state integrator LQR of eqs 3.15–3.16 with its step and sinusoid responses: the
+/// tables into `text`, the files into `--out`, the JSON object returned.
+fn integrator_design(
+    text: &mut String,
+    args: &Args,
+    v: &Vehicle,
+    model: &LinearModel,
+    u: &ActuatorLimits,
+    r: &DMatrix<f64>,
+    evaluator: &str,
+) -> Result<serde_json::Value, CliError> {
+    let n = model.joints();
+    let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
+    let study = integrator_study(model, u, &trajectory)?;
+    if let Some(dir) = &args.out {
+        for f in write_integrator_outputs(dir, &study, &v.name)? {
+            let _ = writeln!(text, "wrote {}", f.display());
+        }
+    }
+    let (q, design, step, sine) = (&study.q, &study.design, &study.step_metrics, &study.sine);
+    matrix_text(text, "A_aug", "1/s, 1/s²", design.system().a());
+    matrix_text(text, "B_aug", "1/(kg·m²)", design.system().b());
+    matrix_text(text, "Q", "Bryson, 1/state²", q);
+    matrix_text(text, "R", "1/(N·m)²", r);
+    matrix_text(
+        text,
+        "K = [K_p K_d K_I]",
+        "N·m/rad, N·m·s/rad, N·m/(rad·s)",
+        design.gain(),
+    );
+    poles_text(text, design.closed_loop_poles());
+    step_text(text, step);
+    let _ = writeln!(
+        text,
+        "swimming command at {} Hz (thesis Figs 3-3, 3-4: attenuated, lagging):",
+        sine.frequency
+    );
+    let _ = writeln!(text, "  joint  amplitude ratio  phase lag (deg)");
+    for i in 0..n {
+        let _ = writeln!(
+            text,
+            "  {:>5}  {:>15.4}  {:>15.1}",
+            i + 1,
+            sine.amplitude_ratio[i],
+            sine.phase_lag[i].to_degrees()
+        );
+    }
+    Ok(json!({
+        "A": rows(design.system().a()),
+        "B": rows(design.system().b()),
+        "Q": rows(q),
+        "R": rows(r),
+        "K": rows(design.gain()),
+        "poles": poles_json(design.closed_loop_poles()),
+        "u_max": u.u_max(),
+        "u_max_source": u.source().to_string(),
+        "evaluator": evaluator,
+        "step_response": {
+            "joint": 1, "amplitude_rad": STEP_AMPLITUDE,
+            "rise_time_10_90_s": step.rise_time, "peak_time_s": step.peak_time,
+            "overshoot": step.overshoot, "settling_time_2pct_s": step.settling_time,
+            "natural_frequency_rad_s": step.natural_frequency, "damping_ratio": step.damping_ratio,
+            "final_value_rad": step.final_value,
+        },
+        "sinusoid_tracking": {
+            "frequency_hz": sine.frequency,
+            "amplitude_ratio": sine.amplitude_ratio,
+            "phase_lag_rad": sine.phase_lag,
+        },
+    }))
+}
+
+/// The step response of the integrator LQR beside the thesis's Fig. 3-2.
+fn step_text(text: &mut String, step: &StepMetrics) {
+    let _ = writeln!(
+        text,
+        "step of {STEP_AMPLITUDE} rad on joint 1 (thesis Fig. 3-2):   ours | thesis"
+    );
+    let _ = writeln!(
+        text,
+        "  10–90 % rise time (s)   {:>8.3} | {THESIS_RISE_TIME} (\"rise time\")",
+        step.rise_time
+    );
+    let thesis_peak = std::f64::consts::PI
+        / (THESIS_NATURAL_FREQUENCY * (1.0 - THESIS_DAMPING * THESIS_DAMPING).sqrt());
+    if step.overshoot > 0.0 {
+        let _ = writeln!(
+            text,
+            "  peak time (s)           {:>8.3} | {thesis_peak:.3} (π/ωd of its ωn, ζ)",
+            step.peak_time
+        );
+    } else {
+        let _ = writeln!(
+            text,
+            "  peak time (s)           monotone (no overshoot) | {thesis_peak:.3} (π/ωd of its ωn, ζ)"
+        );
+    }
+    let _ = writeln!(
+        text,
+        "  overshoot (%)           {:>8.1} | {:.0}",
+        100.0 * step.overshoot,
+        100.0 * THESIS_OVERSHOOT
+    );
+    let _ = writeln!(
+        text,
+        "  2 % settling time (s)   {:>8.3} | —",
+        step.settling_time
+    );
+    let _ = writeln!(
+        text,
+        "  implied ωn (rad/s), ζ   {:>8.2}, {:.2} | {THESIS_NATURAL_FREQUENCY}, {THESIS_DAMPING}",
+        step.natural_frequency, step.damping_ratio
+    );
+    let _ = writeln!(
+        text,
+        "  q1 at {STEP_DURATION} s (rad)       {:>8.4}",
+        step.final_value
+    );
+}
+
+/// The 2N-state LQR with Bryson's weights beside the thesis's gains, and its realism: the
+/// tables into `text`, the JSON object returned.
+fn plain_design(
+    text: &mut String,
+    model: &LinearModel,
+    u: &ActuatorLimits,
+    r: &DMatrix<f64>,
+    evaluator: &str,
+) -> Result<serde_json::Value, CliError> {
+    let n = model.joints();
+    let numeric = |e: control::lqr::LqrError| CliError::Numeric(e.to_string());
+    let q = JointErrorBounds::THESIS.state_weight(n).map_err(numeric)?;
+    let design = Lqr::design(model.a(), model.b(), &q, r).map_err(numeric)?;
+    matrix_text(text, "A", "1/s, 1/s²", model.a());
+    matrix_text(text, "B", "1/(kg·m²)", model.b());
+    matrix_text(text, "Q", "Bryson, 1/state²", &q);
+    matrix_text(text, "R", "1/(N·m)²", &r);
+    matrix_text(text, "K = [K_p K_d]", "N·m/rad, N·m·s/rad", design.gain());
+    poles_text(text, design.closed_loop_poles());
+    gains_table(
+        text,
+        "K_p (in·lbf/rad)",
+        &design.position_gain(),
+        &THESIS_K_PROP_IN_LBF,
+    );
+    gains_table(
+        text,
+        "K_d (in·lbf·s/rad)",
+        &design.velocity_gain(),
+        &THESIS_K_DERIV_IN_LBF,
+    );
+    // The gain stands on its own; a realism check that cannot be computed says so.
+    let realism = realism(model, &design, u);
+    match &realism {
+        Ok(r) => {
+            let _ = writeln!(text, "realism of the design:");
+            for finding in r.findings() {
+                let _ = writeln!(text, "  {finding}");
+            }
+        }
+        Err(e) => {
+            let _ = writeln!(text, "realism of the design: not assessed ({e})");
+        }
+    }
+    Ok(json!({
+        "A": rows(model.a()),
+        "B": rows(model.b()),
+        "Q": rows(&q),
+        "R": rows(r),
+        "K": rows(design.gain()),
+        "poles": poles_json(design.closed_loop_poles()),
+        "u_max": u.u_max(),
+        "u_max_source": u.source().to_string(),
+        "evaluator": evaluator,
+        "realism": realism.as_ref().ok().map(realism_json),
+    }))
 }

@@ -30,51 +30,28 @@
 //! controller (null otherwise); `meets_spec` (every joint within docs/model.md §8.3's 1 %
 //! specification) and `spec` (`mean_pos_err_rad`, `mean_vel_err_rad_s`: its bounds).
 
-use control::plant::PlantKind;
-use control::simulation::{self, ControllerTiming, Scenario, StepRule};
+use control::actuator::ActuatorLimits;
+use control::plant::{LinearModel, PlantKind};
+use control::simulation::{self, ControllerTiming, Scenario, Simulation, StepRule};
 use control::stability::Integrator;
 use fishdyn::design::{limits, limits_label, linear_model};
 use fishdyn::error::positive;
 use fishdyn::output::print;
 use fishdyn::tracking::{SPEC_POSITION, SPEC_VELOCITY, run_scenario, thesis_claim, write_outputs};
 use fishdyn::{CliError, GeometryArgs};
+use geometry::Vehicle;
 use geometry::units::IN_LBF;
 use serde_json::json;
 use std::fmt::Write;
 use std::path::PathBuf;
 use swim::gait::JointTrajectory;
 
-/// `--scenario` values.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ScenarioArg {
-    /// Nominal tracking (Figs 3-8 to 3-11).
-    Nominal,
-    /// Sensor noise of ~20 quantization levels and 150 in·lbf on the caudal fin (Figs 3-12 to 3-18).
-    NoiseDisturbance,
-    /// Noise of 0.02 rad and 0.2 rad/s (Figs 3-19 to 3-21).
-    HighNoise,
-    /// Controller model 25 % over the plant (Figs 3-22 to 3-24).
-    ModelOver,
-    /// Controller model 25 % under the plant (Figs 3-25 to 3-27).
-    ModelUnder,
-    /// Actuator saturation at u_max.
-    Saturation,
-    /// 100 Hz digital controller: zero-order hold, 12-bit quantization, differenced velocity.
-    Digital,
-}
-
-impl ScenarioArg {
-    fn scenario(self) -> Scenario {
-        match self {
-            ScenarioArg::Nominal => Scenario::Nominal,
-            ScenarioArg::NoiseDisturbance => Scenario::NoiseDisturbance,
-            ScenarioArg::HighNoise => Scenario::HighNoise,
-            ScenarioArg::ModelOver => Scenario::ModelOver,
-            ScenarioArg::ModelUnder => Scenario::ModelUnder,
-            ScenarioArg::Saturation => Scenario::Saturation,
-            ScenarioArg::Digital => Scenario::Digital,
-        }
-    }
+/// `--scenario` values: the scenarios' own names ([`Scenario::name`]), so the command line
+/// and `control` cannot disagree.
+fn scenario_parser() -> impl clap::builder::TypedValueParser<Value = Scenario> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(Scenario::ALL.map(Scenario::name))
+        .try_map(|name| Scenario::from_name(&name).ok_or(format!("no scenario '{name}'")))
 }
 
 /// `--plant` values.
@@ -101,9 +78,10 @@ pub struct Args {
     /// The vehicle.
     #[command(flatten)]
     pub geometry: GeometryArgs,
-    /// Robustness scenario (docs/model.md §8).
-    #[arg(long, value_enum, default_value = "nominal")]
-    pub scenario: ScenarioArg,
+    /// Robustness scenario (docs/model.md §8): nominal, noise-disturbance, high-noise,
+    /// model-over, model-under, saturation, digital.
+    #[arg(long, value_parser = scenario_parser(), default_value = "nominal")]
+    pub scenario: Scenario,
     /// Plant dynamics.
     #[arg(long, value_enum, default_value = "linear")]
     pub plant: PlantArg,
@@ -129,7 +107,7 @@ pub struct Args {
     pub json: bool,
 }
 
-/// Runs `fishdyn simulate`.
+/// Runs `fishdyn simulate`: parse, simulate, write the files, print JSON or the table.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let seconds = positive("--seconds", args.seconds)?;
     let step = args.step.map(|h| positive("--step", h)).transpose()?;
@@ -137,7 +115,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let (model, linear) = linear_model(&v)?;
     let u = limits(&v)?;
     let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
-    let scenario = args.scenario.scenario();
+    let scenario = args.scenario;
     let plant_kind = match args.plant {
         PlantArg::Linear => PlantKind::Linear,
         PlantArg::Nonlinear => PlantKind::Nonlinear,
@@ -170,9 +148,50 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         .collect(),
         None => Vec::new(),
     };
-    // A digital run that completes although its sampled loop is unstable was held bounded
-    // only by saturation and the converter's clip.
-    let sampled_radius = match scenario.config().timing {
+    let run = Run {
+        vehicle: &v,
+        evaluator: model.evaluator(),
+        limits: &u,
+        sim: &sim,
+        scenario,
+        plant,
+        start: match args.start {
+            StartArg::Desired => "desired",
+            StartArg::Rest => "rest",
+        },
+        fixed_step: args.step.is_some(),
+        sampled_radius: sampled_radius(scenario, &linear, &sim),
+        files,
+    };
+    if args.json {
+        return print(&format!(
+            "{}\n",
+            serde_json::to_string(&json_output(&run)).expect("finite numbers serialize")
+        ));
+    }
+    print(&text_output(&run))
+}
+
+/// A finished run and what the output says about it.
+struct Run<'a> {
+    vehicle: &'a Vehicle,
+    evaluator: &'a str,
+    limits: &'a ActuatorLimits,
+    sim: &'a Simulation,
+    scenario: Scenario,
+    plant: &'static str,
+    start: &'static str,
+    /// Whether `--step` fixed the step.
+    fixed_step: bool,
+    sampled_radius: Option<f64>,
+    files: Vec<String>,
+}
+
+/// The spectral radius of the digital controller's sampled loop (`None` for a continuous
+/// controller): a digital run that completes although it is above 1 was held bounded only by
+/// saturation and the converter's clip.
+fn sampled_radius(scenario: Scenario, linear: &LinearModel, sim: &Simulation) -> Option<f64> {
+    match scenario.config().timing {
         ControllerTiming::Digital { rate, .. } => control::stability::sampled_loop_eigenvalues(
             linear.a(),
             linear.b(),
@@ -182,63 +201,64 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         .and_then(|z| control::stability::spectral_radius(&z))
         .map(|(_, r)| r),
         ControllerTiming::Continuous => None,
-    };
-    let m = &sim.metrics;
-    let start = match args.start {
-        StartArg::Desired => "desired",
-        StartArg::Rest => "rest",
-    };
-    if args.json {
-        let out = json!({
-            "mean_pos_err": m.mean_pos_err,
-            "max_pos_err": m.max_pos_err,
-            "mean_vel_err": m.mean_vel_err,
-            "max_vel_err": m.max_vel_err,
-            "peak_effort": m.peak_effort,
-            "scenario": scenario.name(),
-            "plant": plant,
-            "seconds": m.window_end,
-            "start": start,
-            "metrics_window_s": [m.window_start, m.window_end],
-            "u_max": u.u_max(),
-            "u_max_source": u.source().to_string(),
-            "evaluator": model.evaluator(),
-            "saturated_fraction": sim.saturated_fraction,
-            "files": files,
-            "step_s": sim.step.step,
-            "step_grid_s": sim.step.grid,
-            "step_divisions": sim.step.divisions,
-            "step_rule": match sim.step.rule {
-                StepRule::Stable => "stable",
-                StepRule::Fixed => "fixed",
-            },
-            "integrator": match sim.step.method {
-                Integrator::Exponential => "exponential",
-                Integrator::Rk4 => "rk4",
-            },
-            "step_reason": sim.step.reason(),
-            "step_limiting_pole": sim.step.limiting.map(|l| [l.re, l.im]),
-            "step_h_lambda": sim.step.h_lambda(),
-            "sampled_loop_spectral_radius": sampled_radius,
-            "meets_spec": m.meets_spec(),
-            "spec": {
-                "mean_pos_err_rad": SPEC_POSITION,
-                "mean_vel_err_rad_s": SPEC_VELOCITY,
-            },
-        });
-        return print(&format!(
-            "{}\n",
-            serde_json::to_string(&out).expect("finite numbers serialize")
-        ));
     }
+}
+
+/// The `--json` object (the keys of the module docs).
+fn json_output(r: &Run) -> serde_json::Value {
+    let (m, sim, u) = (&r.sim.metrics, r.sim, r.limits);
+    json!({
+        "mean_pos_err": m.mean_pos_err,
+        "max_pos_err": m.max_pos_err,
+        "mean_vel_err": m.mean_vel_err,
+        "max_vel_err": m.max_vel_err,
+        "peak_effort": m.peak_effort,
+        "scenario": r.scenario.name(),
+        "plant": r.plant,
+        "seconds": m.window_end,
+        "start": r.start,
+        "metrics_window_s": [m.window_start, m.window_end],
+        "u_max": u.u_max(),
+        "u_max_source": u.source().to_string(),
+        "evaluator": r.evaluator,
+        "saturated_fraction": sim.saturated_fraction,
+        "files": r.files,
+        "step_s": sim.step.step,
+        "step_grid_s": sim.step.grid,
+        "step_divisions": sim.step.divisions,
+        "step_rule": match sim.step.rule {
+            StepRule::Stable => "stable",
+            StepRule::Fixed => "fixed",
+        },
+        "integrator": match sim.step.method {
+            Integrator::Exponential => "exponential",
+            Integrator::Rk4 => "rk4",
+        },
+        "step_reason": sim.step.reason(),
+        "step_limiting_pole": sim.step.limiting.map(|l| [l.re, l.im]),
+        "step_h_lambda": sim.step.h_lambda(),
+        "sampled_loop_spectral_radius": r.sampled_radius,
+        "meets_spec": m.meets_spec(),
+        "spec": {
+            "mean_pos_err_rad": SPEC_POSITION,
+            "mean_vel_err_rad_s": SPEC_VELOCITY,
+        },
+    })
+}
+
+/// The table printed without `--json`.
+fn text_output(r: &Run) -> String {
+    let (m, sim, u, v) = (&r.sim.metrics, r.sim, r.limits, r.vehicle);
     let mut text = String::new();
     let _ = writeln!(
         text,
-        "computed-torque tracking of {} at {} Hz: scenario {}, {plant} plant, {} s, start {start}",
+        "computed-torque tracking of {} at {} Hz: scenario {}, {} plant, {} s, start {}",
         v.name,
         v.gait.frequency,
-        scenario.name(),
-        m.window_end
+        r.scenario.name(),
+        r.plant,
+        m.window_end,
+        r.start
     );
     if m.window_start > 0.0 {
         let _ = writeln!(
@@ -253,21 +273,21 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             m.window_end
         );
     }
-    let _ = writeln!(text, "{}", thesis_claim(scenario));
-    let _ = writeln!(text, "{}", limits_label(&u));
-    if let Some(r) = sampled_radius.filter(|r| *r >= 1.0) {
+    let _ = writeln!(text, "{}", thesis_claim(r.scenario));
+    let _ = writeln!(text, "{}", limits_label(u));
+    if let Some(radius) = r.sampled_radius.filter(|radius| *radius >= 1.0) {
         let _ = writeln!(
             text,
-            "warning: the sampled loop is unstable (|z| = {r:.3} > 1); this run stayed bounded \
-             only through saturation and the converter's clip, so its numbers describe a loop \
-             out of control"
+            "warning: the sampled loop is unstable (|z| = {radius:.3} > 1); this run stayed \
+             bounded only through saturation and the converter's clip, so its numbers describe \
+             a loop out of control"
         );
     }
     let _ = writeln!(
         text,
         "step {}{}",
         sim.step.reason(),
-        if args.step.is_some() { " [--step]" } else { "" }
+        if r.fixed_step { " [--step]" } else { "" }
     );
     let _ = writeln!(
         text,
@@ -298,8 +318,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    for f in &files {
+    for f in &r.files {
         let _ = writeln!(text, "wrote {f}");
     }
-    print(&text)
+    text
 }

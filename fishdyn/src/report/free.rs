@@ -1,5 +1,5 @@
 //! Beyond the thesis: the vehicle swimming free and turning (docs/model.md §11, the
-//! `freeswim` crate, issue 16): the gait and a tail bias each way with the forebody floating,
+//! `freeswim` crate): the gait and a tail bias each way with the forebody floating,
 //! a heading step under the heading controller, the speed and turn rates beside the published
 //! ones, and the thesis's clamped forebody checked (its yaw recoil, and how much the joint
 //! torques change between the clamped and the free forebody).

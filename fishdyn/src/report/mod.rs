@@ -118,16 +118,7 @@ pub fn percent(ours: f64, reference: f64) -> String {
 
 /// A complex number `a ± bj` with three decimals.
 pub fn complex(c: Complex<f64>) -> String {
-    if c.im == 0.0 {
-        format!("{:.3}", c.re)
-    } else {
-        format!(
-            "{:.3} {} {:.3}j",
-            c.re,
-            if c.im < 0.0 { "−" } else { "+" },
-            c.im.abs()
-        )
-    }
+    control::stability::complex_with(c, |v| format!("{v:.3}"))
 }
 
 /// `m` as a table with one row per row of `m`, labelled `rows`, and columns `columns`.

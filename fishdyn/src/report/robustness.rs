@@ -1,4 +1,4 @@
-//! Beyond the thesis: Monte-Carlo model error (issue 18, the `sweep` crate, docs/sweep.md),
+//! Beyond the thesis: Monte-Carlo model error (the `sweep` crate, docs/sweep.md),
 //! beside the thesis's two ±25 % cases (§3.6.2), which are two corners of the cube the sweep
 //! samples.
 

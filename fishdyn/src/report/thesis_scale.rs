@@ -1,4 +1,4 @@
-//! The thesis's claims at its own load scale (issue 15 item 7, docs/model.md §12.10): the
+//! The thesis's claims at its own load scale (docs/model.md §12.10): the
 //! hydrodynamic scale fitted to the thesis's only torque data, Table C.2 and Fig. 2-17, and
 //! the robustness scenarios of section 5 run on the estimated vehicle and on the vehicle at
 //! each of those scales, side by side.

@@ -1,39 +1,40 @@
-//! The model-error closed loop of [`control::simulation`], specialised for thousands of runs
-//! of the same plant and desired motion.
+//! The fast path of [`crate::simulation`]'s exact linear loop, for thousands of runs of the
+//! same plant and desired motion with different controllers (a Monte-Carlo sweep of model
+//! error, `sweep`).
 //!
-//! The scenario's loop is linear (linear plant F, continuous controller, no noise,
-//! disturbance or saturation), so control integrates it exactly per step:
+//! A model-error loop is linear (linear plant F, continuous controller, no noise, disturbance
+//! or saturation), so the simulation integrates it exactly per step:
 //! `ẋ = (A − BK) x + B g(t)` with `g = τ_ff + K x_d` from the look-up table, interpolated
 //! quadratically through each step's start, middle and end ([`ExponentialStep`]). This module
 //! runs the same arithmetic with what does not change between samples done once:
 //!
-//! - the exact desired state `x_d(t_k)` at every metrics instant (the same for every sample:
-//!   it is the true gait) is tabulated once per [`Reference`];
+//! - the exact desired state `x_d(t_k)` at every metrics instant (the same for every run:
+//!   it is the true gait) is tabulated once per [`ExactLoop`];
 //! - `g` depends on the sample (its gains and feedforward) but is periodic with the gait:
 //!   when a period holds a whole number of half steps, `g` is evaluated over one period only
 //!   and read back for the others.
 //!
 //! Everything else (the LQR design, the table, the step's matrix exponential) is the
-//! control crate's own code. The test `the_fast_loop_equals_control_s_simulation` holds the
-//! metrics to control's [`simulation::simulate_designed_on`] to 1e-9 relative. A run that
-//! leaves the desired motion by more than [`simulation::RUNAWAY_ERROR`] is handed to control's
-//! simulation, which diagnoses it.
+//! simulation's own code. The test `the_fast_loop_equals_control_s_simulation`
+//! (`sweep/tests/sweep.rs`) holds the metrics to [`simulation::simulate_designed_on`] to
+//! 1e-9 relative. A run that leaves the desired motion by more than
+//! [`simulation::RUNAWAY_ERROR`] is [`Failure::RanAway`]: hand it to the simulation, which
+//! diagnoses it.
 
-use crate::study::Metrics;
-use control::actuator::ActuatorLimits;
-use control::computed_torque::ComputedTorque;
-use control::feedforward::FeedforwardTable;
-use control::plant::LinearModel;
-use control::simulation::{self, FeedforwardSource, SimulationConfig};
-use control::stability::ExponentialStep;
+use crate::actuator::ActuatorLimits;
+use crate::computed_torque::ComputedTorque;
+use crate::feedforward::FeedforwardTable;
+use crate::plant::LinearModel;
+use crate::simulation::{self, FeedforwardSource, SimulationConfig};
+use crate::stability::ExponentialStep;
 use swim::gait::JointTrajectory;
 
 /// Relative tolerance for "a period is a whole number of half steps".
 const PERIOD_TOLERANCE: f64 = 1e-9;
 
-/// The sample-independent part of the loop: the true plant's model F, the step and the exact
+/// The run-independent part of the loop: the true plant's model F, the step and the exact
 /// desired state at every step.
-pub(crate) struct Reference {
+pub struct ExactLoop {
     plant: LinearModel,
     step: f64,
     steps: usize,
@@ -44,18 +45,38 @@ pub(crate) struct Reference {
     table_samples: usize,
 }
 
-/// Why the fast loop has no metrics for a sample.
-pub(crate) enum Failure {
+/// The tracking errors of one run over every step instant `t = 0, h, …, duration`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopErrors {
+    /// Mean `|q_d − q|` per joint, rad.
+    pub mean_pos_err: Vec<f64>,
+    /// Max `|q_d − q|` per joint, rad.
+    pub max_pos_err: Vec<f64>,
+    /// Mean `|q̇_d − q̇|` per joint, rad/s.
+    pub mean_vel_err: Vec<f64>,
+    /// Max `|q̇_d − q̇|` per joint, rad/s.
+    pub max_vel_err: Vec<f64>,
+}
+
+/// Why the fast loop has no errors for a run.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Failure {
     /// The design failed (message).
     Design(String),
     /// The state left the desired motion: control's simulation must diagnose it.
     RanAway,
 }
 
-impl Reference {
-    /// The reference of `config` (the nominal scenario with its run length; checked by the
-    /// caller's nominal run) for `plant` tracking `trajectory`.
-    pub(crate) fn new(
+impl ExactLoop {
+    /// The loop of `config` (a linear scenario with the look-up-table feedforward, such as
+    /// the nominal one with its run length; the caller checks it by one ordinary simulation)
+    /// for `plant` tracking `trajectory`.
+    ///
+    /// # Errors
+    ///
+    /// The trajectory's error at a step instant, or a configuration with the direct
+    /// feedforward, in words.
+    pub fn new(
         plant: LinearModel,
         trajectory: &JointTrajectory,
         config: &SimulationConfig,
@@ -90,13 +111,18 @@ impl Reference {
     }
 
     /// The closed loop with the controller designed on `design`, on the true plant.
-    pub(crate) fn run(
+    ///
+    /// # Errors
+    ///
+    /// [`Failure::Design`] if the controller or its table cannot be designed,
+    /// [`Failure::RanAway`] if the state leaves the desired motion.
+    pub fn run(
         &self,
         design: &LinearModel,
         trajectory: &JointTrajectory,
         limits: &ActuatorLimits,
         config: &SimulationConfig,
-    ) -> Result<Metrics, Failure> {
+    ) -> Result<LoopErrors, Failure> {
         let n = self.plant.joints();
         let h = self.step;
         let design_error = |e: &dyn std::fmt::Display| Failure::Design(e.to_string());
@@ -154,7 +180,7 @@ impl Reference {
             std::mem::swap(&mut x, &mut next);
         }
         let count = (self.steps + 1) as f64;
-        Ok(Metrics {
+        Ok(LoopErrors {
             mean_pos_err: sum_pos.iter().map(|v| v / count).collect(),
             max_pos_err: max_pos,
             mean_vel_err: sum_vel.iter().map(|v| v / count).collect(),
