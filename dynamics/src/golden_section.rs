@@ -108,10 +108,7 @@ mod tests {
 
     #[test]
     fn the_fraction_is_the_computed_golden_ratio() {
-        assert_eq!(
-            GOLDEN_FRACTION,
-            0.5 * (std::primitive::f64::sqrt(5.0) - 1.0)
-        );
+        assert_eq!(GOLDEN_FRACTION, 0.5 * (5.0_f64.sqrt() - 1.0));
     }
 
     #[test]
@@ -126,7 +123,7 @@ mod tests {
             4.0,
             Extremum::Minimum,
             Stop::RelativeWidth(1e-12),
-            |x| std::primitive::f64::cos(x),
+            |x| x.cos(),
         );
         assert!((0.5 * (min.a + min.b) - core::f64::consts::PI).abs() < 1e-7);
         assert!(min.b - min.a <= 1e-12 * min.b);

@@ -1,11 +1,9 @@
 //! The fastest evaluator of a vehicle's dynamics, chosen at run time (feature `choose`):
 //! the baked module [`crate::vcuuv`] for the embedded VCUUV's parameters, the precompiled
-//! run-time module of the link count ([`Precompiled`], 1 to [`MAX_RUNTIME_LINKS`] links),
+//! run-time module of the link count ([`Precompiled`], 1 to [`crate::MAX_RUNTIME_LINKS`] links),
 //! else the loop model [`models::AnyChain`] (any link count). Every command, simulation and
 //! sweep that learns its vehicle only when it runs builds its model here, and
 //! [`Dynamics::evaluator`] names the one it got.
-
-extern crate std;
 
 use std::boxed::Box;
 use std::sync::OnceLock;
@@ -14,7 +12,7 @@ use dynamics::{Dynamics, ParamsError};
 use geometry::Vehicle;
 use models::{AnyChain, ModelError, Parameters};
 
-use crate::{MAX_RUNTIME_LINKS, Precompiled, PrecompiledError};
+use crate::{Precompiled, PrecompiledError};
 
 /// Why no evaluator could be built for a parameter set.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,7 +50,7 @@ impl From<ModelError> for ChooseError {
 /// A vehicle's dynamics behind the [`Dynamics`] interface, from the fastest evaluator
 /// that has it: the baked module [`crate::vcuuv`] when the vehicle's links, added-mass
 /// moments and speed are the embedded VCUUV's; the precompiled run-time module of its link
-/// count for 1 to [`MAX_RUNTIME_LINKS`] links; the loop model [`models::AnyChain`] beyond.
+/// count for 1 to [`crate::MAX_RUNTIME_LINKS`] links; the loop model [`models::AnyChain`] beyond.
 /// [`Dynamics::evaluator`] names which one it is.
 ///
 /// # Errors

@@ -95,6 +95,8 @@ mod dispatch;
 pub use dispatch::{MAX_RUNTIME_LINKS, Precompiled, PrecompiledError};
 
 #[cfg(feature = "choose")]
+extern crate std;
+#[cfg(feature = "choose")]
 mod choose;
 #[cfg(feature = "choose")]
 pub use choose::{ChooseError, dynamics_for, dynamics_of};

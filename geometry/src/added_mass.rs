@@ -69,7 +69,14 @@ impl DepthProfile {
     /// it. Needs at least two knots.
     #[must_use]
     pub fn line_at(&self, x: f64) -> (f64, f64) {
-        let i = self.interval(x);
+        self.line_on(self.interval(x), x)
+    }
+
+    /// Depth (m) and slope at `x` on the line through knots `i` and `i + 1` (continued beyond
+    /// them): `s_i + s'(x − x_i)`, `s' = (s_(i+1) − s_i)/(x_(i+1) − x_i)`. Needs `i + 1` to be
+    /// a knot.
+    #[must_use]
+    pub fn line_on(&self, i: usize, x: f64) -> (f64, f64) {
         let slope = (self.s[i + 1] - self.s[i]) / (self.x[i + 1] - self.x[i]);
         (self.s[i] + slope * (x - self.x[i]), slope)
     }

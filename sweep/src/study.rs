@@ -4,7 +4,7 @@ use crate::perturbation::{Perturbation, PerturbationError, parameter_names};
 use crate::shard::Shard;
 use control::actuator::{ActuatorError, ActuatorLimits};
 use control::exact_loop::{ExactLoop, Failure, LoopErrors};
-use control::plant::LinearModel;
+use control::plant::{LinearModel, PlantError};
 use control::simulation::{self, Scenario, SimulationConfig, TrackingMetrics};
 use dynamics::Dynamics;
 use generated::ChooseError;
@@ -102,13 +102,21 @@ pub enum SweepError {
         /// Why.
         source: GaitError,
     },
-    /// The true plant cannot be built.
+    /// No evaluator of the true plant's dynamics can be built.
+    #[error("{vehicle}: {source}")]
+    Evaluator {
+        /// The vehicle's name.
+        vehicle: String,
+        /// Why.
+        source: ChooseError,
+    },
+    /// The true plant's linear model cannot be built.
     #[error("{vehicle}: {source}")]
     Plant {
         /// The vehicle's name.
         vehicle: String,
         /// Why.
-        source: ChooseError,
+        source: PlantError,
     },
     /// The nominal (unperturbed) closed loop already fails: a sweep around it says nothing.
     #[error("{vehicle}: the nominal closed loop fails before any model error: {reason}")]
@@ -273,7 +281,7 @@ impl Study {
     ///
     /// [`SweepError::Setting`] for `spread` outside `[0, 1)` or one that could push a
     /// centroid beyond its link, a run length the 0.25 ms grid does not divide, or zero
-    /// samples; [`SweepError::Actuators`], [`SweepError::Gait`], [`SweepError::Plant`] if the
+    /// samples; [`SweepError::Actuators`], [`SweepError::Gait`], [`SweepError::Evaluator`], [`SweepError::Plant`] if the
     /// vehicle lacks what the controller needs; [`SweepError::Nominal`] if the loop fails
     /// without any model error.
     pub fn new(vehicle: &Vehicle, settings: &Settings) -> Result<Self, SweepError> {
@@ -320,7 +328,7 @@ impl Study {
                     source,
                 }
             })?;
-        let plant = generated::dynamics_for(vehicle).map_err(|source| SweepError::Plant {
+        let plant = generated::dynamics_for(vehicle).map_err(|source| SweepError::Evaluator {
             vehicle: name.clone(),
             source,
         })?;

@@ -170,16 +170,30 @@ impl AddedMass {
         self.profile.depth(x, Outside::Extrapolate)
     }
 
-    /// Added mass per unit length `m_a(x)`, kg/m ([`geometry::added_mass::added_mass`] of
-    /// the extrapolated depth).
+    /// Index of the knot interval used at `x` ([`DepthProfile::interval`]: the end intervals
+    /// outside the knots, for linear extrapolation).
+    fn segment(&self, x: f64) -> usize {
+        self.profile.interval(x)
+    }
+
+    /// `(m_a, m_a')` at `x` using the depth line of interval `i`
+    /// ([`geometry::added_mass::added_mass`] and its gradient).
+    fn on_segment(&self, i: usize, x: f64) -> (f64, f64) {
+        let (s, slope) = self.profile.line_on(i, x);
+        (
+            added_mass(self.rho, s),
+            added_mass_gradient(self.rho, s, slope),
+        )
+    }
+
+    /// Added mass per unit length `m_a(x)`, kg/m.
     pub fn per_length(&self, x: f64) -> f64 {
-        added_mass(self.rho, self.profile.line_at(x).0)
+        self.on_segment(self.segment(x), x).0
     }
 
     /// Gradient `m_a'(x) = (π/2) ρ s s'`, kg/m²; at a knot, the value of the interval aft of it.
     pub fn slope(&self, x: f64) -> f64 {
-        let (s, slope) = self.profile.line_at(x);
-        added_mass_gradient(self.rho, s, slope)
+        self.on_segment(self.segment(x), x).1
     }
 }
 
