@@ -118,7 +118,7 @@ pub fn percent(ours: f64, reference: f64) -> String {
 
 /// A complex number `a ± bj` with three decimals.
 pub fn complex(c: Complex<f64>) -> String {
-    control::stability::complex_with(c, |v| format!("{v:.3}"))
+    ::control::stability::complex_with(c, |v| format!("{v:.3}"))
 }
 
 /// `m` as a table with one row per row of `m`, labelled `rows`, and columns `columns`.
