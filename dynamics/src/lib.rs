@@ -509,6 +509,7 @@ impl<D: Dynamics + ?Sized> Dynamics for alloc::boxed::Box<D> {
     forward_all!();
 }
 
+pub mod golden_section;
 pub mod integrate;
 pub mod loads;
 

@@ -1,12 +1,13 @@
 //! The sweep itself: draw, design, simulate, for every sample of a shard.
 
-use crate::exact_loop::{Failure, Reference};
 use crate::perturbation::{Perturbation, PerturbationError, parameter_names};
 use crate::shard::Shard;
 use control::actuator::{ActuatorError, ActuatorLimits};
-use control::plant::{self, LinearModel, PlantError};
+use control::exact_loop::{ExactLoop, Failure, LoopErrors};
+use control::plant::{LinearModel, PlantError};
 use control::simulation::{self, Scenario, SimulationConfig, TrackingMetrics};
 use dynamics::Dynamics;
+use generated::ChooseError;
 use geometry::Vehicle;
 use models::Parameters;
 use rayon::prelude::*;
@@ -101,7 +102,15 @@ pub enum SweepError {
         /// Why.
         source: GaitError,
     },
-    /// The true plant cannot be built.
+    /// No evaluator of the true plant's dynamics can be built.
+    #[error("{vehicle}: {source}")]
+    Evaluator {
+        /// The vehicle's name.
+        vehicle: String,
+        /// Why.
+        source: ChooseError,
+    },
+    /// The true plant's linear model cannot be built.
     #[error("{vehicle}: {source}")]
     Plant {
         /// The vehicle's name.
@@ -148,6 +157,15 @@ impl Metrics {
             max_pos_err: m.max_pos_err.clone(),
             mean_vel_err: m.mean_vel_err.clone(),
             max_vel_err: m.max_vel_err.clone(),
+        }
+    }
+
+    fn of_errors(e: LoopErrors) -> Self {
+        Self {
+            mean_pos_err: e.mean_pos_err,
+            max_pos_err: e.max_pos_err,
+            mean_vel_err: e.mean_vel_err,
+            max_vel_err: e.max_vel_err,
         }
     }
 
@@ -253,7 +271,7 @@ pub struct Study {
     limits: ActuatorLimits,
     config: SimulationConfig,
     settings: Settings,
-    reference: Reference,
+    reference: ExactLoop,
 }
 
 impl Study {
@@ -263,7 +281,7 @@ impl Study {
     ///
     /// [`SweepError::Setting`] for `spread` outside `[0, 1)` or one that could push a
     /// centroid beyond its link, a run length the 0.25 ms grid does not divide, or zero
-    /// samples; [`SweepError::Actuators`], [`SweepError::Gait`], [`SweepError::Plant`] if the
+    /// samples; [`SweepError::Actuators`], [`SweepError::Gait`], [`SweepError::Evaluator`], [`SweepError::Plant`] if the
     /// vehicle lacks what the controller needs; [`SweepError::Nominal`] if the loop fails
     /// without any model error.
     pub fn new(vehicle: &Vehicle, settings: &Settings) -> Result<Self, SweepError> {
@@ -310,7 +328,7 @@ impl Study {
                     source,
                 }
             })?;
-        let plant = plant::dynamics_for(vehicle).map_err(|source| SweepError::Plant {
+        let plant = generated::dynamics_for(vehicle).map_err(|source| SweepError::Evaluator {
             vehicle: name.clone(),
             source,
         })?;
@@ -336,7 +354,7 @@ impl Study {
                 source,
             })?;
         let reference =
-            Reference::new(plant_linear, &trajectory, &config).map_err(nominal_error)?;
+            ExactLoop::new(plant_linear, &trajectory, &config).map_err(nominal_error)?;
         Ok(Self {
             vehicle: name.clone(),
             plant,
@@ -411,9 +429,9 @@ impl Study {
         let perturbed = factors
             .apply(&self.nominal)
             .map_err(|e: PerturbationError| e.to_string())?;
-        plant::dynamics_of(&perturbed)
-            .and_then(|d| LinearModel::from_dynamics(&*d))
-            .map_err(|e| format!("design model: {e}"))
+        let dynamics =
+            generated::dynamics_of(&perturbed).map_err(|e| format!("design model: {e}"))?;
+        LinearModel::from_dynamics(&*dynamics).map_err(|e| format!("design model: {e}"))
     }
 
     /// The closed loop with the controller designed on the vehicle with `factors` applied
@@ -435,7 +453,7 @@ impl Study {
             .reference
             .run(design, &self.trajectory, &self.limits, &self.config)
         {
-            Ok(m) => Ok(m),
+            Ok(m) => Ok(Metrics::of_errors(m)),
             Err(Failure::Design(e)) => Err(e),
             // control's simulation diagnoses the run-away (physical or numerical, and why).
             Err(Failure::RanAway) => self.run_control(design),

@@ -138,7 +138,7 @@ fn model(v: &geometry::Vehicle, evaluator: Evaluator) -> Result<vehicle::Model, 
         Evaluator::Loop => Box::new(models::AnyChain::new(&params()).map_err(failed)?),
         Evaluator::Symbolic => Box::new(models::SymbolicChain::new(&params()).map_err(failed)?),
     };
-    control::plant::with_loads(rigid, models::Loads::from_vehicle(v))
+    generated::with_loads(rigid, models::Loads::from_vehicle(v))
         .map_err(|e| CliError::Model(format!("{}: {e}", v.name)))
 }
 
