@@ -104,13 +104,25 @@ impl Errors {
 }
 
 /// Reads and validates the geometry file `lit` (relative to `CARGO_MANIFEST_DIR`).
+///
+/// Errors name the file as the invocation wrote it, not the resolved absolute path: the
+/// error sits on that literal, and the message then reads the same wherever the crate
+/// and its target directory are.
 fn load_geometry(lit: &LitStr) -> syn::Result<(PathBuf, geometry::Vehicle)> {
     let dir = std::env::var_os("CARGO_MANIFEST_DIR")
         .map(PathBuf::from)
         .unwrap_or_default();
     let path = dir.join(lit.value());
-    let vehicle = geometry::Vehicle::from_path(&path)
-        .map_err(|e| syn::Error::new(lit.span(), format!("invalid geometry: {e}")))?;
+    let vehicle = geometry::Vehicle::from_path(&path).map_err(|mut e| {
+        e.source_name = lit.value();
+        let hint = match e.problem {
+            geometry::Problem::Unreadable(_) => {
+                " (the path is relative to the directory of the invoking crate's Cargo.toml)"
+            }
+            _ => "",
+        };
+        syn::Error::new(lit.span(), format!("invalid geometry: {e}{hint}"))
+    })?;
     Ok((path, vehicle))
 }
 

@@ -1,8 +1,8 @@
-// The servo robot's geometry has no [forebody]; the path is relative to trybuild's project
-// folder, target/tests/trybuild/codegen-macro.
+// The servo robot's geometry has no [forebody]; compile_fail.rs copies it into trybuild's
+// project folder (the invoking crate's CARGO_MANIFEST_DIR here).
 codegen_macro::planar_chain! {
     name = servo,
-    geometry = "../../../../geometry/servo-robot.toml",
+    geometry = "fixtures/servo-robot.toml",
     base = floating,
 }
 

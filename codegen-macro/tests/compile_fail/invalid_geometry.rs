@@ -1,7 +1,8 @@
-// The path is relative to trybuild's project folder, target/tests/trybuild/codegen-macro.
+// compile_fail.rs copies bad_geometry.toml into trybuild's project folder (the invoking
+// crate's CARGO_MANIFEST_DIR here).
 codegen_macro::planar_chain! {
     name = fish,
-    geometry = "../../../../codegen-macro/tests/compile_fail/bad_geometry.toml",
+    geometry = "fixtures/bad_geometry.toml",
 }
 
 fn main() {
