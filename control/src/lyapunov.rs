@@ -108,12 +108,8 @@ pub fn solve_continuous(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f6
     }
     check_shape("A", a, n, n)?;
     check_shape("Q", q, n, n)?;
-    if a.iter().any(|v| !v.is_finite()) {
-        return Err(LyapunovError::NonFinite { matrix: "A" });
-    }
-    if q.iter().any(|v| !v.is_finite()) {
-        return Err(LyapunovError::NonFinite { matrix: "Q" });
-    }
+    check_finite("A", a)?;
+    check_finite("Q", q)?;
 
     // 1. Balance: Ã = D⁻¹AD, Q̃ = DQD.
     let mut a_bal = a.clone();
@@ -145,22 +141,84 @@ pub fn solve_continuous(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f6
     }
 }
 
-fn check_shape(
+/// A matrix argument a solver cannot take: the wrong shape, a non-finite entry, or entries
+/// whose squares overflow. The checks are written once, here, for the Lyapunov and the
+/// Riccati solvers; [`LyapunovError`] and [`crate::riccati::RiccatiError`] convert it into
+/// their variants of the same names (`ShapeMismatch`, `NonFinite`, `Overflow`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum BadMatrix {
+    /// `matrix` is `rows`×`cols` instead of `expected_rows`×`expected_cols`.
+    Shape {
+        matrix: &'static str,
+        expected_rows: usize,
+        expected_cols: usize,
+        rows: usize,
+        cols: usize,
+    },
+    /// `matrix` holds NaN or ±∞.
+    NonFinite { matrix: &'static str },
+    /// The sum of the squared entries of `matrix` overflows.
+    Overflow { matrix: &'static str },
+}
+
+/// [`BadMatrix::Shape`] unless `m` is `expected_rows`×`expected_cols`.
+pub(crate) fn check_shape(
     matrix: &'static str,
     m: &DMatrix<f64>,
     expected_rows: usize,
     expected_cols: usize,
-) -> Result<(), LyapunovError> {
+) -> Result<(), BadMatrix> {
     if m.nrows() == expected_rows && m.ncols() == expected_cols {
         Ok(())
     } else {
-        Err(LyapunovError::ShapeMismatch {
+        Err(BadMatrix::Shape {
             matrix,
             expected_rows,
             expected_cols,
             rows: m.nrows(),
             cols: m.ncols(),
         })
+    }
+}
+
+/// [`BadMatrix::NonFinite`] if any entry of `m` is NaN or ±∞.
+pub(crate) fn check_finite(matrix: &'static str, m: &DMatrix<f64>) -> Result<(), BadMatrix> {
+    if m.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(BadMatrix::NonFinite { matrix })
+    }
+}
+
+/// [`BadMatrix::Overflow`] unless the sum of the squared entries of `m` is finite (the
+/// precondition of [`spectrum::balance`]).
+pub(crate) fn check_norm(matrix: &'static str, m: &DMatrix<f64>) -> Result<(), BadMatrix> {
+    if m.norm_squared().is_finite() {
+        Ok(())
+    } else {
+        Err(BadMatrix::Overflow { matrix })
+    }
+}
+
+impl From<BadMatrix> for LyapunovError {
+    fn from(bad: BadMatrix) -> Self {
+        match bad {
+            BadMatrix::Shape {
+                matrix,
+                expected_rows,
+                expected_cols,
+                rows,
+                cols,
+            } => LyapunovError::ShapeMismatch {
+                matrix,
+                expected_rows,
+                expected_cols,
+                rows,
+                cols,
+            },
+            BadMatrix::NonFinite { matrix } => LyapunovError::NonFinite { matrix },
+            BadMatrix::Overflow { matrix } => LyapunovError::Overflow { matrix },
+        }
     }
 }
 

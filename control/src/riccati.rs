@@ -53,7 +53,7 @@
 
 use nalgebra::{Cholesky, Complex, ComplexField, DMatrix, Dyn, SVD, SymmetricEigen};
 
-use crate::lyapunov::{self, LyapunovError};
+use crate::lyapunov::{self, BadMatrix, LyapunovError, check_finite, check_norm, check_shape};
 use crate::spectrum;
 
 /// Largest accepted relative asymmetry `‖M − Mᵀ‖_F / ‖M‖_F` of `Q` and `R`. Weights assembled
@@ -905,40 +905,25 @@ fn componentwise_scale(
     2.0 * atp.norm() + q.norm() + (&p * g * &p).norm()
 }
 
-fn check_shape(
-    matrix: &'static str,
-    m: &DMatrix<f64>,
-    expected_rows: usize,
-    expected_cols: usize,
-) -> Result<(), RiccatiError> {
-    if m.nrows() == expected_rows && m.ncols() == expected_cols {
-        Ok(())
-    } else {
-        Err(RiccatiError::ShapeMismatch {
-            matrix,
-            expected_rows,
-            expected_cols,
-            rows: m.nrows(),
-            cols: m.ncols(),
-        })
-    }
-}
-
-fn check_finite(matrix: &'static str, m: &DMatrix<f64>) -> Result<(), RiccatiError> {
-    if m.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(RiccatiError::NonFinite { matrix })
-    }
-}
-
-/// [`RiccatiError::Overflow`] unless the sum of the squared entries of `m` is finite (the
-/// precondition of [`spectrum::balance`]).
-fn check_norm(matrix: &'static str, m: &DMatrix<f64>) -> Result<(), RiccatiError> {
-    if m.norm_squared().is_finite() {
-        Ok(())
-    } else {
-        Err(RiccatiError::Overflow { matrix })
+impl From<BadMatrix> for RiccatiError {
+    fn from(bad: BadMatrix) -> Self {
+        match bad {
+            BadMatrix::Shape {
+                matrix,
+                expected_rows,
+                expected_cols,
+                rows,
+                cols,
+            } => RiccatiError::ShapeMismatch {
+                matrix,
+                expected_rows,
+                expected_cols,
+                rows,
+                cols,
+            },
+            BadMatrix::NonFinite { matrix } => RiccatiError::NonFinite { matrix },
+            BadMatrix::Overflow { matrix } => RiccatiError::Overflow { matrix },
+        }
     }
 }
 
