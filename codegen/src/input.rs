@@ -123,7 +123,34 @@ fn load_geometry(lit: &LitStr) -> syn::Result<(PathBuf, geometry::Vehicle)> {
         };
         syn::Error::new(lit.span(), format!("invalid geometry: {e}{hint}"))
     })?;
+    unsupported(&vehicle).map_or(Ok(()), |why| {
+        Err(syn::Error::new(
+            lit.span(),
+            format!("unsupported geometry {}: {why}", lit.value()),
+        ))
+    })?;
     Ok((path, vehicle))
+}
+
+/// What a geometry states that the emitted modules do not carry, so that baking it would
+/// silently drop it (docs/model.md §13: those terms are evaluated by `models::Loaded` and
+/// the loop model): a centroid off its link's line, gravity, buoyancy, joint friction or
+/// armature, or a placeholder length (the emitted hydrodynamics would use it).
+fn unsupported(v: &geometry::Vehicle) -> Option<String> {
+    if let Some(k) = v.links.iter().position(|l| l.lateral_centroid != 0.0) {
+        return Some(format!(
+            "links[{k}].lateral_centroid is not zero; the emitted code carries centroids on \
+             the links' lines only (the loop model `models::AnyChain` carries it)"
+        ));
+    }
+    if !v.environment.is_none() {
+        return Some(
+            "it states gravity, buoyancy, joint friction or armature, which the emitted code \
+             does not carry (wrap a module in `models::Loaded`, docs/model.md §13)"
+                .to_string(),
+        );
+    }
+    v.require_real_lengths().err().map(|e| e.to_string())
 }
 
 fn stub(name: &Ident, runtime: bool) -> TokenStream {

@@ -8,6 +8,9 @@ pub enum CliError {
     /// The geometry file could not be read or is invalid.
     #[error(transparent)]
     Geometry(#[from] geometry::GeometryError),
+    /// A hydrodynamic command on a vehicle whose link length is a placeholder.
+    #[error(transparent)]
+    PlaceholderLength(#[from] geometry::PlaceholderLength),
     /// A robot description (URDF) was refused by `fishdyn import`.
     #[error(transparent)]
     Import(#[from] import::ImportError),

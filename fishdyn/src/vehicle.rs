@@ -41,6 +41,15 @@ impl GeometryArgs {
     pub fn load(&self) -> Result<Vehicle, CliError> {
         load(self.path())
     }
+
+    /// Loads the vehicle for a command whose results depend on the water or the gait (the
+    /// added mass of the body sections, Λ, Ω, E, the chord fit): as [`GeometryArgs::load`],
+    /// and refused when a link's length is a placeholder (`length_placeholder = true`).
+    pub fn load_for_water(&self) -> Result<Vehicle, CliError> {
+        let v = self.load()?;
+        v.require_real_lengths()?;
+        Ok(v)
+    }
 }
 
 /// Loads `path`, or the embedded VCUUV when none is given.

@@ -183,6 +183,7 @@ struct RawLink {
     armature: Option<Spanned<f64>>,
     displaced_volume: Option<Spanned<f64>>,
     buoyancy_centroid: Option<Spanned<Vec<Spanned<f64>>>>,
+    length_placeholder: Option<bool>,
 }
 
 /// `[gait]`.
@@ -442,6 +443,10 @@ impl<'a> Reader<'a> {
             None => None,
         };
         let environment = self.environment(raw.environment.as_ref(), links_raw, &links, &units)?;
+        let length_placeholder = links_raw
+            .get_ref()
+            .iter()
+            .position(|t| t.get_ref().length_placeholder == Some(true));
         Ok(Vehicle {
             name,
             links,
@@ -454,6 +459,7 @@ impl<'a> Reader<'a> {
             forebody,
             drag,
             environment,
+            length_placeholder,
         })
     }
 

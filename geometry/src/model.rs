@@ -187,6 +187,38 @@ pub struct Vehicle {
     /// Gravity in the chain's plane and the links' joint friction, armature and buoyancy
     /// (`[environment]` and the optional link keys; [`Environment::none`] when absent).
     pub environment: Environment,
+    /// The index of the first link whose `length` the file marks as a placeholder
+    /// (`length_placeholder = true`, written by `fishdyn import` when nothing in a URDF gives
+    /// the last link's length): rigid-body dynamics, gravity and friction do not depend on
+    /// the last link's length, but everything hydrodynamic does and refuses such a vehicle
+    /// ([`Vehicle::require_real_lengths`]). `None` for every length stated.
+    pub length_placeholder: Option<usize>,
+}
+
+/// A hydrodynamic computation asked of a vehicle whose link length is a placeholder.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "link {link}: length is a placeholder (length_placeholder = true): give the link's real \
+     length before any hydrodynamic computation"
+)]
+pub struct PlaceholderLength {
+    /// The link, counted from 1.
+    pub link: usize,
+}
+
+impl Vehicle {
+    /// `Ok` when every link length is stated, so that the hydrodynamics (the added mass of
+    /// the body sections, Λ, Ω, E, the gait's chord fit) may use them.
+    ///
+    /// # Errors
+    ///
+    /// [`PlaceholderLength`] naming the first link whose length is a placeholder.
+    pub fn require_real_lengths(&self) -> Result<(), PlaceholderLength> {
+        match self.length_placeholder {
+            Some(k) => Err(PlaceholderLength { link: k + 1 }),
+            None => Ok(()),
+        }
+    }
 }
 
 /// Gravity in the chain's plane and the per-link joint and buoyancy terms, SI
@@ -246,6 +278,9 @@ impl Vehicle {
             );
             if l.lateral_centroid != 0.0 {
                 let _ = writeln!(out, "lateral_centroid = {:e}", l.lateral_centroid);
+            }
+            if self.length_placeholder == Some(k) {
+                out.push_str("length_placeholder = true\n");
             }
             if let Some(t) = self.environment.links.get(k) {
                 let _ = writeln!(

@@ -551,6 +551,7 @@ mod tests {
             forebody: None,
             drag: None,
             environment: geometry::Environment::none(),
+            length_placeholder: None,
         }
     }
 

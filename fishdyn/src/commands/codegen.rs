@@ -88,7 +88,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             (req, None)
         }
         None => {
-            let v = args.geometry.load()?;
+            let v = args.geometry.load_for_water()?;
             let origin = match args.geometry.path() {
                 Some(p) => format!("geometry `{}` ({})", p.display(), v.name),
                 None => format!("the embedded {} geometry", v.name),

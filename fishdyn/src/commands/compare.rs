@@ -108,7 +108,7 @@ fn table_header(text: &mut String, first: &str, n: usize) {
 
 /// Runs `fishdyn compare`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let v = args.geometry.load()?;
+    let v = args.geometry.load_for_water()?;
     let model = vehicle::model(&v)?;
     let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
     let ebt = ContinuousEbt::from_vehicle(&v, Quadrature::default())?;

@@ -45,7 +45,7 @@ pub struct Args {
 
 /// Runs `fishdyn identify`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let v = args.geometry.load()?;
+    let v = args.geometry.load_for_water()?;
     if let Some(u) = args.speed
         && !(u.is_finite() && u >= 0.0)
     {

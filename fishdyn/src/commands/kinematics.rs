@@ -64,7 +64,7 @@ pub struct Args {
 
 /// Runs `fishdyn kinematics`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let v = args.geometry.load()?;
+    let v = args.geometry.load_for_water()?;
     let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
     let n = trajectory.joints();
     let times = sample_times(trajectory.period(), args.cycles, args.rate)?;

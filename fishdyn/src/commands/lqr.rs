@@ -101,7 +101,7 @@ fn gains_table(out: &mut String, title: &str, ours: &DMatrix<f64>, thesis: &[[f6
 
 /// Runs `fishdyn lqr`: parse, design, print the tables or the JSON object.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let v = args.geometry.load()?;
+    let v = args.geometry.load_for_water()?;
     let (evaluator, model) = linear_model(&v)?;
     let evaluator = evaluator.evaluator();
     let u = limits(&v)?;

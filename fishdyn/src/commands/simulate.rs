@@ -111,7 +111,7 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<(), CliError> {
     let seconds = positive("--seconds", args.seconds)?;
     let step = args.step.map(|h| positive("--step", h)).transpose()?;
-    let v = args.geometry.load()?;
+    let v = args.geometry.load_for_water()?;
     let (model, linear) = linear_model(&v)?;
     let u = limits(&v)?;
     let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;

@@ -108,7 +108,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 }
 
 fn sweep(args: &RunArgs) -> Result<(), CliError> {
-    let v = args.geometry.load()?;
+    let v = args.geometry.load_for_water()?;
     let settings = Settings {
         scenario: match args.scenario {
             ScenarioArg::ModelError => SweepScenario::ModelError,

@@ -84,7 +84,7 @@ fn finite(flag: &'static str, value: f64) -> Result<f64, CliError> {
 
 /// Runs `fishdyn swim`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let v = args.geometry.load()?;
+    let v = args.geometry.load_for_water()?;
     let medium = if args.vacuum {
         Medium::Vacuum
     } else {

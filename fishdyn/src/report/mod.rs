@@ -204,7 +204,7 @@ fn build(
     progress: &Progress,
 ) -> Result<(Context, usize), CliError> {
     progress.step("model");
-    let vehicle = geometry.load()?;
+    let vehicle = geometry.load_for_water()?;
     let embedded = geometry.is_embedded();
     // From [actuators] or the cylinders; with neither, refused before anything is written.
     let limits = limits(&vehicle)?;
