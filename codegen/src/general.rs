@@ -31,6 +31,7 @@ use std::collections::HashMap;
 use symbolic::expr::{ExprId, Node, Pool, Program};
 use symbolic::mechanics::base_parameters::BaseParameters;
 use symbolic::mechanics::chain::Chain;
+use symbolic::mechanics::derivatives::{Derivatives, TorqueJacobians};
 use symbolic::mechanics::ebt::Hydrodynamics;
 use symbolic::mechanics::floating::FloatingDynamics;
 use symbolic::mechanics::lagrange::Dynamics as Lagrange;
@@ -57,6 +58,9 @@ pub struct Derived {
     /// `u: f64` (m/s) instead of a parameter (the regressors); `None` binds U with the
     /// other parameters.
     pub speed: Option<Symbol>,
+    /// Into how many equal column blocks the matrix is split on return: 1 returns the
+    /// matrix, 2 (the derivatives' [∂τ/∂q | ∂τ/∂q̇]) a pair of N × N matrices.
+    pub blocks: usize,
 }
 
 /// The derivations the general path's matrices come from, each derived once on first use
@@ -155,6 +159,11 @@ impl<'a> Sources<'a> {
                     y.matrix.clone(),
                 )
             }
+            GeneralFunction::Derivatives => {
+                return Err(EmitError::Derivation(
+                    "the derivatives are two matrices: see `Sources::derived_all`".into(),
+                ));
+            }
             GeneralFunction::BaseRegressor => {
                 let (y, base) = self.identification()?;
                 speed = Some(y.hydro.speed);
@@ -177,7 +186,63 @@ impl<'a> Sources<'a> {
             accels: self.chain.accel.clone(),
             angles: self.hydro.symbols.angle.clone(),
             speed,
+            blocks: 1,
         })
+    }
+
+    /// The derived matrices that `f` names: one, or for [`GeneralFunction::Derivatives`]
+    /// the two Jacobian pairs [∂τ/∂q | ∂τ/∂q̇] of the rigid and of model D's inverse
+    /// dynamics, differentiated from the same torque series the inverse dynamics are
+    /// emitted from (`symbolic::mechanics::derivatives`).
+    ///
+    /// # Errors
+    ///
+    /// As [`Sources::derived`].
+    pub fn derived_all(&mut self, f: GeneralFunction) -> Result<Vec<Derived>, EmitError> {
+        if f != GeneralFunction::Derivatives {
+            return Ok(vec![self.derived(f)?]);
+        }
+        let chain = self.chain;
+        let hydro = self.hydro;
+        let d = Derivatives::of(chain, self.lagrange(), hydro);
+        let n = chain.links();
+        let pair = |j: &TorqueJacobians| {
+            Matrix::from_fn(n, 2 * n, |i, k| {
+                if k < n {
+                    j.angle[(i, k)].clone()
+                } else {
+                    j.rate[(i, k - n)].clone()
+                }
+            })
+        };
+        let derived = |name: &str, doc: &str, matrix: Matrix<Series>| Derived {
+            name: name.to_string(),
+            doc: doc.to_string(),
+            matrix,
+            rates: chain.rate.clone(),
+            accels: chain.accel.clone(),
+            angles: hydro.symbols.angle.clone(),
+            speed: None,
+            blocks: 2,
+        };
+        Ok(vec![
+            derived(
+                "inverse_dynamics_derivatives",
+                "Derivatives of the rigid inverse dynamics τ = H q̈ + c at (q, q̇, q̈) \
+                 (docs/model.md §13): (∂τ/∂q in N·m/rad, ∂τ/∂q̇ in N·m·s/rad), each N × N with \
+                 `m[i][j]` = ∂τ_i/∂q_j (∂τ_i/∂q̇_j); the exact symbolic derivative of the \
+                 torque series (general emission path).",
+                pair(&d.rigid),
+            ),
+            derived(
+                "inverse_dynamics_hydro_derivatives",
+                "Derivatives of model D's inverse dynamics τ_D = (H + Λ) q̈ + c + Ω q̇ + E q \
+                 at (q, q̇, q̈) and the module's speed (docs/model.md §13): (∂τ_D/∂q = ∂τ/∂q + E \
+                 in N·m/rad, ∂τ_D/∂q̇ = ∂τ/∂q̇ + Ω in N·m·s/rad), each N × N, row i the torque \
+                 (general emission path).",
+                pair(&d.hydro),
+            ),
+        ])
     }
 }
 
@@ -194,6 +259,7 @@ pub fn floating(d: &FloatingDynamics) -> [Derived; 2] {
         accels: Vec::new(),
         angles: Vec::new(),
         speed: None,
+        blocks: 1,
     };
     [
         derived(
@@ -383,6 +449,16 @@ pub fn emit_body(
     let cols = derived.matrix.cols();
     let result = if cols == 1 {
         quote!([#(#outputs),*])
+    } else if derived.blocks > 1 {
+        let width = cols / derived.blocks;
+        let blocks = (0..derived.blocks).map(|b| {
+            let rows = outputs
+                .chunks(cols)
+                .map(|r| &r[b * width..(b + 1) * width])
+                .map(|r| quote!([#(#r),*]));
+            quote!([#(#rows),*])
+        });
+        quote!((#(#blocks),*))
     } else {
         let rows = outputs.chunks(cols).map(|r| quote!([#(#r),*]));
         quote!([#(#rows),*])

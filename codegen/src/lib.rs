@@ -173,11 +173,17 @@ pub enum GeneralFunction {
     /// The base regressor Y_B(q, q̇, q̈; U), N × B: τ = Y_B β with β the exact base
     /// parameters (docs/model.md §12.2).
     BaseRegressor,
+    /// The derivatives of the dynamics (docs/model.md §13): `inverse_dynamics_derivatives`
+    /// and `inverse_dynamics_hydro_derivatives` (q, q̇, q̈) → (∂τ/∂q, ∂τ/∂q̇) through the
+    /// general path, and, in a module with every template function,
+    /// `forward_dynamics_derivatives` and `forward_dynamics_hydro_derivatives` (q, q̇, τ) →
+    /// (q̈, ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ), which the module's `Dynamics` implementation then uses.
+    Derivatives,
 }
 
 impl GeneralFunction {
     /// Every general-path function.
-    pub const ALL: [GeneralFunction; 7] = [
+    pub const ALL: [GeneralFunction; 8] = [
         GeneralFunction::Inertia,
         GeneralFunction::Coriolis,
         GeneralFunction::CoriolisMatrix,
@@ -185,6 +191,7 @@ impl GeneralFunction {
         GeneralFunction::InverseDynamicsHydro,
         GeneralFunction::Regressor,
         GeneralFunction::BaseRegressor,
+        GeneralFunction::Derivatives,
     ];
 
     /// The name it is requested by: for a matrix the templates also emit, the template
@@ -198,6 +205,7 @@ impl GeneralFunction {
             GeneralFunction::InverseDynamicsHydro => "inverse_dynamics_hydro",
             GeneralFunction::Regressor => "regressor",
             GeneralFunction::BaseRegressor => "base_regressor",
+            GeneralFunction::Derivatives => "derivatives",
         }
     }
 
@@ -206,7 +214,9 @@ impl GeneralFunction {
     pub fn has_template(self) -> bool {
         !matches!(
             self,
-            GeneralFunction::Regressor | GeneralFunction::BaseRegressor
+            GeneralFunction::Regressor
+                | GeneralFunction::BaseRegressor
+                | GeneralFunction::Derivatives
         )
     }
 
@@ -225,7 +235,10 @@ impl GeneralFunction {
     /// (the regressors, whose added-mass columns depend on it), rather than reading it from
     /// the module's parameters.
     pub fn takes_speed(self) -> bool {
-        !self.has_template()
+        matches!(
+            self,
+            GeneralFunction::Regressor | GeneralFunction::BaseRegressor
+        )
     }
 
     /// The function with this name.

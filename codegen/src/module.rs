@@ -356,8 +356,13 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     general_functions.sort();
     general_functions.dedup();
     let mut sources = crate::general::Sources::new(&derivation.chain, &derivation.hydro);
-    for g in &general_functions {
-        let derived = sources.derived(*g)?;
+    for derived in general_functions
+        .iter()
+        .map(|g| sources.derived_all(*g))
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .flatten()
+    {
         let mut constants = match &baked_bindings {
             Some(b) => crate::general::Constants::Baked(b),
             None => crate::general::Constants::Runtime(&mut general_constants),
@@ -378,6 +383,10 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         let ret = if cols == 1 {
             let r = lit(rows);
             quote!([f64; #r])
+        } else if derived.blocks > 1 {
+            let block = matrix_ty(rows, cols / derived.blocks);
+            let blocks = (0..derived.blocks).map(|_| block.clone());
+            quote!((#(#blocks),*))
         } else {
             matrix_ty(rows, cols)
         };
@@ -390,7 +399,17 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
             &derived, &body, &args, &ret, &receiver, &mut used,
         )?);
     }
-    let identification = if general_functions.iter().any(|g| !g.has_template()) {
+    // The forward-dynamics derivatives from the inverse ones, in a module that has the
+    // template functions they call.
+    let complete = Function::ALL.iter().all(|f| functions.contains(f));
+    let derivatives = complete && general_functions.contains(&crate::GeneralFunction::Derivatives);
+    let derivative_support = if derivatives {
+        items.extend(forward_derivative_items(runtime, &receiver));
+        forward_derivative_support()
+    } else {
+        TokenStream::new()
+    };
+    let identification = if general_functions.iter().any(|g| g.takes_speed()) {
         identification_constants(&mut sources, &req.params)?
     } else {
         TokenStream::new()
@@ -461,9 +480,8 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         TokenStream::new()
     };
     let support = req.support.path();
-    let complete = Function::ALL.iter().all(|f| functions.contains(f));
     let interface = if complete {
-        interface_impl(&support, runtime, &req.module)
+        interface_impl(&support, runtime, &req.module, derivatives)
     } else {
         TokenStream::new()
     };
@@ -522,6 +540,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
             pub type InputMatrix = [[f64; #nl]; #n2l];
             #body
             #identification
+            #derivative_support
             #floating
             #interface
             #fused
@@ -935,7 +954,12 @@ fn floating_params(
 
 /// `impl Dynamics` for the module: on the unit struct `Model` (baked) or on `Params` (run
 /// time), each method a shape check of the slices and a call of the array function.
-fn interface_impl(support: &TokenStream, runtime: bool, module: &str) -> TokenStream {
+fn interface_impl(
+    support: &TokenStream,
+    runtime: bool,
+    module: &str,
+    derivatives: bool,
+) -> TokenStream {
     let ty = if runtime {
         quote!(Params)
     } else {
@@ -999,6 +1023,45 @@ fn interface_impl(support: &TokenStream, runtime: bool, module: &str) -> TokenSt
         call("hydro", &[]),
         call("state_space", &[]),
     );
+    let derivative_methods = if derivatives {
+        let inverse = |f: &str| {
+            let (name, c) = (format_ident!("{f}"), call(f, &["q", "qd", "qdd"]));
+            quote! {
+                #[inline]
+                #[track_caller]
+                fn #name(&self, q: &[f64], qd: &[f64], qdd: &[f64], dtau_dq: &mut [f64], dtau_dqd: &mut [f64]) {
+                    let (a, b) = #c;
+                    #support::shape::put_matrix(&a, dtau_dq);
+                    #support::shape::put_matrix(&b, dtau_dqd);
+                }
+            }
+        };
+        let forward = |f: &str| {
+            let (name, c) = (format_ident!("{f}"), call(f, &["q", "qd", "tau"]));
+            quote! {
+                #[inline]
+                #[track_caller]
+                #[allow(clippy::too_many_arguments)]
+                fn #name(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64], dqdd_dq: &mut [f64], dqdd_dqd: &mut [f64], dqdd_dtau: &mut [f64]) {
+                    let (x, a, b, m) = #c;
+                    #support::shape::put_vector(&x, qdd);
+                    #support::shape::put_matrix(&a, dqdd_dq);
+                    #support::shape::put_matrix(&b, dqdd_dqd);
+                    #support::shape::put_matrix(&m, dqdd_dtau);
+                }
+            }
+        };
+        [
+            inverse("inverse_dynamics_derivatives"),
+            inverse("inverse_dynamics_hydro_derivatives"),
+            forward("forward_dynamics_derivatives"),
+            forward("forward_dynamics_hydro_derivatives"),
+        ]
+        .into_iter()
+        .collect()
+    } else {
+        TokenStream::new()
+    };
     let evaluator = format!(
         "generated module `{module}` ({})",
         if runtime {
@@ -1048,6 +1111,136 @@ fn interface_impl(support: &TokenStream, runtime: bool, module: &str) -> TokenSt
                 #support::shape::put_matrix(&am, a);
                 #support::shape::put_matrix(&bm, b);
             }
+            #derivative_methods
+        }
+    }
+}
+
+/// `forward_dynamics_derivatives` and `forward_dynamics_hydro_derivatives` (docs/model.md
+/// §13): H and c from the template `inertia_and_coriolis` (plus Λ, Ω, E from `hydro`), the
+/// solve and the products in [`forward_derivative_support`], ∂τ/∂q and ∂τ/∂q̇ from the
+/// general path's `inverse_dynamics_derivatives` at the solved q̈.
+fn forward_derivative_items(runtime: bool, receiver: &TokenStream) -> Vec<TokenStream> {
+    let call = |f: &str, args: TokenStream| {
+        let f = format_ident!("{f}");
+        if runtime {
+            quote!(self.#f(#args))
+        } else {
+            quote!(#f(#args))
+        }
+    };
+    let both = call("inertia_and_coriolis", quote!(q, qd));
+    let hydro = call("hydro", quote!());
+    let rigid = call("inverse_dynamics_derivatives", quote!(q, qd, qdd));
+    let with_water = call("inverse_dynamics_hydro_derivatives", quote!(q, qd, qdd));
+    let rigid_doc = doc(
+        "The rigid forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §13): \
+         (q̈ = H⁻¹(τ − c) in rad/s², ∂q̈/∂q = −H⁻¹ ∂τ/∂q in 1/s², ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ in 1/s, \
+         ∂q̈/∂τ = H⁻¹ in 1/(kg·m²)), each matrix N × N with `m[i][j]` = ∂q̈_i/∂x_j; ∂τ from \
+         `inverse_dynamics_derivatives` at this q̈, H by LDLᵀ.",
+    );
+    let hydro_doc = doc(
+        "Model D's forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §13): \
+         (q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), ∂q̈/∂q = −(H + Λ)⁻¹ ∂τ_D/∂q, \
+         ∂q̈/∂q̇ = −(H + Λ)⁻¹ ∂τ_D/∂q̇, ∂q̈/∂τ = (H + Λ)⁻¹), SI as `forward_dynamics_derivatives`.",
+    );
+    vec![
+        quote! {
+            #rigid_doc
+            #[inline]
+            #[must_use]
+            pub fn forward_dynamics_derivatives(#receiver q: &[f64; LINKS], qd: &[f64; LINKS], tau: &[f64; LINKS]) -> ([f64; LINKS], Matrix, Matrix, Matrix) {
+                let (h, c) = #both;
+                let rhs: [f64; LINKS] = core::array::from_fn(|i| tau[i] - c[i]);
+                forward_derivatives(h, rhs, |qdd| #rigid)
+            }
+        },
+        quote! {
+            #hydro_doc
+            #[inline]
+            #[must_use]
+            pub fn forward_dynamics_hydro_derivatives(#receiver q: &[f64; LINKS], qd: &[f64; LINKS], tau: &[f64; LINKS]) -> ([f64; LINKS], Matrix, Matrix, Matrix) {
+                let (h, c) = #both;
+                let (lambda, omega, stiffness) = #hydro;
+                let m: Matrix = core::array::from_fn(|i| core::array::from_fn(|j| h[i][j] + lambda[i][j]));
+                let rhs: [f64; LINKS] = core::array::from_fn(|i| {
+                    let load: f64 = omega[i]
+                        .iter()
+                        .zip(qd)
+                        .chain(stiffness[i].iter().zip(q))
+                        .map(|(a, x)| a * x)
+                        .sum();
+                    tau[i] - c[i] - load
+                });
+                forward_derivatives(m, rhs, |qdd| #with_water)
+            }
+        },
+    ]
+}
+
+/// The module-private solve of the forward-dynamics derivatives: M = LDLᵀ (M symmetric
+/// positive definite; a non-positive pivot gives NaN, no panic), then
+/// (M⁻¹ rhs, −M⁻¹ A, −M⁻¹ B, M⁻¹) with (A, B) the inverse-dynamics derivatives at M⁻¹ rhs.
+fn forward_derivative_support() -> TokenStream {
+    quote! {
+        /// (q̈, −M⁻¹ ∂τ/∂q, −M⁻¹ ∂τ/∂q̇, M⁻¹) with q̈ = M⁻¹ `rhs` for the mass matrix `m`
+        /// (symmetric positive definite, factored as LDLᵀ) and the inverse-dynamics
+        /// derivatives `derivatives(q̈)`.
+        #[inline]
+        #[allow(clippy::needless_range_loop)]
+        fn forward_derivatives(
+            m: Matrix,
+            rhs: [f64; LINKS],
+            derivatives: impl FnOnce(&[f64; LINKS]) -> (Matrix, Matrix),
+        ) -> ([f64; LINKS], Matrix, Matrix, Matrix) {
+            let mut f = m;
+            for j in 0..LINKS {
+                let mut d = f[j][j];
+                for k in 0..j {
+                    d -= f[j][k] * f[j][k] * f[k][k];
+                }
+                f[j][j] = d;
+                for i in j + 1..LINKS {
+                    let mut s = f[i][j];
+                    for k in 0..j {
+                        s -= f[i][k] * f[j][k] * f[k][k];
+                    }
+                    f[i][j] = s / d;
+                }
+            }
+            let solve = |b: &mut [f64; LINKS]| {
+                for i in 0..LINKS {
+                    for k in 0..i {
+                        b[i] -= f[i][k] * b[k];
+                    }
+                }
+                for i in 0..LINKS {
+                    b[i] /= f[i][i];
+                }
+                for i in (0..LINKS).rev() {
+                    for k in i + 1..LINKS {
+                        b[i] -= f[k][i] * b[k];
+                    }
+                }
+            };
+            let mut inverse = [[0.0; LINKS]; LINKS];
+            for j in 0..LINKS {
+                let mut e = [0.0; LINKS];
+                e[j] = 1.0;
+                solve(&mut e);
+                for i in 0..LINKS {
+                    inverse[i][j] = e[i];
+                }
+            }
+            let mut qdd = rhs;
+            solve(&mut qdd);
+            let (dq, dqd) = derivatives(&qdd);
+            let times = |x: &Matrix| -> Matrix {
+                core::array::from_fn(|i| {
+                    core::array::from_fn(|j| -(0..LINKS).map(|k| inverse[i][k] * x[k][j]).sum::<f64>())
+                })
+            };
+            (qdd, times(&dq), times(&dqd), inverse)
         }
     }
 }

@@ -334,6 +334,160 @@ pub trait Dynamics {
     /// The state space of model F, A (2N·2N) and B (2N·N), with
     /// A = [[0, I], [−M⁻¹E, −M⁻¹Ω]] and B = [0; M⁻¹] (SI).
     fn state_space(&self, a: &mut [f64], b: &mut [f64]);
+
+    /// Derivatives of the rigid inverse dynamics τ = H(q) q̈ + c(q, q̇) at (q, q̇, q̈):
+    /// ∂τ/∂q (N·m/rad) into `dtau_dq` and ∂τ/∂q̇ (N·m·s/rad) into `dtau_dqd`, each N·N
+    /// row-major, row i the torque τ_i, column j the input q_j (q̇_j).
+    ///
+    /// The default is exact (rounding only) from [`Dynamics::inverse_dynamics`] by the
+    /// identities of [`derivatives`]; it holds its scratch on the stack and serves up to
+    /// [`DEFAULT_DERIVATIVE_LINKS`] links. Generated modules override it with the emitted
+    /// symbolic derivatives.
+    ///
+    /// # Panics
+    ///
+    /// If a slice has the wrong length, or (the default) beyond
+    /// [`DEFAULT_DERIVATIVE_LINKS`] links.
+    #[track_caller]
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) {
+        let mut scratch = [0.0; derivatives::scratch_len(DEFAULT_DERIVATIVE_LINKS)];
+        derivatives::inverse_dynamics_derivatives(
+            self,
+            q,
+            qd,
+            qdd,
+            dtau_dq,
+            dtau_dqd,
+            default_scratch(&mut scratch, self.links()),
+        );
+    }
+
+    /// Derivatives of the inverse dynamics with the EBT load,
+    /// τ_D = H q̈ + c + Λ q̈ + Ω q̇ + E q: ∂τ_D/∂q (N·m/rad) into `dtau_dq` and ∂τ_D/∂q̇
+    /// (N·m·s/rad) into `dtau_dqd`, each N·N row-major (so ∂τ_D/∂q = ∂τ/∂q + E and
+    /// ∂τ_D/∂q̇ = ∂τ/∂q̇ + Ω). Default and panics as
+    /// [`Dynamics::inverse_dynamics_derivatives`], from [`Dynamics::inverse_dynamics_hydro`].
+    #[track_caller]
+    fn inverse_dynamics_hydro_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) {
+        let mut scratch = [0.0; derivatives::scratch_len(DEFAULT_DERIVATIVE_LINKS)];
+        derivatives::inverse_dynamics_hydro_derivatives(
+            self,
+            q,
+            qd,
+            qdd,
+            dtau_dq,
+            dtau_dqd,
+            default_scratch(&mut scratch, self.links()),
+        );
+    }
+
+    /// The rigid forward dynamics q̈ = H⁻¹(τ − c) (rad/s²) into `qdd` (N) with its
+    /// derivatives at (q, q̇, τ), each N·N row-major, row i the acceleration q̈_i:
+    /// ∂q̈/∂q = −H⁻¹ ∂τ/∂q (1/s²) into `dqdd_dq`, ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ (1/s) into
+    /// `dqdd_dqd` (both at this q̈) and ∂q̈/∂τ = H⁻¹ (1/(kg·m²)) into `dqdd_dtau`.
+    ///
+    /// The default solves with [`Dynamics::inertia`] and [`Dynamics::inverse_dynamics`] and
+    /// differentiates through [`Dynamics::inverse_dynamics_derivatives`]; panics as that.
+    #[track_caller]
+    #[allow(clippy::too_many_arguments)]
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        dqdd_dtau: &mut [f64],
+    ) {
+        let n = self.links();
+        forward_from_inverse(
+            self,
+            false,
+            [q, qd, tau],
+            qdd,
+            [dqdd_dq, dqdd_dqd, dqdd_dtau],
+            n,
+        );
+    }
+
+    /// The forward dynamics of model D, q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), into `qdd` with
+    /// its derivatives ∂q̈/∂q = −(H + Λ)⁻¹ ∂τ_D/∂q, ∂q̈/∂q̇ = −(H + Λ)⁻¹ ∂τ_D/∂q̇ and
+    /// ∂q̈/∂τ = (H + Λ)⁻¹, as [`Dynamics::forward_dynamics_derivatives`].
+    #[track_caller]
+    #[allow(clippy::too_many_arguments)]
+    fn forward_dynamics_hydro_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        dqdd_dtau: &mut [f64],
+    ) {
+        let n = self.links();
+        forward_from_inverse(
+            self,
+            true,
+            [q, qd, tau],
+            qdd,
+            [dqdd_dq, dqdd_dqd, dqdd_dtau],
+            n,
+        );
+    }
+}
+
+/// The largest link count the default derivative methods of [`Dynamics`] serve (their
+/// scratch lives on the stack); a model with more links overrides them, or calls the
+/// functions of [`derivatives`] with its own scratch.
+pub const DEFAULT_DERIVATIVE_LINKS: usize = 64;
+
+#[track_caller]
+fn default_scratch(scratch: &mut [f64], n: usize) -> &mut [f64] {
+    assert!(
+        n <= DEFAULT_DERIVATIVE_LINKS,
+        "the default derivatives serve up to {DEFAULT_DERIVATIVE_LINKS} links, got {n}: \
+         call dynamics::derivatives with a scratch of dynamics::derivatives::scratch_len(N)"
+    );
+    &mut scratch[..derivatives::scratch_len(n)]
+}
+
+/// The defaults of the two forward-dynamics derivative methods.
+#[track_caller]
+fn forward_from_inverse<D: Dynamics + ?Sized>(
+    model: &D,
+    hydro: bool,
+    [q, qd, tau]: [&[f64]; 3],
+    qdd: &mut [f64],
+    [dqdd_dq, dqdd_dqd, dqdd_dtau]: [&mut [f64]; 3],
+    n: usize,
+) {
+    let mut scratch = [0.0; derivatives::scratch_len(DEFAULT_DERIVATIVE_LINKS)];
+    let scratch = default_scratch(&mut scratch, n);
+    if hydro {
+        derivatives::forward_dynamics_hydro_derivatives(
+            model, q, qd, tau, qdd, dqdd_dq, dqdd_dqd, dqdd_dtau, scratch,
+        );
+    } else {
+        derivatives::forward_dynamics_derivatives(
+            model, q, qd, tau, qdd, dqdd_dq, dqdd_dqd, dqdd_dtau, scratch,
+        );
+    }
 }
 
 /// The methods of [`Dynamics`], each forwarded to `**self`.
@@ -354,6 +508,10 @@ macro_rules! forward_all {
             #[track_caller] fn hydro(&self, lambda: &mut [f64], omega: &mut [f64], stiffness: &mut [f64]);
             #[track_caller] fn mass_linear(&self, m: &mut [f64]);
             #[track_caller] fn state_space(&self, a: &mut [f64], b: &mut [f64]);
+            #[track_caller] fn inverse_dynamics_derivatives(&self, q: &[f64], qd: &[f64], qdd: &[f64], dtau_dq: &mut [f64], dtau_dqd: &mut [f64]);
+            #[track_caller] fn inverse_dynamics_hydro_derivatives(&self, q: &[f64], qd: &[f64], qdd: &[f64], dtau_dq: &mut [f64], dtau_dqd: &mut [f64]);
+            #[track_caller] #[allow(clippy::too_many_arguments)] fn forward_dynamics_derivatives(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64], dqdd_dq: &mut [f64], dqdd_dqd: &mut [f64], dqdd_dtau: &mut [f64]);
+            #[track_caller] #[allow(clippy::too_many_arguments)] fn forward_dynamics_hydro_derivatives(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64], dqdd_dq: &mut [f64], dqdd_dqd: &mut [f64], dqdd_dtau: &mut [f64]);
         }
     };
 }
@@ -373,6 +531,351 @@ impl<D: Dynamics + ?Sized> Dynamics for &D {
 #[cfg(feature = "alloc")]
 impl<D: Dynamics + ?Sized> Dynamics for alloc::boxed::Box<D> {
     forward_all!();
+}
+
+pub mod derivatives {
+    //! Exact derivatives of the inverse and forward dynamics of any [`Dynamics`] model, from its
+    //! own inverse dynamics, with no model-specific code: the defaults of
+    //! [`Dynamics::inverse_dynamics_derivatives`] and its three siblings.
+    //!
+    //! # Why these are exact
+    //!
+    //! In relative angles every entry of H(q) and c(q, q̇) of a planar chain is a sum of terms
+    //! a·cos(Σ_{k∈S} q_k) and b·sin(Σ_{k∈S} q_k) over runs S of consecutive joints (the absolute
+    //! angles differ by such sums, docs/model.md §2), so as a function of one angle q_j, the
+    //! others held, the rigid inverse dynamics is f(q_j) = A + B cos q_j + C sin q_j. For such a
+    //! first-harmonic function the two-point identity
+    //!
+    //! ```text
+    //!     f'(q_j) = [f(q_j + π/2) − f(q_j − π/2)] / 2
+    //! ```
+    //!
+    //! holds exactly (the parameter-shift rule: the difference is B(−2 sin q_j) + C(2 cos q_j)),
+    //! so ∂τ/∂q_j costs two inverse-dynamics calls and has only rounding error, about ε·max|τ|,
+    //! with no step to choose. In q̇ the rigid τ is a polynomial of degree two (c = Σ h_ijk q̇_j
+    //! q̇_k), for which the central difference with unit step,
+    //! f'(q̇_j) = [f(q̇_j + 1) − f(q̇_j − 1)] / 2, is exact for the same reason. Gravity and
+    //! buoyancy terms (first harmonic in each angle) and viscous damping (linear in q̇) keep both
+    //! identities exact; a model whose τ has other dependences (a smoothed Coulomb friction, say)
+    //! must override the trait methods.
+    //!
+    //! The model-D terms are added analytically: τ_D = τ + Λ q̈ + Ω q̇ + E q with constant Λ,
+    //! Ω, E, so ∂τ_D/∂q = ∂τ/∂q + E and ∂τ_D/∂q̇ = ∂τ/∂q̇ + Ω (the shift rule would be wrong on
+    //! the linear E q).
+    //!
+    //! The forward dynamics follow from the inverse ones: with q̈ = H⁻¹(τ − τ(q, q̇, 0)),
+    //! differentiating τ(q, q̇, q̈(q, q̇, τ)) = τ gives ∂q̈/∂q = −H⁻¹ ∂τ/∂q, ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇
+    //! (both evaluated at that q̈) and ∂q̈/∂τ = H⁻¹; for model D the same with H + Λ and τ_D.
+    //!
+    //! Every function here works on caller-owned slices (row-major N·N matrices, row i the
+    //! output i, column j the input j) and a `scratch` slice of at least [`scratch_len`]`(N)`
+    //! values; nothing allocates.
+
+    use super::Dynamics;
+
+    /// The scratch length the functions of this module need for N links: 4N values.
+    #[must_use]
+    pub const fn scratch_len(n: usize) -> usize {
+        4 * n
+    }
+
+    #[track_caller]
+    fn check(n: usize, what: &str, len: usize, want: usize) {
+        assert!(
+            len == want,
+            "{what}: expected {want} values for {n} links, got {len}"
+        );
+    }
+
+    /// ∂τ/∂q (N·m/rad) into `dtau_dq` and ∂τ/∂q̇ (N·m·s/rad) into `dtau_dqd`, both N·N, of the
+    /// rigid inverse dynamics τ = H(q) q̈ + c(q, q̇) of `model` at (q, q̇, q̈), by the exact
+    /// identities of the module documentation.
+    ///
+    /// # Panics
+    ///
+    /// If a slice has the wrong length or `scratch` is shorter than [`scratch_len`]`(N)`.
+    #[track_caller]
+    #[allow(clippy::too_many_arguments)]
+    pub fn inverse_dynamics_derivatives<D: Dynamics + ?Sized>(
+        model: &D,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+        scratch: &mut [f64],
+    ) {
+        let n = model.links();
+        check(n, "q", q.len(), n);
+        check(n, "qd", qd.len(), n);
+        check(n, "qdd", qdd.len(), n);
+        check(n, "dtau_dq", dtau_dq.len(), n * n);
+        check(n, "dtau_dqd", dtau_dqd.len(), n * n);
+        assert!(
+            scratch.len() >= scratch_len(n),
+            "scratch: expected at least {} values for {n} links, got {}",
+            scratch_len(n),
+            scratch.len()
+        );
+        let (x, rest) = scratch.split_at_mut(n);
+        let (plus, rest) = rest.split_at_mut(n);
+        let minus = &mut rest[..n];
+        let half_pi = core::f64::consts::FRAC_PI_2;
+        x.copy_from_slice(q);
+        for j in 0..n {
+            x[j] = q[j] + half_pi;
+            model.inverse_dynamics(x, qd, qdd, plus);
+            x[j] = q[j] - half_pi;
+            model.inverse_dynamics(x, qd, qdd, minus);
+            x[j] = q[j];
+            for i in 0..n {
+                dtau_dq[i * n + j] = 0.5 * (plus[i] - minus[i]);
+            }
+        }
+        x.copy_from_slice(qd);
+        for j in 0..n {
+            x[j] = qd[j] + 1.0;
+            model.inverse_dynamics(q, x, qdd, plus);
+            x[j] = qd[j] - 1.0;
+            model.inverse_dynamics(q, x, qdd, minus);
+            x[j] = qd[j];
+            for i in 0..n {
+                dtau_dqd[i * n + j] = 0.5 * (plus[i] - minus[i]);
+            }
+        }
+    }
+
+    /// ∂τ_D/∂q into `dtau_dq` and ∂τ_D/∂q̇ into `dtau_dqd` (N·N each) of the inverse dynamics with
+    /// the EBT load, τ_D = H q̈ + c + Λ q̈ + Ω q̇ + E q, from `inverse_dynamics_hydro` alone.
+    ///
+    /// As a function of one angle q_j, τ_D = A + B cos q_j + C sin q_j + e q_j (e = E e_j), so
+    /// with g(s) = τ_D at q_j = s: g(q_j + π) − g(q_j − π) = 2π e and
+    /// [g(q_j + π/2) − g(q_j − π/2)]/2 = f'(q_j) + (π/2) e, whence
+    /// ∂τ_D/∂q_j = [g(q_j + π/2) − g(q_j − π/2)]/2 + (1 − π/2) e, exactly. In q̇, τ_D is still of
+    /// degree two, so the unit-step central difference is exact.
+    ///
+    /// # Panics
+    ///
+    /// As [`inverse_dynamics_derivatives`].
+    #[track_caller]
+    #[allow(clippy::too_many_arguments)]
+    pub fn inverse_dynamics_hydro_derivatives<D: Dynamics + ?Sized>(
+        model: &D,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+        scratch: &mut [f64],
+    ) {
+        let n = model.links();
+        check(n, "q", q.len(), n);
+        check(n, "qd", qd.len(), n);
+        check(n, "qdd", qdd.len(), n);
+        check(n, "dtau_dq", dtau_dq.len(), n * n);
+        check(n, "dtau_dqd", dtau_dqd.len(), n * n);
+        assert!(
+            scratch.len() >= scratch_len(n),
+            "scratch: expected at least {} values for {n} links, got {}",
+            scratch_len(n),
+            scratch.len()
+        );
+        let (x, rest) = scratch.split_at_mut(n);
+        let (plus, rest) = rest.split_at_mut(n);
+        let minus = &mut rest[..n];
+        let (half_pi, pi) = (core::f64::consts::FRAC_PI_2, core::f64::consts::PI);
+        x.copy_from_slice(q);
+        for j in 0..n {
+            x[j] = q[j] + pi;
+            model.inverse_dynamics_hydro(x, qd, qdd, plus);
+            x[j] = q[j] - pi;
+            model.inverse_dynamics_hydro(x, qd, qdd, minus);
+            for i in 0..n {
+                // (1 − π/2) e with e = [g(q + π) − g(q − π)] / (2π).
+                dtau_dq[i * n + j] = (plus[i] - minus[i]) * ((1.0 - half_pi) / (2.0 * pi));
+            }
+            x[j] = q[j] + half_pi;
+            model.inverse_dynamics_hydro(x, qd, qdd, plus);
+            x[j] = q[j] - half_pi;
+            model.inverse_dynamics_hydro(x, qd, qdd, minus);
+            x[j] = q[j];
+            for i in 0..n {
+                dtau_dq[i * n + j] += 0.5 * (plus[i] - minus[i]);
+            }
+        }
+        x.copy_from_slice(qd);
+        for j in 0..n {
+            x[j] = qd[j] + 1.0;
+            model.inverse_dynamics_hydro(q, x, qdd, plus);
+            x[j] = qd[j] - 1.0;
+            model.inverse_dynamics_hydro(q, x, qdd, minus);
+            x[j] = qd[j];
+            for i in 0..n {
+                dtau_dqd[i * n + j] = 0.5 * (plus[i] - minus[i]);
+            }
+        }
+    }
+
+    /// Inverts the symmetric positive-definite N·N matrix `a` in place (Gauss–Jordan without
+    /// pivoting, stable for a positive-definite matrix).
+    fn invert_spd(a: &mut [f64], n: usize) {
+        for k in 0..n {
+            let pivot = a[k * n + k];
+            a[k * n + k] = 1.0;
+            for j in 0..n {
+                a[k * n + j] /= pivot;
+            }
+            for i in 0..n {
+                if i != k {
+                    let f = a[i * n + k];
+                    a[i * n + k] = 0.0;
+                    for j in 0..n {
+                        a[i * n + j] -= f * a[k * n + j];
+                    }
+                }
+            }
+        }
+    }
+
+    /// `m` ← −a·m for N·N matrices, column by column through `col` (N values).
+    fn negate_product(a: &[f64], m: &mut [f64], col: &mut [f64], n: usize) {
+        for j in 0..n {
+            for i in 0..n {
+                col[i] = m[i * n + j];
+            }
+            for i in 0..n {
+                let mut s = 0.0;
+                for k in 0..n {
+                    s += a[i * n + k] * col[k];
+                }
+                m[i * n + j] = -s;
+            }
+        }
+    }
+
+    /// Forward dynamics and its derivatives, for the rigid chain (`hydro == false`) or model D.
+    #[track_caller]
+    #[allow(clippy::too_many_arguments)]
+    fn forward<D: Dynamics + ?Sized>(
+        model: &D,
+        hydro: bool,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        dqdd_dtau: &mut [f64],
+        scratch: &mut [f64],
+    ) {
+        let n = model.links();
+        check(n, "q", q.len(), n);
+        check(n, "qd", qd.len(), n);
+        check(n, "tau", tau.len(), n);
+        check(n, "qdd", qdd.len(), n);
+        check(n, "dqdd_dq", dqdd_dq.len(), n * n);
+        check(n, "dqdd_dqd", dqdd_dqd.len(), n * n);
+        check(n, "dqdd_dtau", dqdd_dtau.len(), n * n);
+        assert!(
+            scratch.len() >= scratch_len(n),
+            "scratch: expected at least {} values for {n} links, got {}",
+            scratch_len(n),
+            scratch.len()
+        );
+        // The mass matrix: H(q), or H(q) + Λ = H(q) + M − H(0) for model D.
+        model.inertia(q, dqdd_dtau);
+        {
+            let zero = &mut scratch[..n];
+            zero.fill(0.0);
+            // τ(q, q̇, 0) (or τ_D): every term of the inverse dynamics but the inertial one.
+            if hydro {
+                model.inverse_dynamics_hydro(q, qd, zero, qdd);
+            } else {
+                model.inverse_dynamics(q, qd, zero, qdd);
+            }
+            if hydro {
+                model.mass_linear(dqdd_dq);
+                model.inertia(zero, dqdd_dqd);
+                for k in 0..n * n {
+                    dqdd_dtau[k] += dqdd_dq[k] - dqdd_dqd[k];
+                }
+            }
+        }
+        invert_spd(dqdd_dtau, n);
+        {
+            let r = &mut scratch[..n];
+            for i in 0..n {
+                r[i] = tau[i] - qdd[i];
+            }
+            for i in 0..n {
+                let mut s = 0.0;
+                for k in 0..n {
+                    s += dqdd_dtau[i * n + k] * r[k];
+                }
+                qdd[i] = s;
+            }
+        }
+        // Through the model's own inverse-dynamics derivatives (its override, if it has one).
+        if hydro {
+            model.inverse_dynamics_hydro_derivatives(q, qd, qdd, dqdd_dq, dqdd_dqd);
+        } else {
+            model.inverse_dynamics_derivatives(q, qd, qdd, dqdd_dq, dqdd_dqd);
+        }
+        let col = &mut scratch[..n];
+        negate_product(dqdd_dtau, dqdd_dq, col, n);
+        negate_product(dqdd_dtau, dqdd_dqd, col, n);
+    }
+
+    /// The rigid forward dynamics q̈ = H⁻¹(τ − c) into `qdd` (N, rad/s²) and its derivatives
+    /// ∂q̈/∂q (1/s²) into `dqdd_dq`, ∂q̈/∂q̇ (1/s) into `dqdd_dqd` and ∂q̈/∂τ = H⁻¹ (1/(kg·m²))
+    /// into `dqdd_dtau`, each N·N: ∂q̈/∂q = −H⁻¹ ∂τ/∂q and ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ at that q̈,
+    /// with ∂τ/∂q and ∂τ/∂q̇ from the model's [`Dynamics::inverse_dynamics_derivatives`].
+    ///
+    /// # Panics
+    ///
+    /// If a slice has the wrong length or `scratch` is shorter than [`scratch_len`]`(N)`.
+    #[track_caller]
+    #[allow(clippy::too_many_arguments)]
+    pub fn forward_dynamics_derivatives<D: Dynamics + ?Sized>(
+        model: &D,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        dqdd_dtau: &mut [f64],
+        scratch: &mut [f64],
+    ) {
+        forward(
+            model, false, q, qd, tau, qdd, dqdd_dq, dqdd_dqd, dqdd_dtau, scratch,
+        );
+    }
+
+    /// The forward dynamics of model D, q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), into `qdd` and its
+    /// derivatives into `dqdd_dq`, `dqdd_dqd` and `dqdd_dtau` = (H + Λ)⁻¹, as
+    /// [`forward_dynamics_derivatives`] with H + Λ and τ_D.
+    ///
+    /// # Panics
+    ///
+    /// As [`forward_dynamics_derivatives`].
+    #[track_caller]
+    #[allow(clippy::too_many_arguments)]
+    pub fn forward_dynamics_hydro_derivatives<D: Dynamics + ?Sized>(
+        model: &D,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        dqdd_dtau: &mut [f64],
+        scratch: &mut [f64],
+    ) {
+        forward(
+            model, true, q, qd, tau, qdd, dqdd_dq, dqdd_dqd, dqdd_dtau, scratch,
+        );
+    }
 }
 
 pub mod integrate;

@@ -119,6 +119,7 @@ macro_rules! dispatch {
         $(
             #[inline]
             #[track_caller]
+            #[allow(clippy::too_many_arguments)]
             fn $f(&self, $($a: $t),*) {
                 match self {
                     Precompiled::Vcuuv(m) => m.$f($($a),*),
@@ -174,5 +175,9 @@ impl Dynamics for Precompiled {
         hydro(lambda: &mut [f64], omega: &mut [f64], stiffness: &mut [f64]);
         mass_linear(m: &mut [f64]);
         state_space(a: &mut [f64], b: &mut [f64]);
+        inverse_dynamics_derivatives(q: &[f64], qd: &[f64], qdd: &[f64], dtau_dq: &mut [f64], dtau_dqd: &mut [f64]);
+        inverse_dynamics_hydro_derivatives(q: &[f64], qd: &[f64], qdd: &[f64], dtau_dq: &mut [f64], dtau_dqd: &mut [f64]);
+        forward_dynamics_derivatives(q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64], dqdd_dq: &mut [f64], dqdd_dqd: &mut [f64], dqdd_dtau: &mut [f64]);
+        forward_dynamics_hydro_derivatives(q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64], dqdd_dq: &mut [f64], dqdd_dqd: &mut [f64], dqdd_dtau: &mut [f64]);
     }
 }

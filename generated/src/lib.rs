@@ -68,16 +68,16 @@
 
 #![no_std]
 
-codegen_macro::planar_chain! { name = vcuuv, geometry = "../geometry/vcuuv.toml", params = baked }
+codegen_macro::planar_chain! { name = vcuuv, geometry = "../geometry/vcuuv.toml", params = baked, general = [derivatives] }
 
-codegen_macro::planar_chain! { name = chain1, links = 1 }
-codegen_macro::planar_chain! { name = chain2, links = 2 }
-codegen_macro::planar_chain! { name = chain3, links = 3 }
-codegen_macro::planar_chain! { name = chain4, links = 4 }
-codegen_macro::planar_chain! { name = chain5, links = 5 }
-codegen_macro::planar_chain! { name = chain6, links = 6 }
-codegen_macro::planar_chain! { name = chain7, links = 7 }
-codegen_macro::planar_chain! { name = chain8, links = 8 }
+codegen_macro::planar_chain! { name = chain1, links = 1, general = [derivatives] }
+codegen_macro::planar_chain! { name = chain2, links = 2, general = [derivatives] }
+codegen_macro::planar_chain! { name = chain3, links = 3, general = [derivatives] }
+codegen_macro::planar_chain! { name = chain4, links = 4, general = [derivatives] }
+codegen_macro::planar_chain! { name = chain5, links = 5, general = [derivatives] }
+codegen_macro::planar_chain! { name = chain6, links = 6, general = [derivatives] }
+codegen_macro::planar_chain! { name = chain7, links = 7, general = [derivatives] }
+codegen_macro::planar_chain! { name = chain8, links = 8, general = [derivatives] }
 
 // The VCUUV's identification regressors (docs/model.md §12), through the general emission
 // path: Y and Y_B with the lengths baked in, beside the model-D torque they reproduce.

@@ -1,5 +1,5 @@
 //! The committed snapshot `generated/snapshots/vcuuv.rs` is exactly what
-//! `planar_chain! { name = vcuuv, geometry = "../geometry/vcuuv.toml", params = baked }`
+//! `planar_chain! { name = vcuuv, geometry = "../geometry/vcuuv.toml", params = baked, general = [derivatives] }`
 //! in `generated/src/lib.rs` expands to, so a change to the generator shows up in review
 //! as a diff of the code it emits. Refresh it with:
 //!
@@ -11,7 +11,7 @@ const SNAPSHOT: &str = "snapshots/vcuuv.rs";
 
 fn expansion() -> String {
     let tokens = codegen::expand(
-        quote! { name = vcuuv, geometry = "../geometry/vcuuv.toml", params = baked },
+        quote! { name = vcuuv, geometry = "../geometry/vcuuv.toml", params = baked, general = [derivatives] },
     );
     let mut file: syn::File = syn::parse2(tokens).expect("the expansion parses as a file");
     // Drop the machine-specific `const _: &[u8] = include_bytes!("/abs/path")` that makes

@@ -630,6 +630,119 @@ impl Dynamics for AnyChain {
         Self::copy(&self.a, a, "A");
         Self::copy(&self.b, b, "B");
     }
+
+    /// Analytic, in absolute angles: with τ^θ_l = Σ_k M^θ_lk a_k + Σ_k μ_lk sin(φ_l − φ_k) ω_k²
+    /// (a = T q̈, ω = T q̇) and τ = Tᵀ τ^θ, ∂τ/∂q = Tᵀ G T and ∂τ/∂q̇ = Tᵀ R T, where for
+    /// l ≠ m G_lm = μ_lm [sin(φ_l − φ_m) a_m − cos(φ_l − φ_m) ω_m²], G_ll = −Σ_{m≠l} G_lm,
+    /// R_lm = 2 μ_lm sin(φ_l − φ_m) ω_m and R_ll = 0.
+    #[track_caller]
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) {
+        let n = self.n;
+        check("q", q.len(), n);
+        check("qd", qd.len(), n);
+        check("qdd", qdd.len(), n);
+        check("dtau_dq", dtau_dq.len(), n * n);
+        check("dtau_dqd", dtau_dqd.len(), n * n);
+        with_scratch!(5 * n, |s| {
+            let (phi, rest) = s.split_at_mut(n);
+            let (w, rest) = rest.split_at_mut(n);
+            let (accel, rest) = rest.split_at_mut(n);
+            let mut sc = SinCos::split(rest, n);
+            self.angles(n, q, phi, &mut sc);
+            let (mut wa, mut aa) = (0.0, 0.0);
+            for l in 0..n {
+                wa += qd[l];
+                aa += qdd[l];
+                w[l] = wa;
+                accel[l] = aa;
+            }
+            for l in 0..n {
+                dtau_dq[l * n + l] = 0.0;
+                dtau_dqd[l * n + l] = 0.0;
+            }
+            for l in 0..n {
+                let (sl, cl) = (sc.sin[l], sc.cos[l]);
+                for k in l + 1..n {
+                    let (sk, ck) = (sc.sin[k], sc.cos[k]);
+                    let mu = self.mu[l * n + k];
+                    // sin(φ_l − φ_k) and cos(φ_l − φ_k).
+                    let (s_lk, c_lk) = (sl * ck - cl * sk, cl * ck + sl * sk);
+                    let g_lk = mu * (s_lk * accel[k] - c_lk * w[k] * w[k]);
+                    let g_kl = mu * (-s_lk * accel[l] - c_lk * w[l] * w[l]);
+                    dtau_dq[l * n + k] = g_lk;
+                    dtau_dq[k * n + l] = g_kl;
+                    dtau_dq[l * n + l] -= g_lk;
+                    dtau_dq[k * n + k] -= g_kl;
+                    dtau_dqd[l * n + k] = 2.0 * mu * s_lk * w[k];
+                    dtau_dqd[k * n + l] = -2.0 * mu * s_lk * w[l];
+                }
+            }
+        });
+        self.congruence(n, dtau_dq);
+        self.congruence(n, dtau_dqd);
+    }
+
+    /// The rigid derivatives plus E and Ω.
+    #[track_caller]
+    fn inverse_dynamics_hydro_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) {
+        self.inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd);
+        for (d, e) in dtau_dq.iter_mut().zip(&self.stiffness) {
+            *d += e;
+        }
+        for (d, o) in dtau_dqd.iter_mut().zip(&self.omega) {
+            *d += o;
+        }
+    }
+
+    #[track_caller]
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        dqdd_dtau: &mut [f64],
+    ) {
+        with_scratch!(dynamics::derivatives::scratch_len(self.n), |s| {
+            dynamics::derivatives::forward_dynamics_derivatives(
+                self, q, qd, tau, qdd, dqdd_dq, dqdd_dqd, dqdd_dtau, s,
+            );
+        });
+    }
+
+    #[track_caller]
+    fn forward_dynamics_hydro_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        dqdd_dtau: &mut [f64],
+    ) {
+        with_scratch!(dynamics::derivatives::scratch_len(self.n), |s| {
+            dynamics::derivatives::forward_dynamics_hydro_derivatives(
+                self, q, qd, tau, qdd, dqdd_dq, dqdd_dqd, dqdd_dtau, s,
+            );
+        });
+    }
 }
 
 /// Copies the upper triangle onto the lower, so H is exactly symmetric.

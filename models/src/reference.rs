@@ -12,6 +12,7 @@ use crate::{Bindings, ModelError, Parameters};
 use dynamics::{Dynamics, ParamsError};
 use nalgebra::{DMatrix, DVector};
 use symbolic::mechanics::chain::Chain;
+use symbolic::mechanics::derivatives::TorqueJacobians;
 use symbolic::mechanics::ebt::Hydrodynamics;
 use symbolic::mechanics::lagrange::Dynamics as Lagrange;
 use symbolic::{Matrix, Series, Symbol};
@@ -24,6 +25,9 @@ pub struct SymbolicChain {
     coriolis: Vec<Series<f64>>,
     coriolis_matrix: Vec<Series<f64>>,
     torque: Vec<Series<f64>>,
+    /// ∂τ/∂q and ∂τ/∂q̇ of the rigid torque, row-major N·N each.
+    torque_angle: Vec<Series<f64>>,
+    torque_rate: Vec<Series<f64>>,
     lambda: DMatrix<f64>,
     omega: DMatrix<f64>,
     stiffness: DMatrix<f64>,
@@ -108,7 +112,10 @@ impl SymbolicChain {
                 b[(n + i, j)] = minv[(i, j)];
             }
         }
+        let jacobians = TorqueJacobians::of(&lagrange.torque, &chain.rate, &[]);
         Ok(SymbolicChain {
+            torque_angle: bind_all(&entries(&jacobians.angle))?,
+            torque_rate: bind_all(&entries(&jacobians.rate))?,
             coriolis: bind_all(&lagrange.coriolis)?,
             coriolis_matrix: bind_all(&entries(&lagrange.coriolis_matrix))?,
             torque: bind_all(&lagrange.torque)?,
@@ -258,5 +265,93 @@ impl Dynamics for SymbolicChain {
     fn state_space(&self, a: &mut [f64], b: &mut [f64]) {
         copy_into(&self.a, a, "A");
         copy_into(&self.b, b, "B");
+    }
+
+    /// The symbolic derivatives (`symbolic::mechanics::derivatives`) evaluated.
+    #[track_caller]
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) {
+        let n = self.links();
+        check("q", q.len(), n);
+        check("qd", qd.len(), n);
+        check("qdd", qdd.len(), n);
+        self.fill(&self.torque_angle, q, qd, qdd, dtau_dq);
+        self.fill(&self.torque_rate, q, qd, qdd, dtau_dqd);
+    }
+
+    /// The rigid derivatives plus E and Ω.
+    #[track_caller]
+    fn inverse_dynamics_hydro_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) {
+        self.inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd);
+        let n = self.links();
+        for i in 0..n {
+            for j in 0..n {
+                dtau_dq[i * n + j] += self.stiffness[(i, j)];
+                dtau_dqd[i * n + j] += self.omega[(i, j)];
+            }
+        }
+    }
+
+    #[track_caller]
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        dqdd_dtau: &mut [f64],
+    ) {
+        let mut scratch = vec![0.0; dynamics::derivatives::scratch_len(self.links())];
+        dynamics::derivatives::forward_dynamics_derivatives(
+            self,
+            q,
+            qd,
+            tau,
+            qdd,
+            dqdd_dq,
+            dqdd_dqd,
+            dqdd_dtau,
+            &mut scratch,
+        );
+    }
+
+    #[track_caller]
+    fn forward_dynamics_hydro_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        dqdd_dtau: &mut [f64],
+    ) {
+        let mut scratch = vec![0.0; dynamics::derivatives::scratch_len(self.links())];
+        dynamics::derivatives::forward_dynamics_hydro_derivatives(
+            self,
+            q,
+            qd,
+            tau,
+            qdd,
+            dqdd_dq,
+            dqdd_dqd,
+            dqdd_dtau,
+            &mut scratch,
+        );
     }
 }

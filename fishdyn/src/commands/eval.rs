@@ -10,6 +10,15 @@
 //! regressor in the standard parameters at the state and gait speed, N·m per unit of
 //! each parameter), `pi` (the geometry's P standard parameters, SI) and `pi_names`
 //! (their symbols, docs/model.md §12.1), with Y·pi = the torque of model D.
+//!
+//! Derivatives at the state (every matrix row-major as a list of rows: row i is output i,
+//! column j is input j; SI). With `--qdd`: `dtau_dq` (N×N, ∂τ/∂q, N·m/rad) and `dtau_dqd`
+//! (N×N, ∂τ/∂q̇, N·m·s/rad) of the rigid inverse dynamics τ = H q̈ + c, and `dtau_dq_hydro`,
+//! `dtau_dqd_hydro` of model D's τ_D = (H + Λ) q̈ + c + Ω q̇ + E q at the gait speed U. With
+//! `--tau`: `qdd` (N, rad/s², the rigid forward dynamics H⁻¹(τ − c)), `dqdd_dq` (N×N,
+//! ∂q̈/∂q, 1/s²), `dqdd_dqd` (N×N, ∂q̈/∂q̇, 1/s) and `dqdd_dtau` (N×N, ∂q̈/∂τ = H⁻¹,
+//! 1/(kg·m²)), and the same for model D, q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), as `qdd_hydro`,
+//! `dqdd_dq_hydro`, `dqdd_dqd_hydro`, `dqdd_dtau_hydro` (docs/model.md §13).
 
 use dynamics::Dynamics;
 use fishdyn::output::rows;
@@ -39,6 +48,10 @@ pub struct Args {
     /// Joint accelerations (rad/s²); when given, `tau` = H q̈ + c is printed.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, num_args = 1)]
     pub qdd: Option<Vec<f64>>,
+    /// Joint torques τ1,τ2,… (N·m); when given, the forward dynamics `qdd` = H⁻¹(τ − c),
+    /// its derivatives and those of model D are printed.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, num_args = 1)]
+    pub tau: Option<Vec<f64>>,
     /// Which evaluator computes the numbers: the fastest available (generated code for the
     /// VCUUV and 1 to 8 links, the loop model beyond), the loop model, or the symbolic
     /// reference (the Poisson series evaluated term by term).
@@ -141,6 +154,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     check("--qd", &qd, n)?;
     let qdd = args.qdd.clone().unwrap_or_else(|| vec![0.0; n]);
     check("--qdd", &qdd, n)?;
+    if let Some(tau) = &args.tau {
+        check("--tau", tau, n)?;
+    }
     let model = model(&v, args.evaluator)?;
     let x = numbers(&*model, &args.q, &qd, &qdd);
     let mut out = json!({
@@ -161,6 +177,47 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     });
     if args.qdd.is_some() {
         out["tau"] = json!(x.tau);
+        let inverse = |hydro: bool| {
+            let (mut dq, mut dqd) = (vec![0.0; n * n], vec![0.0; n * n]);
+            if hydro {
+                model.inverse_dynamics_hydro_derivatives(&args.q, &qd, &qdd, &mut dq, &mut dqd);
+            } else {
+                model.inverse_dynamics_derivatives(&args.q, &qd, &qdd, &mut dq, &mut dqd);
+            }
+            (dq, dqd)
+        };
+        for (hydro, suffix) in [(false, ""), (true, "_hydro")] {
+            let (dq, dqd) = inverse(hydro);
+            out[format!("dtau_dq{suffix}")] = json!(dq.chunks(n).collect::<Vec<_>>());
+            out[format!("dtau_dqd{suffix}")] = json!(dqd.chunks(n).collect::<Vec<_>>());
+        }
+    }
+    if let Some(tau) = &args.tau {
+        for (hydro, suffix) in [(false, ""), (true, "_hydro")] {
+            let mut acc = vec![0.0; n];
+            let (mut dq, mut dqd, mut dtau) =
+                (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+            if hydro {
+                model.forward_dynamics_hydro_derivatives(
+                    &args.q, &qd, tau, &mut acc, &mut dq, &mut dqd, &mut dtau,
+                );
+            } else {
+                model.forward_dynamics_derivatives(
+                    &args.q, &qd, tau, &mut acc, &mut dq, &mut dqd, &mut dtau,
+                );
+            }
+            let all = acc.iter().chain(&dq).chain(&dqd).chain(&dtau);
+            if let Some(x) = all.into_iter().find(|x| !x.is_finite()) {
+                return Err(CliError::Model(format!(
+                    "{}: the forward dynamics{suffix} at this state is not finite ({x})",
+                    v.name
+                )));
+            }
+            out[format!("qdd{suffix}")] = json!(acc);
+            out[format!("dqdd_dq{suffix}")] = json!(dq.chunks(n).collect::<Vec<_>>());
+            out[format!("dqdd_dqd{suffix}")] = json!(dqd.chunks(n).collect::<Vec<_>>());
+            out[format!("dqdd_dtau{suffix}")] = json!(dtau.chunks(n).collect::<Vec<_>>());
+        }
     }
     let lengths: Vec<f64> = v.links.iter().map(|l| l.length).collect();
     let y = ident::NumericRegressor::new(&lengths)
