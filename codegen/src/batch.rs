@@ -49,10 +49,22 @@ pub(crate) struct Batched {
 
 /// The batched variants of those of `functions` that have one, with `em`'s constants and
 /// `receiver` (`&self,` in run-time mode).
+/// A general-path function to lift onto eight lanes beside the template ones: its name,
+/// its scalar body and its inputs (`q`, `qd`, `qdd`), its result N × N matrices.
+pub(crate) struct Extra {
+    /// The scalar function's name (the batched one appends `_x8`).
+    pub name: String,
+    /// Its emitted body.
+    pub body: TokenStream,
+    /// How many N × N matrices it returns (a tuple when more than one).
+    pub matrices: usize,
+}
+
 pub(crate) fn emit(
     em: &Emitter,
     functions: &[Function],
     receiver: &TokenStream,
+    extra: &[Extra],
 ) -> Result<Batched, EmitError> {
     let n = em.n;
     let nl = lit(n);
@@ -100,6 +112,41 @@ pub(crate) fn emit(
              what `{scalar_name}` gives for state k (the same operations in the same order, \
              eight lanes wide: AVX-512, AVX or plain arrays per target).",
             inputs[0]
+        );
+        items.push(quote! {
+            #[doc = #doc]
+            #[inline]
+            #[must_use]
+            pub fn #name(#receiver #(#args),*) -> #ret {
+                #body
+            }
+        });
+    }
+    for x in extra {
+        let inputs = ["q", "qd", "qdd"];
+        let body = lift_body(&x.body, &inputs)?;
+        used.extend(idents(&body));
+        let args = inputs.iter().map(|a| {
+            let id = if idents(&body).contains(*a) {
+                format_ident!("{a}")
+            } else {
+                format_ident!("_{a}")
+            };
+            quote!(#id: &#vector)
+        });
+        let matrix = quote!([#vector; #nl]);
+        let ret = if x.matrices == 1 {
+            matrix
+        } else {
+            let all = (0..x.matrices).map(|_| matrix.clone());
+            quote!((#(#all),*))
+        };
+        let name = format_ident!("{}_x8", x.name);
+        let doc = format!(
+            " `{}` of eight states at once, in structure-of-arrays layout: `q[i][k]` is \
+             joint i of state k, and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for \
+             bit what `{}` gives for state k (the same operations in the same order).",
+            x.name, x.name
         );
         items.push(quote! {
             #[doc = #doc]

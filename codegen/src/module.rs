@@ -356,6 +356,8 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     general_functions.sort();
     general_functions.dedup();
     let mut sources = crate::general::Sources::new(&derivation.chain, &derivation.hydro);
+    // The general functions that get an eight-state variant (the derivatives).
+    let mut lifted = Vec::new();
     for derived in general_functions
         .iter()
         .map(|g| sources.derived_all(*g))
@@ -398,6 +400,13 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         items.push(general_item(
             &derived, &body, &args, &ret, &receiver, &mut used,
         )?);
+        if derived.blocks > 1 {
+            lifted.push(crate::batch::Extra {
+                name: derived.name.clone(),
+                body: body.clone(),
+                matrices: derived.blocks,
+            });
+        }
     }
     // The forward-dynamics derivatives from the inverse ones, in a module that has the
     // template functions they call.
@@ -467,7 +476,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         }
     };
     // The eight-state variants of H + c and forward dynamics, after the scalar functions.
-    let batched = crate::batch::emit(&em, &functions, &receiver)?;
+    let batched = crate::batch::emit(&em, &functions, &receiver, &lifted)?;
     items.extend(batched.items);
     uses_trig |= batched.uses_trig;
     let batch_support = batched.support;

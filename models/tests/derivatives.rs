@@ -125,16 +125,13 @@ fn check(n: usize, seed: &[f64], state: &[f64]) {
         &qdd,
         &tau,
     );
-    let inverse_only = |f: &Eval<'_>| {
-        let g = move |q: &[f64], qd: &[f64], qdd: &[f64], t: &[f64]| {
-            f(q, qd, qdd, t)[..4 * n * n].to_vec()
-        };
-        g
-    };
     let analytic = through_trait(&fast);
+    let inverse_only = |q: &[f64], qd: &[f64], qdd: &[f64], t: &[f64]| {
+        analytic(q, qd, qdd, t)[..4 * n * n].to_vec()
+    };
     agree(
         "loop model vs identities",
-        &inverse_only(&analytic),
+        &inverse_only,
         &by_identities(&fast),
         &q,
         &qd,
