@@ -9,8 +9,8 @@
 pub mod absolute;
 pub mod base_parameters;
 pub mod chain;
-pub mod derivatives;
 pub mod derivation;
+pub mod derivatives;
 pub mod ebt;
 pub mod floating;
 pub mod lagrange;
