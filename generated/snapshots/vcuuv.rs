@@ -780,6 +780,628 @@ pub mod vcuuv {
                     )),
         ]
     }
+    /// Derivatives of the rigid inverse dynamics τ = H q̈ + c at (q, q̇, q̈) (docs/model.md §13): (∂τ/∂q in N·m/rad, ∂τ/∂q̇ in N·m·s/rad), each N × N with `m[i][j]` = ∂τ_i/∂q_j (∂τ_i/∂q̇_j); the exact symbolic derivative of the torque series (general emission path).
+    #[inline]
+    #[must_use]
+    #[allow(clippy::possible_missing_comma)]
+    pub fn inverse_dynamics_derivatives(
+        q: &[f64; 4],
+        qd: &[f64; 4],
+        qdd: &[f64; 4],
+    ) -> (Matrix, Matrix) {
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let t3 = -mul_add(
+            qd[1],
+            mul_add(
+                qd[1],
+                0.12319975627231443,
+                mul_add(qd[0], 0.24639951254462886, 0.24639951254462886 * qd[2]),
+            ),
+            qd[2] * mul_add(qd[0], 0.24639951254462886, qd[2] * 0.12319975627231443),
+        ) * c2_3;
+        let t5 = -mul_add(
+            0.12319975627231443,
+            qdd[2],
+            mul_add(qdd[0], 0.24639951254462886, qdd[1] * 0.12319975627231443),
+        ) * s2_3;
+        let c2_4 = mul_sub(c2_3, c4, s2_3 * s4);
+        let s2_4 = mul_add(s2_3, c4, c2_3 * s4);
+        let t7 = -mul_add(
+            qd[2],
+            mul_add(
+                qd[2],
+                0.026728055456577787,
+                mul_add(qd[0], 0.05345611091315557, 0.05345611091315557 * qd[3]),
+            ),
+            mul_add(
+                qd[1],
+                (mul_add(qd[0], 0.05345611091315557, qd[2] * 0.05345611091315557)
+                    + mul_add(0.05345611091315557, qd[3], qd[1] * 0.026728055456577787)),
+                qd[3] * mul_add(qd[0], 0.05345611091315557, qd[3] * 0.026728055456577787),
+            ),
+        ) * c2_4;
+        let t9 = -(mul_add(qdd[0], 0.05345611091315557, qdd[1] * 0.026728055456577787)
+            + mul_add(qdd[2], 0.026728055456577787, 0.026728055456577787 * qdd[3]))
+            * s2_4;
+        let t10 = qd[0] * 0.24101961052400372;
+        let t11 = qd[1] * 0.24101961052400372;
+        let t13 = -qd[2] * mul_add(qd[2], 0.12050980526200186, t10 + t11) * c3;
+        let t15 = -mul_add(
+            qdd[2],
+            0.12050980526200186,
+            mul_add(qdd[0], 0.24101961052400372, qdd[1] * 0.24101961052400372),
+        ) * s3;
+        let t16 = qd[0] * 0.05228894691941855;
+        let t17 = qd[1] * 0.05228894691941855;
+        let c3_4 = mul_sub(c3, c4, s3 * s4);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
+        let t19 = -mul_add(
+            qd[2],
+            (t16 + t17
+                + mul_add(qd[3], 0.05228894691941855, qd[2] * 0.026144473459709276)),
+            qd[3] * mul_add(qd[3], 0.026144473459709276, t16 + t17),
+        ) * c3_4;
+        let t21 = -(mul_add(qdd[0], 0.05228894691941855, qdd[1] * 0.05228894691941855)
+            + mul_add(qdd[2], 0.026144473459709276, qdd[3] * 0.026144473459709276))
+            * s3_4;
+        let t22 = qd[0] * 0.04822721622121372;
+        let t23 = qd[1] * 0.04822721622121372;
+        let t24 = qd[2] * 0.04822721622121372;
+        let t26 = -qd[3] * (t22 + t23 + mul_add(qd[3], 0.02411360811060686, t24)) * c4;
+        let t28 = -(mul_add(qdd[0], 0.04822721622121372, qdd[1] * 0.04822721622121372)
+            + mul_add(qdd[2], 0.04822721622121372, qdd[3] * 0.02411360811060686)) * s4;
+        let t29 = 0.9609072349332501 * qd[1];
+        let t30 = qd[2] * 0.24101961052400372;
+        let t31 = qd[3] * 0.04822721622121372;
+        let t32 = -s3_4
+            * mul_add(qd[3], 0.05228894691941855, qd[2] * 0.05228894691941855);
+        let t33 = -s2_3
+            * mul_add(
+                qd[1],
+                0.24639951254462886,
+                mul_add(qd[0], 0.24639951254462886, 0.24639951254462886 * qd[2]),
+            );
+        let t34 = -s2_4
+            * (mul_add(qd[0], 0.05345611091315557, qd[2] * 0.05345611091315557)
+                + mul_add(0.05345611091315557, qd[3], qd[1] * 0.05345611091315557));
+        let t35 = -s3 * (t10 + t11 + t30);
+        let t36 = -s3_4
+            * (t16 + t17
+                + mul_add(qd[3], 0.05228894691941855, qd[2] * 0.05228894691941855));
+        let t37 = -s4 * (t22 + t23 + (t24 + t31));
+        let t38 = qd[0] * qd[0] * 0.12319975627231443 * c2_3;
+        let t39 = qd[0] * qd[0] * 0.026728055456577787 * c2_4;
+        let t40 = qd[0] * 0.24639951254462886 * s2_3;
+        let t41 = qd[0] * 0.05345611091315557 * s2_4;
+        let t42 = c3_4
+            * mul_add(
+                qd[0],
+                mul_add(qd[0], 0.026144473459709276, t17),
+                qd[1] * qd[1] * 0.026144473459709276,
+            );
+        let t43 = -s3_4
+            * mul_add(qdd[0], 0.026144473459709276, qdd[1] * 0.026144473459709276);
+        let t44 = s3 * (t10 + t11);
+        let t45 = s3_4 * (t16 + t17);
+        let t46 = s4 * (t22 + t23 + t24);
+        (
+            [
+                [
+                    0.0,
+                    t3
+                        - mul_add(
+                            qd[1]
+                                * mul_add(
+                                    qd[0],
+                                    0.9609072349332501,
+                                    qd[1] * 0.48045361746662507,
+                                ),
+                            c2,
+                            mul_add(
+                                0.9609072349332501,
+                                qdd[0],
+                                0.48045361746662507 * qdd[1],
+                            ) * s2,
+                        ) + t5 + t7 + t9,
+                    t3 + (t13 + t15) + t21 + (t5 + t19) + t7 + t9,
+                    t7 + (t19 + (t26 + t28) + t21) + t9,
+                ],
+                [
+                    0.0,
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        neg_mul_add(
+                            s2_3,
+                            qdd[0] * 0.12319975627231443,
+                            mul_sub(
+                                qd[0] * qd[0] * 0.48045361746662507,
+                                c2,
+                                s2 * 0.48045361746662507 * qdd[0],
+                            ) + t38,
+                        ) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        neg_mul_add(s2_3, qdd[0] * 0.12319975627231443, t13 + t15 + t19)
+                            + (t21 + t38) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t19 + (t26 + t28) + t21 + t39,
+                    ),
+                ],
+                [
+                    0.0,
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        neg_mul_add(s2_3, qdd[0] * 0.12319975627231443, t38) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t38
+                            + mul_sub(
+                                c3,
+                                mul_add(
+                                    qd[0],
+                                    mul_add(qd[0], 0.12050980526200186, t11),
+                                    qd[1] * qd[1] * 0.12050980526200186,
+                                ),
+                                s3
+                                    * mul_add(
+                                        qdd[0],
+                                        0.12050980526200186,
+                                        qdd[1] * 0.12050980526200186,
+                                    ),
+                            ) + t43
+                            + neg_mul_add(s2_3, qdd[0] * 0.12319975627231443, t42) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t26 + t28 + t42 + t43 + t39,
+                    ),
+                ],
+                [
+                    0.0,
+                    neg_mul_add(s2_4, qdd[0] * 0.026728055456577787, t39),
+                    neg_mul_add(s2_4, qdd[0] * 0.026728055456577787, t39 + (t42 + t43)),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t39
+                            + (t42
+                                + mul_sub(
+                                    c4,
+                                    mul_add(
+                                        qd[0],
+                                        mul_add(qd[0], 0.02411360811060686, t23 + t24),
+                                        mul_add(
+                                            qd[1],
+                                            mul_add(qd[1], 0.02411360811060686, t24),
+                                            qd[2] * qd[2] * 0.02411360811060686,
+                                        ),
+                                    ),
+                                    s4
+                                        * mul_add(
+                                            qdd[2],
+                                            0.02411360811060686,
+                                            mul_add(
+                                                qdd[0],
+                                                0.02411360811060686,
+                                                qdd[1] * 0.02411360811060686,
+                                            ),
+                                        ),
+                                ) + t43),
+                    ),
+                ],
+            ],
+            [
+                [
+                    neg_mul_add(
+                        s2_4,
+                        mul_add(
+                            qd[1],
+                            0.05345611091315557,
+                            mul_add(
+                                qd[2],
+                                0.05345611091315557,
+                                0.05345611091315557 * qd[3],
+                            ),
+                        ),
+                        t32
+                            - mul_add(
+                                s2_3,
+                                mul_add(
+                                    0.24639951254462886,
+                                    qd[2],
+                                    qd[1] * 0.24639951254462886,
+                                ),
+                                mul_add(s4, t31, mul_add(s2, t29, s3 * t30)),
+                            ),
+                    ),
+                    t32
+                        - mul_add(
+                            s2,
+                            mul_add(qd[0], 0.9609072349332501, t29),
+                            mul_add(s3, t30, s4 * t31),
+                        ) + t33 + t34,
+                    neg_mul_add(s4, t31, t35) + t33 + t36 + t34,
+                    t34 + (t36 + t37),
+                ],
+                [
+                    mul_sub(qd[0] * 0.9609072349332501, s2, mul_add(s3, t30, s4 * t31))
+                        + t32 + t40 + t41,
+                    t32 - mul_add(s3, t30, s4 * t31),
+                    neg_mul_add(s4, t31, t35) + t36,
+                    t36 + t37,
+                ],
+                [
+                    neg_mul_add(s4, t31, t44) + t40 + t45 + t41,
+                    neg_mul_add(s4, t31, t44) + t45,
+                    -s4 * t31,
+                    t37,
+                ],
+                [t41 + (t45 + t46), t45 + t46, t46, 0.0],
+            ],
+        )
+    }
+    /// Derivatives of model D's inverse dynamics τ_D = (H + Λ) q̈ + c + Ω q̇ + E q at (q, q̇, q̈) and the module's speed (docs/model.md §13): (∂τ_D/∂q = ∂τ/∂q + E in N·m/rad, ∂τ_D/∂q̇ = ∂τ/∂q̇ + Ω in N·m·s/rad), each N × N, row i the torque (general emission path).
+    #[inline]
+    #[must_use]
+    #[allow(clippy::possible_missing_comma)]
+    pub fn inverse_dynamics_hydro_derivatives(
+        q: &[f64; 4],
+        qd: &[f64; 4],
+        qdd: &[f64; 4],
+    ) -> (Matrix, Matrix) {
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let t3 = -mul_add(
+            qd[1],
+            mul_add(
+                qd[1],
+                0.12319975627231443,
+                mul_add(qd[0], 0.24639951254462886, 0.24639951254462886 * qd[2]),
+            ),
+            qd[2] * mul_add(qd[0], 0.24639951254462886, qd[2] * 0.12319975627231443),
+        ) * c2_3;
+        let t5 = -mul_add(
+            0.12319975627231443,
+            qdd[2],
+            mul_add(qdd[0], 0.24639951254462886, qdd[1] * 0.12319975627231443),
+        ) * s2_3;
+        let c2_4 = mul_sub(c2_3, c4, s2_3 * s4);
+        let s2_4 = mul_add(s2_3, c4, c2_3 * s4);
+        let t7 = -mul_add(
+            qd[2],
+            mul_add(
+                qd[2],
+                0.026728055456577787,
+                mul_add(qd[0], 0.05345611091315557, 0.05345611091315557 * qd[3]),
+            ),
+            mul_add(
+                qd[1],
+                (mul_add(qd[0], 0.05345611091315557, qd[2] * 0.05345611091315557)
+                    + mul_add(0.05345611091315557, qd[3], qd[1] * 0.026728055456577787)),
+                qd[3] * mul_add(qd[0], 0.05345611091315557, qd[3] * 0.026728055456577787),
+            ),
+        ) * c2_4;
+        let t9 = -(mul_add(qdd[0], 0.05345611091315557, qdd[1] * 0.026728055456577787)
+            + mul_add(qdd[2], 0.026728055456577787, 0.026728055456577787 * qdd[3]))
+            * s2_4;
+        let t10 = qd[0] * 0.24101961052400372;
+        let t11 = qd[1] * 0.24101961052400372;
+        let t13 = -qd[2] * mul_add(qd[2], 0.12050980526200186, t10 + t11) * c3;
+        let t15 = -mul_add(
+            qdd[2],
+            0.12050980526200186,
+            mul_add(qdd[0], 0.24101961052400372, qdd[1] * 0.24101961052400372),
+        ) * s3;
+        let t16 = qd[0] * 0.05228894691941855;
+        let t17 = qd[1] * 0.05228894691941855;
+        let c3_4 = mul_sub(c3, c4, s3 * s4);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
+        let t19 = -mul_add(
+            qd[2],
+            (t16 + t17
+                + mul_add(qd[3], 0.05228894691941855, qd[2] * 0.026144473459709276)),
+            qd[3] * mul_add(qd[3], 0.026144473459709276, t16 + t17),
+        ) * c3_4;
+        let t21 = -(mul_add(qdd[0], 0.05228894691941855, qdd[1] * 0.05228894691941855)
+            + mul_add(qdd[2], 0.026144473459709276, qdd[3] * 0.026144473459709276))
+            * s3_4;
+        let t22 = qd[0] * 0.04822721622121372;
+        let t23 = qd[1] * 0.04822721622121372;
+        let t24 = qd[2] * 0.04822721622121372;
+        let t26 = -qd[3] * (t22 + t23 + mul_add(qd[3], 0.02411360811060686, t24)) * c4;
+        let t28 = -(mul_add(qdd[0], 0.04822721622121372, qdd[1] * 0.04822721622121372)
+            + mul_add(qdd[2], 0.04822721622121372, qdd[3] * 0.02411360811060686)) * s4;
+        let t29 = 0.9609072349332501 * qd[1];
+        let t30 = qd[2] * 0.24101961052400372;
+        let t31 = qd[3] * 0.04822721622121372;
+        let t32 = -s3_4
+            * mul_add(qd[3], 0.05228894691941855, qd[2] * 0.05228894691941855);
+        let t33 = -s2_3
+            * mul_add(
+                qd[1],
+                0.24639951254462886,
+                mul_add(qd[0], 0.24639951254462886, 0.24639951254462886 * qd[2]),
+            );
+        let t34 = -s2_4
+            * (mul_add(qd[0], 0.05345611091315557, qd[2] * 0.05345611091315557)
+                + mul_add(0.05345611091315557, qd[3], qd[1] * 0.05345611091315557));
+        let t35 = -s3 * (t10 + t11 + t30);
+        let t36 = -s3_4
+            * (t16 + t17
+                + mul_add(qd[3], 0.05228894691941855, qd[2] * 0.05228894691941855));
+        let t37 = -s4 * (t22 + t23 + (t24 + t31));
+        let t38 = qd[0] * qd[0] * 0.12319975627231443 * c2_3;
+        let t39 = qd[0] * qd[0] * 0.026728055456577787 * c2_4;
+        let t40 = qd[0] * 0.24639951254462886 * s2_3;
+        let t41 = qd[0] * 0.05345611091315557 * s2_4;
+        let t42 = c3_4
+            * mul_add(
+                qd[0],
+                mul_add(qd[0], 0.026144473459709276, t17),
+                qd[1] * qd[1] * 0.026144473459709276,
+            );
+        let t43 = -s3_4
+            * mul_add(qdd[0], 0.026144473459709276, qdd[1] * 0.026144473459709276);
+        let t44 = s3 * (t10 + t11);
+        let t45 = s3_4 * (t16 + t17);
+        let t46 = s4 * (t22 + t23 + t24);
+        (
+            [
+                [
+                    377.9064544556038,
+                    neg_mul_add(
+                        mul_add(
+                            0.9609072349332501,
+                            qdd[0],
+                            0.48045361746662507 * qdd[1],
+                        ),
+                        s2,
+                        neg_mul_add(
+                            qd[1]
+                                * mul_add(
+                                    qd[0],
+                                    0.9609072349332501,
+                                    qd[1] * 0.48045361746662507,
+                                ),
+                            c2,
+                            396.7754222969745,
+                        ),
+                    ) + t3 + t5 + t7 + t9,
+                    t3 + (466.7305512572692 + t13 + t15) + t21 + (t5 + t19) + t7 + t9,
+                    t7 + (t19 + (513.6512299768784 + t26 + t28) + t21) + t9,
+                ],
+                [
+                    324.12243815861655,
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        neg_mul_add(
+                            s2_3,
+                            qdd[0] * 0.12319975627231443,
+                            neg_mul_add(
+                                s2,
+                                0.48045361746662507 * qdd[0],
+                                mul_add(
+                                    qd[0] * qd[0] * 0.48045361746662507,
+                                    c2,
+                                    324.12243815861655,
+                                ),
+                            ) + t38,
+                        ) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        neg_mul_add(
+                            s2_3,
+                            qdd[0] * 0.12319975627231443,
+                            t13 + 346.2966919203369 + t15 + t19,
+                        ) + (t21 + t38) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t19 + (t26 + 373.06907039392615 + t28) + t21 + t39,
+                    ),
+                ],
+                [
+                    228.4923928309361,
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        neg_mul_add(
+                            s2_3,
+                            qdd[0] * 0.12319975627231443,
+                            t38 + 228.4923928309361,
+                        ) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t38
+                            + neg_mul_add(
+                                s3,
+                                mul_add(
+                                    qdd[0],
+                                    0.12050980526200186,
+                                    qdd[1] * 0.12050980526200186,
+                                ),
+                                mul_add(
+                                    c3,
+                                    mul_add(
+                                        qd[0],
+                                        mul_add(qd[0], 0.12050980526200186, t11),
+                                        qd[1] * qd[1] * 0.12050980526200186,
+                                    ),
+                                    228.4923928309361,
+                                ),
+                            ) + t43
+                            + neg_mul_add(s2_3, qdd[0] * 0.12319975627231443, t42) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t26 + 235.55639027785074 + t28 + t42 + t43 + t39,
+                    ),
+                ],
+                [
+                    108.7254987065061,
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t39 + 108.7254987065061,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t39 + (t42 + 108.7254987065061 + t43),
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t39
+                            + (t42
+                                + neg_mul_add(
+                                    s4,
+                                    mul_add(
+                                        qdd[2],
+                                        0.02411360811060686,
+                                        mul_add(
+                                            qdd[0],
+                                            0.02411360811060686,
+                                            qdd[1] * 0.02411360811060686,
+                                        ),
+                                    ),
+                                    mul_add(
+                                        c4,
+                                        mul_add(
+                                            qd[0],
+                                            mul_add(qd[0], 0.02411360811060686, t23 + t24),
+                                            mul_add(
+                                                qd[1],
+                                                mul_add(qd[1], 0.02411360811060686, t24),
+                                                qd[2] * qd[2] * 0.02411360811060686,
+                                            ),
+                                        ),
+                                        108.7254987065061,
+                                    ),
+                                ) + t43),
+                    ),
+                ],
+            ],
+            [
+                [
+                    neg_mul_add(
+                        s2_4,
+                        mul_add(
+                            qd[1],
+                            0.05345611091315557,
+                            mul_add(
+                                qd[2],
+                                0.05345611091315557,
+                                0.05345611091315557 * qd[3],
+                            ),
+                        ),
+                        neg_mul_add(
+                            s2_3,
+                            mul_add(
+                                0.24639951254462886,
+                                qd[2],
+                                qd[1] * 0.24639951254462886,
+                            ),
+                            neg_mul_add(
+                                s4,
+                                t31,
+                                neg_mul_add(
+                                    s3,
+                                    t30,
+                                    neg_mul_add(s2, t29, 521.6590698011468),
+                                ),
+                            ),
+                        ) + t32,
+                    ),
+                    neg_mul_add(
+                        s2,
+                        mul_add(qd[0], 0.9609072349332501, t29),
+                        neg_mul_add(s4, t31, neg_mul_add(s3, t30, 426.7776510796459)),
+                    ) + t32 + t33 + t34,
+                    neg_mul_add(s4, t31, 316.05650192193514) + t35 + t33 + t36 + t34,
+                    t34 + (t36 + (216.68545535873696 + t37)),
+                ],
+                [
+                    mul_add(
+                        qd[0] * 0.9609072349332501,
+                        s2,
+                        neg_mul_add(s4, t31, neg_mul_add(s3, t30, 370.12974804314564)),
+                    ) + t32 + t40 + t41,
+                    neg_mul_add(s4, t31, neg_mul_add(s3, t30, 304.34695740013376)) + t32,
+                    neg_mul_add(s4, t31, 231.1436323227593) + t35 + t36,
+                    t36 + (t37 + 159.96970195701456),
+                ],
+                [
+                    neg_mul_add(s4, t31, 239.82030389339582) + t44 + t40 + t45 + t41,
+                    neg_mul_add(s4, t31, 193.44626287818357) + t44 + t45,
+                    neg_mul_add(s4, t31, 148.0847555095916),
+                    t37 + 104.49228378240402,
+                ],
+                [
+                    t41 + (t45 + (116.88366930783795 + t46)),
+                    t45 + (t46 + 94.81711088133672),
+                    t46 + 73.23235504056693,
+                    53.32427219814265,
+                ],
+            ],
+        )
+    }
+    /// The rigid forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §13): (q̈ = H⁻¹(τ − c) in rad/s², ∂q̈/∂q = −H⁻¹ ∂τ/∂q in 1/s², ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ in 1/s, ∂q̈/∂τ = H⁻¹ in 1/(kg·m²)), each matrix N × N with `m[i][j]` = ∂q̈_i/∂x_j; ∂τ from `inverse_dynamics_derivatives` at this q̈, H by LDLᵀ.
+    #[inline]
+    #[must_use]
+    pub fn forward_dynamics_derivatives(
+        q: &[f64; LINKS],
+        qd: &[f64; LINKS],
+        tau: &[f64; LINKS],
+    ) -> ([f64; LINKS], Matrix, Matrix, Matrix) {
+        let (h, c) = inertia_and_coriolis(q, qd);
+        let rhs: [f64; LINKS] = core::array::from_fn(|i| tau[i] - c[i]);
+        forward_derivatives(h, rhs, |qdd| inverse_dynamics_derivatives(q, qd, qdd))
+    }
+    /// Model D's forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §13): (q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), ∂q̈/∂q = −(H + Λ)⁻¹ ∂τ_D/∂q, ∂q̈/∂q̇ = −(H + Λ)⁻¹ ∂τ_D/∂q̇, ∂q̈/∂τ = (H + Λ)⁻¹), SI as `forward_dynamics_derivatives`.
+    #[inline]
+    #[must_use]
+    pub fn forward_dynamics_hydro_derivatives(
+        q: &[f64; LINKS],
+        qd: &[f64; LINKS],
+        tau: &[f64; LINKS],
+    ) -> ([f64; LINKS], Matrix, Matrix, Matrix) {
+        let (h, c) = inertia_and_coriolis(q, qd);
+        let (lambda, omega, stiffness) = hydro();
+        let m: Matrix = core::array::from_fn(|i| core::array::from_fn(|j| {
+            h[i][j] + lambda[i][j]
+        }));
+        let rhs: [f64; LINKS] = core::array::from_fn(|i| {
+            let load: f64 = omega[i]
+                .iter()
+                .zip(qd)
+                .chain(stiffness[i].iter().zip(q))
+                .map(|(a, x)| a * x)
+                .sum();
+            tau[i] - c[i] - load
+        });
+        forward_derivatives(m, rhs, |qdd| inverse_dynamics_hydro_derivatives(q, qd, qdd))
+    }
     /// H(q) and c(q, q̇) of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and so is every output (`h[i][j][k]` = H_ij of state k). Lane k is bit for bit what `inertia_and_coriolis` gives for state k (the same operations in the same order, eight lanes wide: AVX-512, AVX or plain arrays per target).
     #[inline]
     #[must_use]
@@ -1119,6 +1741,935 @@ pub mod vcuuv {
             );
         [x1.to_array(), (x2 - x1).to_array(), (x3 - x2).to_array(), (x4 - x3).to_array()]
     }
+    /// `inverse_dynamics_derivatives` of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for bit what `inverse_dynamics_derivatives` gives for state k (the same operations in the same order).
+    #[inline]
+    #[must_use]
+    pub fn inverse_dynamics_derivatives_x8(
+        q: &[[f64; 8]; 4],
+        qd: &[[f64; 8]; 4],
+        qdd: &[[f64; 8]; 4],
+    ) -> ([[[f64; 8]; 4]; 4], [[[f64; 8]; 4]; 4]) {
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos_x8([
+            F64x8::load(&q[1]),
+            F64x8::load(&q[2]),
+            F64x8::load(&q[3]),
+        ]);
+        let c2_3 = c2.mul_sub(c3, s2 * s3);
+        let s2_3 = s2.mul_add(c3, c2 * s3);
+        let t3 = -F64x8::load(&qd[1])
+            .mul_add(
+                F64x8::load(&qd[1])
+                    .mul_add(
+                        F64x8::splat(0.12319975627231443),
+                        F64x8::load(&qd[0])
+                            .mul_add(
+                                F64x8::splat(0.24639951254462886),
+                                F64x8::splat(0.24639951254462886) * F64x8::load(&qd[2]),
+                            ),
+                    ),
+                F64x8::load(&qd[2])
+                    * F64x8::load(&qd[0])
+                        .mul_add(
+                            F64x8::splat(0.24639951254462886),
+                            F64x8::load(&qd[2]) * F64x8::splat(0.12319975627231443),
+                        ),
+            ) * c2_3;
+        let t5 = -F64x8::splat(0.12319975627231443)
+            .mul_add(
+                F64x8::load(&qdd[2]),
+                F64x8::load(&qdd[0])
+                    .mul_add(
+                        F64x8::splat(0.24639951254462886),
+                        F64x8::load(&qdd[1]) * F64x8::splat(0.12319975627231443),
+                    ),
+            ) * s2_3;
+        let c2_4 = c2_3.mul_sub(c4, s2_3 * s4);
+        let s2_4 = s2_3.mul_add(c4, c2_3 * s4);
+        let t7 = -F64x8::load(&qd[2])
+            .mul_add(
+                F64x8::load(&qd[2])
+                    .mul_add(
+                        F64x8::splat(0.026728055456577787),
+                        F64x8::load(&qd[0])
+                            .mul_add(
+                                F64x8::splat(0.05345611091315557),
+                                F64x8::splat(0.05345611091315557) * F64x8::load(&qd[3]),
+                            ),
+                    ),
+                F64x8::load(&qd[1])
+                    .mul_add(
+                        (F64x8::load(&qd[0])
+                            .mul_add(
+                                F64x8::splat(0.05345611091315557),
+                                F64x8::load(&qd[2]) * F64x8::splat(0.05345611091315557),
+                            )
+                            + F64x8::splat(0.05345611091315557)
+                                .mul_add(
+                                    F64x8::load(&qd[3]),
+                                    F64x8::load(&qd[1]) * F64x8::splat(0.026728055456577787),
+                                )),
+                        F64x8::load(&qd[3])
+                            * F64x8::load(&qd[0])
+                                .mul_add(
+                                    F64x8::splat(0.05345611091315557),
+                                    F64x8::load(&qd[3]) * F64x8::splat(0.026728055456577787),
+                                ),
+                    ),
+            ) * c2_4;
+        let t9 = -(F64x8::load(&qdd[0])
+            .mul_add(
+                F64x8::splat(0.05345611091315557),
+                F64x8::load(&qdd[1]) * F64x8::splat(0.026728055456577787),
+            )
+            + F64x8::load(&qdd[2])
+                .mul_add(
+                    F64x8::splat(0.026728055456577787),
+                    F64x8::splat(0.026728055456577787) * F64x8::load(&qdd[3]),
+                )) * s2_4;
+        let t10 = F64x8::load(&qd[0]) * F64x8::splat(0.24101961052400372);
+        let t11 = F64x8::load(&qd[1]) * F64x8::splat(0.24101961052400372);
+        let t13 = -F64x8::load(&qd[2])
+            * F64x8::load(&qd[2]).mul_add(F64x8::splat(0.12050980526200186), t10 + t11)
+            * c3;
+        let t15 = -F64x8::load(&qdd[2])
+            .mul_add(
+                F64x8::splat(0.12050980526200186),
+                F64x8::load(&qdd[0])
+                    .mul_add(
+                        F64x8::splat(0.24101961052400372),
+                        F64x8::load(&qdd[1]) * F64x8::splat(0.24101961052400372),
+                    ),
+            ) * s3;
+        let t16 = F64x8::load(&qd[0]) * F64x8::splat(0.05228894691941855);
+        let t17 = F64x8::load(&qd[1]) * F64x8::splat(0.05228894691941855);
+        let c3_4 = c3.mul_sub(c4, s3 * s4);
+        let s3_4 = s3.mul_add(c4, c3 * s4);
+        let t19 = -F64x8::load(&qd[2])
+            .mul_add(
+                (t16 + t17
+                    + F64x8::load(&qd[3])
+                        .mul_add(
+                            F64x8::splat(0.05228894691941855),
+                            F64x8::load(&qd[2]) * F64x8::splat(0.026144473459709276),
+                        )),
+                F64x8::load(&qd[3])
+                    * F64x8::load(&qd[3])
+                        .mul_add(F64x8::splat(0.026144473459709276), t16 + t17),
+            ) * c3_4;
+        let t21 = -(F64x8::load(&qdd[0])
+            .mul_add(
+                F64x8::splat(0.05228894691941855),
+                F64x8::load(&qdd[1]) * F64x8::splat(0.05228894691941855),
+            )
+            + F64x8::load(&qdd[2])
+                .mul_add(
+                    F64x8::splat(0.026144473459709276),
+                    F64x8::load(&qdd[3]) * F64x8::splat(0.026144473459709276),
+                )) * s3_4;
+        let t22 = F64x8::load(&qd[0]) * F64x8::splat(0.04822721622121372);
+        let t23 = F64x8::load(&qd[1]) * F64x8::splat(0.04822721622121372);
+        let t24 = F64x8::load(&qd[2]) * F64x8::splat(0.04822721622121372);
+        let t26 = -F64x8::load(&qd[3])
+            * (t22 + t23
+                + F64x8::load(&qd[3]).mul_add(F64x8::splat(0.02411360811060686), t24))
+            * c4;
+        let t28 = -(F64x8::load(&qdd[0])
+            .mul_add(
+                F64x8::splat(0.04822721622121372),
+                F64x8::load(&qdd[1]) * F64x8::splat(0.04822721622121372),
+            )
+            + F64x8::load(&qdd[2])
+                .mul_add(
+                    F64x8::splat(0.04822721622121372),
+                    F64x8::load(&qdd[3]) * F64x8::splat(0.02411360811060686),
+                )) * s4;
+        let t29 = F64x8::splat(0.9609072349332501) * F64x8::load(&qd[1]);
+        let t30 = F64x8::load(&qd[2]) * F64x8::splat(0.24101961052400372);
+        let t31 = F64x8::load(&qd[3]) * F64x8::splat(0.04822721622121372);
+        let t32 = -s3_4
+            * F64x8::load(&qd[3])
+                .mul_add(
+                    F64x8::splat(0.05228894691941855),
+                    F64x8::load(&qd[2]) * F64x8::splat(0.05228894691941855),
+                );
+        let t33 = -s2_3
+            * F64x8::load(&qd[1])
+                .mul_add(
+                    F64x8::splat(0.24639951254462886),
+                    F64x8::load(&qd[0])
+                        .mul_add(
+                            F64x8::splat(0.24639951254462886),
+                            F64x8::splat(0.24639951254462886) * F64x8::load(&qd[2]),
+                        ),
+                );
+        let t34 = -s2_4
+            * (F64x8::load(&qd[0])
+                .mul_add(
+                    F64x8::splat(0.05345611091315557),
+                    F64x8::load(&qd[2]) * F64x8::splat(0.05345611091315557),
+                )
+                + F64x8::splat(0.05345611091315557)
+                    .mul_add(
+                        F64x8::load(&qd[3]),
+                        F64x8::load(&qd[1]) * F64x8::splat(0.05345611091315557),
+                    ));
+        let t35 = -s3 * (t10 + t11 + t30);
+        let t36 = -s3_4
+            * (t16 + t17
+                + F64x8::load(&qd[3])
+                    .mul_add(
+                        F64x8::splat(0.05228894691941855),
+                        F64x8::load(&qd[2]) * F64x8::splat(0.05228894691941855),
+                    ));
+        let t37 = -s4 * (t22 + t23 + (t24 + t31));
+        let t38 = F64x8::load(&qd[0]) * F64x8::load(&qd[0])
+            * F64x8::splat(0.12319975627231443) * c2_3;
+        let t39 = F64x8::load(&qd[0]) * F64x8::load(&qd[0])
+            * F64x8::splat(0.026728055456577787) * c2_4;
+        let t40 = F64x8::load(&qd[0]) * F64x8::splat(0.24639951254462886) * s2_3;
+        let t41 = F64x8::load(&qd[0]) * F64x8::splat(0.05345611091315557) * s2_4;
+        let t42 = c3_4
+            * F64x8::load(&qd[0])
+                .mul_add(
+                    F64x8::load(&qd[0]).mul_add(F64x8::splat(0.026144473459709276), t17),
+                    F64x8::load(&qd[1]) * F64x8::load(&qd[1])
+                        * F64x8::splat(0.026144473459709276),
+                );
+        let t43 = -s3_4
+            * F64x8::load(&qdd[0])
+                .mul_add(
+                    F64x8::splat(0.026144473459709276),
+                    F64x8::load(&qdd[1]) * F64x8::splat(0.026144473459709276),
+                );
+        let t44 = s3 * (t10 + t11);
+        let t45 = s3_4 * (t16 + t17);
+        let t46 = s4 * (t22 + t23 + t24);
+        (
+            [
+                [
+                    [0.0; 8],
+                    (t3
+                        - (F64x8::load(&qd[1])
+                            * F64x8::load(&qd[0])
+                                .mul_add(
+                                    F64x8::splat(0.9609072349332501),
+                                    F64x8::load(&qd[1]) * F64x8::splat(0.48045361746662507),
+                                ))
+                            .mul_add(
+                                c2,
+                                F64x8::splat(0.9609072349332501)
+                                    .mul_add(
+                                        F64x8::load(&qdd[0]),
+                                        F64x8::splat(0.48045361746662507) * F64x8::load(&qdd[1]),
+                                    ) * s2,
+                            ) + t5 + t7 + t9)
+                        .to_array(),
+                    (t3 + (t13 + t15) + t21 + (t5 + t19) + t7 + t9).to_array(),
+                    (t7 + (t19 + (t26 + t28) + t21) + t9).to_array(),
+                ],
+                [
+                    [0.0; 8],
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            s2_3
+                                .neg_mul_add(
+                                    F64x8::load(&qdd[0]) * F64x8::splat(0.12319975627231443),
+                                    (F64x8::load(&qd[0]) * F64x8::load(&qd[0])
+                                        * F64x8::splat(0.48045361746662507))
+                                        .mul_sub(
+                                            c2,
+                                            s2 * F64x8::splat(0.48045361746662507)
+                                                * F64x8::load(&qdd[0]),
+                                        ) + t38,
+                                ) + t39,
+                        )
+                        .to_array(),
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            s2_3
+                                .neg_mul_add(
+                                    F64x8::load(&qdd[0]) * F64x8::splat(0.12319975627231443),
+                                    t13 + t15 + t19,
+                                ) + (t21 + t38) + t39,
+                        )
+                        .to_array(),
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            t19 + (t26 + t28) + t21 + t39,
+                        )
+                        .to_array(),
+                ],
+                [
+                    [0.0; 8],
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            s2_3
+                                .neg_mul_add(
+                                    F64x8::load(&qdd[0]) * F64x8::splat(0.12319975627231443),
+                                    t38,
+                                ) + t39,
+                        )
+                        .to_array(),
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            t38
+                                + c3
+                                    .mul_sub(
+                                        F64x8::load(&qd[0])
+                                            .mul_add(
+                                                F64x8::load(&qd[0])
+                                                    .mul_add(F64x8::splat(0.12050980526200186), t11),
+                                                F64x8::load(&qd[1]) * F64x8::load(&qd[1])
+                                                    * F64x8::splat(0.12050980526200186),
+                                            ),
+                                        s3
+                                            * F64x8::load(&qdd[0])
+                                                .mul_add(
+                                                    F64x8::splat(0.12050980526200186),
+                                                    F64x8::load(&qdd[1]) * F64x8::splat(0.12050980526200186),
+                                                ),
+                                    ) + t43
+                                + s2_3
+                                    .neg_mul_add(
+                                        F64x8::load(&qdd[0]) * F64x8::splat(0.12319975627231443),
+                                        t42,
+                                    ) + t39,
+                        )
+                        .to_array(),
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            t26 + t28 + t42 + t43 + t39,
+                        )
+                        .to_array(),
+                ],
+                [
+                    [0.0; 8],
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            t39,
+                        )
+                        .to_array(),
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            t39 + (t42 + t43),
+                        )
+                        .to_array(),
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            t39
+                                + (t42
+                                    + c4
+                                        .mul_sub(
+                                            F64x8::load(&qd[0])
+                                                .mul_add(
+                                                    F64x8::load(&qd[0])
+                                                        .mul_add(F64x8::splat(0.02411360811060686), t23 + t24),
+                                                    F64x8::load(&qd[1])
+                                                        .mul_add(
+                                                            F64x8::load(&qd[1])
+                                                                .mul_add(F64x8::splat(0.02411360811060686), t24),
+                                                            F64x8::load(&qd[2]) * F64x8::load(&qd[2])
+                                                                * F64x8::splat(0.02411360811060686),
+                                                        ),
+                                                ),
+                                            s4
+                                                * F64x8::load(&qdd[2])
+                                                    .mul_add(
+                                                        F64x8::splat(0.02411360811060686),
+                                                        F64x8::load(&qdd[0])
+                                                            .mul_add(
+                                                                F64x8::splat(0.02411360811060686),
+                                                                F64x8::load(&qdd[1]) * F64x8::splat(0.02411360811060686),
+                                                            ),
+                                                    ),
+                                        ) + t43),
+                        )
+                        .to_array(),
+                ],
+            ],
+            [
+                [
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qd[1])
+                                .mul_add(
+                                    F64x8::splat(0.05345611091315557),
+                                    F64x8::load(&qd[2])
+                                        .mul_add(
+                                            F64x8::splat(0.05345611091315557),
+                                            F64x8::splat(0.05345611091315557) * F64x8::load(&qd[3]),
+                                        ),
+                                ),
+                            t32
+                                - s2_3
+                                    .mul_add(
+                                        F64x8::splat(0.24639951254462886)
+                                            .mul_add(
+                                                F64x8::load(&qd[2]),
+                                                F64x8::load(&qd[1]) * F64x8::splat(0.24639951254462886),
+                                            ),
+                                        s4.mul_add(t31, s2.mul_add(t29, s3 * t30)),
+                                    ),
+                        )
+                        .to_array(),
+                    (t32
+                        - s2
+                            .mul_add(
+                                F64x8::load(&qd[0])
+                                    .mul_add(F64x8::splat(0.9609072349332501), t29),
+                                s3.mul_add(t30, s4 * t31),
+                            ) + t33 + t34)
+                        .to_array(),
+                    (s4.neg_mul_add(t31, t35) + t33 + t36 + t34).to_array(),
+                    (t34 + (t36 + t37)).to_array(),
+                ],
+                [
+                    ((F64x8::load(&qd[0]) * F64x8::splat(0.9609072349332501))
+                        .mul_sub(s2, s3.mul_add(t30, s4 * t31)) + t32 + t40 + t41)
+                        .to_array(),
+                    (t32 - s3.mul_add(t30, s4 * t31)).to_array(),
+                    (s4.neg_mul_add(t31, t35) + t36).to_array(),
+                    (t36 + t37).to_array(),
+                ],
+                [
+                    (s4.neg_mul_add(t31, t44) + t40 + t45 + t41).to_array(),
+                    (s4.neg_mul_add(t31, t44) + t45).to_array(),
+                    (-s4 * t31).to_array(),
+                    t37.to_array(),
+                ],
+                [
+                    (t41 + (t45 + t46)).to_array(),
+                    (t45 + t46).to_array(),
+                    t46.to_array(),
+                    [0.0; 8],
+                ],
+            ],
+        )
+    }
+    /// `inverse_dynamics_hydro_derivatives` of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for bit what `inverse_dynamics_hydro_derivatives` gives for state k (the same operations in the same order).
+    #[inline]
+    #[must_use]
+    pub fn inverse_dynamics_hydro_derivatives_x8(
+        q: &[[f64; 8]; 4],
+        qd: &[[f64; 8]; 4],
+        qdd: &[[f64; 8]; 4],
+    ) -> ([[[f64; 8]; 4]; 4], [[[f64; 8]; 4]; 4]) {
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos_x8([
+            F64x8::load(&q[1]),
+            F64x8::load(&q[2]),
+            F64x8::load(&q[3]),
+        ]);
+        let c2_3 = c2.mul_sub(c3, s2 * s3);
+        let s2_3 = s2.mul_add(c3, c2 * s3);
+        let t3 = -F64x8::load(&qd[1])
+            .mul_add(
+                F64x8::load(&qd[1])
+                    .mul_add(
+                        F64x8::splat(0.12319975627231443),
+                        F64x8::load(&qd[0])
+                            .mul_add(
+                                F64x8::splat(0.24639951254462886),
+                                F64x8::splat(0.24639951254462886) * F64x8::load(&qd[2]),
+                            ),
+                    ),
+                F64x8::load(&qd[2])
+                    * F64x8::load(&qd[0])
+                        .mul_add(
+                            F64x8::splat(0.24639951254462886),
+                            F64x8::load(&qd[2]) * F64x8::splat(0.12319975627231443),
+                        ),
+            ) * c2_3;
+        let t5 = -F64x8::splat(0.12319975627231443)
+            .mul_add(
+                F64x8::load(&qdd[2]),
+                F64x8::load(&qdd[0])
+                    .mul_add(
+                        F64x8::splat(0.24639951254462886),
+                        F64x8::load(&qdd[1]) * F64x8::splat(0.12319975627231443),
+                    ),
+            ) * s2_3;
+        let c2_4 = c2_3.mul_sub(c4, s2_3 * s4);
+        let s2_4 = s2_3.mul_add(c4, c2_3 * s4);
+        let t7 = -F64x8::load(&qd[2])
+            .mul_add(
+                F64x8::load(&qd[2])
+                    .mul_add(
+                        F64x8::splat(0.026728055456577787),
+                        F64x8::load(&qd[0])
+                            .mul_add(
+                                F64x8::splat(0.05345611091315557),
+                                F64x8::splat(0.05345611091315557) * F64x8::load(&qd[3]),
+                            ),
+                    ),
+                F64x8::load(&qd[1])
+                    .mul_add(
+                        (F64x8::load(&qd[0])
+                            .mul_add(
+                                F64x8::splat(0.05345611091315557),
+                                F64x8::load(&qd[2]) * F64x8::splat(0.05345611091315557),
+                            )
+                            + F64x8::splat(0.05345611091315557)
+                                .mul_add(
+                                    F64x8::load(&qd[3]),
+                                    F64x8::load(&qd[1]) * F64x8::splat(0.026728055456577787),
+                                )),
+                        F64x8::load(&qd[3])
+                            * F64x8::load(&qd[0])
+                                .mul_add(
+                                    F64x8::splat(0.05345611091315557),
+                                    F64x8::load(&qd[3]) * F64x8::splat(0.026728055456577787),
+                                ),
+                    ),
+            ) * c2_4;
+        let t9 = -(F64x8::load(&qdd[0])
+            .mul_add(
+                F64x8::splat(0.05345611091315557),
+                F64x8::load(&qdd[1]) * F64x8::splat(0.026728055456577787),
+            )
+            + F64x8::load(&qdd[2])
+                .mul_add(
+                    F64x8::splat(0.026728055456577787),
+                    F64x8::splat(0.026728055456577787) * F64x8::load(&qdd[3]),
+                )) * s2_4;
+        let t10 = F64x8::load(&qd[0]) * F64x8::splat(0.24101961052400372);
+        let t11 = F64x8::load(&qd[1]) * F64x8::splat(0.24101961052400372);
+        let t13 = -F64x8::load(&qd[2])
+            * F64x8::load(&qd[2]).mul_add(F64x8::splat(0.12050980526200186), t10 + t11)
+            * c3;
+        let t15 = -F64x8::load(&qdd[2])
+            .mul_add(
+                F64x8::splat(0.12050980526200186),
+                F64x8::load(&qdd[0])
+                    .mul_add(
+                        F64x8::splat(0.24101961052400372),
+                        F64x8::load(&qdd[1]) * F64x8::splat(0.24101961052400372),
+                    ),
+            ) * s3;
+        let t16 = F64x8::load(&qd[0]) * F64x8::splat(0.05228894691941855);
+        let t17 = F64x8::load(&qd[1]) * F64x8::splat(0.05228894691941855);
+        let c3_4 = c3.mul_sub(c4, s3 * s4);
+        let s3_4 = s3.mul_add(c4, c3 * s4);
+        let t19 = -F64x8::load(&qd[2])
+            .mul_add(
+                (t16 + t17
+                    + F64x8::load(&qd[3])
+                        .mul_add(
+                            F64x8::splat(0.05228894691941855),
+                            F64x8::load(&qd[2]) * F64x8::splat(0.026144473459709276),
+                        )),
+                F64x8::load(&qd[3])
+                    * F64x8::load(&qd[3])
+                        .mul_add(F64x8::splat(0.026144473459709276), t16 + t17),
+            ) * c3_4;
+        let t21 = -(F64x8::load(&qdd[0])
+            .mul_add(
+                F64x8::splat(0.05228894691941855),
+                F64x8::load(&qdd[1]) * F64x8::splat(0.05228894691941855),
+            )
+            + F64x8::load(&qdd[2])
+                .mul_add(
+                    F64x8::splat(0.026144473459709276),
+                    F64x8::load(&qdd[3]) * F64x8::splat(0.026144473459709276),
+                )) * s3_4;
+        let t22 = F64x8::load(&qd[0]) * F64x8::splat(0.04822721622121372);
+        let t23 = F64x8::load(&qd[1]) * F64x8::splat(0.04822721622121372);
+        let t24 = F64x8::load(&qd[2]) * F64x8::splat(0.04822721622121372);
+        let t26 = -F64x8::load(&qd[3])
+            * (t22 + t23
+                + F64x8::load(&qd[3]).mul_add(F64x8::splat(0.02411360811060686), t24))
+            * c4;
+        let t28 = -(F64x8::load(&qdd[0])
+            .mul_add(
+                F64x8::splat(0.04822721622121372),
+                F64x8::load(&qdd[1]) * F64x8::splat(0.04822721622121372),
+            )
+            + F64x8::load(&qdd[2])
+                .mul_add(
+                    F64x8::splat(0.04822721622121372),
+                    F64x8::load(&qdd[3]) * F64x8::splat(0.02411360811060686),
+                )) * s4;
+        let t29 = F64x8::splat(0.9609072349332501) * F64x8::load(&qd[1]);
+        let t30 = F64x8::load(&qd[2]) * F64x8::splat(0.24101961052400372);
+        let t31 = F64x8::load(&qd[3]) * F64x8::splat(0.04822721622121372);
+        let t32 = -s3_4
+            * F64x8::load(&qd[3])
+                .mul_add(
+                    F64x8::splat(0.05228894691941855),
+                    F64x8::load(&qd[2]) * F64x8::splat(0.05228894691941855),
+                );
+        let t33 = -s2_3
+            * F64x8::load(&qd[1])
+                .mul_add(
+                    F64x8::splat(0.24639951254462886),
+                    F64x8::load(&qd[0])
+                        .mul_add(
+                            F64x8::splat(0.24639951254462886),
+                            F64x8::splat(0.24639951254462886) * F64x8::load(&qd[2]),
+                        ),
+                );
+        let t34 = -s2_4
+            * (F64x8::load(&qd[0])
+                .mul_add(
+                    F64x8::splat(0.05345611091315557),
+                    F64x8::load(&qd[2]) * F64x8::splat(0.05345611091315557),
+                )
+                + F64x8::splat(0.05345611091315557)
+                    .mul_add(
+                        F64x8::load(&qd[3]),
+                        F64x8::load(&qd[1]) * F64x8::splat(0.05345611091315557),
+                    ));
+        let t35 = -s3 * (t10 + t11 + t30);
+        let t36 = -s3_4
+            * (t16 + t17
+                + F64x8::load(&qd[3])
+                    .mul_add(
+                        F64x8::splat(0.05228894691941855),
+                        F64x8::load(&qd[2]) * F64x8::splat(0.05228894691941855),
+                    ));
+        let t37 = -s4 * (t22 + t23 + (t24 + t31));
+        let t38 = F64x8::load(&qd[0]) * F64x8::load(&qd[0])
+            * F64x8::splat(0.12319975627231443) * c2_3;
+        let t39 = F64x8::load(&qd[0]) * F64x8::load(&qd[0])
+            * F64x8::splat(0.026728055456577787) * c2_4;
+        let t40 = F64x8::load(&qd[0]) * F64x8::splat(0.24639951254462886) * s2_3;
+        let t41 = F64x8::load(&qd[0]) * F64x8::splat(0.05345611091315557) * s2_4;
+        let t42 = c3_4
+            * F64x8::load(&qd[0])
+                .mul_add(
+                    F64x8::load(&qd[0]).mul_add(F64x8::splat(0.026144473459709276), t17),
+                    F64x8::load(&qd[1]) * F64x8::load(&qd[1])
+                        * F64x8::splat(0.026144473459709276),
+                );
+        let t43 = -s3_4
+            * F64x8::load(&qdd[0])
+                .mul_add(
+                    F64x8::splat(0.026144473459709276),
+                    F64x8::load(&qdd[1]) * F64x8::splat(0.026144473459709276),
+                );
+        let t44 = s3 * (t10 + t11);
+        let t45 = s3_4 * (t16 + t17);
+        let t46 = s4 * (t22 + t23 + t24);
+        (
+            [
+                [
+                    [377.9064544556038; 8],
+                    (F64x8::splat(0.9609072349332501)
+                        .mul_add(
+                            F64x8::load(&qdd[0]),
+                            F64x8::splat(0.48045361746662507) * F64x8::load(&qdd[1]),
+                        )
+                        .neg_mul_add(
+                            s2,
+                            (F64x8::load(&qd[1])
+                                * F64x8::load(&qd[0])
+                                    .mul_add(
+                                        F64x8::splat(0.9609072349332501),
+                                        F64x8::load(&qd[1]) * F64x8::splat(0.48045361746662507),
+                                    ))
+                                .neg_mul_add(c2, F64x8::splat(396.7754222969745)),
+                        ) + t3 + t5 + t7 + t9)
+                        .to_array(),
+                    (t3 + (F64x8::splat(466.7305512572692) + t13 + t15) + t21
+                        + (t5 + t19) + t7 + t9)
+                        .to_array(),
+                    (t7 + (t19 + (F64x8::splat(513.6512299768784) + t26 + t28) + t21)
+                        + t9)
+                        .to_array(),
+                ],
+                [
+                    [324.12243815861655; 8],
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            s2_3
+                                .neg_mul_add(
+                                    F64x8::load(&qdd[0]) * F64x8::splat(0.12319975627231443),
+                                    s2
+                                        .neg_mul_add(
+                                            F64x8::splat(0.48045361746662507) * F64x8::load(&qdd[0]),
+                                            (F64x8::load(&qd[0]) * F64x8::load(&qd[0])
+                                                * F64x8::splat(0.48045361746662507))
+                                                .mul_add(c2, F64x8::splat(324.12243815861655)),
+                                        ) + t38,
+                                ) + t39,
+                        )
+                        .to_array(),
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            s2_3
+                                .neg_mul_add(
+                                    F64x8::load(&qdd[0]) * F64x8::splat(0.12319975627231443),
+                                    t13 + F64x8::splat(346.2966919203369) + t15 + t19,
+                                ) + (t21 + t38) + t39,
+                        )
+                        .to_array(),
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            t19 + (t26 + F64x8::splat(373.06907039392615) + t28) + t21
+                                + t39,
+                        )
+                        .to_array(),
+                ],
+                [
+                    [228.4923928309361; 8],
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            s2_3
+                                .neg_mul_add(
+                                    F64x8::load(&qdd[0]) * F64x8::splat(0.12319975627231443),
+                                    t38 + F64x8::splat(228.4923928309361),
+                                ) + t39,
+                        )
+                        .to_array(),
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            t38
+                                + s3
+                                    .neg_mul_add(
+                                        F64x8::load(&qdd[0])
+                                            .mul_add(
+                                                F64x8::splat(0.12050980526200186),
+                                                F64x8::load(&qdd[1]) * F64x8::splat(0.12050980526200186),
+                                            ),
+                                        c3
+                                            .mul_add(
+                                                F64x8::load(&qd[0])
+                                                    .mul_add(
+                                                        F64x8::load(&qd[0])
+                                                            .mul_add(F64x8::splat(0.12050980526200186), t11),
+                                                        F64x8::load(&qd[1]) * F64x8::load(&qd[1])
+                                                            * F64x8::splat(0.12050980526200186),
+                                                    ),
+                                                F64x8::splat(228.4923928309361),
+                                            ),
+                                    ) + t43
+                                + s2_3
+                                    .neg_mul_add(
+                                        F64x8::load(&qdd[0]) * F64x8::splat(0.12319975627231443),
+                                        t42,
+                                    ) + t39,
+                        )
+                        .to_array(),
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            t26 + F64x8::splat(235.55639027785074) + t28 + t42 + t43
+                                + t39,
+                        )
+                        .to_array(),
+                ],
+                [
+                    [108.7254987065061; 8],
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            t39 + F64x8::splat(108.7254987065061),
+                        )
+                        .to_array(),
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            t39 + (t42 + F64x8::splat(108.7254987065061) + t43),
+                        )
+                        .to_array(),
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qdd[0]) * F64x8::splat(0.026728055456577787),
+                            t39
+                                + (t42
+                                    + s4
+                                        .neg_mul_add(
+                                            F64x8::load(&qdd[2])
+                                                .mul_add(
+                                                    F64x8::splat(0.02411360811060686),
+                                                    F64x8::load(&qdd[0])
+                                                        .mul_add(
+                                                            F64x8::splat(0.02411360811060686),
+                                                            F64x8::load(&qdd[1]) * F64x8::splat(0.02411360811060686),
+                                                        ),
+                                                ),
+                                            c4
+                                                .mul_add(
+                                                    F64x8::load(&qd[0])
+                                                        .mul_add(
+                                                            F64x8::load(&qd[0])
+                                                                .mul_add(F64x8::splat(0.02411360811060686), t23 + t24),
+                                                            F64x8::load(&qd[1])
+                                                                .mul_add(
+                                                                    F64x8::load(&qd[1])
+                                                                        .mul_add(F64x8::splat(0.02411360811060686), t24),
+                                                                    F64x8::load(&qd[2]) * F64x8::load(&qd[2])
+                                                                        * F64x8::splat(0.02411360811060686),
+                                                                ),
+                                                        ),
+                                                    F64x8::splat(108.7254987065061),
+                                                ),
+                                        ) + t43),
+                        )
+                        .to_array(),
+                ],
+            ],
+            [
+                [
+                    s2_4
+                        .neg_mul_add(
+                            F64x8::load(&qd[1])
+                                .mul_add(
+                                    F64x8::splat(0.05345611091315557),
+                                    F64x8::load(&qd[2])
+                                        .mul_add(
+                                            F64x8::splat(0.05345611091315557),
+                                            F64x8::splat(0.05345611091315557) * F64x8::load(&qd[3]),
+                                        ),
+                                ),
+                            s2_3
+                                .neg_mul_add(
+                                    F64x8::splat(0.24639951254462886)
+                                        .mul_add(
+                                            F64x8::load(&qd[2]),
+                                            F64x8::load(&qd[1]) * F64x8::splat(0.24639951254462886),
+                                        ),
+                                    s4
+                                        .neg_mul_add(
+                                            t31,
+                                            s3
+                                                .neg_mul_add(
+                                                    t30,
+                                                    s2.neg_mul_add(t29, F64x8::splat(521.6590698011468)),
+                                                ),
+                                        ),
+                                ) + t32,
+                        )
+                        .to_array(),
+                    (s2
+                        .neg_mul_add(
+                            F64x8::load(&qd[0])
+                                .mul_add(F64x8::splat(0.9609072349332501), t29),
+                            s4
+                                .neg_mul_add(
+                                    t31,
+                                    s3.neg_mul_add(t30, F64x8::splat(426.7776510796459)),
+                                ),
+                        ) + t32 + t33 + t34)
+                        .to_array(),
+                    (s4.neg_mul_add(t31, F64x8::splat(316.05650192193514)) + t35 + t33
+                        + t36 + t34)
+                        .to_array(),
+                    (t34 + (t36 + (F64x8::splat(216.68545535873696) + t37))).to_array(),
+                ],
+                [
+                    ((F64x8::load(&qd[0]) * F64x8::splat(0.9609072349332501))
+                        .mul_add(
+                            s2,
+                            s4
+                                .neg_mul_add(
+                                    t31,
+                                    s3.neg_mul_add(t30, F64x8::splat(370.12974804314564)),
+                                ),
+                        ) + t32 + t40 + t41)
+                        .to_array(),
+                    (s4
+                        .neg_mul_add(
+                            t31,
+                            s3.neg_mul_add(t30, F64x8::splat(304.34695740013376)),
+                        ) + t32)
+                        .to_array(),
+                    (s4.neg_mul_add(t31, F64x8::splat(231.1436323227593)) + t35 + t36)
+                        .to_array(),
+                    (t36 + (t37 + F64x8::splat(159.96970195701456))).to_array(),
+                ],
+                [
+                    (s4.neg_mul_add(t31, F64x8::splat(239.82030389339582)) + t44 + t40
+                        + t45 + t41)
+                        .to_array(),
+                    (s4.neg_mul_add(t31, F64x8::splat(193.44626287818357)) + t44 + t45)
+                        .to_array(),
+                    s4.neg_mul_add(t31, F64x8::splat(148.0847555095916)).to_array(),
+                    (t37 + F64x8::splat(104.49228378240402)).to_array(),
+                ],
+                [
+                    (t41 + (t45 + (F64x8::splat(116.88366930783795) + t46))).to_array(),
+                    (t45 + (t46 + F64x8::splat(94.81711088133672))).to_array(),
+                    (t46 + F64x8::splat(73.23235504056693)).to_array(),
+                    [53.32427219814265; 8],
+                ],
+            ],
+        )
+    }
+    /// (q̈, −M⁻¹ ∂τ/∂q, −M⁻¹ ∂τ/∂q̇, M⁻¹) with q̈ = M⁻¹ `rhs` for the mass matrix `m`
+    /// (symmetric positive definite, factored as LDLᵀ) and the inverse-dynamics
+    /// derivatives `derivatives(q̈)`.
+    #[inline]
+    #[allow(clippy::needless_range_loop)]
+    fn forward_derivatives(
+        m: Matrix,
+        rhs: [f64; LINKS],
+        derivatives: impl FnOnce(&[f64; LINKS]) -> (Matrix, Matrix),
+    ) -> ([f64; LINKS], Matrix, Matrix, Matrix) {
+        let mut f = m;
+        for j in 0..LINKS {
+            let mut d = f[j][j];
+            for k in 0..j {
+                d -= f[j][k] * f[j][k] * f[k][k];
+            }
+            f[j][j] = d;
+            for i in j + 1..LINKS {
+                let mut s = f[i][j];
+                for k in 0..j {
+                    s -= f[i][k] * f[j][k] * f[k][k];
+                }
+                f[i][j] = s / d;
+            }
+        }
+        let solve = |b: &mut [f64; LINKS]| {
+            for i in 0..LINKS {
+                for k in 0..i {
+                    b[i] -= f[i][k] * b[k];
+                }
+            }
+            for i in 0..LINKS {
+                b[i] /= f[i][i];
+            }
+            for i in (0..LINKS).rev() {
+                for k in i + 1..LINKS {
+                    b[i] -= f[k][i] * b[k];
+                }
+            }
+        };
+        let mut inverse = [[0.0; LINKS]; LINKS];
+        for j in 0..LINKS {
+            let mut e = [0.0; LINKS];
+            e[j] = 1.0;
+            solve(&mut e);
+            for i in 0..LINKS {
+                inverse[i][j] = e[i];
+            }
+        }
+        let mut qdd = rhs;
+        solve(&mut qdd);
+        let (dq, dqd) = derivatives(&qdd);
+        let times = |x: &Matrix| -> Matrix {
+            core::array::from_fn(|i| {
+                core::array::from_fn(|j| {
+                    -(0..LINKS).map(|k| inverse[i][k] * x[k][j]).sum::<f64>()
+                })
+            })
+        };
+        (qdd, times(&dq), times(&dqd), inverse)
+    }
     /// The module's dynamics as a value of the `Dynamics` interface (the functions
     /// above behind slices).
     #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -1268,6 +2819,88 @@ pub mod vcuuv {
             let (am, bm) = state_space();
             ::dynamics::shape::put_matrix(&am, a);
             ::dynamics::shape::put_matrix(&bm, b);
+        }
+        #[inline]
+        #[track_caller]
+        fn inverse_dynamics_derivatives(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            dtau_dq: &mut [f64],
+            dtau_dqd: &mut [f64],
+        ) {
+            let (a, b) = inverse_dynamics_derivatives(
+                ::dynamics::shape::array(q),
+                ::dynamics::shape::array(qd),
+                ::dynamics::shape::array(qdd),
+            );
+            ::dynamics::shape::put_matrix(&a, dtau_dq);
+            ::dynamics::shape::put_matrix(&b, dtau_dqd);
+        }
+        #[inline]
+        #[track_caller]
+        fn inverse_dynamics_hydro_derivatives(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            dtau_dq: &mut [f64],
+            dtau_dqd: &mut [f64],
+        ) {
+            let (a, b) = inverse_dynamics_hydro_derivatives(
+                ::dynamics::shape::array(q),
+                ::dynamics::shape::array(qd),
+                ::dynamics::shape::array(qdd),
+            );
+            ::dynamics::shape::put_matrix(&a, dtau_dq);
+            ::dynamics::shape::put_matrix(&b, dtau_dqd);
+        }
+        #[inline]
+        #[track_caller]
+        #[allow(clippy::too_many_arguments)]
+        fn forward_dynamics_derivatives(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            tau: &[f64],
+            qdd: &mut [f64],
+            dqdd_dq: &mut [f64],
+            dqdd_dqd: &mut [f64],
+            dqdd_dtau: &mut [f64],
+        ) {
+            let (x, a, b, m) = forward_dynamics_derivatives(
+                ::dynamics::shape::array(q),
+                ::dynamics::shape::array(qd),
+                ::dynamics::shape::array(tau),
+            );
+            ::dynamics::shape::put_vector(&x, qdd);
+            ::dynamics::shape::put_matrix(&a, dqdd_dq);
+            ::dynamics::shape::put_matrix(&b, dqdd_dqd);
+            ::dynamics::shape::put_matrix(&m, dqdd_dtau);
+        }
+        #[inline]
+        #[track_caller]
+        #[allow(clippy::too_many_arguments)]
+        fn forward_dynamics_hydro_derivatives(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            tau: &[f64],
+            qdd: &mut [f64],
+            dqdd_dq: &mut [f64],
+            dqdd_dqd: &mut [f64],
+            dqdd_dtau: &mut [f64],
+        ) {
+            let (x, a, b, m) = forward_dynamics_hydro_derivatives(
+                ::dynamics::shape::array(q),
+                ::dynamics::shape::array(qd),
+                ::dynamics::shape::array(tau),
+            );
+            ::dynamics::shape::put_vector(&x, qdd);
+            ::dynamics::shape::put_matrix(&a, dqdd_dq);
+            ::dynamics::shape::put_matrix(&b, dqdd_dqd);
+            ::dynamics::shape::put_matrix(&m, dqdd_dtau);
         }
     }
     /// a·b + c: one fused multiply-add (a single rounding) where the target has FMA, a
