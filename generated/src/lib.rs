@@ -69,16 +69,16 @@
 
 #![no_std]
 
-planar_chain::planar_chain! { name = vcuuv, geometry = "../geometry/vcuuv.toml", params = baked }
+planar_chain::planar_chain! { name = vcuuv, geometry = "../geometry/vcuuv.toml", params = baked, general = [derivatives] }
 
-planar_chain::planar_chain! { name = chain1, links = 1 }
-planar_chain::planar_chain! { name = chain2, links = 2 }
-planar_chain::planar_chain! { name = chain3, links = 3 }
-planar_chain::planar_chain! { name = chain4, links = 4 }
-planar_chain::planar_chain! { name = chain5, links = 5 }
-planar_chain::planar_chain! { name = chain6, links = 6 }
-planar_chain::planar_chain! { name = chain7, links = 7 }
-planar_chain::planar_chain! { name = chain8, links = 8 }
+planar_chain::planar_chain! { name = chain1, links = 1, general = [derivatives] }
+planar_chain::planar_chain! { name = chain2, links = 2, general = [derivatives] }
+planar_chain::planar_chain! { name = chain3, links = 3, general = [derivatives] }
+planar_chain::planar_chain! { name = chain4, links = 4, general = [derivatives] }
+planar_chain::planar_chain! { name = chain5, links = 5, general = [derivatives] }
+planar_chain::planar_chain! { name = chain6, links = 6, general = [derivatives] }
+planar_chain::planar_chain! { name = chain7, links = 7, general = [derivatives] }
+planar_chain::planar_chain! { name = chain8, links = 8, general = [derivatives] }
 
 // The VCUUV's identification regressors (docs/model.md §12), through the general emission
 // path: Y and Y_B with the lengths baked in, beside the model-D torque they reproduce.

@@ -309,6 +309,70 @@ impl<D: Dynamics> Dynamics for Loaded<D> {
         b.copy_from_slice(&self.b);
     }
 
+    /// The inner model's derivatives with ∂g/∂q added to ∂τ/∂q and the damping to ∂τ/∂q̇;
+    /// the exact Coulomb law that inverse dynamics adds has zero derivative away from
+    /// q̇_i = 0 (and is taken as zero there), and the armature's q̈ term none in q or q̇.
+    #[track_caller]
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) {
+        self.inner
+            .inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd);
+        self.add_load_derivatives(q, dtau_dq, dtau_dqd);
+    }
+
+    /// As [`Dynamics::inverse_dynamics_derivatives`], for model D's torque.
+    #[track_caller]
+    fn inverse_dynamics_hydro_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) {
+        self.inner
+            .inverse_dynamics_hydro_derivatives(q, qd, qdd, dtau_dq, dtau_dqd);
+        self.add_load_derivatives(q, dtau_dq, dtau_dqd);
+    }
+
+    /// The derivatives of this model's forward dynamics, whose friction is the smooth law:
+    /// ∂q̈/∂q = −M'⁻¹ ∂τ/∂q, ∂q̈/∂q̇ = −M'⁻¹ (∂τ/∂q̇ + diag(f_i σ'(q̇_i))), ∂q̈/∂τ = M'⁻¹,
+    /// M' = H + diag(armature), the inverse-dynamics derivatives taken at q̈ itself.
+    #[track_caller]
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        dqdd_dtau: &mut [f64],
+    ) {
+        self.forward_derivatives(false, [q, qd, tau], qdd, [dqdd_dq, dqdd_dqd, dqdd_dtau]);
+    }
+
+    /// As [`Dynamics::forward_dynamics_derivatives`], for model D (M' + Λ).
+    #[track_caller]
+    fn forward_dynamics_hydro_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        dqdd_dtau: &mut [f64],
+    ) {
+        self.forward_derivatives(true, [q, qd, tau], qdd, [dqdd_dq, dqdd_dqd, dqdd_dtau]);
+    }
+
     #[track_caller]
     fn gravity(&self, q: &[f64], g: &mut [f64]) {
         let l = &self.loads;
@@ -336,6 +400,75 @@ impl<D: Dynamics> Dynamics for Loaded<D> {
 }
 
 impl<D: Dynamics> Loaded<D> {
+    /// ∂g/∂q into `dtau_dq` and diag(d) into `dtau_dqd` (N·N row-major each).
+    fn add_load_derivatives(&self, q: &[f64], dtau_dq: &mut [f64], dtau_dqd: &mut [f64]) {
+        let n = q.len();
+        let mut k = vec![0.0; n * n];
+        self.gravity_stiffness(q, &mut k);
+        for (d, k) in dtau_dq.iter_mut().zip(&k) {
+            *d += k;
+        }
+        for i in 0..n {
+            dtau_dqd[i * n + i] += self.loads.damping(i);
+        }
+    }
+
+    /// Forward dynamics and its derivatives (docs/model.md §13): q̈ by this model's
+    /// forward dynamics, then the inverse-dynamics derivatives at q̈ with the smooth
+    /// Coulomb law's slope f σ'(q̇) = (f/ω_s)(1 − tanh²(q̇/ω_s)), solved with M' [+ Λ].
+    fn forward_derivatives(
+        &self,
+        hydro: bool,
+        [q, qd, tau]: [&[f64]; 3],
+        qdd: &mut [f64],
+        [dqdd_dq, dqdd_dqd, dqdd_dtau]: [&mut [f64]; 3],
+    ) {
+        let n = self.links();
+        let (mut dq, mut dqd) = (vec![0.0; n * n], vec![0.0; n * n]);
+        let mut m = vec![0.0; n * n];
+        self.inertia(q, &mut m);
+        if hydro {
+            self.forward_dynamics_hydro(q, qd, tau, qdd);
+            self.inverse_dynamics_hydro_derivatives(q, qd, qdd, &mut dq, &mut dqd);
+            let (mut l, mut o, mut e) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+            self.inner.hydro(&mut l, &mut o, &mut e);
+            for (m, l) in m.iter_mut().zip(&l) {
+                *m += l;
+            }
+        } else {
+            self.forward_dynamics(q, qd, tau, qdd);
+            self.inverse_dynamics_derivatives(q, qd, qdd, &mut dq, &mut dqd);
+        }
+        let rate = loads::FRICTION_SMOOTHING_RATE;
+        for (i, t) in self.loads.terms.iter().enumerate() {
+            if t.friction != 0.0 {
+                let s = (qd[i] / rate).tanh();
+                dqd[i * n + i] += t.friction / rate * (1.0 - s * s);
+            }
+        }
+        let inverse = DMatrix::from_row_slice(n, n, &m)
+            .cholesky()
+            .map(|c| c.inverse());
+        let Some(inverse) = inverse else {
+            for out in [dqdd_dq, dqdd_dqd, dqdd_dtau] {
+                out.fill(f64::NAN);
+            }
+            return;
+        };
+        let minus = |d: &[f64]| -(&inverse * DMatrix::from_row_slice(n, n, d));
+        for (out, value) in [
+            (dqdd_dq, minus(&dq)),
+            (dqdd_dqd, minus(&dqd)),
+            (dqdd_dtau, inverse.clone()),
+        ] {
+            for i in 0..n {
+                for j in 0..n {
+                    out[i * n + j] = value[(i, j)];
+                }
+            }
+        }
+    }
+
     /// Adds diag(armature) q̈ + g(q) + τ_f(q̇) (exact Coulomb) to `tau`.
     fn add_loads(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
         let n = q.len();
