@@ -1391,6 +1391,23 @@ mod tests {
         assert!(at(3.0) < at(1.0) / 4.0, "{} vs {}", at(3.0), at(1.0));
     }
 
+    /// The eigenvalue of largest modulus of A − BK, A and B of `model`'s linear model F
+    /// (`Dynamics::state_space`, row-major) and K the designed gain, computed here by
+    /// nalgebra's eigenvalue routine, not by the step choice under test.
+    fn fastest_closed_loop_pole(model: &dyn Dynamics, k: &nalgebra::DMatrix<f64>) -> Complex<f64> {
+        let n = model.links();
+        let (mut a, mut b) = (vec![0.0; 4 * n * n], vec![0.0; 2 * n * n]);
+        model.state_space(&mut a, &mut b);
+        let a = nalgebra::DMatrix::from_row_slice(2 * n, 2 * n, &a);
+        let b = nalgebra::DMatrix::from_row_slice(2 * n, n, &b);
+        (a - b * k)
+            .complex_eigenvalues()
+            .iter()
+            .copied()
+            .max_by(|x, y| x.norm().total_cmp(&y.norm()))
+            .unwrap()
+    }
+
     /// The VCUUV with its depth profile scaled by `factor` (0.385: model C peaks at the
     /// ±400 in·lbf of the thesis's Fig. 2-17, and the closed loop reaches −18191 rad/s), its
     /// generated run-time model, trajectory and limits.
@@ -1513,6 +1530,14 @@ mod tests {
             (fastest.re + 18191.4).abs() < 1.0 && fastest.im == 0.0,
             "{fastest}"
         );
+        // −18191.4 rad/s is the fastest eigenvalue of A − BK of this vehicle's model F,
+        // recomputed here: the step is limited by the linear loop's pole.
+        let independent = fastest_closed_loop_pole(&*model, sim.controller.lqr().gain());
+        assert!(
+            (independent.re + 18191.4).abs() < 0.05 && independent.im.abs() < 1e-6,
+            "{independent}"
+        );
+        assert!((fastest - independent).norm() <= 1e-6 * independent.norm());
         assert!(sim.step.within_region());
         // Nominal tracking meets the 1 % spec on both plants.
         for plant in [PlantKind::Linear, PlantKind::Nonlinear] {
@@ -1581,6 +1606,15 @@ mod tests {
         };
         assert_eq!(step, 5e-4);
         assert!((eigenvalue.re + 6604.4).abs() < 1.0, "{eigenvalue}");
+        // −6604.4 rad/s is the fastest eigenvalue of the VCUUV's A − BK (model F, Bryson's LQR),
+        // recomputed here; RK4's real boundary 2.7853 over it is the largest stable step.
+        let independent =
+            fastest_closed_loop_pole(&generated::vcuuv::Model, linear.controller.lqr().gain());
+        assert!(
+            (independent.re + 6604.4).abs() < 0.05 && independent.im.abs() < 1e-6,
+            "{independent}"
+        );
+        assert!((eigenvalue - independent).norm() <= 1e-6 * independent.norm());
         assert!(amplification > 1.0);
         assert!((stable_step * 6604.4 / stability::RK4_REAL_BOUNDARY - 1.0).abs() < 1e-4);
         // |R(−3.3)| = 1.95 per step: from 1e-10 rad to π within a few hundred steps.

@@ -304,7 +304,16 @@ mod tests {
         for _ in 0..20 {
             panel.push(ramp());
         }
-        assert!(Figure::new("f", "t (s)").with(panel).plot().is_ok());
+        let fig = Figure::new("f", "t (s)").with(panel);
+        let plot = fig.plot().unwrap();
+        let colours: Vec<Rgb> = plot.panels[0].lines.iter().map(|l| l.colour).collect();
+        assert_eq!(colours.len(), 20);
+        for (i, c) in colours.iter().enumerate() {
+            assert_eq!(*c, JOINT_PALETTE[i % JOINT_PALETTE.len()], "series {i}");
+        }
+        // Series 17 is the second time round: joint 1's colour again.
+        assert_eq!(colours[16], colours[0]);
+        assert_ne!(colours[15], colours[0]);
 
         let fig = Figure::new("f", "t (s)").with(Panel::new("q (rad)").with(Series::new(
             "huge",

@@ -984,7 +984,28 @@ mod tests {
             eight.render_png(1000, 300),
             Err(FigureError::CanvasSize { .. })
         ));
-        assert!(eight.render_png(1000, 1600).is_ok());
+        // The same eight panels at 1600 px: a 1000 × 1600 image in which every panel's line is
+        // drawn (its probe colour appears in each eighth of the height's plot area).
+        let mut eight = Figure::new("f", "time (s)");
+        for _ in 0..8 {
+            eight.push(
+                Panel::new("q (rad)").with(Series::new("q", [0.0, 1.0], [0.0, 1.0]).rgb(PROBE)),
+            );
+        }
+        let img = decode(&eight.render_png(1000, 1600).unwrap());
+        assert_eq!(img.dimensions(), (1000, 1600));
+        let drawn = pixels_of(&img, PROBE);
+        let rects = plot_rects(&eight.plot().unwrap(), 1000, 1600);
+        assert_eq!(rects.len(), 8);
+        for (k, r) in rects.iter().enumerate() {
+            let inside = drawn.iter().filter(|(x, y)| {
+                (*x as i32) >= r.left
+                    && (*x as i32) < r.left + r.width
+                    && (*y as i32) >= r.top
+                    && (*y as i32) < r.top + r.height
+            });
+            assert!(inside.count() > 50, "panel {} has no line", k + 1);
+        }
     }
 
     #[test]

@@ -441,10 +441,32 @@ fn random_vehicles_get_stabilizing_gains_and_honest_runs() {
         let v = assert_stabilizing_lqr(&dir.0, &geometry);
         assert_eq!(numbers(&v["u_max"]).len(), links);
         for scenario in SCENARIOS {
-            if let Ok(v) = simulate(&dir.0, &geometry, scenario, &["--seconds", "2"]) {
-                assert_eq!(numbers(&v["mean_pos_err"]).len(), links);
-                if scenario == "nominal" {
-                    assert_meets_spec(&v, &format!("{links} links, depth × {scale}"));
+            let what = format!("{links} links, depth × {scale}, {scenario}");
+            match simulate(&dir.0, &geometry, scenario, &["--seconds", "2"]) {
+                Ok(v) => {
+                    assert_eq!(numbers(&v["mean_pos_err"]).len(), links);
+                    if scenario == "nominal" {
+                        assert_meets_spec(&v, &what);
+                    }
+                }
+                // The nominal and noisy runs are the linear plant under the continuous
+                // controller without saturation: A − BK is stable (checked above) and the
+                // inputs bounded, so they cannot diverge. Each other scenario has its own
+                // physical ways to: a controller designed on a model 25 % off can leave the
+                // true loop unstable, saturation can lose an unstable plant, and the 100 Hz
+                // sampled loop (saturated too) can be unstable or lose it.
+                Err(stderr) => {
+                    let cause = match scenario {
+                        "model-over" | "model-under" => "physical: the closed loop is unstable",
+                        "saturation" => "physical: saturation lost control",
+                        // Saturated too.
+                        "digital" if stderr.contains("physical: saturation lost control") => {
+                            "physical: saturation lost control"
+                        }
+                        "digital" => "physical: the 100 Hz sampled loop is unstable",
+                        _ => panic!("{what}: a stable linear loop diverged: {stderr}"),
+                    };
+                    assert!(stderr.contains(cause), "{what}: expected `{cause}`: {stderr}");
                 }
             }
         }
@@ -471,6 +493,30 @@ fn a_step_beyond_rk4s_region_is_numerical_and_saturation_far_too_low_is_physical
     assert!(
         stderr.contains("421.7 µs"),
         "the largest stable step: {stderr}"
+    );
+    // 421.7 µs recomputed: RK4's boundary on the negative real axis (|R(x)| = 1, R the
+    // degree-4 Taylor polynomial of eˣ, found by bisection on [−3, −2.5]: x = −2.7853) over the
+    // fastest eigenvalue of A − BK from `lqr --json` (−6604.4 rad/s, real).
+    let lqr = json(&fishdyn_ok(&dir.0, &["lqr", "--json"]));
+    let (a, b, k) = (matrix(&lqr["A"]), matrix(&lqr["B"]), matrix(&lqr["K"]));
+    let fastest = (&a - &b * &k)
+        .complex_eigenvalues()
+        .iter()
+        .copied()
+        .max_by(|x, y| x.norm().total_cmp(&y.norm()))
+        .unwrap();
+    assert!(fastest.im.abs() < 1e-6 && (fastest.re + 6604.4).abs() < 0.05, "{fastest}");
+    let r = |x: f64| (1.0 + x + x * x / 2.0 + x.powi(3) / 6.0 + x.powi(4) / 24.0).abs();
+    let (mut lo, mut hi) = (-3.0_f64, -2.5_f64);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if r(mid) > 1.0 { lo = mid } else { hi = mid }
+    }
+    let largest = -hi / fastest.norm();
+    assert!(
+        stderr.contains(&format!("{:.1} µs", largest * 1e6)),
+        "the largest stable step {:.1} µs: {stderr}",
+        largest * 1e6
     );
     assert!(!stderr.contains("physical"), "{stderr}");
     // The same step inside the region (0.125 ms) runs and says it was given.

@@ -108,6 +108,29 @@ fn derive_text_and_latex_render() {
     assert!(stdout(&t).contains("H[1,1] = "));
     let l = fishdyn(&["derive", "--links", "3", "--format", "latex"]);
     assert!(stdout(&l).contains(r"\begin{align*}"));
+    // The text and LaTeX listings print the expressions of the JSON listing of the same
+    // command: every entry of H and c, by name.
+    let text = stdout(&t);
+    let v = json(&fishdyn(&["derive", "--format", "json"]));
+    for i in 0..4 {
+        for j in 0..4 {
+            let entry = v["text"]["H"][i][j].as_str().unwrap();
+            let line = format!("H[{},{}] = {entry}", i + 1, j + 1);
+            assert!(text.contains(&line), "`{line}` not in the text listing");
+        }
+        let entry = v["text"]["c"][i].as_str().unwrap();
+        assert!(
+            text.contains(&format!("c[{}] = {entry}", i + 1)),
+            "c[{}] = {entry} not in the text listing",
+            i + 1
+        );
+    }
+    let latex = stdout(&l);
+    let v3 = json(&fishdyn(&["derive", "--links", "3", "--format", "json"]));
+    for i in 0..3 {
+        let entry = v3["latex"]["H"][i][i].as_str().unwrap();
+        assert!(latex.contains(entry), "`{entry}` not in the LaTeX listing");
+    }
 }
 
 #[test]

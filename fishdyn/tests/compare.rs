@@ -152,7 +152,21 @@ fn eval(dir: &Scratch, q: &[f64], qd: &[f64], qdd: &[f64]) -> Value {
         format!("--qd={}", list(qd)),
         format!("--qdd={}", list(qdd)),
     );
-    serde_json::from_str(&fishdyn_ok(&dir.0, &["eval", &q, &qd, &qdd])).expect("eval JSON")
+    // The symbolic reference, not the default (the baked module `compare` itself uses): the
+    // check is then between two derivation paths, not the same code twice.
+    let out: Value = serde_json::from_str(&fishdyn_ok(
+        &dir.0,
+        &["eval", "--evaluator", "symbolic", &q, &qd, &qdd],
+    ))
+    .expect("eval JSON");
+    assert!(
+        out["evaluator"]
+            .as_str()
+            .is_some_and(|e| e.starts_with("symbolic reference")),
+        "eval ran {}",
+        out["evaluator"]
+    );
+    out
 }
 
 fn vector(v: &Value) -> Vec<f64> {

@@ -179,3 +179,193 @@ fn a_bad_history_is_one_error_line() {
         "{err}"
     );
 }
+
+/// u_max by hand, docs/model.md §7's convention: 700 psi × bore area × the lateral offset of
+/// the distal attachment, with the VCUUV's bores (1, 0.75, 0.5, 0.5 in) and offsets (2.3,
+/// 2.144, 1.19, 0.953 in, geometry/vcuuv.toml's points after thesis Table 2.3). Exact
+/// arithmetic on exact inputs: 1e-9 relative is rounding.
+#[test]
+fn actuator_limits_are_pressure_times_area_times_offset() {
+    let v = json(&["hydraulics", "--json"]);
+    let umax = numbers(&v["umax_inlbf"]);
+    let area = |bore: f64| std::f64::consts::FRAC_PI_4 * bore * bore;
+    let hand = [
+        700.0 * area(1.0) * 2.3,
+        700.0 * area(0.75) * 2.144,
+        700.0 * area(0.5) * 1.19,
+        700.0 * area(0.5) * 0.953,
+    ];
+    assert_eq!(umax.len(), 4);
+    for (u, h) in umax.iter().zip(hand) {
+        assert!((u / h - 1.0).abs() < 1e-9, "{u} vs {h} by hand");
+    }
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("{v} is not an array"))
+        .iter()
+        .map(|x| x.as_f64().expect("numbers"))
+        .collect()
+}
+
+/// Trapp 1998, Table C.2 ("Hydraulic Plant Final Summary"), as printed: flow 0.46 gpm max,
+/// 0.35 gpm average; input power 64.5 W peak, 48.7 W average; output power 23.5 W peak,
+/// 18.7 W average; average efficiency 39 %; control current 136 mA peak, 110 mA average.
+const TABLE_C2: [(&str, f64); 9] = [
+    ("flow_gpm_max", 0.46),
+    ("flow_gpm_avg", 0.35),
+    ("power_in_w_peak", 64.5),
+    ("power_in_w_avg", 48.7),
+    ("power_out_w_peak", 23.5),
+    ("power_out_w_avg", 18.7),
+    ("efficiency_avg", 0.39),
+    ("current_ma_peak", 136.0),
+    ("current_ma_avg", 110.0),
+];
+
+/// The Appendix C study against Trapp 1998, Table C.2, and against the table's inputs worked
+/// through by hand.
+///
+/// Table C.2's inputs: 0.5 Hz, maximum torques 950, 500, 200, 150 in·lbf, moment arms 4.76,
+/// 4.76, 3.18, 1.59 in, bores 1 in (hip) and 0.75 in, alternating orientation, 320 psi; C.3:
+/// 30° lag between joints, piston stroke = arm × sin(maximum joint angle), force = moment /
+/// arm, pressure = force / the driving chamber's area; the valve 0.4 gpm at 50 mA and
+/// 1000 psi with Darcy's square root. docs/hydraulics.md's readings: sinusoids, torque leading
+/// the stroke by ψ = 45°, rods 3/8 in (hip) and 5/16 in, amplitudes the gait's peak joint
+/// angles, hip bore-proximal then alternating, current the total Σ|I|.
+///
+/// With s_i = d_i sin θ_i sin x_i, x_i = ωt − (i−1)·30°, and F_i = (τ_i/d_i) sin(x_i + ψ):
+/// * peak force τ_i/d_i (lbf); peak pressure F_i/A_annulus (the driving side reaches the full
+///   force on both strokes when ψ = 45°, and the annulus is the smaller area);
+/// * mean Σ|f| = Σ d_i sin θ_i ω (A_bore + A_annulus)/π (each chamber drives half a period,
+///   mean |cos| over a half period = 2/π);
+/// * mean output power Σ F ṡ = (ω/2) sin ψ Σ τ_i sin θ_i (mean of sin(x + ψ) cos x);
+/// * mean input power 320 psi × mean flow, efficiency = output / input;
+/// * peaks of Σ F ṡ, Σ|f| and Σ|I| and the mean of Σ|I| on a 20 000-point grid of one period.
+///
+/// Tolerance 1e-4 relative: the program samples 4001 instants of 2 s (a peak sampled off its
+/// crest errs by (ω h/2)²/2 ≈ 3e-7; the trapezoid rule on these continuous waveforms by
+/// O(h²) ≈ 1e-7), while a wrong area, rod or arm moves these numbers by a percent or more.
+#[test]
+fn appendix_c_matches_table_c2_and_the_hand_computation() {
+    use std::f64::consts::PI;
+    let v = json(&["hydraulics", "--study", "appendix-c", "--json"]);
+    let t = &v["table_c2"];
+    let get = |k: &str| t[k].as_f64().unwrap_or_else(|| panic!("table_c2.{k}"));
+
+    // The thesis's table, as the program carries it, and the percentages against it.
+    for (key, printed) in TABLE_C2 {
+        assert_eq!(v["thesis_table_c2"][key].as_f64(), Some(printed), "{key}");
+        let percent = v["difference"][format!("{key}_percent")].as_f64().unwrap();
+        let want = 100.0 * (get(key) - printed) / printed;
+        assert!((percent - want).abs() < 1e-9, "{key}: {percent} vs {want}");
+    }
+    // Table C.2 prints the efficiency to two digits, 39 %: the study reproduces it at that
+    // precision (±0.5 percentage points). The other entries differ by the amounts
+    // docs/hydraulics.md states and explains (flows 20 % low); they are held to the hand
+    // computation below instead.
+    assert!(
+        (get("efficiency_avg") - 0.39).abs() <= 0.005,
+        "{}",
+        get("efficiency_avg")
+    );
+
+    // The study's inputs (Table C.2 and docs/hydraulics.md), thesis units.
+    let gait = geometry::Vehicle::vcuuv();
+    let amplitudes = swim::gait::JointTrajectory::from_gait(&gait.links, &gait.gait)
+        .unwrap()
+        .amplitudes()
+        .to_vec();
+    let assumed = numbers(&v["assumptions"]["joint_amplitudes_deg"]);
+    for (a, d) in amplitudes.iter().zip(&assumed) {
+        assert!((a.to_degrees() - d).abs() < 1e-12, "{a} rad vs {d}°");
+    }
+    // docs/hydraulics.md's 1.524°, 3.696°, 6.138°, 16.466°.
+    for (a, d) in amplitudes.iter().zip([1.524, 3.696, 6.138, 16.466]) {
+        assert!((a.to_degrees() - d).abs() < 5e-4, "{}° vs {d}°", a.to_degrees());
+    }
+    let torque = [950.0, 500.0, 200.0, 150.0]; // in·lbf
+    let arm = [4.76, 4.76, 3.18, 1.59]; // in
+    let bore = [1.0, 0.75, 0.75, 0.75]; // in
+    let rod = [0.375, 0.3125, 0.3125, 0.3125]; // in
+    let bore_proximal = [true, false, true, false];
+    let (omega, lag, psi) = (2.0 * PI * 0.5, 30f64.to_radians(), 45f64.to_radians());
+    let (supply_psi, gain, reference_psi) = (320.0, 0.4 / 50.0, 1000.0); // gpm/mA
+    let area = |d: f64| PI / 4.0 * d * d;
+    let a_bore: Vec<f64> = bore.iter().map(|&b| area(b)).collect();
+    let a_annulus: Vec<f64> = bore.iter().zip(&rod).map(|(&b, &r)| area(b) - area(r)).collect();
+    // Units: 1 gal = 231 in³; 1 in·lbf/s = 0.112984829 W; 1 psi·gpm = 6894.757 × 6.30901964e-5 W.
+    let gpm_per_in3_s = 60.0 / 231.0;
+    let watt_per_inlbf_s = 0.112_984_829;
+    let watt_per_psi_gpm = 6894.757 * 6.309_019_64e-5;
+    let stroke: Vec<f64> = (0..4).map(|i| arm[i] * amplitudes[i].sin()).collect(); // in
+
+    let close = |what: &str, got: f64, want: f64| {
+        assert!(
+            (got / want - 1.0).abs() < 1e-4,
+            "{what}: program {got}, by hand {want}"
+        );
+    };
+    let summary = &v["summary"];
+    let force = numbers(&summary["cylinder_force_lbf_peak"]);
+    let pressure = numbers(&summary["cylinder_pressure_psi_peak"]);
+    for i in 0..4 {
+        close(&format!("peak force {}", i + 1), force[i], torque[i] / arm[i]);
+        close(
+            &format!("peak pressure {}", i + 1),
+            pressure[i],
+            torque[i] / arm[i] / a_annulus[i],
+        );
+    }
+    let flow_avg = (0..4)
+        .map(|i| stroke[i] * omega * (a_bore[i] + a_annulus[i]) / PI)
+        .sum::<f64>()
+        * gpm_per_in3_s;
+    close("mean flow", get("flow_gpm_avg"), flow_avg);
+    let out_avg = omega / 2.0
+        * psi.sin()
+        * (0..4).map(|i| torque[i] * amplitudes[i].sin()).sum::<f64>()
+        * watt_per_inlbf_s;
+    close("mean output power", get("power_out_w_avg"), out_avg);
+    let in_avg = supply_psi * flow_avg * watt_per_psi_gpm;
+    close("mean input power", get("power_in_w_avg"), in_avg);
+    close("mean efficiency", get("efficiency_avg"), out_avg / in_avg);
+
+    // Peaks and the current on a fine grid of one period.
+    let points = 20_000;
+    let (mut flow_peak, mut out_peak, mut current_peak, mut current_sum) = (0.0, 0.0, 0.0, 0.0);
+    for k in 0..points {
+        let t = (k as f64 + 0.5) / points as f64 * 2.0;
+        let (mut flow, mut out, mut current) = (0.0, 0.0, 0.0);
+        for i in 0..4 {
+            let x = omega * t - i as f64 * lag;
+            let rate = stroke[i] * omega * x.cos(); // in/s
+            let f = torque[i] / arm[i] * (x + psi).sin(); // lbf
+            let bore_side = (rate >= 0.0) == bore_proximal[i];
+            let a = if bore_side { a_bore[i] } else { a_annulus[i] };
+            let q = a * rate.abs() * gpm_per_in3_s; // gpm
+            let p = f * rate.signum() / a; // psi
+            flow += q;
+            out += f * rate * watt_per_inlbf_s;
+            current += q / gain * (reference_psi / (supply_psi - p)).sqrt();
+        }
+        flow_peak = f64::max(flow_peak, flow);
+        out_peak = f64::max(out_peak, out);
+        current_peak = f64::max(current_peak, current);
+        current_sum += current;
+    }
+    close("peak flow", get("flow_gpm_max"), flow_peak);
+    close("peak output power", get("power_out_w_peak"), out_peak);
+    close(
+        "peak input power",
+        get("power_in_w_peak"),
+        supply_psi * flow_peak * watt_per_psi_gpm,
+    );
+    close("peak current", get("current_ma_peak"), current_peak);
+    close(
+        "mean current",
+        get("current_ma_avg"),
+        current_sum / points as f64,
+    );
+}

@@ -103,8 +103,11 @@ fn json_contract_matches_the_swim_library() {
     for (a, b) in amplitudes.iter().zip(trajectory.amplitudes()) {
         assert!(close(*a, *b), "{a} vs swim {b}");
     }
-    // Table 2.1: peak-to-peak tip amplitude 0.115 body lengths, printed to three decimals
-    // (the embedded θ0 was chosen to reproduce it), so within half a unit of the last digit.
+    // Table 2.1: peak-to-peak tip amplitude 0.115 body lengths, printed to three decimals, so
+    // within half a unit of the last digit. The embedded θ0 was chosen to reproduce it, so
+    // this checks that the chosen θ0 is the one in use, not the kinematics: those are held to
+    // an independent evaluation of Barrett's wave in
+    // `joint_angles_are_the_chord_fit_of_barretts_wave` below.
     let tip = v["tip_excursion_body_lengths"].as_f64().unwrap();
     assert!((tip - 0.115).abs() <= 0.0005, "{tip}");
     // The CSV agrees with the library at every sample (Display of f64 round-trips exactly).
@@ -210,4 +213,77 @@ fn bad_flags_exit_2_with_one_line_naming_the_flag() {
             .count(),
         1
     );
+}
+
+/// Joints 2–4 on Barrett's travelling wave y(x, t) = (c1 x + c2 x²) sin(kx − ωt) (thesis eqs
+/// 2.1–2.2, docs/model.md §3.1; Table 2.1's c1 = 0.00372, c2 = 0.002 /in, λ = 109.2 in, x in
+/// inches aft of joint 1, 1.0 Hz), each the point of the wave at the link's length (Table 2.2:
+/// 11.45, 11.20, 10.33 in) from the joint before, found here by bisection; the relative angles
+/// q1..q3 between those chords. Returns q1..q3 at time t, rad.
+fn barrett_chord_angles(t: f64) -> [f64; 3] {
+    use std::f64::consts::PI;
+    let (c1, c2, k, omega) = (0.00372, 0.002, 2.0 * PI / 109.2, 2.0 * PI * 1.0);
+    let y = |x: f64| (c1 * x + c2 * x * x) * (k * x - omega * t).sin();
+    let (mut px, mut py) = (0.0_f64, 0.0_f64);
+    let (mut previous, mut q) = (0.0, [0.0; 3]);
+    for (i, l) in [11.45, 11.20, 10.33].into_iter().enumerate() {
+        // g(X) = |(X, y(X)) − p|² − l² is negative at X = px and positive at px + l.
+        let g = |x: f64| (x - px).powi(2) + (y(x) - py).powi(2) - l * l;
+        let (mut lo, mut hi) = (px, px + l);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if g(mid) < 0.0 { lo = mid } else { hi = mid }
+        }
+        let (x, yx) = (0.5 * (lo + hi), y(0.5 * (lo + hi)));
+        let theta = (yx - py).atan2(x - px);
+        q[i] = theta - previous;
+        previous = theta;
+        (px, py) = (x, yx);
+    }
+    q
+}
+
+/// The joint angles the command writes are the chord fit of Barrett's wave, evaluated here
+/// independently of `swim` (a quantity nobody tuned, unlike the tip excursion): at every
+/// sample of one period, to 1e-8 rad (the series' truncation, which the command prints, is
+/// below 1e-9 rad; the bisection is exact to rounding), and the peak |q_i| in the JSON is the
+/// wave's (docs/model.md §3: 1.52°, 3.70°, 6.14°) to within the sampling of its crest.
+#[test]
+fn joint_angles_are_the_chord_fit_of_barretts_wave() {
+    let dir = Scratch::new("kin-barrett");
+    let stdout = fishdyn_ok(
+        &dir.0,
+        &["kinematics", "--json", "--rate", "100", "--out", &dir.arg("out")],
+    );
+    let v: Value = serde_json::from_str(&stdout).expect("JSON");
+    let (_, rows) = read_csv(&dir.join("out/kinematics.csv"));
+    assert_eq!(rows.len(), 101);
+    for row in &rows {
+        let q = barrett_chord_angles(row[0]);
+        for j in 0..3 {
+            assert!(
+                (row[1 + j] - q[j]).abs() < 1e-8,
+                "t = {}, q{}: {} vs the wave's {}",
+                row[0],
+                j + 1,
+                row[1 + j],
+                q[j]
+            );
+        }
+    }
+    // 4000 instants: the sampled crest is within (π/4000)²/2 ≈ 3e-7 of the peak.
+    let mut peak = [0.0_f64; 3];
+    for k in 0..4000 {
+        let q = barrett_chord_angles(k as f64 / 4000.0);
+        for j in 0..3 {
+            peak[j] = peak[j].max(q[j].abs());
+        }
+    }
+    let amplitudes = &v["amplitude_rad"];
+    for j in 0..3 {
+        let a = amplitudes[j].as_f64().unwrap();
+        assert!((a / peak[j] - 1.0).abs() < 1e-6, "joint {}: {a} vs {}", j + 1, peak[j]);
+        let degrees = [1.52, 3.70, 6.14][j];
+        assert!((peak[j].to_degrees() - degrees).abs() <= 0.005, "{}", peak[j].to_degrees());
+    }
 }

@@ -5,9 +5,11 @@
 //! * opened in a real headless browser (Debian's `chromium`, which `.ci/run` installs):
 //!   `tests/browser/check.js` is injected into a copy of the page and reports whether every
 //!   figure decoded, every contents link landed on its section, and the console stayed free
-//!   of errors. Without `chromium` on the PATH this part is skipped with a message on
-//!   standard error, unless `FISHDYN_REQUIRE_BROWSER` is set (as `.ci/run` sets it), when
-//!   its absence fails the test.
+//!   of errors. The browser is `FISHDYN_BROWSER` when set, else the first name of
+//!   `tests/browser/names` on the PATH (the list `.ci/run` also reads). Without one this part
+//!   is skipped with a message written straight to the process's standard error, so that the
+//!   harness shows it, unless `FISHDYN_REQUIRE_BROWSER` is set (as `.ci/run` sets it, and
+//!   `.ci/run` itself stops when no browser can be installed), when its absence fails the test.
 
 mod common;
 #[path = "common/html.rs"]
@@ -77,12 +79,38 @@ fn check_parsed(dir: &Path, page_html: &str) {
     }
 }
 
-/// `chromium`'s path, if it is installed.
-fn chromium() -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .flat_map(|d| ["chromium", "chromium-browser"].map(|n| d.join(n)))
-        .find(|p| p.is_file())
+/// The names a headless browser may go by, one a line; `.ci/run` reads the same file.
+const BROWSER_NAMES: &str = include_str!("browser/names");
+
+/// The browser to run: `FISHDYN_BROWSER` (a path, or a name looked up on the PATH) when set,
+/// else the first of [`BROWSER_NAMES`] on the PATH. `Err` says why there is none.
+fn chromium() -> Result<PathBuf, String> {
+    let on_path = |name: &str| -> Option<PathBuf> {
+        let path = std::env::var_os("PATH")?;
+        std::env::split_paths(&path)
+            .map(|d| d.join(name))
+            .find(|p| p.is_file())
+    };
+    if let Some(chosen) = std::env::var_os("FISHDYN_BROWSER") {
+        let chosen = PathBuf::from(chosen);
+        return if chosen.is_file() {
+            Ok(chosen)
+        } else {
+            on_path(&chosen.to_string_lossy()).ok_or_else(|| {
+                format!(
+                    "FISHDYN_BROWSER is `{}`, which is neither a file nor on the PATH",
+                    chosen.display()
+                )
+            })
+        };
+    }
+    let names: Vec<&str> = BROWSER_NAMES.split_whitespace().collect();
+    names.iter().find_map(|n| on_path(n)).ok_or_else(|| {
+        format!(
+            "none of {} is on the PATH (`apt-get install chromium`, or set FISHDYN_BROWSER)",
+            names.join(", ")
+        )
+    })
 }
 
 /// Decodes the three escapes a text node gets when the DOM is serialized.
@@ -154,16 +182,22 @@ fn the_report_html_is_well_formed_and_works_in_a_browser() {
     let page_html = std::fs::read_to_string(out.join("report.html")).unwrap();
     check_parsed(&out, &page_html);
 
-    let Some(chromium) = chromium() else {
-        assert!(
-            std::env::var_os("FISHDYN_REQUIRE_BROWSER").is_none(),
-            "FISHDYN_REQUIRE_BROWSER is set but chromium is not on the PATH"
-        );
-        eprintln!(
-            "SKIPPED the headless-browser check of report.html: `chromium` is not installed \
-             (`apt-get install chromium`; .ci/run installs it)"
-        );
-        return;
+    let chromium = match chromium() {
+        Ok(path) => path,
+        Err(why) => {
+            assert!(
+                std::env::var_os("FISHDYN_REQUIRE_BROWSER").is_none(),
+                "FISHDYN_REQUIRE_BROWSER is set but there is no browser: {why}"
+            );
+            // Written to the process's standard error, not through `eprintln!`, which the
+            // test harness captures and shows only for a failing test: the skip is seen.
+            use std::io::Write as _;
+            let _ = writeln!(
+                std::io::stderr().lock(),
+                "SKIPPED the headless-browser check of report.html: {why}; .ci/run requires it"
+            );
+            return;
+        }
     };
     let v = browser_verdict(&chromium, &dir.0, &page_html);
     let figures = v["figures"].as_u64().unwrap();

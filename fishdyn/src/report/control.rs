@@ -370,6 +370,17 @@ pub fn tracking(
     doc: &mut Document,
     progress: &dyn Fn(&str),
 ) -> Result<(), CliError> {
+    tracking_runs(ctx, doc, progress, &RUNS.iter().collect::<Vec<_>>())?;
+    digital_rates(ctx, doc, progress)
+}
+
+/// The computed-torque runs `runs` (of [`RUNS`]): their summary table, figures and finding.
+fn tracking_runs(
+    ctx: &mut Context,
+    doc: &mut Document,
+    progress: &dyn Fn(&str),
+    runs: &[&Run],
+) -> Result<(), CliError> {
     doc.heading(
         2,
         "5. Computed-torque tracking and its robustness (thesis §3.6, Figs. 3-8 to 3-27)",
@@ -404,7 +415,7 @@ pub fn tracking(
     );
     let mut sections = Vec::new();
     let mut spec_met = Vec::new();
-    for run in &RUNS {
+    for &run in runs {
         progress(&format!("simulating: {}", run.label));
         let (sim, diverged) = run_or_show_divergence(ctx, run)?;
         let plant = match run.plant {
@@ -574,7 +585,7 @@ pub fn tracking(
             failed.join("; ")
         }
     ));
-    digital_rates(ctx, doc, progress)
+    Ok(())
 }
 
 /// Sample rates of the digital-controller study, Hz (each a whole number of 0.25 ms steps).
@@ -694,4 +705,139 @@ fn digital_rates(
     ));
     ctx.findings.push(format!("Digital controller: {text}"));
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::testing::{cell, number, table, text, vcuuv};
+    use super::*;
+    use nalgebra::DMatrix;
+
+    /// The gains in the table solve the Riccati equation with Bryson's weights built here
+    /// from the thesis's bounds (0.1 rad, 0.1 rad/s, the actuator limits u_max):
+    /// Q = diag(1/0.1²), R = diag(1/u_max²), AᵀP + PA − PBR⁻¹BᵀP + Q = 0 and K = R⁻¹BᵀP; the
+    /// closed-loop poles printed are the eigenvalues of A − BK computed here.
+    #[test]
+    fn gains_solve_the_riccati_equation_and_poles_are_those_of_the_loop() {
+        let (mut ctx, _dir) = vcuuv("control-lqr");
+        let mut doc = Document::default();
+        lqr(&mut ctx, &mut doc).unwrap();
+        let n = ctx.vehicle.links.len();
+        let (a, b) = (ctx.linear.a().clone(), ctx.linear.b().clone());
+        let p = ctx.controller.lqr().riccati().p().clone();
+        let q = DMatrix::from_diagonal_element(2 * n, 2 * n, 1.0 / 0.01);
+        let r_inv = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+            n,
+            ctx.limits.u_max().iter().map(|u| u * u),
+        ));
+        let residual = a.transpose() * &p + &p * &a - &p * &b * &r_inv * b.transpose() * &p + &q;
+        assert!(
+            residual.amax() <= 1e-8 * q.amax().max((&p * &a).amax()),
+            "Riccati residual {}",
+            residual.amax()
+        );
+        let k = &r_inv * b.transpose() * &p;
+        let t = table(&doc, "Computed-torque feedback gains");
+        for i in 0..n {
+            let row = format!("{}", i + 1);
+            let kp: Vec<f64> = cell(t, &row, "K_p, this model")
+                .split(", ")
+                .map(number)
+                .collect();
+            let kd: Vec<f64> = cell(t, &row, "K_d, this model")
+                .split(", ")
+                .map(number)
+                .collect();
+            for j in 0..n {
+                // Whole in·lbf/rad: within 0.5 of the value.
+                assert!((kp[j] - k[(i, j)] / IN_LBF).abs() <= 0.5 + 1e-9, "K_p[{i}][{j}]");
+                assert!(
+                    (kd[j] - k[(i, n + j)] / IN_LBF).abs() <= 0.5 + 1e-9,
+                    "K_d[{i}][{j}]"
+                );
+            }
+        }
+        // The thesis column is docs/model.md §8's reading of the scan: K_prop row 1 begins
+        // with the thesis's hip gain.
+        assert_eq!(
+            cell(t, "1", "K_prop, thesis").split(", ").next().map(number),
+            Some(THESIS_K_PROP_IN_LBF[0][0].round())
+        );
+        let closed = (&a - &b * &k).complex_eigenvalues();
+        let words = text(&doc);
+        for pole in closed.iter() {
+            assert!(pole.re < 0.0, "{pole}");
+            let printed = super::super::complex(*pole);
+            let conjugate = super::super::complex(pole.conj());
+            assert!(
+                words.contains(&printed) || words.contains(&conjugate),
+                "pole {printed} not in the paragraph"
+            );
+        }
+    }
+
+    /// Mean |e_q|, max |e_q| and peak |u|/u_max of the nominal run and of the +25 % model
+    /// run, recomputed from the histories the section writes (every 2.5 ms; the section's
+    /// metrics sample every 0.25 ms): within 2 % for the means (the record grid is ten times
+    /// coarser on smooth periodic errors; printed to three digits), the maximum at most the
+    /// true one. A different model error changes the cells.
+    #[test]
+    fn tracking_metrics_are_those_of_the_written_histories() {
+        let (mut ctx, _dir) = vcuuv("control-tracking");
+        let mut doc = Document::default();
+        let runs = [&RUNS[0], &RUNS[4]];
+        tracking_runs(&mut ctx, &mut doc, &|_| {}, &runs).unwrap();
+        let t = table(&doc, "Tracking metrics per run");
+        let n = ctx.vehicle.links.len();
+        let mut means = Vec::new();
+        for run in &runs {
+            let csv = std::fs::read_to_string(ctx.dir.join(format!("{}.csv", run.stem))).unwrap();
+            let mut lines = csv.lines();
+            let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+            let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+            let rows: Vec<Vec<f64>> = lines
+                .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+                .collect();
+            let list = |c: &str| -> Vec<f64> { cell(t, run.label, c).split(", ").map(number).collect() };
+            let (mean_cell, max_cell) = (list("mean |e_q| (rad)"), list("max |e_q| (rad)"));
+            let mut usage = 0.0_f64;
+            for j in 0..n {
+                let (qd, q, u) = (
+                    col(&format!("q_desired{}_rad", j + 1)),
+                    col(&format!("q{}_rad", j + 1)),
+                    col(&format!("u{}_Nm", j + 1)),
+                );
+                let e: Vec<f64> = rows.iter().map(|r| (r[qd] - r[q]).abs()).collect();
+                let mean = e.iter().sum::<f64>() / e.len() as f64;
+                let max = e.iter().fold(0.0_f64, |m, x| m.max(*x));
+                assert!(
+                    (mean_cell[j] / mean - 1.0).abs() < 0.02,
+                    "{} joint {}: {} vs {mean} from the history",
+                    run.label,
+                    j + 1,
+                    mean_cell[j]
+                );
+                assert!(
+                    max <= max_cell[j] * (1.0 + 5e-3) && max >= 0.9 * max_cell[j],
+                    "{} joint {}: max {} vs {max}",
+                    run.label,
+                    j + 1,
+                    max_cell[j]
+                );
+                let peak = rows.iter().fold(0.0_f64, |m, r| m.max(r[u].abs()));
+                usage = usage.max(peak / ctx.limits.u_max()[j]);
+            }
+            let usage_cell = number(cell(t, run.label, "peak |u| / u_max"));
+            assert!(
+                usage <= usage_cell + 0.005 && usage >= 0.95 * usage_cell,
+                "{}: {usage} vs {usage_cell}",
+                run.label
+            );
+            means.push(mean_cell);
+        }
+        assert!(
+            (means[0][0] / means[1][0] - 1.0).abs() > 0.05,
+            "model error left the metrics unchanged: {means:?}"
+        );
+    }
 }

@@ -448,3 +448,73 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
 fn relation(ours: f64, reference: f64) -> String {
     format!("{:.2} times", ours / reference)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::testing::{cell, number, table, vcuuv};
+    use super::*;
+
+    /// A run's CSV as (header, rows).
+    fn read(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+        let text = std::fs::read_to_string(path).unwrap();
+        let mut lines = text.lines();
+        let header = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .map(str::to_owned)
+            .collect();
+        let rows = lines
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        (header, rows)
+    }
+
+    /// The steady-state cells recomputed from the traces the section writes: over the whole
+    /// periods of each run's second half, the mean surge (m/s, and per body length) and the
+    /// change of heading over the window's duration (°/s); a tail bias of ±10° turns the
+    /// vehicle at mirror-image rates (the vehicle is symmetric, so only the gait's phase
+    /// differs between the two).
+    #[test]
+    fn steady_state_cells_are_those_of_the_traces() {
+        let (mut ctx, _dir) = vcuuv("free");
+        let mut doc = Document::default();
+        section(&mut ctx, &mut doc).unwrap();
+        let t = table(&doc, "Steady state of each run");
+        let period = 1.0 / ctx.vehicle.gait.frequency;
+        let body = ctx.vehicle.gait.body_length;
+        let mut rates = Vec::new();
+        for (stem, label) in [
+            ("free_gait", "gait, no bias".to_owned()),
+            ("free_bias_plus10", format!("tail bias +{BIAS_DEG}°")),
+            ("free_bias_minus10", format!("tail bias −{BIAS_DEG}°")),
+        ] {
+            let (header, rows) = read(&ctx.dir.join(format!("{stem}.csv")));
+            let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+            let (time, surge, heading) = (col("t_s"), col("surge_m_s"), col("heading_deg"));
+            let end = rows.last().unwrap()[time];
+            let periods = ((end - 0.5 * end) / period).floor().max(1.0);
+            let start = end - periods * period;
+            let window: Vec<&Vec<f64>> = rows
+                .iter()
+                .filter(|r| r[time] >= start - 1e-9)
+                .collect();
+            let speed = window.iter().map(|r| r[surge]).sum::<f64>() / window.len() as f64;
+            let first = window[0];
+            let last = window[window.len() - 1];
+            let rate = (last[heading] - first[heading]) / (last[time] - first[time]);
+            let got = number(cell(t, &label, "speed (m/s)"));
+            assert!((got - speed).abs() <= 5e-4 + 1e-3 * speed, "{label}: {got} vs {speed}");
+            let got = number(cell(t, &label, "speed (body lengths/s)"));
+            assert!((got - speed / body).abs() <= 5e-4 + 1e-3 * speed / body);
+            let got = number(cell(t, &label, "turn rate (°/s)"));
+            assert!((got - rate).abs() <= 5e-3 + 1e-3 * rate.abs(), "{label}: {got} vs {rate}");
+            rates.push(got);
+        }
+        assert!(rates[1].abs() > 1.0, "{rates:?}");
+        assert!(
+            (rates[1] + rates[2]).abs() <= 0.05 * rates[1].abs(),
+            "±10° bias should turn at mirror-image rates: {rates:?}"
+        );
+    }
+}

@@ -324,41 +324,227 @@ pub fn section(doc: &mut Document) -> Result<(), CliError> {
 mod tests {
     use super::*;
 
-    /// The numbers the table states, as docs/model.md and the geometry file record them
-    /// (typed from there, not from this code): each must come out of the computation.
-    #[test]
-    fn the_stated_numbers_are_the_computed_ones() {
+    /// The row on `topic`, as "what the thesis leaves open | fishdyn's choice".
+    fn row(topic: &str) -> String {
         let rows = interpretations().unwrap();
-        let text: String = rows
+        let (_, open, choice, _) = rows
             .iter()
-            .map(|(t, o, c, _)| format!("{t}: {o} | {c}\n"))
-            .collect();
-        for stated in [
-            "sea water, 1025 kg/m³",
+            .find(|(t, ..)| *t == topic)
+            .unwrap_or_else(|| panic!("no row `{topic}`"));
+        format!("{open} | {choice}")
+    }
+
+    /// Asserts that the row on `topic` states `stated`.
+    #[track_caller]
+    fn states(topic: &str, stated: &str) {
+        let text = row(topic);
+        assert!(
+            text.contains(stated),
+            "`{stated}` not in the row `{topic}`: {text}"
+        );
+    }
+
+    // Each number below is typed from docs/model.md, docs/hydraulics.md, the geometry file
+    // or the thesis, or computed here independently of the code that prints it.
+
+    #[test]
+    fn water_density() {
+        // geometry/vcuuv.toml's rho, docs/model.md §2.
+        states("water density", "sea water, 1025 kg/m³");
+    }
+
+    #[test]
+    fn forward_speed() {
+        // 0.656 body lengths/s × 86 in × 0.0254 m/in = 1.433 m/s (docs/model.md §3).
+        assert!((0.656_f64 * 86.0 * 0.0254 - 1.433).abs() < 5e-4);
+        states(
+            "forward speed U",
             "U = 0.656 body lengths/s at 1.0 Hz (Dewar and Graham), 1.433 m/s for the 86 in body",
-            "−17.19° (−0.300 rad)",
+        );
+    }
+
+    #[test]
+    fn fin_amplitude_and_phase() {
+        // docs/model.md §3: θ0 = −0.300 rad = −17.19°, ψ = 85°, Table 2.1's 0.115.
+        assert!((-0.3_f64.to_degrees() + 17.19).abs() < 5e-3);
+        states("caudal fin motion", "−17.19° (−0.300 rad)");
+        states(
+            "caudal fin motion",
             "Table 2.1's 0.115 body-length excursion",
-            "ψ = 85°",
+        );
+        states("caudal fin motion", "ψ = 85°");
+    }
+
+    #[test]
+    fn joint_amplitudes() {
+        // docs/model.md §3's chord-fit estimate.
+        states(
+            "joint amplitudes",
             "the chord fit (1.52°, 3.70°, 6.14°, 16.47° for the VCUUV)",
+        );
+    }
+
+    #[test]
+    fn assumed_rods() {
+        // geometry/vcuuv.toml: rod = 0.5 (1.0 in bore) and 0.375 (0.75 in bore).
+        states(
+            "rods of the 1.0 and 0.75 in bores",
             "0.5 in and 0.375 in in the geometry file",
-            "the moment arm of the 700 psi limits",
-            "table within 0.2 %",
+        );
+    }
+
+    #[test]
+    fn actuator_limit_agreement() {
+        states("actuator limits u_max", "the moment arm of the 700 psi limits");
+        // By hand: 700 psi × (π/4) bore² × lateral offset (bores 1, 0.75, 0.5, 0.5 in; offsets
+        // 2.3, 2.144, 1.19, 0.953 in) against the thesis's 1265, 661.8, 163.6, 131.0 in·lbf:
+        // the largest difference is actuator 2's, 663.03 vs 661.8, 0.19 %.
+        let area = |b: f64| std::f64::consts::FRAC_PI_4 * b * b;
+        let ours = [
+            700.0 * area(1.0) * 2.3,
+            700.0 * area(0.75) * 2.144,
+            700.0 * area(0.5) * 1.19,
+            700.0 * area(0.5) * 0.953,
+        ];
+        let worst = ours
+            .iter()
+            .zip([1265.0, 661.8, 163.6, 131.0])
+            .map(|(o, t)| 100.0 * (o - t).abs() / t)
+            .fold(0.0, f64::max);
+        let expected = format!("table within {worst:.1} %");
+        assert_eq!(expected, "table within 0.2 %");
+        states("actuator limits u_max", &expected);
+    }
+
+    #[test]
+    fn integrator_weights() {
+        // docs/model.md §7.
+        states(
+            "integrator LQR weights",
             "0.1 rad·s, with 0.1 rad and 0.1 rad/s",
-            "cover the whole 5 s",
-            "20 levels of 12 bits over ±0.5 rad = 0.00488 rad, velocity noise 10 times",
+        );
+    }
+
+    #[test]
+    fn metrics_window() {
+        // docs/model.md §8: 5 s runs.
+        states("initial state and metrics window", "cover the whole 5 s");
+    }
+
+    #[test]
+    fn sensor_noise() {
+        // docs/model.md §8: 20 levels of a 12-bit converter over ±0.5 rad: 20 × 1/4096 rad.
+        let levels = format!("{:.5}", 20.0 * 1.0 / 4096.0);
+        assert_eq!(levels, "0.00488");
+        states(
+            "sensor noise",
+            &format!("20 levels of 12 bits over ±0.5 rad = {levels} rad, velocity noise 10 times"),
+        );
+        states(
+            "sensor noise",
             "resampled every 1 ms, seed 1998; high noise 0.02 rad and 0.2 rad/s",
-            "a +150 in·lbf step on joint 4 from 2.5 s",
-            "scaled by 1.25 or 0.75",
+        );
+    }
+
+    #[test]
+    fn fin_disturbance() {
+        // docs/model.md §8, thesis Fig. 3-13.
+        states("fin disturbance", "a +150 in·lbf step on joint 4 from 2.5 s");
+    }
+
+    #[test]
+    fn model_error() {
+        // Thesis §3.6.2: 25 % over and under.
+        states("model error", "scaled by 1.25 or 0.75");
+    }
+
+    #[test]
+    fn digital_controller() {
+        // docs/model.md §8.
+        states(
+            "digital controller",
             "100 Hz zero-order hold, 12-bit quantizer over ±0.5 rad",
-            // docs/model.md §8.3's bound (3.1e-10 rad), Appendix C's 30° lag and 320 psi
-            // (thesis), docs/hydraulics.md's 45° phase and 3/8, 5/16 in rods.
-            "within 3.058e-10 rad of the series",
+        );
+    }
+
+    /// The look-up table's bound h⁴/384 · max_i Σ_k (kω)⁴ |c_(i,k)|, h = T/256, computed here
+    /// from a discrete Fourier transform of the exact chord fit's joint angles (1024 samples
+    /// of one period, harmonics 1 to 64), not from the series the table reads; docs/model.md
+    /// §8.3 and control/src/feedforward.rs state 3.1e-10 rad.
+    #[test]
+    fn feedforward_bound() {
+        let v = Vehicle::vcuuv();
+        let trajectory = JointTrajectory::from_gait(&v.links, &v.gait).unwrap();
+        let chord = trajectory.chord_fit();
+        let period = 1.0 / v.gait.frequency;
+        let omega = 2.0 * std::f64::consts::PI * v.gait.frequency;
+        let m = 1024;
+        let samples: Vec<Vec<f64>> = (0..m)
+            .map(|k| {
+                chord
+                    .shape(k as f64 / m as f64 * period)
+                    .unwrap()
+                    .relative_angles()
+            })
+            .collect();
+        let n = samples[0].len();
+        let fourth = (0..n)
+            .map(|i| {
+                (1..=64)
+                    .map(|h| {
+                        let (mut re, mut im) = (0.0, 0.0);
+                        for (k, q) in samples.iter().enumerate() {
+                            let phase = 2.0 * std::f64::consts::PI * (h * k) as f64 / m as f64;
+                            re += q[i] * phase.cos();
+                            im += q[i] * phase.sin();
+                        }
+                        // Amplitude of harmonic h: 2|X_h|/M.
+                        let amplitude = 2.0 * re.hypot(im) / m as f64;
+                        (h as f64 * omega).powi(4) * amplitude
+                    })
+                    .sum::<f64>()
+            })
+            .fold(0.0, f64::max);
+        let bound = (period / 256.0).powi(4) / 384.0 * fourth;
+        assert!((bound / 3.1e-10 - 1.0).abs() < 0.02, "{bound:e}");
+        states(
+            "feedforward",
+            &format!("a 256-sample periodic cubic-Hermite table with exact slopes, within {} rad of the series", num(bound)),
+        );
+    }
+
+    #[test]
+    fn appendix_c_lag_and_phase() {
+        // Thesis C.3: 30° between joints; docs/hydraulics.md: ψ = 45°.
+        states(
+            "Appendix C waveforms and amplitudes",
             "sinusoids with 30.00° lag",
+        );
+        states(
+            "Appendix C waveforms and amplitudes",
             "leading displacement by 45.00°",
+        );
+    }
+
+    #[test]
+    fn appendix_c_rods_and_pressure() {
+        // docs/hydraulics.md: 3/8 in and 5/16 in rods; thesis Table C.2: 320 psi.
+        states(
+            "Appendix C rods and current",
             "0.375, 0.3125, 0.3125, 0.3125 in rods",
-            "let 320 psi drive",
-        ] {
-            assert!(text.contains(stated), "`{stated}` not in:\n{text}");
-        }
+        );
+        states("Appendix C rods and current", "let 320 psi drive");
+    }
+
+    #[test]
+    fn table_c2_speed() {
+        // docs/model.md §12.10: U · 0.5 Hz / 1.0 Hz with U = 0.656 × 86 in/s (thesis Table
+        // C.2's 0.5 Hz): 0.656 × 86 × 0.0254 × 0.5 = 0.71649 m/s.
+        let speed = 0.656 * 86.0 * 0.0254 * 0.5;
+        assert!((speed - 0.7165_f64).abs() < 5e-5);
+        states(
+            "Table C.2's torques",
+            "the speed scaled with the frequency, 0.7165 m/s at 0.5 Hz",
+        );
     }
 }

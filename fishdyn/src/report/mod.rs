@@ -206,15 +206,9 @@ pub fn write(geometry: &GeometryArgs, out: &Path) -> Result<Written, CliError> {
     })
 }
 
-/// Builds the whole report; returns the context and the number of files written.
-fn build(
-    geometry: &GeometryArgs,
-    out: &Path,
-    progress: &Progress,
-) -> Result<(Context, usize), CliError> {
-    progress.step("model");
-    let vehicle = geometry.load()?;
-    let embedded = geometry.is_embedded();
+/// What the sections work from for `vehicle` (`embedded`: the embedded VCUUV), writing into
+/// `out`, created if missing.
+fn context(vehicle: Vehicle, embedded: bool, out: &Path) -> Result<Context, CliError> {
     // From [actuators] or the cylinders; with neither, refused before anything is written.
     let limits = limits(&vehicle)?;
     let (model, linear) = linear_model(&vehicle)?;
@@ -222,7 +216,7 @@ fn build(
     let controller = ComputedTorque::design(&linear, &limits, &JointErrorBounds::THESIS)
         .map_err(|e| CliError::Numeric(e.to_string()))?;
     output_dir(out)?;
-    let mut ctx = Context {
+    Ok(Context {
         vehicle,
         embedded,
         model,
@@ -233,7 +227,17 @@ fn build(
         dir: out.to_path_buf(),
         findings: Vec::new(),
         files: Vec::new(),
-    };
+    })
+}
+
+/// Builds the whole report; returns the context and the number of files written.
+fn build(
+    geometry: &GeometryArgs,
+    out: &Path,
+    progress: &Progress,
+) -> Result<(Context, usize), CliError> {
+    progress.step("model");
+    let mut ctx = context(geometry.load()?, geometry.is_embedded(), out)?;
     let mut body = Document::default();
     model::section(&mut ctx, &mut body)?;
     progress.step("kinematics");
@@ -311,6 +315,114 @@ fn write_file(path: &Path, text: &str) -> Result<(), CliError> {
         path: path.display().to_string(),
         source,
     })
+}
+
+/// What the sections' unit tests share: a context on a vehicle in a scratch folder, and the
+/// look-up of a rendered table's cells.
+#[cfg(test)]
+pub(crate) mod testing {
+    use super::document::{Block, Document, Table};
+    use super::{Context, context};
+    use geometry::Vehicle;
+    use std::path::PathBuf;
+
+    /// A scratch folder, removed when dropped.
+    pub struct Scratch(pub PathBuf);
+
+    impl Drop for Scratch {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    /// The context of `vehicle` (`embedded`: treat it as the embedded VCUUV, whose thesis
+    /// columns then appear) writing into a fresh scratch folder named after `tag`.
+    pub fn context_of(vehicle: Vehicle, embedded: bool, tag: &str) -> (Context, Scratch) {
+        let dir = std::env::temp_dir().join(format!(
+            "fishdyn-report-unit-{}-{tag}",
+            std::process::id()
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+        let ctx = context(vehicle, embedded, &dir).expect("report context");
+        (ctx, Scratch(dir))
+    }
+
+    /// The embedded VCUUV's context.
+    pub fn vcuuv(tag: &str) -> (Context, Scratch) {
+        context_of(Vehicle::vcuuv(), true, tag)
+    }
+
+    /// The tables of `doc`, in order.
+    pub fn tables(doc: &Document) -> Vec<&Table> {
+        doc.blocks
+            .iter()
+            .filter_map(|b| match b {
+                Block::Table(t) => Some(t),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The table whose caption starts with `caption`.
+    #[track_caller]
+    pub fn table<'a>(doc: &'a Document, caption: &str) -> &'a Table {
+        tables(doc)
+            .into_iter()
+            .find(|t| t.caption.starts_with(caption))
+            .unwrap_or_else(|| panic!("no table `{caption}…`"))
+    }
+
+    /// The cell of `table` in the row whose first cell is `row` and the column headed `column`.
+    #[track_caller]
+    pub fn cell<'a>(table: &'a Table, row: &str, column: &str) -> &'a str {
+        let c = table
+            .header
+            .iter()
+            .position(|h| h == column)
+            .unwrap_or_else(|| panic!("no column `{column}` in {:?}", table.header));
+        let r = table
+            .rows
+            .iter()
+            .find(|r| r[0] == row)
+            .unwrap_or_else(|| panic!("no row `{row}` in `{}`", table.caption));
+        &r[c]
+    }
+
+    /// The paragraphs of `doc`, joined by newlines.
+    pub fn text(doc: &Document) -> String {
+        doc.blocks
+            .iter()
+            .filter_map(|b| match b {
+                Block::Paragraph(p) => Some(p.as_str()),
+                _ => None,
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+
+    /// The number a cell starts with (`"1265"`, `"-1.000e-7"`, `"0.115 body lengths"`).
+    #[track_caller]
+    pub fn number(cell: &str) -> f64 {
+        let end = cell
+            .find(|c: char| !(c.is_ascii_digit() || "+-.eE".contains(c)))
+            .unwrap_or(cell.len());
+        cell[..end]
+            .parse()
+            .unwrap_or_else(|e| panic!("`{cell}` does not start with a number: {e}"))
+    }
+
+    /// Asserts that `cell`, printed with `digits` significant digits, is `value` rounded: within
+    /// half a unit of its last digit (and a little more for the rounding of the test's own
+    /// arithmetic).
+    #[track_caller]
+    pub fn printed(cell: &str, value: f64, digits: i32) {
+        let got = number(cell);
+        let unit = 10f64.powi(value.abs().log10().floor() as i32 - (digits - 1));
+        assert!(
+            (got - value).abs() <= 0.5 * unit * (1.0 + 1e-9) + 1e-12 * value.abs(),
+            "cell `{cell}` is not {value} to {digits} digits"
+        );
+    }
 }
 
 #[cfg(test)]

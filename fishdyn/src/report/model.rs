@@ -201,3 +201,142 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::testing::{cell, context_of, printed, table, text, vcuuv};
+    use super::*;
+    use nalgebra::DMatrix;
+
+    /// H(0) of a straight chain, by hand: H_ij = Σ_{k ≥ max(i,j)} I_k + m_k (x_k − X_i)(x_k − X_j)
+    /// with X_i joint i's distance aft of joint 1 and x_k link k's centroid's (every link
+    /// along one line, so the cross terms are products of distances).
+    fn straight_inertia(v: &geometry::Vehicle) -> DMatrix<f64> {
+        let n = v.links.len();
+        let mut joint = vec![0.0; n];
+        for k in 1..n {
+            joint[k] = joint[k - 1] + v.links[k - 1].length;
+        }
+        DMatrix::from_fn(n, n, |i, j| {
+            (i.max(j)..n)
+                .map(|k| {
+                    let l = &v.links[k];
+                    let x = joint[k] + l.centroid;
+                    l.inertia + l.mass * (x - joint[i]) * (x - joint[j])
+                })
+                .sum()
+        })
+    }
+
+    /// A of model F from the hand-computed H(0) and the model's Λ, Ω, E: [[0, I], [−M⁻¹E,
+    /// −M⁻¹Ω]], M = Λ + H(0).
+    fn state_matrix(ctx: &Context) -> DMatrix<f64> {
+        let n = ctx.vehicle.links.len();
+        let (mut l, mut o, mut e) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+        ctx.model.hydro(&mut l, &mut o, &mut e);
+        let m = straight_inertia(&ctx.vehicle) + DMatrix::from_row_slice(n, n, &l);
+        let inv = m.try_inverse().unwrap();
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+        }
+        let lower_e = -&inv * DMatrix::from_row_slice(n, n, &e);
+        let lower_o = -&inv * DMatrix::from_row_slice(n, n, &o);
+        a.view_mut((n, 0), (n, n)).copy_from(&lower_e);
+        a.view_mut((n, n), (n, n)).copy_from(&lower_o);
+        a
+    }
+
+    fn render(ctx: &mut Context) -> Document {
+        let mut doc = Document::default();
+        section(ctx, &mut doc).unwrap();
+        doc
+    }
+
+    #[test]
+    fn link_table_is_thesis_table_2_2() {
+        let (mut ctx, _dir) = vcuuv("model-links");
+        let doc = render(&mut ctx);
+        let links = table(&doc, "Links:");
+        // Table 2.2 (thesis) printed to three or four digits: 58.6 lbm, 787 lbm·in², 11.45 in,
+        // 5.01 in for link 1; 1.69 lbm, 8.00 lbm·in², 15.50 in, 4.72 in for link 4.
+        for (row, [mass, inertia, length, centroid]) in
+            [("1", TABLE_2_2[0]), ("4", TABLE_2_2[3])]
+        {
+            for (column, value) in [
+                ("mass (lbm)", mass),
+                ("inertia (lbm·in²)", inertia),
+                ("length (in)", length),
+                ("centroid (in)", centroid),
+            ] {
+                let got = super::super::testing::number(cell(links, row, column));
+                assert!(
+                    (got - value).abs() <= 0.006 * value,
+                    "link {row} {column}: {got} vs Table 2.2's {value}"
+                );
+            }
+        }
+        // The SI column is the thesis's unit converted: 58.6 lbm × 0.45359237 kg/lbm.
+        printed(cell(links, "1", "mass (kg)"), 58.6 * 0.453_592_37, 3);
+        let gait = table(&doc, "Gait");
+        // docs/model.md §3: U = 0.656 body lengths/s.
+        printed(cell(gait, "forward speed U", "thesis units"), 0.656, 3);
+    }
+
+    #[test]
+    fn inertia_state_matrix_and_poles_follow_the_links() {
+        let (mut ctx, _dir) = vcuuv("model-matrices");
+        let doc = render(&mut ctx);
+        let h = straight_inertia(&ctx.vehicle);
+        let h0 = table(&doc, "H(0)");
+        for (i, j) in [(0, 0), (0, 3), (2, 1), (3, 3)] {
+            printed(
+                cell(h0, &format!("row {}", i + 1), &format!("q{}", j + 1)),
+                h[(i, j)],
+                4,
+            );
+        }
+        let a = state_matrix(&ctx);
+        let at = table(&doc, "A = ");
+        for (i, j) in [(4, 0), (5, 2), (7, 7), (4, 5)] {
+            let rows = ["q1", "q2", "q3", "q4", "q̇1", "q̇2", "q̇3", "q̇4"];
+            printed(
+                cell(at, &format!("d{}/dt", rows[i]), rows[j]),
+                a[(i, j)],
+                4,
+            );
+        }
+        // The poles the paragraph lists are the eigenvalues of that A; docs/model.md §6
+        // estimates 3.2 ± 0.55j and 1.1 rad/s for the unstable ones.
+        let poles = a.complex_eigenvalues();
+        let words = text(&doc);
+        let unstable: Vec<_> = poles.iter().filter(|p| p.re > 0.0).collect();
+        assert_eq!(unstable.len(), 3, "{poles:?}");
+        for p in &unstable {
+            let printed = super::super::complex(**p);
+            assert!(words.contains(&printed), "pole {printed} not in: {words}");
+        }
+        let mut re: Vec<f64> = unstable.iter().map(|p| p.re).collect();
+        re.sort_by(f64::total_cmp);
+        assert!((re[0] - 1.1).abs() < 0.1 && (re[2] - 3.2).abs() < 0.1, "{re:?}");
+    }
+
+    /// Doubling link 1's mass changes the H(0) cell, and the cell follows the hand
+    /// computation for the new mass.
+    #[test]
+    fn a_heavier_link_changes_the_inertia_cell() {
+        let mut v = geometry::Vehicle::vcuuv();
+        let before = straight_inertia(&v)[(0, 0)];
+        v.links[0].mass *= 2.0;
+        let after = straight_inertia(&v)[(0, 0)];
+        assert!(after > 1.01 * before);
+        let (mut ctx, _dir) = context_of(v, false, "model-heavier");
+        let doc = render(&mut ctx);
+        printed(cell(table(&doc, "H(0)"), "row 1", "q1"), after, 4);
+        printed(
+            cell(table(&doc, "Links:"), "1", "mass (lbm)"),
+            2.0 * geometry::Vehicle::vcuuv().links[0].mass / LBM,
+            4,
+        );
+    }
+}

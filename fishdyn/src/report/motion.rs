@@ -244,3 +244,144 @@ pub fn torques(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
 pub fn yes_no(holds: bool) -> String {
     if holds { "yes".into() } else { "**no**".into() }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::testing::{cell, context_of, number, printed, table, vcuuv};
+    use super::*;
+    use geometry::Vehicle;
+
+    /// max_t |q_i(t)| of the exact chord fit (not the series the section reads), on 4000
+    /// instants of a period: a sampled peak errs by at most (π/4000)²/2 ≈ 3e-7 of it.
+    fn chord_amplitudes(ctx: &Context) -> Vec<f64> {
+        let tr = &ctx.trajectory;
+        let fit = tr.chord_fit();
+        let samples = 4000;
+        let mut peak = vec![0.0_f64; tr.joints()];
+        for k in 0..samples {
+            let q = fit
+                .shape(k as f64 / samples as f64 * tr.period())
+                .unwrap()
+                .relative_angles();
+            for (p, q) in peak.iter_mut().zip(q) {
+                *p = p.max(q.abs());
+            }
+        }
+        peak
+    }
+
+    #[test]
+    fn joint_amplitudes_are_the_chord_fit_peaks() {
+        let (mut ctx, _dir) = vcuuv("motion-kinematics");
+        let mut doc = Document::default();
+        kinematics(&mut ctx, &mut doc).unwrap();
+        let t = table(&doc, "Peak relative joint angle");
+        let peaks = chord_amplitudes(&ctx);
+        for (j, p) in peaks.iter().enumerate() {
+            let row = format!("{}", j + 1);
+            printed(cell(t, &row, "amplitude (rad)"), *p, 4);
+            printed(cell(t, &row, "amplitude (deg)"), p.to_degrees(), 4);
+            // docs/model.md §3's estimate column: 1.52°, 3.70°, 6.14°, 16.47°.
+            printed(
+                cell(t, &row, "docs/model.md §3 chord-fit estimate (deg)"),
+                [1.52, 3.70, 6.14, 16.47][j],
+                3,
+            );
+        }
+        // The tip's peak-to-peak excursion from the chain's shape (its last point) over a
+        // period, in body lengths. θ0 was chosen to give Table 2.1's 0.115, so this checks the
+        // table's arithmetic, not the gait.
+        let fit = ctx.trajectory.chord_fit();
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in 0..4000 {
+            let shape = fit
+                .shape(k as f64 / 4000.0 * ctx.trajectory.period())
+                .unwrap();
+            let y = shape.points.last().unwrap()[1];
+            lo = lo.min(y);
+            hi = hi.max(y);
+        }
+        let tip = (hi - lo) / ctx.vehicle.gait.body_length;
+        let fin = table(&doc, "Caudal fin");
+        let got = number(cell(
+            fin,
+            "tip excursion, peak-to-peak (body lengths)",
+            "this model",
+        ));
+        assert!((got - tip).abs() <= 5e-5 + 1e-6, "{got} vs {tip}");
+    }
+
+    /// Peaks of |τ| over the section's instants (two periods at 200 samples/s), recomputed:
+    /// model A from the rigid chain's inverse dynamics, B from H(0) computed by hand for the
+    /// straight chain, D from Λ, Ω, E.
+    #[test]
+    fn torque_peaks_are_recomputed() {
+        let (mut ctx, _dir) = vcuuv("motion-torques");
+        let mut doc = Document::default();
+        torques(&mut ctx, &mut doc).unwrap();
+        let v = &ctx.vehicle;
+        let n = v.links.len();
+        // H(0) of the straight chain: Σ_{k ≥ max(i,j)} I_k + m_k (x_k − X_i)(x_k − X_j).
+        let mut joint = vec![0.0; n];
+        for k in 1..n {
+            joint[k] = joint[k - 1] + v.links[k - 1].length;
+        }
+        let h0 = |i: usize, j: usize| -> f64 {
+            (i.max(j)..n)
+                .map(|k| {
+                    let l = &v.links[k];
+                    let x = joint[k] + l.centroid;
+                    l.inertia + l.mass * (x - joint[i]) * (x - joint[j])
+                })
+                .sum()
+        };
+        let (mut l, mut o, mut e) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+        ctx.model.hydro(&mut l, &mut o, &mut e);
+        let (mut pa, mut pb, mut pd) = (vec![0.0_f64; n], vec![0.0_f64; n], vec![0.0_f64; n]);
+        let mut tau = vec![0.0; n];
+        let samples = (TORQUE_CYCLES * ctx.trajectory.period() * RATE).round() as usize;
+        for k in 0..=samples {
+            let s = ctx.trajectory.eval(k as f64 / RATE).unwrap();
+            ctx.model.inverse_dynamics(&s.q, &s.qd, &s.qdd, &mut tau);
+            for i in 0..n {
+                let b: f64 = (0..n).map(|j| h0(i, j) * s.qdd[j]).sum();
+                let d: f64 = (0..n)
+                    .map(|j| l[i * n + j] * s.qdd[j] + o[i * n + j] * s.qd[j] + e[i * n + j] * s.q[j])
+                    .sum();
+                pa[i] = pa[i].max(tau[i].abs());
+                pb[i] = pb[i].max(b.abs());
+                pd[i] = pd[i].max(d.abs());
+            }
+        }
+        let peaks = table(&doc, "Peak |τ_j|");
+        for j in 0..n {
+            let column = format!("joint {} (N·m)", j + 1);
+            printed(cell(peaks, "A: H(q)q̈ + c(q,q̇)", &column), pa[j], 4);
+            printed(cell(peaks, "B: H(0)q̈", &column), pb[j], 4);
+            printed(cell(peaks, "D: Λq̈ + Ωq̇ + Eq", &column), pd[j], 4);
+            printed(
+                cell(peaks, "D: Λq̈ + Ωq̇ + Eq", &format!("joint {} (in·lbf)", j + 1)),
+                pd[j] / IN_LBF,
+                4,
+            );
+        }
+    }
+
+    /// A slower gait changes the amplitude cells (the chord fit is of a different wave) and
+    /// they follow the chord fit of that gait.
+    #[test]
+    fn another_gait_changes_the_amplitudes() {
+        let mut v = Vehicle::vcuuv();
+        v.gait.c2 *= 0.5;
+        let (mut ctx, _dir) = context_of(v, false, "motion-other-gait");
+        let mut doc = Document::default();
+        kinematics(&mut ctx, &mut doc).unwrap();
+        let t = table(&doc, "Peak relative joint angle");
+        let peaks = chord_amplitudes(&ctx);
+        printed(cell(t, "1", "amplitude (deg)"), peaks[0].to_degrees(), 4);
+        assert!(
+            (number(cell(t, "1", "amplitude (deg)")) - 1.524).abs() > 0.05,
+            "the amplitude did not change"
+        );
+    }
+}

@@ -243,3 +243,93 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::testing::{cell, context_of, number, table, vcuuv};
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn render(ctx: &mut Context) -> Document {
+        let mut doc = Document::default();
+        section(ctx, &mut doc).unwrap();
+        doc
+    }
+
+    /// u_max by hand: pressure × (π/4) bore² × the lateral offset of the distal attachment
+    /// (bores 1, 0.75, 0.5, 0.5 in; offsets 2.3, 2.144, 1.19, 0.953 in, geometry/vcuuv.toml),
+    /// printed to 0.1 in·lbf.
+    fn umax_by_hand(psi: f64) -> [f64; 4] {
+        let area = |b: f64| PI / 4.0 * b * b;
+        [
+            psi * area(1.0) * 2.3,
+            psi * area(0.75) * 2.144,
+            psi * area(0.5) * 1.19,
+            psi * area(0.5) * 0.953,
+        ]
+    }
+
+    #[test]
+    fn limits_and_table_c2_rows_are_recomputed() {
+        let (mut ctx, _dir) = vcuuv("plant");
+        let doc = render(&mut ctx);
+        let t = table(&doc, "Actuator limits at the file's system_pressure, 700 psi");
+        for (j, u) in umax_by_hand(700.0).iter().enumerate() {
+            let got = number(cell(t, &format!("{}", j + 1), "u_max (in·lbf)"));
+            assert!((got - u).abs() <= 0.05 + 1e-9, "joint {}: {got} vs {u}", j + 1);
+        }
+        // The Appendix C study's averages in closed form (fishdyn/tests/hydraulics.rs derives
+        // them): mean Σ|f| = Σ d sinθ ω (A_bore + A_annulus)/π, mean output power
+        // (ω/2) sin 45° Σ τ sinθ, input power 320 psi × flow.
+        let amplitudes = ctx.trajectory.amplitudes();
+        let (torque, arm) = ([950.0, 500.0, 200.0, 150.0], [4.76, 4.76, 3.18, 1.59]);
+        let (bore, rod) = ([1.0, 0.75, 0.75, 0.75], [0.375, 0.3125, 0.3125, 0.3125]);
+        let omega = PI;
+        let area = |d: f64| PI / 4.0 * d * d;
+        let flow: f64 = (0..4)
+            .map(|i| {
+                arm[i] * amplitudes[i].sin() * omega * (2.0 * area(bore[i]) - area(rod[i])) / PI
+            })
+            .sum::<f64>()
+            * 60.0
+            / 231.0;
+        let out: f64 = omega / 2.0
+            * 45f64.to_radians().sin()
+            * (0..4).map(|i| torque[i] * amplitudes[i].sin()).sum::<f64>()
+            * 0.112_984_829;
+        let input = 320.0 * flow * 6894.757 * 6.309_019_64e-5;
+        let c2 = table(&doc, "Table C.2 (hydraulic plant final summary)");
+        for (row, value) in [
+            ("flow gpm avg (gpm)", flow),
+            ("power out w avg (W)", out),
+            ("power in w avg (W)", input),
+            ("efficiency avg (%)", 100.0 * out / input),
+        ] {
+            let got = number(cell(c2, row, "this model"));
+            // Printed with three decimals; the study's own quadrature is within 1e-4.
+            assert!(
+                (got - value).abs() <= 5e-4 + 1e-4 * value,
+                "{row}: {got} vs {value} by hand"
+            );
+        }
+        // Trapp 1998, Table C.2's printed column.
+        assert_eq!(number(cell(c2, "efficiency avg (%)", "Table C.2")), 39.0);
+        assert_eq!(number(cell(c2, "power out w peak (W)", "Table C.2")), 23.5);
+    }
+
+    /// A different system pressure moves the limits by its ratio; the Appendix C study, run at
+    /// its own 320 psi, does not move.
+    #[test]
+    fn the_system_pressure_moves_the_limits() {
+        let mut v = Vehicle::vcuuv();
+        let hydraulics = v.hydraulics.as_mut().unwrap();
+        hydraulics.system_pressure *= 800.0 / 700.0;
+        let (mut ctx, _dir) = context_of(v, false, "plant-800psi");
+        let doc = render(&mut ctx);
+        let t = table(&doc, "Actuator limits at the file's system_pressure, 800 psi");
+        let got = number(cell(t, "1", "u_max (in·lbf)"));
+        let want = umax_by_hand(800.0)[0];
+        assert!((got - want).abs() <= 0.05 + 1e-9, "{got} vs {want}");
+        assert!((got - umax_by_hand(700.0)[0]).abs() > 100.0);
+    }
+}

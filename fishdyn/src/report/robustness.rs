@@ -24,7 +24,12 @@ fn sci(v: f64) -> String {
 
 /// Writes the Monte-Carlo subsection of the tracking section.
 pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
-    let settings = Settings::model_error(SAMPLES);
+    section_of(ctx, doc, SAMPLES)
+}
+
+/// The subsection with a sweep of `samples` samples.
+fn section_of(ctx: &mut Context, doc: &mut Document, samples: u64) -> Result<(), CliError> {
+    let settings = Settings::model_error(samples);
     doc.heading(
         3,
         "Beyond the thesis: Monte-Carlo model error, every parameter drawn independently \
@@ -198,4 +203,80 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             .join(" and ")
     ));
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::testing::{cell, number, table, vcuuv};
+    use super::*;
+    use control::plant::PlantKind;
+    use control::simulation::{self, DEFAULT_DURATION, DEFAULT_SEED, Scenario};
+
+    /// Hyndman and Fan's definition 7: x sorted, h = (N − 1) p, linear between neighbours.
+    fn quantile(mut x: Vec<f64>, p: f64) -> f64 {
+        x.sort_by(f64::total_cmp);
+        let h = (x.len() - 1) as f64 * p;
+        let (lo, frac) = (h.floor() as usize, h - h.floor());
+        let hi = (lo + 1).min(x.len() - 1);
+        x[lo] + frac * (x[hi] - x[lo])
+    }
+
+    /// The quantile cells are those of the per-sample errors the section writes to
+    /// `sweep_samples.json`, recomputed here; the thesis's ±25 % corner columns are the report's
+    /// own ±25 % runs (control's simulation of `Scenario::ModelOver`/`ModelUnder`: M, Ω, E of
+    /// the controller's model × 1.25 or 0.75 with the gains redesigned), which scale every
+    /// mass, inertia and moment alike; and the two corners differ.
+    #[test]
+    fn quantiles_and_corners_are_recomputed() {
+        let (mut ctx, _dir) = vcuuv("robustness");
+        let mut doc = Document::default();
+        section_of(&mut ctx, &mut doc, 12).unwrap();
+        let json: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(ctx.dir.join("sweep_samples.json")).unwrap(),
+        )
+        .unwrap();
+        let records = json["records"].as_array().unwrap();
+        assert_eq!(records.len(), 12);
+        let errors = |j: usize| -> Vec<f64> {
+            records
+                .iter()
+                .map(|r| r["metrics"]["mean_pos_err"][j].as_f64().expect("completed"))
+                .collect()
+        };
+        let t = table(&doc, "Mean |position error| per joint");
+        let close = |got: &str, want: f64, what: &str| {
+            // Printed as {:.2e}: three digits.
+            assert!(
+                (number(got) / want - 1.0).abs() <= 5e-3 + 1e-12,
+                "{what}: {got} vs {want}"
+            );
+        };
+        for j in 0..ctx.vehicle.links.len() {
+            let row = format!("{}", j + 1);
+            for (column, p) in [("p50", 0.5), ("p90", 0.9), ("max", 1.0)] {
+                close(cell(t, &row, column), quantile(errors(j), p), column);
+            }
+        }
+        let mut corner = Vec::new();
+        for (scenario, column) in [
+            (Scenario::ModelOver, "model +25 % (thesis)"),
+            (Scenario::ModelUnder, "model −25 % (thesis)"),
+        ] {
+            let config = crate::tracking::scenario_config(
+                &ctx.trajectory,
+                &ctx.limits,
+                scenario,
+                PlantKind::Linear,
+                DEFAULT_DURATION,
+                DEFAULT_SEED,
+                false,
+                None,
+            );
+            let sim =
+                simulation::simulate(&ctx.model, &ctx.trajectory, &ctx.limits, &config).unwrap();
+            close(cell(t, "1", column), sim.metrics.mean_pos_err[0], column);
+            corner.push(number(cell(t, "1", column)));
+        }
+        assert!((corner[0] / corner[1] - 1.0).abs() > 0.05, "{corner:?}");
+    }
 }

@@ -136,7 +136,14 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         return Ok(());
     }
     let v = ctx.vehicle.clone();
-    let fit = thesis_scale::fit(&v)?;
+    let fit = fit_tables(&v, doc)?;
+    scenario_table(ctx, doc, &v, &fit)
+}
+
+/// Writes the two fits of the load scale: the paragraph, the table of peak torques against
+/// Table C.2 and the comparison with Fig. 2-17's reading.
+fn fit_tables(v: &Vehicle, doc: &mut Document) -> Result<thesis_scale::ThesisScale, CliError> {
+    let fit = thesis_scale::fit(v)?;
     let n = v.links.len();
     doc.paragraph(format!(
         "The hydrodynamic loads of this report come from an estimated depth profile (docs/model.md \
@@ -197,15 +204,26 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         ratio.max(1.0 / ratio),
     ));
 
+    Ok(fit)
+}
+
+/// Runs the robustness scenarios on the estimated vehicle and at both fitted scales and writes
+/// their table and the finding.
+fn scenario_table(
+    ctx: &mut Context,
+    doc: &mut Document,
+    v: &Vehicle,
+    fit: &thesis_scale::ThesisScale,
+) -> Result<(), CliError> {
     let vehicles = [
         v.clone(),
         thesis_scale::scaled(
-            &v,
+            v,
             fit.table_c2.scale,
             &format!("{} (Table C.2 scale)", v.name),
         ),
         thesis_scale::scaled(
-            &v,
+            v,
             fit.figure_2_17,
             &format!("{} (Fig. 2-17 scale)", v.name),
         ),
@@ -290,4 +308,106 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         num(fit.figure_2_17)
     ));
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::testing::{cell, number, table, text};
+    use super::*;
+    use dynamics::Dynamics as _;
+
+    /// Per joint, the peaks over one period (400 instants) of τ_R + k τ_H, model D's rigid
+    /// chain plus k × its load, along `vehicle`'s gait run at `frequency` with the speed scaled
+    /// with it (docs/model.md §12.10), N·m; computed here from the model's inverse dynamics.
+    fn peaks(vehicle: &Vehicle, frequency: f64, k: f64) -> Vec<f64> {
+        let mut v = vehicle.clone();
+        v.gait.speed *= frequency / v.gait.frequency;
+        v.gait.frequency = frequency;
+        let model = crate::vehicle::model(&v).unwrap();
+        let tr = JointTrajectory::from_gait(&v.links, &v.gait).unwrap();
+        let n = v.links.len();
+        let (mut rigid, mut total) = (vec![0.0; n], vec![0.0; n]);
+        let mut peak = vec![0.0_f64; n];
+        for s in 0..400 {
+            let st = tr.eval(tr.period() * s as f64 / 400.0).unwrap();
+            model.inverse_dynamics(&st.q, &st.qd, &st.qdd, &mut rigid);
+            model.inverse_dynamics_hydro(&st.q, &st.qd, &st.qdd, &mut total);
+            for i in 0..n {
+                peak[i] = peak[i].max((rigid[i] + k * (total[i] - rigid[i])).abs());
+            }
+        }
+        peak
+    }
+
+    /// J(k) = Σ (P_i(k)/T_i − 1)² against Table C.2's 950, 500, 200, 150 in·lbf.
+    fn misfit(v: &Vehicle, k: f64) -> f64 {
+        peaks(v, 0.5, k)
+            .iter()
+            .zip([950.0, 500.0, 200.0, 150.0])
+            .map(|(p, t)| (p / IN_LBF / t - 1.0).powi(2))
+            .sum()
+    }
+
+    #[test]
+    fn the_fitted_scales_are_recomputed() {
+        let v = Vehicle::vcuuv();
+        let mut doc = Document::default();
+        fit_tables(&v, &mut doc).unwrap();
+        let t = table(&doc, "Peak joint torque at 0.5 Hz");
+        // The scale k as the caption prints it (four digits).
+        let k = number(t.caption.split("k = ").nth(2).unwrap());
+        let estimated = peaks(&v, 0.5, 1.0);
+        let fitted = peaks(&v, 0.5, k);
+        for (j, target) in [950.0, 500.0, 200.0, 150.0].iter().enumerate() {
+            let row = format!("{}", j + 1);
+            // Trapp 1998, Table C.2's maximum torques.
+            assert_eq!(number(cell(t, &row, "Table C.2")), *target);
+            // Printed as whole in·lbf.
+            let got = number(cell(t, &row, "estimated"));
+            assert!((got - estimated[j] / IN_LBF).abs() <= 0.5 + 1e-9, "joint {row}: {got}");
+            // k printed to four digits moves a peak by at most 5e-4 of its load part.
+            let got = number(cell(t, &row, "fitted to Table C.2"));
+            assert!(
+                (got - fitted[j] / IN_LBF).abs() <= 0.5 + 5e-4 * fitted[j] / IN_LBF,
+                "joint {row}: {got} vs {}",
+                fitted[j] / IN_LBF
+            );
+        }
+        // k minimizes the relative misfit: 2 % either side is worse.
+        let j = misfit(&v, k);
+        assert!(j < misfit(&v, 1.02 * k) && j < misfit(&v, 0.98 * k), "k = {k}");
+        // Fig. 2-17's reading: 400 in·lbf over the largest load |τ_H| along the 1 Hz gait.
+        let model = crate::vehicle::model(&v).unwrap();
+        let tr = JointTrajectory::from_gait(&v.links, &v.gait).unwrap();
+        let (mut rigid, mut total) = (vec![0.0; 4], vec![0.0; 4]);
+        let mut largest = 0.0_f64;
+        for s in 0..400 {
+            let st = tr.eval(tr.period() * s as f64 / 400.0).unwrap();
+            model.inverse_dynamics(&st.q, &st.qd, &st.qdd, &mut rigid);
+            model.inverse_dynamics_hydro(&st.q, &st.qd, &st.qdd, &mut total);
+            for i in 0..4 {
+                largest = largest.max((total[i] - rigid[i]).abs());
+            }
+        }
+        let words = text(&doc);
+        let k_fig = FIG_2_17_SCALE_IN_LBF * IN_LBF / largest;
+        assert!(
+            words.contains(&format!("Fig. 2-17 supports k = {}", num(k_fig))),
+            "k = {k_fig} not in: {words}"
+        );
+    }
+
+    /// A deeper hull (depths × 1.2, loads × 1.44) changes the estimated peaks, and the cells
+    /// follow.
+    #[test]
+    fn a_deeper_hull_changes_the_estimated_peaks() {
+        let v = thesis_scale::scaled(&Vehicle::vcuuv(), 1.44, "deeper");
+        let mut doc = Document::default();
+        fit_tables(&v, &mut doc).unwrap();
+        let t = table(&doc, "Peak joint torque at 0.5 Hz");
+        let estimated = peaks(&v, 0.5, 1.0);
+        let original = peaks(&Vehicle::vcuuv(), 0.5, 1.0);
+        assert!(estimated[0] > 1.2 * original[0]);
+        assert!((number(cell(t, "1", "estimated")) - estimated[0] / IN_LBF).abs() <= 0.5 + 1e-9);
+    }
 }
