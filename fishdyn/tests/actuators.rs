@@ -466,7 +466,10 @@ fn random_vehicles_get_stabilizing_gains_and_honest_runs() {
                         "digital" => "physical: the 100 Hz sampled loop is unstable",
                         _ => panic!("{what}: a stable linear loop diverged: {stderr}"),
                     };
-                    assert!(stderr.contains(cause), "{what}: expected `{cause}`: {stderr}");
+                    assert!(
+                        stderr.contains(cause),
+                        "{what}: expected `{cause}`: {stderr}"
+                    );
                 }
             }
         }
@@ -505,7 +508,10 @@ fn a_step_beyond_rk4s_region_is_numerical_and_saturation_far_too_low_is_physical
         .copied()
         .max_by(|x, y| x.norm().total_cmp(&y.norm()))
         .unwrap();
-    assert!(fastest.im.abs() < 1e-6 && (fastest.re + 6604.4).abs() < 0.05, "{fastest}");
+    assert!(
+        fastest.im.abs() < 1e-6 && (fastest.re + 6604.4).abs() < 0.05,
+        "{fastest}"
+    );
     let r = |x: f64| (1.0 + x + x * x / 2.0 + x.powi(3) / 6.0 + x.powi(4) / 24.0).abs();
     let (mut lo, mut hi) = (-3.0_f64, -2.5_f64);
     for _ in 0..60 {

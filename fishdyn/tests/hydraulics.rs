@@ -283,7 +283,11 @@ fn appendix_c_matches_table_c2_and_the_hand_computation() {
     }
     // docs/hydraulics.md's 1.524°, 3.696°, 6.138°, 16.466°.
     for (a, d) in amplitudes.iter().zip([1.524, 3.696, 6.138, 16.466]) {
-        assert!((a.to_degrees() - d).abs() < 5e-4, "{}° vs {d}°", a.to_degrees());
+        assert!(
+            (a.to_degrees() - d).abs() < 5e-4,
+            "{}° vs {d}°",
+            a.to_degrees()
+        );
     }
     let torque = [950.0, 500.0, 200.0, 150.0]; // in·lbf
     let arm = [4.76, 4.76, 3.18, 1.59]; // in
@@ -294,7 +298,11 @@ fn appendix_c_matches_table_c2_and_the_hand_computation() {
     let (supply_psi, gain, reference_psi) = (320.0, 0.4 / 50.0, 1000.0); // gpm/mA
     let area = |d: f64| PI / 4.0 * d * d;
     let a_bore: Vec<f64> = bore.iter().map(|&b| area(b)).collect();
-    let a_annulus: Vec<f64> = bore.iter().zip(&rod).map(|(&b, &r)| area(b) - area(r)).collect();
+    let a_annulus: Vec<f64> = bore
+        .iter()
+        .zip(&rod)
+        .map(|(&b, &r)| area(b) - area(r))
+        .collect();
     // Units: 1 gal = 231 in³; 1 in·lbf/s = 0.112984829 W; 1 psi·gpm = 6894.757 × 6.30901964e-5 W.
     let gpm_per_in3_s = 60.0 / 231.0;
     let watt_per_inlbf_s = 0.112_984_829;
@@ -311,7 +319,11 @@ fn appendix_c_matches_table_c2_and_the_hand_computation() {
     let force = numbers(&summary["cylinder_force_lbf_peak"]);
     let pressure = numbers(&summary["cylinder_pressure_psi_peak"]);
     for i in 0..4 {
-        close(&format!("peak force {}", i + 1), force[i], torque[i] / arm[i]);
+        close(
+            &format!("peak force {}", i + 1),
+            force[i],
+            torque[i] / arm[i],
+        );
         close(
             &format!("peak pressure {}", i + 1),
             pressure[i],

@@ -253,7 +253,14 @@ fn joint_angles_are_the_chord_fit_of_barretts_wave() {
     let dir = Scratch::new("kin-barrett");
     let stdout = fishdyn_ok(
         &dir.0,
-        &["kinematics", "--json", "--rate", "100", "--out", &dir.arg("out")],
+        &[
+            "kinematics",
+            "--json",
+            "--rate",
+            "100",
+            "--out",
+            &dir.arg("out"),
+        ],
     );
     let v: Value = serde_json::from_str(&stdout).expect("JSON");
     let (_, rows) = read_csv(&dir.join("out/kinematics.csv"));
@@ -282,8 +289,17 @@ fn joint_angles_are_the_chord_fit_of_barretts_wave() {
     let amplitudes = &v["amplitude_rad"];
     for j in 0..3 {
         let a = amplitudes[j].as_f64().unwrap();
-        assert!((a / peak[j] - 1.0).abs() < 1e-6, "joint {}: {a} vs {}", j + 1, peak[j]);
+        assert!(
+            (a / peak[j] - 1.0).abs() < 1e-6,
+            "joint {}: {a} vs {}",
+            j + 1,
+            peak[j]
+        );
         let degrees = [1.52, 3.70, 6.14][j];
-        assert!((peak[j].to_degrees() - degrees).abs() <= 0.005, "{}", peak[j].to_degrees());
+        assert!(
+            (peak[j].to_degrees() - degrees).abs() <= 0.005,
+            "{}",
+            peak[j].to_degrees()
+        );
     }
 }

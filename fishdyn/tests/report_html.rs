@@ -83,7 +83,8 @@ fn check_parsed(dir: &Path, page_html: &str) {
 const BROWSER_NAMES: &str = include_str!("browser/names");
 
 /// The browser to run: `FISHDYN_BROWSER` (a path, or a name looked up on the PATH) when set,
-/// else the first of [`BROWSER_NAMES`] on the PATH. `Err` says why there is none.
+/// and then it must exist, else the first of [`BROWSER_NAMES`] on the PATH. `Err` says why
+/// there is none.
 fn chromium() -> Result<PathBuf, String> {
     let on_path = |name: &str| -> Option<PathBuf> {
         let path = std::env::var_os("PATH")?;
@@ -93,16 +94,17 @@ fn chromium() -> Result<PathBuf, String> {
     };
     if let Some(chosen) = std::env::var_os("FISHDYN_BROWSER") {
         let chosen = PathBuf::from(chosen);
-        return if chosen.is_file() {
-            Ok(chosen)
+        // A browser named explicitly must exist, whether or not the check is required.
+        return Ok(if chosen.is_file() {
+            chosen
         } else {
-            on_path(&chosen.to_string_lossy()).ok_or_else(|| {
-                format!(
+            on_path(&chosen.to_string_lossy()).unwrap_or_else(|| {
+                panic!(
                     "FISHDYN_BROWSER is `{}`, which is neither a file nor on the PATH",
                     chosen.display()
                 )
             })
-        };
+        });
     }
     let names: Vec<&str> = BROWSER_NAMES.split_whitespace().collect();
     names.iter().find_map(|n| on_path(n)).ok_or_else(|| {

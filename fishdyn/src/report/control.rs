@@ -750,7 +750,10 @@ mod tests {
                 .collect();
             for j in 0..n {
                 // Whole in·lbf/rad: within 0.5 of the value.
-                assert!((kp[j] - k[(i, j)] / IN_LBF).abs() <= 0.5 + 1e-9, "K_p[{i}][{j}]");
+                assert!(
+                    (kp[j] - k[(i, j)] / IN_LBF).abs() <= 0.5 + 1e-9,
+                    "K_p[{i}][{j}]"
+                );
                 assert!(
                     (kd[j] - k[(i, n + j)] / IN_LBF).abs() <= 0.5 + 1e-9,
                     "K_d[{i}][{j}]"
@@ -760,7 +763,10 @@ mod tests {
         // The thesis column is docs/model.md §8's reading of the scan: K_prop row 1 begins
         // with the thesis's hip gain.
         assert_eq!(
-            cell(t, "1", "K_prop, thesis").split(", ").next().map(number),
+            cell(t, "1", "K_prop, thesis")
+                .split(", ")
+                .next()
+                .map(number),
             Some(THESIS_K_PROP_IN_LBF[0][0].round())
         );
         let closed = (&a - &b * &k).complex_eigenvalues();
@@ -798,7 +804,8 @@ mod tests {
             let rows: Vec<Vec<f64>> = lines
                 .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
                 .collect();
-            let list = |c: &str| -> Vec<f64> { cell(t, run.label, c).split(", ").map(number).collect() };
+            let list =
+                |c: &str| -> Vec<f64> { cell(t, run.label, c).split(", ").map(number).collect() };
             let (mean_cell, max_cell) = (list("mean |e_q| (rad)"), list("max |e_q| (rad)"));
             let mut usage = 0.0_f64;
             for j in 0..n {

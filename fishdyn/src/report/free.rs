@@ -495,20 +495,23 @@ mod tests {
             let end = rows.last().unwrap()[time];
             let periods = ((end - 0.5 * end) / period).floor().max(1.0);
             let start = end - periods * period;
-            let window: Vec<&Vec<f64>> = rows
-                .iter()
-                .filter(|r| r[time] >= start - 1e-9)
-                .collect();
+            let window: Vec<&Vec<f64>> = rows.iter().filter(|r| r[time] >= start - 1e-9).collect();
             let speed = window.iter().map(|r| r[surge]).sum::<f64>() / window.len() as f64;
             let first = window[0];
             let last = window[window.len() - 1];
             let rate = (last[heading] - first[heading]) / (last[time] - first[time]);
             let got = number(cell(t, &label, "speed (m/s)"));
-            assert!((got - speed).abs() <= 5e-4 + 1e-3 * speed, "{label}: {got} vs {speed}");
+            assert!(
+                (got - speed).abs() <= 5e-4 + 1e-3 * speed,
+                "{label}: {got} vs {speed}"
+            );
             let got = number(cell(t, &label, "speed (body lengths/s)"));
             assert!((got - speed / body).abs() <= 5e-4 + 1e-3 * speed / body);
             let got = number(cell(t, &label, "turn rate (°/s)"));
-            assert!((got - rate).abs() <= 5e-3 + 1e-3 * rate.abs(), "{label}: {got} vs {rate}");
+            assert!(
+                (got - rate).abs() <= 5e-3 + 1e-3 * rate.abs(),
+                "{label}: {got} vs {rate}"
+            );
             rates.push(got);
         }
         assert!(rates[1].abs() > 1.0, "{rates:?}");

@@ -395,7 +395,10 @@ mod tests {
 
     #[test]
     fn actuator_limit_agreement() {
-        states("actuator limits u_max", "the moment arm of the 700 psi limits");
+        states(
+            "actuator limits u_max",
+            "the moment arm of the 700 psi limits",
+        );
         // By hand: 700 psi × (π/4) bore² × lateral offset (bores 1, 0.75, 0.5, 0.5 in; offsets
         // 2.3, 2.144, 1.19, 0.953 in) against the thesis's 1265, 661.8, 163.6, 131.0 in·lbf:
         // the largest difference is actuator 2's, 663.03 vs 661.8, 0.19 %.
@@ -449,7 +452,10 @@ mod tests {
     #[test]
     fn fin_disturbance() {
         // docs/model.md §8, thesis Fig. 3-13.
-        states("fin disturbance", "a +150 in·lbf step on joint 4 from 2.5 s");
+        states(
+            "fin disturbance",
+            "a +150 in·lbf step on joint 4 from 2.5 s",
+        );
     }
 
     #[test]
@@ -509,7 +515,10 @@ mod tests {
         assert!((bound / 3.1e-10 - 1.0).abs() < 0.02, "{bound:e}");
         states(
             "feedforward",
-            &format!("a 256-sample periodic cubic-Hermite table with exact slopes, within {} rad of the series", num(bound)),
+            &format!(
+                "a 256-sample periodic cubic-Hermite table with exact slopes, within {} rad of the series",
+                num(bound)
+            ),
         );
     }
 

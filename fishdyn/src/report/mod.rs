@@ -338,10 +338,8 @@ pub(crate) mod testing {
     /// The context of `vehicle` (`embedded`: treat it as the embedded VCUUV, whose thesis
     /// columns then appear) writing into a fresh scratch folder named after `tag`.
     pub fn context_of(vehicle: Vehicle, embedded: bool, tag: &str) -> (Context, Scratch) {
-        let dir = std::env::temp_dir().join(format!(
-            "fishdyn-report-unit-{}-{tag}",
-            std::process::id()
-        ));
+        let dir =
+            std::env::temp_dir().join(format!("fishdyn-report-unit-{}-{tag}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         let ctx = context(vehicle, embedded, &dir).expect("report context");
         (ctx, Scratch(dir))

@@ -260,9 +260,7 @@ mod tests {
         let links = table(&doc, "Links:");
         // Table 2.2 (thesis) printed to three or four digits: 58.6 lbm, 787 lbm·in², 11.45 in,
         // 5.01 in for link 1; 1.69 lbm, 8.00 lbm·in², 15.50 in, 4.72 in for link 4.
-        for (row, [mass, inertia, length, centroid]) in
-            [("1", TABLE_2_2[0]), ("4", TABLE_2_2[3])]
-        {
+        for (row, [mass, inertia, length, centroid]) in [("1", TABLE_2_2[0]), ("4", TABLE_2_2[3])] {
             for (column, value) in [
                 ("mass (lbm)", mass),
                 ("inertia (lbm·in²)", inertia),
@@ -300,11 +298,7 @@ mod tests {
         let at = table(&doc, "A = ");
         for (i, j) in [(4, 0), (5, 2), (7, 7), (4, 5)] {
             let rows = ["q1", "q2", "q3", "q4", "q̇1", "q̇2", "q̇3", "q̇4"];
-            printed(
-                cell(at, &format!("d{}/dt", rows[i]), rows[j]),
-                a[(i, j)],
-                4,
-            );
+            printed(cell(at, &format!("d{}/dt", rows[i]), rows[j]), a[(i, j)], 4);
         }
         // The poles the paragraph lists are the eigenvalues of that A; docs/model.md §6
         // estimates 3.2 ± 0.55j and 1.1 rad/s for the unstable ones.
@@ -318,7 +312,10 @@ mod tests {
         }
         let mut re: Vec<f64> = unstable.iter().map(|p| p.re).collect();
         re.sort_by(f64::total_cmp);
-        assert!((re[0] - 1.1).abs() < 0.1 && (re[2] - 3.2).abs() < 0.1, "{re:?}");
+        assert!(
+            (re[0] - 1.1).abs() < 0.1 && (re[2] - 3.2).abs() < 0.1,
+            "{re:?}"
+        );
     }
 
     /// Doubling link 1's mass changes the H(0) cell, and the cell follows the hand

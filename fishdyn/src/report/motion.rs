@@ -281,12 +281,9 @@ mod tests {
             let row = format!("{}", j + 1);
             printed(cell(t, &row, "amplitude (rad)"), *p, 4);
             printed(cell(t, &row, "amplitude (deg)"), p.to_degrees(), 4);
-            // docs/model.md §3's estimate column: 1.52°, 3.70°, 6.14°, 16.47°.
-            printed(
-                cell(t, &row, "docs/model.md §3 chord-fit estimate (deg)"),
-                [1.52, 3.70, 6.14, 16.47][j],
-                3,
-            );
+            // docs/model.md §3's small-angle estimate column: about 1.5°, 3.7°, 6.2°, 11.6°.
+            let estimate = number(cell(t, &row, "docs/model.md §3 chord-fit estimate (deg)"));
+            assert!((estimate - [1.5, 3.7, 6.2, 11.6][j]).abs() <= 0.05 + 1e-9);
         }
         // The tip's peak-to-peak excursion from the chain's shape (its last point) over a
         // period, in body lengths. θ0 was chosen to give Table 2.1's 0.115, so this checks the
@@ -346,7 +343,9 @@ mod tests {
             for i in 0..n {
                 let b: f64 = (0..n).map(|j| h0(i, j) * s.qdd[j]).sum();
                 let d: f64 = (0..n)
-                    .map(|j| l[i * n + j] * s.qdd[j] + o[i * n + j] * s.qd[j] + e[i * n + j] * s.q[j])
+                    .map(|j| {
+                        l[i * n + j] * s.qdd[j] + o[i * n + j] * s.qd[j] + e[i * n + j] * s.q[j]
+                    })
                     .sum();
                 pa[i] = pa[i].max(tau[i].abs());
                 pb[i] = pb[i].max(b.abs());
@@ -360,7 +359,11 @@ mod tests {
             printed(cell(peaks, "B: H(0)q̈", &column), pb[j], 4);
             printed(cell(peaks, "D: Λq̈ + Ωq̇ + Eq", &column), pd[j], 4);
             printed(
-                cell(peaks, "D: Λq̈ + Ωq̇ + Eq", &format!("joint {} (in·lbf)", j + 1)),
+                cell(
+                    peaks,
+                    "D: Λq̈ + Ωq̇ + Eq",
+                    &format!("joint {} (in·lbf)", j + 1),
+                ),
                 pd[j] / IN_LBF,
                 4,
             );

@@ -273,10 +273,17 @@ mod tests {
     fn limits_and_table_c2_rows_are_recomputed() {
         let (mut ctx, _dir) = vcuuv("plant");
         let doc = render(&mut ctx);
-        let t = table(&doc, "Actuator limits at the file's system_pressure, 700 psi");
+        let t = table(
+            &doc,
+            "Actuator limits at the file's system_pressure, 700 psi",
+        );
         for (j, u) in umax_by_hand(700.0).iter().enumerate() {
             let got = number(cell(t, &format!("{}", j + 1), "u_max (in·lbf)"));
-            assert!((got - u).abs() <= 0.05 + 1e-9, "joint {}: {got} vs {u}", j + 1);
+            assert!(
+                (got - u).abs() <= 0.05 + 1e-9,
+                "joint {}: {got} vs {u}",
+                j + 1
+            );
         }
         // The Appendix C study's averages in closed form (fishdyn/tests/hydraulics.rs derives
         // them): mean Σ|f| = Σ d sinθ ω (A_bore + A_annulus)/π, mean output power
@@ -326,7 +333,10 @@ mod tests {
         hydraulics.system_pressure *= 800.0 / 700.0;
         let (mut ctx, _dir) = context_of(v, false, "plant-800psi");
         let doc = render(&mut ctx);
-        let t = table(&doc, "Actuator limits at the file's system_pressure, 800 psi");
+        let t = table(
+            &doc,
+            "Actuator limits at the file's system_pressure, 800 psi",
+        );
         let got = number(cell(t, "1", "u_max (in·lbf)"));
         let want = umax_by_hand(800.0)[0];
         assert!((got - want).abs() <= 0.05 + 1e-9, "{got} vs {want}");

@@ -222,11 +222,7 @@ fn scenario_table(
             fit.table_c2.scale,
             &format!("{} (Table C.2 scale)", v.name),
         ),
-        thesis_scale::scaled(
-            v,
-            fit.figure_2_17,
-            &format!("{} (Fig. 2-17 scale)", v.name),
-        ),
+        thesis_scale::scaled(v, fit.figure_2_17, &format!("{} (Fig. 2-17 scale)", v.name)),
     ];
     let outcomes: Vec<Vec<Outcome>> = std::thread::scope(|scope| {
         let handles: Vec<_> = vehicles
@@ -364,7 +360,10 @@ mod tests {
             assert_eq!(number(cell(t, &row, "Table C.2")), *target);
             // Printed as whole in·lbf.
             let got = number(cell(t, &row, "estimated"));
-            assert!((got - estimated[j] / IN_LBF).abs() <= 0.5 + 1e-9, "joint {row}: {got}");
+            assert!(
+                (got - estimated[j] / IN_LBF).abs() <= 0.5 + 1e-9,
+                "joint {row}: {got}"
+            );
             // k printed to four digits moves a peak by at most 5e-4 of its load part.
             let got = number(cell(t, &row, "fitted to Table C.2"));
             assert!(
@@ -375,7 +374,10 @@ mod tests {
         }
         // k minimizes the relative misfit: 2 % either side is worse.
         let j = misfit(&v, k);
-        assert!(j < misfit(&v, 1.02 * k) && j < misfit(&v, 0.98 * k), "k = {k}");
+        assert!(
+            j < misfit(&v, 1.02 * k) && j < misfit(&v, 0.98 * k),
+            "k = {k}"
+        );
         // Fig. 2-17's reading: 400 in·lbf over the largest load |τ_H| along the 1 Hz gait.
         let model = crate::vehicle::model(&v).unwrap();
         let tr = JointTrajectory::from_gait(&v.links, &v.gait).unwrap();
