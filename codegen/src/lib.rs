@@ -66,6 +66,7 @@
 //! ```
 
 mod batch;
+mod c;
 mod emit;
 mod fused;
 pub mod general;
@@ -74,6 +75,9 @@ mod module;
 mod stats;
 mod value;
 
+pub use c::{
+    CArgument, CConstant, CFunction, CInit, ConstantKind, EmittedC, InitArgument, emit_c,
+};
 pub use input::{MacroInput, expand};
 pub use models::{Constants, Derivation, Parameters};
 pub use stats::{OpCount, expanded_counts};

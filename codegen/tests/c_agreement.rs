@@ -1,0 +1,154 @@
+//! The emitted C against the emitted Rust, function by function, at random states
+//! (docs/generator.md §17): bit for bit when both use the same sines and cosines, since
+//! the C performs the Rust's operations in the Rust's order; within a bound derived from
+//! the sine and cosine differences when the C uses libm's. The twins show the comparison
+//! catches one changed coefficient, and a C built with the other FMA choice.
+//!
+//! The Rust side is `codegen::emit` of the same request (what `planar_chain!` expands to,
+//! kept equal to the `generated` crate's VCUUV by `generated/tests/snapshot.rs`), compiled
+//! by `rustc`; see `c_harness`. Without a C compiler the tests print a loud SKIPPED and
+//! pass, unless `FISHDYN_REQUIRE_CC=1` (CI) makes that a failure.
+
+mod c_harness;
+
+use c_harness::{
+    Case, Rng, Trig, compiler, differences, forebody, identical, mutate_first_literal,
+    random_parameters, run_c,
+};
+use codegen::{Base, GeneralFunction, ParamMode, Parameters, Request, Support};
+
+fn request(module: &str, links: usize, params: ParamMode, base: Base) -> Request {
+    Request {
+        module: module.into(),
+        links,
+        params,
+        functions: vec![],
+        origin: format!("the test case `{module}`"),
+        support: Support::Crate,
+        general: GeneralFunction::ALL.to_vec(),
+        base,
+    }
+}
+
+fn vcuuv() -> Parameters {
+    Parameters::from_vehicle(&geometry::Vehicle::vcuuv())
+}
+
+/// Every line of the C run equals the Rust run's bit for bit; returns the lines compared.
+fn assert_identical(case: &Case, params: Option<&Parameters>, states: usize, seed: u64) -> usize {
+    let input = case.input(params, states, seed);
+    let rust = case.rust_run(&input);
+    let exe = case.build_c("rust_trig", &case.c.source, Trig::Rust, case.rust_fma());
+    let (c, _) = run_c(&exe, &input);
+    let diff = differences(&c, &rust, identical);
+    assert!(
+        diff.is_empty(),
+        "{}: {} differences from the Rust, first: {:#?}",
+        case.request.module,
+        diff.len(),
+        &diff[..diff.len().min(8)]
+    );
+    // Every function at every state (and the init and constant lines) was compared.
+    let per_state = case.c.functions.len();
+    assert!(rust.len() >= per_state * states, "{} lines", rust.len());
+    rust.len()
+}
+
+#[test]
+fn the_vcuuv_in_c_is_the_rust_bit_for_bit() {
+    let Some(cc) = compiler() else { return };
+    let req = request("vcuuv", 4, ParamMode::Baked(vcuuv()), Base::Floating(Some(forebody())));
+    let case = Case::new("vcuuv", req, &cc, &[]);
+    // All the Rust module's functions: 12 templates, 7 general, 2 floating.
+    assert_eq!(case.c.functions.len(), 21);
+    assert_identical(&case, None, 40, 1);
+}
+
+#[test]
+fn run_time_modules_in_c_are_the_rust_bit_for_bit() {
+    let Some(cc) = compiler() else { return };
+    let mut rng = Rng::new(7);
+    for links in [1, 3] {
+        let req = request(&format!("chain{links}"), links, ParamMode::Runtime, Base::Floating(None));
+        let case = Case::new(&format!("chain{links}"), req, &cc, &[]);
+        assert_eq!(case.c.inits.len(), 2, "Params and FloatingParams");
+        let params = random_parameters(links, &mut rng);
+        assert_identical(&case, Some(&params), 30, links as u64);
+    }
+    // Eight links: the templates and the general path's H and c (the regressors of eight
+    // links are large; one and three links above have them).
+    let mut req = request("chain8", 8, ParamMode::Runtime, Base::Fixed);
+    req.general = vec![GeneralFunction::Inertia, GeneralFunction::Coriolis];
+    let case = Case::new("chain8", req, &cc, &[]);
+    assert_identical(&case, Some(&random_parameters(8, &mut rng)), 20, 8);
+}
+
+#[test]
+fn a_random_geometry_baked_in_c_is_the_rust_bit_for_bit() {
+    let Some(cc) = compiler() else { return };
+    let mut rng = Rng::new(2026);
+    let params = random_parameters(5, &mut rng);
+    let req = request("random5", 5, ParamMode::Baked(params), Base::Fixed);
+    let case = Case::new("random5", req, &cc, &[]);
+    assert_identical(&case, None, 30, 5);
+}
+
+#[test]
+fn twins_a_changed_coefficient_or_the_other_fma_choice_is_caught() {
+    let Some(cc) = compiler() else { return };
+    let req = request("twin", 4, ParamMode::Baked(vcuuv()), Base::Fixed);
+    let case = Case::new("twin", req, &cc, &[]);
+    let input = case.input(None, 10, 3);
+    let rust = case.rust_run(&input);
+    // One literal of `twin_inertia` a few units off in its last digit.
+    let mutated = mutate_first_literal(&case.c.source, "twin_inertia");
+    assert_ne!(mutated, case.c.source);
+    let exe = case.build_c("mutated", &mutated, Trig::Rust, case.rust_fma());
+    let (c, _) = run_c(&exe, &input);
+    let diff = differences(&c, &rust, identical);
+    assert!(
+        diff.iter().any(|d| d.contains("`inertia`")),
+        "the changed coefficient went unnoticed: {diff:?}"
+    );
+    assert!(diff.iter().all(|d| d.contains("`inertia`")), "{diff:?}");
+    // The other FMA choice: the comparison sees whether a*b + c is fused.
+    let exe = case.build_c("other_fma", &case.c.source, Trig::Rust, !case.rust_fma());
+    let (c, _) = run_c(&exe, &input);
+    assert!(
+        !differences(&c, &rust, identical).is_empty(),
+        "C with the other FMA choice equals the Rust bit for bit: the comparison cannot see fusing"
+    );
+}
+
+#[test]
+fn without_fma_the_c_is_the_portable_rust_bit_for_bit() {
+    let Some(cc) = compiler() else { return };
+    let req = request("portable", 4, ParamMode::Baked(vcuuv()), Base::Fixed);
+    let case = Case::new("portable", req, &cc, &["-C", "target-feature=-fma"]);
+    assert!(!case.rust_fma());
+    assert_identical(&case, None, 20, 11);
+}
+
+#[test]
+fn with_libm_trig_the_c_agrees_within_the_sine_differences() {
+    let Some(cc) = compiler() else { return };
+    let req = request("libm", 4, ParamMode::Baked(vcuuv()), Base::Fixed);
+    let case = Case::new("libm", req, &cc, &[]);
+    let input = case.input(None, 40, 21);
+    let rust = case.rust_run(&input);
+    let exe = case.build_c("libm", &case.c.source, Trig::Libm, case.rust_fma());
+    let (c, libm) = run_c(&exe, &input);
+    // libm's sines and cosines against the Rust kernels': within one unit in the last place.
+    let mut worst_ulps = 0u64;
+    for l in &libm {
+        let (mut s, mut co) = ([0.0], [0.0]);
+        models::sin_cos::sin_cos_into(&l.values[..1], &mut s, &mut co);
+        for (a, b) in [(l.values[1], s[0]), (l.values[2], co[0])] {
+            let ulps = (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
+            worst_ulps = worst_ulps.max(ulps);
+        }
+    }
+    assert!(worst_ulps <= 1, "libm and the Rust kernels differ by {worst_ulps} ulps");
+    let diff = differences(&c, &rust, |_, a, b| (a - b).abs() <= 1e-12 * b.abs().max(1.0));
+    assert!(diff.is_empty(), "{diff:#?}");
+}
