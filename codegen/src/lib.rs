@@ -75,9 +75,7 @@ mod module;
 mod stats;
 mod value;
 
-pub use c::{
-    CArgument, CConstant, CFunction, CInit, ConstantKind, EmittedC, InitArgument, emit_c,
-};
+pub use c::{CArgument, CConstant, CFunction, CInit, ConstantKind, EmittedC, InitArgument, emit_c};
 pub use input::{MacroInput, expand};
 pub use models::{Constants, Derivation, Parameters};
 pub use stats::{OpCount, expanded_counts};

@@ -57,7 +57,12 @@ fn assert_identical(case: &Case, params: Option<&Parameters>, states: usize, see
 #[test]
 fn the_vcuuv_in_c_is_the_rust_bit_for_bit() {
     let Some(cc) = compiler() else { return };
-    let req = request("vcuuv", 4, ParamMode::Baked(vcuuv()), Base::Floating(Some(forebody())));
+    let req = request(
+        "vcuuv",
+        4,
+        ParamMode::Baked(vcuuv()),
+        Base::Floating(Some(forebody())),
+    );
     let case = Case::new("vcuuv", req, &cc, &[]);
     // All the Rust module's functions: 12 templates, 7 general, 2 floating.
     assert_eq!(case.c.functions.len(), 21);
@@ -69,7 +74,12 @@ fn run_time_modules_in_c_are_the_rust_bit_for_bit() {
     let Some(cc) = compiler() else { return };
     let mut rng = Rng::new(7);
     for links in [1, 3] {
-        let req = request(&format!("chain{links}"), links, ParamMode::Runtime, Base::Floating(None));
+        let req = request(
+            &format!("chain{links}"),
+            links,
+            ParamMode::Runtime,
+            Base::Floating(None),
+        );
         let case = Case::new(&format!("chain{links}"), req, &cc, &[]);
         assert_eq!(case.c.inits.len(), 2, "Params and FloatingParams");
         let params = random_parameters(links, &mut rng);
@@ -148,7 +158,12 @@ fn with_libm_trig_the_c_agrees_within_the_sine_differences() {
             worst_ulps = worst_ulps.max(ulps);
         }
     }
-    assert!(worst_ulps <= 1, "libm and the Rust kernels differ by {worst_ulps} ulps");
-    let diff = differences(&c, &rust, |_, a, b| (a - b).abs() <= 1e-12 * b.abs().max(1.0));
+    assert!(
+        worst_ulps <= 1,
+        "libm and the Rust kernels differ by {worst_ulps} ulps"
+    );
+    let diff = differences(&c, &rust, |_, a, b| {
+        (a - b).abs() <= 1e-12 * b.abs().max(1.0)
+    });
     assert!(diff.is_empty(), "{diff:#?}");
 }

@@ -395,7 +395,13 @@ mod tests {
             receiver: None,
             pointers: &[],
         };
-        for rust in ["a.sqrt()", "f(a)", "unknown", "if a { b } else { c }", "a % b"] {
+        for rust in [
+            "a.sqrt()",
+            "f(a)",
+            "unknown",
+            "if a { b } else { c }",
+            "a % b",
+        ] {
             let e: Expr = syn::parse_str(rust).unwrap();
             assert!(CExpr::from_rust(&e, &scope).is_err(), "{rust}");
         }

@@ -205,9 +205,7 @@ pub fn translate(
             Pat::Slice(pairs) => {
                 // `let [[s2, c2], …] = sin_cos([q[1], …]);`
                 let angles = match &**init {
-                    Expr::Call(call)
-                        if matches!(&*call.func, Expr::Path(p) if p.path.is_ident("sin_cos")) =>
-                    {
+                    Expr::Call(call) if matches!(&*call.func, Expr::Path(p) if p.path.is_ident("sin_cos")) => {
                         match call.args.first() {
                             Some(Expr::Array(a)) if call.args.len() == 1 => {
                                 a.elems.iter().collect::<Vec<_>>()
@@ -215,7 +213,11 @@ pub fn translate(
                             _ => return Err(fail("a `sin_cos` call without an array".into())),
                         }
                     }
-                    _ => return Err(fail("an array pattern bound to other than `sin_cos`".into())),
+                    _ => {
+                        return Err(fail(
+                            "an array pattern bound to other than `sin_cos`".into(),
+                        ));
+                    }
                 };
                 if angles.len() != pairs.elems.len() {
                     return Err(fail("a `sin_cos` pattern of another length".into()));
@@ -265,7 +267,11 @@ pub fn translate(
     let results: Vec<&Expr> = match (tail, outputs.len()) {
         (Expr::Tuple(t), n) if n > 1 && t.elems.len() == n => t.elems.iter().collect(),
         (e, 1) => vec![e],
-        _ => return Err(fail("a result that does not match the returned type".into())),
+        _ => {
+            return Err(fail(
+                "a result that does not match the returned type".into(),
+            ));
+        }
     };
     let scope = Scope {
         names: &scope_names,

@@ -182,10 +182,7 @@ fn number(e: &syn::Expr) -> Option<String> {
 }
 
 /// A public constant as its header declaration and source definition.
-fn constant(
-    c: &syn::ItemConst,
-    upper: &str,
-) -> Result<(CConstant, String, String), EmitError> {
+fn constant(c: &syn::ItemConst, upper: &str) -> Result<(CConstant, String, String), EmitError> {
     let rust_name = c.ident.to_string();
     let name = format!("{upper}_{rust_name}");
     let doc = doc_of(&c.attrs);
@@ -412,17 +409,22 @@ pub fn emit_c(
             structs.insert(st.rust.clone(), st);
         }
     }
-    let mut add_function =
-        |t: function::Translated, doc: &str, header_decls: &mut String, definitions: &mut String| {
-            header_decls.push('\n');
-            header_decls.push_str(&comment(&function::function_doc(doc, &t.function.outputs), ""));
-            header_decls.push_str(&t.prototype);
-            header_decls.push_str(";\n");
-            definitions.push('\n');
-            definitions.push_str(&t.definition);
-            helpers.extend(t.helpers);
-            functions.push(t.function);
-        };
+    let mut add_function = |t: function::Translated,
+                            doc: &str,
+                            header_decls: &mut String,
+                            definitions: &mut String| {
+        header_decls.push('\n');
+        header_decls.push_str(&comment(
+            &function::function_doc(doc, &t.function.outputs),
+            "",
+        ));
+        header_decls.push_str(&t.prototype);
+        header_decls.push_str(";\n");
+        definitions.push('\n');
+        definitions.push_str(&t.definition);
+        helpers.extend(t.helpers);
+        functions.push(t.function);
+    };
     for item in items {
         match item {
             syn::Item::Fn(f) if is_pub(&f.vis) => {
@@ -548,7 +550,9 @@ pub fn emit_c(
     header.push_str("\n#ifdef __cplusplus\n}\n#endif\n\n");
     header.push_str(&format!("#endif /* {guard} */\n"));
     let mut source = comment(&top, "");
-    source.push_str(&format!("#include \"{header_file}\"\n\n#include <math.h>\n"));
+    source.push_str(&format!(
+        "#include \"{header_file}\"\n\n#include <math.h>\n"
+    ));
     if !inits.is_empty() {
         source.push_str("#include <stddef.h>\n");
     }

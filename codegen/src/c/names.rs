@@ -203,7 +203,9 @@ mod tests {
 
     #[test]
     fn reserved_names_are_caught() {
-        for n in ["y1", "j0", "gamma", "sinf", "int", "fma", "isnan", "__x", "_Y"] {
+        for n in [
+            "y1", "j0", "gamma", "sinf", "int", "fma", "isnan", "__x", "_Y",
+        ] {
             assert!(is_reserved(n), "{n}");
         }
         for n in ["y2", "x1", "h1_1", "s2_3", "pk0", "t12", "e0", "ctheta1"] {

@@ -138,7 +138,12 @@ fn argument(
             _ => None,
         }
     };
-    let bad = || error(rust, format!("argument `{name}` of a type the C emitter does not know"));
+    let bad = || {
+        error(
+            rust,
+            format!("argument `{name}` of a type the C emitter does not know"),
+        )
+    };
     let (ty, len) = elem(ty).ok_or_else(bad)?;
     Ok(match (ty.as_str(), len) {
         ("Link", Some(l)) if l == n => (
@@ -164,12 +169,7 @@ fn argument(
 ///
 /// [`EmitError::Derivation`] for a statement outside what is described in the module
 /// docs, or a field of the struct the C would leave unset.
-pub fn init(
-    s: &Struct,
-    new: &syn::ImplItemFn,
-    doc: &str,
-    n: usize,
-) -> Result<Init, EmitError> {
+pub fn init(s: &Struct, new: &syn::ImplItemFn, doc: &str, n: usize) -> Result<Init, EmitError> {
     let fail = |p: String| error(&s.rust, p);
     let name = format!("{}_init", s.ty);
     let mut arguments = Vec::new();
@@ -269,7 +269,9 @@ pub fn init(
                 }
                 if typed {
                     let Some(shape) = field_shape.get(ident.as_str()) else {
-                        return Err(fail(format!("the table `{ident}` is no field of the struct")));
+                        return Err(fail(format!(
+                            "the table `{ident}` is no field of the struct"
+                        )));
                     };
                     let mut entries = Vec::new();
                     flatten(&init.expr, shape, &mut Vec::new(), &mut entries)
@@ -301,17 +303,24 @@ pub fn init(
         if s.rust != "Params" {
             return Err(fail("loops over the tables outside `Params::new`".into()));
         }
-        for needed in ["mu", "diagonal", "lambda_theta", "omega_theta", "stiffness_theta"] {
+        for needed in [
+            "mu",
+            "diagonal",
+            "lambda_theta",
+            "omega_theta",
+            "stiffness_theta",
+        ] {
             if !assigned.contains(needed) {
-                return Err(fail(format!("the table `{needed}` is not computed before the loops")));
+                return Err(fail(format!(
+                    "the table `{needed}` is not computed before the loops"
+                )));
             }
         }
         body.push_str(&PARAMS_TAIL.replace("N_LINKS", &n.to_string()));
         helpers.insert("rows_summed".to_string());
         helpers.insert("columns_summed".to_string());
-        assigned.extend(
-            ["lambda", "omega", "stiffness", "mass_linear", "a", "b"].map(String::from),
-        );
+        assigned
+            .extend(["lambda", "omega", "stiffness", "mass_linear", "a", "b"].map(String::from));
     }
     if let Some((f, _)) = s.fields.iter().find(|(f, _)| !assigned.contains(f)) {
         return Err(fail(format!("the field `{f}` would be left unset in C")));

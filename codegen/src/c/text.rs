@@ -19,8 +19,7 @@ pub fn comment(text: &str, indent: &str) -> String {
             let mut current = String::new();
             for word in line.split_whitespace() {
                 if !current.is_empty()
-                    && indent.len() + 3 + current.chars().count() + 1 + word.chars().count()
-                        > WIDTH
+                    && indent.len() + 3 + current.chars().count() + 1 + word.chars().count() > WIDTH
                 {
                     out.push_str(&format!("{indent} * {current}\n"));
                     current.clear();

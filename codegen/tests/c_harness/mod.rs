@@ -134,7 +134,8 @@ pub fn random_parameters(n: usize, rng: &mut Rng) -> codegen::Parameters {
             end: b,
         });
     }
-    codegen::Parameters::try_new(links, moments, rng.uniform(0.2, 2.0)).expect("valid by construction")
+    codegen::Parameters::try_new(links, moments, rng.uniform(0.2, 2.0))
+        .expect("valid by construction")
 }
 
 /// A forebody for the floating-base functions.
@@ -408,7 +409,11 @@ fn rust_harness(c: &EmittedC, module: &str, links: usize) -> String {
             .iter()
             .map(|a| {
                 let v = slot_var(&a.name, &a.shape);
-                if a.shape.is_empty() { v } else { format!("&{v}") }
+                if a.shape.is_empty() {
+                    v
+                } else {
+                    format!("&{v}")
+                }
             })
             .collect();
         let call = match &f.method_of {
@@ -454,8 +459,12 @@ impl Case {
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).expect("test directory");
         let module = request.module.clone();
-        let c = codegen::emit_c(&request, &["emitted by codegen/tests".into()], &format!("{module}.h"))
-            .expect("C emission");
+        let c = codegen::emit_c(
+            &request,
+            &["emitted by codegen/tests".into()],
+            &format!("{module}.h"),
+        )
+        .expect("C emission");
         std::fs::write(dir.join(format!("{module}.h")), &c.header).unwrap();
         std::fs::write(dir.join(format!("{module}.c")), &c.source).unwrap();
         run(
@@ -466,10 +475,23 @@ impl Case {
                 .current_dir(&dir),
             "compiling the emitted C under the strict flags",
         );
-        if Command::new("c++").arg("--version").output().is_ok_and(|o| o.status.success()) {
+        if Command::new("c++")
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+        {
             run(
                 Command::new("c++")
-                    .args(["-x", "c++", "-std=c++11", "-fsyntax-only", "-Wall", "-Wextra", "-Werror", "-pedantic"])
+                    .args([
+                        "-x",
+                        "c++",
+                        "-std=c++11",
+                        "-fsyntax-only",
+                        "-Wall",
+                        "-Wextra",
+                        "-Werror",
+                        "-pedantic",
+                    ])
                     .arg(format!("{module}.h"))
                     .current_dir(&dir),
                 "reading the emitted header as C++",
@@ -483,13 +505,24 @@ impl Case {
         .expect("Rust emission");
         let text = codegen::render_file(&rust.tokens, &[]).expect("render");
         std::fs::write(dir.join("module.rs"), text).unwrap();
-        std::fs::write(dir.join("harness.rs"), rust_harness(&c, &module, request.links)).unwrap();
+        std::fs::write(
+            dir.join("harness.rs"),
+            rust_harness(&c, &module, request.links),
+        )
+        .unwrap();
         std::fs::write(dir.join("harness.c"), c_harness(&c, &module, request.links)).unwrap();
         let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
         let exe = dir.join("rust_side");
         run(
             Command::new(rustc)
-                .args(["--edition", "2024", "-C", "opt-level=1", "-C", "target-cpu=native"])
+                .args([
+                    "--edition",
+                    "2024",
+                    "-C",
+                    "opt-level=1",
+                    "-C",
+                    "target-cpu=native",
+                ])
                 .args(rust_flags)
                 .arg("-o")
                 .arg(&exe)
@@ -546,12 +579,20 @@ impl Case {
         if let Some(p) = params {
             if needs(InitArgument::Links) {
                 for l in p.links() {
-                    let _ = writeln!(s, "{:?} {:?} {:?} {:?}", l.mass, l.inertia, l.length, l.centroid);
+                    let _ = writeln!(
+                        s,
+                        "{:?} {:?} {:?} {:?}",
+                        l.mass, l.inertia, l.length, l.centroid
+                    );
                 }
             }
             if needs(InitArgument::Moments) {
                 for m in p.moments() {
-                    let _ = writeln!(s, "{:?} {:?} {:?} {:?} {:?}", m.m0, m.m1, m.m2, m.start, m.end);
+                    let _ = writeln!(
+                        s,
+                        "{:?} {:?} {:?} {:?} {:?}",
+                        m.m0, m.m1, m.m2, m.start, m.end
+                    );
                 }
             }
             if needs(InitArgument::Speed) {
@@ -633,7 +674,9 @@ fn execute(exe: &Path, input: &str) -> String {
 
 /// Runs a C side on `input`: its lines, and separately libm's (angle, sin, cos).
 pub fn run_c(exe: &Path, input: &str) -> (Vec<Line>, Vec<Line>) {
-    parse(&execute(exe, input)).into_iter().partition(|l| l.name != "libm")
+    parse(&execute(exe, input))
+        .into_iter()
+        .partition(|l| l.name != "libm")
 }
 
 /// One printed line: a name (function, `init Params`, `const NAME`) and its numbers.
@@ -653,7 +696,10 @@ fn parse(text: &str) -> Vec<Line> {
             }
             let values = words
                 .iter()
-                .map(|w| w.parse::<f64>().unwrap_or_else(|_| panic!("not a number: {w} in {l}")))
+                .map(|w| {
+                    w.parse::<f64>()
+                        .unwrap_or_else(|_| panic!("not a number: {w} in {l}"))
+                })
                 .collect();
             Line { name, values }
         })
@@ -662,10 +708,18 @@ fn parse(text: &str) -> Vec<Line> {
 
 /// The differences of two runs: `(line name, entry, c, rust)`, and whether the lines
 /// themselves (names, counts) agree.
-pub fn differences(c: &[Line], rust: &[Line], tolerance: impl Fn(&str, f64, f64) -> bool) -> Vec<String> {
+pub fn differences(
+    c: &[Line],
+    rust: &[Line],
+    tolerance: impl Fn(&str, f64, f64) -> bool,
+) -> Vec<String> {
     let mut out = Vec::new();
     if c.len() != rust.len() {
-        out.push(format!("{} lines from C, {} from Rust", c.len(), rust.len()));
+        out.push(format!(
+            "{} lines from C, {} from Rust",
+            c.len(),
+            rust.len()
+        ));
     }
     for (k, (a, b)) in c.iter().zip(rust).enumerate() {
         if a.name != b.name || a.values.len() != b.values.len() {
@@ -699,14 +753,20 @@ pub fn mutate_first_literal(source: &str, function: &str) -> String {
     // A literal: a digit run containing a '.', not part of a name.
     loop {
         k += 1;
-        if bytes[k].is_ascii_digit() && !(bytes[k - 1].is_ascii_alphanumeric() || bytes[k - 1] == b'_') {
+        if bytes[k].is_ascii_digit()
+            && !(bytes[k - 1].is_ascii_alphanumeric() || bytes[k - 1] == b'_')
+        {
             let mut end = k;
             while bytes[end].is_ascii_digit() || bytes[end] == b'.' {
                 end += 1;
             }
             if source[k..end].contains('.') {
                 let last = bytes[end - 1];
-                let swapped = if last == b'9' { '8' } else { char::from(last + 1) };
+                let swapped = if last == b'9' {
+                    '8'
+                } else {
+                    char::from(last + 1)
+                };
                 let mut out = source.to_string();
                 out.replace_range(end - 1..end, &swapped.to_string());
                 return out;

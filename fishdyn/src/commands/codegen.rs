@@ -79,11 +79,13 @@ fn c_paths(args: &Args) -> Result<(PathBuf, PathBuf), CliError> {
     if args.stats {
         return Err(CliError::Argument {
             flag: "--stats",
-            problem: "counts the emitted operations, which are the same in C and Rust: drop `--lang c`"
-                .into(),
+            problem:
+                "counts the emitted operations, which are the same in C and Rust: drop `--lang c`"
+                    .into(),
         });
     }
-    let problem = "`--lang c` writes two files: give `-o DIR/NAME.c` (the header NAME.h goes beside it)";
+    let problem =
+        "`--lang c` writes two files: give `-o DIR/NAME.c` (the header NAME.h goes beside it)";
     let source = args.output.clone().ok_or_else(|| CliError::Argument {
         flag: "-o",
         problem: problem.into(),
