@@ -37,7 +37,8 @@ fn vcuuv() -> Parameters {
 /// Every line of the C run equals the Rust run's bit for bit; returns the lines compared.
 fn assert_identical(case: &Case, params: Option<&Parameters>, states: usize, seed: u64) -> usize {
     let input = case.input(params, states, seed);
-    let rust = case.rust_run(&input);
+    let (rust, trig) = case.rust_run_with_trig(&input);
+    let input = case.with_rust_table(&input, &trig);
     let exe = case.build_c("rust_trig", &case.c.source, Trig::Rust, case.rust_fma());
     let (c, _) = run_c(&exe, &input);
     let diff = differences(&c, &rust, identical);
@@ -110,7 +111,7 @@ fn twins_a_changed_coefficient_or_the_other_fma_choice_is_caught() {
     let case = Case::new("twin", req, &cc, &[]);
     let input = case.input(None, 10, 3);
     let rust = case.rust_run(&input);
-    // One literal of `twin_inertia` a few units off in its last digit.
+    // One literal of `twin_inertia` off in its fourth decimal.
     let mutated = mutate_first_literal(&case.c.source, "twin_inertia");
     assert_ne!(mutated, case.c.source);
     let exe = case.build_c("mutated", &mutated, Trig::Rust, case.rust_fma());

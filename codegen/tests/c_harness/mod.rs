@@ -403,6 +403,16 @@ fn rust_harness(c: &EmittedC, module: &str, links: usize) -> String {
         }
     }
     h.push_str("        let table = next() as usize;\n        for _ in 0..3 * table { next(); }\n");
+    // The module's own kernels (this build's), for the C side's table.
+    for (name, shape) in slots(c) {
+        if name == "q" {
+            let v = slot_var(&name, &shape);
+            let _ = writeln!(
+                h,
+                "        for x in {v} {{ let [s, c] = harness_trig::of(x); println!(\"trig {{x:?}} {{s:?}} {{c:?}}\"); }}"
+            );
+        }
+    }
     for f in &c.functions {
         let args: Vec<String> = f
             .inputs
@@ -426,6 +436,11 @@ fn rust_harness(c: &EmittedC, module: &str, links: usize) -> String {
         let _ = writeln!(h, "        show(\"{}\", &{call});", f.rust_name);
     }
     h.push_str("    }\n}\n");
+    let _ = writeln!(
+        h,
+        "mod harness_trig {{\n{}\npub fn of(x: f64) -> [f64; 2] {{ sin_cos([x])[0] }}\n}}",
+        models::sin_cos::SOURCE
+    );
     h
 }
 
@@ -641,10 +656,53 @@ impl Case {
 
     /// Runs the Rust side on `input`.
     pub fn rust_run(&self, input: &str) -> Vec<Line> {
+        self.rust_run_with_trig(input).0
+    }
+
+    /// Runs the Rust side on `input`: its lines, and its own kernels' (angle, sin, cos) of
+    /// every joint angle, state by state.
+    pub fn rust_run_with_trig(&self, input: &str) -> (Vec<Line>, Vec<Line>) {
         parse(&execute(&self.rust_exe, input))
             .into_iter()
             .filter(|l| l.name != "fma")
-            .collect()
+            .partition(|l| l.name != "trig")
+    }
+
+    /// `input` with each state's table replaced by the Rust side's own values (`trig`, in
+    /// order): the kernels of the Rust build, whatever its target features.
+    pub fn with_rust_table(&self, input: &str, trig: &[Line]) -> String {
+        let mut values = trig.iter();
+        let mut out = String::new();
+        let mut lines = input.lines();
+        let slots = slots(&self.c).len();
+        // Parameters and the state count pass through; each state's table is rewritten.
+        let states: usize;
+        loop {
+            let l = lines.next().expect("the state count");
+            let _ = writeln!(out, "{l}");
+            if !l.contains(' ') && !l.contains('.') {
+                states = l.trim().parse().expect("a count");
+                break;
+            }
+        }
+        for _ in 0..states {
+            for _ in 0..slots {
+                let _ = writeln!(out, "{}", lines.next().expect("a slot"));
+            }
+            let count: usize = lines
+                .next()
+                .expect("a table")
+                .trim()
+                .parse()
+                .expect("count");
+            let _ = writeln!(out, "{count}");
+            for _ in 0..count {
+                lines.next();
+                let t = values.next().expect("a trig line");
+                let _ = writeln!(out, "{:?} {:?} {:?}", t.values[0], t.values[1], t.values[2]);
+            }
+        }
+        out
     }
 }
 
@@ -741,8 +799,8 @@ pub fn differences(
     out
 }
 
-/// `source` with the last digit of the first number literal in the function `function`
-/// changed (a twin: one coefficient off by a few units in its last digit).
+/// `source` with one digit of the first number literal (of six or more decimals) in the
+/// function `function` changed (a twin: one coefficient off by about 1e-4 relative).
 pub fn mutate_first_literal(source: &str, function: &str) -> String {
     let start = source
         .find(&format!("void {function}("))
@@ -760,15 +818,19 @@ pub fn mutate_first_literal(source: &str, function: &str) -> String {
             while bytes[end].is_ascii_digit() || bytes[end] == b'.' {
                 end += 1;
             }
-            if source[k..end].contains('.') {
-                let last = bytes[end - 1];
-                let swapped = if last == b'9' {
+            if let Some(dot) = source[k..end].find('.')
+                && end - (k + dot) > 5
+            {
+                // The fourth digit after the point: a change far above the rounding.
+                let at = k + dot + 4;
+                let digit = bytes[at];
+                let swapped = if digit == b'9' {
                     '8'
                 } else {
-                    char::from(last + 1)
+                    char::from(digit + 1)
                 };
                 let mut out = source.to_string();
-                out.replace_range(end - 1..end, &swapped.to_string());
+                out.replace_range(at..at + 1, &swapped.to_string());
                 return out;
             }
             k = end;
