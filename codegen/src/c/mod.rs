@@ -554,7 +554,7 @@ pub fn emit_c(
         "#include \"{header_file}\"\n\n#include <math.h>\n"
     ));
     if !inits.is_empty() {
-        source.push_str("#include <stddef.h>\n");
+        source.push_str("#include <stddef.h>\n#include <stdint.h>\n");
     }
     source.push_str(
         "\n/* The Rust performs no contraction of a*b + c; neither may the C compiler. */\n\

@@ -317,6 +317,7 @@ pub fn init(s: &Struct, new: &syn::ImplItemFn, doc: &str, n: usize) -> Result<In
             }
         }
         body.push_str(&PARAMS_TAIL.replace("N_LINKS", &n.to_string()));
+        helpers.insert("newton_sqrt".to_string());
         helpers.insert("rows_summed".to_string());
         helpers.insert("columns_summed".to_string());
         assigned
@@ -419,7 +420,7 @@ const PARAMS_TAIL: &str = "    {
                 }
                 return FISHDYN_MASS_NOT_POSITIVE_DEFINITE;
             }
-            d = sqrt(d);
+            d = newton_sqrt(d);
             chol[j][j] = d;
             for (i = j + 1; i < N_LINKS; ++i) {
                 double s = params->mass_linear[i][j];
@@ -472,10 +473,11 @@ const PARAMS_TAIL: &str = "    {
 
 /// The static helpers of the init functions in the order they are defined (each only
 /// calls those before it).
-pub const HELPERS: [&str; 5] = [
+pub const HELPERS: [&str; 6] = [
     "invalid",
     "validate_links",
     "validate_forebody",
+    "newton_sqrt",
     "rows_summed",
     "columns_summed",
 ];
@@ -555,6 +557,27 @@ static fishdyn_status validate_forebody(const fishdyn_forebody *forebody,
         return invalid(error, FISHDYN_INVALID_FOREBODY, -1, \"centroid\", forebody->centroid);
     }
     return FISHDYN_OK;
+}
+"
+        }
+        "newton_sqrt" => {
+            "/* The Rust constructor's square root, bit for bit: Newton's iteration from the
+   bit-level guess (exponent halved), eight steps. */
+static double newton_sqrt(double x)
+{
+    union {
+        double d;
+        uint64_t u;
+    } guess;
+    double r;
+    int i;
+    guess.d = x;
+    guess.u = (guess.u >> 1) + ((uint64_t)1023 << 51);
+    r = guess.d;
+    for (i = 0; i < 8; ++i) {
+        r = 0.5 * (r + x / r);
+    }
+    return r;
 }
 "
         }
