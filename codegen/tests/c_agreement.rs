@@ -1,7 +1,9 @@
 //! The emitted C against the emitted Rust, function by function, at random states
 //! (docs/generator.md §17): bit for bit when both use the same sines and cosines, since
-//! the C performs the Rust's operations in the Rust's order; within a bound derived from
-//! the sine and cosine differences when the C uses libm's. The twins show the comparison
+//! the C performs the Rust's operations in the Rust's order. With libm's sines and cosines
+//! (the default build) the check is that libm and the Rust kernels agree within one ulp,
+//! and the outputs within 1e-12 relative (or absolute below 1): a smoke check of the
+//! default build, not a derived bound; the bit-for-bit runs are the proof. The twins show the comparison
 //! catches one changed coefficient, and a C built with the other FMA choice.
 //!
 //! The Rust side is `codegen::emit` of the same request (what `planar_chain!` expands to,
