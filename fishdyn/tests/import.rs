@@ -111,7 +111,6 @@ fn import_prints_the_file_without_out() {
 /// centroids lie micrometres off its links' lines, so its file has `[environment]` and
 /// `lateral_centroid`.
 #[test]
-#[ignore = "needs the [environment] reader"]
 fn a_cad_style_arm_imports_with_or_without_a_tip_length() {
     let dir = Scratch::new("import-cad");
     let placeholder = dir.arg("placeholder.toml");
@@ -145,7 +144,6 @@ fn a_cad_style_arm_imports_with_or_without_a_tip_length() {
 /// joints' viscous damping. The chain hangs along d = −z, so gravity in the base frame is
 /// [+g, 0] (import/URDF.md): V = −g [m1 lc1 cos q1 + m2 (L1 cos q1 + lc2 cos(q1 + q2))].
 #[test]
-#[ignore = "needs the [environment] reader"]
 fn the_example_double_pendulum_has_the_textbook_dynamics_with_gravity() {
     let dir = Scratch::new("import-pendulum");
     let file = dir.arg("pendulum.toml");

@@ -99,4 +99,4 @@ extern crate std;
 #[cfg(feature = "choose")]
 mod choose;
 #[cfg(feature = "choose")]
-pub use choose::{ChooseError, dynamics_for, dynamics_of};
+pub use choose::{ChooseError, dynamics_for, dynamics_of, with_loads};

@@ -230,7 +230,6 @@ fn a_cad_exporter_style_arm_reduces_to_the_hand_derived_values() {
 /// centroids lie micrometres off the links' lines, so the file has `[environment]` and
 /// `lateral_centroid`.
 #[test]
-#[ignore = "needs the [environment] reader"]
 fn the_cad_arm_file_is_a_geometry_file_with_its_provenance() {
     let chain = urdf::read_path(&data("cad_arm.urdf"), &cad_options()).unwrap();
     let toml = chain.to_geometry_toml();
