@@ -47,6 +47,7 @@ fn random_chain(rng: &mut Lcg, n: usize) -> (Vec<Link>, Vec<Moments>) {
             inertia: mass * length * length / 12.0 * rng.range(0.5, 1.5),
             length,
             centroid: length * rng.range(0.2, 0.8),
+            lateral_centroid: 0.0,
         });
         let (a, b) = (rng.range(1.0, 30.0), rng.range(1.0, 30.0));
         let l = length;
@@ -71,6 +72,7 @@ fn prior_of(rng: &mut Lcg, links: &[Link], moments: &[Moments]) -> (Vec<Link>, V
             inertia: l.inertia * rng.off(),
             length: l.length,
             centroid: (l.centroid * rng.off()).min(0.95 * l.length),
+            lateral_centroid: 0.0,
         })
         .collect();
     let moments = moments

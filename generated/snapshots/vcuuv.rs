@@ -2837,12 +2837,12 @@ pub mod vcuuv {
             dtau_dqd: &mut [f64],
         ) {
             let (a, b) = inverse_dynamics_derivatives(
-                ::dynamics::shape::array(q),
-                ::dynamics::shape::array(qd),
-                ::dynamics::shape::array(qdd),
+                ::planar_chain::shape::array(q),
+                ::planar_chain::shape::array(qd),
+                ::planar_chain::shape::array(qdd),
             );
-            ::dynamics::shape::put_matrix(&a, dtau_dq);
-            ::dynamics::shape::put_matrix(&b, dtau_dqd);
+            ::planar_chain::shape::put_matrix(&a, dtau_dq);
+            ::planar_chain::shape::put_matrix(&b, dtau_dqd);
         }
         #[inline]
         #[track_caller]
@@ -2855,12 +2855,12 @@ pub mod vcuuv {
             dtau_dqd: &mut [f64],
         ) {
             let (a, b) = inverse_dynamics_hydro_derivatives(
-                ::dynamics::shape::array(q),
-                ::dynamics::shape::array(qd),
-                ::dynamics::shape::array(qdd),
+                ::planar_chain::shape::array(q),
+                ::planar_chain::shape::array(qd),
+                ::planar_chain::shape::array(qdd),
             );
-            ::dynamics::shape::put_matrix(&a, dtau_dq);
-            ::dynamics::shape::put_matrix(&b, dtau_dqd);
+            ::planar_chain::shape::put_matrix(&a, dtau_dq);
+            ::planar_chain::shape::put_matrix(&b, dtau_dqd);
         }
         #[inline]
         #[track_caller]
@@ -2876,14 +2876,14 @@ pub mod vcuuv {
             dqdd_dtau: &mut [f64],
         ) {
             let (x, a, b, m) = forward_dynamics_derivatives(
-                ::dynamics::shape::array(q),
-                ::dynamics::shape::array(qd),
-                ::dynamics::shape::array(tau),
+                ::planar_chain::shape::array(q),
+                ::planar_chain::shape::array(qd),
+                ::planar_chain::shape::array(tau),
             );
-            ::dynamics::shape::put_vector(&x, qdd);
-            ::dynamics::shape::put_matrix(&a, dqdd_dq);
-            ::dynamics::shape::put_matrix(&b, dqdd_dqd);
-            ::dynamics::shape::put_matrix(&m, dqdd_dtau);
+            ::planar_chain::shape::put_vector(&x, qdd);
+            ::planar_chain::shape::put_matrix(&a, dqdd_dq);
+            ::planar_chain::shape::put_matrix(&b, dqdd_dqd);
+            ::planar_chain::shape::put_matrix(&m, dqdd_dtau);
         }
         #[inline]
         #[track_caller]
@@ -2899,14 +2899,14 @@ pub mod vcuuv {
             dqdd_dtau: &mut [f64],
         ) {
             let (x, a, b, m) = forward_dynamics_hydro_derivatives(
-                ::dynamics::shape::array(q),
-                ::dynamics::shape::array(qd),
-                ::dynamics::shape::array(tau),
+                ::planar_chain::shape::array(q),
+                ::planar_chain::shape::array(qd),
+                ::planar_chain::shape::array(tau),
             );
-            ::dynamics::shape::put_vector(&x, qdd);
-            ::dynamics::shape::put_matrix(&a, dqdd_dq);
-            ::dynamics::shape::put_matrix(&b, dqdd_dqd);
-            ::dynamics::shape::put_matrix(&m, dqdd_dtau);
+            ::planar_chain::shape::put_vector(&x, qdd);
+            ::planar_chain::shape::put_matrix(&a, dqdd_dq);
+            ::planar_chain::shape::put_matrix(&b, dqdd_dqd);
+            ::planar_chain::shape::put_matrix(&m, dqdd_dtau);
         }
     }
     /// a·b + c: one fused multiply-add (a single rounding) where the target has FMA, a

@@ -63,6 +63,7 @@ fn link() -> impl Strategy<Value = Link> {
             inertia,
             length,
             centroid: f * length,
+            lateral_centroid: 0.0,
         },
     )
 }

@@ -8,16 +8,16 @@ use dynamics::{Dynamics, Link, Moments};
 use models::{Parameters, SymbolicChain};
 use proptest::prelude::*;
 
-codegen_macro::planar_chain! {
+planar_chain::planar_chain! {
     name = vcuuv_general, geometry = "../geometry/vcuuv.toml", params = baked,
     functions = [inertia],
     general = [inertia, coriolis, coriolis_matrix, inverse_dynamics, inverse_dynamics_hydro],
 }
-codegen_macro::planar_chain! {
+planar_chain::planar_chain! {
     name = chain3_general, links = 3, functions = [inertia],
     general = [inertia, coriolis, coriolis_matrix, inverse_dynamics, inverse_dynamics_hydro],
 }
-codegen_macro::planar_chain! {
+planar_chain::planar_chain! {
     name = chain5_general, links = 5, functions = [inertia],
     general = [inertia, coriolis, coriolis_matrix, inverse_dynamics, inverse_dynamics_hydro],
 }

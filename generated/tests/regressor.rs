@@ -28,15 +28,15 @@ use std::sync::OnceLock;
 use symbolic::mechanics::chain::Chain;
 use symbolic::mechanics::regressor::{Regressor, standard_values};
 
-codegen_macro::planar_chain! {
+planar_chain::planar_chain! {
     name = chain2_regressor, links = 2,
     functions = [inverse_dynamics_hydro], general = [regressor, base_regressor],
 }
-codegen_macro::planar_chain! {
+planar_chain::planar_chain! {
     name = chain3_regressor, links = 3,
     functions = [inverse_dynamics_hydro], general = [regressor, base_regressor],
 }
-codegen_macro::planar_chain! {
+planar_chain::planar_chain! {
     name = chain5_regressor, links = 5,
     functions = [inverse_dynamics_hydro], general = [regressor, base_regressor],
 }
@@ -498,7 +498,8 @@ fn against_independent(
                     mass: 0.0,
                     inertia: 0.0,
                     length: 1.0,
-                    centroid: 0.0
+                    centroid: 0.0,
+                    lateral_centroid: 0.0,
                 };
                 n
             ],
@@ -557,6 +558,7 @@ fn y_agrees_with_newton_euler_and_direct_ebt() {
                         inertia: 0.001 + 0.5 * next(),
                         length,
                         centroid: length * next(),
+                        lateral_centroid: 0.0,
                     }
                 })
                 .collect();
@@ -591,18 +593,21 @@ fn the_independent_comparison_can_fail() {
             inertia: 0.05,
             length: 0.3,
             centroid: 0.12,
+            lateral_centroid: 0.0,
         },
         Link {
             mass: 2.5,
             inertia: 0.02,
             length: 0.25,
             centroid: 0.1,
+            lateral_centroid: 0.0,
         },
         Link {
             mass: 1.5,
             inertia: 0.01,
             length: 0.2,
             centroid: 0.08,
+            lateral_centroid: 0.0,
         },
     ];
     let mom = moments(&links, &[(20.0, 15.0), (15.0, 8.0), (8.0, 12.0)]);

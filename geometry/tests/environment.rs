@@ -143,16 +143,31 @@ fn the_writer_round_trips_the_environment() {
 #[test]
 fn a_placeholder_length_is_read_kept_and_refused_by_the_hydrodynamics() {
     // `fishdyn import` marks a last length nothing in the URDF states.
-    let v = read(&edit("centroid = 3.0", "centroid = 3.0\nlength_placeholder = true"));
+    let v = read(&edit(
+        "centroid = 3.0",
+        "centroid = 3.0\nlength_placeholder = true",
+    ));
     assert_eq!(v.length_placeholder, Some(1));
     let e = v.require_real_lengths().unwrap_err();
     assert_eq!(e.link, 2);
-    assert!(e.to_string().starts_with("link 2: length is a placeholder"), "{e}");
+    assert!(
+        e.to_string().starts_with("link 2: length is a placeholder"),
+        "{e}"
+    );
     // The writer keeps the mark, so a written file is refused the same way.
-    let back = read(&Vehicle { hydraulics: None, ..v.clone() }.to_toml());
+    let back = read(
+        &Vehicle {
+            hydraulics: None,
+            ..v.clone()
+        }
+        .to_toml(),
+    );
     assert_eq!(back.length_placeholder, Some(1));
     // The twin: the same file without the mark (or with it false) has real lengths.
     assert_eq!(read(BASE).require_real_lengths(), Ok(()));
-    let explicit = read(&edit("centroid = 3.0", "centroid = 3.0\nlength_placeholder = false"));
+    let explicit = read(&edit(
+        "centroid = 3.0",
+        "centroid = 3.0\nlength_placeholder = false",
+    ));
     assert_eq!(explicit.length_placeholder, None);
 }

@@ -24,6 +24,7 @@ fn params(n: usize, seed: &[f64]) -> Parameters {
                 inertia: 1e-3 + 0.05 * at(4 * i + 2),
                 length,
                 centroid: length * at(4 * i + 3),
+                lateral_centroid: 0.0,
             }
         })
         .collect();

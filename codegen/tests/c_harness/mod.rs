@@ -124,6 +124,7 @@ pub fn random_parameters(n: usize, rng: &mut Rng) -> codegen::Parameters {
             inertia: rng.uniform(1e-3, 0.2),
             length,
             centroid: rng.uniform(0.0, length),
+            lateral_centroid: 0.0,
         });
         let (a, b) = (rng.uniform(0.0, 20.0), rng.uniform(0.0, 20.0));
         moments.push(dynamics::Moments {
@@ -345,7 +346,7 @@ fn rust_harness(c: &EmittedC, module: &str, links: usize) -> String {
     if needs(InitArgument::Links) {
         let _ = writeln!(
             h,
-            "    let links: [fishdyn_dynamics::Link; {n}] = core::array::from_fn(|_| fishdyn_dynamics::Link {{ mass: next(), inertia: next(), length: next(), centroid: next() }});"
+            "    let links: [fishdyn_dynamics::Link; {n}] = core::array::from_fn(|_| fishdyn_dynamics::Link {{ mass: next(), inertia: next(), length: next(), centroid: next(), lateral_centroid: 0.0 }});"
         );
     }
     if needs(InitArgument::Moments) {
