@@ -1130,11 +1130,11 @@ mod tests {
         let md = markdown(&r, "growth.png");
         // 50 / 1.5 = 33.3 ns, and 30 ns is under it.
         assert!(md.contains("| < 33.3 ns |"), "{md}");
-        assert!(md.contains("faster SymPy C measured here (LagrangesMethod): met;"));
+        assert!(md.contains("faster SymPy C measured here (LagrangesMethod): met."), "{md}");
         // Were the trigsimp form the faster, it would set the bar instead.
         let r = hc_only(30.0, Some(40.0), Some(50.0));
         assert_eq!(r.stronger_sympy(), Some((SympyForm::Trigsimp, 40.0)));
-        assert!(markdown(&r, "growth.png").contains("(trigsimp): **not met**;"));
+        assert!(markdown(&r, "growth.png").contains("(trigsimp): **not met**."));
         // One form missing: the other sets the bar; both missing: not measured.
         assert_eq!(
             hc_only(30.0, Some(160.0), None).stronger_sympy(),
@@ -1142,7 +1142,7 @@ mod tests {
         );
         let r = hc_only(30.0, None, None);
         assert_eq!(r.stronger_sympy(), None);
-        assert!(markdown(&r, "growth.png").contains("(none measured): not measured;"));
+        assert!(markdown(&r, "growth.png").contains("(none measured): not measured."));
         assert!(
             r.missing()
                 .iter()

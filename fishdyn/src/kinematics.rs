@@ -17,7 +17,7 @@ pub const MAX_SAMPLES: usize = 1_000_000;
 const FIGURE_SIZE: (u32, u32) = (1000, 700);
 
 /// docs/model.md §3's chord-fit estimate of the VCUUV's relative joint amplitudes, degrees.
-pub const MODEL_ESTIMATE_DEG: [f64; 4] = [1.5, 3.7, 6.2, 11.5];
+pub const MODEL_ESTIMATE_DEG: [f64; 4] = [1.5, 3.7, 6.2, 11.6];
 /// The thesis's stated joint amplitudes (text of §2.2: "7–10° and 16°"), degrees, as text.
 pub const THESIS_STATED_DEG: [&str; 4] = ["7–10", "7–10", "7–10", "16"];
 /// Table 2.1: peak-to-peak caudal fin tip amplitude, body lengths.

@@ -104,7 +104,7 @@ fn unknown_field_inside_tables() {
         &format!(
             "rig.toml:{}: links[1].masss: unknown field `masss`, expected one of `mass`, \
              `inertia`, `length`, `centroid`, `added_mass`, `lateral_centroid`, `joint_damping`, \
-             `joint_friction`, `armature`, `displaced_volume`, `buoyancy_centroid`",
+             `joint_friction`, `armature`, `displaced_volume`, `buoyancy_centroid`, `length_placeholder`",
             line_of(&text, "masss", 0)
         ),
     );

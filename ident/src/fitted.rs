@@ -123,11 +123,17 @@ mod tests {
     }
 
     #[test]
-    fn an_impossible_centroid_is_named() {
-        // mLc / m = 2 m on a 0.3 m link.
+    fn an_impossible_inertia_is_named_and_an_outboard_centroid_is_not() {
+        // mLc / m = 2 m on a 0.3 m link with J = 3 kg·m² about the joint: the inertia about
+        // the centroid would be 3 − 1·2² = −1 kg·m².
         let mut pi = vec![0.0; 8];
-        pi[..3].copy_from_slice(&[1.0, 2.0, 5.0]);
+        pi[..3].copy_from_slice(&[1.0, 2.0, 3.0]);
         let e = physical(&pi, &[0.3]).unwrap_err();
-        assert!(e.to_string().contains("link 1: centroid"), "{e}");
+        assert!(e.to_string().contains("link 1: inertia"), "{e}");
+        // The twin: a centroid beyond the link is physical (a link may carry mass outboard),
+        // with J = 5 kg·m² its centroidal inertia is 1 kg·m².
+        pi[2] = 5.0;
+        let (links, _) = physical(&pi, &[0.3]).unwrap();
+        assert!((links[0].centroid - 2.0).abs() < 1e-15 && (links[0].inertia - 1.0).abs() < 1e-15);
     }
 }

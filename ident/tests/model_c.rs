@@ -138,8 +138,11 @@ fn documented_numbers_hold(y: &NumericRegressor, c: &Outcome, d: &Outcome) {
         (lo * 10.0).round() == 36.0 && hi.round() == 26.0,
         "|z| from {lo} to {hi}, documented 3.6 to 26"
     );
-    assert_eq!(c.violations.len(), 5, "violations: {:?}", c.violations);
-    for name in ["mLc2R", "mLc3R"] {
+    // Three rules break; the regrouped first moments mLc2R and mLc3R come out negative too,
+    // but a first moment may be negative now that a centroid may lie behind its joint
+    // (docs/model.md §12.11, §13).
+    assert_eq!(c.violations.len(), 3, "violations: {:?}", c.violations);
+    for name in ["mae_2", "Ma1_2, Ma0_2", "Ma1_3, Ma0_3"] {
         assert!(
             c.violations
                 .iter()

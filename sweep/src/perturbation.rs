@@ -246,15 +246,15 @@ mod tests {
     }
 
     #[test]
-    fn a_centroid_pushed_off_its_link_and_a_wrong_count_are_errors() {
+    fn a_negative_inertia_and_a_wrong_count_are_errors() {
         let nominal = Parameters::from_vehicle(&Vehicle::vcuuv());
         let mut factors = vec![1.0; parameter_count(4)];
-        factors[2] = 10.0; // link1.centroid far beyond its length
+        factors[1] = -1.0; // link1.inertia negative
         assert!(matches!(
             Perturbation::from_factors(factors).apply(&nominal),
             Err(PerturbationError::Params(ParamsError::Link {
                 link: 0,
-                field: "centroid",
+                field: "inertia",
                 ..
             }))
         ));

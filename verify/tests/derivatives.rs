@@ -347,7 +347,10 @@ fn check_forward_reference(
     for (name, x, by) in [("dqdd_dq", &dq, By::Angle), ("dqdd_dqd", &dqd, By::Rate)] {
         let d = reference_jacobian(chain, &at, by);
         let residual = &h * x + &d;
+        // An entry that cancels to zero (∂c/∂q̇ of one link) is computed from terms as large
+        // as the matrix's largest: its rounding is bounded by that scale, not by its own.
         let size = &habs * x.abs() + d.abs();
+        let size = size.add_scalar(size.max() + habs.max());
         common::compare(
             &format!("H {name} + dtau"),
             &residual,

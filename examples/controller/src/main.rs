@@ -5,8 +5,8 @@
 //!
 //! `cargo run --release` in `examples/controller/` prints one JSON object.
 
-use planar_chain::Dynamics;
 use fish_controller::{ComputedTorque, JOINTS, robot};
+use planar_chain::Dynamics;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/robot.toml");
