@@ -1130,7 +1130,10 @@ mod tests {
         let md = markdown(&r, "growth.png");
         // 50 / 1.5 = 33.3 ns, and 30 ns is under it.
         assert!(md.contains("| < 33.3 ns |"), "{md}");
-        assert!(md.contains("faster SymPy C measured here (LagrangesMethod): met."), "{md}");
+        assert!(
+            md.contains("faster SymPy C measured here (LagrangesMethod): met."),
+            "{md}"
+        );
         // Were the trigsimp form the faster, it would set the bar instead.
         let r = hc_only(30.0, Some(40.0), Some(50.0));
         assert_eq!(r.stronger_sympy(), Some((SympyForm::Trigsimp, 40.0)));

@@ -75,7 +75,10 @@ pub fn golden_section(
     loop {
         let done = match stop {
             Stop::Steps(n) => steps >= n,
-            Stop::RelativeWidth(tolerance) => !((b - a) > tolerance * b),
+            // Also done when the width is NaN: `partial_cmp` is then `None`.
+            Stop::RelativeWidth(tolerance) => {
+                (b - a).partial_cmp(&(tolerance * b)) != Some(core::cmp::Ordering::Greater)
+            }
         };
         if done {
             return Bracket { a, b, c, d, fc, fd };

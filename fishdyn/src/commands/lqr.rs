@@ -272,7 +272,7 @@ fn plain_design(
     matrix_text(text, "A", "1/s, 1/s²", model.a());
     matrix_text(text, "B", "1/(kg·m²)", model.b());
     matrix_text(text, "Q", "Bryson, 1/state²", &q);
-    matrix_text(text, "R", "1/(N·m)²", &r);
+    matrix_text(text, "R", "1/(N·m)²", r);
     matrix_text(text, "K = [K_p K_d]", "N·m/rad, N·m·s/rad", design.gain());
     poles_text(text, design.closed_loop_poles());
     gains_table(
