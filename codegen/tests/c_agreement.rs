@@ -125,7 +125,17 @@ fn twins_a_changed_coefficient_or_the_other_fma_choice_is_caught() {
         diff.iter().any(|d| d.contains("`inertia`")),
         "the changed coefficient went unnoticed: {diff:?}"
     );
-    assert!(diff.iter().all(|d| d.contains("`inertia`")), "{diff:?}");
+    // Only `inertia` differs from what the unmutated C, built the same way, gives (in the
+    // portable build the twin's C and the Rust can differ by an ulp elsewhere too).
+    let exe = case.build_c("unmutated", &case.c.source, Trig::Rust, case.rust_fma());
+    let (unmutated, _) = run_c(&exe, &input);
+    let baseline = differences(&unmutated, &rust, identical);
+    assert!(
+        diff.iter()
+            .filter(|d| !baseline.contains(d))
+            .all(|d| d.contains("`inertia`")),
+        "{diff:?}"
+    );
     // The other FMA choice: the comparison sees whether a*b + c is fused.
     let exe = case.build_c("other_fma", &case.c.source, Trig::Rust, !case.rust_fma());
     let (c, _) = run_c(&exe, &input);
