@@ -71,6 +71,7 @@ impl Water {
             }
         };
         let rho = vehicle.rho;
+        let added_mass_density = vehicle.added_mass_density();
         let depth = &vehicle.depth;
         let mut stations = vec![0.0];
         for l in &vehicle.links {
@@ -112,7 +113,7 @@ impl Water {
                     sections.push(Section {
                         body,
                         d,
-                        added_mass: weighted_added_mass(weight, rho, s),
+                        added_mass: weighted_added_mass(weight, added_mass_density, s),
                         area: weight * s,
                     });
                 }
@@ -121,7 +122,7 @@ impl Water {
         let s_tip = depth.depth_at(tip);
         Ok(Self {
             sections,
-            tip_added_mass: added_mass(rho, s_tip),
+            tip_added_mass: added_mass(added_mass_density, s_tip),
             tip_length: vehicle.links.last().map_or(0.0, |l| l.length),
             rho,
             drag,

@@ -107,10 +107,20 @@ impl DepthProfile {
 }
 
 impl Vehicle {
-    /// Added mass per unit length m_a(x) = (π/4) ρ s(x)², kg/m, at `x` metres aft of joint 1.
+    /// Added mass per unit length m_a(x) = C_a (π/4) ρ s(x)², kg/m, at `x` metres aft of
+    /// joint 1.
     #[must_use]
     pub fn added_mass_at(&self, x: f64) -> f64 {
-        added_mass(self.rho, self.depth.depth_at(x))
+        added_mass(self.added_mass_density(), self.depth.depth_at(x))
+    }
+
+    /// The density that strip theory's added mass is formed with, C_a ρ, kg/m³: the water's
+    /// density times the added-mass coefficient (docs/model.md §14.3). Every added mass of
+    /// the body (the links' moments, Lighthill's continuous model, the free swimmer's
+    /// sections) is `(π/4) (C_a ρ) s²`; buoyancy and drag use the water's ρ.
+    #[must_use]
+    pub fn added_mass_density(&self) -> f64 {
+        self.added_mass_coefficient * self.rho
     }
 
     /// Added-mass moments of every link, in link order, each in the link's own coordinate
@@ -171,7 +181,7 @@ impl Vehicle {
             for (t, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
                 let xi = mid + half * t - a;
                 let s = 0.5 * (sp + sq) + 0.5 * (sq - sp) * t;
-                let weighted = w * half * added_mass(self.rho, s);
+                let weighted = w * half * added_mass(self.added_mass_density(), s);
                 m0 += weighted;
                 m1 += weighted * xi;
                 m2 += weighted * xi * xi;

@@ -46,12 +46,14 @@ fn integrate(depth: &DepthProfile, a: f64, b: f64, g: impl Fn(f64, f64) -> f64) 
 /// The width-to-depth ratio κ of the hull's elliptical sections implied by link 1: its mass
 /// (Table 2.2, free-flood water included) over the mass of water its sections of depth s
 /// would displace if they were circles, κ = m_1 / ∫ (π/4) ρ s² dx over link 1. For the VCUUV
-/// 26.58 kg / 44.9 kg = 0.592. `None` for a vehicle without links.
+/// 26.58 kg / 44.9 kg = 0.592. The displaced water is geometry: the added-mass coefficient
+/// C_a that multiplies the link's added-mass moments is divided back out. `None` for a
+/// vehicle without links.
 #[must_use]
 pub fn width_ratio(vehicle: &Vehicle) -> Option<f64> {
     let link = vehicle.links.first()?;
     let m0 = vehicle.link_moments().first()?.m0;
-    (m0 > 0.0).then(|| link.mass / m0)
+    (m0 > 0.0).then(|| link.mass * vehicle.added_mass_coefficient / m0)
 }
 
 /// The forebody of a neutrally buoyant hull of uniform density `rho` (kg/m³) with elliptical

@@ -33,6 +33,13 @@ pub const VCUUV_TOML: &str = include_str!("../vcuuv.toml");
 /// Source name used in errors about [`VCUUV_TOML`].
 pub const VCUUV_SOURCE_NAME: &str = "<embedded VCUUV>";
 
+/// The VCUUV read as the thesis's Table 2.1 prints it (docs/model.md §14.4): the envelope from
+/// joint 1 with c1 and c2 unscaled, an 86 in body, the fin amplitude set by the table's tip
+/// excursion and strip theory's added mass. The default before the calibration, kept to set
+/// beside it; printed by `fishdyn geometry --example vcuuv-as-printed`, parsed by
+/// [`Vehicle::vcuuv_as_printed`].
+pub const VCUUV_AS_PRINTED_TOML: &str = include_str!("../vcuuv-as-printed.toml");
+
 /// A small electric-servo robot fish (three links, SI, its own `[gait]` and `[depth]`, an
 /// `[actuators]` table and no `[hydraulics]`): the example of FORMAT.md, verbatim, printed by
 /// `fishdyn geometry --example servo-robot`.
@@ -88,6 +95,21 @@ impl Vehicle {
         Reader::new(VCUUV_TOML, VCUUV_SOURCE_NAME, Defaults::Required)
             .vehicle()
             .unwrap_or_else(|e| panic!("the embedded VCUUV geometry is invalid: {e}"))
+    }
+
+    /// The VCUUV of the as-printed reading, parsed from [`VCUUV_AS_PRINTED_TOML`] (SI).
+    ///
+    /// # Panics
+    /// Only if the embedded file were invalid, which the crate's tests rule out.
+    #[must_use]
+    pub fn vcuuv_as_printed() -> Vehicle {
+        Reader::new(
+            VCUUV_AS_PRINTED_TOML,
+            "<embedded VCUUV, as printed>",
+            Defaults::Required,
+        )
+        .vehicle()
+        .unwrap_or_else(|e| panic!("the embedded as-printed VCUUV geometry is invalid: {e}"))
     }
 }
 
@@ -198,6 +220,8 @@ struct RawGait {
     body_length: Option<Spanned<f64>>,
     theta0: Option<Spanned<f64>>,
     psi: Option<Spanned<f64>>,
+    envelope_origin: Option<Spanned<f64>>,
+    amplitude_scale: Option<Spanned<f64>>,
 }
 
 /// `[depth]`.
@@ -206,6 +230,7 @@ struct RawGait {
 struct RawDepth {
     x: Option<Spanned<Vec<Spanned<f64>>>>,
     s: Option<Spanned<Vec<Spanned<f64>>>>,
+    added_mass_coefficient: Option<Spanned<f64>>,
 }
 
 /// `[hydraulics]`.
@@ -420,6 +445,15 @@ impl<'a> Reader<'a> {
                 depth
             }
         };
+        // The added-mass coefficient goes with the depth it multiplies: the file's (1, strip
+        // theory, when its [depth] omits it), or the default vehicle's with its profile.
+        let added_mass_coefficient = match &raw.depth {
+            Some(d) => match &d.get_ref().added_mass_coefficient {
+                Some(v) => self.positive(v, "depth.added_mass_coefficient", &Unit::dimensionless())?,
+                None => 1.0,
+            },
+            None => self.default_of("depth", |v| v.added_mass_coefficient)?,
+        };
         let hydraulics = match &raw.hydraulics {
             Some(h) => Some(self.hydraulics(h, &units, links.len())?),
             None => None,
@@ -453,6 +487,7 @@ impl<'a> Reader<'a> {
             rho,
             gait,
             depth,
+            added_mass_coefficient,
             hydraulics,
             actuators,
             added_mass,
@@ -829,6 +864,16 @@ impl<'a> Reader<'a> {
         let theta0 = self.finite(&v, &f, &units.angle)?;
         let (v, f) = req(&g.psi, "psi")?;
         let psi = self.finite(&v, &f, &units.angle)?;
+        // Optional: absent, the envelope starts at joint 1 with Table 2.1's coefficients as
+        // printed (docs/model.md §14.2).
+        let envelope_origin = match &g.envelope_origin {
+            Some(v) => self.non_negative(v, "gait.envelope_origin", &units.length)?,
+            None => 0.0,
+        };
+        let amplitude_scale = match &g.amplitude_scale {
+            Some(v) => self.positive(v, "gait.amplitude_scale", &Unit::dimensionless())?,
+            None => 1.0,
+        };
         let speed = self.representable(
             speed_bl * body_length,
             &speed_raw,
@@ -844,6 +889,8 @@ impl<'a> Reader<'a> {
             body_length,
             theta0,
             psi,
+            envelope_origin,
+            amplitude_scale,
         })
     }
 

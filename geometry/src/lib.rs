@@ -34,5 +34,5 @@ pub mod units;
 
 pub use added_mass::{Moments, Outside};
 pub use error::{GeometryError, Problem};
-pub use format::{SERVO_ROBOT_TOML, VCUUV_SOURCE_NAME, VCUUV_TOML};
+pub use format::{SERVO_ROBOT_TOML, VCUUV_AS_PRINTED_TOML, VCUUV_SOURCE_NAME, VCUUV_TOML};
 pub use model::*;

@@ -27,6 +27,14 @@ pub struct Gait {
     pub theta0: f64,
     /// Caudal-fin pitch phase ψ ahead of the pivot's heave, rad.
     pub psi: f64,
+    /// Distance from the origin of the amplitude envelope forward to joint 1, m (≥ 0): the
+    /// envelope is a(ξ) with ξ = x + `envelope_origin` measured from that origin (the nose
+    /// when the gait is read as the thesis's figures draw it, docs/model.md §14.2); 0 puts
+    /// the origin at joint 1, Table 2.1 read literally.
+    pub envelope_origin: f64,
+    /// Factor κ on the amplitude envelope, dimensionless (> 0): a(ξ) = κ (c1 ξ + c2 ξ²);
+    /// 1 keeps Table 2.1's coefficients as printed (docs/model.md §14.2).
+    pub amplitude_scale: f64,
 }
 
 impl Gait {
@@ -45,6 +53,7 @@ impl Gait {
             speed: self.speed * k,
             c2: self.c2 / k,
             wavelength: self.wavelength * k,
+            envelope_origin: self.envelope_origin * k,
             body_length: self.body_length * k,
             ..self.clone()
         }
@@ -171,6 +180,10 @@ pub struct Vehicle {
     pub gait: Gait,
     /// Depth profile for the added mass.
     pub depth: DepthProfile,
+    /// Added-mass coefficient C_a, dimensionless (> 0): the ratio of a section's sway added
+    /// mass to strip theory's (π/4) ρ s², applied along the whole body (`[depth]
+    /// added_mass_coefficient`, 1 when absent; docs/model.md §14.3).
+    pub added_mass_coefficient: f64,
     /// Hydraulic plant, if the file describes one.
     pub hydraulics: Option<Hydraulics>,
     /// Actuator ratings, if the file states them.
@@ -301,7 +314,7 @@ impl Vehicle {
         let g = &self.gait;
         let _ = writeln!(
             out,
-            "[gait]\nfrequency_hz = {:e}\nspeed_body_lengths_per_s = {:e}\nc1 = {:e}\nc2 = {:e}\nwavelength = {:e}\nbody_length = {:e}\ntheta0 = {:e}\npsi = {:e}\n",
+            "[gait]\nfrequency_hz = {:e}\nspeed_body_lengths_per_s = {:e}\nc1 = {:e}\nc2 = {:e}\nwavelength = {:e}\nbody_length = {:e}\ntheta0 = {:e}\npsi = {:e}\nenvelope_origin = {:e}\namplitude_scale = {:e}\n",
             g.frequency,
             g.speed / g.body_length,
             g.c1,
@@ -309,13 +322,16 @@ impl Vehicle {
             g.wavelength,
             g.body_length,
             g.theta0,
-            g.psi
+            g.psi,
+            g.envelope_origin,
+            g.amplitude_scale
         );
         let _ = writeln!(
             out,
-            "[depth]\nx = [{}]\ns = [{}]",
+            "[depth]\nx = [{}]\ns = [{}]\nadded_mass_coefficient = {:e}",
             list(&self.depth.x),
-            list(&self.depth.s)
+            list(&self.depth.s),
+            self.added_mass_coefficient
         );
         if let Some(a) = &self.actuators {
             out.push_str("\n[actuators]\n");

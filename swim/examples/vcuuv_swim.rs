@@ -32,6 +32,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         body_length,
         theta0,
         psi: 85f64.to_radians(),
+        envelope_origin: 0.0,
+        amplitude_scale: 1.0,
     };
     let x: Vec<f64> = [
         0.0, 5.5, 11.45, 14.1, 18.4, 22.65, 27.0, 31.3, 32.98, 35.6, 38.2, 41.6, 45.1, 48.48,

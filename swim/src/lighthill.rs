@@ -480,7 +480,7 @@ impl ContinuousEbt<PrescribedBody> {
     /// Block C of a vehicle: its links, gait, depth profile and water density.
     pub fn from_vehicle(vehicle: &Vehicle, quadrature: Quadrature) -> Result<Self, LighthillError> {
         let motion = PrescribedBody::new(&vehicle.links, &vehicle.gait)?;
-        let added_mass = AddedMass::from_profile(&vehicle.depth, vehicle.rho)?;
+        let added_mass = AddedMass::from_profile(&vehicle.depth, vehicle.added_mass_density())?;
         let lengths: Vec<f64> = vehicle.links.iter().map(|l| l.length).collect();
         Self::new(
             motion,
@@ -545,6 +545,7 @@ mod tests {
                 x: m.knots().to_vec(),
                 s: DEPTH_S_IN.iter().map(|v| v * IN).collect(),
             },
+            added_mass_coefficient: 1.0,
             hydraulics: None,
             actuators: None,
             added_mass: None,

@@ -13,6 +13,9 @@ pub enum Example {
     /// The VCUUV of the thesis, in its units, with its hydraulic plant.
     #[default]
     Vcuuv,
+    /// The VCUUV with Table 2.1 read literally (docs/model.md §14.4), to compare with the
+    /// calibrated default.
+    VcuuvAsPrinted,
     /// A three-link electric-servo robot in SI, limits in `[actuators]`, no `[hydraulics]`.
     ServoRobot,
 }
@@ -29,6 +32,7 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<(), CliError> {
     print(match args.example {
         Example::Vcuuv => geometry::VCUUV_TOML,
+        Example::VcuuvAsPrinted => geometry::VCUUV_AS_PRINTED_TOML,
         Example::ServoRobot => geometry::SERVO_ROBOT_TOML,
     })
 }

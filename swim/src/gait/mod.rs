@@ -30,11 +30,13 @@
 //! the same physical angle of attack as `α(t) = atan(ḣ/U) + θ_tail(t)`
 //! (see [`JointTrajectory::angle_of_attack`]).
 
+mod calibration;
 mod chord;
 mod fourier;
 mod spine;
 mod trajectory;
 
+pub use calibration::{amplitude_scale_for_joint_peaks, theta0_for_fin_peak};
 pub use chord::{ChainShape, ChordFit};
 pub use spine::{FinMotion, LateralKinematics, Spine};
 pub use trajectory::{
@@ -132,6 +134,14 @@ pub enum GaitError {
         /// Largest excursion found on the branch, body lengths.
         reachable_max: f64,
     },
+    /// A calibration of a gait parameter to a thesis figure found no value.
+    #[error("cannot calibrate gait.{what}: {why}")]
+    CalibrationFailed {
+        /// The parameter calibrated.
+        what: &'static str,
+        /// Why no value was found.
+        why: String,
+    },
 }
 
 /// Checks that a parameter is finite and satisfies `ok`; builds the error otherwise.
@@ -221,6 +231,8 @@ pub(crate) mod fixtures {
             body_length: BODY_LENGTH,
             theta0,
             psi: 85f64.to_radians(),
+            envelope_origin: 0.0,
+            amplitude_scale: 1.0,
         }
     }
 }

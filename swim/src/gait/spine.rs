@@ -26,15 +26,24 @@ pub struct LateralKinematics {
     pub d2y_dx2: f64,
 }
 
-/// Barrett's travelling spine wave `y(x,t) = a(x) sin(kx − ωt)`, `a(x) = c1·x + c2·x²`
-/// (thesis eqs 2.1–2.2), `x` in m aft of joint 1, SI throughout.
+/// Barrett's travelling spine wave `y(x,t) = a(x) sin(kx − ωt)` (thesis eqs 2.1–2.2), `x` in
+/// m aft of joint 1, SI throughout, with the envelope `a(x) = κ (c1 ξ + c2 ξ²)` of the
+/// station's distance `ξ = x + x₀` from the envelope's origin, `x₀` forward of joint 1, and
+/// the bridge's heave removed (docs/model.md §14.2):
 ///
-/// The wave travels aft at the phase speed `ω/k = fλ`. It is odd under a half-period shift:
-/// `y(x, t + T/2) = −y(x, t)`.
+/// `y(x,t) = a(x) sin(kx − ωt) − a(0) sin(−ωt)`.
+///
+/// The fixed-base tail sees the spine's shape, not the heave of the body it is clamped to: the
+/// chord angles between spine points are those of the wave, and joint 1 stays at `y = 0`.
+/// With `x₀ = 0` and `κ = 1` (Table 2.1 read literally) `a(0) = 0` and this is eq. 2.1 as
+/// printed. The wave travels aft at the phase speed `ω/k = fλ`. It is odd under a
+/// half-period shift: `y(x, t + T/2) = −y(x, t)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Spine {
     c1: f64,
     c2: f64,
+    scale: f64,
+    origin: f64,
     wavenumber: f64,
     frequency: f64,
 }
@@ -47,9 +56,23 @@ impl Spine {
         let wavelength = check("wavelength", gait.wavelength, "positive (m)", |v| v > 0.0)?;
         let c1 = check("c1", gait.c1, "finite", |_| true)?;
         let c2 = check("c2", gait.c2, "finite (1/m)", |_| true)?;
+        let scale = check(
+            "amplitude_scale",
+            gait.amplitude_scale,
+            "positive",
+            |v| v > 0.0,
+        )?;
+        let origin = check(
+            "envelope_origin",
+            gait.envelope_origin,
+            "non-negative (m)",
+            |v| v >= 0.0,
+        )?;
         Ok(Self {
             c1,
             c2,
+            scale,
+            origin,
             wavenumber: TAU / wavelength,
             frequency,
         })
@@ -75,14 +98,21 @@ impl Spine {
         1.0 / self.frequency
     }
 
-    /// Wave amplitude `a(x) = c1·x + c2·x²` at station `x` (m), m.
+    /// Envelope `a(x) = κ (c1 ξ + c2 ξ²)`, `ξ = x + x₀`, at station `x` (m aft of joint 1), m.
     pub fn amplitude(&self, x: f64) -> f64 {
-        x * (self.c1 + self.c2 * x)
+        let xi = x + self.origin;
+        self.scale * (xi * (self.c1 + self.c2 * xi))
     }
 
-    /// Amplitude gradient `a'(x) = c1 + 2·c2·x` at station `x` (m), dimensionless.
+    /// Envelope gradient `a'(x) = κ (c1 + 2·c2·ξ)` at station `x` (m), dimensionless.
     pub fn amplitude_slope(&self, x: f64) -> f64 {
-        self.c1 + 2.0 * self.c2 * x
+        self.scale * (self.c1 + 2.0 * self.c2 * (x + self.origin))
+    }
+
+    /// Amplitude `a(0)` of the heave the spine wave has at joint 1, removed from `y`, m
+    /// (0 when the envelope starts at joint 1).
+    pub fn bridge_heave(&self) -> f64 {
+        self.amplitude(0.0)
     }
 
     /// The temporal phase `ωt` reduced to `[0, 2π)`, computed as `2π·frac(f·t)` so that large
@@ -93,7 +123,8 @@ impl Spine {
 
     /// Lateral displacement `y(x,t)` of station `x` (m) at time `t` (s), m.
     pub fn displacement(&self, x: f64, t: f64) -> f64 {
-        self.amplitude(x) * (self.wavenumber * x - self.time_phase(t)).sin()
+        let wt = self.time_phase(t);
+        self.amplitude(x) * (self.wavenumber * x - wt).sin() + self.bridge_heave() * wt.sin()
     }
 
     /// Displacement and its first and second partial derivatives at station `x` (m), time `t` (s).
@@ -102,13 +133,15 @@ impl Spine {
         let k = self.wavenumber;
         let a = self.amplitude(x);
         let a1 = self.amplitude_slope(x);
-        let a2 = 2.0 * self.c2;
-        let (s, c) = (k * x - self.time_phase(t)).sin_cos();
+        let a2 = 2.0 * self.scale * self.c2;
+        let wt = self.time_phase(t);
+        let (s, c) = (k * x - wt).sin_cos();
+        let (a0, (s0, c0)) = (self.bridge_heave(), wt.sin_cos());
         LateralKinematics {
-            y: a * s,
-            dy_dt: -w * a * c,
+            y: a * s + a0 * s0,
+            dy_dt: -w * a * c + w * a0 * c0,
             dy_dx: a1 * s + a * k * c,
-            d2y_dt2: -w * w * a * s,
+            d2y_dt2: -w * w * a * s - w * w * a0 * s0,
             d2y_dxdt: w * (a * k * s - a1 * c),
             d2y_dx2: (a2 - a * k * k) * s + 2.0 * a1 * k * c,
         }
@@ -117,14 +150,18 @@ impl Spine {
     /// Upper bound of the slope `|∂y/∂x|` over `0 ≤ x ≤ x_end` (m) and all times,
     /// `sqrt(max a'² + k² max a²)`, dimensionless.
     ///
-    /// `|∂y/∂x| = |a' sin ξ + a k cos ξ| ≤ sqrt(a'² + k²a²)`; `a'` is linear in `x` (extremes at
-    /// the ends) and `a` quadratic (extremes at the ends or at the vertex `−c1/(2c2)`).
+    /// `|∂y/∂x| = |a' sin ξ + a k cos ξ| ≤ sqrt(a'² + k²a²)` (the bridge's heave has no slope);
+    /// `a'` is linear in `x` (extremes at the ends) and `a` quadratic (extremes at the ends or
+    /// at the vertex `ξ = −c1/(2c2)`).
     pub fn slope_bound(&self, x_end: f64) -> f64 {
         let x_end = x_end.max(0.0);
-        let max_a1 = self.c1.abs().max(self.amplitude_slope(x_end).abs());
-        let mut max_a = self.amplitude(x_end).abs();
+        let max_a1 = self
+            .amplitude_slope(0.0)
+            .abs()
+            .max(self.amplitude_slope(x_end).abs());
+        let mut max_a = self.amplitude(0.0).abs().max(self.amplitude(x_end).abs());
         if self.c2 != 0.0 {
-            let vertex = -self.c1 / (2.0 * self.c2);
+            let vertex = -self.c1 / (2.0 * self.c2) - self.origin;
             if vertex > 0.0 && vertex < x_end {
                 max_a = max_a.max(self.amplitude(vertex).abs());
             }
@@ -132,15 +169,35 @@ impl Spine {
         max_a1.hypot(self.wavenumber * max_a)
     }
 
-    /// Peak-to-peak lateral excursion `2|a(x)|` of station `x` (m) over a period, m.
+    /// Phase of the heave of station `x` (m) relative to joint 1, rad: `y(x, t) = A sin(ωt + φ_h)`
+    /// with `φ_h = arg(a(0) − a(x) e^(−ikx))`, which is `π − kx` when the envelope starts at
+    /// joint 1 (and `a(x) > 0`).
+    pub fn heave_phase(&self, x: f64) -> f64 {
+        let a0 = self.bridge_heave();
+        if a0 == 0.0 {
+            return PI - self.wavenumber * x;
+        }
+        let a = self.amplitude(x);
+        let (s, c) = (self.wavenumber * x).sin_cos();
+        (a * s).atan2(a0 - a * c)
+    }
+
+    /// Peak-to-peak lateral excursion of station `x` (m) over a period relative to joint 1,
+    /// `2 |a(0) − a(x) e^(−ikx)|`, m (`2|a(x)|` when the envelope starts at joint 1).
     pub fn peak_to_peak(&self, x: f64) -> f64 {
-        2.0 * self.amplitude(x).abs()
+        let a = self.amplitude(x);
+        let a0 = self.bridge_heave();
+        if a0 == 0.0 {
+            return 2.0 * a.abs();
+        }
+        let (s, c) = (self.wavenumber * x).sin_cos();
+        2.0 * (a0 - a * c).hypot(a * s)
     }
 }
 
 /// The caudal fin's prescribed absolute angle `θ_tail(t) = θ0 sin(ωt + φ)`, rad, with
-/// `φ = (π − k·x_p) + ψ` (docs/model.md §3.3): the fin angle leads the
-/// heave `y(x_p, t)` of its pivot by `ψ`.
+/// `φ = φ_h(x_p) + ψ` (docs/model.md §3.3, [`Spine::heave_phase`]; `π − k·x_p` when the
+/// envelope starts at joint 1): the fin angle leads the heave `y(x_p, t)` of its pivot by `ψ`.
 ///
 /// `θ_tail` is an absolute angle in the forebody frame, positive from `+x` (aft) towards `+y`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -166,7 +223,7 @@ impl FinMotion {
         Ok(Self {
             amplitude,
             frequency: spine.frequency,
-            phase: (PI - spine.wavenumber * pivot + psi).rem_euclid(TAU),
+            phase: (spine.heave_phase(pivot) + psi).rem_euclid(TAU),
         })
     }
 
@@ -175,7 +232,7 @@ impl FinMotion {
         self.amplitude
     }
 
-    /// Phase `φ = (π − k·x_p) + ψ` reduced to `[0, 2π)`, rad.
+    /// Phase `φ = φ_h(x_p) + ψ` reduced to `[0, 2π)`, rad.
     pub fn phase(&self) -> f64 {
         self.phase
     }
