@@ -60,13 +60,14 @@
 //! - [`SensorNoise`]: independent uniform noise on every position and velocity measurement,
 //!   `U[−a, a]` with peak `a`, from a `StdRng` seeded by [`SensorNoise::seed`], resampled every
 //!   [`SensorNoise::interval`] (1 ms by default; a digital controller draws one sample per
-//!   controller sample) and held in between. **Interpretation** (docs/model.md §8): the thesis gives
-//!   only "about 20 quantization levels" of a 12-bit converter; over ±0.5 rad that is 20/4096
-//!   rad ≈ 0.005 rad peak, velocity ten times that in rad/s; its "increased noise" is 0.02 rad and
-//!   0.2 rad/s.
-//! - [`TorqueDisturbance`]: a torque step added to the plant input of one joint from `onset`
-//!   on (the thesis's 150 in·lbf on the caudal fin; the onset, not in the scan, is 2.5 s by
-//!   default, mid-way through the thesis's 5 s runs).
+//!   controller sample) and held in between. **Interpretation** (docs/model.md §8.4, §14.5): the
+//!   thesis gives "about 20 quantization levels" of a 12-bit converter for the positions; over
+//!   ±0.5 rad that is 20/4096 rad ≈ 0.005 rad peak; the velocity noise, 0.0079 rad/s, is read
+//!   from Fig. 3-17's derivative effort; its "increased noise" is 0.02 rad and 0.2 rad/s.
+//! - [`TorqueDisturbance`]: a torque pulse added to the plant input of one joint from `onset`
+//!   for `duration` (the thesis's 150 in·lbf on the caudal fin; the reading, not in the scan, is
+//!   0.1 s from 2.5 s, mid-way through the thesis's 5 s runs, docs/model.md §14.5; an infinite
+//!   duration is a sustained step).
 //! - Saturation: the controller's torque is clamped to `±u_max` before it reaches the plant
 //!   (the disturbance is added after the clamp: it is a load, not an actuator command).
 //!
@@ -211,10 +212,10 @@ pub struct SensorNoise {
 
 impl SensorNoise {
     /// docs/model.md §8 scenario 2: 20 levels of a 12-bit converter over ±0.5 rad (20/4096 rad ≈
-    /// 0.0049 rad) and ten times that in rad/s.
+    /// 0.0049 rad, §4.1) and [`THESIS_VELOCITY_NOISE`] in rad/s (Fig. 3-17, §14.5).
     pub const QUANTIZATION_LEVELS: Self = Self {
         position: 20.0 / 4096.0,
-        velocity: 10.0 * 20.0 / 4096.0,
+        velocity: THESIS_VELOCITY_NOISE,
         interval: DEFAULT_NOISE_INTERVAL,
         seed: DEFAULT_SEED,
     };
@@ -228,11 +229,22 @@ impl SensorNoise {
     };
 }
 
+/// Peak velocity noise of scenario 2, rad/s (docs/model.md §14.5): the middle of Fig. 3-17's
+/// derivative effort band, 150 in·lbf, over the largest row sum of the thesis's printed
+/// K_deriv, 11026 + 5938 + 1972 + 38 = 18974 in·lbf·s/rad (joint 1's): the noise bound at which
+/// every velocity reading at its extreme gives that effort. 0.0079 rad/s.
+pub const THESIS_VELOCITY_NOISE: f64 = 150.0 / 18974.0;
+
+/// Length of the thesis's fin disturbance pulse, s (docs/model.md §14.5): a tenth of the 1 Hz
+/// tail beat, the time the fin takes to sweep through a shed vortex.
+pub const THESIS_DISTURBANCE_DURATION: f64 = 0.1;
+
 /// The thesis's fin disturbance, 150 in·lbf, as a share of the VCUUV fin actuator's limit in the
 /// thesis's table (131.0 in·lbf, [`crate::actuator::THESIS_U_MAX_IN_LBF`]): 1.145.
 pub const THESIS_DISTURBANCE_SHARE: f64 = 150.0 / 131.0;
 
-/// A torque step on one joint's plant input.
+/// A torque pulse on one joint's plant input: `torque` added while
+/// `onset ≤ t < onset + duration`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TorqueDisturbance {
     /// 0-based joint index (3 = the VCUUV's caudal fin).
@@ -241,28 +253,41 @@ pub struct TorqueDisturbance {
     pub torque: f64,
     /// Onset time, s (a multiple of the integration step).
     pub onset: f64,
+    /// How long the torque acts, s (> 0; a multiple of the integration step, or
+    /// `f64::INFINITY` for a sustained step).
+    pub duration: f64,
 }
 
 impl TorqueDisturbance {
-    /// The thesis's 150 in·lbf on the caudal fin (joint 4 of the VCUUV), from 2.5 s.
+    /// The thesis's 150 in·lbf on the caudal fin (joint 4 of the VCUUV), a pulse of
+    /// [`THESIS_DISTURBANCE_DURATION`] from 2.5 s.
     pub fn thesis() -> Self {
         Self {
             joint: 3,
             torque: 150.0 * geometry::units::IN_LBF,
             onset: 2.5,
+            duration: THESIS_DISTURBANCE_DURATION,
         }
+    }
+
+    /// Whether the torque acts at time `t`, s.
+    #[must_use]
+    pub fn acts_at(&self, t: f64) -> bool {
+        t >= self.onset && t - self.onset < self.duration
     }
 
     /// The thesis's disturbance carried over to another vehicle: on `joint` (0-based, the
     /// caudal fin is the last), the same share [`THESIS_DISTURBANCE_SHARE`] of that joint's
     /// actuator limit `u_max` (N·m) as 150 in·lbf is of the VCUUV fin's 131.0 in·lbf, from
-    /// 2.5 s. For the VCUUV (computed limit 130.99 in·lbf) it is 149.99 in·lbf; for a servo
-    /// robot whose fin servo gives 0.25 N·m it is 0.29 N·m instead of an absurd 16.9 N·m.
+    /// 2.5 s for [`THESIS_DISTURBANCE_DURATION`]. For the VCUUV (computed limit 130.99 in·lbf)
+    /// it is 149.99 in·lbf; for a servo robot whose fin servo gives 0.25 N·m it is 0.29 N·m
+    /// instead of an absurd 16.9 N·m.
     pub fn thesis_share(joint: usize, u_max: f64) -> Self {
         Self {
             joint,
             torque: THESIS_DISTURBANCE_SHARE * u_max,
             onset: 2.5,
+            duration: THESIS_DISTURBANCE_DURATION,
         }
     }
 }
@@ -1032,6 +1057,16 @@ fn integrate<D: Dynamics + ?Sized>(
         if d.onset != 0.0 {
             steps_in(d.onset, grid, "disturbance.onset")?;
         }
+        if !(d.duration > 0.0) {
+            return Err(SimulationError::InvalidSetting {
+                field: "disturbance.duration",
+                value: d.duration,
+                requirement: "must be positive (s; infinite for a sustained step)",
+            });
+        }
+        if d.duration.is_finite() {
+            steps_in(d.duration, grid, "disturbance.duration")?;
+        }
     }
 
     let plant_linear = LinearModel::from_dynamics(plant)?;
@@ -1159,7 +1194,7 @@ fn integrate<D: Dynamics + ?Sized>(
         });
         for (i, l) in w.load.iter_mut().enumerate() {
             *l = match &config.disturbance {
-                Some(d) if d.joint == i && mid >= d.onset => d.torque,
+                Some(d) if d.joint == i && d.acts_at(mid) => d.torque,
                 _ => 0.0,
             };
         }
@@ -1828,15 +1863,20 @@ mod tests {
     }
 
     #[test]
-    fn disturbance_acts_from_its_onset_on_the_fin_only() {
+    fn disturbance_acts_from_its_onset_for_its_duration_on_the_fin_only() {
         let mut config = Scenario::NoiseDisturbance.config();
         config.noise = None;
         config.duration = 3.0;
         let sim = run(&config);
         let d = TorqueDisturbance::thesis();
+        let end = 2.5 + 0.1; // the thesis reading: 0.1 s from 2.5 s (docs/model.md §14.5)
+        assert_eq!((d.onset, d.duration), (2.5, 0.1));
         for (k, &t) in sim.trace.time.iter().enumerate() {
+            if (t - end).abs() < 1e-9 {
+                continue; // the pulse's last instant: on either side of the step boundary
+            }
             for i in 0..4 {
-                let expected = if i == 3 && t >= d.onset {
+                let expected = if i == 3 && t >= d.onset && t < end {
                     d.torque
                 } else {
                     0.0

@@ -17,6 +17,9 @@ pub struct Panel {
     pub y_label: String,
     /// The lines of this panel, drawn in order (later ones on top).
     pub series: Vec<Series>,
+    /// A fixed y range `[lo, hi]` in the panel's unit (the axis of a figure being reproduced),
+    /// or `None` for the data's range plus 5 % margin. Data outside a fixed range is clipped.
+    pub y_range: Option<(f64, f64)>,
 }
 
 impl Panel {
@@ -26,7 +29,14 @@ impl Panel {
             title: String::new(),
             y_label: y_label.into(),
             series: Vec::new(),
+            y_range: None,
         }
+    }
+
+    /// Fix the y axis to `[lo, hi]` (in the panel's unit), as a reproduced figure's axis is.
+    pub fn y_range(mut self, lo: f64, hi: f64) -> Self {
+        self.y_range = Some((lo, hi));
+        self
     }
 
     /// Give the panel a caption, drawn above its top left corner.
@@ -138,12 +148,25 @@ impl Figure {
             let xs = extent(panel.series.iter().flat_map(|s| s.xs.iter().copied()));
             let ys = extent(panel.series.iter().flat_map(|s| s.ys.iter().copied()));
             x_extent = Some(x_extent.map_or(xs, |e| e.union(xs)));
-            let y = ys.scaled(MARGIN).ok_or(FigureError::RangeOverflow {
-                panel: number,
-                axis: Axis::Y,
-                min: ys.lo,
-                max: ys.hi,
-            })?;
+            let y = match panel.y_range {
+                Some((lo, hi)) if lo.is_finite() && hi.is_finite() && lo < hi => {
+                    Interval { lo, hi }
+                }
+                Some((lo, hi)) => {
+                    return Err(FigureError::RangeOverflow {
+                        panel: number,
+                        axis: Axis::Y,
+                        min: lo,
+                        max: hi,
+                    });
+                }
+                None => ys.scaled(MARGIN).ok_or(FigureError::RangeOverflow {
+                    panel: number,
+                    axis: Axis::Y,
+                    min: ys.lo,
+                    max: ys.hi,
+                })?,
+            };
             panels.push(PanelPlot {
                 title: &panel.title,
                 y_label: &panel.y_label,

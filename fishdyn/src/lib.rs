@@ -11,6 +11,7 @@
 //! | [`tracking`] | closed-loop computed-torque runs of the robustness scenarios | §3.6, Figs. 3-8 to 3-27 |
 //! | [`plant`] | the hydraulic plant along the gait | Appendix C, Figs. C-1 to C-6 |
 //! | [`thesis_scale`] | the VCUUV at the thesis's own load scale: the added-mass scale fitted to Table C.2 and Fig. 2-17 | Table C.2, Fig. 2-17 |
+//! | [`thesis`] | every number the thesis publishes that fishdyn computes, calibrated against as-printed | docs/model.md §14 |
 //! | [`swimming`] | the vehicle swimming free: speed, turning, recoil, heading control, the clamped forebody checked | beyond the thesis (§2.5, §4.3) |
 //! | [`operations`] | operation counts of the generated code against the term-by-term expansion | Appendices A, B |
 //! | [`report`] | all of them in one folder, `report.md` and `report.html` | the whole thesis |
@@ -34,6 +35,7 @@ pub mod output;
 pub mod plant;
 pub mod report;
 pub mod swimming;
+pub mod thesis;
 pub mod thesis_scale;
 pub mod torques;
 pub mod tracking;

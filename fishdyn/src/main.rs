@@ -57,6 +57,9 @@ enum Command {
     /// Monte-Carlo robustness: every parameter of the controller's model wrong by an
     /// independent factor, thousands of closed loops, quantiles; `sweep merge` joins shards.
     Sweep(commands::sweep::Args),
+    /// Every number the thesis publishes that fishdyn computes, on the calibrated VCUUV and on
+    /// the as-printed reading, side by side (docs/model.md §14); `--out` draws the thesis's axes.
+    Thesis(commands::thesis::Args),
 }
 
 /// A command-line usage error as one line: clap's message without its usage and `--help`
@@ -98,6 +101,7 @@ fn main() -> ExitCode {
         Command::Identify(a) => commands::identify::run(&a),
         Command::Excite(a) => commands::excite::run(&a),
         Command::Sweep(a) => commands::sweep::run(&a),
+        Command::Thesis(a) => commands::thesis::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -50,3 +50,4 @@ pub mod report;
 pub mod simulate;
 pub mod sweep;
 pub mod swim;
+pub mod thesis;
