@@ -339,9 +339,9 @@ mod tests {
     use geometry::Vehicle;
 
     fn setup() -> (JointTrajectory, LinearModel) {
-        let v = Vehicle::vcuuv();
+        let v = Vehicle::vcuuv_as_printed();
         let trajectory = JointTrajectory::from_gait(&v.links, &v.gait).unwrap();
-        let model = LinearModel::from_dynamics(&generated::vcuuv::Model).unwrap();
+        let model = LinearModel::from_dynamics(&generated::vcuuv_as_printed::Model).unwrap();
         (trajectory, model)
     }
 

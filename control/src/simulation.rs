@@ -1404,7 +1404,7 @@ mod tests {
     const SPEC_VELOCITY: f64 = 0.019;
 
     fn setup() -> (JointTrajectory, ActuatorLimits) {
-        let v = Vehicle::vcuuv();
+        let v = Vehicle::vcuuv_as_printed();
         let trajectory = JointTrajectory::from_gait(&v.links, &v.gait).unwrap();
         let limits = ActuatorLimits::from_hydraulics(v.hydraulics.as_ref().unwrap()).unwrap();
         (trajectory, limits)
@@ -1412,7 +1412,7 @@ mod tests {
 
     fn run(config: &SimulationConfig) -> Simulation {
         let (trajectory, limits) = setup();
-        simulate(&generated::vcuuv::Model, &trajectory, &limits, config).unwrap()
+        simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, config).unwrap()
     }
 
     #[test]
@@ -1499,7 +1499,7 @@ mod tests {
         JointTrajectory,
         ActuatorLimits,
     ) {
-        let mut v = Vehicle::vcuuv();
+        let mut v = Vehicle::vcuuv_as_printed();
         for s in &mut v.depth.s {
             *s *= factor;
         }
@@ -1565,7 +1565,7 @@ mod tests {
         cases.push(Scenario::Nominal.config().from_rest(1.0));
         for config in cases {
             let step = assert_halving_is_below_one_percent(
-                &generated::vcuuv::Model,
+                &generated::vcuuv_as_printed::Model,
                 &trajectory,
                 &limits,
                 &config,
@@ -1587,7 +1587,7 @@ mod tests {
             );
         }
         assert_halving_is_below_one_percent(
-            &generated::vcuuv::Model,
+            &generated::vcuuv_as_printed::Model,
             &trajectory,
             &limits,
             &Scenario::Nominal.config(),
@@ -1663,7 +1663,7 @@ mod tests {
         let mut c = Scenario::Nominal.config();
         c.step = 5e-4;
         c.step_rule = StepRule::Fixed;
-        let linear = simulate(&generated::vcuuv::Model, &trajectory, &limits, &c).unwrap();
+        let linear = simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, &c).unwrap();
         assert_eq!(linear.step.method, stability::Integrator::Exponential);
         assert!(
             linear
@@ -1674,7 +1674,7 @@ mod tests {
         );
         c.plant = PlantKind::Nonlinear;
         let (time, cause, text) =
-            diverged(simulate(&generated::vcuuv::Model, &trajectory, &limits, &c));
+            diverged(simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, &c));
         assert!(!cause.is_physical(), "{cause}");
         let Divergence::StepBeyondRegion {
             step,
@@ -1690,7 +1690,7 @@ mod tests {
         // −6604.4 rad/s is the fastest eigenvalue of the VCUUV's A − BK (model F, Bryson's LQR),
         // recomputed here; RK4's real boundary 2.7853 over it is the largest stable step.
         let independent =
-            fastest_closed_loop_pole(&generated::vcuuv::Model, linear.controller.lqr().gain());
+            fastest_closed_loop_pole(&generated::vcuuv_as_printed::Model, linear.controller.lqr().gain());
         assert!(
             (independent.re + 6604.4).abs() < 0.05 && independent.im.abs() < 1e-6,
             "{independent}"
@@ -1711,7 +1711,7 @@ mod tests {
         let (trajectory, _) = setup();
         let tiny = ActuatorLimits::new(vec![0.01; 4]).unwrap();
         let (_, cause, text) = diverged(simulate(
-            &generated::vcuuv::Model,
+            &generated::vcuuv_as_printed::Model,
             &trajectory,
             &tiny,
             &Scenario::Saturation.config(),
@@ -1734,7 +1734,7 @@ mod tests {
         // The fastest poles −1778 and −6604 rad/s lie beyond π · 100 = 314 rad/s.
         let (trajectory, limits) = setup();
         let (_, cause, text) = diverged(simulate(
-            &generated::vcuuv::Model,
+            &generated::vcuuv_as_printed::Model,
             &trajectory,
             &limits,
             &Scenario::Digital.config(),
@@ -1770,7 +1770,7 @@ mod tests {
         // run-away record of a loop without feedback (K = 0: the open-loop plant, unstable at
         // +3.2 rad/s) and a step beyond RK4's region: the physical cause is named first.
         let (trajectory, limits) = setup();
-        let plant_linear = LinearModel::from_dynamics(&generated::vcuuv::Model).unwrap();
+        let plant_linear = LinearModel::from_dynamics(&generated::vcuuv_as_printed::Model).unwrap();
         let open = plant_linear.open_loop_poles().unwrap();
         let record = RunAway {
             time: 0.5,
@@ -1783,7 +1783,7 @@ mod tests {
         let mut config = Scenario::Nominal.config();
         config.model_scale = 1.25;
         let cause = diagnose(
-            &generated::vcuuv::Model,
+            &generated::vcuuv_as_printed::Model,
             None,
             &trajectory,
             &limits,
@@ -1910,7 +1910,7 @@ mod tests {
         let mut c = Scenario::Nominal.config();
         c.step = 0.0;
         assert!(matches!(
-            simulate(&generated::vcuuv::Model, &trajectory, &limits, &c),
+            simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, &c),
             Err(SimulationError::InvalidSetting { field: "step", .. })
         ));
         let mut c = Scenario::Digital.config();
@@ -1919,16 +1919,16 @@ mod tests {
             quantizer: None,
         };
         assert!(matches!(
-            simulate(&generated::vcuuv::Model, &trajectory, &limits, &c),
+            simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, &c),
             Err(SimulationError::InvalidSetting { .. })
         ));
         let mut c = Scenario::Nominal.config();
         c.duration = 1.0001;
-        assert!(simulate(&generated::vcuuv::Model, &trajectory, &limits, &c).is_err());
+        assert!(simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, &c).is_err());
         let mut c = Scenario::NoiseDisturbance.config();
         c.disturbance.as_mut().unwrap().joint = 7;
         assert!(matches!(
-            simulate(&generated::vcuuv::Model, &trajectory, &limits, &c),
+            simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, &c),
             Err(SimulationError::DisturbanceJoint {
                 joint: 8,
                 joints: 4
@@ -1937,7 +1937,7 @@ mod tests {
         let three = ActuatorLimits::new(vec![1.0; 3]).unwrap();
         assert!(matches!(
             simulate(
-                &generated::vcuuv::Model,
+                &generated::vcuuv_as_printed::Model,
                 &trajectory,
                 &three,
                 &Scenario::Nominal.config()

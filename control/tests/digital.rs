@@ -27,7 +27,7 @@ const SPEC_VELOCITY: f64 = 0.019;
 const JOINTS: usize = 4;
 
 fn setup() -> (JointTrajectory, ActuatorLimits) {
-    let v = Vehicle::vcuuv();
+    let v = Vehicle::vcuuv_as_printed();
     let trajectory = JointTrajectory::from_gait(&v.links, &v.gait).unwrap();
     let limits = ActuatorLimits::from_hydraulics(v.hydraulics.as_ref().unwrap()).unwrap();
     (trajectory, limits)
@@ -35,7 +35,7 @@ fn setup() -> (JointTrajectory, ActuatorLimits) {
 
 fn run(config: &SimulationConfig) -> Result<Simulation, SimulationError> {
     let (trajectory, limits) = setup();
-    simulate(&generated::vcuuv::Model, &trajectory, &limits, config)
+    simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, config)
 }
 
 /// The digital scenario at `rate` Hz with `quantizer`, recorded at every integration step.
@@ -81,7 +81,7 @@ fn at(trace: &Trace, s: &[f64], k: usize, i: usize) -> f64 {
 #[test]
 fn torque_is_held_between_samples_and_drives_the_plant() {
     let (_, limits) = setup();
-    let model = LinearModel::from_dynamics(&generated::vcuuv::Model).unwrap();
+    let model = LinearModel::from_dynamics(&generated::vcuuv_as_printed::Model).unwrap();
     // Rates above the ≈ 3.3 kHz where the thesis's gains become stable when sampled (at
     // 100 Hz the loop runs away within 30 ms: `thesis_gains_diverge_at_100_hz`), integrated at
     // a quarter of the sample period so that every hold spans four steps.

@@ -71,6 +71,10 @@
 
 planar_chain::planar_chain! { name = vcuuv, geometry = "../geometry/vcuuv.toml", params = baked, general = [derivatives] }
 
+// The VCUUV of the as-printed reading (docs/model.md §14.4), baked the same way: the fixture of
+// the tests whose expected values were derived on that reading.
+planar_chain::planar_chain! { name = vcuuv_as_printed, geometry = "../geometry/vcuuv-as-printed.toml", params = baked }
+
 planar_chain::planar_chain! { name = chain1, links = 1, general = [derivatives] }
 planar_chain::planar_chain! { name = chain2, links = 2, general = [derivatives] }
 planar_chain::planar_chain! { name = chain3, links = 3, general = [derivatives] }
