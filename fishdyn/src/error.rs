@@ -1,5 +1,6 @@
 //! The command line's error type: every failure is one readable line, exit status 2.
 
+use control::simulation::{SimulationConfig, SimulationError};
 use thiserror::Error;
 
 /// Why a command failed.
@@ -49,6 +50,12 @@ pub enum CliError {
     /// The free-swimming model or run was refused.
     #[error("{0}")]
     FreeSwim(#[from] freeswim::FreeSwimError),
+    /// An analysis of the thesis study failed.
+    #[error(transparent)]
+    Study(#[from] study::StudyError),
+    /// A closed-loop computed-torque run was refused or failed.
+    #[error(transparent)]
+    Simulation(#[from] control::simulation::SimulationError),
     /// Writing output failed.
     #[error("cannot write {path}: {source}")]
     Io {
@@ -68,5 +75,45 @@ pub fn positive(flag: &'static str, value: f64) -> Result<f64, CliError> {
             flag,
             problem: format!("must be a positive number, got {value}"),
         })
+    }
+}
+
+/// A simulation error as the command line reports it: a bad setting against the flag that set
+/// it (`--seconds`, `--step` when `fixed_step`), anything else as one line.
+pub fn setting_error(
+    e: SimulationError,
+    config: &SimulationConfig,
+    seconds: f64,
+    fixed_step: bool,
+) -> CliError {
+    match e {
+        SimulationError::InvalidSetting {
+            field: "duration", ..
+        } => CliError::Argument {
+            flag: "--seconds",
+            problem: format!(
+                "must be a positive multiple of the {} s step grid, got {seconds}",
+                config.step
+            ),
+        },
+        SimulationError::InvalidSetting {
+            field: "metrics_start",
+            ..
+        } => CliError::Argument {
+            flag: "--seconds",
+            problem: "with --start rest the run must be longer than one gait period".into(),
+        },
+        SimulationError::InvalidSetting {
+            field,
+            value,
+            requirement,
+        } if fixed_step => CliError::Argument {
+            flag: "--step",
+            problem: format!(
+                "{} s does not fit the run: {field} = {value} s {requirement}",
+                config.step
+            ),
+        },
+        other => CliError::Simulation(other),
     }
 }

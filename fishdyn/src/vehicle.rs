@@ -1,20 +1,16 @@
-//! Choosing the vehicle a command works on (the embedded VCUUV or a geometry file) and the
-//! evaluator of its dynamics.
+//! Choosing the vehicle a command works on (the embedded VCUUV or a geometry file).
 //!
 //! [`GeometryArgs`] is the one `--geometry FILE` option: every command that works on a vehicle
 //! flattens it into its arguments (`#[command(flatten)]`) and calls [`GeometryArgs::load`].
+//! The evaluator of a vehicle's dynamics is [`study::vehicle::model`].
 
 use crate::error::CliError;
-use dynamics::Dynamics;
+use control::actuator::{ActuatorError, ActuatorLimits};
 use geometry::Vehicle;
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use symbolic::Symbol;
-use symbolic::mechanics::chain::Chain;
-use symbolic::mechanics::ebt::HydroSymbols;
+use study::StudyError;
 
-/// A vehicle's dynamics behind the interface, whichever evaluator provides them.
-pub type Model = Box<dyn Dynamics + Send + Sync>;
+pub use study::vehicle::{Model, bindings, model};
 
 /// The vehicle a command works on: `--geometry FILE`, or the VCUUV geometry embedded in the
 /// binary (`fishdyn geometry` prints it) when the flag is absent.
@@ -60,17 +56,20 @@ pub fn load(path: Option<&Path>) -> Result<Vehicle, CliError> {
     })
 }
 
-/// Numeric values of every parameter symbol of the chain and its hydrodynamics,
-/// at the vehicle's gait speed.
-pub fn bindings(v: &Vehicle, chain: &Chain) -> HashMap<Symbol, f64> {
-    let mut b = chain.bindings(&v.links);
-    b.extend(HydroSymbols::new(chain.links()).bindings(&v.link_moments(), v.gait.speed));
-    b
-}
-
-/// The vehicle's dynamics from the fastest evaluator that has them
-/// ([`generated::dynamics_for`]: the baked VCUUV module, a precompiled run-time module
-/// for 1 to 8 links, the loop model beyond); `Dynamics::evaluator` names it.
-pub fn model(v: &Vehicle) -> Result<Model, CliError> {
-    generated::dynamics_for(v).map_err(|e| CliError::Model(format!("{}: {e}", v.name)))
+/// Actuator limits of the vehicle ([`study::design::limits`]); a vehicle with neither
+/// `[actuators]` torque limits nor cylinders is refused against `--geometry`, naming both
+/// ways to supply them.
+pub fn limits(v: &Vehicle) -> Result<ActuatorLimits, CliError> {
+    study::design::limits(v).map_err(|e| match e {
+        StudyError::Actuator(
+            e @ (ActuatorError::NoLimits { .. } | ActuatorError::JointMismatch { .. }),
+        ) => CliError::Argument {
+            flag: "--geometry",
+            problem: format!(
+                "{e} (`fishdyn geometry --example servo-robot` prints a file with \
+                 [actuators])"
+            ),
+        },
+        other => other.into(),
+    })
 }

@@ -27,15 +27,16 @@
 //! (`{"A-B": [..], "C-D": [..], "E-F": [..]}`, per joint, root mean square over the samples
 //! of the difference, N·m), and also `frequency_hz`, `cycles`, `samples` and `files`.
 
-use fishdyn::kinematics::sample_times;
+use fishdyn::files::kinematics::sample_times;
+use fishdyn::files::torques::write_outputs;
 use fishdyn::output::print;
-use fishdyn::torques::{MODELS, PAIRS, evaluate, write_outputs};
 use fishdyn::vehicle;
 use fishdyn::{CliError, GeometryArgs};
 use geometry::units::IN_LBF;
 use serde_json::{Map, Value, json};
 use std::fmt::Write;
 use std::path::PathBuf;
+use study::torques::{MODELS, PAIRS, evaluate};
 use swim::gait::JointTrajectory;
 use swim::lighthill::{ContinuousEbt, Quadrature};
 

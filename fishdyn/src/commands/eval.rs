@@ -148,7 +148,7 @@ fn model(v: &geometry::Vehicle, evaluator: Evaluator) -> Result<vehicle::Model, 
     let params = || models::Parameters::from_vehicle(v);
     let failed = |e: models::ModelError| CliError::Model(format!("{}: {e}", v.name));
     let rigid: vehicle::Model = match evaluator {
-        Evaluator::Fastest => return vehicle::model(v),
+        Evaluator::Fastest => return Ok(vehicle::model(v)?),
         Evaluator::Loop => Box::new(models::AnyChain::new(&params()).map_err(failed)?),
         Evaluator::Symbolic => Box::new(models::SymbolicChain::new(&params()).map_err(failed)?),
     };

@@ -14,8 +14,8 @@
 //! `power_in_w_peak`, `power_in_w_avg`, `power_out_w_peak`, `power_out_w_avg`,
 //! `efficiency_avg`, `current_ma_peak`, `current_ma_avg`.
 
+use fishdyn::files::plant::{figures_c1_to_c6, write_instants_csv};
 use fishdyn::output::print;
-use fishdyn::plant::{feedforward, figures_c1_to_c6, write_instants_csv};
 use fishdyn::{CliError, GeometryArgs};
 use geometry::Vehicle;
 use geometry::units::{GPM, IN_LBF, INCH, LBF, MILLIAMPERE, PSI};
@@ -89,7 +89,15 @@ fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), 
             format!("recorded history {}", path.display()),
         ),
         None => (
-            feedforward(vehicle, args.periods, args.samples)?,
+            study::plant::feedforward(vehicle, args.periods, args.samples).map_err(
+                |e| match e {
+                    e @ study::StudyError::TooFewSamples => CliError::Argument {
+                        flag: "--periods/--samples",
+                        problem: e.to_string(),
+                    },
+                    other => other.into(),
+                },
+            )?,
             "feedforward torque τ = M q̈ + Ω q̇ + E q along the desired motion of the gait \
              (computed-torque feedforward; the closed-loop simulation is not used)"
                 .to_string(),

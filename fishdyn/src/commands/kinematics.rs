@@ -20,15 +20,15 @@
 //! `spine_tip_excursion_body_lengths` (peak-to-peak, spine wave at the tip station),
 //! `samples` and `files` (paths written).
 
-use fishdyn::kinematics::{
-    MODEL_ESTIMATE_DEG, TABLE_2_1_ALPHA_DEG, TABLE_2_1_TIP, THESIS_STATED_DEG, sample_times,
-    write_outputs,
-};
+use fishdyn::files::kinematics::{sample_times, write_outputs};
 use fishdyn::output::print;
 use fishdyn::{CliError, GeometryArgs};
 use serde_json::json;
 use std::fmt::Write;
 use std::path::PathBuf;
+use study::kinematics::{
+    MODEL_ESTIMATE_DEG, TABLE_2_1_ALPHA_DEG, TABLE_2_1_TIP, THESIS_STATED_DEG,
+};
 use swim::gait::JointTrajectory;
 
 /// Arguments of `fishdyn kinematics`.

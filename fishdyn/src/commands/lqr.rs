@@ -29,13 +29,11 @@ use control::computed_torque::{THESIS_K_DERIV_IN_LBF, THESIS_K_PROP_IN_LBF};
 use control::lqr::{JointErrorBounds, Lqr};
 use control::plant::LinearModel;
 use control::response::StepMetrics;
-use fishdyn::design::{
-    STEP_AMPLITUDE, STEP_DURATION, THESIS_DAMPING, THESIS_NATURAL_FREQUENCY, THESIS_OVERSHOOT,
-    THESIS_RISE_TIME, integrator_study, limits, limits_label, linear_model, poles_json, realism,
-    realism_json, write_integrator_outputs,
-};
+use fishdyn::files::lqr::write_integrator_outputs;
 use fishdyn::output::print;
 use fishdyn::output::rows;
+use fishdyn::text::{limits_label, poles_json, realism_json};
+use fishdyn::vehicle::limits;
 use fishdyn::{CliError, GeometryArgs};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
@@ -43,6 +41,10 @@ use nalgebra::{Complex, DMatrix};
 use serde_json::json;
 use std::fmt::Write;
 use std::path::PathBuf;
+use study::design::{
+    STEP_AMPLITUDE, STEP_DURATION, THESIS_DAMPING, THESIS_NATURAL_FREQUENCY, THESIS_OVERSHOOT,
+    THESIS_RISE_TIME, integrator_study, linear_model, realism,
+};
 use swim::gait::JointTrajectory;
 
 /// Arguments of `fishdyn lqr`.

@@ -34,16 +34,19 @@ use control::actuator::ActuatorLimits;
 use control::plant::{LinearModel, PlantKind};
 use control::simulation::{self, ControllerTiming, Scenario, Simulation, StepRule};
 use control::stability::Integrator;
-use fishdyn::design::{limits, limits_label, linear_model};
-use fishdyn::error::positive;
+use fishdyn::error::{positive, setting_error};
+use fishdyn::files::tracking::write_outputs;
 use fishdyn::output::print;
-use fishdyn::tracking::{SPEC_POSITION, SPEC_VELOCITY, run_scenario, thesis_claim, write_outputs};
+use fishdyn::text::limits_label;
+use fishdyn::vehicle::limits;
 use fishdyn::{CliError, GeometryArgs};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
 use serde_json::json;
 use std::fmt::Write;
 use std::path::PathBuf;
+use study::design::linear_model;
+use study::tracking::{SPEC_POSITION, SPEC_VELOCITY, scenario_config, thesis_claim};
 use swim::gait::JointTrajectory;
 
 /// `--scenario` values: the scenarios' own names ([`Scenario::name`]), so the command line
@@ -120,8 +123,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         PlantArg::Linear => PlantKind::Linear,
         PlantArg::Nonlinear => PlantKind::Nonlinear,
     };
-    let sim = run_scenario(
-        &model,
+    let config = scenario_config(
         &trajectory,
         &u,
         scenario,
@@ -130,7 +132,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         args.seed,
         args.start == StartArg::Rest,
         step,
-    )?;
+    );
+    let sim = simulation::simulate(&model, &trajectory, &u, &config)
+        .map_err(|e| setting_error(e, &config, seconds, step.is_some()))?;
     let plant = match args.plant {
         PlantArg::Linear => "linear",
         PlantArg::Nonlinear => "nonlinear",

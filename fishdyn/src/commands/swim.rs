@@ -22,15 +22,15 @@
 //! `frequency_hz`, `duration_s`, `window_start_s`, `medium`, `comparison` (Dewar and
 //! Graham's 0.656 BL/s, the VCUUV's 1.2 m/s and 75°/s) and `files`.
 
-use fishdyn::swimming::{
-    DEWAR_GRAHAM_BL_S, HEADING_STEP_AT_S, TorqueCheck, VCUUV_SPEED_M_S, VCUUV_TURN_DEG_S,
-    write_outputs,
-};
+use fishdyn::files::swimming::write_outputs;
 use fishdyn::{CliError, GeometryArgs};
 use freeswim::Medium;
 use freeswim::swimming::{Settings, Steering, swim};
 use serde_json::json;
 use std::path::PathBuf;
+use study::swimming::{
+    DEWAR_GRAHAM_BL_S, HEADING_STEP_AT_S, TorqueCheck, VCUUV_SPEED_M_S, VCUUV_TURN_DEG_S,
+};
 
 /// Arguments of `fishdyn swim`.
 #[derive(clap::Args, Debug)]

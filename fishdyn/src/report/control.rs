@@ -4,12 +4,7 @@
 
 use super::document::{Document, Table};
 use super::{Context, file_name, num};
-use crate::design::{
-    self, STEP_AMPLITUDE, THESIS_DAMPING, THESIS_NATURAL_FREQUENCY, THESIS_OVERSHOOT,
-    THESIS_RISE_TIME,
-};
 use crate::error::CliError;
-use crate::tracking::{SPEC_POSITION, SPEC_VELOCITY};
 use control::computed_torque::{ComputedTorque, THESIS_K_DERIV_IN_LBF, THESIS_K_PROP_IN_LBF};
 use control::plant::PlantKind;
 use control::simulation::{
@@ -19,6 +14,11 @@ use control::simulation::{
 use control::stability::{self, Divergence};
 use geometry::units::IN_LBF;
 use nalgebra::DMatrix;
+use study::design::{
+    self, STEP_AMPLITUDE, THESIS_DAMPING, THESIS_NATURAL_FREQUENCY, THESIS_OVERSHOOT,
+    THESIS_RISE_TIME,
+};
+use study::tracking::{SPEC_POSITION, SPEC_VELOCITY};
 
 /// One closed-loop run of the report.
 pub struct Run {
@@ -115,7 +115,7 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         "Bryson weights from the allowed errors 0.1 rad and 0.1 rad/s and the actuator limits \
          {}; the Riccati equation is solved by the matrix sign function with Newton–Kleinman \
          refinement and checked.",
-        design::limits_label(&ctx.limits)
+        crate::text::limits_label(&ctx.limits)
     ));
     let thesis = n == 4;
     let header: &[&str] = if thesis {
@@ -176,7 +176,7 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     }
 
     let study = design::integrator_study(&ctx.linear, &ctx.limits, &ctx.trajectory)?;
-    let files = design::write_integrator_outputs(&ctx.dir, &study, &ctx.vehicle.name)?;
+    let files = crate::files::lqr::write_integrator_outputs(&ctx.dir, &study, &ctx.vehicle.name)?;
     ctx.record(&files);
     doc.heading(
         3,
@@ -336,7 +336,7 @@ fn run_or_show_divergence(
     ctx: &Context,
     run: &Run,
 ) -> Result<(Option<Simulation>, Option<(f64, Divergence)>), CliError> {
-    let mut config = crate::tracking::scenario_config(
+    let mut config = study::tracking::scenario_config(
         &ctx.trajectory,
         &ctx.limits,
         run.scenario,
@@ -347,7 +347,7 @@ fn run_or_show_divergence(
         None,
     );
     let error =
-        |e, c: &SimulationConfig| crate::tracking::setting_error(e, c, DEFAULT_DURATION, false);
+        |e, c: &SimulationConfig| crate::error::setting_error(e, c, DEFAULT_DURATION, false);
     match simulation::simulate(&ctx.model, &ctx.trajectory, &ctx.limits, &config) {
         Ok(sim) => Ok((Some(sim), None)),
         Err(SimulationError::Diverged { time, cause }) => {
@@ -424,7 +424,7 @@ fn tracking_runs(
         };
         let files = match &sim {
             Some(sim) => {
-                crate::tracking::write_outputs(&ctx.dir, run.stem, run.scenario, plant, sim)?
+                crate::files::tracking::write_outputs(&ctx.dir, run.stem, run.scenario, plant, sim)?
             }
             None => Vec::new(),
         };
@@ -439,7 +439,7 @@ fn tracking_runs(
                 "—".into(),
                 "—".into(),
                 sim.as_ref().map_or("—".into(), |s| step_label(&s.step)),
-                crate::tracking::thesis_claim(run.scenario).to_owned(),
+                study::tracking::thesis_claim(run.scenario).to_owned(),
                 format!(
                     "**not met** ({})",
                     if cause.is_physical() {
@@ -486,7 +486,7 @@ fn tracking_runs(
             format!("{usage:.2}"),
             format!("{:.0} %", 100.0 * saturated),
             step_label(&sim.step),
-            crate::tracking::thesis_claim(run.scenario).to_owned(),
+            study::tracking::thesis_claim(run.scenario).to_owned(),
             if met {
                 "met".into()
             } else {
@@ -535,7 +535,7 @@ fn tracking_runs(
         if files.is_empty() {
             continue;
         }
-        let figures = crate::tracking::thesis_figures(run.scenario);
+        let figures = study::tracking::thesis_figures(run.scenario);
         let csv = file_name(&files[0]);
         for file in &files[1..] {
             let name = file_name(file);

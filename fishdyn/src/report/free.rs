@@ -7,13 +7,14 @@
 use super::document::{Document, Table};
 use super::{Context, file_name, num};
 use crate::error::CliError;
-use crate::swimming::{
-    self, DEWAR_GRAHAM_BL_S, DEWAR_GRAHAM_HZ, HEADING_STEP_AT_S, TorqueCheck, VCUUV_SPEED_M_S,
-    VCUUV_TURN_DEG_S,
-};
+use crate::files::swimming;
 use freeswim::Medium;
 use freeswim::swimming::{Outcome, Settings, Steering, swim};
 use geometry::units::IN_LBF;
+use study::swimming::{
+    DEWAR_GRAHAM_BL_S, DEWAR_GRAHAM_HZ, HEADING_STEP_AT_S, TorqueCheck, VCUUV_SPEED_M_S,
+    VCUUV_TURN_DEG_S,
+};
 
 /// Tail bias of the two turning runs, degrees (positive turns clockwise).
 pub const BIAS_DEG: f64 = 10.0;

@@ -4,7 +4,6 @@
 use super::document::{Document, Table};
 use super::num;
 use crate::error::CliError;
-use crate::kinematics::TABLE_2_1_TIP;
 use control::actuator::{ActuatorLimits, THESIS_U_MAX_IN_LBF};
 use control::lqr::JointErrorBounds;
 use control::simulation::{
@@ -12,6 +11,7 @@ use control::simulation::{
 };
 use geometry::Vehicle;
 use geometry::units::{DEGREE, IN_LBF, INCH, PSI};
+use study::kinematics::TABLE_2_1_TIP;
 use swim::gait::JointTrajectory;
 
 /// One interpretation: `(topic, what the thesis leaves open, fishdyn's choice, where argued)`.
@@ -32,7 +32,7 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
         .map(|a| degrees(*a))
         .collect::<Vec<_>>()
         .join(", ");
-    let (_, linear) = crate::design::linear_model(&v)?;
+    let (_, linear) = study::design::linear_model(&v)?;
     let table = control::feedforward::FeedforwardTable::build(
         &trajectory,
         &linear,

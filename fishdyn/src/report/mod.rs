@@ -34,10 +34,10 @@ mod plant;
 mod robustness;
 mod thesis_scale;
 
-use crate::design::{limits, linear_model};
 use crate::error::CliError;
 use crate::output::output_dir;
 use crate::vehicle::GeometryArgs;
+use crate::vehicle::limits;
 use ::control::actuator::ActuatorLimits;
 use ::control::computed_torque::ComputedTorque;
 use ::control::lqr::JointErrorBounds;
@@ -49,6 +49,7 @@ use nalgebra::{Complex, DMatrix};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use study::design::linear_model;
 use swim::gait::JointTrajectory;
 
 /// What every section works from.

@@ -4,11 +4,12 @@
 use super::document::{Document, Table};
 use super::{Context, file_name, num};
 use crate::error::CliError;
-use crate::kinematics::{
+use crate::files::kinematics;
+use geometry::units::{DEGREE, IN_LBF};
+use study::kinematics::{
     MODEL_ESTIMATE_DEG, TABLE_2_1_ALPHA_DEG, TABLE_2_1_TIP, THESIS_STATED_DEG,
 };
-use crate::{kinematics, torques};
-use geometry::units::{DEGREE, IN_LBF};
+use study::torques;
 use swim::lighthill::{ContinuousEbt, Quadrature};
 
 /// Samples per second of the kinematics and torque histories.
@@ -110,7 +111,8 @@ pub fn torques(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         "{TORQUE_CYCLES} cycles at {} Hz",
         num(tr.spine().frequency())
     );
-    let files = torques::write_outputs(&ctx.dir, &histories, &ctx.vehicle.name, &span)?;
+    let files =
+        crate::files::torques::write_outputs(&ctx.dir, &histories, &ctx.vehicle.name, &span)?;
     ctx.files.extend_from_slice(&files);
     doc.heading(
         2,

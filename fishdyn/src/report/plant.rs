@@ -4,12 +4,13 @@
 use super::document::{Document, Table};
 use super::{Context, file_name, num};
 use crate::error::CliError;
-use crate::plant::{feedforward, figures_c1_to_c6, write_instants_csv};
+use crate::files::plant::{figures_c1_to_c6, write_instants_csv};
 use control::actuator::THESIS_U_MAX_IN_LBF;
 use geometry::Vehicle;
 use geometry::units::{GPM, IN_LBF, INCH, LBF, MILLIAMPERE, PSI};
 use hydraulics::study::{AppendixC, THESIS_TABLE_C2};
 use hydraulics::{Instant, Plant, actuator_limits};
+use study::plant::feedforward;
 use swim::gait::JointTrajectory;
 
 /// Gait periods and samples per period of the gait-driven plant run.

@@ -6,7 +6,7 @@ use super::Context;
 use super::document::{Document, Table};
 use super::file_name;
 use crate::error::CliError;
-use crate::tracking::{SPEC_POSITION, SPEC_VELOCITY};
+use study::tracking::{SPEC_POSITION, SPEC_VELOCITY};
 use sweep::{Metrics, Perturbation, Settings, Shard, Study};
 
 /// Samples of the report's sweep (`fishdyn sweep` defaults to 1000; the report keeps its run
@@ -262,7 +262,7 @@ mod tests {
             (Scenario::ModelOver, "model +25 % (thesis)"),
             (Scenario::ModelUnder, "model −25 % (thesis)"),
         ] {
-            let config = crate::tracking::scenario_config(
+            let config = study::tracking::scenario_config(
                 &ctx.trajectory,
                 &ctx.limits,
                 scenario,

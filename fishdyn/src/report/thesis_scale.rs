@@ -5,15 +5,14 @@
 
 use super::document::{Document, Table};
 use super::{Context, num};
-use crate::design;
 use crate::error::CliError;
-use crate::thesis_scale::{self, FIG_2_17_SCALE_IN_LBF};
-use crate::tracking::{SPEC_POSITION, SPEC_VELOCITY, scenario_config, thesis_claim};
 use control::actuator::ActuatorLimits;
 use control::plant::PlantKind;
 use control::simulation::{self, DEFAULT_DURATION, DEFAULT_SEED, Scenario, SimulationError};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
+use study::thesis_scale::{self, FIG_2_17_SCALE_IN_LBF};
+use study::tracking::{SPEC_POSITION, SPEC_VELOCITY, scenario_config, thesis_claim};
 use swim::gait::JointTrajectory;
 
 /// The scenarios compared, with the thesis's claim each is held to.
@@ -83,8 +82,8 @@ impl Outcome {
 
 /// Runs every scenario of [`SCENARIOS`] on `vehicle` (its gains designed on its own model).
 fn scenarios(vehicle: &Vehicle) -> Result<Vec<Outcome>, CliError> {
-    let limits: ActuatorLimits = design::limits(vehicle)?;
-    let (model, _) = design::linear_model(vehicle)?;
+    let limits: ActuatorLimits = crate::vehicle::limits(vehicle)?;
+    let (model, _) = study::design::linear_model(vehicle)?;
     let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
     SCENARIOS
         .iter()
@@ -143,7 +142,13 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
 /// Writes the two fits of the load scale: the paragraph, the table of peak torques against
 /// Table C.2 and the comparison with Fig. 2-17's reading.
 fn fit_tables(v: &Vehicle, doc: &mut Document) -> Result<thesis_scale::ThesisScale, CliError> {
-    let fit = thesis_scale::fit(v)?;
+    let fit = thesis_scale::fit(v).map_err(|e| match e {
+        e @ study::StudyError::TableC2 { .. } => CliError::Argument {
+            flag: "--geometry",
+            problem: e.to_string(),
+        },
+        other => other.into(),
+    })?;
     let n = v.links.len();
     doc.paragraph(format!(
         "The hydrodynamic loads of this report come from an estimated depth profile (docs/model.md \

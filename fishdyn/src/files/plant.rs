@@ -1,66 +1,15 @@
-//! The hydraulic plant (docs/model.md §9) along the gait: the feedforward history that drives
-//! it, its instants as CSV and the thesis's Figs. C-1 to C-6. `fishdyn hydraulics` prints its
-//! summary and the Appendix C study; section 6 of the report shows them.
+//! The files of a hydraulic plant run (docs/model.md §9, [`study::plant`]): its instants as
+//! CSV and the thesis's Figs. C-1 to C-6. `fishdyn hydraulics` writes them; section 6 of the
+//! report shows them.
 
 use crate::error::CliError;
-use crate::vehicle;
 use figures::{Figure, Panel, Series};
-use geometry::Vehicle;
 use geometry::units::{GPM, IN_LBF, INCH, LBF, MILLIAMPERE, PSI};
-use hydraulics::{History, Instant};
+use hydraulics::Instant;
 use std::path::{Path, PathBuf};
-
-/// A failure of the hydraulic model or the gait as one line.
-fn numeric(e: impl std::fmt::Display) -> CliError {
-    CliError::Numeric(e.to_string())
-}
 
 /// Figure size, pixels.
 const FIGURE_SIZE: (u32, u32) = (1000, 800);
-
-/// The feedforward history τ = M q̈ + Ω q̇ + E q (N·m) along the vehicle's desired gait,
-/// `periods` gait periods at `samples` samples per period.
-pub fn feedforward(vehicle: &Vehicle, periods: usize, samples: usize) -> Result<History, CliError> {
-    if periods == 0 || samples < 2 {
-        return Err(CliError::Argument {
-            flag: "--periods/--samples",
-            problem: "need at least one period and two samples per period".into(),
-        });
-    }
-    let trajectory =
-        swim::gait::JointTrajectory::from_gait(&vehicle.links, &vehicle.gait).map_err(numeric)?;
-    let model = vehicle::model(vehicle)?;
-    let n = model.links();
-    let (mut m, mut lambda, mut omega, mut e) = (
-        vec![0.0; n * n],
-        vec![0.0; n * n],
-        vec![0.0; n * n],
-        vec![0.0; n * n],
-    );
-    model.mass_linear(&mut m);
-    model.hydro(&mut lambda, &mut omega, &mut e);
-    let steps = periods * samples;
-    let duration = periods as f64 * trajectory.period();
-    let mut history = History::default();
-    for k in 0..=steps {
-        let t = duration * k as f64 / steps as f64;
-        let s = trajectory.eval(t).map_err(numeric)?;
-        let tau: Vec<f64> = (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|j| {
-                        m[i * n + j] * s.qdd[j] + omega[i * n + j] * s.qd[j] + e[i * n + j] * s.q[j]
-                    })
-                    .sum()
-            })
-            .collect();
-        history.t.push(t);
-        history.q.push(s.q);
-        history.qd.push(s.qd);
-        history.tau.push(tau);
-    }
-    Ok(history)
-}
 
 /// Writes the per-instant states of a plant run as CSV: `t_s`, per cylinder `extension{k}_in`,
 /// `rate{k}_in_s`, `pressure{k}_psi`, `valve_drop{k}_psi`, `flow{k}_gpm`, `current{k}_mA`

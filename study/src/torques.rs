@@ -12,17 +12,11 @@
 //! | `F` | linear model `M q̈ + Ω q̇ + E q`, `M = Λ + H(0)` |
 //!
 //! Rigid-body and discrete-EBT terms come from the vehicle's generated dynamics
-//! ([`crate::vehicle::model`]). `fishdyn compare` prints them; section 3 of the report shows them.
+//! ([`crate::vehicle::model`]).
 
-use crate::error::CliError;
-use crate::output::{joint_columns, output_dir, write_csv};
-use figures::{Figure, Panel, Series};
-use std::path::{Path, PathBuf};
+use crate::StudyError;
 use swim::gait::JointTrajectory;
 use swim::lighthill::ContinuousEbt;
-
-/// Pixel size of the figures.
-const FIGURE_SIZE: (u32, u32) = (1000, 800);
 
 /// The models compared: key, formula for the terminal, formula for the figures (the bundled
 /// font draws combining dots badly, so figures write time derivatives with primes).
@@ -93,20 +87,6 @@ impl Histories {
             })
             .collect()
     }
-
-    fn panel(&self, model: usize) -> Panel {
-        let (key, _, formula) = MODELS[model];
-        let title = if key == "Coriolis" {
-            format!("Coriolis/centrifugal part {formula} of model A")
-        } else {
-            format!("model {key}: {formula}")
-        };
-        let mut panel = Panel::new("joint torque, τ (N·m)").titled(title);
-        for (j, ys) in self.torque[model].iter().enumerate() {
-            panel.push(Series::new(format!("τ{}", j + 1), self.t.clone(), ys.clone()).joint(j + 1));
-        }
-        panel
-    }
 }
 
 /// Evaluates every model of [`MODELS`] along the desired trajectory at `times` (s).
@@ -115,7 +95,7 @@ pub fn evaluate(
     trajectory: &JointTrajectory,
     ebt: &ContinuousEbt<swim::lighthill::PrescribedBody>,
     times: &[f64],
-) -> Result<Histories, CliError> {
+) -> Result<Histories, StudyError> {
     let n = trajectory.joints();
     let mut h0 = vec![0.0; n * n];
     model.inertia(&vec![0.0; n], &mut h0);
@@ -158,92 +138,13 @@ pub fn evaluate(
             .position(|s| s.iter().any(|v| !v.is_finite()))
             .map(|j| (m, j))
     }) {
-        return Err(CliError::Numeric(format!(
-            "model {} gave a non-finite torque at joint {}",
-            MODELS[m].0,
-            j + 1
-        )));
+        return Err(StudyError::NonFiniteTorque {
+            model: MODELS[m].0,
+            joint: j + 1,
+        });
     }
     Ok(Histories {
         t: times.to_vec(),
         torque,
     })
-}
-
-/// Writes `compare.csv` (`t_s`, then `{key}_tau{j}_N_m` for every model and joint) and the
-/// figures `fig2-15_A_vs_B.png`, `fig2-16_coriolis.png`, `fig2-17_C_vs_D.png` and
-/// `fig2-18_E_vs_F.png` into `dir` (created if missing); `name` is the vehicle's and `span`
-/// describes the run ("2 cycles at 1 Hz") for the titles. Returns the paths written.
-pub fn write_outputs(
-    dir: &Path,
-    histories: &Histories,
-    name: &str,
-    span: &str,
-) -> Result<Vec<PathBuf>, CliError> {
-    output_dir(dir)?;
-    let n = histories.torque[A].len();
-    let mut header = vec!["t_s".to_owned()];
-    for (key, _, _) in MODELS {
-        header.extend(joint_columns(&format!("{key}_tau"), "_N_m", n));
-    }
-    let rows: Vec<Vec<f64>> = (0..histories.t.len())
-        .map(|k| {
-            std::iter::once(histories.t[k])
-                .chain(histories.torque.iter().flatten().map(|s| s[k]))
-                .collect()
-        })
-        .collect();
-    let csv_path = dir.join("compare.csv");
-    write_csv(&csv_path, &header, &rows)?;
-
-    let figures = [
-        (
-            "fig2-15_A_vs_B.png",
-            format!(
-                "Fig. 2-15: {} rigid-body torques, nonlinear A vs linearized B, {span}",
-                name
-            ),
-            vec![A, B],
-        ),
-        (
-            "fig2-16_coriolis.png",
-            format!(
-                "Fig. 2-16: {} Coriolis/centrifugal torques alone, {span}",
-                name
-            ),
-            vec![CORIOLIS],
-        ),
-        (
-            "fig2-17_C_vs_D.png",
-            format!(
-                "Fig. 2-17: {} hydrodynamic torques, continuous C vs discrete D, {span}",
-                name
-            ),
-            vec![C, D],
-        ),
-        (
-            "fig2-18_E_vs_F.png",
-            format!(
-                "Fig. 2-18: {} total torques, nonlinear E vs linear F, {span}",
-                name
-            ),
-            vec![E, F],
-        ),
-    ];
-    let mut files = vec![csv_path];
-    for (file, title, models) in figures {
-        let mut figure = Figure::new(title, "time, t (s)");
-        for m in models {
-            figure.push(histories.panel(m));
-        }
-        let path = dir.join(file);
-        figure.save_png(
-            &path,
-            FIGURE_SIZE.0,
-            crate::output::figure_height(&figure, FIGURE_SIZE.1),
-        )?;
-        files.push(path);
-    }
-
-    Ok(files)
 }

@@ -1,7 +1,8 @@
-//! The desired joint trajectories of the gait (docs/model.md §3): sampled into tables and
-//! drawn as the thesis's Figs. 2-2 (the tail's shape) and 2-14 (the joint angles), with the
-//! thesis's stated amplitudes and Table 2.1's values to set beside them. `fishdyn kinematics`
-//! prints them; section 2 of the report shows them.
+//! The files of the gait's desired joint trajectories (docs/model.md §3): sampled into the
+//! tables `kinematics.csv` and `tail_shape.csv` and drawn as the thesis's Figs. 2-2 (the tail's
+//! shape) and 2-14 (the joint angles); the thesis's stated amplitudes and Table 2.1's values
+//! to set beside them are [`study::kinematics`]'s. `fishdyn kinematics` prints them; section 2
+//! of the report shows them.
 
 use crate::error::{CliError, positive};
 use crate::output::{joint_columns, output_dir, write_csv};
@@ -15,15 +16,6 @@ pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// Pixel size of the time-history figures.
 const FIGURE_SIZE: (u32, u32) = (1000, 700);
-
-/// docs/model.md §3's chord-fit estimate of the VCUUV's relative joint amplitudes, degrees.
-pub const MODEL_ESTIMATE_DEG: [f64; 4] = [1.5, 3.7, 6.2, 11.6];
-/// The thesis's stated joint amplitudes (text of §2.2: "7–10° and 16°"), degrees, as text.
-pub const THESIS_STATED_DEG: [&str; 4] = ["7–10", "7–10", "7–10", "16"];
-/// Table 2.1: peak-to-peak caudal fin tip amplitude, body lengths.
-pub const TABLE_2_1_TIP: f64 = 0.115;
-/// Table 2.1: maximum angle of attack of the caudal fin, degrees.
-pub const TABLE_2_1_ALPHA_DEG: f64 = 16.2;
 
 /// Sample instants `t_k = k / rate` (s) for `k = 0, 1, …` up to and including `cycles`
 /// periods of length `period` (s), to within a part in 10⁹ of a sample interval.

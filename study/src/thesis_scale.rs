@@ -7,7 +7,7 @@
 //! of Fig. 2-17 (models C and D at the gait's 1.0 Hz). The report's section 9 runs the
 //! robustness scenarios at both scales beside the estimated vehicle's.
 
-use crate::error::CliError;
+use crate::StudyError;
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
 use hydraulics::study::AppendixC;
@@ -38,7 +38,7 @@ pub struct GaitTorques {
 /// The torques of `vehicle`'s gait run at `frequency` Hz with the speed scaled with it,
 /// U f / f_gait: the gait's shape, and so its ratio of speed to wave speed, kept
 /// (docs/model.md §12.10). Every term then scales as f², so the peaks do too.
-pub fn gait_torques(vehicle: &Vehicle, frequency: f64) -> Result<GaitTorques, CliError> {
+pub fn gait_torques(vehicle: &Vehicle, frequency: f64) -> Result<GaitTorques, StudyError> {
     let mut v = vehicle.clone();
     v.gait.speed = vehicle.gait.speed * frequency / vehicle.gait.frequency;
     v.gait.frequency = frequency;
@@ -89,21 +89,17 @@ pub struct ThesisScale {
 ///
 /// # Errors
 ///
-/// [`CliError::Argument`] naming `--geometry` when the chain does not have four joints; the
-/// model's or the fit's error otherwise.
-pub fn fit(vehicle: &Vehicle) -> Result<ThesisScale, CliError> {
+/// [`StudyError::TableC2`] when the chain does not have four joints; the model's or the fit's
+/// error otherwise.
+pub fn fit(vehicle: &Vehicle) -> Result<ThesisScale, StudyError> {
     let n = vehicle.links.len();
     let amplitudes = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?
         .amplitudes()
         .to_vec();
-    let study = AppendixC::thesis(&amplitudes).map_err(|e| CliError::Argument {
-        flag: "--geometry",
-        problem: format!("the thesis's Table C.2 describes four joints, not {n}: {e}"),
-    })?;
+    let study = AppendixC::thesis(&amplitudes)
+        .map_err(|source| StudyError::TableC2 { joints: n, source })?;
     let at_c2 = gait_torques(vehicle, study.frequency)?;
-    let numeric = |e: load_scale::LoadScaleError| CliError::Numeric(e.to_string());
-    let table_c2 =
-        load_scale::fit(&at_c2.rigid, &at_c2.hydro, n, &study.max_torques).map_err(numeric)?;
+    let table_c2 = load_scale::fit(&at_c2.rigid, &at_c2.hydro, n, &study.max_torques)?;
     let at_gait = gait_torques(vehicle, vehicle.gait.frequency)?;
     let zero = vec![0.0; at_gait.hydro.len()];
     let figure_2_17_estimated = load_scale::peaks(&zero, &at_gait.hydro, n, 1.0)
