@@ -32,15 +32,89 @@ pub enum CliError {
     /// The continuous elongated-body torques (block C) cannot be evaluated.
     #[error("{0}")]
     Lighthill(#[from] swim::lighthill::LighthillError),
-    /// No generated dynamics can evaluate this vehicle (link count or parameters).
-    #[error("{0}")]
-    Model(String),
+    /// An evaluator chosen by `--evaluator` refused the vehicle's parameters.
+    #[error("{vehicle}: {source}")]
+    Evaluator {
+        /// The vehicle's name.
+        vehicle: String,
+        /// Why the evaluator refused it.
+        source: models::ModelError,
+    },
+    /// The vehicle's dynamics gave a non-finite value at the state asked for.
+    #[error("{vehicle}: the forward dynamics{suffix} at this state is not finite ({value})")]
+    NonFiniteDynamics {
+        /// The vehicle's name.
+        vehicle: String,
+        /// Which forward dynamics (empty: without the hydrodynamic load).
+        suffix: String,
+        /// The first non-finite value.
+        value: f64,
+    },
+    /// The numeric identification regressor refused the vehicle's link lengths.
+    #[error("{vehicle}: {source}")]
+    NumericRegressor {
+        /// The vehicle's name.
+        vehicle: String,
+        /// Why the regressor refused them.
+        source: ident::ModelError,
+    },
+    /// The identified parameters cannot be written as a physical vehicle.
+    #[error("--out {path}: {source}")]
+    Fitted {
+        /// The geometry file asked for.
+        path: String,
+        /// Why the parameters are not physical.
+        source: ident::fitted::FittedError,
+    },
+    /// The symbolic identification regressor of an N-link chain could not be derived.
+    #[error("{links}-link regressor: {source}")]
+    Regressor {
+        /// Links of the chain.
+        links: usize,
+        /// Why the derivation failed.
+        source: symbolic::mechanics::regressor::RegressorError,
+    },
+    /// The base parameters of an N-link chain's regressor could not be found.
+    #[error("{links}-link regressor: {source}")]
+    BaseParameters {
+        /// Links of the chain.
+        links: usize,
+        /// Why the reduction failed.
+        source: symbolic::mechanics::base_parameters::BaseError,
+    },
     /// A figure could not be rendered or written.
     #[error("{0}")]
     Figure(#[from] figures::FigureError),
-    /// A numerical step failed (e.g. a singular mass matrix).
-    #[error("{0}")]
-    Numeric(String),
+    /// The linear model F or its open-loop poles could not be computed.
+    #[error(transparent)]
+    LinearModel(#[from] control::plant::PlantError),
+    /// The actuator limits of the vehicle are invalid.
+    #[error(transparent)]
+    Actuator(#[from] control::actuator::ActuatorError),
+    /// An LQR design failed (weights, Riccati equation).
+    #[error(transparent)]
+    Lqr(#[from] control::lqr::LqrError),
+    /// The computed-torque controller could not be designed.
+    #[error(transparent)]
+    ComputedTorque(#[from] control::computed_torque::ComputedTorqueError),
+    /// The feedforward table along the gait could not be built.
+    #[error(transparent)]
+    Feedforward(#[from] control::feedforward::FeedforwardError),
+    /// The hydraulic model or a torque history was refused.
+    #[error(transparent)]
+    Hydraulics(#[from] hydraulics::HydraulicsError),
+    /// The code generator refused the request or its output.
+    #[error(transparent)]
+    Codegen(#[from] codegen::EmitError),
+    /// A Monte-Carlo sweep was refused.
+    #[error(transparent)]
+    Sweep(#[from] sweep::SweepError),
+    /// A Monte-Carlo sweep's files could not be written.
+    #[error(transparent)]
+    SweepOutput(#[from] sweep::OutputError),
+    /// A JSON document could not be produced.
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
     /// An identification was refused (bad data, too few samples, rank deficiency).
     #[error(transparent)]
     Identify(#[from] ident::identification::IdentError),

@@ -48,8 +48,9 @@ pub fn expanded_regressors(
     values: Option<&Parameters>,
 ) -> Result<Vec<(&'static str, OpCount)>, CliError> {
     let chain = Chain::new(n)?;
-    let y = Regressor::derive(&chain).map_err(|e| CliError::Numeric(e.to_string()))?;
-    let base = BaseParameters::of(&y).map_err(|e| CliError::Numeric(e.to_string()))?;
+    let y = Regressor::derive(&chain).map_err(|source| CliError::Regressor { links: n, source })?;
+    let base =
+        BaseParameters::of(&y).map_err(|source| CliError::BaseParameters { links: n, source })?;
     let lengths: Vec<(symbolic::Symbol, f64)> = match values {
         Some(v) => chain
             .length

@@ -63,6 +63,9 @@ pub enum StudyError {
     /// The eigenvalue iteration of a closed loop did not converge.
     #[error("the eigenvalues of the closed loop did not converge")]
     Eigenvalues,
+    /// A run on a thread of its own stopped without a result.
+    #[error("a scenario run stopped unexpectedly")]
+    RunStopped,
     /// A sampled history needs at least one period and two samples per period.
     #[error("need at least one period and two samples per period")]
     TooFewSamples,

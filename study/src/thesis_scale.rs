@@ -8,6 +8,10 @@
 //! robustness scenarios at both scales beside the estimated vehicle's.
 
 use crate::StudyError;
+use crate::tracking::{SPEC_POSITION, SPEC_VELOCITY, scenario_config};
+use control::actuator::ActuatorLimits;
+use control::plant::PlantKind;
+use control::simulation::{self, DEFAULT_DURATION, DEFAULT_SEED, Scenario, SimulationError};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
 use hydraulics::study::AppendixC;
@@ -131,6 +135,125 @@ pub fn scaled(vehicle: &Vehicle, scale: f64, name: &str) -> Vehicle {
         }
     }
     v
+}
+
+/// The scenarios compared, with the thesis's claim each is held to.
+pub const SCENARIOS: [(Scenario, &str); 6] = [
+    (Scenario::Nominal, "nominal"),
+    (Scenario::NoiseDisturbance, "noise + fin disturbance"),
+    (Scenario::ModelOver, "model +25 %"),
+    (Scenario::ModelUnder, "model −25 %"),
+    (Scenario::Saturation, "saturation at u_max"),
+    (Scenario::Digital, "100 Hz digital controller"),
+];
+
+/// One scenario's outcome on one vehicle.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// The run completed.
+    Completed {
+        /// The worst joint's mean |e_q|, rad.
+        position: f64,
+        /// The worst joint's mean |e_v|, rad/s.
+        velocity: f64,
+        /// The largest peak |u| / u_max over the joints.
+        usage: f64,
+    },
+    /// The run diverged at this time, s.
+    Diverged(f64),
+}
+
+impl Outcome {
+    /// Whether the run meets docs/model.md §8.3's 1 % specification on every joint.
+    pub fn meets_spec(&self) -> bool {
+        match self {
+            Outcome::Completed {
+                position, velocity, ..
+            } => *position <= SPEC_POSITION && *velocity <= SPEC_VELOCITY,
+            Outcome::Diverged(_) => false,
+        }
+    }
+
+    /// Whether the thesis's claim for `scenario` holds: the 1 % specification, and for the
+    /// nominal run also efforts within u_max (Fig. 3-11: they "fall easily within"). `None`
+    /// for the digital controller, which the thesis did not simulate and claimed nothing of.
+    pub fn claim_holds(&self, scenario: Scenario) -> Option<bool> {
+        match (scenario, self) {
+            (Scenario::Digital, _) => None,
+            (Scenario::Nominal, Outcome::Completed { usage, .. }) => {
+                Some(self.meets_spec() && *usage <= 1.0)
+            }
+            _ => Some(self.meets_spec()),
+        }
+    }
+}
+
+/// Runs every scenario of [`SCENARIOS`] on `vehicle` (its gains designed on its own model).
+pub fn scenarios(vehicle: &Vehicle) -> Result<Vec<Outcome>, StudyError> {
+    let limits: ActuatorLimits = crate::design::limits(vehicle)?;
+    let (model, _) = crate::design::linear_model(vehicle)?;
+    let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
+    SCENARIOS
+        .iter()
+        .map(|(scenario, _)| {
+            let config = scenario_config(
+                &trajectory,
+                &limits,
+                *scenario,
+                PlantKind::Linear,
+                DEFAULT_DURATION,
+                DEFAULT_SEED,
+                false,
+                None,
+            );
+            match simulation::simulate(&model, &trajectory, &limits, &config) {
+                Ok(sim) => {
+                    let m = &sim.metrics;
+                    let worst = |v: &[f64]| v.iter().fold(0.0_f64, |a, &b| a.max(b));
+                    let usage = m
+                        .peak_effort
+                        .iter()
+                        .zip(limits.u_max())
+                        .map(|(p, u)| p / u)
+                        .fold(0.0, f64::max);
+                    Ok(Outcome::Completed {
+                        position: worst(&m.mean_pos_err),
+                        velocity: worst(&m.mean_vel_err),
+                        usage,
+                    })
+                }
+                Err(SimulationError::Diverged { time, .. }) => Ok(Outcome::Diverged(time)),
+                Err(e) => Err(e.into()),
+            }
+        })
+        .collect()
+}
+
+/// The scenarios of [`SCENARIOS`] on `v` and on `v` at each of `fit`'s two scales (Table C.2's,
+/// then Fig. 2-17's), in that order, each vehicle on its own thread.
+pub fn scenarios_at_scales(
+    v: &Vehicle,
+    fit: &ThesisScale,
+) -> Result<Vec<Vec<Outcome>>, StudyError> {
+    let vehicles = [
+        v.clone(),
+        scaled(
+            v,
+            fit.table_c2.scale,
+            &format!("{} (Table C.2 scale)", v.name),
+        ),
+        scaled(v, fit.figure_2_17, &format!("{} (Fig. 2-17 scale)", v.name)),
+    ];
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = vehicles
+            .iter()
+            .map(|v| scope.spawn(move || scenarios(v)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_else(|_| Err(StudyError::RunStopped)))
+            .collect::<Result<Vec<_>, _>>()
+    })
 }
 
 #[cfg(test)]

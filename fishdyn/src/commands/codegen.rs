@@ -184,7 +184,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 codegen::INLINE_SUPPORT_MODULE
             ),
         },
-        e => CliError::Numeric(e.to_string()),
+        e => e.into(),
     };
     let mut request = request;
     if args.lang == Lang::C {
@@ -206,7 +206,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                     "`{name}` cannot name a C module (letters, digits and `_`, no keyword of C or Rust)"
                 ),
             },
-            e => CliError::Numeric(e.to_string()),
+            e => e.into(),
         };
         let emitted = codegen::emit_c(&request, &comment, &header_name).map_err(c_error)?;
         for (path, text) in [(&header, &emitted.header), (&source, &emitted.source)] {
@@ -304,8 +304,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         "Do not edit: regenerate with `fishdyn codegen`. Depends on nothing but `core`."
             .to_string(),
     ];
-    let text = codegen::render_file(&emitted.tokens, &header)
-        .map_err(|e| CliError::Numeric(e.to_string()))?;
+    let text = codegen::render_file(&emitted.tokens, &header)?;
     match &args.output {
         Some(path) => std::fs::write(path, text).map_err(|source| CliError::Io {
             path: path.display().to_string(),

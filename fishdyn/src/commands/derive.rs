@@ -54,9 +54,9 @@ fn regressor(n: usize, format: Format) -> Result<String, CliError> {
     use symbolic::mechanics::regressor::Regressor;
     use symbolic::print::{Syntax, render};
     let chain = Chain::new(n)?;
-    let failed = |e: String| CliError::Model(format!("{n}-link regressor: {e}"));
-    let y = Regressor::derive(&chain).map_err(|e| failed(e.to_string()))?;
-    let base = BaseParameters::of(&y).map_err(|e| failed(e.to_string()))?;
+    let y = Regressor::derive(&chain).map_err(|source| CliError::Regressor { links: n, source })?;
+    let base =
+        BaseParameters::of(&y).map_err(|source| CliError::BaseParameters { links: n, source })?;
     let b = base.count();
     let header = format!(
         "{n}-link chain: {} standard parameters, {b} base parameters (theory 6N - 3 = {})",

@@ -146,14 +146,21 @@ fn numbers(model: &dyn Dynamics, q: &[f64], qd: &[f64], qdd: &[f64]) -> Numbers 
 /// The model `--evaluator` asks for.
 fn model(v: &geometry::Vehicle, evaluator: Evaluator) -> Result<vehicle::Model, CliError> {
     let params = || models::Parameters::from_vehicle(v);
-    let failed = |e: models::ModelError| CliError::Model(format!("{}: {e}", v.name));
+    let failed = |source: models::ModelError| CliError::Evaluator {
+        vehicle: v.name.clone(),
+        source,
+    };
     let rigid: vehicle::Model = match evaluator {
         Evaluator::Fastest => return Ok(vehicle::model(v)?),
         Evaluator::Loop => Box::new(models::AnyChain::new(&params()).map_err(failed)?),
         Evaluator::Symbolic => Box::new(models::SymbolicChain::new(&params()).map_err(failed)?),
     };
-    generated::with_loads(rigid, models::Loads::from_vehicle(v))
-        .map_err(|e| CliError::Model(format!("{}: {e}", v.name)))
+    generated::with_loads(rigid, models::Loads::from_vehicle(v)).map_err(|source| {
+        CliError::Study(study::StudyError::Model {
+            vehicle: v.name.clone(),
+            source,
+        })
+    })
 }
 
 /// Runs `fishdyn eval`.
@@ -221,10 +228,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             }
             let all = acc.iter().chain(&dq).chain(&dqd).chain(&dtau);
             if let Some(x) = all.into_iter().find(|x| !x.is_finite()) {
-                return Err(CliError::Model(format!(
-                    "{}: the forward dynamics{suffix} at this state is not finite ({x})",
-                    v.name
-                )));
+                return Err(CliError::NonFiniteDynamics {
+                    vehicle: v.name.clone(),
+                    suffix: suffix.to_string(),
+                    value: *x,
+                });
             }
             out[format!("qdd{suffix}")] = json!(acc);
             out[format!("dqdd_dq{suffix}")] = json!(dq.chunks(n).collect::<Vec<_>>());
@@ -233,8 +241,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
     }
     let lengths: Vec<f64> = v.links.iter().map(|l| l.length).collect();
-    let y = ident::NumericRegressor::new(&lengths)
-        .map_err(|e| CliError::Model(format!("{}: {e}", v.name)))?;
+    let y =
+        ident::NumericRegressor::new(&lengths).map_err(|source| CliError::NumericRegressor {
+            vehicle: v.name.clone(),
+            source,
+        })?;
     let p = y.standard_count();
     let mut ym = vec![0.0; n * p];
     y.standard(&args.q, &qd, &qdd, v.gait.speed, &mut ym);

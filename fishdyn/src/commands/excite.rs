@@ -55,8 +55,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         });
     }
     let lengths: Vec<f64> = v.links.iter().map(|l| l.length).collect();
-    let model = ident::NumericRegressor::new(&lengths)
-        .map_err(|e| CliError::Model(format!("{}: {e}", v.name)))?;
+    let model =
+        ident::NumericRegressor::new(&lengths).map_err(|source| CliError::NumericRegressor {
+            vehicle: v.name.clone(),
+            source,
+        })?;
     let prior = symbolic::mechanics::regressor::standard_values(&v.links, &v.link_moments());
     let torque = control::actuator::ActuatorLimits::of_vehicle(&v)
         .ok()

@@ -61,10 +61,6 @@ pub struct Args {
     pub samples: usize,
 }
 
-fn numeric(e: impl std::fmt::Display) -> CliError {
-    CliError::Numeric(e.to_string())
-}
-
 /// Runs the command.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let vehicle = args.geometry.load()?;
@@ -73,8 +69,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         .hydraulics
         .as_ref()
         .map(|h| h.system_pressure)
-        .ok_or_else(|| numeric(hydraulics::HydraulicsError::NoPlant(vehicle.name.clone())))?;
-    let limits = actuator_limits(&vehicle, pressure).map_err(numeric)?;
+        .ok_or_else(|| {
+            CliError::from(hydraulics::HydraulicsError::NoPlant(vehicle.name.clone()))
+        })?;
+    let limits = actuator_limits(&vehicle, pressure)?;
     match args.study {
         Some(Study::AppendixC) => appendix_c(args, &vehicle, &limits),
         None => gait(args, &vehicle, &limits),
@@ -82,10 +80,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 }
 
 fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), CliError> {
-    let plant = Plant::new(vehicle).map_err(numeric)?;
+    let plant = Plant::new(vehicle)?;
     let (history, source) = match &args.history {
         Some(path) => (
-            hydraulics::history::read_csv(path).map_err(numeric)?,
+            hydraulics::history::read_csv(path)?,
             format!("recorded history {}", path.display()),
         ),
         None => (
@@ -103,7 +101,7 @@ fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), 
                 .to_string(),
         ),
     };
-    let run = plant.run(&history).map_err(numeric)?;
+    let run = plant.run(&history)?;
     let s = &run.summary;
     if let Some(dir) = &args.out {
         figures_c1_to_c6(dir, "", &run.instants, &vehicle.name)?;
@@ -118,8 +116,7 @@ fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), 
         out.insert(
             "umax_system_pressure_inlbf".into(),
             json!(
-                actuator_limits(vehicle, supply.pressure)
-                    .map_err(numeric)?
+                actuator_limits(vehicle, supply.pressure)?
                     .iter()
                     .map(|l| l.torque / IN_LBF)
                     .collect::<Vec<_>>()
@@ -332,11 +329,10 @@ fn appendix_c(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Resul
             problem: "the Appendix C study prescribes its own motion".into(),
         });
     }
-    let trajectory =
-        swim::gait::JointTrajectory::from_gait(&vehicle.links, &vehicle.gait).map_err(numeric)?;
+    let trajectory = swim::gait::JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
     let amplitudes = trajectory.amplitudes().to_vec();
-    let study = AppendixC::thesis(&amplitudes).map_err(numeric)?;
-    let run = study.run().map_err(numeric)?;
+    let study = AppendixC::thesis(&amplitudes)?;
+    let run = study.run()?;
     if let Some(dir) = &args.out {
         figures_c1_to_c6(dir, "", &run.instants, "Appendix C study")?;
         write_instants_csv(&dir.join("hydraulics.csv"), &run.instants)?;
@@ -348,7 +344,7 @@ fn appendix_c(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Resul
         .map(|&deg: &f64| {
             let mut s = study.clone();
             s.torque_phase = deg.to_radians();
-            s.run().map(|r| (deg, r.table)).map_err(numeric)
+            s.run().map(|r| (deg, r.table)).map_err(CliError::from)
         })
         .collect::<Result<_, _>>()?;
     let deg: Vec<f64> = amplitudes.iter().map(|a| a.to_degrees()).collect();

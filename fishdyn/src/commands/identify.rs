@@ -73,8 +73,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 path.display()
             );
         }
-        let (links, moments) = ident::fitted::physical(&nearest.pi, &lengths)
-            .map_err(|e| CliError::Model(format!("--out {}: {e}", path.display())))?;
+        let (links, moments) =
+            ident::fitted::physical(&nearest.pi, &lengths).map_err(|source| CliError::Fitted {
+                path: path.display().to_string(),
+                source,
+            })?;
         // The file carries no [hydraulics]: their limits are kept as stated limits.
         let actuators = match control::actuator::ActuatorLimits::of_vehicle(&v) {
             Ok(l) => Some(geometry::Actuators {

@@ -107,9 +107,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let (evaluator, model) = linear_model(&v)?;
     let evaluator = evaluator.evaluator();
     let u = limits(&v)?;
-    let r = u
-        .input_weight()
-        .map_err(|e| CliError::Numeric(e.to_string()))?;
+    let r = u.input_weight()?;
     let mut text = String::new();
     let _ = writeln!(
         text,
@@ -268,9 +266,8 @@ fn plain_design(
     evaluator: &str,
 ) -> Result<serde_json::Value, CliError> {
     let n = model.joints();
-    let numeric = |e: control::lqr::LqrError| CliError::Numeric(e.to_string());
-    let q = JointErrorBounds::THESIS.state_weight(n).map_err(numeric)?;
-    let design = Lqr::design(model.a(), model.b(), &q, r).map_err(numeric)?;
+    let q = JointErrorBounds::THESIS.state_weight(n)?;
+    let design = Lqr::design(model.a(), model.b(), &q, r)?;
     matrix_text(text, "A", "1/s, 1/s²", model.a());
     matrix_text(text, "B", "1/(kg·m²)", model.b());
     matrix_text(text, "Q", "Bryson, 1/state²", &q);

@@ -127,7 +127,7 @@ fn sweep(args: &RunArgs) -> Result<(), CliError> {
             },
             problem: e.to_string(),
         },
-        other => CliError::Model(other.to_string()),
+        other => other.into(),
     })?;
     let shard = args.shard.unwrap_or(Shard::WHOLE);
     let range = shard.range(settings.samples);
@@ -176,13 +176,10 @@ fn finish(
 ) -> Result<(), CliError> {
     let mut summary = result.summary();
     if let Some(dir) = out {
-        summary.files = result
-            .write(dir)
-            .map_err(|e| CliError::Model(e.to_string()))?;
+        summary.files = result.write(dir)?;
     }
     if json {
-        let text =
-            serde_json::to_string_pretty(&summary).map_err(|e| CliError::Numeric(e.to_string()))?;
+        let text = serde_json::to_string_pretty(&summary)?;
         return fishdyn::output::print(&(text + "\n"));
     }
     fishdyn::output::print(&table(&summary, elapsed))

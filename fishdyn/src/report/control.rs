@@ -673,7 +673,7 @@ fn digital_rates(
                     row.push("—".into());
                     row.push("**not met**".into());
                 }
-                Err(e) => return Err(CliError::Numeric(e.to_string())),
+                Err(e) => return Err(e.into()),
             }
         }
         table.row(row);

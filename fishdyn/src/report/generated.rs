@@ -23,7 +23,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         support: Support::Crate,
         base: codegen::Base::Fixed,
     };
-    let emitted = codegen::emit(&request).map_err(|e| CliError::Numeric(e.to_string()))?;
+    let emitted = codegen::emit(&request)?;
     let series = expanded(n, Some(&baked))?;
     doc.heading(
         2,

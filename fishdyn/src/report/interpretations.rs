@@ -37,14 +37,12 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
         &trajectory,
         &linear,
         control::feedforward::DEFAULT_TABLE_SAMPLES,
-    )
-    .map_err(|e| CliError::Numeric(e.to_string()))?;
-    let study = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())
-        .map_err(|e| CliError::Numeric(e.to_string()))?;
+    )?;
+    let study = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())?;
     let hydraulics = v
         .hydraulics
         .as_ref()
-        .ok_or_else(|| CliError::Numeric("the VCUUV file has no [hydraulics]".into()))?;
+        .ok_or_else(|| hydraulics::HydraulicsError::NoPlant(v.name.clone()))?;
     let rod_of = |bore_in: f64| {
         hydraulics
             .cylinders
@@ -53,16 +51,14 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             .map(|c| num(c.rod / INCH))
             .unwrap_or_else(|| "—".into())
     };
-    let c2_frequency = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())
-        .map_err(|e| CliError::Numeric(e.to_string()))?
-        .frequency;
+    let c2_frequency = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())?.frequency;
     let bounds = JointErrorBounds::THESIS;
     let noise = SensorNoise::QUANTIZATION_LEVELS;
     let high = SensorNoise::INCREASED;
     let quantizer = Quantizer::TWELVE_BIT;
     let disturbance = TorqueDisturbance::thesis();
     let levels = noise.position / quantizer.level();
-    let u_max = ActuatorLimits::of_vehicle(&v).map_err(|e| CliError::Numeric(e.to_string()))?;
+    let u_max = ActuatorLimits::of_vehicle(&v)?;
     let u_max_agreement = u_max
         .u_max()
         .iter()

@@ -205,8 +205,7 @@ fn context(vehicle: Vehicle, embedded: bool, out: &Path) -> Result<Context, CliE
     let limits = limits(&vehicle)?;
     let (model, linear) = linear_model(&vehicle)?;
     let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
-    let controller = ComputedTorque::design(&linear, &limits, &JointErrorBounds::THESIS)
-        .map_err(|e| CliError::Numeric(e.to_string()))?;
+    let controller = ComputedTorque::design(&linear, &limits, &JointErrorBounds::THESIS)?;
     output_dir(out)?;
     Ok(Context {
         vehicle,

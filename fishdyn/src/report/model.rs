@@ -166,10 +166,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         &derivatives,
         &inputs,
     ));
-    let poles = ctx
-        .linear
-        .open_loop_poles()
-        .map_err(|e| CliError::Numeric(e.to_string()))?;
+    let poles = ctx.linear.open_loop_poles()?;
     let unstable: Vec<String> = poles
         .iter()
         .filter(|p| p.re > 0.0)

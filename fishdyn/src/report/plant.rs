@@ -18,10 +18,6 @@ const GAIT_PERIODS: usize = 2;
 /// Samples per gait period.
 const GAIT_SAMPLES: usize = 400;
 
-fn numeric(e: impl std::fmt::Display) -> CliError {
-    CliError::Numeric(e.to_string())
-}
-
 /// Writes the figures and CSV of one plant run with file prefix `prefix`; returns the
 /// figure and CSV file names.
 fn outputs(
@@ -66,7 +62,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         return Ok(());
     };
     let pressure = hydraulic.system_pressure;
-    let limits = actuator_limits(&v, pressure).map_err(numeric)?;
+    let limits = actuator_limits(&v, pressure)?;
     let thesis = n == THESIS_U_MAX_IN_LBF.len() && ctx.embedded;
     let mut header = vec![
         "joint",
@@ -112,9 +108,9 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     }
 
     // The plant along the gait, driven by the computed-torque feedforward.
-    let plant = Plant::new(&v).map_err(numeric)?;
+    let plant = Plant::new(&v)?;
     let history = feedforward(&v, GAIT_PERIODS, GAIT_SAMPLES)?;
-    let run = plant.run(&history).map_err(numeric)?;
+    let run = plant.run(&history)?;
     let supply = plant.supply();
     doc.heading(3, "Along the gait");
     doc.paragraph(format!(
@@ -204,8 +200,8 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             )
         }
     ));
-    let study = AppendixC::thesis(&amplitudes).map_err(numeric)?;
-    let result = study.run().map_err(numeric)?;
+    let study = AppendixC::thesis(&amplitudes)?;
+    let result = study.run()?;
     let mut table = Table::new(
         "Table C.2 (hydraulic plant final summary) and this model",
         &["quantity", "Table C.2", "this model", "difference"],

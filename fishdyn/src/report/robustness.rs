@@ -47,9 +47,7 @@ fn section_of(ctx: &mut Context, doc: &mut Document, samples: u64) -> Result<(),
     let n = ctx.vehicle.links.len();
     let sweep = study.run_shard(Shard::WHOLE, &|| {});
     let summary = sweep.summary();
-    let files = sweep
-        .write(&ctx.dir)
-        .map_err(|e| CliError::Model(e.to_string()))?;
+    let files = sweep.write(&ctx.dir)?;
     ctx.record(&files);
     // The thesis's two cases, as the corners of the cube (docs/sweep.md §1).
     let corners: Vec<(&str, Result<Metrics, String>)> = CORNERS

@@ -6,119 +6,32 @@
 use super::document::{Document, Table};
 use super::{Context, num};
 use crate::error::CliError;
-use control::actuator::ActuatorLimits;
-use control::plant::PlantKind;
-use control::simulation::{self, DEFAULT_DURATION, DEFAULT_SEED, Scenario, SimulationError};
+use control::simulation::{DEFAULT_DURATION, Scenario};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
-use study::thesis_scale::{self, FIG_2_17_SCALE_IN_LBF};
-use study::tracking::{SPEC_POSITION, SPEC_VELOCITY, scenario_config, thesis_claim};
+use study::thesis_scale::{self, FIG_2_17_SCALE_IN_LBF, Outcome, SCENARIOS};
+use study::tracking::thesis_claim;
+#[cfg(test)]
 use swim::gait::JointTrajectory;
 
-/// The scenarios compared, with the thesis's claim each is held to.
-const SCENARIOS: [(Scenario, &str); 6] = [
-    (Scenario::Nominal, "nominal"),
-    (Scenario::NoiseDisturbance, "noise + fin disturbance"),
-    (Scenario::ModelOver, "model +25 %"),
-    (Scenario::ModelUnder, "model −25 %"),
-    (Scenario::Saturation, "saturation at u_max"),
-    (Scenario::Digital, "100 Hz digital controller"),
-];
-
-/// One scenario's outcome on one vehicle.
-enum Outcome {
-    /// The worst joint's mean |e_q| (rad) and mean |e_v| (rad/s), the largest peak |u| / u_max.
-    Completed {
-        position: f64,
-        velocity: f64,
-        usage: f64,
-    },
-    /// The run diverged at this time, s.
-    Diverged(f64),
-}
-
-impl Outcome {
-    fn meets_spec(&self) -> bool {
-        match self {
-            Outcome::Completed {
-                position, velocity, ..
-            } => *position <= SPEC_POSITION && *velocity <= SPEC_VELOCITY,
-            Outcome::Diverged(_) => false,
-        }
+/// One table cell: the outcome's errors and usage and whether the claim holds.
+fn cell(outcome: &Outcome, scenario: Scenario) -> String {
+    let verdict = match outcome.claim_holds(scenario) {
+        Some(true) => "holds",
+        Some(false) => "**does not hold**",
+        None if outcome.meets_spec() => "1 % spec met",
+        None => "1 % spec **not met**",
+    };
+    match outcome {
+        Outcome::Completed {
+            position,
+            velocity,
+            usage,
+        } => format!(
+            "{position:.2e} rad, {velocity:.2e} rad/s, peak |u|/u_max {usage:.2}: {verdict}"
+        ),
+        Outcome::Diverged(t) => format!("diverged at {t:.2} s: {verdict}"),
     }
-
-    /// Whether the thesis's claim for `scenario` holds: the 1 % specification, and for the
-    /// nominal run also efforts within u_max (Fig. 3-11: they "fall easily within"). `None`
-    /// for the digital controller, which the thesis did not simulate and claimed nothing of.
-    fn claim_holds(&self, scenario: Scenario) -> Option<bool> {
-        match (scenario, self) {
-            (Scenario::Digital, _) => None,
-            (Scenario::Nominal, Outcome::Completed { usage, .. }) => {
-                Some(self.meets_spec() && *usage <= 1.0)
-            }
-            _ => Some(self.meets_spec()),
-        }
-    }
-
-    fn cell(&self, scenario: Scenario) -> String {
-        let verdict = match self.claim_holds(scenario) {
-            Some(true) => "holds",
-            Some(false) => "**does not hold**",
-            None if self.meets_spec() => "1 % spec met",
-            None => "1 % spec **not met**",
-        };
-        match self {
-            Outcome::Completed {
-                position,
-                velocity,
-                usage,
-            } => format!(
-                "{position:.2e} rad, {velocity:.2e} rad/s, peak |u|/u_max {usage:.2}: {verdict}"
-            ),
-            Outcome::Diverged(t) => format!("diverged at {t:.2} s: {verdict}"),
-        }
-    }
-}
-
-/// Runs every scenario of [`SCENARIOS`] on `vehicle` (its gains designed on its own model).
-fn scenarios(vehicle: &Vehicle) -> Result<Vec<Outcome>, CliError> {
-    let limits: ActuatorLimits = crate::vehicle::limits(vehicle)?;
-    let (model, _) = study::design::linear_model(vehicle)?;
-    let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
-    SCENARIOS
-        .iter()
-        .map(|(scenario, _)| {
-            let config = scenario_config(
-                &trajectory,
-                &limits,
-                *scenario,
-                PlantKind::Linear,
-                DEFAULT_DURATION,
-                DEFAULT_SEED,
-                false,
-                None,
-            );
-            match simulation::simulate(&model, &trajectory, &limits, &config) {
-                Ok(sim) => {
-                    let m = &sim.metrics;
-                    let worst = |v: &[f64]| v.iter().fold(0.0_f64, |a, &b| a.max(b));
-                    let usage = m
-                        .peak_effort
-                        .iter()
-                        .zip(limits.u_max())
-                        .map(|(p, u)| p / u)
-                        .fold(0.0, f64::max);
-                    Ok(Outcome::Completed {
-                        position: worst(&m.mean_pos_err),
-                        velocity: worst(&m.mean_vel_err),
-                        usage,
-                    })
-                }
-                Err(SimulationError::Diverged { time, .. }) => Ok(Outcome::Diverged(time)),
-                Err(e) => Err(CliError::Numeric(e.to_string())),
-            }
-        })
-        .collect()
 }
 
 /// Writes the section.
@@ -220,31 +133,7 @@ fn scenario_table(
     v: &Vehicle,
     fit: &thesis_scale::ThesisScale,
 ) -> Result<(), CliError> {
-    let vehicles = [
-        v.clone(),
-        thesis_scale::scaled(
-            v,
-            fit.table_c2.scale,
-            &format!("{} (Table C.2 scale)", v.name),
-        ),
-        thesis_scale::scaled(v, fit.figure_2_17, &format!("{} (Fig. 2-17 scale)", v.name)),
-    ];
-    let outcomes: Vec<Vec<Outcome>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = vehicles
-            .iter()
-            .map(|v| scope.spawn(move || scenarios(v)))
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| {
-                h.join().unwrap_or_else(|_| {
-                    Err(CliError::Numeric(
-                        "a scenario run stopped unexpectedly".into(),
-                    ))
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()
-    })?;
+    let outcomes = thesis_scale::scenarios_at_scales(v, fit)?;
     let mut table = Table::new(
         format!(
             "The robustness scenarios of section 5 (linear plant, {} s, gains designed on each \
@@ -263,7 +152,7 @@ fn scenario_table(
     );
     for (k, (scenario, label)) in SCENARIOS.iter().enumerate() {
         let mut row = vec![(*label).to_owned(), thesis_claim(*scenario).to_owned()];
-        row.extend(outcomes.iter().map(|o| o[k].cell(*scenario)));
+        row.extend(outcomes.iter().map(|o| cell(&o[k], *scenario)));
         table.row(row);
     }
     doc.table(table);
