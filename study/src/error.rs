@@ -38,6 +38,9 @@ pub enum StudyError {
     /// A closed-loop computed-torque run was refused or failed.
     #[error(transparent)]
     Simulation(#[from] control::simulation::SimulationError),
+    /// The free-swimming model or run was refused.
+    #[error(transparent)]
+    FreeSwim(#[from] freeswim::FreeSwimError),
     /// The hydraulic model was refused (e.g. Table C.2 on a chain without four joints).
     #[error(transparent)]
     Hydraulics(#[from] hydraulics::HydraulicsError),
@@ -64,8 +67,8 @@ pub enum StudyError {
     #[error("the eigenvalues of the closed loop did not converge")]
     Eigenvalues,
     /// A run on a thread of its own stopped without a result.
-    #[error("a scenario run stopped unexpectedly")]
-    RunStopped,
+    #[error("a {0} run stopped unexpectedly")]
+    RunStopped(&'static str),
     /// A sampled history needs at least one period and two samples per period.
     #[error("need at least one period and two samples per period")]
     TooFewSamples,

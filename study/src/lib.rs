@@ -11,8 +11,9 @@
 //! | [`design`] | the LQR designs on the linear model F, the actuator limits, realism | §3.5, eqs 3.15–3.16 |
 //! | [`tracking`] | the settings of the closed-loop computed-torque runs and the thesis's claims | §3.6, Figs. 3-8 to 3-27 |
 //! | [`plant`] | the feedforward history that drives the hydraulic plant | Appendix C |
-//! | [`thesis_scale`] | the added-mass scale fitted to Table C.2 and Fig. 2-17 | Table C.2, Fig. 2-17 |
-//! | [`swimming`] | the free-swimming run's torques checked, and the published speeds | beyond the thesis (§2.5, §4.3) |
+//! | [`sample_rate`] | the digital controller's errors against its sample rate | beyond the thesis (§3.6.1) |
+//! | [`thesis_scale`] | the added-mass scale fitted to Table C.2 and Fig. 2-17, the robustness scenarios at each scale | Table C.2, Fig. 2-17 |
+//! | [`swimming`] | the report's free-swimming runs, their torques checked, and the published speeds | beyond the thesis (§2.5, §4.3) |
 //!
 //! ```
 //! // The linear model F of the embedded VCUUV: four joints, M = Λ + H(0) in kg·m².
@@ -25,10 +26,13 @@
 //! # Ok::<(), study::StudyError>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod design;
 pub mod error;
 pub mod kinematics;
 pub mod plant;
+pub mod sample_rate;
 pub mod swimming;
 pub mod thesis_scale;
 pub mod torques;

@@ -3,7 +3,8 @@
 //! docs/model.md §11.5 (Dewar and Graham's speed, the VCUUV's trials). The run itself is
 //! [`freeswim::swimming::swim`].
 
-use freeswim::swimming::Summary;
+use crate::StudyError;
+use freeswim::swimming::{Outcome, Settings, Steering, Summary, swim};
 use geometry::Vehicle;
 
 /// Time of a commanded heading step, s.
@@ -56,4 +57,76 @@ impl TorqueCheck {
             change_clamped_to_free_pct,
         }
     }
+}
+
+/// Tail bias of the two turning runs, degrees (positive turns clockwise).
+pub const BIAS_DEG: f64 = 10.0;
+/// The commanded heading step, degrees.
+pub const HEADING_STEP_DEG: f64 = 30.0;
+
+/// One free-swimming run of the report's section 8.
+pub struct FreeRun {
+    /// File stem of its CSV.
+    pub stem: &'static str,
+    /// Short description.
+    pub label: String,
+    /// How the tail is steered.
+    pub steering: Steering,
+}
+
+/// The report's four runs: the gait alone, a tail bias each way, a heading step.
+pub fn report_runs() -> [FreeRun; 4] {
+    [
+        FreeRun {
+            stem: "free_gait",
+            label: "gait, no bias".into(),
+            steering: Steering::Bias(0.0),
+        },
+        FreeRun {
+            stem: "free_bias_plus10",
+            label: format!("tail bias +{BIAS_DEG}°"),
+            steering: Steering::Bias(BIAS_DEG.to_radians()),
+        },
+        FreeRun {
+            stem: "free_bias_minus10",
+            label: format!("tail bias −{BIAS_DEG}°"),
+            steering: Steering::Bias(-BIAS_DEG.to_radians()),
+        },
+        FreeRun {
+            stem: "free_heading_step",
+            label: format!("heading step {HEADING_STEP_DEG}° at {HEADING_STEP_AT_S} s"),
+            steering: Steering::HeadingStep {
+                step: HEADING_STEP_DEG.to_radians(),
+                at: HEADING_STEP_AT_S,
+            },
+        },
+    ]
+}
+
+/// Swims `vehicle` in every run of `runs` with the settings `base` and the run's steering,
+/// each on its own thread (they are independent).
+pub fn swim_all(
+    vehicle: &Vehicle,
+    base: &Settings,
+    runs: &[FreeRun],
+) -> Result<Vec<Outcome>, StudyError> {
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = runs
+            .iter()
+            .map(|r| {
+                let settings = Settings {
+                    steering: r.steering,
+                    ..*base
+                };
+                scope.spawn(move || swim(vehicle, &settings))
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| match h.join() {
+                Ok(r) => r.map_err(StudyError::from),
+                Err(_) => Err(StudyError::RunStopped("free-swimming")),
+            })
+            .collect()
+    })
 }

@@ -251,7 +251,10 @@ pub fn scenarios_at_scales(
             .collect();
         handles
             .into_iter()
-            .map(|h| h.join().unwrap_or_else(|_| Err(StudyError::RunStopped)))
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| Err(StudyError::RunStopped("scenario")))
+            })
             .collect::<Result<Vec<_>, _>>()
     })
 }

@@ -8,8 +8,8 @@ use crate::error::CliError;
 use control::computed_torque::{ComputedTorque, THESIS_K_DERIV_IN_LBF, THESIS_K_PROP_IN_LBF};
 use control::plant::PlantKind;
 use control::simulation::{
-    self as simulation, ControllerTiming, DEFAULT_DURATION, DEFAULT_SEED, DIGITAL_RATE, Quantizer,
-    Scenario, Simulation, SimulationConfig, SimulationError,
+    self as simulation, DEFAULT_DURATION, DEFAULT_SEED, DIGITAL_RATE, Quantizer, Scenario,
+    Simulation, SimulationConfig, SimulationError,
 };
 use control::stability::{self, Divergence};
 use geometry::units::IN_LBF;
@@ -18,6 +18,7 @@ use study::design::{
     self, STEP_AMPLITUDE, THESIS_DAMPING, THESIS_NATURAL_FREQUENCY, THESIS_OVERSHOOT,
     THESIS_RISE_TIME,
 };
+use study::sample_rate::{self, DIGITAL_RATES, RateOutcome};
 use study::tracking::{SPEC_POSITION, SPEC_VELOCITY};
 
 /// One closed-loop run of the report.
@@ -588,8 +589,43 @@ fn tracking_runs(
     Ok(())
 }
 
-/// Sample rates of the digital-controller study, Hz (each a whole number of 0.25 ms steps).
-const DIGITAL_RATES: [f64; 6] = [100.0, 200.0, 400.0, 1000.0, 2000.0, 4000.0];
+/// The three cells of one run of the sample-rate study: mean |e_q|, mean |e_v|, the 1 % spec.
+fn rate_cells(outcome: &RateOutcome, row: &mut Vec<String>) {
+    match outcome {
+        RateOutcome::Completed {
+            position: p,
+            velocity: v,
+            sampled_radius,
+        } => {
+            row.push(format!("{p:.2e}"));
+            row.push(format!("{v:.2e}"));
+            // A run that completes although its sampled loop is unstable was held bounded
+            // only by the converter's ±0.5 rad clip: say so.
+            row.push(match (outcome.meets_spec(), sampled_radius) {
+                (true, _) => "met".into(),
+                (false, Some(r)) if *r >= 1.0 => format!(
+                    "**not met** (sampled loop unstable, |z| = {r:.1}: bounded by the \
+                     converter's clip)"
+                ),
+                (false, _) => "**not met**".into(),
+            });
+        }
+        RateOutcome::Diverged { time, cause } => {
+            row.push(format!(
+                "diverges at {time:.2} s ({})",
+                match cause {
+                    Divergence::SampledUnstable { eigenvalue, .. } => {
+                        format!("sampled loop |z| = {:.1}", eigenvalue.norm())
+                    }
+                    c if c.is_physical() => "physical".to_owned(),
+                    _ => "numerical".to_owned(),
+                }
+            ));
+            row.push("—".into());
+            row.push("**not met**".into());
+        }
+    }
+}
 
 /// Beyond the thesis: the sample rate the computed-torque controller needs, with the 12-bit
 /// converter and with an ideal one, saturation off so that only sampling is measured.
@@ -622,62 +658,24 @@ fn digital_rates(
             "ideal: 1 % spec",
         ],
     );
-    let mut lowest = [None, None];
-    for rate in DIGITAL_RATES {
-        let mut row = vec![format!("{rate:.0}")];
-        for (k, quantizer) in [Some(Quantizer::TWELVE_BIT), None].into_iter().enumerate() {
-            let mut config = Scenario::Digital.config();
-            config.saturation = false;
-            config.timing = ControllerTiming::Digital { rate, quantizer };
-            match simulation::simulate(&ctx.model, &ctx.trajectory, &ctx.limits, &config) {
-                Ok(sim) => {
-                    let m = &sim.metrics;
-                    let worst = |v: &[f64]| v.iter().fold(0.0, |a: f64, &b| a.max(b));
-                    let (p, v) = (worst(&m.mean_pos_err), worst(&m.mean_vel_err));
-                    let met = p <= SPEC_POSITION && v <= SPEC_VELOCITY;
-                    if met && lowest[k].is_none() {
-                        lowest[k] = Some(rate);
-                    }
-                    row.push(format!("{p:.2e}"));
-                    row.push(format!("{v:.2e}"));
-                    // A run that completes although its sampled loop is unstable was held
-                    // bounded only by the converter's ±0.5 rad clip: say so.
-                    let radius = stability::sampled_loop_eigenvalues(
-                        ctx.linear.a(),
-                        ctx.linear.b(),
-                        ctx.controller.lqr().gain(),
-                        rate,
-                    )
-                    .and_then(|z| stability::spectral_radius(&z))
-                    .map(|(_, r)| r);
-                    row.push(match (met, radius) {
-                        (true, _) => "met".into(),
-                        (false, Some(r)) if r >= 1.0 => format!(
-                            "**not met** (sampled loop unstable, |z| = {r:.1}: bounded by the \
-                             converter's clip)"
-                        ),
-                        (false, _) => "**not met**".into(),
-                    });
-                }
-                Err(SimulationError::Diverged { time, cause }) => {
-                    row.push(format!(
-                        "diverges at {time:.2} s ({})",
-                        match &cause {
-                            Divergence::SampledUnstable { eigenvalue, .. } => {
-                                format!("sampled loop |z| = {:.1}", eigenvalue.norm())
-                            }
-                            c if c.is_physical() => "physical".to_owned(),
-                            _ => "numerical".to_owned(),
-                        }
-                    ));
-                    row.push("—".into());
-                    row.push("**not met**".into());
-                }
-                Err(e) => return Err(e.into()),
-            }
+    let runs = sample_rate::sweep(
+        &ctx.model,
+        &ctx.trajectory,
+        &ctx.limits,
+        &ctx.linear,
+        ctx.controller.lqr().gain(),
+    )?;
+    for runs in &runs {
+        let mut row = vec![format!("{:.0}", runs.rate)];
+        for outcome in [&runs.twelve_bit, &runs.ideal] {
+            rate_cells(outcome, &mut row);
         }
         table.row(row);
     }
+    let lowest = [
+        sample_rate::lowest_meeting(&runs, |r| &r.twelve_bit),
+        sample_rate::lowest_meeting(&runs, |r| &r.ideal),
+    ];
     doc.table(table);
     let describe = |r: Option<f64>| match r {
         Some(r) => format!("{r:.0} Hz"),

@@ -9,79 +9,12 @@ use super::{Context, file_name, num};
 use crate::error::CliError;
 use crate::files::swimming;
 use freeswim::Medium;
-use freeswim::swimming::{Outcome, Settings, Steering, swim};
+use freeswim::swimming::Settings;
 use geometry::units::IN_LBF;
 use study::swimming::{
-    DEWAR_GRAHAM_BL_S, DEWAR_GRAHAM_HZ, HEADING_STEP_AT_S, TorqueCheck, VCUUV_SPEED_M_S,
-    VCUUV_TURN_DEG_S,
+    BIAS_DEG, DEWAR_GRAHAM_BL_S, DEWAR_GRAHAM_HZ, HEADING_STEP_AT_S, HEADING_STEP_DEG, TorqueCheck,
+    VCUUV_SPEED_M_S, VCUUV_TURN_DEG_S, report_runs, swim_all,
 };
-
-/// Tail bias of the two turning runs, degrees (positive turns clockwise).
-pub const BIAS_DEG: f64 = 10.0;
-/// The commanded heading step, degrees.
-pub const HEADING_STEP_DEG: f64 = 30.0;
-
-/// One free-swimming run of the section.
-struct FreeRun {
-    /// File stem of its CSV.
-    stem: &'static str,
-    /// Short description.
-    label: String,
-    /// How the tail is steered.
-    steering: Steering,
-}
-
-fn runs() -> [FreeRun; 4] {
-    [
-        FreeRun {
-            stem: "free_gait",
-            label: "gait, no bias".into(),
-            steering: Steering::Bias(0.0),
-        },
-        FreeRun {
-            stem: "free_bias_plus10",
-            label: format!("tail bias +{BIAS_DEG}°"),
-            steering: Steering::Bias(BIAS_DEG.to_radians()),
-        },
-        FreeRun {
-            stem: "free_bias_minus10",
-            label: format!("tail bias −{BIAS_DEG}°"),
-            steering: Steering::Bias(-BIAS_DEG.to_radians()),
-        },
-        FreeRun {
-            stem: "free_heading_step",
-            label: format!("heading step {HEADING_STEP_DEG}° at {HEADING_STEP_AT_S} s"),
-            steering: Steering::HeadingStep {
-                step: HEADING_STEP_DEG.to_radians(),
-                at: HEADING_STEP_AT_S,
-            },
-        },
-    ]
-}
-
-/// Swims every run of [`runs`], each on its own thread (they are independent).
-fn swim_all(ctx: &Context, base: &Settings, runs: &[FreeRun]) -> Result<Vec<Outcome>, String> {
-    let vehicle = &ctx.vehicle;
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = runs
-            .iter()
-            .map(|r| {
-                let settings = Settings {
-                    steering: r.steering,
-                    ..*base
-                };
-                scope.spawn(move || swim(vehicle, &settings))
-            })
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| match h.join() {
-                Ok(r) => r.map_err(|e| e.to_string()),
-                Err(_) => Err("a free-swimming run stopped unexpectedly".to_owned()),
-            })
-            .collect()
-    })
-}
 
 /// Joints as a list, `1, 3`, or `none`.
 fn joint_list(joints: &[usize]) -> String {
@@ -104,8 +37,8 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     );
     let v = ctx.vehicle.clone();
     let base = Settings::of_vehicle(&v, Medium::Water);
-    let runs = runs();
-    let outcomes = match swim_all(ctx, &base, &runs) {
+    let runs = report_runs();
+    let outcomes = match swim_all(&ctx.vehicle, &base, &runs) {
         Ok(o) => o,
         Err(e) => {
             doc.paragraph(format!("Not assessed: {e}."));
