@@ -251,10 +251,7 @@ pub fn scenarios_at_scales(
             .collect();
         handles
             .into_iter()
-            .map(|h| {
-                h.join()
-                    .unwrap_or_else(|_| Err(StudyError::RunStopped("scenario")))
-            })
+            .map(|h| h.join().unwrap_or(Err(StudyError::RunStopped("scenario"))))
             .collect::<Result<Vec<_>, _>>()
     })
 }
