@@ -82,16 +82,16 @@ fn the_added_mass_coefficient_is_the_middle_of_fig_2_17s_band() {
     let mut v = geometry::Vehicle::vcuuv();
     let file = v.added_mass_coefficient;
     v.added_mass_coefficient = 1.0;
-    let r = fishdyn::thesis::Readings::of(&v).unwrap();
+    let r = study::thesis::Readings::of(&v).unwrap();
     let (c, d) = (
-        r.peak_in_lbf[fishdyn::torques::C][0],
-        r.peak_in_lbf[fishdyn::torques::D][0],
+        r.peak_in_lbf[study::torques::C][0],
+        r.peak_in_lbf[study::torques::D][0],
     );
     let low = (300.0 / c).max(300.0 / d);
     let high = (400.0 / c).min(400.0 / d);
     assert!(low < high, "{low} {high}");
     assert!((file - 0.5 * (low + high)).abs() <= 0.5e-3, "{file} vs [{low}, {high}]");
-    let band = fishdyn::thesis::ADDED_MASS_BAND;
+    let band = study::thesis::ADDED_MASS_BAND;
     assert!((band[0] - low).abs() <= 0.5e-3 && (band[2] - high).abs() <= 0.5e-3, "{band:?}");
     // Twin: strip theory (C_a = 1) is far outside the figure's axis.
     assert!(c > 2000.0 && d > 2000.0, "{c} {d}");

@@ -29,13 +29,11 @@ use control::computed_torque::{THESIS_K_DERIV_IN_LBF, THESIS_K_PROP_IN_LBF};
 use control::lqr::{JointErrorBounds, Lqr};
 use control::plant::LinearModel;
 use control::response::StepMetrics;
-use fishdyn::design::{
-    STEP_AMPLITUDE, STEP_DURATION, THESIS_DAMPING, THESIS_NATURAL_FREQUENCY, THESIS_OVERSHOOT,
-    THESIS_RISE_TIME, integrator_study, limits, limits_label, linear_model, poles_json, realism,
-    realism_json, write_integrator_outputs,
-};
+use fishdyn::files::lqr::write_integrator_outputs;
 use fishdyn::output::print;
 use fishdyn::output::rows;
+use fishdyn::text::{limits_label, poles_json, realism_json};
+use fishdyn::vehicle::limits;
 use fishdyn::{CliError, GeometryArgs};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
@@ -43,6 +41,10 @@ use nalgebra::{Complex, DMatrix};
 use serde_json::json;
 use std::fmt::Write;
 use std::path::PathBuf;
+use study::design::{
+    STEP_AMPLITUDE, STEP_DURATION, THESIS_DAMPING, THESIS_NATURAL_FREQUENCY, THESIS_OVERSHOOT,
+    THESIS_RISE_TIME, integrator_study, linear_model, realism,
+};
 use swim::gait::JointTrajectory;
 
 /// Arguments of `fishdyn lqr`.
@@ -105,9 +107,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let (evaluator, model) = linear_model(&v)?;
     let evaluator = evaluator.evaluator();
     let u = limits(&v)?;
-    let r = u
-        .input_weight()
-        .map_err(|e| CliError::Numeric(e.to_string()))?;
+    let r = u.input_weight()?;
     let mut text = String::new();
     let _ = writeln!(
         text,
@@ -266,9 +266,8 @@ fn plain_design(
     evaluator: &str,
 ) -> Result<serde_json::Value, CliError> {
     let n = model.joints();
-    let numeric = |e: control::lqr::LqrError| CliError::Numeric(e.to_string());
-    let q = JointErrorBounds::THESIS.state_weight(n).map_err(numeric)?;
-    let design = Lqr::design(model.a(), model.b(), &q, r).map_err(numeric)?;
+    let q = JointErrorBounds::THESIS.state_weight(n)?;
+    let design = Lqr::design(model.a(), model.b(), &q, r)?;
     matrix_text(text, "A", "1/s, 1/s²", model.a());
     matrix_text(text, "B", "1/(kg·m²)", model.b());
     matrix_text(text, "Q", "Bryson, 1/state²", &q);

@@ -3,13 +3,11 @@
 //! (docs/model.md §14), with the scored scenarios over the added-mass band of Fig. 2-17, and
 //! with `--out DIR` the gait and the model torques drawn on the thesis's own axes.
 
-use fishdyn::kinematics::sample_times;
+use fishdyn::files::kinematics::sample_times;
 use fishdyn::output::{output_dir, print};
-use fishdyn::thesis::{
-    ADDED_MASS_BAND, BandPoint, Published, Readings, Role, Row, band, table,
-};
-use fishdyn::torques::{self, C, D, E, F};
 use fishdyn::{CliError, GeometryArgs};
+use study::thesis::{ADDED_MASS_BAND, BandPoint, Published, Readings, Role, Row, band, table};
+use study::torques::{self, C, D, E, F};
 use figures::{Figure, Panel, Series};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
@@ -211,7 +209,7 @@ fn write_figures(dir: &Path, calibrated: &Vehicle, printed: &Vehicle) -> Result<
             .save_png(&path, 1000, 500)?;
         files.push(path);
 
-        let model = fishdyn::vehicle::model(v)?;
+        let model = study::vehicle::model(v)?;
         let ebt = ContinuousEbt::from_vehicle(v, Quadrature::default())?;
         let histories = torques::evaluate(&*model, &trajectory, &ebt, &times)?;
         let mut figure = Figure::new(

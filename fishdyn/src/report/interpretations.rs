@@ -4,7 +4,6 @@
 use super::document::{Document, Table};
 use super::num;
 use crate::error::CliError;
-use crate::kinematics::TABLE_2_1_TIP;
 use control::actuator::{ActuatorLimits, THESIS_U_MAX_IN_LBF};
 use control::lqr::JointErrorBounds;
 use control::simulation::{
@@ -12,6 +11,7 @@ use control::simulation::{
 };
 use geometry::Vehicle;
 use geometry::units::{DEGREE, IN_LBF, INCH, PSI};
+use study::kinematics::TABLE_2_1_TIP;
 use swim::gait::JointTrajectory;
 
 /// One interpretation: `(topic, what the thesis leaves open, fishdyn's choice, where argued)`.
@@ -32,19 +32,17 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
         .map(|a| degrees(*a))
         .collect::<Vec<_>>()
         .join(", ");
-    let (_, linear) = crate::design::linear_model(&v)?;
+    let (_, linear) = study::design::linear_model(&v)?;
     let table = control::feedforward::FeedforwardTable::build(
         &trajectory,
         &linear,
         control::feedforward::DEFAULT_TABLE_SAMPLES,
-    )
-    .map_err(|e| CliError::Numeric(e.to_string()))?;
-    let study = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())
-        .map_err(|e| CliError::Numeric(e.to_string()))?;
+    )?;
+    let study = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())?;
     let hydraulics = v
         .hydraulics
         .as_ref()
-        .ok_or_else(|| CliError::Numeric("the VCUUV file has no [hydraulics]".into()))?;
+        .ok_or_else(|| hydraulics::HydraulicsError::NoPlant(v.name.clone()))?;
     let rod_of = |bore_in: f64| {
         hydraulics
             .cylinders
@@ -53,16 +51,14 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             .map(|c| num(c.rod / INCH))
             .unwrap_or_else(|| "—".into())
     };
-    let c2_frequency = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())
-        .map_err(|e| CliError::Numeric(e.to_string()))?
-        .frequency;
+    let c2_frequency = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())?.frequency;
     let bounds = JointErrorBounds::THESIS;
     let noise = SensorNoise::QUANTIZATION_LEVELS;
     let high = SensorNoise::INCREASED;
     let quantizer = Quantizer::TWELVE_BIT;
     let disturbance = TorqueDisturbance::thesis();
     let levels = noise.position / quantizer.level();
-    let u_max = ActuatorLimits::of_vehicle(&v).map_err(|e| CliError::Numeric(e.to_string()))?;
+    let u_max = ActuatorLimits::of_vehicle(&v)?;
     let u_max_agreement = u_max
         .u_max()
         .iter()

@@ -34,10 +34,10 @@ mod plant;
 mod robustness;
 mod thesis_scale;
 
-use crate::design::{limits, linear_model};
 use crate::error::CliError;
 use crate::output::output_dir;
 use crate::vehicle::GeometryArgs;
+use crate::vehicle::limits;
 use ::control::actuator::ActuatorLimits;
 use ::control::computed_torque::ComputedTorque;
 use ::control::lqr::JointErrorBounds;
@@ -49,6 +49,7 @@ use nalgebra::{Complex, DMatrix};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use study::design::linear_model;
 use swim::gait::JointTrajectory;
 
 /// What every section works from.
@@ -204,8 +205,7 @@ fn context(vehicle: Vehicle, embedded: bool, out: &Path) -> Result<Context, CliE
     let limits = limits(&vehicle)?;
     let (model, linear) = linear_model(&vehicle)?;
     let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
-    let controller = ComputedTorque::design(&linear, &limits, &JointErrorBounds::THESIS)
-        .map_err(|e| CliError::Numeric(e.to_string()))?;
+    let controller = ComputedTorque::design(&linear, &limits, &JointErrorBounds::THESIS)?;
     output_dir(out)?;
     Ok(Context {
         vehicle,

@@ -6,7 +6,7 @@ use super::Context;
 use super::document::{Document, Table};
 use super::file_name;
 use crate::error::CliError;
-use crate::tracking::{SPEC_POSITION, SPEC_VELOCITY};
+use study::tracking::{SPEC_POSITION, SPEC_VELOCITY};
 use sweep::{Metrics, Perturbation, Settings, Shard, Study};
 
 /// Samples of the report's sweep (`fishdyn sweep` defaults to 1000; the report keeps its run
@@ -47,9 +47,7 @@ fn section_of(ctx: &mut Context, doc: &mut Document, samples: u64) -> Result<(),
     let n = ctx.vehicle.links.len();
     let sweep = study.run_shard(Shard::WHOLE, &|| {});
     let summary = sweep.summary();
-    let files = sweep
-        .write(&ctx.dir)
-        .map_err(|e| CliError::Model(e.to_string()))?;
+    let files = sweep.write(&ctx.dir)?;
     ctx.record(&files);
     // The thesis's two cases, as the corners of the cube (docs/sweep.md §1).
     let corners: Vec<(&str, Result<Metrics, String>)> = CORNERS
@@ -262,7 +260,7 @@ mod tests {
             (Scenario::ModelOver, "model +25 % (thesis)"),
             (Scenario::ModelUnder, "model −25 % (thesis)"),
         ] {
-            let config = crate::tracking::scenario_config(
+            let config = study::tracking::scenario_config(
                 &ctx.trajectory,
                 &ctx.limits,
                 scenario,

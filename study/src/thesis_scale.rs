@@ -7,7 +7,11 @@
 //! of Fig. 2-17 (models C and D at the gait's 1.0 Hz). The report's section 9 runs the
 //! robustness scenarios at both scales beside the estimated vehicle's.
 
-use crate::error::CliError;
+use crate::StudyError;
+use crate::tracking::{SPEC_POSITION, SPEC_VELOCITY, scenario_config};
+use control::actuator::ActuatorLimits;
+use control::plant::PlantKind;
+use control::simulation::{self, DEFAULT_DURATION, DEFAULT_SEED, Scenario, SimulationError};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
 use hydraulics::study::AppendixC;
@@ -38,7 +42,7 @@ pub struct GaitTorques {
 /// The torques of `vehicle`'s gait run at `frequency` Hz with the speed scaled with it,
 /// U f / f_gait: the gait's shape, and so its ratio of speed to wave speed, kept
 /// (docs/model.md §12.10). Every term then scales as f², so the peaks do too.
-pub fn gait_torques(vehicle: &Vehicle, frequency: f64) -> Result<GaitTorques, CliError> {
+pub fn gait_torques(vehicle: &Vehicle, frequency: f64) -> Result<GaitTorques, StudyError> {
     let mut v = vehicle.clone();
     v.gait.speed = vehicle.gait.speed * frequency / vehicle.gait.frequency;
     v.gait.frequency = frequency;
@@ -89,21 +93,17 @@ pub struct ThesisScale {
 ///
 /// # Errors
 ///
-/// [`CliError::Argument`] naming `--geometry` when the chain does not have four joints; the
-/// model's or the fit's error otherwise.
-pub fn fit(vehicle: &Vehicle) -> Result<ThesisScale, CliError> {
+/// [`StudyError::TableC2`] when the chain does not have four joints; the model's or the fit's
+/// error otherwise.
+pub fn fit(vehicle: &Vehicle) -> Result<ThesisScale, StudyError> {
     let n = vehicle.links.len();
     let amplitudes = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?
         .amplitudes()
         .to_vec();
-    let study = AppendixC::thesis(&amplitudes).map_err(|e| CliError::Argument {
-        flag: "--geometry",
-        problem: format!("the thesis's Table C.2 describes four joints, not {n}: {e}"),
-    })?;
+    let study = AppendixC::thesis(&amplitudes)
+        .map_err(|source| StudyError::TableC2 { joints: n, source })?;
     let at_c2 = gait_torques(vehicle, study.frequency)?;
-    let numeric = |e: load_scale::LoadScaleError| CliError::Numeric(e.to_string());
-    let table_c2 =
-        load_scale::fit(&at_c2.rigid, &at_c2.hydro, n, &study.max_torques).map_err(numeric)?;
+    let table_c2 = load_scale::fit(&at_c2.rigid, &at_c2.hydro, n, &study.max_torques)?;
     let at_gait = gait_torques(vehicle, vehicle.gait.frequency)?;
     let zero = vec![0.0; at_gait.hydro.len()];
     let figure_2_17_estimated = load_scale::peaks(&zero, &at_gait.hydro, n, 1.0)
@@ -135,6 +135,125 @@ pub fn scaled(vehicle: &Vehicle, scale: f64, name: &str) -> Vehicle {
         }
     }
     v
+}
+
+/// The scenarios compared, with the thesis's claim each is held to.
+pub const SCENARIOS: [(Scenario, &str); 6] = [
+    (Scenario::Nominal, "nominal"),
+    (Scenario::NoiseDisturbance, "noise + fin disturbance"),
+    (Scenario::ModelOver, "model +25 %"),
+    (Scenario::ModelUnder, "model −25 %"),
+    (Scenario::Saturation, "saturation at u_max"),
+    (Scenario::Digital, "100 Hz digital controller"),
+];
+
+/// One scenario's outcome on one vehicle.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// The run completed.
+    Completed {
+        /// The worst joint's mean |e_q|, rad.
+        position: f64,
+        /// The worst joint's mean |e_v|, rad/s.
+        velocity: f64,
+        /// The largest peak |u| / u_max over the joints.
+        usage: f64,
+    },
+    /// The run diverged at this time, s.
+    Diverged(f64),
+}
+
+impl Outcome {
+    /// Whether the run meets docs/model.md §8.3's 1 % specification on every joint.
+    pub fn meets_spec(&self) -> bool {
+        match self {
+            Outcome::Completed {
+                position, velocity, ..
+            } => *position <= SPEC_POSITION && *velocity <= SPEC_VELOCITY,
+            Outcome::Diverged(_) => false,
+        }
+    }
+
+    /// Whether the thesis's claim for `scenario` holds: the 1 % specification, and for the
+    /// nominal run also efforts within u_max (Fig. 3-11: they "fall easily within"). `None`
+    /// for the digital controller, which the thesis did not simulate and claimed nothing of.
+    pub fn claim_holds(&self, scenario: Scenario) -> Option<bool> {
+        match (scenario, self) {
+            (Scenario::Digital, _) => None,
+            (Scenario::Nominal, Outcome::Completed { usage, .. }) => {
+                Some(self.meets_spec() && *usage <= 1.0)
+            }
+            _ => Some(self.meets_spec()),
+        }
+    }
+}
+
+/// Runs every scenario of [`SCENARIOS`] on `vehicle` (its gains designed on its own model).
+pub fn scenarios(vehicle: &Vehicle) -> Result<Vec<Outcome>, StudyError> {
+    let limits: ActuatorLimits = crate::design::limits(vehicle)?;
+    let (model, _) = crate::design::linear_model(vehicle)?;
+    let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
+    SCENARIOS
+        .iter()
+        .map(|(scenario, _)| {
+            let config = scenario_config(
+                &trajectory,
+                &limits,
+                *scenario,
+                PlantKind::Linear,
+                DEFAULT_DURATION,
+                DEFAULT_SEED,
+                false,
+                None,
+            );
+            match simulation::simulate(&model, &trajectory, &limits, &config) {
+                Ok(sim) => {
+                    let m = &sim.metrics;
+                    let worst = |v: &[f64]| v.iter().fold(0.0_f64, |a, &b| a.max(b));
+                    let usage = m
+                        .peak_effort
+                        .iter()
+                        .zip(limits.u_max())
+                        .map(|(p, u)| p / u)
+                        .fold(0.0, f64::max);
+                    Ok(Outcome::Completed {
+                        position: worst(&m.mean_pos_err),
+                        velocity: worst(&m.mean_vel_err),
+                        usage,
+                    })
+                }
+                Err(SimulationError::Diverged { time, .. }) => Ok(Outcome::Diverged(time)),
+                Err(e) => Err(e.into()),
+            }
+        })
+        .collect()
+}
+
+/// The scenarios of [`SCENARIOS`] on `v` and on `v` at each of `fit`'s two scales (Table C.2's,
+/// then Fig. 2-17's), in that order, each vehicle on its own thread.
+pub fn scenarios_at_scales(
+    v: &Vehicle,
+    fit: &ThesisScale,
+) -> Result<Vec<Vec<Outcome>>, StudyError> {
+    let vehicles = [
+        v.clone(),
+        scaled(
+            v,
+            fit.table_c2.scale,
+            &format!("{} (Table C.2 scale)", v.name),
+        ),
+        scaled(v, fit.figure_2_17, &format!("{} (Fig. 2-17 scale)", v.name)),
+    ];
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = vehicles
+            .iter()
+            .map(|v| scope.spawn(move || scenarios(v)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or(Err(StudyError::RunStopped("scenario"))))
+            .collect::<Result<Vec<_>, _>>()
+    })
 }
 
 #[cfg(test)]

@@ -7,12 +7,11 @@
 //! validation set (it did not). [`Readings::of`] computes fishdyn's counterparts for one
 //! vehicle; [`table`] pairs them.
 
-use crate::error::CliError;
-use crate::kinematics::sample_times;
+use crate::error::StudyError;
 use crate::torques::{self, A, B, C, CORIOLIS, D, E, F};
-use crate::tracking::run_scenario;
+use crate::tracking::scenario_config;
 use control::plant::PlantKind;
-use control::simulation::{DEFAULT_SEED, Scenario, Simulation, THESIS_VELOCITY_NOISE};
+use control::simulation::{self, DEFAULT_SEED, Scenario, Simulation, THESIS_VELOCITY_NOISE};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
 use swim::gait::JointTrajectory;
@@ -125,6 +124,16 @@ pub struct Readings {
     pub feedback_peaks_in_lbf: [f64; 2],
 }
 
+/// Samples per second of the model comparison (the `compare` command's default).
+pub const COMPARISON_RATE: f64 = 200.0;
+
+/// The instants `k / rate` (s) of `cycles` periods of length `period` (s), both ends included.
+#[must_use]
+pub fn samples(period: f64, cycles: f64, rate: f64) -> Vec<f64> {
+    let intervals = (cycles * period * rate + 1e-9).floor() as usize;
+    (0..=intervals).map(|k| k as f64 / rate).collect()
+}
+
 /// Converts N·m to in·lbf.
 fn in_lbf(x: f64) -> f64 {
     x / IN_LBF
@@ -141,16 +150,13 @@ impl Readings {
     /// # Errors
     /// Any error of the analyses it runs (a vehicle without actuator limits, a gait the chord
     /// fit rejects, a failed design).
-    pub fn of(vehicle: &Vehicle) -> Result<Readings, CliError> {
-        vehicle
-            .require_real_lengths()
-            .map_err(|e| CliError::Model(e.to_string()))?;
+    pub fn of(vehicle: &Vehicle) -> Result<Readings, StudyError> {
         let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
         let gait = &vehicle.gait;
         let tip_excursion = trajectory.tip_excursion();
         let model = crate::vehicle::model(vehicle)?;
         let ebt = ContinuousEbt::from_vehicle(vehicle, Quadrature::default())?;
-        let times = sample_times(trajectory.period(), 2.0, 200.0)?;
+        let times = samples(trajectory.period(), 2.0, COMPARISON_RATE);
         let histories = torques::evaluate(&*model, &trajectory, &ebt, &times)?;
         let peak_in_lbf: Vec<Vec<f64>> = (0..torques::MODELS.len())
             .map(|m| histories.peak(m).into_iter().map(in_lbf).collect())
@@ -159,9 +165,8 @@ impl Readings {
             histories.rms_difference(A, B)[0] / histories.peak(A)[0].max(f64::MIN_POSITIVE);
         let (linear_evaluator, _) = crate::design::linear_model(vehicle)?;
         let u = crate::design::limits(vehicle)?;
-        let run = |s: Scenario| -> Result<Simulation, CliError> {
-            run_scenario(
-                &linear_evaluator,
+        let run = |s: Scenario| -> Result<Simulation, StudyError> {
+            let config = scenario_config(
                 &trajectory,
                 &u,
                 s,
@@ -170,7 +175,8 @@ impl Readings {
                 DEFAULT_SEED,
                 false,
                 None,
-            )
+            );
+            Ok(simulation::simulate(&linear_evaluator, &trajectory, &u, &config)?)
         };
         let mut scored = Vec::with_capacity(SCORED.len());
         let mut nominal = None;
@@ -190,8 +196,9 @@ impl Readings {
                 _ => {}
             }
         }
-        let nominal = nominal.ok_or_else(|| CliError::Model("no nominal run".into()))?;
-        let disturbed = disturbed.ok_or_else(|| CliError::Model("no disturbed run".into()))?;
+        let (Some(nominal), Some(disturbed)) = (nominal, disturbed) else {
+            return Err(StudyError::RunStopped("the scored scenarios lack a nominal or disturbed run"));
+        };
         let n = trajectory.joints();
         let effort_share = nominal
             .metrics
@@ -367,7 +374,7 @@ pub const ADDED_MASS_BAND: [f64; 3] = [0.115, 0.130, 0.145];
 ///
 /// # Errors
 /// As [`Readings::of`].
-pub fn band(vehicle: &Vehicle, coefficients: &[f64]) -> Result<Vec<BandPoint>, CliError> {
+pub fn band(vehicle: &Vehicle, coefficients: &[f64]) -> Result<Vec<BandPoint>, StudyError> {
     coefficients
         .iter()
         .map(|&c| {
