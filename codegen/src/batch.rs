@@ -13,7 +13,8 @@
 //! An expression the lifting does not know (a new form in the scalar emitter) is an
 //! [`EmitError`], never silently different code.
 
-use crate::emit::Emitter;
+use crate::templates::Emitter;
+use crate::tokens::idents;
 use crate::value::lit;
 use crate::{EmitError, Function};
 use proc_macro2::TokenStream;
@@ -180,24 +181,6 @@ pub(crate) fn emit(
 
 fn parse_source(source: &str, what: &str) -> Result<syn::File, EmitError> {
     syn::parse_str(source).map_err(|e| EmitError::Derivation(format!("{what} source: {e}")))
-}
-
-/// Every identifier in `ts`.
-fn idents(ts: &TokenStream) -> HashSet<String> {
-    fn walk(ts: &TokenStream, out: &mut HashSet<String>) {
-        for t in ts.clone() {
-            match t {
-                proc_macro2::TokenTree::Ident(i) => {
-                    out.insert(i.to_string());
-                }
-                proc_macro2::TokenTree::Group(g) => walk(&g.stream(), out),
-                _ => {}
-            }
-        }
-    }
-    let mut out = HashSet::new();
-    walk(ts, &mut out);
-    out
 }
 
 /// The items of `file` that the code naming `used` needs: free functions and inherent

@@ -1,815 +1,603 @@
-//! Function bodies for the generated module (docs/generator.md §2–§3).
-//!
-//! Every body is straight-line code built from the absolute-angle form of the chain:
-//! M^θ_ll' = μ_ll' cos(θ_l − θ_l') + δ_ll' Ic_l, C^θ_ll' = μ_ll' sin(θ_l − θ_l') ω_l',
-//! then H = Tᵀ M^θ T and C = Tᵀ C^θ T by suffix sums, c = Tᵀ c^θ. Each joint's sine and
-//! cosine is computed once (joint 1 never: nothing depends on q1) and every relative
-//! angle θ_l' − θ_l = q_(l+1) + … + q_l' comes from the shorter one by angle addition.
-//!
-//! Names in emitted code (1-based): `s{a}`/`c{a}` = sin/cos q_a, `s{a}_{b}`/`c{a}_{b}` =
-//! sin/cos(q_a + … + q_b), `w{l}` = ω_l = θ̇_l, `mt{l}_{k}` = μ_lk cos(θ_k − θ_l),
-//! `p{l}_{k}` = μ_lk sin(θ_k − θ_l) (l < k), `h{i}_{j}` = H_ij.
+//! Assembles the generated module (docs/generator.md §1): the request checked, the
+//! template functions, the general path's functions, the forward-dynamics derivatives, the
+//! floating-base functions and the eight-state variants, then the module around them with
+//! its helpers (`sin_cos`, the fused multiply-adds, `F64x8`), in run-time mode the `Params`
+//! type, and the `Dynamics` implementation.
 
-use crate::value::{DIV, Val, lit, product, sum};
-use models::Constants;
-
-/// Estimated cycles from the call until the joint sines and cosines are ready (the
-/// latency of the emitted `sin_cos` kernel on the joint angles).
-pub(crate) const SIN_COS: u32 = 26;
-use proc_macro2::{Ident, Span, TokenStream};
+use crate::forward_derivatives::{forward_derivative_items, forward_derivative_support};
+use crate::general::{self, Derived, Sources};
+use crate::identification::identification_constants;
+use crate::inline_support::inline_support;
+use crate::interface::interface_impl;
+use crate::runtime_params::{floating_params, runtime_params};
+use crate::source::{RuntimeZeros, Source, Table};
+use crate::stats::count_function;
+use crate::templates::Emitter;
+use crate::tokens::{arg, doc, idents, matrix_ty};
+use crate::value::lit;
+use crate::{
+    Base, EmitError, Emitted, Function, GeneralFunction, MAX_LINKS, OpCount, ParamMode, Request,
+    Support,
+};
+use models::{Bindings, Constants, Derivation};
+use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
+use std::collections::{HashMap, HashSet};
+use symbolic::Series;
+use symbolic::mechanics::floating::{self, FloatingDynamics};
 
-/// Where the parameter-only constants come from.
-pub enum Source<'a> {
-    /// Folded numbers.
-    Baked(&'a Constants),
-    /// Fields of `self` (run-time parameters); `zero` marks structurally zero entries
-    /// of (Λ, Ω, E, A, B).
-    Runtime(&'a RuntimeZeros),
-}
-
-/// Structural zeros known from the symbolic derivation, for run-time mode.
-pub struct RuntimeZeros {
-    /// Λ entries that are identically zero.
-    pub lambda: Vec<Vec<bool>>,
-    /// Ω entries that are identically zero.
-    pub omega: Vec<Vec<bool>>,
-    /// E entries that are identically zero.
-    pub stiffness: Vec<Vec<bool>>,
-    /// Λ^θ entries that are identically zero.
-    pub lambda_theta: Vec<Vec<bool>>,
-    /// Ω^θ entries that are identically zero.
-    pub omega_theta: Vec<Vec<bool>>,
-    /// E^θ entries that are identically zero.
-    pub stiffness_theta: Vec<Vec<bool>>,
-}
-
-/// A named parameter-only matrix.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub enum Table {
-    /// Λ.
-    Lambda,
-    /// Ω.
-    Omega,
-    /// E.
-    Stiffness,
-    /// Λ^θ = T⁻ᵀ Λ T⁻¹ (forward dynamics in absolute angles).
-    LambdaTheta,
-    /// Ω^θ = T⁻ᵀ Ω.
-    OmegaTheta,
-    /// E^θ = T⁻ᵀ E.
-    StiffnessTheta,
-    /// M = Λ + H(0).
-    MassLinear,
-    /// A.
-    A,
-    /// B.
-    B,
-}
-
-impl Table {
-    fn field(self) -> Ident {
-        format_ident!(
-            "{}",
-            match self {
-                Table::Lambda => "lambda",
-                Table::Omega => "omega",
-                Table::Stiffness => "stiffness",
-                Table::LambdaTheta => "lambda_theta",
-                Table::OmegaTheta => "omega_theta",
-                Table::StiffnessTheta => "stiffness_theta",
-                Table::MassLinear => "mass_linear",
-                Table::A => "a",
-                Table::B => "b",
-            }
-        )
-    }
-}
-
-impl Source<'_> {
-    /// μ_lk (0-based, l ≠ k).
-    pub fn mu(&self, l: usize, k: usize) -> Val {
-        match self {
-            Source::Baked(c) => Val::constant(c.mu[(l, k)]),
-            Source::Runtime(_) => {
-                let (a, b) = (lit(l.min(k)), lit(l.max(k)));
-                Val::var(quote!(self.mu[#a][#b]))
-            }
-        }
-    }
-
-    /// M^θ_ll = μ_ll + Ic_l.
-    pub fn diagonal(&self, l: usize) -> Val {
-        match self {
-            Source::Baked(c) => Val::constant(c.diagonal[l]),
-            Source::Runtime(_) => {
-                let l = lit(l);
-                Val::var(quote!(self.diagonal[#l]))
-            }
-        }
-    }
-
-    /// An entry of a parameter-only matrix.
-    pub fn table(&self, t: Table, i: usize, j: usize) -> Val {
-        match self {
-            Source::Baked(c) => Val::constant(match t {
-                Table::Lambda => c.lambda[(i, j)],
-                Table::Omega => c.omega[(i, j)],
-                Table::Stiffness => c.stiffness[(i, j)],
-                Table::LambdaTheta => c.lambda_theta[(i, j)],
-                Table::OmegaTheta => c.omega_theta[(i, j)],
-                Table::StiffnessTheta => c.stiffness_theta[(i, j)],
-                Table::MassLinear => c.mass_linear[(i, j)],
-                Table::A => c.a[(i, j)],
-                Table::B => c.b[(i, j)],
-            }),
-            Source::Runtime(z) => {
-                let structurally_zero = match t {
-                    Table::Lambda => z.lambda[i][j],
-                    Table::Omega => z.omega[i][j],
-                    Table::Stiffness => z.stiffness[i][j],
-                    Table::LambdaTheta => z.lambda_theta[i][j],
-                    Table::OmegaTheta => z.omega_theta[i][j],
-                    Table::StiffnessTheta => z.stiffness_theta[i][j],
-                    _ => false,
-                };
-                if structurally_zero {
-                    Val::Zero
-                } else {
-                    let (f, i, j) = (t.field(), lit(i), lit(j));
-                    Val::var(quote!(self.#f[#i][#j]))
+/// Generates the module for `req`.
+pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
+    let (module, derivation) = check(req)?;
+    let n = req.links;
+    let functions = req.functions_to_emit();
+    let tables = Tables::of(req, &derivation)?;
+    let em = Emitter {
+        n,
+        src: tables.source(),
+    };
+    let runtime = matches!(req.params, ParamMode::Runtime);
+    let receiver = if runtime { quote!(&self,) } else { quote!() };
+    let mut uses = Uses::default();
+    let mut items = template_items(&em, &functions, &receiver, &mut uses)?;
+    let bindings = match &req.params {
+        ParamMode::Baked(v) => Some(
+            derivation
+                .bindings(v)
+                .map_err(|e| EmitError::Parameters(e.to_string()))?,
+        ),
+        ParamMode::Runtime => None,
+    };
+    let general_functions = req.general_to_emit();
+    let mut sources = Sources::new(&derivation.chain, &derivation.hydro);
+    let general = general_items(
+        n,
+        &general_functions,
+        &mut sources,
+        bindings.as_ref(),
+        &receiver,
+        &mut uses,
+    )?;
+    items.extend(general.items);
+    // The forward-dynamics derivatives from the inverse ones, in a module that has the
+    // template functions they call.
+    let complete = Function::ALL.iter().all(|f| functions.contains(f));
+    let derivatives = complete && general_functions.contains(&GeneralFunction::Derivatives);
+    let derivative_support = if derivatives {
+        items.extend(forward_derivative_items(runtime, &receiver));
+        forward_derivative_support()
+    } else {
+        TokenStream::new()
+    };
+    let identification = if general_functions.iter().any(|g| g.takes_speed()) {
+        identification_constants(&mut sources, &req.params)?
+    } else {
+        TokenStream::new()
+    };
+    let floating = floating_items(req, bindings.as_ref(), &receiver, &mut uses)?;
+    // The eight-state variants of H + c and forward dynamics, after the scalar functions.
+    let batched = crate::batch::emit(&em, &functions, &receiver, &general.lifted)?;
+    items.extend(batched.items);
+    uses.trig |= batched.uses_trig;
+    let support = req.support.path();
+    let parts = Parts {
+        body: if runtime {
+            let params = runtime_params(&derivation, n, &support, &general.constants)?;
+            quote! {
+                #params
+                impl Params {
+                    #(#items)*
                 }
             }
-        }
-    }
-}
-
-/// How a statement's names are bound.
-enum Pattern {
-    /// `let a = …;`
-    Single,
-    /// `let [[s, c], …] = …;`: the names in pairs.
-    Pairs,
-}
-
-/// Straight-line `let` statements: the names each binds and its right-hand side.
-pub(crate) struct Body {
-    stmts: Vec<(Vec<Ident>, Pattern, TokenStream)>,
-}
-
-fn collect_idents(ts: &TokenStream, out: &mut std::collections::HashSet<String>) {
-    for t in ts.clone() {
-        match t {
-            proc_macro2::TokenTree::Ident(i) => {
-                out.insert(i.to_string());
-            }
-            proc_macro2::TokenTree::Group(g) => collect_idents(&g.stream(), out),
-            _ => {}
-        }
-    }
-}
-
-impl Body {
-    pub(crate) fn new() -> Body {
-        Body { stmts: Vec::new() }
-    }
-
-    /// Binds `value` to `name` and returns the binding; nothing is emitted for a zero
-    /// or for a value that already is a plain variable (no `let a = b;` aliases).
-    pub(crate) fn bind(&mut self, name: &str, value: Val) -> Val {
-        match value {
-            Val::Zero => Val::Zero,
-            v if v.is_plain_variable() => v,
-            v => {
-                let id = Ident::new(name, Span::call_site());
-                let ready = v.ready();
-                self.stmts
-                    .push((vec![id.clone()], Pattern::Single, v.expr()));
-                Val::var_at(quote!(#id), ready)
-            }
-        }
-    }
-
-    /// Binds the pairs `(a_j, b_j)` to a right-hand side of type `[[f64; 2]; M]`.
-    pub(crate) fn bind_pairs(&mut self, pairs: &[(Ident, Ident)], rhs: TokenStream) {
-        let names = pairs
-            .iter()
-            .flat_map(|(a, b)| [a.clone(), b.clone()])
-            .collect();
-        self.stmts.push((names, Pattern::Pairs, rhs));
-    }
-
-    /// The function body: live statements (dead ones dropped, unused tuple members
-    /// bound to `_`) followed by `result`.
-    pub(crate) fn finish(self, result: TokenStream) -> TokenStream {
-        let mut used = std::collections::HashSet::new();
-        collect_idents(&result, &mut used);
-        let mut live: Vec<TokenStream> = Vec::new();
-        for (names, pattern, rhs) in self.stmts.into_iter().rev() {
-            if !names.iter().any(|n| used.contains(&n.to_string())) {
-                continue;
-            }
-            collect_idents(&rhs, &mut used);
-            let pat: Vec<TokenStream> = names
-                .iter()
-                .map(|n| {
-                    if used.contains(&n.to_string()) {
-                        quote!(#n)
-                    } else {
-                        quote!(_)
-                    }
-                })
-                .collect();
-            live.push(match pattern {
-                Pattern::Single => {
-                    let p = &pat[0];
-                    quote!(let #p = #rhs;)
-                }
-                Pattern::Pairs => {
-                    let pairs = pat.chunks(2).map(|p| {
-                        let (a, b) = (&p[0], &p[1]);
-                        quote!([#a, #b])
-                    });
-                    quote!(let [#(#pairs),*] = #rhs;)
-                }
-            });
-        }
-        live.reverse();
-        quote!(#(#live)* #result)
-    }
-}
-
-fn input(name: &str, i: usize) -> Val {
-    let (id, i) = (Ident::new(name, Span::call_site()), lit(i));
-    Val::var(quote!(#id[#i]))
-}
-
-/// Sines and cosines of every relative angle, indexed `[a][b]` for joints a ≤ b
-/// (0-based, 1 ≤ a), i.e. sin/cos(q_a + … + q_b).
-struct TrigTable {
-    sin: Vec<Vec<Val>>,
-    cos: Vec<Vec<Val>>,
-    /// `(mc, ms)` = μ_lk (cos, sin) q_k of the prescaled spans, by (l, k).
-    scaled: std::collections::HashMap<(usize, usize), (Val, Val)>,
-}
-
-impl TrigTable {
-    fn emit(body: &mut Body, n: usize) -> TrigTable {
-        let mut sin = vec![vec![Val::Zero; n]; n];
-        let mut cos = vec![vec![Val::Zero; n]; n];
-        // One call for every joint angle q2 … qN (nothing depends on q1), so the
-        // helper can evaluate them side by side.
-        if n > 1 {
-            let pairs: Vec<(Ident, Ident)> = (1..n)
-                .map(|a| (format_ident!("s{}", a + 1), format_ident!("c{}", a + 1)))
-                .collect();
-            let args: Vec<TokenStream> = (1..n)
-                .map(|a| {
-                    let al = lit(a);
-                    quote!(q[#al])
-                })
-                .collect();
-            body.bind_pairs(&pairs, quote!(sin_cos([#(#args),*])));
-            for a in 1..n {
-                let (si, ci) = &pairs[a - 1];
-                sin[a][a] = Val::var_at(quote!(#si), SIN_COS);
-                cos[a][a] = Val::var_at(quote!(#ci), SIN_COS);
-            }
-        }
-        for a in 1..n {
-            for b in a + 1..n {
-                let (sp, cp) = (sin[a][b - 1].clone(), cos[a][b - 1].clone());
-                let (sb, cb) = (sin[b][b].clone(), cos[b][b].clone());
-                let cv = sum(vec![
-                    product(vec![cp.clone(), cb.clone()]),
-                    product(vec![sp.clone(), sb.clone()]).negate(),
-                ]);
-                let sv = sum(vec![product(vec![sp, cb]), product(vec![cp, sb])]);
-                cos[a][b] = body.bind(&format!("c{}_{}", a + 1, b + 1), cv);
-                sin[a][b] = body.bind(&format!("s{}_{}", a + 1, b + 1), sv);
-            }
-        }
-        TrigTable {
-            sin,
-            cos,
-            scaled: std::collections::HashMap::new(),
-        }
-    }
-
-    /// μ_lk cos(θ_k − θ_l) (or, with `sine`, μ_lk sin(θ_k − θ_l)) for links l < k
-    /// (0-based): the span q_(l+1) … q_k.
-    ///
-    /// A span of three or more joints that ends at the last joint (so no longer span is
-    /// built from it) is not formed at all: with A = q_(l+1) + … + q_(k−1),
-    /// μ cos(A + q_k) = cos A · (μ cos q_k) − sin A · (μ sin q_k) and
-    /// μ sin(A + q_k) = sin A · (μ cos q_k) + cos A · (μ sin q_k), the prescaled
-    /// `mc{l}_{k}` = μ cos q_k and `ms{l}_{k}` = μ sin q_k computed while A is still on
-    /// its way. Same operation count when both are needed (H with c), one more when
-    /// only one is, and the multiplication by μ leaves the longest dependency chain.
-    fn scaled(&mut self, body: &mut Body, src: &Source, l: usize, k: usize, sine: bool) -> Val {
-        let (a, n) = (l + 1, self.cos.len());
-        if k + 1 == n && k >= a + 2 {
-            let (mc, ms) = self
-                .scaled
-                .entry((l, k))
-                .or_insert_with(|| {
-                    let mu = src.mu(l, k);
-                    (
-                        body.bind(
-                            &format!("mc{}_{}", l + 1, k + 1),
-                            product(vec![mu.clone(), self.cos[k][k].clone()]),
-                        ),
-                        body.bind(
-                            &format!("ms{}_{}", l + 1, k + 1),
-                            product(vec![mu, self.sin[k][k].clone()]),
-                        ),
-                    )
-                })
-                .clone();
-            let (ca, sa) = (self.cos[a][k - 1].clone(), self.sin[a][k - 1].clone());
-            if sine {
-                sum(vec![product(vec![sa, mc]), product(vec![ca, ms])])
-            } else {
-                sum(vec![product(vec![ca, mc]), product(vec![sa, ms]).negate()])
-            }
         } else {
-            let t = if sine { &self.sin } else { &self.cos };
-            product(vec![src.mu(l, k), t[a][k].clone()])
-        }
-    }
-}
-
-/// M^θ as values: diagonal constants and `mt{l}_{k}` = μ_lk cos(θ_k − θ_l) for l < k.
-#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
-fn absolute_inertia(
-    body: &mut Body,
-    src: &Source,
-    trig: &mut TrigTable,
-    n: usize,
-) -> Vec<Vec<Val>> {
-    let mut m = vec![vec![Val::Zero; n]; n];
-    for l in 0..n {
-        m[l][l] = src.diagonal(l);
-        for k in l + 1..n {
-            let v = trig.scaled(body, src, l, k, false);
-            let v = body.bind(&format!("mt{}_{}", l + 1, k + 1), v);
-            m[l][k] = v.clone();
-            m[k][l] = v;
-        }
-    }
-    m
-}
-
-/// `p{l}_{k}` = μ_lk sin(θ_k − θ_l) for l < k; sin(θ_l − θ_k) = −p.
-#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
-fn absolute_sines(body: &mut Body, src: &Source, trig: &mut TrigTable, n: usize) -> Vec<Vec<Val>> {
-    let mut p = vec![vec![Val::Zero; n]; n];
-    for l in 0..n {
-        for k in l + 1..n {
-            let v = trig.scaled(body, src, l, k, true);
-            let v = body.bind(&format!("p{}_{}", l + 1, k + 1), v);
-            p[l][k] = v.clone();
-            p[k][l] = v.negate();
-        }
-    }
-    p
-}
-
-/// Prefix sums ω_l = Σ_(j≤l) x_j of a relative-rate input, bound as `{prefix}{l}`.
-fn prefix_sums(body: &mut Body, input_name: &str, prefix: &str, n: usize) -> Vec<Val> {
-    let mut out: Vec<Val> = Vec::with_capacity(n);
-    for l in 0..n {
-        let v = if l == 0 {
-            input(input_name, 0)
+            quote!(#(#items)*)
+        },
+        identification,
+        derivative_support,
+        floating: floating_module(n, runtime, &support, floating)?,
+        interface: if complete {
+            interface_impl(&support, runtime, &req.module, derivatives)
         } else {
-            sum(vec![out[l - 1].clone(), input(input_name, l)])
-        };
-        out.push(if l == 0 {
-            v
-        } else {
-            body.bind(&format!("{prefix}{}", l + 1), v)
+            TokenStream::new()
+        },
+        helpers: helpers(&uses, batched.support)?,
+    };
+    let tokens = assemble(req, &module, parts);
+    let tokens = match req.support {
+        Support::Crate => tokens,
+        Support::Inline => {
+            let inline = inline_support()?;
+            quote!(#inline #tokens)
+        }
+    };
+    Ok(Emitted {
+        tokens,
+        stats: uses.stats,
+    })
+}
+
+/// The request's module name as an identifier and its chain's derivation, or why the
+/// request cannot be emitted.
+fn check(req: &Request) -> Result<(syn::Ident, Derivation), EmitError> {
+    let n = req.links;
+    if n == 0 || n > MAX_LINKS {
+        return Err(EmitError::Links(n));
+    }
+    let module: syn::Ident =
+        syn::parse_str(&req.module).map_err(|_| EmitError::ModuleName(req.module.clone()))?;
+    if req.support == Support::Inline && req.module == crate::INLINE_SUPPORT_MODULE {
+        return Err(EmitError::ModuleName(req.module.clone()));
+    }
+    if let ParamMode::Baked(v) = &req.params
+        && v.len() != n
+    {
+        return Err(EmitError::ValueCount {
+            expected: n,
+            got: v.len(),
         });
     }
-    out
+    let derivation = Derivation::new(n).map_err(|e| EmitError::Derivation(e.to_string()))?;
+    Ok((module, derivation))
 }
 
-/// Suffix sums y_i = Σ_(l≥i) x_l (Tᵀ x), bound as `{prefix}{i}`.
-fn suffix_sums(body: &mut Body, x: &[Val], prefix: &str) -> Vec<Val> {
-    let n = x.len();
-    let mut out = vec![Val::Zero; n];
-    for i in (0..n).rev() {
-        let v = if i + 1 == n {
-            x[i].clone()
-        } else {
-            sum(vec![x[i].clone(), out[i + 1].clone()])
-        };
-        out[i] = body.bind(&format!("{prefix}{}", i + 1), v);
-    }
-    out
+/// The parameter-only tables the template bodies read: evaluated (baked), or the
+/// structural zeros of the run-time ones.
+enum Tables {
+    Baked(Constants),
+    Runtime(RuntimeZeros),
 }
 
-/// Row suffix sums r_lj = Σ_(k≥j) X_lk (the X T half of Tᵀ X T), bound as `r{l}_{j}`
-/// except the last column, which is X's own.
-#[allow(clippy::needless_range_loop)] // r[l][j] is built from r[l][j + 1]
-fn row_suffix_sums(body: &mut Body, x: &[Vec<Val>]) -> Vec<Vec<Val>> {
-    let n = x.len();
-    let mut r = vec![vec![Val::Zero; n]; n];
-    for l in 0..n {
-        for j in (0..n).rev() {
-            let v = if j + 1 == n {
-                x[l][j].clone()
-            } else {
-                sum(vec![x[l][j].clone(), r[l][j + 1].clone()])
-            };
-            r[l][j] = if j + 1 == n {
-                v
-            } else {
-                body.bind(&format!("r{}_{}", l + 1, j + 1), v)
-            };
-        }
-    }
-    r
-}
-
-/// Tᵀ X T for a symmetric X: (Tᵀ X T)_ij = Σ_(l≥i) Σ_(k≥j) X_lk, upper triangle bound
-/// as `{prefix}{i}_{j}`; the returned matrix mirrors it.
-#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
-fn congruence_symmetric(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
-    let n = x.len();
-    let r = row_suffix_sums(body, x);
-    // Column suffix sums of r, upper triangle: H_ij = r_ij + H_(i+1)j.
-    let mut h = vec![vec![Val::Zero; n]; n];
-    for i in (0..n).rev() {
-        for j in (i..n).rev() {
-            let below = if i + 1 < n {
-                h[(i + 1).min(j)][(i + 1).max(j)].clone()
-            } else {
-                Val::Zero
-            };
-            h[i][j] = body.bind(
-                &format!("{prefix}{}_{}", i + 1, j + 1),
-                sum(vec![r[i][j].clone(), below]),
-            );
-        }
-    }
-    for i in 0..n {
-        for j in 0..i {
-            h[i][j] = h[j][i].clone();
-        }
-    }
-    h
-}
-
-/// Tᵀ X T for a general X, every entry bound as `{prefix}{i}_{j}`.
-#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
-fn congruence_general(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
-    let n = x.len();
-    let r = row_suffix_sums(body, x);
-    let mut out = vec![vec![Val::Zero; n]; n];
-    for j in 0..n {
-        for i in (0..n).rev() {
-            let v = if i + 1 == n {
-                r[i][j].clone()
-            } else {
-                sum(vec![r[i][j].clone(), out[i + 1][j].clone()])
-            };
-            out[i][j] = body.bind(&format!("{prefix}{}_{}", i + 1, j + 1), v);
-        }
-    }
-    out
-}
-
-/// c^θ_l = Σ_(k≠l) μ_lk sin(θ_l − θ_k) ω_k², from `p` (sin(θ_l − θ_k) μ = −p_lk for l < k).
-fn absolute_coriolis(body: &mut Body, p: &[Vec<Val>], omega: &[Val], n: usize) -> Vec<Val> {
-    let sq: Vec<Val> = (0..n)
-        .map(|k| {
-            body.bind(
-                &format!("w{}_sq", k + 1),
-                product(vec![omega[k].clone(), omega[k].clone()]),
-            )
-        })
-        .collect();
-    (0..n)
-        .map(|l| {
-            // μ_lk sin(θ_l − θ_k) = −p[l][k] (p[l][k] holds μ sin(θ_k − θ_l)).
-            let terms = (0..n)
-                .filter(|&k| k != l)
-                .map(|k| product(vec![p[l][k].clone().negate(), sq[k].clone()]))
-                .collect();
-            body.bind(&format!("ctheta{}", l + 1), sum(terms))
-        })
-        .collect()
-}
-
-fn array1(v: &[Val]) -> TokenStream {
-    let e: Vec<TokenStream> = v.iter().map(Val::expr).collect();
-    quote!([#(#e),*])
-}
-
-fn array2(m: &[Vec<Val>]) -> TokenStream {
-    let rows: Vec<TokenStream> = m.iter().map(|r| array1(r)).collect();
-    quote!([#(#rows),*])
-}
-
-/// The matrix-vector product `m x` as values.
-fn matvec(m: &[Vec<Val>], x: &[Val]) -> Vec<Val> {
-    m.iter()
-        .map(|row| {
-            sum(row
-                .iter()
-                .zip(x)
-                .map(|(a, b)| product(vec![a.clone(), b.clone()]))
-                .collect())
-        })
-        .collect()
-}
-
-fn table(src: &Source, t: Table, rows: usize, cols: usize) -> Vec<Vec<Val>> {
-    (0..rows)
-        .map(|i| (0..cols).map(|j| src.table(t, i, j)).collect())
-        .collect()
-}
-
-fn inputs(name: &str, n: usize) -> Vec<Val> {
-    (0..n).map(|i| input(name, i)).collect()
-}
-
-/// Unrolled LDLᵀ solve of the symmetric positive definite `a x = rhs`: `a = L D Lᵀ` with
-/// unit lower-triangular L; divisions only for the reciprocals of the pivots of D that
-/// are not parameter-only constants.
-///
-/// Column j first forms `ld{i}_{j}` = L_ij D_j = a_ij − Σ_(k<j) L_ik · ld{j}_{k}, then
-/// L_ij = ld{i}_{j} / D_j: the next pivots need only the `ld`, which do not wait for the
-/// reciprocal, and no multiplication by D_j is spent undoing a division by it.
-#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
-fn ldlt_solve(body: &mut Body, a: &[Vec<Val>], rhs: &[Val], prefix: &str) -> Vec<Val> {
-    let n = a.len();
-    let mut l = vec![vec![Val::Zero; n]; n];
-    let mut ld = vec![vec![Val::Zero; n]; n]; // L_ik · D_k
-    let mut rd: Vec<Val> = Vec::with_capacity(n); // 1 / D_j
-    for j in 0..n {
-        let mut dterms = vec![a[j][j].clone()];
-        for k in 0..j {
-            dterms.push(product(vec![l[j][k].clone(), ld[j][k].clone()]).negate());
-        }
-        let d = sum(dterms);
-        // A parameter-only pivot (the first of M^θ in baked mode) folds to a literal.
-        let r = if let Some(v) = d.constant_value() {
-            Val::constant(1.0 / v)
-        } else {
-            let d = body.bind(&format!("{prefix}d{}", j + 1), d);
-            let de = d.expr();
-            body.bind(
-                &format!("{prefix}rd{}", j + 1),
-                Val::var_at(quote!(1.0 / #de), d.ready() + DIV),
-            )
-        };
-        rd.push(r.clone());
-        for i in j + 1..n {
-            let mut t = vec![a[i][j].clone()];
-            for k in 0..j {
-                t.push(product(vec![l[i][k].clone(), ld[j][k].clone()]).negate());
-            }
-            let ldij = body.bind(&format!("{prefix}ld{}_{}", i + 1, j + 1), sum(t));
-            let lij = body.bind(
-                &format!("{prefix}l{}_{}", i + 1, j + 1),
-                product(vec![ldij.clone(), r.clone()]),
-            );
-            l[i][j] = lij;
-            ld[i][j] = ldij;
-        }
-    }
-    // Forward: L y = rhs.
-    let mut y: Vec<Val> = Vec::with_capacity(n);
-    for i in 0..n {
-        let mut t = vec![rhs[i].clone()];
-        for k in 0..i {
-            t.push(product(vec![l[i][k].clone(), y[k].clone()]).negate());
-        }
-        y.push(body.bind(&format!("{prefix}y{}", i + 1), sum(t)));
-    }
-    // Back: Lᵀ x = D⁻¹ y.
-    let mut x = vec![Val::Zero; n];
-    for i in (0..n).rev() {
-        let mut t = vec![product(vec![y[i].clone(), rd[i].clone()])];
-        for k in i + 1..n {
-            t.push(product(vec![l[k][i].clone(), x[k].clone()]).negate());
-        }
-        x[i] = body.bind(&format!("{prefix}x{}", i + 1), sum(t));
-    }
-    x
-}
-
-/// The generated functions' names and bodies. Each returns (body statements, result).
-pub struct Emitter<'a> {
-    /// Link count N.
-    pub n: usize,
-    /// Constants' source.
-    pub src: Source<'a>,
-}
-
-impl Emitter<'_> {
-    fn inertia_values(&self, body: &mut Body) -> Vec<Vec<Val>> {
-        let mut trig = TrigTable::emit(body, self.n);
-        let m = absolute_inertia(body, &self.src, &mut trig, self.n);
-        congruence_symmetric(body, &m, "h")
-    }
-
-    fn coriolis_values(&self, body: &mut Body, trig: &mut TrigTable) -> Vec<Val> {
-        let omega = prefix_sums(body, "qd", "w", self.n);
-        let p = absolute_sines(body, &self.src, trig, self.n);
-        let ct = absolute_coriolis(body, &p, &omega, self.n);
-        suffix_sums(body, &ct, "cv")
-    }
-
-    /// H(q).
-    pub fn inertia(&self) -> TokenStream {
-        let mut b = Body::new();
-        let h = self.inertia_values(&mut b);
-        b.finish(array2(&h))
-    }
-
-    /// (H(q), c(q, q̇)) sharing one trigonometric table: what a controller or simulator
-    /// needs per step, at the cost of one set of `sin_cos` calls.
-    pub fn inertia_and_coriolis(&self) -> TokenStream {
-        let mut b = Body::new();
-        let mut trig = TrigTable::emit(&mut b, self.n);
-        let m = absolute_inertia(&mut b, &self.src, &mut trig, self.n);
-        let h = congruence_symmetric(&mut b, &m, "h");
-        let c = self.coriolis_values(&mut b, &mut trig);
-        let (h, c) = (array2(&h), array1(&c));
-        b.finish(quote!((#h, #c)))
-    }
-
-    /// c(q, q̇).
-    pub fn coriolis(&self) -> TokenStream {
-        let mut b = Body::new();
-        let mut trig = TrigTable::emit(&mut b, self.n);
-        let c = self.coriolis_values(&mut b, &mut trig);
-        b.finish(array1(&c))
-    }
-
-    /// C(q, q̇) = Tᵀ C^θ T with C^θ_lk = μ_lk sin(θ_l − θ_k) ω_k.
-    pub fn coriolis_matrix(&self) -> TokenStream {
-        let mut b = Body::new();
-        let n = self.n;
-        let mut trig = TrigTable::emit(&mut b, n);
-        let omega = prefix_sums(&mut b, "qd", "w", n);
-        let p = absolute_sines(&mut b, &self.src, &mut trig, n);
-        let ct: Vec<Vec<Val>> = (0..n)
-            .map(|l| {
-                (0..n)
-                    .map(|k| {
-                        if k == l {
-                            Val::Zero
-                        } else {
-                            product(vec![p[l][k].clone().negate(), omega[k].clone()])
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
-        let ct: Vec<Vec<Val>> = ct
-            .into_iter()
-            .enumerate()
-            .map(|(l, row)| {
-                row.into_iter()
-                    .enumerate()
-                    .map(|(k, v)| b.bind(&format!("ct{}_{}", l + 1, k + 1), v))
-                    .collect()
-            })
-            .collect();
-        let c = congruence_general(&mut b, &ct, "cm");
-        b.finish(array2(&c))
-    }
-
-    /// τ^θ = M^θ θ̈ + c^θ, then τ = Tᵀ τ^θ; with `hydro`, + Λ q̈ + Ω q̇ + E q.
-    pub fn inverse_dynamics(&self, hydro: bool) -> TokenStream {
-        let mut b = Body::new();
-        let n = self.n;
-        let mut trig = TrigTable::emit(&mut b, n);
-        let m = absolute_inertia(&mut b, &self.src, &mut trig, n);
-        let omega = prefix_sums(&mut b, "qd", "w", n);
-        let p = absolute_sines(&mut b, &self.src, &mut trig, n);
-        let ct = absolute_coriolis(&mut b, &p, &omega, n);
-        let alpha = prefix_sums(&mut b, "qdd", "wd", n);
-        let mta = matvec(&m, &alpha);
-        let tt: Vec<Val> = (0..n)
-            .map(|l| {
-                b.bind(
-                    &format!("tau_theta{}", l + 1),
-                    sum(vec![mta[l].clone(), ct[l].clone()]),
-                )
-            })
-            .collect();
-        let mut tau = suffix_sums(&mut b, &tt, "tau_rigid");
-        if hydro {
-            let lq = matvec(&table(&self.src, Table::Lambda, n, n), &inputs("qdd", n));
-            let oq = matvec(&table(&self.src, Table::Omega, n, n), &inputs("qd", n));
-            let eq = matvec(&table(&self.src, Table::Stiffness, n, n), &inputs("q", n));
-            tau = (0..n)
-                .map(|i| {
-                    sum(vec![
-                        tau[i].clone(),
-                        lq[i].clone(),
-                        oq[i].clone(),
-                        eq[i].clone(),
-                    ])
+impl Tables {
+    fn of(req: &Request, derivation: &Derivation) -> Result<Tables, EmitError> {
+        let n = req.links;
+        Ok(match &req.params {
+            ParamMode::Baked(v) => Tables::Baked(
+                Constants::evaluate(derivation, v)
+                    .map_err(|e| EmitError::Parameters(e.to_string()))?,
+            ),
+            ParamMode::Runtime => {
+                let z = |m: &symbolic::Matrix<Series>| {
+                    (0..n)
+                        .map(|i| (0..n).map(|j| m[(i, j)].is_zero()).collect())
+                        .collect()
+                };
+                Tables::Runtime(RuntimeZeros {
+                    lambda: z(&derivation.hydro.lambda),
+                    omega: z(&derivation.hydro.omega),
+                    stiffness: z(&derivation.hydro.stiffness),
+                    lambda_theta: z(&derivation.hydro_theta.lambda),
+                    omega_theta: z(&derivation.hydro_theta.omega),
+                    stiffness_theta: z(&derivation.hydro_theta.stiffness),
                 })
-                .collect();
-        }
-        b.finish(array1(&tau))
+            }
+        })
     }
 
-    /// q̈ = H⁻¹ (τ − c) by unrolled LDLᵀ; with `hydro`, (H + Λ)⁻¹ (τ − c − Ω q̇ − E q).
-    ///
-    /// Solved in absolute angles: with H = Tᵀ M^θ T, c = Tᵀ c^θ and θ̈ = T q̈ the system
-    /// is M^θ θ̈ = T⁻ᵀ τ − c^θ (plus Λ^θ = T⁻ᵀ Λ T⁻¹ on the left and −Ω^θ q̇ − E^θ q,
-    /// Ω^θ = T⁻ᵀ Ω, E^θ = T⁻ᵀ E, on the right with `hydro`), then q̈ = T⁻¹ θ̈. T⁻¹ and
-    /// T⁻ᵀ only difference consecutive entries, so neither H nor c is assembled, and
-    /// M^θ has a parameter-only diagonal (its first pivot is a constant).
-    pub fn forward_dynamics(&self, hydro: bool) -> TokenStream {
-        let mut b = Body::new();
-        let n = self.n;
-        let mut trig = TrigTable::emit(&mut b, n);
-        let mut m = absolute_inertia(&mut b, &self.src, &mut trig, n);
-        let omega = prefix_sums(&mut b, "qd", "w", n);
-        let p = absolute_sines(&mut b, &self.src, &mut trig, n);
-        let ct = absolute_coriolis(&mut b, &p, &omega, n);
-        // (T⁻ᵀ τ)_l = τ_l − τ_(l+1).
-        let mut rhs: Vec<Val> = (0..n)
-            .map(|l| {
-                let mut t = vec![input("tau", l)];
-                if l + 1 < n {
-                    t.push(input("tau", l + 1).negate());
-                }
-                t.push(ct[l].clone().negate());
-                sum(t)
-            })
-            .collect();
-        if hydro {
-            let lam = table(&self.src, Table::LambdaTheta, n, n);
-            for l in 0..n {
-                for k in 0..n {
-                    m[l][k] = sum(vec![m[l][k].clone(), lam[l][k].clone()]);
-                }
-            }
-            let oq = matvec(&table(&self.src, Table::OmegaTheta, n, n), &inputs("qd", n));
-            let eq = matvec(
-                &table(&self.src, Table::StiffnessTheta, n, n),
-                &inputs("q", n),
+    fn source(&self) -> Source<'_> {
+        match self {
+            Tables::Baked(c) => Source::Baked(c),
+            Tables::Runtime(z) => Source::Runtime(z),
+        }
+    }
+}
+
+/// What the module's emitted functions use, gathered as each is emitted: whether any
+/// calls `sin_cos`, which fused helpers, and the operation counts in emission order.
+#[derive(Default)]
+struct Uses {
+    trig: bool,
+    fused: HashSet<String>,
+    stats: Vec<(String, OpCount)>,
+}
+
+impl Uses {
+    /// Records what the function `name` with `body` uses.
+    fn record(&mut self, name: &str, body: &TokenStream) -> Result<(), EmitError> {
+        let idents = idents(body);
+        self.trig |= idents.contains("sin_cos");
+        self.fused.extend(
+            crate::fused::NAMES
+                .iter()
+                .filter(|n| idents.contains(**n))
+                .map(|n| n.to_string()),
+        );
+        self.stats.push((name.to_string(), count_function(body)?));
+        Ok(())
+    }
+}
+
+/// A template function's doc, body, argument names and return type.
+struct Template {
+    doc: &'static str,
+    body: TokenStream,
+    args: Vec<&'static str>,
+    ret: TokenStream,
+}
+
+/// The template function `f` of `em`'s chain.
+fn template(em: &Emitter, f: Function) -> Template {
+    let n = em.n;
+    let n2 = 2 * n;
+    let nl = lit(n);
+let (doc, body, args, ret): (&str, TokenStream, Vec<&str>, TokenStream) = match f {
+        Function::Inertia => (
+            "Inertia tensor H(q) (eq. 2.14), kg·m²; `q` are the relative joint angles, rad.",
+            em.inertia(),
+            vec!["q"],
+            matrix_ty(n, n),
+        ),
+        Function::Coriolis => (
+            "Coriolis and centrifugal torques c(q, q̇) = Σ h_ijk q̇_j q̇_k (eqs 2.15–2.16), N·m; `qd` in rad/s.",
+            em.coriolis(),
+            vec!["q", "qd"],
+            quote!([f64; #nl]),
+        ),
+        Function::InertiaAndCoriolis => (
+            "H(q) and c(q, q̇) together, sharing one set of sin/cos evaluations (kg·m², N·m): the per-step need of a controller or simulator.",
+            em.inertia_and_coriolis(),
+            vec!["q", "qd"],
+            {
+                let h = matrix_ty(n, n);
+                quote!((#h, [f64; #nl]))
+            },
+        ),
+        Function::CoriolisMatrix => (
+            "Coriolis matrix C(q, q̇) with C q̇ = c and Ḣ − 2C skew-symmetric (Christoffel symbols), kg·m²/s.",
+            em.coriolis_matrix(),
+            vec!["q", "qd"],
+            matrix_ty(n, n),
+        ),
+        Function::Hydro => {
+            let (l, o, e) = (
+                em.constant_matrix(Table::Lambda, n, n),
+                em.constant_matrix(Table::Omega, n, n),
+                em.constant_matrix(Table::Stiffness, n, n),
             );
-            for l in 0..n {
-                rhs[l] = sum(vec![
-                    rhs[l].clone(),
-                    oq[l].clone().negate(),
-                    eq[l].clone().negate(),
-                ]);
-            }
+            (
+                "Discrete Lighthill EBT matrices (Λ, Ω, E) of τ_hd = Λ q̈ + Ω q̇ + E q (eq. 3.10): kg·m², kg·m²/s, N·m/rad.",
+                quote!((#l, #o, #e)),
+                vec![],
+                quote!((Matrix, Matrix, Matrix)),
+            )
         }
-        let rhs: Vec<Val> = rhs
-            .into_iter()
-            .enumerate()
-            .map(|(l, v)| b.bind(&format!("rhs{}", l + 1), v))
-            .collect();
-        let theta = ldlt_solve(&mut b, &m, &rhs, "");
-        // q̈ = T⁻¹ θ̈: q̈_1 = θ̈_1, q̈_l = θ̈_l − θ̈_(l−1).
-        let qdd: Vec<Val> = (0..n)
-            .map(|l| {
-                if l == 0 {
-                    theta[0].clone()
-                } else {
-                    sum(vec![theta[l].clone(), theta[l - 1].clone().negate()])
-                }
-            })
-            .collect();
-        b.finish(array1(&qdd))
+        Function::MassLinear => (
+            "Mass matrix of the linear model F, M = Λ + H(0), kg·m².",
+            em.constant_matrix(Table::MassLinear, n, n),
+            vec![],
+            matrix_ty(n, n),
+        ),
+        Function::StateSpace => {
+            let (a, b) = (
+                em.constant_matrix(Table::A, n2, n2),
+                em.constant_matrix(Table::B, n2, n),
+            );
+            (
+                "State space of model F (eqs 3.13–3.14): x = [q; q̇], ẋ = A x + B τ, with A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹] (SI).",
+                quote!((#a, #b)),
+                vec![],
+                quote!((StateMatrix, InputMatrix)),
+            )
+        }
+        Function::InverseDynamics => (
+            "Inverse dynamics of the free-flood chain (block A): τ = H q̈ + c, N·m; `qdd` in rad/s².",
+            em.inverse_dynamics(false),
+            vec!["q", "qd", "qdd"],
+            quote!([f64; #nl]),
+        ),
+        Function::InverseDynamicsHydro => (
+            "Inverse dynamics with discrete EBT (blocks A + D): τ = H q̈ + c + Λ q̈ + Ω q̇ + E q, N·m.",
+            em.inverse_dynamics(true),
+            vec!["q", "qd", "qdd"],
+            quote!([f64; #nl]),
+        ),
+        Function::ForwardDynamics => (
+            "Forward dynamics of the free-flood chain: q̈ = H⁻¹ (τ − c), rad/s², solved in absolute angles (M^θ θ̈ = T⁻ᵀ τ − c^θ, q̈ = T⁻¹ θ̈) by an unrolled LDLᵀ factorization (M^θ is positive definite for positive masses and inertias).",
+            em.forward_dynamics(false),
+            vec!["q", "qd", "tau"],
+            quote!([f64; #nl]),
+        ),
+        Function::ForwardDynamicsHydro => (
+            "Forward dynamics of the nonlinear plant (full Lagrange dynamics plus discrete EBT): q̈ = (H + Λ)⁻¹ (τ − c − Ω q̇ − E q), rad/s², solved in absolute angles by unrolled LDLᵀ.",
+            em.forward_dynamics(true),
+            vec!["q", "qd", "tau"],
+            quote!([f64; #nl]),
+        ),
+        Function::ForwardDynamicsLinear => (
+            "Forward dynamics of the linear model F: q̈ = −M⁻¹(E q + Ω q̇) + M⁻¹ τ, rad/s² (the lower rows of A and B).",
+            em.forward_dynamics_linear(),
+            vec!["q", "qd", "tau"],
+            quote!([f64; #nl]),
+        ),
+    };
+    Template {
+        doc,
+        body,
+        args,
+        ret,
     }
+}
 
-    /// Model F: q̈ = A₂₁ q + A₂₂ q̇ + B₂ τ (the lower block rows of A and B).
-    pub fn forward_dynamics_linear(&self) -> TokenStream {
-        let n = self.n;
-        let a = table(&self.src, Table::A, 2 * n, 2 * n);
-        let bm = table(&self.src, Table::B, 2 * n, n);
-        let q = inputs("q", n);
-        let qd = inputs("qd", n);
-        let tau = inputs("tau", n);
-        let out: Vec<Val> = (0..n)
-            .map(|i| {
-                let row = &a[n + i];
-                let mut t: Vec<Val> = (0..n)
-                    .map(|j| product(vec![row[j].clone(), q[j].clone()]))
-                    .collect();
-                t.extend((0..n).map(|j| product(vec![row[n + j].clone(), qd[j].clone()])));
-                t.extend((0..n).map(|j| product(vec![bm[n + i][j].clone(), tau[j].clone()])));
-                sum(t)
-            })
-            .collect();
-        array1(&out)
+/// The template functions of `functions` as module items, their uses recorded.
+fn template_items(
+    em: &Emitter,
+    functions: &[Function],
+    receiver: &TokenStream,
+    uses: &mut Uses,
+) -> Result<Vec<TokenStream>, EmitError> {
+    let mut items = Vec::new();
+    for &f in functions {
+        let Template {
+            doc: text,
+            body,
+            args,
+            ret,
+        } = template(em, f);
+        let name = format_ident!("{}", f.name());
+        let args: Vec<TokenStream> = args.iter().map(|a| arg(a, &body, em.n)).collect();
+        let d = doc(text);
+        uses.record(f.name(), &body)?;
+        items.push(quote! {
+            #d
+            #[inline]
+            #[must_use]
+            pub fn #name(#receiver #(#args),*) -> #ret {
+                #body
+            }
+        });
     }
+    Ok(items)
+}
 
-    /// A constant matrix as an array expression.
-    pub fn constant_matrix(&self, t: Table, rows: usize, cols: usize) -> TokenStream {
-        array2(&table(&self.src, t, rows, cols))
+/// The general path's functions of a module: the items, the run-time constants they read
+/// from `Params` (empty when baked) and those to lift onto eight lanes (the derivatives).
+struct GeneralItems {
+    items: Vec<TokenStream>,
+    constants: Vec<general::Constant>,
+    lifted: Vec<crate::batch::Extra>,
+}
+
+/// The general path's functions `requested`: baked constants folded with `bindings`,
+/// run-time ones collected into the `general` table.
+fn general_items(
+    n: usize,
+    requested: &[GeneralFunction],
+    sources: &mut Sources<'_>,
+    bindings: Option<&Bindings>,
+    receiver: &TokenStream,
+    uses: &mut Uses,
+) -> Result<GeneralItems, EmitError> {
+    let mut out = GeneralItems {
+        items: Vec::new(),
+        constants: Vec::new(),
+        lifted: Vec::new(),
+    };
+    let mut index = HashMap::new();
+    let derived_all = requested
+        .iter()
+        .map(|g| sources.derived_all(*g))
+        .collect::<Result<Vec<_>, _>>()?;
+    for derived in derived_all.into_iter().flatten() {
+        let mut constants = match bindings {
+            Some(b) => general::Constants::Baked(b),
+            None => general::Constants::Runtime(&mut out.constants),
+        };
+        let body = general::emit_body(&derived, &mut constants, &mut index)?;
+        let mut args: Vec<TokenStream> = ["q", "qd", "qdd"]
+            .iter()
+            .map(|a| arg(a, &body, n))
+            .collect();
+        if derived.speed.is_some() {
+            args.push(if idents(&body).contains("u") {
+                quote!(u: f64)
+            } else {
+                quote!(_u: f64)
+            });
+        }
+        let (rows, cols) = (derived.matrix.rows(), derived.matrix.cols());
+        let ret = if cols == 1 {
+            let r = lit(rows);
+            quote!([f64; #r])
+        } else if derived.blocks > 1 {
+            let block = matrix_ty(rows, cols / derived.blocks);
+            let blocks = (0..derived.blocks).map(|_| block.clone());
+            quote!((#(#blocks),*))
+        } else {
+            matrix_ty(rows, cols)
+        };
+        out.items
+            .push(general_item(&derived, &body, &args, &ret, receiver, uses)?);
+        if derived.blocks > 1 {
+            out.lifted.push(crate::batch::Extra {
+                name: derived.name.clone(),
+                body,
+                matrices: derived.blocks,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// One function of the general path (`derived`, its emitted `body`, arguments and return
+/// type) as a module item, its uses recorded.
+fn general_item(
+    derived: &Derived,
+    body: &TokenStream,
+    args: &[TokenStream],
+    ret: &TokenStream,
+    receiver: &TokenStream,
+    uses: &mut Uses,
+) -> Result<TokenStream, EmitError> {
+    let name = format_ident!("{}", derived.name);
+    let d = doc(&derived.doc);
+    uses.record(&derived.name, body)?;
+    // Every token of the expansion carries the macro's call-site span, so clippy's
+    // `possible_missing_comma` (a binary minus at the start of a line inside an array
+    // literal, judged by spans) cannot tell the matrix rows' `a - b` from `a, -b`.
+    Ok(quote! {
+        #d
+        #[inline]
+        #[must_use]
+        #[allow(clippy::possible_missing_comma)]
+        pub fn #name(#receiver #(#args),*) -> #ret {
+            #body
+        }
+    })
+}
+
+/// The floating-base model of a module (docs/model.md §11.6): its derivation, its two
+/// functions and the run-time constants they read (empty when baked).
+struct Floating {
+    dynamics: FloatingDynamics,
+    items: Vec<TokenStream>,
+    constants: Vec<general::Constant>,
+}
+
+/// The floating-base functions through the general path, if the request has a floating
+/// base: folded with `bindings` and the forebody when baked.
+fn floating_items(
+    req: &Request,
+    bindings: Option<&Bindings>,
+    receiver: &TokenStream,
+    uses: &mut Uses,
+) -> Result<Option<Floating>, EmitError> {
+    let Base::Floating(forebody) = req.base else {
+        return Ok(None);
+    };
+    let n = req.links;
+    let dof = n + floating::BASE;
+    let fd = FloatingDynamics::derive(n).map_err(|e| EmitError::Derivation(e.to_string()))?;
+    let bindings = match (bindings, forebody) {
+        (Some(b), Some(f)) => Some(
+            b.clone()
+                .with(fd.chain.mass, f.mass)
+                .with(fd.chain.inertia, f.inertia)
+                .with(fd.chain.centroid, f.centroid),
+        ),
+        (Some(_), None) => {
+            return Err(EmitError::Parameters(
+                "a floating base with baked parameters needs the forebody's mass, inertia and centroid".into(),
+            ));
+        }
+        (None, _) => None,
+    };
+    let mut out = Floating {
+        items: Vec::new(),
+        constants: Vec::new(),
+        dynamics: fd,
+    };
+    let mut index = HashMap::new();
+    let signatures: [&[&str]; 2] = [&["q"], &["q", "qd"]];
+    for (derived, sig) in general::floating(&out.dynamics).iter().zip(signatures) {
+        let mut constants = match &bindings {
+            Some(b) => general::Constants::Baked(b),
+            None => general::Constants::Runtime(&mut out.constants),
+        };
+        let body = general::emit_body(derived, &mut constants, &mut index)?;
+        let args: Vec<TokenStream> = sig.iter().map(|a| arg(a, &body, dof)).collect();
+        let ret = if derived.matrix.cols() == 1 {
+            let r = lit(dof);
+            quote!([f64; #r])
+        } else {
+            quote!(FloatingMatrix)
+        };
+        out.items
+            .push(general_item(derived, &body, &args, &ret, receiver, uses)?);
+    }
+    Ok(Some(out))
+}
+
+/// The floating-base part of the module: its size and matrix type, and its functions as
+/// free functions (baked) or methods of `FloatingParams` (run time).
+fn floating_module(
+    n: usize,
+    runtime: bool,
+    support: &TokenStream,
+    floating: Option<Floating>,
+) -> Result<TokenStream, EmitError> {
+    let Some(f) = floating else {
+        return Ok(TokenStream::new());
+    };
+    let dof = lit(n + floating::BASE);
+    let items = &f.items;
+    let functions = if runtime {
+        floating_params(&f.dynamics, support, &f.constants, items)?
+    } else {
+        quote!(#(#items)*)
+    };
+    Ok(quote! {
+        /// Degrees of freedom of the floating-base model, N + 3: Q = (x, y, ψ, q_1 … q_N).
+        pub const FLOATING_DOF: usize = #dof;
+        /// An (N + 3) × (N + 3) matrix of the floating-base model, row-major.
+        pub type FloatingMatrix = [[f64; #dof]; #dof];
+        #functions
+    })
+}
+
+/// The module's private helpers the functions call: the fused multiply-adds, `sin_cos`,
+/// and the eight-lane support `batch_support` of the `_x8` variants.
+fn helpers(uses: &Uses, batch_support: TokenStream) -> Result<TokenStream, EmitError> {
+    let fused = crate::fused::helpers(&uses.fused)?;
+    let sin_cos: TokenStream = if uses.trig {
+        models::sin_cos::SOURCE
+            .parse()
+            .map_err(|e| EmitError::Derivation(format!("sin_cos source: {e}")))?
+    } else {
+        TokenStream::new()
+    };
+    Ok(quote!(#fused #sin_cos #batch_support))
+}
+
+/// The parts of the module, in the order they are written after its types.
+struct Parts {
+    body: TokenStream,
+    identification: TokenStream,
+    derivative_support: TokenStream,
+    floating: TokenStream,
+    interface: TokenStream,
+    helpers: TokenStream,
+}
+
+/// The module `module` with its header, its types and `parts`.
+fn assemble(req: &Request, module: &syn::Ident, parts: Parts) -> TokenStream {
+    let n = req.links;
+    let (nl, n2l) = (lit(n), lit(2 * n));
+    let header = format!(
+        " Dynamics of a {n}-link planar chain ({}), generated by fishdyn-codegen {} from {}. \
+         Do not edit: regenerate instead. All quantities SI; joint angles are relative \
+         (θ_i = q_1 + … + q_i). Allocation-free, panic-free and `no_std`-compatible.",
+        match req.params {
+            ParamMode::Runtime => "run-time parameters",
+            ParamMode::Baked(_) => "baked parameters",
+        },
+        env!("CARGO_PKG_VERSION"),
+        req.origin
+    );
+    let links_doc = doc("Number of links N.");
+    let Parts {
+        body,
+        identification,
+        derivative_support,
+        floating,
+        interface,
+        helpers,
+    } = parts;
+    quote! {
+        #[doc = #header]
+        pub mod #module {
+            #links_doc
+            pub const LINKS: usize = #nl;
+            /// An N × N matrix, row-major (`m[i][j]` is row i, column j).
+            pub type Matrix = [[f64; #nl]; #nl];
+            /// The 2N × 2N state matrix A of x = [q; q̇].
+            pub type StateMatrix = [[f64; #n2l]; #n2l];
+            /// The 2N × N input matrix B.
+            pub type InputMatrix = [[f64; #nl]; #n2l];
+            #body
+            #identification
+            #derivative_support
+            #floating
+            #interface
+            #helpers
+        }
     }
 }

@@ -21,7 +21,8 @@
 //! polynomials in the link lengths times the state, and the swimming speed U is a state
 //! input too (the argument `u`), since identification data are taken at several speeds.
 
-use crate::emit::{Body, SIN_COS};
+use crate::body::Body;
+use crate::templates::SIN_COS;
 use crate::value::{Val, lit, product, sum};
 use crate::{EmitError, GeneralFunction};
 use models::Bindings;

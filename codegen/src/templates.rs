@@ -1,0 +1,597 @@
+//! The template bodies: the hand-shaped functions of the generated module, H, c, C, the
+//! inverse and forward dynamics and the linear model (docs/generator.md §2–§3).
+//!
+//! Every body is straight-line code built from the absolute-angle form of the chain:
+//! M^θ_ll' = μ_ll' cos(θ_l − θ_l') + δ_ll' Ic_l, C^θ_ll' = μ_ll' sin(θ_l − θ_l') ω_l',
+//! then H = Tᵀ M^θ T and C = Tᵀ C^θ T by suffix sums, c = Tᵀ c^θ. Each joint's sine and
+//! cosine is computed once (joint 1 never: nothing depends on q1) and every relative
+//! angle θ_l' − θ_l = q_(l+1) + … + q_l' comes from the shorter one by angle addition.
+//!
+//! Names in emitted code (1-based): `s{a}`/`c{a}` = sin/cos q_a, `s{a}_{b}`/`c{a}_{b}` =
+//! sin/cos(q_a + … + q_b), `w{l}` = ω_l = θ̇_l, `mt{l}_{k}` = μ_lk cos(θ_k − θ_l),
+//! `p{l}_{k}` = μ_lk sin(θ_k − θ_l) (l < k), `h{i}_{j}` = H_ij.
+
+use crate::body::Body;
+use crate::source::{Source, Table};
+use crate::value::{DIV, Val, lit, product, sum};
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::{format_ident, quote};
+
+/// Estimated cycles from the call until the joint sines and cosines are ready (the
+/// latency of the emitted `sin_cos` kernel on the joint angles).
+pub(crate) const SIN_COS: u32 = 26;
+
+fn input(name: &str, i: usize) -> Val {
+    let (id, i) = (Ident::new(name, Span::call_site()), lit(i));
+    Val::var(quote!(#id[#i]))
+}
+
+/// Sines and cosines of every relative angle, indexed `[a][b]` for joints a ≤ b
+/// (0-based, 1 ≤ a), i.e. sin/cos(q_a + … + q_b).
+struct TrigTable {
+    sin: Vec<Vec<Val>>,
+    cos: Vec<Vec<Val>>,
+    /// `(mc, ms)` = μ_lk (cos, sin) q_k of the prescaled spans, by (l, k).
+    scaled: std::collections::HashMap<(usize, usize), (Val, Val)>,
+}
+
+impl TrigTable {
+    fn emit(body: &mut Body, n: usize) -> TrigTable {
+        let mut sin = vec![vec![Val::Zero; n]; n];
+        let mut cos = vec![vec![Val::Zero; n]; n];
+        // One call for every joint angle q2 … qN (nothing depends on q1), so the
+        // helper can evaluate them side by side.
+        if n > 1 {
+            let pairs: Vec<(Ident, Ident)> = (1..n)
+                .map(|a| (format_ident!("s{}", a + 1), format_ident!("c{}", a + 1)))
+                .collect();
+            let args: Vec<TokenStream> = (1..n)
+                .map(|a| {
+                    let al = lit(a);
+                    quote!(q[#al])
+                })
+                .collect();
+            body.bind_pairs(&pairs, quote!(sin_cos([#(#args),*])));
+            for a in 1..n {
+                let (si, ci) = &pairs[a - 1];
+                sin[a][a] = Val::var_at(quote!(#si), SIN_COS);
+                cos[a][a] = Val::var_at(quote!(#ci), SIN_COS);
+            }
+        }
+        for a in 1..n {
+            for b in a + 1..n {
+                let (sp, cp) = (sin[a][b - 1].clone(), cos[a][b - 1].clone());
+                let (sb, cb) = (sin[b][b].clone(), cos[b][b].clone());
+                let cv = sum(vec![
+                    product(vec![cp.clone(), cb.clone()]),
+                    product(vec![sp.clone(), sb.clone()]).negate(),
+                ]);
+                let sv = sum(vec![product(vec![sp, cb]), product(vec![cp, sb])]);
+                cos[a][b] = body.bind(&format!("c{}_{}", a + 1, b + 1), cv);
+                sin[a][b] = body.bind(&format!("s{}_{}", a + 1, b + 1), sv);
+            }
+        }
+        TrigTable {
+            sin,
+            cos,
+            scaled: std::collections::HashMap::new(),
+        }
+    }
+
+    /// μ_lk cos(θ_k − θ_l) (or, with `sine`, μ_lk sin(θ_k − θ_l)) for links l < k
+    /// (0-based): the span q_(l+1) … q_k.
+    ///
+    /// A span of three or more joints that ends at the last joint (so no longer span is
+    /// built from it) is not formed at all: with A = q_(l+1) + … + q_(k−1),
+    /// μ cos(A + q_k) = cos A · (μ cos q_k) − sin A · (μ sin q_k) and
+    /// μ sin(A + q_k) = sin A · (μ cos q_k) + cos A · (μ sin q_k), the prescaled
+    /// `mc{l}_{k}` = μ cos q_k and `ms{l}_{k}` = μ sin q_k computed while A is still on
+    /// its way. Same operation count when both are needed (H with c), one more when
+    /// only one is, and the multiplication by μ leaves the longest dependency chain.
+    fn scaled(&mut self, body: &mut Body, src: &Source, l: usize, k: usize, sine: bool) -> Val {
+        let (a, n) = (l + 1, self.cos.len());
+        if k + 1 == n && k >= a + 2 {
+            let (mc, ms) = self
+                .scaled
+                .entry((l, k))
+                .or_insert_with(|| {
+                    let mu = src.mu(l, k);
+                    (
+                        body.bind(
+                            &format!("mc{}_{}", l + 1, k + 1),
+                            product(vec![mu.clone(), self.cos[k][k].clone()]),
+                        ),
+                        body.bind(
+                            &format!("ms{}_{}", l + 1, k + 1),
+                            product(vec![mu, self.sin[k][k].clone()]),
+                        ),
+                    )
+                })
+                .clone();
+            let (ca, sa) = (self.cos[a][k - 1].clone(), self.sin[a][k - 1].clone());
+            if sine {
+                sum(vec![product(vec![sa, mc]), product(vec![ca, ms])])
+            } else {
+                sum(vec![product(vec![ca, mc]), product(vec![sa, ms]).negate()])
+            }
+        } else {
+            let t = if sine { &self.sin } else { &self.cos };
+            product(vec![src.mu(l, k), t[a][k].clone()])
+        }
+    }
+}
+
+/// M^θ as values: diagonal constants and `mt{l}_{k}` = μ_lk cos(θ_k − θ_l) for l < k.
+#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
+fn absolute_inertia(
+    body: &mut Body,
+    src: &Source,
+    trig: &mut TrigTable,
+    n: usize,
+) -> Vec<Vec<Val>> {
+    let mut m = vec![vec![Val::Zero; n]; n];
+    for l in 0..n {
+        m[l][l] = src.diagonal(l);
+        for k in l + 1..n {
+            let v = trig.scaled(body, src, l, k, false);
+            let v = body.bind(&format!("mt{}_{}", l + 1, k + 1), v);
+            m[l][k] = v.clone();
+            m[k][l] = v;
+        }
+    }
+    m
+}
+
+/// `p{l}_{k}` = μ_lk sin(θ_k − θ_l) for l < k; sin(θ_l − θ_k) = −p.
+#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
+fn absolute_sines(body: &mut Body, src: &Source, trig: &mut TrigTable, n: usize) -> Vec<Vec<Val>> {
+    let mut p = vec![vec![Val::Zero; n]; n];
+    for l in 0..n {
+        for k in l + 1..n {
+            let v = trig.scaled(body, src, l, k, true);
+            let v = body.bind(&format!("p{}_{}", l + 1, k + 1), v);
+            p[l][k] = v.clone();
+            p[k][l] = v.negate();
+        }
+    }
+    p
+}
+
+/// Prefix sums ω_l = Σ_(j≤l) x_j of a relative-rate input, bound as `{prefix}{l}`.
+fn prefix_sums(body: &mut Body, input_name: &str, prefix: &str, n: usize) -> Vec<Val> {
+    let mut out: Vec<Val> = Vec::with_capacity(n);
+    for l in 0..n {
+        let v = if l == 0 {
+            input(input_name, 0)
+        } else {
+            sum(vec![out[l - 1].clone(), input(input_name, l)])
+        };
+        out.push(if l == 0 {
+            v
+        } else {
+            body.bind(&format!("{prefix}{}", l + 1), v)
+        });
+    }
+    out
+}
+
+/// Suffix sums y_i = Σ_(l≥i) x_l (Tᵀ x), bound as `{prefix}{i}`.
+fn suffix_sums(body: &mut Body, x: &[Val], prefix: &str) -> Vec<Val> {
+    let n = x.len();
+    let mut out = vec![Val::Zero; n];
+    for i in (0..n).rev() {
+        let v = if i + 1 == n {
+            x[i].clone()
+        } else {
+            sum(vec![x[i].clone(), out[i + 1].clone()])
+        };
+        out[i] = body.bind(&format!("{prefix}{}", i + 1), v);
+    }
+    out
+}
+
+/// Row suffix sums r_lj = Σ_(k≥j) X_lk (the X T half of Tᵀ X T), bound as `r{l}_{j}`
+/// except the last column, which is X's own.
+#[allow(clippy::needless_range_loop)] // r[l][j] is built from r[l][j + 1]
+fn row_suffix_sums(body: &mut Body, x: &[Vec<Val>]) -> Vec<Vec<Val>> {
+    let n = x.len();
+    let mut r = vec![vec![Val::Zero; n]; n];
+    for l in 0..n {
+        for j in (0..n).rev() {
+            let v = if j + 1 == n {
+                x[l][j].clone()
+            } else {
+                sum(vec![x[l][j].clone(), r[l][j + 1].clone()])
+            };
+            r[l][j] = if j + 1 == n {
+                v
+            } else {
+                body.bind(&format!("r{}_{}", l + 1, j + 1), v)
+            };
+        }
+    }
+    r
+}
+
+/// Tᵀ X T for a symmetric X: (Tᵀ X T)_ij = Σ_(l≥i) Σ_(k≥j) X_lk, upper triangle bound
+/// as `{prefix}{i}_{j}`; the returned matrix mirrors it.
+#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
+fn congruence_symmetric(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
+    let n = x.len();
+    let r = row_suffix_sums(body, x);
+    // Column suffix sums of r, upper triangle: H_ij = r_ij + H_(i+1)j.
+    let mut h = vec![vec![Val::Zero; n]; n];
+    for i in (0..n).rev() {
+        for j in (i..n).rev() {
+            let below = if i + 1 < n {
+                h[(i + 1).min(j)][(i + 1).max(j)].clone()
+            } else {
+                Val::Zero
+            };
+            h[i][j] = body.bind(
+                &format!("{prefix}{}_{}", i + 1, j + 1),
+                sum(vec![r[i][j].clone(), below]),
+            );
+        }
+    }
+    for i in 0..n {
+        for j in 0..i {
+            h[i][j] = h[j][i].clone();
+        }
+    }
+    h
+}
+
+/// Tᵀ X T for a general X, every entry bound as `{prefix}{i}_{j}`.
+#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
+fn congruence_general(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
+    let n = x.len();
+    let r = row_suffix_sums(body, x);
+    let mut out = vec![vec![Val::Zero; n]; n];
+    for j in 0..n {
+        for i in (0..n).rev() {
+            let v = if i + 1 == n {
+                r[i][j].clone()
+            } else {
+                sum(vec![r[i][j].clone(), out[i + 1][j].clone()])
+            };
+            out[i][j] = body.bind(&format!("{prefix}{}_{}", i + 1, j + 1), v);
+        }
+    }
+    out
+}
+
+/// c^θ_l = Σ_(k≠l) μ_lk sin(θ_l − θ_k) ω_k², from `p` (sin(θ_l − θ_k) μ = −p_lk for l < k).
+fn absolute_coriolis(body: &mut Body, p: &[Vec<Val>], omega: &[Val], n: usize) -> Vec<Val> {
+    let sq: Vec<Val> = (0..n)
+        .map(|k| {
+            body.bind(
+                &format!("w{}_sq", k + 1),
+                product(vec![omega[k].clone(), omega[k].clone()]),
+            )
+        })
+        .collect();
+    (0..n)
+        .map(|l| {
+            // μ_lk sin(θ_l − θ_k) = −p[l][k] (p[l][k] holds μ sin(θ_k − θ_l)).
+            let terms = (0..n)
+                .filter(|&k| k != l)
+                .map(|k| product(vec![p[l][k].clone().negate(), sq[k].clone()]))
+                .collect();
+            body.bind(&format!("ctheta{}", l + 1), sum(terms))
+        })
+        .collect()
+}
+
+fn array1(v: &[Val]) -> TokenStream {
+    let e: Vec<TokenStream> = v.iter().map(Val::expr).collect();
+    quote!([#(#e),*])
+}
+
+fn array2(m: &[Vec<Val>]) -> TokenStream {
+    let rows: Vec<TokenStream> = m.iter().map(|r| array1(r)).collect();
+    quote!([#(#rows),*])
+}
+
+/// The matrix-vector product `m x` as values.
+fn matvec(m: &[Vec<Val>], x: &[Val]) -> Vec<Val> {
+    m.iter()
+        .map(|row| {
+            sum(row
+                .iter()
+                .zip(x)
+                .map(|(a, b)| product(vec![a.clone(), b.clone()]))
+                .collect())
+        })
+        .collect()
+}
+
+fn table(src: &Source, t: Table, rows: usize, cols: usize) -> Vec<Vec<Val>> {
+    (0..rows)
+        .map(|i| (0..cols).map(|j| src.table(t, i, j)).collect())
+        .collect()
+}
+
+fn inputs(name: &str, n: usize) -> Vec<Val> {
+    (0..n).map(|i| input(name, i)).collect()
+}
+
+/// Unrolled LDLᵀ solve of the symmetric positive definite `a x = rhs`: `a = L D Lᵀ` with
+/// unit lower-triangular L; divisions only for the reciprocals of the pivots of D that
+/// are not parameter-only constants.
+///
+/// Column j first forms `ld{i}_{j}` = L_ij D_j = a_ij − Σ_(k<j) L_ik · ld{j}_{k}, then
+/// L_ij = ld{i}_{j} / D_j: the next pivots need only the `ld`, which do not wait for the
+/// reciprocal, and no multiplication by D_j is spent undoing a division by it.
+#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
+fn ldlt_solve(body: &mut Body, a: &[Vec<Val>], rhs: &[Val], prefix: &str) -> Vec<Val> {
+    let n = a.len();
+    let mut l = vec![vec![Val::Zero; n]; n];
+    let mut ld = vec![vec![Val::Zero; n]; n]; // L_ik · D_k
+    let mut rd: Vec<Val> = Vec::with_capacity(n); // 1 / D_j
+    for j in 0..n {
+        let mut dterms = vec![a[j][j].clone()];
+        for k in 0..j {
+            dterms.push(product(vec![l[j][k].clone(), ld[j][k].clone()]).negate());
+        }
+        let d = sum(dterms);
+        // A parameter-only pivot (the first of M^θ in baked mode) folds to a literal.
+        let r = if let Some(v) = d.constant_value() {
+            Val::constant(1.0 / v)
+        } else {
+            let d = body.bind(&format!("{prefix}d{}", j + 1), d);
+            let de = d.expr();
+            body.bind(
+                &format!("{prefix}rd{}", j + 1),
+                Val::var_at(quote!(1.0 / #de), d.ready() + DIV),
+            )
+        };
+        rd.push(r.clone());
+        for i in j + 1..n {
+            let mut t = vec![a[i][j].clone()];
+            for k in 0..j {
+                t.push(product(vec![l[i][k].clone(), ld[j][k].clone()]).negate());
+            }
+            let ldij = body.bind(&format!("{prefix}ld{}_{}", i + 1, j + 1), sum(t));
+            let lij = body.bind(
+                &format!("{prefix}l{}_{}", i + 1, j + 1),
+                product(vec![ldij.clone(), r.clone()]),
+            );
+            l[i][j] = lij;
+            ld[i][j] = ldij;
+        }
+    }
+    // Forward: L y = rhs.
+    let mut y: Vec<Val> = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut t = vec![rhs[i].clone()];
+        for k in 0..i {
+            t.push(product(vec![l[i][k].clone(), y[k].clone()]).negate());
+        }
+        y.push(body.bind(&format!("{prefix}y{}", i + 1), sum(t)));
+    }
+    // Back: Lᵀ x = D⁻¹ y.
+    let mut x = vec![Val::Zero; n];
+    for i in (0..n).rev() {
+        let mut t = vec![product(vec![y[i].clone(), rd[i].clone()])];
+        for k in i + 1..n {
+            t.push(product(vec![l[k][i].clone(), x[k].clone()]).negate());
+        }
+        x[i] = body.bind(&format!("{prefix}x{}", i + 1), sum(t));
+    }
+    x
+}
+
+/// The generated functions' names and bodies. Each returns (body statements, result).
+pub struct Emitter<'a> {
+    /// Link count N.
+    pub n: usize,
+    /// Constants' source.
+    pub src: Source<'a>,
+}
+
+impl Emitter<'_> {
+    fn inertia_values(&self, body: &mut Body) -> Vec<Vec<Val>> {
+        let mut trig = TrigTable::emit(body, self.n);
+        let m = absolute_inertia(body, &self.src, &mut trig, self.n);
+        congruence_symmetric(body, &m, "h")
+    }
+
+    fn coriolis_values(&self, body: &mut Body, trig: &mut TrigTable) -> Vec<Val> {
+        let omega = prefix_sums(body, "qd", "w", self.n);
+        let p = absolute_sines(body, &self.src, trig, self.n);
+        let ct = absolute_coriolis(body, &p, &omega, self.n);
+        suffix_sums(body, &ct, "cv")
+    }
+
+    /// H(q).
+    pub fn inertia(&self) -> TokenStream {
+        let mut b = Body::new();
+        let h = self.inertia_values(&mut b);
+        b.finish(array2(&h))
+    }
+
+    /// (H(q), c(q, q̇)) sharing one trigonometric table: what a controller or simulator
+    /// needs per step, at the cost of one set of `sin_cos` calls.
+    pub fn inertia_and_coriolis(&self) -> TokenStream {
+        let mut b = Body::new();
+        let mut trig = TrigTable::emit(&mut b, self.n);
+        let m = absolute_inertia(&mut b, &self.src, &mut trig, self.n);
+        let h = congruence_symmetric(&mut b, &m, "h");
+        let c = self.coriolis_values(&mut b, &mut trig);
+        let (h, c) = (array2(&h), array1(&c));
+        b.finish(quote!((#h, #c)))
+    }
+
+    /// c(q, q̇).
+    pub fn coriolis(&self) -> TokenStream {
+        let mut b = Body::new();
+        let mut trig = TrigTable::emit(&mut b, self.n);
+        let c = self.coriolis_values(&mut b, &mut trig);
+        b.finish(array1(&c))
+    }
+
+    /// C(q, q̇) = Tᵀ C^θ T with C^θ_lk = μ_lk sin(θ_l − θ_k) ω_k.
+    pub fn coriolis_matrix(&self) -> TokenStream {
+        let mut b = Body::new();
+        let n = self.n;
+        let mut trig = TrigTable::emit(&mut b, n);
+        let omega = prefix_sums(&mut b, "qd", "w", n);
+        let p = absolute_sines(&mut b, &self.src, &mut trig, n);
+        let ct: Vec<Vec<Val>> = (0..n)
+            .map(|l| {
+                (0..n)
+                    .map(|k| {
+                        if k == l {
+                            Val::Zero
+                        } else {
+                            product(vec![p[l][k].clone().negate(), omega[k].clone()])
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let ct: Vec<Vec<Val>> = ct
+            .into_iter()
+            .enumerate()
+            .map(|(l, row)| {
+                row.into_iter()
+                    .enumerate()
+                    .map(|(k, v)| b.bind(&format!("ct{}_{}", l + 1, k + 1), v))
+                    .collect()
+            })
+            .collect();
+        let c = congruence_general(&mut b, &ct, "cm");
+        b.finish(array2(&c))
+    }
+
+    /// τ^θ = M^θ θ̈ + c^θ, then τ = Tᵀ τ^θ; with `hydro`, + Λ q̈ + Ω q̇ + E q.
+    pub fn inverse_dynamics(&self, hydro: bool) -> TokenStream {
+        let mut b = Body::new();
+        let n = self.n;
+        let mut trig = TrigTable::emit(&mut b, n);
+        let m = absolute_inertia(&mut b, &self.src, &mut trig, n);
+        let omega = prefix_sums(&mut b, "qd", "w", n);
+        let p = absolute_sines(&mut b, &self.src, &mut trig, n);
+        let ct = absolute_coriolis(&mut b, &p, &omega, n);
+        let alpha = prefix_sums(&mut b, "qdd", "wd", n);
+        let mta = matvec(&m, &alpha);
+        let tt: Vec<Val> = (0..n)
+            .map(|l| {
+                b.bind(
+                    &format!("tau_theta{}", l + 1),
+                    sum(vec![mta[l].clone(), ct[l].clone()]),
+                )
+            })
+            .collect();
+        let mut tau = suffix_sums(&mut b, &tt, "tau_rigid");
+        if hydro {
+            let lq = matvec(&table(&self.src, Table::Lambda, n, n), &inputs("qdd", n));
+            let oq = matvec(&table(&self.src, Table::Omega, n, n), &inputs("qd", n));
+            let eq = matvec(&table(&self.src, Table::Stiffness, n, n), &inputs("q", n));
+            tau = (0..n)
+                .map(|i| {
+                    sum(vec![
+                        tau[i].clone(),
+                        lq[i].clone(),
+                        oq[i].clone(),
+                        eq[i].clone(),
+                    ])
+                })
+                .collect();
+        }
+        b.finish(array1(&tau))
+    }
+
+    /// q̈ = H⁻¹ (τ − c) by unrolled LDLᵀ; with `hydro`, (H + Λ)⁻¹ (τ − c − Ω q̇ − E q).
+    ///
+    /// Solved in absolute angles: with H = Tᵀ M^θ T, c = Tᵀ c^θ and θ̈ = T q̈ the system
+    /// is M^θ θ̈ = T⁻ᵀ τ − c^θ (plus Λ^θ = T⁻ᵀ Λ T⁻¹ on the left and −Ω^θ q̇ − E^θ q,
+    /// Ω^θ = T⁻ᵀ Ω, E^θ = T⁻ᵀ E, on the right with `hydro`), then q̈ = T⁻¹ θ̈. T⁻¹ and
+    /// T⁻ᵀ only difference consecutive entries, so neither H nor c is assembled, and
+    /// M^θ has a parameter-only diagonal (its first pivot is a constant).
+    pub fn forward_dynamics(&self, hydro: bool) -> TokenStream {
+        let mut b = Body::new();
+        let n = self.n;
+        let mut trig = TrigTable::emit(&mut b, n);
+        let mut m = absolute_inertia(&mut b, &self.src, &mut trig, n);
+        let omega = prefix_sums(&mut b, "qd", "w", n);
+        let p = absolute_sines(&mut b, &self.src, &mut trig, n);
+        let ct = absolute_coriolis(&mut b, &p, &omega, n);
+        // (T⁻ᵀ τ)_l = τ_l − τ_(l+1).
+        let mut rhs: Vec<Val> = (0..n)
+            .map(|l| {
+                let mut t = vec![input("tau", l)];
+                if l + 1 < n {
+                    t.push(input("tau", l + 1).negate());
+                }
+                t.push(ct[l].clone().negate());
+                sum(t)
+            })
+            .collect();
+        if hydro {
+            let lam = table(&self.src, Table::LambdaTheta, n, n);
+            for l in 0..n {
+                for k in 0..n {
+                    m[l][k] = sum(vec![m[l][k].clone(), lam[l][k].clone()]);
+                }
+            }
+            let oq = matvec(&table(&self.src, Table::OmegaTheta, n, n), &inputs("qd", n));
+            let eq = matvec(
+                &table(&self.src, Table::StiffnessTheta, n, n),
+                &inputs("q", n),
+            );
+            for l in 0..n {
+                rhs[l] = sum(vec![
+                    rhs[l].clone(),
+                    oq[l].clone().negate(),
+                    eq[l].clone().negate(),
+                ]);
+            }
+        }
+        let rhs: Vec<Val> = rhs
+            .into_iter()
+            .enumerate()
+            .map(|(l, v)| b.bind(&format!("rhs{}", l + 1), v))
+            .collect();
+        let theta = ldlt_solve(&mut b, &m, &rhs, "");
+        // q̈ = T⁻¹ θ̈: q̈_1 = θ̈_1, q̈_l = θ̈_l − θ̈_(l−1).
+        let qdd: Vec<Val> = (0..n)
+            .map(|l| {
+                if l == 0 {
+                    theta[0].clone()
+                } else {
+                    sum(vec![theta[l].clone(), theta[l - 1].clone().negate()])
+                }
+            })
+            .collect();
+        b.finish(array1(&qdd))
+    }
+
+    /// Model F: q̈ = A₂₁ q + A₂₂ q̇ + B₂ τ (the lower block rows of A and B).
+    pub fn forward_dynamics_linear(&self) -> TokenStream {
+        let n = self.n;
+        let a = table(&self.src, Table::A, 2 * n, 2 * n);
+        let bm = table(&self.src, Table::B, 2 * n, n);
+        let q = inputs("q", n);
+        let qd = inputs("qd", n);
+        let tau = inputs("tau", n);
+        let out: Vec<Val> = (0..n)
+            .map(|i| {
+                let row = &a[n + i];
+                let mut t: Vec<Val> = (0..n)
+                    .map(|j| product(vec![row[j].clone(), q[j].clone()]))
+                    .collect();
+                t.extend((0..n).map(|j| product(vec![row[n + j].clone(), qd[j].clone()])));
+                t.extend((0..n).map(|j| product(vec![bm[n + i][j].clone(), tau[j].clone()])));
+                sum(t)
+            })
+            .collect();
+        array1(&out)
+    }
+
+    /// A constant matrix as an array expression.
+    pub fn constant_matrix(&self, t: Table, rows: usize, cols: usize) -> TokenStream {
+        array2(&table(&self.src, t, rows, cols))
+    }
+}
