@@ -8,16 +8,7 @@ fn main() {
     println!("| N | run-time params expansion | emitted functions |");
     println!("|---|---|---|");
     for n in [1, 2, 4, 8, 12, 16] {
-        let req = Request {
-            module: "m".into(),
-            links: n,
-            params: ParamMode::Runtime,
-            functions: vec![],
-            origin: "timing".into(),
-            support: codegen::Support::Crate,
-            general: vec![],
-            base: codegen::Base::Fixed,
-        };
+        let req = Request::new("m", n, ParamMode::Runtime).with_origin("timing");
         let start = Instant::now();
         let mut runs = 0;
         let mut count = 0;

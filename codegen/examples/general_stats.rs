@@ -2,16 +2,13 @@
 //! `cargo run -p codegen --example general_stats`.
 fn main() {
     let v = geometry::Vehicle::vcuuv();
-    let req = codegen::Request {
-        module: "vcuuv".into(),
-        links: 4,
-        params: codegen::ParamMode::Baked(codegen::Parameters::from_vehicle(&v)),
-        functions: vec![],
-        origin: "the embedded VCUUV".into(),
-        support: codegen::Support::Crate,
-        general: codegen::GeneralFunction::ALL.to_vec(),
-        base: codegen::Base::Fixed,
-    };
+    let req = codegen::Request::new(
+        "vcuuv",
+        4,
+        codegen::ParamMode::Baked(codegen::Parameters::from_vehicle(&v)),
+    )
+    .with_origin("the embedded VCUUV")
+    .with_general(codegen::GeneralFunction::ALL);
     let e = codegen::emit(&req).expect("emits");
     for (name, c) in &e.stats {
         println!(

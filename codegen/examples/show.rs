@@ -6,16 +6,9 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(4);
-    let req = codegen::Request {
-        module: format!("chain{n}"),
-        links: n,
-        params: codegen::ParamMode::Runtime,
-        functions: vec![],
-        origin: format!("a generic {n}-link chain"),
-        support: codegen::Support::Inline,
-        general: vec![],
-        base: codegen::Base::Fixed,
-    };
+    let req = codegen::Request::new(format!("chain{n}"), n, codegen::ParamMode::Runtime)
+        .with_origin(format!("a generic {n}-link chain"))
+        .with_support(codegen::Support::Inline);
     match codegen::emit(&req)
         .and_then(|e| codegen::render_file(&e.tokens, &[]).map(|s| (s, e.stats)))
     {

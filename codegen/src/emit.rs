@@ -219,7 +219,7 @@ fn template(em: &Emitter, f: Function) -> Template {
     let n = em.n;
     let n2 = 2 * n;
     let nl = lit(n);
-let (doc, body, args, ret): (&str, TokenStream, Vec<&str>, TokenStream) = match f {
+    let (doc, body, args, ret): (&str, TokenStream, Vec<&str>, TokenStream) = match f {
         Function::Inertia => (
             "Inertia tensor H(q) (eq. 2.14), kg·m²; `q` are the relative joint angles, rad.",
             em.inertia(),

@@ -335,19 +335,14 @@ pub fn expand(input: TokenStream) -> TokenStream {
                 tracked = Some(path.to_string_lossy().into_owned());
                 request = Some((
                     g.span(),
-                    Request {
-                        module: name.to_string(),
-                        links: n,
-                        params: mode,
-                        functions: wanted.clone(),
-                        origin: format!("geometry `{}` ({})", g.value(), v.name),
-                        general: general_wanted.clone(),
-                        support: crate::Support::Crate,
-                        base: match floating {
+                    Request::new(name.to_string(), n, mode)
+                        .with_functions(wanted.clone())
+                        .with_origin(format!("geometry `{}` ({})", g.value(), v.name))
+                        .with_general(general_wanted.clone())
+                        .with_base(match floating {
                             Some(_) => Base::Floating(v.forebody),
                             None => Base::Fixed,
-                        },
-                    },
+                        }),
                 ));
             }
             Err(e) => errors.push(e),
@@ -360,19 +355,14 @@ pub fn expand(input: TokenStream) -> TokenStream {
                 Ok(n) if (1..=crate::MAX_LINKS).contains(&n) => {
                     request = Some((
                         l.span(),
-                        Request {
-                            module: name.to_string(),
-                            links: n,
-                            params: ParamMode::Runtime,
-                            functions: wanted.clone(),
-                            origin: format!("a generic {n}-link chain"),
-                            general: general_wanted.clone(),
-                            support: crate::Support::Crate,
-                            base: match floating {
+                        Request::new(name.to_string(), n, ParamMode::Runtime)
+                            .with_functions(wanted.clone())
+                            .with_origin(format!("a generic {n}-link chain"))
+                            .with_general(general_wanted.clone())
+                            .with_base(match floating {
                                 Some(_) => Base::Floating(None),
                                 None => Base::Fixed,
-                            },
-                        },
+                            }),
                     ));
                 }
                 _ => errors.push(syn::Error::new(

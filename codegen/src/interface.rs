@@ -17,18 +17,7 @@ pub(crate) fn interface_impl(
     } else {
         quote!(Model)
     };
-    let call = |f: &str, args: &[&str]| -> TokenStream {
-        let f = format_ident!("{f}");
-        let args = args.iter().map(|a| {
-            let a = format_ident!("{a}");
-            quote!(#support::shape::array(#a))
-        });
-        if runtime {
-            quote!(Params::#f(self, #(#args),*))
-        } else {
-            quote!(#f(#(#args),*))
-        }
-    };
+    let call = |f: &str, args: &[&str]| array_call(support, runtime, f, args);
     let method = |f: &str, args: &[&str], out: &str, put: &str| -> TokenStream {
         let (name, c) = (format_ident!("{f}"), call(f, args));
         let (o, put) = (format_ident!("{out}"), format_ident!("{put}"));
@@ -76,41 +65,7 @@ pub(crate) fn interface_impl(
         call("state_space", &[]),
     );
     let derivative_methods = if derivatives {
-        let inverse = |f: &str| {
-            let (name, c) = (format_ident!("{f}"), call(f, &["q", "qd", "qdd"]));
-            quote! {
-                #[inline]
-                #[track_caller]
-                fn #name(&self, q: &[f64], qd: &[f64], qdd: &[f64], dtau_dq: &mut [f64], dtau_dqd: &mut [f64]) {
-                    let (a, b) = #c;
-                    #support::shape::put_matrix(&a, dtau_dq);
-                    #support::shape::put_matrix(&b, dtau_dqd);
-                }
-            }
-        };
-        let forward = |f: &str| {
-            let (name, c) = (format_ident!("{f}"), call(f, &["q", "qd", "tau"]));
-            quote! {
-                #[inline]
-                #[track_caller]
-                #[allow(clippy::too_many_arguments)]
-                fn #name(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64], dqdd_dq: &mut [f64], dqdd_dqd: &mut [f64], dqdd_dtau: &mut [f64]) {
-                    let (x, a, b, m) = #c;
-                    #support::shape::put_vector(&x, qdd);
-                    #support::shape::put_matrix(&a, dqdd_dq);
-                    #support::shape::put_matrix(&b, dqdd_dqd);
-                    #support::shape::put_matrix(&m, dqdd_dtau);
-                }
-            }
-        };
-        [
-            inverse("inverse_dynamics_derivatives"),
-            inverse("inverse_dynamics_hydro_derivatives"),
-            forward("forward_dynamics_derivatives"),
-            forward("forward_dynamics_hydro_derivatives"),
-        ]
-        .into_iter()
-        .collect()
+        derivative_methods(support, runtime)
     } else {
         TokenStream::new()
     };
@@ -166,4 +121,60 @@ pub(crate) fn interface_impl(
             #derivative_methods
         }
     }
+}
+
+/// A call of the array function `f` with the slices `args` as arrays (shape-checked): on
+/// `self` at run time.
+fn array_call(support: &TokenStream, runtime: bool, f: &str, args: &[&str]) -> TokenStream {
+    let f = format_ident!("{f}");
+    let args = args.iter().map(|a| {
+        let a = format_ident!("{a}");
+        quote!(#support::shape::array(#a))
+    });
+    if runtime {
+        quote!(Params::#f(self, #(#args),*))
+    } else {
+        quote!(#f(#(#args),*))
+    }
+}
+
+/// The interface's derivative methods: the inverse-dynamics derivatives of the general
+/// path and the composed forward-dynamics derivatives, behind slices.
+fn derivative_methods(support: &TokenStream, runtime: bool) -> TokenStream {
+    let call = |f: &str, args: &[&str]| array_call(support, runtime, f, args);
+    let inverse = |f: &str| {
+        let (name, c) = (format_ident!("{f}"), call(f, &["q", "qd", "qdd"]));
+        quote! {
+            #[inline]
+            #[track_caller]
+            fn #name(&self, q: &[f64], qd: &[f64], qdd: &[f64], dtau_dq: &mut [f64], dtau_dqd: &mut [f64]) {
+                let (a, b) = #c;
+                #support::shape::put_matrix(&a, dtau_dq);
+                #support::shape::put_matrix(&b, dtau_dqd);
+            }
+        }
+    };
+    let forward = |f: &str| {
+        let (name, c) = (format_ident!("{f}"), call(f, &["q", "qd", "tau"]));
+        quote! {
+            #[inline]
+            #[track_caller]
+            #[allow(clippy::too_many_arguments)]
+            fn #name(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64], dqdd_dq: &mut [f64], dqdd_dqd: &mut [f64], dqdd_dtau: &mut [f64]) {
+                let (x, a, b, m) = #c;
+                #support::shape::put_vector(&x, qdd);
+                #support::shape::put_matrix(&a, dqdd_dq);
+                #support::shape::put_matrix(&b, dqdd_dqd);
+                #support::shape::put_matrix(&m, dqdd_dtau);
+            }
+        }
+    };
+    [
+        inverse("inverse_dynamics_derivatives"),
+        inverse("inverse_dynamics_hydro_derivatives"),
+        forward("forward_dynamics_derivatives"),
+        forward("forward_dynamics_hydro_derivatives"),
+    ]
+    .into_iter()
+    .collect()
 }

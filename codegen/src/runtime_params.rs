@@ -2,8 +2,8 @@
 //! constructor validates its inputs and computes every parameter-only constant once, so a
 //! dynamics call costs what a baked call costs plus loads.
 
-use crate::value::lit;
 use crate::EmitError;
+use crate::value::lit;
 use models::Derivation;
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -133,26 +133,7 @@ pub(crate) fn runtime_params(
     support: &TokenStream,
     general: &[crate::general::Constant],
 ) -> Result<TokenStream, EmitError> {
-    let mut names: HashMap<Symbol, TokenStream> = HashMap::new();
-    for chain in [&d.chain, &d.absolute.chain] {
-        for i in 0..n {
-            let il = lit(i);
-            names.insert(chain.mass[i], quote!(links[#il].mass));
-            names.insert(chain.inertia[i], quote!(links[#il].inertia));
-            names.insert(chain.length[i], quote!(links[#il].length));
-            names.insert(chain.centroid[i], quote!(links[#il].centroid));
-        }
-    }
-    let h = &d.hydro.symbols;
-    for k in 0..n {
-        let kl = lit(k);
-        names.insert(h.moment0[k], quote!(moments[#kl].m0));
-        names.insert(h.moment1[k], quote!(moments[#kl].m1));
-        names.insert(h.moment2[k], quote!(moments[#kl].m2));
-        names.insert(h.start[k], quote!(moments[#kl].start));
-        names.insert(h.end[k], quote!(moments[#kl].end));
-    }
-    names.insert(h.speed, quote!(speed));
+    let names = parameter_names(d, n);
     // Every table entry goes into one pool; the outputs come back in push order.
     let mut exprs = ParamExprs::new(&names);
     let mut mu_index = Vec::new();
@@ -211,6 +192,7 @@ pub(crate) fn runtime_params(
     let [lambda_theta, omega_theta, stiffness_theta] =
         table_index.map(|t| rows(t.into_iter().map(|i| out[i].clone()).collect()));
     let (nl, n2l) = (lit(n), lit(2 * n));
+    let relative = relative_tables(support, n);
     Ok(quote! {
         /// A validated parameter set with every parameter-only constant precomputed,
         /// so each dynamics call costs what a baked call costs plus loads.
@@ -250,88 +232,7 @@ pub(crate) fn runtime_params(
                 let lambda_theta: [[f64; #nl]; #nl] = #lambda_theta;
                 let omega_theta: [[f64; #nl]; #nl] = #omega_theta;
                 let stiffness_theta: [[f64; #nl]; #nl] = #stiffness_theta;
-                // Back to relative angles (θ = T q, T lower triangular of ones):
-                // (Tᵀ X)_ij = Σ_(l≥i) X_lj and (X T)_ij = Σ_(k≥j) X_ik, as suffix sums.
-                let rows_summed = |x: [[f64; #nl]; #nl]| {
-                    let mut y = x;
-                    for i in (0..#nl - 1).rev() {
-                        for j in 0..#nl {
-                            y[i][j] += y[i + 1][j];
-                        }
-                    }
-                    y
-                };
-                let columns_summed = |x: [[f64; #nl]; #nl]| {
-                    let mut y = x;
-                    for row in &mut y {
-                        for j in (0..#nl - 1).rev() {
-                            row[j] += row[j + 1];
-                        }
-                    }
-                    y
-                };
-                let lambda = columns_summed(rows_summed(lambda_theta));
-                let omega = rows_summed(omega_theta);
-                let stiffness = rows_summed(stiffness_theta);
-                // M = Λ + H(0) = Tᵀ (Λ^θ + M^θ(0)) T, with M^θ(0) the diagonal and μ.
-                let mut mass_theta = lambda_theta;
-                for (l, row) in mass_theta.iter_mut().enumerate() {
-                    for (k, m) in row.iter_mut().enumerate() {
-                        *m += if l == k { diagonal[l] } else { mu[l][k] };
-                    }
-                }
-                let mass_linear = columns_summed(rows_summed(mass_theta));
-                // Cholesky factor of M, then A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹].
-                let mut chol = [[0.0; #nl]; #nl];
-                for j in 0..#nl {
-                    let mut d = mass_linear[j][j];
-                    for k in 0..j {
-                        d -= chol[j][k] * chol[j][k];
-                    }
-                    if !(d > 0.0) || !d.is_finite() {
-                        return Err(#support::ParamsError::MassNotPositiveDefinite);
-                    }
-                    let d = sqrt(d);
-                    chol[j][j] = d;
-                    for i in j + 1..#nl {
-                        let mut s = mass_linear[i][j];
-                        for k in 0..j {
-                            s -= chol[i][k] * chol[j][k];
-                        }
-                        chol[i][j] = s / d;
-                    }
-                }
-                let solve = |rhs: [f64; #nl]| -> [f64; #nl] {
-                    let mut y = rhs;
-                    for i in 0..#nl {
-                        for k in 0..i {
-                            y[i] -= chol[i][k] * y[k];
-                        }
-                        y[i] /= chol[i][i];
-                    }
-                    for i in (0..#nl).rev() {
-                        for k in i + 1..#nl {
-                            y[i] -= chol[k][i] * y[k];
-                        }
-                        y[i] /= chol[i][i];
-                    }
-                    y
-                };
-                let mut a = [[0.0; #n2l]; #n2l];
-                let mut b = [[0.0; #nl]; #n2l];
-                for j in 0..#nl {
-                    a[j][#nl + j] = 1.0;
-                    let mut unit = [0.0; #nl];
-                    unit[j] = 1.0;
-                    let col_b = solve(unit);
-                    let col_e = solve(core::array::from_fn(|i| stiffness[i][j]));
-                    let col_o = solve(core::array::from_fn(|i| omega[i][j]));
-                    for i in 0..#nl {
-                        b[#nl + i][j] = col_b[i];
-                        a[#nl + i][j] = -col_e[i];
-                        a[#nl + i][#nl + j] = -col_o[i];
-                    }
-                }
+                #relative
                 Ok(Params { mu, diagonal, lambda, omega, stiffness, lambda_theta, omega_theta, stiffness_theta, mass_linear, a, b, #general_init })
             }
         }
@@ -346,6 +247,123 @@ pub(crate) fn runtime_params(
             r
         }
     })
+}
+
+/// The emitted names of the chain's parameter symbols in `Params::new`: `links[i].mass`
+/// and so on, `moments[k].m0` and so on, and `speed`.
+fn parameter_names(d: &Derivation, n: usize) -> HashMap<Symbol, TokenStream> {
+    let mut names: HashMap<Symbol, TokenStream> = HashMap::new();
+    for chain in [&d.chain, &d.absolute.chain] {
+        for i in 0..n {
+            let il = lit(i);
+            names.insert(chain.mass[i], quote!(links[#il].mass));
+            names.insert(chain.inertia[i], quote!(links[#il].inertia));
+            names.insert(chain.length[i], quote!(links[#il].length));
+            names.insert(chain.centroid[i], quote!(links[#il].centroid));
+        }
+    }
+    let h = &d.hydro.symbols;
+    for k in 0..n {
+        let kl = lit(k);
+        names.insert(h.moment0[k], quote!(moments[#kl].m0));
+        names.insert(h.moment1[k], quote!(moments[#kl].m1));
+        names.insert(h.moment2[k], quote!(moments[#kl].m2));
+        names.insert(h.start[k], quote!(moments[#kl].start));
+        names.insert(h.end[k], quote!(moments[#kl].end));
+    }
+    names.insert(h.speed, quote!(speed));
+    names
+}
+
+/// The statements of `Params::new` after the absolute-angle tables: Λ, Ω and E back in
+/// relative angles, M = Λ + H(0), its Cholesky factor (refusing an M that is not positive
+/// definite) and the state space (A, B).
+fn relative_tables(support: &TokenStream, n: usize) -> TokenStream {
+    let (nl, n2l) = (lit(n), lit(2 * n));
+    quote! {
+        // Back to relative angles (θ = T q, T lower triangular of ones):
+        // (Tᵀ X)_ij = Σ_(l≥i) X_lj and (X T)_ij = Σ_(k≥j) X_ik, as suffix sums.
+        let rows_summed = |x: [[f64; #nl]; #nl]| {
+            let mut y = x;
+            for i in (0..#nl - 1).rev() {
+                for j in 0..#nl {
+                    y[i][j] += y[i + 1][j];
+                }
+            }
+            y
+        };
+        let columns_summed = |x: [[f64; #nl]; #nl]| {
+            let mut y = x;
+            for row in &mut y {
+                for j in (0..#nl - 1).rev() {
+                    row[j] += row[j + 1];
+                }
+            }
+            y
+        };
+        let lambda = columns_summed(rows_summed(lambda_theta));
+        let omega = rows_summed(omega_theta);
+        let stiffness = rows_summed(stiffness_theta);
+        // M = Λ + H(0) = Tᵀ (Λ^θ + M^θ(0)) T, with M^θ(0) the diagonal and μ.
+        let mut mass_theta = lambda_theta;
+        for (l, row) in mass_theta.iter_mut().enumerate() {
+            for (k, m) in row.iter_mut().enumerate() {
+                *m += if l == k { diagonal[l] } else { mu[l][k] };
+            }
+        }
+        let mass_linear = columns_summed(rows_summed(mass_theta));
+        // Cholesky factor of M, then A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹].
+        let mut chol = [[0.0; #nl]; #nl];
+        for j in 0..#nl {
+            let mut d = mass_linear[j][j];
+            for k in 0..j {
+                d -= chol[j][k] * chol[j][k];
+            }
+            if !(d > 0.0) || !d.is_finite() {
+                return Err(#support::ParamsError::MassNotPositiveDefinite);
+            }
+            let d = sqrt(d);
+            chol[j][j] = d;
+            for i in j + 1..#nl {
+                let mut s = mass_linear[i][j];
+                for k in 0..j {
+                    s -= chol[i][k] * chol[j][k];
+                }
+                chol[i][j] = s / d;
+            }
+        }
+        let solve = |rhs: [f64; #nl]| -> [f64; #nl] {
+            let mut y = rhs;
+            for i in 0..#nl {
+                for k in 0..i {
+                    y[i] -= chol[i][k] * y[k];
+                }
+                y[i] /= chol[i][i];
+            }
+            for i in (0..#nl).rev() {
+                for k in i + 1..#nl {
+                    y[i] -= chol[k][i] * y[k];
+                }
+                y[i] /= chol[i][i];
+            }
+            y
+        };
+        let mut a = [[0.0; #n2l]; #n2l];
+        let mut b = [[0.0; #nl]; #n2l];
+        for j in 0..#nl {
+            a[j][#nl + j] = 1.0;
+            let mut unit = [0.0; #nl];
+            unit[j] = 1.0;
+            let col_b = solve(unit);
+            let col_e = solve(core::array::from_fn(|i| stiffness[i][j]));
+            let col_o = solve(core::array::from_fn(|i| omega[i][j]));
+            for i in 0..#nl {
+                b[#nl + i][j] = col_b[i];
+                a[#nl + i][j] = -col_e[i];
+                a[#nl + i][#nl + j] = -col_o[i];
+            }
+        }
+    }
 }
 
 /// The run-time `FloatingParams` type: the floating-base functions' constants, computed by

@@ -42,7 +42,8 @@ pub enum Val {
     },
 }
 
-/// The last multiplication of a product: `left * right`.
+/// The last multiplication of a product: `left * right`, each side as a complete
+/// expression (a sum not parenthesized: the side is an argument of the fused call).
 #[derive(Clone, Debug)]
 pub struct Factors {
     left: TokenStream,
@@ -177,7 +178,8 @@ pub fn lit(i: usize) -> Literal {
 /// multiplied left to right.
 pub fn product(factors: Vec<Val>) -> Val {
     let mut neg = false;
-    let mut toks: Vec<(TokenStream, u32)> = Vec::new();
+    // Each factor as written and whether it is a sum (parenthesized as an operand of `*`).
+    let mut toks: Vec<(TokenStream, bool, u32)> = Vec::new();
     let mut any_one = false;
     for f in factors {
         match f {
@@ -193,14 +195,15 @@ pub fn product(factors: Vec<Val>) -> Val {
                 neg ^= n;
                 if one {
                     any_one = true;
-                } else if compound {
-                    toks.push((quote!((#tok)), ready));
                 } else {
-                    toks.push((tok, ready));
+                    toks.push((tok, compound, ready));
                 }
             }
         }
     }
+    let operand = |(tok, compound): (TokenStream, bool)| {
+        if compound { quote!((#tok)) } else { tok }
+    };
     if toks.is_empty() {
         return if any_one {
             Val::Term {
@@ -216,23 +219,39 @@ pub fn product(factors: Vec<Val>) -> Val {
             Val::Zero
         };
     }
-    let (last, last_ready) = toks.pop().expect("non-empty");
-    let (factors, tok, ready) = if toks.is_empty() {
-        (None, last, last_ready)
-    } else {
-        let mut it = toks.into_iter();
-        let first = it.next().expect("non-empty");
-        let (left, left_ready) = it.fold(first, |(acc, ra), (t, rt)| {
-            (quote!(#acc * #t), ra.max(rt) + MUL)
-        });
-        let ready = left_ready.max(last_ready);
-        let tok = quote!(#left * #last);
-        let factors = Factors {
-            left,
-            right: last,
-            ready,
+    let (last, last_compound, last_ready) = toks.pop().expect("non-empty");
+    if toks.is_empty() {
+        // One factor (times literal ones): the factor itself, a sum still a sum.
+        return Val::Term {
+            neg,
+            tok: last,
+            one: false,
+            compound: last_compound,
+            value: None,
+            ready: last_ready,
+            factors: None,
         };
-        (Some(Box::new(factors)), tok, ready + MUL)
+    }
+    // The left side of the last multiplication as an operand of `*` (its sums
+    // parenthesized) and as a complete expression (a lone sum bare).
+    let left_alone = toks.len() == 1;
+    let mut it = toks.into_iter();
+    let (first, first_compound, first_ready) = it.next().expect("non-empty");
+    let first_bare = first.clone();
+    let (left, left_ready) = it.fold(
+        (operand((first, first_compound)), first_ready),
+        |(acc, ra), (t, c, rt)| {
+            let t = operand((t, c));
+            (quote!(#acc * #t), ra.max(rt) + MUL)
+        },
+    );
+    let ready = left_ready.max(last_ready);
+    let right = operand((last.clone(), last_compound));
+    let tok = quote!(#left * #right);
+    let factors = Factors {
+        left: if left_alone { first_bare } else { left },
+        right: last,
+        ready,
     };
     Val::Term {
         neg,
@@ -240,8 +259,8 @@ pub fn product(factors: Vec<Val>) -> Val {
         one: false,
         compound: false,
         value: None,
-        ready,
-        factors,
+        ready: ready + MUL,
+        factors: Some(Box::new(factors)),
     }
 }
 
@@ -446,5 +465,27 @@ mod tests {
         );
         // A plain sum stays a sum.
         assert_eq!(show(&sum(vec![v("a"), v("b")])), "a + b");
+        // A sum is parenthesized as an operand of `*`, not as an argument of the fused
+        // call (where parentheses would be redundant).
+        let ab_sum = || sum(vec![v("a"), v("b")]);
+        assert_eq!(show(&product(vec![ab_sum(), v("c")])), "(a + b) * c");
+        assert_eq!(
+            show(&sum(vec![product(vec![v("c"), ab_sum()]), v("d")])),
+            "mul_add (c , a + b , d)"
+        );
+        assert_eq!(
+            show(&sum(vec![product(vec![ab_sum(), v("c")]), v("d")])),
+            "mul_add (a + b , c , d)"
+        );
+        // A longer left side keeps its products' parentheses.
+        assert_eq!(
+            show(&sum(vec![product(vec![ab_sum(), v("e"), v("c")]), v("d")])),
+            "mul_add ((a + b) * e , c , d)"
+        );
+        // A lone sum times literal ones is still a sum: negated, it is parenthesized.
+        assert_eq!(
+            show(&product(vec![Val::constant(-1.0), ab_sum()])),
+            "- (a + b)"
+        );
     }
 }

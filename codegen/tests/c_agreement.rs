@@ -17,19 +17,13 @@ use c_harness::{
     Case, Rng, Trig, compiler, differences, forebody, identical, mutate_first_literal,
     random_parameters, run_c,
 };
-use codegen::{Base, GeneralFunction, ParamMode, Parameters, Request, Support};
+use codegen::{Base, GeneralFunction, ParamMode, Parameters, Request};
 
 fn request(module: &str, links: usize, params: ParamMode, base: Base) -> Request {
-    Request {
-        module: module.into(),
-        links,
-        params,
-        functions: vec![],
-        origin: format!("the test case `{module}`"),
-        support: Support::Crate,
-        general: GeneralFunction::ALL.to_vec(),
-        base,
-    }
+    Request::new(module, links, params)
+        .with_origin(format!("the test case `{module}`"))
+        .with_general(GeneralFunction::ALL)
+        .with_base(base)
 }
 
 fn vcuuv() -> Parameters {

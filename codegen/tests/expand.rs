@@ -1,6 +1,6 @@
 //! The library side of `planar_chain!`: error reporting and the operation budget.
 
-use codegen::{Function, ParamMode, Parameters, Request, Support, emit, expand};
+use codegen::{Function, ParamMode, Parameters, Request, emit, expand};
 use quote::quote;
 
 fn error_text(tokens: proc_macro2::TokenStream) -> String {
@@ -34,32 +34,14 @@ fn duplicate_keys_are_rejected() {
 
 #[test]
 fn too_many_links_is_an_emit_error() {
-    let req = Request {
-        module: "x".into(),
-        links: 17,
-        params: ParamMode::Runtime,
-        functions: vec![],
-        origin: "test".into(),
-        support: Support::Crate,
-        general: vec![],
-        base: codegen::Base::Fixed,
-    };
+    let req = Request::new("x", 17, ParamMode::Runtime).with_origin("test");
     assert!(matches!(emit(&req), Err(codegen::EmitError::Links(17))));
 }
 
 #[test]
 fn a_keyword_or_non_identifier_module_name_is_an_error_not_a_panic() {
     for name in ["fn", "self", "match", "2fast", "a-b", ""] {
-        let req = Request {
-            module: name.into(),
-            links: 2,
-            params: ParamMode::Runtime,
-            functions: vec![],
-            origin: "test".into(),
-            support: Support::Crate,
-            general: vec![],
-            base: codegen::Base::Fixed,
-        };
+        let req = Request::new(name, 2, ParamMode::Runtime).with_origin("test");
         assert!(
             matches!(emit(&req), Err(codegen::EmitError::ModuleName(ref n)) if n == name),
             "{name}"
@@ -75,22 +57,15 @@ fn a_keyword_or_non_identifier_module_name_is_an_error_not_a_panic() {
 #[test]
 fn vcuuv_operation_budget() {
     let v = geometry::Vehicle::vcuuv();
-    let req = Request {
-        module: "vcuuv".into(),
-        links: 4,
-        params: ParamMode::Baked(Parameters::from_vehicle(&v)),
-        functions: vec![
+    let req = Request::new("vcuuv", 4, ParamMode::Baked(Parameters::from_vehicle(&v)))
+        .with_functions([
             Function::Inertia,
             Function::Coriolis,
             Function::InertiaAndCoriolis,
             Function::ForwardDynamics,
             Function::ForwardDynamicsHydro,
-        ],
-        origin: "test".into(),
-        support: Support::Crate,
-        general: vec![],
-        base: codegen::Base::Fixed,
-    };
+        ])
+        .with_origin("test");
     let e = emit(&req).unwrap();
     let get = |name: &str| e.stats.iter().find(|(f, _)| f == name).unwrap().1;
     let (h, c, hc) = (get("inertia"), get("coriolis"), get("inertia_and_coriolis"));
@@ -133,15 +108,11 @@ fn floating_base_inputs_and_emission() {
         "the stub has the floating functions"
     );
     let v = geometry::Vehicle::vcuuv();
-    let request = |base| Request {
-        module: "vcuuv".into(),
-        links: 4,
-        params: ParamMode::Baked(Parameters::from_vehicle(&v)),
-        functions: vec![Function::Inertia],
-        origin: "test".into(),
-        support: Support::Crate,
-        general: vec![],
-        base,
+    let request = |base| {
+        Request::new("vcuuv", 4, ParamMode::Baked(Parameters::from_vehicle(&v)))
+            .with_functions([Function::Inertia])
+            .with_origin("test")
+            .with_base(base)
     };
     assert!(matches!(
         emit(&request(codegen::Base::Floating(None))),

@@ -55,7 +55,7 @@ fn vcuuv_snapshot_is_current() {
 
 /// The snapshot is compiled too: it is included here as a module and must agree
 /// with the macro's expansion numerically (so it is real, compiling code).
-#[allow(dead_code, unused_parens, clippy::type_complexity)] // only a few functions are exercised here; all are compiled.
+#[allow(dead_code, clippy::type_complexity)] // only a few functions are exercised here; all are compiled.
 mod snapshot {
     include!("../snapshots/vcuuv.rs");
 }

@@ -22,7 +22,7 @@ use std::f64::consts::FRAC_PI_4;
 use verify::{Chain, LinkParams, ebt_matrices, ebt_torque, mass_matrix};
 
 /// The committed snapshot of the baked VCUUV module, compiled from its text.
-#[allow(dead_code, clippy::all, unused_parens)] // only the `Dynamics` value is exercised here
+#[allow(dead_code, clippy::all)] // only the `Dynamics` value is exercised here
 mod snapshot {
     include!("../../generated/snapshots/vcuuv.rs");
 }

@@ -21,7 +21,7 @@ use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 
 /// The committed snapshot of the baked VCUUV module, compiled from its text.
-#[allow(dead_code, clippy::all, unused_parens)] // only the `Dynamics` value is exercised here
+#[allow(dead_code, clippy::all)] // only the `Dynamics` value is exercised here
 mod snapshot {
     include!("../../generated/snapshots/vcuuv.rs");
 }

@@ -17,7 +17,7 @@ use proptest::prelude::*;
 use verify::{Chain, LinkParams, bias_torque, inverse_dynamics, mass_matrix};
 
 /// The committed snapshot of the baked VCUUV module, compiled from its text.
-#[allow(dead_code, clippy::all, unused_parens)] // only the `Dynamics` value is exercised here
+#[allow(dead_code, clippy::all)] // only the `Dynamics` value is exercised here
 mod snapshot {
     include!("../../generated/snapshots/vcuuv.rs");
 }

@@ -378,10 +378,7 @@ pub fn emit_c(
     if !names::is_c_identifier(&prefix) {
         return Err(EmitError::ModuleName(prefix));
     }
-    let rust = crate::emit(&Request {
-        support: Support::Crate,
-        ..request.clone()
-    })?;
+    let rust = crate::emit(&request.clone().with_support(Support::Crate))?;
     let file: syn::File = syn::parse2(rust.tokens)
         .map_err(|e| EmitError::Derivation(format!("emitted code does not parse: {e}")))?;
     let items = file
@@ -603,16 +600,7 @@ mod tests {
     use crate::{Base, Function};
 
     fn request(params: ParamMode, links: usize) -> Request {
-        Request {
-            module: "tail".into(),
-            links,
-            params,
-            functions: vec![],
-            origin: "a test".into(),
-            support: Support::Crate,
-            general: vec![],
-            base: Base::Fixed,
-        }
+        Request::new("tail", links, params).with_origin("a test")
     }
 
     #[test]

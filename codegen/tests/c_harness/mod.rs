@@ -514,11 +514,8 @@ impl Case {
             );
         }
         // The Rust side: the standalone file, with the dynamics interface inlined.
-        let rust = codegen::emit(&Request {
-            support: Support::Inline,
-            ..request.clone()
-        })
-        .expect("Rust emission");
+        let rust =
+            codegen::emit(&request.clone().with_support(Support::Inline)).expect("Rust emission");
         let text = codegen::render_file(&rust.tokens, &[]).expect("render");
         std::fs::write(dir.join("module.rs"), text).unwrap();
         std::fs::write(
