@@ -253,23 +253,13 @@ pub fn expand(input: TokenStream) -> TokenStream {
         }
         None => links.is_some(),
     };
-    let mut wanted = Vec::new();
-    for f in functions.iter().flatten() {
-        match Function::from_name(&f.to_string()) {
-            Some(func) => wanted.push(func),
-            None => errors.push(syn::Error::new(
-                f.span(),
-                format!(
-                    "unknown function `{f}`; available: {}",
-                    Function::ALL
-                        .iter()
-                        .map(|f| f.name())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            )),
-        }
-    }
+    let wanted = named(
+        functions.iter().flatten(),
+        Function::from_name,
+        "unknown function",
+        &Function::ALL.map(Function::name),
+        &mut errors,
+    );
     // `base = floating`: the forebody comes from the geometry when baked, at run time otherwise.
     let floating = match &base {
         Some(b) if b == "floating" => Some(b),
@@ -283,26 +273,76 @@ pub fn expand(input: TokenStream) -> TokenStream {
         }
         None => None,
     };
-    let mut general_wanted = Vec::new();
-    for f in general.iter().flatten() {
-        match crate::GeneralFunction::from_name(&f.to_string()) {
-            Some(func) => general_wanted.push(func),
-            None => errors.push(syn::Error::new(
-                f.span(),
-                format!(
-                    "no general-path function `{f}`; available: {}",
-                    crate::GeneralFunction::ALL
-                        .iter()
-                        .map(|f| f.name())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            )),
+    let general_wanted = named(
+        general.iter().flatten(),
+        crate::GeneralFunction::from_name,
+        "no general-path function",
+        &crate::GeneralFunction::ALL.map(crate::GeneralFunction::name),
+        &mut errors,
+    );
+    let wanted = Wanted {
+        name: &name,
+        runtime,
+        functions: wanted,
+        general: general_wanted,
+        floating,
+    };
+    let (request, tracked) = match request(geometry.as_ref(), links.as_ref(), &wanted, &mut errors)
+    {
+        Some((span, request, tracked)) => (Some((span, request)), tracked),
+        None => (None, None),
+    };
+    if let Some(e) = errors.0 {
+        let err = e.to_compile_error();
+        let stub = stub(&name, runtime);
+        return quote!(#err #stub);
+    }
+    let Some((span, request)) = request else {
+        return stub(&name, runtime);
+    };
+    match emit(&request) {
+        Ok(emitted) => {
+            let tokens = emitted.tokens;
+            match tracked {
+                // Make the invoking crate rebuild when the geometry file changes.
+                Some(path) => quote! {
+                    #tokens
+                    const _: &[u8] = include_bytes!(#path);
+                },
+                None => tokens,
+            }
+        }
+        Err(e) => {
+            let err = syn::Error::new(span, e.to_string()).to_compile_error();
+            let stub = stub(&name, runtime);
+            quote!(#err #stub)
         }
     }
+}
+
+/// What an invocation asks for besides its chain: the module name, the parameter mode,
+/// the functions and the base.
+struct Wanted<'a> {
+    name: &'a Ident,
+    runtime: bool,
+    functions: Vec<Function>,
+    general: Vec<crate::GeneralFunction>,
+    floating: Option<&'a Ident>,
+}
+
+/// The request of an invocation with `geometry` or `links` (exactly one), its span for
+/// emission errors, and the geometry file to track; `None` with the problems in `errors`.
+fn request(
+    geometry: Option<&LitStr>,
+    links: Option<&LitInt>,
+    wanted: &Wanted<'_>,
+    errors: &mut Errors,
+) -> Option<(Span, Request, Option<String>)> {
     let mut request = None;
     let mut tracked = None;
-    match (&geometry, &links) {
+    let (name, runtime, floating) = (wanted.name, wanted.runtime, wanted.floating);
+    let (general_wanted, wanted) = (&wanted.general, &wanted.functions);
+    match (geometry, links) {
         (Some(g), Some(l)) => {
             errors.push(syn::Error::new(
                 l.span(),
@@ -372,30 +412,27 @@ pub fn expand(input: TokenStream) -> TokenStream {
             }
         }
     }
-    if let Some(e) = errors.0 {
-        let err = e.to_compile_error();
-        let stub = stub(&name, runtime);
-        return quote!(#err #stub);
-    }
-    let Some((span, request)) = request else {
-        return stub(&name, runtime);
-    };
-    match emit(&request) {
-        Ok(emitted) => {
-            let tokens = emitted.tokens;
-            match tracked {
-                // Make the invoking crate rebuild when the geometry file changes.
-                Some(path) => quote! {
-                    #tokens
-                    const _: &[u8] = include_bytes!(#path);
-                },
-                None => tokens,
-            }
-        }
-        Err(e) => {
-            let err = syn::Error::new(span, e.to_string()).to_compile_error();
-            let stub = stub(&name, runtime);
-            quote!(#err #stub)
+    request.map(|(span, r)| (span, r, tracked))
+}
+
+/// The items `names` names (`lookup` finds each by name), an error `unknown` on each
+/// other name listing the `available` ones.
+fn named<'a, T>(
+    names: impl Iterator<Item = &'a Ident>,
+    lookup: impl Fn(&str) -> Option<T>,
+    unknown: &str,
+    available: &[&str],
+    errors: &mut Errors,
+) -> Vec<T> {
+    let mut out = Vec::new();
+    for f in names {
+        match lookup(&f.to_string()) {
+            Some(x) => out.push(x),
+            None => errors.push(syn::Error::new(
+                f.span(),
+                format!("{unknown} `{f}`; available: {}", available.join(", ")),
+            )),
         }
     }
+    out
 }
