@@ -113,48 +113,7 @@ pub fn translate(
 ) -> Result<Translated, EmitError> {
     let rust_name = sig.ident.to_string();
     let fail = |p: String| error(&rust_name, p);
-    // Inputs: `name: &[f64; n]` or `name: f64`, `_name` when the body does not read it.
-    let mut inputs = Vec::new();
-    let mut has_self = false;
-    for arg in &sig.inputs {
-        match arg {
-            syn::FnArg::Receiver(_) => has_self = true,
-            syn::FnArg::Typed(t) => {
-                let name = match &*t.pat {
-                    Pat::Ident(i) => i.ident.to_string(),
-                    _ => return Err(fail("an argument that is not a plain name".into())),
-                };
-                let name = name.trim_start_matches('_').to_string();
-                let shape = shape_of(&t.ty, aliases)
-                    .ok_or_else(|| fail(format!("argument `{name}` is not an f64 array")))?;
-                inputs.push(CArgument { name, shape });
-            }
-        }
-    }
-    if has_self != receiver.is_some() {
-        return Err(fail("a method outside a parameter struct".into()));
-    }
-    // Outputs: the returned array, or each array of a returned tuple.
-    let returned: Vec<&Type> = match &sig.output {
-        syn::ReturnType::Type(_, ty) => match &**ty {
-            Type::Tuple(t) => t.elems.iter().collect(),
-            ty => vec![ty],
-        },
-        syn::ReturnType::Default => return Err(fail("no returned value".into())),
-    };
-    let output_names = names::outputs(&rust_name, returned.len());
-    let mut outputs = Vec::new();
-    for (ty, name) in returned.iter().zip(output_names) {
-        let shape = shape_of(ty, aliases)
-            .filter(|s| !s.is_empty())
-            .ok_or_else(|| fail("a returned value that is not an f64 array".into()))?;
-        let name = if inputs.iter().any(|i| i.name == name) {
-            format!("{name}_out")
-        } else {
-            name
-        };
-        outputs.push(CArgument { name, shape });
-    }
+    let (inputs, outputs) = arguments(sig, aliases, receiver, &fail)?;
     // Names in scope: the arguments, then each local (renamed where C reserves it).
     let mut scope_names: HashMap<String, String> = HashMap::new();
     let mut taken: BTreeSet<String> = BTreeSet::new();
@@ -203,44 +162,9 @@ pub fn translate(
                 lines.push(Line::Local(c, value));
             }
             Pat::Slice(pairs) => {
-                // `let [[s2, c2], …] = sin_cos([q[1], …]);`
-                let angles = match &**init {
-                    Expr::Call(call) if matches!(&*call.func, Expr::Path(p) if p.path.is_ident("sin_cos")) => {
-                        match call.args.first() {
-                            Some(Expr::Array(a)) if call.args.len() == 1 => {
-                                a.elems.iter().collect::<Vec<_>>()
-                            }
-                            _ => return Err(fail("a `sin_cos` call without an array".into())),
-                        }
-                    }
-                    _ => {
-                        return Err(fail(
-                            "an array pattern bound to other than `sin_cos`".into(),
-                        ));
-                    }
-                };
-                if angles.len() != pairs.elems.len() {
-                    return Err(fail("a `sin_cos` pattern of another length".into()));
-                }
-                let angles = angles
-                    .iter()
-                    .map(|a| CExpr::from_rust(a, &scope))
-                    .collect::<Result<Vec<_>, _>>()?;
                 let mut bound = Vec::new();
-                for (angle, pair) in angles.into_iter().zip(&pairs.elems) {
+                for (angle, names_of_pair) in sin_cos_pattern(init, pairs, &scope, &fail)? {
                     angle.count(&mut count);
-                    let names_of_pair = match pair {
-                        Pat::Slice(p) if p.elems.len() == 2 => p
-                            .elems
-                            .iter()
-                            .map(|e| match e {
-                                Pat::Ident(i) => Ok(Some(i.ident.to_string())),
-                                Pat::Wild(_) => Ok(None),
-                                _ => Err(fail("a `sin_cos` pattern of other than names".into())),
-                            })
-                            .collect::<Result<Vec<_>, _>>()?,
-                        _ => return Err(fail("a `sin_cos` pattern of other than pairs".into())),
-                    };
                     let mut cnames = Vec::new();
                     for (k, n) in names_of_pair.into_iter().enumerate() {
                         let rust = n.unwrap_or_else(|| {
@@ -263,56 +187,19 @@ pub fn translate(
             _ => return Err(fail("a `let` pattern the C emitter does not know".into())),
         }
     }
-    // The result: one array expression per output, shaped like the output.
-    let results: Vec<&Expr> = match (tail, outputs.len()) {
-        (Expr::Tuple(t), n) if n > 1 && t.elems.len() == n => t.elems.iter().collect(),
-        (e, 1) => vec![e],
-        _ => {
-            return Err(fail(
-                "a result that does not match the returned type".into(),
-            ));
-        }
-    };
     let scope = Scope {
         names: &scope_names,
         receiver: receiver.map(|r| r.name),
         pointers: &pointers,
     };
     let input_names: Vec<String> = inputs.iter().map(|a| a.name.clone()).collect();
-    let mut stores = Vec::new();
-    for (value, out) in results.iter().zip(&outputs) {
-        let mut entries = Vec::new();
-        flatten(value, &out.shape, &mut Vec::new(), &mut entries)
-            .map_err(|p| fail(format!("output `{}`: {p}", out.name)))?;
-        for (index, e) in entries {
-            let v = CExpr::from_rust(e, &scope)?;
-            v.count(&mut count);
-            let target = format!(
-                "{}{}",
-                out.name,
-                index.iter().map(|i| format!("[{i}]")).collect::<String>()
-            );
-            stores.push((target, index, v));
-        }
-    }
-    // Every input is read before the first store, so an output may share its memory with
-    // an input: a stored value that still reads an input is computed into a local first.
-    for (target, index, v) in &mut stores {
-        if v.reads_any(&input_names) {
-            let out = target.split('[').next().unwrap_or_default().to_string();
-            let rust = format!(
-                "{out}_{}",
-                index
-                    .iter()
-                    .map(|i| i.to_string())
-                    .collect::<Vec<_>>()
-                    .join("_")
-            );
-            let c = fresh(&rust, &mut taken);
-            lines.push(Line::Local(c.clone(), std::mem::replace(v, CExpr::Var(c))));
-        }
-    }
-    lines.extend(stores.into_iter().map(|(t, _, v)| Line::Store(t, v)));
+    let stores = Stores {
+        outputs: &outputs,
+        scope: &scope,
+        inputs: &input_names,
+        fail: &fail,
+    };
+    stores.push(tail, &mut count, &mut taken, &mut lines)?;
     // Arguments the body never reads are cast to void (-Wunused-parameter).
     let mut unread = Vec::new();
     let all: Vec<&CExpr> = lines
@@ -337,7 +224,203 @@ pub fn translate(
             unread.push(a.clone());
         }
     }
-    // Text.
+    let (prototype, def) = text(c_name, doc, receiver, &inputs, &outputs, &unread, &lines);
+    Ok(Translated {
+        function: CFunction {
+            name: c_name.to_string(),
+            rust_name,
+            method_of: receiver.map(|r| r.ty.to_string()),
+            inputs,
+            outputs,
+            ops: count,
+        },
+        prototype,
+        definition: def,
+        helpers,
+    })
+}
+
+/// The stores of a function's result into its outputs.
+struct Stores<'a> {
+    /// The outputs, in order.
+    outputs: &'a [CArgument],
+    /// The names in scope after the body.
+    scope: &'a Scope<'a>,
+    /// The C names of the inputs.
+    inputs: &'a [String],
+    /// The error of the function being translated.
+    fail: &'a dyn Fn(String) -> EmitError,
+}
+
+impl Stores<'_> {
+    /// Appends to `lines` the stores of the result `tail`, one per output entry, after a
+    /// local for each stored value that still reads an input.
+    fn push(
+        &self,
+        tail: &Expr,
+        count: &mut OpCount,
+        taken: &mut BTreeSet<String>,
+        lines: &mut Vec<Line>,
+    ) -> Result<(), EmitError> {
+        // The result: one array expression per output, shaped like the output.
+        let results: Vec<&Expr> = match (tail, self.outputs.len()) {
+            (Expr::Tuple(t), n) if n > 1 && t.elems.len() == n => t.elems.iter().collect(),
+            (e, 1) => vec![e],
+            _ => {
+                return Err((self.fail)(
+                    "a result that does not match the returned type".into(),
+                ));
+            }
+        };
+        let mut stores = Vec::new();
+        for (value, out) in results.iter().zip(self.outputs) {
+            let mut entries = Vec::new();
+            flatten(value, &out.shape, &mut Vec::new(), &mut entries)
+                .map_err(|p| (self.fail)(format!("output `{}`: {p}", out.name)))?;
+            for (index, e) in entries {
+                let v = CExpr::from_rust(e, self.scope)?;
+                v.count(count);
+                let target = format!(
+                    "{}{}",
+                    out.name,
+                    index.iter().map(|i| format!("[{i}]")).collect::<String>()
+                );
+                stores.push((target, index, v));
+            }
+        }
+        // Every input is read before the first store, so an output may share its memory with
+        // an input: a stored value that still reads an input is computed into a local first.
+        for (target, index, v) in &mut stores {
+            if v.reads_any(self.inputs) {
+                let out = target.split('[').next().unwrap_or_default().to_string();
+                let rust = format!(
+                    "{out}_{}",
+                    index
+                        .iter()
+                        .map(|i| i.to_string())
+                        .collect::<Vec<_>>()
+                        .join("_")
+                );
+                let c = fresh(&rust, taken);
+                lines.push(Line::Local(c.clone(), std::mem::replace(v, CExpr::Var(c))));
+            }
+        }
+        lines.extend(stores.into_iter().map(|(t, _, v)| Line::Store(t, v)));
+        Ok(())
+    }
+}
+
+/// The angles of `let [[s2, c2], …] = sin_cos([q[1], …]);` (`init` bound to `pairs`),
+/// each with the Rust names of its sine and cosine (`None` for `_`).
+fn sin_cos_pattern(
+    init: &Expr,
+    pairs: &syn::PatSlice,
+    scope: &Scope<'_>,
+    fail: &dyn Fn(String) -> EmitError,
+) -> Result<Vec<(CExpr, Vec<Option<String>>)>, EmitError> {
+    let angles = match init {
+        Expr::Call(call) if matches!(&*call.func, Expr::Path(p) if p.path.is_ident("sin_cos")) => {
+            match call.args.first() {
+                Some(Expr::Array(a)) if call.args.len() == 1 => a.elems.iter().collect::<Vec<_>>(),
+                _ => return Err(fail("a `sin_cos` call without an array".into())),
+            }
+        }
+        _ => {
+            return Err(fail(
+                "an array pattern bound to other than `sin_cos`".into(),
+            ));
+        }
+    };
+    if angles.len() != pairs.elems.len() {
+        return Err(fail("a `sin_cos` pattern of another length".into()));
+    }
+    let angles = angles
+        .iter()
+        .map(|a| CExpr::from_rust(a, scope))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut out = Vec::new();
+    for (angle, pair) in angles.into_iter().zip(&pairs.elems) {
+        let names_of_pair = match pair {
+            Pat::Slice(p) if p.elems.len() == 2 => p
+                .elems
+                .iter()
+                .map(|e| match e {
+                    Pat::Ident(i) => Ok(Some(i.ident.to_string())),
+                    Pat::Wild(_) => Ok(None),
+                    _ => Err(fail("a `sin_cos` pattern of other than names".into())),
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+            _ => return Err(fail("a `sin_cos` pattern of other than pairs".into())),
+        };
+        out.push((angle, names_of_pair));
+    }
+    Ok(out)
+}
+
+/// The inputs and outputs of the Rust function `sig`: each argument `name: &[f64; n]` or
+/// `name: f64` (`_name` when the body does not read it), each returned array (of a tuple
+/// too), an output named like an input taking `_out`.
+fn arguments(
+    sig: &syn::Signature,
+    aliases: &Aliases,
+    receiver: Option<&Receiver<'_>>,
+    fail: &dyn Fn(String) -> EmitError,
+) -> Result<(Vec<CArgument>, Vec<CArgument>), EmitError> {
+    let mut inputs = Vec::new();
+    let mut has_self = false;
+    for arg in &sig.inputs {
+        match arg {
+            syn::FnArg::Receiver(_) => has_self = true,
+            syn::FnArg::Typed(t) => {
+                let name = match &*t.pat {
+                    Pat::Ident(i) => i.ident.to_string(),
+                    _ => return Err(fail("an argument that is not a plain name".into())),
+                };
+                let name = name.trim_start_matches('_').to_string();
+                let shape = shape_of(&t.ty, aliases)
+                    .ok_or_else(|| fail(format!("argument `{name}` is not an f64 array")))?;
+                inputs.push(CArgument { name, shape });
+            }
+        }
+    }
+    if has_self != receiver.is_some() {
+        return Err(fail("a method outside a parameter struct".into()));
+    }
+    // Outputs: the returned array, or each array of a returned tuple.
+    let returned: Vec<&Type> = match &sig.output {
+        syn::ReturnType::Type(_, ty) => match &**ty {
+            Type::Tuple(t) => t.elems.iter().collect(),
+            ty => vec![ty],
+        },
+        syn::ReturnType::Default => return Err(fail("no returned value".into())),
+    };
+    let output_names = names::outputs(&sig.ident.to_string(), returned.len());
+    let mut outputs = Vec::new();
+    for (ty, name) in returned.iter().zip(output_names) {
+        let shape = shape_of(ty, aliases)
+            .filter(|s| !s.is_empty())
+            .ok_or_else(|| fail("a returned value that is not an f64 array".into()))?;
+        let name = if inputs.iter().any(|i| i.name == name) {
+            format!("{name}_out")
+        } else {
+            name
+        };
+        outputs.push(CArgument { name, shape });
+    }
+    Ok((inputs, outputs))
+}
+
+/// The prototype and the definition of the C function `c_name` with the body `lines`,
+/// the never-read arguments `unread` cast to void.
+fn text(
+    c_name: &str,
+    doc: &str,
+    receiver: Option<&Receiver<'_>>,
+    inputs: &[CArgument],
+    outputs: &[CArgument],
+    unread: &[String],
+    lines: &[Line],
+) -> (String, String) {
     let mut params = Vec::new();
     if let Some(r) = receiver {
         params.push(format!("const {} *{}", r.ty, r.name));
@@ -350,10 +433,10 @@ pub fn translate(
         params.join(", ")
     };
     let prototype = format!("void {c_name}({params})");
-    let mut def = comment(&function_doc(doc, &outputs), "");
+    let mut def = comment(&function_doc(doc, outputs), "");
     def.push_str(&prototype);
     def.push_str("\n{\n");
-    for a in &unread {
+    for a in unread {
         def.push_str(&format!("    (void){a};\n"));
     }
     let mut k = 0;
@@ -394,19 +477,7 @@ pub fn translate(
         k += 1;
     }
     def.push_str("}\n");
-    Ok(Translated {
-        function: CFunction {
-            name: c_name.to_string(),
-            rust_name,
-            method_of: receiver.map(|r| r.ty.to_string()),
-            inputs,
-            outputs,
-            ops: count,
-        },
-        prototype,
-        definition: def,
-        helpers,
-    })
+    (prototype, def)
 }
 
 /// A C name for the Rust local `rust`: the same unless C reserves it or it is taken, then
