@@ -360,6 +360,156 @@ typedef struct fishdyn_params_error {
 #endif
 ";
 
+/// The shapes of the module's type aliases (`Matrix` and kin), which signatures name.
+fn aliases_of(items: &[syn::Item]) -> Aliases {
+    let mut aliases = Aliases::new();
+    for item in items {
+        if let syn::Item::Type(t) = item
+            && let Some(shape) = function::shape_of(&t.ty, &aliases)
+        {
+            aliases.insert(t.ident.to_string(), shape);
+        }
+    }
+    aliases
+}
+
+/// The module's parameter structs (`Params`, `FloatingParams`), by Rust name.
+fn structs_of(
+    items: &[syn::Item],
+    prefix: &str,
+    aliases: &Aliases,
+) -> Result<std::collections::HashMap<String, params::Struct>, EmitError> {
+    let mut structs = std::collections::HashMap::new();
+    for item in items {
+        if let syn::Item::Struct(s) = item
+            && is_pub(&s.vis)
+            && !s.fields.is_empty()
+        {
+            let st = params::structure(s, prefix, doc_of(&s.attrs), aliases)?;
+            structs.insert(st.rust.clone(), st);
+        }
+    }
+    Ok(structs)
+}
+
+/// The header's typedef of the parameter struct `st` and the prototype of its init
+/// function `init` with its comment from `doc`.
+fn init_declaration(st: &params::Struct, init: &params::Init, doc: &str) -> String {
+    let mut out = String::from("\n");
+    out.push_str(&params::typedef(st, &init.init.name));
+    out.push('\n');
+    out.push_str(&comment(&params::init_doc(doc), ""));
+    out.push_str(&init.prototype);
+    out.push_str(";\n");
+    out
+}
+
+/// An error for a parameter struct without its constructor `new` among `inits`.
+fn check_constructors(
+    structs: &std::collections::HashMap<String, params::Struct>,
+    inits: &[CInit],
+) -> Result<(), EmitError> {
+    for s in structs.values() {
+        if !inits.iter().any(|i| i.rust_type == s.rust) {
+            return Err(EmitError::Derivation(format!(
+                "C emission: the parameter struct `{}` has no constructor `new`",
+                s.rust
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// An error for a public item the C emitter does not know (a private one is the module's
+/// own helper and needs no C).
+fn refuse_public(item: &syn::Item) -> Result<(), EmitError> {
+    let public = match item {
+        syn::Item::Fn(f) => is_pub(&f.vis),
+        syn::Item::Const(c) => is_pub(&c.vis),
+        syn::Item::Static(s) => is_pub(&s.vis),
+        syn::Item::Mod(m) => is_pub(&m.vis),
+        syn::Item::Enum(e) => is_pub(&e.vis),
+        _ => false,
+    };
+    if public {
+        return Err(EmitError::Derivation(format!(
+            "C emission: a public item the C emitter does not know: `{}`",
+            quote::ToTokens::to_token_stream(item)
+                .to_string()
+                .chars()
+                .take(80)
+                .collect::<String>()
+        )));
+    }
+    Ok(())
+}
+
+/// The text gathered from the module's items: the header's types and declarations, the
+/// source's constants and definitions, and the helpers they call.
+struct Pieces {
+    header_types: String,
+    header_decls: String,
+    source_consts: String,
+    definitions: String,
+    helpers: BTreeSet<String>,
+    init_helpers: BTreeSet<String>,
+}
+
+/// The header and the source file of `request` from its `pieces`, `has_inits` when it has
+/// a parameter struct.
+fn files(
+    request: &Request,
+    comment_lines: &[String],
+    header_file: &str,
+    has_inits: bool,
+    p: &Pieces,
+) -> Result<(String, String), EmitError> {
+    let upper = request.module.to_ascii_uppercase();
+    let n = request.links;
+    let mut top = comment_lines.join("\n");
+    top.push_str("\n\n");
+    top.push_str(&describe(request));
+    let guard = format!("FISHDYN_{upper}_H");
+    let mut header = comment(&format!("{top}\n\n{CONVENTIONS}"), "");
+    header.push_str(&format!("#ifndef {guard}\n#define {guard}\n\n"));
+    header.push_str("#ifdef __cplusplus\nextern \"C\" {\n#endif\n");
+    if has_inits {
+        header.push('\n');
+        header.push_str(SHARED_TYPES);
+    }
+    header.push_str(&p.header_types);
+    header.push_str(&p.header_decls);
+    header.push_str("\n#ifdef __cplusplus\n}\n#endif\n\n");
+    header.push_str(&format!("#endif /* {guard} */\n"));
+    let mut source = comment(&top, "");
+    source.push_str(&format!(
+        "#include \"{header_file}\"\n\n#include <math.h>\n"
+    ));
+    if has_inits {
+        source.push_str("#include <stddef.h>\n#include <stdint.h>\n");
+    }
+    source.push_str(
+        "\n/* The Rust performs no contraction of a*b + c; neither may the C compiler. */\n\
+         #if defined(__clang__)\n#pragma STDC FP_CONTRACT OFF\n#endif\n",
+    );
+    for h in &p.helpers {
+        let text = text::helper(h).ok_or_else(|| {
+            EmitError::Derivation(format!("C emission: no C helper `{h}` for the bodies"))
+        })?;
+        source.push('\n');
+        source.push_str(text);
+    }
+    for h in params::HELPERS {
+        if p.init_helpers.contains(h) {
+            source.push('\n');
+            source.push_str(&params::helper(h, n).expect("a listed helper"));
+        }
+    }
+    source.push_str(&p.source_consts);
+    source.push_str(&p.definitions);
+    Ok((header, source))
+}
+
 /// Emits the module of `request` as C: the header and the source, with `comment` (what
 /// produced the files) at the top of both, the source including the header as
 /// `header_file` (its file name, e.g. `tail.h`).
@@ -391,15 +541,7 @@ pub fn emit_c(
         .ok_or_else(|| EmitError::Derivation("the emitted module is missing".into()))?;
     let upper = prefix.to_ascii_uppercase();
     let n = request.links;
-    // Type aliases first: signatures name them.
-    let mut aliases = Aliases::new();
-    for item in items {
-        if let syn::Item::Type(t) = item
-            && let Some(shape) = function::shape_of(&t.ty, &aliases)
-        {
-            aliases.insert(t.ident.to_string(), shape);
-        }
-    }
+    let aliases = aliases_of(items);
     let mut functions = Vec::new();
     let mut inits = Vec::new();
     let mut constants = Vec::new();
@@ -409,16 +551,7 @@ pub fn emit_c(
     let mut definitions = String::new();
     let mut helpers: BTreeSet<String> = BTreeSet::new();
     let mut init_helpers: BTreeSet<String> = BTreeSet::new();
-    let mut structs = std::collections::HashMap::new();
-    for item in items {
-        if let syn::Item::Struct(s) = item
-            && is_pub(&s.vis)
-            && !s.fields.is_empty()
-        {
-            let st = params::structure(s, &prefix, doc_of(&s.attrs), &aliases)?;
-            structs.insert(st.rust.clone(), st);
-        }
-    }
+    let structs = structs_of(items, &prefix, &aliases)?;
     let mut add_function = |t: function::Translated,
                             doc: &str,
                             header_decls: &mut String,
@@ -470,12 +603,7 @@ pub fn emit_c(
                     let doc = doc_of(&f.attrs);
                     if name == "new" {
                         let init = params::init(st, f, &doc, n)?;
-                        header_types.push('\n');
-                        header_types.push_str(&params::typedef(st, &init.init.name));
-                        header_types.push('\n');
-                        header_types.push_str(&comment(&params::init_doc(&doc), ""));
-                        header_types.push_str(&init.prototype);
-                        header_types.push_str(";\n");
+                        header_types.push_str(&init_declaration(st, &init, &doc));
                         definitions.push('\n');
                         definitions.push_str(&init.definition);
                         init_helpers.extend(init.helpers);
@@ -513,78 +641,24 @@ pub fn emit_c(
             // The aliases (read above), the parameter structs (with their impl), the unit
             // `Model`, the trait implementation and the private helpers: nothing else.
             syn::Item::Type(_) | syn::Item::Impl(_) | syn::Item::Struct(_) => {}
-            item => {
-                let public = match item {
-                    syn::Item::Fn(f) => is_pub(&f.vis),
-                    syn::Item::Const(c) => is_pub(&c.vis),
-                    syn::Item::Static(s) => is_pub(&s.vis),
-                    syn::Item::Mod(m) => is_pub(&m.vis),
-                    syn::Item::Enum(e) => is_pub(&e.vis),
-                    _ => false,
-                };
-                if public {
-                    return Err(EmitError::Derivation(format!(
-                        "C emission: a public item the C emitter does not know: `{}`",
-                        quote::ToTokens::to_token_stream(item)
-                            .to_string()
-                            .chars()
-                            .take(80)
-                            .collect::<String>()
-                    )));
-                }
-            }
+            item => refuse_public(item)?,
         }
     }
-    for s in structs.values() {
-        if !inits.iter().any(|i| i.rust_type == s.rust) {
-            return Err(EmitError::Derivation(format!(
-                "C emission: the parameter struct `{}` has no constructor `new`",
-                s.rust
-            )));
-        }
-    }
-    // The files.
-    let mut top = comment_lines.join("\n");
-    top.push_str("\n\n");
-    top.push_str(&describe(request));
-    let guard = format!("FISHDYN_{upper}_H");
-    let mut header = comment(&format!("{top}\n\n{CONVENTIONS}"), "");
-    header.push_str(&format!("#ifndef {guard}\n#define {guard}\n\n"));
-    header.push_str("#ifdef __cplusplus\nextern \"C\" {\n#endif\n");
-    if !inits.is_empty() {
-        header.push('\n');
-        header.push_str(SHARED_TYPES);
-    }
-    header.push_str(&header_types);
-    header.push_str(&header_decls);
-    header.push_str("\n#ifdef __cplusplus\n}\n#endif\n\n");
-    header.push_str(&format!("#endif /* {guard} */\n"));
-    let mut source = comment(&top, "");
-    source.push_str(&format!(
-        "#include \"{header_file}\"\n\n#include <math.h>\n"
-    ));
-    if !inits.is_empty() {
-        source.push_str("#include <stddef.h>\n#include <stdint.h>\n");
-    }
-    source.push_str(
-        "\n/* The Rust performs no contraction of a*b + c; neither may the C compiler. */\n\
-         #if defined(__clang__)\n#pragma STDC FP_CONTRACT OFF\n#endif\n",
-    );
-    for h in &helpers {
-        let text = text::helper(h).ok_or_else(|| {
-            EmitError::Derivation(format!("C emission: no C helper `{h}` for the bodies"))
-        })?;
-        source.push('\n');
-        source.push_str(text);
-    }
-    for h in params::HELPERS {
-        if init_helpers.contains(h) {
-            source.push('\n');
-            source.push_str(&params::helper(h, n).expect("a listed helper"));
-        }
-    }
-    source.push_str(&source_consts);
-    source.push_str(&definitions);
+    check_constructors(&structs, &inits)?;
+    let (header, source) = files(
+        request,
+        comment_lines,
+        header_file,
+        !inits.is_empty(),
+        &Pieces {
+            header_types,
+            header_decls,
+            source_consts,
+            definitions,
+            helpers,
+            init_helpers,
+        },
+    )?;
     Ok(EmittedC {
         header,
         source,
