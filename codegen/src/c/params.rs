@@ -209,43 +209,7 @@ pub fn init(s: &Struct, new: &syn::ImplItemFn, doc: &str, n: usize) -> Result<In
         match stmt {
             // `validate(links, moments, speed)?;` and `validate_forebody(forebody)?;`
             Stmt::Expr(Expr::Try(t), Some(_)) => {
-                let Expr::Call(call) = &*t.expr else {
-                    return Err(fail("a `?` on other than a validation call".into()));
-                };
-                let Expr::Path(p) = &*call.func else {
-                    return Err(fail("a call of other than a path".into()));
-                };
-                let f = p
-                    .path
-                    .segments
-                    .last()
-                    .map(|s| s.ident.to_string())
-                    .unwrap_or_default();
-                let args: Vec<&Expr> = call.args.iter().collect();
-                let text = match (f.as_str(), args.as_slice()) {
-                    ("validate", [links, moments, speed]) => {
-                        let links = CExpr::from_rust(links, &scope)?.render();
-                        // The defaults `&[Moments::default(); N]` (all zero) are valid:
-                        // nothing to check, NULL.
-                        let moments = match moments {
-                            Expr::Reference(r) if matches!(&*r.expr, Expr::Repeat(_)) => {
-                                "NULL".to_string()
-                            }
-                            m => CExpr::from_rust(m, &scope)?.render(),
-                        };
-                        let speed = CExpr::from_rust(speed, &scope)?.render();
-                        helpers.insert("invalid".to_string());
-                        helpers.insert("validate_links".to_string());
-                        format!("validate_links({links}, {moments}, {speed}, error)")
-                    }
-                    ("validate_forebody", [forebody]) => {
-                        let forebody = CExpr::from_rust(forebody, &scope)?.render();
-                        helpers.insert("invalid".to_string());
-                        helpers.insert("validate_forebody".to_string());
-                        format!("validate_forebody({forebody}, error)")
-                    }
-                    _ => return Err(fail(format!("the call `{f}` with `?`"))),
-                };
+                let text = validation_call(t, &scope, &mut helpers, &fail)?;
                 body.push_str(&format!(
                     "    {{\n        const fishdyn_status status = {text};\n        if (status != FISHDYN_OK) {{\n            return status;\n        }}\n    }}\n"
                 ));
@@ -341,6 +305,51 @@ pub fn init(s: &Struct, new: &syn::ImplItemFn, doc: &str, n: usize) -> Result<In
         prototype,
         definition,
         helpers,
+    })
+}
+
+/// The C call of the validation `t` (`validate(links, moments, speed)?` or
+/// `validate_forebody(forebody)?`), the helpers it needs added to `helpers`.
+fn validation_call(
+    t: &syn::ExprTry,
+    scope: &Scope<'_>,
+    helpers: &mut BTreeSet<String>,
+    fail: &dyn Fn(String) -> EmitError,
+) -> Result<String, EmitError> {
+    let Expr::Call(call) = &*t.expr else {
+        return Err(fail("a `?` on other than a validation call".into()));
+    };
+    let Expr::Path(p) = &*call.func else {
+        return Err(fail("a call of other than a path".into()));
+    };
+    let f = p
+        .path
+        .segments
+        .last()
+        .map(|s| s.ident.to_string())
+        .unwrap_or_default();
+    let args: Vec<&Expr> = call.args.iter().collect();
+    Ok(match (f.as_str(), args.as_slice()) {
+        ("validate", [links, moments, speed]) => {
+            let links = CExpr::from_rust(links, scope)?.render();
+            // The defaults `&[Moments::default(); N]` (all zero) are valid:
+            // nothing to check, NULL.
+            let moments = match moments {
+                Expr::Reference(r) if matches!(&*r.expr, Expr::Repeat(_)) => "NULL".to_string(),
+                m => CExpr::from_rust(m, scope)?.render(),
+            };
+            let speed = CExpr::from_rust(speed, scope)?.render();
+            helpers.insert("invalid".to_string());
+            helpers.insert("validate_links".to_string());
+            format!("validate_links({links}, {moments}, {speed}, error)")
+        }
+        ("validate_forebody", [forebody]) => {
+            let forebody = CExpr::from_rust(forebody, scope)?.render();
+            helpers.insert("invalid".to_string());
+            helpers.insert("validate_forebody".to_string());
+            format!("validate_forebody({forebody}, error)")
+        }
+        _ => return Err(fail(format!("the call `{f}` with `?`"))),
     })
 }
 
