@@ -143,7 +143,7 @@ fn check(req: &Request) -> Result<(syn::Ident, Derivation), EmitError> {
 /// The parameter-only tables the template bodies read: evaluated (baked), or the
 /// structural zeros of the run-time ones.
 enum Tables {
-    Baked(Constants),
+    Baked(Box<Constants>),
     Runtime(RuntimeZeros),
 }
 
@@ -151,10 +151,10 @@ impl Tables {
     fn of(req: &Request, derivation: &Derivation) -> Result<Tables, EmitError> {
         let n = req.links;
         Ok(match &req.params {
-            ParamMode::Baked(v) => Tables::Baked(
+            ParamMode::Baked(v) => Tables::Baked(Box::new(
                 Constants::evaluate(derivation, v)
                     .map_err(|e| EmitError::Parameters(e.to_string()))?,
-            ),
+            )),
             ParamMode::Runtime => {
                 let z = |m: &symbolic::Matrix<Series>| {
                     (0..n)
@@ -175,7 +175,7 @@ impl Tables {
 
     fn source(&self) -> Source<'_> {
         match self {
-            Tables::Baked(c) => Source::Baked(c),
+            Tables::Baked(c) => Source::Baked(c.as_ref()),
             Tables::Runtime(z) => Source::Runtime(z),
         }
     }

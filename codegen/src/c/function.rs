@@ -310,6 +310,10 @@ impl Stores<'_> {
     }
 }
 
+/// An angle of a `sin_cos` call with the Rust names of its sine and cosine (`None` for
+/// `_`).
+type SinCosPair = (CExpr, Vec<Option<String>>);
+
 /// The angles of `let [[s2, c2], …] = sin_cos([q[1], …]);` (`init` bound to `pairs`),
 /// each with the Rust names of its sine and cosine (`None` for `_`).
 fn sin_cos_pattern(
@@ -317,7 +321,7 @@ fn sin_cos_pattern(
     pairs: &syn::PatSlice,
     scope: &Scope<'_>,
     fail: &dyn Fn(String) -> EmitError,
-) -> Result<Vec<(CExpr, Vec<Option<String>>)>, EmitError> {
+) -> Result<Vec<SinCosPair>, EmitError> {
     let angles = match init {
         Expr::Call(call) if matches!(&*call.func, Expr::Path(p) if p.path.is_ident("sin_cos")) => {
             match call.args.first() {
