@@ -13,10 +13,10 @@
 //! ```
 //! use geometry::Vehicle;
 //!
-//! // The embedded VCUUV: four links, SI inside (Table 2.2's 86 in vehicle in metres).
+//! // The embedded VCUUV: four links, SI inside (Table 2.2's links and §1.3's 2.4 m body in metres).
 //! let vcuuv = Vehicle::vcuuv();
 //! assert_eq!(vcuuv.links.len(), 4);
-//! assert!((vcuuv.gait.body_length - 86.0 * geometry::units::INCH).abs() < 1e-12);
+//! assert!((vcuuv.gait.body_length - 94.5 * geometry::units::INCH).abs() < 1e-12); // 2.4 m
 //!
 //! // A bad value is refused with the file, the line and the field.
 //! let text = geometry::SERVO_ROBOT_TOML.replacen("mass = 0.35", "mass = -0.35", 1);

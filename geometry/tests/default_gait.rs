@@ -1,6 +1,7 @@
-//! A file without `[gait]` takes the VCUUV's gait (thesis Table 2.1, stated in body lengths)
-//! scaled to its own chain length. Expected values are Table 2.1's numbers times the scale
-//! written out here: k = L / 48.48 in, with 1 in = 0.0254 m.
+//! A file without `[gait]` takes the VCUUV's gait (thesis Table 2.1, stated in body lengths,
+//! in the calibrated reading of docs/model.md §14.2) scaled to its own chain length. Expected
+//! values are those documents' numbers times the scale written out here: k = L / 48.48 in,
+//! with 1 in = 0.0254 m.
 
 use geometry::Vehicle;
 
@@ -36,7 +37,7 @@ fn a_chain_without_gait_takes_the_vcuuv_gait_scaled_to_its_length() {
         g.wavelength
     );
     assert!(
-        rel(g.body_length, 86.0 * INCH * k) < 1e-14,
+        rel(g.body_length, 94.5 * INCH * k) < 1e-14,
         "{}",
         g.body_length
     );
@@ -44,7 +45,9 @@ fn a_chain_without_gait_takes_the_vcuuv_gait_scaled_to_its_length() {
     assert!(rel(g.speed / g.body_length, 0.656) < 1e-14, "{}", g.speed);
     assert_eq!(g.frequency, 1.0);
     assert_eq!(g.c1, 0.00372);
-    assert!(rel(g.theta0, -17.19_f64.to_radians()) < 1e-14);
+    assert!(rel(g.theta0, -15.02_f64.to_radians()) < 1e-14);
+    assert!(rel(g.envelope_origin, 46.02 * INCH * k) < 1e-14);
+    assert_eq!(g.amplitude_scale, 0.3875);
     assert!(rel(g.psi, 85.0_f64.to_radians()) < 1e-14);
     // Twin: the absolute gait (k = 1) is not what was read.
     assert!(rel(Vehicle::vcuuv().gait.wavelength, g.wavelength) > 0.5);

@@ -53,15 +53,28 @@ fn water_and_gait_match_table_2_1() {
     assert_eq!(v.rho, 1025.0);
     let g = &v.gait;
     assert_eq!(g.frequency, 1.0);
-    assert!(rel(g.speed, 0.656 * 86.0 * INCH) < EXACT); // 1.4329664 m/s
+    // The calibrated reading (docs/model.md §14.2): a 2.4 m (94.5 in) body, §1.3.
+    assert!(rel(g.speed, 0.656 * 94.5 * INCH) < EXACT); // 1.5745968 m/s
     assert_eq!(g.c1, 0.00372);
     assert!(rel(g.c2, 0.002 / INCH) < EXACT); // 0.0787 /m
     assert!(rel(g.wavelength, 109.2 * INCH) < EXACT);
-    assert!(rel(g.body_length, 86.0 * INCH) < EXACT);
-    // λ = 1.27 body lengths (Table 2.1): 109.2 / 86 = 1.2698, so 3 significant figures.
-    assert!((g.wavelength / g.body_length - 1.27).abs() < 0.005);
-    assert!(rel(g.theta0, -17.19 * PI / 180.0) < EXACT);
+    assert!(rel(g.body_length, 94.5 * INCH) < EXACT);
+    // The envelope from the nose, 94.5 − 48.48 = 46.02 in forward of joint 1, scaled by the
+    // κ and with the θ0 fitted to Fig. 2-14 (swim/tests/calibration.rs recomputes both).
+    assert!(rel(g.envelope_origin, 46.02 * INCH) < EXACT);
+    assert_eq!(g.amplitude_scale, 0.3875);
+    assert!(rel(g.theta0, -15.02 * PI / 180.0) < EXACT);
     assert!(rel(g.psi, 85.0 * PI / 180.0) < EXACT);
+    assert_eq!(v.added_mass_coefficient, 0.130);
+    // The as-printed reading (§14.4): λ = 1.27 body lengths (Table 2.1), 109.2 / 86 = 1.2698.
+    let p = Vehicle::vcuuv_as_printed();
+    assert!(rel(p.gait.body_length, 86.0 * INCH) < EXACT);
+    assert!((p.gait.wavelength / p.gait.body_length - 1.27).abs() < 0.005);
+    assert!(rel(p.gait.theta0, -17.19 * PI / 180.0) < EXACT);
+    assert_eq!(
+        (p.gait.envelope_origin, p.gait.amplitude_scale, p.added_mass_coefficient),
+        (0.0, 1.0, 1.0)
+    );
 }
 
 /// docs/model.md §3: with x in inches aft of joint 1, a(48.48 in) = 4.88 in, the reading that
@@ -70,21 +83,27 @@ fn water_and_gait_match_table_2_1() {
 /// converted as 1/length. Tolerance: docs/model.md quotes 3 significant figures.
 #[test]
 fn tip_amplitude_reproduces_model_section_3() {
-    let v = Vehicle::vcuuv();
+    let v = Vehicle::vcuuv_as_printed();
     let tip: f64 = v.links.iter().map(|l| l.length).sum();
     let a = v.gait.c1 * tip + v.gait.c2 * tip * tip;
     assert!((a / INCH - 4.88).abs() < 0.005, "a(tip) = {} in", a / INCH);
 }
 
 /// The tail's knots are docs/model.md §2.4's table; the forebody's (x < 0) are
-/// docs/model.md §11.2's, an elliptical nose at −37.5 in rising to the 19.54 in maximum.
+/// docs/model.md §11.2's, an elliptical nose at −37.5 in rising to the 19.54 in maximum, in
+/// the calibrated file stretched by 46.02/37.5 to the 2.4 m body (rounded to 0.01 in).
 #[test]
 fn depth_is_the_model_section_2_table() {
     let v = Vehicle::vcuuv();
-    let x = [
-        -37.5, -36.0, -33.5, -29.5, -24.5, -18.5, -11.5, -4.8, 0.0, 5.5, 11.45, 14.1, 18.4, 22.65,
-        27.0, 31.3, 32.98, 35.6, 38.2, 41.6, 45.1, 48.48,
+    let fore = [-37.5, -36.0, -33.5, -29.5, -24.5, -18.5, -11.5, -4.8];
+    let tail = [
+        0.0, 5.5, 11.45, 14.1, 18.4, 22.65, 27.0, 31.3, 32.98, 35.6, 38.2, 41.6, 45.1, 48.48,
     ];
+    let x: Vec<f64> = fore
+        .iter()
+        .map(|x| (x * 46.02 / 37.5 * 100.0_f64).round() / 100.0)
+        .chain(tail)
+        .collect();
     let s = [
         0.0, 5.85, 9.36, 12.80, 15.60, 17.74, 19.13, 19.54, 18.5, 17.2, 15.1, 13.8, 11.2, 8.6, 6.0,
         3.6, 3.0, 2.4, 8.6, 15.5, 19.8, 21.5,
@@ -119,8 +138,8 @@ fn forebody_and_drag_are_the_documented_estimates() {
     let f = v.forebody.expect("the VCUUV has a forebody");
     let kappa = width_ratio(&v).unwrap();
     assert!((kappa - 0.609).abs() < 5e-4, "κ = {kappa}");
+    // Printed to 4 significant figures: 216.6 lbm, 28580 lbm·in², 17.75 in.
     let e = neutral_buoyancy_forebody(&v.depth, v.rho, kappa).unwrap();
-    // Printed to 4 significant figures: 176.5 lbm, 15890 lbm·in², 14.47 in.
     assert!(rel(f.mass, e.mass) < 5e-4, "{} vs {}", f.mass, e.mass);
     assert!(
         rel(f.inertia, e.inertia) < 5e-4,
@@ -137,7 +156,7 @@ fn forebody_and_drag_are_the_documented_estimates() {
     let d = v.drag.expect("the VCUUV has drag coefficients");
     assert!(rel(d.wetted_area, wetted_area(&v, kappa)) < 5e-4);
     let re = v.gait.speed * v.gait.body_length / SEA_WATER_VISCOSITY;
-    let cd = ittc_friction(re) * form_factor(19.54 / 86.0);
+    let cd = ittc_friction(re) * form_factor(19.54 / 94.5);
     assert!((d.axial_coefficient - cd).abs() < 5e-5, "{cd}");
     assert_eq!(d.crossflow_coefficient, 1.2);
 }
@@ -255,9 +274,9 @@ centroid = 6.0
     // k = 36 / 48.48, lengths times k, c2 divided by k, speed 0.656 body lengths/s.
     let k = 36.0 / 48.48;
     assert!(rel(v.gait.wavelength, 109.2 * INCH * k) < 1e-14);
-    assert!(rel(v.gait.body_length, 86.0 * INCH * k) < 1e-14);
+    assert!(rel(v.gait.body_length, 94.5 * INCH * k) < 1e-14);
     assert!(rel(v.gait.c2, d.gait.c2 / k) < 1e-14);
-    assert!(rel(v.gait.speed, 0.656 * 86.0 * INCH * k) < 1e-14);
+    assert!(rel(v.gait.speed, 0.656 * 94.5 * INCH * k) < 1e-14);
     assert_eq!(
         (v.gait.frequency, v.gait.c1, v.gait.theta0, v.gait.psi),
         (d.gait.frequency, d.gait.c1, d.gait.theta0, d.gait.psi)
