@@ -14,6 +14,18 @@
 //! point. In the small-amplitude limit at a fixed speed U its mean is Lighthill's (1970)
 //! thrust `[½ m_a (ẏ² − U² y'²)]` at the tail.
 //!
+//! **The joints.** Where the tail kinks at joint j the lateral velocity w jumps
+//! (`θ = ∂y/∂x` is piecewise constant, `∂θ/∂x = Σ q_j δ(x − x_j)`), and Lighthill's convective
+//! derivative `U ∂(m_a w)/∂x` of the fluid momentum carries the smooth body's curvature term
+//! `U² m_a ∂²y/∂x²` concentrated there. The section terms above contain it: at small
+//! amplitude, towed at U, their `U ∫ m_a w a dx` is the whole convective derivative integrated
+//! by parts along the body, jumps included (docs/model.md §11.3). Its large-amplitude form is
+//! a point force at each joint, the change of lateral momentum of the fluid carried across
+//! the kink at the tangential velocity u, `F_j = −ū m_a(x_j) (w⁺ n⁺ − w⁻ n⁻)` (± the link
+//! aft and forward of the joint, ū their mean tangential speed). [`JointTerms::Dropped`]
+//! removes it, which is the thesis's block D (docs/model.md §5.4, eqs 2.24–2.25 differentiate
+//! w within each link only).
+//!
 //! **Resistive.** An axial friction drag `−½ ρ C_D S u₀|u₀| τ₀` at joint 1 on the forebody's
 //! axial speed `u₀`, and a cross-flow drag `−½ ρ C_Dc s |w| w n` per unit length on every
 //! section (the coefficients of `[drag]` or [`geometry::estimate::default_drag`]).
@@ -42,11 +54,29 @@ struct Section {
     area: f64,
 }
 
+/// How the water's momentum flux across the joints' kinks enters the free model
+/// (docs/model.md §11.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum JointTerms {
+    /// Lighthill's whole convective derivative, the kinks included: the body's curvature
+    /// term, concentrated at the joints, the limit of a smooth body as the link count grows.
+    #[default]
+    Kept,
+    /// The kinks' flux `F_j` removed (the thesis's block D, which differentiates the lateral
+    /// velocity within each link only): towed at U and at small amplitude the joint torques
+    /// are block D's exactly. For comparison with the thesis's treatment.
+    Dropped,
+}
+
 /// The water around the free body: its added mass along the body, the trailing edge and the
 /// resistive drag.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Water {
     sections: Vec<Section>,
+    /// Added mass per unit length at joints 1..N, kg/m (joint 1's 0 when the profile starts
+    /// there: no fluid crosses it from the forebody).
+    joint_added_mass: Vec<f64>,
+    joint_terms: JointTerms,
     tip_added_mass: f64,
     tip_length: f64,
     rho: f64,
@@ -120,13 +150,61 @@ impl Water {
             }
         }
         let s_tip = depth.depth_at(tip);
+        let joint_added_mass = stations[..vehicle.links.len()]
+            .iter()
+            .map(|&x| {
+                if x <= 0.0 && nose >= 0.0 {
+                    0.0
+                } else {
+                    added_mass(added_mass_density, depth.depth_at(x))
+                }
+            })
+            .collect();
         Ok(Self {
             sections,
+            joint_added_mass,
+            joint_terms: JointTerms::Kept,
             tip_added_mass: added_mass(added_mass_density, s_tip),
             tip_length: vehicle.links.last().map_or(0.0, |l| l.length),
             rho,
             drag,
         })
+    }
+
+    /// The same water with the joints' kink flux treated as `terms` says.
+    #[must_use]
+    pub fn with_joint_terms(mut self, terms: JointTerms) -> Self {
+        self.joint_terms = terms;
+        self
+    }
+
+    /// How the joints' kink flux enters.
+    #[must_use]
+    pub fn joint_terms(&self) -> JointTerms {
+        self.joint_terms
+    }
+
+    /// The fluid's momentum flux across joint j's kink (1-based, 1 ..= N) at one state,
+    /// `F_j = −ū m_a(x_j) (w⁺ n⁺ − w⁻ n⁻)`, N, in the world frame: the force on the body at the
+    /// joint that the sections' terms contain ([`JointTerms`]).
+    #[track_caller]
+    #[must_use]
+    pub fn kink_force(&self, frame: &Frame, joint: usize) -> [f64; 2] {
+        let ma = self.joint_added_mass[joint - 1];
+        let v = frame.point(joint, 0.0).velocity;
+        let side = |phi: f64| {
+            let (tau, nor) = ([phi.cos(), phi.sin()], [-phi.sin(), phi.cos()]);
+            let w = v[0] * nor[0] + v[1] * nor[1];
+            let u = v[0] * tau[0] + v[1] * tau[1];
+            (u, [w * nor[0], w * nor[1]])
+        };
+        let (u_fore, wn_fore) = side(frame.phi[joint - 1]);
+        let (u_aft, wn_aft) = side(frame.phi[joint]);
+        let u = 0.5 * (u_fore + u_aft);
+        [
+            -u * ma * (wn_aft[0] - wn_fore[0]),
+            -u * ma * (wn_aft[1] - wn_fore[1]),
+        ]
     }
 
     /// The drag coefficients in use.
@@ -195,6 +273,17 @@ impl Water {
         for (j, e) in external.iter_mut().enumerate() {
             let col = p.column(frame, j);
             *e += col[0] * force[0] + col[1] * force[1];
+        }
+        // Block D's treatment: the kinks' momentum flux, which the sections carry, removed.
+        if self.joint_terms == JointTerms::Dropped {
+            for joint in 1..=last {
+                let f = self.kink_force(frame, joint);
+                let p = frame.point(joint, 0.0);
+                for (j, e) in external.iter_mut().enumerate() {
+                    let col = p.column(frame, j);
+                    *e -= col[0] * f[0] + col[1] * f[1];
+                }
+            }
         }
         // Axial friction drag on the forebody's axial speed, at joint 1.
         let psi = frame.phi[0];

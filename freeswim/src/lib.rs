@@ -32,7 +32,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use thiserror::Error;
 
 pub use body::{Frame, FreeBody};
-pub use hydro::Water;
+pub use hydro::{JointTerms, Water};
 
 /// Why a free-swimming model or run could not be set up.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -117,6 +117,14 @@ impl Swimmer {
             Medium::Water => Some(Water::new(vehicle)?),
         };
         Ok(Self { body, water })
+    }
+
+    /// The same swimmer with the joints' kink flux treated as `terms` says (no effect in
+    /// vacuum; docs/model.md §11.3).
+    #[must_use]
+    pub fn with_joint_terms(mut self, terms: JointTerms) -> Self {
+        self.water = self.water.map(|w| w.with_joint_terms(terms));
+        self
     }
 
     /// The rigid bodies.

@@ -26,10 +26,11 @@ fn the_gait_swims_forward_and_straight() {
 }
 
 /// A tail bias of +10° and one of −10° turn the vehicle opposite ways, each between 5 and
-/// 150 °/s.
+/// 150 °/s, at the as-printed reading the band was set for (8.3 °/s there; the calibrated
+/// default turns at 3.7 °/s, docs/model.md §11.7).
 #[test]
 fn opposite_biases_turn_opposite_ways() {
-    let v = Vehicle::vcuuv();
+    let v = Vehicle::vcuuv_as_printed();
     let mut rates = Vec::new();
     for b in [10.0_f64, -10.0] {
         let mut s = Settings::of_vehicle(&v, Medium::Water);
@@ -42,6 +43,22 @@ fn opposite_biases_turn_opposite_ways() {
     assert!(rates[0] * rates[1] < 0.0, "{rates:?}");
     // A positive bias turns clockwise (docs/model.md §11.5).
     assert!(rates[0] < 0.0);
+}
+
+/// At the calibrated default, too, opposite biases turn opposite ways, a positive one
+/// clockwise.
+#[test]
+fn opposite_biases_turn_the_calibrated_vehicle_opposite_ways() {
+    let v = Vehicle::vcuuv();
+    let rates: Vec<f64> = [10.0_f64, -10.0]
+        .iter()
+        .map(|b| {
+            let mut s = Settings::of_vehicle(&v, Medium::Water);
+            s.steering = Steering::Bias(b.to_radians());
+            swim(&v, &s).unwrap().summary.turn_rate.to_degrees()
+        })
+        .collect();
+    assert!(rates[0] < -1.0 && rates[1] > 1.0, "{rates:?}");
 }
 
 /// A 30° heading step settles within 2° (steady state), the controller holding the bias
