@@ -20,7 +20,7 @@
 //!   `h⁴/384 · max|f⁗|` (e.g. de Boor, *A Practical Guide to Splines*, ch. II);
 //!   [`FeedforwardTable::error_bound`] evaluates that bound from the series coefficients.
 //!   With the default [`DEFAULT_TABLE_SAMPLES`] = 256 per period the VCUUV's bound is
-//!   3.1e-10 rad, 2.4e-9 rad/s and 2.6e-6 N·m (≈ 3e-9 rad through `K_p`) — six or more orders
+//!   5.0e-10 rad in position (3.1e-10 rad, 2.4e-9 rad/s and 2.6e-6 N·m, ≈ 3e-9 rad through `K_p`, as printed) — six or more orders
 //!   of magnitude under the 1 % tracking specification (0.003 rad, 0.019 rad/s).
 
 use swim::gait::{GaitError, JointTrajectory};

@@ -105,9 +105,11 @@ fn assert_meets_spec(v: &serde_json::Value, what: &str) {
     }
 }
 
-/// The embedded VCUUV file with its depth profile multiplied by `factor`.
+/// The embedded as-printed VCUUV file (docs/model.md §14.4, strip theory's added mass, on
+/// which the stiff variants' numbers were derived) with its depth profile multiplied by
+/// `factor`.
 fn vcuuv_with_depth(factor: f64) -> String {
-    let text = geometry::VCUUV_TOML;
+    let text = geometry::VCUUV_AS_PRINTED_TOML;
     let start = text.find("\ns = [").expect("depth s") + 1;
     let end = start + text[start..].find('\n').unwrap();
     let open = text[start..].find('[').unwrap() + start + 1;
@@ -479,11 +481,16 @@ fn random_vehicles_get_stabilizing_gains_and_honest_runs() {
 #[test]
 fn a_step_beyond_rk4s_region_is_numerical_and_saturation_far_too_low_is_physical() {
     let dir = Scratch::new("divergence");
-    // 0.5 ms against the VCUUV's −6604 rad/s pole: h|λ| = 3.3, outside RK4's region (RK4 runs
-    // the nonlinear plant; the linear loop is integrated exactly and would not diverge).
+    // 0.5 ms against the as-printed VCUUV's −6604 rad/s pole: h|λ| = 3.3, outside RK4's region
+    // (RK4 runs the nonlinear plant; the linear loop is integrated exactly and would not
+    // diverge).
+    let printed = dir.arg("as-printed.toml");
+    std::fs::write(&printed, geometry::VCUUV_AS_PRINTED_TOML).unwrap();
     let out = fishdyn(
         &dir.0,
-        &["simulate", "--step", "5e-4", "--plant", "nonlinear"],
+        &[
+            "simulate", "--step", "5e-4", "--plant", "nonlinear", "--geometry", &printed,
+        ],
     );
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -500,7 +507,7 @@ fn a_step_beyond_rk4s_region_is_numerical_and_saturation_far_too_low_is_physical
     // 421.7 µs recomputed: RK4's boundary on the negative real axis (|R(x)| = 1, R the
     // degree-4 Taylor polynomial of eˣ, found by bisection on [−3, −2.5]: x = −2.7853) over the
     // fastest eigenvalue of A − BK from `lqr --json` (−6604.4 rad/s, real).
-    let lqr = json(&fishdyn_ok(&dir.0, &["lqr", "--json"]));
+    let lqr = json(&fishdyn_ok(&dir.0, &["lqr", "--json", "--geometry", &printed]));
     let (a, b, k) = (matrix(&lqr["A"]), matrix(&lqr["B"]), matrix(&lqr["K"]));
     let fastest = (&a - &b * &k)
         .complex_eigenvalues()
@@ -537,6 +544,8 @@ fn a_step_beyond_rk4s_region_is_numerical_and_saturation_far_too_low_is_physical
             "--plant",
             "nonlinear",
             "--json",
+            "--geometry",
+            &printed,
         ],
     ));
     assert_eq!(

@@ -448,15 +448,16 @@ fn assert_spec_verdict(out: &serde_json::Value) {
     assert_eq!(out["meets_spec"].as_bool(), Some(verdict), "{out}");
 }
 
-/// The twin of the nominal verdict: the noise-and-disturbance case misses the spec on the
-/// VCUUV (its mean position errors are several times 0.003 rad), and says so.
+/// The twin of the nominal verdict: the increased-noise case (0.02 rad, 0.2 rad/s, thesis
+/// Fig. 3-19, where "performance begins to degrade") misses the spec on the VCUUV (its mean
+/// velocity errors are several times 0.019 rad/s), and says so.
 #[test]
 fn simulate_says_when_the_spec_is_missed() {
     let dir = temp_dir("spec");
     let o = fishdyn(&[
         "simulate",
         "--scenario",
-        "noise-disturbance",
+        "high-noise",
         "--json",
         "--out",
         dir.to_str().unwrap(),

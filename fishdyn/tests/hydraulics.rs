@@ -250,7 +250,19 @@ const TABLE_C2: [(&str, f64); 9] = [
 #[test]
 fn appendix_c_matches_table_c2_and_the_hand_computation() {
     use std::f64::consts::PI;
-    let v = json(&["hydraulics", "--study", "appendix-c", "--json"]);
+    // On the as-printed VCUUV, whose joint amplitudes docs/hydraulics.md quotes (§14.4 of
+    // docs/model.md; the calibrated gait's larger strokes give a higher efficiency).
+    let dir = scratch("appendix-c");
+    let printed = dir.join("as-printed.toml");
+    std::fs::write(&printed, geometry::VCUUV_AS_PRINTED_TOML).unwrap();
+    let v = json(&[
+        "hydraulics",
+        "--study",
+        "appendix-c",
+        "--json",
+        "--geometry",
+        printed.to_str().unwrap(),
+    ]);
     let t = &v["table_c2"];
     let get = |k: &str| t[k].as_f64().unwrap_or_else(|| panic!("table_c2.{k}"));
 
@@ -272,7 +284,7 @@ fn appendix_c_matches_table_c2_and_the_hand_computation() {
     );
 
     // The study's inputs (Table C.2 and docs/hydraulics.md), thesis units.
-    let gait = geometry::Vehicle::vcuuv();
+    let gait = geometry::Vehicle::vcuuv_as_printed();
     let amplitudes = swim::gait::JointTrajectory::from_gait(&gait.links, &gait.gait)
         .unwrap()
         .amplitudes()

@@ -103,13 +103,15 @@ fn json_contract_matches_the_swim_library() {
     for (a, b) in amplitudes.iter().zip(trajectory.amplitudes()) {
         assert!(close(*a, *b), "{a} vs swim {b}");
     }
-    // Table 2.1: peak-to-peak tip amplitude 0.115 body lengths, printed to three decimals, so
-    // within half a unit of the last digit. The embedded θ0 was chosen to reproduce it, so
-    // this checks that the chosen θ0 is the one in use, not the kinematics: those are held to
-    // an independent evaluation of Barrett's wave in
+    // §2.5: the caudal fin swings 16°; the embedded θ0 was chosen to reproduce it (docs/model.md
+    // §14.2, to the file's two decimals of θ0), so this checks that the chosen θ0 is the one in
+    // use, not the kinematics: those are held to an independent evaluation of the wave in
     // `joint_angles_are_the_chord_fit_of_barretts_wave` below.
+    assert!((amplitudes[3].to_degrees() - 16.0).abs() < 0.05, "{}", amplitudes[3]);
+    // The linkage tip then sweeps 0.139 body lengths, not Table 2.1's 0.115 (§14.2's
+    // contradiction, printed to three decimals).
     let tip = v["tip_excursion_body_lengths"].as_f64().unwrap();
-    assert!((tip - 0.115).abs() <= 0.0005, "{tip}");
+    assert!((tip - 0.139).abs() <= 0.0005, "{tip}");
     // The CSV agrees with the library at every sample (Display of f64 round-trips exactly).
     let (_, rows) = read_csv(&dir.join("out/kinematics.csv"));
     for row in rows.iter().step_by(17) {
@@ -215,15 +217,19 @@ fn bad_flags_exit_2_with_one_line_naming_the_flag() {
     );
 }
 
-/// Joints 2–4 on Barrett's travelling wave y(x, t) = (c1 x + c2 x²) sin(kx − ωt) (thesis eqs
-/// 2.1–2.2, docs/model.md §3.1; Table 2.1's c1 = 0.00372, c2 = 0.002 /in, λ = 109.2 in, x in
-/// inches aft of joint 1, 1.0 Hz), each the point of the wave at the link's length (Table 2.2:
-/// 11.45, 11.20, 10.33 in) from the joint before, found here by bisection; the relative angles
-/// q1..q3 between those chords. Returns q1..q3 at time t, rad.
+/// Joints 2–4 on Barrett's travelling wave in the calibrated reading (thesis eqs 2.1–2.2,
+/// docs/model.md §14.2): y(x, t) = a(x) sin(kx − ωt) − a(0) sin(−ωt) with the envelope
+/// a(x) = κ (c1 ξ + c2 ξ²), ξ = x + 46.02 in from the nose, κ = 0.3873, Table 2.1's c1 = 0.00372,
+/// c2 = 0.002 /in, λ = 109.2 in, x in inches aft of joint 1, 1.0 Hz), each the point of the
+/// wave at the link's length (Table 2.2: 11.45, 11.20, 10.33 in) from the joint before, found
+/// here by bisection; the relative angles q1..q3 between those chords. Returns q1..q3 at time
+/// t, rad.
 fn barrett_chord_angles(t: f64) -> [f64; 3] {
     use std::f64::consts::PI;
     let (c1, c2, k, omega) = (0.00372, 0.002, 2.0 * PI / 109.2, 2.0 * PI * 1.0);
-    let y = |x: f64| (c1 * x + c2 * x * x) * (k * x - omega * t).sin();
+    let (kappa, nose) = (0.3873, 46.02);
+    let a = |x: f64| kappa * (c1 * (x + nose) + c2 * (x + nose) * (x + nose));
+    let y = |x: f64| a(x) * (k * x - omega * t).sin() + a(0.0) * (omega * t).sin();
     let (mut px, mut py) = (0.0_f64, 0.0_f64);
     let (mut previous, mut q) = (0.0, [0.0; 3]);
     for (i, l) in [11.45, 11.20, 10.33].into_iter().enumerate() {
@@ -247,7 +253,7 @@ fn barrett_chord_angles(t: f64) -> [f64; 3] {
 /// independently of `swim` (a quantity nobody tuned, unlike the tip excursion): at every
 /// sample of one period, to 1e-8 rad (the series' truncation, which the command prints, is
 /// below 1e-9 rad; the bisection is exact to rounding), and the peak |q_i| in the JSON is the
-/// wave's (docs/model.md §3: 1.52°, 3.70°, 6.14°) to within the sampling of its crest.
+/// wave's (docs/model.md §14.2: 8.24°, 7.73°, 9.53°) to within the sampling of its crest.
 #[test]
 fn joint_angles_are_the_chord_fit_of_barretts_wave() {
     let dir = Scratch::new("kin-barrett");
@@ -295,7 +301,7 @@ fn joint_angles_are_the_chord_fit_of_barretts_wave() {
             j + 1,
             peak[j]
         );
-        let degrees = [1.52, 3.70, 6.14][j];
+        let degrees = [8.24, 7.73, 9.53][j];
         assert!(
             (peak[j].to_degrees() - degrees).abs() <= 0.005,
             "{}",

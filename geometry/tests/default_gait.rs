@@ -45,9 +45,9 @@ fn a_chain_without_gait_takes_the_vcuuv_gait_scaled_to_its_length() {
     assert!(rel(g.speed / g.body_length, 0.656) < 1e-14, "{}", g.speed);
     assert_eq!(g.frequency, 1.0);
     assert_eq!(g.c1, 0.00372);
-    assert!(rel(g.theta0, -15.02_f64.to_radians()) < 1e-14);
+    assert!(rel(g.theta0, -14.98_f64.to_radians()) < 1e-14);
     assert!(rel(g.envelope_origin, 46.02 * INCH * k) < 1e-14);
-    assert_eq!(g.amplitude_scale, 0.3875);
+    assert_eq!(g.amplitude_scale, 0.3873);
     assert!(rel(g.psi, 85.0_f64.to_radians()) < 1e-14);
     // Twin: the absolute gait (k = 1) is not what was read.
     assert!(rel(Vehicle::vcuuv().gait.wavelength, g.wavelength) > 0.5);

@@ -466,7 +466,7 @@ fn edits_act_on_the_vcuuv_file() {
     // Comments are skipped and `c1`, `c2`, `theta0` are keys: the first number is ρ.
     assert_eq!(&VCUUV_TOML[numbers[0].clone()], "1025.0");
     assert!(numbers.iter().all(|r| !VCUUV_TOML[r.clone()].contains('#')));
-    assert!(numbers.iter().any(|r| &VCUUV_TOML[r.clone()] == "-15.02"));
+    assert!(numbers.iter().any(|r| &VCUUV_TOML[r.clone()] == "-14.98"));
     assert!(
         numbers
             .iter()

@@ -62,8 +62,8 @@ fn water_and_gait_match_table_2_1() {
     // The envelope from the nose, 94.5 − 48.48 = 46.02 in forward of joint 1, scaled by the
     // κ and with the θ0 fitted to Fig. 2-14 (swim/tests/calibration.rs recomputes both).
     assert!(rel(g.envelope_origin, 46.02 * INCH) < EXACT);
-    assert_eq!(g.amplitude_scale, 0.3875);
-    assert!(rel(g.theta0, -15.02 * PI / 180.0) < EXACT);
+    assert_eq!(g.amplitude_scale, 0.3873);
+    assert!(rel(g.theta0, -14.98 * PI / 180.0) < EXACT);
     assert!(rel(g.psi, 85.0 * PI / 180.0) < EXACT);
     assert_eq!(v.added_mass_coefficient, 0.130);
     // The as-printed reading (§14.4): λ = 1.27 body lengths (Table 2.1), 109.2 / 86 = 1.2698.

@@ -30,7 +30,7 @@ const SEED: u64 = 0x00c0_ffee;
 ///   must predict model C better than the unfitted depth-profile model does.
 #[test]
 fn continuous_ebt_data_fitted_with_the_discrete_regressor() {
-    let v = geometry::Vehicle::vcuuv();
+    let v = geometry::Vehicle::vcuuv_as_printed(); // the reading its thresholds were set on (docs/model.md §14.4)
     let d = round_trip(&v, Water::Discrete, SEED);
     assert!(d.prior < 1e-12, "the prior is model D itself: {}", d.prior);
     assert!(

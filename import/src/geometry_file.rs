@@ -81,7 +81,8 @@ impl PlanarChain {
             short(k)
         ));
         line("# lengths and depths times k, c2 divided by k; frequency, speed in body lengths per");
-        line("# second, c1, theta0 and psi as the VCUUV's. Replace them with this vehicle's own");
+        line("# second, c1, the envelope's scale, theta0, psi and the added-mass coefficient as the");
+        line("# VCUUV's (docs/model.md §14). Replace them with this vehicle's own");
         line(
             "# before trusting a hydrodynamic result. There is no [hydraulics] table: the vehicle",
         );
@@ -257,6 +258,8 @@ impl PlanarChain {
         line(&format!("body_length = {}", num(g.body_length)));
         line(&format!("theta0 = {}", num(g.theta0)));
         line(&format!("psi = {}", num(g.psi)));
+        line(&format!("envelope_origin = {}", num(g.envelope_origin)));
+        line(&format!("amplitude_scale = {}", num(g.amplitude_scale)));
         line("");
         line("[depth]                # PLACEHOLDER: the VCUUV's depth profile scaled by k");
         let scaled = |v: &[f64]| {
@@ -265,6 +268,10 @@ impl PlanarChain {
         };
         line(&format!("x = {}", scaled(&vcuuv.depth.x)));
         line(&format!("s = {}", scaled(&vcuuv.depth.s)));
+        line(&format!(
+            "added_mass_coefficient = {}",
+            num(vcuuv.added_mass_coefficient)
+        ));
         out
     }
 }

@@ -249,7 +249,7 @@ fn the_cad_arm_file_is_a_geometry_file_with_its_provenance() {
     let tail: f64 = v.links.iter().map(|l| l.length).sum();
     rel_close(tail, 0.75, 1e-8, "tail");
     let k = tail / (48.48 * 0.0254);
-    rel_close(v.gait.body_length, 86.0 * 0.0254 * k, 1e-12, "body length");
+    rel_close(v.gait.body_length, 94.5 * 0.0254 * k, 1e-12, "body length");
     rel_close(v.gait.wavelength, 109.2 * 0.0254 * k, 1e-12, "wavelength");
     rel_close(v.gait.c2, 0.002 / 0.0254 / k, 1e-12, "c2");
     rel_close(

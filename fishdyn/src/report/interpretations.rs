@@ -84,9 +84,14 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
         (
             "units of a(x) = c1 x + c2 x²",
             "the units of x and a are not given".into(),
-            "x and a in inches aft of joint 1, c1 dimensionless, c2 in 1/in: the only reading that \
-             reproduces Table 2.1's tip amplitude".into(),
-            "docs/model.md §3",
+            format!(
+                "x and a in inches, the envelope measured from the nose ({} in forward of joint 1) \
+                 and scaled by κ = {} so that joints 1–3 swing Fig. 2-14's 7–10° (the calibrated \
+                 reading; Table 2.1 read literally is `fishdyn geometry --example vcuuv-as-printed`)",
+                num(g.envelope_origin / INCH),
+                g.amplitude_scale
+            ),
+            "docs/model.md §14.2",
         ),
         (
             "forward speed U",
@@ -104,9 +109,10 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             "caudal fin motion",
             "the fin's pitch amplitude and phase convention are not defined unambiguously".into(),
             format!(
-                "θ0 is the amplitude of the fin's absolute angle, {} ({} rad), chosen so the tip \
-                 reproduces Table 2.1's {TABLE_2_1_TIP} body-length excursion; φ = (π − k x_p) + ψ \
-                 with ψ = {:.0}°, the middle of 75–95°; α_max is reported as a diagnostic",
+                "θ0 is the amplitude of the fin's absolute angle, {} ({} rad), chosen so the fin \
+                 joint swings §2.5's 16° (Fig. 2-14; Table 2.1's {TABLE_2_1_TIP} body-length tip \
+                 excursion is then a validation number); φ = the pivot heave's phase + ψ with \
+                 ψ = {:.0}°, the middle of 75–95°; α_max is reported as a diagnostic",
                 degrees(g.theta0).replace('-', "−"),
                 format!("{:.3}", g.theta0).replace('-', "−"),
                 g.psi / DEGREE
@@ -115,9 +121,9 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
         ),
         (
             "joint amplitudes",
-            "the text says \"7–10° and 16°\"; the chord fit of Table 2.1's wave gives less at joints 1–3".into(),
-            format!("the chord fit ({amplitudes} for the VCUUV), both printed"),
-            "docs/model.md §3",
+            "the text says \"7–10° and 16°\"; Table 2.1's wave read literally gives less at joints 1–3".into(),
+            format!("the chord fit of the calibrated wave ({amplitudes} for the VCUUV), both printed"),
+            "docs/model.md §14.2",
         ),
         (
             "hydraulic attachment points",
@@ -198,11 +204,11 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             "\"about 20 quantization levels\" of a converter whose range is not given".into(),
             format!(
                 "uniform noise of {levels:.0} levels of {} bits over ±{} rad = {:.5} rad, velocity noise \
-                 {:.0} times that in rad/s, resampled every {} ms, seed {}; high noise {} rad and {} rad/s",
+                 {:.4} rad/s (Fig. 3-17's derivative effort), resampled every {} ms, seed {}; high noise {} rad and {} rad/s",
                 quantizer.bits,
                 quantizer.range,
                 noise.position,
-                noise.velocity / noise.position,
+                noise.velocity,
                 noise.interval * 1e3,
                 noise.seed,
                 high.position,
@@ -214,12 +220,13 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             "fin disturbance",
             "the timing of the 150 in·lbf disturbance (Fig. 3-13 shows it rising)".into(),
             format!(
-                "a +{} in·lbf step on joint {} from {} s, added after the saturation clamp",
+                "a +{} in·lbf pulse of {} s on joint {} from {} s, added after the saturation clamp",
                 num(disturbance.torque / IN_LBF),
+                disturbance.duration,
                 disturbance.joint + 1,
                 disturbance.onset
             ),
-            "docs/model.md §8",
+            "docs/model.md §14.5",
         ),
         (
             "model error",
@@ -351,32 +358,29 @@ mod tests {
 
     #[test]
     fn forward_speed() {
-        // 0.656 body lengths/s × 86 in × 0.0254 m/in = 1.433 m/s (docs/model.md §3).
-        assert!((0.656_f64 * 86.0 * 0.0254 - 1.433).abs() < 5e-4);
+        // 0.656 body lengths/s × 94.5 in × 0.0254 m/in = 1.575 m/s (docs/model.md §14.2).
+        assert!((0.656_f64 * 94.5 * 0.0254 - 1.575).abs() < 5e-4);
         states(
             "forward speed U",
-            "U = 0.656 body lengths/s at 1.0 Hz (Dewar and Graham), 1.433 m/s for the 86 in body",
+            "U = 0.656 body lengths/s at 1.0 Hz (Dewar and Graham), 1.575 m/s for the 94.5 in body",
         );
     }
 
     #[test]
     fn fin_amplitude_and_phase() {
-        // docs/model.md §3: θ0 = −0.300 rad = −17.19°, ψ = 85°, Table 2.1's 0.115.
-        assert!((-0.3_f64.to_degrees() + 17.19).abs() < 5e-3);
-        states("caudal fin motion", "−17.19° (−0.300 rad)");
-        states(
-            "caudal fin motion",
-            "Table 2.1's 0.115 body-length excursion",
-        );
+        // docs/model.md §14.2: θ0 = −14.98° = −0.261 rad, ψ = 85°, the fin's 16°.
+        assert!((-14.98_f64.to_radians() + 0.2615).abs() < 5e-4);
+        states("caudal fin motion", "−14.98° (−0.261 rad)");
+        states("caudal fin motion", "the fin joint swings §2.5's 16°");
         states("caudal fin motion", "ψ = 85°");
     }
 
     #[test]
     fn joint_amplitudes() {
-        // docs/model.md §3's chord-fit estimate.
+        // docs/model.md §14.2's peaks of the calibrated gait.
         states(
             "joint amplitudes",
-            "the chord fit (1.52°, 3.70°, 6.14°, 16.47° for the VCUUV)",
+            "the chord fit of the calibrated wave (8.24°, 7.73°, 9.53°, 16.00° for the VCUUV)",
         );
     }
 
@@ -437,7 +441,7 @@ mod tests {
         assert_eq!(levels, "0.00488");
         states(
             "sensor noise",
-            &format!("20 levels of 12 bits over ±0.5 rad = {levels} rad, velocity noise 10 times"),
+            &format!("20 levels of 12 bits over ±0.5 rad = {levels} rad, velocity noise 0.0079 rad/s"),
         );
         states(
             "sensor noise",
@@ -450,7 +454,7 @@ mod tests {
         // docs/model.md §8, thesis Fig. 3-13.
         states(
             "fin disturbance",
-            "a +150 in·lbf step on joint 4 from 2.5 s",
+            "a +150 in·lbf pulse of 0.1 s on joint 4 from 2.5 s",
         );
     }
 
@@ -472,7 +476,7 @@ mod tests {
     /// The look-up table's bound h⁴/384 · max_i Σ_k (kω)⁴ |c_(i,k)|, h = T/256, computed here
     /// from a discrete Fourier transform of the exact chord fit's joint angles (1024 samples
     /// of one period, harmonics 1 to 64), not from the series the table reads; docs/model.md
-    /// §8.3 and control/src/feedforward.rs state 3.1e-10 rad.
+    /// §8.3 and control/src/feedforward.rs state 5.0e-10 rad.
     #[test]
     fn feedforward_bound() {
         let v = Vehicle::vcuuv();
@@ -508,7 +512,7 @@ mod tests {
             })
             .fold(0.0, f64::max);
         let bound = (period / 256.0).powi(4) / 384.0 * fourth;
-        assert!((bound / 3.1e-10 - 1.0).abs() < 0.02, "{bound:e}");
+        assert!((bound / 5.0e-10 - 1.0).abs() < 0.02, "{bound:e}");
         states(
             "feedforward",
             &format!(
@@ -543,13 +547,13 @@ mod tests {
 
     #[test]
     fn table_c2_speed() {
-        // docs/model.md §12.10: U · 0.5 Hz / 1.0 Hz with U = 0.656 × 86 in/s (thesis Table
-        // C.2's 0.5 Hz): 0.656 × 86 × 0.0254 × 0.5 = 0.71649 m/s.
-        let speed = 0.656 * 86.0 * 0.0254 * 0.5;
-        assert!((speed - 0.7165_f64).abs() < 5e-5);
+        // docs/model.md §12.10: U · 0.5 Hz / 1.0 Hz with U = 0.656 × 94.5 in/s (thesis Table
+        // C.2's 0.5 Hz): 0.656 × 94.5 × 0.0254 × 0.5 = 0.78730 m/s.
+        let speed = 0.656 * 94.5 * 0.0254 * 0.5;
+        assert!((speed - 0.7873_f64).abs() < 5e-5);
         states(
             "Table C.2's torques",
-            "the speed scaled with the frequency, 0.7165 m/s at 0.5 Hz",
+            "the speed scaled with the frequency, 0.7873 m/s at 0.5 Hz",
         );
     }
 }
