@@ -297,8 +297,8 @@ mod tests {
             let rows = ["q1", "q2", "q3", "q4", "q̇1", "q̇2", "q̇3", "q̇4"];
             printed(cell(at, &format!("d{}/dt", rows[i]), rows[j]), a[(i, j)], 4);
         }
-        // The poles the paragraph lists are the eigenvalues of that A; docs/model.md §6
-        // estimates 3.2 ± 0.55j and 1.1 rad/s for the unstable ones.
+        // The poles the paragraph lists are the eigenvalues of that A; docs/model.md §6.4
+        // gives 2.64 ± 0.75j and 0.94 rad/s for the unstable ones of the calibrated VCUUV.
         let poles = a.complex_eigenvalues();
         let words = text(&doc);
         let unstable: Vec<_> = poles.iter().filter(|p| p.re > 0.0).collect();
@@ -310,7 +310,7 @@ mod tests {
         let mut re: Vec<f64> = unstable.iter().map(|p| p.re).collect();
         re.sort_by(f64::total_cmp);
         assert!(
-            (re[0] - 1.1).abs() < 0.1 && (re[2] - 3.2).abs() < 0.1,
+            (re[0] - 0.94).abs() < 0.01 && (re[2] - 2.64).abs() < 0.01,
             "{re:?}"
         );
     }
