@@ -43,8 +43,10 @@ pub const AMPLITUDES: [f64; 4] = [0.05, 0.10, 0.20, 0.35];
 pub const PHASE_LAG: f64 = 0.6;
 /// Samples of the feedforward table per period.
 pub const TABLE_SAMPLES: usize = 64;
-/// Largest acceptable joint torque in the LQR input weight, N·m.
-pub const TORQUE_BOUND: f64 = 10.0;
+/// Largest acceptable joint torque in the LQR input weight, N·m: small enough that the
+/// closed loop's fastest pole on the VCUUV (about 840 rad/s with its calibrated added mass)
+/// keeps the 1 kHz RK4 step inside RK4's stability region (h|λ| ≈ 0.84 < 2.79).
+pub const TORQUE_BOUND: f64 = 1.0;
 /// RK4 step of the closed-loop simulation, s (a 1 kHz control rate).
 pub const STEP: f64 = 1e-3;
 /// Seed of the 64-state benchmark ring (the per-call and the batched benchmarks share it).

@@ -41,9 +41,9 @@ fn the_default_gait_of_a_seven_metre_chain_is_chord_fitted() {
         .relative_angles();
     assert_eq!(q.len(), 12);
     assert!(q.iter().all(|x| x.is_finite() && x.abs() < 1.0), "{q:?}");
-    // Twin: the VCUUV's absolute gait on the same chain is refused, with the bound of the
-    // hand formula at k = 1 (2.8663 in the measurement).
-    match ChordFit::new(&v.links, &Vehicle::vcuuv().gait) {
+    // Twin: the as-printed VCUUV's absolute gait (Table 2.1 read literally, the hand formula's)
+    // on the same chain is refused, with the bound of the hand formula at k = 1 (2.8663).
+    match ChordFit::new(&v.links, &Vehicle::vcuuv_as_printed().gait) {
         Err(GaitError::SpineTooSteep { slope_bound: s }) => {
             assert!((s - slope_bound(1.0, x_p)).abs() < 1e-12 * s, "{s}");
             assert!(s > 1.0);
