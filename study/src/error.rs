@@ -69,6 +69,12 @@ pub enum StudyError {
     /// A run on a thread of its own stopped without a result.
     #[error("a {0} run stopped unexpectedly")]
     RunStopped(&'static str),
+    /// The thesis's published numbers are of a four-link tail.
+    #[error("the thesis's published numbers are of the four-link VCUUV; this vehicle has {links} links")]
+    NotFourLinks {
+        /// The vehicle's link count.
+        links: usize,
+    },
     /// A sampled history needs at least one period and two samples per period.
     #[error("need at least one period and two samples per period")]
     TooFewSamples,

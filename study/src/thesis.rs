@@ -148,9 +148,15 @@ impl Readings {
     /// 200 samples/s, the LQR gains, and the five scored scenarios on the linear plant).
     ///
     /// # Errors
-    /// Any error of the analyses it runs (a vehicle without actuator limits, a gait the chord
-    /// fit rejects, a failed design).
+    /// [`StudyError::NotFourLinks`] for a chain other than the thesis's four links; any error
+    /// of the analyses it runs (a vehicle without actuator limits, a gait the chord fit
+    /// rejects, a failed design).
     pub fn of(vehicle: &Vehicle) -> Result<Readings, StudyError> {
+        if vehicle.links.len() != 4 {
+            return Err(StudyError::NotFourLinks {
+                links: vehicle.links.len(),
+            });
+        }
         let trajectory = JointTrajectory::from_gait(&vehicle.links, &vehicle.gait)?;
         let gait = &vehicle.gait;
         let tip_excursion = trajectory.tip_excursion();

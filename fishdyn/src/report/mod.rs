@@ -18,6 +18,7 @@
 //! | Monte-Carlo model error (`robustness::SAMPLES` samples, seed `sweep::DEFAULT_SEED`) | `sweep.csv`, `sweep_samples.json`, `sweep_histogram.png` |
 //! | hydraulics (with a `[hydraulics]` table) | `gait_hydraulics.csv`, `gait_fig_c1_…png` … `gait_fig_c6_…png`, and the same with prefix `appendix_c_` |
 //! | swimming free (with a `[forebody]` table) | `free_gait.csv`, `free_bias_plus10.csv`, `free_bias_minus10.csv`, `free_heading_step.csv`, `free_paths.png`, `free_heading_speed.png`, `free_recoil.png`, `free_heading_step.png` |
+//! | the thesis's published numbers (a four-link VCUUV) | a table only (`fishdyn thesis --out` draws the thesis's axes) |
 //! | documents | `report.md`, `report.html` |
 //!
 //! A progress bar is drawn on standard error while it runs, only when that is a terminal.
@@ -32,6 +33,7 @@ mod model;
 mod motion;
 mod plant;
 mod robustness;
+mod thesis;
 mod thesis_scale;
 
 use crate::error::CliError;
@@ -170,8 +172,8 @@ impl Progress {
 
 /// Steps of the progress bar: model, kinematics, torques, LQR, each computed-torque run, the
 /// digital-rate study, the Monte-Carlo sweep, hydraulics, generated code, swimming free, the
-/// thesis's load scale, documents.
-const STEPS: u64 = 11 + control::RUNS.len() as u64;
+/// thesis's load scale, the thesis's published numbers, documents.
+const STEPS: u64 = 12 + control::RUNS.len() as u64;
 
 /// The report written: what it found and how many files it wrote, for the terminal.
 pub struct Written {
@@ -248,6 +250,8 @@ fn build(
     free::section(&mut ctx, &mut body)?;
     progress.step("the thesis's load scale");
     thesis_scale::section(&mut ctx, &mut body)?;
+    progress.step("the thesis's published numbers");
+    thesis::section(&mut ctx, &mut body)?;
     interpretations::section(&mut body)?;
     progress.step("documents");
 
