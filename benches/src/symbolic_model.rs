@@ -223,7 +223,8 @@ mod tests {
         )
         .unwrap();
         let depth = verify::Depth::new(v.depth.x.clone(), v.depth.s.clone()).unwrap();
-        let ebt = verify::ebt_matrices(&chain, &depth, v.added_mass_density(), v.gait.speed).unwrap();
+        let ebt =
+            verify::ebt_matrices(&chain, &depth, v.added_mass_density(), v.gait.speed).unwrap();
         for s in fixtures::StateRing::<4>::new(8, 11).states() {
             let q = DVector::from_column_slice(&s.q);
             let qd = DVector::from_column_slice(&s.qd);

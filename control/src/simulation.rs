@@ -1057,7 +1057,7 @@ fn integrate<D: Dynamics + ?Sized>(
         if d.onset != 0.0 {
             steps_in(d.onset, grid, "disturbance.onset")?;
         }
-        if !(d.duration > 0.0) {
+        if d.duration.is_nan() || d.duration <= 0.0 {
             return Err(SimulationError::InvalidSetting {
                 field: "disturbance.duration",
                 value: d.duration,
@@ -1412,7 +1412,13 @@ mod tests {
 
     fn run(config: &SimulationConfig) -> Simulation {
         let (trajectory, limits) = setup();
-        simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, config).unwrap()
+        simulate(
+            &generated::vcuuv_as_printed::Model,
+            &trajectory,
+            &limits,
+            config,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -1663,7 +1669,13 @@ mod tests {
         let mut c = Scenario::Nominal.config();
         c.step = 5e-4;
         c.step_rule = StepRule::Fixed;
-        let linear = simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, &c).unwrap();
+        let linear = simulate(
+            &generated::vcuuv_as_printed::Model,
+            &trajectory,
+            &limits,
+            &c,
+        )
+        .unwrap();
         assert_eq!(linear.step.method, stability::Integrator::Exponential);
         assert!(
             linear
@@ -1673,8 +1685,12 @@ mod tests {
                 .all(|&e| e <= SPEC_POSITION)
         );
         c.plant = PlantKind::Nonlinear;
-        let (time, cause, text) =
-            diverged(simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, &c));
+        let (time, cause, text) = diverged(simulate(
+            &generated::vcuuv_as_printed::Model,
+            &trajectory,
+            &limits,
+            &c,
+        ));
         assert!(!cause.is_physical(), "{cause}");
         let Divergence::StepBeyondRegion {
             step,
@@ -1689,8 +1705,10 @@ mod tests {
         assert!((eigenvalue.re + 6604.4).abs() < 1.0, "{eigenvalue}");
         // −6604.4 rad/s is the fastest eigenvalue of the VCUUV's A − BK (model F, Bryson's LQR),
         // recomputed here; RK4's real boundary 2.7853 over it is the largest stable step.
-        let independent =
-            fastest_closed_loop_pole(&generated::vcuuv_as_printed::Model, linear.controller.lqr().gain());
+        let independent = fastest_closed_loop_pole(
+            &generated::vcuuv_as_printed::Model,
+            linear.controller.lqr().gain(),
+        );
         assert!(
             (independent.re + 6604.4).abs() < 0.05 && independent.im.abs() < 1e-6,
             "{independent}"
@@ -1910,7 +1928,12 @@ mod tests {
         let mut c = Scenario::Nominal.config();
         c.step = 0.0;
         assert!(matches!(
-            simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, &c),
+            simulate(
+                &generated::vcuuv_as_printed::Model,
+                &trajectory,
+                &limits,
+                &c
+            ),
             Err(SimulationError::InvalidSetting { field: "step", .. })
         ));
         let mut c = Scenario::Digital.config();
@@ -1919,16 +1942,34 @@ mod tests {
             quantizer: None,
         };
         assert!(matches!(
-            simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, &c),
+            simulate(
+                &generated::vcuuv_as_printed::Model,
+                &trajectory,
+                &limits,
+                &c
+            ),
             Err(SimulationError::InvalidSetting { .. })
         ));
         let mut c = Scenario::Nominal.config();
         c.duration = 1.0001;
-        assert!(simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, &c).is_err());
+        assert!(
+            simulate(
+                &generated::vcuuv_as_printed::Model,
+                &trajectory,
+                &limits,
+                &c
+            )
+            .is_err()
+        );
         let mut c = Scenario::NoiseDisturbance.config();
         c.disturbance.as_mut().unwrap().joint = 7;
         assert!(matches!(
-            simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, &c),
+            simulate(
+                &generated::vcuuv_as_printed::Model,
+                &trajectory,
+                &limits,
+                &c
+            ),
             Err(SimulationError::DisturbanceJoint {
                 joint: 8,
                 joints: 4

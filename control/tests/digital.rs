@@ -35,7 +35,12 @@ fn setup() -> (JointTrajectory, ActuatorLimits) {
 
 fn run(config: &SimulationConfig) -> Result<Simulation, SimulationError> {
     let (trajectory, limits) = setup();
-    simulate(&generated::vcuuv_as_printed::Model, &trajectory, &limits, config)
+    simulate(
+        &generated::vcuuv_as_printed::Model,
+        &trajectory,
+        &limits,
+        config,
+    )
 }
 
 /// The digital scenario at `rate` Hz with `quantizer`, recorded at every integration step.

@@ -87,7 +87,10 @@ fn periodic_error(scenario: Scenario, scale: f64) -> f64 {
             scale_of_error = scale_of_error.max(fd[i].abs());
         }
     }
-    assert!(scale_of_error > 1e-4, "the model error drives no error: {scale_of_error}");
+    assert!(
+        scale_of_error > 1e-4,
+        "the model error drives no error: {scale_of_error}"
+    );
     worst / scale_of_error
 }
 

@@ -489,7 +489,13 @@ fn a_step_beyond_rk4s_region_is_numerical_and_saturation_far_too_low_is_physical
     let out = fishdyn(
         &dir.0,
         &[
-            "simulate", "--step", "5e-4", "--plant", "nonlinear", "--geometry", &printed,
+            "simulate",
+            "--step",
+            "5e-4",
+            "--plant",
+            "nonlinear",
+            "--geometry",
+            &printed,
         ],
     );
     assert_eq!(out.status.code(), Some(2));
@@ -507,7 +513,10 @@ fn a_step_beyond_rk4s_region_is_numerical_and_saturation_far_too_low_is_physical
     // 421.7 µs recomputed: RK4's boundary on the negative real axis (|R(x)| = 1, R the
     // degree-4 Taylor polynomial of eˣ, found by bisection on [−3, −2.5]: x = −2.7853) over the
     // fastest eigenvalue of A − BK from `lqr --json` (−6604.4 rad/s, real).
-    let lqr = json(&fishdyn_ok(&dir.0, &["lqr", "--json", "--geometry", &printed]));
+    let lqr = json(&fishdyn_ok(
+        &dir.0,
+        &["lqr", "--json", "--geometry", &printed],
+    ));
     let (a, b, k) = (matrix(&lqr["A"]), matrix(&lqr["B"]), matrix(&lqr["K"]));
     let fastest = (&a - &b * &k)
         .complex_eigenvalues()

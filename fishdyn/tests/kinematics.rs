@@ -107,7 +107,11 @@ fn json_contract_matches_the_swim_library() {
     // §14.2, to the file's two decimals of θ0), so this checks that the chosen θ0 is the one in
     // use, not the kinematics: those are held to an independent evaluation of the wave in
     // `joint_angles_are_the_chord_fit_of_barretts_wave` below.
-    assert!((amplitudes[3].to_degrees() - 16.0).abs() < 0.05, "{}", amplitudes[3]);
+    assert!(
+        (amplitudes[3].to_degrees() - 16.0).abs() < 0.05,
+        "{}",
+        amplitudes[3]
+    );
     // The linkage tip then sweeps 0.139 body lengths, not Table 2.1's 0.115 (§14.2's
     // contradiction, printed to three decimals).
     let tip = v["tip_excursion_body_lengths"].as_f64().unwrap();

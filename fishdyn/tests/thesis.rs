@@ -11,7 +11,11 @@ fn thesis_json() -> Value {
         .args(["thesis", "--json"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
@@ -36,7 +40,10 @@ fn the_table_names_every_number_once_with_its_source_and_set() {
                 .as_array()
                 .is_some_and(|r| r.len() == 2 && r[0].as_f64() <= r[1].as_f64());
         assert!(ok, "{n}");
-        assert!(ids.insert(n["id"].as_str().unwrap().to_owned()), "duplicate {n}");
+        assert!(
+            ids.insert(n["id"].as_str().unwrap().to_owned()),
+            "duplicate {n}"
+        );
     }
     let set = |key: &str| -> HashSet<String> {
         j[key]
@@ -65,7 +72,12 @@ fn the_calibration_set_holds_on_the_calibrated_vehicle_only() {
         let n = get(id.as_str().unwrap());
         assert_eq!(n["holds"], true, "{n}");
     }
-    for id in ["fig2_14_joint1", "fig2_14_joint2", "fig2_14_joint3", "fig2_17_C_joint1"] {
+    for id in [
+        "fig2_14_joint1",
+        "fig2_14_joint2",
+        "fig2_14_joint3",
+        "fig2_17_C_joint1",
+    ] {
         assert_eq!(get(id)["as_printed_holds"], false, "{id}");
     }
     // Fig. 2-15's model-A level (validation) from Table 2.2's masses at Fig. 2-14's angles.
@@ -90,9 +102,15 @@ fn the_added_mass_coefficient_is_the_middle_of_fig_2_17s_band() {
     let low = (300.0 / c).max(300.0 / d);
     let high = (400.0 / c).min(400.0 / d);
     assert!(low < high, "{low} {high}");
-    assert!((file - 0.5 * (low + high)).abs() <= 0.5e-3, "{file} vs [{low}, {high}]");
+    assert!(
+        (file - 0.5 * (low + high)).abs() <= 0.5e-3,
+        "{file} vs [{low}, {high}]"
+    );
     let band = study::thesis::ADDED_MASS_BAND;
-    assert!((band[0] - low).abs() <= 0.5e-3 && (band[2] - high).abs() <= 0.5e-3, "{band:?}");
+    assert!(
+        (band[0] - low).abs() <= 0.5e-3 && (band[2] - high).abs() <= 0.5e-3,
+        "{band:?}"
+    );
     // Twin: strip theory (C_a = 1) is far outside the figure's axis.
     assert!(c > 2000.0 && d > 2000.0, "{c} {d}");
 }

@@ -449,7 +449,9 @@ impl<'a> Reader<'a> {
         // theory, when its [depth] omits it), or the default vehicle's with its profile.
         let added_mass_coefficient = match &raw.depth {
             Some(d) => match &d.get_ref().added_mass_coefficient {
-                Some(v) => self.positive(v, "depth.added_mass_coefficient", &Unit::dimensionless())?,
+                Some(v) => {
+                    self.positive(v, "depth.added_mass_coefficient", &Unit::dimensionless())?
+                }
                 None => 1.0,
             },
             None => self.default_of("depth", |v| v.added_mass_coefficient)?,

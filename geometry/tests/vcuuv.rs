@@ -72,7 +72,11 @@ fn water_and_gait_match_table_2_1() {
     assert!((p.gait.wavelength / p.gait.body_length - 1.27).abs() < 0.005);
     assert!(rel(p.gait.theta0, -17.19 * PI / 180.0) < EXACT);
     assert_eq!(
-        (p.gait.envelope_origin, p.gait.amplitude_scale, p.added_mass_coefficient),
+        (
+            p.gait.envelope_origin,
+            p.gait.amplitude_scale,
+            p.added_mass_coefficient
+        ),
         (0.0, 1.0, 1.0)
     );
 }

@@ -81,7 +81,9 @@ impl PlanarChain {
             short(k)
         ));
         line("# lengths and depths times k, c2 divided by k; frequency, speed in body lengths per");
-        line("# second, c1, the envelope's scale, theta0, psi and the added-mass coefficient as the");
+        line(
+            "# second, c1, the envelope's scale, theta0, psi and the added-mass coefficient as the",
+        );
         line("# VCUUV's (docs/model.md §14). Replace them with this vehicle's own");
         line(
             "# before trusting a hydrodynamic result. There is no [hydraulics] table: the vehicle",

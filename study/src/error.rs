@@ -70,7 +70,9 @@ pub enum StudyError {
     #[error("a {0} run stopped unexpectedly")]
     RunStopped(&'static str),
     /// The thesis's published numbers are of a four-link tail.
-    #[error("the thesis's published numbers are of the four-link VCUUV; this vehicle has {links} links")]
+    #[error(
+        "the thesis's published numbers are of the four-link VCUUV; this vehicle has {links} links"
+    )]
     NotFourLinks {
         /// The vehicle's link count.
         links: usize,

@@ -182,7 +182,12 @@ impl Readings {
                 false,
                 None,
             );
-            Ok(simulation::simulate(&linear_evaluator, &trajectory, &u, &config)?)
+            Ok(simulation::simulate(
+                &linear_evaluator,
+                &trajectory,
+                &u,
+                &config,
+            )?)
         };
         let mut scored = Vec::with_capacity(SCORED.len());
         let mut nominal = None;
@@ -203,7 +208,9 @@ impl Readings {
             }
         }
         let (Some(nominal), Some(disturbed)) = (nominal, disturbed) else {
-            return Err(StudyError::RunStopped("the scored scenarios lack a nominal or disturbed run"));
+            return Err(StudyError::RunStopped(
+                "the scored scenarios lack a nominal or disturbed run",
+            ));
         };
         let n = trajectory.joints();
         let effort_share = nominal
@@ -215,7 +222,11 @@ impl Readings {
             .collect();
         let kp = nominal.controller.position_gain();
         Ok(Readings {
-            joint_peak_deg: trajectory.amplitudes().iter().map(|a| a.to_degrees()).collect(),
+            joint_peak_deg: trajectory
+                .amplitudes()
+                .iter()
+                .map(|a| a.to_degrees())
+                .collect(),
             tip_excursion,
             alpha_max_deg: trajectory.max_angle_of_attack().to_degrees(),
             strouhal: gait.frequency * tip_excursion * gait.body_length / gait.speed,
@@ -279,55 +290,449 @@ const SPEC_QD: f64 = 0.019;
 /// three; "about" as ±20 %; a gain as ±25 %; Table C.2, a feasibility study's estimates, as
 /// within a factor of two.
 pub const PUBLISHED: &[Number] = &[
-    number!("fig2_14_joint1", "Fig. 2-14, §2.5", "peak relative angle, joint 1", range(7.0, 10.0), "deg", Calibration, |r| r.joint_peak_deg[0]),
-    number!("fig2_14_joint2", "Fig. 2-14, §2.5", "peak relative angle, joint 2", range(7.0, 10.0), "deg", Calibration, |r| r.joint_peak_deg[1]),
-    number!("fig2_14_joint3", "Fig. 2-14, §2.5", "peak relative angle, joint 3", range(7.0, 10.0), "deg", Calibration, |r| r.joint_peak_deg[2]),
-    number!("fig2_14_fin", "Fig. 2-14, §2.5", "peak relative angle, caudal fin (\"16°\")", range(15.5, 16.5), "deg", Calibration, |r| r.joint_peak_deg[3]),
-    number!("table2_1_tip_excursion", "Table 2.1", "peak-to-peak tip amplitude", value(0.115, 0.05), "body lengths", Validation, |r| r.tip_excursion),
-    number!("table2_1_alpha_max", "Table 2.1", "maximum fin angle of attack", value(16.2, 0.10), "deg", Validation, |r| r.alpha_max_deg),
-    number!("table2_1_strouhal", "Table 2.1", "Strouhal number f A_tip / U", value(0.156, 0.10), "", Validation, |r| r.strouhal),
-    number!("table2_1_wavelength", "Table 2.1, §2.3", "wavelength over body length", value(1.27, 0.05), "body lengths", Validation, |r| r.wavelength_body_lengths),
-    number!("fig2_15_A_joint1", "Fig. 2-15 (top)", "model A peak, joint 1", range(150.0, 200.0), "in*lbf", Validation, |r| r.peak_in_lbf[A][0]),
-    number!("fig2_15_B_joint1", "Fig. 2-15 (bottom)", "model B peak, joint 1", range(150.0, 200.0), "in*lbf", Validation, |r| r.peak_in_lbf[B][0]),
-    number!("fig2_15_A_vs_B", "Fig. 2-15, §2.5", "\"no detectable difference\": RMS(A − B) over A's peak, joint 1", range(0.0, 0.02), "", Validation, |r| r.a_minus_b_share),
-    number!("fig2_16_coriolis", "Fig. 2-16, §2.5", "Coriolis peak over model B's, joint 1 (\"how small\")", range(0.0, 0.05), "", Validation, |r| r.peak_in_lbf[CORIOLIS][0] / r.peak_in_lbf[B][0]),
-    number!("fig2_17_C_joint1", "Fig. 2-17 (top)", "model C peak, joint 1", range(300.0, 400.0), "in*lbf", Calibration, |r| r.peak_in_lbf[C][0]),
-    number!("fig2_17_D_joint1", "Fig. 2-17 (bottom)", "model D peak, joint 1", range(300.0, 400.0), "in*lbf", Calibration, |r| r.peak_in_lbf[D][0]),
-    number!("fig2_17_C_joints_2_4", "Fig. 2-17 (top)", "model C peak, joints 2 to N, within the axis", range(0.0, 400.0), "in*lbf", Validation, |r| r.peak_in_lbf[C][1..].iter().fold(0.0, |m: f64, v| m.max(*v))),
-    number!("fig2_18_E_joint1", "Fig. 2-18 (top)", "model E peak, joint 1, within the axis", range(0.0, 500.0), "in*lbf", Validation, |r| r.peak_in_lbf[E][0]),
-    number!("fig2_18_F_joint1", "Fig. 2-18 (bottom)", "model F peak, joint 1, within the axis", range(0.0, 500.0), "in*lbf", Validation, |r| r.peak_in_lbf[F][0]),
-    number!("fig3_8_link1", "Figs. 3-8, 3-14", "link 1 position amplitude (axis ±0.15)", range(0.10, 0.15), "rad", Validation, |r| r.joint_peak_deg[0].to_radians()),
-    number!("fig3_8_link2", "Figs. 3-8, 3-14", "link 2 position amplitude (axis ±0.2)", range(0.15, 0.20), "rad", Validation, |r| r.joint_peak_deg[1].to_radians()),
-    number!("fig3_8_link4", "Figs. 3-8, 3-14", "link 4 position amplitude (axis ±0.3)", range(0.20, 0.30), "rad", Validation, |r| r.joint_peak_deg[3].to_radians()),
-    number!("table3_5_u_max_1", "Table 3.5", "actuator limit, joint 1", value(1265.0, 0.01), "in*lbf", Validation, |r| r.u_max_in_lbf[0]),
-    number!("table3_5_u_max_2", "Table 3.5", "actuator limit, joint 2", value(661.8, 0.01), "in*lbf", Validation, |r| r.u_max_in_lbf[1]),
-    number!("table3_5_u_max_3", "Table 3.5", "actuator limit, joint 3", value(163.6, 0.01), "in*lbf", Validation, |r| r.u_max_in_lbf[2]),
-    number!("table3_5_u_max_4", "Table 3.5", "actuator limit, joint 4", value(131.0, 0.01), "in*lbf", Validation, |r| r.u_max_in_lbf[3]),
-    number!("table3_5_margin_1", "§3.6, Table 3.5", "nominal peak effort over the limit, joint 1 (\"fall easily within\")", range(0.0, 1.0), "", Validation, |r| r.effort_share[0]),
-    number!("table3_5_margin_2", "§3.6, Table 3.5", "nominal peak effort over the limit, joint 2", range(0.0, 1.0), "", Validation, |r| r.effort_share[1]),
-    number!("table3_5_margin_3", "§3.6, Table 3.5", "nominal peak effort over the limit, joint 3", range(0.0, 1.0), "", Validation, |r| r.effort_share[2]),
-    number!("table3_5_margin_4", "§3.6, Table 3.5", "nominal peak effort over the limit, joint 4", range(0.0, 1.0), "", Validation, |r| r.effort_share[3]),
-    number!("k_p11", "§3.6 (printed gains)", "LQR position gain K_p11", value(11591.0, 0.25), "in*lbf/rad", Validation, |r| r.k_p_first_last[0]),
-    number!("k_p44", "§3.6 (printed gains)", "LQR position gain K_p44", value(1519.0, 0.25), "in*lbf/rad", Validation, |r| r.k_p_first_last[1]),
-    number!("nominal_mean_q", "§3.6, Fig. 3-10", "nominal mean position error (1 % spec)", range(0.0, SPEC_Q), "rad", Validation, |r| r.scored[scored(Scenario::Nominal)][0]),
-    number!("nominal_mean_qd", "§3.6, Fig. 3-10", "nominal mean velocity error (1 % spec)", range(0.0, SPEC_QD), "rad/s", Validation, |r| r.scored[scored(Scenario::Nominal)][1]),
-    number!("disturbance_mean_q", "§3.6.1, §4.1, Fig. 3-16", "noise + disturbance mean position error (1 % spec)", range(0.0, SPEC_Q), "rad", Validation, |r| r.scored[scored(Scenario::NoiseDisturbance)][0]),
-    number!("disturbance_mean_qd", "§3.6.1, §4.1, Fig. 3-16", "noise + disturbance mean velocity error (1 % spec)", range(0.0, SPEC_QD), "rad/s", Validation, |r| r.scored[scored(Scenario::NoiseDisturbance)][1]),
-    number!("disturbance_max_q", "§3.6.1", "noise + disturbance position error \"on the order of .006\"", range(0.002, 0.018), "rad", Validation, |r| r.scored[scored(Scenario::NoiseDisturbance)][2]),
-    number!("disturbance_max_qd", "§3.6.1", "noise + disturbance velocity error \"on the order of .13\"", range(0.043, 0.39), "rad/s", Validation, |r| r.scored[scored(Scenario::NoiseDisturbance)][3]),
-    number!("fig3_17_proportional", "Fig. 3-17 (top)", "peak proportional effort (axis ±50)", range(0.0, 50.0), "in*lbf", Validation, |r| r.feedback_peaks_in_lbf[0]),
-    number!("fig3_17_derivative_bound", "Fig. 3-17 (bottom), §3.6", "velocity-noise effort bound a_v·Σ|K_deriv,1j| with the printed gains (±100–200)", range(100.0, 200.0), "in*lbf", Calibration, |_| THESIS_VELOCITY_NOISE * THESIS_K_DERIV_ROW_1_SUM),
-    number!("fig3_17_derivative", "Fig. 3-17 (bottom)", "peak derivative effort of the run (±100–200)", range(100.0, 200.0), "in*lbf", Validation, |r| r.feedback_peaks_in_lbf[1]),
-    number!("model_over_mean_q", "§3.6.2, Fig. 3-24", "model 25 % over: mean position error (1 % spec)", range(0.0, SPEC_Q), "rad", Validation, |r| r.scored[scored(Scenario::ModelOver)][0]),
-    number!("model_over_mean_qd", "§3.6.2, Fig. 3-24", "model 25 % over: mean velocity error (1 % spec)", range(0.0, SPEC_QD), "rad/s", Validation, |r| r.scored[scored(Scenario::ModelOver)][1]),
-    number!("model_under_mean_q", "§3.6.2, Fig. 3-27", "model 25 % under: mean position error (1 % spec)", range(0.0, SPEC_Q), "rad", Validation, |r| r.scored[scored(Scenario::ModelUnder)][0]),
-    number!("model_under_mean_qd", "§3.6.2, Fig. 3-27", "model 25 % under: mean velocity error (1 % spec)", range(0.0, SPEC_QD), "rad/s", Validation, |r| r.scored[scored(Scenario::ModelUnder)][1]),
-    number!("saturation_mean_q", "§3.6, §4.2", "with saturation: mean position error (1 % spec)", range(0.0, SPEC_Q), "rad", Validation, |r| r.scored[scored(Scenario::Saturation)][0]),
-    number!("saturation_mean_qd", "§3.6, §4.2", "with saturation: mean velocity error (1 % spec)", range(0.0, SPEC_QD), "rad/s", Validation, |r| r.scored[scored(Scenario::Saturation)][1]),
-    number!("table_c2_joint1", "Table C.2 (at 1 Hz)", "peak total torque (model E), hip", range(475.0, 1900.0), "in*lbf", Validation, |r| r.peak_in_lbf[E][0]),
-    number!("table_c2_joint2", "Table C.2 (at 1 Hz)", "peak total torque (model E), joint 2", range(250.0, 1000.0), "in*lbf", Validation, |r| r.peak_in_lbf[E][1]),
-    number!("table_c2_joint3", "Table C.2 (at 1 Hz)", "peak total torque (model E), joint 3", range(100.0, 400.0), "in*lbf", Validation, |r| r.peak_in_lbf[E][2]),
-    number!("table_c2_joint4", "Table C.2 (at 1 Hz)", "peak total torque (model E), tail", range(75.0, 300.0), "in*lbf", Validation, |r| r.peak_in_lbf[E][3]),
+    number!(
+        "fig2_14_joint1",
+        "Fig. 2-14, §2.5",
+        "peak relative angle, joint 1",
+        range(7.0, 10.0),
+        "deg",
+        Calibration,
+        |r| r.joint_peak_deg[0]
+    ),
+    number!(
+        "fig2_14_joint2",
+        "Fig. 2-14, §2.5",
+        "peak relative angle, joint 2",
+        range(7.0, 10.0),
+        "deg",
+        Calibration,
+        |r| r.joint_peak_deg[1]
+    ),
+    number!(
+        "fig2_14_joint3",
+        "Fig. 2-14, §2.5",
+        "peak relative angle, joint 3",
+        range(7.0, 10.0),
+        "deg",
+        Calibration,
+        |r| r.joint_peak_deg[2]
+    ),
+    number!(
+        "fig2_14_fin",
+        "Fig. 2-14, §2.5",
+        "peak relative angle, caudal fin (\"16°\")",
+        range(15.5, 16.5),
+        "deg",
+        Calibration,
+        |r| r.joint_peak_deg[3]
+    ),
+    number!(
+        "table2_1_tip_excursion",
+        "Table 2.1",
+        "peak-to-peak tip amplitude",
+        value(0.115, 0.05),
+        "body lengths",
+        Validation,
+        |r| r.tip_excursion
+    ),
+    number!(
+        "table2_1_alpha_max",
+        "Table 2.1",
+        "maximum fin angle of attack",
+        value(16.2, 0.10),
+        "deg",
+        Validation,
+        |r| r.alpha_max_deg
+    ),
+    number!(
+        "table2_1_strouhal",
+        "Table 2.1",
+        "Strouhal number f A_tip / U",
+        value(0.156, 0.10),
+        "",
+        Validation,
+        |r| r.strouhal
+    ),
+    number!(
+        "table2_1_wavelength",
+        "Table 2.1, §2.3",
+        "wavelength over body length",
+        value(1.27, 0.05),
+        "body lengths",
+        Validation,
+        |r| r.wavelength_body_lengths
+    ),
+    number!(
+        "fig2_15_A_joint1",
+        "Fig. 2-15 (top)",
+        "model A peak, joint 1",
+        range(150.0, 200.0),
+        "in*lbf",
+        Validation,
+        |r| r.peak_in_lbf[A][0]
+    ),
+    number!(
+        "fig2_15_B_joint1",
+        "Fig. 2-15 (bottom)",
+        "model B peak, joint 1",
+        range(150.0, 200.0),
+        "in*lbf",
+        Validation,
+        |r| r.peak_in_lbf[B][0]
+    ),
+    number!(
+        "fig2_15_A_vs_B",
+        "Fig. 2-15, §2.5",
+        "\"no detectable difference\": RMS(A − B) over A's peak, joint 1",
+        range(0.0, 0.02),
+        "",
+        Validation,
+        |r| r.a_minus_b_share
+    ),
+    number!(
+        "fig2_16_coriolis",
+        "Fig. 2-16, §2.5",
+        "Coriolis peak over model B's, joint 1 (\"how small\")",
+        range(0.0, 0.05),
+        "",
+        Validation,
+        |r| r.peak_in_lbf[CORIOLIS][0] / r.peak_in_lbf[B][0]
+    ),
+    number!(
+        "fig2_17_C_joint1",
+        "Fig. 2-17 (top)",
+        "model C peak, joint 1",
+        range(300.0, 400.0),
+        "in*lbf",
+        Calibration,
+        |r| r.peak_in_lbf[C][0]
+    ),
+    number!(
+        "fig2_17_D_joint1",
+        "Fig. 2-17 (bottom)",
+        "model D peak, joint 1",
+        range(300.0, 400.0),
+        "in*lbf",
+        Calibration,
+        |r| r.peak_in_lbf[D][0]
+    ),
+    number!(
+        "fig2_17_C_joints_2_4",
+        "Fig. 2-17 (top)",
+        "model C peak, joints 2 to N, within the axis",
+        range(0.0, 400.0),
+        "in*lbf",
+        Validation,
+        |r| r.peak_in_lbf[C][1..]
+            .iter()
+            .fold(0.0, |m: f64, v| m.max(*v))
+    ),
+    number!(
+        "fig2_18_E_joint1",
+        "Fig. 2-18 (top)",
+        "model E peak, joint 1, within the axis",
+        range(0.0, 500.0),
+        "in*lbf",
+        Validation,
+        |r| r.peak_in_lbf[E][0]
+    ),
+    number!(
+        "fig2_18_F_joint1",
+        "Fig. 2-18 (bottom)",
+        "model F peak, joint 1, within the axis",
+        range(0.0, 500.0),
+        "in*lbf",
+        Validation,
+        |r| r.peak_in_lbf[F][0]
+    ),
+    number!(
+        "fig3_8_link1",
+        "Figs. 3-8, 3-14",
+        "link 1 position amplitude (axis ±0.15)",
+        range(0.10, 0.15),
+        "rad",
+        Validation,
+        |r| r.joint_peak_deg[0].to_radians()
+    ),
+    number!(
+        "fig3_8_link2",
+        "Figs. 3-8, 3-14",
+        "link 2 position amplitude (axis ±0.2)",
+        range(0.15, 0.20),
+        "rad",
+        Validation,
+        |r| r.joint_peak_deg[1].to_radians()
+    ),
+    number!(
+        "fig3_8_link4",
+        "Figs. 3-8, 3-14",
+        "link 4 position amplitude (axis ±0.3)",
+        range(0.20, 0.30),
+        "rad",
+        Validation,
+        |r| r.joint_peak_deg[3].to_radians()
+    ),
+    number!(
+        "table3_5_u_max_1",
+        "Table 3.5",
+        "actuator limit, joint 1",
+        value(1265.0, 0.01),
+        "in*lbf",
+        Validation,
+        |r| r.u_max_in_lbf[0]
+    ),
+    number!(
+        "table3_5_u_max_2",
+        "Table 3.5",
+        "actuator limit, joint 2",
+        value(661.8, 0.01),
+        "in*lbf",
+        Validation,
+        |r| r.u_max_in_lbf[1]
+    ),
+    number!(
+        "table3_5_u_max_3",
+        "Table 3.5",
+        "actuator limit, joint 3",
+        value(163.6, 0.01),
+        "in*lbf",
+        Validation,
+        |r| r.u_max_in_lbf[2]
+    ),
+    number!(
+        "table3_5_u_max_4",
+        "Table 3.5",
+        "actuator limit, joint 4",
+        value(131.0, 0.01),
+        "in*lbf",
+        Validation,
+        |r| r.u_max_in_lbf[3]
+    ),
+    number!(
+        "table3_5_margin_1",
+        "§3.6, Table 3.5",
+        "nominal peak effort over the limit, joint 1 (\"fall easily within\")",
+        range(0.0, 1.0),
+        "",
+        Validation,
+        |r| r.effort_share[0]
+    ),
+    number!(
+        "table3_5_margin_2",
+        "§3.6, Table 3.5",
+        "nominal peak effort over the limit, joint 2",
+        range(0.0, 1.0),
+        "",
+        Validation,
+        |r| r.effort_share[1]
+    ),
+    number!(
+        "table3_5_margin_3",
+        "§3.6, Table 3.5",
+        "nominal peak effort over the limit, joint 3",
+        range(0.0, 1.0),
+        "",
+        Validation,
+        |r| r.effort_share[2]
+    ),
+    number!(
+        "table3_5_margin_4",
+        "§3.6, Table 3.5",
+        "nominal peak effort over the limit, joint 4",
+        range(0.0, 1.0),
+        "",
+        Validation,
+        |r| r.effort_share[3]
+    ),
+    number!(
+        "k_p11",
+        "§3.6 (printed gains)",
+        "LQR position gain K_p11",
+        value(11591.0, 0.25),
+        "in*lbf/rad",
+        Validation,
+        |r| r.k_p_first_last[0]
+    ),
+    number!(
+        "k_p44",
+        "§3.6 (printed gains)",
+        "LQR position gain K_p44",
+        value(1519.0, 0.25),
+        "in*lbf/rad",
+        Validation,
+        |r| r.k_p_first_last[1]
+    ),
+    number!(
+        "nominal_mean_q",
+        "§3.6, Fig. 3-10",
+        "nominal mean position error (1 % spec)",
+        range(0.0, SPEC_Q),
+        "rad",
+        Validation,
+        |r| r.scored[scored(Scenario::Nominal)][0]
+    ),
+    number!(
+        "nominal_mean_qd",
+        "§3.6, Fig. 3-10",
+        "nominal mean velocity error (1 % spec)",
+        range(0.0, SPEC_QD),
+        "rad/s",
+        Validation,
+        |r| r.scored[scored(Scenario::Nominal)][1]
+    ),
+    number!(
+        "disturbance_mean_q",
+        "§3.6.1, §4.1, Fig. 3-16",
+        "noise + disturbance mean position error (1 % spec)",
+        range(0.0, SPEC_Q),
+        "rad",
+        Validation,
+        |r| r.scored[scored(Scenario::NoiseDisturbance)][0]
+    ),
+    number!(
+        "disturbance_mean_qd",
+        "§3.6.1, §4.1, Fig. 3-16",
+        "noise + disturbance mean velocity error (1 % spec)",
+        range(0.0, SPEC_QD),
+        "rad/s",
+        Validation,
+        |r| r.scored[scored(Scenario::NoiseDisturbance)][1]
+    ),
+    number!(
+        "disturbance_max_q",
+        "§3.6.1",
+        "noise + disturbance position error \"on the order of .006\"",
+        range(0.002, 0.018),
+        "rad",
+        Validation,
+        |r| r.scored[scored(Scenario::NoiseDisturbance)][2]
+    ),
+    number!(
+        "disturbance_max_qd",
+        "§3.6.1",
+        "noise + disturbance velocity error \"on the order of .13\"",
+        range(0.043, 0.39),
+        "rad/s",
+        Validation,
+        |r| r.scored[scored(Scenario::NoiseDisturbance)][3]
+    ),
+    number!(
+        "fig3_17_proportional",
+        "Fig. 3-17 (top)",
+        "peak proportional effort (axis ±50)",
+        range(0.0, 50.0),
+        "in*lbf",
+        Validation,
+        |r| r.feedback_peaks_in_lbf[0]
+    ),
+    number!(
+        "fig3_17_derivative_bound",
+        "Fig. 3-17 (bottom), §3.6",
+        "velocity-noise effort bound a_v·Σ|K_deriv,1j| with the printed gains (±100–200)",
+        range(100.0, 200.0),
+        "in*lbf",
+        Calibration,
+        |_| THESIS_VELOCITY_NOISE * THESIS_K_DERIV_ROW_1_SUM
+    ),
+    number!(
+        "fig3_17_derivative",
+        "Fig. 3-17 (bottom)",
+        "peak derivative effort of the run (±100–200)",
+        range(100.0, 200.0),
+        "in*lbf",
+        Validation,
+        |r| r.feedback_peaks_in_lbf[1]
+    ),
+    number!(
+        "model_over_mean_q",
+        "§3.6.2, Fig. 3-24",
+        "model 25 % over: mean position error (1 % spec)",
+        range(0.0, SPEC_Q),
+        "rad",
+        Validation,
+        |r| r.scored[scored(Scenario::ModelOver)][0]
+    ),
+    number!(
+        "model_over_mean_qd",
+        "§3.6.2, Fig. 3-24",
+        "model 25 % over: mean velocity error (1 % spec)",
+        range(0.0, SPEC_QD),
+        "rad/s",
+        Validation,
+        |r| r.scored[scored(Scenario::ModelOver)][1]
+    ),
+    number!(
+        "model_under_mean_q",
+        "§3.6.2, Fig. 3-27",
+        "model 25 % under: mean position error (1 % spec)",
+        range(0.0, SPEC_Q),
+        "rad",
+        Validation,
+        |r| r.scored[scored(Scenario::ModelUnder)][0]
+    ),
+    number!(
+        "model_under_mean_qd",
+        "§3.6.2, Fig. 3-27",
+        "model 25 % under: mean velocity error (1 % spec)",
+        range(0.0, SPEC_QD),
+        "rad/s",
+        Validation,
+        |r| r.scored[scored(Scenario::ModelUnder)][1]
+    ),
+    number!(
+        "saturation_mean_q",
+        "§3.6, §4.2",
+        "with saturation: mean position error (1 % spec)",
+        range(0.0, SPEC_Q),
+        "rad",
+        Validation,
+        |r| r.scored[scored(Scenario::Saturation)][0]
+    ),
+    number!(
+        "saturation_mean_qd",
+        "§3.6, §4.2",
+        "with saturation: mean velocity error (1 % spec)",
+        range(0.0, SPEC_QD),
+        "rad/s",
+        Validation,
+        |r| r.scored[scored(Scenario::Saturation)][1]
+    ),
+    number!(
+        "table_c2_joint1",
+        "Table C.2 (at 1 Hz)",
+        "peak total torque (model E), hip",
+        range(475.0, 1900.0),
+        "in*lbf",
+        Validation,
+        |r| r.peak_in_lbf[E][0]
+    ),
+    number!(
+        "table_c2_joint2",
+        "Table C.2 (at 1 Hz)",
+        "peak total torque (model E), joint 2",
+        range(250.0, 1000.0),
+        "in*lbf",
+        Validation,
+        |r| r.peak_in_lbf[E][1]
+    ),
+    number!(
+        "table_c2_joint3",
+        "Table C.2 (at 1 Hz)",
+        "peak total torque (model E), joint 3",
+        range(100.0, 400.0),
+        "in*lbf",
+        Validation,
+        |r| r.peak_in_lbf[E][2]
+    ),
+    number!(
+        "table_c2_joint4",
+        "Table C.2 (at 1 Hz)",
+        "peak total torque (model E), tail",
+        range(75.0, 300.0),
+        "in*lbf",
+        Validation,
+        |r| r.peak_in_lbf[E][3]
+    ),
 ];
 
 /// One row of the side-by-side table: a published number and fishdyn's two readings.

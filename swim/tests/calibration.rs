@@ -43,7 +43,10 @@ fn the_files_fin_amplitude_is_the_16_degrees_of_section_2_5() {
     let theta0 = theta0_for_fin_peak(&v.links, &v.gait, FIG_2_14_FIN_DEG.to_radians()).unwrap();
     // The file writes θ0 in degrees with two decimals; the feathering branch is negative.
     assert!(theta0 < 0.0);
-    assert!((theta0.to_degrees() - v.gait.theta0.to_degrees()).abs() <= 0.005, "{theta0}");
+    assert!(
+        (theta0.to_degrees() - v.gait.theta0.to_degrees()).abs() <= 0.005,
+        "{theta0}"
+    );
 }
 
 #[test]
@@ -65,7 +68,10 @@ fn every_joint_of_the_calibrated_gait_lies_in_fig_2_14s_range() {
 #[test]
 fn twin_the_as_printed_and_the_unscaled_gaits_miss_fig_2_14() {
     let printed = peaks_deg(&Vehicle::vcuuv_as_printed());
-    assert!(printed[..3].iter().all(|a| *a < FIG_2_14_JOINTS_DEG.0), "{printed:?}");
+    assert!(
+        printed[..3].iter().all(|a| *a < FIG_2_14_JOINTS_DEG.0),
+        "{printed:?}"
+    );
     let mut unscaled = Vehicle::vcuuv();
     unscaled.gait.amplitude_scale = 1.0;
     let p = peaks_deg(&unscaled);
@@ -83,7 +89,10 @@ fn the_as_printed_spine_is_eq_2_1() {
     for (x, t) in [(0.1, 0.13), (0.5, 0.77), (1.2, 0.31)] {
         let a = v.gait.c1 * x + v.gait.c2 * x * x;
         let expected = a * (k * x - w * t).sin();
-        assert!((spine.displacement(x, t) - expected).abs() < 1e-15, "{x} {t}");
+        assert!(
+            (spine.displacement(x, t) - expected).abs() < 1e-15,
+            "{x} {t}"
+        );
     }
     assert_eq!(spine.bridge_heave(), 0.0);
 }

@@ -3,17 +3,17 @@
 //! (docs/model.md §14), with the scored scenarios over the added-mass band of Fig. 2-17, and
 //! with `--out DIR` the gait and the model torques drawn on the thesis's own axes.
 
+use figures::{Figure, Panel, Series};
 use fishdyn::files::kinematics::sample_times;
 use fishdyn::output::{output_dir, print};
 use fishdyn::{CliError, GeometryArgs};
-use study::thesis::{ADDED_MASS_BAND, BandPoint, Published, Readings, Role, Row, band, table};
-use study::torques::{self, C, D, E, F};
-use figures::{Figure, Panel, Series};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
 use serde_json::{Value, json};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
+use study::thesis::{ADDED_MASS_BAND, BandPoint, Published, Readings, Role, Row, band, table};
+use study::torques::{self, C, D, E, F};
 use swim::gait::JointTrajectory;
 use swim::lighthill::{ContinuousEbt, Quadrature};
 
@@ -181,7 +181,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 /// The gait's joint angles (Fig. 2-14, ±20°) and models A, C, D, E, F (Figs. 2-15, 2-17,
 /// 2-18 at ±200, ±400, ±500 in·lbf) over two periods, each on the thesis's axis, for both
 /// readings; returns the files written.
-fn write_figures(dir: &Path, calibrated: &Vehicle, printed: &Vehicle) -> Result<Vec<PathBuf>, CliError> {
+fn write_figures(
+    dir: &Path,
+    calibrated: &Vehicle,
+    printed: &Vehicle,
+) -> Result<Vec<PathBuf>, CliError> {
     output_dir(dir)?;
     let mut files = Vec::new();
     for (tag, v) in [("calibrated", calibrated), ("as_printed", printed)] {
@@ -224,7 +228,10 @@ fn write_figures(dir: &Path, calibrated: &Vehicle, printed: &Vehicle) -> Result<
             (F, 500.0, "Fig. 2-18 bottom"),
         ] {
             let mut panel = Panel::new("torque (in·lbf)")
-                .titled(format!("model {} ({figure_name}: ±{limit})", torques::MODELS[m].0))
+                .titled(format!(
+                    "model {} ({figure_name}: ±{limit})",
+                    torques::MODELS[m].0
+                ))
                 .y_range(-limit, limit);
             for (j, s) in histories.torque[m].iter().enumerate() {
                 panel.push(

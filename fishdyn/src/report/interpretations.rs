@@ -441,7 +441,9 @@ mod tests {
         assert_eq!(levels, "0.00488");
         states(
             "sensor noise",
-            &format!("20 levels of 12 bits over ±0.5 rad = {levels} rad, velocity noise 0.0079 rad/s"),
+            &format!(
+                "20 levels of 12 bits over ±0.5 rad = {levels} rad, velocity noise 0.0079 rad/s"
+            ),
         );
         states(
             "sensor noise",

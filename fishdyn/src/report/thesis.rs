@@ -44,7 +44,16 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     ));
     let mut t = Table::new(
         "Published numbers",
-        &["id", "source", "thesis", "fishdyn", "as printed", "unit", "holds", "set"],
+        &[
+            "id",
+            "source",
+            "thesis",
+            "fishdyn",
+            "as printed",
+            "unit",
+            "holds",
+            "set",
+        ],
     );
     for r in &rows {
         t.row(vec![
@@ -65,7 +74,13 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     doc.table(t);
     let mut b = Table::new(
         "The scored scenarios over Fig. 2-17's added-mass band (worst joint's mean errors)",
-        &["C_a", "scenario", "mean |e_q| (rad)", "mean |e_v| (rad/s)", "1 % spec"],
+        &[
+            "C_a",
+            "scenario",
+            "mean |e_q| (rad)",
+            "mean |e_v| (rad/s)",
+            "1 % spec",
+        ],
     );
     for point in band(&ctx.vehicle, &ADDED_MASS_BAND)? {
         for (s, q, qd, ok) in &point.scenarios {

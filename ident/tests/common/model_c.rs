@@ -109,7 +109,8 @@ pub fn swim(
     let lengths: Vec<f64> = links.iter().map(|l| l.length).collect();
     let continuous = ContinuousEbt::new(
         PrescribedBody::new(links, gait).expect("a valid gait"),
-        &AddedMass::from_profile(&vehicle.depth, vehicle.added_mass_density()).expect("a valid profile"),
+        &AddedMass::from_profile(&vehicle.depth, vehicle.added_mass_density())
+            .expect("a valid profile"),
         &lengths,
         gait.speed,
         Quadrature::default(),

@@ -56,12 +56,9 @@ impl Spine {
         let wavelength = check("wavelength", gait.wavelength, "positive (m)", |v| v > 0.0)?;
         let c1 = check("c1", gait.c1, "finite", |_| true)?;
         let c2 = check("c2", gait.c2, "finite (1/m)", |_| true)?;
-        let scale = check(
-            "amplitude_scale",
-            gait.amplitude_scale,
-            "positive",
-            |v| v > 0.0,
-        )?;
+        let scale = check("amplitude_scale", gait.amplitude_scale, "positive", |v| {
+            v > 0.0
+        })?;
         let origin = check(
             "envelope_origin",
             gait.envelope_origin,
