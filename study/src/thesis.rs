@@ -8,6 +8,7 @@
 //! vehicle; [`table`] pairs them.
 
 use crate::error::StudyError;
+use crate::kinematics::samples;
 use crate::torques::{self, A, B, C, CORIOLIS, D, E, F};
 use crate::tracking::scenario_config;
 use control::plant::PlantKind;
@@ -126,13 +127,6 @@ pub struct Readings {
 
 /// Samples per second of the model comparison (the `compare` command's default).
 pub const COMPARISON_RATE: f64 = 200.0;
-
-/// The instants `k / rate` (s) of `cycles` periods of length `period` (s), both ends included.
-#[must_use]
-pub fn samples(period: f64, cycles: f64, rate: f64) -> Vec<f64> {
-    let intervals = (cycles * period * rate + 1e-9).floor() as usize;
-    (0..=intervals).map(|k| k as f64 / rate).collect()
-}
 
 /// Converts N·m to in·lbf.
 fn in_lbf(x: f64) -> f64 {

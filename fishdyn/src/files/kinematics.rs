@@ -31,8 +31,7 @@ pub fn sample_times(period: f64, cycles: f64, rate: f64) -> Result<Vec<f64>, Cli
             ),
         });
     }
-    let intervals = intervals as usize;
-    Ok((0..=intervals).map(|k| k as f64 / rate).collect())
+    Ok(study::kinematics::samples(period, cycles, rate))
 }
 
 /// Number of instants of one period drawn in Fig. 2-2.
