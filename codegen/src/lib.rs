@@ -27,7 +27,7 @@
 //! | function | meaning (SI) |
 //! |---|---|
 //! | `regressor(q, qd, qdd, u) -> Y` | τ = Y π, N × P (P = 8N), π the standard parameters in the order of `REGRESSOR_PARAMETERS`; `u` is the swimming speed U, m/s |
-//! | `base_regressor(q, qd, qdd, u) -> Y_B` | τ = Y_B β, N × B (B = 6N − 3), β the exact base parameters (`BASE_PARAMETERS`, `BASE_FORMULAS`) |
+//! | `base_regressor(q, qd, qdd, u) -> Y_B` | τ = Y_B β, N × B (B = 5N − 2), β the exact base parameters (`BASE_PARAMETERS`, `BASE_FORMULAS`) |
 //! With [`Base::Floating`] (`planar_chain!{ …, base = floating }`) the module also has the
 //! rigid-body model of the chain on a free forebody in Q = (x, y, ψ, q) (docs/model.md
 //! §11.6), emitted through the general path:

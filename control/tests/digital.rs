@@ -268,7 +268,9 @@ fn velocity_estimate_is_the_backward_difference_of_quantized_positions() {
         for i in 0..JOINTS {
             assert_eq!(rate_reading(0, i), 0.0);
         }
-        assert!(nonzero > JOINTS * 90, "{nonzero}");
+        // Not vacuous: most of the 100 readings per joint move (a 12-bit level is 0.24 mrad,
+        // so a slow joint near a turning point can read the same level twice).
+        assert!(nonzero > JOINTS * 75, "{nonzero}");
     }
 }
 

@@ -59,8 +59,8 @@ fn derive_regressor_prints_the_base_parameters() {
         "--format",
         "json",
     ]));
-    assert_eq!(v["count"], 9);
-    assert_eq!(v["expected_count"], 9);
+    assert_eq!(v["count"], 8);
+    assert_eq!(v["expected_count"], 8);
     let names: Vec<&str> = v["base_parameters"]
         .as_array()
         .unwrap()
@@ -70,7 +70,7 @@ fn derive_regressor_prints_the_base_parameters() {
     assert_eq!(
         names,
         [
-            "J1R", "J2R", "mLc2", "Ma0_1", "Ma0_2", "Ma1_2", "mas_2", "mae_1", "mae_2"
+            "J1R", "J2R", "mLc2", "Ma0_1", "Ma0_2", "Ma1_2", "mas_2R", "mae_2"
         ]
     );
     assert_eq!(v["base_parameters"][0]["formula"], "J1 + Ma2_1 + L1^2*m2");
@@ -78,7 +78,7 @@ fn derive_regressor_prints_the_base_parameters() {
     assert!(text.status.success());
     let text = String::from_utf8_lossy(&text.stdout);
     assert!(
-        text.contains("15 base parameters (theory 6N - 3 = 15)"),
+        text.contains("13 base parameters (theory 5N - 2 = 13)"),
         "{text}"
     );
     let latex = fishdyn(&["derive", "--regressor", "--links", "2", "--format", "latex"]);
@@ -209,7 +209,7 @@ fn excite_then_identify_round_trip() {
             );
         }
     }
-    assert_eq!(v["base_parameters"].as_array().unwrap().len(), 6 * n - 3);
+    assert_eq!(v["base_parameters"].as_array().unwrap().len(), 5 * n - 2);
     for key in ["name", "formula", "value", "std"] {
         assert!(!v["base_parameters"][0][key].is_null(), "{key}");
     }

@@ -22,9 +22,9 @@
 //! by parts along the body, jumps included (docs/model.md §11.3). Its large-amplitude form is
 //! a point force at each joint, the change of lateral momentum of the fluid carried across
 //! the kink at the tangential velocity u, `F_j = −ū m_a(x_j) (w⁺ n⁺ − w⁻ n⁻)` (± the link
-//! aft and forward of the joint, ū their mean tangential speed). [`JointTerms::Dropped`]
-//! removes it, which is the thesis's block D (docs/model.md §5.4, eqs 2.24–2.25 differentiate
-//! w within each link only).
+//! aft and forward of the joint, ū their mean tangential speed). fishdyn's block D carries the
+//! same terms (docs/model.md §5.4, §14.7). [`JointTerms::Dropped`] removes them, which is the
+//! thesis's own block D (eqs 2.24–2.25 differentiate w within each link only).
 //!
 //! **Resistive.** An axial friction drag `−½ ρ C_D S u₀|u₀| τ₀` at joint 1 on the forebody's
 //! axial speed `u₀`, and a cross-flow drag `−½ ρ C_Dc s |w| w n` per unit length on every
@@ -62,9 +62,10 @@ pub enum JointTerms {
     /// term, concentrated at the joints, the limit of a smooth body as the link count grows.
     #[default]
     Kept,
-    /// The kinks' flux `F_j` removed (the thesis's block D, which differentiates the lateral
-    /// velocity within each link only): towed at U and at small amplitude the joint torques
-    /// are block D's exactly. For comparison with the thesis's treatment.
+    /// The kinks' flux `F_j` removed (the thesis's own block D, which differentiates the
+    /// lateral velocity within each link only): towed at U and at small amplitude the joint
+    /// torques are fishdyn's block D less the joint terms K. For comparison with the thesis's
+    /// treatment.
     Dropped,
 }
 

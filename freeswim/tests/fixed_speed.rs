@@ -1,13 +1,13 @@
 //! The thesis's special case: the forebody clamped and towed at the fixed speed U
 //! (docs/model.md §11.3). At small amplitude the free model's joint torques are then the
 //! fixed-base rigid torques plus an elongated-body load Λ q̈ + Ω q̇ + E' q, with Λ and Ω the
-//! thesis's discrete EBT (block D, docs/model.md §5.4) exactly. The stiffness is where the
-//! two treatments of the joints differ: the free model's sections carry the whole convective
-//! derivative `U ∂(m_a w)/∂x` of Lighthill's fluid momentum, the jump `U q_j` of w at every
-//! joint included, so E' is Lighthill's stiffness of the kinked body; block D differentiates
-//! w within each link only, and E' = E + K with K_ij = U² m_a(x_j) (x_j − x_i) for i < j (zero
-//! otherwise), x the joints' stations. With the kinks' flux removed
-//! ([`JointTerms::Dropped`]) the free model is block D exactly.
+//! thesis's discrete EBT (block D, docs/model.md §5.4) exactly, and E' = E too: the free
+//! model's sections carry the whole convective derivative `U ∂(m_a w)/∂x` of Lighthill's
+//! fluid momentum, the jump `U q_j` of w at every joint included, so E' is Lighthill's
+//! stiffness of the kinked body, and fishdyn's block D adds the same joint terms to the
+//! thesis's link-by-link integral. With the kinks' flux removed ([`JointTerms::Dropped`]) the
+//! stiffness is the thesis's own block D, E − K with K_ij = U² m_a(x_j) (x_j − x_i) for i < j
+//! (zero otherwise), x the joints' stations.
 
 use dynamics::Dynamics;
 use freeswim::{JointTerms, Medium, Swimmer};
@@ -172,34 +172,11 @@ fn worst(a: &[f64], b: &[f64], scale: f64) -> f64 {
         .fold(0.0_f64, f64::max)
 }
 
-/// Kinks kept (the default): Λ and Ω are block D's, the stiffness block D's plus K.
+/// Kinks kept (the default): the towed free model is block D exactly, Λ, Ω and E (block D
+/// carries the joint terms too, docs/model.md §5.4).
 #[test]
-fn towed_at_fixed_speed_the_load_is_block_d_plus_the_joint_terms() {
+fn towed_at_fixed_speed_the_load_is_block_d() {
     let (v, s) = setup();
-    let n = 4;
-    let [a, b, c] = towed_matrices(&s, v.gait.speed, n);
-    let [lambda, omega, stiff] = block_d();
-    let k = kinks(&v);
-    let with_k: Vec<f64> = stiff.iter().zip(&k).map(|(e, k)| e + k).collect();
-    assert!(
-        worst(&a, &lambda, max_abs(&lambda)) < 1e-7,
-        "Λ+H {a:?} vs {lambda:?}"
-    );
-    assert!(
-        worst(&b, &omega, max_abs(&omega)) < 1e-7,
-        "Ω {b:?} vs {omega:?}"
-    );
-    assert!(
-        worst(&c, &with_k, max_abs(&stiff)) < 1e-7,
-        "E {c:?} vs {with_k:?}"
-    );
-}
-
-/// Kinks dropped: the towed free model is block D exactly, Λ, Ω and E.
-#[test]
-fn without_the_joint_terms_the_towed_free_model_is_block_d() {
-    let (v, s) = setup();
-    let s = s.with_joint_terms(JointTerms::Dropped);
     let n = 4;
     let [a, b, c] = towed_matrices(&s, v.gait.speed, n);
     let [lambda, omega, stiff] = block_d();
@@ -214,6 +191,31 @@ fn without_the_joint_terms_the_towed_free_model_is_block_d() {
     assert!(
         worst(&c, &stiff, max_abs(&stiff)) < 1e-7,
         "E {c:?} vs {stiff:?}"
+    );
+}
+
+/// Kinks dropped: Λ and Ω are block D's, the stiffness block D's less K (the thesis's own
+/// treatment, eqs 2.24–2.29).
+#[test]
+fn without_the_joint_terms_the_towed_stiffness_is_block_d_less_k() {
+    let (v, s) = setup();
+    let s = s.with_joint_terms(JointTerms::Dropped);
+    let n = 4;
+    let [a, b, c] = towed_matrices(&s, v.gait.speed, n);
+    let [lambda, omega, stiff] = block_d();
+    let k = kinks(&v);
+    let less_k: Vec<f64> = stiff.iter().zip(&k).map(|(e, k)| e - k).collect();
+    assert!(
+        worst(&a, &lambda, max_abs(&lambda)) < 1e-7,
+        "Λ+H {a:?} vs {lambda:?}"
+    );
+    assert!(
+        worst(&b, &omega, max_abs(&omega)) < 1e-7,
+        "Ω {b:?} vs {omega:?}"
+    );
+    assert!(
+        worst(&c, &less_k, max_abs(&stiff)) < 1e-7,
+        "E {c:?} vs {less_k:?}"
     );
 }
 
@@ -246,20 +248,25 @@ fn the_stiffness_checks_see_the_joint_terms() {
         max_abs(&k),
         max_abs(&stiff)
     );
-    assert!(worst(&kept[2], &stiff, max_abs(&stiff)) > 1e-2);
+    assert!(worst(&dropped[2], &stiff, max_abs(&stiff)) > 1e-2);
     // Λ and Ω do not depend on the treatment.
     assert!(worst(&kept[0], &dropped[0], max_abs(&kept[0])) < 1e-12);
     assert!(worst(&kept[1], &dropped[1], max_abs(&kept[1])) < 1e-12);
 }
 
-/// Lighthill's stiffness, computed from the depth profile: the free model (kinks kept) is
-/// the kinked body's whole convective derivative, and block D is the same without the jumps
-/// of w at the joints.
+/// Lighthill's stiffness, computed from the depth profile: the free model (kinks kept) and
+/// block D are both the kinked body's whole convective derivative; the free model with the
+/// kinks dropped is the same without the jumps of w at the joints.
 #[test]
-fn the_free_stiffness_is_lighthills_with_the_kinks_and_block_d_without() {
+fn the_free_stiffness_and_block_d_are_lighthills_with_the_kinks() {
     let (v, s) = setup();
     let n = 4;
     let [_, _, c] = towed_matrices(&s, v.gait.speed, n);
+    let [_, _, dropped] = towed_matrices(
+        &s.clone().with_joint_terms(JointTerms::Dropped),
+        v.gait.speed,
+        n,
+    );
     let [_, _, stiff] = block_d();
     let scale = max_abs(&stiff);
     let with = lighthill_stiffness(&v, true);
@@ -269,12 +276,16 @@ fn the_free_stiffness_is_lighthills_with_the_kinks_and_block_d_without() {
         "free {c:?} vs Lighthill {with:?}"
     );
     assert!(
-        worst(&stiff, &without, scale) < 1e-7,
-        "D {stiff:?} vs {without:?}"
+        worst(&stiff, &with, scale) < 1e-7,
+        "D {stiff:?} vs {with:?}"
+    );
+    assert!(
+        worst(&dropped, &without, scale) < 1e-7,
+        "free, kinks dropped {dropped:?} vs {without:?}"
     );
     // The twin: each matches only its own reading.
     assert!(worst(&c, &without, scale) > 1e-2);
-    assert!(worst(&stiff, &with, scale) > 1e-2);
+    assert!(worst(&stiff, &without, scale) > 1e-2);
 }
 
 /// The twin of the speed: at another speed the thesis's matrices (built at the gait's U) no

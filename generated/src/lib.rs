@@ -22,7 +22,7 @@
 //!
 //! [`vcuuv_regressor`] holds the VCUUV's identification regressors (docs/model.md §12):
 //! `regressor(q, qd, qdd, u)`, the N × 8N matrix Y of τ = Y π in the standard parameters
-//! named by `REGRESSOR_PARAMETERS`, and `base_regressor`, the N × (6N − 3) matrix Y_B of
+//! named by `REGRESSOR_PARAMETERS`, and `base_regressor`, the N × (5N − 2) matrix Y_B of
 //! τ = Y_B β in the exact base parameters (`BASE_PARAMETERS`, `BASE_FORMULAS`); `u` is the
 //! swimming speed, m/s. With the geometry's own values both give model D's torque:
 //!
@@ -35,7 +35,7 @@
 //! let tau = v::inverse_dynamics_hydro(&q, &qd, &qdd);
 //! for i in 0..4 {
 //!     let y_pi: f64 = (0..32).map(|p| y[i][p] * v::STANDARD_VALUES[p]).sum();
-//!     let yb_beta: f64 = (0..21).map(|b| yb[i][b] * v::BASE_VALUES[b]).sum();
+//!     let yb_beta: f64 = (0..v::BASE_PARAMETERS.len()).map(|b| yb[i][b] * v::BASE_VALUES[b]).sum();
 //!     assert!((y_pi - tau[i]).abs() < 1e-9 * tau[i].abs().max(1.0));
 //!     assert!((yb_beta - tau[i]).abs() < 1e-9 * tau[i].abs().max(1.0));
 //! }

@@ -448,25 +448,25 @@ mod tests {
     }
 
     /// m_a = C_a (π/4) ρ s²: at joint 1 of the VCUUV, s = 18.5 in (docs/model.md §2 table),
-    /// ρ = 1025 kg/m³ and the calibrated C_a = 0.130 (§14.3), so m_a = 0.130 · 0.785398… · 1025 ·
-    /// (0.4699 m)² = 23.1 kg/m, computed here from the documents' numbers, not from the
+    /// ρ = 1025 kg/m³ and the calibrated C_a = 0.134 (§14.3), so m_a = 0.134 · 0.785398… · 1025 ·
+    /// (0.4699 m)² = 23.8 kg/m, computed here from the documents' numbers, not from the
     /// code's profile.
     #[test]
     fn vcuuv_added_mass_at_joint_1() {
         let v = Vehicle::vcuuv();
         let s = 18.5 * 0.0254;
-        let expected = 0.130 * (PI / 4.0 * 1025.0 * s * s);
+        let expected = 0.134 * (PI / 4.0 * 1025.0 * s * s);
         assert!(rel(v.added_mass_at(0.0), expected) < 1e-14);
     }
 
     /// Link 1 of the VCUUV spans the knots 0, 5.5, 11.45 in with depths 18.5, 17.2, 15.1 in
     /// (docs/model.md §2); on each straight piece m0 = c·Δx·(s_a² + s_a s_b + s_b²)/3 (see
-    /// `linear_taper_matches_closed_form`), c = C_a (π/4) ρ with the calibrated C_a = 0.130
+    /// `linear_taper_matches_closed_form`), c = C_a (π/4) ρ with the calibrated C_a = 0.134
     /// (§14.3). Tolerance: rounding only, 1e-13.
     #[test]
     fn vcuuv_link_1_total_added_mass() {
         let inch = 0.0254;
-        let c = 0.130 * (PI / 4.0 * 1025.0);
+        let c = 0.134 * (PI / 4.0 * 1025.0);
         let piece = |xa: f64, xb: f64, sa: f64, sb: f64| {
             let (sa, sb) = (sa * inch, sb * inch);
             c * (xb - xa) * inch * (sa * sa + sa * sb + sb * sb) / 3.0

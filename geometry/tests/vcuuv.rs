@@ -65,7 +65,7 @@ fn water_and_gait_match_table_2_1() {
     assert_eq!(g.amplitude_scale, 0.3873);
     assert!(rel(g.theta0, -14.98 * PI / 180.0) < EXACT);
     assert!(rel(g.psi, 85.0 * PI / 180.0) < EXACT);
-    assert_eq!(v.added_mass_coefficient, 0.130);
+    assert_eq!(v.added_mass_coefficient, 0.134);
     // The as-printed reading (§14.4): λ = 1.27 body lengths (Table 2.1), 109.2 / 86 = 1.2698.
     let p = Vehicle::vcuuv_as_printed();
     assert!(rel(p.gait.body_length, 86.0 * INCH) < EXACT);

@@ -15,7 +15,9 @@ mod common;
 use common::model_c::{Water, round_trip};
 
 fn main() {
-    let v = geometry::Vehicle::vcuuv();
+    // The as-printed reading (docs/model.md §14.4), on which docs/model.md §12.11's table and
+    // the bounds of ident/tests/model_c.rs were set.
+    let v = geometry::Vehicle::vcuuv_as_printed();
     let seed = 0x00c0_ffee;
     println!(
         "{}: {} links, training: 8 swimming gaits (frequency ×0.6, ×1.4; speed ×0.5, ×1.25; \

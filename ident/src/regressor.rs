@@ -88,7 +88,7 @@ impl NumericRegressor {
     ///
     /// ```
     /// let y = ident::NumericRegressor::new(&[0.3, 0.2]).unwrap();
-    /// assert_eq!((y.standard_count(), y.base_count()), (16, 9));
+    /// assert_eq!((y.standard_count(), y.base_count()), (16, 8));
     /// ```
     pub fn new(lengths: &[f64]) -> Result<NumericRegressor, ModelError> {
         for (k, &l) in lengths.iter().enumerate() {

@@ -113,12 +113,21 @@ fn excess_check(
 
 /// The model-C fit's numbers as docs/model.md §12.11 states them: validation on measured
 /// torques is the noise floor plus the documented 0.22 % model error (`excess_check`),
-/// the noise-free model error is 0.22 % as printed, 18 of the 21 base parameters lie
-/// more than 3σ from the depth profile's values (|z| from 3.6 to 26), and five
-/// physical-consistency rules break (mLc2R and mLc3R negative, link 2's m_a(l) negative,
-/// the added mass's first moment beyond l·M0 on links 2 and 3). The control's parameters
-/// are held at the family level: Šidák's 3.83σ for 21 tests at a family-wise 0.27 %.
+/// the noise-free model error is 0.22 % as printed, 15 of the 18 base parameters lie
+/// more than 3σ from the depth profile's values (|z| from 4.6 to 24), and two
+/// physical-consistency rules break (the added mass's first moment beyond l·M0 on links 2
+/// and 3). The control's parameters are held at the family level: Šidák's 3.79σ for 18
+/// tests at a family-wise 0.27 %.
 fn documented_numbers_hold(y: &NumericRegressor, c: &Outcome, d: &Outcome) {
+    eprintln!(
+        "model C fit: noise-free model error {:.4} %, base {}, shifted {:?}, violations {:?}, \
+         Šidák z {:.3}",
+        100.0 * c.validation_model,
+        y.base_count(),
+        c.shifted,
+        c.violations,
+        sidak_z(three_sigma_level(), y.base_count())
+    );
     let excess = excess_check(y, &c.fit.beta, &c.measured, &c.clean, &c.sigma);
     assert!(excess.is_ok(), "{}", excess.unwrap_err());
     assert!(
@@ -126,8 +135,8 @@ fn documented_numbers_hold(y: &NumericRegressor, c: &Outcome, d: &Outcome) {
         "noise-free model error {} % against the documented 0.22 %",
         100.0 * c.validation_model
     );
-    assert_eq!(y.base_count(), 21);
-    assert_eq!(c.shifted.len(), 18, "shifted: {:?}", c.shifted);
+    assert_eq!(y.base_count(), 18);
+    assert_eq!(c.shifted.len(), 15, "shifted: {:?}", c.shifted);
     let (lo, hi) = c
         .shifted
         .iter()
@@ -135,14 +144,14 @@ fn documented_numbers_hold(y: &NumericRegressor, c: &Outcome, d: &Outcome) {
             (lo.min(z.abs()), hi.max(z.abs()))
         });
     assert!(
-        (lo * 10.0).round() == 36.0 && hi.round() == 26.0,
-        "|z| from {lo} to {hi}, documented 3.6 to 26"
+        (lo * 10.0).round() == 46.0 && hi.round() == 24.0,
+        "|z| from {lo} to {hi}, documented 4.6 to 24"
     );
-    // Three rules break; the regrouped first moments mLc2R and mLc3R come out negative too,
+    // Two rules break; the regrouped first moments mLc2R and mLc3R come out negative too,
     // but a first moment may be negative now that a centroid may lie behind its joint
     // (docs/model.md §12.11, §13).
-    assert_eq!(c.violations.len(), 3, "violations: {:?}", c.violations);
-    for name in ["mae_2", "Ma1_2, Ma0_2", "Ma1_3, Ma0_3"] {
+    assert_eq!(c.violations.len(), 2, "violations: {:?}", c.violations);
+    for name in ["Ma1_2, Ma0_2", "Ma1_3, Ma0_3"] {
         assert!(
             c.violations
                 .iter()
@@ -153,7 +162,7 @@ fn documented_numbers_hold(y: &NumericRegressor, c: &Outcome, d: &Outcome) {
     }
 
     let z = sidak_z(three_sigma_level(), y.base_count());
-    assert!((z - 3.83).abs() < 0.01, "Šidák threshold for 21 tests: {z}");
+    assert!((z - 3.79).abs() < 0.01, "Šidák threshold for 18 tests: {z}");
     for (b, t) in d.prior_beta.iter().enumerate() {
         let zb = (d.fit.beta[b] - t) / d.fit.std[b];
         assert!(
@@ -168,7 +177,7 @@ fn documented_numbers_hold(y: &NumericRegressor, c: &Outcome, d: &Outcome) {
 /// along its own prediction error's direction until the noise-free error is 1.7 %) pass the
 /// old `validation < 2 %` on the 1 % noise floor and fail `excess_check`.
 fn a_model_error_of_1_7_percent_is_caught(y: &NumericRegressor, c: &Outcome) {
-    // β(s) = β̂ + s (β_prior − β̂): its error grows from the fit's to the prior's 2.2 %.
+    // β(s) = β̂ + s (β_prior − β̂): its error grows from the fit's to the prior's at s = 1.
     let at = |s: f64| -> Vec<f64> {
         c.fit
             .beta
@@ -178,8 +187,14 @@ fn a_model_error_of_1_7_percent_is_caught(y: &NumericRegressor, c: &Outcome) {
             .collect()
     };
     let error = |s: f64| fit::predict(y, &at(s), &c.clean).relative;
+    // The prior's own error is below 1.7 % (0.69 %, docs/model.md §12.11): go on beyond it
+    // (the error is the norm of an affine function of s, so it grows without bound).
     let (mut lo, mut hi) = (0.0, 1.0);
-    assert!(error(hi) > 0.017);
+    while error(hi) <= 0.017 {
+        lo = hi;
+        hi *= 2.0;
+        assert!(hi < 1e3, "no 1.7 % error along the line");
+    }
     for _ in 0..40 {
         let mid = 0.5 * (lo + hi);
         if error(mid) < 0.017 {
@@ -205,7 +220,7 @@ const DRAWS: usize = 30;
 /// Checks the fit's σ against the scatter of β̂ over noise draws: for each base parameter,
 /// r = s²/σ̄² (s² the sample variance of β̂ over the K draws, σ̄² the mean of the fit's
 /// σ²) is distributed as χ²_(K−1)/(K−1) when σ is right (the noise level is estimated from
-/// over 15 000 residuals, so σ̄ varies by well under 1 %). Each of the 21 ratios must lie
+/// over 15 000 residuals, so σ̄ varies by well under 1 %). Each of the 18 ratios must lie
 /// within the two-sided chi-square quantiles at Šidák's level for a family-wise 0.27 %
 /// (Wilson–Hilferty, `common::chi_square_quantile`). `scale` multiplies the fit's σ (1 for
 /// the check; 2 and ½ for its twins).

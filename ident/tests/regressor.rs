@@ -95,7 +95,7 @@ fn numeric_rank(m: &DMatrix<f64>) -> usize {
 }
 
 /// Numeric cross-check of the exact analysis: the stacked Y of 60 random states (and
-/// speeds) has numeric rank B = 6N − 3, and the stacked Y_B has full column rank B.
+/// speeds) has numeric rank B = 5N − 2, and the stacked Y_B has full column rank B.
 #[test]
 fn numeric_rank_agrees_with_the_exact_count() {
     let mut rng = StdRng::seed_from_u64(42);

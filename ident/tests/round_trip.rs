@@ -37,10 +37,10 @@ fn outliers(y: &NumericRegressor, f: &Fit, truth: &[f64], z_max: f64) -> Vec<Str
 /// within the 3σ family level of the truth, and the fit predicts a separate validation
 /// trajectory within 2 % RMS.
 ///
-/// The three chains have 9 + 15 + 21 = 45 base parameters. Tested one by one at 3σ, a
-/// correct fit would raise a false alarm somewhere with probability 1 − (1 − 0.27 %)^45 ≈
-/// 11 %, so the per-parameter threshold is Šidák's for a family-wise 0.27 % (the level of
-/// one 3σ test): 4.0σ for 45 parameters (`common::sidak_z`).
+/// The three chains have 8 + 13 + 18 = 39 base parameters (5N − 2). Tested one by one at
+/// 3σ, a correct fit would raise a false alarm somewhere with probability
+/// 1 − (1 − 0.27 %)^39 ≈ 10 %, so the per-parameter threshold is Šidák's for a family-wise
+/// 0.27 % (the level of one 3σ test): 3.98σ for 39 parameters (`common::sidak_z`).
 #[test]
 fn model_d_parameters_come_back_within_three_sigma() {
     let mut fits = Vec::new();
@@ -71,9 +71,12 @@ fn model_d_parameters_come_back_within_three_sigma() {
         fits.push((n, y, f, truth));
     }
     let m: usize = fits.iter().map(|(_, y, _, _)| y.base_count()).sum();
-    assert_eq!(m, 45, "base parameters of the 2-, 3- and 4-link chains");
+    assert_eq!(m, 39, "base parameters of the 2-, 3- and 4-link chains");
     let z = sidak_z(three_sigma_level(), m);
-    assert!((z - 4.0).abs() < 0.02, "Šidák threshold for 45 tests: {z}");
+    assert!(
+        (z - 3.979).abs() < 0.001,
+        "Šidák threshold for 39 tests: {z}"
+    );
     for (n, y, f, truth) in &fits {
         let out = outliers(y, f, truth, z);
         assert!(out.is_empty(), "n = {n}: outside {z:.2}σ: {out:?}");
@@ -222,7 +225,7 @@ fn bad_data_is_refused_with_a_reason() {
     let e = fit::fit(&y, &vec![s.clone(); 5]).unwrap_err();
     assert_eq!(
         e.to_string(),
-        "5 samples are too few: identifying 9 base parameters needs at least 10"
+        "5 samples are too few: identifying 8 base parameters needs at least 9"
     );
     let mut bad = vec![s.clone(); 20];
     bad[7].qd[1] = f64::NAN;
@@ -242,7 +245,7 @@ fn bad_data_is_refused_with_a_reason() {
         .into_iter()
         .map(|(t, [q, qd, qdd])| Sample {
             t,
-            tau: y.torque(&[1.0; 9], &q, &qd, &qdd, 1.0),
+            tau: y.torque(&[1.0; 8], &q, &qd, &qdd, 1.0),
             q,
             qd,
             qdd,

@@ -772,7 +772,7 @@ pub struct BandPoint {
 }
 
 /// The ends and the middle of the added-mass band that Fig. 2-17 allows (docs/model.md §14.3).
-pub const ADDED_MASS_BAND: [f64; 3] = [0.115, 0.130, 0.145];
+pub const ADDED_MASS_BAND: [f64; 3] = [0.1153, 0.134, 0.1526];
 
 /// The scored scenarios run on `vehicle` with its added-mass coefficient replaced by each of
 /// `coefficients` (the controller is redesigned on each, as a designer would).

@@ -6,7 +6,7 @@
 
 use geometry::{Gait, Link};
 use swim::gait::{JointTrajectory, theta0_for_tip_excursion};
-use swim::lighthill::{AddedMass, BodyMotion, ContinuousEbt, PrescribedBody, Quadrature};
+use swim::lighthill::{AddedMass, ContinuousEbt, PrescribedBody, Quadrature};
 
 const IN: f64 = 0.0254;
 const IN_LBF: f64 = 0.112984829;
@@ -90,7 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         let motion = PrescribedBody::new(&links, &g)?;
         let ebt = ContinuousEbt::new(
-            motion.clone(),
+            motion,
             &added_mass,
             &lengths,
             g.speed,
@@ -104,11 +104,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             for (p, tau) in peaks.iter_mut().zip(ebt.torques(t)?) {
                 *p = p.max(tau.abs());
             }
-            // Omitted concentrated force at the pivot's slope jump, U m_a(x_p) Δw, Δw = U Δslope,
-            // as a torque about joint 1 (lever x_p).
-            let p = motion.pivot();
-            let jump = motion.kinematics(p + 1e-9, t).dy_dx - motion.kinematics(p - 1e-9, t).dy_dx;
-            kink = kink.max((p * g.speed * g.speed * added_mass.per_length(p) * jump).abs());
+            // The joint term at the pivot's slope jump, U² m_a(x_p) Δslope (included in the
+            // torques above), as a torque about joint 1 (lever x_p).
+            for (x, force) in ebt.point_forces(t) {
+                kink = kink.max((x * force).abs());
+            }
         }
         println!(
             "  block C peak |τ| (N·m): {}",
@@ -119,7 +119,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             peaks.map(|p| format!("{:.1}", p / IN_LBF)).join(", ")
         );
         println!(
-            "  omitted pivot-kink term, peak torque at joint 1: {kink:.2} N·m ({:.1} in·lbf)\n",
+            "  of which the pivot's joint term, peak torque at joint 1: {kink:.2} N·m ({:.1} in·lbf)\n",
             kink / IN_LBF
         );
     }

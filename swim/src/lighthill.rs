@@ -19,10 +19,11 @@
 //! continuous spine `y(x,t)` on links 1..N−1 and, on the fin, the rigid segment
 //! `y(x_p,t) + θ_tail(t)(x − x_p)` through the pivot (small-angle form, as in block D).
 //!
-//! `f` is integrated as the piecewise-smooth function it is between breakpoints: a slope
-//! discontinuity (at the fin pivot, where `θ_tail ≠ ∂y/∂x`) would in strict EBT also carry a
-//! concentrated force `U m_a(x_p) [w(x_p⁺) − w(x_p⁻)]`. Block C as specified by docs/model.md and
-//! block D (which integrates link by link) both leave such terms out, and so does this module.
+//! `f` is integrated as the piecewise-smooth function it is between breakpoints. A slope
+//! discontinuity (at the fin pivot, where `θ_tail ≠ ∂y/∂x`) carries in addition the concentrated
+//! force `U m_a(x_p) [w(x_p⁺) − w(x_p⁻)] = U² m_a(x_p) [∂y/∂x]` of the convective derivative:
+//! the joint term, which fishdyn keeps in block C, in block D and in the free model alike
+//! (docs/model.md §5.3, §5.4, §14.7; [`ContinuousEbt::point_forces`]).
 //!
 //! # Quadrature
 //!
@@ -206,6 +207,11 @@ pub trait BodyMotion {
     /// Stations (m) where the motion or its slope may be discontinuous; the quadrature splits
     /// there.
     fn breakpoints(&self) -> Vec<f64>;
+
+    /// The jump `∂y/∂x(x⁺) − ∂y/∂x(x⁻)` of the centre line's slope (rad) at breakpoint `x`
+    /// (m) and time `t` (s); the lateral velocity `∂y/∂t` must be continuous there (the body
+    /// does not tear). Zero where the slope is continuous.
+    fn slope_jump(&self, x: f64, t: f64) -> f64;
 }
 
 /// Block C's body motion: the gait's continuous spine on links 1..N−1 and the rigid fin at the
@@ -270,6 +276,15 @@ impl BodyMotion for PrescribedBody {
     fn breakpoints(&self) -> Vec<f64> {
         vec![self.pivot]
     }
+
+    /// At the pivot: the fin's angle less the spine's slope there; elsewhere 0.
+    fn slope_jump(&self, x: f64, t: f64) -> f64 {
+        if x == self.pivot {
+            self.fin.angle(t) - self.spine.kinematics(self.pivot, t).dy_dx
+        } else {
+            0.0
+        }
+    }
 }
 
 /// Composite Gauss–Legendre settings for the torque integrals.
@@ -300,6 +315,15 @@ struct Node {
     added_mass_slope: f64,
 }
 
+/// A slope discontinuity of the body inside the tail, with the added mass there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Kink {
+    /// Station, m aft of joint 1.
+    x: f64,
+    /// m_a(x), kg/m.
+    added_mass: f64,
+}
+
 /// Continuous elongated-body torques of a chain whose centre line follows a [`BodyMotion`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContinuousEbt<M> {
@@ -309,6 +333,7 @@ pub struct ContinuousEbt<M> {
     joints: Vec<f64>,
     tip: f64,
     nodes: Vec<Node>,
+    kinks: Vec<Kink>,
 }
 
 impl<M: BodyMotion> ContinuousEbt<M> {
@@ -393,6 +418,15 @@ impl<M: BodyMotion> ContinuousEbt<M> {
                 }
             }
         }
+        let kinks = motion
+            .breakpoints()
+            .into_iter()
+            .filter(|&x| x.is_finite() && 0.0 < x && x < tip)
+            .map(|x| Kink {
+                x,
+                added_mass: added_mass.per_length(x),
+            })
+            .collect();
         Ok(Self {
             motion,
             added_mass: added_mass.clone(),
@@ -400,6 +434,7 @@ impl<M: BodyMotion> ContinuousEbt<M> {
             joints,
             tip,
             nodes,
+            kinks,
         })
     }
 
@@ -472,7 +507,26 @@ impl<M: BodyMotion> ContinuousEbt<M> {
                 *tau += (node.x - station) * df;
             }
         }
+        for (x, force) in self.point_forces(t) {
+            for (tau, &station) in out.iter_mut().zip(&self.joints) {
+                if station < x {
+                    *tau += (x - station) * force;
+                }
+            }
+        }
         Ok(())
+    }
+
+    /// The joint terms at time `t` (s): at each slope discontinuity x_b inside the tail (the
+    /// fin pivot of [`PrescribedBody`]) w = ∂y/∂t + U ∂y/∂x jumps by U Δ(∂y/∂x), and the
+    /// convective derivative U ∂(m_a w)/∂x is the point force `U² m_a(x_b) Δ(∂y/∂x)` (N) the
+    /// body exerts on the water there (docs/model.md §5.3). Pairs (x_b in m, force in N);
+    /// [`Self::torques`] includes them.
+    pub fn point_forces(&self, t: f64) -> impl Iterator<Item = (f64, f64)> + '_ {
+        let u2 = self.speed * self.speed;
+        self.kinks
+            .iter()
+            .map(move |k| (k.x, u2 * k.added_mass * self.motion.slope_jump(k.x, t)))
     }
 }
 
@@ -749,6 +803,14 @@ mod tests {
         fn breakpoints(&self) -> Vec<f64> {
             self.stations.clone()
         }
+
+        fn slope_jump(&self, x: f64, t: f64) -> f64 {
+            let [th, _, _] = self.absolute(t);
+            match self.stations.iter().position(|&s| s == x) {
+                Some(k) if k > 0 => th[k] - th[k - 1],
+                _ => 0.0,
+            }
+        }
     }
 
     /// `∫_(u0)^(u1) uⁿ (c0 + c1 u + c2 u²) du` exactly.
@@ -763,8 +825,9 @@ mod tests {
 
     /// Block D numerically (docs/model.md §5): per-link moments M_n = ∫_0^(l_k) uⁿ m_a du and
     /// N_n = ∫_0^(l_k) uⁿ m_a' du computed exactly from the piecewise-linear depth, then
-    /// τ_i = Σ_(k≥i) [(Ÿ + 2Uθ̇_k)(M1 + dM0) + θ̈_k(M2 + dM1) + U(Ẏ + Uθ_k)(N1 + dN0)
-    /// + Uθ̇_k(N2 + dN1)], d = d_ik, Y = Y_(k−1).
+    /// τ_i = Σ_(k≥i) [(Ÿ + 2Uθ̇_k)(M1 + dM0) + θ̈_k(M2 + dM1) + U(Ẏ + Uθ_k)(N1 + dN0) +
+    /// Uθ̇_k(N2 + dN1)] + Σ_(k>i) d U² m_a(x_k) q_k (the joint terms, §5.4), where d = d_ik
+    /// and Y = Y_(k−1).
     fn block_d(
         polyline: &Polyline,
         depth: &AddedMass,
@@ -816,10 +879,17 @@ mod tests {
                             (0..k).map(|j| polyline.lengths[j] * rates[j]).sum()
                         };
                         let (yd, ydd) = (lateral(&thd), lateral(&thdd));
+                        let joint = if k > i {
+                            let x = polyline.stations[k];
+                            d * u * u * depth.per_length(x) * (th[k] - th[k - 1])
+                        } else {
+                            0.0
+                        };
                         (ydd + 2.0 * u * thd[k]) * (m1 + d * m0)
                             + thdd[k] * (m2 + d * m1)
                             + u * (yd + u * th[k]) * (n1 + d * n0)
                             + u * thd[k] * (n2 + d * n1)
+                            + joint
                     })
                     .sum()
             })

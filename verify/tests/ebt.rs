@@ -1,5 +1,6 @@
 //! The direct-integration elongated-body model against hand-derived closed forms, against a
-//! by-parts evaluation of the same formula (the route the symbolic derivation takes), and
+//! Lighthill's momentum balance integrated by parts over the whole tail (which holds the
+//! joint terms without naming them, docs/model.md §5.4), and
 //! against the structural properties of Λ, Ω and E that follow from the theory.
 
 use std::f64::consts::FRAC_PI_4;
@@ -125,7 +126,9 @@ fn tapered_single_link_closed_form() {
 /// unit q_i), m_a' = 0, so Λ_ij = m_a ∫ φ_i φ_j and Ω_ij = 2U m_a ∫ φ_i φ_j' by hand:
 ///
 ///   Λ = m_a [[L³/3, l2³/3 + l1 l2²/2], [l2³/3 + l1 l2²/2, l2³/3]],
-///   Ω = U m_a [[L², L² − l1²], [l2², l2²]],  E = 0.
+///   Ω = U m_a [[L², L² − l1²], [l2², l2²]],
+///   E = U² m_a [[0, l1], [0, 0]]: only the joint term, the point force U² m_a q_2 at joint 2
+///   (where w jumps by U q_2) on the lever l1 about joint 1.
 #[test]
 fn uniform_two_links_closed_form() {
     let (l1, l2, s, rho, u) = (0.3, 0.45, 0.2, 1000.0, 0.8);
@@ -150,38 +153,69 @@ fn uniform_two_links_closed_form() {
         m.added_mass
     );
     assert!((&m.damping - &omega).abs().max() < 1e-13, "{}", m.damping);
-    assert_eq!(m.stiffness.abs().max(), 0.0);
+    let stiffness = u * u * ma * DMatrix::from_row_slice(2, 2, &[0.0, l1, 0.0, 0.0]);
+    assert!(
+        (&m.stiffness - &stiffness).abs().max() < 1e-13,
+        "{}",
+        m.stiffness
+    );
 }
 
-/// docs/model.md §6: with the §2 default (estimated) depth profile, the linear open loop
-/// ẋ = [[0, I], [−M⁻¹E, −M⁻¹Ω]] x, M = Λ + H(0), is unstable with eigenvalues "about
-/// 3.2 ± 0.55j and 1.1 rad/s". Here U = 0.65 body lengths/s (Table 2.1) with the 86 in
-/// body length of §2, sea water. docs/model.md §6 gives two significant figures, so we accept
-/// ±0.05 rad/s on each; and exactly these three eigenvalues must lie in the right half-plane.
-#[test]
-fn vcuuv_open_loop_eigenvalues_match_the_spec() {
-    let chain = vcuuv::chain().unwrap();
-    let u = 0.65 * 86.0 * vcuuv::INCH;
-    let m = ebt_matrices(&chain, &vcuuv::depth().unwrap(), vcuuv::SEA_WATER, u).unwrap();
-    let inertia = &m.added_mass + mass_matrix(&chain, &DVector::zeros(4)).unwrap();
+/// The three right-half-plane eigenvalues of the linear open loop
+/// ẋ = [[0, I], [−M⁻¹E, −M⁻¹Ω]] x, M = Λ + H(0), for stiffness `e`.
+fn unstable_poles(
+    m: &verify::EbtMatrices,
+    chain: &Chain,
+    e: &DMatrix<f64>,
+) -> Vec<nalgebra::Complex<f64>> {
+    let inertia = &m.added_mass + mass_matrix(chain, &DVector::zeros(4)).unwrap();
     let inv = inertia.try_inverse().unwrap();
     let mut a = DMatrix::zeros(8, 8);
     a.view_mut((0, 4), (4, 4)).fill_with_identity();
-    a.view_mut((4, 0), (4, 4))
-        .copy_from(&(-&inv * &m.stiffness));
+    a.view_mut((4, 0), (4, 4)).copy_from(&(-&inv * e));
     a.view_mut((4, 4), (4, 4)).copy_from(&(-&inv * &m.damping));
     let eigen = a.complex_eigenvalues();
     eprintln!("VCUUV open-loop eigenvalues: {}", eigen.transpose());
-    let unstable: Vec<_> = eigen.iter().filter(|z| z.re > 0.0).collect();
-    assert_eq!(unstable.len(), 3, "{eigen}");
-    let near = |re: f64, im: f64| {
-        unstable
+    eigen.iter().copied().filter(|z| z.re > 0.0).collect()
+}
+
+/// docs/model.md §6.4: the VCUUV as printed (the §2 estimated depth profile, strip theory's
+/// added mass, the 86 in body of §2, sea water) at U = 0.656 body lengths/s, with the joint
+/// terms, has three real unstable eigenvalues 7.97, 6.33 and 2.89 rad/s; without them
+/// 3.24 ± 0.56j and 1.11 rad/s. Both sets were computed outside fishdyn when the treatment
+/// was chosen (docs/model.md §14.7) and are given there to three figures, so ±0.01 rad/s.
+/// The twin removes the joint terms, K_ij = U² m_a(X_(j−1)) (X_(j−1) − X_(i−1)) for i < j,
+/// from E and must land on the other set.
+#[test]
+fn vcuuv_open_loop_eigenvalues_match_the_spec() {
+    let chain = vcuuv::chain().unwrap();
+    let u = 0.656 * 86.0 * vcuuv::INCH;
+    let depth = vcuuv::depth().unwrap();
+    let m = ebt_matrices(&chain, &depth, vcuuv::SEA_WATER, u).unwrap();
+    let near = |poles: &[nalgebra::Complex<f64>], re: f64, im: f64| {
+        poles
             .iter()
-            .any(|z| (z.re - re).abs() < 0.05 && (z.im - im).abs() < 0.05)
+            .any(|z| (z.re - re).abs() < 0.01 && (z.im - im).abs() < 0.01)
     };
+    let with = unstable_poles(&m, &chain, &m.stiffness);
+    assert_eq!(with.len(), 3, "{with:?}");
     assert!(
-        near(3.2, 0.55) && near(3.2, -0.55) && near(1.1, 0.0),
-        "{eigen}"
+        near(&with, 7.97, 0.0) && near(&with, 6.33, 0.0) && near(&with, 2.89, 0.0),
+        "{with:?}"
+    );
+    let x = stations(&chain);
+    let mut without = m.stiffness.clone();
+    for j in 1..4 {
+        let ma = added_mass(&depth, vcuuv::SEA_WATER, x[j]);
+        for i in 0..j {
+            without[(i, j)] -= u * u * ma * (x[j] - x[i]);
+        }
+    }
+    let dropped = unstable_poles(&m, &chain, &without);
+    assert_eq!(dropped.len(), 3, "{dropped:?}");
+    assert!(
+        near(&dropped, 3.24, 0.56) && near(&dropped, 3.24, -0.56) && near(&dropped, 1.11, 0.0),
+        "{dropped:?}"
     );
 
     // Ω and E are genuinely not symmetric (docs/model.md §5): their antisymmetric parts are a
@@ -238,14 +272,18 @@ fn stations(chain: &Chain) -> Vec<f64> {
     x
 }
 
-/// Block D evaluated with the m_a' term integrated by parts on every link, as docs/model.md §5
-/// prescribes for the symbolic derivation. On link k (local x ∈ [0, l], lever x + d):
+/// Block D written as Lighthill's momentum balance, f = ∂(m_a w)/∂t + U ∂(m_a w)/∂x with
+/// w = ẏ + U y' (on link k: w = Ẏ_(k−1) + θ̇_k x + U θ_k), and the convective derivative
+/// integrated by parts over the whole tail aft of joint i at once:
 ///
-///   ∫ (x + d) U m_a' (C + D x) dx = U [(l + d)(C + D l) m_a(l) − d C m_a(0)]
-///                                  − U ∫ m_a (C + D d + 2 D x) dx,
+///   τ_i = ∫ (s − X_(i−1)) m_a ∂w/∂t ds + U (X_N − X_(i−1)) m_a(tip) w(tip) − U ∫ m_a w ds,
 ///
-/// with A = Ÿ_(k−1) + 2U θ̇_k, B = θ̈_k, C = Ẏ_(k−1) + U θ_k, D = θ̇_k, so only the moments
-/// of m_a and its end values on each link appear.
+/// the integrals over [X_(i−1), X_N]. Taken over the whole tail, the by-parts needs no
+/// boundary terms at the interior joints or knots, where w jumps (by U q_j) and m_a' is
+/// discontinuous: the jumps' point forces, the joint terms, are inside it. The direct
+/// integral of `verify::reference::ebt` works link by link and adds them as point forces,
+/// so the two share neither the split nor the treatment of the joints. Only the moments of
+/// m_a on each link and the tip value appear.
 fn by_parts_torque(
     chain: &Chain,
     depth: &Depth,
@@ -272,19 +310,22 @@ fn by_parts_torque(
             let l = chain.links()[k].length;
             if k >= i {
                 let d = x[k] - x[i];
-                let (a, b, c, dd) = (ydd + 2.0 * u * thd[k], thdd[k], yd + u * th[k], thd[k]);
                 let moment = |p: i32| {
                     boole(depth, x[k], x[k + 1], |g| {
                         (g - x[k]).powi(p) * added_mass(depth, rho, g)
                     })
                 };
                 let (m0, m1, m2) = (moment(0), moment(1), moment(2));
-                let inertial = a * (m1 + d * m0) + b * (m2 + d * m1);
-                let boundary = u
-                    * ((l + d) * (c + dd * l) * added_mass(depth, rho, x[k + 1])
-                        - d * c * added_mass(depth, rho, x[k]));
-                let interior = -u * ((c + dd * d) * m0 + 2.0 * dd * m1);
-                tau[i] += inertial + boundary + interior;
+                // ∂w/∂t = (Ÿ + U θ̇_k) + θ̈_k x; w = (Ẏ + U θ_k) + θ̇_k x.
+                let (wt0, wt1) = (ydd + u * thd[k], thdd[k]);
+                let (w0, w1) = (yd + u * th[k], thd[k]);
+                let unsteady = wt0 * (m1 + d * m0) + wt1 * (m2 + d * m1);
+                let convective = -u * (w0 * m0 + w1 * m1);
+                tau[i] += unsteady + convective;
+                if k + 1 == n {
+                    let tip = (x[n] - x[i]) * added_mass(depth, rho, x[n]) * (w0 + w1 * l);
+                    tau[i] += u * tip;
+                }
             }
             yd += l * thd[k];
             ydd += l * thdd[k];
@@ -347,7 +388,8 @@ fn hydro_case() -> impl Strategy<Value = (Chain, Depth, f64, f64, strategies::Jo
 proptest! {
     #![proptest_config(verify::strategies::config(64))]
 
-    /// The direct integral equals the per-link by-parts form for random chains, profiles
+    /// The direct integral (link by link, the joint terms as point forces) equals the
+    /// momentum balance integrated by parts over the whole tail, for random chains, profiles
     /// and states. Both sides are exact quadratures (Gauss 3-point vs Boole 5-point, each
     /// exact for the polynomial degrees involved), so the difference is rounding only: a
     /// few hundred roundings on terms bounded by [`Bounds::torque`] (the by-parts side also
@@ -407,9 +449,11 @@ proptest! {
         prop_assert!(err <= tol, "{err:e} > {tol:e}\n{sym}\n{expected}");
     }
 
-    /// Structure of E_ij = U² ∫ φ_i m_a' φ_j' dx, φ_j' = 1 aft of joint j:
-    /// for j ≤ i, E_ij = E_ii (φ_j' = 1 wherever φ_i ≠ 0); for j > i, by the fundamental
-    /// theorem of calculus, E_ij − E_jj = U² (X_(j−1) − X_(i−1)) (m_a(tip) − m_a(X_(j−1))).
+    /// Structure of E_ij = U² ∫ φ_i (m_a φ_j')' dx, φ_j' = 1 aft of joint j (the derivative
+    /// taken across its jump at X_(j−1), the joint term): for j ≤ i, E_ij = E_ii (φ_j' = 1
+    /// wherever φ_i ≠ 0, no jump there); for j > i, by the fundamental theorem of calculus,
+    /// E_ij − E_jj = U² (X_(j−1) − X_(i−1)) m_a(tip): the joint term U² m_a(X_(j−1)) (X_(j−1) −
+    /// X_(i−1)) cancels the part of ∫ m_a' from the joint, and only the trailing edge remains.
     /// Rounding tolerance: 1e-12 of the entry bound U² S X of [`Bounds`].
     #[test]
     fn stiffness_structure((chain, depth, rho, u, _s) in hydro_case()) {
@@ -424,7 +468,7 @@ proptest! {
                 let expected = if j <= i {
                     e[(i, i)]
                 } else {
-                    e[(j, j)] + u * u * (x[j] - x[i]) * (tip_ma - added_mass(&depth, rho, x[j]))
+                    e[(j, j)] + u * u * (x[j] - x[i]) * tip_ma
                 };
                 let tol = 1e-12 * u * u * bounds.added_mass * bounds.tail;
                 prop_assert!((e[(i, j)] - expected).abs() <= tol, "E[{i},{j}] = {} vs {expected}", e[(i, j)]);

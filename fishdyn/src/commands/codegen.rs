@@ -14,7 +14,7 @@
 //! `inertia` and `coriolis` `"general"`: the counts of the same matrices emitted through the
 //! general emission path instead of the hand-shaped templates. The identification
 //! regressors, which only the general path emits, are listed under their own names,
-//! `"regressor"` (Y, N × 8N) and `"base_regressor"` (Y_B, N × (6N − 3)), each with its
+//! `"regressor"` (Y, N × 8N) and `"base_regressor"` (Y_B, N × (5N − 2)), each with its
 //! `"expanded"` counts.
 
 use clap::ValueEnum;

@@ -59,7 +59,7 @@ fn regressor(n: usize, format: Format) -> Result<String, CliError> {
         BaseParameters::of(&y).map_err(|source| CliError::BaseParameters { links: n, source })?;
     let b = base.count();
     let header = format!(
-        "{n}-link chain: {} standard parameters, {b} base parameters (theory 6N - 3 = {})",
+        "{n}-link chain: {} standard parameters, {b} base parameters (theory 5N - 2 = {})",
         y.parameters.len(),
         expected_count(n, Part::Combined)
     );

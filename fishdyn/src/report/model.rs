@@ -298,7 +298,7 @@ mod tests {
             printed(cell(at, &format!("d{}/dt", rows[i]), rows[j]), a[(i, j)], 4);
         }
         // The poles the paragraph lists are the eigenvalues of that A; docs/model.md §6.4
-        // gives 2.64 ± 0.75j and 0.94 rad/s for the unstable ones of the calibrated VCUUV.
+        // gives 6.75, 3.63 and 2.16 rad/s for the unstable ones of the calibrated VCUUV.
         let poles = a.complex_eigenvalues();
         let words = text(&doc);
         let unstable: Vec<_> = poles.iter().filter(|p| p.re > 0.0).collect();
@@ -310,7 +310,9 @@ mod tests {
         let mut re: Vec<f64> = unstable.iter().map(|p| p.re).collect();
         re.sort_by(f64::total_cmp);
         assert!(
-            (re[0] - 0.94).abs() < 0.01 && (re[2] - 2.64).abs() < 0.01,
+            (re[0] - 2.16).abs() < 0.01
+                && (re[1] - 3.63).abs() < 0.01
+                && (re[2] - 6.75).abs() < 0.01,
             "{re:?}"
         );
     }

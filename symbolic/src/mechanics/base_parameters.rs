@@ -15,13 +15,13 @@
 //! columns after it are zero. The count B is therefore the exact generic rank.
 //!
 //! For a horizontal planar chain with a fixed base the counts are ([`expected_count`]):
-//! 2N − 1 for the rigid body, 5N − 2 for the added mass alone, 6N − 3 together.
+//! 2N − 1 for the rigid body, 4N − 1 for the added mass alone, 5N − 2 together.
 //!
 //! ```
 //! use symbolic::mechanics::{base_parameters::BaseParameters, chain::Chain, regressor::Regressor};
 //! let y = Regressor::derive(&Chain::new(2).unwrap()).unwrap();
 //! let base = BaseParameters::of(&y).unwrap();
-//! assert_eq!(base.count(), 9);
+//! assert_eq!(base.count(), 8);
 //! assert_eq!(base.name(0), "J1R");
 //! assert_eq!(base.formula(0).to_string(), "J1 + Ma2_1 + L1^2*m2");
 //! ```
@@ -84,19 +84,21 @@ impl Part {
 ///   mLc_l of the links l < k (J_l + L_l² Σ_(k>l) m_k, mLc_l + L_l Σ_(k>l) m_k) and no mass
 ///   is identifiable alone; link 1 turns about a fixed axis without gravity, so its first
 ///   moment mLc_1 has no effect. That leaves J_1 … J_N and mLc_2 … mLc_N.
-/// - added mass alone, 5N − 2: on link 1 the first moment Ma1_1 enters the inertial
+/// - added mass alone, 4N − 1: on link 1 the first moment Ma1_1 enters the inertial
 ///   force (2U θ̇ M1) and the integrated-by-parts m_a' force (−2U θ̇ M1) with opposite
-///   signs and cancels, and m_a(0) at joint 1 has a zero lever (d = 0); everything else
-///   is identifiable: Ma2_k from Λ's diagonal, Ma1_k (k ≥ 2) from Λ's off-diagonal,
-///   mae_k from Ω, Ma0_k from E's diagonal, mas_k (k ≥ 2) from E's off-diagonal.
-/// - together, 6N − 3: Ma2_k and J_k both enter only as the constant coefficient of θ̈_k
+///   signs and cancels, and m_a(0) at joint 1 has a zero lever (d = 0). With the joint
+///   terms (docs/model.md §5.4) the end values enter only as the jump of m_a across each
+///   joint, mas_(k+1) − mae_k for k < N, and as the tip's mae_N: N combinations of the
+///   2N − 1 end values. Everything else is identifiable: Ma2_k from Λ's diagonal, Ma1_k
+///   (k ≥ 2) from Λ's off-diagonal, Ma0_k from E's diagonal.
+/// - together, 5N − 2: Ma2_k and J_k both enter only as the constant coefficient of θ̈_k
 ///   (the added moment of inertia about joint k is indistinguishable from the body's own),
-///   so the N pairs merge: (2N − 1) + (5N − 2) − N.
+///   so the N pairs merge: (2N − 1) + (4N − 1) − N.
 pub fn expected_count(n: usize, part: Part) -> usize {
     match part {
         Part::Rigid => 2 * n - 1,
-        Part::Hydrodynamic => 5 * n - 2,
-        Part::Combined => 6 * n - 3,
+        Part::Hydrodynamic => 4 * n - 1,
+        Part::Combined => 5 * n - 2,
     }
 }
 
@@ -537,7 +539,9 @@ mod tests {
     }
 
     /// Two links, combined, by hand: the rigid groups of the rigid test, J_k absorbing
-    /// Ma2_k, and every other added-mass parameter alone except Ma1_1 and mas_1.
+    /// Ma2_k, the jump of m_a across joint 2, mas_2 − mae_1 (the end values meet only there,
+    /// through the joint term), and every other added-mass parameter alone except Ma1_1 and
+    /// mas_1.
     #[test]
     fn two_link_combined_formulas_by_hand() {
         let b = base(2, Part::Combined);
@@ -545,9 +549,10 @@ mod tests {
         assert_eq!(
             names,
             [
-                "J1R", "J2R", "mLc2", "Ma0_1", "Ma0_2", "Ma1_2", "mas_2", "mae_1", "mae_2"
+                "J1R", "J2R", "mLc2", "Ma0_1", "Ma0_2", "Ma1_2", "mas_2R", "mae_2"
             ]
         );
+        assert_eq!(b.formula(6), &s("mas_2") - &s("mae_1"));
         let l1 = s("L1");
         assert_eq!(
             b.formula(0),
@@ -562,7 +567,9 @@ mod tests {
             .collect();
         assert_eq!(
             dependent,
-            ["m1", "mLc1", "m2", "Ma1_1", "Ma2_1", "mas_1", "Ma2_2"]
+            [
+                "m1", "mLc1", "m2", "Ma1_1", "Ma2_1", "mas_1", "mae_1", "Ma2_2"
+            ]
         );
     }
 

@@ -14,8 +14,15 @@
 //! ∫_0^l (x + d)(α + βx) m_a' dx = (l + d)(α + βl) m_a(l) − d α m_a(0) − (α + βd) M0 − 2β M1,
 //!
 //! so everything is a polynomial in the per-link moments M_n = ∫_0^l x^n m_a dx
-//! (n = 0, 1, 2), the end values m_a(0), m_a(l), the lengths and U. Writing θ and Y
-//! in relative joint angles gives τ_hd = Λ q̈ + Ω q̇ + E q (3.10).
+//! (n = 0, 1, 2), the end values m_a(0), m_a(l), the lengths and U.
+//!
+//! **The joint terms.** The slope of the linkage jumps by q_j at joint j, so the lateral
+//! velocity w = ẏ + U y' jumps by U q_j there, and Lighthill's convective derivative
+//! U ∂(m_a w)/∂x carries a concentrated force U² m_a(x_j) q_j at the joint, which the
+//! link-by-link integral above does not see. fishdyn keeps it (docs/model.md §5.4, §14.7):
+//! τ_i gains Σ_(j>i) U² m_a(x_j) d_ij q_j, the K of the free model's towed limit (§11.3),
+//! with m_a(x_j) the start value of link j (the profile is continuous at the joints).
+//! Writing θ and Y in relative joint angles gives τ_hd = Λ q̈ + Ω q̇ + E q (3.10).
 //!
 //! Symbols (1-based link index k, SI when bound): `Ma0_k`, `Ma1_k`, `Ma2_k` the
 //! moments (kg, kg·m, kg·m²), `mas_k`, `mae_k` the added mass per unit length at the
@@ -154,6 +161,15 @@ impl Hydrodynamics {
                 parts.push(-&(&(&a2 + &(&b2 * &d)) * &m0));
                 parts.push(-&(&b2 * &m1).scale(two));
             }
+            // The joint terms (docs/model.md §5.4): at joint j > i the slope of the body
+            // jumps by q_j, so w = ẏ + U y' jumps by U q_j and the convective derivative
+            // U ∂(m_a w)/∂x carries the concentrated force U² m_a(x_j) q_j, with the lever
+            // d_ij = l_i + … + l_(j−1) about joint i. m_a(x_j) is link j's start value.
+            for j in i + 1..n {
+                let d = Series::sum(&(i..j).map(|m| sym(chain.length[m])).collect::<Vec<_>>());
+                let kink = &(&(&u * &u) * &sym(s.start[j])) * &d;
+                parts.push(&kink * &sym(s.angle[j]));
+            }
             torque.push(Series::sum(&parts));
         }
         let jac = |vars: &[Symbol]| Matrix::from_fn(n, n, |i, j| torque[i].diff_symbol(vars[j]));
@@ -234,6 +250,48 @@ mod tests {
         assert!((h.lambda[(0, 0)].eval(&[], &v) - m * len.powi(3) / 3.0).abs() < 1e-15);
         assert!((h.omega[(0, 0)].eval(&[], &v) - speed * m * len * len).abs() < 1e-15);
         assert!(h.stiffness[(0, 0)].eval(&[], &v).abs() < 1e-15);
+    }
+
+    /// Two links of uniform section m (kg/m): block D's link-by-link integral has no stiffness
+    /// at all (m_a' = 0), and all of E is the joint term. A static q_2 tilts link 2, so
+    /// w = U q_2 aft of joint 2 and the convective derivative U ∂(m_a w)/∂x is the point
+    /// force U² m q_2 at joint 2, whose moment about joint 1 is U² m l_1 q_2 (worked by hand
+    /// from Lighthill's f = (∂/∂t + U ∂/∂x)(m_a w), docs/model.md §5.4). A derivation without
+    /// the joint terms gives E = 0 and fails.
+    #[test]
+    fn uniform_links_have_only_the_joint_term_as_stiffness() {
+        let c = Chain::new(2).unwrap();
+        let h = Hydrodynamics::derive(&c);
+        let (m, lengths, speed) = (2.5_f64, [0.3_f64, 0.2], 1.2_f64);
+        let moments: Vec<dynamics::Moments> = lengths
+            .iter()
+            .map(|&l| {
+                dynamics::Moments::from_array([m * l, m * l * l / 2.0, m * l.powi(3) / 3.0, m, m])
+            })
+            .collect();
+        let links: Vec<dynamics::Link> = lengths
+            .iter()
+            .map(|&length| dynamics::Link {
+                mass: 1.0,
+                inertia: 1.0,
+                length,
+                centroid: length / 2.0,
+                lateral_centroid: 0.0,
+            })
+            .collect();
+        let mut vals = c.bindings(&links);
+        vals.extend(h.bindings(&moments, speed));
+        let v = |x: Symbol| vals[&x];
+        let e = |i: usize, j: usize| h.stiffness[(i, j)].eval(&[], &v);
+        let expected = speed * speed * m * lengths[0];
+        assert!(
+            (e(0, 1) - expected).abs() < 1e-14 * expected,
+            "E_12 {}",
+            e(0, 1)
+        );
+        for (i, j) in [(0, 0), (1, 0), (1, 1)] {
+            assert!(e(i, j).abs() < 1e-14, "E[{i},{j}] = {}", e(i, j));
+        }
     }
 
     #[test]

@@ -11,8 +11,13 @@
 //!
 //! f_k(x) = m_a(x) (Ÿ_(k−1) + θ̈_k x + 2U θ̇_k) + U m_a'(x) (Ẏ_(k−1) + θ̇_k x + U θ_k),
 //!
-//! where m_a is evaluated at the tail position X_(k−1) + x. The actuator at joint i supplies
-//! τ_i = Σ_(k≥i) ∫_0^(l_k) (x + d_ik) f_k(x) dx, d_ik = l_i + … + l_(k−1).
+//! where m_a is evaluated at the tail position X_(k−1) + x. At each joint k ≥ 2 the slope
+//! jumps by q_k, so w = ẏ + U y' jumps by U q_k, and the convective derivative U ∂(m_a w)/∂x
+//! of Lighthill's momentum carries the point force K_k = U² m_a(X_(k−1)) q_k at the joint
+//! (the joint terms, docs/model.md §5.4). The actuator at joint i supplies
+//! τ_i = Σ_(k≥i) [∫_0^(l_k) (x + d_ik) f_k(x) dx + d_ik K_k], d_ik = l_i + … + l_(k−1).
+//! Here the point force is added as it stands, at the joint; the symbolic derivation writes
+//! it as a term of E, so the two meet only through the numbers.
 //!
 //! # Direct integration
 //!
@@ -44,8 +49,10 @@
 //! - Ω_ij = U ∫ φ_i (2 m_a φ_j' + m_a' φ_j) dx: not symmetric; its symmetric part is the
 //!   rank-one trailing-edge term Ω + Ωᵀ = 2U m_a(tip) φ(tip) φ(tip)ᵀ, because
 //!   m_a (φ_i φ_j)' + m_a' φ_i φ_j = (m_a φ_i φ_j)' and φ(0) = 0;
-//! - E_ij = U² ∫ φ_i m_a' φ_j' dx: not symmetric (E_ij = E_ii for j ≤ i); the U² terms act
-//!   as the destabilizing Munk stiffness of a slender body.
+//! - E_ij = U² ∫ φ_i (m_a φ_j')' dx with the derivative taken across the jump of φ_j' at
+//!   X_(j−1): U² ∫ φ_i m_a' φ_j' dx + U² m_a(X_(j−1)) φ_i(X_(j−1)), the second the joint term
+//!   (zero for j ≤ i). Not symmetric (E_ij = E_ii for j ≤ i); the U² terms act as the
+//!   destabilizing Munk stiffness of a slender body.
 //!
 //! Λ is independent of U, Ω proportional to U and E to U². Units: Λ kg·m² (N·m per rad/s²),
 //! Ω kg·m²/s (N·m per rad/s), E N·m/rad.
@@ -111,13 +118,21 @@ pub fn ebt_torque(
         y_dd += lengths[k] * theta_dd[k];
     }
 
-    // τ_i = Σ_(k≥i) (F1_k + d_ik F0_k), accumulating d_ik = l_i + … + l_(k−1).
+    // The joint terms: the slope jumps by q_k at joint k (k ≥ 2), so w jumps by U q_k and
+    // the convective derivative U ∂(m_a w)/∂x is the point force U² m_a(X_(k−1)) q_k there.
+    // Joint 1 is left out: its force has no lever about any joint.
+    let mut kink = vec![0.0; n];
+    for k in 1..n {
+        kink[k] = u * u * depth.added_mass_at(offsets[k], rho)? * q[k];
+    }
+
+    // τ_i = Σ_(k≥i) (F1_k + d_ik (F0_k + K_k)), accumulating d_ik = l_i + … + l_(k−1).
     let mut tau = DVector::zeros(n);
     for i in 0..n {
         let mut d = 0.0;
         let mut sum = 0.0;
         for k in i..n {
-            sum += moment[k] + d * force[k];
+            sum += moment[k] + d * (force[k] + kink[k]);
             d += lengths[k];
         }
         tau[i] = sum;
@@ -310,6 +325,37 @@ mod tests {
             "{} vs {expected}",
             tau[0]
         );
+    }
+
+    /// N = 2, uniform depth: m_a' = 0, so the only stiffness is the joint term. A static q_2
+    /// puts the point force U² m_a q_2 at joint 2 (w jumps by U q_2 there), whose lever about
+    /// joint 1 is l_1; nothing holds joint 2 itself. (By hand from f = D(m_a w)/Dt.)
+    #[test]
+    fn uniform_two_links_stiffness_is_the_joint_term() {
+        let (l1, l2, s, rho, u) = (0.3, 0.2, 0.25, 1025.0, 1.3);
+        let chain = Chain::new(vec![
+            LinkParams {
+                mass: 1.0,
+                inertia: 0.1,
+                length: l1,
+                centroid: 0.15,
+            },
+            LinkParams {
+                mass: 1.0,
+                inertia: 0.1,
+                length: l2,
+                centroid: 0.1,
+            },
+        ])
+        .unwrap();
+        let depth = Depth::uniform(l1 + l2, s).unwrap();
+        let ma = std::f64::consts::FRAC_PI_4 * rho * s * s;
+        let e = ebt_matrices(&chain, &depth, rho, u).unwrap().stiffness;
+        let expected = u * u * ma * l1;
+        assert!((e[(0, 1)] - expected).abs() < 1e-12 * expected, "{e}");
+        for (i, j) in [(0, 0), (1, 0), (1, 1)] {
+            assert!(e[(i, j)].abs() < 1e-12, "E[{i},{j}] in {e}");
+        }
     }
 
     #[test]

@@ -507,9 +507,9 @@ impl Case {
             chain: Chain::new(links).expect("Table 2.2 is valid"),
             depth: vcuuv::depth().expect("docs/model.md §2 profile is valid"),
             // The calibrated VCUUV (docs/model.md §14.3): strip theory's added mass times the
-            // added-mass coefficient C_a = 0.130, i.e. (π/4)(C_a ρ) s², at U = 0.656 body
+            // added-mass coefficient C_a = 0.134, i.e. (π/4)(C_a ρ) s², at U = 0.656 body
             // lengths/s of the 94.5 in (2.4 m) body.
-            rho: vcuuv::SEA_WATER * 0.130,
+            rho: vcuuv::SEA_WATER * 0.134,
             speed: 0.656 * 94.5 * vcuuv::INCH,
         }
     }
