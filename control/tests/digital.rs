@@ -337,10 +337,11 @@ fn thesis_gains_diverge_at_100_hz() {
     }
 }
 
-/// At 4 kHz with an ideal converter and saturation off, the same gains meet the 1 % spec on
-/// every joint over the whole 5 s run (the report's sample-rate sweep; README: "meets the spec
-/// at 4 kHz"), while still showing the sampling: their errors exceed the continuous
-/// controller's by orders of magnitude.
+/// At 4 kHz with an ideal converter and saturation off, the same gains (of the as-printed
+/// VCUUV, whose fastest pole is slower than the calibrated default's) meet the 1 % spec on
+/// every joint over the whole 5 s run (the report's sample-rate sweep run on that reading),
+/// while still showing the sampling: their errors exceed the continuous controller's by
+/// orders of magnitude.
 ///
 /// Fails if the 4 kHz loop diverged or degraded past the spec (a hold that leaked, a velocity
 /// estimate off by a factor), or if the digital path were the continuous one.

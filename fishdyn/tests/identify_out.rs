@@ -1,4 +1,4 @@
-//! `identify --out` always writes its fit: on random chains of 2 to 4 links in water with a
+//! `identify --out` always writes its fit: on random chains of 2 to 6 links in water with a
 //! prior 40 % off, the written file's `eval` (H q̈ + c plus Λ q̈ + Ω q̇ + E q at the file's
 //! gait speed) reproduces an unseen record within 2 % RMS; the file carries the record's
 //! speed, and the same file at the prior's speed does not reproduce it (the twin).
@@ -202,7 +202,7 @@ fn identify_out_reproduces_unseen_records_of_random_chains() {
     let dir = temp_dir("identify-out");
     let speed = 0.8;
     let mut rng = Lcg(0x2026_1222);
-    for n in 2..=4 {
+    for n in 2..=6 {
         let (links, moments) = random_chain(&mut rng, n);
         let (prior_links, prior_moments) = prior_of(&mut rng, &links, &moments);
         let prior = dir.join(format!("prior{n}.toml"));
@@ -236,6 +236,10 @@ fn identify_out_reproduces_unseen_records_of_random_chains() {
             written.gait.speed
         );
         let error = eval_error(&fitted, &unseen_record);
+        eprintln!(
+            "{n} links: eval on the written file is {error:.4} off; {}",
+            stderr(&o).trim()
+        );
         assert!(
             error < 0.02,
             "{n} links: eval on the written file is {error} off"

@@ -28,6 +28,15 @@
 //! for t = 1, 10, 100, … until the duality gap (barrier order)/t is below 10⁻¹⁰. The
 //! matrices are scaled per link, [[J/(m₀L²), h/(m₀L)], [h/(m₀L), m/m₀]] with the prior's
 //! mass m₀ and the link's length L, so that their entries are dimensionless and of order 1.
+//!
+//! **When no consistent π reproduces β.** With noise, the fitted β̂ can lie outside the set
+//! of base parameters that consistent standard parameters produce (more likely the more
+//! links, since each adds conditions). [`nearest_consistent_fit`] then gives up exactness:
+//! over all π it minimizes ½ Σ_b ((K π − β̂)_b / σ_b)² + ½ μ Σ_p ((π_p − π₀_p)/s_p)², the
+//! fit's misfit in its own standard errors plus a weak pull to the prior (μ = 10⁻⁴, which
+//! only decides the directions the data do not), subject to the same conditions. The prior
+//! is strictly consistent, so it is the barrier method's start and phase 1 is not needed:
+//! the result is consistent whatever the data.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -42,6 +51,17 @@ pub struct Nearest {
     /// Whether `pi` meets every condition (positive mass and centroidal inertia per link,
     /// positive moments where the prior's are).
     pub consistent: bool,
+}
+
+/// The outcome of [`nearest_consistent_fit`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConsistentFit {
+    /// Standard parameters (π order, SI): consistent, with K π as near the fitted β as
+    /// the conditions allow.
+    pub pi: Vec<f64>,
+    /// The largest |(K π − β)_b| / σ_b over the base parameters: how many of its own
+    /// standard errors the worst base parameter moved to become consistent.
+    pub largest_deviation: f64,
 }
 
 /// A link's rigid block in π: the indices of m, h (first moment) and J, and the scales.
@@ -254,38 +274,8 @@ pub fn nearest_consistent(model: &NumericRegressor, beta: &[f64], prior: &[f64])
             null[(lead, col)] = -k[row * p + c];
         }
     }
-    let largest = prior.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-    let scale: Vec<f64> = prior
-        .iter()
-        .map(|x| x.abs().max(1e-6 * largest).max(f64::MIN_POSITIVE))
-        .collect();
-    let names = model.standard_names();
-    let index = |name: String| names.iter().position(|n| *n == name);
-    let mut blocks = Vec::new();
-    let mut rigid = Vec::new();
-    for (link, &length) in model.lengths().iter().enumerate() {
-        let k = link + 1;
-        let (Some(m), Some(h), Some(j)) = (
-            index(format!("m{k}")),
-            index(format!("mLc{k}")),
-            index(format!("J{k}")),
-        ) else {
-            continue;
-        };
-        assert!(prior[m] > 0.0 && length > 0.0, "a validated prior");
-        blocks.push(Block {
-            m,
-            h,
-            j,
-            mass: prior[m],
-            length,
-        });
-        rigid.extend([m, h, j]);
-    }
-    let positive: Vec<(usize, f64)> = (0..p)
-        .filter(|q| !rigid.contains(q) && prior[*q] > 0.0)
-        .map(|q| (q, scale[q]))
-        .collect();
+    let scale = prior_scale(prior);
+    let (blocks, positive) = conditions(model, prior, &scale);
     let s_inv = DMatrix::from_diagonal(&DVector::from_iterator(p, scale.iter().map(|s| 1.0 / s)));
     let pi0 = DVector::from_column_slice(prior);
     let pp = DVector::from_column_slice(&particular);
@@ -362,6 +352,127 @@ pub fn nearest_consistent(model: &NumericRegressor, beta: &[f64], prior: &[f64])
         pi: problem.pi(&z).iter().copied().collect(),
         consistent,
     }
+}
+
+/// Each parameter's prior size s_p = max(|π₀_p|, 10⁻⁶ max_q |π₀_q|).
+fn prior_scale(prior: &[f64]) -> Vec<f64> {
+    let largest = prior.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    prior
+        .iter()
+        .map(|x| x.abs().max(1e-6 * largest).max(f64::MIN_POSITIVE))
+        .collect()
+}
+
+/// The conditions of consistency: each link's rigid block, and the other parameters kept
+/// positive (those whose prior is positive) with their scale.
+#[track_caller]
+fn conditions(
+    model: &NumericRegressor,
+    prior: &[f64],
+    scale: &[f64],
+) -> (Vec<Block>, Vec<(usize, f64)>) {
+    let names = model.standard_names();
+    let index = |name: String| names.iter().position(|n| *n == name);
+    let mut blocks = Vec::new();
+    let mut rigid = Vec::new();
+    for (link, &length) in model.lengths().iter().enumerate() {
+        let k = link + 1;
+        let (Some(m), Some(h), Some(j)) = (
+            index(format!("m{k}")),
+            index(format!("mLc{k}")),
+            index(format!("J{k}")),
+        ) else {
+            continue;
+        };
+        assert!(prior[m] > 0.0 && length > 0.0, "a validated prior");
+        blocks.push(Block {
+            m,
+            h,
+            j,
+            mass: prior[m],
+            length,
+        });
+        rigid.extend([m, h, j]);
+    }
+    let positive = (0..prior.len())
+        .filter(|q| !rigid.contains(q) && prior[*q] > 0.0)
+        .map(|q| (q, scale[q]))
+        .collect();
+    (blocks, positive)
+}
+
+/// The consistent standard parameters whose base parameters are nearest the fitted `beta`
+/// in its standard errors `std`, with a weak pull to `prior` (module documentation): what
+/// `identify --out` writes when [`nearest_consistent`] finds no consistent π that
+/// reproduces `beta` exactly. `None` only when the prior itself is not strictly consistent.
+///
+/// # Panics
+///
+/// If `beta`, `std` or `prior` have the wrong length, or the prior's link masses or the
+/// lengths are not positive (a programming error: the prior is a validated geometry).
+#[track_caller]
+pub fn nearest_consistent_fit(
+    model: &NumericRegressor,
+    beta: &[f64],
+    std: &[f64],
+    prior: &[f64],
+) -> Option<ConsistentFit> {
+    /// Weight of the pull to the prior against the misfit in standard errors.
+    const PRIOR_WEIGHT: f64 = 1e-4;
+    let (b, p) = (model.base_count(), model.standard_count());
+    assert!(
+        beta.len() == b && std.len() == b && prior.len() == p,
+        "β and σ have B entries and π₀ P"
+    );
+    let scale = prior_scale(prior);
+    let (blocks, positive) = conditions(model, prior, &scale);
+    let k = DMatrix::from_row_slice(b, p, model.k());
+    let pi0 = DVector::from_column_slice(prior);
+    // σ_b, kept away from zero (an exactly determined base parameter is held to its
+    // value's rounding).
+    let sigma: Vec<f64> = std
+        .iter()
+        .zip(beta)
+        .map(|(s, x)| s.abs().max(1e-12 * x.abs()).max(f64::MIN_POSITIVE))
+        .collect();
+    let w = DMatrix::from_diagonal(&DVector::from_iterator(b, sigma.iter().map(|s| 1.0 / s)));
+    let misfit = &w * (DVector::from_column_slice(beta) - &k * &pi0);
+    // ½ |A z − r|² with π = π₀ + z: the misfit rows above the prior's.
+    let mut a = DMatrix::zeros(b + p, p);
+    a.view_mut((0, 0), (b, p)).copy_from(&(&w * &k));
+    let mut r = DVector::zeros(b + p);
+    r.rows_mut(0, b).copy_from(&misfit);
+    for (q, s) in scale.iter().enumerate() {
+        a[(b + q, q)] = PRIOR_WEIGHT.sqrt() / s;
+    }
+    let problem = Problem {
+        particular: pi0,
+        null: DMatrix::identity(p, p),
+        a,
+        r,
+        blocks,
+        positive,
+    };
+    let mut z = DVector::zeros(p);
+    problem.barrier(&z, 0.0, false)?;
+    let mut t = 1.0;
+    while problem.order() / t > 1e-10 {
+        z = newton(z, |z| problem.phase2(z, t), |_| false);
+        t *= 10.0;
+    }
+    problem.barrier(&z, 0.0, false)?;
+    let pi = problem.pi(&z);
+    let back = &k * &pi;
+    let largest_deviation = back
+        .iter()
+        .zip(beta)
+        .zip(&sigma)
+        .map(|((x, y), s)| (x - y).abs() / s)
+        .fold(0.0, f64::max);
+    Some(ConsistentFit {
+        pi: pi.iter().copied().collect(),
+        largest_deviation,
+    })
 }
 
 #[cfg(test)]
@@ -441,5 +552,90 @@ mod tests {
                 .sum()
         };
         assert!(distance(&got.pi) <= distance(&truth) + 1e-9);
+    }
+    /// A β no consistent π reproduces: the last link's inertia base parameter (J_N with
+    /// Ma2_N merged, both positive in any consistent chain) made negative. The exact search
+    /// says so (the twin); the fit is consistent (every link's mass and centroidal inertia
+    /// positive), and its objective, misfit in standard errors plus the prior's pull, is no
+    /// larger than that of the truth, a consistent chain that the optimum must beat.
+    #[test]
+    fn a_fit_no_consistent_chain_reproduces_is_moved_to_the_nearest_consistent_one() {
+        let y = NumericRegressor::new(&[0.3, 0.2, 0.25]).unwrap();
+        let truth = prior(&y);
+        let mut beta = y.base_values(&truth);
+        let kept = y.kept();
+        let last_j = kept
+            .iter()
+            .position(|&c| y.standard_names()[c] == "J3")
+            .expect("J3 leads a base parameter");
+        beta[last_j] = -0.05;
+        let std: Vec<f64> = beta.iter().map(|b| 1e-2 * b.abs().max(1e-3)).collect();
+        let mut pi0 = truth.clone();
+        for x in &mut pi0[..9] {
+            *x *= 1.4;
+        }
+        assert!(
+            !nearest_consistent(&y, &beta, &pi0).consistent,
+            "the exact search must fail on this β"
+        );
+        let got = nearest_consistent_fit(&y, &beta, &std, &pi0).expect("a consistent prior");
+        for k in 0..3 {
+            assert!(
+                got.pi[3 * k] > 0.0 && centroidal(&got.pi, k) > 0.0,
+                "link {k}: {:?}",
+                got.pi
+            );
+        }
+        let scale = prior_scale(&pi0);
+        let objective = |pi: &[f64]| -> f64 {
+            let back = y.base_values(pi);
+            let misfit: f64 = back
+                .iter()
+                .zip(&beta)
+                .zip(&std)
+                .map(|((x, b), s)| ((x - b) / s).powi(2))
+                .sum();
+            let pull: f64 = pi
+                .iter()
+                .zip(&pi0)
+                .zip(&scale)
+                .map(|((x, p), s)| ((x - p) / s).powi(2))
+                .sum();
+            0.5 * misfit + 0.5e-4 * pull
+        };
+        assert!(
+            objective(&got.pi) <= objective(&truth),
+            "{} > {}",
+            objective(&got.pi),
+            objective(&truth)
+        );
+        let back = y.base_values(&got.pi);
+        let worst = back
+            .iter()
+            .zip(&beta)
+            .zip(&std)
+            .map(|((x, b), s)| (x - b).abs() / s)
+            .fold(0.0, f64::max);
+        assert!(
+            (got.largest_deviation - worst).abs() < 1e-9 * worst,
+            "{worst}"
+        );
+        assert!(
+            worst > 1.0,
+            "an inconsistent β cannot be met within σ: {worst}"
+        );
+    }
+
+    /// On a β that consistent parameters reproduce, the fit reproduces it to a small
+    /// fraction of its standard errors.
+    #[test]
+    fn a_consistent_fit_is_kept() {
+        let y = NumericRegressor::new(&[0.3, 0.2, 0.25, 0.4]).unwrap();
+        let truth = prior(&y);
+        let beta = y.base_values(&truth);
+        let std: Vec<f64> = beta.iter().map(|b| 1e-3 * b.abs().max(1e-3)).collect();
+        let pi0: Vec<f64> = truth.iter().map(|x| 1.4 * x).collect();
+        let got = nearest_consistent_fit(&y, &beta, &std, &pi0).expect("a consistent prior");
+        assert!(got.largest_deviation < 0.01, "{}", got.largest_deviation);
     }
 }

@@ -35,7 +35,9 @@ pub struct Args {
     /// Write a geometry file whose dynamics (model D) equal the fitted model: the prior
     /// with the fitted links and per-link added-mass moments, chosen among those that
     /// reproduce the fitted base parameters as the physically consistent ones nearest the
-    /// prior, and the record's mean speed U as the gait's speed (docs/model.md §12.9).
+    /// prior (when none reproduces them exactly, the consistent ones nearest the fit in its
+    /// standard errors), and the record's mean speed U as the gait's speed (docs/model.md
+    /// §12.9).
     #[arg(long, value_name = "FITTED.toml")]
     pub out: Option<PathBuf>,
     /// Print JSON instead of text.
@@ -67,14 +69,26 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if let Some(path) = &args.out {
         let prior = symbolic::mechanics::regressor::standard_values(&v.links, &v.link_moments());
         let nearest = ident::nearest::nearest_consistent(&id.model, &f.beta, &prior);
-        if !nearest.consistent {
+        let pi = if nearest.consistent {
+            nearest.pi
+        } else if let Some(fit) =
+            ident::nearest::nearest_consistent_fit(&id.model, &f.beta, &f.std, &prior)
+        {
+            eprintln!(
+                "identify: no physically consistent parameters reproduce the fit exactly (positive mass and centroidal inertia per link, positive added-mass moments); {} carries the consistent ones nearest the fit, which move its base parameters by at most {:.2} standard errors",
+                path.display(),
+                fit.largest_deviation
+            );
+            fit.pi
+        } else {
             eprintln!(
                 "identify: no physically consistent parameters reproduce the fit (positive mass and centroidal inertia per link, positive added-mass moments); {} carries the nearest to the prior",
                 path.display()
             );
-        }
+            nearest.pi
+        };
         let (links, moments) =
-            ident::fitted::physical(&nearest.pi, &lengths).map_err(|source| CliError::Fitted {
+            ident::fitted::physical(&pi, &lengths).map_err(|source| CliError::Fitted {
                 path: path.display().to_string(),
                 source,
             })?;
@@ -101,7 +115,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         };
         let text = format!(
             "# Written by `fishdyn identify`: the prior {:?} with the links and added-mass\n\
-             # moments of the fit (docs/model.md §12.9), the consistent ones nearest the prior,\n\
+             # moments of the fit (docs/model.md §12.9), the consistent ones nearest the prior\n\
+             # (or, when none reproduces the fit exactly, nearest the fit),\n\
              # and the gait speed of the record, U = {} m/s; [depth] serves model C only.\n{}",
             v.name,
             id.speed,
