@@ -54,6 +54,17 @@ struct Section {
     area: f64,
 }
 
+/// The sections of one rigid body, summed: along a rigid body the section terms are
+/// polynomials in the distance d (module documentation of [`Water::add`]), so their integrals
+/// need only these moments; the cross-flow drag, which is not, loops over the sections.
+#[derive(Debug, Clone, PartialEq)]
+struct BodyWater {
+    /// Σ m_a, Σ m_a d, Σ m_a d² over the body's sections (quadrature weights included).
+    moments: [f64; 3],
+    /// The body's sections, `sections[range]`.
+    range: std::ops::Range<usize>,
+}
+
 /// How the water's momentum flux across the joints' kinks enters the free model
 /// (docs/model.md §11.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -73,7 +84,11 @@ pub enum JointTerms {
 /// resistive drag.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Water {
+    /// The sections, in body order (forebody first).
     sections: Vec<Section>,
+    /// Per body (forebody, links 1..N): the added-mass moments Σ w m_a dⁿ, n = 0, 1, 2, of its
+    /// sections (kg, kg·m, kg·m²), and the range of its sections in `sections`.
+    bodies: Vec<BodyWater>,
     /// Added mass per unit length at joints 1..N, kg/m (joint 1's 0 when the profile starts
     /// there: no fluid crosses it from the forebody).
     joint_added_mass: Vec<f64>,
@@ -150,6 +165,23 @@ impl Water {
                 }
             }
         }
+        // The cuts include every joint, so the sections come in body order.
+        let mut bodies = Vec::with_capacity(vehicle.links.len() + 1);
+        for body in 0..=vehicle.links.len() {
+            let start = sections.partition_point(|s| s.body < body);
+            let end = sections.partition_point(|s| s.body <= body);
+            let mut moments = [0.0; 3];
+            for s in &sections[start..end] {
+                moments[0] += s.added_mass;
+                moments[1] += s.added_mass * s.d;
+                moments[2] += s.added_mass * s.d * s.d;
+            }
+            bodies.push(BodyWater {
+                moments,
+                range: start..end,
+            });
+        }
+        debug_assert!(sections.windows(2).all(|w| w[0].body <= w[1].body));
         let s_tip = depth.depth_at(tip);
         let joint_added_mass = stations[..vehicle.links.len()]
             .iter()
@@ -163,6 +195,7 @@ impl Water {
             .collect();
         Ok(Self {
             sections,
+            bodies,
             joint_added_mass,
             joint_terms: JointTerms::Kept,
             tip_added_mass: added_mass(added_mass_density, s_tip),
@@ -217,12 +250,22 @@ impl Water {
     /// Total added mass of the body's sections, ∫ m_a dx, kg.
     #[must_use]
     pub fn added_mass(&self) -> f64 {
-        self.sections.iter().map(|s| s.added_mass).sum()
+        self.bodies.iter().map(|b| b.moments[0]).sum()
     }
 
     /// Adds the fluid's generalized mass to `m` ((3+N)², row-major) and its velocity-product
     /// inertial forces to `c` (3+N), N and N·m; `external` (3+N) gains the trailing-edge
     /// force and the drag.
+    ///
+    /// Along a rigid body at the distance d aft of its origin, with φ, φ̇ the body's angle and
+    /// rate, n and τ its normal and forward tangent, g_j the origin's Jacobian columns and a_j
+    /// the angle Jacobian, a section's b_j = β_j − d a_j (β_j = g_j·n), t_j = g_j·τ, its
+    /// lateral velocity w = w₀ − d φ̇, its tangential velocity u and n·J̇Q̇ do not depend
+    /// on d. So the section terms summed over the body are, with the moments M_k = Σ m_a dᵏ,
+    /// Σ m_a b_i b_j = M0 β_iβ_j − M1 (β_i a_j + a_i β_j) + M2 a_i a_j and
+    /// Σ m_a [(n·J̇Q̇ − φ̇u) b_i − w φ̇ t_i + w u a_i] =
+    /// (n·J̇Q̇ − φ̇u)(M0 β_i − M1 a_i) + (u a_i − φ̇ t_i)(M0 w₀ − M1 φ̇): the same sums as
+    /// section by section, in O(N²) per body instead of per section.
     #[track_caller]
     pub fn add(
         &self,
@@ -233,29 +276,45 @@ impl Water {
         external: &mut [f64],
     ) {
         let n = body.dof();
-        let mut b = vec![0.0; n];
+        let mut beta = vec![0.0; n];
         let mut t = vec![0.0; n];
+        let mut a = vec![0.0; n];
         let crossflow = 0.5 * self.rho * self.drag.crossflow_coefficient;
-        for s in &self.sections {
-            let p = frame.point(s.body, s.d);
-            let phi = frame.phi[s.body];
-            let phid = frame.phid[s.body];
-            let (tau, nor) = ([phi.cos(), phi.sin()], [-phi.sin(), phi.cos()]);
-            let w = p.velocity[0] * nor[0] + p.velocity[1] * nor[1];
-            let u = p.velocity[0] * tau[0] + p.velocity[1] * tau[1];
-            for j in 0..n {
-                let col = p.column(frame, j);
-                b[j] = col[0] * nor[0] + col[1] * nor[1];
-                t[j] = col[0] * tau[0] + col[1] * tau[1];
+        for (k, water) in self.bodies.iter().enumerate() {
+            if water.range.is_empty() {
+                continue;
             }
-            let nb = p.bias[0] * nor[0] + p.bias[1] * nor[1];
-            let drag = -crossflow * s.area * w.abs() * w;
+            let origin = frame.point(k, 0.0);
+            let phi = frame.phi[k];
+            let phid = frame.phid[k];
+            let (sin, cos) = phi.sin_cos();
+            let (tau, nor) = ([cos, sin], [-sin, cos]);
+            let w0 = origin.velocity[0] * nor[0] + origin.velocity[1] * nor[1];
+            let u = origin.velocity[0] * tau[0] + origin.velocity[1] * tau[1];
+            let nb = origin.bias[0] * nor[0] + origin.bias[1] * nor[1];
+            for j in 0..n {
+                let col = origin.column(frame, j);
+                beta[j] = col[0] * nor[0] + col[1] * nor[1];
+                t[j] = col[0] * tau[0] + col[1] * tau[1];
+                a[j] = frame.angle_jacobian(k, j);
+            }
+            let [m0, m1, m2] = water.moments;
+            let sum_w = m0 * w0 - m1 * phid;
+            // The cross-flow drag −½ρC_Dc s|w|w on each section, summed as Σ D and Σ D d.
+            let (mut drag, mut drag_d) = (0.0, 0.0);
+            for s in &self.sections[water.range.clone()] {
+                let w = w0 - s.d * phid;
+                let f = -crossflow * s.area * w.abs() * w;
+                drag += f;
+                drag_d += f * s.d;
+            }
             for i in 0..n {
-                let a = frame.angle_jacobian(s.body, i);
-                c[i] += s.added_mass * ((nb - phid * u) * b[i] - w * phid * t[i] + w * u * a);
-                external[i] += drag * b[i];
+                let sum_b = m0 * beta[i] - m1 * a[i];
+                c[i] += (nb - phid * u) * sum_b + (u * a[i] - phid * t[i]) * sum_w;
+                external[i] += beta[i] * drag - a[i] * drag_d;
                 for j in 0..n {
-                    m[i * n + j] += s.added_mass * b[i] * b[j];
+                    m[i * n + j] += m0 * beta[i] * beta[j] - m1 * (beta[i] * a[j] + a[i] * beta[j])
+                        + m2 * a[i] * a[j];
                 }
             }
         }
@@ -295,5 +354,98 @@ impl Water {
             -0.5 * self.rho * self.drag.axial_coefficient * self.drag.wetted_area * u0 * u0.abs();
         external[0] += axial * tau[0];
         external[1] += axial * tau[1];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The section terms and drag evaluated section by section at each node's own point, as
+    /// the module documentation writes them, without the per-body moments.
+    fn by_sections(
+        water: &Water,
+        body: &FreeBody,
+        frame: &Frame,
+    ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let n = body.dof();
+        let (mut m, mut c, mut external) = (vec![0.0; n * n], vec![0.0; n], vec![0.0; n]);
+        let crossflow = 0.5 * water.rho * water.drag.crossflow_coefficient;
+        for s in &water.sections {
+            let p = frame.point(s.body, s.d);
+            let (phi, phid) = (frame.phi[s.body], frame.phid[s.body]);
+            let (tau, nor) = ([phi.cos(), phi.sin()], [-phi.sin(), phi.cos()]);
+            let w = p.velocity[0] * nor[0] + p.velocity[1] * nor[1];
+            let u = p.velocity[0] * tau[0] + p.velocity[1] * tau[1];
+            let nb = p.bias[0] * nor[0] + p.bias[1] * nor[1];
+            let drag = -crossflow * s.area * w.abs() * w;
+            let col: Vec<[f64; 2]> = (0..n).map(|j| p.column(frame, j)).collect();
+            let b: Vec<f64> = col.iter().map(|g| g[0] * nor[0] + g[1] * nor[1]).collect();
+            let t: Vec<f64> = col.iter().map(|g| g[0] * tau[0] + g[1] * tau[1]).collect();
+            for i in 0..n {
+                let a = frame.angle_jacobian(s.body, i);
+                c[i] += s.added_mass * ((nb - phid * u) * b[i] - w * phid * t[i] + w * u * a);
+                external[i] += drag * b[i];
+                for j in 0..n {
+                    m[i * n + j] += s.added_mass * b[i] * b[j];
+                }
+            }
+        }
+        (m, c, external)
+    }
+
+    /// The per-body moment sums of [`Water::add`] equal the section-by-section sums at
+    /// swimming states of the VCUUV, to round-off. Fails if any term's dependence on the
+    /// distance along a body were mis-stated (a sign of d, a missing M2, u or n·J̇Q̇ taken as
+    /// varying) or a body's sections were attributed to another.
+    #[test]
+    fn body_moments_equal_the_section_sums() {
+        let vehicle = Vehicle::vcuuv();
+        let body = FreeBody::new(&vehicle).unwrap();
+        let water = Water::new(&vehicle).unwrap();
+        assert!(water.sections.len() > 10 * water.bodies.len());
+        let states = [
+            (
+                [0.3, -0.2, 0.4, 0.12, -0.3, 0.45, -0.7],
+                [1.4, 0.3, -0.5, 0.8, -1.2, 2.0, -3.1],
+            ),
+            (
+                [-1.0, 2.0, -2.5, -0.5, 0.25, -0.1, 1.1],
+                [-0.2, 1.1, 0.9, -1.5, 0.4, 1.7, 2.2],
+            ),
+        ];
+        for (q, qd) in states {
+            let frame = body.frame(&q, &qd);
+            let n = body.dof();
+            let (mut m, mut c, mut external) = (vec![0.0; n * n], vec![0.0; n], vec![0.0; n]);
+            water.add(&body, &frame, &mut m, &mut c, &mut external);
+            let (m_ref, c_ref, mut e_ref) = by_sections(&water, &body, &frame);
+            // The reference lacks the trailing edge and the axial drag, which `add` also
+            // applies: add them by the same code path with zero sections' contribution.
+            let empty = Water {
+                sections: Vec::new(),
+                bodies: water
+                    .bodies
+                    .iter()
+                    .map(|_| BodyWater {
+                        moments: [0.0; 3],
+                        range: 0..0,
+                    })
+                    .collect(),
+                ..water.clone()
+            };
+            let (mut m0, mut c0) = (vec![0.0; n * n], vec![0.0; n]);
+            empty.add(&body, &frame, &mut m0, &mut c0, &mut e_ref);
+            assert!(m0.iter().chain(&c0).all(|v| *v == 0.0));
+            let close = |x: &[f64], y: &[f64], what: &str| {
+                let scale = y.iter().fold(1e-300_f64, |a, v| a.max(v.abs()));
+                for (i, (a, b)) in x.iter().zip(y).enumerate() {
+                    assert!((a - b).abs() <= 1e-12 * scale, "{what}[{i}]: {a} vs {b}");
+                }
+            };
+            close(&m, &m_ref, "M");
+            close(&c, &c_ref, "c");
+            close(&external, &e_ref, "external");
+        }
     }
 }
