@@ -105,14 +105,22 @@ impl Figure {
 
     /// Render the figure and write it as a PNG file at `path` (the directory must exist).
     ///
-    /// Nothing is written unless rendering succeeds; an IO failure names `path`.
+    /// Nothing is written unless rendering succeeds; an IO failure names `path`. Bad data
+    /// are refused at once; inside [`crate::rendering_in_background`] the drawing and the
+    /// writing are left to a background thread, and their errors are returned by that call.
     pub fn save_png(
         &self,
         path: impl AsRef<Path>,
         width: u32,
         height: u32,
     ) -> Result<(), FigureError> {
-        render::write_file(path.as_ref(), &self.render_png(width, height)?)
+        // The data are checked here, where the figure is made; the drawing may be left to a
+        // background thread (`rendering_in_background`).
+        self.plot()?;
+        let (figure, path) = (self.clone(), path.as_ref().to_path_buf());
+        crate::background::run_or_queue(move || {
+            render::write_file(&path, &figure.render_png(width, height)?)
+        })
     }
 
     /// Validate the description and resolve colours and ranges.

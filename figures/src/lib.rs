@@ -32,6 +32,7 @@
 //! ```
 
 mod axis;
+mod background;
 mod error;
 mod figure;
 mod render;
@@ -39,6 +40,7 @@ mod series;
 mod shape;
 mod style;
 
+pub use background::rendering_in_background;
 pub use error::{Axis, FigureError};
 pub use figure::{Figure, Panel};
 pub use series::Series;

@@ -76,14 +76,16 @@ const MIN_SIDE: u32 = 200;
 
 /// Budget of rendered pixels for supersampling. Plotters' bitmap backend draws lines without
 /// anti-aliasing; drawing at `k` times the size and averaging `k × k` blocks smooths lines
-/// and text. `k` is 3 (10 grey levels per edge pixel) while `9 w h` stays within this budget
-/// (about 2100 × 2100 output), else 2, else 1; 40 Mpx is a 120 MB RGB buffer.
+/// and text. `k` is 2 (5 grey levels per edge pixel) while `4 w h` stays within this budget
+/// (about 3160 × 3160 output), else 1; 40 Mpx is a 120 MB RGB buffer. (`k` = 3 looks
+/// barely smoother at report sizes and costs 2.25 times the pixels: it doubled the report's
+/// run time.)
 const SUPERSAMPLED_PIXELS: u64 = 40_000_000;
 
 /// Supersampling factor for a `width` × `height` output.
 fn supersampling(width: u32, height: u32) -> u32 {
     let pixels = u64::from(width) * u64::from(height);
-    [3u32, 2]
+    [2u32]
         .into_iter()
         .find(|&k| u64::from(k * k) * pixels <= SUPERSAMPLED_PIXELS)
         .unwrap_or(1)
@@ -219,6 +221,10 @@ fn downsample(rendered: &[u8], width: u32, height: u32, ss: u32) -> Vec<u8> {
     }
     let (w, k) = (width as usize, ss as usize);
     let n = ss * ss;
+    // The rounded mean (s + n/2) / n of every possible block sum s (≤ 255 n, so each fits a
+    // byte): a table look-up per byte instead of an integer division, which took half of a
+    // figure's drawing time.
+    let mean: Vec<u8> = (0..=255 * n).map(|s| ((s + n / 2) / n) as u8).collect();
     let mut out = vec![0u8; 3 * w * height as usize];
     // Channel sums of one output row, accumulated over its `k` rendered rows in memory order.
     let mut sums = vec![0u32; 3 * w];
@@ -240,8 +246,7 @@ fn downsample(rendered: &[u8], width: u32, height: u32, ss: u32) -> Vec<u8> {
             }
         }
         for (o, &sum) in out_row.iter_mut().zip(&sums) {
-            // Rounded mean of values ≤ 255, so the cast is exact.
-            *o = ((sum + n / 2) / n) as u8;
+            *o = mean[sum as usize];
         }
     }
     out
@@ -467,7 +472,7 @@ fn legend_row(m: &Metrics) -> i32 {
 
 /// Draw the laid-out plot onto the root area.
 fn draw(root: &Area<'_>, plot: &Plot<'_>, m: &Metrics, layout: &Layout) -> Result<(), FigureError> {
-    root.fill(&WHITE).map_err(draw_err)?;
+    // The canvas starts white (`render_png` allocates it so): no fill needed.
     if !plot.title.is_empty() {
         let style = text_style(m.title).pos(Pos::new(HPos::Center, VPos::Center));
         root.draw(&Text::new(plot.title, layout.title_centre, style))
@@ -1010,9 +1015,10 @@ mod tests {
 
     #[test]
     fn supersampling_factor_respects_the_pixel_budget() {
-        // 9 × 10⁶ ≤ 4 × 10⁷ → 3; 9 × 9 × 10⁶ > 4 × 10⁷ but 4 × 9 × 10⁶ ≤ it → 2; 6.4 × 10⁷ → 1.
-        assert_eq!(supersampling(1000, 1000), 3);
+        // 4 × 10⁶ ≤ 4 × 10⁷ → 2; 4 × 9 × 10⁶ ≤ it → 2; 4 × 1.21 × 10⁷ > it → 1.
+        assert_eq!(supersampling(1000, 1000), 2);
         assert_eq!(supersampling(3000, 3000), 2);
+        assert_eq!(supersampling(3300, 3300), 1);
         assert_eq!(supersampling(8000, 8000), 1);
     }
 

@@ -230,7 +230,18 @@ fn build(
     progress: &Progress,
 ) -> Result<(Context, usize), CliError> {
     progress.step("model");
-    let mut ctx = context(geometry.load_for_water()?, geometry.is_embedded(), out)?;
+    let ctx = context(geometry.load_for_water()?, geometry.is_embedded(), out)?;
+    // The figures are drawn and written by a background thread while the sections compute
+    // on; they are all on disk before the documents embed them.
+    let (sections, figures) = figures::rendering_in_background(|| sections(ctx, progress));
+    let (ctx, body) = sections?;
+    figures?;
+    progress.step("documents");
+    documents(geometry, out, ctx, body)
+}
+
+/// Every section of the report, in order, into one body.
+fn sections(mut ctx: Context, progress: &Progress) -> Result<(Context, Document), CliError> {
     let mut body = Document::default();
     model::section(&mut ctx, &mut body)?;
     progress.step("kinematics");
@@ -253,8 +264,17 @@ fn build(
     progress.step("the thesis's published numbers");
     thesis::section(&mut ctx, &mut body)?;
     interpretations::section(&mut body)?;
-    progress.step("documents");
+    Ok((ctx, body))
+}
 
+/// `report.md` and `report.html` of the sections' `body`; returns the context and the number
+/// of files written.
+fn documents(
+    geometry: &GeometryArgs,
+    out: &Path,
+    ctx: Context,
+    body: Document,
+) -> Result<(Context, usize), CliError> {
     let mut doc = Document::default();
     let title = format!(
         "{}: modelling and control of a fish-like vehicle, reproduced",
