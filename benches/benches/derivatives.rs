@@ -1,5 +1,5 @@
 //! The VCUUV's forward-dynamics derivatives (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ with q̈, model D and
-//! rigid; docs/model.md §13) in one group beside what they are measured against: one
+//! rigid; docs/model.md §15) in one group beside what they are measured against: one
 //! forward-dynamics call of the same module, central differences of that forward dynamics
 //! (2·2N + 1 calls plus the τ columns), and the loop model's derivatives
 //! (`models::AnyChain`, analytic). The target is the derivatives at most 3× one forward call.

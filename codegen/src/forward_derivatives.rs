@@ -1,4 +1,4 @@
-//! The forward-dynamics derivatives (docs/model.md §13), composed in the emitted module
+//! The forward-dynamics derivatives (docs/model.md §15), composed in the emitted module
 //! from the template functions and the general path's inverse-dynamics derivatives, with
 //! the module-private LDLᵀ solve they share.
 
@@ -7,7 +7,7 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 /// `forward_dynamics_derivatives` and `forward_dynamics_hydro_derivatives` (docs/model.md
-/// §13): H and c from the template `inertia_and_coriolis` (plus Λ, Ω, E from `hydro`), the
+/// §15): H and c from the template `inertia_and_coriolis` (plus Λ, Ω, E from `hydro`), the
 /// solve and the products in [`forward_derivative_support`], ∂τ/∂q and ∂τ/∂q̇ from the
 /// general path's `inverse_dynamics_derivatives` at the solved q̈.
 pub(crate) fn forward_derivative_items(runtime: bool, receiver: &TokenStream) -> Vec<TokenStream> {
@@ -24,13 +24,13 @@ pub(crate) fn forward_derivative_items(runtime: bool, receiver: &TokenStream) ->
     let rigid = call("inverse_dynamics_derivatives", quote!(q, qd, qdd));
     let with_water = call("inverse_dynamics_hydro_derivatives", quote!(q, qd, qdd));
     let rigid_doc = doc(
-        "The rigid forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §13): \
+        "The rigid forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): \
          (q̈ = H⁻¹(τ − c) in rad/s², ∂q̈/∂q = −H⁻¹ ∂τ/∂q in 1/s², ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ in 1/s, \
          ∂q̈/∂τ = H⁻¹ in 1/(kg·m²)), each matrix N × N with `m[i][j]` = ∂q̈_i/∂x_j; ∂τ from \
          `inverse_dynamics_derivatives` at this q̈, H by LDLᵀ.",
     );
     let hydro_doc = doc(
-        "Model D's forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §13): \
+        "Model D's forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): \
          (q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), ∂q̈/∂q = −(H + Λ)⁻¹ ∂τ_D/∂q, \
          ∂q̈/∂q̇ = −(H + Λ)⁻¹ ∂τ_D/∂q̇, ∂q̈/∂τ = (H + Λ)⁻¹), SI as `forward_dynamics_derivatives`.",
     );

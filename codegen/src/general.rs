@@ -230,7 +230,7 @@ impl<'a> Sources<'a> {
             derived(
                 "inverse_dynamics_derivatives",
                 "Derivatives of the rigid inverse dynamics τ = H q̈ + c at (q, q̇, q̈) \
-                 (docs/model.md §13): (∂τ/∂q in N·m/rad, ∂τ/∂q̇ in N·m·s/rad), each N × N with \
+                 (docs/model.md §15): (∂τ/∂q in N·m/rad, ∂τ/∂q̇ in N·m·s/rad), each N × N with \
                  `m[i][j]` = ∂τ_i/∂q_j (∂τ_i/∂q̇_j); the exact symbolic derivative of the \
                  torque series (general emission path).",
                 pair(&d.rigid),
@@ -238,7 +238,7 @@ impl<'a> Sources<'a> {
             derived(
                 "inverse_dynamics_hydro_derivatives",
                 "Derivatives of model D's inverse dynamics τ_D = (H + Λ) q̈ + c + Ω q̇ + E q \
-                 at (q, q̇, q̈) and the module's speed (docs/model.md §13): (∂τ_D/∂q = ∂τ/∂q + E \
+                 at (q, q̇, q̈) and the module's speed (docs/model.md §15): (∂τ_D/∂q = ∂τ/∂q + E \
                  in N·m/rad, ∂τ_D/∂q̇ = ∂τ/∂q̇ + Ω in N·m·s/rad), each N × N, row i the torque \
                  (general emission path).",
                 pair(&d.hydro),

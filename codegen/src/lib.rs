@@ -176,7 +176,7 @@ pub enum GeneralFunction {
     /// The base regressor Y_B(q, q̇, q̈; U), N × B: τ = Y_B β with β the exact base
     /// parameters (docs/model.md §12.2).
     BaseRegressor,
-    /// The derivatives of the dynamics (docs/model.md §13): `inverse_dynamics_derivatives`
+    /// The derivatives of the dynamics (docs/model.md §15): `inverse_dynamics_derivatives`
     /// and `inverse_dynamics_hydro_derivatives` (q, q̇, q̈) → (∂τ/∂q, ∂τ/∂q̇) through the
     /// general path, and, in a module with every template function,
     /// `forward_dynamics_derivatives` and `forward_dynamics_hydro_derivatives` (q, q̇, τ) →

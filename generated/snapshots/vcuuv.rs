@@ -768,7 +768,7 @@ pub mod vcuuv {
                     + neg_mul_add(36.33098041825168, tau[2], 51.21667099117517 * tau[3])),
         ]
     }
-    /// Derivatives of the rigid inverse dynamics τ = H q̈ + c at (q, q̇, q̈) (docs/model.md §13): (∂τ/∂q in N·m/rad, ∂τ/∂q̇ in N·m·s/rad), each N × N with `m[i][j]` = ∂τ_i/∂q_j (∂τ_i/∂q̇_j); the exact symbolic derivative of the torque series (general emission path).
+    /// Derivatives of the rigid inverse dynamics τ = H q̈ + c at (q, q̇, q̈) (docs/model.md §15): (∂τ/∂q in N·m/rad, ∂τ/∂q̇ in N·m·s/rad), each N × N with `m[i][j]` = ∂τ_i/∂q_j (∂τ_i/∂q̇_j); the exact symbolic derivative of the torque series (general emission path).
     #[inline]
     #[must_use]
     #[allow(clippy::possible_missing_comma)]
@@ -1040,7 +1040,7 @@ pub mod vcuuv {
             ],
         )
     }
-    /// Derivatives of model D's inverse dynamics τ_D = (H + Λ) q̈ + c + Ω q̇ + E q at (q, q̇, q̈) and the module's speed (docs/model.md §13): (∂τ_D/∂q = ∂τ/∂q + E in N·m/rad, ∂τ_D/∂q̇ = ∂τ/∂q̇ + Ω in N·m·s/rad), each N × N, row i the torque (general emission path).
+    /// Derivatives of model D's inverse dynamics τ_D = (H + Λ) q̈ + c + Ω q̇ + E q at (q, q̇, q̈) and the module's speed (docs/model.md §15): (∂τ_D/∂q = ∂τ/∂q + E in N·m/rad, ∂τ_D/∂q̇ = ∂τ/∂q̇ + Ω in N·m·s/rad), each N × N, row i the torque (general emission path).
     #[inline]
     #[must_use]
     #[allow(clippy::possible_missing_comma)]
@@ -1354,7 +1354,7 @@ pub mod vcuuv {
             ],
         )
     }
-    /// The rigid forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §13): (q̈ = H⁻¹(τ − c) in rad/s², ∂q̈/∂q = −H⁻¹ ∂τ/∂q in 1/s², ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ in 1/s, ∂q̈/∂τ = H⁻¹ in 1/(kg·m²)), each matrix N × N with `m[i][j]` = ∂q̈_i/∂x_j; ∂τ from `inverse_dynamics_derivatives` at this q̈, H by LDLᵀ.
+    /// The rigid forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): (q̈ = H⁻¹(τ − c) in rad/s², ∂q̈/∂q = −H⁻¹ ∂τ/∂q in 1/s², ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ in 1/s, ∂q̈/∂τ = H⁻¹ in 1/(kg·m²)), each matrix N × N with `m[i][j]` = ∂q̈_i/∂x_j; ∂τ from `inverse_dynamics_derivatives` at this q̈, H by LDLᵀ.
     #[inline]
     #[must_use]
     pub fn forward_dynamics_derivatives(
@@ -1366,7 +1366,7 @@ pub mod vcuuv {
         let rhs: [f64; LINKS] = core::array::from_fn(|i| tau[i] - c[i]);
         forward_derivatives(h, rhs, |qdd| inverse_dynamics_derivatives(q, qd, qdd))
     }
-    /// Model D's forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §13): (q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), ∂q̈/∂q = −(H + Λ)⁻¹ ∂τ_D/∂q, ∂q̈/∂q̇ = −(H + Λ)⁻¹ ∂τ_D/∂q̇, ∂q̈/∂τ = (H + Λ)⁻¹), SI as `forward_dynamics_derivatives`.
+    /// Model D's forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): (q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), ∂q̈/∂q = −(H + Λ)⁻¹ ∂τ_D/∂q, ∂q̈/∂q̇ = −(H + Λ)⁻¹ ∂τ_D/∂q̇, ∂q̈/∂τ = (H + Λ)⁻¹), SI as `forward_dynamics_derivatives`.
     #[inline]
     #[must_use]
     pub fn forward_dynamics_hydro_derivatives(

@@ -1,4 +1,4 @@
-//! The emitted derivatives (`general = [derivatives]`, docs/model.md §13) held to the
+//! The emitted derivatives (`general = [derivatives]`, docs/model.md §15) held to the
 //! symbolic reference: ∂τ/∂q and ∂τ/∂q̇, rigid and with the EBT, of the baked VCUUV and of
 //! the run-time chains of 1 to 8 links (through `generated::Precompiled`, the modules
 //! `fishdyn eval` runs) against `models::SymbolicChain`'s differentiated series evaluated

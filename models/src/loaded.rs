@@ -413,7 +413,7 @@ impl<D: Dynamics> Loaded<D> {
         }
     }
 
-    /// Forward dynamics and its derivatives (docs/model.md §13): q̈ by this model's
+    /// Forward dynamics and its derivatives (docs/model.md §15): q̈ by this model's
     /// forward dynamics, then the inverse-dynamics derivatives at q̈ with the smooth
     /// Coulomb law's slope f σ'(q̇) = (f/ω_s)(1 − tanh²(q̇/ω_s)), solved with M' [+ Λ].
     fn forward_derivatives(

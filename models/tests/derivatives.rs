@@ -1,4 +1,4 @@
-//! The derivatives of the dynamics (docs/model.md §13) three ways: the loop model's analytic
+//! The derivatives of the dynamics (docs/model.md §15) three ways: the loop model's analytic
 //! absolute-angle form, the symbolic reference's differentiated Poisson series, and the
 //! `dynamics::derivatives` identities (the trait's defaults) applied to the loop model's own
 //! inverse dynamics, at random states of random chains of 1 to 12 links, to 1e-10 relative.

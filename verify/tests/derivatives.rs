@@ -1,4 +1,4 @@
-//! Derivatives of the dynamics (docs/model.md §13): ∂τ/∂q, ∂τ/∂q̇ of the inverse dynamics
+//! Derivatives of the dynamics (docs/model.md §15): ∂τ/∂q, ∂τ/∂q̇ of the inverse dynamics
 //! and q̈, ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ of the forward dynamics, rigid and with the EBT load.
 //!
 //! Two independent checks, each with a twin that must fail:

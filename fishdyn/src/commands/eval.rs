@@ -23,7 +23,7 @@
 //! Coulomb law of docs/model.md §13)), `dqdd_dq` (N×N,
 //! ∂q̈/∂q, 1/s²), `dqdd_dqd` (N×N, ∂q̈/∂q̇, 1/s) and `dqdd_dtau` (N×N, ∂q̈/∂τ = H⁻¹,
 //! 1/(kg·m²)), and the same for model D, q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), as `qdd_hydro`,
-//! `dqdd_dq_hydro`, `dqdd_dqd_hydro`, `dqdd_dtau_hydro` (docs/model.md §13).
+//! `dqdd_dq_hydro`, `dqdd_dqd_hydro`, `dqdd_dtau_hydro` (docs/model.md §15).
 
 use dynamics::Dynamics;
 use fishdyn::output::rows;

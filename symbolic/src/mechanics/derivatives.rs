@@ -1,4 +1,4 @@
-//! Exact derivatives of the inverse dynamics (docs/model.md §13): ∂τ/∂q and ∂τ/∂q̇ of the
+//! Exact derivatives of the inverse dynamics (docs/model.md §15): ∂τ/∂q and ∂τ/∂q̇ of the
 //! rigid τ = H q̈ + c, and of model D's τ_D = (H + Λ) q̈ + c + Ω q̇ + E q, as Poisson series.
 //!
 //! The derivation differentiates the torque series it is given, term by term
