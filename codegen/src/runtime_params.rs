@@ -220,11 +220,13 @@ pub(crate) fn runtime_params(
             /// # Errors
             ///
             /// The first invalid value (the `validate` of the `dynamics` interface, naming
-            /// the link, field and value), or `MassNotPositiveDefinite` when M = Λ + H(0) is not positive
-            /// definite.
+            /// the link, field and value), `OffLineCentroid` for a link whose centroid lies off
+            /// its line (this module carries centroids on the lines only), or
+            /// `MassNotPositiveDefinite` when M = Λ + H(0) is not positive definite.
             #general_allow
             pub fn new(links: &[#support::Link; #nl], moments: &[#support::Moments; #nl], speed: f64) -> Result<Params, #support::ParamsError> {
                 #support::validate(links, moments, speed)?;
+                #support::validate_on_line(links)?;
                 #param_lets
                 #general_let
                 let mu: [[f64; #nl]; #nl] = #mu;
@@ -406,12 +408,15 @@ pub(crate) fn floating_params(
             /// # Errors
             ///
             /// The first invalid value, naming its field: the forebody's
-            /// (`validate_forebody` of the `dynamics` interface), then the links'.
+            /// (`validate_forebody` of the `dynamics` interface), then the links', then
+            /// `OffLineCentroid` for a link whose centroid lies off its line (this module
+            /// carries centroids on the lines only).
             pub fn new(forebody: &#support::Forebody, links: &[#support::Link; #nl]) -> Result<FloatingParams, #support::ParamsError> {
                 #support::validate_forebody(forebody)?;
                 // The links' ranges; the rigid floating base has no water, so no added-mass
                 // moments or speed to check.
                 #support::validate(links, &[#support::Moments::default(); #nl], 0.0)?;
+                #support::validate_on_line(links)?;
                 #lets
                 // Call-site spans: see the general functions' `possible_missing_comma` note.
                 #[allow(clippy::possible_missing_comma)]

@@ -236,6 +236,15 @@ pub enum ParamsError {
     /// linear model has no state space (a property of all the parameters together, not of
     /// one link).
     MassNotPositiveDefinite,
+    /// A link's centroid lies off its line (`lateral_centroid` ≠ 0, m), which a generated
+    /// module does not carry: its derivation puts every centroid on its link's line. The
+    /// loop model (`models::AnyChain`) carries it.
+    OffLineCentroid {
+        /// 0-based link index.
+        link: usize,
+        /// The stated lateral centroid, m.
+        value: f64,
+    },
 }
 
 impl core::fmt::Display for ParamsError {
@@ -269,6 +278,13 @@ impl core::fmt::Display for ParamsError {
             ParamsError::MassNotPositiveDefinite => {
                 write!(f, "the mass matrix M = Λ + H(0) is not positive definite")
             }
+            ParamsError::OffLineCentroid { link, value } => write!(
+                f,
+                "link {}: lateral_centroid = {value} m is not zero, and a generated module \
+                 carries centroids on the links' lines only (the loop model \
+                 `models::AnyChain` carries it)",
+                link + 1
+            ),
         }
     }
 }
@@ -321,6 +337,23 @@ pub fn validate(links: &[Link], moments: &[Moments], speed: f64) -> Result<(), P
         return Err(ParamsError::Speed(speed));
     }
     Ok(())
+}
+
+/// Checks that every link's centroid lies on its line (`lateral_centroid` = 0), as a
+/// generated module requires: its derivation puts each centroid on its link's line, so a
+/// lateral offset would be dropped without a word.
+///
+/// # Errors
+///
+/// [`ParamsError::OffLineCentroid`] naming the first link that states one.
+pub fn validate_on_line(links: &[Link]) -> Result<(), ParamsError> {
+    match links.iter().position(|l| l.lateral_centroid != 0.0) {
+        Some(link) => Err(ParamsError::OffLineCentroid {
+            link,
+            value: links[link].lateral_centroid,
+        }),
+        None => Ok(()),
+    }
 }
 
 /// Checks a forebody: mass and inertia finite and > 0, the centroid finite and ≥ 0.

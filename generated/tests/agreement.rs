@@ -166,3 +166,39 @@ proptest! {
         check(&Precompiled::runtime(p.links(), p.moments(), p.speed()).unwrap(), &r, &q, &qd, &qdd);
     }
 }
+
+/// An emitted run-time module refuses a link whose centroid lies off its line, which its
+/// derivation does not carry, naming the link and the value; the same links with the
+/// centroid on the line (the twin) are accepted.
+#[test]
+fn runtime_params_refuse_an_off_line_centroid() {
+    let mut links = [Link {
+        mass: 2.0,
+        inertia: 0.05,
+        length: 0.3,
+        centroid: 0.12,
+        lateral_centroid: 0.0,
+    }; 3];
+    let moments = [Moments {
+        m0: 1.0,
+        m1: 0.15,
+        m2: 0.03,
+        start: 3.0,
+        end: 3.5,
+    }; 3];
+    assert!(generated::chain3::Params::new(&links, &moments, 0.5).is_ok());
+    links[1].lateral_centroid = 0.01;
+    let err = generated::chain3::Params::new(&links, &moments, 0.5).unwrap_err();
+    assert_eq!(
+        err,
+        dynamics::ParamsError::OffLineCentroid {
+            link: 1,
+            value: 0.01
+        }
+    );
+    assert!(
+        err.to_string()
+            .starts_with("link 2: lateral_centroid = 0.01 m"),
+        "{err}"
+    );
+}
