@@ -2,8 +2,6 @@
 //! §2.2 and Table 2.1), to set beside the trajectories the gait gives
 //! ([`swim::gait::JointTrajectory`]).
 
-/// docs/model.md §3's chord-fit estimate of the VCUUV's relative joint amplitudes, degrees.
-pub const MODEL_ESTIMATE_DEG: [f64; 4] = [1.5, 3.7, 6.2, 11.6];
 /// The thesis's stated joint amplitudes (text of §2.2: "7–10° and 16°"), degrees, as text.
 pub const THESIS_STATED_DEG: [&str; 4] = ["7–10", "7–10", "7–10", "16"];
 /// Table 2.1: peak-to-peak caudal fin tip amplitude, body lengths.

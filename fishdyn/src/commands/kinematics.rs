@@ -26,9 +26,7 @@ use fishdyn::{CliError, GeometryArgs};
 use serde_json::json;
 use std::fmt::Write;
 use std::path::PathBuf;
-use study::kinematics::{
-    MODEL_ESTIMATE_DEG, TABLE_2_1_ALPHA_DEG, TABLE_2_1_TIP, THESIS_STATED_DEG,
-};
+use study::kinematics::{TABLE_2_1_ALPHA_DEG, TABLE_2_1_TIP, THESIS_STATED_DEG};
 use swim::gait::JointTrajectory;
 
 /// Arguments of `fishdyn kinematics`.
@@ -110,7 +108,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
 
     // The thesis's values describe the VCUUV's four joints; show them for four-link chains.
-    let references = n == MODEL_ESTIMATE_DEG.len();
+    let references = n == THESIS_STATED_DEG.len();
     let mut text = String::new();
     let _ = writeln!(
         text,
@@ -124,7 +122,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if references {
         let _ = writeln!(
             text,
-            "joint  amplitude (rad)  amplitude (deg)  docs/model.md chord-fit estimate (deg)  thesis text (deg)"
+            "joint  amplitude (rad)  amplitude (deg)  thesis text (deg)"
         );
     } else {
         let _ = writeln!(text, "joint  amplitude (rad)  amplitude (deg)");
@@ -132,18 +130,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     for (j, a) in amplitudes.iter().enumerate() {
         let _ = write!(text, "{:>5}  {:>15.4}  {:>15.2}", j + 1, a, a.to_degrees());
         if references {
-            let _ = write!(
-                text,
-                "  {:>33.1}  {:>17}",
-                MODEL_ESTIMATE_DEG[j], THESIS_STATED_DEG[j]
-            );
+            let _ = write!(text, "  {:>17}", THESIS_STATED_DEG[j]);
         }
         text.push('\n');
     }
     if references {
         let _ = writeln!(
             text,
-            "(the thesis's text states \"7–10° and 16°\"; docs/model.md §3 records the disagreement)"
+            "(the thesis's text states \"7–10° and 16°\"; docs/model.md §3 and §14 record how each reading compares)"
         );
     }
     let _ = writeln!(

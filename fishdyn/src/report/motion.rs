@@ -6,9 +6,7 @@ use super::{Context, file_name, num};
 use crate::error::CliError;
 use crate::files::kinematics;
 use geometry::units::{DEGREE, IN_LBF};
-use study::kinematics::{
-    MODEL_ESTIMATE_DEG, TABLE_2_1_ALPHA_DEG, TABLE_2_1_TIP, THESIS_STATED_DEG,
-};
+use study::kinematics::{TABLE_2_1_ALPHA_DEG, TABLE_2_1_TIP, THESIS_STATED_DEG};
 use study::torques;
 use swim::lighthill::{ContinuousEbt, Quadrature};
 
@@ -51,19 +49,15 @@ pub fn kinematics(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError>
          angles over one period, rad.",
         &["kinematics.csv"],
     );
-    let thesis = n == MODEL_ESTIMATE_DEG.len();
+    let thesis = n == THESIS_STATED_DEG.len();
     let mut header = vec!["joint", "amplitude (rad)", "amplitude (deg)"];
     if thesis {
-        header.extend([
-            "docs/model.md §3 chord-fit estimate (deg)",
-            "thesis text (deg)",
-        ]);
+        header.push("thesis text (deg)");
     }
     let mut table = Table::new("Peak relative joint angle |q_i| over a period", &header);
     for (j, a) in tr.amplitudes().iter().enumerate() {
         let mut row = vec![format!("{}", j + 1), num(*a), num(a / DEGREE)];
         if thesis {
-            row.push(num(MODEL_ESTIMATE_DEG[j]));
             row.push(THESIS_STATED_DEG[j].to_owned());
         }
         table.row(row);
@@ -283,9 +277,7 @@ mod tests {
             let row = format!("{}", j + 1);
             printed(cell(t, &row, "amplitude (rad)"), *p, 4);
             printed(cell(t, &row, "amplitude (deg)"), p.to_degrees(), 4);
-            // docs/model.md §3's small-angle estimate column: about 1.5°, 3.7°, 6.2°, 11.6°.
-            let estimate = number(cell(t, &row, "docs/model.md §3 chord-fit estimate (deg)"));
-            assert!((estimate - [1.5, 3.7, 6.2, 11.6][j]).abs() <= 0.05 + 1e-9);
+            assert_eq!(cell(t, &row, "thesis text (deg)"), THESIS_STATED_DEG[j]);
         }
         // The tip's peak-to-peak excursion from the chain's shape (its last point) over a
         // period, in body lengths. θ0 was chosen to give Table 2.1's 0.115, so this checks the
