@@ -10,9 +10,9 @@
 use crate::error::StudyError;
 use crate::kinematics::samples;
 use crate::torques::{self, A, B, C, CORIOLIS, D, E, F};
-use crate::tracking::scenario_config;
+use crate::tracking::{RunSettings, scenario_config};
 use control::plant::PlantKind;
-use control::simulation::{self, DEFAULT_SEED, Scenario, Simulation, THESIS_VELOCITY_NOISE};
+use control::simulation::{self, Scenario, Simulation, THESIS_VELOCITY_NOISE};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
 use swim::gait::JointTrajectory;
@@ -170,11 +170,10 @@ impl Readings {
                 &trajectory,
                 &u,
                 s,
-                PlantKind::Linear,
-                RUN_SECONDS,
-                DEFAULT_SEED,
-                false,
-                None,
+                &RunSettings {
+                    seconds: RUN_SECONDS,
+                    ..RunSettings::on(PlantKind::Linear)
+                },
             );
             Ok(simulation::simulate(
                 &linear_evaluator,

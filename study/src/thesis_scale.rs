@@ -8,10 +8,10 @@
 //! robustness scenarios at both scales beside the estimated vehicle's.
 
 use crate::StudyError;
-use crate::tracking::{SPEC_POSITION, SPEC_VELOCITY, scenario_config};
+use crate::tracking::{RunSettings, SPEC_POSITION, SPEC_VELOCITY, scenario_config};
 use control::actuator::ActuatorLimits;
 use control::plant::PlantKind;
-use control::simulation::{self, DEFAULT_DURATION, DEFAULT_SEED, Scenario, SimulationError};
+use control::simulation::{self, Scenario, SimulationError};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
 use hydraulics::study::AppendixC;
@@ -200,11 +200,7 @@ pub fn scenarios(vehicle: &Vehicle) -> Result<Vec<Outcome>, StudyError> {
                 &trajectory,
                 &limits,
                 *scenario,
-                PlantKind::Linear,
-                DEFAULT_DURATION,
-                DEFAULT_SEED,
-                false,
-                None,
+                &RunSettings::on(PlantKind::Linear),
             );
             match simulation::simulate(&model, &trajectory, &limits, &config) {
                 Ok(sim) => {

@@ -90,21 +90,54 @@ pub fn thesis_figures(s: Scenario) -> [Option<&'static str>; 7] {
     }
 }
 
-/// The settings of one closed-loop run of `scenario` on `plant` for `seconds` s (noise seeded
-/// with `seed`; from rest with the first period excluded when `from_rest`; at exactly `step` s
-/// if given, otherwise at the step the closed loop can bear): the scenario's, with the thesis's fin disturbance carried
-/// over to this vehicle's last joint and limit ([`TorqueDisturbance::thesis_share`]).
-#[allow(clippy::too_many_arguments)]
+/// How one closed-loop run is set up beyond its scenario (docs/control.md, "Setup").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunSettings {
+    /// The plant integrated.
+    pub plant: PlantKind,
+    /// Length of the run, s.
+    pub seconds: f64,
+    /// Seed of the sensor-noise generator.
+    pub seed: u64,
+    /// Start at rest and leave the first gait period out of the metrics; else start on the
+    /// desired trajectory with the metrics over the whole run.
+    pub from_rest: bool,
+    /// Integrate at exactly this step, s, instead of the one the closed loop can bear.
+    pub step: Option<f64>,
+}
+
+impl RunSettings {
+    /// The thesis's run on `plant`: [`control::simulation::DEFAULT_DURATION`] s, the noise
+    /// seed [`control::simulation::DEFAULT_SEED`], from the desired state, at the step
+    /// chosen from the loop's eigenvalues.
+    #[must_use]
+    pub fn on(plant: PlantKind) -> Self {
+        Self {
+            plant,
+            seconds: control::simulation::DEFAULT_DURATION,
+            seed: control::simulation::DEFAULT_SEED,
+            from_rest: false,
+            step: None,
+        }
+    }
+}
+
+/// The settings of one closed-loop run of `scenario` as `run` says: the scenario's, with the
+/// thesis's fin disturbance carried over to this vehicle's last joint and limit
+/// ([`TorqueDisturbance::thesis_share`]).
 pub fn scenario_config(
     trajectory: &JointTrajectory,
     u: &control::actuator::ActuatorLimits,
     scenario: Scenario,
-    plant: PlantKind,
-    seconds: f64,
-    seed: u64,
-    from_rest: bool,
-    step: Option<f64>,
+    run: &RunSettings,
 ) -> SimulationConfig {
+    let RunSettings {
+        plant,
+        seconds,
+        seed,
+        from_rest,
+        step,
+    } = *run;
     let mut config: SimulationConfig = scenario.config();
     config.duration = seconds;
     config.plant = plant;

@@ -46,7 +46,7 @@ use serde_json::json;
 use std::fmt::Write;
 use std::path::PathBuf;
 use study::design::linear_model;
-use study::tracking::{SPEC_POSITION, SPEC_VELOCITY, scenario_config, thesis_claim};
+use study::tracking::{RunSettings, SPEC_POSITION, SPEC_VELOCITY, scenario_config, thesis_claim};
 use swim::gait::JointTrajectory;
 
 /// `--scenario` values: the scenarios' own names ([`Scenario::name`]), so the command line
@@ -127,11 +127,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         &trajectory,
         &u,
         scenario,
-        plant_kind,
-        seconds,
-        args.seed,
-        args.start == StartArg::Rest,
-        step,
+        &RunSettings {
+            plant: plant_kind,
+            seconds,
+            seed: args.seed,
+            from_rest: args.start == StartArg::Rest,
+            step,
+        },
     );
     let sim = simulation::simulate(&model, &trajectory, &u, &config)
         .map_err(|e| setting_error(e, &config, seconds, step.is_some()))?;

@@ -341,11 +341,7 @@ fn run_or_show_divergence(
         &ctx.trajectory,
         &ctx.limits,
         run.scenario,
-        run.plant,
-        DEFAULT_DURATION,
-        DEFAULT_SEED,
-        false,
-        None,
+        &study::tracking::RunSettings::on(run.plant),
     );
     let error =
         |e, c: &SimulationConfig| crate::error::setting_error(e, c, DEFAULT_DURATION, false);

@@ -208,7 +208,7 @@ mod tests {
     use super::super::testing::{cell, number, table, vcuuv};
     use super::*;
     use control::plant::PlantKind;
-    use control::simulation::{self, DEFAULT_DURATION, DEFAULT_SEED, Scenario};
+    use control::simulation::{self, Scenario};
 
     /// Hyndman and Fan's definition 7: x sorted, h = (N − 1) p, linear between neighbours.
     fn quantile(mut x: Vec<f64>, p: f64) -> f64 {
@@ -264,11 +264,7 @@ mod tests {
                 &ctx.trajectory,
                 &ctx.limits,
                 scenario,
-                PlantKind::Linear,
-                DEFAULT_DURATION,
-                DEFAULT_SEED,
-                false,
-                None,
+                &study::tracking::RunSettings::on(PlantKind::Linear),
             );
             let sim =
                 simulation::simulate(&ctx.model, &ctx.trajectory, &ctx.limits, &config).unwrap();
