@@ -52,6 +52,22 @@ fn the_fast_loop_can_tell_a_wrong_design_from_the_true_one() {
 }
 
 #[test]
+fn a_fast_loop_a_part_in_a_million_wrong_fails_the_equality() {
+    // Twin of the equality with a small defect: the same sample (the same factors) run on a
+    // plant whose link-1 mass is wrong by one part in 10⁶, as a fast loop that read one
+    // parameter slightly wrong would be. Its metrics leave the 1e-9 tolerance of the
+    // equality test, so that test would catch such a loop.
+    let s = study(1);
+    let mut v = Vehicle::vcuuv();
+    v.links[0].mass *= 1.0 + 1e-6;
+    let wrong = Study::new(&v, &Settings::model_error(1)).unwrap();
+    let (right, wrong) = (s.sample_with_control(0), wrong.sample(0));
+    assert_eq!(right.factors, wrong.factors);
+    let (r, w) = (right.metrics.unwrap(), wrong.metrics.unwrap());
+    assert!(!metrics_close(&r, &w, 1e-9), "{r:?} vs {w:?}");
+}
+
+#[test]
 fn uniform_factors_reproduce_the_thesis_s_over_model_case() {
     // Masses, inertias and added-mass moments all × 1.25 with the centroids kept scale H(0)
     // (linear in mass and inertia at fixed centroids), Λ, Ω and E (linear in the moments)
