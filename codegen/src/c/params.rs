@@ -207,12 +207,14 @@ pub fn init(s: &Struct, new: &syn::ImplItemFn, doc: &str, n: usize) -> Result<In
             pointers: &pointers,
         };
         match stmt {
-            // `validate(links, moments, speed)?;` and `validate_forebody(forebody)?;`
+            // `validate(links, moments, speed)?;`, `validate_forebody(forebody)?;` and
+            // `validate_on_line(links)?;`
             Stmt::Expr(Expr::Try(t), Some(_)) => {
-                let text = validation_call(t, &scope, &mut helpers, &fail)?;
-                body.push_str(&format!(
-                    "    {{\n        const fishdyn_status status = {text};\n        if (status != FISHDYN_OK) {{\n            return status;\n        }}\n    }}\n"
-                ));
+                if let Some(text) = validation_call(t, &scope, &mut helpers, &fail)? {
+                    body.push_str(&format!(
+                        "    {{\n        const fishdyn_status status = {text};\n        if (status != FISHDYN_OK) {{\n            return status;\n        }}\n    }}\n"
+                    ));
+                }
             }
             Stmt::Local(local) if !tail => {
                 let Some(init) = &local.init else {
@@ -309,13 +311,15 @@ pub fn init(s: &Struct, new: &syn::ImplItemFn, doc: &str, n: usize) -> Result<In
 }
 
 /// The C call of the validation `t` (`validate(links, moments, speed)?` or
-/// `validate_forebody(forebody)?`), the helpers it needs added to `helpers`.
+/// `validate_forebody(forebody)?`), the helpers it needs added to `helpers`; `None` for
+/// `validate_on_line(links)?`, which has nothing to check in C: `fishdyn_link` has no
+/// lateral centroid, so every C link lies on its line.
 fn validation_call(
     t: &syn::ExprTry,
     scope: &Scope<'_>,
     helpers: &mut BTreeSet<String>,
     fail: &dyn Fn(String) -> EmitError,
-) -> Result<String, EmitError> {
+) -> Result<Option<String>, EmitError> {
     let Expr::Call(call) = &*t.expr else {
         return Err(fail("a `?` on other than a validation call".into()));
     };
@@ -329,7 +333,8 @@ fn validation_call(
         .map(|s| s.ident.to_string())
         .unwrap_or_default();
     let args: Vec<&Expr> = call.args.iter().collect();
-    Ok(match (f.as_str(), args.as_slice()) {
+    Ok(Some(match (f.as_str(), args.as_slice()) {
+        ("validate_on_line", [_]) => return Ok(None),
         ("validate", [links, moments, speed]) => {
             let links = CExpr::from_rust(links, scope)?.render();
             // The defaults `&[Moments::default(); N]` (all zero) are valid:
@@ -350,7 +355,7 @@ fn validation_call(
             format!("validate_forebody({forebody}, error)")
         }
         _ => return Err(fail(format!("the call `{f}` with `?`"))),
-    })
+    }))
 }
 
 /// The init function's comment: the Rust constructor's doc, then the C conventions.
