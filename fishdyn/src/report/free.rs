@@ -9,11 +9,13 @@ use super::{Context, file_name, num};
 use crate::error::CliError;
 use crate::files::swimming;
 use freeswim::Medium;
-use freeswim::swimming::Settings;
+use freeswim::swimming::{Outcome, Settings, Summary};
+use geometry::Vehicle;
 use geometry::units::IN_LBF;
+use std::path::{Path, PathBuf};
 use study::swimming::{
-    BIAS_DEG, DEWAR_GRAHAM_BL_S, DEWAR_GRAHAM_HZ, HEADING_STEP_AT_S, HEADING_STEP_DEG, TorqueCheck,
-    VCUUV_SPEED_M_S, VCUUV_TURN_DEG_S, report_runs, swim_all,
+    BIAS_DEG, DEWAR_GRAHAM_BL_S, DEWAR_GRAHAM_HZ, FreeRun, HEADING_STEP_AT_S, HEADING_STEP_DEG,
+    TorqueCheck, VCUUV_SPEED_M_S, VCUUV_TURN_DEG_S, report_runs, swim_all,
 };
 
 /// Joints as a list, `1, 3`, or `none`.
@@ -26,6 +28,36 @@ fn joint_list(joints: &[usize]) -> String {
             .map(usize::to_string)
             .collect::<Vec<_>>()
             .join(", ")
+    }
+}
+
+/// What the section's four free-swimming runs produced: the vehicle and the settings they
+/// share, the runs (gait, tail bias each way, heading step, in that order), their traces
+/// and steady-state summaries, the torque check of each and the file name of each run's CSV.
+struct Swims {
+    /// The vehicle swum.
+    vehicle: Vehicle,
+    /// The settings every run shares (frequency in Hz, duration in s, initial speed in m/s).
+    base: Settings,
+    /// The four runs of [`report_runs`].
+    runs: [FreeRun; 4],
+    /// Each run's trace and steady-state summary, in the order of `runs`.
+    outcomes: Vec<Outcome>,
+    /// Each run's peak joint torques against the actuator limits, in the order of `runs`.
+    checks: Vec<TorqueCheck>,
+    /// The file name of each run's trace CSV, in the order of `runs`.
+    csv: Vec<String>,
+}
+
+impl Swims {
+    /// The gait run's steady state (no bias).
+    fn gait(&self) -> &Summary {
+        &self.outcomes[0].summary
+    }
+
+    /// The steady states of the +bias and −bias runs.
+    fn biased(&self) -> (&Summary, &Summary) {
+        (&self.outcomes[1].summary, &self.outcomes[2].summary)
     }
 }
 
@@ -47,7 +79,37 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             return Ok(());
         }
     };
-    doc.paragraph(format!(
+    doc.paragraph(introduction(&base));
+    let csv = write_traces(ctx, &runs, &outcomes)?;
+    let checks: Vec<TorqueCheck> = outcomes
+        .iter()
+        .map(|o| TorqueCheck::of(&v, &o.summary))
+        .collect();
+    let swims = Swims {
+        vehicle: v,
+        base,
+        runs,
+        outcomes,
+        checks,
+        csv,
+    };
+    doc.table(steady_state_table(&swims));
+    doc.table(published_table(&swims));
+    doc.paragraph(published_comparison(&swims));
+    if let Some(paragraph) = terminal_speed(&swims) {
+        doc.paragraph(paragraph);
+    }
+    let [paths, heading_speed, recoil, step] = write_figures(ctx, &swims)?;
+    run_figures(doc, &swims, &paths, &heading_speed, &recoil);
+    heading_control(doc, &swims, &step);
+    clamped_forebody(ctx, doc, &swims);
+    Ok(())
+}
+
+/// The section's opening paragraph: what the thesis assumed, what floats here, the four
+/// runs and how they are integrated.
+fn introduction(base: &Settings) -> String {
+    format!(
         "The thesis clamps the forebody, assumes the speed U and leaves heading control to \
          future work (§2.5, §4.3). Here the forebody floats (`freeswim`, docs/model.md §11): the \
          joints follow the gait at {} Hz exactly, plus a tail bias shared by the joints, and \
@@ -62,20 +124,36 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         num(base.duration),
         num(base.initial_speed),
         freeswim::swimming::STEPS_PER_PERIOD
-    ));
+    )
+}
 
+/// Writes each run's trace as `{stem}.csv` in the report's folder; returns their file names.
+fn write_traces(
+    ctx: &mut Context,
+    runs: &[FreeRun],
+    outcomes: &[Outcome],
+) -> Result<Vec<String>, CliError> {
     let mut csv = Vec::new();
-    for (run, out) in runs.iter().zip(&outcomes) {
+    for (run, out) in runs.iter().zip(outcomes) {
         let path = ctx.dir.join(format!("{}.csv", run.stem));
         swimming::write_trace_csv(&path, &out.trace)?;
         ctx.record(std::slice::from_ref(&path));
         csv.push(file_name(&path));
     }
-    let checks: Vec<TorqueCheck> = outcomes
-        .iter()
-        .map(|o| TorqueCheck::of(&v, &o.summary))
-        .collect();
+    Ok(csv)
+}
 
+/// The joints over the torque limit in `check`, or a dash when the vehicle states no limits.
+fn over_limit(check: &TorqueCheck) -> String {
+    match &check.limits {
+        Some(_) => joint_list(&check.over_limit),
+        None => "— (no limits stated)".into(),
+    }
+}
+
+/// The steady state of each run: mean forward speed (m/s and body lengths/s), mean turn
+/// rate (°/s), path radius (m), yaw (°) and sway (m) recoil, joints over the torque limit.
+fn steady_state_table(swims: &Swims) -> Table {
     let mut table = Table::new(
         "Steady state of each run: mean forward speed, mean turn rate (positive counter-\
          clockwise), path radius, recoil (peak-to-peak about the trend), joints whose peak \
@@ -91,7 +169,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             "over the torque limit (joints)",
         ],
     );
-    for ((run, out), check) in runs.iter().zip(&outcomes).zip(&checks) {
+    for ((run, out), check) in swims.runs.iter().zip(&swims.outcomes).zip(&swims.checks) {
         let s = &out.summary;
         table.row(vec![
             run.label.clone(),
@@ -102,17 +180,18 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
                 .map_or("— (straight)".to_owned(), |r| format!("{r:.2}")),
             format!("{:.3}", s.yaw_recoil.to_degrees()),
             format!("{:.4}", s.sway_recoil),
-            match &check.limits {
-                Some(_) => joint_list(&check.over_limit),
-                None => "— (no limits stated)".into(),
-            },
+            over_limit(check),
         ]);
     }
-    doc.table(table);
+    table
+}
 
-    let gait = &outcomes[0].summary;
-    let (plus, minus) = (&outcomes[1].summary, &outcomes[2].summary);
-    let body_length = v.gait.body_length;
+/// The gait's forward speed (body lengths/s and m/s) and the biased runs' turn rates (°/s)
+/// beside Dewar and Graham's speed and the VCUUV's trials.
+fn published_table(swims: &Swims) -> Table {
+    let (base, gait) = (&swims.base, swims.gait());
+    let (plus, minus) = swims.biased();
+    let body_length = swims.vehicle.gait.body_length;
     let mut table = Table::new(
         "Speed and turning beside the published figures (Dewar and Graham, thesis ref. [5]; \
          the VCUUV's trials, Anderson and Chhabra 2002, docs/model.md §11)",
@@ -148,9 +227,16 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         ),
         format!("the VCUUV turned at up to {VCUUV_TURN_DEG_S}"),
     ]);
-    doc.table(table);
+    table
+}
+
+/// The paragraph under the published figures: the speed and turn rates as ratios of the
+/// published ones, and whether the two biases turn the vehicle in opposite senses.
+fn published_comparison(swims: &Swims) -> String {
+    let (base, gait) = (&swims.base, swims.gait());
+    let (plus, minus) = swims.biased();
     let opposite = plus.turn_rate * minus.turn_rate < 0.0;
-    doc.paragraph(format!(
+    format!(
         "At {} Hz the free body settles at {:.3} body lengths/s, {} Dewar and Graham's \
          {DEWAR_GRAHAM_BL_S} at {DEWAR_GRAHAM_HZ} Hz that the thesis assumes, and {} the \
          VCUUV's {VCUUV_SPEED_M_S} m/s. A tail bias of ±{BIAS_DEG}° turns it at {:.1} and \
@@ -172,9 +258,15 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             plus.turn_rate.abs().max(minus.turn_rate.abs()).to_degrees(),
             VCUUV_TURN_DEG_S
         ),
-    ));
-    // Whether the speed has settled: the mean surge over the window's first and last period.
-    let tr = &outcomes[0].trace;
+    )
+}
+
+/// Whether the gait run's speed has settled: compares the mean surge (m/s) over the steady
+/// window's first and last period, and returns a warning paragraph when they differ by more
+/// than 1 %.
+fn terminal_speed(swims: &Swims) -> Option<String> {
+    let gait = swims.gait();
+    let tr = &swims.outcomes[0].trace;
     let per = freeswim::swimming::SAMPLES_PER_PERIOD;
     let first = tr
         .time
@@ -187,12 +279,12 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         mean(&tr.surge[tr.surge.len().saturating_sub(per)..]),
     );
     let rise = (late - early) / early;
-    if rise.abs() > 0.01 {
-        doc.paragraph(format!(
+    (rise.abs() > 0.01).then(|| {
+        format!(
             "The gait run has not reached its terminal speed in {} s: over the steady window its \
              mean speed per period still changes by {:+.1} %, from {:.3} to {:.3} m/s, so the \
              mean above {} it.",
-            num(base.duration),
+            num(swims.base.duration),
             100.0 * rise,
             early,
             late,
@@ -201,41 +293,49 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             } else {
                 "overstates"
             }
-        ));
-    }
+        )
+    })
+}
 
-    // The figures.
-    let traces: Vec<(&str, &freeswim::swimming::Trace)> = runs[..3]
+/// Draws and records the section's four figures: the paths in the plane, heading and
+/// speed against time, the gait's recoil, and the heading step; returns their paths in
+/// that order.
+fn write_figures(ctx: &mut Context, swims: &Swims) -> Result<[PathBuf; 4], CliError> {
+    let (name, outcomes) = (&swims.vehicle.name, &swims.outcomes);
+    let traces: Vec<(&str, &freeswim::swimming::Trace)> = swims.runs[..3]
         .iter()
-        .zip(&outcomes)
+        .zip(outcomes)
         .map(|(r, o)| (r.label.as_str(), &o.trace))
         .collect();
     let paths = ctx.dir.join("free_paths.png");
-    swimming::save_shape(&swimming::path_figure(&v.name, &traces), &paths)?;
+    swimming::save_shape(&swimming::path_figure(name, &traces), &paths)?;
     let heading_speed = ctx.dir.join("free_heading_speed.png");
     swimming::save(
-        &swimming::heading_and_speed_figure(&v.name, &traces),
+        &swimming::heading_and_speed_figure(name, &traces),
         &heading_speed,
     )?;
     let recoil = ctx.dir.join("free_recoil.png");
-    swimming::save(
-        &swimming::recoil_figure(&v.name, &outcomes[0].trace),
-        &recoil,
-    )?;
+    swimming::save(&swimming::recoil_figure(name, &outcomes[0].trace), &recoil)?;
     let step = ctx.dir.join("free_heading_step.png");
-    swimming::save(
-        &swimming::heading_figure(&v.name, &outcomes[3].trace),
-        &step,
-    )?;
-    ctx.record(&[
-        paths.clone(),
-        heading_speed.clone(),
-        recoil.clone(),
-        step.clone(),
-    ]);
+    swimming::save(&swimming::heading_figure(name, &outcomes[3].trace), &step)?;
+    let figures = [paths, heading_speed, recoil, step];
+    ctx.record(&figures);
+    Ok(figures)
+}
+
+/// The figures of the gait and the biased runs: their paths (m), heading (°) and speed
+/// (m/s), and the gait's recoil (m/s, °/s).
+fn run_figures(
+    doc: &mut Document,
+    swims: &Swims,
+    paths: &Path,
+    heading_speed: &Path,
+    recoil: &Path,
+) {
+    let csv = &swims.csv;
     let three: Vec<&str> = csv[..3].iter().map(String::as_str).collect();
     doc.figure(
-        file_name(&paths),
+        file_name(paths),
         format!(
             "No thesis counterpart (the thesis clamps the forebody): the path of joint 1 in the \
              plane, m, for the gait and for ±{BIAS_DEG}° tail bias."
@@ -243,23 +343,26 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         &three,
     );
     doc.figure(
-        file_name(&heading_speed),
+        file_name(heading_speed),
         "No thesis counterpart: heading (°) and forward speed of joint 1 (m/s) against time, \
          for the same three runs; the speed starts at the gait's U and settles where the mean \
          thrust balances the drag.",
         &three,
     );
     doc.figure(
-        file_name(&recoil),
+        file_name(recoil),
         "No thesis counterpart: the recoil of the free forebody along the gait, joint 1's sway \
          speed (m/s) and the yaw rate (°/s).",
         &[csv[0].as_str()],
     );
+}
 
-    // The heading step.
-    let step_out = &outcomes[3].summary;
+/// The heading-control subsection: the controller's gains, the step's rise time (s),
+/// overshoot (%) and settling error (°), the peak tail bias (°), and the step's figure.
+fn heading_control(doc: &mut Document, swims: &Swims, step: &Path) {
+    let step_out = &swims.outcomes[3].summary;
     doc.heading(3, "Heading control (thesis §4.3, future work there)");
-    let peak_bias = outcomes[3]
+    let peak_bias = swims.outcomes[3]
         .trace
         .bias
         .iter()
@@ -282,24 +385,26 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
                 h.overshoot_pct,
                 h.error.to_degrees(),
                 peak_bias,
-                match &checks[3].limits {
-                    Some(_) => joint_list(&checks[3].over_limit),
-                    None => "— (no limits stated)".into(),
-                }
+                over_limit(&swims.checks[3])
             ));
         }
         None => doc.paragraph("The heading step returned no step metrics."),
     }
     doc.figure(
-        file_name(&step),
+        file_name(step),
         format!(
             "No thesis counterpart: the {HEADING_STEP_DEG}° heading step — heading and its \
              reference (dashed), °, and the tail bias the controller sets, °."
         ),
-        &[csv[3].as_str()],
+        &[swims.csv[3].as_str()],
     );
+}
 
-    // The clamped forebody, checked.
+/// The clamped-forebody subsection: the gait's yaw (°) and sway (mm) recoil, the peak joint
+/// torques (N·m and in·lbf) with the forebody clamped and free, the verdict on the thesis's
+/// clamped forebody, and the section's finding.
+fn clamped_forebody(ctx: &mut Context, doc: &mut Document, swims: &Swims) {
+    let (base, gait) = (&swims.base, swims.gait());
     doc.heading(3, "The clamped forebody, checked (thesis §2.5)");
     doc.paragraph(format!(
         "The thesis neglects the forebody's yawing: it \"should be very small\", and initial \
@@ -312,6 +417,57 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         gait.yaw_recoil.to_degrees(),
         1000.0 * gait.sway_recoil
     ));
+    let (Some(clamped), Some(change)) = (
+        &gait.clamped_peak_torque,
+        &swims.checks[0].change_clamped_to_free_pct,
+    ) else {
+        doc.paragraph("The gait run returned no clamped comparison.");
+        return;
+    };
+    doc.table(clamped_torque_table(swims, clamped, change));
+    let largest = change.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
+    let text = format!(
+        "freeing the forebody changes the peak joint torques by at most {largest:.1} % and \
+         gives {:.3}° of yaw recoil at {} Hz",
+        gait.yaw_recoil.to_degrees(),
+        num(base.frequency)
+    );
+    doc.paragraph(format!(
+        "So {text}: {}",
+        if largest < 10.0 {
+            "the thesis's clamped forebody is a fair model of the tail's loads (with \
+             the estimated forebody of docs/model.md §11.2)."
+        } else {
+            "the clamped forebody misstates the tail's loads by more than 10 %. The \
+             forebody's mass and yaw inertia are estimates (docs/model.md §11.2): a heavier \
+             hull would recoil less."
+        }
+    ));
+    let (plus, minus) = swims.biased();
+    ctx.findings.push(format!(
+        "Swimming free (beyond the thesis): {:.3} body lengths/s at {} Hz (Dewar and Graham \
+         {DEWAR_GRAHAM_BL_S}); ±{BIAS_DEG}° tail bias turns at {:+.1}/{:+.1} °/s (VCUUV up \
+         to {VCUUV_TURN_DEG_S}); a {HEADING_STEP_DEG}° heading step settles {}; {text}.",
+        gait.speed_body_lengths,
+        num(base.frequency),
+        plus.turn_rate.to_degrees(),
+        minus.turn_rate.to_degrees(),
+        swims.outcomes[3]
+            .summary
+            .heading
+            .as_ref()
+            .map_or("—".to_owned(), |h| format!(
+                "{:.2}° from the command",
+                h.error.to_degrees()
+            )),
+    ));
+}
+
+/// Per joint, the gait's peak torque over the steady window with the forebody clamped
+/// (`clamped`) and free, N·m (in·lbf), their change in % (`change`), and the actuator limit.
+fn clamped_torque_table(swims: &Swims, clamped: &[f64], change: &[f64]) -> Table {
+    let gait = swims.gait();
+    let limits = &swims.checks[0].limits;
     let mut table = Table::new(
         "Peak joint torques over the steady window of the gait, clamped against free \
          forebody, N·m (in·lbf)",
@@ -323,59 +479,19 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             "actuator limit",
         ],
     );
-    let changes = checks[0].change_clamped_to_free_pct.clone();
-    if let (Some(clamped), Some(change)) = (&gait.clamped_peak_torque, &changes) {
-        for (i, (c, ch)) in clamped.iter().zip(change).enumerate() {
-            let f = gait.window_peak_torque[i];
-            table.row(vec![
-                format!("{}", i + 1),
-                format!("{c:.1} ({:.0})", c / IN_LBF),
-                format!("{f:.1} ({:.0})", f / IN_LBF),
-                format!("{ch:+.1} %"),
-                checks[0].limits.as_ref().map_or("—".into(), |l| {
-                    format!("{:.1} ({:.0})", l[i], l[i] / IN_LBF)
-                }),
-            ]);
-        }
-        doc.table(table);
-        let largest = change.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
-        let text = format!(
-            "freeing the forebody changes the peak joint torques by at most {largest:.1} % and \
-             gives {:.3}° of yaw recoil at {} Hz",
-            gait.yaw_recoil.to_degrees(),
-            num(base.frequency)
-        );
-        doc.paragraph(format!(
-            "So {text}: {}",
-            if largest < 10.0 {
-                "the thesis's clamped forebody is a fair model of the tail's loads (with \
-                 the estimated forebody of docs/model.md §11.2)."
-            } else {
-                "the clamped forebody misstates the tail's loads by more than 10 %. The \
-                 forebody's mass and yaw inertia are estimates (docs/model.md §11.2): a heavier \
-                 hull would recoil less."
-            }
-        ));
-        ctx.findings.push(format!(
-            "Swimming free (beyond the thesis): {:.3} body lengths/s at {} Hz (Dewar and Graham \
-             {DEWAR_GRAHAM_BL_S}); ±{BIAS_DEG}° tail bias turns at {:+.1}/{:+.1} °/s (VCUUV up \
-             to {VCUUV_TURN_DEG_S}); a {HEADING_STEP_DEG}° heading step settles {}; {text}.",
-            gait.speed_body_lengths,
-            num(base.frequency),
-            plus.turn_rate.to_degrees(),
-            minus.turn_rate.to_degrees(),
-            step_out
-                .heading
-                .as_ref()
-                .map_or("—".to_owned(), |h| format!(
-                    "{:.2}° from the command",
-                    h.error.to_degrees()
-                )),
-        ));
-    } else {
-        doc.paragraph("The gait run returned no clamped comparison.");
+    for (i, (c, ch)) in clamped.iter().zip(change).enumerate() {
+        let f = gait.window_peak_torque[i];
+        table.row(vec![
+            format!("{}", i + 1),
+            format!("{c:.1} ({:.0})", c / IN_LBF),
+            format!("{f:.1} ({:.0})", f / IN_LBF),
+            format!("{ch:+.1} %"),
+            limits.as_ref().map_or("—".into(), |l| {
+                format!("{:.1} ({:.0})", l[i], l[i] / IN_LBF)
+            }),
+        ]);
     }
-    Ok(())
+    table
 }
 
 /// `ours / reference` in words: `0.76 times`.
