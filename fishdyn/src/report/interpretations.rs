@@ -9,63 +9,131 @@ use control::lqr::JointErrorBounds;
 use control::simulation::{
     DEFAULT_DURATION, DIGITAL_RATE, Quantizer, Scenario, SensorNoise, TorqueDisturbance,
 };
-use geometry::Vehicle;
 use geometry::units::{DEGREE, IN_LBF, INCH, PSI};
+use geometry::{Hydraulics, Vehicle};
 use study::kinematics::TABLE_2_1_TIP;
 use swim::gait::JointTrajectory;
 
 /// One interpretation: `(topic, what the thesis leaves open, fishdyn's choice, where argued)`.
 pub type Interpretation = (&'static str, String, String, &'static str);
 
-/// The catalogue, in the order of the report's sections. Every number that fishdyn chose or
-/// computed is formatted here from the value the code uses (the embedded VCUUV's geometry,
-/// the controller's and simulator's constants); the numbers left in the text are the
-/// thesis's own words, quoted.
-pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
-    let v = Vehicle::vcuuv();
-    let g = &v.gait;
-    let trajectory = JointTrajectory::from_gait(&v.links, g)?;
-    let degrees = |x: f64| format!("{:.2}°", x / DEGREE);
-    let amplitudes = trajectory
-        .amplitudes()
-        .iter()
-        .map(|a| degrees(*a))
-        .collect::<Vec<_>>()
-        .join(", ");
-    let (_, linear) = study::design::linear_model(&v)?;
-    let table = control::feedforward::FeedforwardTable::build(
-        &trajectory,
-        &linear,
-        control::feedforward::DEFAULT_TABLE_SAMPLES,
-    )?;
-    let study = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())?;
-    let hydraulics = v
-        .hydraulics
-        .as_ref()
-        .ok_or_else(|| hydraulics::HydraulicsError::NoPlant(v.name.clone()))?;
-    let rod_of = |bore_in: f64| {
-        hydraulics
+/// What the catalogue's numbers are formatted from: the embedded VCUUV and what follows
+/// from it (its gait's trajectory, the feedforward table, the Appendix C study, the
+/// actuator limits), and the controller's and simulator's constants.
+struct Inputs {
+    /// The embedded VCUUV.
+    v: Vehicle,
+    /// Its joint amplitudes, in degrees, as a list.
+    amplitudes: String,
+    /// The computed-torque feedforward table on its linear model.
+    table: control::feedforward::FeedforwardTable,
+    /// The Appendix C sizing study on its joint amplitudes.
+    study: hydraulics::study::AppendixC,
+    /// Its hydraulic plant.
+    hydraulics: Hydraulics,
+    /// The frequency of Table C.2's torques, Hz.
+    c2_frequency: f64,
+    /// The largest difference between its u_max and the thesis's table, %.
+    u_max_agreement: f64,
+    /// The integrator LQR's allowed errors.
+    bounds: JointErrorBounds,
+    /// The thesis's sensor noise.
+    noise: SensorNoise,
+    /// The increased sensor noise.
+    high: SensorNoise,
+    /// The digital controller's quantizer.
+    quantizer: Quantizer,
+    /// The fin disturbance.
+    disturbance: TorqueDisturbance,
+    /// The sensor noise in quantization levels.
+    levels: f64,
+}
+
+impl Inputs {
+    /// Computes everything the catalogue formats, for the embedded VCUUV.
+    fn of_vcuuv() -> Result<Self, CliError> {
+        let v = Vehicle::vcuuv();
+        let trajectory = JointTrajectory::from_gait(&v.links, &v.gait)?;
+        let amplitudes = trajectory
+            .amplitudes()
+            .iter()
+            .map(|a| degrees(*a))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let (_, linear) = study::design::linear_model(&v)?;
+        let table = control::feedforward::FeedforwardTable::build(
+            &trajectory,
+            &linear,
+            control::feedforward::DEFAULT_TABLE_SAMPLES,
+        )?;
+        let study = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())?;
+        let hydraulics = v
+            .hydraulics
+            .clone()
+            .ok_or_else(|| hydraulics::HydraulicsError::NoPlant(v.name.clone()))?;
+        let c2_frequency = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())?.frequency;
+        let noise = SensorNoise::QUANTIZATION_LEVELS;
+        let quantizer = Quantizer::TWELVE_BIT;
+        let levels = noise.position / quantizer.level();
+        let u_max = ActuatorLimits::of_vehicle(&v)?;
+        let u_max_agreement = u_max
+            .u_max()
+            .iter()
+            .zip(THESIS_U_MAX_IN_LBF)
+            .map(|(ours, thesis)| 100.0 * (ours / IN_LBF - thesis).abs() / thesis)
+            .fold(0.0, f64::max);
+        Ok(Self {
+            v,
+            amplitudes,
+            table,
+            study,
+            hydraulics,
+            c2_frequency,
+            u_max_agreement,
+            bounds: JointErrorBounds::THESIS,
+            noise,
+            high: SensorNoise::INCREASED,
+            quantizer,
+            disturbance: TorqueDisturbance::thesis(),
+            levels,
+        })
+    }
+
+    /// The rod diameter (in) of the cylinder whose bore is `bore_in` inches, or a dash.
+    fn rod_of(&self, bore_in: f64) -> String {
+        self.hydraulics
             .cylinders
             .iter()
             .find(|c| (c.bore / INCH - bore_in).abs() < 1e-9)
             .map(|c| num(c.rod / INCH))
             .unwrap_or_else(|| "—".into())
-    };
-    let c2_frequency = hydraulics::study::AppendixC::thesis(trajectory.amplitudes())?.frequency;
-    let bounds = JointErrorBounds::THESIS;
-    let noise = SensorNoise::QUANTIZATION_LEVELS;
-    let high = SensorNoise::INCREASED;
-    let quantizer = Quantizer::TWELVE_BIT;
-    let disturbance = TorqueDisturbance::thesis();
-    let levels = noise.position / quantizer.level();
-    let u_max = ActuatorLimits::of_vehicle(&v)?;
-    let u_max_agreement = u_max
-        .u_max()
-        .iter()
-        .zip(THESIS_U_MAX_IN_LBF)
-        .map(|(ours, thesis)| 100.0 * (ours / IN_LBF - thesis).abs() / thesis)
-        .fold(0.0, f64::max);
-    Ok(vec![
+    }
+}
+
+/// An angle in radians as degrees: `7.12°`.
+fn degrees(x: f64) -> String {
+    format!("{:.2}°", x / DEGREE)
+}
+
+/// The catalogue, in the order of the report's sections. Every number that fishdyn chose or
+/// computed is formatted here from the value the code uses (the embedded VCUUV's geometry,
+/// the controller's and simulator's constants); the numbers left in the text are the
+/// thesis's own words, quoted.
+pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
+    let inputs = Inputs::of_vcuuv()?;
+    let mut all = model(&inputs);
+    all.extend(hydraulic_plant(&inputs));
+    all.extend(controller(&inputs));
+    all.extend(appendix_c(&inputs));
+    Ok(all)
+}
+
+/// The model's readings: the body's depth profile, the water, the amplitude envelope's
+/// units, the forward speed, the caudal fin's motion and the joint amplitudes.
+fn model(inputs: &Inputs) -> Vec<Interpretation> {
+    let (v, amplitudes) = (&inputs.v, &inputs.amplitudes);
+    let g = &v.gait;
+    vec![
         (
             "depth profile s(x)",
             "the hull-envelope data behind the added mass are not in the scan".into(),
@@ -125,6 +193,15 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             format!("the chord fit of the calibrated wave ({amplitudes} for the VCUUV), both printed"),
             "docs/model.md §14.2",
         ),
+    ]
+}
+
+/// The hydraulic plant's readings: the attachment points, the rods, the cylinders'
+/// orientation and the actuator limits u_max.
+fn hydraulic_plant(inputs: &Inputs) -> Vec<Interpretation> {
+    let (hydraulics, u_max_agreement) = (&inputs.hydraulics, inputs.u_max_agreement);
+    let rod_of = |bore_in: f64| inputs.rod_of(bore_in);
+    vec![
         (
             "hydraulic attachment points",
             "Table 2.3 does not say which body each point is fixed to".into(),
@@ -162,6 +239,24 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             ),
             "docs/model.md §7",
         ),
+    ]
+}
+
+/// The controller's and simulator's readings: the thesis's gains, the LQR weights, the
+/// initial state, the feedforward table, the sensor noise, the fin disturbance, the model
+/// error, the nonlinear plant and the digital controller.
+fn controller(inputs: &Inputs) -> Vec<Interpretation> {
+    let Inputs {
+        bounds,
+        table,
+        levels,
+        quantizer,
+        noise,
+        high,
+        disturbance,
+        ..
+    } = inputs;
+    vec![
         (
             "thesis gains",
             "the OCR order of K_prop and K_deriv is uncertain".into(),
@@ -257,6 +352,15 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             ),
             "docs/model.md §8",
         ),
+    ]
+}
+
+/// Appendix C's readings: the sizing study's waveforms, amplitudes, rods and current, the
+/// speed of Table C.2's torques, and the plant driven along the gait.
+fn appendix_c(inputs: &Inputs) -> Vec<Interpretation> {
+    let (study, c2_frequency) = (&inputs.study, inputs.c2_frequency);
+    let g = &inputs.v.gait;
+    vec![
         (
             "Appendix C waveforms and amplitudes",
             "the joint amplitudes and the torque–motion phase of the sizing study".into(),
@@ -271,7 +375,8 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
         ),
         (
             "Appendix C rods and current",
-            "the rods of the 1 in and 0.75 in bores of the study; what \"control current\" totals".into(),
+            "the rods of the 1 in and 0.75 in bores of the study; what \"control current\" totals"
+                .into(),
             format!(
                 "{} in rods (the largest fractional-inch rods that let {} psi drive the stated \
                  torques); the total Σ|I| of the four valves, as Fig. C-6 plots",
@@ -302,7 +407,7 @@ pub fn interpretations() -> Result<Vec<Interpretation>, CliError> {
             "the computed-torque feedforward τ = M q̈ + Ω q̇ + E q along the desired motion".into(),
             "docs/hydraulics.md",
         ),
-    ])
+    ]
 }
 
 /// Writes the interpretations section.
