@@ -174,50 +174,129 @@ pub(super) fn integrate<D: Dynamics + ?Sized>(
     limits: &ActuatorLimits,
     config: &SimulationConfig,
 ) -> Result<Outcome, SimulationError> {
-    let n = plant.links();
-    if trajectory.joints() != n || limits.joints() != n {
-        return Err(SimulationError::JointMismatch {
-            plant: n,
-            trajectory: trajectory.joints(),
-            limits: limits.joints(),
-        });
-    }
-    let schedule = Schedule::of(config, n)?;
-    let Design {
-        plant_linear,
-        controller,
-        mut feedforward,
-        gain,
-    } = Design::of(plant, design, trajectory, limits, config)?;
-    let eigenvalues = integrated_loop_eigenvalues(
-        plant,
-        config,
-        &plant_linear,
-        &gain,
-        &mut feedforward,
-        trajectory,
-    )?;
-    let (choice, exponential) =
-        choose_integrator(config, schedule.grid, &plant_linear, &gain, &eigenvalues);
-    let h = choice.step;
-    let metrics_interval = positive(config.metrics_interval, "metrics_interval")?;
-    let metrics_every = steps_in(metrics_interval, h, "metrics_interval").unwrap_or(1);
-    let timing = schedule.refined(choice.divisions);
-    let steps = timing.grid_steps;
-    let noise = match (&config.noise, timing.noise_every) {
-        (Some(noise), Some(every)) => draw_noise(noise, n, steps / every + 2),
-        _ => Vec::new(),
-    };
+    let run = Prepared::new(plant, design, trajectory, limits, config)?;
+    step_loop(plant, trajectory, limits, config, run)
+}
 
-    let mut w = Work::new(n);
-    let mut rk4_work = vec![0.0; RK4_WORK * 2 * n];
+/// A run ready to integrate: its timing, its controller, its integrator and step, and its
+/// pre-drawn noise.
+struct Prepared {
+    /// The timing on the grid of switching instants.
+    schedule: Schedule,
+    /// The same timing counted in integration steps.
+    timing: Schedule,
+    /// The controller and the plant's linear model.
+    design: Design,
+    /// The integration step and why.
+    choice: StepChoice,
+    /// The exact step of a linear loop; `None` for RK4.
+    exponential: Option<ExponentialStep>,
+    /// Integration steps between metrics samples.
+    metrics_every: usize,
+    /// The noise samples, `[position (N); velocity (N)]` each; empty without noise.
+    noise: Vec<f64>,
+}
+
+impl Prepared {
+    /// Validates `config`, designs the controller and chooses the integrator and its step.
+    fn new<D: Dynamics + ?Sized>(
+        plant: &D,
+        design: Option<&LinearModel>,
+        trajectory: &JointTrajectory,
+        limits: &ActuatorLimits,
+        config: &SimulationConfig,
+    ) -> Result<Prepared, SimulationError> {
+        let n = plant.links();
+        if trajectory.joints() != n || limits.joints() != n {
+            return Err(SimulationError::JointMismatch {
+                plant: n,
+                trajectory: trajectory.joints(),
+                limits: limits.joints(),
+            });
+        }
+        let schedule = Schedule::of(config, n)?;
+        let mut design = Design::of(plant, design, trajectory, limits, config)?;
+        let eigenvalues = integrated_loop_eigenvalues(
+            plant,
+            config,
+            &design.plant_linear,
+            &design.gain,
+            &mut design.feedforward,
+            trajectory,
+        )?;
+        let (choice, exponential) = choose_integrator(
+            config,
+            schedule.grid,
+            &design.plant_linear,
+            &design.gain,
+            &eigenvalues,
+        );
+        let metrics_interval = positive(config.metrics_interval, "metrics_interval")?;
+        let metrics_every =
+            steps_in(metrics_interval, choice.step, "metrics_interval").unwrap_or(1);
+        let timing = schedule.refined(choice.divisions);
+        let noise = match (&config.noise, timing.noise_every) {
+            (Some(noise), Some(every)) => draw_noise(noise, n, timing.grid_steps / every + 2),
+            _ => Vec::new(),
+        };
+        Ok(Prepared {
+            schedule,
+            timing,
+            design,
+            choice,
+            exponential,
+            metrics_every,
+            noise,
+        })
+    }
+}
+
+/// The state `[q; q̇]` (rad, rad/s) a run of `config` starts from: on the desired motion at
+/// t = 0 (its acceleration into `qdd`, rad/s²) or at rest.
+fn initial_state(
+    config: &SimulationConfig,
+    trajectory: &JointTrajectory,
+    qdd: &mut [f64],
+) -> Result<Vec<f64>, SimulationError> {
+    let n = trajectory.joints();
     let mut x = vec![0.0; 2 * n];
     if config.initial == InitialState::Desired {
         let (q, qd) = x.split_at_mut(n);
         trajectory
-            .eval_into(0.0, q, qd, &mut w.qdd_d)
+            .eval_into(0.0, q, qd, qdd)
             .map_err(FeedforwardError::from)?;
     }
+    Ok(x)
+}
+
+/// The step loop of a prepared run, from the initial state to the end or a run-away.
+fn step_loop<D: Dynamics + ?Sized>(
+    plant: &D,
+    trajectory: &JointTrajectory,
+    limits: &ActuatorLimits,
+    config: &SimulationConfig,
+    run: Prepared,
+) -> Result<Outcome, SimulationError> {
+    let Prepared {
+        schedule,
+        timing,
+        design:
+            Design {
+                plant_linear,
+                controller,
+                mut feedforward,
+                gain,
+            },
+        choice,
+        exponential,
+        metrics_every,
+        noise,
+    } = run;
+    let n = plant.links();
+    let (h, steps) = (choice.step, timing.grid_steps);
+    let mut w = Work::new(n);
+    let mut rk4_work = vec![0.0; RK4_WORK * 2 * n];
+    let mut x = initial_state(config, trajectory, &mut w.qdd_d)?;
     let mut law = ControlLaw {
         plant,
         controller: &controller,
