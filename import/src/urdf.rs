@@ -488,6 +488,151 @@ impl Context<'_> {
         let first = &moving[0];
 
         // 1. The normal is joint 1's axis; every other axis is parallel or anti-parallel.
+        let (normal, reversed) = self.axes(moving, tol)?;
+
+        // 2. Mass, centroid and inertia of every moving link.
+        let masses = moving
+            .iter()
+            .map(|m| self.mass(m, &normal))
+            .collect::<Result<Vec<_>, _>>()?;
+
+        // 3. Points in the plane through joint 1, relative to it.
+        let plane = Plane {
+            joint1: Point3::from(first.frame.translation.vector),
+            normal,
+        };
+        let joints: Vec<Vector3<f64>> = moving
+            .iter()
+            .map(|m| plane.project(&Point3::from(m.frame.translation.vector)))
+            .collect();
+        let tip_frame = match (&walk.tip, options.tip_length) {
+            (Some(tip), None) => Some((
+                tip,
+                plane.project(&Point3::from(tip.frame.translation.vector)),
+            )),
+            _ => None,
+        };
+        let last = moving.len() - 1;
+
+        // 4. The chain's line: from joint 1 towards joint 2 (or the tip frame, or the
+        //    centroid of a single link whose tip is not a frame).
+        let toward = if moving.len() > 1 {
+            Some((joints[1], moving[1].joint.name.as_str()))
+        } else {
+            tip_frame
+                .as_ref()
+                .map(|(tip, p)| (*p, tip.joint.name.as_str()))
+        };
+        let direction = self.direction(first, toward, &plane.project(&masses[0].centroid))?;
+        // The in-plane axis 90° counter-clockwise from the chain about the normal.
+        let across_axis = normal.cross(&direction);
+
+        // 5. The last link's length when no tip frame or option gives it: the furthest
+        //    reach of its shapes along the chain, else a placeholder.
+        let mut tip = match (&walk.tip, options.tip_length) {
+            (Some(tip), None) => Tip::Frame {
+                joint: tip.joint.name.clone(),
+                link: tip.link.name.clone(),
+            },
+            (unused, Some(_)) => Tip::Length {
+                unused_frame: unused.as_ref().map(|t| t.link.name.clone()),
+            },
+            (None, None) => Tip::Placeholder,
+        };
+        let mut last_length = options.tip_length;
+        if tip == Tip::Placeholder {
+            let end = plane.joint1.coords + joints[last];
+            if let Some((distance, link, shape)) =
+                self.farthest_shape(&moving[last], &end, &direction)?
+                && distance > 0.0
+            {
+                last_length = Some(distance);
+                tip = Tip::Shape { link, shape };
+            }
+        }
+        if tip == Tip::Placeholder {
+            let c = along(&plane.project(&masses[last].centroid), &direction)
+                - along(&joints[last], &direction);
+            last_length = Some(self.placeholder_length(&moving[last], c, &joints, &direction)?);
+        }
+
+        // 6. The chain's length in the plane (path length), the scale of the offsets.
+        let mut scale: f64 = joints.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+        scale += match (&tip_frame, last_length) {
+            (Some((_, point)), _) => (point - joints[last]).norm(),
+            (None, Some(length)) => length,
+            (None, None) => 0.0,
+        };
+
+        // 7. Joints and the tip frame on the line, each beyond the one before: the
+        //    lengths. A tip given as a length is the last link's length.
+        let distal: Vec<Option<(&str, Vector3<f64>)>> = (0..moving.len())
+            .map(|i| {
+                if i < last {
+                    Some((moving[i + 1].joint.name.as_str(), joints[i + 1]))
+                } else {
+                    tip_frame
+                        .as_ref()
+                        .map(|(tip, p)| (tip.joint.name.as_str(), *p))
+                }
+            })
+            .collect();
+        let lengths = self.lengths(
+            moving,
+            &joints,
+            &distal,
+            &direction,
+            tol * scale,
+            last_length,
+        )?;
+
+        // 8. Centroids along and across their link's line, anywhere in the plane.
+        let links = moving
+            .iter()
+            .zip(&masses)
+            .enumerate()
+            .map(|(i, (m, mass))| {
+                let c = plane.project(&mass.centroid) - joints[i];
+                let centroid = along(&c, &direction);
+                let lateral = c.dot(&across_axis);
+                // Rotations by rounded angles leave offsets of order 1e-16 of the chain's
+                // length where the file states none; below 1e-12 of it an offset is zero.
+                let lateral = if lateral.abs() <= 1e-12 * scale {
+                    0.0
+                } else {
+                    lateral
+                };
+                planar_link(m, mass, reversed[i], lengths[i], centroid, lateral)
+            })
+            .collect();
+
+        // 9. The world's gravity, along the root frame's −z, in the base frame.
+        let gravity = gravity_in_plane(options.gravity, &direction, &across_axis);
+
+        Ok(PlanarChain {
+            source_name: self.source_name.to_owned(),
+            name: robot.name.clone(),
+            root: walk.root.name.clone(),
+            base: walk.base.name.clone(),
+            normal: normal.into(),
+            direction: direction.into(),
+            tip,
+            tolerance: tol,
+            links,
+            gravity_magnitude: options.gravity,
+            gravity,
+        })
+    }
+
+    /// The plane's normal, joint 1's axis, and for each moving joint whether its axis is
+    /// anti-parallel to it (joint 1's is not); refuses an axis more than `tol` rad from
+    /// parallel.
+    fn axes(
+        &self,
+        moving: &[Moving<'_>],
+        tol: f64,
+    ) -> Result<(Vector3<f64>, Vec<bool>), ImportError> {
+        let first = &moving[0];
         let normal = self.axis(first)?;
         let mut reversed = vec![false];
         for m in &moving[1..] {
@@ -504,159 +649,127 @@ impl Context<'_> {
             }
             reversed.push(cos < 0.0);
         }
+        Ok((normal, reversed))
+    }
 
-        // 2. Mass, centroid and inertia of every moving link.
-        let masses = moving
-            .iter()
-            .map(|m| self.mass(m, &normal))
-            .collect::<Result<Vec<_>, _>>()?;
-
-        // 3. Points in the plane through joint 1, relative to it.
-        let joint1 = Point3::from(first.frame.translation.vector);
-        let plane = |p: &Point3<f64>| {
-            let v = p - joint1;
-            v - normal * v.dot(&normal)
-        };
-        let joints: Vec<Vector3<f64>> = moving
-            .iter()
-            .map(|m| plane(&Point3::from(m.frame.translation.vector)))
-            .collect();
-        let tip_frame = match (&walk.tip, options.tip_length) {
-            (Some(tip), None) => Some((tip, plane(&Point3::from(tip.frame.translation.vector)))),
-            _ => None,
-        };
-        let last = moving.len() - 1;
-
-        // 4. The chain's line: from joint 1 towards joint 2 (or the tip frame, or the
-        //    centroid of a single link whose tip is not a frame).
-        let toward = if moving.len() > 1 {
-            Some((joints[1], moving[1].joint.name.as_str()))
-        } else {
-            tip_frame
-                .as_ref()
-                .map(|(tip, p)| (*p, tip.joint.name.as_str()))
-        };
-        let direction = match toward {
+    /// The unit direction of the chain's line in the plane, from joint 1 towards `toward`
+    /// (a point relative to joint 1 and the joint that marks it), or, without one, towards
+    /// the first link's `centroid` (relative to joint 1, in the plane).
+    fn direction(
+        &self,
+        first: &Moving<'_>,
+        toward: Option<(Vector3<f64>, &str)>,
+        centroid: &Vector3<f64>,
+    ) -> Result<Vector3<f64>, ImportError> {
+        match toward {
             Some((point, joint)) if point.norm() == 0.0 => {
                 let problem = Problem::NotBeyond {
                     previous: first.joint.name.clone(),
                     link: first.link.name.clone(),
                     distance: 0.0,
                 };
-                return Err(self.at_joint(joint, problem));
+                Err(self.at_joint(joint, problem))
             }
-            Some((point, _)) => point.normalize(),
+            Some((point, _)) => Ok(point.normalize()),
             None => {
-                let centroid = plane(&masses[0].centroid);
                 if centroid.norm() == 0.0 {
                     return Err(self.at_link(&first.link.name, Problem::NoDirection));
                 }
-                centroid.normalize()
+                Ok(centroid.normalize())
             }
-        };
-        // The in-plane axis 90° counter-clockwise from the chain about the normal.
-        let across_axis = normal.cross(&direction);
+        }
+    }
 
-        // Along-chain coordinate and in-plane distance from the line.
-        let along = |v: &Vector3<f64>| v.dot(&direction);
-        let off = |v: &Vector3<f64>| (v - direction * along(v)).norm();
-
-        // 5. The last link's length when no tip frame or option gives it: the furthest
-        //    reach of its shapes along the chain, else a placeholder.
-        let mut tip = match (&walk.tip, options.tip_length) {
-            (Some(tip), None) => Tip::Frame {
-                joint: tip.joint.name.clone(),
-                link: tip.link.name.clone(),
-            },
-            (unused, Some(_)) => Tip::Length {
-                unused_frame: unused.as_ref().map(|t| t.link.name.clone()),
-            },
-            (None, None) => Tip::Placeholder,
-        };
-        let mut last_length = options.tip_length;
-        if tip == Tip::Placeholder {
-            let end = &moving[last];
-            let bodies = std::iter::once((end.link, end.frame)).chain(end.fixed.iter().copied());
-            let mut best: Option<(f64, String, String)> = None;
-            for (link, frame) in bodies {
-                let shapes = link
-                    .visual
-                    .iter()
-                    .map(|v| ("visual", &v.origin, &v.geometry))
-                    .chain(
-                        link.collision
-                            .iter()
-                            .map(|c| ("collision", &c.origin, &c.geometry)),
-                    );
-                for (element, origin, shape) in shapes {
-                    let (xyz, rpy) = (*origin.xyz, *origin.rpy);
-                    if !xyz.iter().chain(&rpy).all(|v| v.is_finite()) {
-                        return Err(self.at_link(&link.name, Problem::NotFinite("shape origin")));
-                    }
-                    let placed = frame * rigid(xyz, rpy);
-                    let Some((reach, kind)) = reach(shape, &placed, &direction) else {
-                        continue;
-                    };
-                    let distance = reach - (joint1.coords + joints[last]).dot(&direction);
-                    if !distance.is_finite() {
-                        return Err(self.at_link(&link.name, Problem::NotFinite("shape size")));
-                    }
-                    if best.as_ref().is_none_or(|b| distance > b.0) {
-                        best = Some((distance, link.name.clone(), format!("{element} {kind}")));
-                    }
+    /// The furthest reach along `direction` of the `<visual>` and `<collision>` shapes of
+    /// the last link `end` and the links fixed to it, as the distance (m) beyond the last
+    /// joint at `joint` (root frame), with the link and shape that reach it; `None` when
+    /// no shape has a reach (meshes only, or no shapes).
+    fn farthest_shape(
+        &self,
+        end: &Moving<'_>,
+        joint: &Vector3<f64>,
+        direction: &Vector3<f64>,
+    ) -> Result<Option<(f64, String, String)>, ImportError> {
+        let bodies = std::iter::once((end.link, end.frame)).chain(end.fixed.iter().copied());
+        let mut best: Option<(f64, String, String)> = None;
+        for (link, frame) in bodies {
+            let shapes = link
+                .visual
+                .iter()
+                .map(|v| ("visual", &v.origin, &v.geometry))
+                .chain(
+                    link.collision
+                        .iter()
+                        .map(|c| ("collision", &c.origin, &c.geometry)),
+                );
+            for (element, origin, shape) in shapes {
+                let (xyz, rpy) = (*origin.xyz, *origin.rpy);
+                if !xyz.iter().chain(&rpy).all(|v| v.is_finite()) {
+                    return Err(self.at_link(&link.name, Problem::NotFinite("shape origin")));
+                }
+                let placed = frame * rigid(xyz, rpy);
+                let Some((reach, kind)) = reach(shape, &placed, direction) else {
+                    continue;
+                };
+                let distance = reach - joint.dot(direction);
+                if !distance.is_finite() {
+                    return Err(self.at_link(&link.name, Problem::NotFinite("shape size")));
+                }
+                if best.as_ref().is_none_or(|b| distance > b.0) {
+                    best = Some((distance, link.name.clone(), format!("{element} {kind}")));
                 }
             }
-            if let Some((distance, link, shape)) = best
-                && distance > 0.0
-            {
-                last_length = Some(distance);
-                tip = Tip::Shape { link, shape };
-            }
         }
-        if tip == Tip::Placeholder {
-            let c = along(&plane(&masses[last].centroid)) - along(&joints[last]);
-            let others: Vec<f64> = joints
-                .windows(2)
-                .map(|w| along(&w[1]) - along(&w[0]))
-                .collect();
-            let length = if c > 0.0 {
-                2.0 * c
-            } else if !others.is_empty() {
-                others.iter().sum::<f64>() / others.len() as f64
-            } else {
-                2.0 * c.abs()
-            };
-            if !(length.is_finite() && length > 0.0) {
-                return Err(self.at_link(&moving[last].link.name, Problem::NoTip));
-            }
-            last_length = Some(length);
-        }
+        Ok(best)
+    }
 
-        // 6. The chain's length in the plane (path length), the scale of the offsets.
-        let mut scale: f64 = joints.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
-        scale += match (&tip_frame, last_length) {
-            (Some((_, point)), _) => (point - joints[last]).norm(),
-            (None, Some(length)) => length,
-            (None, None) => 0.0,
+    /// The placeholder length (m) of the last link `end` when nothing marks its tip: twice
+    /// its centroid's distance `c` along the chain beyond its joint, else the mean of the
+    /// other links' lengths along `direction`, else twice |c|.
+    fn placeholder_length(
+        &self,
+        end: &Moving<'_>,
+        c: f64,
+        joints: &[Vector3<f64>],
+        direction: &Vector3<f64>,
+    ) -> Result<f64, ImportError> {
+        let others: Vec<f64> = joints
+            .windows(2)
+            .map(|w| along(&w[1], direction) - along(&w[0], direction))
+            .collect();
+        let length = if c > 0.0 {
+            2.0 * c
+        } else if !others.is_empty() {
+            others.iter().sum::<f64>() / others.len() as f64
+        } else {
+            2.0 * c.abs()
         };
-        let offset_tol = tol * scale;
+        if !(length.is_finite() && length > 0.0) {
+            return Err(self.at_link(&end.link.name, Problem::NoTip));
+        }
+        Ok(length)
+    }
 
-        // 7. Joints and the tip frame on the line, each beyond the one before: the
-        //    lengths. A tip given as a length is the last link's length.
+    /// Each link's length (m): the distance along `direction` from its joint to the
+    /// `distal` point that ends it (the next joint or the tip frame, relative to joint 1,
+    /// with the joint that marks it), or `last_length` when none does; refuses a point more
+    /// than `offset_tol` (m) off the line or not beyond the joint before it.
+    fn lengths(
+        &self,
+        moving: &[Moving<'_>],
+        joints: &[Vector3<f64>],
+        distal: &[Option<(&str, Vector3<f64>)>],
+        direction: &Vector3<f64>,
+        offset_tol: f64,
+        last_length: Option<f64>,
+    ) -> Result<Vec<f64>, ImportError> {
         let mut lengths = Vec::with_capacity(moving.len());
-        for i in 0..moving.len() {
-            let distal = if i < last {
-                Some((moving[i + 1].joint.name.as_str(), joints[i + 1]))
-            } else {
-                tip_frame
-                    .as_ref()
-                    .map(|(tip, p)| (tip.joint.name.as_str(), *p))
-            };
+        for (i, distal) in distal.iter().enumerate() {
             let Some((joint, point)) = distal else {
                 lengths.push(last_length.unwrap_or_default());
                 continue;
             };
-            let offset = off(&point);
+            let offset = off(point, direction);
             if offset > offset_tol {
                 let problem = Problem::OffLine {
                     offset,
@@ -664,7 +777,7 @@ impl Context<'_> {
                 };
                 return Err(self.at_joint(joint, problem));
             }
-            let distance = along(&point) - along(&joints[i]);
+            let distance = along(point, direction) - along(&joints[i], direction);
             if distance <= offset_tol {
                 let problem = Problem::NotBeyond {
                     previous: moving[i].joint.name.clone(),
@@ -675,77 +788,91 @@ impl Context<'_> {
             }
             lengths.push(distance);
         }
-
-        // 8. Centroids along and across their link's line, anywhere in the plane.
-        let mut links = Vec::with_capacity(moving.len());
-        for (i, (m, mass)) in moving.iter().zip(&masses).enumerate() {
-            let c = plane(&mass.centroid) - joints[i];
-            let centroid = along(&c);
-            let lateral = c.dot(&across_axis);
-            // Rotations by rounded angles leave offsets of order 1e-16 of the chain's
-            // length where the file states none; below 1e-12 of it an offset is zero.
-            let lateral = if lateral.abs() <= 1e-12 * scale {
-                0.0
-            } else {
-                lateral
-            };
-            let kind = match m.joint.joint_type {
-                JointType::Continuous => JointKind::Continuous,
-                _ => JointKind::Revolute {
-                    lower: m.joint.limit.lower,
-                    upper: m.joint.limit.upper,
-                },
-            };
-            let (damping, friction) = m
-                .joint
-                .dynamics
-                .as_ref()
-                .map_or((0.0, 0.0), |d| (d.damping, d.friction));
-            let positive = |x: f64| (x > 0.0).then_some(x);
-            links.push(PlanarLink {
-                link: m.link.name.clone(),
-                joint: m.joint.name.clone(),
-                kind,
-                reversed: reversed[i],
-                params: geometry::Link {
-                    mass: mass.mass,
-                    inertia: mass.inertia,
-                    length: lengths[i],
-                    centroid,
-                    lateral_centroid: lateral,
-                },
-                lateral_centroid: lateral,
-                damping,
-                friction,
-                effort: positive(m.joint.limit.effort),
-                velocity: positive(m.joint.limit.velocity),
-                folded: m.fixed.iter().map(|(l, _)| l.name.clone()).collect(),
-            });
-        }
-
-        // 9. The world's gravity, along the root frame's −z, in the base frame.
-        let g = Vector3::new(0.0, 0.0, -options.gravity);
-        let small = 1e-12 * options.gravity;
-        let component = |axis: &Vector3<f64>| {
-            let x = g.dot(axis);
-            if x.abs() <= small { 0.0 } else { x }
-        };
-        let gravity = [component(&direction), component(&across_axis)];
-
-        Ok(PlanarChain {
-            source_name: self.source_name.to_owned(),
-            name: robot.name.clone(),
-            root: walk.root.name.clone(),
-            base: walk.base.name.clone(),
-            normal: normal.into(),
-            direction: direction.into(),
-            tip,
-            tolerance: tol,
-            links,
-            gravity_magnitude: options.gravity,
-            gravity,
-        })
+        Ok(lengths)
     }
+}
+
+/// The plane the chain moves in: through joint 1 (root frame), with the joints' common
+/// axis as its normal.
+struct Plane {
+    joint1: Point3<f64>,
+    normal: Vector3<f64>,
+}
+
+impl Plane {
+    /// The point `p` (root frame) projected into the plane, relative to joint 1, m.
+    fn project(&self, p: &Point3<f64>) -> Vector3<f64> {
+        let v = p - self.joint1;
+        v - self.normal * v.dot(&self.normal)
+    }
+}
+
+/// The coordinate of `v` along the chain's unit `direction`, m.
+fn along(v: &Vector3<f64>, direction: &Vector3<f64>) -> f64 {
+    v.dot(direction)
+}
+
+/// The distance of `v` from the chain's line through joint 1 along `direction`, m.
+fn off(v: &Vector3<f64>, direction: &Vector3<f64>) -> f64 {
+    (v - direction * along(v, direction)).norm()
+}
+
+/// The planar link of the moving joint and link `m`: its reduced `mass`, whether its
+/// joint is `reversed`, its `length`, its centroid `centroid` along and `lateral` across
+/// its line (m), the joint's kind, damping, friction and limits.
+fn planar_link(
+    m: &Moving<'_>,
+    mass: &Mass,
+    reversed: bool,
+    length: f64,
+    centroid: f64,
+    lateral: f64,
+) -> PlanarLink {
+    let kind = match m.joint.joint_type {
+        JointType::Continuous => JointKind::Continuous,
+        _ => JointKind::Revolute {
+            lower: m.joint.limit.lower,
+            upper: m.joint.limit.upper,
+        },
+    };
+    let (damping, friction) = m
+        .joint
+        .dynamics
+        .as_ref()
+        .map_or((0.0, 0.0), |d| (d.damping, d.friction));
+    let positive = |x: f64| (x > 0.0).then_some(x);
+    PlanarLink {
+        link: m.link.name.clone(),
+        joint: m.joint.name.clone(),
+        kind,
+        reversed,
+        params: geometry::Link {
+            mass: mass.mass,
+            inertia: mass.inertia,
+            length,
+            centroid,
+            lateral_centroid: lateral,
+        },
+        lateral_centroid: lateral,
+        damping,
+        friction,
+        effort: positive(m.joint.limit.effort),
+        velocity: positive(m.joint.limit.velocity),
+        folded: m.fixed.iter().map(|(l, _)| l.name.clone()).collect(),
+    }
+}
+
+/// The world's gravity of magnitude `magnitude` (m/s²) along the root frame's −z, in the
+/// base frame: its components along the chain's `direction` and the in-plane `across`
+/// axis, each below 1e-12 of the magnitude set to zero.
+fn gravity_in_plane(magnitude: f64, direction: &Vector3<f64>, across: &Vector3<f64>) -> [f64; 2] {
+    let g = Vector3::new(0.0, 0.0, -magnitude);
+    let small = 1e-12 * magnitude;
+    let component = |axis: &Vector3<f64>| {
+        let x = g.dot(axis);
+        if x.abs() <= small { 0.0 } else { x }
+    };
+    [component(direction), component(across)]
 }
 
 /// The furthest point of a `<visual>` or `<collision>` shape along the unit vector `d`,
