@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 
 use geometry::Vehicle;
 
-use crate::planar::{JointKind, PlanarChain, Tip};
+use crate::planar::{JointKind, PlanarChain, PlanarLink, Tip};
 
 /// Water density of the placeholder `[water]`, kg/m³: sea water, the format's default.
 const SEA_WATER: f64 = 1025.0;
@@ -32,13 +32,25 @@ impl PlanarChain {
         let vcuuv_tail: f64 = vcuuv.links.iter().map(|l| l.length).sum();
         let tail: f64 = self.links.iter().map(|l| l.params.length).sum();
         let k = tail / vcuuv_tail;
-        let first_joint = self.links.first().map_or("", |l| l.joint.as_str());
 
         let mut out = String::new();
-        let mut line = |text: &str| {
-            out.push_str(text);
-            out.push('\n');
-        };
+        self.provenance(&mut out, tail, vcuuv_tail, k);
+        self.name_units_and_water(&mut out);
+        self.environment(&mut out);
+        for (i, link) in self.links.iter().enumerate() {
+            self.link_table(&mut out, i, link);
+        }
+        self.actuators(&mut out);
+        placeholder_gait_and_depth(&mut out, &vcuuv, k);
+        out
+    }
+
+    /// The file's opening comment: the URDF it came from, the plane's normal and the
+    /// chain's direction, the base link held fixed, the tolerances (rad, m), and what is a
+    /// placeholder, with the scale k = `tail` / `vcuuv_tail` (m / m) of the placeholders.
+    fn provenance(&self, out: &mut String, tail: f64, vcuuv_tail: f64, k: f64) {
+        let first_joint = self.links.first().map_or("", |l| l.joint.as_str());
+        let mut line = lines(out);
         line(&format!(
             "# Geometry imported by `fishdyn import` from the URDF `{}`.",
             plain(&self.source_name)
@@ -90,6 +102,11 @@ impl PlanarChain {
         );
         line("# has no hydraulic plant until one is added (geometry/FORMAT.md).");
         line("");
+    }
+
+    /// The vehicle's `name`, the `[units]` (SI) and the placeholder `[water]` (sea water).
+    fn name_units_and_water(&self, out: &mut String) {
+        let mut line = lines(out);
         let name = if self.name.trim().is_empty() {
             format!("imported from {}", plain(&self.source_name))
         } else {
@@ -105,6 +122,12 @@ impl PlanarChain {
         line("");
         line("[water]                # PLACEHOLDER: sea water");
         line(&format!("rho = {}", num(SEA_WATER)));
+    }
+
+    /// The `[environment]` table with the world's gravity in the chain's plane (m/s²), or
+    /// a comment saying why there is none.
+    fn environment(&self, out: &mut String) {
+        let mut line = lines(out);
         let [gx, gy] = self.gravity;
         line("");
         if gx != 0.0 || gy != 0.0 {
@@ -124,105 +147,119 @@ impl PlanarChain {
         } else {
             line("# No gravity (--gravity 0), so no [environment].");
         }
+    }
 
-        for (i, link) in self.links.iter().enumerate() {
-            line("");
-            let kind = match link.kind {
-                JointKind::Continuous => "continuous".to_owned(),
-                // Limits are shown when the file declares a finite range (URDF before 1.2
-                // reads an absent <limit> as 0 to 0).
-                JointKind::Revolute { lower, upper }
-                    if lower.is_finite() && upper.is_finite() && lower < upper =>
-                {
-                    format!("revolute, limits {} to {} rad", num(lower), num(upper))
-                }
-                JointKind::Revolute { .. } => "revolute".to_owned(),
-            };
+    /// The `[[links]]` table of link `i`, `link`, with comments naming the URDF link and
+    /// joint it came from, its joint's kind and limits, and what ends its length: mass
+    /// (kg), inertia about the normal (kg·m²), length and centroid (m), and the joint's
+    /// damping and friction when stated.
+    fn link_table(&self, out: &mut String, i: usize, link: &PlanarLink) {
+        let mut line = lines(out);
+        line("");
+        let kind = match link.kind {
+            JointKind::Continuous => "continuous".to_owned(),
+            // Limits are shown when the file declares a finite range (URDF before 1.2
+            // reads an absent <limit> as 0 to 0).
+            JointKind::Revolute { lower, upper }
+                if lower.is_finite() && upper.is_finite() && lower < upper =>
+            {
+                format!("revolute, limits {} to {} rad", num(lower), num(upper))
+            }
+            JointKind::Revolute { .. } => "revolute".to_owned(),
+        };
+        line(&format!(
+            "# link {}: '{}', moved by joint '{}' ({kind})",
+            i + 1,
+            plain(&link.link),
+            plain(&link.joint)
+        ));
+        if link.reversed {
             line(&format!(
-                "# link {}: '{}', moved by joint '{}' ({kind})",
-                i + 1,
-                plain(&link.link),
+                "# joint '{}' turns about -n: its angle here is minus its URDF angle",
                 plain(&link.joint)
             ));
-            if link.reversed {
-                line(&format!(
-                    "# joint '{}' turns about -n: its angle here is minus its URDF angle",
-                    plain(&link.joint)
-                ));
-            }
-            let distal = match (self.links.get(i + 1), &self.tip) {
-                (Some(next), _) => format!("to joint '{}'", plain(&next.joint)),
-                (None, Tip::Frame { joint, link }) => format!(
-                    "to the tip frame '{}' (fixed joint '{}')",
-                    plain(link),
-                    plain(joint)
-                ),
-                (None, Tip::Length { unused_frame: None }) => "given by --tip-length".to_owned(),
-                (
-                    None,
-                    Tip::Length {
-                        unused_frame: Some(frame),
-                    },
-                ) => format!(
-                    "given by --tip-length (replacing the tip frame '{}')",
-                    plain(frame)
-                ),
-                (None, Tip::Shape { link, shape }) => format!(
-                    "to the far end of the {} of link '{}'",
-                    plain(shape),
-                    plain(link)
-                ),
-                (None, Tip::Placeholder) => {
-                    "PLACEHOLDER: nothing in the URDF marks the tip".to_owned()
-                }
-            };
-            if !link.folded.is_empty() {
-                let names: Vec<String> = link
-                    .folded
-                    .iter()
-                    .map(|n| format!("'{}'", plain(n)))
-                    .collect();
-                line(&format!(
-                    "# with the links fixed to it folded in (parallel-axis theorem): {}",
-                    names.join(", ")
-                ));
-            }
-            let p = &link.params;
-            line("[[links]]");
-            line(&format!("mass = {}", num(p.mass)));
-            line(&format!(
-                "inertia = {}   # about n through the centroid",
-                num(p.inertia)
-            ));
-            line(&format!("length = {}   # {distal}", num(p.length)));
-            if self.tip == Tip::Placeholder && i + 1 == self.links.len() {
-                line("length_placeholder = true   # hydrodynamics refuse this length");
-            }
-            line(&format!(
-                "centroid = {}   # from joint '{}' along d",
-                num(p.centroid),
-                plain(&link.joint)
-            ));
-            if link.lateral_centroid != 0.0 {
-                line(&format!(
-                    "lateral_centroid = {}   # across the link, toward n x d",
-                    num(link.lateral_centroid)
-                ));
-            }
-            if link.damping != 0.0 {
-                line(&format!(
-                    "joint_damping = {}   # N*m*s/rad, <dynamics damping>",
-                    num(link.damping)
-                ));
-            }
-            if link.friction != 0.0 {
-                line(&format!(
-                    "joint_friction = {}   # N*m, <dynamics friction>",
-                    num(link.friction)
-                ));
-            }
         }
+        let distal = self.distal_comment(i);
+        if !link.folded.is_empty() {
+            let names: Vec<String> = link
+                .folded
+                .iter()
+                .map(|n| format!("'{}'", plain(n)))
+                .collect();
+            line(&format!(
+                "# with the links fixed to it folded in (parallel-axis theorem): {}",
+                names.join(", ")
+            ));
+        }
+        let p = &link.params;
+        line("[[links]]");
+        line(&format!("mass = {}", num(p.mass)));
+        line(&format!(
+            "inertia = {}   # about n through the centroid",
+            num(p.inertia)
+        ));
+        line(&format!("length = {}   # {distal}", num(p.length)));
+        if self.tip == Tip::Placeholder && i + 1 == self.links.len() {
+            line("length_placeholder = true   # hydrodynamics refuse this length");
+        }
+        line(&format!(
+            "centroid = {}   # from joint '{}' along d",
+            num(p.centroid),
+            plain(&link.joint)
+        ));
+        if link.lateral_centroid != 0.0 {
+            line(&format!(
+                "lateral_centroid = {}   # across the link, toward n x d",
+                num(link.lateral_centroid)
+            ));
+        }
+        if link.damping != 0.0 {
+            line(&format!(
+                "joint_damping = {}   # N*m*s/rad, <dynamics damping>",
+                num(link.damping)
+            ));
+        }
+        if link.friction != 0.0 {
+            line(&format!(
+                "joint_friction = {}   # N*m, <dynamics friction>",
+                num(link.friction)
+            ));
+        }
+    }
 
+    /// What ends link `i`'s length, for its comment: the next joint, the tip frame,
+    /// `--tip-length`, a shape's far end, or a placeholder.
+    fn distal_comment(&self, i: usize) -> String {
+        match (self.links.get(i + 1), &self.tip) {
+            (Some(next), _) => format!("to joint '{}'", plain(&next.joint)),
+            (None, Tip::Frame { joint, link }) => format!(
+                "to the tip frame '{}' (fixed joint '{}')",
+                plain(link),
+                plain(joint)
+            ),
+            (None, Tip::Length { unused_frame: None }) => "given by --tip-length".to_owned(),
+            (
+                None,
+                Tip::Length {
+                    unused_frame: Some(frame),
+                },
+            ) => format!(
+                "given by --tip-length (replacing the tip frame '{}')",
+                plain(frame)
+            ),
+            (None, Tip::Shape { link, shape }) => format!(
+                "to the far end of the {} of link '{}'",
+                plain(shape),
+                plain(link)
+            ),
+            (None, Tip::Placeholder) => "PLACEHOLDER: nothing in the URDF marks the tip".to_owned(),
+        }
+    }
+
+    /// The `[actuators]` table from the joints' effort (N·m) and velocity (rad/s) limits,
+    /// or a comment saying why there is none.
+    fn actuators(&self, out: &mut String) {
+        let mut line = lines(out);
         let efforts: Option<Vec<f64>> = self.links.iter().map(|l| l.effort).collect();
         let velocities: Option<Vec<f64>> = self.links.iter().map(|l| l.velocity).collect();
         let list = |v: &[f64]| {
@@ -245,37 +282,48 @@ impl PlanarChain {
                 line("# Not every joint states a positive <limit effort>: no [actuators].");
             }
         }
-
-        let g = vcuuv.gait.scaled(k);
-        line("");
-        line("[gait]                 # PLACEHOLDER: the VCUUV's gait scaled by k");
-        line(&format!("frequency_hz = {}", num(g.frequency)));
-        line(&format!(
-            "speed_body_lengths_per_s = {}",
-            num(g.speed / g.body_length)
-        ));
-        line(&format!("c1 = {}", num(g.c1)));
-        line(&format!("c2 = {}", num(g.c2)));
-        line(&format!("wavelength = {}", num(g.wavelength)));
-        line(&format!("body_length = {}", num(g.body_length)));
-        line(&format!("theta0 = {}", num(g.theta0)));
-        line(&format!("psi = {}", num(g.psi)));
-        line(&format!("envelope_origin = {}", num(g.envelope_origin)));
-        line(&format!("amplitude_scale = {}", num(g.amplitude_scale)));
-        line("");
-        line("[depth]                # PLACEHOLDER: the VCUUV's depth profile scaled by k");
-        let scaled = |v: &[f64]| {
-            let items: Vec<String> = v.iter().map(|x| num(x * k)).collect();
-            format!("[{}]", items.join(", "))
-        };
-        line(&format!("x = {}", scaled(&vcuuv.depth.x)));
-        line(&format!("s = {}", scaled(&vcuuv.depth.s)));
-        line(&format!(
-            "added_mass_coefficient = {}",
-            num(vcuuv.added_mass_coefficient)
-        ));
-        out
     }
+}
+
+/// A writer of lines into `out`: each call appends its text and a newline.
+fn lines(out: &mut String) -> impl FnMut(&str) + '_ {
+    move |text| {
+        out.push_str(text);
+        out.push('\n');
+    }
+}
+
+/// The placeholder `[gait]` and `[depth]`: the `vcuuv`'s scaled geometrically by `k`.
+fn placeholder_gait_and_depth(out: &mut String, vcuuv: &Vehicle, k: f64) {
+    let mut line = lines(out);
+    let g = vcuuv.gait.scaled(k);
+    line("");
+    line("[gait]                 # PLACEHOLDER: the VCUUV's gait scaled by k");
+    line(&format!("frequency_hz = {}", num(g.frequency)));
+    line(&format!(
+        "speed_body_lengths_per_s = {}",
+        num(g.speed / g.body_length)
+    ));
+    line(&format!("c1 = {}", num(g.c1)));
+    line(&format!("c2 = {}", num(g.c2)));
+    line(&format!("wavelength = {}", num(g.wavelength)));
+    line(&format!("body_length = {}", num(g.body_length)));
+    line(&format!("theta0 = {}", num(g.theta0)));
+    line(&format!("psi = {}", num(g.psi)));
+    line(&format!("envelope_origin = {}", num(g.envelope_origin)));
+    line(&format!("amplitude_scale = {}", num(g.amplitude_scale)));
+    line("");
+    line("[depth]                # PLACEHOLDER: the VCUUV's depth profile scaled by k");
+    let scaled = |v: &[f64]| {
+        let items: Vec<String> = v.iter().map(|x| num(x * k)).collect();
+        format!("[{}]", items.join(", "))
+    };
+    line(&format!("x = {}", scaled(&vcuuv.depth.x)));
+    line(&format!("s = {}", scaled(&vcuuv.depth.s)));
+    line(&format!(
+        "added_mass_coefficient = {}",
+        num(vcuuv.added_mass_coefficient)
+    ));
 }
 
 /// A number as TOML: rounded to 15 significant digits, then in the shortest form that
