@@ -7,6 +7,7 @@ use super::{Context, file_name, num};
 use crate::error::CliError;
 use control::computed_torque::{ComputedTorque, THESIS_K_DERIV_IN_LBF, THESIS_K_PROP_IN_LBF};
 use control::plant::PlantKind;
+use control::response::StepMetrics;
 use control::simulation::{
     self as simulation, DEFAULT_DURATION, DEFAULT_SEED, DIGITAL_RATE, Quantizer, Scenario,
     Simulation, SimulationConfig, SimulationError,
@@ -14,9 +15,10 @@ use control::simulation::{
 use control::stability::{self, Divergence};
 use geometry::units::IN_LBF;
 use nalgebra::DMatrix;
+use std::path::PathBuf;
 use study::design::{
-    self, STEP_AMPLITUDE, THESIS_DAMPING, THESIS_NATURAL_FREQUENCY, THESIS_OVERSHOOT,
-    THESIS_RISE_TIME,
+    self, IntegratorStudy, STEP_AMPLITUDE, THESIS_DAMPING, THESIS_NATURAL_FREQUENCY,
+    THESIS_OVERSHOOT, THESIS_RISE_TIME,
 };
 use study::sample_rate::{self, DIGITAL_RATES, RateOutcome};
 use study::tracking::{SPEC_POSITION, SPEC_VELOCITY};
@@ -109,7 +111,6 @@ fn gain_rows(m: &DMatrix<f64>) -> Vec<String> {
 
 /// Writes the LQR-gain and integrator-LQR sections.
 pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
-    let n = ctx.trajectory.joints();
     let design = &ctx.controller;
     doc.heading(2, "4. LQR design (thesis §3.2–3.5, docs/model.md §7)");
     doc.paragraph(format!(
@@ -118,6 +119,30 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
          refinement and checked.",
         crate::text::limits_label(&ctx.limits)
     ));
+    doc.table(gain_table(design, ctx.trajectory.joints()));
+    let poles = design.lqr().closed_loop_poles();
+    doc.paragraph(format!(
+        "Closed-loop poles (rad/s): {}.",
+        poles
+            .iter()
+            .map(|p| super::complex(*p))
+            .collect::<Vec<_>>()
+            .join(", "),
+    ));
+    doc.heading(3, "Realism: can the hardware run this design?");
+    match design::realism(&ctx.linear, design.lqr(), &ctx.limits) {
+        Ok(realism) => realism_section(ctx, doc, &realism),
+        Err(e) => {
+            doc.paragraph(format!("Not assessed: {e}."));
+            ctx.findings.push(format!("Realism: not assessed ({e})."));
+        }
+    }
+    integrator_lqr(ctx, doc)
+}
+
+/// The computed-torque feedback gains K_p (in·lbf/rad) and K_d (in·lbf·s/rad) of `design`,
+/// one row per actuator of the `n` joints, beside the thesis's when `n` is four.
+fn gain_table(design: &ComputedTorque, n: usize) -> Table {
     let thesis = n == 4;
     let header: &[&str] = if thesis {
         &[
@@ -157,25 +182,12 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         }
         table.row(row);
     }
-    doc.table(table);
-    let poles = design.lqr().closed_loop_poles();
-    doc.paragraph(format!(
-        "Closed-loop poles (rad/s): {}.",
-        poles
-            .iter()
-            .map(|p| super::complex(*p))
-            .collect::<Vec<_>>()
-            .join(", "),
-    ));
-    doc.heading(3, "Realism: can the hardware run this design?");
-    match design::realism(&ctx.linear, design.lqr(), &ctx.limits) {
-        Ok(realism) => realism_section(ctx, doc, &realism),
-        Err(e) => {
-            doc.paragraph(format!("Not assessed: {e}."));
-            ctx.findings.push(format!("Realism: not assessed ({e})."));
-        }
-    }
+    table
+}
 
+/// The integrator-LQR subsection: designs it, writes its CSVs and figures (Figs. 3-2 to
+/// 3-6), and renders its step response and steady-state tracking tables and its finding.
+fn integrator_lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     let study = design::integrator_study(&ctx.linear, &ctx.limits, &ctx.trajectory)?;
     let files = crate::files::lqr::write_integrator_outputs(&ctx.dir, &study, &ctx.vehicle.name)?;
     ctx.record(&files);
@@ -187,7 +199,30 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         "The 3N-state design with integral error states (allowed error 0.1 rad·s), commanded \
          first with a step and then with the swimming motion itself.",
     );
+    doc.table(step_table(&study.step_metrics));
+    doc.table(sine_table(&study, ctx.trajectory.joints()));
+    integrator_figures(doc, &files);
     let m = &study.step_metrics;
+    let worst_ratio = study
+        .sine
+        .amplitude_ratio
+        .iter()
+        .fold(f64::INFINITY, |a, &b| a.min(b));
+    ctx.findings.push(format!(
+        "Integrator LQR: step rise {:.2} s, overshoot {:.0} % (thesis 0.35 s, 22 %); on the \
+         swimming command the weakest joint reaches {:.0} % amplitude (thesis: attenuated, \
+         rejected).",
+        m.rise_time,
+        100.0 * m.overshoot,
+        100.0 * worst_ratio
+    ));
+    Ok(())
+}
+
+/// The integrator LQR's response to a step on joint 1 (Fig. 3-2) beside the thesis's §3.5:
+/// rise time (s), overshoot (%), peak time (s), the implied ω_n (rad/s) and ζ, settling
+/// time (s).
+fn step_table(m: &StepMetrics) -> Table {
     let mut table = Table::new(
         format!("Response to a {STEP_AMPLITUDE} rad step on joint 1 (Fig. 3-2)"),
         &["quantity", "this model", "thesis (§3.5)"],
@@ -227,7 +262,12 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         format!("{:.3}", m.settling_time),
         "—".into(),
     ]);
-    doc.table(table);
+    table
+}
+
+/// The integrator LQR's steady-state tracking of the swimming command, per joint of the
+/// `n`: amplitude ratio and phase lag (°) (thesis Figs. 3-3, 3-4).
+fn sine_table(study: &IntegratorStudy, n: usize) -> Table {
     let mut table = Table::new(
         format!(
             "Steady-state tracking of the {} Hz swimming command (thesis Figs. 3-3, 3-4: \
@@ -243,7 +283,11 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             format!("{:.1}", study.sine.phase_lag[j].to_degrees()),
         ]);
     }
-    doc.table(table);
+    table
+}
+
+/// The integrator LQR's figures, Figs. 3-2 to 3-6, of the `files` its outputs wrote.
+fn integrator_figures(doc: &mut Document, files: &[PathBuf]) {
     let captions = [
         format!(
             "Fig. 3-2 (thesis: response of linkage to a step input of {STEP_AMPLITUDE} radians \
@@ -265,20 +309,6 @@ pub fn lqr(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     for (file, caption) in files[3..].iter().zip(&captions[1..]) {
         doc.figure(file_name(file), caption, &["lqr_tracking.csv"]);
     }
-    let worst_ratio = study
-        .sine
-        .amplitude_ratio
-        .iter()
-        .fold(f64::INFINITY, |a, &b| a.min(b));
-    ctx.findings.push(format!(
-        "Integrator LQR: step rise {:.2} s, overshoot {:.0} % (thesis 0.35 s, 22 %); on the \
-         swimming command the weakest joint reaches {:.0} % amplitude (thesis: attenuated, \
-         rejected).",
-        m.rise_time,
-        100.0 * m.overshoot,
-        100.0 * worst_ratio
-    ));
-    Ok(())
 }
 
 /// The realism paragraph and finding ([`control::stability::Realism`]).
@@ -382,20 +412,7 @@ fn tracking_runs(
         2,
         "5. Computed-torque tracking and its robustness (thesis §3.6, Figs. 3-8 to 3-27)",
     );
-    doc.paragraph(format!(
-        "u = τ_ff + K_p (q_d − q) + K_d (q̇_d − q̇) with the LQR gains above and the feedforward \
-         τ_ff = M q̈_d + Ω q̇_d + E q_d from a periodic look-up table, over {} s, starting on \
-         the desired trajectory, metrics over the whole run (sampled every 0.25 ms). A linear \
-         loop is integrated exactly at 0.25 ms steps; saturated, nonlinear and digital runs by \
-         RK4 at a step chosen from the eigenvalues of the loop: the 0.25 ms grid divided into \
-         the fewest equal parts that keep every pole within half of RK4's stability boundary \
-         (column \"step\"; `docs/control.md`). A run whose state runs away is stopped and its \
-         cause, physical or numerical, stated; its figures show it up to just before. \
-         Specification (docs/model.md §8, 1 % at 1.0 Hz): mean |position error| ≤ {SPEC_POSITION} \
-         rad and mean |velocity error| ≤ {SPEC_VELOCITY} rad/s on every joint. Noise seed \
-         {DEFAULT_SEED}.",
-        num(DEFAULT_DURATION)
-    ));
+    doc.paragraph(tracking_introduction());
     let mut summary = Table::new(
         "Tracking metrics per run, per joint (rad, rad/s), next to the thesis's claims",
         &[
@@ -428,68 +445,16 @@ fn tracking_runs(
         ctx.record(&files);
         if let Some((time, cause)) = &diverged {
             spec_met.push((run.label, false));
-            summary.row(vec![
-                run.label.to_owned(),
-                format!("diverged at t = {time:.3} s"),
-                "—".into(),
-                "—".into(),
-                "—".into(),
-                "—".into(),
-                sim.as_ref().map_or("—".into(), |s| step_label(&s.step)),
-                study::tracking::thesis_claim(run.scenario).to_owned(),
-                format!(
-                    "**not met** ({})",
-                    if cause.is_physical() {
-                        "diverged, physical"
-                    } else {
-                        "diverged, numerical"
-                    }
-                ),
-            ]);
+            summary.row(diverged_row(run, sim.as_ref(), *time, cause));
             sections.push((run, files, diverged));
             continue;
         }
         let Some(sim) = sim else {
             continue;
         };
-        let m = &sim.metrics;
-        let list = |v: &[f64]| {
-            v.iter()
-                .map(|x| format!("{x:.2e}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        let usage = m
-            .peak_effort
-            .iter()
-            .zip(ctx.limits.u_max())
-            .map(|(p, u)| p / u)
-            .fold(0.0, f64::max);
-        let saturated = sim
-            .saturated_fraction
-            .iter()
-            .fold(0.0, |a: f64, &b| a.max(b));
-        let met = m
-            .mean_pos_err
-            .iter()
-            .zip(&m.mean_vel_err)
-            .all(|(p, v)| *p <= SPEC_POSITION && *v <= SPEC_VELOCITY);
+        let (row, met) = metrics_row(ctx, run, &sim);
         spec_met.push((run.label, met));
-        summary.row(vec![
-            run.label.to_owned(),
-            list(&m.mean_pos_err),
-            list(&m.max_pos_err),
-            list(&m.mean_vel_err),
-            format!("{usage:.2}"),
-            format!("{:.0} %", 100.0 * saturated),
-            step_label(&sim.step),
-            study::tracking::thesis_claim(run.scenario).to_owned(),
-            if met {
-                "met".into()
-            } else {
-                "**not met**".into()
-            },
-        ]);
+        summary.row(row);
         sections.push((run, files, None));
     }
     doc.table(summary);
@@ -499,64 +464,169 @@ fn tracking_runs(
          exceeds the actuator limits, and the gains' fastest poles lie beyond what a 100 Hz \
          controller can sample.",
     );
-    let what = [
-        (
-            "positions",
-            "desired (dashed) and actual (solid) joint angles, rad",
-        ),
-        (
-            "velocities",
-            "desired (dashed) and actual (solid) joint rates, rad/s",
-        ),
-        ("errors", "position and velocity errors, rad and rad/s"),
-        ("efforts", "total control efforts, N·m"),
-        ("feedback", "proportional and derivative efforts, N·m"),
-        (
-            "noise",
-            "measurement noise added to the sensors, rad and rad/s",
-        ),
-        ("disturbance", "input torque disturbance, N·m"),
-    ];
     for (run, files, diverged) in sections {
-        doc.heading(3, format!("Run: {}", run.label));
-        if let Some((time, cause)) = &diverged {
-            doc.paragraph(format!(
-                "This run diverged at t = {time:.3} s: {cause}.{}",
-                if files.is_empty() {
-                    " It diverged too early to plot."
-                } else {
-                    " The figures show it up to just before."
-                }
-            ));
-        }
-        if files.is_empty() {
-            continue;
-        }
-        let figures = study::tracking::thesis_figures(run.scenario);
-        let csv = file_name(&files[0]);
-        for file in &files[1..] {
-            let name = file_name(file);
-            let Some((k, (_, description))) = what
-                .iter()
-                .enumerate()
-                .find(|(_, (w, _))| name.ends_with(&format!("_{w}.png")))
-            else {
-                continue;
-            };
-            let reference = match (figures[k], run.plant) {
-                (Some(f), PlantKind::Linear) => format!("Fig. {f}"),
-                (Some(f), PlantKind::Nonlinear) => {
-                    format!("Fig. {f} on the nonlinear plant (the thesis simulated model F)")
-                }
-                (None, _) => "No thesis counterpart".to_owned(),
-            };
-            doc.figure(
-                name.clone(),
-                format!("{reference}: {} — {description}.", run.label),
-                &[csv.as_str()],
-            );
-        }
+        run_figures(doc, run, &files, diverged.as_ref());
     }
+    ctx.findings.push(spec_finding(&spec_met));
+    Ok(())
+}
+
+/// The computed-torque section's opening paragraph: the control law, the integration of
+/// each kind of run, and the 1 % specification (rad, rad/s).
+fn tracking_introduction() -> String {
+    format!(
+        "u = τ_ff + K_p (q_d − q) + K_d (q̇_d − q̇) with the LQR gains above and the feedforward \
+         τ_ff = M q̈_d + Ω q̇_d + E q_d from a periodic look-up table, over {} s, starting on \
+         the desired trajectory, metrics over the whole run (sampled every 0.25 ms). A linear \
+         loop is integrated exactly at 0.25 ms steps; saturated, nonlinear and digital runs by \
+         RK4 at a step chosen from the eigenvalues of the loop: the 0.25 ms grid divided into \
+         the fewest equal parts that keep every pole within half of RK4's stability boundary \
+         (column \"step\"; `docs/control.md`). A run whose state runs away is stopped and its \
+         cause, physical or numerical, stated; its figures show it up to just before. \
+         Specification (docs/model.md §8, 1 % at 1.0 Hz): mean |position error| ≤ {SPEC_POSITION} \
+         rad and mean |velocity error| ≤ {SPEC_VELOCITY} rad/s on every joint. Noise seed \
+         {DEFAULT_SEED}.",
+        num(DEFAULT_DURATION)
+    )
+}
+
+/// The summary row of a run that diverged at `time` (s) of `cause`: the divergence, the
+/// step of the shortened run `sim` if there is one, the thesis's claim, the spec not met.
+fn diverged_row(run: &Run, sim: Option<&Simulation>, time: f64, cause: &Divergence) -> Vec<String> {
+    vec![
+        run.label.to_owned(),
+        format!("diverged at t = {time:.3} s"),
+        "—".into(),
+        "—".into(),
+        "—".into(),
+        "—".into(),
+        sim.map_or("—".into(), |s| step_label(&s.step)),
+        study::tracking::thesis_claim(run.scenario).to_owned(),
+        format!(
+            "**not met** ({})",
+            if cause.is_physical() {
+                "diverged, physical"
+            } else {
+                "diverged, numerical"
+            }
+        ),
+    ]
+}
+
+/// The summary row of a run that completed, and whether it met the 1 % spec: per joint
+/// the mean and maximum |position error| (rad) and mean |velocity error| (rad/s), the peak
+/// effort as a fraction of u_max, the largest saturated fraction of time (%), the step.
+fn metrics_row(ctx: &Context, run: &Run, sim: &Simulation) -> (Vec<String>, bool) {
+    let m = &sim.metrics;
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.2e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let usage = m
+        .peak_effort
+        .iter()
+        .zip(ctx.limits.u_max())
+        .map(|(p, u)| p / u)
+        .fold(0.0, f64::max);
+    let saturated = sim
+        .saturated_fraction
+        .iter()
+        .fold(0.0, |a: f64, &b| a.max(b));
+    let met = m
+        .mean_pos_err
+        .iter()
+        .zip(&m.mean_vel_err)
+        .all(|(p, v)| *p <= SPEC_POSITION && *v <= SPEC_VELOCITY);
+    let row = vec![
+        run.label.to_owned(),
+        list(&m.mean_pos_err),
+        list(&m.max_pos_err),
+        list(&m.mean_vel_err),
+        format!("{usage:.2}"),
+        format!("{:.0} %", 100.0 * saturated),
+        step_label(&sim.step),
+        study::tracking::thesis_claim(run.scenario).to_owned(),
+        if met {
+            "met".into()
+        } else {
+            "**not met**".into()
+        },
+    ];
+    (row, met)
+}
+
+/// The figure of each kind a tracking run writes, by file suffix, with what it shows.
+const TRACKING_FIGURES: [(&str, &str); 7] = [
+    (
+        "positions",
+        "desired (dashed) and actual (solid) joint angles, rad",
+    ),
+    (
+        "velocities",
+        "desired (dashed) and actual (solid) joint rates, rad/s",
+    ),
+    ("errors", "position and velocity errors, rad and rad/s"),
+    ("efforts", "total control efforts, N·m"),
+    ("feedback", "proportional and derivative efforts, N·m"),
+    (
+        "noise",
+        "measurement noise added to the sensors, rad and rad/s",
+    ),
+    ("disturbance", "input torque disturbance, N·m"),
+];
+
+/// The subsection of one run: its divergence (time in s and cause) if it diverged, and
+/// its figures of `files` (the CSV first), each with the thesis figure it reproduces.
+fn run_figures(
+    doc: &mut Document,
+    run: &Run,
+    files: &[PathBuf],
+    diverged: Option<&(f64, Divergence)>,
+) {
+    doc.heading(3, format!("Run: {}", run.label));
+    if let Some((time, cause)) = diverged {
+        doc.paragraph(format!(
+            "This run diverged at t = {time:.3} s: {cause}.{}",
+            if files.is_empty() {
+                " It diverged too early to plot."
+            } else {
+                " The figures show it up to just before."
+            }
+        ));
+    }
+    if files.is_empty() {
+        return;
+    }
+    let figures = study::tracking::thesis_figures(run.scenario);
+    let csv = file_name(&files[0]);
+    for file in &files[1..] {
+        let name = file_name(file);
+        let Some((k, (_, description))) = TRACKING_FIGURES
+            .iter()
+            .enumerate()
+            .find(|(_, (w, _))| name.ends_with(&format!("_{w}.png")))
+        else {
+            continue;
+        };
+        let reference = match (figures[k], run.plant) {
+            (Some(f), PlantKind::Linear) => format!("Fig. {f}"),
+            (Some(f), PlantKind::Nonlinear) => {
+                format!("Fig. {f} on the nonlinear plant (the thesis simulated model F)")
+            }
+            (None, _) => "No thesis counterpart".to_owned(),
+        };
+        doc.figure(
+            name.clone(),
+            format!("{reference}: {} — {description}.", run.label),
+            &[csv.as_str()],
+        );
+    }
+}
+
+/// The computed-torque finding: in how many of the runs the 1 % spec is met, and which.
+fn spec_finding(spec_met: &[(&str, bool)]) -> String {
     let met: Vec<&str> = spec_met
         .iter()
         .filter(|(_, m)| *m)
@@ -567,7 +637,7 @@ fn tracking_runs(
         .filter(|(_, m)| !*m)
         .map(|(l, _)| *l)
         .collect();
-    ctx.findings.push(format!(
+    format!(
         "Computed torque: the 1 % spec is met in {} of {} runs ({}); not met: {}.",
         met.len(),
         spec_met.len(),
@@ -581,8 +651,7 @@ fn tracking_runs(
         } else {
             failed.join("; ")
         }
-    ));
-    Ok(())
+    )
 }
 
 /// The three cells of one run of the sample-rate study: mean |e_q|, mean |e_v|, the 1 % spec.
