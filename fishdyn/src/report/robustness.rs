@@ -7,7 +7,8 @@ use super::document::{Document, Table};
 use super::file_name;
 use crate::error::CliError;
 use study::tracking::{SPEC_POSITION, SPEC_VELOCITY};
-use sweep::{Metrics, Perturbation, Settings, Shard, Study};
+use sweep::quantile::Quantiles;
+use sweep::{Metrics, Perturbation, Settings, Shard, Study, Summary, Sweep};
 
 /// Samples of the report's sweep (`fishdyn sweep` defaults to 1000; the report keeps its run
 /// time modest).
@@ -26,6 +27,61 @@ fn sci(v: f64) -> String {
 pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     section_of(ctx, doc, SAMPLES)
 }
+
+/// One of the two tracking errors the sweep's tables report.
+#[derive(Clone, Copy)]
+enum Measure {
+    /// The mean |position error| per joint, rad.
+    Position,
+    /// The mean |velocity error| per joint, rad/s.
+    Velocity,
+}
+
+impl Measure {
+    /// Its name in the text.
+    fn what(self) -> &'static str {
+        match self {
+            Measure::Position => "position",
+            Measure::Velocity => "velocity",
+        }
+    }
+
+    /// Its unit.
+    fn unit(self) -> &'static str {
+        match self {
+            Measure::Position => "rad",
+            Measure::Velocity => "rad/s",
+        }
+    }
+
+    /// The 1 % specification on every joint's mean |error|, in its unit.
+    fn spec(self) -> f64 {
+        match self {
+            Measure::Position => SPEC_POSITION,
+            Measure::Velocity => SPEC_VELOCITY,
+        }
+    }
+
+    /// The per-joint mean |error| of a run.
+    fn pick(self, m: &Metrics) -> &[f64] {
+        match self {
+            Measure::Position => &m.mean_pos_err,
+            Measure::Velocity => &m.mean_vel_err,
+        }
+    }
+
+    /// Its quantiles over the samples, if any sample completed.
+    fn quantiles(self, summary: &Summary) -> Option<&Quantiles> {
+        match self {
+            Measure::Position => summary.mean_pos_err_quantiles.as_ref(),
+            Measure::Velocity => summary.mean_vel_err_quantiles.as_ref(),
+        }
+    }
+}
+
+/// The thesis's two cases run through the sweep's loop: each label with its metrics, or
+/// why it failed.
+type Corners<'a> = Vec<(&'a str, Result<Metrics, String>)>;
 
 /// The subsection with a sweep of `samples` samples.
 fn section_of(ctx: &mut Context, doc: &mut Document, samples: u64) -> Result<(), CliError> {
@@ -50,118 +106,21 @@ fn section_of(ctx: &mut Context, doc: &mut Document, samples: u64) -> Result<(),
     let files = sweep.write(&ctx.dir)?;
     ctx.record(&files);
     // The thesis's two cases, as the corners of the cube (docs/sweep.md §1).
-    let corners: Vec<(&str, Result<Metrics, String>)> = CORNERS
+    let corners: Corners = CORNERS
         .into_iter()
         .map(|(label, f)| (label, study.run_factors(&Perturbation::thesis_case(n, f))))
         .collect();
-    doc.paragraph(format!(
-        "The thesis tested model error with two cases, every matrix of the controller's model \
-         25 % over and 25 % under the plant's (§3.6.2, the runs above). Here each of {} \
-         samples draws every physical parameter's error independently, uniform within ±{} % \
-         (per link its mass, inertia and centroid, and the five added-mass moments: {} \
-         parameters), designs the LQR gains and the feedforward table on the perturbed model \
-         and runs the closed loop on the true plant with the settings of the thesis's cases \
-         (linear plant, continuous controller, {} s from the desired state). A draw that is no \
-         physical model is drawn again (docs/sweep.md §1). The sweep is deterministic: seed \
-         {}, sample i drawn from (seed, i) alone, the same result at any thread count (`fishdyn \
-         sweep --samples {} --seed {}` reproduces it). The thesis's cases are the corners of \
-         the same cube with every mass, inertia and moment × {} or × {} and the centroids \
-         kept, run here through the sweep's own loop.",
-        summary.samples,
-        100.0 * settings.spread,
-        sweep.parameters.len(),
-        super::num(settings.seconds),
-        settings.seed,
-        settings.samples,
-        settings.seed,
-        CORNERS[0].1,
-        CORNERS[1].1,
-    ));
-    for (what, unit, spec, quantiles, pick) in [
-        (
-            "position",
-            "rad",
-            SPEC_POSITION,
-            &summary.mean_pos_err_quantiles,
-            (|m: &Metrics| m.mean_pos_err.clone()) as fn(&Metrics) -> Vec<f64>,
-        ),
-        (
-            "velocity",
-            "rad/s",
-            SPEC_VELOCITY,
-            &summary.mean_vel_err_quantiles,
-            |m: &Metrics| m.mean_vel_err.clone(),
-        ),
-    ] {
-        let Some(q) = quantiles else {
-            doc.paragraph(format!("No sample completed: no {what} quantiles."));
+    doc.paragraph(introduction(&settings, &sweep, &summary));
+    for measure in [Measure::Position, Measure::Velocity] {
+        let Some(q) = measure.quantiles(&summary) else {
+            doc.paragraph(format!(
+                "No sample completed: no {} quantiles.",
+                measure.what()
+            ));
             continue;
         };
-        let mut table = Table::new(
-            format!(
-                "Mean |{what} error| per joint ({unit}) over the {} samples (quantiles, \
-                 Hyndman and Fan's definition 7), beside the thesis's two ±25 % cases; the 1 % \
-                 specification is {spec} {unit}",
-                summary.samples
-            ),
-            &[
-                "joint",
-                "p50",
-                "p90",
-                "p99",
-                "max",
-                "model +25 % (thesis)",
-                "model −25 % (thesis)",
-            ],
-        );
-        for j in 0..n {
-            let mut row = vec![
-                format!("{}", j + 1),
-                sci(q.p50[j]),
-                sci(q.p90[j]),
-                sci(q.p99[j]),
-                sci(q.max[j]),
-            ];
-            for (_, corner) in &corners {
-                row.push(match corner {
-                    Ok(m) => sci(pick(m)[j]),
-                    Err(_) => "failed".into(),
-                });
-            }
-            table.row(row);
-        }
-        doc.table(table);
+        doc.table(quantile_table(measure, q, summary.samples, &corners, n));
     }
-    // Where the thesis's cases fall among the samples: the fraction of samples whose worst
-    // mean error (as a fraction of its specification) is at most the case's.
-    let ratios: Vec<f64> = sweep.records.iter().map(|r| r.spec_ratio()).collect();
-    let corner_text: Vec<String> = corners
-        .iter()
-        .map(|(label, m)| match m {
-            Ok(m) => {
-                let r = m.spec_ratio();
-                let below = ratios.iter().filter(|&&x| x <= r).count();
-                format!(
-                    "the {label} case's worst mean error is {r:.2} × its specification ({}), \
-                     at or above that of {:.0} % of the samples",
-                    if m.meets_spec() { "met" } else { "**not met**" },
-                    100.0 * below as f64 / ratios.len().max(1) as f64
-                )
-            }
-            Err(e) => format!("the {label} case failed: {e}"),
-        })
-        .collect();
-    let worst = summary.worst_sample.as_ref().map_or_else(
-        || "There is no worst sample".to_owned(),
-        |w| match (&w.spec_ratio, &w.failure) {
-            (Some(r), _) => format!(
-                "The worst sample, {}, reaches {r:.2} × the specification",
-                w.index
-            ),
-            (None, Some(f)) => format!("The worst sample, {}, failed ({f})", w.index),
-            (None, None) => format!("The worst sample is {}", w.index),
-        },
-    );
     let headline = format!(
         "{:.1} % of {} independent ±{} % draws meet the 1 % specification ({} failed)",
         100.0 * summary.fraction_meeting_spec,
@@ -174,8 +133,8 @@ fn section_of(ctx: &mut Context, doc: &mut Document, samples: u64) -> Result<(),
          thesis's cases, {}. The per-sample errors, factors and failures are in `{}`; the \
          whole sweep, mergeable with `fishdyn sweep merge`, in `{}`.",
         summary.rejected_draws,
-        worst,
-        corner_text.join("; "),
+        worst_sample(&summary),
+        corner_placement(&sweep, &corners).join("; "),
         file_name(&files[1]),
         file_name(&files[0]),
     ));
@@ -201,6 +160,119 @@ fn section_of(ctx: &mut Context, doc: &mut Document, samples: u64) -> Result<(),
             .join(" and ")
     ));
     Ok(())
+}
+
+/// The subsection's opening paragraph: the thesis's two cases, what each sample draws
+/// (spread in %), how it is run (duration in s), the seed, and the cube's corners.
+fn introduction(settings: &Settings, sweep: &Sweep, summary: &Summary) -> String {
+    format!(
+        "The thesis tested model error with two cases, every matrix of the controller's model \
+         25 % over and 25 % under the plant's (§3.6.2, the runs above). Here each of {} \
+         samples draws every physical parameter's error independently, uniform within ±{} % \
+         (per link its mass, inertia and centroid, and the five added-mass moments: {} \
+         parameters), designs the LQR gains and the feedforward table on the perturbed model \
+         and runs the closed loop on the true plant with the settings of the thesis's cases \
+         (linear plant, continuous controller, {} s from the desired state). A draw that is no \
+         physical model is drawn again (docs/sweep.md §1). The sweep is deterministic: seed \
+         {}, sample i drawn from (seed, i) alone, the same result at any thread count (`fishdyn \
+         sweep --samples {} --seed {}` reproduces it). The thesis's cases are the corners of \
+         the same cube with every mass, inertia and moment × {} or × {} and the centroids \
+         kept, run here through the sweep's own loop.",
+        summary.samples,
+        100.0 * settings.spread,
+        sweep.parameters.len(),
+        super::num(settings.seconds),
+        settings.seed,
+        settings.samples,
+        settings.seed,
+        CORNERS[0].1,
+        CORNERS[1].1,
+    )
+}
+
+/// Per joint of the `n`, the quantiles `q` of `measure`'s mean |error| over the `samples`
+/// samples (p50, p90, p99, max, in its unit), beside the thesis's two cases, `corners`.
+fn quantile_table(
+    measure: Measure,
+    q: &Quantiles,
+    samples: u64,
+    corners: &Corners,
+    n: usize,
+) -> Table {
+    let (what, unit, spec) = (measure.what(), measure.unit(), measure.spec());
+    let mut table = Table::new(
+        format!(
+            "Mean |{what} error| per joint ({unit}) over the {} samples (quantiles, \
+             Hyndman and Fan's definition 7), beside the thesis's two ±25 % cases; the 1 % \
+             specification is {spec} {unit}",
+            samples
+        ),
+        &[
+            "joint",
+            "p50",
+            "p90",
+            "p99",
+            "max",
+            "model +25 % (thesis)",
+            "model −25 % (thesis)",
+        ],
+    );
+    for j in 0..n {
+        let mut row = vec![
+            format!("{}", j + 1),
+            sci(q.p50[j]),
+            sci(q.p90[j]),
+            sci(q.p99[j]),
+            sci(q.max[j]),
+        ];
+        for (_, corner) in corners {
+            row.push(match corner {
+                Ok(m) => sci(measure.pick(m)[j]),
+                Err(_) => "failed".into(),
+            });
+        }
+        table.row(row);
+    }
+    table
+}
+
+/// Where the thesis's cases fall among the samples: for each, its worst mean error as a
+/// multiple of its specification, whether it meets it, and the percentage of samples whose
+/// worst is at most the case's; or why the case failed.
+fn corner_placement(sweep: &Sweep, corners: &Corners) -> Vec<String> {
+    let ratios: Vec<f64> = sweep.records.iter().map(|r| r.spec_ratio()).collect();
+    corners
+        .iter()
+        .map(|(label, m)| match m {
+            Ok(m) => {
+                let r = m.spec_ratio();
+                let below = ratios.iter().filter(|&&x| x <= r).count();
+                format!(
+                    "the {label} case's worst mean error is {r:.2} × its specification ({}), \
+                     at or above that of {:.0} % of the samples",
+                    if m.meets_spec() { "met" } else { "**not met**" },
+                    100.0 * below as f64 / ratios.len().max(1) as f64
+                )
+            }
+            Err(e) => format!("the {label} case failed: {e}"),
+        })
+        .collect()
+}
+
+/// The sweep's worst sample: its index and its worst mean error as a multiple of the
+/// specification, or how it failed.
+fn worst_sample(summary: &Summary) -> String {
+    summary.worst_sample.as_ref().map_or_else(
+        || "There is no worst sample".to_owned(),
+        |w| match (&w.spec_ratio, &w.failure) {
+            (Some(r), _) => format!(
+                "The worst sample, {}, reaches {r:.2} × the specification",
+                w.index
+            ),
+            (None, Some(f)) => format!("The worst sample, {}, failed ({f})", w.index),
+            (None, None) => format!("The worst sample is {}", w.index),
+        },
+    )
 }
 
 #[cfg(test)]
