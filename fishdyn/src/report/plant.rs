@@ -9,7 +9,7 @@ use control::actuator::THESIS_U_MAX_IN_LBF;
 use geometry::Vehicle;
 use geometry::units::{GPM, IN_LBF, INCH, LBF, MILLIAMPERE, PSI};
 use hydraulics::study::{AppendixC, THESIS_TABLE_C2};
-use hydraulics::{Instant, Plant, actuator_limits};
+use hydraulics::{ActuatorLimit, Instant, Plant, Summary, actuator_limits};
 use study::plant::feedforward;
 use swim::gait::JointTrajectory;
 
@@ -64,6 +64,21 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     let pressure = hydraulic.system_pressure;
     let limits = actuator_limits(&v, pressure)?;
     let thesis = n == THESIS_U_MAX_IN_LBF.len() && ctx.embedded;
+    doc.table(limits_table(&limits, pressure, thesis));
+    if ctx.limits.source() == control::actuator::LimitSource::Table {
+        doc.paragraph(
+            "The controller does not use these limits: the file's [actuators] torque_limit \
+             states the limits, and a stated limit wins over what the cylinders imply.",
+        );
+    }
+    let gait = along_the_gait(ctx, doc, &v)?;
+    appendix_c(ctx, doc, &v, &gait)
+}
+
+/// The actuator limits of the cylinders at the system pressure `pressure` (Pa), per joint:
+/// bore area (in²), lateral offset (in), u_max with the thesis's arm, the exact arm and on
+/// the annulus side (in·lbf), and beside docs/model.md §7's when `thesis`.
+fn limits_table(limits: &[ActuatorLimit], pressure: f64, thesis: bool) -> Table {
     let mut header = vec![
         "joint",
         "bore (in²)",
@@ -99,17 +114,15 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         }
         table.row(row);
     }
-    doc.table(table);
-    if ctx.limits.source() == control::actuator::LimitSource::Table {
-        doc.paragraph(
-            "The controller does not use these limits: the file's [actuators] torque_limit \
-             states the limits, and a stated limit wins over what the cylinders imply.",
-        );
-    }
+    table
+}
 
-    // The plant along the gait, driven by the computed-torque feedforward.
-    let plant = Plant::new(&v)?;
-    let history = feedforward(&v, GAIT_PERIODS, GAIT_SAMPLES)?;
+/// The "Along the gait" subsection: runs `v`'s plant on the computed-torque feedforward
+/// along its gait, renders the per-cylinder peaks and the over-supply flags, writes and
+/// shows Figs. C-1 to C-6 of the run; returns the run's summary.
+fn along_the_gait(ctx: &mut Context, doc: &mut Document, v: &Vehicle) -> Result<Summary, CliError> {
+    let plant = Plant::new(v)?;
+    let history = feedforward(v, GAIT_PERIODS, GAIT_SAMPLES)?;
     let run = plant.run(&history)?;
     let supply = plant.supply();
     doc.heading(3, "Along the gait");
@@ -124,28 +137,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         supply.max_current / MILLIAMPERE
     ));
     let s = &run.summary;
-    let mut table = Table::new(
-        "Per cylinder, along the gait",
-        &[
-            "cylinder",
-            "peak |flow| (gpm)",
-            "peak |I| (mA)",
-            "peak pressure (psi)",
-            "min valve drop (psi)",
-            "peak |F| (lbf)",
-        ],
-    );
-    for k in 0..plant.joints() {
-        table.row(vec![
-            format!("{}", k + 1),
-            format!("{:.4}", s.cylinder_flow_peak[k] / GPM),
-            format!("{:.2}", s.cylinder_current_peak[k] / MILLIAMPERE),
-            format!("{:.1}", s.cylinder_pressure_peak[k] / PSI),
-            format!("{:.1}", s.cylinder_valve_drop_min[k] / PSI),
-            format!("{:.1}", s.cylinder_force_peak[k] / LBF),
-        ]);
-    }
-    doc.table(table);
+    doc.table(cylinder_table(s, plant.joints()));
     let flagged = s.over_pressure_samples + s.over_current_samples > 0;
     doc.paragraph(if flagged {
         format!(
@@ -169,8 +161,46 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             &[csv.as_str()],
         );
     }
+    Ok(run.summary)
+}
 
-    // Appendix C: the thesis's own sizing study.
+/// Per cylinder of the `joints`, along the gait: peak |flow| (gpm), peak |current| (mA),
+/// peak pressure (psi), least valve drop (psi) and peak |force| (lbf).
+fn cylinder_table(s: &Summary, joints: usize) -> Table {
+    let mut table = Table::new(
+        "Per cylinder, along the gait",
+        &[
+            "cylinder",
+            "peak |flow| (gpm)",
+            "peak |I| (mA)",
+            "peak pressure (psi)",
+            "min valve drop (psi)",
+            "peak |F| (lbf)",
+        ],
+    );
+    for k in 0..joints {
+        table.row(vec![
+            format!("{}", k + 1),
+            format!("{:.4}", s.cylinder_flow_peak[k] / GPM),
+            format!("{:.2}", s.cylinder_current_peak[k] / MILLIAMPERE),
+            format!("{:.1}", s.cylinder_pressure_peak[k] / PSI),
+            format!("{:.1}", s.cylinder_valve_drop_min[k] / PSI),
+            format!("{:.1}", s.cylinder_force_peak[k] / LBF),
+        ]);
+    }
+    table
+}
+
+/// The Appendix C subsection: the thesis's own sizing study on `v`'s joint amplitudes (the
+/// VCUUV's when `v` has not four joints), its results against Table C.2, its figures, and
+/// the section's finding with the gait run's summary `gait`.
+fn appendix_c(
+    ctx: &mut Context,
+    doc: &mut Document,
+    v: &Vehicle,
+    gait: &Summary,
+) -> Result<(), CliError> {
+    let n = v.links.len();
     doc.heading(3, "The Appendix C sizing study, against Table C.2");
     let amplitudes = if n == 4 {
         ctx.trajectory.amplitudes().to_vec()
@@ -202,11 +232,35 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     ));
     let study = AppendixC::thesis(&amplitudes)?;
     let result = study.run()?;
+    let ours = result.table.entries();
+    doc.table(table_c2(&ours));
+    let efficiency = ours[6].1;
+    ctx.findings.push(format!(
+        "Hydraulics: Appendix C efficiency {:.1} % (Table C.2: 39 %), peak output power {:.1} W \
+         (23.5 W); along the default gait {} of {} instants exceed the supply.",
+        100.0 * efficiency,
+        ours[4].1,
+        gait.over_pressure_samples,
+        gait.samples
+    ));
+    let (figures, csv) = outputs(ctx, "appendix_c_", &result.instants, "Appendix C study")?;
+    for (file, caption) in figures.iter().zip(CAPTIONS) {
+        doc.figure(
+            file.clone(),
+            format!("{caption}; the Appendix C study."),
+            &[csv.as_str()],
+        );
+    }
+    Ok(())
+}
+
+/// Table C.2 beside this model's study, entry by entry (`ours`: key, value, unit), the
+/// average efficiency in %.
+fn table_c2(ours: &[(&str, f64, &str)]) -> Table {
     let mut table = Table::new(
         "Table C.2 (hydraulic plant final summary) and this model",
         &["quantity", "Table C.2", "this model", "difference"],
     );
-    let ours = result.table.entries();
     for ((key, a, unit), (_, b, _)) in ours.iter().zip(THESIS_TABLE_C2.entries()) {
         let (a, b, unit) = if *key == "efficiency_avg" {
             (100.0 * a, 100.0 * b, "%")
@@ -220,25 +274,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
             super::percent(a, b),
         ]);
     }
-    doc.table(table);
-    let efficiency = ours[6].1;
-    ctx.findings.push(format!(
-        "Hydraulics: Appendix C efficiency {:.1} % (Table C.2: 39 %), peak output power {:.1} W \
-         (23.5 W); along the default gait {} of {} instants exceed the supply.",
-        100.0 * efficiency,
-        ours[4].1,
-        s.over_pressure_samples,
-        s.samples
-    ));
-    let (figures, csv) = outputs(ctx, "appendix_c_", &result.instants, "Appendix C study")?;
-    for (file, caption) in figures.iter().zip(CAPTIONS) {
-        doc.figure(
-            file.clone(),
-            format!("{caption}; the Appendix C study."),
-            &[csv.as_str()],
-        );
-    }
-    Ok(())
+    table
 }
 
 #[cfg(test)]
