@@ -5,6 +5,7 @@ use super::document::{Document, Table};
 use super::{Context, matrix_table, num};
 use crate::error::CliError;
 use geometry::units::{DEGREE, INCH, LBM, LBM_IN2};
+use geometry::{Gait, Vehicle};
 use nalgebra::DMatrix;
 
 /// Table 2.2 of the thesis: per link mass (lbm), inertia (lbm·in²), length (in), centroid (in).
@@ -33,6 +34,15 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         v.gait.speed
     ));
     let thesis = n == TABLE_2_2.len() && ctx.embedded;
+    doc.table(links_table(v, thesis));
+    doc.table(gait_table(&v.gait));
+    model_matrices(ctx, doc);
+    open_loop_poles(ctx, doc)
+}
+
+/// The links in SI and the thesis's units: mass (kg, lbm), centroidal inertia (kg·m²,
+/// lbm·in²), length and centroid (m, in), beside Table 2.2 when `thesis`.
+fn links_table(v: &Vehicle, thesis: bool) -> Table {
     let mut header = vec![
         "link",
         "mass (kg)",
@@ -75,9 +85,11 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         }
         links.row(row);
     }
-    doc.table(links);
+    links
+}
 
-    let g = &v.gait;
+/// The gait's parameters (thesis Table 2.1) in SI and the thesis's units.
+fn gait_table(g: &Gait) -> Table {
     let mut gait = Table::new(
         "Gait (Barrett's carangiform motion, thesis Table 2.1, docs/model.md §3)",
         &["quantity", "value", "thesis units"],
@@ -122,8 +134,13 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     ] {
         gait.row(vec![q.to_owned(), value, thesis]);
     }
-    doc.table(gait);
+    gait
+}
 
+/// The model matrices of model F: H(0), Λ, Ω, E and M (n × n), and the state-space A and
+/// B of the linear model.
+fn model_matrices(ctx: &Context, doc: &mut Document) {
+    let n = ctx.vehicle.links.len();
     let mut h0 = vec![0.0; n * n];
     ctx.model.inertia(&vec![0.0; n], &mut h0);
     let (mut lambda, mut omega, mut e) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
@@ -166,6 +183,11 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         &derivatives,
         &inputs,
     ));
+}
+
+/// The open-loop poles of the linear model (rad/s) and, when any lies in the right
+/// half-plane, the paragraph and finding saying so.
+fn open_loop_poles(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     let poles = ctx.linear.open_loop_poles()?;
     let unstable: Vec<String> = poles
         .iter()
@@ -203,6 +225,7 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
 mod tests {
     use super::super::testing::{cell, context_of, printed, table, text, vcuuv};
     use super::*;
+    use geometry::{Gait, Vehicle};
     use nalgebra::DMatrix;
 
     /// H(0) of a straight chain, by hand: H_ij = Σ_{k ≥ max(i,j)} I_k + m_k (x_k − X_i)(x_k − X_j)
