@@ -87,71 +87,110 @@ pub fn figures_c1_to_c6(
         path: dir.display().to_string(),
         source,
     })?;
-    let t: Vec<f64> = instants.iter().map(|i| i.t).collect();
+    let figures = figures_of(instants, what);
+    let mut files = Vec::with_capacity(figures.len());
+    for (name, mut figure) in figures {
+        // A quantity undefined at every instant (current where every request exceeds the
+        // supply pressure) leaves its panel empty: drop the panel rather than draw nothing.
+        figure.panels.retain(|p| !p.series.is_empty());
+        let path = dir.join(format!("{prefix}{name}"));
+        figure.save_png(
+            &path,
+            FIGURE_SIZE.0,
+            crate::output::figure_height(&figure, FIGURE_SIZE.1),
+        )?;
+        files.push(path);
+    }
+    Ok(files)
+}
+
+/// Per joint, one line per stretch of constant chamber of the quantity `f` of each
+/// cylinder (in the unit `label` names): the chamber switch is a jump (Fig. C-2's "obvious
+/// nonlinearity"), drawn as a break rather than a steep segment.
+fn per_joint_panel(
+    instants: &[Instant],
+    label: &str,
+    f: &dyn Fn(&hydraulics::CylinderState) -> Option<f64>,
+) -> Panel {
     let n = instants.first().map_or(0, |i| i.cylinders.len());
-    // Per joint, one line per stretch of constant chamber: the chamber switch is a jump
-    // (Fig. C-2's "obvious nonlinearity"), drawn as a break rather than a steep segment.
-    let per_joint = |label: &str, f: &dyn Fn(&hydraulics::CylinderState) -> Option<f64>| {
-        let mut panel = Panel::new(label);
-        for k in 0..n {
-            let mut segments: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
-            let mut previous = None;
-            for i in instants {
-                let c = &i.cylinders[k];
-                match f(c) {
-                    Some(v) => {
-                        if previous != Some(c.chamber) {
-                            segments.push((Vec::new(), Vec::new()));
-                        }
-                        if let Some((xs, ys)) = segments.last_mut() {
-                            xs.push(i.t);
-                            ys.push(v);
-                        }
-                        previous = Some(c.chamber);
-                    }
-                    None => previous = None,
-                }
-            }
-            for (m, (xs, ys)) in segments.into_iter().enumerate() {
-                let legend = if m == 0 {
-                    format!("link {}", k + 1)
-                } else {
-                    String::new()
-                };
-                panel.push(Series::new(legend, xs, ys).joint(k + 1));
-            }
-        }
-        panel
-    };
-    // Totals, broken where the quantity is undefined (current at over-pressure instants).
-    let total = |label: &str, legend: &str, f: &dyn Fn(&Instant) -> Option<f64>| {
-        let mut panel = Panel::new(label);
-        let mut segment: (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
-        let flush = |segment: &mut (Vec<f64>, Vec<f64>), panel: &mut Panel| {
-            if !segment.0.is_empty() {
-                let name = if panel.series.is_empty() { legend } else { "" };
-                // Every piece in the palette's first colour, so the pieces read as one line.
-                let (xs, ys) = (
-                    std::mem::take(&mut segment.0),
-                    std::mem::take(&mut segment.1),
-                );
-                panel.push(Series::new(name, xs, ys).joint(1));
-            }
-        };
+    let mut panel = Panel::new(label);
+    for k in 0..n {
+        let mut segments: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
+        let mut previous = None;
         for i in instants {
-            match f(i) {
+            let c = &i.cylinders[k];
+            match f(c) {
                 Some(v) => {
-                    segment.0.push(i.t);
-                    segment.1.push(v);
+                    if previous != Some(c.chamber) {
+                        segments.push((Vec::new(), Vec::new()));
+                    }
+                    if let Some((xs, ys)) = segments.last_mut() {
+                        xs.push(i.t);
+                        ys.push(v);
+                    }
+                    previous = Some(c.chamber);
                 }
-                None => flush(&mut segment, &mut panel),
+                None => previous = None,
             }
         }
-        flush(&mut segment, &mut panel);
-        panel
+        for (m, (xs, ys)) in segments.into_iter().enumerate() {
+            let legend = if m == 0 {
+                format!("link {}", k + 1)
+            } else {
+                String::new()
+            };
+            panel.push(Series::new(legend, xs, ys).joint(k + 1));
+        }
+    }
+    panel
+}
+
+/// A total `f` of the plant at each instant (in the unit `label` names) as one line named
+/// `legend`, broken where the quantity is undefined (current at over-pressure instants).
+fn total_panel(
+    instants: &[Instant],
+    label: &str,
+    legend: &str,
+    f: &dyn Fn(&Instant) -> Option<f64>,
+) -> Panel {
+    let mut panel = Panel::new(label);
+    let mut segment: (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+    let flush = |segment: &mut (Vec<f64>, Vec<f64>), panel: &mut Panel| {
+        if !segment.0.is_empty() {
+            let name = if panel.series.is_empty() { legend } else { "" };
+            // Every piece in the palette's first colour, so the pieces read as one line.
+            let (xs, ys) = (
+                std::mem::take(&mut segment.0),
+                std::mem::take(&mut segment.1),
+            );
+            panel.push(Series::new(name, xs, ys).joint(1));
+        }
+    };
+    for i in instants {
+        match f(i) {
+            Some(v) => {
+                segment.0.push(i.t);
+                segment.1.push(v);
+            }
+            None => flush(&mut segment, &mut panel),
+        }
+    }
+    flush(&mut segment, &mut panel);
+    panel
+}
+
+/// Figs. C-1 to C-6 of a run's `instants`, each with its file name (without prefix);
+/// `what` names the run in the titles.
+fn figures_of(instants: &[Instant], what: &str) -> [(&'static str, Figure); 6] {
+    let t: Vec<f64> = instants.iter().map(|i| i.t).collect();
+    let per_joint = |label: &str, f: &dyn Fn(&hydraulics::CylinderState) -> Option<f64>| {
+        per_joint_panel(instants, label, f)
+    };
+    let total = |label: &str, legend: &str, f: &dyn Fn(&Instant) -> Option<f64>| {
+        total_panel(instants, label, legend, f)
     };
     let time = "time (s)";
-    let figures = [
+    [
         (
             "fig_c1_piston_displacement_velocity.png",
             Figure::new(
@@ -229,19 +268,5 @@ pub fn figures_c1_to_c6(
                 i.total_current.map(|c| c / MILLIAMPERE)
             })),
         ),
-    ];
-    let mut files = Vec::with_capacity(figures.len());
-    for (name, mut figure) in figures {
-        // A quantity undefined at every instant (current where every request exceeds the
-        // supply pressure) leaves its panel empty: drop the panel rather than draw nothing.
-        figure.panels.retain(|p| !p.series.is_empty());
-        let path = dir.join(format!("{prefix}{name}"));
-        figure.save_png(
-            &path,
-            FIGURE_SIZE.0,
-            crate::output::figure_height(&figure, FIGURE_SIZE.1),
-        )?;
-        files.push(path);
-    }
-    Ok(files)
+    ]
 }
