@@ -16,10 +16,22 @@ pub fn write_integrator_outputs(
     study: &IntegratorStudy,
     name: &str,
 ) -> Result<Vec<PathBuf>, CliError> {
-    use crate::files::tracking::{joints_figure, tracking_figure};
-    use crate::output::{joint_columns, output_dir, write_csv};
+    crate::output::output_dir(dir)?;
+    let mut files = write_step_response(dir, study, name)?;
+    files.extend(write_swimming_tracking(dir, study, name)?);
+    Ok(files)
+}
+
+/// Writes the step response into `dir`: `lqr_step.csv` (`t_s`, per joint `q{j}_rad`,
+/// `qd{j}_rad_s`, `q_reference{j}_rad`, `u{j}_Nm`) and `fig3-2_lqr_step.png`, the joint
+/// angles (rad) and actuator torques (N·m) of `name`; returns the two paths.
+fn write_step_response(
+    dir: &Path,
+    study: &IntegratorStudy,
+    name: &str,
+) -> Result<Vec<PathBuf>, CliError> {
+    use crate::output::{joint_columns, write_csv};
     use figures::{Figure, Panel, Series};
-    output_dir(dir)?;
     let n = study.step.joints;
     let mut files = Vec::new();
 
@@ -94,7 +106,21 @@ pub fn write_integrator_outputs(
     let path = dir.join("fig3-2_lqr_step.png");
     figure.save_png(&path, 1000, crate::output::figure_height(&figure, 700))?;
     files.push(path);
+    Ok(files)
+}
 
+/// Writes the tracking of the swimming command from rest into `dir`: `lqr_tracking.csv`
+/// and Figs. 3-3 to 3-6 of `name` (positions in rad, velocities in rad/s, efforts in N·m,
+/// errors); returns the five paths.
+fn write_swimming_tracking(
+    dir: &Path,
+    study: &IntegratorStudy,
+    name: &str,
+) -> Result<Vec<PathBuf>, CliError> {
+    use crate::files::tracking::{joints_figure, tracking_figure};
+    use crate::output::{joint_columns, write_csv};
+    let n = study.step.joints;
+    let mut files = Vec::new();
     let tr = &study.tracking;
     let mut header = vec!["t_s".to_owned()];
     header.extend(joint_columns("q", "_rad", n));
