@@ -46,6 +46,52 @@ impl GeometryArgs {
         v.require_real_lengths()?;
         Ok(v)
     }
+
+    /// Loads the vehicle for identification (`excite`, `identify`): as
+    /// [`GeometryArgs::load_for_water`], and refused when it states what the regressor does
+    /// not carry (docs/model.md §12: rigid links with centroids on their lines and the
+    /// elongated-body water): a lateral centroid, gravity, buoyancy, joint friction or
+    /// armature. A fit that ignored them would be a fit of another model, written to
+    /// `--out` as if it were this one.
+    pub fn load_for_identification(&self) -> Result<Vehicle, CliError> {
+        let v = self.load_for_water()?;
+        let file = self.path().map_or_else(
+            || "the embedded VCUUV".to_string(),
+            |p| p.display().to_string(),
+        );
+        let refuse = |what: String| CliError::Argument {
+            flag: "--geometry",
+            problem: format!(
+                "{file}: {what}, which the identification regressor does not carry \
+                 (docs/model.md §12 fits rigid links with centroids on their lines and the \
+                 elongated-body water); remove it to identify the rest"
+            ),
+        };
+        if let Some(k) = v.links.iter().position(|l| l.lateral_centroid != 0.0) {
+            return Err(refuse(format!(
+                "links[{k}].lateral_centroid = {} m is not zero",
+                v.links[k].lateral_centroid
+            )));
+        }
+        if v.environment.gravity != [0.0; 2] {
+            let [gx, gy] = v.environment.gravity;
+            return Err(refuse(format!(
+                "[environment] gravity = [{gx}, {gy}] m/s² is not zero"
+            )));
+        }
+        for (k, t) in v.environment.links.iter().enumerate() {
+            let stated = [
+                ("joint_damping", t.damping),
+                ("joint_friction", t.friction),
+                ("armature", t.armature),
+                ("displaced_volume", t.displaced_volume),
+            ];
+            if let Some((field, value)) = stated.into_iter().find(|(_, x)| *x != 0.0) {
+                return Err(refuse(format!("links[{k}].{field} = {value} is not zero")));
+            }
+        }
+        Ok(v)
+    }
 }
 
 /// Loads `path`, or the embedded VCUUV when none is given.

@@ -304,3 +304,55 @@ fn identify_refuses_bad_data_in_one_line() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A geometry that states what the regressor does not carry (gravity, joint friction) is
+/// refused by `excite` and `identify` in one line naming the file and the field, instead of
+/// being fitted as if those terms were absent.
+#[test]
+fn identification_refuses_terms_the_regressor_does_not_carry() {
+    let dir = temp_dir("loads");
+    let text = std::fs::read_to_string(servo()).unwrap();
+    let vertical = dir.join("vertical.toml");
+    std::fs::write(
+        &vertical,
+        format!("{text}\n[environment]\ngravity = [0.0, -9.80665]\n"),
+    )
+    .unwrap();
+    let damped = dir.join("damped.toml");
+    let mut lines: Vec<&str> = text.lines().collect();
+    let first = lines
+        .iter()
+        .position(|l| l.starts_with("[[links]]"))
+        .unwrap();
+    lines.insert(first + 1, "joint_damping = 0.05");
+    std::fs::write(&damped, lines.join("\n")).unwrap();
+    let data = dir.join("unused.csv");
+    std::fs::write(&data, "t,q1\n").unwrap();
+    for (file, field) in [
+        (&vertical, "gravity = [0, -9.80665]"),
+        (&damped, "links[0].joint_damping = 0.05"),
+    ] {
+        let g = file.to_str().unwrap();
+        let name = file.file_name().unwrap().to_str().unwrap();
+        fails_with(
+            &fishdyn(&[
+                "identify",
+                "--geometry",
+                g,
+                "--data",
+                data.to_str().unwrap(),
+            ]),
+            &[name, field, "regressor does not carry"],
+        );
+        fails_with(
+            &fishdyn(&[
+                "excite",
+                "--geometry",
+                g,
+                "--out",
+                dir.join("x.csv").to_str().unwrap(),
+            ]),
+            &[name, field, "regressor does not carry"],
+        );
+    }
+}

@@ -46,7 +46,7 @@ pub struct Args {
 
 /// Runs `fishdyn excite`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let v = args.geometry.load_for_water()?;
+    let v = args.geometry.load_for_identification()?;
     let n = v.links.len();
     if !(args.rate.is_finite() && args.rate > 0.0) || args.periods == 0 {
         return Err(CliError::Argument {

@@ -47,7 +47,7 @@ pub struct Args {
 
 /// Runs `fishdyn identify`.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let v = args.geometry.load_for_water()?;
+    let v = args.geometry.load_for_identification()?;
     if let Some(u) = args.speed
         && !(u.is_finite() && u >= 0.0)
     {
