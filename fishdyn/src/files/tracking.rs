@@ -93,9 +93,28 @@ pub fn write_outputs(
     sim: &Simulation,
 ) -> Result<Vec<PathBuf>, CliError> {
     output_dir(dir)?;
+    let csv_path = dir.join(format!("{stem}.csv"));
+    write_run_csv(&csv_path, sim)?;
+    let mut files = vec![csv_path];
+    let figures = run_figures(scenario, plant, sim);
+    for (what, fig) in figures {
+        let path = dir.join(format!("{stem}_{what}.png"));
+        fig.save_png(
+            &path,
+            FIGURE_SIZE.0,
+            crate::output::figure_height(&fig, FIGURE_SIZE.1),
+        )?;
+        files.push(path);
+    }
+    Ok(files)
+}
+
+/// Writes the run's trace at `path` as CSV: `t_s`, then per signal one column per joint
+/// (angles in rad, rates in rad/s, efforts, noise and disturbance in N·m or their sensor's
+/// unit), as the module docs list them.
+fn write_run_csv(path: &Path, sim: &Simulation) -> Result<(), CliError> {
     let tr = &sim.trace;
     let n = tr.joints;
-    let name = scenario.name();
     let signals: [(&[f64], &str, &str); 11] = [
         (&tr.q, "q", "_rad"),
         (&tr.qd, "qd", "_rad_s"),
@@ -122,10 +141,16 @@ pub fn write_outputs(
             row
         })
         .collect();
-    let csv_path = dir.join(format!("{stem}.csv"));
-    write_csv(&csv_path, &header, &rows)?;
-    let mut files = vec![csv_path];
+    write_csv(path, &header, &rows)
+}
 
+/// The run's figures, each with its file suffix: positions (rad), velocities (rad/s),
+/// errors, efforts and feedback (N·m), and noise and disturbance when the run has them,
+/// titled with the thesis figure of `scenario` on the `plant` plant.
+fn run_figures(scenario: Scenario, plant: &str, sim: &Simulation) -> Vec<(&'static str, Figure)> {
+    let tr = &sim.trace;
+    let n = tr.joints;
+    let name = scenario.name();
     let figs = thesis_figures(scenario);
     let context = format!("computed torque, {name}, {plant} plant");
     let pos_err: Vec<f64> = tr.q_desired.iter().zip(&tr.q).map(|(d, a)| d - a).collect();
@@ -226,14 +251,5 @@ pub fn write_outputs(
             ),
         ));
     }
-    for (what, fig) in figures {
-        let path = dir.join(format!("{stem}_{what}.png"));
-        fig.save_png(
-            &path,
-            FIGURE_SIZE.0,
-            crate::output::figure_height(&fig, FIGURE_SIZE.1),
-        )?;
-        files.push(path);
-    }
-    Ok(files)
+    figures
 }
