@@ -605,6 +605,19 @@ pub fn markdown(r: &Results, figure: &str) -> String {
     let mut s = String::new();
     let w = &mut s;
     // Writing to a String cannot fail.
+    introduction(w, r);
+    vcuuv_section(w, r);
+    batched_section(w, r);
+    field_section(w, r);
+    growth_section(w, r, figure);
+    loop_model_section(w, r);
+    listing_section(w, r);
+    linalg_section(w, r);
+    s
+}
+
+/// The title, how the report was made and the machine it was measured on.
+fn introduction(w: &mut String, r: &Results) {
     let _ = writeln!(w, "# Performance\n");
     let _ = writeln!(
         w,
@@ -618,6 +631,11 @@ pub fn markdown(r: &Results, figure: &str) -> String {
         r.machine.cores,
         target_features()
     );
+}
+
+/// The VCUUV's per-call times: generated, CRBA/RNEA baseline and symbolic evaluator, and
+/// their ratios; H + c as two calls.
+fn vcuuv_section(w: &mut String, r: &Results) {
     let _ = writeln!(w, "## VCUUV (4 links), per call\n");
     let _ = writeln!(
         w,
@@ -644,7 +662,11 @@ pub fn markdown(r: &Results, figure: &str) -> String {
          library computes c by the RNEA, not C).\n",
         time(r.hc_separate)
     );
-    batched_section(w, r);
+}
+
+/// "Against the field": the generated H + c and forward dynamics against the two SymPy C
+/// references and the 1.5× bar.
+fn field_section(w: &mut String, r: &Results) {
     let get = |g: &str| {
         r.vcuuv
             .iter()
@@ -701,6 +723,11 @@ pub fn markdown(r: &Results, figure: &str) -> String {
         verdict(hc, target),
         verdict(fd, Some(TARGET_FD_NS))
     );
+}
+
+/// Growth with link count: derivation and emission times, operation counts, and generated
+/// against baseline times of H + c and forward dynamics; `figure` is the growth plot.
+fn growth_section(w: &mut String, r: &Results, figure: &str) {
     let _ = writeln!(w, "\n## Growth with link count (run-time parameters)\n");
     let _ = writeln!(w, "![growth]({figure})\n");
     let _ = writeln!(
@@ -730,7 +757,10 @@ pub fn markdown(r: &Results, figure: &str) -> String {
         "\nOperation counts are of the emitted code as `codegen` reports them (a `sin_cos` \
          counts as two trig evaluations).\n"
     );
-    loop_model_section(w, r);
+}
+
+/// Printing the derivation: the times of `fishdyn derive`'s listings and their sizes (MB).
+fn listing_section(w: &mut String, r: &Results) {
     let _ = writeln!(
         w,
         "## Printing the derivation (`fishdyn derive --links N`)\n"
@@ -761,6 +791,10 @@ pub fn markdown(r: &Results, figure: &str) -> String {
          (`benches/derive.rs`); the last two columns are the sizes of the listings. The \
          derivations run in one process, so the symbolic store's memo tables are warm.\n"
     );
+}
+
+/// Linear algebra: nalgebra (fixed and dynamic size) against faer, and the Riccati solve.
+fn linalg_section(w: &mut String, r: &Results) {
     let _ = writeln!(w, "## Linear algebra: nalgebra versus faer\n");
     let _ = writeln!(
         w,
@@ -786,7 +820,6 @@ pub fn markdown(r: &Results, figure: &str) -> String {
          nalgebra, validation + sign function + Newton refinement + verification): {}.",
         time(r.care)
     );
-    s
 }
 
 /// The batched (`_x8`) table: per state, scalar and batched, and the goals.
