@@ -69,7 +69,7 @@ fn link() -> impl Strategy<Value = Link> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").map_or(16, |v| v.parse().expect("PROPTEST_CASES is a number of cases")), ..ProptestConfig::default() })]
 
     #[test]
     fn runtime_derivatives_agree_with_the_reference(

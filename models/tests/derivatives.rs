@@ -142,7 +142,7 @@ fn check(n: usize, seed: &[f64], state: &[f64]) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").map_or(24, |v| v.parse().expect("PROPTEST_CASES is a number of cases")), ..ProptestConfig::default() })]
 
     #[test]
     fn three_derivations_agree(

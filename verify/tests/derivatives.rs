@@ -608,7 +608,7 @@ fn well_conditioned(case: &Case, s: &State) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(verify::strategies::config(48))]
 
     /// The generated modules' rigid derivatives equal the dual RNEA's (1–8 links).
     #[test]

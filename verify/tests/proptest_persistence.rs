@@ -113,3 +113,50 @@ fn every_regression_file_sits_beside_its_property_tests() {
         );
     }
 }
+
+/// Every `proptest!` configuration in the workspace reads `PROPTEST_CASES` (so that CI can
+/// raise all of them at once): a count written into the code, `cases: 24` or
+/// `with_cases(24)`, would override the environment.
+#[test]
+fn no_property_test_fixes_its_case_count() {
+    let mut all = Vec::new();
+    files(&workspace(), &mut all);
+    let this = Path::new(file!()).file_name().unwrap();
+    let fixed = |text: &str| {
+        text.lines().any(|line| {
+            let digits_after = |key: &str| {
+                line.find(key).is_some_and(|at| {
+                    line[at + key.len()..]
+                        .trim_start()
+                        .starts_with(|c: char| c.is_ascii_digit())
+                })
+            };
+            line.contains("proptest_config")
+                && (digits_after("cases:") || digits_after("with_cases("))
+        })
+    };
+    // The detector itself: a fixed count is found, the environment-reading forms are not.
+    assert!(fixed(
+        "#![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]"
+    ));
+    assert!(fixed("#![proptest_config(ProptestConfig::with_cases(48))]"));
+    assert!(!fixed(
+        "#![proptest_config(verify::strategies::config(48))]"
+    ));
+    assert!(!fixed(
+        "#![proptest_config(ProptestConfig { cases: std::env::var(\"PROPTEST_CASES\").map_or(24, |v| v.parse().unwrap()), ..ProptestConfig::default() })]"
+    ));
+    let sources: Vec<&PathBuf> = all
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "rs") && p.file_name().unwrap() != this)
+        .collect();
+    assert!(sources.len() > 50, "walked only {} files", sources.len());
+    for path in sources {
+        let text = fs::read_to_string(path).unwrap_or_default();
+        assert!(
+            !fixed(&text),
+            "{} fixes a property test's case count",
+            path.display()
+        );
+    }
+}
