@@ -225,7 +225,6 @@ fn open_loop_poles(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError
 mod tests {
     use super::super::testing::{cell, context_of, printed, table, text, vcuuv};
     use super::*;
-    use geometry::{Gait, Vehicle};
     use nalgebra::DMatrix;
 
     /// H(0) of a straight chain, by hand: H_ij = Σ_{k ≥ max(i,j)} I_k + m_k (x_k − X_i)(x_k − X_j)
