@@ -529,32 +529,11 @@ impl Context<'_> {
 
         // 5. The last link's length when no tip frame or option gives it: the furthest
         //    reach of its shapes along the chain, else a placeholder.
-        let mut tip = match (&walk.tip, options.tip_length) {
-            (Some(tip), None) => Tip::Frame {
-                joint: tip.joint.name.clone(),
-                link: tip.link.name.clone(),
-            },
-            (unused, Some(_)) => Tip::Length {
-                unused_frame: unused.as_ref().map(|t| t.link.name.clone()),
-            },
-            (None, None) => Tip::Placeholder,
-        };
-        let mut last_length = options.tip_length;
-        if tip == Tip::Placeholder {
-            let end = plane.joint1.coords + joints[last];
-            if let Some((distance, link, shape)) =
-                self.farthest_shape(&moving[last], &end, &direction)?
-                && distance > 0.0
-            {
-                last_length = Some(distance);
-                tip = Tip::Shape { link, shape };
-            }
-        }
-        if tip == Tip::Placeholder {
-            let c = along(&plane.project(&masses[last].centroid), &direction)
-                - along(&joints[last], &direction);
-            last_length = Some(self.placeholder_length(&moving[last], c, &joints, &direction)?);
-        }
+        let end = plane.joint1.coords + joints[last];
+        let centroid = along(&plane.project(&masses[last].centroid), &direction)
+            - along(&joints[last], &direction);
+        let (tip, last_length) =
+            self.last_tip(walk, options, &end, centroid, &joints, &direction)?;
 
         // 6. The chain's length in the plane (path length), the scale of the offsets.
         let mut scale: f64 = joints.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
@@ -566,17 +545,16 @@ impl Context<'_> {
 
         // 7. Joints and the tip frame on the line, each beyond the one before: the
         //    lengths. A tip given as a length is the last link's length.
-        let distal: Vec<Option<(&str, Vector3<f64>)>> = (0..moving.len())
-            .map(|i| {
-                if i < last {
-                    Some((moving[i + 1].joint.name.as_str(), joints[i + 1]))
-                } else {
-                    tip_frame
-                        .as_ref()
-                        .map(|(tip, p)| (tip.joint.name.as_str(), *p))
-                }
-            })
-            .collect();
+        let distal = |i: usize| {
+            if i < last {
+                Some((moving[i + 1].joint.name.as_str(), joints[i + 1]))
+            } else {
+                tip_frame
+                    .as_ref()
+                    .map(|(tip, p)| (tip.joint.name.as_str(), *p))
+            }
+        };
+        let distal: Vec<_> = (0..moving.len()).map(distal).collect();
         let lengths = self.lengths(
             moving,
             &joints,
@@ -593,15 +571,7 @@ impl Context<'_> {
             .enumerate()
             .map(|(i, (m, mass))| {
                 let c = plane.project(&mass.centroid) - joints[i];
-                let centroid = along(&c, &direction);
-                let lateral = c.dot(&across_axis);
-                // Rotations by rounded angles leave offsets of order 1e-16 of the chain's
-                // length where the file states none; below 1e-12 of it an offset is zero.
-                let lateral = if lateral.abs() <= 1e-12 * scale {
-                    0.0
-                } else {
-                    lateral
-                };
+                let (centroid, lateral) = centroid_on_line(&c, &direction, &across_axis, scale);
                 planar_link(m, mass, reversed[i], lengths[i], centroid, lateral)
             })
             .collect();
@@ -678,6 +648,45 @@ impl Context<'_> {
                 Ok(centroid.normalize())
             }
         }
+    }
+
+    /// What marks the last link's far end, and its length (m) when no tip frame does: the
+    /// tip frame, `--tip-length`, the furthest reach of the shapes of the last link beyond
+    /// its joint at `end` (root frame) along `direction`, or else a placeholder length from
+    /// its centroid's distance `centroid` (m) beyond its joint or the other links' lengths
+    /// (`joints`: the joints relative to joint 1, in the plane).
+    fn last_tip(
+        &self,
+        walk: &Walk<'_>,
+        options: &Options,
+        end: &Vector3<f64>,
+        centroid: f64,
+        joints: &[Vector3<f64>],
+        direction: &Vector3<f64>,
+    ) -> Result<(Tip, Option<f64>), ImportError> {
+        let last = &walk.moving[walk.moving.len() - 1];
+        let mut tip = match (&walk.tip, options.tip_length) {
+            (Some(tip), None) => Tip::Frame {
+                joint: tip.joint.name.clone(),
+                link: tip.link.name.clone(),
+            },
+            (unused, Some(_)) => Tip::Length {
+                unused_frame: unused.as_ref().map(|t| t.link.name.clone()),
+            },
+            (None, None) => Tip::Placeholder,
+        };
+        let mut last_length = options.tip_length;
+        if tip == Tip::Placeholder
+            && let Some((distance, link, shape)) = self.farthest_shape(last, end, direction)?
+            && distance > 0.0
+        {
+            last_length = Some(distance);
+            tip = Tip::Shape { link, shape };
+        }
+        if tip == Tip::Placeholder {
+            last_length = Some(self.placeholder_length(last, centroid, joints, direction)?);
+        }
+        Ok((tip, last_length))
     }
 
     /// The furthest reach along `direction` of the `<visual>` and `<collision>` shapes of
@@ -815,6 +824,26 @@ fn along(v: &Vector3<f64>, direction: &Vector3<f64>) -> f64 {
 /// The distance of `v` from the chain's line through joint 1 along `direction`, m.
 fn off(v: &Vector3<f64>, direction: &Vector3<f64>) -> f64 {
     (v - direction * along(v, direction)).norm()
+}
+
+/// A centroid `c` relative to its link's joint (in the plane, m) as its coordinates along
+/// the chain's `direction` and across it along `across`, m. Rotations by rounded angles
+/// leave offsets of order 1e-16 of the chain's length `scale` where the file states none;
+/// below 1e-12 of it an offset is zero.
+fn centroid_on_line(
+    c: &Vector3<f64>,
+    direction: &Vector3<f64>,
+    across: &Vector3<f64>,
+    scale: f64,
+) -> (f64, f64) {
+    let centroid = along(c, direction);
+    let lateral = c.dot(across);
+    let lateral = if lateral.abs() <= 1e-12 * scale {
+        0.0
+    } else {
+        lateral
+    };
+    (centroid, lateral)
 }
 
 /// The planar link of the moving joint and link `m`: its reduced `mass`, whether its
