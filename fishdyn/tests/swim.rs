@@ -31,14 +31,31 @@ fn vacuum_conserves_momentum() {
     assert_eq!(v["files"].as_array().unwrap().len(), 0);
 }
 
-/// In water the momentum key is absent (not a vacuum run) and the speed is in the judged range.
+/// In water the momentum key is absent (not a vacuum run), and the JSON reports the library's
+/// run exactly: the same speed and torques as `freeswim::swimming::swim` with the same
+/// settings. Whether that speed is right is `freeswim/tests/thrust_balance.rs`'s question
+/// (Lighthill's thrust against the drag).
 #[test]
 fn water_swims_forward() {
     let v = json(&["--duration", "8"]);
     assert!(v.get("momentum_drift_relative").is_none());
-    let bl = v["speed_body_lengths_per_s"].as_f64().unwrap();
-    assert!(bl > 0.2 && bl < 3.0, "{bl}");
-    assert_eq!(v["torque_peak_n_m"].as_array().unwrap().len(), 4);
+    let vcuuv = geometry::Vehicle::vcuuv();
+    let mut settings = freeswim::swimming::Settings::of_vehicle(&vcuuv, freeswim::Medium::Water);
+    settings.duration = 8.0;
+    let run = freeswim::swimming::swim(&vcuuv, &settings).unwrap().summary;
+    assert_eq!(v["speed_m_s"].as_f64().unwrap(), run.speed);
+    assert_eq!(
+        v["speed_body_lengths_per_s"].as_f64().unwrap(),
+        run.speed_body_lengths
+    );
+    assert!(run.speed > 0.0);
+    let peaks: Vec<f64> = v["torque_peak_n_m"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(peaks, run.peak_torque);
 }
 
 /// The CSV and four figures land in --out.

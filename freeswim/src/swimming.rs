@@ -20,7 +20,7 @@ use dynamics::integrate::{RK4_WORK, rk4_step};
 use geometry::Vehicle;
 use swim::gait::JointTrajectory;
 
-use crate::{FreeSwimError, Medium, Swimmer};
+use crate::{FreeSwimError, JointTerms, Medium, Swimmer};
 
 /// Bandwidth of the tail-bias filter, Hz.
 pub const BIAS_BANDWIDTH_HZ: f64 = 0.5;
@@ -35,6 +35,13 @@ pub const HEADING_KI: f64 = 0.3;
 /// Below this mean turn rate, rad/s (0.057 °/s, a radius beyond 1 km at 1 m/s), the path
 /// is reported straight (no radius).
 pub const NOT_TURNING: f64 = 1e-3;
+/// Default run length, s: long enough for the forward speed to settle from the gait's U.
+/// The surge settles with the time constant M U / (2 D) of the drag D ∝ U² on the whole mass
+/// M (about 18 s for the calibrated VCUUV, 173 kg at 0.99 m/s against 4.65 N), so from the
+/// gait's 1.57 m/s the second half of a 120 s run is within 0.1 % of the speed a 240 s run
+/// reaches; a 20 s run was still 16 % fast (docs/model.md §11.5, tested by Lighthill's
+/// thrust–drag balance in `freeswim/tests/thrust_balance.rs`).
+pub const DEFAULT_DURATION: f64 = 120.0;
 /// RK4 steps per gait period.
 pub const STEPS_PER_PERIOD: usize = 400;
 /// Recorded samples per gait period.
@@ -68,22 +75,27 @@ pub struct Settings {
     /// Initial forward speed of the base, m/s (≥ 0): the file's gait speed in water (the
     /// thesis's U, a fast start; the steady state does not depend on it), 0 in vacuum.
     pub initial_speed: f64,
+    /// How the water's momentum flux across the joints' kinks enters (docs/model.md §11.3):
+    /// [`JointTerms::Kept`] by default; [`JointTerms::Dropped`] is the thesis's treatment.
+    pub joint_terms: JointTerms,
 }
 
 impl Settings {
-    /// The default run of `vehicle`: its gait frequency, no bias, 20 s, initial speed U in
-    /// water and 0 in vacuum.
+    /// The default run of `vehicle`: its gait frequency, no bias, [`DEFAULT_DURATION`]
+    /// (120 s), initial speed U in
+    /// water and 0 in vacuum, the joints' kink flux kept.
     #[must_use]
     pub fn of_vehicle(vehicle: &Vehicle, medium: Medium) -> Self {
         Self {
             frequency: vehicle.gait.frequency,
             steering: Steering::Bias(0.0),
-            duration: 20.0,
+            duration: DEFAULT_DURATION,
             medium,
             initial_speed: match medium {
                 Medium::Vacuum => 0.0,
                 Medium::Water => vehicle.gait.speed,
             },
+            joint_terms: JointTerms::Kept,
         }
     }
 }
@@ -329,7 +341,7 @@ pub fn swim(vehicle: &Vehicle, settings: &Settings) -> Result<Outcome, FreeSwimE
             check("heading step time", at, at >= 0.0, "non-negative (s)")?;
         }
     }
-    let swimmer = Swimmer::new(vehicle, settings.medium)?;
+    let swimmer = Swimmer::new(vehicle, settings.medium)?.with_joint_terms(settings.joint_terms);
     let mut gait_params = vehicle.gait.clone();
     gait_params.frequency = frequency;
     let gait = JointTrajectory::from_gait(&vehicle.links, &gait_params)?;

@@ -4,19 +4,17 @@ use freeswim::Medium;
 use freeswim::swimming::{Settings, Steering, swim};
 use geometry::Vehicle;
 
-/// The VCUUV gait drives the body forward at a speed between 0.2 and 3 body lengths/s, straight
-/// (no mean turn without a bias), with the forebody recoiling in yaw and sway.
+/// The VCUUV gait drives the body forward, straight (no mean turn without a bias), with the
+/// forebody recoiling in yaw and sway. How fast is `thrust_balance.rs`'s question: there the
+/// speed is held to Lighthill's thrust against the drag, to 0.5 %.
 #[test]
 fn the_gait_swims_forward_and_straight() {
     let v = Vehicle::vcuuv();
     let s = Settings::of_vehicle(&v, Medium::Water);
     let o = swim(&v, &s).unwrap();
     let m = &o.summary;
-    assert!(
-        m.speed_body_lengths > 0.2 && m.speed_body_lengths < 3.0,
-        "{} BL/s",
-        m.speed_body_lengths
-    );
+    assert!(m.speed > 0.0, "{} m/s", m.speed);
+    assert_eq!(m.speed_body_lengths, m.speed / v.gait.body_length);
     assert!(
         m.turn_rate.to_degrees().abs() < 0.5,
         "{}",
@@ -26,8 +24,8 @@ fn the_gait_swims_forward_and_straight() {
 }
 
 /// A tail bias of +10° and one of −10° turn the vehicle opposite ways, each between 5 and
-/// 150 °/s, at the as-printed reading the band was set for (8.3 °/s there; the calibrated
-/// default turns at 3.7 °/s, docs/model.md §11.7).
+/// 150 °/s, at the as-printed reading the band was set for (8.4 °/s there; the calibrated
+/// default turns at 3.2 °/s, docs/model.md §11.7).
 #[test]
 fn opposite_biases_turn_opposite_ways() {
     let v = Vehicle::vcuuv_as_printed();

@@ -56,7 +56,7 @@ pub struct Args {
     #[arg(
         long,
         value_name = "S",
-        default_value_t = 20.0,
+        default_value_t = freeswim::swimming::DEFAULT_DURATION,
         allow_hyphen_values = true
     )]
     pub duration: f64,
