@@ -160,3 +160,70 @@ impl Recorder {
         (metrics, share, self.trace)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Work buffers of 2 joints with the desired state `q_d`, `qd_d` and torque `u`.
+    fn work(q_d: [f64; 2], qd_d: [f64; 2], u: [f64; 2]) -> Work {
+        let mut w = Work::new(2);
+        w.q_d.copy_from_slice(&q_d);
+        w.qd_d.copy_from_slice(&qd_d);
+        w.u.copy_from_slice(&u);
+        w
+    }
+
+    #[test]
+    fn metrics_average_over_their_window_only() {
+        // Samples every 2 steps from t = 1 s, at h = 0.5 s: steps 2, 4, 6 (t = 1, 2, 3 s).
+        let mut r = Recorder::new(2, 2, 1.0, 1, 6);
+        let x = [0.0, 0.0, 0.0, 0.0];
+        for s in 0..=6 {
+            let t = s as f64 * 0.5;
+            let e = t; // the position error grows with time on joint 1
+            r.metrics(s, t, 0.5, &x, &work([e, -0.5], [2.0 * e, 0.0], [t, -3.0]));
+        }
+        let (m, _, _) = r.finish(3.0, 6);
+        assert_eq!((m.window_start, m.window_end), (1.0, 3.0));
+        assert_eq!(m.mean_pos_err, vec![2.0, 0.5]); // (1 + 2 + 3) / 3
+        assert_eq!(m.max_pos_err, vec![3.0, 0.5]);
+        assert_eq!(m.mean_vel_err, vec![4.0, 0.0]);
+        assert_eq!(m.max_vel_err, vec![6.0, 0.0]);
+        assert_eq!(m.peak_effort, vec![3.0, 3.0]);
+    }
+
+    #[test]
+    fn clamped_steps_are_counted_per_joint() {
+        let mut r = Recorder::new(2, 1, 0.0, 1, 3);
+        for mask in [0b01, 0b11, 0b00, 0b01] {
+            r.clamped(mask);
+        }
+        // Joint 1 clamped at 3 of the 4 steps, joint 2 at 1.
+        assert_eq!(r.clamped_share(4), vec![0.75, 0.25]);
+        let (_, share, _) = r.finish(1.0, 3);
+        assert_eq!(share, vec![0.75, 0.25]);
+    }
+
+    #[test]
+    fn records_are_row_major_per_sample() {
+        let mut r = Recorder::new(2, 1, 0.0, 2, 4);
+        assert!(r.records(0) && !r.records(1) && r.records(2));
+        let x = [0.1, 0.2, 0.3, 0.4];
+        let w = work([1.0, 2.0], [3.0, 4.0], [5.0, 6.0]);
+        r.record_state(0.0, &x, &w);
+        r.record_parts(
+            [&[7.0, 8.0], &[9.0, 10.0], &[11.0, 12.0]],
+            [&[0.0, 0.5], &[1.0, 1.5]],
+        );
+        let (_, _, trace) = r.finish(1.0, 4);
+        assert_eq!(trace.len(), 1);
+        assert_eq!(trace.q, vec![0.1, 0.2]);
+        assert_eq!(trace.qd, vec![0.3, 0.4]);
+        assert_eq!(trace.q_desired, vec![1.0, 2.0]);
+        assert_eq!(trace.effort, vec![5.0, 6.0]);
+        assert_eq!(trace.derivative, vec![11.0, 12.0]);
+        assert_eq!(trace.velocity_noise, vec![1.0, 1.5]);
+        assert_eq!(trace.column(&trace.proportional, 1), vec![10.0]);
+    }
+}

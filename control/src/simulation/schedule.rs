@@ -189,3 +189,125 @@ fn non_negative(value: f64, field: &'static str) -> Result<f64, SimulationError>
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulation::{DEFAULT_STEP, DIGITAL_RATE, Quantizer, TorqueDisturbance};
+
+    fn field_of(e: SimulationError) -> &'static str {
+        match e {
+            SimulationError::InvalidSetting { field, .. } => field,
+            other => panic!("not an invalid setting: {other}"),
+        }
+    }
+
+    #[test]
+    fn the_nominal_run_counts_its_steps_on_the_grid() {
+        let config = SimulationConfig::nominal();
+        let s = Schedule::of(&config, 4).unwrap();
+        assert_eq!(s.grid, DEFAULT_STEP);
+        // 5 s at 0.25 ms, a record every 2.5 ms.
+        assert_eq!(s.grid_steps, 20_000);
+        assert_eq!(s.record_every, 10);
+        assert_eq!(s.duration, 5.0);
+        assert_eq!((s.sample_every, s.noise_every), (None, None));
+        // Refined into 3 integration steps per grid step: every count triples, times stay.
+        let r = s.refined(3);
+        assert_eq!((r.grid_steps, r.record_every), (60_000, 30));
+        assert_eq!(
+            (r.grid, r.duration, r.metrics_start),
+            (s.grid, s.duration, 0.0)
+        );
+    }
+
+    #[test]
+    fn a_digital_controller_samples_and_draws_noise_at_its_rate() {
+        let mut config = SimulationConfig::nominal();
+        config.timing = ControllerTiming::Digital {
+            rate: DIGITAL_RATE,
+            quantizer: Some(Quantizer::TWELVE_BIT),
+        };
+        config.noise = Some(crate::simulation::SensorNoise::QUANTIZATION_LEVELS);
+        let s = Schedule::of(&config, 4).unwrap();
+        // 100 Hz on the 0.25 ms grid: every 40 steps, and the noise with it.
+        assert_eq!((s.sample_every, s.noise_every), (Some(40), Some(40)));
+        assert_eq!(s.refined(2).sample_every, Some(80));
+    }
+
+    #[test]
+    fn settings_off_the_grid_or_out_of_range_name_their_field() {
+        let base = SimulationConfig::nominal;
+        let mut c = base();
+        c.duration = 1.0001e-4; // not a whole number of 0.25 ms steps
+        assert_eq!(field_of(Schedule::of(&c, 4).unwrap_err()), "duration");
+        let mut c = base();
+        c.step = -1.0;
+        assert_eq!(field_of(Schedule::of(&c, 4).unwrap_err()), "step");
+        let mut c = base();
+        c.metrics_start = c.duration;
+        assert_eq!(field_of(Schedule::of(&c, 4).unwrap_err()), "metrics_start");
+        let mut c = base();
+        c.timing = ControllerTiming::Digital {
+            rate: 300.0, // a 3.33 ms period is not on the grid
+            quantizer: None,
+        };
+        assert_eq!(
+            field_of(Schedule::of(&c, 4).unwrap_err()),
+            "timing.rate (its period)"
+        );
+        let mut c = base();
+        c.timing = ControllerTiming::Digital {
+            rate: DIGITAL_RATE,
+            quantizer: Some(Quantizer {
+                bits: 0,
+                range: 0.5,
+            }),
+        };
+        assert_eq!(
+            field_of(Schedule::of(&c, 4).unwrap_err()),
+            "timing.quantizer.bits"
+        );
+    }
+
+    #[test]
+    fn a_disturbance_must_act_on_a_joint_on_the_grid() {
+        let mut c = SimulationConfig::nominal();
+        let pulse = TorqueDisturbance {
+            joint: 3,
+            torque: 10.0,
+            onset: 2.5,
+            duration: 0.1,
+        };
+        c.disturbance = Some(pulse);
+        assert!(Schedule::of(&c, 4).is_ok());
+        assert_eq!(
+            Schedule::of(&c, 3).unwrap_err(),
+            SimulationError::DisturbanceJoint {
+                joint: 4,
+                joints: 3
+            }
+        );
+        c.disturbance = Some(TorqueDisturbance {
+            onset: 2.50001,
+            ..pulse
+        });
+        assert_eq!(
+            field_of(Schedule::of(&c, 4).unwrap_err()),
+            "disturbance.onset"
+        );
+        c.disturbance = Some(TorqueDisturbance {
+            duration: 0.0,
+            ..pulse
+        });
+        assert_eq!(
+            field_of(Schedule::of(&c, 4).unwrap_err()),
+            "disturbance.duration"
+        );
+        c.disturbance = Some(TorqueDisturbance {
+            duration: f64::INFINITY,
+            ..pulse
+        });
+        assert!(Schedule::of(&c, 4).is_ok(), "a sustained step");
+    }
+}
