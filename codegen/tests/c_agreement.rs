@@ -1,10 +1,10 @@
 //! The emitted C against the emitted Rust, function by function, at random states
 //! (docs/generator.md §17): bit for bit when both use the same sines and cosines, since
-//! the C performs the Rust's operations in the Rust's order. With libm's sines and cosines
-//! (the default build) the check is that libm and the Rust kernels agree within one ulp,
-//! and the outputs within 1e-12 relative (or absolute below 1): a smoke check of the
-//! default build, not a derived bound; the bit-for-bit runs are the proof. The twins show the comparison
-//! catches one changed coefficient, and a C built with the other FMA choice.
+//! the C performs the Rust's operations in the Rust's order. The file's own `sin_cos` is
+//! the Rust kernels written in C, so the default build is bit for bit too, and the kernel
+//! alone is held to the Rust's bits at angles across its reduction (to ±10⁶ rad); libm (the
+//! usual `FISHDYN_SIN_COS`) agrees with the Rust kernels within one ulp. The twins show the
+//! comparison catches one changed coefficient, and a C built with the other FMA choice.
 //!
 //! The Rust side is `codegen::emit` of the same request (what `planar_chain!` expands to,
 //! kept equal to the `generated` crate's VCUUV by `generated/tests/snapshot.rs`), compiled
@@ -149,15 +149,17 @@ fn without_fma_the_c_is_the_portable_rust_bit_for_bit() {
 }
 
 #[test]
-fn with_libm_trig_the_c_agrees_within_the_sine_differences() {
+fn with_its_own_sines_the_c_is_the_rust_bit_for_bit() {
     let Some(cc) = compiler() else { return };
-    let req = request("libm", 4, ParamMode::Baked(vcuuv()), Base::Fixed);
-    let case = Case::new("libm", req, &cc, &[]);
+    let req = request("own_trig", 4, ParamMode::Baked(vcuuv()), Base::Fixed);
+    let case = Case::new("own_trig", req, &cc, &[]);
     let input = case.input(None, 40, 21);
     let rust = case.rust_run(&input);
-    let exe = case.build_c("libm", &case.c.source, Trig::Libm, case.rust_fma());
+    // The file's own `sin_cos` (the Rust kernels written in C), no table.
+    let exe = case.build_c("own_trig", &case.c.source, Trig::Own, case.rust_fma());
     let (c, libm) = run_c(&exe, &input);
-    // libm's sines and cosines against the Rust kernels': within one unit in the last place.
+    // libm, the usual FISHDYN_SIN_COS, against the Rust kernels: within one unit in the
+    // last place (so a C build that supplies libm's agrees to rounding).
     let mut worst_ulps = 0u64;
     for l in &libm {
         let (mut s, mut co) = ([0.0], [0.0]);
@@ -171,8 +173,163 @@ fn with_libm_trig_the_c_agrees_within_the_sine_differences() {
         worst_ulps <= 1,
         "libm and the Rust kernels differ by {worst_ulps} ulps"
     );
-    let diff = differences(&c, &rust, |_, a, b| {
-        (a - b).abs() <= 1e-12 * b.abs().max(1.0)
-    });
+    let diff = differences(&c, &rust, |_, a, b| a.to_bits() == b.to_bits());
     assert!(diff.is_empty(), "{diff:#?}");
+}
+
+/// The emitted file's `sin_cos` alone against the Rust kernels (`models::sin_cos`), bit for
+/// bit, at angles inside ±π/4 (no reduction), in every quadrant out to ±100 rad, at
+/// multiples of π/2 and out to ±10⁶ rad (large reduction multiples); at ±10¹⁶ both fall
+/// back to their libraries' sines (libm in C, the Rust kernels' own reduction stops at 2⁵¹),
+/// which is only checked for agreement to 1e-15.
+#[test]
+fn the_c_sin_cos_is_the_rust_kernels_bit_for_bit() {
+    let Some(cc) = compiler() else { return };
+    let req = request("kernel", 4, ParamMode::Baked(vcuuv()), Base::Fixed);
+    let case = Case::new("kernel", req, &cc, &[]);
+    let program = r#"#include <stdio.h>
+#include "kernel.c"
+
+int main(void)
+{
+    double x, s, c;
+    while (scanf("%lf", &x) == 1) {
+        sin_cos(x, &s, &c);
+        printf("%.17g %.17g\n", s, c);
+    }
+    return 0;
+}
+"#;
+    std::fs::write(case.dir.join("kernel_main.c"), program).unwrap();
+    let exe = case.dir.join("kernel_main");
+    let mut cmd = std::process::Command::new(&cc);
+    cmd.args(c_harness::STRICT).current_dir(&case.dir);
+    if !case.rust_fma() {
+        cmd.arg("-DFISHDYN_NO_FMA");
+    }
+    let built = cmd
+        .arg("-o")
+        .arg(&exe)
+        .arg("kernel_main.c")
+        .arg("-lm")
+        .status()
+        .unwrap();
+    assert!(built.success(), "compiling the kernel program");
+    let mut rng = Rng::new(7);
+    let mut angles: Vec<f64> = Vec::new();
+    for _ in 0..400 {
+        angles.push(rng.uniform(-std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_4));
+        angles.push(rng.uniform(-100.0, 100.0));
+        angles.push(rng.uniform(-1e6, 1e6));
+    }
+    for k in -8..=8 {
+        angles.push(f64::from(k) * std::f64::consts::FRAC_PI_2);
+    }
+    angles.extend([
+        0.0,
+        -0.0,
+        std::f64::consts::FRAC_PI_4,
+        -std::f64::consts::FRAC_PI_4,
+    ]);
+    let far = [1e16, -1e16];
+    let input: String = angles
+        .iter()
+        .chain(&far)
+        .map(|x| format!("{x:?}\n"))
+        .collect();
+    let mut child = std::process::Command::new(&exe)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write as _;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let lines: Vec<String> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect();
+    assert_eq!(lines.len(), angles.len() + far.len());
+    let mut reduced = 0;
+    for (x, line) in angles.iter().chain(&far).zip(&lines) {
+        let c_side: Vec<f64> = line.split(' ').map(|v| v.parse().unwrap()).collect();
+        let (mut s, mut co) = ([0.0], [0.0]);
+        models::sin_cos::sin_cos_into(&[*x], &mut s, &mut co);
+        if x.abs() < 2f64.powi(51) {
+            assert_eq!(
+                (c_side[0].to_bits(), c_side[1].to_bits()),
+                (s[0].to_bits(), co[0].to_bits()),
+                "sin_cos({x:?}): C {c_side:?}, Rust [{:?}, {:?}]",
+                s[0],
+                co[0]
+            );
+            reduced += usize::from(x.abs() > std::f64::consts::FRAC_PI_4);
+        } else {
+            let libm = [x.sin(), x.cos()];
+            for (a, b) in c_side.iter().zip(libm) {
+                assert!(
+                    (a - b).abs() <= 1e-15,
+                    "sin_cos({x:?}): C {a} against libm {b}"
+                );
+            }
+        }
+    }
+    assert!(
+        reduced > 800,
+        "only {reduced} angles went through the reduction"
+    );
+
+    // The twin: the same program on a file whose leading sine coefficient lost its last
+    // digits (2e-15 relative) gives other bits at some of the angles (41 of 1222 measured).
+    let exact = "-1.66666666666666324348e-01";
+    assert!(case.c.source.contains(exact));
+    let mutated = case.c.source.replace(exact, "-1.666666666666663e-01");
+    std::fs::write(case.dir.join("kernel.c"), mutated).unwrap();
+    let mut cmd = std::process::Command::new(&cc);
+    cmd.args(c_harness::STRICT).current_dir(&case.dir);
+    if !case.rust_fma() {
+        cmd.arg("-DFISHDYN_NO_FMA");
+    }
+    let twin = case.dir.join("kernel_twin");
+    let built = cmd
+        .arg("-o")
+        .arg(&twin)
+        .arg("kernel_main.c")
+        .arg("-lm")
+        .status()
+        .unwrap();
+    assert!(built.success(), "compiling the twin");
+    let mut child = std::process::Command::new(&twin)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let twin_lines: Vec<String> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect();
+    let differ = lines
+        .iter()
+        .zip(&twin_lines)
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        differ > 10,
+        "the mutated kernel changed only {differ} results"
+    );
 }

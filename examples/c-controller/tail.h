@@ -12,12 +12,13 @@
  * else: no allocation, no global state, reentrant; outputs may share memory with inputs.
  * Needs only <math.h> (link with -lm).
  *
- * Bit for bit the Rust module's results where both use the same sine and cosine: build
- * without floating-point contraction (-ffp-contract=off; the default of GCC with -std=c99,
- * not of Clang, for which this file turns it off), and define FISHDYN_NO_FMA exactly when
- * the Rust module was built without FMA (on a target without a fused multiply-add,
- * FISHDYN_NO_FMA is also the fast choice). Define FISHDYN_SIN_COS(x, s, c) to replace
- * libm's sin and cos (stores sin x in *s, cos x in *c).
+ * Bit for bit the Rust module's results (the file's sines and cosines are the Rust module's
+ * own kernels, operation for operation): build without floating-point contraction
+ * (-ffp-contract=off; the default of GCC with -std=c99, not of Clang, for which this file
+ * turns it off), and define FISHDYN_NO_FMA exactly when the Rust module was built without
+ * FMA (on a target without a fused multiply-add, FISHDYN_NO_FMA is also the fast choice).
+ * Define FISHDYN_SIN_COS(x, s, c) to supply other sines and cosines (stores sin x in *s,
+ * cos x in *c).
  */
 #ifndef FISHDYN_TAIL_H
 #define FISHDYN_TAIL_H

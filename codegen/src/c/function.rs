@@ -214,7 +214,9 @@ pub fn translate(
         v.calls(&mut helpers);
     }
     if lines.iter().any(|l| matches!(l, Line::SinCos { .. })) {
+        // The C `sin_cos` is the Rust kernels' polynomials, written with `mul_add`.
         helpers.insert("sin_cos".to_string());
+        helpers.insert("mul_add".to_string());
     }
     let mut arg_names: Vec<String> = receiver.iter().map(|r| r.name.to_string()).collect();
     arg_names.extend(input_names.iter().cloned());

@@ -16,7 +16,7 @@
 //! composes them from `<module>_inverse_dynamics_derivatives` and
 //! `<module>_inertia_and_coriolis`, docs/control.md), the `Dynamics` trait
 //! implementation, and the module's private helpers (the C file has its own: `mul_add` and
-//! kin by C99's `fma`, `sin_cos` by libm's `sin` and `cos`).
+//! kin by C99's `fma`, `sin_cos` by the Rust kernels' reduction and polynomials in C).
 
 mod expr;
 mod function;
@@ -300,12 +300,12 @@ const CONVENTIONS: &str = "All quantities SI; joint angles are relative (theta_i
 matrices are row-major (`H[i][j]` is row i, column j). Every function writes its outputs and \
 nothing else: no allocation, no global state, reentrant; outputs may share memory with inputs. \
 Needs only <math.h> (link with -lm).\n\n\
-Bit for bit the Rust module's results where both use the same sine and cosine: build without \
-floating-point contraction (-ffp-contract=off; the default of GCC with -std=c99, not of Clang, \
-for which this file turns it off), and define FISHDYN_NO_FMA exactly when the Rust module was \
-built without FMA (on a target without a fused multiply-add, FISHDYN_NO_FMA is also the fast \
-choice). Define FISHDYN_SIN_COS(x, s, c) to replace libm's sin and cos (stores sin x in *s, cos \
-x in *c).";
+Bit for bit the Rust module's results (the file's sines and cosines are the Rust module's own \
+kernels, operation for operation): build without floating-point contraction \
+(-ffp-contract=off; the default of GCC with -std=c99, not of Clang, for which this file turns \
+it off), and define FISHDYN_NO_FMA exactly when the Rust module was built without FMA (on a \
+target without a fused multiply-add, FISHDYN_NO_FMA is also the fast choice). Define \
+FISHDYN_SIN_COS(x, s, c) to supply other sines and cosines (stores sin x in *s, cos x in *c).";
 
 /// The types the run-time init functions share across modules (guarded, so several
 /// emitted headers can be included together).

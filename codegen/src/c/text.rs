@@ -46,9 +46,11 @@ pub fn comment(text: &str, indent: &str) -> String {
 /// The fused helpers are C99's `fma` (one rounding, as the Rust module's on a target with
 /// FMA); with `FISHDYN_NO_FMA` defined they are the plain multiplication and addition, as
 /// the Rust module's on a target without (bit for bit either way, given the same choice).
-/// `sin_cos` is libm's `sin` and `cos`, or `FISHDYN_SIN_COS(x, s, c)` where the including
-/// build defines it (a target's own `sincos`, a table, or the Rust kernels for a bit-for-bit
-/// comparison).
+/// `sin_cos` is the Rust module's own kernels written out in C (`models::sin_cos`: the
+/// Cody–Waite reduction and fdlibm's polynomials, the same operations in the same order, so
+/// the same bits), libm's `sin` and `cos` beyond 2⁵¹ where the reduction stops, or
+/// `FISHDYN_SIN_COS(x, s, c)` where the including build defines it (a target's own
+/// `sincos`, a table).
 pub fn helper(name: &str) -> Option<&'static str> {
     Some(match name {
         "mul_add" => {
@@ -88,14 +90,47 @@ static inline double neg_mul_add(double a, double b, double c)
 "
         }
         "sin_cos" => {
-            "/* sin x into *s and cos x into *c: libm's, unless FISHDYN_SIN_COS(x, s, c) is defined. */
+            "/* sin x into *s and cos x into *c: the Rust module's own kernels, operation for
+   operation (a Cody-Waite reduction to |r| <= pi/4 beyond pi/4, then fdlibm's minimax
+   polynomials by Estrin's scheme), so the same bits given the same FISHDYN_NO_FMA choice;
+   libm's sin and cos beyond 2^51, where the reduction stops; FISHDYN_SIN_COS(x, s, c)
+   instead, when defined. */
 static inline void sin_cos(double x, double *s, double *c)
 {
 #ifdef FISHDYN_SIN_COS
     FISHDYN_SIN_COS(x, s, c);
 #else
-    *s = sin(x);
-    *c = cos(x);
+    double r = x;
+    long long quadrant = 0;
+    double z, z2, z4, ps, pc, sin_r, cos_r;
+    if (!(fabs(x) <= 0.78539816339744830962)) {
+        double k;
+        if (!(fabs(x) < 2251799813685248.0)) {
+            *s = sin(x);
+            *c = cos(x);
+            return;
+        }
+        k = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+        r = (x - k * 1.57079632673412561417e+00) - k * 6.07710050650619224932e-11;
+        quadrant = (long long)k & 3;
+    }
+    z = r * r;
+    z2 = z * z;
+    z4 = z2 * z2;
+    ps = mul_add(z4, mul_add(z, 1.58969099521155010221e-10, -2.50507602534068634195e-08),
+                 mul_add(z2, mul_add(z, 2.75573137070700676789e-06, -1.98412698298579493134e-04),
+                         mul_add(z, 8.33333333332248946124e-03, -1.66666666666666324348e-01)));
+    pc = mul_add(z4, mul_add(z, -1.13596475577881948265e-11, 2.08757232129817482790e-09),
+                 mul_add(z2, mul_add(z, -2.75573143513906633035e-07, 2.48015872894767294178e-05),
+                         mul_add(z, -1.38888888888741095749e-03, 4.16666666666666019037e-02)));
+    sin_r = mul_add(r * z, ps, r);
+    cos_r = mul_add(z2, pc, mul_add(-0.5, z, 1.0));
+    switch (quadrant) {
+    case 0: *s = sin_r; *c = cos_r; break;
+    case 1: *s = cos_r; *c = -sin_r; break;
+    case 2: *s = -sin_r; *c = -cos_r; break;
+    default: *s = -cos_r; *c = sin_r; break;
+    }
 #endif
 }
 "

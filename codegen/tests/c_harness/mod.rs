@@ -11,10 +11,11 @@
 //! double, both ways), and the comparison is bit for bit.
 //!
 //! The sines and cosines: the Rust module has its own kernels (fdlibm after a Cody–Waite
-//! reduction, `models::sin_cos`), the C calls libm. With `trig: Trig::Rust` the C is built
-//! with `FISHDYN_SIN_COS` looking the angle up in a table of the Rust kernels' values for
-//! the state's joint angles (sent with the state), so every other operation is compared
-//! exactly; `Trig::Libm` leaves libm in place.
+//! reduction, `models::sin_cos`), and the C file the same kernels written in C. With
+//! `trig: Trig::Rust` the C is built with `FISHDYN_SIN_COS` looking the angle up in a table
+//! of the Rust kernels' values for the state's joint angles (sent with the state), so every
+//! other operation is compared exactly whatever the C's own kernels do; `Trig::Own` leaves
+//! the file's own `sin_cos` in place.
 
 #![allow(dead_code)]
 
@@ -83,8 +84,8 @@ pub const STRICT: [&str; 11] = [
 pub enum Trig {
     /// The Rust kernels' values, by table (`FISHDYN_SIN_COS`).
     Rust,
-    /// libm's `sin` and `cos`.
-    Libm,
+    /// The emitted file's own `sin_cos` (the Rust kernels in C).
+    Own,
 }
 
 /// A deterministic generator (SplitMix64) for the states and parameters.
