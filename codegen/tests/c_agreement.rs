@@ -187,6 +187,8 @@ fn the_c_sin_cos_is_the_rust_kernels_bit_for_bit() {
     let Some(cc) = compiler() else { return };
     let req = request("kernel", 4, ParamMode::Baked(vcuuv()), Base::Fixed);
     let case = Case::new("kernel", req, &cc, &[]);
+    // Compared with this test binary's own kernels: the C takes their FMA choice.
+    let fma = cfg!(target_feature = "fma");
     let program = r#"#include <stdio.h>
 #include "kernel.c"
 
@@ -204,7 +206,7 @@ int main(void)
     let exe = case.dir.join("kernel_main");
     let mut cmd = std::process::Command::new(&cc);
     cmd.args(c_harness::STRICT).current_dir(&case.dir);
-    if !case.rust_fma() {
+    if !fma {
         cmd.arg("-DFISHDYN_NO_FMA");
     }
     let built = cmd
@@ -294,7 +296,7 @@ int main(void)
     std::fs::write(case.dir.join("kernel.c"), mutated).unwrap();
     let mut cmd = std::process::Command::new(&cc);
     cmd.args(c_harness::STRICT).current_dir(&case.dir);
-    if !case.rust_fma() {
+    if !fma {
         cmd.arg("-DFISHDYN_NO_FMA");
     }
     let twin = case.dir.join("kernel_twin");
