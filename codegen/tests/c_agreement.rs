@@ -187,36 +187,7 @@ fn the_c_sin_cos_is_the_rust_kernels_bit_for_bit() {
     let Some(cc) = compiler() else { return };
     let req = request("kernel", 4, ParamMode::Baked(vcuuv()), Base::Fixed);
     let case = Case::new("kernel", req, &cc, &[]);
-    // Compared with this test binary's own kernels: the C takes their FMA choice.
-    let fma = cfg!(target_feature = "fma");
-    let program = r#"#include <stdio.h>
-#include "kernel.c"
-
-int main(void)
-{
-    double x, s, c;
-    while (scanf("%lf", &x) == 1) {
-        sin_cos(x, &s, &c);
-        printf("%.17g %.17g\n", s, c);
-    }
-    return 0;
-}
-"#;
-    std::fs::write(case.dir.join("kernel_main.c"), program).unwrap();
-    let exe = case.dir.join("kernel_main");
-    let mut cmd = std::process::Command::new(&cc);
-    cmd.args(c_harness::STRICT).current_dir(&case.dir);
-    if !fma {
-        cmd.arg("-DFISHDYN_NO_FMA");
-    }
-    let built = cmd
-        .arg("-o")
-        .arg(&exe)
-        .arg("kernel_main.c")
-        .arg("-lm")
-        .status()
-        .unwrap();
-    assert!(built.success(), "compiling the kernel program");
+    let exe = sin_cos_program(&case, &cc, &case.c.source, "kernel_main");
     let mut rng = Rng::new(7);
     let mut angles: Vec<f64> = Vec::new();
     for _ in 0..400 {
@@ -239,25 +210,8 @@ int main(void)
         .chain(&far)
         .map(|x| format!("{x:?}\n"))
         .collect();
-    let mut child = std::process::Command::new(&exe)
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    use std::io::Write as _;
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success());
-    let lines: Vec<String> = String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(String::from)
-        .collect();
+    let output = c_harness::execute(&exe, &input);
+    let lines: Vec<&str> = output.lines().collect();
     assert_eq!(lines.len(), angles.len() + far.len());
     let mut reduced = 0;
     for (x, line) in angles.iter().chain(&far).zip(&lines) {
@@ -293,45 +247,47 @@ int main(void)
     let exact = "-1.66666666666666324348e-01";
     assert!(case.c.source.contains(exact));
     let mutated = case.c.source.replace(exact, "-1.666666666666663e-01");
-    std::fs::write(case.dir.join("kernel.c"), mutated).unwrap();
-    let mut cmd = std::process::Command::new(&cc);
-    cmd.args(c_harness::STRICT).current_dir(&case.dir);
-    if !fma {
-        cmd.arg("-DFISHDYN_NO_FMA");
-    }
-    let twin = case.dir.join("kernel_twin");
-    let built = cmd
-        .arg("-o")
-        .arg(&twin)
-        .arg("kernel_main.c")
-        .arg("-lm")
-        .status()
-        .unwrap();
-    assert!(built.success(), "compiling the twin");
-    let mut child = std::process::Command::new(&twin)
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    let twin_lines: Vec<String> = String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(String::from)
-        .collect();
+    let twin = sin_cos_program(&case, &cc, &mutated, "kernel_twin");
+    let twin_output = c_harness::execute(&twin, &input);
     let differ = lines
         .iter()
-        .zip(&twin_lines)
-        .filter(|(a, b)| a != b)
+        .zip(twin_output.lines())
+        .filter(|(a, b)| **a != *b)
         .count();
     assert!(
         differ > 10,
         "the mutated kernel changed only {differ} results"
     );
+}
+
+/// Compiles, under [`c_harness::STRICT`], a program that reads angles and prints the
+/// `sin_cos` of `source` (an emitted file of `case`'s module, or a mutation of it) with 17
+/// digits, built with this test binary's FMA choice (its kernels are the reference).
+fn sin_cos_program(case: &Case, cc: &str, source: &str, name: &str) -> std::path::PathBuf {
+    let module = &case.request.module;
+    let file = format!("{name}_{module}.c");
+    std::fs::write(case.dir.join(&file), source).unwrap();
+    let program = format!(
+        "#include <stdio.h>\n#include \"{file}\"\n\n\
+         int main(void)\n{{\n    double x, s, c;\n    while (scanf(\"%lf\", &x) == 1) {{\n\
+         \x20       sin_cos(x, &s, &c);\n        printf(\"%.17g %.17g\\n\", s, c);\n    }}\n\
+         \x20   return 0;\n}}\n"
+    );
+    let main = format!("{name}.c");
+    std::fs::write(case.dir.join(&main), program).unwrap();
+    let exe = case.dir.join(name);
+    let mut cmd = std::process::Command::new(cc);
+    cmd.args(c_harness::STRICT).current_dir(&case.dir);
+    if !cfg!(target_feature = "fma") {
+        cmd.arg("-DFISHDYN_NO_FMA");
+    }
+    let built = cmd
+        .arg("-o")
+        .arg(&exe)
+        .arg(&main)
+        .arg("-lm")
+        .status()
+        .unwrap();
+    assert!(built.success(), "compiling {main}");
+    exe
 }

@@ -705,7 +705,8 @@ impl Case {
     }
 }
 
-fn execute(exe: &Path, input: &str) -> String {
+/// Runs `exe` with `input` on its standard input and returns its standard output.
+pub fn execute(exe: &Path, input: &str) -> String {
     use std::io::Write;
     let mut child = Command::new(exe)
         .stdin(Stdio::piped())
