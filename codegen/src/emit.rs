@@ -64,7 +64,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     let complete = Function::ALL.iter().all(|f| functions.contains(f));
     let derivatives = complete && general_functions.contains(&GeneralFunction::Derivatives);
     let derivative_support = if derivatives {
-        items.extend(forward_derivative_items(runtime, &receiver));
+        items.extend(forward_derivative_items(&em, &general.lifted, &receiver)?);
         forward_derivative_support()
     } else {
         TokenStream::new()

@@ -316,70 +316,114 @@ fn inputs(name: &str, n: usize) -> Vec<Val> {
     (0..n).map(|i| input(name, i)).collect()
 }
 
-/// Unrolled LDLᵀ solve of the symmetric positive definite `a x = rhs`: `a = L D Lᵀ` with
-/// unit lower-triangular L; divisions only for the reciprocals of the pivots of D that
-/// are not parameter-only constants.
-///
-/// Column j first forms `ld{i}_{j}` = L_ij D_j = a_ij − Σ_(k<j) L_ik · ld{j}_{k}, then
-/// L_ij = ld{i}_{j} / D_j: the next pivots need only the `ld`, which do not wait for the
-/// reciprocal, and no multiplication by D_j is spent undoing a division by it.
-#[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
-fn ldlt_solve(body: &mut Body, a: &[Vec<Val>], rhs: &[Val], prefix: &str) -> Vec<Val> {
-    let n = a.len();
-    let mut l = vec![vec![Val::Zero; n]; n];
-    let mut ld = vec![vec![Val::Zero; n]; n]; // L_ik · D_k
-    let mut rd: Vec<Val> = Vec::with_capacity(n); // 1 / D_j
-    for j in 0..n {
-        let mut dterms = vec![a[j][j].clone()];
-        for k in 0..j {
-            dterms.push(product(vec![l[j][k].clone(), ld[j][k].clone()]).negate());
-        }
-        let d = sum(dterms);
-        // A parameter-only pivot (the first of M^θ in baked mode) folds to a literal.
-        let r = if let Some(v) = d.constant_value() {
-            Val::constant(1.0 / v)
-        } else {
-            let d = body.bind(&format!("{prefix}d{}", j + 1), d);
-            let de = d.expr();
-            body.bind(
-                &format!("{prefix}rd{}", j + 1),
-                Val::var_at(quote!(1.0 / #de), d.ready() + DIV),
-            )
-        };
-        rd.push(r.clone());
-        for i in j + 1..n {
-            let mut t = vec![a[i][j].clone()];
+/// The unrolled factorization `a = L D Lᵀ` of a symmetric positive definite matrix:
+/// unit lower-triangular L and the reciprocals of the pivots of D.
+struct Ldlt {
+    /// L below the diagonal (`l[i][j]`, i > j; zero elsewhere).
+    l: Vec<Vec<Val>>,
+    /// 1 / D_j.
+    rd: Vec<Val>,
+}
+
+impl Ldlt {
+    /// Factors `a` (unrolled; names `{prefix}d{j}`, `{prefix}rd{j}`, `{prefix}ld{i}_{j}`,
+    /// `{prefix}l{i}_{j}`, 1-based). Divisions only for the reciprocals of the pivots of
+    /// D that are not parameter-only constants.
+    ///
+    /// Column j first forms `ld{i}_{j}` = L_ij D_j = a_ij − Σ_(k<j) L_ik · ld{j}_{k}, then
+    /// L_ij = ld{i}_{j} / D_j: the next pivots need only the `ld`, which do not wait for
+    /// the reciprocal, and no multiplication by D_j is spent undoing a division by it.
+    fn factor(body: &mut Body, a: &[Vec<Val>], prefix: &str) -> Ldlt {
+        let n = a.len();
+        let mut l = vec![vec![Val::Zero; n]; n];
+        let mut ld = vec![vec![Val::Zero; n]; n]; // L_ik · D_k
+        let mut rd: Vec<Val> = Vec::with_capacity(n); // 1 / D_j
+        for j in 0..n {
+            let mut dterms = vec![a[j][j].clone()];
             for k in 0..j {
-                t.push(product(vec![l[i][k].clone(), ld[j][k].clone()]).negate());
+                dterms.push(product(vec![l[j][k].clone(), ld[j][k].clone()]).negate());
             }
-            let ldij = body.bind(&format!("{prefix}ld{}_{}", i + 1, j + 1), sum(t));
-            let lij = body.bind(
-                &format!("{prefix}l{}_{}", i + 1, j + 1),
-                product(vec![ldij.clone(), r.clone()]),
-            );
-            l[i][j] = lij;
-            ld[i][j] = ldij;
+            let d = sum(dterms);
+            // A parameter-only pivot (the first of M^θ in baked mode) folds to a literal.
+            let r = if let Some(v) = d.constant_value() {
+                Val::constant(1.0 / v)
+            } else {
+                let d = body.bind(&format!("{prefix}d{}", j + 1), d);
+                let de = d.expr();
+                body.bind(
+                    &format!("{prefix}rd{}", j + 1),
+                    Val::var_at(quote!(1.0 / #de), d.ready() + DIV),
+                )
+            };
+            rd.push(r.clone());
+            for i in j + 1..n {
+                let mut t = vec![a[i][j].clone()];
+                for k in 0..j {
+                    t.push(product(vec![l[i][k].clone(), ld[j][k].clone()]).negate());
+                }
+                let ldij = body.bind(&format!("{prefix}ld{}_{}", i + 1, j + 1), sum(t));
+                let lij = body.bind(
+                    &format!("{prefix}l{}_{}", i + 1, j + 1),
+                    product(vec![ldij.clone(), r.clone()]),
+                );
+                l[i][j] = lij;
+                ld[i][j] = ldij;
+            }
         }
+        Ldlt { l, rd }
     }
-    // Forward: L y = rhs.
-    let mut y: Vec<Val> = Vec::with_capacity(n);
-    for i in 0..n {
-        let mut t = vec![rhs[i].clone()];
-        for k in 0..i {
-            t.push(product(vec![l[i][k].clone(), y[k].clone()]).negate());
+
+    /// x with `a x = rhs`: L y = rhs forward (`y{i}`), then Lᵀ x = D⁻¹ y back (`x{i}`).
+    fn solve(&self, body: &mut Body, rhs: &[Val]) -> Vec<Val> {
+        let (l, rd, n) = (&self.l, &self.rd, self.rd.len());
+        let mut y: Vec<Val> = Vec::with_capacity(n);
+        for i in 0..n {
+            let mut t = vec![rhs[i].clone()];
+            for k in 0..i {
+                t.push(product(vec![l[i][k].clone(), y[k].clone()]).negate());
+            }
+            y.push(body.bind(&format!("y{}", i + 1), sum(t)));
         }
-        y.push(body.bind(&format!("{prefix}y{}", i + 1), sum(t)));
-    }
-    // Back: Lᵀ x = D⁻¹ y.
-    let mut x = vec![Val::Zero; n];
-    for i in (0..n).rev() {
-        let mut t = vec![product(vec![y[i].clone(), rd[i].clone()])];
-        for k in i + 1..n {
-            t.push(product(vec![l[k][i].clone(), x[k].clone()]).negate());
+        let mut x = vec![Val::Zero; n];
+        for i in (0..n).rev() {
+            let mut t = vec![product(vec![y[i].clone(), rd[i].clone()])];
+            for k in i + 1..n {
+                t.push(product(vec![l[k][i].clone(), x[k].clone()]).negate());
+            }
+            x[i] = body.bind(&format!("x{}", i + 1), sum(t));
         }
-        x[i] = body.bind(&format!("{prefix}x{}", i + 1), sum(t));
+        x
     }
-    x
+
+    /// a⁻¹ = L⁻ᵀ D⁻¹ L⁻¹, symmetric (rows and columns 0-based): `li{i}_{j}` = (L⁻¹)_ij
+    /// by forward substitution on the unit columns, then `ai{i}_{j}` (i ≥ j) =
+    /// Σ_(k ≥ i) (L⁻¹)_ki D_k⁻¹ (L⁻¹)_kj. No division beyond the factorization's.
+    #[allow(clippy::needless_range_loop)] // symmetric fill indexes (i, j) and (j, i)
+    fn inverse(&self, body: &mut Body) -> Vec<Vec<Val>> {
+        let (l, rd, n) = (&self.l, &self.rd, self.rd.len());
+        let mut li = vec![vec![Val::Zero; n]; n];
+        for j in 0..n {
+            li[j][j] = Val::constant(1.0);
+            for i in j + 1..n {
+                let t = (j..i)
+                    .map(|k| product(vec![l[i][k].clone(), li[k][j].clone()]).negate())
+                    .collect();
+                li[i][j] = body.bind(&format!("li{}_{}", i + 1, j + 1), sum(t));
+            }
+        }
+        let mut inv = vec![vec![Val::Zero; n]; n];
+        for i in 0..n {
+            for j in 0..=i {
+                let t = (i..n)
+                    .map(|k| product(vec![li[k][i].clone(), rd[k].clone(), li[k][j].clone()]))
+                    .collect();
+                let v = body.bind(&format!("ai{}_{}", i + 1, j + 1), sum(t));
+                inv[j][i] = v.clone();
+                inv[i][j] = v;
+            }
+        }
+        inv
+    }
 }
 
 /// The generated functions' names and bodies. Each returns (body statements, result).
@@ -512,12 +556,53 @@ impl Emitter<'_> {
     /// M^θ has a parameter-only diagonal (its first pivot is a constant).
     pub fn forward_dynamics(&self, hydro: bool) -> TokenStream {
         let mut b = Body::new();
+        let (qdd, _) = self.forward_solve(&mut b, hydro);
+        b.finish(array1(&qdd))
+    }
+
+    /// The body of (q̈, M⁻¹) for [`Emitter::forward_dynamics`]'s system (M = H, or H + Λ
+    /// with `hydro`): q̈ exactly as there, and the inverse mass matrix from the same
+    /// factorization, M⁻¹ = T⁻¹ (M^θ)⁻¹ T⁻ᵀ (each entry a double difference of
+    /// (M^θ)⁻¹'s, names `minv{i}_{j}`), 1/(kg·m²). The forward-dynamics derivatives
+    /// start from it (docs/generator.md §8).
+    #[allow(clippy::needless_range_loop)] // symmetric fill indexes (i, j) and (j, i)
+    pub fn forward_dynamics_with_inverse(&self, hydro: bool) -> TokenStream {
+        let mut b = Body::new();
         let n = self.n;
-        let mut trig = TrigTable::emit(&mut b, n);
-        let mut m = absolute_inertia(&mut b, &self.src, &mut trig, n);
-        let omega = prefix_sums(&mut b, "qd", "w", n);
-        let p = absolute_sines(&mut b, &self.src, &mut trig, n);
-        let ct = absolute_coriolis(&mut b, &p, &omega, n);
+        let (qdd, factors) = self.forward_solve(&mut b, hydro);
+        let w = factors.inverse(&mut b);
+        // (T⁻¹ W T⁻ᵀ)_ij = W_ij − W_(i−1)j − W_i(j−1) + W_(i−1)(j−1), W outside = 0.
+        let at = |i: Option<usize>, j: Option<usize>| match (i, j) {
+            (Some(i), Some(j)) => w[i][j].clone(),
+            _ => Val::Zero,
+        };
+        let mut inv = vec![vec![Val::Zero; n]; n];
+        for i in 0..n {
+            for j in 0..=i {
+                let v = sum(vec![
+                    at(Some(i), Some(j)),
+                    at(i.checked_sub(1), Some(j)).negate(),
+                    at(Some(i), j.checked_sub(1)).negate(),
+                    at(i.checked_sub(1), j.checked_sub(1)),
+                ]);
+                let v = b.bind(&format!("minv{}_{}", i + 1, j + 1), v);
+                inv[j][i] = v.clone();
+                inv[i][j] = v;
+            }
+        }
+        let (qdd, inv) = (array1(&qdd), array2(&inv));
+        b.finish(quote!((#qdd, #inv)))
+    }
+
+    /// The solve of [`Emitter::forward_dynamics`] into `b`: q̈ and the factorization of
+    /// M^θ (plus Λ^θ with `hydro`).
+    fn forward_solve(&self, b: &mut Body, hydro: bool) -> (Vec<Val>, Ldlt) {
+        let n = self.n;
+        let mut trig = TrigTable::emit(b, n);
+        let mut m = absolute_inertia(b, &self.src, &mut trig, n);
+        let omega = prefix_sums(b, "qd", "w", n);
+        let p = absolute_sines(b, &self.src, &mut trig, n);
+        let ct = absolute_coriolis(b, &p, &omega, n);
         // (T⁻ᵀ τ)_l = τ_l − τ_(l+1).
         let mut rhs: Vec<Val> = (0..n)
             .map(|l| {
@@ -554,7 +639,8 @@ impl Emitter<'_> {
             .enumerate()
             .map(|(l, v)| b.bind(&format!("rhs{}", l + 1), v))
             .collect();
-        let theta = ldlt_solve(&mut b, &m, &rhs, "");
+        let factors = Ldlt::factor(b, &m, "");
+        let theta = factors.solve(b, &rhs);
         // q̈ = T⁻¹ θ̈: q̈_1 = θ̈_1, q̈_l = θ̈_l − θ̈_(l−1).
         let qdd: Vec<Val> = (0..n)
             .map(|l| {
@@ -565,7 +651,7 @@ impl Emitter<'_> {
                 }
             })
             .collect();
-        b.finish(array1(&qdd))
+        (qdd, factors)
     }
 
     /// Model F: q̈ = A₂₁ q + A₂₂ q̇ + B₂ τ (the lower block rows of A and B).

@@ -1354,7 +1354,7 @@ pub mod vcuuv {
             ],
         )
     }
-    /// The rigid forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): (q̈ = H⁻¹(τ − c) in rad/s², ∂q̈/∂q = −H⁻¹ ∂τ/∂q in 1/s², ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ in 1/s, ∂q̈/∂τ = H⁻¹ in 1/(kg·m²)), each matrix N × N with `m[i][j]` = ∂q̈_i/∂x_j; ∂τ from `inverse_dynamics_derivatives` at this q̈, H by LDLᵀ.
+    /// The rigid forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): (q̈ = H⁻¹(τ − c) in rad/s², ∂q̈/∂q = −H⁻¹ ∂τ/∂q in 1/s², ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ in 1/s, ∂q̈/∂τ = H⁻¹ in 1/(kg·m²)), each matrix N × N with `m[i][j]` = ∂q̈_i/∂x_j. q̈ is bit for bit `forward_dynamics`, H⁻¹ comes from its factorization, ∂τ is `inverse_dynamics_derivatives` at this q̈.
     #[inline]
     #[must_use]
     pub fn forward_dynamics_derivatives(
@@ -1362,11 +1362,384 @@ pub mod vcuuv {
         qd: &[f64; LINKS],
         tau: &[f64; LINKS],
     ) -> ([f64; LINKS], Matrix, Matrix, Matrix) {
-        let (h, c) = inertia_and_coriolis(q, qd);
-        let rhs: [f64; LINKS] = core::array::from_fn(|i| tau[i] - c[i]);
-        forward_derivatives(h, rhs, |qdd| inverse_dynamics_derivatives(q, qd, qdd))
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let c3_4 = mul_sub(c3, c4, s3 * s4);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
+        let mt1_2 = 0.48045361746662507 * c2;
+        let mt1_3 = 0.12319975627231443 * c2_3;
+        let mc1_4 = 0.026728055456577787 * c4;
+        let ms1_4 = 0.026728055456577787 * s4;
+        let mt1_4 = mul_sub(c2_3, mc1_4, s2_3 * ms1_4);
+        let mt2_3 = 0.12050980526200186 * c3;
+        let mt2_4 = 0.026144473459709276 * c3_4;
+        let mt3_4 = 0.02411360811060686 * c4;
+        let w2 = qd[0] + qd[1];
+        let w3 = w2 + qd[2];
+        let w4 = w3 + qd[3];
+        let p1_2 = 0.48045361746662507 * s2;
+        let p1_3 = 0.12319975627231443 * s2_3;
+        let p1_4 = mul_add(s2_3, mc1_4, c2_3 * ms1_4);
+        let p2_3 = 0.12050980526200186 * s3;
+        let p2_4 = 0.026144473459709276 * s3_4;
+        let p3_4 = 0.02411360811060686 * s4;
+        let w1_sq = qd[0] * qd[0];
+        let w2_sq = w2 * w2;
+        let w3_sq = w3 * w3;
+        let w4_sq = w4 * w4;
+        let ctheta1 = -mul_add(p1_4, w4_sq, mul_add(p1_3, w3_sq, p1_2 * w2_sq));
+        let ctheta2 = neg_mul_add(p2_4, w4_sq, mul_sub(p1_2, w1_sq, p2_3 * w3_sq));
+        let ctheta3 = mul_add(p1_3, w1_sq, mul_sub(p2_3, w2_sq, p3_4 * w4_sq));
+        let ctheta4 = mul_add(p1_4, w1_sq, mul_add(p2_4, w2_sq, p3_4 * w3_sq));
+        let rhs1 = tau[0] - tau[1] - ctheta1;
+        let rhs2 = tau[1] - tau[2] - ctheta2;
+        let rhs3 = tau[2] - tau[3] - ctheta3;
+        let rhs4 = tau[3] - ctheta4;
+        let l2_1 = mt1_2 * 0.6290982358347391;
+        let l3_1 = mt1_3 * 0.6290982358347391;
+        let l4_1 = mt1_4 * 0.6290982358347391;
+        let d2 = neg_mul_add(l2_1, mt1_2, 0.3678164626891063);
+        let rd2 = 1.0 / d2;
+        let ld3_2 = neg_mul_add(l3_1, mt1_2, mt2_3);
+        let l3_2 = ld3_2 * rd2;
+        let ld4_2 = neg_mul_add(l4_1, mt1_2, mt2_4);
+        let l4_2 = ld4_2 * rd2;
+        let d3 = neg_mul_add(l3_2, ld3_2, neg_mul_add(l3_1, mt1_3, 0.09091012634242479));
+        let rd3 = 1.0 / d3;
+        let ld4_3 = neg_mul_add(l4_2, ld3_2, neg_mul_add(l4_1, mt1_3, mt3_4));
+        let l4_3 = ld4_3 * rd3;
+        let d4 = neg_mul_add(
+            l4_3,
+            ld4_3,
+            neg_mul_add(l4_2, ld4_2, neg_mul_add(l4_1, mt1_4, 0.01335914532831108)),
+        );
+        let rd4 = 1.0 / d4;
+        let y2 = neg_mul_add(l2_1, rhs1, rhs2);
+        let y3 = neg_mul_add(l3_2, y2, neg_mul_add(l3_1, rhs1, rhs3));
+        let y4 = neg_mul_add(
+            l4_3,
+            y3,
+            neg_mul_add(l4_2, y2, neg_mul_add(l4_1, rhs1, rhs4)),
+        );
+        let x4 = y4 * rd4;
+        let x3 = neg_mul_add(l4_3, x4, y3 * rd3);
+        let x2 = neg_mul_add(l3_2, x3, neg_mul_add(l4_2, x4, y2 * rd2));
+        let x1 = neg_mul_add(
+            l2_1,
+            x2,
+            neg_mul_add(l3_1, x3, neg_mul_add(l4_1, x4, rhs1 * 0.6290982358347391)),
+        );
+        let li2_1 = -l2_1;
+        let li3_1 = -mul_add(l3_2, li2_1, l3_1);
+        let li4_1 = -mul_add(l4_3, li3_1, mul_add(l4_2, li2_1, l4_1));
+        let li3_2 = -l3_2;
+        let li4_2 = -mul_add(l4_3, li3_2, l4_2);
+        let li4_3 = -l4_3;
+        let ai1_1 = mul_add(
+            li4_1 * rd4,
+            li4_1,
+            mul_add(li3_1 * rd3, li3_1, mul_add(li2_1 * rd2, li2_1, 0.6290982358347391)),
+        );
+        let ai2_1 = mul_add(
+            li4_2 * rd4,
+            li4_1,
+            mul_add(li3_2 * rd3, li3_1, rd2 * li2_1),
+        );
+        let ai2_2 = mul_add(li4_2 * rd4, li4_2, mul_add(li3_2 * rd3, li3_2, rd2));
+        let ai3_1 = mul_add(li4_3 * rd4, li4_1, rd3 * li3_1);
+        let ai3_2 = mul_add(li4_3 * rd4, li4_2, rd3 * li3_2);
+        let ai3_3 = mul_add(li4_3 * rd4, li4_3, rd3);
+        let ai4_1 = rd4 * li4_1;
+        let ai4_2 = rd4 * li4_2;
+        let ai4_3 = rd4 * li4_3;
+        let minv2_1 = ai2_1 - ai1_1;
+        let minv2_2 = ai2_2 - ai2_1 + (ai1_1 - ai2_1);
+        let minv3_1 = ai3_1 - ai2_1;
+        let minv3_2 = ai3_2 - ai2_2 + (ai2_1 - ai3_1);
+        let minv3_3 = ai3_3 - ai3_2 + (ai2_2 - ai3_2);
+        let minv4_1 = ai4_1 - ai3_1;
+        let minv4_2 = ai4_2 - ai4_1 - ai3_2 + ai3_1;
+        let minv4_3 = ai4_3 - ai4_2 - ai3_3 + ai3_2;
+        let minv4_4 = rd4 - ai4_3 - ai4_3 + ai3_3;
+        let (qdd, inverse_mass): ([f64; LINKS], Matrix) = (
+            [x1, x2 - x1, x3 - x2, x4 - x3],
+            [
+                [ai1_1, minv2_1, minv3_1, minv4_1],
+                [minv2_1, minv2_2, minv3_2, minv4_2],
+                [minv3_1, minv3_2, minv3_3, minv4_3],
+                [minv4_1, minv4_2, minv4_3, minv4_4],
+            ],
+        );
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let t3 = -mul_add(
+            qd[1],
+            mul_add(
+                qd[1],
+                0.12319975627231443,
+                mul_add(qd[0], 0.24639951254462886, 0.24639951254462886 * qd[2]),
+            ),
+            qd[2] * mul_add(qd[0], 0.24639951254462886, qd[2] * 0.12319975627231443),
+        ) * c2_3;
+        let t5 = -mul_add(
+            0.12319975627231443,
+            qdd[2],
+            mul_add(qdd[0], 0.24639951254462886, qdd[1] * 0.12319975627231443),
+        ) * s2_3;
+        let c2_4 = mul_sub(c2_3, c4, s2_3 * s4);
+        let s2_4 = mul_add(s2_3, c4, c2_3 * s4);
+        let t7 = -mul_add(
+            qd[2],
+            mul_add(
+                qd[2],
+                0.026728055456577787,
+                mul_add(qd[0], 0.05345611091315557, 0.05345611091315557 * qd[3]),
+            ),
+            mul_add(
+                qd[1],
+                mul_add(qd[0], 0.05345611091315557, qd[2] * 0.05345611091315557)
+                    + mul_add(0.05345611091315557, qd[3], qd[1] * 0.026728055456577787),
+                qd[3] * mul_add(qd[0], 0.05345611091315557, qd[3] * 0.026728055456577787),
+            ),
+        ) * c2_4;
+        let t9 = -(mul_add(qdd[0], 0.05345611091315557, qdd[1] * 0.026728055456577787)
+            + mul_add(qdd[2], 0.026728055456577787, 0.026728055456577787 * qdd[3]))
+            * s2_4;
+        let t10 = qd[0] * 0.24101961052400372;
+        let t11 = qd[1] * 0.24101961052400372;
+        let t13 = -qd[2] * mul_add(qd[2], 0.12050980526200186, t10 + t11) * c3;
+        let t15 = -mul_add(
+            qdd[2],
+            0.12050980526200186,
+            mul_add(qdd[0], 0.24101961052400372, qdd[1] * 0.24101961052400372),
+        ) * s3;
+        let t16 = qd[0] * 0.05228894691941855;
+        let t17 = qd[1] * 0.05228894691941855;
+        let c3_4 = mul_sub(c3, c4, s3 * s4);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
+        let t19 = -mul_add(
+            qd[2],
+            t16 + t17
+                + mul_add(qd[3], 0.05228894691941855, qd[2] * 0.026144473459709276),
+            qd[3] * mul_add(qd[3], 0.026144473459709276, t16 + t17),
+        ) * c3_4;
+        let t21 = -(mul_add(qdd[0], 0.05228894691941855, qdd[1] * 0.05228894691941855)
+            + mul_add(qdd[2], 0.026144473459709276, qdd[3] * 0.026144473459709276))
+            * s3_4;
+        let t22 = qd[0] * 0.04822721622121372;
+        let t23 = qd[1] * 0.04822721622121372;
+        let t24 = qd[2] * 0.04822721622121372;
+        let t26 = -qd[3] * (t22 + t23 + mul_add(qd[3], 0.02411360811060686, t24)) * c4;
+        let t28 = -(mul_add(qdd[0], 0.04822721622121372, qdd[1] * 0.04822721622121372)
+            + mul_add(qdd[2], 0.04822721622121372, qdd[3] * 0.02411360811060686)) * s4;
+        let t29 = 0.9609072349332501 * qd[1];
+        let t30 = qd[2] * 0.24101961052400372;
+        let t31 = qd[3] * 0.04822721622121372;
+        let t32 = -s3_4
+            * mul_add(qd[3], 0.05228894691941855, qd[2] * 0.05228894691941855);
+        let t33 = -s2_3
+            * mul_add(
+                qd[1],
+                0.24639951254462886,
+                mul_add(qd[0], 0.24639951254462886, 0.24639951254462886 * qd[2]),
+            );
+        let t34 = -s2_4
+            * (mul_add(qd[0], 0.05345611091315557, qd[2] * 0.05345611091315557)
+                + mul_add(0.05345611091315557, qd[3], qd[1] * 0.05345611091315557));
+        let t35 = -s3 * (t10 + t11 + t30);
+        let t36 = -s3_4
+            * (t16 + t17
+                + mul_add(qd[3], 0.05228894691941855, qd[2] * 0.05228894691941855));
+        let t37 = -s4 * (t22 + t23 + (t24 + t31));
+        let t38 = qd[0] * qd[0] * 0.12319975627231443 * c2_3;
+        let t39 = qd[0] * qd[0] * 0.026728055456577787 * c2_4;
+        let t40 = qd[0] * 0.24639951254462886 * s2_3;
+        let t41 = qd[0] * 0.05345611091315557 * s2_4;
+        let t42 = c3_4
+            * mul_add(
+                qd[0],
+                mul_add(qd[0], 0.026144473459709276, t17),
+                qd[1] * qd[1] * 0.026144473459709276,
+            );
+        let t43 = -s3_4
+            * mul_add(qdd[0], 0.026144473459709276, qdd[1] * 0.026144473459709276);
+        let t44 = s3 * (t10 + t11);
+        let t45 = s3_4 * (t16 + t17);
+        let t46 = s4 * (t22 + t23 + t24);
+        let (dq, dqd): (Matrix, Matrix) = (
+            [
+                [
+                    0.0,
+                    t3
+                        - mul_add(
+                            qd[1]
+                                * mul_add(
+                                    qd[0],
+                                    0.9609072349332501,
+                                    qd[1] * 0.48045361746662507,
+                                ),
+                            c2,
+                            mul_add(
+                                0.9609072349332501,
+                                qdd[0],
+                                0.48045361746662507 * qdd[1],
+                            ) * s2,
+                        ) + t5 + t7 + t9,
+                    t3 + (t13 + t15) + t21 + (t5 + t19) + t7 + t9,
+                    t7 + (t19 + (t26 + t28) + t21) + t9,
+                ],
+                [
+                    0.0,
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        neg_mul_add(
+                            s2_3,
+                            qdd[0] * 0.12319975627231443,
+                            mul_sub(
+                                qd[0] * qd[0] * 0.48045361746662507,
+                                c2,
+                                s2 * 0.48045361746662507 * qdd[0],
+                            ) + t38,
+                        ) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        neg_mul_add(s2_3, qdd[0] * 0.12319975627231443, t13 + t15 + t19)
+                            + (t21 + t38) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t19 + (t26 + t28) + t21 + t39,
+                    ),
+                ],
+                [
+                    0.0,
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        neg_mul_add(s2_3, qdd[0] * 0.12319975627231443, t38) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t38
+                            + mul_sub(
+                                c3,
+                                mul_add(
+                                    qd[0],
+                                    mul_add(qd[0], 0.12050980526200186, t11),
+                                    qd[1] * qd[1] * 0.12050980526200186,
+                                ),
+                                s3
+                                    * mul_add(
+                                        qdd[0],
+                                        0.12050980526200186,
+                                        qdd[1] * 0.12050980526200186,
+                                    ),
+                            ) + t43
+                            + neg_mul_add(s2_3, qdd[0] * 0.12319975627231443, t42) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t26 + t28 + t42 + t43 + t39,
+                    ),
+                ],
+                [
+                    0.0,
+                    neg_mul_add(s2_4, qdd[0] * 0.026728055456577787, t39),
+                    neg_mul_add(s2_4, qdd[0] * 0.026728055456577787, t39 + (t42 + t43)),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t39
+                            + (t42
+                                + mul_sub(
+                                    c4,
+                                    mul_add(
+                                        qd[0],
+                                        mul_add(qd[0], 0.02411360811060686, t23 + t24),
+                                        mul_add(
+                                            qd[1],
+                                            mul_add(qd[1], 0.02411360811060686, t24),
+                                            qd[2] * qd[2] * 0.02411360811060686,
+                                        ),
+                                    ),
+                                    s4
+                                        * mul_add(
+                                            qdd[2],
+                                            0.02411360811060686,
+                                            mul_add(
+                                                qdd[0],
+                                                0.02411360811060686,
+                                                qdd[1] * 0.02411360811060686,
+                                            ),
+                                        ),
+                                ) + t43),
+                    ),
+                ],
+            ],
+            [
+                [
+                    neg_mul_add(
+                        s2_4,
+                        mul_add(
+                            qd[1],
+                            0.05345611091315557,
+                            mul_add(
+                                qd[2],
+                                0.05345611091315557,
+                                0.05345611091315557 * qd[3],
+                            ),
+                        ),
+                        t32
+                            - mul_add(
+                                s2_3,
+                                mul_add(
+                                    0.24639951254462886,
+                                    qd[2],
+                                    qd[1] * 0.24639951254462886,
+                                ),
+                                mul_add(s4, t31, mul_add(s2, t29, s3 * t30)),
+                            ),
+                    ),
+                    t32
+                        - mul_add(
+                            s2,
+                            mul_add(qd[0], 0.9609072349332501, t29),
+                            mul_add(s3, t30, s4 * t31),
+                        ) + t33 + t34,
+                    neg_mul_add(s4, t31, t35) + t33 + t36 + t34,
+                    t34 + (t36 + t37),
+                ],
+                [
+                    mul_sub(qd[0] * 0.9609072349332501, s2, mul_add(s3, t30, s4 * t31))
+                        + t32 + t40 + t41,
+                    t32 - mul_add(s3, t30, s4 * t31),
+                    neg_mul_add(s4, t31, t35) + t36,
+                    t36 + t37,
+                ],
+                [
+                    neg_mul_add(s4, t31, t44) + t40 + t45 + t41,
+                    neg_mul_add(s4, t31, t44) + t45,
+                    -s4 * t31,
+                    t37,
+                ],
+                [t41 + (t45 + t46), t45 + t46, t46, 0.0],
+            ],
+        );
+        (
+            qdd,
+            negated_product(&inverse_mass, &dq),
+            negated_product(&inverse_mass, &dqd),
+            inverse_mass,
+        )
     }
-    /// Model D's forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): (q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), ∂q̈/∂q = −(H + Λ)⁻¹ ∂τ_D/∂q, ∂q̈/∂q̇ = −(H + Λ)⁻¹ ∂τ_D/∂q̇, ∂q̈/∂τ = (H + Λ)⁻¹), SI as `forward_dynamics_derivatives`.
+    /// Model D's forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): (q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), ∂q̈/∂q = −(H + Λ)⁻¹ ∂τ_D/∂q, ∂q̈/∂q̇ = −(H + Λ)⁻¹ ∂τ_D/∂q̇, ∂q̈/∂τ = (H + Λ)⁻¹), SI as `forward_dynamics_derivatives`. q̈ is bit for bit `forward_dynamics_hydro`, (H + Λ)⁻¹ comes from its factorization, ∂τ_D is `inverse_dynamics_hydro_derivatives` at this q̈.
     #[inline]
     #[must_use]
     pub fn forward_dynamics_hydro_derivatives(
@@ -1374,21 +1747,447 @@ pub mod vcuuv {
         qd: &[f64; LINKS],
         tau: &[f64; LINKS],
     ) -> ([f64; LINKS], Matrix, Matrix, Matrix) {
-        let (h, c) = inertia_and_coriolis(q, qd);
-        let (lambda, omega, stiffness) = hydro();
-        let m: Matrix = core::array::from_fn(|i| core::array::from_fn(|j| {
-            h[i][j] + lambda[i][j]
-        }));
-        let rhs: [f64; LINKS] = core::array::from_fn(|i| {
-            let load: f64 = omega[i]
-                .iter()
-                .zip(qd)
-                .chain(stiffness[i].iter().zip(q))
-                .map(|(a, x)| a * x)
-                .sum();
-            tau[i] - c[i] - load
-        });
-        forward_derivatives(m, rhs, |qdd| inverse_dynamics_hydro_derivatives(q, qd, qdd))
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let c3_4 = mul_sub(c3, c4, s3 * s4);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
+        let mt1_2 = 0.48045361746662507 * c2;
+        let mt1_3 = 0.12319975627231443 * c2_3;
+        let mc1_4 = 0.026728055456577787 * c4;
+        let ms1_4 = 0.026728055456577787 * s4;
+        let mt1_4 = mul_sub(c2_3, mc1_4, s2_3 * ms1_4);
+        let mt2_3 = 0.12050980526200186 * c3;
+        let mt2_4 = 0.026144473459709276 * c3_4;
+        let mt3_4 = 0.02411360811060686 * c4;
+        let w2 = qd[0] + qd[1];
+        let w3 = w2 + qd[2];
+        let w4 = w3 + qd[3];
+        let p1_2 = 0.48045361746662507 * s2;
+        let p1_3 = 0.12319975627231443 * s2_3;
+        let p1_4 = mul_add(s2_3, mc1_4, c2_3 * ms1_4);
+        let p2_3 = 0.12050980526200186 * s3;
+        let p2_4 = 0.026144473459709276 * s3_4;
+        let p3_4 = 0.02411360811060686 * s4;
+        let w1_sq = qd[0] * qd[0];
+        let w2_sq = w2 * w2;
+        let w3_sq = w3 * w3;
+        let w4_sq = w4 * w4;
+        let ctheta1 = -mul_add(p1_4, w4_sq, mul_add(p1_3, w3_sq, p1_2 * w2_sq));
+        let ctheta2 = neg_mul_add(p2_4, w4_sq, mul_sub(p1_2, w1_sq, p2_3 * w3_sq));
+        let ctheta3 = mul_add(p1_3, w1_sq, mul_sub(p2_3, w2_sq, p3_4 * w4_sq));
+        let ctheta4 = mul_add(p1_4, w1_sq, mul_add(p2_4, w2_sq, p3_4 * w3_sq));
+        let rhs1 = tau[0] - tau[1] - ctheta1
+            - (mul_add(22.311811644436844, qd[0], 18.02720783794955 * qd[1])
+                + mul_add(12.502926369004236, qd[2], 8.351064945651288 * qd[3])
+                + (mul_add(8.702113486458465, q[0], 23.19748115037206 * q[1])
+                    + mul_add(23.19748115037206, q[2], 23.19748115037206 * q[3])));
+        let rhs2 = tau[1] - tau[2] - ctheta2
+            - (mul_add(19.187308038003273, qd[0], 16.329482496877397 * qd[1])
+                + mul_add(12.229936710292352, qd[2], 8.168727283082482 * qd[3])
+                + (mul_add(15.472691785631085, q[0], 15.472691785631085 * q[1])
+                    + mul_add(22.690985928748216, q[2], 22.690985928748216 * q[3])));
+        let rhs3 = tau[2] - tau[3] - ctheta3
+            - (mul_add(18.101704694847896, qd[0], 14.522569206233387 * qd[1])
+                + mul_add(11.021580780689062, qd[2], 7.534192217343041 * qd[3])
+                + (mul_add(19.37797093538785, q[0], 19.37797093538785 * q[1])
+                    + mul_add(19.37797093538785, q[2], 20.92838255749724 * q[3])));
+        let rhs4 = tau[3] - ctheta4
+            - (mul_add(17.21044074936223, qd[0], 13.961268315004261 * qd[1])
+                + mul_add(10.78303851021743, qd[2], 7.851689056338143 * qd[3])
+                + (mul_add(17.59150196949513, q[0], 17.59150196949513 * q[1])
+                    + mul_add(17.59150196949513, q[2], 17.59150196949513 * q[3])));
+        let ld2_1 = mt1_2 + 0.6114976776639762;
+        let l2_1 = ld2_1 * 0.39872733443984937;
+        let ld3_1 = mt1_3 + 0.4413294723475432;
+        let l3_1 = ld3_1 * 0.39872733443984937;
+        let ld4_1 = mt1_4 + 0.4645246519419658;
+        let l4_1 = ld4_1 * 0.39872733443984937;
+        let d2 = neg_mul_add(l2_1, ld2_1, 0.9269254098544667);
+        let rd2 = 1.0 / d2;
+        let ld3_2 = neg_mul_add(l3_1, ld2_1, mt2_3 + 0.4316934576674658);
+        let l3_2 = ld3_2 * rd2;
+        let ld4_2 = neg_mul_add(l4_1, ld2_1, mt2_4 + 0.45438219229257787);
+        let l4_2 = ld4_2 * rd2;
+        let d3 = neg_mul_add(l3_2, ld3_2, neg_mul_add(l3_1, ld3_1, 0.4821944728231519));
+        let rd3 = 1.0 / d3;
+        let ld4_3 = neg_mul_add(
+            l4_2,
+            ld3_2,
+            neg_mul_add(l4_1, ld3_1, mt3_4 + 0.41908643271270807),
+        );
+        let l4_3 = ld4_3 * rd3;
+        let d4 = neg_mul_add(
+            l4_3,
+            ld4_3,
+            neg_mul_add(l4_2, ld4_2, neg_mul_add(l4_1, ld4_1, 0.5028016432781929)),
+        );
+        let rd4 = 1.0 / d4;
+        let y2 = neg_mul_add(l2_1, rhs1, rhs2);
+        let y3 = neg_mul_add(l3_2, y2, neg_mul_add(l3_1, rhs1, rhs3));
+        let y4 = neg_mul_add(
+            l4_3,
+            y3,
+            neg_mul_add(l4_2, y2, neg_mul_add(l4_1, rhs1, rhs4)),
+        );
+        let x4 = y4 * rd4;
+        let x3 = neg_mul_add(l4_3, x4, y3 * rd3);
+        let x2 = neg_mul_add(l3_2, x3, neg_mul_add(l4_2, x4, y2 * rd2));
+        let x1 = neg_mul_add(
+            l2_1,
+            x2,
+            neg_mul_add(l3_1, x3, neg_mul_add(l4_1, x4, rhs1 * 0.39872733443984937)),
+        );
+        let li2_1 = -l2_1;
+        let li3_1 = -mul_add(l3_2, li2_1, l3_1);
+        let li4_1 = -mul_add(l4_3, li3_1, mul_add(l4_2, li2_1, l4_1));
+        let li3_2 = -l3_2;
+        let li4_2 = -mul_add(l4_3, li3_2, l4_2);
+        let li4_3 = -l4_3;
+        let ai1_1 = mul_add(
+            li4_1 * rd4,
+            li4_1,
+            mul_add(li3_1 * rd3, li3_1, mul_add(li2_1 * rd2, li2_1, 0.39872733443984937)),
+        );
+        let ai2_1 = mul_add(
+            li4_2 * rd4,
+            li4_1,
+            mul_add(li3_2 * rd3, li3_1, rd2 * li2_1),
+        );
+        let ai2_2 = mul_add(li4_2 * rd4, li4_2, mul_add(li3_2 * rd3, li3_2, rd2));
+        let ai3_1 = mul_add(li4_3 * rd4, li4_1, rd3 * li3_1);
+        let ai3_2 = mul_add(li4_3 * rd4, li4_2, rd3 * li3_2);
+        let ai3_3 = mul_add(li4_3 * rd4, li4_3, rd3);
+        let ai4_1 = rd4 * li4_1;
+        let ai4_2 = rd4 * li4_2;
+        let ai4_3 = rd4 * li4_3;
+        let minv2_1 = ai2_1 - ai1_1;
+        let minv2_2 = ai2_2 - ai2_1 + (ai1_1 - ai2_1);
+        let minv3_1 = ai3_1 - ai2_1;
+        let minv3_2 = ai3_2 - ai2_2 + (ai2_1 - ai3_1);
+        let minv3_3 = ai3_3 - ai3_2 + (ai2_2 - ai3_2);
+        let minv4_1 = ai4_1 - ai3_1;
+        let minv4_2 = ai4_2 - ai4_1 - ai3_2 + ai3_1;
+        let minv4_3 = ai4_3 - ai4_2 - ai3_3 + ai3_2;
+        let minv4_4 = rd4 - ai4_3 - ai4_3 + ai3_3;
+        let (qdd, inverse_mass): ([f64; LINKS], Matrix) = (
+            [x1, x2 - x1, x3 - x2, x4 - x3],
+            [
+                [ai1_1, minv2_1, minv3_1, minv4_1],
+                [minv2_1, minv2_2, minv3_2, minv4_2],
+                [minv3_1, minv3_2, minv3_3, minv4_3],
+                [minv4_1, minv4_2, minv4_3, minv4_4],
+            ],
+        );
+        let c2_3 = mul_sub(c2, c3, s2 * s3);
+        let s2_3 = mul_add(s2, c3, c2 * s3);
+        let t3 = -mul_add(
+            qd[1],
+            mul_add(
+                qd[1],
+                0.12319975627231443,
+                mul_add(qd[0], 0.24639951254462886, 0.24639951254462886 * qd[2]),
+            ),
+            qd[2] * mul_add(qd[0], 0.24639951254462886, qd[2] * 0.12319975627231443),
+        ) * c2_3;
+        let t5 = -mul_add(
+            0.12319975627231443,
+            qdd[2],
+            mul_add(qdd[0], 0.24639951254462886, qdd[1] * 0.12319975627231443),
+        ) * s2_3;
+        let c2_4 = mul_sub(c2_3, c4, s2_3 * s4);
+        let s2_4 = mul_add(s2_3, c4, c2_3 * s4);
+        let t7 = -mul_add(
+            qd[2],
+            mul_add(
+                qd[2],
+                0.026728055456577787,
+                mul_add(qd[0], 0.05345611091315557, 0.05345611091315557 * qd[3]),
+            ),
+            mul_add(
+                qd[1],
+                mul_add(qd[0], 0.05345611091315557, qd[2] * 0.05345611091315557)
+                    + mul_add(0.05345611091315557, qd[3], qd[1] * 0.026728055456577787),
+                qd[3] * mul_add(qd[0], 0.05345611091315557, qd[3] * 0.026728055456577787),
+            ),
+        ) * c2_4;
+        let t9 = -(mul_add(qdd[0], 0.05345611091315557, qdd[1] * 0.026728055456577787)
+            + mul_add(qdd[2], 0.026728055456577787, 0.026728055456577787 * qdd[3]))
+            * s2_4;
+        let t10 = qd[0] * 0.24101961052400372;
+        let t11 = qd[1] * 0.24101961052400372;
+        let t13 = -qd[2] * mul_add(qd[2], 0.12050980526200186, t10 + t11) * c3;
+        let t15 = -mul_add(
+            qdd[2],
+            0.12050980526200186,
+            mul_add(qdd[0], 0.24101961052400372, qdd[1] * 0.24101961052400372),
+        ) * s3;
+        let t16 = qd[0] * 0.05228894691941855;
+        let t17 = qd[1] * 0.05228894691941855;
+        let c3_4 = mul_sub(c3, c4, s3 * s4);
+        let s3_4 = mul_add(s3, c4, c3 * s4);
+        let t19 = -mul_add(
+            qd[2],
+            t16 + t17
+                + mul_add(qd[3], 0.05228894691941855, qd[2] * 0.026144473459709276),
+            qd[3] * mul_add(qd[3], 0.026144473459709276, t16 + t17),
+        ) * c3_4;
+        let t21 = -(mul_add(qdd[0], 0.05228894691941855, qdd[1] * 0.05228894691941855)
+            + mul_add(qdd[2], 0.026144473459709276, qdd[3] * 0.026144473459709276))
+            * s3_4;
+        let t22 = qd[0] * 0.04822721622121372;
+        let t23 = qd[1] * 0.04822721622121372;
+        let t24 = qd[2] * 0.04822721622121372;
+        let t26 = -qd[3] * (t22 + t23 + mul_add(qd[3], 0.02411360811060686, t24)) * c4;
+        let t28 = -(mul_add(qdd[0], 0.04822721622121372, qdd[1] * 0.04822721622121372)
+            + mul_add(qdd[2], 0.04822721622121372, qdd[3] * 0.02411360811060686)) * s4;
+        let t29 = 0.9609072349332501 * qd[1];
+        let t30 = qd[2] * 0.24101961052400372;
+        let t31 = qd[3] * 0.04822721622121372;
+        let t32 = -s3_4
+            * mul_add(qd[3], 0.05228894691941855, qd[2] * 0.05228894691941855);
+        let t33 = -s2_3
+            * mul_add(
+                qd[1],
+                0.24639951254462886,
+                mul_add(qd[0], 0.24639951254462886, 0.24639951254462886 * qd[2]),
+            );
+        let t34 = -s2_4
+            * (mul_add(qd[0], 0.05345611091315557, qd[2] * 0.05345611091315557)
+                + mul_add(0.05345611091315557, qd[3], qd[1] * 0.05345611091315557));
+        let t35 = -s3 * (t10 + t11 + t30);
+        let t36 = -s3_4
+            * (t16 + t17
+                + mul_add(qd[3], 0.05228894691941855, qd[2] * 0.05228894691941855));
+        let t37 = -s4 * (t22 + t23 + (t24 + t31));
+        let t38 = qd[0] * qd[0] * 0.12319975627231443 * c2_3;
+        let t39 = qd[0] * qd[0] * 0.026728055456577787 * c2_4;
+        let t40 = qd[0] * 0.24639951254462886 * s2_3;
+        let t41 = qd[0] * 0.05345611091315557 * s2_4;
+        let t42 = c3_4
+            * mul_add(
+                qd[0],
+                mul_add(qd[0], 0.026144473459709276, t17),
+                qd[1] * qd[1] * 0.026144473459709276,
+            );
+        let t43 = -s3_4
+            * mul_add(qdd[0], 0.026144473459709276, qdd[1] * 0.026144473459709276);
+        let t44 = s3 * (t10 + t11);
+        let t45 = s3_4 * (t16 + t17);
+        let t46 = s4 * (t22 + t23 + t24);
+        let (dq, dqd): (Matrix, Matrix) = (
+            [
+                [
+                    61.14427817697252,
+                    neg_mul_add(
+                        mul_add(
+                            0.9609072349332501,
+                            qdd[0],
+                            0.48045361746662507 * qdd[1],
+                        ),
+                        s2,
+                        neg_mul_add(
+                            qd[1]
+                                * mul_add(
+                                    qd[0],
+                                    0.9609072349332501,
+                                    qd[1] * 0.48045361746662507,
+                                ),
+                            c2,
+                            75.63964584088613,
+                        ),
+                    ) + t3 + t5 + t7 + t9,
+                    t3 + (82.85793998400327 + t13 + t15) + t21 + (t5 + t19) + t7 + t9,
+                    t7 + (t19 + (84.40835160611265 + t26 + t28) + t21) + t9,
+                ],
+                [
+                    52.442164690514076,
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        neg_mul_add(
+                            s2_3,
+                            qdd[0] * 0.12319975627231443,
+                            neg_mul_add(
+                                s2,
+                                0.48045361746662507 * qdd[0],
+                                mul_add(
+                                    qd[0] * qd[0] * 0.48045361746662507,
+                                    c2,
+                                    52.442164690514076,
+                                ),
+                            ) + t38,
+                        ) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        neg_mul_add(
+                            s2_3,
+                            qdd[0] * 0.12319975627231443,
+                            t13 + 59.66045883363121 + t15 + t19,
+                        ) + (t21 + t38) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t19 + (t26 + 61.21087045574059 + t28) + t21 + t39,
+                    ),
+                ],
+                [
+                    36.96947290488298,
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        neg_mul_add(
+                            s2_3,
+                            qdd[0] * 0.12319975627231443,
+                            t38 + 36.96947290488298,
+                        ) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t38
+                            + neg_mul_add(
+                                s3,
+                                mul_add(
+                                    qdd[0],
+                                    0.12050980526200186,
+                                    qdd[1] * 0.12050980526200186,
+                                ),
+                                mul_add(
+                                    c3,
+                                    mul_add(
+                                        qd[0],
+                                        mul_add(qd[0], 0.12050980526200186, t11),
+                                        qd[1] * qd[1] * 0.12050980526200186,
+                                    ),
+                                    36.96947290488298,
+                                ),
+                            ) + t43
+                            + neg_mul_add(s2_3, qdd[0] * 0.12319975627231443, t42) + t39,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t26 + 38.51988452699237 + t28 + t42 + t43 + t39,
+                    ),
+                ],
+                [
+                    17.59150196949513,
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t39 + 17.59150196949513,
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t39 + (t42 + 17.59150196949513 + t43),
+                    ),
+                    neg_mul_add(
+                        s2_4,
+                        qdd[0] * 0.026728055456577787,
+                        t39
+                            + (t42
+                                + neg_mul_add(
+                                    s4,
+                                    mul_add(
+                                        qdd[2],
+                                        0.02411360811060686,
+                                        mul_add(
+                                            qdd[0],
+                                            0.02411360811060686,
+                                            qdd[1] * 0.02411360811060686,
+                                        ),
+                                    ),
+                                    mul_add(
+                                        c4,
+                                        mul_add(
+                                            qd[0],
+                                            mul_add(qd[0], 0.02411360811060686, t23 + t24),
+                                            mul_add(
+                                                qd[1],
+                                                mul_add(qd[1], 0.02411360811060686, t24),
+                                                qd[2] * qd[2] * 0.02411360811060686,
+                                            ),
+                                        ),
+                                        17.59150196949513,
+                                    ),
+                                ) + t43),
+                    ),
+                ],
+            ],
+            [
+                [
+                    neg_mul_add(
+                        s2_4,
+                        mul_add(
+                            qd[1],
+                            0.05345611091315557,
+                            mul_add(
+                                qd[2],
+                                0.05345611091315557,
+                                0.05345611091315557 * qd[3],
+                            ),
+                        ),
+                        neg_mul_add(
+                            s2_3,
+                            mul_add(
+                                0.24639951254462886,
+                                qd[2],
+                                qd[1] * 0.24639951254462886,
+                            ),
+                            neg_mul_add(
+                                s4,
+                                t31,
+                                neg_mul_add(
+                                    s3,
+                                    t30,
+                                    neg_mul_add(s2, t29, 76.81126512665024),
+                                ),
+                            ),
+                        ) + t32,
+                    ),
+                    neg_mul_add(
+                        s2,
+                        mul_add(qd[0], 0.9609072349332501, t29),
+                        neg_mul_add(s4, t31, neg_mul_add(s3, t30, 62.84052785606458)),
+                    ) + t32 + t33 + t34,
+                    neg_mul_add(s4, t31, 46.537482370203065) + t35 + t33 + t36 + t34,
+                    t34 + (t36 + (31.90567350241496 + t37)),
+                ],
+                [
+                    mul_add(
+                        qd[0] * 0.9609072349332501,
+                        s2,
+                        neg_mul_add(s4, t31, neg_mul_add(s3, t30, 54.49945348221341)),
+                    ) + t32 + t40 + t41,
+                    neg_mul_add(s4, t31, neg_mul_add(s3, t30, 44.81332001811504)) + t32,
+                    neg_mul_add(s4, t31, 34.034556001198844) + t35 + t36,
+                    t36 + (t37 + 23.554608556763668),
+                ],
+                [
+                    neg_mul_add(s4, t31, 35.31214544421013) + t44 + t40 + t45 + t41,
+                    neg_mul_add(s4, t31, 28.483837521237646) + t44 + t45,
+                    neg_mul_add(s4, t31, 21.80461929090649),
+                    t37 + 15.385881273681186,
+                ],
+                [
+                    t41 + (t45 + (17.21044074936223 + t46)),
+                    t45 + (t46 + 13.961268315004261),
+                    t46 + 10.78303851021743,
+                    7.851689056338143,
+                ],
+            ],
+        );
+        (
+            qdd,
+            negated_product(&inverse_mass, &dq),
+            negated_product(&inverse_mass, &dqd),
+            inverse_mass,
+        )
     }
     /// H(q) and c(q, q̇) of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and so is every output (`h[i][j][k]` = H_ij of state k). Lane k is bit for bit what `inertia_and_coriolis` gives for state k (the same operations in the same order, eight lanes wide: AVX-512, AVX or plain arrays per target).
     #[inline]
@@ -2596,66 +3395,21 @@ pub mod vcuuv {
             ],
         )
     }
-    /// (q̈, −M⁻¹ ∂τ/∂q, −M⁻¹ ∂τ/∂q̇, M⁻¹) with q̈ = M⁻¹ `rhs` for the mass matrix `m`
-    /// (symmetric positive definite, factored as LDLᵀ) and the inverse-dynamics
-    /// derivatives `derivatives(q̈)`.
+    /// −`inverse` · `a` (rows of `a` scaled and accumulated: row i of the result is
+    /// −Σ_k inverse[i][k] · a[k]).
     #[inline]
     #[allow(clippy::needless_range_loop)]
-    fn forward_derivatives(
-        m: Matrix,
-        rhs: [f64; LINKS],
-        derivatives: impl FnOnce(&[f64; LINKS]) -> (Matrix, Matrix),
-    ) -> ([f64; LINKS], Matrix, Matrix, Matrix) {
-        let mut f = m;
-        for j in 0..LINKS {
-            let mut d = f[j][j];
-            for k in 0..j {
-                d -= f[j][k] * f[j][k] * f[k][k];
-            }
-            f[j][j] = d;
-            for i in j + 1..LINKS {
-                let mut s = f[i][j];
-                for k in 0..j {
-                    s -= f[i][k] * f[j][k] * f[k][k];
+    fn negated_product(inverse: &Matrix, a: &Matrix) -> Matrix {
+        let mut p = [[0.0; LINKS]; LINKS];
+        for i in 0..LINKS {
+            for k in 0..LINKS {
+                let w = inverse[i][k];
+                for j in 0..LINKS {
+                    p[i][j] -= w * a[k][j];
                 }
-                f[i][j] = s / d;
             }
         }
-        let solve = |b: &mut [f64; LINKS]| {
-            for i in 0..LINKS {
-                for k in 0..i {
-                    b[i] -= f[i][k] * b[k];
-                }
-            }
-            for i in 0..LINKS {
-                b[i] /= f[i][i];
-            }
-            for i in (0..LINKS).rev() {
-                for k in i + 1..LINKS {
-                    b[i] -= f[k][i] * b[k];
-                }
-            }
-        };
-        let mut inverse = [[0.0; LINKS]; LINKS];
-        for j in 0..LINKS {
-            let mut e = [0.0; LINKS];
-            e[j] = 1.0;
-            solve(&mut e);
-            for i in 0..LINKS {
-                inverse[i][j] = e[i];
-            }
-        }
-        let mut qdd = rhs;
-        solve(&mut qdd);
-        let (dq, dqd) = derivatives(&qdd);
-        let times = |x: &Matrix| -> Matrix {
-            core::array::from_fn(|i| {
-                core::array::from_fn(|j| {
-                    -(0..LINKS).map(|k| inverse[i][k] * x[k][j]).sum::<f64>()
-                })
-            })
-        };
-        (qdd, times(&dq), times(&dqd), inverse)
+        p
     }
     /// The module's dynamics as a value of the `Dynamics` interface (the functions
     /// above behind slices).

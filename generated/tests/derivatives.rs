@@ -5,7 +5,8 @@
 //! term by term, to 1e-12 of the largest entry (the sums are the same series associated
 //! differently, as in `general.rs`); and the forward-dynamics derivatives against the
 //! reference's, solved by the same formulas in nalgebra, to 1e-10 (the solve's loss of
-//! κ(H) ≲ 1e2 on these chains on top of that).
+//! κ(H) ≲ 1e2 on these chains on top of that), their q̈ bit for bit the module's
+//! `forward_dynamics` (`_hydro`), whose factorization they share.
 
 use dynamics::{Dynamics, Link, Moments};
 use generated::Precompiled;
@@ -50,9 +51,19 @@ fn check(model: &dyn Dynamics, r: &SymbolicChain, q: &[f64], qd: &[f64], qdd: &[
             }
             [x, a, b, c]
         };
-        for (k, (g, w)) in fwd(model).iter().zip(fwd(r).iter()).enumerate() {
+        let got = fwd(model);
+        for (k, (g, w)) in got.iter().zip(fwd(r).iter()).enumerate() {
             close(g, w, 1e-10, &format!("forward part {k} (hydro {hydro})"));
         }
+        // The emitted derivatives solve with the forward dynamics' own factorization:
+        // their q̈ is that function's, bit for bit.
+        let mut plain = vec![0.0; n];
+        if hydro {
+            model.forward_dynamics_hydro(q, qd, &tau, &mut plain);
+        } else {
+            model.forward_dynamics(q, qd, &tau, &mut plain);
+        }
+        assert_eq!(got[0], plain, "q̈ of the derivatives (hydro {hydro}) is the forward dynamics'");
     }
 }
 
