@@ -6,6 +6,7 @@
 
 use std::hint::black_box;
 
+use benches::catalogue as cat;
 use benches::fixtures::StateRing;
 use benches::reference::SympyForm;
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -61,16 +62,16 @@ fn emitted_c(c: &mut Criterion) {
             }
         }
     }
-    let mut g = c.benchmark_group("emitted C vs Rust (VCUUV)");
+    let mut g = c.benchmark_group(cat::EMITTED_C);
     let mut i = 0usize;
-    g.bench_function("H + c, emitted Rust", |b| {
+    g.bench_function(cat::EMITTED_HC_RUST, |b| {
         b.iter(|| {
             i = i.wrapping_add(1);
             let s = black_box(ring.get(i));
             vcuuv::inertia_and_coriolis(&s.q, &s.qd)
         })
     });
-    g.bench_function("H + c, emitted C", |b| {
+    g.bench_function(cat::EMITTED_HC_C, |b| {
         b.iter(|| {
             i = i.wrapping_add(1);
             let s = black_box(ring.get(i));
@@ -78,21 +79,21 @@ fn emitted_c(c: &mut Criterion) {
         })
     });
     let sympy = SympyForm::Lagranges;
-    g.bench_function("H + c, SymPy C (LagrangesMethod)", |b| {
+    g.bench_function(cat::EMITTED_HC_SYMPY, |b| {
         b.iter(|| {
             i = i.wrapping_add(1);
             let s = black_box(ring.get(i));
             sympy.inertia_and_coriolis(&s.q, &s.qd)
         })
     });
-    g.bench_function("forward dynamics, emitted Rust", |b| {
+    g.bench_function(cat::EMITTED_FD_RUST, |b| {
         b.iter(|| {
             i = i.wrapping_add(1);
             let s = black_box(ring.get(i));
             vcuuv::forward_dynamics(&s.q, &s.qd, &s.tau)
         })
     });
-    g.bench_function("forward dynamics, emitted C", |b| {
+    g.bench_function(cat::EMITTED_FD_C, |b| {
         b.iter(|| {
             i = i.wrapping_add(1);
             let s = black_box(ring.get(i));

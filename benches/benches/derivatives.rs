@@ -1,13 +1,14 @@
 //! The VCUUV's forward-dynamics derivatives (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ with q̈, model D and
 //! rigid; docs/model.md §15) in one group beside what they are measured against: one
 //! forward-dynamics call of the same module, central differences of that forward dynamics
-//! (2·2N + 1 calls plus the τ columns), and the loop model's derivatives
+//! (two calls per column of q, q̇ and τ: 2·3N calls), and the loop model's derivatives
 //! (`models::AnyChain`, analytic). The target is the derivatives at most 3× one forward call.
 //!
 //! Run briefly: `cargo bench -p benches --bench derivatives -- --warm-up-time 1 --measurement-time 2`.
 
 use std::hint::black_box;
 
+use benches::catalogue as cat;
 use criterion::{Criterion, criterion_group, criterion_main};
 use dynamics::Dynamics;
 use generated::vcuuv;
@@ -56,30 +57,30 @@ fn derivatives(c: &mut Criterion) {
     let vehicle = geometry::Vehicle::vcuuv();
     let loop_model =
         models::AnyChain::new(&models::Parameters::from_vehicle(&vehicle)).expect("VCUUV");
-    let mut g = c.benchmark_group("forward dynamics derivatives (VCUUV, model D)");
+    let mut g = c.benchmark_group(cat::FD_DERIVATIVES);
     let mut i = 0usize;
-    g.bench_function("one forward_dynamics_hydro call", |b| {
+    g.bench_function(cat::FD_HYDRO_CALL, |b| {
         b.iter(|| {
             i = i.wrapping_add(1);
             let (q, qd, tau) = black_box(&ring[i % RING]);
             vcuuv::forward_dynamics_hydro(q, qd, tau)
         })
     });
-    g.bench_function("generated forward_dynamics_hydro_derivatives", |b| {
+    g.bench_function(cat::FD_HYDRO_DERIVATIVES, |b| {
         b.iter(|| {
             i = i.wrapping_add(1);
             let (q, qd, tau) = black_box(&ring[i % RING]);
             vcuuv::forward_dynamics_hydro_derivatives(q, qd, tau)
         })
     });
-    g.bench_function("generated forward_dynamics_derivatives (rigid)", |b| {
+    g.bench_function(cat::FD_RIGID_DERIVATIVES, |b| {
         b.iter(|| {
             i = i.wrapping_add(1);
             let (q, qd, tau) = black_box(&ring[i % RING]);
             vcuuv::forward_dynamics_derivatives(q, qd, tau)
         })
     });
-    g.bench_function("central differences of forward_dynamics_hydro", |b| {
+    g.bench_function(cat::FD_HYDRO_CENTRAL, |b| {
         b.iter(|| {
             i = i.wrapping_add(1);
             let (q, qd, tau) = black_box(&ring[i % RING]);
@@ -87,7 +88,7 @@ fn derivatives(c: &mut Criterion) {
         })
     });
     let mut out = ([0.0; N], [0.0; N * N], [0.0; N * N], [0.0; N * N]);
-    g.bench_function("loop model forward_dynamics_hydro_derivatives", |b| {
+    g.bench_function(cat::FD_HYDRO_DERIVATIVES_LOOP, |b| {
         b.iter(|| {
             i = i.wrapping_add(1);
             let (q, qd, tau) = black_box(&ring[i % RING]);

@@ -169,3 +169,40 @@ pub const NALGEBRA_DYNAMIC: &str = "nalgebra-dynamic";
 pub const FAER: &str = "faer";
 /// Function of [`CARE_12`]: `control::riccati::Care::try_new`.
 pub const CONTROL_CRATE: &str = "control";
+
+/// Group (`benches/derivatives.rs`): the VCUUV's forward-dynamics derivatives (q̈ with
+/// ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ; docs/model.md §15) beside one forward-dynamics call of the same
+/// module, measured in the same run.
+pub const FD_DERIVATIVES: &str = "forward dynamics derivatives (VCUUV, model D)";
+/// Function of [`FD_DERIVATIVES`]: one `generated::vcuuv::forward_dynamics_hydro` call
+/// (model D, rigid chain plus EBT), what the derivatives are measured against.
+pub const FD_HYDRO_CALL: &str = "one forward_dynamics_hydro call";
+/// Function of [`FD_DERIVATIVES`]: `generated::vcuuv::forward_dynamics_hydro_derivatives`
+/// (model D), the one with the goal.
+pub const FD_HYDRO_DERIVATIVES: &str = "generated forward_dynamics_hydro_derivatives";
+/// Function of [`FD_DERIVATIVES`]: `generated::vcuuv::forward_dynamics_derivatives` (the
+/// rigid chain, no EBT).
+pub const FD_RIGID_DERIVATIVES: &str = "generated forward_dynamics_derivatives (rigid)";
+/// Function of [`FD_DERIVATIVES`]: central differences of
+/// `generated::vcuuv::forward_dynamics_hydro` in q, q̇ and τ (two calls per column).
+pub const FD_HYDRO_CENTRAL: &str = "central differences of forward_dynamics_hydro";
+/// Function of [`FD_DERIVATIVES`]: the loop model's
+/// `models::AnyChain::forward_dynamics_hydro_derivatives` (analytic, no compiled module).
+pub const FD_HYDRO_DERIVATIVES_LOOP: &str = "loop model forward_dynamics_hydro_derivatives";
+
+/// Group (`benches/c_emitted.rs`): the VCUUV's emitted C (`codegen::emit_c`, compiled by
+/// `build.rs`) against the emitted Rust and the SymPy C reference, same ring, same run.
+pub const EMITTED_C: &str = "emitted C vs Rust (VCUUV)";
+/// Function of [`EMITTED_C`]: H + c by the emitted Rust (`generated::vcuuv::inertia_and_coriolis`).
+pub const EMITTED_HC_RUST: &str = "H + c, emitted Rust";
+/// Function of [`EMITTED_C`]: H + c by the emitted C (`emitted_vcuuv_inertia_and_coriolis`).
+pub const EMITTED_HC_C: &str = "H + c, emitted C";
+/// Function of [`EMITTED_C`]: H + c by the SymPy C reference in the LagrangesMethod form
+/// (see [`crate::reference::SympyForm::Lagranges`]).
+pub const EMITTED_HC_SYMPY: &str = "H + c, SymPy C (LagrangesMethod)";
+/// Function of [`EMITTED_C`]: forward dynamics by the emitted Rust
+/// (`generated::vcuuv::forward_dynamics`).
+pub const EMITTED_FD_RUST: &str = "forward dynamics, emitted Rust";
+/// Function of [`EMITTED_C`]: forward dynamics by the emitted C
+/// (`emitted_vcuuv_forward_dynamics`).
+pub const EMITTED_FD_C: &str = "forward dynamics, emitted C";

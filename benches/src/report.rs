@@ -296,6 +296,112 @@ pub struct LinalgRow {
     pub times: [Option<f64>; 3],
 }
 
+/// Goal for the generated model-D forward-dynamics derivatives: at most this many
+/// `forward_dynamics_hydro` calls measured in the same run (a ratio of times).
+pub const TARGET_FD_DERIVATIVES_RATIO: f64 = 3.0;
+
+/// Medians (ns) of the derivatives group [`cat::FD_DERIVATIVES`] of the VCUUV
+/// (`benches/derivatives.rs`): one forward-dynamics call and the derivatives against it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DerivativeTimes {
+    /// One `forward_dynamics_hydro` call ([`cat::FD_HYDRO_CALL`]), ns.
+    pub forward: Option<f64>,
+    /// Generated `forward_dynamics_hydro_derivatives` ([`cat::FD_HYDRO_DERIVATIVES`]), ns.
+    pub generated: Option<f64>,
+    /// Generated `forward_dynamics_derivatives`, rigid ([`cat::FD_RIGID_DERIVATIVES`]), ns.
+    pub rigid: Option<f64>,
+    /// Central differences of `forward_dynamics_hydro` ([`cat::FD_HYDRO_CENTRAL`]), ns.
+    pub central: Option<f64>,
+    /// The loop model's `forward_dynamics_hydro_derivatives`
+    /// ([`cat::FD_HYDRO_DERIVATIVES_LOOP`]), ns.
+    pub loop_model: Option<f64>,
+}
+
+impl DerivativeTimes {
+    /// Reads the group's medians from the criterion directory `dir`.
+    ///
+    /// # Errors
+    ///
+    /// Any [`ReportError`] of [`median_ns`].
+    pub fn collect(dir: &Path) -> Result<DerivativeTimes, ReportError> {
+        let get = |f: &str| median_ns(dir, &[cat::FD_DERIVATIVES, f]);
+        Ok(DerivativeTimes {
+            forward: get(cat::FD_HYDRO_CALL)?,
+            generated: get(cat::FD_HYDRO_DERIVATIVES)?,
+            rigid: get(cat::FD_RIGID_DERIVATIVES)?,
+            central: get(cat::FD_HYDRO_CENTRAL)?,
+            loop_model: get(cat::FD_HYDRO_DERIVATIVES_LOOP)?,
+        })
+    }
+
+    /// Each function's criterion name and median (ns), in table order.
+    pub fn named(&self) -> [(&'static str, Option<f64>); 5] {
+        [
+            (cat::FD_HYDRO_CALL, self.forward),
+            (cat::FD_HYDRO_DERIVATIVES, self.generated),
+            (cat::FD_RIGID_DERIVATIVES, self.rigid),
+            (cat::FD_HYDRO_CENTRAL, self.central),
+            (cat::FD_HYDRO_DERIVATIVES_LOOP, self.loop_model),
+        ]
+    }
+
+    /// The generated model-D derivatives ÷ one `forward_dynamics_hydro` call (the goal's
+    /// ratio, dimensionless), if both were measured.
+    pub fn generated_ratio(&self) -> Option<f64> {
+        Some(self.generated? / self.forward?)
+    }
+}
+
+/// Medians (ns) of the emitted-C group [`cat::EMITTED_C`] of the VCUUV
+/// (`benches/c_emitted.rs`): the emitted C, the emitted Rust and the SymPy C reference.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EmittedCTimes {
+    /// H + c by the emitted C ([`cat::EMITTED_HC_C`]), ns.
+    pub hc_c: Option<f64>,
+    /// H + c by the emitted Rust ([`cat::EMITTED_HC_RUST`]), ns.
+    pub hc_rust: Option<f64>,
+    /// H + c by the SymPy C, LagrangesMethod form ([`cat::EMITTED_HC_SYMPY`]), ns.
+    pub hc_sympy: Option<f64>,
+    /// Forward dynamics by the emitted C ([`cat::EMITTED_FD_C`]), ns.
+    pub fd_c: Option<f64>,
+    /// Forward dynamics by the emitted Rust ([`cat::EMITTED_FD_RUST`]), ns.
+    pub fd_rust: Option<f64>,
+}
+
+impl EmittedCTimes {
+    /// Reads the group's medians from the criterion directory `dir`.
+    ///
+    /// # Errors
+    ///
+    /// Any [`ReportError`] of [`median_ns`].
+    pub fn collect(dir: &Path) -> Result<EmittedCTimes, ReportError> {
+        let get = |f: &str| median_ns(dir, &[cat::EMITTED_C, f]);
+        Ok(EmittedCTimes {
+            hc_c: get(cat::EMITTED_HC_C)?,
+            hc_rust: get(cat::EMITTED_HC_RUST)?,
+            hc_sympy: get(cat::EMITTED_HC_SYMPY)?,
+            fd_c: get(cat::EMITTED_FD_C)?,
+            fd_rust: get(cat::EMITTED_FD_RUST)?,
+        })
+    }
+
+    /// Each function's criterion name and median (ns).
+    pub fn named(&self) -> [(&'static str, Option<f64>); 5] {
+        [
+            (cat::EMITTED_HC_C, self.hc_c),
+            (cat::EMITTED_HC_RUST, self.hc_rust),
+            (cat::EMITTED_HC_SYMPY, self.hc_sympy),
+            (cat::EMITTED_FD_C, self.fd_c),
+            (cat::EMITTED_FD_RUST, self.fd_rust),
+        ]
+    }
+}
+
+/// The flags `build.rs` compiles the emitted C with (each only if the compiler takes it).
+pub const EMITTED_C_FLAGS: &str = "-std=c99 -O3 -march=native -ffp-contract=off";
+/// The flags `build.rs` compiles the SymPy C references with.
+pub const SYMPY_C_FLAGS: &str = "-O3 -march=native";
+
 /// Everything the report shows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Results {
@@ -322,6 +428,10 @@ pub struct Results {
     /// H + c of the VCUUV by the SymPy-generated C reference in the LagrangesMethod form
     /// (`-O3 -march=native`), measured in the same run, ns.
     pub hc_sympy_lagranges: Option<f64>,
+    /// The VCUUV's forward-dynamics derivatives against one forward call, ns.
+    pub derivatives: DerivativeTimes,
+    /// The VCUUV's emitted C against the emitted Rust and the SymPy C, ns.
+    pub emitted_c: EmittedCTimes,
 }
 
 impl Results {
@@ -354,31 +464,7 @@ impl Results {
                 })
             })
             .collect::<Result<Vec<_>, ReportError>>()?;
-        let growth = cat::GROWTH_LINKS
-            .iter()
-            .map(|&n| {
-                let p = n.to_string();
-                let get = |g: &str, f: &str| median_ns(dir, &[g, f, &p]);
-                Ok(GrowthRow {
-                    links: n,
-                    ops: growth_ops(n)?,
-                    derive_lagrange: get(cat::GROWTH_DERIVE, cat::DERIVE_LAGRANGE)?,
-                    derive_emit: get(cat::GROWTH_DERIVE, cat::DERIVE_EMIT)?,
-                    hc: (
-                        get(cat::GROWTH_HC, cat::GENERATED)?,
-                        get(cat::GROWTH_HC, cat::BASELINE)?,
-                    ),
-                    fd: (
-                        get(cat::GROWTH_FD, cat::GENERATED)?,
-                        get(cat::GROWTH_FD, cat::BASELINE)?,
-                    ),
-                    loop_model: (
-                        get(cat::GROWTH_HC, cat::LOOP_MODEL)?,
-                        get(cat::GROWTH_FD, cat::LOOP_MODEL)?,
-                    ),
-                })
-            })
-            .collect::<Result<Vec<_>, ReportError>>()?;
+        let growth = collect_growth(dir)?;
         let listing = cat::LISTING_LINKS
             .iter()
             .map(|&n| {
@@ -395,35 +481,7 @@ impl Results {
                 })
             })
             .collect::<Result<Vec<_>, ReportError>>()?;
-        let libs = [cat::NALGEBRA_STATIC, cat::NALGEBRA_DYNAMIC, cat::FAER];
-        let mut linalg = Vec::new();
-        for n in cat::SPD_SIZES {
-            let p = n.to_string();
-            let mut times = [None; 3];
-            for (t, lib) in times.iter_mut().zip(libs) {
-                *t = median_ns(dir, &[cat::SPD_SOLVE, lib, &p])?;
-            }
-            linalg.push(LinalgRow {
-                label: format!("Cholesky solve, {n}×{n} SPD, 1 rhs"),
-                times,
-            });
-        }
-        for (group, label) in [
-            (cat::LU_SOLVE_12, "LU solve, 12×12, 12 rhs"),
-            (
-                cat::SIGN_STEP_24,
-                "sign-function step Z ← (Z + Z⁻¹)/2, 24×24 Hamiltonian",
-            ),
-        ] {
-            let mut times = [None; 3];
-            for (t, lib) in times.iter_mut().zip(libs) {
-                *t = median_ns(dir, &[group, lib])?;
-            }
-            linalg.push(LinalgRow {
-                label: label.to_string(),
-                times,
-            });
-        }
+        let linalg = collect_linalg(dir)?;
         let care = median_ns(dir, &[cat::CARE_12, cat::CONTROL_CRATE])?;
         let hc_separate = median_ns(dir, &["vcuuv-hc", cat::GENERATED_SEPARATE])?;
         let hc_sympy_trigsimp = median_ns(dir, &["vcuuv-hc", cat::SYMPY_C_TRIGSIMP])?;
@@ -439,6 +497,8 @@ impl Results {
             hc_separate,
             hc_sympy_trigsimp,
             hc_sympy_lagranges,
+            derivatives: DerivativeTimes::collect(dir)?,
+            emitted_c: EmittedCTimes::collect(dir)?,
         })
     }
 
@@ -516,8 +576,82 @@ impl Results {
         if self.care.is_none() {
             out.push(format!("{}/{}", cat::CARE_12, cat::CONTROL_CRATE));
         }
+        let groups = [
+            (cat::FD_DERIVATIVES, self.derivatives.named()),
+            (cat::EMITTED_C, self.emitted_c.named()),
+        ];
+        for (group, named) in groups {
+            for (f, t) in named {
+                if t.is_none() {
+                    out.push(format!("{group}/{f}"));
+                }
+            }
+        }
         out
     }
+}
+
+/// The growth rows: operation counts and times at every link count of the study.
+fn collect_growth(dir: &Path) -> Result<Vec<GrowthRow>, ReportError> {
+    cat::GROWTH_LINKS
+        .iter()
+        .map(|&n| {
+            let p = n.to_string();
+            let get = |g: &str, f: &str| median_ns(dir, &[g, f, &p]);
+            Ok(GrowthRow {
+                links: n,
+                ops: growth_ops(n)?,
+                derive_lagrange: get(cat::GROWTH_DERIVE, cat::DERIVE_LAGRANGE)?,
+                derive_emit: get(cat::GROWTH_DERIVE, cat::DERIVE_EMIT)?,
+                hc: (
+                    get(cat::GROWTH_HC, cat::GENERATED)?,
+                    get(cat::GROWTH_HC, cat::BASELINE)?,
+                ),
+                fd: (
+                    get(cat::GROWTH_FD, cat::GENERATED)?,
+                    get(cat::GROWTH_FD, cat::BASELINE)?,
+                ),
+                loop_model: (
+                    get(cat::GROWTH_HC, cat::LOOP_MODEL)?,
+                    get(cat::GROWTH_FD, cat::LOOP_MODEL)?,
+                ),
+            })
+        })
+        .collect::<Result<Vec<_>, ReportError>>()
+}
+
+/// The linear-algebra rows: the SPD solves at every size, the LU solve and the sign step.
+fn collect_linalg(dir: &Path) -> Result<Vec<LinalgRow>, ReportError> {
+    let libs = [cat::NALGEBRA_STATIC, cat::NALGEBRA_DYNAMIC, cat::FAER];
+    let mut linalg = Vec::new();
+    for n in cat::SPD_SIZES {
+        let p = n.to_string();
+        let mut times = [None; 3];
+        for (t, lib) in times.iter_mut().zip(libs) {
+            *t = median_ns(dir, &[cat::SPD_SOLVE, lib, &p])?;
+        }
+        linalg.push(LinalgRow {
+            label: format!("Cholesky solve, {n}×{n} SPD, 1 rhs"),
+            times,
+        });
+    }
+    for (group, label) in [
+        (cat::LU_SOLVE_12, "LU solve, 12×12, 12 rhs"),
+        (
+            cat::SIGN_STEP_24,
+            "sign-function step Z ← (Z + Z⁻¹)/2, 24×24 Hamiltonian",
+        ),
+    ] {
+        let mut times = [None; 3];
+        for (t, lib) in times.iter_mut().zip(libs) {
+            *t = median_ns(dir, &[group, lib])?;
+        }
+        linalg.push(LinalgRow {
+            label: label.to_string(),
+            times,
+        });
+    }
+    Ok(linalg)
 }
 
 /// A time in ns with three significant digits and a fitting unit; "—" if absent.
@@ -611,6 +745,8 @@ pub fn markdown(r: &Results, figure: &str) -> String {
     field_section(w, r);
     growth_section(w, r, figure);
     loop_model_section(w, r);
+    derivatives_section(w, r);
+    emitted_c_section(w, r);
     listing_section(w, r);
     linalg_section(w, r);
     s
@@ -868,7 +1004,6 @@ fn batched_section(w: &mut String, r: &Results) {
     );
 }
 
-/// "met" if `got` ≤ `goal`, "**not met**" if not, "not measured" if absent.
 /// The loop model (any link count, no compile-time module) against the generated module of
 /// the same chain, in the same run; the goal is H + c within 3× at 8 links.
 fn loop_model_section(w: &mut String, r: &Results) {
@@ -908,13 +1043,120 @@ fn loop_model_section(w: &mut String, r: &Results) {
         };
         let _ = writeln!(
             w,
-            "\nGoal, H + c of the loop model within 3× of the generated module at 8 links: \
-             {within} ({}).\n",
+            "\n{GOAL_LOOP_MODEL} within 3× of the generated module at 8 links: {within} ({}).\n",
             ratio(g.loop_model.0, g.hc.0)
         );
     }
 }
 
+/// The rows of the derivatives table: label and what the row is, in the order of
+/// [`DerivativeTimes::named`].
+const DERIVATIVE_ROWS: [(&str, &str); 5] = [
+    (
+        "one `forward_dynamics_hydro` call",
+        "q̈ of model D (the rigid chain plus the discrete EBT load, docs/model.md §5.4) \
+         by the generated module's absolute-angle LDLᵀ: the unit of the ratios",
+    ),
+    (
+        "generated `forward_dynamics_hydro_derivatives`",
+        "q̈ with ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ of model D, emitted by `codegen`: q̈ and \
+         (H + Λ)⁻¹ from the forward solve's own factorization, then −(H + Λ)⁻¹ times the \
+         inverse-dynamics derivatives (docs/generator.md §8)",
+    ),
+    (
+        "generated `forward_dynamics_derivatives` (rigid)",
+        "the same for the rigid chain alone (H⁻¹, no EBT)",
+    ),
+    (
+        "central differences of `forward_dynamics_hydro`",
+        "the three Jacobians by 2 × 3N = 24 forward calls, a step of 10⁻⁶ in each of q, \
+         q̇ and τ: what the analytic derivatives replace",
+    ),
+    (
+        "loop model `forward_dynamics_hydro_derivatives`",
+        "`models::AnyChain`'s analytic derivatives by loops over its tables (any link \
+         count, no compiled module; docs/model.md §15)",
+    ),
+];
+
+/// Derivatives of the dynamics: each function of [`cat::FD_DERIVATIVES`] (ns) and its
+/// ratio to one `forward_dynamics_hydro` call of the same run, the ≤ 3× goal, and what
+/// each row is.
+fn derivatives_section(w: &mut String, r: &Results) {
+    let d = &r.derivatives;
+    let _ = writeln!(w, "## Derivatives of the dynamics (VCUUV, model D)\n");
+    let _ = writeln!(
+        w,
+        "q̈ with its Jacobians ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ at one state (docs/model.md §15), \
+         what MPC, iLQR and an extended Kalman filter need at every step, against one \
+         forward-dynamics call of the same module in the same run \
+         (`benches/benches/derivatives.rs`; a ring of eight swimming states).\n"
+    );
+    let _ = writeln!(
+        w,
+        "| function | time | ÷ one `forward_dynamics_hydro` call |"
+    );
+    let _ = writeln!(w, "|---|---:|---:|");
+    for ((label, _), (_, t)) in DERIVATIVE_ROWS.iter().zip(d.named()) {
+        let _ = writeln!(w, "| {label} | {} | {} |", time(t), ratio(t, d.forward));
+    }
+    let _ = writeln!(
+        w,
+        "\n{GOAL_DERIVATIVES} at most {TARGET_FD_DERIVATIVES_RATIO:.0}× one \
+         `forward_dynamics_hydro` call of the same run: {} ({}).\n",
+        at_most(d.generated_ratio(), TARGET_FD_DERIVATIVES_RATIO),
+        ratio(d.generated, d.forward)
+    );
+    for (label, what) in DERIVATIVE_ROWS {
+        let _ = writeln!(w, "- {label}: {what}.");
+    }
+    let _ = writeln!(w);
+}
+
+/// The emitted C: H + c and forward dynamics by `codegen::emit_c`'s C, the emitted Rust
+/// and the SymPy C (ns), their ratios, and the flags each is compiled with.
+fn emitted_c_section(w: &mut String, r: &Results) {
+    let e = &r.emitted_c;
+    let _ = writeln!(w, "## The emitted C (VCUUV)\n");
+    let _ = writeln!(
+        w,
+        "`codegen::emit_c` of the baked VCUUV (what `fishdyn codegen --lang c` writes: the \
+         same operations in the same order as the Rust module, explicit multiply-adds as C99 \
+         `fma`), written and compiled by `benches/build.rs` with `{EMITTED_C_FLAGS}`, \
+         against the emitted Rust (`generated::vcuuv`, `-C target-cpu=native`) and the \
+         SymPy C reference in the LagrangesMethod form (`{SYMPY_C_FLAGS}`). Same 64-state \
+         ring, same run (`benches/benches/c_emitted.rs`); the bench first checks that the \
+         C's H and c agree with the Rust's to 10⁻¹² (relative).\n"
+    );
+    let _ = writeln!(
+        w,
+        "| quantity | emitted C | emitted Rust | SymPy C (LagrangesMethod) | C ÷ Rust | SymPy C ÷ C |"
+    );
+    let _ = writeln!(w, "|---|---:|---:|---:|---:|---:|");
+    let _ = writeln!(
+        w,
+        "| H + c | {} | {} | {} | {} | {} |",
+        time(e.hc_c),
+        time(e.hc_rust),
+        time(e.hc_sympy),
+        ratio(e.hc_c, e.hc_rust),
+        ratio(e.hc_sympy, e.hc_c)
+    );
+    let _ = writeln!(
+        w,
+        "| forward dynamics H⁻¹(τ − c) | {} | {} | — | {} | — |",
+        time(e.fd_c),
+        time(e.fd_rust),
+        ratio(e.fd_c, e.fd_rust)
+    );
+    let _ = writeln!(
+        w,
+        "\nC ÷ Rust above 1.00× means the C is the slower; SymPy C ÷ C above 1.00× means the \
+         emitted C beats the reference. The SymPy C computes H and c only.\n"
+    );
+}
+
+/// "met" if `got` ≤ `goal`, "**not met**" if not, "not measured" if absent.
 fn at_most(got: Option<f64>, goal: f64) -> &'static str {
     match got {
         Some(g) if g <= goal => "met",
@@ -957,6 +1199,11 @@ fn sympy_label(form: SympyForm) -> &'static str {
     }
 }
 
+/// How the loop model's verdict line begins (the README summary copies it).
+const GOAL_LOOP_MODEL: &str = "Goal, H + c of the loop model";
+/// How the derivatives' verdict line begins (the README summary copies it).
+const GOAL_DERIVATIVES: &str = "Goal, the generated model-D derivatives";
+
 /// Marker lines around the generated section of the README.
 pub const README_BEGIN: &str = "<!-- perf-table:begin (generated by perf-table; do not edit) -->";
 /// See [`README_BEGIN`].
@@ -977,7 +1224,8 @@ pub fn splice_readme(readme: &str, table: &str) -> Option<String> {
 
 /// The root README's summary of the table `markdown` wrote: the VCUUV per call, its `_x8`
 /// throughput and the field (everything from `## VCUUV` up to the growth section), and the
-/// loop model's verdict line, headings one level down, with a pointer to the full table.
+/// verdict lines of the loop model and of the derivatives, headings one level down, with a
+/// pointer to the full table.
 pub fn readme_summary(table: &str) -> String {
     let start = table.find("## VCUUV").unwrap_or(0);
     let end = table[start..]
@@ -991,16 +1239,16 @@ pub fn readme_summary(table: &str) -> String {
         out.push_str(line);
         out.push('\n');
     }
-    if let Some(goal) = table
-        .lines()
-        .find(|l| l.starts_with("Goal, H + c of the loop model"))
-    {
-        out.push_str(goal);
-        out.push_str("\n\n");
+    for start in [GOAL_LOOP_MODEL, GOAL_DERIVATIVES] {
+        if let Some(goal) = table.lines().find(|l| l.starts_with(start)) {
+            out.push_str(goal);
+            out.push_str("\n\n");
+        }
     }
     out.push_str(
-        "Growth with link count, the loop model at every N, the derivation listing and \
-         linear algebra: [benches/PERFORMANCE.md](benches/PERFORMANCE.md).\n",
+        "Growth with link count, the loop model at every N, the derivatives, the emitted C, \
+         the derivation listing and linear algebra: \
+         [benches/PERFORMANCE.md](benches/PERFORMANCE.md).\n",
     );
     out
 }
@@ -1101,11 +1349,17 @@ mod tests {
     fn the_readme_summary_takes_the_vcuuv_sections_and_the_loop_model_goal() {
         let table = "# Performance\nintro\n## VCUUV (4 links)\n| a |\n### Eight states\n| b |\n\
                      ## Growth with link count\n| g |\nGoal, H + c of the loop model within 3×: met.\n\
+                     ## Derivatives of the dynamics\n| d |\n\
+                     Goal, the generated model-D derivatives at most 3×: met (2.70×).\n\
                      ## Linear algebra\n";
         let s = readme_summary(table);
         assert!(s.starts_with("### VCUUV (4 links)\n| a |\n#### Eight states\n| b |\n"));
         assert!(!s.contains("| g |") && !s.contains("intro") && !s.contains("Linear"));
-        assert!(s.contains("Goal, H + c of the loop model within 3×: met.\n"));
+        assert!(!s.contains("| d |"));
+        assert!(s.contains(
+            "Goal, H + c of the loop model within 3×: met.\n\n\
+             Goal, the generated model-D derivatives at most 3×: met (2.70×).\n\n"
+        ));
     }
 
     #[test]
@@ -1224,6 +1478,110 @@ mod tests {
             md.contains("| forward dynamics H⁻¹(τ − c) | — | — | — |"),
             "{md}"
         );
+    }
+
+    /// Results from no criterion runs at all: every time "—".
+    fn nothing_measured() -> Results {
+        let dir = std::env::temp_dir().join("benches-report-empty-dir-that-does-not-exist");
+        Results::collect(&dir, Machine::detect()).unwrap()
+    }
+
+    /// Results with only the derivatives group: one forward call of 40 ns, the generated
+    /// model-D derivatives `generated` ns, the other rows as given.
+    fn derivatives_only(generated: Option<f64>, central: Option<f64>) -> Results {
+        let mut r = nothing_measured();
+        r.derivatives = DerivativeTimes {
+            forward: Some(40.0),
+            generated,
+            rigid: Some(80.0),
+            central,
+            loop_model: Some(400.0),
+        };
+        r
+    }
+
+    #[test]
+    fn the_derivatives_are_judged_against_three_forward_calls() {
+        // 100 / 40 = 2.5×: met.
+        let md = markdown(&derivatives_only(Some(100.0), Some(1200.0)), "growth.png");
+        assert!(
+            md.contains("## Derivatives of the dynamics (VCUUV, model D)"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| one `forward_dynamics_hydro` call | 40.0 ns | 1.00× |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| generated `forward_dynamics_hydro_derivatives` | 100 ns | 2.50× |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| generated `forward_dynamics_derivatives` (rigid) | 80.0 ns | 2.00× |")
+        );
+        assert!(
+            md.contains("| central differences of `forward_dynamics_hydro` | 1.20 µs | 30.0× |")
+        );
+        assert!(
+            md.contains("| loop model `forward_dynamics_hydro_derivatives` | 400 ns | 10.0× |")
+        );
+        assert!(md.contains("call of the same run: met (2.50×)."), "{md}");
+        // Exactly 3× still meets the goal; 130 / 40 = 3.25× does not.
+        let md = markdown(&derivatives_only(Some(120.0), None), "growth.png");
+        assert!(md.contains("call of the same run: met (3.00×)."), "{md}");
+        let md = markdown(&derivatives_only(Some(130.0), None), "growth.png");
+        assert!(
+            md.contains("call of the same run: **not met** (3.25×)."),
+            "{md}"
+        );
+        // A row not run is "—", and so is its ratio; without the derivatives, no verdict.
+        assert!(md.contains("| central differences of `forward_dynamics_hydro` | — | — |"));
+        let r = derivatives_only(None, None);
+        let md = markdown(&r, "growth.png");
+        assert!(md.contains("| generated `forward_dynamics_hydro_derivatives` | — | — |"));
+        assert!(
+            md.contains("call of the same run: not measured (—)."),
+            "{md}"
+        );
+        let missing = r.missing();
+        let name = |f: &str| format!("{}/{f}", cat::FD_DERIVATIVES);
+        assert!(missing.contains(&name(cat::FD_HYDRO_DERIVATIVES)));
+        assert!(missing.contains(&name(cat::FD_HYDRO_CENTRAL)));
+        assert!(!missing.contains(&name(cat::FD_HYDRO_CALL)));
+        // The verdict line is what the README summary copies.
+        assert!(readme_summary(&md).contains("Goal, the generated model-D derivatives at most 3×"));
+    }
+
+    #[test]
+    fn the_emitted_c_is_set_beside_the_rust_and_the_sympy_c() {
+        let mut r = nothing_measured();
+        r.emitted_c = EmittedCTimes {
+            hc_c: Some(38.0),
+            hc_rust: Some(20.0),
+            hc_sympy: Some(76.0),
+            fd_c: Some(60.0),
+            fd_rust: None,
+        };
+        let md = markdown(&r, "growth.png");
+        assert!(md.contains("## The emitted C (VCUUV)"), "{md}");
+        assert!(
+            md.contains("| H + c | 38.0 ns | 20.0 ns | 76.0 ns | 1.90× | 2.00× |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| forward dynamics H⁻¹(τ − c) | 60.0 ns | — | — | — | — |"),
+            "{md}"
+        );
+        assert!(md.contains(&format!("`{EMITTED_C_FLAGS}`")) && md.contains(SYMPY_C_FLAGS));
+        assert_eq!(
+            r.missing()
+                .iter()
+                .filter(|m| m.starts_with(cat::EMITTED_C))
+                .collect::<Vec<_>>(),
+            [&format!("{}/{}", cat::EMITTED_C, cat::EMITTED_FD_RUST)]
+        );
+        let md = markdown(&nothing_measured(), "growth.png");
+        assert!(md.contains("| H + c | — | — | — | — | — |"), "{md}");
     }
 
     #[test]
