@@ -4,7 +4,7 @@
 //! its helpers (`sin_cos`, the fused multiply-adds, `F64x8`), in run-time mode the `Params`
 //! type, and the `Dynamics` implementation.
 
-use crate::forward_derivatives::{forward_derivative_items, forward_derivative_support};
+use crate::forward_derivatives::forward_derivative_items;
 use crate::general::{self, Derived, Sources};
 use crate::identification::identification_constants;
 use crate::inline_support::inline_support;
@@ -63,12 +63,12 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     // template functions they call.
     let complete = Function::ALL.iter().all(|f| functions.contains(f));
     let derivatives = complete && general_functions.contains(&GeneralFunction::Derivatives);
-    let derivative_support = if derivatives {
-        items.extend(forward_derivative_items(&em, &general.lifted, &receiver)?);
-        forward_derivative_support()
-    } else {
-        TokenStream::new()
-    };
+    if derivatives {
+        for (name, body, item) in forward_derivative_items(&em, &receiver) {
+            uses.record(&name, &body)?;
+            items.push(item);
+        }
+    }
     let identification = if general_functions.iter().any(|g| g.takes_speed()) {
         identification_constants(&mut sources, &req.params)?
     } else {
@@ -93,7 +93,6 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
             quote!(#(#items)*)
         },
         identification,
-        derivative_support,
         floating: floating_module(n, runtime, &support, floating)?,
         interface: if complete {
             interface_impl(&support, runtime, &req.module, derivatives)
@@ -551,7 +550,6 @@ fn helpers(uses: &Uses, batch_support: TokenStream) -> Result<TokenStream, EmitE
 struct Parts {
     body: TokenStream,
     identification: TokenStream,
-    derivative_support: TokenStream,
     floating: TokenStream,
     interface: TokenStream,
     helpers: TokenStream,
@@ -576,7 +574,6 @@ fn assemble(req: &Request, module: &syn::Ident, parts: Parts) -> TokenStream {
     let Parts {
         body,
         identification,
-        derivative_support,
         floating,
         interface,
         helpers,
@@ -594,7 +591,6 @@ fn assemble(req: &Request, module: &syn::Ident, parts: Parts) -> TokenStream {
             pub type InputMatrix = [[f64; #nl]; #n2l];
             #body
             #identification
-            #derivative_support
             #floating
             #interface
             #helpers

@@ -261,16 +261,18 @@ fn congruence_general(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<
     out
 }
 
-/// c^θ_l = Σ_(k≠l) μ_lk sin(θ_l − θ_k) ω_k², from `p` (sin(θ_l − θ_k) μ = −p_lk for l < k).
-fn absolute_coriolis(body: &mut Body, p: &[Vec<Val>], omega: &[Val], n: usize) -> Vec<Val> {
-    let sq: Vec<Val> = (0..n)
-        .map(|k| {
-            body.bind(
-                &format!("w{}_sq", k + 1),
-                product(vec![omega[k].clone(), omega[k].clone()]),
-            )
-        })
-        .collect();
+/// ω_k², bound as `w{k}_sq`.
+fn squares(body: &mut Body, omega: &[Val]) -> Vec<Val> {
+    omega
+        .iter()
+        .enumerate()
+        .map(|(k, w)| body.bind(&format!("w{}_sq", k + 1), product(vec![w.clone(), w.clone()])))
+        .collect()
+}
+
+/// c^θ_l = Σ_(k≠l) μ_lk sin(θ_l − θ_k) ω_k², from `p` (sin(θ_l − θ_k) μ = −p_lk for l < k)
+/// and the squares `sq` of ω.
+fn absolute_coriolis(body: &mut Body, p: &[Vec<Val>], sq: &[Val], n: usize) -> Vec<Val> {
     (0..n)
         .map(|l| {
             // μ_lk sin(θ_l − θ_k) = −p[l][k] (p[l][k] holds μ sin(θ_k − θ_l)).
@@ -426,6 +428,25 @@ impl Ldlt {
     }
 }
 
+/// What the forward solve leaves bound: q̈ and θ̈, the factorization of M^θ (+ Λ^θ), and
+/// the pieces of M^θ and c^θ the derivatives read again.
+struct ForwardSolve {
+    /// q̈ = T⁻¹ θ̈.
+    qdd: Vec<Val>,
+    /// θ̈, the absolute angular accelerations.
+    theta: Vec<Val>,
+    /// L D Lᵀ of the solved matrix.
+    factors: Ldlt,
+    /// M^θ without Λ^θ: μ_lk cos(θ_k − θ_l) off the diagonal.
+    cosines: Vec<Vec<Val>>,
+    /// μ_lk sin(θ_k − θ_l) (antisymmetric).
+    sines: Vec<Vec<Val>>,
+    /// ω = T q̇.
+    omega: Vec<Val>,
+    /// ω_k².
+    squares: Vec<Val>,
+}
+
 /// The generated functions' names and bodies. Each returns (body statements, result).
 pub struct Emitter<'a> {
     /// Link count N.
@@ -444,7 +465,8 @@ impl Emitter<'_> {
     fn coriolis_values(&self, body: &mut Body, trig: &mut TrigTable) -> Vec<Val> {
         let omega = prefix_sums(body, "qd", "w", self.n);
         let p = absolute_sines(body, &self.src, trig, self.n);
-        let ct = absolute_coriolis(body, &p, &omega, self.n);
+        let sq = squares(body, &omega);
+        let ct = absolute_coriolis(body, &p, &sq, self.n);
         suffix_sums(body, &ct, "cv")
     }
 
@@ -517,7 +539,8 @@ impl Emitter<'_> {
         let m = absolute_inertia(&mut b, &self.src, &mut trig, n);
         let omega = prefix_sums(&mut b, "qd", "w", n);
         let p = absolute_sines(&mut b, &self.src, &mut trig, n);
-        let ct = absolute_coriolis(&mut b, &p, &omega, n);
+        let sq = squares(&mut b, &omega);
+        let ct = absolute_coriolis(&mut b, &p, &sq, n);
         let alpha = prefix_sums(&mut b, "qdd", "wd", n);
         let mta = matvec(&m, &alpha);
         let tt: Vec<Val> = (0..n)
@@ -556,53 +579,127 @@ impl Emitter<'_> {
     /// M^θ has a parameter-only diagonal (its first pivot is a constant).
     pub fn forward_dynamics(&self, hydro: bool) -> TokenStream {
         let mut b = Body::new();
-        let (qdd, _) = self.forward_solve(&mut b, hydro);
-        b.finish(array1(&qdd))
+        let solved = self.forward_solve(&mut b, hydro);
+        b.finish(array1(&solved.qdd))
     }
 
-    /// The body of (q̈, M⁻¹) for [`Emitter::forward_dynamics`]'s system (M = H, or H + Λ
-    /// with `hydro`): q̈ exactly as there, and the inverse mass matrix from the same
-    /// factorization, M⁻¹ = T⁻¹ (M^θ)⁻¹ T⁻ᵀ (each entry a double difference of
-    /// (M^θ)⁻¹'s, names `minv{i}_{j}`), 1/(kg·m²). The forward-dynamics derivatives
-    /// start from it (docs/generator.md §8).
-    #[allow(clippy::needless_range_loop)] // symmetric fill indexes (i, j) and (j, i)
-    pub fn forward_dynamics_with_inverse(&self, hydro: bool) -> TokenStream {
+    /// The forward dynamics and its derivatives (docs/model.md §15, docs/generator.md §8):
+    /// (q̈, ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ) of [`Emitter::forward_dynamics`]'s system (M = H, or
+    /// H + Λ with Ω and E when `hydro`), q̈ as there and everything else from the same
+    /// factorization and the same sines and cosines.
+    ///
+    /// In absolute angles τ^θ_l = Σ_k M^θ_lk θ̈_k + Σ_k μ_lk sin(θ_l − θ_k) ω_k², so
+    /// ∂τ^θ/∂θ = G with G_lm = μ_lm [sin(θ_l − θ_m) θ̈_m − cos(θ_l − θ_m) ω_m²] (l ≠ m),
+    /// G_ll = −Σ_(m≠l) G_lm, and ∂τ^θ/∂ω = R with R_lm = 2 μ_lm sin(θ_l − θ_m) ω_m,
+    /// R_ll = 0; τ = Tᵀ τ^θ gives ∂τ/∂q = Tᵀ G T and ∂τ/∂q̇ = Tᵀ R T. With
+    /// M⁻¹ = T⁻¹ W T⁻ᵀ (W = (M^θ)⁻¹ from [`Ldlt::inverse`]) the Tᵀ cancels:
+    /// ∂q̈/∂q = −T⁻¹ W (G T + E^θ), ∂q̈/∂q̇ = −T⁻¹ W (R T + Ω^θ), ∂q̈/∂τ = T⁻¹ W T⁻ᵀ
+    /// (E^θ = T⁻ᵀ E, Ω^θ = T⁻ᵀ Ω, the forward solve's own tables). Names: `g{l}_{m}`,
+    /// `rr{l}_{m}` (G, R), `gt…`, `rt…` (times T, plus the EBT table), `nw{i}_{j}`
+    /// (−T⁻¹ W), `dqdd_dq…`, `dqdd_dqd…`, `minv…`.
+    #[allow(clippy::needless_range_loop)] // matrices are filled by (row, column)
+    pub fn forward_dynamics_derivatives(&self, hydro: bool) -> TokenStream {
         let mut b = Body::new();
         let n = self.n;
-        let (qdd, factors) = self.forward_solve(&mut b, hydro);
-        let w = factors.inverse(&mut b);
-        // (T⁻¹ W T⁻ᵀ)_ij = W_ij − W_(i−1)j − W_i(j−1) + W_(i−1)(j−1), W outside = 0.
-        let at = |i: Option<usize>, j: Option<usize>| match (i, j) {
-            (Some(i), Some(j)) => w[i][j].clone(),
-            _ => Val::Zero,
+        let f = self.forward_solve(&mut b, hydro);
+        let w = f.factors.inverse(&mut b);
+        // μ_lm sin(θ_l − θ_m) = −p[l][m] and μ_lm cos(θ_l − θ_m) = mt[l][m] (l ≠ m).
+        let (mut g, mut r) = (vec![vec![Val::Zero; n]; n], vec![vec![Val::Zero; n]; n]);
+        for l in 0..n {
+            for m in (0..n).filter(|&m| m != l) {
+                let sine = f.sines[l][m].clone().negate();
+                g[l][m] = b.bind(
+                    &format!("g{}_{}", l + 1, m + 1),
+                    sum(vec![
+                        product(vec![sine.clone(), f.theta[m].clone()]),
+                        product(vec![f.cosines[l][m].clone(), f.squares[m].clone()]).negate(),
+                    ]),
+                );
+                r[l][m] = b.bind(
+                    &format!("rr{}_{}", l + 1, m + 1),
+                    product(vec![Val::constant(2.0), sine, f.omega[m].clone()]),
+                );
+            }
+            let off: Vec<Val> = (0..n).filter(|&m| m != l).map(|m| g[l][m].clone().negate()).collect();
+            g[l][l] = b.bind(&format!("g{}_{}", l + 1, l + 1), sum(off));
+        }
+        // X T + table: (X T)_ij = Σ_(k≥j) X_ik.
+        let times_t = |b: &mut Body, x: &[Vec<Val>], extra: Option<Table>, name: &str| {
+            let extra = extra.map(|t| table(&self.src, t, n, n));
+            let mut out = vec![vec![Val::Zero; n]; n];
+            for i in 0..n {
+                let mut acc = Val::Zero;
+                for j in (0..n).rev() {
+                    acc = b.bind(&format!("{name}s{}_{}", i + 1, j + 1), sum(vec![acc, x[i][j].clone()]));
+                    let mut t = vec![acc.clone()];
+                    if let Some(e) = &extra {
+                        t.push(e[i][j].clone());
+                    }
+                    out[i][j] = b.bind(&format!("{name}{}_{}", i + 1, j + 1), sum(t));
+                }
+            }
+            out
         };
-        let mut inv = vec![vec![Val::Zero; n]; n];
+        let gt = times_t(&mut b, &g, hydro.then_some(Table::StiffnessTheta), "gt");
+        let rt = times_t(&mut b, &r, hydro.then_some(Table::OmegaTheta), "rt");
+        // −T⁻¹ W: row i is W_(i−1) − W_i.
+        let nw: Vec<Vec<Val>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        let mut t = vec![w[i][j].clone().negate()];
+                        if i > 0 {
+                            t.push(w[i - 1][j].clone());
+                        }
+                        b.bind(&format!("nw{}_{}", i + 1, j + 1), sum(t))
+                    })
+                    .collect()
+            })
+            .collect();
+        let times = |b: &mut Body, x: &[Vec<Val>], name: &str| -> Vec<Vec<Val>> {
+            (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| {
+                            let t = (0..n)
+                                .map(|k| product(vec![nw[i][k].clone(), x[k][j].clone()]))
+                                .collect();
+                            b.bind(&format!("{name}{}_{}", i + 1, j + 1), sum(t))
+                        })
+                        .collect()
+                })
+                .collect()
+        };
+        let dq = times(&mut b, &gt, "dqdd_dq");
+        let dqd = times(&mut b, &rt, "dqdd_dqd");
+        // M⁻¹ = −(−T⁻¹ W) T⁻ᵀ: column j is nw_(j−1) − nw_j (symmetric).
+        let mut minv = vec![vec![Val::Zero; n]; n];
         for i in 0..n {
             for j in 0..=i {
-                let v = sum(vec![
-                    at(Some(i), Some(j)),
-                    at(i.checked_sub(1), Some(j)).negate(),
-                    at(Some(i), j.checked_sub(1)).negate(),
-                    at(i.checked_sub(1), j.checked_sub(1)),
-                ]);
-                let v = b.bind(&format!("minv{}_{}", i + 1, j + 1), v);
-                inv[j][i] = v.clone();
-                inv[i][j] = v;
+                let mut t = vec![nw[i][j].clone().negate()];
+                if j > 0 {
+                    t.push(nw[i][j - 1].clone());
+                }
+                let v = b.bind(&format!("minv{}_{}", i + 1, j + 1), sum(t));
+                minv[j][i] = v.clone();
+                minv[i][j] = v;
             }
         }
-        let (qdd, inv) = (array1(&qdd), array2(&inv));
-        b.finish(quote!((#qdd, #inv)))
+        let (qdd, dq, dqd, minv) = (array1(&f.qdd), array2(&dq), array2(&dqd), array2(&minv));
+        b.finish(quote!((#qdd, #dq, #dqd, #minv)))
     }
 
     /// The solve of [`Emitter::forward_dynamics`] into `b`: q̈ and the factorization of
     /// M^θ (plus Λ^θ with `hydro`).
-    fn forward_solve(&self, b: &mut Body, hydro: bool) -> (Vec<Val>, Ldlt) {
+    fn forward_solve(&self, b: &mut Body, hydro: bool) -> ForwardSolve {
         let n = self.n;
         let mut trig = TrigTable::emit(b, n);
         let mut m = absolute_inertia(b, &self.src, &mut trig, n);
+        let cosines = m.clone();
         let omega = prefix_sums(b, "qd", "w", n);
         let p = absolute_sines(b, &self.src, &mut trig, n);
-        let ct = absolute_coriolis(b, &p, &omega, n);
+        let squares = squares(b, &omega);
+        let ct = absolute_coriolis(b, &p, &squares, n);
         // (T⁻ᵀ τ)_l = τ_l − τ_(l+1).
         let mut rhs: Vec<Val> = (0..n)
             .map(|l| {
@@ -651,7 +748,15 @@ impl Emitter<'_> {
                 }
             })
             .collect();
-        (qdd, factors)
+        ForwardSolve {
+            qdd,
+            theta,
+            factors,
+            cosines,
+            sines: p,
+            omega,
+            squares,
+        }
     }
 
     /// Model F: q̈ = A₂₁ q + A₂₂ q̇ + B₂ τ (the lower block rows of A and B).

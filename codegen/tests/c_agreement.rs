@@ -62,9 +62,8 @@ fn the_vcuuv_in_c_is_the_rust_bit_for_bit() {
     );
     let case = Case::new("vcuuv", req, &cc, &[]);
     // All the Rust module's functions: 12 templates, 7 general, the 2 inverse-dynamics
-    // derivatives (the forward ones are composed by the caller, `codegen::c::COMPOSED`),
-    // 2 floating.
-    assert_eq!(case.c.functions.len(), 23);
+    // and the 2 forward-dynamics derivatives, 2 floating.
+    assert_eq!(case.c.functions.len(), 25);
     assert_identical(&case, None, 40, 1);
 }
 

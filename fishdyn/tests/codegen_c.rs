@@ -33,6 +33,22 @@ fn lang_c_writes_the_source_and_its_header_beside_it() {
     );
     let header = std::fs::read_to_string(dir.join("chain3.h")).expect("chain3.h");
     assert!(header.contains("fishdyn_status chain3_params_init(chain3_params *params"));
+    assert!(!header.contains("derivatives"));
+    // With the derivatives, forward and inverse, rigid and in water.
+    fishdyn_ok(
+        &dir.0,
+        &["codegen", "--lang", "c", "--derivatives", "--module", "fish", "-o", "fish.c"],
+    );
+    let header = std::fs::read_to_string(dir.join("fish.h")).expect("fish.h");
+    assert!(header.contains("--lang c --module fish --derivatives"));
+    for f in [
+        "void fish_forward_dynamics_hydro_derivatives(const double q[4], const double qd[4], const double tau[4], double qdd[4], double dqdd_dq[4][4], double dqdd_dqd[4][4], double dqdd_dtau[4][4]);",
+        "void fish_forward_dynamics_derivatives(const double q[4],",
+        "void fish_inverse_dynamics_hydro_derivatives(const double q[4], const double qd[4], const double qdd[4], double dtau_dq[4][4], double dtau_dqd[4][4]);",
+        "void fish_inverse_dynamics_derivatives(const double q[4],",
+    ] {
+        assert!(header.contains(f), "{f}");
+    }
 }
 
 #[test]

@@ -1354,14 +1354,14 @@ pub mod vcuuv {
             ],
         )
     }
-    /// The rigid forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): (q̈ = H⁻¹(τ − c) in rad/s², ∂q̈/∂q = −H⁻¹ ∂τ/∂q in 1/s², ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ in 1/s, ∂q̈/∂τ = H⁻¹ in 1/(kg·m²)), each matrix N × N with `m[i][j]` = ∂q̈_i/∂x_j. q̈ is bit for bit `forward_dynamics`, H⁻¹ comes from its factorization, ∂τ is `inverse_dynamics_derivatives` at this q̈.
+    /// The rigid forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): (q̈ = H⁻¹(τ − c) in rad/s², ∂q̈/∂q = −H⁻¹ ∂τ/∂q in 1/s², ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ in 1/s, ∂q̈/∂τ = H⁻¹ in 1/(kg·m²)), each matrix N × N with `m[i][j]` = ∂q̈_i/∂x_j. q̈ is bit for bit `forward_dynamics`; the derivatives come from its factorization and its sines and cosines in absolute angles (docs/generator.md §8).
     #[inline]
     #[must_use]
     pub fn forward_dynamics_derivatives(
-        q: &[f64; LINKS],
-        qd: &[f64; LINKS],
-        tau: &[f64; LINKS],
-    ) -> ([f64; LINKS], Matrix, Matrix, Matrix) {
+        q: &[f64; 4],
+        qd: &[f64; 4],
+        tau: &[f64; 4],
+    ) -> ([f64; 4], Matrix, Matrix, Matrix) {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = mul_sub(c2, c3, s2 * s3);
         let s2_3 = mul_add(s2, c3, c2 * s3);
@@ -1453,300 +1453,254 @@ pub mod vcuuv {
         let ai4_1 = rd4 * li4_1;
         let ai4_2 = rd4 * li4_2;
         let ai4_3 = rd4 * li4_3;
-        let minv2_1 = ai2_1 - ai1_1;
-        let minv2_2 = ai2_2 - ai2_1 + (ai1_1 - ai2_1);
-        let minv3_1 = ai3_1 - ai2_1;
-        let minv3_2 = ai3_2 - ai2_2 + (ai2_1 - ai3_1);
-        let minv3_3 = ai3_3 - ai3_2 + (ai2_2 - ai3_2);
-        let minv4_1 = ai4_1 - ai3_1;
-        let minv4_2 = ai4_2 - ai4_1 - ai3_2 + ai3_1;
-        let minv4_3 = ai4_3 - ai4_2 - ai3_3 + ai3_2;
-        let minv4_4 = rd4 - ai4_3 - ai4_3 + ai3_3;
-        let (qdd, inverse_mass): ([f64; LINKS], Matrix) = (
+        let g1_2 = -mul_add(p1_2, x2, mt1_2 * w2_sq);
+        let rr1_2 = -2.0 * p1_2 * w2;
+        let g1_3 = -mul_add(p1_3, x3, mt1_3 * w3_sq);
+        let rr1_3 = -2.0 * p1_3 * w3;
+        let g1_4 = -mul_add(p1_4, x4, mt1_4 * w4_sq);
+        let rr1_4 = -2.0 * p1_4 * w4;
+        let g1_1 = -(g1_2 + (g1_3 + g1_4));
+        let g2_1 = mul_sub(p1_2, x1, mt1_2 * w1_sq);
+        let rr2_1 = 2.0 * p1_2 * qd[0];
+        let g2_3 = -mul_add(p2_3, x3, mt2_3 * w3_sq);
+        let rr2_3 = -2.0 * p2_3 * w3;
+        let g2_4 = -mul_add(p2_4, x4, mt2_4 * w4_sq);
+        let rr2_4 = -2.0 * p2_4 * w4;
+        let g2_2 = -(g2_1 + (g2_3 + g2_4));
+        let g3_1 = mul_sub(p1_3, x1, mt1_3 * w1_sq);
+        let rr3_1 = 2.0 * p1_3 * qd[0];
+        let g3_2 = mul_sub(p2_3, x2, mt2_3 * w2_sq);
+        let rr3_2 = 2.0 * p2_3 * w2;
+        let g3_4 = -mul_add(p3_4, x4, mt3_4 * w4_sq);
+        let rr3_4 = -2.0 * p3_4 * w4;
+        let g3_3 = -(g3_1 + (g3_2 + g3_4));
+        let g4_1 = mul_sub(p1_4, x1, mt1_4 * w1_sq);
+        let rr4_1 = 2.0 * p1_4 * qd[0];
+        let g4_2 = mul_sub(p2_4, x2, mt2_4 * w2_sq);
+        let rr4_2 = 2.0 * p2_4 * w2;
+        let g4_3 = mul_sub(p3_4, x3, mt3_4 * w3_sq);
+        let rr4_3 = 2.0 * p3_4 * w3;
+        let g4_4 = -(g4_1 + (g4_2 + g4_3));
+        let gts1_3 = g1_4 + g1_3;
+        let gts1_2 = gts1_3 + g1_2;
+        let gts1_1 = gts1_2 + g1_1;
+        let gts2_3 = g2_4 + g2_3;
+        let gts2_2 = gts2_3 + g2_2;
+        let gts2_1 = gts2_2 + g2_1;
+        let gts3_3 = g3_4 + g3_3;
+        let gts3_2 = gts3_3 + g3_2;
+        let gts3_1 = gts3_2 + g3_1;
+        let gts4_3 = g4_4 + g4_3;
+        let gts4_2 = gts4_3 + g4_2;
+        let gts4_1 = gts4_2 + g4_1;
+        let rts1_3 = rr1_4 + rr1_3;
+        let rts1_2 = rts1_3 + rr1_2;
+        let rts2_3 = rr2_4 + rr2_3;
+        let rts2_1 = rts2_3 + rr2_1;
+        let rts3_2 = rr3_4 + rr3_2;
+        let rts3_1 = rts3_2 + rr3_1;
+        let rts4_2 = rr4_3 + rr4_2;
+        let rts4_1 = rts4_2 + rr4_1;
+        let nw1_1 = -ai1_1;
+        let nw1_2 = -ai2_1;
+        let nw1_3 = -ai3_1;
+        let nw1_4 = -ai4_1;
+        let nw2_1 = ai1_1 - ai2_1;
+        let nw2_2 = ai2_1 - ai2_2;
+        let nw2_3 = ai3_1 - ai3_2;
+        let nw2_4 = ai4_1 - ai4_2;
+        let nw3_1 = ai2_1 - ai3_1;
+        let nw3_2 = ai2_2 - ai3_2;
+        let nw3_3 = ai3_2 - ai3_3;
+        let nw3_4 = ai4_2 - ai4_3;
+        let nw4_1 = ai3_1 - ai4_1;
+        let nw4_2 = ai3_2 - ai4_2;
+        let nw4_3 = ai3_3 - ai4_3;
+        let nw4_4 = ai4_3 - rd4;
+        let dqdd_dq1_1 = mul_add(
+            nw1_4,
+            gts4_1,
+            mul_add(nw1_3, gts3_1, mul_add(nw1_2, gts2_1, nw1_1 * gts1_1)),
+        );
+        let dqdd_dq1_2 = mul_add(
+            nw1_4,
+            gts4_2,
+            mul_add(nw1_3, gts3_2, mul_add(nw1_2, gts2_2, nw1_1 * gts1_2)),
+        );
+        let dqdd_dq1_3 = mul_add(
+            nw1_4,
+            gts4_3,
+            mul_add(nw1_3, gts3_3, mul_add(nw1_1, gts1_3, nw1_2 * gts2_3)),
+        );
+        let dqdd_dq1_4 = mul_add(
+            nw1_4,
+            g4_4,
+            mul_add(nw1_3, g3_4, mul_add(nw1_1, g1_4, nw1_2 * g2_4)),
+        );
+        let dqdd_dq2_1 = mul_add(
+            nw2_4,
+            gts4_1,
+            mul_add(nw2_3, gts3_1, mul_add(nw2_2, gts2_1, nw2_1 * gts1_1)),
+        );
+        let dqdd_dq2_2 = mul_add(
+            nw2_4,
+            gts4_2,
+            mul_add(nw2_3, gts3_2, mul_add(nw2_2, gts2_2, nw2_1 * gts1_2)),
+        );
+        let dqdd_dq2_3 = mul_add(
+            nw2_4,
+            gts4_3,
+            mul_add(nw2_3, gts3_3, mul_add(nw2_1, gts1_3, nw2_2 * gts2_3)),
+        );
+        let dqdd_dq2_4 = mul_add(
+            nw2_4,
+            g4_4,
+            mul_add(nw2_3, g3_4, mul_add(nw2_1, g1_4, nw2_2 * g2_4)),
+        );
+        let dqdd_dq3_1 = mul_add(
+            nw3_4,
+            gts4_1,
+            mul_add(nw3_3, gts3_1, mul_add(nw3_2, gts2_1, nw3_1 * gts1_1)),
+        );
+        let dqdd_dq3_2 = mul_add(
+            nw3_4,
+            gts4_2,
+            mul_add(nw3_3, gts3_2, mul_add(nw3_2, gts2_2, nw3_1 * gts1_2)),
+        );
+        let dqdd_dq3_3 = mul_add(
+            nw3_4,
+            gts4_3,
+            mul_add(nw3_3, gts3_3, mul_add(nw3_1, gts1_3, nw3_2 * gts2_3)),
+        );
+        let dqdd_dq3_4 = mul_add(
+            nw3_4,
+            g4_4,
+            mul_add(nw3_3, g3_4, mul_add(nw3_1, g1_4, nw3_2 * g2_4)),
+        );
+        let dqdd_dq4_1 = mul_add(
+            nw4_4,
+            gts4_1,
+            mul_add(nw4_3, gts3_1, mul_add(nw4_2, gts2_1, nw4_1 * gts1_1)),
+        );
+        let dqdd_dq4_2 = mul_add(
+            nw4_4,
+            gts4_2,
+            mul_add(nw4_3, gts3_2, mul_add(nw4_2, gts2_2, nw4_1 * gts1_2)),
+        );
+        let dqdd_dq4_3 = mul_add(
+            nw4_4,
+            gts4_3,
+            mul_add(nw4_3, gts3_3, mul_add(nw4_1, gts1_3, nw4_2 * gts2_3)),
+        );
+        let dqdd_dq4_4 = mul_add(
+            nw4_4,
+            g4_4,
+            mul_add(nw4_3, g3_4, mul_add(nw4_1, g1_4, nw4_2 * g2_4)),
+        );
+        let dqdd_dqd1_1 = mul_add(
+            nw1_3,
+            rts3_1,
+            mul_add(nw1_2, rts2_1, mul_add(nw1_1, rts1_2, nw1_4 * rts4_1)),
+        );
+        let dqdd_dqd1_2 = mul_add(
+            nw1_3,
+            rts3_2,
+            mul_add(nw1_2, rts2_3, mul_add(nw1_1, rts1_2, nw1_4 * rts4_2)),
+        );
+        let dqdd_dqd1_3 = mul_add(
+            nw1_3,
+            rr3_4,
+            mul_add(nw1_2, rts2_3, mul_add(nw1_1, rts1_3, nw1_4 * rr4_3)),
+        );
+        let dqdd_dqd1_4 = mul_add(nw1_3, rr3_4, mul_add(nw1_1, rr1_4, nw1_2 * rr2_4));
+        let dqdd_dqd2_1 = mul_add(
+            nw2_3,
+            rts3_1,
+            mul_add(nw2_2, rts2_1, mul_add(nw2_1, rts1_2, nw2_4 * rts4_1)),
+        );
+        let dqdd_dqd2_2 = mul_add(
+            nw2_3,
+            rts3_2,
+            mul_add(nw2_2, rts2_3, mul_add(nw2_1, rts1_2, nw2_4 * rts4_2)),
+        );
+        let dqdd_dqd2_3 = mul_add(
+            nw2_3,
+            rr3_4,
+            mul_add(nw2_2, rts2_3, mul_add(nw2_1, rts1_3, nw2_4 * rr4_3)),
+        );
+        let dqdd_dqd2_4 = mul_add(nw2_3, rr3_4, mul_add(nw2_1, rr1_4, nw2_2 * rr2_4));
+        let dqdd_dqd3_1 = mul_add(
+            nw3_3,
+            rts3_1,
+            mul_add(nw3_2, rts2_1, mul_add(nw3_1, rts1_2, nw3_4 * rts4_1)),
+        );
+        let dqdd_dqd3_2 = mul_add(
+            nw3_3,
+            rts3_2,
+            mul_add(nw3_2, rts2_3, mul_add(nw3_1, rts1_2, nw3_4 * rts4_2)),
+        );
+        let dqdd_dqd3_3 = mul_add(
+            nw3_3,
+            rr3_4,
+            mul_add(nw3_2, rts2_3, mul_add(nw3_1, rts1_3, nw3_4 * rr4_3)),
+        );
+        let dqdd_dqd3_4 = mul_add(nw3_3, rr3_4, mul_add(nw3_1, rr1_4, nw3_2 * rr2_4));
+        let dqdd_dqd4_1 = mul_add(
+            nw4_3,
+            rts3_1,
+            mul_add(nw4_2, rts2_1, mul_add(nw4_1, rts1_2, nw4_4 * rts4_1)),
+        );
+        let dqdd_dqd4_2 = mul_add(
+            nw4_3,
+            rts3_2,
+            mul_add(nw4_2, rts2_3, mul_add(nw4_1, rts1_2, nw4_4 * rts4_2)),
+        );
+        let dqdd_dqd4_3 = mul_add(
+            nw4_3,
+            rr3_4,
+            mul_add(nw4_2, rts2_3, mul_add(nw4_1, rts1_3, nw4_4 * rr4_3)),
+        );
+        let dqdd_dqd4_4 = mul_add(nw4_3, rr3_4, mul_add(nw4_1, rr1_4, nw4_2 * rr2_4));
+        let minv1_1 = -nw1_1;
+        let minv2_1 = -nw2_1;
+        let minv2_2 = nw2_1 - nw2_2;
+        let minv3_1 = -nw3_1;
+        let minv3_2 = nw3_1 - nw3_2;
+        let minv3_3 = nw3_2 - nw3_3;
+        let minv4_1 = -nw4_1;
+        let minv4_2 = nw4_1 - nw4_2;
+        let minv4_3 = nw4_2 - nw4_3;
+        let minv4_4 = nw4_3 - nw4_4;
+        (
             [x1, x2 - x1, x3 - x2, x4 - x3],
             [
-                [ai1_1, minv2_1, minv3_1, minv4_1],
+                [dqdd_dq1_1, dqdd_dq1_2, dqdd_dq1_3, dqdd_dq1_4],
+                [dqdd_dq2_1, dqdd_dq2_2, dqdd_dq2_3, dqdd_dq2_4],
+                [dqdd_dq3_1, dqdd_dq3_2, dqdd_dq3_3, dqdd_dq3_4],
+                [dqdd_dq4_1, dqdd_dq4_2, dqdd_dq4_3, dqdd_dq4_4],
+            ],
+            [
+                [dqdd_dqd1_1, dqdd_dqd1_2, dqdd_dqd1_3, dqdd_dqd1_4],
+                [dqdd_dqd2_1, dqdd_dqd2_2, dqdd_dqd2_3, dqdd_dqd2_4],
+                [dqdd_dqd3_1, dqdd_dqd3_2, dqdd_dqd3_3, dqdd_dqd3_4],
+                [dqdd_dqd4_1, dqdd_dqd4_2, dqdd_dqd4_3, dqdd_dqd4_4],
+            ],
+            [
+                [minv1_1, minv2_1, minv3_1, minv4_1],
                 [minv2_1, minv2_2, minv3_2, minv4_2],
                 [minv3_1, minv3_2, minv3_3, minv4_3],
                 [minv4_1, minv4_2, minv4_3, minv4_4],
             ],
-        );
-        let c2_3 = mul_sub(c2, c3, s2 * s3);
-        let s2_3 = mul_add(s2, c3, c2 * s3);
-        let t3 = -mul_add(
-            qd[1],
-            mul_add(
-                qd[1],
-                0.12319975627231443,
-                mul_add(qd[0], 0.24639951254462886, 0.24639951254462886 * qd[2]),
-            ),
-            qd[2] * mul_add(qd[0], 0.24639951254462886, qd[2] * 0.12319975627231443),
-        ) * c2_3;
-        let t5 = -mul_add(
-            0.12319975627231443,
-            qdd[2],
-            mul_add(qdd[0], 0.24639951254462886, qdd[1] * 0.12319975627231443),
-        ) * s2_3;
-        let c2_4 = mul_sub(c2_3, c4, s2_3 * s4);
-        let s2_4 = mul_add(s2_3, c4, c2_3 * s4);
-        let t7 = -mul_add(
-            qd[2],
-            mul_add(
-                qd[2],
-                0.026728055456577787,
-                mul_add(qd[0], 0.05345611091315557, 0.05345611091315557 * qd[3]),
-            ),
-            mul_add(
-                qd[1],
-                mul_add(qd[0], 0.05345611091315557, qd[2] * 0.05345611091315557)
-                    + mul_add(0.05345611091315557, qd[3], qd[1] * 0.026728055456577787),
-                qd[3] * mul_add(qd[0], 0.05345611091315557, qd[3] * 0.026728055456577787),
-            ),
-        ) * c2_4;
-        let t9 = -(mul_add(qdd[0], 0.05345611091315557, qdd[1] * 0.026728055456577787)
-            + mul_add(qdd[2], 0.026728055456577787, 0.026728055456577787 * qdd[3]))
-            * s2_4;
-        let t10 = qd[0] * 0.24101961052400372;
-        let t11 = qd[1] * 0.24101961052400372;
-        let t13 = -qd[2] * mul_add(qd[2], 0.12050980526200186, t10 + t11) * c3;
-        let t15 = -mul_add(
-            qdd[2],
-            0.12050980526200186,
-            mul_add(qdd[0], 0.24101961052400372, qdd[1] * 0.24101961052400372),
-        ) * s3;
-        let t16 = qd[0] * 0.05228894691941855;
-        let t17 = qd[1] * 0.05228894691941855;
-        let c3_4 = mul_sub(c3, c4, s3 * s4);
-        let s3_4 = mul_add(s3, c4, c3 * s4);
-        let t19 = -mul_add(
-            qd[2],
-            t16 + t17
-                + mul_add(qd[3], 0.05228894691941855, qd[2] * 0.026144473459709276),
-            qd[3] * mul_add(qd[3], 0.026144473459709276, t16 + t17),
-        ) * c3_4;
-        let t21 = -(mul_add(qdd[0], 0.05228894691941855, qdd[1] * 0.05228894691941855)
-            + mul_add(qdd[2], 0.026144473459709276, qdd[3] * 0.026144473459709276))
-            * s3_4;
-        let t22 = qd[0] * 0.04822721622121372;
-        let t23 = qd[1] * 0.04822721622121372;
-        let t24 = qd[2] * 0.04822721622121372;
-        let t26 = -qd[3] * (t22 + t23 + mul_add(qd[3], 0.02411360811060686, t24)) * c4;
-        let t28 = -(mul_add(qdd[0], 0.04822721622121372, qdd[1] * 0.04822721622121372)
-            + mul_add(qdd[2], 0.04822721622121372, qdd[3] * 0.02411360811060686)) * s4;
-        let t29 = 0.9609072349332501 * qd[1];
-        let t30 = qd[2] * 0.24101961052400372;
-        let t31 = qd[3] * 0.04822721622121372;
-        let t32 = -s3_4
-            * mul_add(qd[3], 0.05228894691941855, qd[2] * 0.05228894691941855);
-        let t33 = -s2_3
-            * mul_add(
-                qd[1],
-                0.24639951254462886,
-                mul_add(qd[0], 0.24639951254462886, 0.24639951254462886 * qd[2]),
-            );
-        let t34 = -s2_4
-            * (mul_add(qd[0], 0.05345611091315557, qd[2] * 0.05345611091315557)
-                + mul_add(0.05345611091315557, qd[3], qd[1] * 0.05345611091315557));
-        let t35 = -s3 * (t10 + t11 + t30);
-        let t36 = -s3_4
-            * (t16 + t17
-                + mul_add(qd[3], 0.05228894691941855, qd[2] * 0.05228894691941855));
-        let t37 = -s4 * (t22 + t23 + (t24 + t31));
-        let t38 = qd[0] * qd[0] * 0.12319975627231443 * c2_3;
-        let t39 = qd[0] * qd[0] * 0.026728055456577787 * c2_4;
-        let t40 = qd[0] * 0.24639951254462886 * s2_3;
-        let t41 = qd[0] * 0.05345611091315557 * s2_4;
-        let t42 = c3_4
-            * mul_add(
-                qd[0],
-                mul_add(qd[0], 0.026144473459709276, t17),
-                qd[1] * qd[1] * 0.026144473459709276,
-            );
-        let t43 = -s3_4
-            * mul_add(qdd[0], 0.026144473459709276, qdd[1] * 0.026144473459709276);
-        let t44 = s3 * (t10 + t11);
-        let t45 = s3_4 * (t16 + t17);
-        let t46 = s4 * (t22 + t23 + t24);
-        let (dq, dqd): (Matrix, Matrix) = (
-            [
-                [
-                    0.0,
-                    t3
-                        - mul_add(
-                            qd[1]
-                                * mul_add(
-                                    qd[0],
-                                    0.9609072349332501,
-                                    qd[1] * 0.48045361746662507,
-                                ),
-                            c2,
-                            mul_add(
-                                0.9609072349332501,
-                                qdd[0],
-                                0.48045361746662507 * qdd[1],
-                            ) * s2,
-                        ) + t5 + t7 + t9,
-                    t3 + (t13 + t15) + t21 + (t5 + t19) + t7 + t9,
-                    t7 + (t19 + (t26 + t28) + t21) + t9,
-                ],
-                [
-                    0.0,
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        neg_mul_add(
-                            s2_3,
-                            qdd[0] * 0.12319975627231443,
-                            mul_sub(
-                                qd[0] * qd[0] * 0.48045361746662507,
-                                c2,
-                                s2 * 0.48045361746662507 * qdd[0],
-                            ) + t38,
-                        ) + t39,
-                    ),
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        neg_mul_add(s2_3, qdd[0] * 0.12319975627231443, t13 + t15 + t19)
-                            + (t21 + t38) + t39,
-                    ),
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        t19 + (t26 + t28) + t21 + t39,
-                    ),
-                ],
-                [
-                    0.0,
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        neg_mul_add(s2_3, qdd[0] * 0.12319975627231443, t38) + t39,
-                    ),
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        t38
-                            + mul_sub(
-                                c3,
-                                mul_add(
-                                    qd[0],
-                                    mul_add(qd[0], 0.12050980526200186, t11),
-                                    qd[1] * qd[1] * 0.12050980526200186,
-                                ),
-                                s3
-                                    * mul_add(
-                                        qdd[0],
-                                        0.12050980526200186,
-                                        qdd[1] * 0.12050980526200186,
-                                    ),
-                            ) + t43
-                            + neg_mul_add(s2_3, qdd[0] * 0.12319975627231443, t42) + t39,
-                    ),
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        t26 + t28 + t42 + t43 + t39,
-                    ),
-                ],
-                [
-                    0.0,
-                    neg_mul_add(s2_4, qdd[0] * 0.026728055456577787, t39),
-                    neg_mul_add(s2_4, qdd[0] * 0.026728055456577787, t39 + (t42 + t43)),
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        t39
-                            + (t42
-                                + mul_sub(
-                                    c4,
-                                    mul_add(
-                                        qd[0],
-                                        mul_add(qd[0], 0.02411360811060686, t23 + t24),
-                                        mul_add(
-                                            qd[1],
-                                            mul_add(qd[1], 0.02411360811060686, t24),
-                                            qd[2] * qd[2] * 0.02411360811060686,
-                                        ),
-                                    ),
-                                    s4
-                                        * mul_add(
-                                            qdd[2],
-                                            0.02411360811060686,
-                                            mul_add(
-                                                qdd[0],
-                                                0.02411360811060686,
-                                                qdd[1] * 0.02411360811060686,
-                                            ),
-                                        ),
-                                ) + t43),
-                    ),
-                ],
-            ],
-            [
-                [
-                    neg_mul_add(
-                        s2_4,
-                        mul_add(
-                            qd[1],
-                            0.05345611091315557,
-                            mul_add(
-                                qd[2],
-                                0.05345611091315557,
-                                0.05345611091315557 * qd[3],
-                            ),
-                        ),
-                        t32
-                            - mul_add(
-                                s2_3,
-                                mul_add(
-                                    0.24639951254462886,
-                                    qd[2],
-                                    qd[1] * 0.24639951254462886,
-                                ),
-                                mul_add(s4, t31, mul_add(s2, t29, s3 * t30)),
-                            ),
-                    ),
-                    t32
-                        - mul_add(
-                            s2,
-                            mul_add(qd[0], 0.9609072349332501, t29),
-                            mul_add(s3, t30, s4 * t31),
-                        ) + t33 + t34,
-                    neg_mul_add(s4, t31, t35) + t33 + t36 + t34,
-                    t34 + (t36 + t37),
-                ],
-                [
-                    mul_sub(qd[0] * 0.9609072349332501, s2, mul_add(s3, t30, s4 * t31))
-                        + t32 + t40 + t41,
-                    t32 - mul_add(s3, t30, s4 * t31),
-                    neg_mul_add(s4, t31, t35) + t36,
-                    t36 + t37,
-                ],
-                [
-                    neg_mul_add(s4, t31, t44) + t40 + t45 + t41,
-                    neg_mul_add(s4, t31, t44) + t45,
-                    -s4 * t31,
-                    t37,
-                ],
-                [t41 + (t45 + t46), t45 + t46, t46, 0.0],
-            ],
-        );
-        (
-            qdd,
-            negated_product(&inverse_mass, &dq),
-            negated_product(&inverse_mass, &dqd),
-            inverse_mass,
         )
     }
-    /// Model D's forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): (q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), ∂q̈/∂q = −(H + Λ)⁻¹ ∂τ_D/∂q, ∂q̈/∂q̇ = −(H + Λ)⁻¹ ∂τ_D/∂q̇, ∂q̈/∂τ = (H + Λ)⁻¹), SI as `forward_dynamics_derivatives`. q̈ is bit for bit `forward_dynamics_hydro`, (H + Λ)⁻¹ comes from its factorization, ∂τ_D is `inverse_dynamics_hydro_derivatives` at this q̈.
+    /// Model D's forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): (q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), ∂q̈/∂q = −(H + Λ)⁻¹ ∂τ_D/∂q, ∂q̈/∂q̇ = −(H + Λ)⁻¹ ∂τ_D/∂q̇, ∂q̈/∂τ = (H + Λ)⁻¹), SI as `forward_dynamics_derivatives`. q̈ is bit for bit `forward_dynamics_hydro`; the derivatives come from its factorization and its sines and cosines in absolute angles (docs/generator.md §8).
     #[inline]
     #[must_use]
     pub fn forward_dynamics_hydro_derivatives(
-        q: &[f64; LINKS],
-        qd: &[f64; LINKS],
-        tau: &[f64; LINKS],
-    ) -> ([f64; LINKS], Matrix, Matrix, Matrix) {
+        q: &[f64; 4],
+        qd: &[f64; 4],
+        tau: &[f64; 4],
+    ) -> ([f64; 4], Matrix, Matrix, Matrix) {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = mul_sub(c2, c3, s2 * s3);
         let s2_3 = mul_add(s2, c3, c2 * s3);
@@ -1861,332 +1815,292 @@ pub mod vcuuv {
         let ai4_1 = rd4 * li4_1;
         let ai4_2 = rd4 * li4_2;
         let ai4_3 = rd4 * li4_3;
-        let minv2_1 = ai2_1 - ai1_1;
-        let minv2_2 = ai2_2 - ai2_1 + (ai1_1 - ai2_1);
-        let minv3_1 = ai3_1 - ai2_1;
-        let minv3_2 = ai3_2 - ai2_2 + (ai2_1 - ai3_1);
-        let minv3_3 = ai3_3 - ai3_2 + (ai2_2 - ai3_2);
-        let minv4_1 = ai4_1 - ai3_1;
-        let minv4_2 = ai4_2 - ai4_1 - ai3_2 + ai3_1;
-        let minv4_3 = ai4_3 - ai4_2 - ai3_3 + ai3_2;
-        let minv4_4 = rd4 - ai4_3 - ai4_3 + ai3_3;
-        let (qdd, inverse_mass): ([f64; LINKS], Matrix) = (
+        let g1_2 = -mul_add(p1_2, x2, mt1_2 * w2_sq);
+        let rr1_2 = -2.0 * p1_2 * w2;
+        let g1_3 = -mul_add(p1_3, x3, mt1_3 * w3_sq);
+        let rr1_3 = -2.0 * p1_3 * w3;
+        let g1_4 = -mul_add(p1_4, x4, mt1_4 * w4_sq);
+        let rr1_4 = -2.0 * p1_4 * w4;
+        let g1_1 = -(g1_2 + (g1_3 + g1_4));
+        let g2_1 = mul_sub(p1_2, x1, mt1_2 * w1_sq);
+        let rr2_1 = 2.0 * p1_2 * qd[0];
+        let g2_3 = -mul_add(p2_3, x3, mt2_3 * w3_sq);
+        let rr2_3 = -2.0 * p2_3 * w3;
+        let g2_4 = -mul_add(p2_4, x4, mt2_4 * w4_sq);
+        let rr2_4 = -2.0 * p2_4 * w4;
+        let g2_2 = -(g2_1 + (g2_3 + g2_4));
+        let g3_1 = mul_sub(p1_3, x1, mt1_3 * w1_sq);
+        let rr3_1 = 2.0 * p1_3 * qd[0];
+        let g3_2 = mul_sub(p2_3, x2, mt2_3 * w2_sq);
+        let rr3_2 = 2.0 * p2_3 * w2;
+        let g3_4 = -mul_add(p3_4, x4, mt3_4 * w4_sq);
+        let rr3_4 = -2.0 * p3_4 * w4;
+        let g3_3 = -(g3_1 + (g3_2 + g3_4));
+        let g4_1 = mul_sub(p1_4, x1, mt1_4 * w1_sq);
+        let rr4_1 = 2.0 * p1_4 * qd[0];
+        let g4_2 = mul_sub(p2_4, x2, mt2_4 * w2_sq);
+        let rr4_2 = 2.0 * p2_4 * w2;
+        let g4_3 = mul_sub(p3_4, x3, mt3_4 * w3_sq);
+        let rr4_3 = 2.0 * p3_4 * w3;
+        let g4_4 = -(g4_1 + (g4_2 + g4_3));
+        let gt1_4 = g1_4 + 23.19748115037206;
+        let gts1_3 = g1_4 + g1_3;
+        let gt1_3 = gts1_3 + 23.19748115037206;
+        let gts1_2 = gts1_3 + g1_2;
+        let gt1_2 = gts1_2 + 23.19748115037206;
+        let gts1_1 = gts1_2 + g1_1;
+        let gt1_1 = gts1_1 + 8.702113486458465;
+        let gt2_4 = g2_4 + 22.690985928748216;
+        let gts2_3 = g2_4 + g2_3;
+        let gt2_3 = gts2_3 + 22.690985928748216;
+        let gts2_2 = gts2_3 + g2_2;
+        let gt2_2 = gts2_2 + 15.472691785631085;
+        let gts2_1 = gts2_2 + g2_1;
+        let gt2_1 = gts2_1 + 15.472691785631085;
+        let gt3_4 = g3_4 + 20.92838255749724;
+        let gts3_3 = g3_4 + g3_3;
+        let gt3_3 = gts3_3 + 19.37797093538785;
+        let gts3_2 = gts3_3 + g3_2;
+        let gt3_2 = gts3_2 + 19.37797093538785;
+        let gts3_1 = gts3_2 + g3_1;
+        let gt3_1 = gts3_1 + 19.37797093538785;
+        let gt4_4 = g4_4 + 17.59150196949513;
+        let gts4_3 = g4_4 + g4_3;
+        let gt4_3 = gts4_3 + 17.59150196949513;
+        let gts4_2 = gts4_3 + g4_2;
+        let gt4_2 = gts4_2 + 17.59150196949513;
+        let gts4_1 = gts4_2 + g4_1;
+        let gt4_1 = gts4_1 + 17.59150196949513;
+        let rt1_4 = rr1_4 + 8.351064945651288;
+        let rts1_3 = rr1_4 + rr1_3;
+        let rt1_3 = rts1_3 + 12.502926369004236;
+        let rts1_2 = rts1_3 + rr1_2;
+        let rt1_2 = rts1_2 + 18.02720783794955;
+        let rt1_1 = rts1_2 + 22.311811644436844;
+        let rt2_4 = rr2_4 + 8.168727283082482;
+        let rts2_3 = rr2_4 + rr2_3;
+        let rt2_3 = rts2_3 + 12.229936710292352;
+        let rt2_2 = rts2_3 + 16.329482496877397;
+        let rts2_1 = rts2_3 + rr2_1;
+        let rt2_1 = rts2_1 + 19.187308038003273;
+        let rt3_4 = rr3_4 + 7.534192217343041;
+        let rt3_3 = rr3_4 + 11.021580780689062;
+        let rts3_2 = rr3_4 + rr3_2;
+        let rt3_2 = rts3_2 + 14.522569206233387;
+        let rts3_1 = rts3_2 + rr3_1;
+        let rt3_1 = rts3_1 + 18.101704694847896;
+        let rt4_4 = 7.851689056338143;
+        let rt4_3 = rr4_3 + 10.78303851021743;
+        let rts4_2 = rr4_3 + rr4_2;
+        let rt4_2 = rts4_2 + 13.961268315004261;
+        let rts4_1 = rts4_2 + rr4_1;
+        let rt4_1 = rts4_1 + 17.21044074936223;
+        let nw1_1 = -ai1_1;
+        let nw1_2 = -ai2_1;
+        let nw1_3 = -ai3_1;
+        let nw1_4 = -ai4_1;
+        let nw2_1 = ai1_1 - ai2_1;
+        let nw2_2 = ai2_1 - ai2_2;
+        let nw2_3 = ai3_1 - ai3_2;
+        let nw2_4 = ai4_1 - ai4_2;
+        let nw3_1 = ai2_1 - ai3_1;
+        let nw3_2 = ai2_2 - ai3_2;
+        let nw3_3 = ai3_2 - ai3_3;
+        let nw3_4 = ai4_2 - ai4_3;
+        let nw4_1 = ai3_1 - ai4_1;
+        let nw4_2 = ai3_2 - ai4_2;
+        let nw4_3 = ai3_3 - ai4_3;
+        let nw4_4 = ai4_3 - rd4;
+        let dqdd_dq1_1 = mul_add(
+            nw1_4,
+            gt4_1,
+            mul_add(nw1_3, gt3_1, mul_add(nw1_2, gt2_1, nw1_1 * gt1_1)),
+        );
+        let dqdd_dq1_2 = mul_add(
+            nw1_4,
+            gt4_2,
+            mul_add(nw1_3, gt3_2, mul_add(nw1_2, gt2_2, nw1_1 * gt1_2)),
+        );
+        let dqdd_dq1_3 = mul_add(
+            nw1_4,
+            gt4_3,
+            mul_add(nw1_3, gt3_3, mul_add(nw1_1, gt1_3, nw1_2 * gt2_3)),
+        );
+        let dqdd_dq1_4 = mul_add(
+            nw1_4,
+            gt4_4,
+            mul_add(nw1_3, gt3_4, mul_add(nw1_1, gt1_4, nw1_2 * gt2_4)),
+        );
+        let dqdd_dq2_1 = mul_add(
+            nw2_4,
+            gt4_1,
+            mul_add(nw2_3, gt3_1, mul_add(nw2_2, gt2_1, nw2_1 * gt1_1)),
+        );
+        let dqdd_dq2_2 = mul_add(
+            nw2_4,
+            gt4_2,
+            mul_add(nw2_3, gt3_2, mul_add(nw2_2, gt2_2, nw2_1 * gt1_2)),
+        );
+        let dqdd_dq2_3 = mul_add(
+            nw2_4,
+            gt4_3,
+            mul_add(nw2_3, gt3_3, mul_add(nw2_1, gt1_3, nw2_2 * gt2_3)),
+        );
+        let dqdd_dq2_4 = mul_add(
+            nw2_4,
+            gt4_4,
+            mul_add(nw2_3, gt3_4, mul_add(nw2_1, gt1_4, nw2_2 * gt2_4)),
+        );
+        let dqdd_dq3_1 = mul_add(
+            nw3_4,
+            gt4_1,
+            mul_add(nw3_3, gt3_1, mul_add(nw3_2, gt2_1, nw3_1 * gt1_1)),
+        );
+        let dqdd_dq3_2 = mul_add(
+            nw3_4,
+            gt4_2,
+            mul_add(nw3_3, gt3_2, mul_add(nw3_2, gt2_2, nw3_1 * gt1_2)),
+        );
+        let dqdd_dq3_3 = mul_add(
+            nw3_4,
+            gt4_3,
+            mul_add(nw3_3, gt3_3, mul_add(nw3_1, gt1_3, nw3_2 * gt2_3)),
+        );
+        let dqdd_dq3_4 = mul_add(
+            nw3_4,
+            gt4_4,
+            mul_add(nw3_3, gt3_4, mul_add(nw3_1, gt1_4, nw3_2 * gt2_4)),
+        );
+        let dqdd_dq4_1 = mul_add(
+            nw4_4,
+            gt4_1,
+            mul_add(nw4_3, gt3_1, mul_add(nw4_2, gt2_1, nw4_1 * gt1_1)),
+        );
+        let dqdd_dq4_2 = mul_add(
+            nw4_4,
+            gt4_2,
+            mul_add(nw4_3, gt3_2, mul_add(nw4_2, gt2_2, nw4_1 * gt1_2)),
+        );
+        let dqdd_dq4_3 = mul_add(
+            nw4_4,
+            gt4_3,
+            mul_add(nw4_3, gt3_3, mul_add(nw4_1, gt1_3, nw4_2 * gt2_3)),
+        );
+        let dqdd_dq4_4 = mul_add(
+            nw4_4,
+            gt4_4,
+            mul_add(nw4_3, gt3_4, mul_add(nw4_1, gt1_4, nw4_2 * gt2_4)),
+        );
+        let dqdd_dqd1_1 = mul_add(
+            nw1_3,
+            rt3_1,
+            mul_add(nw1_2, rt2_1, mul_add(nw1_1, rt1_1, nw1_4 * rt4_1)),
+        );
+        let dqdd_dqd1_2 = mul_add(
+            nw1_3,
+            rt3_2,
+            mul_add(nw1_2, rt2_2, mul_add(nw1_1, rt1_2, nw1_4 * rt4_2)),
+        );
+        let dqdd_dqd1_3 = mul_add(
+            nw1_3,
+            rt3_3,
+            mul_add(nw1_2, rt2_3, mul_add(nw1_1, rt1_3, nw1_4 * rt4_3)),
+        );
+        let dqdd_dqd1_4 = mul_add(
+            nw1_3,
+            rt3_4,
+            mul_add(nw1_2, rt2_4, mul_add(nw1_1, rt1_4, nw1_4 * rt4_4)),
+        );
+        let dqdd_dqd2_1 = mul_add(
+            nw2_3,
+            rt3_1,
+            mul_add(nw2_2, rt2_1, mul_add(nw2_1, rt1_1, nw2_4 * rt4_1)),
+        );
+        let dqdd_dqd2_2 = mul_add(
+            nw2_3,
+            rt3_2,
+            mul_add(nw2_2, rt2_2, mul_add(nw2_1, rt1_2, nw2_4 * rt4_2)),
+        );
+        let dqdd_dqd2_3 = mul_add(
+            nw2_3,
+            rt3_3,
+            mul_add(nw2_2, rt2_3, mul_add(nw2_1, rt1_3, nw2_4 * rt4_3)),
+        );
+        let dqdd_dqd2_4 = mul_add(
+            nw2_3,
+            rt3_4,
+            mul_add(nw2_2, rt2_4, mul_add(nw2_1, rt1_4, nw2_4 * rt4_4)),
+        );
+        let dqdd_dqd3_1 = mul_add(
+            nw3_3,
+            rt3_1,
+            mul_add(nw3_2, rt2_1, mul_add(nw3_1, rt1_1, nw3_4 * rt4_1)),
+        );
+        let dqdd_dqd3_2 = mul_add(
+            nw3_3,
+            rt3_2,
+            mul_add(nw3_2, rt2_2, mul_add(nw3_1, rt1_2, nw3_4 * rt4_2)),
+        );
+        let dqdd_dqd3_3 = mul_add(
+            nw3_3,
+            rt3_3,
+            mul_add(nw3_2, rt2_3, mul_add(nw3_1, rt1_3, nw3_4 * rt4_3)),
+        );
+        let dqdd_dqd3_4 = mul_add(
+            nw3_3,
+            rt3_4,
+            mul_add(nw3_2, rt2_4, mul_add(nw3_1, rt1_4, nw3_4 * rt4_4)),
+        );
+        let dqdd_dqd4_1 = mul_add(
+            nw4_3,
+            rt3_1,
+            mul_add(nw4_2, rt2_1, mul_add(nw4_1, rt1_1, nw4_4 * rt4_1)),
+        );
+        let dqdd_dqd4_2 = mul_add(
+            nw4_3,
+            rt3_2,
+            mul_add(nw4_2, rt2_2, mul_add(nw4_1, rt1_2, nw4_4 * rt4_2)),
+        );
+        let dqdd_dqd4_3 = mul_add(
+            nw4_3,
+            rt3_3,
+            mul_add(nw4_2, rt2_3, mul_add(nw4_1, rt1_3, nw4_4 * rt4_3)),
+        );
+        let dqdd_dqd4_4 = mul_add(
+            nw4_3,
+            rt3_4,
+            mul_add(nw4_2, rt2_4, mul_add(nw4_1, rt1_4, nw4_4 * rt4_4)),
+        );
+        let minv1_1 = -nw1_1;
+        let minv2_1 = -nw2_1;
+        let minv2_2 = nw2_1 - nw2_2;
+        let minv3_1 = -nw3_1;
+        let minv3_2 = nw3_1 - nw3_2;
+        let minv3_3 = nw3_2 - nw3_3;
+        let minv4_1 = -nw4_1;
+        let minv4_2 = nw4_1 - nw4_2;
+        let minv4_3 = nw4_2 - nw4_3;
+        let minv4_4 = nw4_3 - nw4_4;
+        (
             [x1, x2 - x1, x3 - x2, x4 - x3],
             [
-                [ai1_1, minv2_1, minv3_1, minv4_1],
+                [dqdd_dq1_1, dqdd_dq1_2, dqdd_dq1_3, dqdd_dq1_4],
+                [dqdd_dq2_1, dqdd_dq2_2, dqdd_dq2_3, dqdd_dq2_4],
+                [dqdd_dq3_1, dqdd_dq3_2, dqdd_dq3_3, dqdd_dq3_4],
+                [dqdd_dq4_1, dqdd_dq4_2, dqdd_dq4_3, dqdd_dq4_4],
+            ],
+            [
+                [dqdd_dqd1_1, dqdd_dqd1_2, dqdd_dqd1_3, dqdd_dqd1_4],
+                [dqdd_dqd2_1, dqdd_dqd2_2, dqdd_dqd2_3, dqdd_dqd2_4],
+                [dqdd_dqd3_1, dqdd_dqd3_2, dqdd_dqd3_3, dqdd_dqd3_4],
+                [dqdd_dqd4_1, dqdd_dqd4_2, dqdd_dqd4_3, dqdd_dqd4_4],
+            ],
+            [
+                [minv1_1, minv2_1, minv3_1, minv4_1],
                 [minv2_1, minv2_2, minv3_2, minv4_2],
                 [minv3_1, minv3_2, minv3_3, minv4_3],
                 [minv4_1, minv4_2, minv4_3, minv4_4],
             ],
-        );
-        let c2_3 = mul_sub(c2, c3, s2 * s3);
-        let s2_3 = mul_add(s2, c3, c2 * s3);
-        let t3 = -mul_add(
-            qd[1],
-            mul_add(
-                qd[1],
-                0.12319975627231443,
-                mul_add(qd[0], 0.24639951254462886, 0.24639951254462886 * qd[2]),
-            ),
-            qd[2] * mul_add(qd[0], 0.24639951254462886, qd[2] * 0.12319975627231443),
-        ) * c2_3;
-        let t5 = -mul_add(
-            0.12319975627231443,
-            qdd[2],
-            mul_add(qdd[0], 0.24639951254462886, qdd[1] * 0.12319975627231443),
-        ) * s2_3;
-        let c2_4 = mul_sub(c2_3, c4, s2_3 * s4);
-        let s2_4 = mul_add(s2_3, c4, c2_3 * s4);
-        let t7 = -mul_add(
-            qd[2],
-            mul_add(
-                qd[2],
-                0.026728055456577787,
-                mul_add(qd[0], 0.05345611091315557, 0.05345611091315557 * qd[3]),
-            ),
-            mul_add(
-                qd[1],
-                mul_add(qd[0], 0.05345611091315557, qd[2] * 0.05345611091315557)
-                    + mul_add(0.05345611091315557, qd[3], qd[1] * 0.026728055456577787),
-                qd[3] * mul_add(qd[0], 0.05345611091315557, qd[3] * 0.026728055456577787),
-            ),
-        ) * c2_4;
-        let t9 = -(mul_add(qdd[0], 0.05345611091315557, qdd[1] * 0.026728055456577787)
-            + mul_add(qdd[2], 0.026728055456577787, 0.026728055456577787 * qdd[3]))
-            * s2_4;
-        let t10 = qd[0] * 0.24101961052400372;
-        let t11 = qd[1] * 0.24101961052400372;
-        let t13 = -qd[2] * mul_add(qd[2], 0.12050980526200186, t10 + t11) * c3;
-        let t15 = -mul_add(
-            qdd[2],
-            0.12050980526200186,
-            mul_add(qdd[0], 0.24101961052400372, qdd[1] * 0.24101961052400372),
-        ) * s3;
-        let t16 = qd[0] * 0.05228894691941855;
-        let t17 = qd[1] * 0.05228894691941855;
-        let c3_4 = mul_sub(c3, c4, s3 * s4);
-        let s3_4 = mul_add(s3, c4, c3 * s4);
-        let t19 = -mul_add(
-            qd[2],
-            t16 + t17
-                + mul_add(qd[3], 0.05228894691941855, qd[2] * 0.026144473459709276),
-            qd[3] * mul_add(qd[3], 0.026144473459709276, t16 + t17),
-        ) * c3_4;
-        let t21 = -(mul_add(qdd[0], 0.05228894691941855, qdd[1] * 0.05228894691941855)
-            + mul_add(qdd[2], 0.026144473459709276, qdd[3] * 0.026144473459709276))
-            * s3_4;
-        let t22 = qd[0] * 0.04822721622121372;
-        let t23 = qd[1] * 0.04822721622121372;
-        let t24 = qd[2] * 0.04822721622121372;
-        let t26 = -qd[3] * (t22 + t23 + mul_add(qd[3], 0.02411360811060686, t24)) * c4;
-        let t28 = -(mul_add(qdd[0], 0.04822721622121372, qdd[1] * 0.04822721622121372)
-            + mul_add(qdd[2], 0.04822721622121372, qdd[3] * 0.02411360811060686)) * s4;
-        let t29 = 0.9609072349332501 * qd[1];
-        let t30 = qd[2] * 0.24101961052400372;
-        let t31 = qd[3] * 0.04822721622121372;
-        let t32 = -s3_4
-            * mul_add(qd[3], 0.05228894691941855, qd[2] * 0.05228894691941855);
-        let t33 = -s2_3
-            * mul_add(
-                qd[1],
-                0.24639951254462886,
-                mul_add(qd[0], 0.24639951254462886, 0.24639951254462886 * qd[2]),
-            );
-        let t34 = -s2_4
-            * (mul_add(qd[0], 0.05345611091315557, qd[2] * 0.05345611091315557)
-                + mul_add(0.05345611091315557, qd[3], qd[1] * 0.05345611091315557));
-        let t35 = -s3 * (t10 + t11 + t30);
-        let t36 = -s3_4
-            * (t16 + t17
-                + mul_add(qd[3], 0.05228894691941855, qd[2] * 0.05228894691941855));
-        let t37 = -s4 * (t22 + t23 + (t24 + t31));
-        let t38 = qd[0] * qd[0] * 0.12319975627231443 * c2_3;
-        let t39 = qd[0] * qd[0] * 0.026728055456577787 * c2_4;
-        let t40 = qd[0] * 0.24639951254462886 * s2_3;
-        let t41 = qd[0] * 0.05345611091315557 * s2_4;
-        let t42 = c3_4
-            * mul_add(
-                qd[0],
-                mul_add(qd[0], 0.026144473459709276, t17),
-                qd[1] * qd[1] * 0.026144473459709276,
-            );
-        let t43 = -s3_4
-            * mul_add(qdd[0], 0.026144473459709276, qdd[1] * 0.026144473459709276);
-        let t44 = s3 * (t10 + t11);
-        let t45 = s3_4 * (t16 + t17);
-        let t46 = s4 * (t22 + t23 + t24);
-        let (dq, dqd): (Matrix, Matrix) = (
-            [
-                [
-                    61.14427817697252,
-                    neg_mul_add(
-                        mul_add(
-                            0.9609072349332501,
-                            qdd[0],
-                            0.48045361746662507 * qdd[1],
-                        ),
-                        s2,
-                        neg_mul_add(
-                            qd[1]
-                                * mul_add(
-                                    qd[0],
-                                    0.9609072349332501,
-                                    qd[1] * 0.48045361746662507,
-                                ),
-                            c2,
-                            75.63964584088613,
-                        ),
-                    ) + t3 + t5 + t7 + t9,
-                    t3 + (82.85793998400327 + t13 + t15) + t21 + (t5 + t19) + t7 + t9,
-                    t7 + (t19 + (84.40835160611265 + t26 + t28) + t21) + t9,
-                ],
-                [
-                    52.442164690514076,
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        neg_mul_add(
-                            s2_3,
-                            qdd[0] * 0.12319975627231443,
-                            neg_mul_add(
-                                s2,
-                                0.48045361746662507 * qdd[0],
-                                mul_add(
-                                    qd[0] * qd[0] * 0.48045361746662507,
-                                    c2,
-                                    52.442164690514076,
-                                ),
-                            ) + t38,
-                        ) + t39,
-                    ),
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        neg_mul_add(
-                            s2_3,
-                            qdd[0] * 0.12319975627231443,
-                            t13 + 59.66045883363121 + t15 + t19,
-                        ) + (t21 + t38) + t39,
-                    ),
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        t19 + (t26 + 61.21087045574059 + t28) + t21 + t39,
-                    ),
-                ],
-                [
-                    36.96947290488298,
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        neg_mul_add(
-                            s2_3,
-                            qdd[0] * 0.12319975627231443,
-                            t38 + 36.96947290488298,
-                        ) + t39,
-                    ),
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        t38
-                            + neg_mul_add(
-                                s3,
-                                mul_add(
-                                    qdd[0],
-                                    0.12050980526200186,
-                                    qdd[1] * 0.12050980526200186,
-                                ),
-                                mul_add(
-                                    c3,
-                                    mul_add(
-                                        qd[0],
-                                        mul_add(qd[0], 0.12050980526200186, t11),
-                                        qd[1] * qd[1] * 0.12050980526200186,
-                                    ),
-                                    36.96947290488298,
-                                ),
-                            ) + t43
-                            + neg_mul_add(s2_3, qdd[0] * 0.12319975627231443, t42) + t39,
-                    ),
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        t26 + 38.51988452699237 + t28 + t42 + t43 + t39,
-                    ),
-                ],
-                [
-                    17.59150196949513,
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        t39 + 17.59150196949513,
-                    ),
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        t39 + (t42 + 17.59150196949513 + t43),
-                    ),
-                    neg_mul_add(
-                        s2_4,
-                        qdd[0] * 0.026728055456577787,
-                        t39
-                            + (t42
-                                + neg_mul_add(
-                                    s4,
-                                    mul_add(
-                                        qdd[2],
-                                        0.02411360811060686,
-                                        mul_add(
-                                            qdd[0],
-                                            0.02411360811060686,
-                                            qdd[1] * 0.02411360811060686,
-                                        ),
-                                    ),
-                                    mul_add(
-                                        c4,
-                                        mul_add(
-                                            qd[0],
-                                            mul_add(qd[0], 0.02411360811060686, t23 + t24),
-                                            mul_add(
-                                                qd[1],
-                                                mul_add(qd[1], 0.02411360811060686, t24),
-                                                qd[2] * qd[2] * 0.02411360811060686,
-                                            ),
-                                        ),
-                                        17.59150196949513,
-                                    ),
-                                ) + t43),
-                    ),
-                ],
-            ],
-            [
-                [
-                    neg_mul_add(
-                        s2_4,
-                        mul_add(
-                            qd[1],
-                            0.05345611091315557,
-                            mul_add(
-                                qd[2],
-                                0.05345611091315557,
-                                0.05345611091315557 * qd[3],
-                            ),
-                        ),
-                        neg_mul_add(
-                            s2_3,
-                            mul_add(
-                                0.24639951254462886,
-                                qd[2],
-                                qd[1] * 0.24639951254462886,
-                            ),
-                            neg_mul_add(
-                                s4,
-                                t31,
-                                neg_mul_add(
-                                    s3,
-                                    t30,
-                                    neg_mul_add(s2, t29, 76.81126512665024),
-                                ),
-                            ),
-                        ) + t32,
-                    ),
-                    neg_mul_add(
-                        s2,
-                        mul_add(qd[0], 0.9609072349332501, t29),
-                        neg_mul_add(s4, t31, neg_mul_add(s3, t30, 62.84052785606458)),
-                    ) + t32 + t33 + t34,
-                    neg_mul_add(s4, t31, 46.537482370203065) + t35 + t33 + t36 + t34,
-                    t34 + (t36 + (31.90567350241496 + t37)),
-                ],
-                [
-                    mul_add(
-                        qd[0] * 0.9609072349332501,
-                        s2,
-                        neg_mul_add(s4, t31, neg_mul_add(s3, t30, 54.49945348221341)),
-                    ) + t32 + t40 + t41,
-                    neg_mul_add(s4, t31, neg_mul_add(s3, t30, 44.81332001811504)) + t32,
-                    neg_mul_add(s4, t31, 34.034556001198844) + t35 + t36,
-                    t36 + (t37 + 23.554608556763668),
-                ],
-                [
-                    neg_mul_add(s4, t31, 35.31214544421013) + t44 + t40 + t45 + t41,
-                    neg_mul_add(s4, t31, 28.483837521237646) + t44 + t45,
-                    neg_mul_add(s4, t31, 21.80461929090649),
-                    t37 + 15.385881273681186,
-                ],
-                [
-                    t41 + (t45 + (17.21044074936223 + t46)),
-                    t45 + (t46 + 13.961268315004261),
-                    t46 + 10.78303851021743,
-                    7.851689056338143,
-                ],
-            ],
-        );
-        (
-            qdd,
-            negated_product(&inverse_mass, &dq),
-            negated_product(&inverse_mass, &dqd),
-            inverse_mass,
         )
     }
     /// H(q) and c(q, q̇) of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and so is every output (`h[i][j][k]` = H_ij of state k). Lane k is bit for bit what `inertia_and_coriolis` gives for state k (the same operations in the same order, eight lanes wide: AVX-512, AVX or plain arrays per target).
@@ -3394,22 +3308,6 @@ pub mod vcuuv {
                 ],
             ],
         )
-    }
-    /// −`inverse` · `a` (rows of `a` scaled and accumulated: row i of the result is
-    /// −Σ_k inverse[i][k] · a[k]).
-    #[inline]
-    #[allow(clippy::needless_range_loop)]
-    fn negated_product(inverse: &Matrix, a: &Matrix) -> Matrix {
-        let mut p = [[0.0; LINKS]; LINKS];
-        for i in 0..LINKS {
-            for k in 0..LINKS {
-                let w = inverse[i][k];
-                for j in 0..LINKS {
-                    p[i][j] -= w * a[k][j];
-                }
-            }
-        }
-        p
     }
     /// The module's dynamics as a value of the `Dynamics` interface (the functions
     /// above behind slices).

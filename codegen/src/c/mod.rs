@@ -10,11 +10,7 @@
 //! derived or optimized again, so the operation counts are the Rust's (checked per
 //! function). A construct the translation does not know is an [`EmitError`] naming the
 //! function, never a function silently left out. Not translated: the eight-state `_x8`
-//! variants (each lane is the scalar function; a C caller loops), the forward-dynamics
-//! derivatives ([`COMPOSED`]: a solve with H around the emitted inverse-dynamics
-//! derivatives, written with loops the straight-line printer does not take; a C caller
-//! composes them from `<module>_inverse_dynamics_derivatives` and
-//! `<module>_inertia_and_coriolis`, docs/control.md), the `Dynamics` trait
+//! variants (each lane is the scalar function; a C caller loops), the `Dynamics` trait
 //! implementation, and the module's private helpers (the C file has its own: `mul_add` and
 //! kin by C99's `fma`, `sin_cos` by the Rust kernels' reduction and polynomials in C).
 
@@ -286,15 +282,6 @@ fn describe(request: &Request) -> String {
         request.module
     )
 }
-
-/// The Rust module's functions that the C leaves to the caller to compose: the forward
-/// dynamics derivatives, ∂q̈/∂x = −H⁻¹ ∂τ/∂x at q̈ = H⁻¹(τ − c) (and model D's with H + Λ),
-/// which the Rust writes as a solve with loops around the emitted inverse-dynamics
-/// derivatives; those, and H and c, are translated.
-pub const COMPOSED: [&str; 2] = [
-    "forward_dynamics_derivatives",
-    "forward_dynamics_hydro_derivatives",
-];
 
 const CONVENTIONS: &str = "All quantities SI; joint angles are relative (theta_i = q_1 + ... + q_i); \
 matrices are row-major (`H[i][j]` is row i, column j). Every function writes its outputs and \
@@ -572,7 +559,7 @@ pub fn emit_c(
         match item {
             syn::Item::Fn(f) if is_pub(&f.vis) => {
                 let name = f.sig.ident.to_string();
-                if name.ends_with("_x8") || COMPOSED.contains(&name.as_str()) {
+                if name.ends_with("_x8") {
                     continue;
                 }
                 let doc = doc_of(&f.attrs);
@@ -610,7 +597,7 @@ pub fn emit_c(
                         inits.push(init.init);
                         continue;
                     }
-                    if name.ends_with("_x8") || COMPOSED.contains(&name.as_str()) {
+                    if name.ends_with("_x8") {
                         continue;
                     }
                     let receiver = Receiver {
@@ -684,13 +671,8 @@ mod tests {
         req.base = Base::Floating(None);
         let rust = crate::emit(&req).unwrap();
         let c = emit_c(&req, &["test".into()], "tail.h").unwrap();
-        let translated: Vec<_> = rust
-            .stats
-            .iter()
-            .filter(|(name, _)| !COMPOSED.contains(&name.as_str()))
-            .collect();
-        assert_eq!(translated.len(), c.functions.len());
-        for ((name, ops), f) in translated.into_iter().zip(&c.functions) {
+        assert_eq!(rust.stats.len(), c.functions.len());
+        for ((name, ops), f) in rust.stats.iter().zip(&c.functions) {
             assert_eq!(name, &f.rust_name);
             assert_eq!(ops, &f.ops, "{name}");
             assert_eq!(f.name, format!("tail_{name}"));
@@ -717,6 +699,16 @@ mod tests {
         ));
         assert!(c.header.contains("#define TAIL_LINKS 4"));
         assert!(!c.source.contains("_x8"));
+        // With every function and the derivatives: the forward ones too, named like `eval`'s keys.
+        req.functions = Function::ALL.to_vec();
+        req.general = vec![crate::GeneralFunction::Derivatives];
+        let c = emit_c(&req, &[], "tail.h").unwrap();
+        assert!(c.header.contains(
+            "void tail_forward_dynamics_hydro_derivatives(const double q[4], const double qd[4], const double tau[4], double qdd[4], double dqdd_dq[4][4], double dqdd_dqd[4][4], double dqdd_dtau[4][4]);"
+        ), "{}", c.header);
+        assert!(c.header.contains(
+            "void tail_inverse_dynamics_derivatives(const double q[4], const double qd[4], const double qdd[4], double dtau_dq[4][4], double dtau_dqd[4][4]);"
+        ));
     }
 
     #[test]

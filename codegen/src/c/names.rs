@@ -18,6 +18,12 @@ pub fn outputs(rust_name: &str, count: usize) -> Vec<String> {
         "state_space" => &["A", "B"],
         "inverse_dynamics" | "inverse_dynamics_hydro" => &["tau"],
         "forward_dynamics" | "forward_dynamics_hydro" | "forward_dynamics_linear" => &["qdd"],
+        "inverse_dynamics_derivatives" | "inverse_dynamics_hydro_derivatives" => {
+            &["dtau_dq", "dtau_dqd"]
+        }
+        "forward_dynamics_derivatives" | "forward_dynamics_hydro_derivatives" => {
+            &["qdd", "dqdd_dq", "dqdd_dqd", "dqdd_dtau"]
+        }
         "regressor" => &["Y"],
         "base_regressor" => &["Y_B"],
         "floating_inertia" => &["H_f"],

@@ -335,6 +335,7 @@ fn rust_harness(c: &EmittedC, module: &str, links: usize) -> String {
          impl<const R: usize, const C: usize> Flat for [[f64; C]; R] { fn flat(&self, out: &mut Vec<f64>) { for r in self { out.extend_from_slice(r) } } }\n\
          impl<A: Flat, B: Flat> Flat for (A, B) { fn flat(&self, out: &mut Vec<f64>) { self.0.flat(out); self.1.flat(out) } }\n\
          impl<A: Flat, B: Flat, C: Flat> Flat for (A, B, C) { fn flat(&self, out: &mut Vec<f64>) { self.0.flat(out); self.1.flat(out); self.2.flat(out) } }\n\
+         impl<A: Flat, B: Flat, C: Flat, D: Flat> Flat for (A, B, C, D) { fn flat(&self, out: &mut Vec<f64>) { self.0.flat(out); self.1.flat(out); self.2.flat(out); self.3.flat(out) } }\n\
          fn show(name: &str, v: &impl Flat) { let mut o = Vec::new(); v.flat(&mut o); let mut s = String::from(name); for x in o { s.push_str(&format!(\" {x:?}\")); } println!(\"{s}\"); }\n\
          fn code(e: &fishdyn_dynamics::ParamsError) -> i32 { use fishdyn_dynamics::ParamsError as E; match e { E::Link { .. } => 1, E::Moment { .. } => 2, E::Speed(_) => 3, E::Forebody { .. } => 4, E::MassNotPositiveDefinite => 5, _ => 99 } }\n\
          fn main() {\n\

@@ -72,6 +72,11 @@ pub struct Args {
     /// Language of the emitted code.
     #[arg(long, value_enum, default_value = "rust")]
     pub lang: Lang,
+    /// Also emit the derivatives of the dynamics (docs/model.md §15): ∂τ/∂q, ∂τ/∂q̇ of the
+    /// inverse dynamics and q̈, ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ of the forward dynamics, rigid and
+    /// with the water (`_hydro`), in Rust or C.
+    #[arg(long)]
+    pub derivatives: bool,
 }
 
 /// The `.h` beside `-o DIR/NAME.c`, checking the combination of flags `--lang c` needs.
@@ -117,6 +122,9 @@ fn command_line(args: &Args) -> String {
         Some(Params::Runtime) => c.push("--params runtime".into()),
         None => {}
     }
+    if args.derivatives {
+        c.push("--derivatives".into());
+    }
     if let Some(o) = &args.output {
         c.push(format!("-o {}", o.display()));
     }
@@ -130,6 +138,9 @@ fn counts_json(c: &OpCount) -> Value {
 /// Runs `fishdyn codegen`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let (mut request, values) = request_of(args)?;
+    if args.derivatives {
+        request.general = vec![GeneralFunction::Derivatives];
+    }
     if args.lang == Lang::C {
         return write_c(args, &request);
     }
@@ -142,6 +153,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             GeneralFunction::Regressor,
             GeneralFunction::BaseRegressor,
         ];
+        if args.derivatives {
+            request.general.push(GeneralFunction::Derivatives);
+        }
     }
     let emitted = codegen::emit(&request).map_err(emit_error)?;
     if args.stats {
