@@ -50,13 +50,18 @@ pub(crate) struct Batched {
 
 /// The batched variants of those of `functions` that have one, with `em`'s constants and
 /// `receiver` (`&self,` in run-time mode).
-/// A general-path function to lift onto eight lanes beside the template ones: its name,
-/// its scalar body and its inputs (`q`, `qd`, `qdd`), its result N × N matrices.
+/// A derivative function to lift onto eight lanes beside the template ones: its name, its
+/// scalar body, its inputs and its result (an N-vector first if `vector`, then N × N
+/// matrices).
 pub(crate) struct Extra {
     /// The scalar function's name (the batched one appends `_x8`).
     pub name: String,
     /// Its emitted body.
     pub body: TokenStream,
+    /// Its array arguments, in order (`q`, `qd`, then `qdd` or `tau`).
+    pub inputs: [&'static str; 3],
+    /// Whether the result starts with an N-vector (q̈ of the forward derivatives).
+    pub vector: bool,
     /// How many N × N matrices it returns (a tuple when more than one).
     pub matrices: usize,
 }
@@ -124,7 +129,7 @@ pub(crate) fn emit(
         });
     }
     for x in extra {
-        let inputs = ["q", "qd", "qdd"];
+        let inputs = x.inputs;
         let body = lift_body(&x.body, &inputs)?;
         used.extend(idents(&body));
         let args = inputs.iter().map(|a| {
@@ -136,17 +141,22 @@ pub(crate) fn emit(
             quote!(#id: &#vector)
         });
         let matrix = quote!([#vector; #nl]);
-        let ret = if x.matrices == 1 {
-            matrix
+        let mut parts: Vec<TokenStream> = Vec::new();
+        if x.vector {
+            parts.push(vector.clone());
+        }
+        parts.extend((0..x.matrices).map(|_| matrix.clone()));
+        let ret = if parts.len() == 1 {
+            parts.remove(0)
         } else {
-            let all = (0..x.matrices).map(|_| matrix.clone());
-            quote!((#(#all),*))
+            quote!((#(#parts),*))
         };
         let name = format_ident!("{}_x8", x.name);
         let doc = format!(
             " `{}` of eight states at once, in structure-of-arrays layout: `q[i][k]` is \
-             joint i of state k, and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for \
-             bit what `{}` gives for state k (the same operations in the same order).",
+             joint i of state k, `v[i][k]` entry i and `m[i][j][k]` entry (i, j) of state k. \
+             Lane k is bit for bit what `{}` gives for state k (the same operations in the \
+             same order).",
             x.name, x.name
         );
         items.push(quote! {

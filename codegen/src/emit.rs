@@ -59,6 +59,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         &mut uses,
     )?;
     items.extend(general.items);
+    let mut lifted = general.lifted;
     // The forward-dynamics derivatives from the inverse ones, in a module that has the
     // template functions they call.
     let complete = Function::ALL.iter().all(|f| functions.contains(f));
@@ -67,6 +68,13 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         for (name, body, item) in forward_derivative_items(&em, &receiver) {
             uses.record(&name, &body)?;
             items.push(item);
+            lifted.push(crate::batch::Extra {
+                name,
+                body,
+                inputs: ["q", "qd", "tau"],
+                vector: true,
+                matrices: 3,
+            });
         }
     }
     let identification = if general_functions.iter().any(|g| g.takes_speed()) {
@@ -76,7 +84,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     };
     let floating = floating_items(req, bindings.as_ref(), &receiver, &mut uses)?;
     // The eight-state variants of H + c and forward dynamics, after the scalar functions.
-    let batched = crate::batch::emit(&em, &functions, &receiver, &general.lifted)?;
+    let batched = crate::batch::emit(&em, &functions, &receiver, &lifted)?;
     items.extend(batched.items);
     uses.trig |= batched.uses_trig;
     let support = req.support.path();
@@ -409,6 +417,8 @@ fn general_items(
             out.lifted.push(crate::batch::Extra {
                 name: derived.name.clone(),
                 body,
+                inputs: ["q", "qd", "qdd"],
+                vector: false,
                 matrices: derived.blocks,
             });
         }

@@ -2442,7 +2442,7 @@ pub mod vcuuv {
             );
         [x1.to_array(), (x2 - x1).to_array(), (x3 - x2).to_array(), (x4 - x3).to_array()]
     }
-    /// `inverse_dynamics_derivatives` of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for bit what `inverse_dynamics_derivatives` gives for state k (the same operations in the same order).
+    /// `inverse_dynamics_derivatives` of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, `v[i][k]` entry i and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for bit what `inverse_dynamics_derivatives` gives for state k (the same operations in the same order).
     #[inline]
     #[must_use]
     pub fn inverse_dynamics_derivatives_x8(
@@ -2856,7 +2856,7 @@ pub mod vcuuv {
             ],
         )
     }
-    /// `inverse_dynamics_hydro_derivatives` of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for bit what `inverse_dynamics_hydro_derivatives` gives for state k (the same operations in the same order).
+    /// `inverse_dynamics_hydro_derivatives` of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, `v[i][k]` entry i and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for bit what `inverse_dynamics_hydro_derivatives` gives for state k (the same operations in the same order).
     #[inline]
     #[must_use]
     pub fn inverse_dynamics_hydro_derivatives_x8(
@@ -3305,6 +3305,857 @@ pub mod vcuuv {
                     (t45 + (t46 + F64x8::splat(13.961268315004261))).to_array(),
                     (t46 + F64x8::splat(10.78303851021743)).to_array(),
                     [7.851689056338143; 8],
+                ],
+            ],
+        )
+    }
+    /// `forward_dynamics_derivatives` of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, `v[i][k]` entry i and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for bit what `forward_dynamics_derivatives` gives for state k (the same operations in the same order).
+    #[inline]
+    #[must_use]
+    pub fn forward_dynamics_derivatives_x8(
+        q: &[[f64; 8]; 4],
+        qd: &[[f64; 8]; 4],
+        tau: &[[f64; 8]; 4],
+    ) -> ([[f64; 8]; 4], [[[f64; 8]; 4]; 4], [[[f64; 8]; 4]; 4], [[[f64; 8]; 4]; 4]) {
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos_x8([
+            F64x8::load(&q[1]),
+            F64x8::load(&q[2]),
+            F64x8::load(&q[3]),
+        ]);
+        let c2_3 = c2.mul_sub(c3, s2 * s3);
+        let s2_3 = s2.mul_add(c3, c2 * s3);
+        let c3_4 = c3.mul_sub(c4, s3 * s4);
+        let s3_4 = s3.mul_add(c4, c3 * s4);
+        let mt1_2 = F64x8::splat(0.48045361746662507) * c2;
+        let mt1_3 = F64x8::splat(0.12319975627231443) * c2_3;
+        let mc1_4 = F64x8::splat(0.026728055456577787) * c4;
+        let ms1_4 = F64x8::splat(0.026728055456577787) * s4;
+        let mt1_4 = c2_3.mul_sub(mc1_4, s2_3 * ms1_4);
+        let mt2_3 = F64x8::splat(0.12050980526200186) * c3;
+        let mt2_4 = F64x8::splat(0.026144473459709276) * c3_4;
+        let mt3_4 = F64x8::splat(0.02411360811060686) * c4;
+        let w2 = F64x8::load(&qd[0]) + F64x8::load(&qd[1]);
+        let w3 = w2 + F64x8::load(&qd[2]);
+        let w4 = w3 + F64x8::load(&qd[3]);
+        let p1_2 = F64x8::splat(0.48045361746662507) * s2;
+        let p1_3 = F64x8::splat(0.12319975627231443) * s2_3;
+        let p1_4 = s2_3.mul_add(mc1_4, c2_3 * ms1_4);
+        let p2_3 = F64x8::splat(0.12050980526200186) * s3;
+        let p2_4 = F64x8::splat(0.026144473459709276) * s3_4;
+        let p3_4 = F64x8::splat(0.02411360811060686) * s4;
+        let w1_sq = F64x8::load(&qd[0]) * F64x8::load(&qd[0]);
+        let w2_sq = w2 * w2;
+        let w3_sq = w3 * w3;
+        let w4_sq = w4 * w4;
+        let ctheta1 = -p1_4.mul_add(w4_sq, p1_3.mul_add(w3_sq, p1_2 * w2_sq));
+        let ctheta2 = p2_4.neg_mul_add(w4_sq, p1_2.mul_sub(w1_sq, p2_3 * w3_sq));
+        let ctheta3 = p1_3.mul_add(w1_sq, p2_3.mul_sub(w2_sq, p3_4 * w4_sq));
+        let ctheta4 = p1_4.mul_add(w1_sq, p2_4.mul_add(w2_sq, p3_4 * w3_sq));
+        let rhs1 = F64x8::load(&tau[0]) - F64x8::load(&tau[1]) - ctheta1;
+        let rhs2 = F64x8::load(&tau[1]) - F64x8::load(&tau[2]) - ctheta2;
+        let rhs3 = F64x8::load(&tau[2]) - F64x8::load(&tau[3]) - ctheta3;
+        let rhs4 = F64x8::load(&tau[3]) - ctheta4;
+        let l2_1 = mt1_2 * F64x8::splat(0.6290982358347391);
+        let l3_1 = mt1_3 * F64x8::splat(0.6290982358347391);
+        let l4_1 = mt1_4 * F64x8::splat(0.6290982358347391);
+        let d2 = l2_1.neg_mul_add(mt1_2, F64x8::splat(0.3678164626891063));
+        let rd2 = F64x8::splat(1.0) / d2;
+        let ld3_2 = l3_1.neg_mul_add(mt1_2, mt2_3);
+        let l3_2 = ld3_2 * rd2;
+        let ld4_2 = l4_1.neg_mul_add(mt1_2, mt2_4);
+        let l4_2 = ld4_2 * rd2;
+        let d3 = l3_2
+            .neg_mul_add(
+                ld3_2,
+                l3_1.neg_mul_add(mt1_3, F64x8::splat(0.09091012634242479)),
+            );
+        let rd3 = F64x8::splat(1.0) / d3;
+        let ld4_3 = l4_2.neg_mul_add(ld3_2, l4_1.neg_mul_add(mt1_3, mt3_4));
+        let l4_3 = ld4_3 * rd3;
+        let d4 = l4_3
+            .neg_mul_add(
+                ld4_3,
+                l4_2
+                    .neg_mul_add(
+                        ld4_2,
+                        l4_1.neg_mul_add(mt1_4, F64x8::splat(0.01335914532831108)),
+                    ),
+            );
+        let rd4 = F64x8::splat(1.0) / d4;
+        let y2 = l2_1.neg_mul_add(rhs1, rhs2);
+        let y3 = l3_2.neg_mul_add(y2, l3_1.neg_mul_add(rhs1, rhs3));
+        let y4 = l4_3
+            .neg_mul_add(y3, l4_2.neg_mul_add(y2, l4_1.neg_mul_add(rhs1, rhs4)));
+        let x4 = y4 * rd4;
+        let x3 = l4_3.neg_mul_add(x4, y3 * rd3);
+        let x2 = l3_2.neg_mul_add(x3, l4_2.neg_mul_add(x4, y2 * rd2));
+        let x1 = l2_1
+            .neg_mul_add(
+                x2,
+                l3_1
+                    .neg_mul_add(
+                        x3,
+                        l4_1.neg_mul_add(x4, rhs1 * F64x8::splat(0.6290982358347391)),
+                    ),
+            );
+        let li2_1 = -l2_1;
+        let li3_1 = -l3_2.mul_add(li2_1, l3_1);
+        let li4_1 = -l4_3.mul_add(li3_1, l4_2.mul_add(li2_1, l4_1));
+        let li3_2 = -l3_2;
+        let li4_2 = -l4_3.mul_add(li3_2, l4_2);
+        let li4_3 = -l4_3;
+        let ai1_1 = (li4_1 * rd4)
+            .mul_add(
+                li4_1,
+                (li3_1 * rd3)
+                    .mul_add(
+                        li3_1,
+                        (li2_1 * rd2).mul_add(li2_1, F64x8::splat(0.6290982358347391)),
+                    ),
+            );
+        let ai2_1 = (li4_2 * rd4)
+            .mul_add(li4_1, (li3_2 * rd3).mul_add(li3_1, rd2 * li2_1));
+        let ai2_2 = (li4_2 * rd4).mul_add(li4_2, (li3_2 * rd3).mul_add(li3_2, rd2));
+        let ai3_1 = (li4_3 * rd4).mul_add(li4_1, rd3 * li3_1);
+        let ai3_2 = (li4_3 * rd4).mul_add(li4_2, rd3 * li3_2);
+        let ai3_3 = (li4_3 * rd4).mul_add(li4_3, rd3);
+        let ai4_1 = rd4 * li4_1;
+        let ai4_2 = rd4 * li4_2;
+        let ai4_3 = rd4 * li4_3;
+        let g1_2 = -p1_2.mul_add(x2, mt1_2 * w2_sq);
+        let rr1_2 = F64x8::splat(-2.0) * p1_2 * w2;
+        let g1_3 = -p1_3.mul_add(x3, mt1_3 * w3_sq);
+        let rr1_3 = F64x8::splat(-2.0) * p1_3 * w3;
+        let g1_4 = -p1_4.mul_add(x4, mt1_4 * w4_sq);
+        let rr1_4 = F64x8::splat(-2.0) * p1_4 * w4;
+        let g1_1 = -(g1_2 + (g1_3 + g1_4));
+        let g2_1 = p1_2.mul_sub(x1, mt1_2 * w1_sq);
+        let rr2_1 = F64x8::splat(2.0) * p1_2 * F64x8::load(&qd[0]);
+        let g2_3 = -p2_3.mul_add(x3, mt2_3 * w3_sq);
+        let rr2_3 = F64x8::splat(-2.0) * p2_3 * w3;
+        let g2_4 = -p2_4.mul_add(x4, mt2_4 * w4_sq);
+        let rr2_4 = F64x8::splat(-2.0) * p2_4 * w4;
+        let g2_2 = -(g2_1 + (g2_3 + g2_4));
+        let g3_1 = p1_3.mul_sub(x1, mt1_3 * w1_sq);
+        let rr3_1 = F64x8::splat(2.0) * p1_3 * F64x8::load(&qd[0]);
+        let g3_2 = p2_3.mul_sub(x2, mt2_3 * w2_sq);
+        let rr3_2 = F64x8::splat(2.0) * p2_3 * w2;
+        let g3_4 = -p3_4.mul_add(x4, mt3_4 * w4_sq);
+        let rr3_4 = F64x8::splat(-2.0) * p3_4 * w4;
+        let g3_3 = -(g3_1 + (g3_2 + g3_4));
+        let g4_1 = p1_4.mul_sub(x1, mt1_4 * w1_sq);
+        let rr4_1 = F64x8::splat(2.0) * p1_4 * F64x8::load(&qd[0]);
+        let g4_2 = p2_4.mul_sub(x2, mt2_4 * w2_sq);
+        let rr4_2 = F64x8::splat(2.0) * p2_4 * w2;
+        let g4_3 = p3_4.mul_sub(x3, mt3_4 * w3_sq);
+        let rr4_3 = F64x8::splat(2.0) * p3_4 * w3;
+        let g4_4 = -(g4_1 + (g4_2 + g4_3));
+        let gts1_3 = g1_4 + g1_3;
+        let gts1_2 = gts1_3 + g1_2;
+        let gts1_1 = gts1_2 + g1_1;
+        let gts2_3 = g2_4 + g2_3;
+        let gts2_2 = gts2_3 + g2_2;
+        let gts2_1 = gts2_2 + g2_1;
+        let gts3_3 = g3_4 + g3_3;
+        let gts3_2 = gts3_3 + g3_2;
+        let gts3_1 = gts3_2 + g3_1;
+        let gts4_3 = g4_4 + g4_3;
+        let gts4_2 = gts4_3 + g4_2;
+        let gts4_1 = gts4_2 + g4_1;
+        let rts1_3 = rr1_4 + rr1_3;
+        let rts1_2 = rts1_3 + rr1_2;
+        let rts2_3 = rr2_4 + rr2_3;
+        let rts2_1 = rts2_3 + rr2_1;
+        let rts3_2 = rr3_4 + rr3_2;
+        let rts3_1 = rts3_2 + rr3_1;
+        let rts4_2 = rr4_3 + rr4_2;
+        let rts4_1 = rts4_2 + rr4_1;
+        let nw1_1 = -ai1_1;
+        let nw1_2 = -ai2_1;
+        let nw1_3 = -ai3_1;
+        let nw1_4 = -ai4_1;
+        let nw2_1 = ai1_1 - ai2_1;
+        let nw2_2 = ai2_1 - ai2_2;
+        let nw2_3 = ai3_1 - ai3_2;
+        let nw2_4 = ai4_1 - ai4_2;
+        let nw3_1 = ai2_1 - ai3_1;
+        let nw3_2 = ai2_2 - ai3_2;
+        let nw3_3 = ai3_2 - ai3_3;
+        let nw3_4 = ai4_2 - ai4_3;
+        let nw4_1 = ai3_1 - ai4_1;
+        let nw4_2 = ai3_2 - ai4_2;
+        let nw4_3 = ai3_3 - ai4_3;
+        let nw4_4 = ai4_3 - rd4;
+        let dqdd_dq1_1 = nw1_4
+            .mul_add(
+                gts4_1,
+                nw1_3.mul_add(gts3_1, nw1_2.mul_add(gts2_1, nw1_1 * gts1_1)),
+            );
+        let dqdd_dq1_2 = nw1_4
+            .mul_add(
+                gts4_2,
+                nw1_3.mul_add(gts3_2, nw1_2.mul_add(gts2_2, nw1_1 * gts1_2)),
+            );
+        let dqdd_dq1_3 = nw1_4
+            .mul_add(
+                gts4_3,
+                nw1_3.mul_add(gts3_3, nw1_1.mul_add(gts1_3, nw1_2 * gts2_3)),
+            );
+        let dqdd_dq1_4 = nw1_4
+            .mul_add(g4_4, nw1_3.mul_add(g3_4, nw1_1.mul_add(g1_4, nw1_2 * g2_4)));
+        let dqdd_dq2_1 = nw2_4
+            .mul_add(
+                gts4_1,
+                nw2_3.mul_add(gts3_1, nw2_2.mul_add(gts2_1, nw2_1 * gts1_1)),
+            );
+        let dqdd_dq2_2 = nw2_4
+            .mul_add(
+                gts4_2,
+                nw2_3.mul_add(gts3_2, nw2_2.mul_add(gts2_2, nw2_1 * gts1_2)),
+            );
+        let dqdd_dq2_3 = nw2_4
+            .mul_add(
+                gts4_3,
+                nw2_3.mul_add(gts3_3, nw2_1.mul_add(gts1_3, nw2_2 * gts2_3)),
+            );
+        let dqdd_dq2_4 = nw2_4
+            .mul_add(g4_4, nw2_3.mul_add(g3_4, nw2_1.mul_add(g1_4, nw2_2 * g2_4)));
+        let dqdd_dq3_1 = nw3_4
+            .mul_add(
+                gts4_1,
+                nw3_3.mul_add(gts3_1, nw3_2.mul_add(gts2_1, nw3_1 * gts1_1)),
+            );
+        let dqdd_dq3_2 = nw3_4
+            .mul_add(
+                gts4_2,
+                nw3_3.mul_add(gts3_2, nw3_2.mul_add(gts2_2, nw3_1 * gts1_2)),
+            );
+        let dqdd_dq3_3 = nw3_4
+            .mul_add(
+                gts4_3,
+                nw3_3.mul_add(gts3_3, nw3_1.mul_add(gts1_3, nw3_2 * gts2_3)),
+            );
+        let dqdd_dq3_4 = nw3_4
+            .mul_add(g4_4, nw3_3.mul_add(g3_4, nw3_1.mul_add(g1_4, nw3_2 * g2_4)));
+        let dqdd_dq4_1 = nw4_4
+            .mul_add(
+                gts4_1,
+                nw4_3.mul_add(gts3_1, nw4_2.mul_add(gts2_1, nw4_1 * gts1_1)),
+            );
+        let dqdd_dq4_2 = nw4_4
+            .mul_add(
+                gts4_2,
+                nw4_3.mul_add(gts3_2, nw4_2.mul_add(gts2_2, nw4_1 * gts1_2)),
+            );
+        let dqdd_dq4_3 = nw4_4
+            .mul_add(
+                gts4_3,
+                nw4_3.mul_add(gts3_3, nw4_1.mul_add(gts1_3, nw4_2 * gts2_3)),
+            );
+        let dqdd_dq4_4 = nw4_4
+            .mul_add(g4_4, nw4_3.mul_add(g3_4, nw4_1.mul_add(g1_4, nw4_2 * g2_4)));
+        let dqdd_dqd1_1 = nw1_3
+            .mul_add(
+                rts3_1,
+                nw1_2.mul_add(rts2_1, nw1_1.mul_add(rts1_2, nw1_4 * rts4_1)),
+            );
+        let dqdd_dqd1_2 = nw1_3
+            .mul_add(
+                rts3_2,
+                nw1_2.mul_add(rts2_3, nw1_1.mul_add(rts1_2, nw1_4 * rts4_2)),
+            );
+        let dqdd_dqd1_3 = nw1_3
+            .mul_add(rr3_4, nw1_2.mul_add(rts2_3, nw1_1.mul_add(rts1_3, nw1_4 * rr4_3)));
+        let dqdd_dqd1_4 = nw1_3.mul_add(rr3_4, nw1_1.mul_add(rr1_4, nw1_2 * rr2_4));
+        let dqdd_dqd2_1 = nw2_3
+            .mul_add(
+                rts3_1,
+                nw2_2.mul_add(rts2_1, nw2_1.mul_add(rts1_2, nw2_4 * rts4_1)),
+            );
+        let dqdd_dqd2_2 = nw2_3
+            .mul_add(
+                rts3_2,
+                nw2_2.mul_add(rts2_3, nw2_1.mul_add(rts1_2, nw2_4 * rts4_2)),
+            );
+        let dqdd_dqd2_3 = nw2_3
+            .mul_add(rr3_4, nw2_2.mul_add(rts2_3, nw2_1.mul_add(rts1_3, nw2_4 * rr4_3)));
+        let dqdd_dqd2_4 = nw2_3.mul_add(rr3_4, nw2_1.mul_add(rr1_4, nw2_2 * rr2_4));
+        let dqdd_dqd3_1 = nw3_3
+            .mul_add(
+                rts3_1,
+                nw3_2.mul_add(rts2_1, nw3_1.mul_add(rts1_2, nw3_4 * rts4_1)),
+            );
+        let dqdd_dqd3_2 = nw3_3
+            .mul_add(
+                rts3_2,
+                nw3_2.mul_add(rts2_3, nw3_1.mul_add(rts1_2, nw3_4 * rts4_2)),
+            );
+        let dqdd_dqd3_3 = nw3_3
+            .mul_add(rr3_4, nw3_2.mul_add(rts2_3, nw3_1.mul_add(rts1_3, nw3_4 * rr4_3)));
+        let dqdd_dqd3_4 = nw3_3.mul_add(rr3_4, nw3_1.mul_add(rr1_4, nw3_2 * rr2_4));
+        let dqdd_dqd4_1 = nw4_3
+            .mul_add(
+                rts3_1,
+                nw4_2.mul_add(rts2_1, nw4_1.mul_add(rts1_2, nw4_4 * rts4_1)),
+            );
+        let dqdd_dqd4_2 = nw4_3
+            .mul_add(
+                rts3_2,
+                nw4_2.mul_add(rts2_3, nw4_1.mul_add(rts1_2, nw4_4 * rts4_2)),
+            );
+        let dqdd_dqd4_3 = nw4_3
+            .mul_add(rr3_4, nw4_2.mul_add(rts2_3, nw4_1.mul_add(rts1_3, nw4_4 * rr4_3)));
+        let dqdd_dqd4_4 = nw4_3.mul_add(rr3_4, nw4_1.mul_add(rr1_4, nw4_2 * rr2_4));
+        let minv1_1 = -nw1_1;
+        let minv2_1 = -nw2_1;
+        let minv2_2 = nw2_1 - nw2_2;
+        let minv3_1 = -nw3_1;
+        let minv3_2 = nw3_1 - nw3_2;
+        let minv3_3 = nw3_2 - nw3_3;
+        let minv4_1 = -nw4_1;
+        let minv4_2 = nw4_1 - nw4_2;
+        let minv4_3 = nw4_2 - nw4_3;
+        let minv4_4 = nw4_3 - nw4_4;
+        (
+            [
+                x1.to_array(),
+                (x2 - x1).to_array(),
+                (x3 - x2).to_array(),
+                (x4 - x3).to_array(),
+            ],
+            [
+                [
+                    dqdd_dq1_1.to_array(),
+                    dqdd_dq1_2.to_array(),
+                    dqdd_dq1_3.to_array(),
+                    dqdd_dq1_4.to_array(),
+                ],
+                [
+                    dqdd_dq2_1.to_array(),
+                    dqdd_dq2_2.to_array(),
+                    dqdd_dq2_3.to_array(),
+                    dqdd_dq2_4.to_array(),
+                ],
+                [
+                    dqdd_dq3_1.to_array(),
+                    dqdd_dq3_2.to_array(),
+                    dqdd_dq3_3.to_array(),
+                    dqdd_dq3_4.to_array(),
+                ],
+                [
+                    dqdd_dq4_1.to_array(),
+                    dqdd_dq4_2.to_array(),
+                    dqdd_dq4_3.to_array(),
+                    dqdd_dq4_4.to_array(),
+                ],
+            ],
+            [
+                [
+                    dqdd_dqd1_1.to_array(),
+                    dqdd_dqd1_2.to_array(),
+                    dqdd_dqd1_3.to_array(),
+                    dqdd_dqd1_4.to_array(),
+                ],
+                [
+                    dqdd_dqd2_1.to_array(),
+                    dqdd_dqd2_2.to_array(),
+                    dqdd_dqd2_3.to_array(),
+                    dqdd_dqd2_4.to_array(),
+                ],
+                [
+                    dqdd_dqd3_1.to_array(),
+                    dqdd_dqd3_2.to_array(),
+                    dqdd_dqd3_3.to_array(),
+                    dqdd_dqd3_4.to_array(),
+                ],
+                [
+                    dqdd_dqd4_1.to_array(),
+                    dqdd_dqd4_2.to_array(),
+                    dqdd_dqd4_3.to_array(),
+                    dqdd_dqd4_4.to_array(),
+                ],
+            ],
+            [
+                [
+                    minv1_1.to_array(),
+                    minv2_1.to_array(),
+                    minv3_1.to_array(),
+                    minv4_1.to_array(),
+                ],
+                [
+                    minv2_1.to_array(),
+                    minv2_2.to_array(),
+                    minv3_2.to_array(),
+                    minv4_2.to_array(),
+                ],
+                [
+                    minv3_1.to_array(),
+                    minv3_2.to_array(),
+                    minv3_3.to_array(),
+                    minv4_3.to_array(),
+                ],
+                [
+                    minv4_1.to_array(),
+                    minv4_2.to_array(),
+                    minv4_3.to_array(),
+                    minv4_4.to_array(),
+                ],
+            ],
+        )
+    }
+    /// `forward_dynamics_hydro_derivatives` of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, `v[i][k]` entry i and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for bit what `forward_dynamics_hydro_derivatives` gives for state k (the same operations in the same order).
+    #[inline]
+    #[must_use]
+    pub fn forward_dynamics_hydro_derivatives_x8(
+        q: &[[f64; 8]; 4],
+        qd: &[[f64; 8]; 4],
+        tau: &[[f64; 8]; 4],
+    ) -> ([[f64; 8]; 4], [[[f64; 8]; 4]; 4], [[[f64; 8]; 4]; 4], [[[f64; 8]; 4]; 4]) {
+        let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos_x8([
+            F64x8::load(&q[1]),
+            F64x8::load(&q[2]),
+            F64x8::load(&q[3]),
+        ]);
+        let c2_3 = c2.mul_sub(c3, s2 * s3);
+        let s2_3 = s2.mul_add(c3, c2 * s3);
+        let c3_4 = c3.mul_sub(c4, s3 * s4);
+        let s3_4 = s3.mul_add(c4, c3 * s4);
+        let mt1_2 = F64x8::splat(0.48045361746662507) * c2;
+        let mt1_3 = F64x8::splat(0.12319975627231443) * c2_3;
+        let mc1_4 = F64x8::splat(0.026728055456577787) * c4;
+        let ms1_4 = F64x8::splat(0.026728055456577787) * s4;
+        let mt1_4 = c2_3.mul_sub(mc1_4, s2_3 * ms1_4);
+        let mt2_3 = F64x8::splat(0.12050980526200186) * c3;
+        let mt2_4 = F64x8::splat(0.026144473459709276) * c3_4;
+        let mt3_4 = F64x8::splat(0.02411360811060686) * c4;
+        let w2 = F64x8::load(&qd[0]) + F64x8::load(&qd[1]);
+        let w3 = w2 + F64x8::load(&qd[2]);
+        let w4 = w3 + F64x8::load(&qd[3]);
+        let p1_2 = F64x8::splat(0.48045361746662507) * s2;
+        let p1_3 = F64x8::splat(0.12319975627231443) * s2_3;
+        let p1_4 = s2_3.mul_add(mc1_4, c2_3 * ms1_4);
+        let p2_3 = F64x8::splat(0.12050980526200186) * s3;
+        let p2_4 = F64x8::splat(0.026144473459709276) * s3_4;
+        let p3_4 = F64x8::splat(0.02411360811060686) * s4;
+        let w1_sq = F64x8::load(&qd[0]) * F64x8::load(&qd[0]);
+        let w2_sq = w2 * w2;
+        let w3_sq = w3 * w3;
+        let w4_sq = w4 * w4;
+        let ctheta1 = -p1_4.mul_add(w4_sq, p1_3.mul_add(w3_sq, p1_2 * w2_sq));
+        let ctheta2 = p2_4.neg_mul_add(w4_sq, p1_2.mul_sub(w1_sq, p2_3 * w3_sq));
+        let ctheta3 = p1_3.mul_add(w1_sq, p2_3.mul_sub(w2_sq, p3_4 * w4_sq));
+        let ctheta4 = p1_4.mul_add(w1_sq, p2_4.mul_add(w2_sq, p3_4 * w3_sq));
+        let rhs1 = F64x8::load(&tau[0]) - F64x8::load(&tau[1]) - ctheta1
+            - (F64x8::splat(22.311811644436844)
+                .mul_add(
+                    F64x8::load(&qd[0]),
+                    F64x8::splat(18.02720783794955) * F64x8::load(&qd[1]),
+                )
+                + F64x8::splat(12.502926369004236)
+                    .mul_add(
+                        F64x8::load(&qd[2]),
+                        F64x8::splat(8.351064945651288) * F64x8::load(&qd[3]),
+                    )
+                + (F64x8::splat(8.702113486458465)
+                    .mul_add(
+                        F64x8::load(&q[0]),
+                        F64x8::splat(23.19748115037206) * F64x8::load(&q[1]),
+                    )
+                    + F64x8::splat(23.19748115037206)
+                        .mul_add(
+                            F64x8::load(&q[2]),
+                            F64x8::splat(23.19748115037206) * F64x8::load(&q[3]),
+                        )));
+        let rhs2 = F64x8::load(&tau[1]) - F64x8::load(&tau[2]) - ctheta2
+            - (F64x8::splat(19.187308038003273)
+                .mul_add(
+                    F64x8::load(&qd[0]),
+                    F64x8::splat(16.329482496877397) * F64x8::load(&qd[1]),
+                )
+                + F64x8::splat(12.229936710292352)
+                    .mul_add(
+                        F64x8::load(&qd[2]),
+                        F64x8::splat(8.168727283082482) * F64x8::load(&qd[3]),
+                    )
+                + (F64x8::splat(15.472691785631085)
+                    .mul_add(
+                        F64x8::load(&q[0]),
+                        F64x8::splat(15.472691785631085) * F64x8::load(&q[1]),
+                    )
+                    + F64x8::splat(22.690985928748216)
+                        .mul_add(
+                            F64x8::load(&q[2]),
+                            F64x8::splat(22.690985928748216) * F64x8::load(&q[3]),
+                        )));
+        let rhs3 = F64x8::load(&tau[2]) - F64x8::load(&tau[3]) - ctheta3
+            - (F64x8::splat(18.101704694847896)
+                .mul_add(
+                    F64x8::load(&qd[0]),
+                    F64x8::splat(14.522569206233387) * F64x8::load(&qd[1]),
+                )
+                + F64x8::splat(11.021580780689062)
+                    .mul_add(
+                        F64x8::load(&qd[2]),
+                        F64x8::splat(7.534192217343041) * F64x8::load(&qd[3]),
+                    )
+                + (F64x8::splat(19.37797093538785)
+                    .mul_add(
+                        F64x8::load(&q[0]),
+                        F64x8::splat(19.37797093538785) * F64x8::load(&q[1]),
+                    )
+                    + F64x8::splat(19.37797093538785)
+                        .mul_add(
+                            F64x8::load(&q[2]),
+                            F64x8::splat(20.92838255749724) * F64x8::load(&q[3]),
+                        )));
+        let rhs4 = F64x8::load(&tau[3]) - ctheta4
+            - (F64x8::splat(17.21044074936223)
+                .mul_add(
+                    F64x8::load(&qd[0]),
+                    F64x8::splat(13.961268315004261) * F64x8::load(&qd[1]),
+                )
+                + F64x8::splat(10.78303851021743)
+                    .mul_add(
+                        F64x8::load(&qd[2]),
+                        F64x8::splat(7.851689056338143) * F64x8::load(&qd[3]),
+                    )
+                + (F64x8::splat(17.59150196949513)
+                    .mul_add(
+                        F64x8::load(&q[0]),
+                        F64x8::splat(17.59150196949513) * F64x8::load(&q[1]),
+                    )
+                    + F64x8::splat(17.59150196949513)
+                        .mul_add(
+                            F64x8::load(&q[2]),
+                            F64x8::splat(17.59150196949513) * F64x8::load(&q[3]),
+                        )));
+        let ld2_1 = mt1_2 + F64x8::splat(0.6114976776639762);
+        let l2_1 = ld2_1 * F64x8::splat(0.39872733443984937);
+        let ld3_1 = mt1_3 + F64x8::splat(0.4413294723475432);
+        let l3_1 = ld3_1 * F64x8::splat(0.39872733443984937);
+        let ld4_1 = mt1_4 + F64x8::splat(0.4645246519419658);
+        let l4_1 = ld4_1 * F64x8::splat(0.39872733443984937);
+        let d2 = l2_1.neg_mul_add(ld2_1, F64x8::splat(0.9269254098544667));
+        let rd2 = F64x8::splat(1.0) / d2;
+        let ld3_2 = l3_1.neg_mul_add(ld2_1, mt2_3 + F64x8::splat(0.4316934576674658));
+        let l3_2 = ld3_2 * rd2;
+        let ld4_2 = l4_1.neg_mul_add(ld2_1, mt2_4 + F64x8::splat(0.45438219229257787));
+        let l4_2 = ld4_2 * rd2;
+        let d3 = l3_2
+            .neg_mul_add(
+                ld3_2,
+                l3_1.neg_mul_add(ld3_1, F64x8::splat(0.4821944728231519)),
+            );
+        let rd3 = F64x8::splat(1.0) / d3;
+        let ld4_3 = l4_2
+            .neg_mul_add(
+                ld3_2,
+                l4_1.neg_mul_add(ld3_1, mt3_4 + F64x8::splat(0.41908643271270807)),
+            );
+        let l4_3 = ld4_3 * rd3;
+        let d4 = l4_3
+            .neg_mul_add(
+                ld4_3,
+                l4_2
+                    .neg_mul_add(
+                        ld4_2,
+                        l4_1.neg_mul_add(ld4_1, F64x8::splat(0.5028016432781929)),
+                    ),
+            );
+        let rd4 = F64x8::splat(1.0) / d4;
+        let y2 = l2_1.neg_mul_add(rhs1, rhs2);
+        let y3 = l3_2.neg_mul_add(y2, l3_1.neg_mul_add(rhs1, rhs3));
+        let y4 = l4_3
+            .neg_mul_add(y3, l4_2.neg_mul_add(y2, l4_1.neg_mul_add(rhs1, rhs4)));
+        let x4 = y4 * rd4;
+        let x3 = l4_3.neg_mul_add(x4, y3 * rd3);
+        let x2 = l3_2.neg_mul_add(x3, l4_2.neg_mul_add(x4, y2 * rd2));
+        let x1 = l2_1
+            .neg_mul_add(
+                x2,
+                l3_1
+                    .neg_mul_add(
+                        x3,
+                        l4_1.neg_mul_add(x4, rhs1 * F64x8::splat(0.39872733443984937)),
+                    ),
+            );
+        let li2_1 = -l2_1;
+        let li3_1 = -l3_2.mul_add(li2_1, l3_1);
+        let li4_1 = -l4_3.mul_add(li3_1, l4_2.mul_add(li2_1, l4_1));
+        let li3_2 = -l3_2;
+        let li4_2 = -l4_3.mul_add(li3_2, l4_2);
+        let li4_3 = -l4_3;
+        let ai1_1 = (li4_1 * rd4)
+            .mul_add(
+                li4_1,
+                (li3_1 * rd3)
+                    .mul_add(
+                        li3_1,
+                        (li2_1 * rd2).mul_add(li2_1, F64x8::splat(0.39872733443984937)),
+                    ),
+            );
+        let ai2_1 = (li4_2 * rd4)
+            .mul_add(li4_1, (li3_2 * rd3).mul_add(li3_1, rd2 * li2_1));
+        let ai2_2 = (li4_2 * rd4).mul_add(li4_2, (li3_2 * rd3).mul_add(li3_2, rd2));
+        let ai3_1 = (li4_3 * rd4).mul_add(li4_1, rd3 * li3_1);
+        let ai3_2 = (li4_3 * rd4).mul_add(li4_2, rd3 * li3_2);
+        let ai3_3 = (li4_3 * rd4).mul_add(li4_3, rd3);
+        let ai4_1 = rd4 * li4_1;
+        let ai4_2 = rd4 * li4_2;
+        let ai4_3 = rd4 * li4_3;
+        let g1_2 = -p1_2.mul_add(x2, mt1_2 * w2_sq);
+        let rr1_2 = F64x8::splat(-2.0) * p1_2 * w2;
+        let g1_3 = -p1_3.mul_add(x3, mt1_3 * w3_sq);
+        let rr1_3 = F64x8::splat(-2.0) * p1_3 * w3;
+        let g1_4 = -p1_4.mul_add(x4, mt1_4 * w4_sq);
+        let rr1_4 = F64x8::splat(-2.0) * p1_4 * w4;
+        let g1_1 = -(g1_2 + (g1_3 + g1_4));
+        let g2_1 = p1_2.mul_sub(x1, mt1_2 * w1_sq);
+        let rr2_1 = F64x8::splat(2.0) * p1_2 * F64x8::load(&qd[0]);
+        let g2_3 = -p2_3.mul_add(x3, mt2_3 * w3_sq);
+        let rr2_3 = F64x8::splat(-2.0) * p2_3 * w3;
+        let g2_4 = -p2_4.mul_add(x4, mt2_4 * w4_sq);
+        let rr2_4 = F64x8::splat(-2.0) * p2_4 * w4;
+        let g2_2 = -(g2_1 + (g2_3 + g2_4));
+        let g3_1 = p1_3.mul_sub(x1, mt1_3 * w1_sq);
+        let rr3_1 = F64x8::splat(2.0) * p1_3 * F64x8::load(&qd[0]);
+        let g3_2 = p2_3.mul_sub(x2, mt2_3 * w2_sq);
+        let rr3_2 = F64x8::splat(2.0) * p2_3 * w2;
+        let g3_4 = -p3_4.mul_add(x4, mt3_4 * w4_sq);
+        let rr3_4 = F64x8::splat(-2.0) * p3_4 * w4;
+        let g3_3 = -(g3_1 + (g3_2 + g3_4));
+        let g4_1 = p1_4.mul_sub(x1, mt1_4 * w1_sq);
+        let rr4_1 = F64x8::splat(2.0) * p1_4 * F64x8::load(&qd[0]);
+        let g4_2 = p2_4.mul_sub(x2, mt2_4 * w2_sq);
+        let rr4_2 = F64x8::splat(2.0) * p2_4 * w2;
+        let g4_3 = p3_4.mul_sub(x3, mt3_4 * w3_sq);
+        let rr4_3 = F64x8::splat(2.0) * p3_4 * w3;
+        let g4_4 = -(g4_1 + (g4_2 + g4_3));
+        let gt1_4 = g1_4 + F64x8::splat(23.19748115037206);
+        let gts1_3 = g1_4 + g1_3;
+        let gt1_3 = gts1_3 + F64x8::splat(23.19748115037206);
+        let gts1_2 = gts1_3 + g1_2;
+        let gt1_2 = gts1_2 + F64x8::splat(23.19748115037206);
+        let gts1_1 = gts1_2 + g1_1;
+        let gt1_1 = gts1_1 + F64x8::splat(8.702113486458465);
+        let gt2_4 = g2_4 + F64x8::splat(22.690985928748216);
+        let gts2_3 = g2_4 + g2_3;
+        let gt2_3 = gts2_3 + F64x8::splat(22.690985928748216);
+        let gts2_2 = gts2_3 + g2_2;
+        let gt2_2 = gts2_2 + F64x8::splat(15.472691785631085);
+        let gts2_1 = gts2_2 + g2_1;
+        let gt2_1 = gts2_1 + F64x8::splat(15.472691785631085);
+        let gt3_4 = g3_4 + F64x8::splat(20.92838255749724);
+        let gts3_3 = g3_4 + g3_3;
+        let gt3_3 = gts3_3 + F64x8::splat(19.37797093538785);
+        let gts3_2 = gts3_3 + g3_2;
+        let gt3_2 = gts3_2 + F64x8::splat(19.37797093538785);
+        let gts3_1 = gts3_2 + g3_1;
+        let gt3_1 = gts3_1 + F64x8::splat(19.37797093538785);
+        let gt4_4 = g4_4 + F64x8::splat(17.59150196949513);
+        let gts4_3 = g4_4 + g4_3;
+        let gt4_3 = gts4_3 + F64x8::splat(17.59150196949513);
+        let gts4_2 = gts4_3 + g4_2;
+        let gt4_2 = gts4_2 + F64x8::splat(17.59150196949513);
+        let gts4_1 = gts4_2 + g4_1;
+        let gt4_1 = gts4_1 + F64x8::splat(17.59150196949513);
+        let rt1_4 = rr1_4 + F64x8::splat(8.351064945651288);
+        let rts1_3 = rr1_4 + rr1_3;
+        let rt1_3 = rts1_3 + F64x8::splat(12.502926369004236);
+        let rts1_2 = rts1_3 + rr1_2;
+        let rt1_2 = rts1_2 + F64x8::splat(18.02720783794955);
+        let rt1_1 = rts1_2 + F64x8::splat(22.311811644436844);
+        let rt2_4 = rr2_4 + F64x8::splat(8.168727283082482);
+        let rts2_3 = rr2_4 + rr2_3;
+        let rt2_3 = rts2_3 + F64x8::splat(12.229936710292352);
+        let rt2_2 = rts2_3 + F64x8::splat(16.329482496877397);
+        let rts2_1 = rts2_3 + rr2_1;
+        let rt2_1 = rts2_1 + F64x8::splat(19.187308038003273);
+        let rt3_4 = rr3_4 + F64x8::splat(7.534192217343041);
+        let rt3_3 = rr3_4 + F64x8::splat(11.021580780689062);
+        let rts3_2 = rr3_4 + rr3_2;
+        let rt3_2 = rts3_2 + F64x8::splat(14.522569206233387);
+        let rts3_1 = rts3_2 + rr3_1;
+        let rt3_1 = rts3_1 + F64x8::splat(18.101704694847896);
+        let rt4_4 = F64x8::splat(7.851689056338143);
+        let rt4_3 = rr4_3 + F64x8::splat(10.78303851021743);
+        let rts4_2 = rr4_3 + rr4_2;
+        let rt4_2 = rts4_2 + F64x8::splat(13.961268315004261);
+        let rts4_1 = rts4_2 + rr4_1;
+        let rt4_1 = rts4_1 + F64x8::splat(17.21044074936223);
+        let nw1_1 = -ai1_1;
+        let nw1_2 = -ai2_1;
+        let nw1_3 = -ai3_1;
+        let nw1_4 = -ai4_1;
+        let nw2_1 = ai1_1 - ai2_1;
+        let nw2_2 = ai2_1 - ai2_2;
+        let nw2_3 = ai3_1 - ai3_2;
+        let nw2_4 = ai4_1 - ai4_2;
+        let nw3_1 = ai2_1 - ai3_1;
+        let nw3_2 = ai2_2 - ai3_2;
+        let nw3_3 = ai3_2 - ai3_3;
+        let nw3_4 = ai4_2 - ai4_3;
+        let nw4_1 = ai3_1 - ai4_1;
+        let nw4_2 = ai3_2 - ai4_2;
+        let nw4_3 = ai3_3 - ai4_3;
+        let nw4_4 = ai4_3 - rd4;
+        let dqdd_dq1_1 = nw1_4
+            .mul_add(gt4_1, nw1_3.mul_add(gt3_1, nw1_2.mul_add(gt2_1, nw1_1 * gt1_1)));
+        let dqdd_dq1_2 = nw1_4
+            .mul_add(gt4_2, nw1_3.mul_add(gt3_2, nw1_2.mul_add(gt2_2, nw1_1 * gt1_2)));
+        let dqdd_dq1_3 = nw1_4
+            .mul_add(gt4_3, nw1_3.mul_add(gt3_3, nw1_1.mul_add(gt1_3, nw1_2 * gt2_3)));
+        let dqdd_dq1_4 = nw1_4
+            .mul_add(gt4_4, nw1_3.mul_add(gt3_4, nw1_1.mul_add(gt1_4, nw1_2 * gt2_4)));
+        let dqdd_dq2_1 = nw2_4
+            .mul_add(gt4_1, nw2_3.mul_add(gt3_1, nw2_2.mul_add(gt2_1, nw2_1 * gt1_1)));
+        let dqdd_dq2_2 = nw2_4
+            .mul_add(gt4_2, nw2_3.mul_add(gt3_2, nw2_2.mul_add(gt2_2, nw2_1 * gt1_2)));
+        let dqdd_dq2_3 = nw2_4
+            .mul_add(gt4_3, nw2_3.mul_add(gt3_3, nw2_1.mul_add(gt1_3, nw2_2 * gt2_3)));
+        let dqdd_dq2_4 = nw2_4
+            .mul_add(gt4_4, nw2_3.mul_add(gt3_4, nw2_1.mul_add(gt1_4, nw2_2 * gt2_4)));
+        let dqdd_dq3_1 = nw3_4
+            .mul_add(gt4_1, nw3_3.mul_add(gt3_1, nw3_2.mul_add(gt2_1, nw3_1 * gt1_1)));
+        let dqdd_dq3_2 = nw3_4
+            .mul_add(gt4_2, nw3_3.mul_add(gt3_2, nw3_2.mul_add(gt2_2, nw3_1 * gt1_2)));
+        let dqdd_dq3_3 = nw3_4
+            .mul_add(gt4_3, nw3_3.mul_add(gt3_3, nw3_1.mul_add(gt1_3, nw3_2 * gt2_3)));
+        let dqdd_dq3_4 = nw3_4
+            .mul_add(gt4_4, nw3_3.mul_add(gt3_4, nw3_1.mul_add(gt1_4, nw3_2 * gt2_4)));
+        let dqdd_dq4_1 = nw4_4
+            .mul_add(gt4_1, nw4_3.mul_add(gt3_1, nw4_2.mul_add(gt2_1, nw4_1 * gt1_1)));
+        let dqdd_dq4_2 = nw4_4
+            .mul_add(gt4_2, nw4_3.mul_add(gt3_2, nw4_2.mul_add(gt2_2, nw4_1 * gt1_2)));
+        let dqdd_dq4_3 = nw4_4
+            .mul_add(gt4_3, nw4_3.mul_add(gt3_3, nw4_1.mul_add(gt1_3, nw4_2 * gt2_3)));
+        let dqdd_dq4_4 = nw4_4
+            .mul_add(gt4_4, nw4_3.mul_add(gt3_4, nw4_1.mul_add(gt1_4, nw4_2 * gt2_4)));
+        let dqdd_dqd1_1 = nw1_3
+            .mul_add(rt3_1, nw1_2.mul_add(rt2_1, nw1_1.mul_add(rt1_1, nw1_4 * rt4_1)));
+        let dqdd_dqd1_2 = nw1_3
+            .mul_add(rt3_2, nw1_2.mul_add(rt2_2, nw1_1.mul_add(rt1_2, nw1_4 * rt4_2)));
+        let dqdd_dqd1_3 = nw1_3
+            .mul_add(rt3_3, nw1_2.mul_add(rt2_3, nw1_1.mul_add(rt1_3, nw1_4 * rt4_3)));
+        let dqdd_dqd1_4 = nw1_3
+            .mul_add(rt3_4, nw1_2.mul_add(rt2_4, nw1_1.mul_add(rt1_4, nw1_4 * rt4_4)));
+        let dqdd_dqd2_1 = nw2_3
+            .mul_add(rt3_1, nw2_2.mul_add(rt2_1, nw2_1.mul_add(rt1_1, nw2_4 * rt4_1)));
+        let dqdd_dqd2_2 = nw2_3
+            .mul_add(rt3_2, nw2_2.mul_add(rt2_2, nw2_1.mul_add(rt1_2, nw2_4 * rt4_2)));
+        let dqdd_dqd2_3 = nw2_3
+            .mul_add(rt3_3, nw2_2.mul_add(rt2_3, nw2_1.mul_add(rt1_3, nw2_4 * rt4_3)));
+        let dqdd_dqd2_4 = nw2_3
+            .mul_add(rt3_4, nw2_2.mul_add(rt2_4, nw2_1.mul_add(rt1_4, nw2_4 * rt4_4)));
+        let dqdd_dqd3_1 = nw3_3
+            .mul_add(rt3_1, nw3_2.mul_add(rt2_1, nw3_1.mul_add(rt1_1, nw3_4 * rt4_1)));
+        let dqdd_dqd3_2 = nw3_3
+            .mul_add(rt3_2, nw3_2.mul_add(rt2_2, nw3_1.mul_add(rt1_2, nw3_4 * rt4_2)));
+        let dqdd_dqd3_3 = nw3_3
+            .mul_add(rt3_3, nw3_2.mul_add(rt2_3, nw3_1.mul_add(rt1_3, nw3_4 * rt4_3)));
+        let dqdd_dqd3_4 = nw3_3
+            .mul_add(rt3_4, nw3_2.mul_add(rt2_4, nw3_1.mul_add(rt1_4, nw3_4 * rt4_4)));
+        let dqdd_dqd4_1 = nw4_3
+            .mul_add(rt3_1, nw4_2.mul_add(rt2_1, nw4_1.mul_add(rt1_1, nw4_4 * rt4_1)));
+        let dqdd_dqd4_2 = nw4_3
+            .mul_add(rt3_2, nw4_2.mul_add(rt2_2, nw4_1.mul_add(rt1_2, nw4_4 * rt4_2)));
+        let dqdd_dqd4_3 = nw4_3
+            .mul_add(rt3_3, nw4_2.mul_add(rt2_3, nw4_1.mul_add(rt1_3, nw4_4 * rt4_3)));
+        let dqdd_dqd4_4 = nw4_3
+            .mul_add(rt3_4, nw4_2.mul_add(rt2_4, nw4_1.mul_add(rt1_4, nw4_4 * rt4_4)));
+        let minv1_1 = -nw1_1;
+        let minv2_1 = -nw2_1;
+        let minv2_2 = nw2_1 - nw2_2;
+        let minv3_1 = -nw3_1;
+        let minv3_2 = nw3_1 - nw3_2;
+        let minv3_3 = nw3_2 - nw3_3;
+        let minv4_1 = -nw4_1;
+        let minv4_2 = nw4_1 - nw4_2;
+        let minv4_3 = nw4_2 - nw4_3;
+        let minv4_4 = nw4_3 - nw4_4;
+        (
+            [
+                x1.to_array(),
+                (x2 - x1).to_array(),
+                (x3 - x2).to_array(),
+                (x4 - x3).to_array(),
+            ],
+            [
+                [
+                    dqdd_dq1_1.to_array(),
+                    dqdd_dq1_2.to_array(),
+                    dqdd_dq1_3.to_array(),
+                    dqdd_dq1_4.to_array(),
+                ],
+                [
+                    dqdd_dq2_1.to_array(),
+                    dqdd_dq2_2.to_array(),
+                    dqdd_dq2_3.to_array(),
+                    dqdd_dq2_4.to_array(),
+                ],
+                [
+                    dqdd_dq3_1.to_array(),
+                    dqdd_dq3_2.to_array(),
+                    dqdd_dq3_3.to_array(),
+                    dqdd_dq3_4.to_array(),
+                ],
+                [
+                    dqdd_dq4_1.to_array(),
+                    dqdd_dq4_2.to_array(),
+                    dqdd_dq4_3.to_array(),
+                    dqdd_dq4_4.to_array(),
+                ],
+            ],
+            [
+                [
+                    dqdd_dqd1_1.to_array(),
+                    dqdd_dqd1_2.to_array(),
+                    dqdd_dqd1_3.to_array(),
+                    dqdd_dqd1_4.to_array(),
+                ],
+                [
+                    dqdd_dqd2_1.to_array(),
+                    dqdd_dqd2_2.to_array(),
+                    dqdd_dqd2_3.to_array(),
+                    dqdd_dqd2_4.to_array(),
+                ],
+                [
+                    dqdd_dqd3_1.to_array(),
+                    dqdd_dqd3_2.to_array(),
+                    dqdd_dqd3_3.to_array(),
+                    dqdd_dqd3_4.to_array(),
+                ],
+                [
+                    dqdd_dqd4_1.to_array(),
+                    dqdd_dqd4_2.to_array(),
+                    dqdd_dqd4_3.to_array(),
+                    dqdd_dqd4_4.to_array(),
+                ],
+            ],
+            [
+                [
+                    minv1_1.to_array(),
+                    minv2_1.to_array(),
+                    minv3_1.to_array(),
+                    minv4_1.to_array(),
+                ],
+                [
+                    minv2_1.to_array(),
+                    minv2_2.to_array(),
+                    minv3_2.to_array(),
+                    minv4_2.to_array(),
+                ],
+                [
+                    minv3_1.to_array(),
+                    minv3_2.to_array(),
+                    minv3_3.to_array(),
+                    minv4_3.to_array(),
+                ],
+                [
+                    minv4_1.to_array(),
+                    minv4_2.to_array(),
+                    minv4_3.to_array(),
+                    minv4_4.to_array(),
                 ],
             ],
         )

@@ -1,6 +1,7 @@
 //! The eight-state (`_x8`) functions against their scalar twins (docs/generator.md §16):
-//! lane k of `inertia_and_coriolis_x8`, `forward_dynamics_x8` and
-//! `forward_dynamics_hydro_x8` equals the scalar function on state k, for the baked VCUUV
+//! lane k of `inertia_and_coriolis_x8`, `forward_dynamics_x8`, `forward_dynamics_hydro_x8`
+//! and of the derivatives (`inverse_dynamics_derivatives_x8`,
+//! `forward_dynamics_derivatives_x8`, each also `_hydro`) equals the scalar function on state k, for the baked VCUUV
 //! and the run-time modules, at random states. The generator lifts the scalar statement
 //! list lane by lane without re-association, so the expected agreement is bit for bit;
 //! the assertion allows 1e-15 relative to the quantity's size (a few roundings of headroom) and a
@@ -241,4 +242,77 @@ fn a_lane_off_by_a_few_ulps_is_caught() {
     });
     let h8: Vec<[f64; LANES]> = h8.iter().flatten().copied().collect();
     agree(&h8, &want, "H");
+}
+
+/// Lane k of a batched derivative function's outputs (`v[i][k]`, `m[i][j][k]`, flattened
+/// row-major per output) against the scalar function on state k: bit for bit.
+macro_rules! check_derivatives {
+    ($n:expr, $scalar:expr, $batched:expr, $draw:expr, $what:expr) => {{
+        let draw: &mut Draw = $draw;
+        let (fwd, fwd_x8, inv, inv_x8) = ($scalar.0, $batched.0, $scalar.1, $batched.1);
+        let mut differing = 0;
+        for scale in [core::f64::consts::FRAC_PI_4, 0.7, 20.0] {
+            let q: [[f64; LANES]; $n] = draw.states(scale);
+            let qd: [[f64; LANES]; $n] = draw.states(3.0);
+            let x: [[f64; LANES]; $n] = draw.states(50.0);
+            let flat = |m: &[[[f64; LANES]; $n]; $n]| m.iter().flatten().copied().collect::<Vec<_>>();
+            let (v8, a8, b8, c8) = fwd_x8(&q, &qd, &x);
+            let (d8, e8) = inv_x8(&q, &qd, &x);
+            let got: [Vec<[f64; LANES]>; 6] =
+                [v8.to_vec(), flat(&a8), flat(&b8), flat(&c8), flat(&d8), flat(&e8)];
+            let mut want: [[Vec<f64>; LANES]; 6] = Default::default();
+            for k in 0..LANES {
+                let (qk, qdk, xk) = (state(&q, k), state(&qd, k), state(&x, k));
+                let (v, a, b, c) = fwd(&qk, &qdk, &xk);
+                let (d, e) = inv(&qk, &qdk, &xk);
+                want[0][k] = v.to_vec();
+                for (slot, m) in [(1, a), (2, b), (3, c), (4, d), (5, e)] {
+                    want[slot][k] = m.iter().flatten().copied().collect();
+                }
+            }
+            for (g, w) in got.iter().zip(&want) {
+                differing += agree(g, w, $what);
+            }
+        }
+        differing
+    }};
+}
+
+#[test]
+fn derivative_lanes_are_the_scalar_results() {
+    let mut draw = Draw(0x6A09_E667_F3BC_C909);
+    let mut differing = 0;
+    for _ in 0..50 {
+        differing += check_derivatives!(
+            4,
+            (vcuuv::forward_dynamics_hydro_derivatives, vcuuv::inverse_dynamics_hydro_derivatives),
+            (vcuuv::forward_dynamics_hydro_derivatives_x8, vcuuv::inverse_dynamics_hydro_derivatives_x8),
+            &mut draw,
+            "vcuuv hydro derivatives"
+        );
+        differing += check_derivatives!(
+            4,
+            (vcuuv::forward_dynamics_derivatives, vcuuv::inverse_dynamics_derivatives),
+            (vcuuv::forward_dynamics_derivatives_x8, vcuuv::inverse_dynamics_derivatives_x8),
+            &mut draw,
+            "vcuuv rigid derivatives"
+        );
+        let (links, moments, speed) = random_chain::<3>(&mut draw);
+        let p = chain3::Params::new(&links, &moments, speed).expect("a valid random chain");
+        type V = [[f64; LANES]; 3];
+        differing += check_derivatives!(
+            3,
+            (
+                |q: &[f64; 3], qd: &[f64; 3], t: &[f64; 3]| p.forward_dynamics_hydro_derivatives(q, qd, t),
+                |q: &[f64; 3], qd: &[f64; 3], a: &[f64; 3]| p.inverse_dynamics_hydro_derivatives(q, qd, a)
+            ),
+            (
+                |q: &V, qd: &V, t: &V| p.forward_dynamics_hydro_derivatives_x8(q, qd, t),
+                |q: &V, qd: &V, a: &V| p.inverse_dynamics_hydro_derivatives_x8(q, qd, a)
+            ),
+            &mut draw,
+            "chain3 hydro derivatives"
+        );
+    }
+    assert_eq!(differing, 0, "entries differing from the scalar bits");
 }
