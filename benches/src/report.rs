@@ -727,11 +727,30 @@ pub const COMMAND: &str =
 pub fn target_features() -> String {
     let yes = |b: bool| if b { "yes" } else { "no" };
     format!(
-        "compiled with AVX {} and FMA {} (the workspace's `.cargo/config.toml` sets \
-         `-C target-cpu=native`)",
+        "SIMD level **{}** (compiled with AVX {}, AVX2 {}, AVX-512F {}, FMA {}; the \
+         workspace's `.cargo/config.toml` sets `-C target-cpu=native`)",
+        simd_level(),
         yes(cfg!(target_feature = "avx")),
+        yes(cfg!(target_feature = "avx2")),
+        yes(cfg!(target_feature = "avx512f")),
         yes(cfg!(target_feature = "fma"))
     )
+}
+
+/// The widest vector level the benchmarks were compiled for: `AVX-512`, `AVX2`, `AVX` or
+/// `SSE2` (the x86-64 baseline), or `scalar` off x86-64.
+pub fn simd_level() -> &'static str {
+    if cfg!(target_feature = "avx512f") {
+        "AVX-512"
+    } else if cfg!(target_feature = "avx2") {
+        "AVX2"
+    } else if cfg!(target_feature = "avx") {
+        "AVX"
+    } else if cfg!(target_arch = "x86_64") {
+        "SSE2"
+    } else {
+        "scalar"
+    }
 }
 
 /// The report as Markdown.
@@ -1059,9 +1078,10 @@ const DERIVATIVE_ROWS: [(&str, &str); 5] = [
     ),
     (
         "generated `forward_dynamics_hydro_derivatives`",
-        "q̈ with ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ of model D, emitted by `codegen`: q̈ and \
-         (H + Λ)⁻¹ from the forward solve's own factorization, then −(H + Λ)⁻¹ times the \
-         inverse-dynamics derivatives (docs/generator.md §8)",
+        "q̈ with ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ of model D, emitted by `codegen` as one \
+         straight-line body that extends the forward solve: the inverse from its own \
+         factorization, then −T⁻¹ W (G T + E^θ) and −T⁻¹ W (R T + Ω^θ) from its sines, \
+         cosines and θ̈ (docs/generator.md §8)",
     ),
     (
         "generated `forward_dynamics_derivatives` (rigid)",
@@ -1232,6 +1252,11 @@ pub fn readme_summary(table: &str) -> String {
         .find("## Growth")
         .map_or(table.len(), |e| start + e);
     let mut out = String::new();
+    // The machine and SIMD level stand beside every figure, here too.
+    if let Some(machine) = table.lines().find(|l| l.starts_with("Machine:")) {
+        out.push_str(machine);
+        out.push_str("\n\n");
+    }
     for line in table[start..end].lines() {
         if line.starts_with('#') {
             out.push('#');
@@ -1347,13 +1372,15 @@ mod tests {
 
     #[test]
     fn the_readme_summary_takes_the_vcuuv_sections_and_the_loop_model_goal() {
-        let table = "# Performance\nintro\n## VCUUV (4 links)\n| a |\n### Eight states\n| b |\n\
+        let table = "# Performance\nintro\nMachine: **X**, SIMD level **AVX2**.\n## VCUUV (4 links)\n| a |\n### Eight states\n| b |\n\
                      ## Growth with link count\n| g |\nGoal, H + c of the loop model within 3×: met.\n\
                      ## Derivatives of the dynamics\n| d |\n\
                      Goal, the generated model-D derivatives at most 3×: met (2.70×).\n\
                      ## Linear algebra\n";
         let s = readme_summary(table);
-        assert!(s.starts_with("### VCUUV (4 links)\n| a |\n#### Eight states\n| b |\n"));
+        assert!(s.starts_with(
+            "Machine: **X**, SIMD level **AVX2**.\n\n### VCUUV (4 links)\n| a |\n#### Eight states\n| b |\n"
+        ));
         assert!(!s.contains("| g |") && !s.contains("intro") && !s.contains("Linear"));
         assert!(!s.contains("| d |"));
         assert!(s.contains(
