@@ -30,6 +30,7 @@ pub mod files;
 pub mod operations;
 pub mod output;
 pub mod report;
+pub mod table;
 pub mod text;
 pub mod vehicle;
 

@@ -16,6 +16,7 @@
 
 use fishdyn::files::plant::{figures_c1_to_c6, write_instants_csv};
 use fishdyn::output::print;
+use fishdyn::table::Table;
 use fishdyn::{CliError, GeometryArgs};
 use geometry::Vehicle;
 use geometry::units::{GPM, IN_LBF, INCH, LBF, MILLIAMPERE, PSI};
@@ -159,22 +160,21 @@ fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), 
                 .join(", ")
         );
     }
-    let _ = writeln!(
-        text,
-        "\nper cylinder        peak |flow| gpm  peak |I| mA  peak P psi  min ΔP_valve psi  peak |F| lbf"
+    let mut cylinders = Table::new(
+        "\nper cylinder",
+        &["cylinder", "peak |flow| gpm", "peak |I| mA", "peak P psi", "min ΔP_valve psi", "peak |F| lbf"],
     );
     for k in 0..plant.joints() {
-        let _ = writeln!(
-            text,
-            "  {}                 {:>10.4}  {:>10.2}  {:>10.1}  {:>16.1}  {:>12.1}",
-            k + 1,
-            s.cylinder_flow_peak[k] / GPM,
-            s.cylinder_current_peak[k] / MILLIAMPERE,
-            s.cylinder_pressure_peak[k] / PSI,
-            s.cylinder_valve_drop_min[k] / PSI,
-            s.cylinder_force_peak[k] / LBF
-        );
+        cylinders.row(vec![
+            (k + 1).to_string(),
+            format!("{:.4}", s.cylinder_flow_peak[k] / GPM),
+            format!("{:.2}", s.cylinder_current_peak[k] / MILLIAMPERE),
+            format!("{:.1}", s.cylinder_pressure_peak[k] / PSI),
+            format!("{:.1}", s.cylinder_valve_drop_min[k] / PSI),
+            format!("{:.1}", s.cylinder_force_peak[k] / LBF),
+        ]);
     }
+    text.push_str(&cylinders.to_text());
     text.push('\n');
     text.push_str(&summary_text(s));
     if let Some(dir) = &args.out {
@@ -208,25 +208,26 @@ fn limits_json(limits: &[ActuatorLimit]) -> Map<String, Value> {
 
 fn limits_text(limits: &[ActuatorLimit]) -> String {
     let pressure = limits.first().map_or(0.0, |l| l.pressure);
-    let mut text = format!(
-        "actuator limits at {:.0} psi, the file's system_pressure (docs/model.md §7, at 700 psi: 1265, \
-         661.8, 163.6, 131.0 in·lbf)\n\
-         joint  bore in²  offset in  arm(0) in  u_max in·lbf  exact-arm  annulus side\n",
-        pressure / PSI
+    let mut table = Table::new(
+        format!(
+            "actuator limits at {:.0} psi, the file's system_pressure (docs/model.md §7, at 700 \
+             psi: 1265, 661.8, 163.6, 131.0 in·lbf)",
+            pressure / PSI
+        ),
+        &["joint", "bore in²", "offset in", "arm(0) in", "u_max in·lbf", "exact-arm", "annulus side"],
     );
     for l in limits {
-        let _ = writeln!(
-            text,
-            "  {}    {:>7.4}  {:>9.3}  {:>9.4}  {:>12.1}  {:>9.1}  {:>12.1}",
-            l.joint,
-            l.bore_area / (INCH * INCH),
-            l.lateral_offset / INCH,
-            l.moment_arm_at_rest / INCH,
-            l.torque / IN_LBF,
-            l.torque_exact / IN_LBF,
-            l.torque_annulus / IN_LBF
-        );
+        table.row(vec![
+            l.joint.to_string(),
+            format!("{:.4}", l.bore_area / (INCH * INCH)),
+            format!("{:.3}", l.lateral_offset / INCH),
+            format!("{:.4}", l.moment_arm_at_rest / INCH),
+            format!("{:.1}", l.torque / IN_LBF),
+            format!("{:.1}", l.torque_exact / IN_LBF),
+            format!("{:.1}", l.torque_annulus / IN_LBF),
+        ]);
     }
+    let mut text = table.to_text();
     text.push_str(
         "(u_max = pressure × bore area × lateral offset of the distal attachment, the thesis's \
          moment arm; exact-arm uses |∂s/∂q| at q = 0; annulus side is the weaker direction)\n",
@@ -260,43 +261,27 @@ fn summary_json(s: &Summary) -> Value {
 }
 
 fn summary_text(s: &Summary) -> String {
-    let mut text = String::new();
-    let _ = writeln!(text, "totals                peak        mean");
-    let _ = writeln!(
-        text,
-        "  flow (gpm)      {:>8.4}    {:>8.4}",
-        s.flow_peak / GPM,
-        s.flow_mean / GPM
-    );
-    let _ = writeln!(
-        text,
-        "  current (mA)    {:>8.2}    {:>8.2}   (Σ|I| over the valves)",
-        s.current_peak / MILLIAMPERE,
-        s.current_mean / MILLIAMPERE
-    );
-    let _ = writeln!(
-        text,
-        "  power in (W)    {:>8.2}    {:>8.2}",
-        s.power_in_peak, s.power_in_mean
-    );
-    let _ = writeln!(
-        text,
-        "  power out (W)   {:>8.2}    {:>8.2}",
-        s.power_out_peak, s.power_out_mean
-    );
-    let _ = writeln!(
-        text,
-        "  valve loss (W)              {:>8.2}",
-        s.valve_loss_mean
-    );
-    match s.efficiency {
-        Some(e) => {
-            let _ = writeln!(text, "  efficiency                  {:>7.1} %", 100.0 * e);
-        }
-        None => {
-            let _ = writeln!(text, "  efficiency                  undefined (no flow)");
-        }
+    let mut totals = Table::new("totals", &["quantity", "peak", "mean"]);
+    let pair = |p: f64, m: f64, decimals: usize| [format!("{p:.decimals$}"), format!("{m:.decimals$}")];
+    for (label, [p, m]) in [
+        ("flow (gpm)", pair(s.flow_peak / GPM, s.flow_mean / GPM, 4)),
+        (
+            "current (mA, Σ|I| over the valves)",
+            pair(s.current_peak / MILLIAMPERE, s.current_mean / MILLIAMPERE, 2),
+        ),
+        ("power in (W)", pair(s.power_in_peak, s.power_in_mean, 2)),
+        ("power out (W)", pair(s.power_out_peak, s.power_out_mean, 2)),
+    ] {
+        totals.row(vec![label.into(), p, m]);
     }
+    totals.row(vec!["valve loss (W)".into(), "—".into(), format!("{:.2}", s.valve_loss_mean)]);
+    totals.row(vec![
+        "efficiency".into(),
+        "—".into(),
+        s.efficiency
+            .map_or_else(|| "undefined (no flow)".into(), |e| format!("{:.1} %", 100.0 * e)),
+    ]);
+    let mut text = totals.to_text();
     if s.over_pressure_samples + s.over_current_samples == 0 {
         let _ = writeln!(
             text,
@@ -422,38 +407,34 @@ fn appendix_c(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Resul
             .collect::<Vec<_>>()
             .join("/")
     );
-    let _ = writeln!(
-        text,
-        "quantity              thesis      this model   difference"
-    );
+    let mut comparison =
+        Table::new("", &["quantity", "unit", "thesis", "this model", "difference"]);
     for ((key, a, unit), (_, b, _)) in ours.iter().zip(&thesis) {
-        let _ = writeln!(
-            text,
-            "  {key:<18} {b:>8.3} {unit:<3} {a:>8.3} {unit:<3} {:>+8.1} %",
-            100.0 * (a - b) / b
-        );
+        comparison.row(vec![
+            (*key).to_string(),
+            (*unit).to_string(),
+            format!("{b:.3}"),
+            format!("{a:.3}"),
+            format!("{:+.1} %", 100.0 * (a - b) / b),
+        ]);
     }
-    let _ = writeln!(text, "\nsensitivity to the torque–motion phase ψ:");
-    let _ = writeln!(
-        text,
-        "  ψ (deg)  flow max/avg gpm  P_in pk/avg W  P_out pk/avg W  eff %  I pk/avg mA"
+    text.push_str(&comparison.to_text());
+    let mut phases = Table::new(
+        "\nsensitivity to the torque–motion phase ψ:",
+        &["ψ (deg)", "flow max/avg gpm", "P_in pk/avg W", "P_out pk/avg W", "eff %", "I pk/avg mA"],
     );
     for (d, t) in &sensitivity {
         let e = t.entries();
-        let _ = writeln!(
-            text,
-            "  {d:>6.0}   {:>6.3}/{:<6.3}    {:>5.1}/{:<5.1}    {:>5.1}/{:<5.1}    {:>5.1}  {:>5.1}/{:<5.1}",
-            e[0].1,
-            e[1].1,
-            e[2].1,
-            e[3].1,
-            e[4].1,
-            e[5].1,
-            100.0 * e[6].1,
-            e[7].1,
-            e[8].1
-        );
+        phases.row(vec![
+            format!("{d:.0}"),
+            format!("{:.3}/{:.3}", e[0].1, e[1].1),
+            format!("{:.1}/{:.1}", e[2].1, e[3].1),
+            format!("{:.1}/{:.1}", e[4].1, e[5].1),
+            format!("{:.1}", 100.0 * e[6].1),
+            format!("{:.1}/{:.1}", e[7].1, e[8].1),
+        ]);
     }
+    text.push_str(&phases.to_text());
     text.push('\n');
     text.push_str(&summary_text(&run.summary));
     if let Some(dir) = &args.out {

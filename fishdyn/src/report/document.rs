@@ -10,54 +10,7 @@ use base64::Engine as _;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// A table: a caption, a header row and body rows of already formatted cells.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Table {
-    /// One sentence saying what the table shows (and its units when they are common).
-    pub caption: String,
-    /// Column headings.
-    pub header: Vec<String>,
-    /// Body rows; each as long as `header`.
-    pub rows: Vec<Vec<String>>,
-}
-
-impl Table {
-    /// An empty table with a caption and column headings.
-    pub fn new(caption: impl Into<String>, header: &[&str]) -> Self {
-        Self {
-            caption: caption.into(),
-            header: header.iter().map(|h| (*h).to_owned()).collect(),
-            rows: Vec::new(),
-        }
-    }
-
-    /// An empty table whose headings are computed.
-    pub fn with_header(caption: impl Into<String>, header: Vec<String>) -> Self {
-        Self {
-            caption: caption.into(),
-            header,
-            rows: Vec::new(),
-        }
-    }
-
-    /// Adds a row.
-    ///
-    /// # Panics
-    ///
-    /// If the row's length differs from the header's (a programming error in the report).
-    #[track_caller]
-    pub fn row(&mut self, cells: Vec<String>) {
-        assert_eq!(
-            cells.len(),
-            self.header.len(),
-            "table `{}`: row of {} cells under {} headings",
-            self.caption,
-            cells.len(),
-            self.header.len()
-        );
-        self.rows.push(cells);
-    }
-}
+pub use crate::table::Table;
 
 /// One block of the document.
 #[derive(Debug, Clone, PartialEq)]
