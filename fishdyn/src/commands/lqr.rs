@@ -32,6 +32,7 @@ use control::response::StepMetrics;
 use fishdyn::files::lqr::write_integrator_outputs;
 use fishdyn::output::print;
 use fishdyn::output::rows;
+use fishdyn::table::Table;
 use fishdyn::text::{limits_label, poles_json, realism_json};
 use fishdyn::vehicle::limits;
 use fishdyn::{CliError, GeometryArgs};
@@ -66,39 +67,48 @@ pub struct Args {
 }
 
 fn matrix_text(out: &mut String, name: &str, unit: &str, m: &DMatrix<f64>) {
-    let _ = writeln!(out, "{name} ({unit}), {}×{}:", m.nrows(), m.ncols());
+    let header: Vec<String> = (1..=m.ncols()).map(|j| format!("col {j}")).collect();
+    let mut t = Table::with_header(
+        format!("{name} ({unit}), {}×{}:", m.nrows(), m.ncols()),
+        std::iter::once("row".to_string()).chain(header).collect(),
+    );
     for i in 0..m.nrows() {
-        let row: Vec<String> = (0..m.ncols())
-            .map(|j| format!("{:>12.5e}", m[(i, j)]))
-            .collect();
-        let _ = writeln!(out, "  {}", row.join(" "));
+        let mut row = vec![(i + 1).to_string()];
+        row.extend((0..m.ncols()).map(|j| format!("{:.5e}", m[(i, j)])));
+        t.row(row);
     }
+    out.push_str(&t.to_text());
 }
 
 fn poles_text(out: &mut String, p: &[Complex<f64>]) {
-    let _ = writeln!(out, "closed-loop poles (rad/s):");
-    for c in p {
-        let _ = writeln!(out, "  {:>12.5} {:+.5}j", c.re, c.im);
+    let mut t = Table::new("closed-loop poles (rad/s):", &["pole", "real", "imaginary"]);
+    for (k, c) in p.iter().enumerate() {
+        t.row(vec![(k + 1).to_string(), format!("{:.5}", c.re), format!("{:+.5}j", c.im)]);
     }
+    out.push_str(&t.to_text());
 }
 
 /// `ours` (N·m/rad) in in·lbf/rad beside the thesis's 4×4 table.
 fn gains_table(out: &mut String, title: &str, ours: &DMatrix<f64>, thesis: &[[f64; 4]; 4]) {
-    let _ = writeln!(
-        out,
-        "{title}: ours | thesis (rows = actuators, columns = joint errors)"
+    let square = ours.nrows() == 4 && ours.ncols() == 4;
+    let mut header = vec!["actuator".to_string()];
+    header.extend((1..=ours.ncols()).map(|j| format!("ours e{j}")));
+    if square {
+        header.extend((1..=4).map(|j| format!("thesis e{j}")));
+    }
+    let mut t = Table::with_header(
+        format!("{title}: ours beside the thesis's (rows = actuators, columns = joint errors)"),
+        header,
     );
     for i in 0..ours.nrows() {
-        let o: Vec<String> = (0..ours.ncols())
-            .map(|j| format!("{:>7.0}", ours[(i, j)] / IN_LBF))
-            .collect();
-        let t: Vec<String> = if ours.nrows() == 4 && ours.ncols() == 4 {
-            thesis[i].iter().map(|v| format!("{v:>7.0}")).collect()
-        } else {
-            vec!["—".into()]
-        };
-        let _ = writeln!(out, "  {} | {}", o.join(" "), t.join(" "));
+        let mut row = vec![(i + 1).to_string()];
+        row.extend((0..ours.ncols()).map(|j| format!("{:.0}", ours[(i, j)] / IN_LBF)));
+        if square {
+            row.extend(thesis[i].iter().map(|v| format!("{v:.0}")));
+        }
+        t.row(row);
     }
+    out.push_str(&t.to_text());
 }
 
 /// Runs `fishdyn lqr`: parse, design, print the tables or the JSON object.
@@ -168,21 +178,21 @@ fn integrator_design(
     );
     poles_text(text, design.closed_loop_poles());
     step_text(text, step);
-    let _ = writeln!(
-        text,
-        "swimming command at {} Hz (thesis Figs 3-3, 3-4: attenuated, lagging):",
-        sine.frequency
+    let mut swim = Table::new(
+        format!(
+            "swimming command at {} Hz (thesis Figs 3-3, 3-4: attenuated, lagging):",
+            sine.frequency
+        ),
+        &["joint", "amplitude ratio", "phase lag (deg)"],
     );
-    let _ = writeln!(text, "  joint  amplitude ratio  phase lag (deg)");
     for i in 0..n {
-        let _ = writeln!(
-            text,
-            "  {:>5}  {:>15.4}  {:>15.1}",
-            i + 1,
-            sine.amplitude_ratio[i],
-            sine.phase_lag[i].to_degrees()
-        );
+        swim.row(vec![
+            (i + 1).to_string(),
+            format!("{:.4}", sine.amplitude_ratio[i]),
+            format!("{:.1}", sine.phase_lag[i].to_degrees()),
+        ]);
     }
+    text.push_str(&swim.to_text());
     Ok(json!({
         "A": rows(design.system().a()),
         "B": rows(design.system().b()),
@@ -210,50 +220,40 @@ fn integrator_design(
 
 /// The step response of the integrator LQR beside the thesis's Fig. 3-2.
 fn step_text(text: &mut String, step: &StepMetrics) {
-    let _ = writeln!(
-        text,
-        "step of {STEP_AMPLITUDE} rad on joint 1 (thesis Fig. 3-2):   ours | thesis"
-    );
-    let _ = writeln!(
-        text,
-        "  10–90 % rise time (s)   {:>8.3} | {THESIS_RISE_TIME} (\"rise time\")",
-        step.rise_time
-    );
     let thesis_peak = std::f64::consts::PI
         / (THESIS_NATURAL_FREQUENCY * (1.0 - THESIS_DAMPING * THESIS_DAMPING).sqrt());
-    if step.overshoot > 0.0 {
-        let _ = writeln!(
-            text,
-            "  peak time (s)           {:>8.3} | {thesis_peak:.3} (π/ωd of its ωn, ζ)",
-            step.peak_time
-        );
+    let mut t = Table::new(
+        format!("step of {STEP_AMPLITUDE} rad on joint 1 (thesis Fig. 3-2):"),
+        &["quantity", "ours", "thesis"],
+    );
+    let peak = if step.overshoot > 0.0 {
+        format!("{:.3}", step.peak_time)
     } else {
-        let _ = writeln!(
-            text,
-            "  peak time (s)           monotone (no overshoot) | {thesis_peak:.3} (π/ωd of its ωn, ζ)"
-        );
+        "monotone (no overshoot)".into()
+    };
+    for (quantity, ours, thesis) in [
+        (
+            "10–90 % rise time (s)".to_string(),
+            format!("{:.3}", step.rise_time),
+            format!("{THESIS_RISE_TIME} (\"rise time\")"),
+        ),
+        ("peak time (s)".into(), peak, format!("{thesis_peak:.3} (π/ωd of its ωn, ζ)")),
+        (
+            "overshoot (%)".into(),
+            format!("{:.1}", 100.0 * step.overshoot),
+            format!("{:.0}", 100.0 * THESIS_OVERSHOOT),
+        ),
+        ("2 % settling time (s)".into(), format!("{:.3}", step.settling_time), "—".into()),
+        (
+            "implied ωn (rad/s), ζ".into(),
+            format!("{:.2}, {:.2}", step.natural_frequency, step.damping_ratio),
+            format!("{THESIS_NATURAL_FREQUENCY}, {THESIS_DAMPING}"),
+        ),
+        (format!("q1 at {STEP_DURATION} s (rad)"), format!("{:.4}", step.final_value), "—".into()),
+    ] {
+        t.row(vec![quantity, ours, thesis]);
     }
-    let _ = writeln!(
-        text,
-        "  overshoot (%)           {:>8.1} | {:.0}",
-        100.0 * step.overshoot,
-        100.0 * THESIS_OVERSHOOT
-    );
-    let _ = writeln!(
-        text,
-        "  2 % settling time (s)   {:>8.3} | —",
-        step.settling_time
-    );
-    let _ = writeln!(
-        text,
-        "  implied ωn (rad/s), ζ   {:>8.2}, {:.2} | {THESIS_NATURAL_FREQUENCY}, {THESIS_DAMPING}",
-        step.natural_frequency, step.damping_ratio
-    );
-    let _ = writeln!(
-        text,
-        "  q1 at {STEP_DURATION} s (rad)       {:>8.4}",
-        step.final_value
-    );
+    text.push_str(&t.to_text());
 }
 
 /// The 2N-state LQR with Bryson's weights beside the thesis's gains, and its realism: the
