@@ -22,6 +22,7 @@
 
 use fishdyn::files::kinematics::{sample_times, write_outputs};
 use fishdyn::output::print;
+use fishdyn::table::Table;
 use fishdyn::{CliError, GeometryArgs};
 use serde_json::json;
 use std::fmt::Write;
@@ -118,22 +119,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         trajectory.speed(),
         trajectory.speed() / trajectory.body_length()
     );
-    let _ = writeln!(text, "\nPeak relative joint angle |q_i| over a period");
+    let mut header = vec!["joint", "amplitude (rad)", "amplitude (deg)"];
     if references {
-        let _ = writeln!(
-            text,
-            "joint  amplitude (rad)  amplitude (deg)  thesis text (deg)"
-        );
-    } else {
-        let _ = writeln!(text, "joint  amplitude (rad)  amplitude (deg)");
+        header.push("thesis text (deg)");
     }
+    let mut peaks = Table::new("\nPeak relative joint angle |q_i| over a period", &header);
     for (j, a) in amplitudes.iter().enumerate() {
-        let _ = write!(text, "{:>5}  {:>15.4}  {:>15.2}", j + 1, a, a.to_degrees());
+        let mut row = vec![(j + 1).to_string(), format!("{a:.4}"), format!("{:.2}", a.to_degrees())];
         if references {
-            let _ = write!(text, "  {:>17}", THESIS_STATED_DEG[j]);
+            row.push(THESIS_STATED_DEG[j].to_string());
         }
-        text.push('\n');
+        peaks.row(row);
     }
+    text.push_str(&peaks.to_text());
     if references {
         let _ = writeln!(
             text,

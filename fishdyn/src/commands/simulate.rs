@@ -37,6 +37,7 @@ use control::stability::Integrator;
 use fishdyn::error::{positive, setting_error};
 use fishdyn::files::tracking::write_outputs;
 use fishdyn::output::print;
+use fishdyn::table::Table;
 use fishdyn::text::limits_label;
 use fishdyn::vehicle::limits;
 use fishdyn::{CliError, GeometryArgs};
@@ -295,26 +296,35 @@ fn text_output(r: &Run) -> String {
         sim.step.reason(),
         if r.fixed_step { " [--step]" } else { "" }
     );
-    let _ = writeln!(
-        text,
-        "joint  mean|e_q| (rad)  max|e_q| (rad)  mean|e_v| (rad/s)  max|e_v| (rad/s)  peak |u| (N·m)  u_max (N·m)  saturated  1% spec"
+    let mut joints = Table::new(
+        "",
+        &[
+            "joint",
+            "mean|e_q| (rad)",
+            "max|e_q| (rad)",
+            "mean|e_v| (rad/s)",
+            "max|e_v| (rad/s)",
+            "peak |u| (N·m)",
+            "u_max (N·m)",
+            "saturated",
+            "1% spec",
+        ],
     );
     for i in 0..m.mean_pos_err.len() {
         let ok = m.mean_pos_err[i] <= SPEC_POSITION && m.mean_vel_err[i] <= SPEC_VELOCITY;
-        let _ = writeln!(
-            text,
-            "{:>5}  {:>15.3e}  {:>14.3e}  {:>17.3e}  {:>16.3e}  {:>14.2}  {:>11.2}  {:>8.1}%  {}",
-            i + 1,
-            m.mean_pos_err[i],
-            m.max_pos_err[i],
-            m.mean_vel_err[i],
-            m.max_vel_err[i],
-            m.peak_effort[i],
-            u.u_max()[i],
-            100.0 * sim.saturated_fraction[i],
-            if ok { "met" } else { "NOT met" }
-        );
+        joints.row(vec![
+            (i + 1).to_string(),
+            format!("{:.3e}", m.mean_pos_err[i]),
+            format!("{:.3e}", m.max_pos_err[i]),
+            format!("{:.3e}", m.mean_vel_err[i]),
+            format!("{:.3e}", m.max_vel_err[i]),
+            format!("{:.2}", m.peak_effort[i]),
+            format!("{:.2}", u.u_max()[i]),
+            format!("{:.1}%", 100.0 * sim.saturated_fraction[i]),
+            (if ok { "met" } else { "NOT met" }).to_string(),
+        ]);
     }
+    text.push_str(&joints.to_text());
     let _ = writeln!(
         text,
         "peak |u| in in·lbf: {}",
