@@ -52,10 +52,11 @@ impl Table {
 
 impl Table {
     /// The table as plain text for a terminal: the caption on its own line (none if empty),
-    /// then the headings and the rows indented by two spaces, columns two spaces apart, the
-    /// first column left-aligned and the others right-aligned, so numbers formatted to the
-    /// same decimals line up at their last digit. Widths count characters, not bytes
-    /// (`°`, `·`, `Δ` are one each).
+    /// then the headings and the rows indented by two spaces, columns two spaces apart. The
+    /// first column is left-aligned, and so is any column with a body cell that does not
+    /// start like a number (a digit, a sign, `.`, `[` or `—`); the numeric columns are
+    /// right-aligned, so numbers formatted to the same decimals line up at their last
+    /// digit. Widths count characters, not bytes (`°`, `·`, `Δ` are one each).
     pub fn to_text(&self) -> String {
         let width = |s: &str| s.chars().count();
         let columns = self.header.len();
@@ -68,15 +69,23 @@ impl Table {
                     .unwrap_or(0)
             })
             .collect();
+        let numeric = |s: &String| {
+            s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit() || "+-−.[—".contains(c))
+        };
+        let right: Vec<bool> = (0..columns)
+            .map(|c| c > 0 && self.rows.iter().all(|r| r.get(c).is_none_or(numeric)))
+            .collect();
         let line = |cells: &[String]| {
             let mut out = String::from("  ");
             for (c, (cell, w)) in cells.iter().zip(&widths).enumerate() {
                 let pad = " ".repeat(w - width(cell));
-                if c == 0 {
+                if c > 0 {
+                    out.push_str("  ");
+                }
+                if !right[c] {
                     out.push_str(cell);
                     out.push_str(&pad);
                 } else {
-                    out.push_str("  ");
                     out.push_str(&pad);
                     out.push_str(cell);
                 }
@@ -113,6 +122,19 @@ mod tests {
              \x20 joint  ΔP psi  flow gpm\n\
              \x20 1        12.5    0.1234\n\
              \x20 hip°   1250.0       1.2\n"
+        );
+    }
+
+    #[test]
+    fn text_columns_stay_left_aligned() {
+        let mut t = Table::new("", &["id", "unit", "value"]);
+        t.row(vec!["a".into(), "deg".into(), "-1.5".into()]);
+        t.row(vec!["bb".into(), "body lengths".into(), "10.25".into()]);
+        assert_eq!(
+            t.to_text(),
+            "  id  unit          value\n\
+             \x20 a   deg            -1.5\n\
+             \x20 bb  body lengths  10.25\n"
         );
     }
 

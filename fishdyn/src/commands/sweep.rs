@@ -18,6 +18,7 @@
 //! `files`. The same seed gives the same JSON whatever `RAYON_NUM_THREADS` is, and merged
 //! shards give the JSON of the whole sweep.
 
+use fishdyn::table::Table;
 use fishdyn::{CliError, GeometryArgs};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write;
@@ -222,21 +223,17 @@ fn table(s: &Summary, elapsed: Option<f64>) -> String {
         ("max |velocity error| (rad/s)", &s.max_vel_err_quantiles),
     ] {
         let Some(q) = q else { continue };
-        let _ = writeln!(
-            t,
-            "\n{name}\n  joint         p50         p90         p99         max"
-        );
+        let mut table = Table::new(format!("\n{name}"), &["joint", "p50", "p90", "p99", "max"]);
         for j in 0..q.p50.len() {
-            let _ = writeln!(
-                t,
-                "  {:>5} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e}",
-                j + 1,
-                q.p50[j],
-                q.p90[j],
-                q.p99[j],
-                q.max[j]
-            );
+            table.row(vec![
+                (j + 1).to_string(),
+                format!("{:.3e}", q.p50[j]),
+                format!("{:.3e}", q.p90[j]),
+                format!("{:.3e}", q.p99[j]),
+                format!("{:.3e}", q.max[j]),
+            ]);
         }
+        t.push_str(&table.to_text());
     }
     if let Some(w) = &s.worst_sample {
         let _ = writeln!(
@@ -249,17 +246,20 @@ fn table(s: &Summary, elapsed: Option<f64>) -> String {
                 (None, None) => String::new(),
             }
         );
-        let _ = writeln!(
-            t,
-            "  parameter          factor   design value (true value), SI"
+        let mut table = Table::new(
+            "",
+            &["parameter", "factor", "design value", "true value", "unit (SI)"],
         );
         for p in &w.parameters {
-            let _ = writeln!(
-                t,
-                "  {:<16} {:>8.4}   {:.6e} ({:.6e}) {}",
-                p.name, p.factor, p.value, p.nominal, p.unit
-            );
+            table.row(vec![
+                p.name.to_string(),
+                format!("{:.4}", p.factor),
+                format!("{:.6e}", p.value),
+                format!("{:.6e}", p.nominal),
+                p.unit.to_string(),
+            ]);
         }
+        t.push_str(&table.to_text());
     }
     for f in &s.files {
         let _ = writeln!(t, "wrote {}", f.display());

@@ -6,6 +6,7 @@
 use figures::{Figure, Panel, Series};
 use fishdyn::files::kinematics::sample_times;
 use fishdyn::output::{output_dir, print};
+use fishdyn::table::Table;
 use fishdyn::{CliError, GeometryArgs};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
@@ -122,28 +123,27 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         "The thesis's published numbers against {} (calibrated, docs/model.md §14) and {}:",
         calibrated.name, printed.name
     );
-    let _ = writeln!(
-        text,
-        "{:<24} {:<26} {:>18} {:>12} {:>12} {:<12} {:<5} set",
-        "id", "source", "thesis", "fishdyn", "as printed", "unit", "holds"
+    let mut table = Table::new(
+        "",
+        &["id", "source", "thesis", "fishdyn", "as printed", "unit", "holds", "set"],
     );
     for r in &rows {
-        let _ = writeln!(
-            text,
-            "{:<24} {:<26} {:>18} {:>12.4} {:>12.4} {:<12} {:<5} {}",
-            r.number.id,
-            r.number.source,
+        table.row(vec![
+            r.number.id.to_string(),
+            r.number.source.to_string(),
             published_text(&r.number.thesis),
-            r.fishdyn,
-            r.as_printed,
-            r.number.unit,
-            if r.holds { "yes" } else { "no" },
+            format!("{:.4}", r.fishdyn),
+            format!("{:.4}", r.as_printed),
+            r.number.unit.to_string(),
+            (if r.holds { "yes" } else { "no" }).to_string(),
             match r.number.role {
                 Role::Calibration => "calibration",
                 Role::Validation => "validation",
             }
-        );
+            .to_string(),
+        ]);
     }
+    text.push_str(&table.to_text());
     let holds = rows.iter().filter(|r| r.holds).count();
     let printed_holds = rows
         .iter()
