@@ -1,4 +1,4 @@
-//! Controllers and simulation for any vehicle (issue 19): actuator limits from `[actuators]`
+//! Controllers and simulation for any vehicle: actuator limits from `[actuators]`
 //! without hydraulics, the error when a file has neither table, the stiff VCUUV (depth × 0.385,
 //! poles to −18191 rad/s) through every scenario and the whole report, random 2- to 8-link
 //! vehicles with depth profiles scaled 0.1× to 2×, and divergence messages that say whether the
@@ -293,8 +293,8 @@ fn stated_limits_win_over_the_cylinders_and_the_label_follows_the_pressure() {
 #[test]
 fn the_stiff_vcuuv_runs_every_scenario_with_a_step_it_can_bear() {
     // Depth × 0.385: model C peaks at ≈ 400 in·lbf (the ±400 in·lbf scale of the thesis's
-    // Fig. 2-17) and the closed loop reaches −18191 rad/s; the former fixed 0.25 ms step gave
-    // h|λ| = 4.5 and "diverged" at t ≈ 0.08 s in every scenario but saturation.
+    // Fig. 2-17) and the closed loop reaches −18191 rad/s; RK4 at the 0.25 ms grid step would
+    // have h|λ| = 4.5 and diverge numerically at t ≈ 0.08 s, so the chosen step is finer.
     let dir = Scratch::new("stiff");
     let geometry = dir.arg("v0385.toml");
     std::fs::write(&geometry, vcuuv_with_depth(0.385)).unwrap();

@@ -1,4 +1,5 @@
-//! `fishdyn swim`: the JSON contract of issue 16, the files it writes, its refusals.
+//! `fishdyn swim`: its JSON contract (the keys and units its module docs list), the files it
+//! writes, its refusals.
 
 mod common;
 

@@ -934,9 +934,9 @@ mod tests {
 
     #[test]
     fn the_stiff_vehicle_gets_a_step_it_can_bear_and_halving_it_changes_little() {
-        // Depth × 0.385: the fastest closed-loop pole is −18191 rad/s, so the former fixed
-        // 0.25 ms step had h|λ| = 4.5, beyond RK4's 2.785, and every run but saturation blew
-        // up at t ≈ 0.08 s. RK4's chosen step is 0.25 ms / 4 = 62.5 µs (h|λ| = 1.14); the linear
+        // Depth × 0.385: the fastest closed-loop pole is −18191 rad/s, so RK4 at the 0.25 ms
+        // grid step would have h|λ| = 4.5, beyond its real boundary 2.785, and blow up at
+        // t ≈ 0.08 s. RK4's chosen step is 0.25 ms / 4 = 62.5 µs (h|λ| = 1.14); the linear
         // loops are integrated exactly at the 0.25 ms grid step.
         let (model, trajectory, limits) = scaled_depth(0.385);
         let mut nonlinear = Scenario::Nominal.config();
