@@ -26,16 +26,12 @@ fn main() {
 fn emitted_c() {
     let out = std::path::PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR"));
     let vehicle = geometry::Vehicle::vcuuv();
-    let request = codegen::Request {
-        module: "emitted_vcuuv".into(),
-        links: vehicle.links.len(),
-        params: codegen::ParamMode::Baked(codegen::Parameters::from_vehicle(&vehicle)),
-        functions: vec![],
-        origin: "the embedded VCUUV geometry".into(),
-        support: codegen::Support::Crate,
-        general: vec![],
-        base: codegen::Base::Fixed,
-    };
+    let request = codegen::Request::new(
+        "emitted_vcuuv",
+        vehicle.links.len(),
+        codegen::ParamMode::Baked(codegen::Parameters::from_vehicle(&vehicle)),
+    )
+    .with_origin("the embedded VCUUV geometry");
     let c = codegen::emit_c(
         &request,
         &["Emitted by benches/build.rs".into()],

@@ -138,20 +138,9 @@ fn derivation(c: &mut Criterion) {
                 b.iter(|| lagrange(black_box(n)))
             });
         }
-        let req = Request {
-            module: format!("chain{n}"),
-            links: n,
-            params: ParamMode::Runtime,
-            functions: vec![
-                Function::Inertia,
-                Function::Coriolis,
-                Function::ForwardDynamics,
-            ],
-            origin: format!("a generic {n}-link chain"),
-            support: codegen::Support::Crate,
-            general: vec![],
-            base: codegen::Base::Fixed,
-        };
+        let req = Request::new(format!("chain{n}"), n, ParamMode::Runtime)
+            .with_functions([Function::Inertia, Function::Coriolis, Function::ForwardDynamics])
+            .with_origin(format!("a generic {n}-link chain"));
         let once = std::time::Instant::now();
         black_box(codegen::emit(&req).expect("1 ≤ n ≤ 16").tokens);
         if once.elapsed() > budget {

@@ -141,16 +141,9 @@ pub fn total(c: &OpCount) -> usize {
 ///
 /// [`ReportError::Codegen`] if the generator rejects `links`.
 pub fn growth_ops(links: usize) -> Result<GrowthOps, ReportError> {
-    let req = Request {
-        module: format!("chain{links}"),
-        links,
-        params: ParamMode::Runtime,
-        functions: vec![Function::InertiaAndCoriolis, Function::ForwardDynamics],
-        origin: format!("a generic {links}-link chain"),
-        support: codegen::Support::Crate,
-        general: vec![],
-        base: codegen::Base::Fixed,
-    };
+    let req = Request::new(format!("chain{links}"), links, ParamMode::Runtime)
+        .with_functions([Function::InertiaAndCoriolis, Function::ForwardDynamics])
+        .with_origin(format!("a generic {links}-link chain"));
     let emitted = codegen::emit(&req).map_err(|e| ReportError::Codegen {
         links,
         message: e.to_string(),

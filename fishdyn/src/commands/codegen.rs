@@ -194,16 +194,9 @@ fn request_of(args: &Args) -> Result<(Request, Option<Parameters>), CliError> {
                             .into(),
                 });
             }
-            let req = Request {
-                module: args.module.clone(),
-                links: n,
-                params: ParamMode::Runtime,
-                functions: vec![],
-                origin: format!("a generic {n}-link chain"),
-                general: vec![],
-                support: Support::Inline,
-                base: codegen::Base::Fixed,
-            };
+            let req = Request::new(args.module.clone(), n, ParamMode::Runtime)
+                .with_origin(format!("a generic {n}-link chain"))
+                .with_support(Support::Inline);
             Ok((req, None))
         }
         None => {
@@ -214,20 +207,14 @@ fn request_of(args: &Args) -> Result<(Request, Option<Parameters>), CliError> {
             };
             let baked = Parameters::from_vehicle(&v);
             let runtime = args.params == Some(Params::Runtime);
-            let req = Request {
-                module: args.module.clone(),
-                links: v.links.len(),
-                params: if runtime {
-                    ParamMode::Runtime
-                } else {
-                    ParamMode::Baked(baked.clone())
-                },
-                functions: vec![],
-                origin,
-                support: Support::Inline,
-                general: vec![],
-                base: codegen::Base::Fixed,
+            let params = if runtime {
+                ParamMode::Runtime
+            } else {
+                ParamMode::Baked(baked.clone())
             };
+            let req = Request::new(args.module.clone(), v.links.len(), params)
+                .with_origin(origin)
+                .with_support(Support::Inline);
             Ok((req, (!runtime).then_some(baked)))
         }
     }

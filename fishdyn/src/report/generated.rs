@@ -6,23 +6,15 @@ use super::Context;
 use super::document::{Document, Table};
 use crate::error::CliError;
 use crate::operations::expanded;
-use codegen::{ParamMode, Parameters, Request, Support};
+use codegen::{ParamMode, Parameters, Request};
 
 /// Writes the generated-code section.
 pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
     let v = &ctx.vehicle;
     let n = v.links.len();
     let baked = Parameters::from_vehicle(v);
-    let request = Request {
-        module: "dynamics".into(),
-        links: n,
-        params: ParamMode::Baked(baked.clone()),
-        functions: vec![],
-        origin: format!("the {} geometry", v.name),
-        general: vec![],
-        support: Support::Crate,
-        base: codegen::Base::Fixed,
-    };
+    let request = Request::new("dynamics", n, ParamMode::Baked(baked.clone()))
+        .with_origin(format!("the {} geometry", v.name));
     let emitted = codegen::emit(&request)?;
     let series = expanded(n, Some(&baked))?;
     doc.heading(
