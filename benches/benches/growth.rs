@@ -139,7 +139,11 @@ fn derivation(c: &mut Criterion) {
             });
         }
         let req = Request::new(format!("chain{n}"), n, ParamMode::Runtime)
-            .with_functions([Function::Inertia, Function::Coriolis, Function::ForwardDynamics])
+            .with_functions([
+                Function::Inertia,
+                Function::Coriolis,
+                Function::ForwardDynamics,
+            ])
             .with_origin(format!("a generic {n}-link chain"));
         let once = std::time::Instant::now();
         black_box(codegen::emit(&req).expect("1 ≤ n ≤ 16").tokens);

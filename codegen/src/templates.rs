@@ -266,7 +266,12 @@ fn squares(body: &mut Body, omega: &[Val]) -> Vec<Val> {
     omega
         .iter()
         .enumerate()
-        .map(|(k, w)| body.bind(&format!("w{}_sq", k + 1), product(vec![w.clone(), w.clone()])))
+        .map(|(k, w)| {
+            body.bind(
+                &format!("w{}_sq", k + 1),
+                product(vec![w.clone(), w.clone()]),
+            )
+        })
         .collect()
 }
 
@@ -620,7 +625,10 @@ impl Emitter<'_> {
                     product(vec![Val::constant(2.0), sine, f.omega[m].clone()]),
                 );
             }
-            let off: Vec<Val> = (0..n).filter(|&m| m != l).map(|m| g[l][m].clone().negate()).collect();
+            let off: Vec<Val> = (0..n)
+                .filter(|&m| m != l)
+                .map(|m| g[l][m].clone().negate())
+                .collect();
             g[l][l] = b.bind(&format!("g{}_{}", l + 1, l + 1), sum(off));
         }
         // X T + table: (X T)_ij = Σ_(k≥j) X_ik.
@@ -630,7 +638,10 @@ impl Emitter<'_> {
             for i in 0..n {
                 let mut acc = Val::Zero;
                 for j in (0..n).rev() {
-                    acc = b.bind(&format!("{name}s{}_{}", i + 1, j + 1), sum(vec![acc, x[i][j].clone()]));
+                    acc = b.bind(
+                        &format!("{name}s{}_{}", i + 1, j + 1),
+                        sum(vec![acc, x[i][j].clone()]),
+                    );
                     let mut t = vec![acc.clone()];
                     if let Some(e) = &extra {
                         t.push(e[i][j].clone());

@@ -37,7 +37,16 @@ fn lang_c_writes_the_source_and_its_header_beside_it() {
     // With the derivatives, forward and inverse, rigid and in water.
     fishdyn_ok(
         &dir.0,
-        &["codegen", "--lang", "c", "--derivatives", "--module", "fish", "-o", "fish.c"],
+        &[
+            "codegen",
+            "--lang",
+            "c",
+            "--derivatives",
+            "--module",
+            "fish",
+            "-o",
+            "fish.c",
+        ],
     );
     let header = std::fs::read_to_string(dir.join("fish.h")).expect("fish.h");
     assert!(header.contains("--lang c --module fish --derivatives"));

@@ -255,11 +255,18 @@ macro_rules! check_derivatives {
             let q: [[f64; LANES]; $n] = draw.states(scale);
             let qd: [[f64; LANES]; $n] = draw.states(3.0);
             let x: [[f64; LANES]; $n] = draw.states(50.0);
-            let flat = |m: &[[[f64; LANES]; $n]; $n]| m.iter().flatten().copied().collect::<Vec<_>>();
+            let flat =
+                |m: &[[[f64; LANES]; $n]; $n]| m.iter().flatten().copied().collect::<Vec<_>>();
             let (v8, a8, b8, c8) = fwd_x8(&q, &qd, &x);
             let (d8, e8) = inv_x8(&q, &qd, &x);
-            let got: [Vec<[f64; LANES]>; 6] =
-                [v8.to_vec(), flat(&a8), flat(&b8), flat(&c8), flat(&d8), flat(&e8)];
+            let got: [Vec<[f64; LANES]>; 6] = [
+                v8.to_vec(),
+                flat(&a8),
+                flat(&b8),
+                flat(&c8),
+                flat(&d8),
+                flat(&e8),
+            ];
             let mut want: [[Vec<f64>; LANES]; 6] = Default::default();
             for k in 0..LANES {
                 let (qk, qdk, xk) = (state(&q, k), state(&qd, k), state(&x, k));
@@ -285,15 +292,27 @@ fn derivative_lanes_are_the_scalar_results() {
     for _ in 0..50 {
         differing += check_derivatives!(
             4,
-            (vcuuv::forward_dynamics_hydro_derivatives, vcuuv::inverse_dynamics_hydro_derivatives),
-            (vcuuv::forward_dynamics_hydro_derivatives_x8, vcuuv::inverse_dynamics_hydro_derivatives_x8),
+            (
+                vcuuv::forward_dynamics_hydro_derivatives,
+                vcuuv::inverse_dynamics_hydro_derivatives
+            ),
+            (
+                vcuuv::forward_dynamics_hydro_derivatives_x8,
+                vcuuv::inverse_dynamics_hydro_derivatives_x8
+            ),
             &mut draw,
             "vcuuv hydro derivatives"
         );
         differing += check_derivatives!(
             4,
-            (vcuuv::forward_dynamics_derivatives, vcuuv::inverse_dynamics_derivatives),
-            (vcuuv::forward_dynamics_derivatives_x8, vcuuv::inverse_dynamics_derivatives_x8),
+            (
+                vcuuv::forward_dynamics_derivatives,
+                vcuuv::inverse_dynamics_derivatives
+            ),
+            (
+                vcuuv::forward_dynamics_derivatives_x8,
+                vcuuv::inverse_dynamics_derivatives_x8
+            ),
             &mut draw,
             "vcuuv rigid derivatives"
         );
@@ -303,8 +322,10 @@ fn derivative_lanes_are_the_scalar_results() {
         differing += check_derivatives!(
             3,
             (
-                |q: &[f64; 3], qd: &[f64; 3], t: &[f64; 3]| p.forward_dynamics_hydro_derivatives(q, qd, t),
-                |q: &[f64; 3], qd: &[f64; 3], a: &[f64; 3]| p.inverse_dynamics_hydro_derivatives(q, qd, a)
+                |q: &[f64; 3], qd: &[f64; 3], t: &[f64; 3]| p
+                    .forward_dynamics_hydro_derivatives(q, qd, t),
+                |q: &[f64; 3], qd: &[f64; 3], a: &[f64; 3]| p
+                    .inverse_dynamics_hydro_derivatives(q, qd, a)
             ),
             (
                 |q: &V, qd: &V, t: &V| p.forward_dynamics_hydro_derivatives_x8(q, qd, t),

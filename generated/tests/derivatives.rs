@@ -63,7 +63,10 @@ fn check(model: &dyn Dynamics, r: &SymbolicChain, q: &[f64], qd: &[f64], qdd: &[
         } else {
             model.forward_dynamics(q, qd, &tau, &mut plain);
         }
-        assert_eq!(got[0], plain, "q̈ of the derivatives (hydro {hydro}) is the forward dynamics'");
+        assert_eq!(
+            got[0], plain,
+            "q̈ of the derivatives (hydro {hydro}) is the forward dynamics'"
+        );
     }
 }
 

@@ -162,7 +162,14 @@ fn gait(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Result<(), 
     }
     let mut cylinders = Table::new(
         "\nper cylinder",
-        &["cylinder", "peak |flow| gpm", "peak |I| mA", "peak P psi", "min ΔP_valve psi", "peak |F| lbf"],
+        &[
+            "cylinder",
+            "peak |flow| gpm",
+            "peak |I| mA",
+            "peak P psi",
+            "min ΔP_valve psi",
+            "peak |F| lbf",
+        ],
     );
     for k in 0..plant.joints() {
         cylinders.row(vec![
@@ -214,7 +221,15 @@ fn limits_text(limits: &[ActuatorLimit]) -> String {
              psi: 1265, 661.8, 163.6, 131.0 in·lbf)",
             pressure / PSI
         ),
-        &["joint", "bore in²", "offset in", "arm(0) in", "u_max in·lbf", "exact-arm", "annulus side"],
+        &[
+            "joint",
+            "bore in²",
+            "offset in",
+            "arm(0) in",
+            "u_max in·lbf",
+            "exact-arm",
+            "annulus side",
+        ],
     );
     for l in limits {
         table.row(vec![
@@ -262,24 +277,35 @@ fn summary_json(s: &Summary) -> Value {
 
 fn summary_text(s: &Summary) -> String {
     let mut totals = Table::new("totals", &["quantity", "peak", "mean"]);
-    let pair = |p: f64, m: f64, decimals: usize| [format!("{p:.decimals$}"), format!("{m:.decimals$}")];
+    let pair =
+        |p: f64, m: f64, decimals: usize| [format!("{p:.decimals$}"), format!("{m:.decimals$}")];
     for (label, [p, m]) in [
         ("flow (gpm)", pair(s.flow_peak / GPM, s.flow_mean / GPM, 4)),
         (
             "current (mA, Σ|I| over the valves)",
-            pair(s.current_peak / MILLIAMPERE, s.current_mean / MILLIAMPERE, 2),
+            pair(
+                s.current_peak / MILLIAMPERE,
+                s.current_mean / MILLIAMPERE,
+                2,
+            ),
         ),
         ("power in (W)", pair(s.power_in_peak, s.power_in_mean, 2)),
         ("power out (W)", pair(s.power_out_peak, s.power_out_mean, 2)),
     ] {
         totals.row(vec![label.into(), p, m]);
     }
-    totals.row(vec!["valve loss (W)".into(), "—".into(), format!("{:.2}", s.valve_loss_mean)]);
+    totals.row(vec![
+        "valve loss (W)".into(),
+        "—".into(),
+        format!("{:.2}", s.valve_loss_mean),
+    ]);
     totals.row(vec![
         "efficiency".into(),
         "—".into(),
-        s.efficiency
-            .map_or_else(|| "undefined (no flow)".into(), |e| format!("{:.1} %", 100.0 * e)),
+        s.efficiency.map_or_else(
+            || "undefined (no flow)".into(),
+            |e| format!("{:.1} %", 100.0 * e),
+        ),
     ]);
     let mut text = totals.to_text();
     if s.over_pressure_samples + s.over_current_samples == 0 {
@@ -407,8 +433,10 @@ fn appendix_c(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Resul
             .collect::<Vec<_>>()
             .join("/")
     );
-    let mut comparison =
-        Table::new("", &["quantity", "unit", "thesis", "this model", "difference"]);
+    let mut comparison = Table::new(
+        "",
+        &["quantity", "unit", "thesis", "this model", "difference"],
+    );
     for ((key, a, unit), (_, b, _)) in ours.iter().zip(&thesis) {
         comparison.row(vec![
             (*key).to_string(),
@@ -421,7 +449,14 @@ fn appendix_c(args: &Args, vehicle: &Vehicle, limits: &[ActuatorLimit]) -> Resul
     text.push_str(&comparison.to_text());
     let mut phases = Table::new(
         "\nsensitivity to the torque–motion phase ψ:",
-        &["ψ (deg)", "flow max/avg gpm", "P_in pk/avg W", "P_out pk/avg W", "eff %", "I pk/avg mA"],
+        &[
+            "ψ (deg)",
+            "flow max/avg gpm",
+            "P_in pk/avg W",
+            "P_out pk/avg W",
+            "eff %",
+            "I pk/avg mA",
+        ],
     );
     for (d, t) in &sensitivity {
         let e = t.entries();

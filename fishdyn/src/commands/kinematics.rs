@@ -125,7 +125,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     let mut peaks = Table::new("\nPeak relative joint angle |q_i| over a period", &header);
     for (j, a) in amplitudes.iter().enumerate() {
-        let mut row = vec![(j + 1).to_string(), format!("{a:.4}"), format!("{:.2}", a.to_degrees())];
+        let mut row = vec![
+            (j + 1).to_string(),
+            format!("{a:.4}"),
+            format!("{:.2}", a.to_degrees()),
+        ];
         if references {
             row.push(THESIS_STATED_DEG[j].to_string());
         }

@@ -83,7 +83,11 @@ fn matrix_text(out: &mut String, name: &str, unit: &str, m: &DMatrix<f64>) {
 fn poles_text(out: &mut String, p: &[Complex<f64>]) {
     let mut t = Table::new("closed-loop poles (rad/s):", &["pole", "real", "imaginary"]);
     for (k, c) in p.iter().enumerate() {
-        t.row(vec![(k + 1).to_string(), format!("{:.5}", c.re), format!("{:+.5}j", c.im)]);
+        t.row(vec![
+            (k + 1).to_string(),
+            format!("{:.5}", c.re),
+            format!("{:+.5}j", c.im),
+        ]);
     }
     out.push_str(&t.to_text());
 }
@@ -237,19 +241,31 @@ fn step_text(text: &mut String, step: &StepMetrics) {
             format!("{:.3}", step.rise_time),
             format!("{THESIS_RISE_TIME} (\"rise time\")"),
         ),
-        ("peak time (s)".into(), peak, format!("{thesis_peak:.3} (π/ωd of its ωn, ζ)")),
+        (
+            "peak time (s)".into(),
+            peak,
+            format!("{thesis_peak:.3} (π/ωd of its ωn, ζ)"),
+        ),
         (
             "overshoot (%)".into(),
             format!("{:.1}", 100.0 * step.overshoot),
             format!("{:.0}", 100.0 * THESIS_OVERSHOOT),
         ),
-        ("2 % settling time (s)".into(), format!("{:.3}", step.settling_time), "—".into()),
+        (
+            "2 % settling time (s)".into(),
+            format!("{:.3}", step.settling_time),
+            "—".into(),
+        ),
         (
             "implied ωn (rad/s), ζ".into(),
             format!("{:.2}, {:.2}", step.natural_frequency, step.damping_ratio),
             format!("{THESIS_NATURAL_FREQUENCY}, {THESIS_DAMPING}"),
         ),
-        (format!("q1 at {STEP_DURATION} s (rad)"), format!("{:.4}", step.final_value), "—".into()),
+        (
+            format!("q1 at {STEP_DURATION} s (rad)"),
+            format!("{:.4}", step.final_value),
+            "—".into(),
+        ),
     ] {
         t.row(vec![quantity, ours, thesis]);
     }

@@ -248,7 +248,13 @@ fn table(s: &Summary, elapsed: Option<f64>) -> String {
         );
         let mut table = Table::new(
             "",
-            &["parameter", "factor", "design value", "true value", "unit (SI)"],
+            &[
+                "parameter",
+                "factor",
+                "design value",
+                "true value",
+                "unit (SI)",
+            ],
         );
         for p in &w.parameters {
             table.row(vec![

@@ -125,7 +125,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     );
     let mut table = Table::new(
         "",
-        &["id", "source", "thesis", "fishdyn", "as printed", "unit", "holds", "set"],
+        &[
+            "id",
+            "source",
+            "thesis",
+            "fishdyn",
+            "as printed",
+            "unit",
+            "holds",
+            "set",
+        ],
     );
     for r in &rows {
         table.row(vec![
