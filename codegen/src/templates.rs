@@ -190,10 +190,10 @@ fn suffix_sums(body: &mut Body, x: &[Val], prefix: &str) -> Vec<Val> {
     out
 }
 
-/// Row suffix sums r_lj = Σ_(k≥j) X_lk (the X T half of Tᵀ X T), bound as `r{l}_{j}`
-/// except the last column, which is X's own.
+/// Row suffix sums r_lj = Σ_(k≥j) X_lk (X T, the X T half of Tᵀ X T), bound as
+/// `{prefix}{l}_{j}` except the last column, which is X's own.
 #[allow(clippy::needless_range_loop)] // r[l][j] is built from r[l][j + 1]
-fn row_suffix_sums(body: &mut Body, x: &[Vec<Val>]) -> Vec<Vec<Val>> {
+fn row_suffix_sums(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
     let n = x.len();
     let mut r = vec![vec![Val::Zero; n]; n];
     for l in 0..n {
@@ -206,7 +206,7 @@ fn row_suffix_sums(body: &mut Body, x: &[Vec<Val>]) -> Vec<Vec<Val>> {
             r[l][j] = if j + 1 == n {
                 v
             } else {
-                body.bind(&format!("r{}_{}", l + 1, j + 1), v)
+                body.bind(&format!("{prefix}{}_{}", l + 1, j + 1), v)
             };
         }
     }
@@ -218,7 +218,7 @@ fn row_suffix_sums(body: &mut Body, x: &[Vec<Val>]) -> Vec<Vec<Val>> {
 #[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
 fn congruence_symmetric(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
     let n = x.len();
-    let r = row_suffix_sums(body, x);
+    let r = row_suffix_sums(body, x, "r");
     // Column suffix sums of r, upper triangle: H_ij = r_ij + H_(i+1)j.
     let mut h = vec![vec![Val::Zero; n]; n];
     for i in (0..n).rev() {
@@ -246,7 +246,7 @@ fn congruence_symmetric(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Ve
 #[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
 fn congruence_general(body: &mut Body, x: &[Vec<Val>], prefix: &str) -> Vec<Vec<Val>> {
     let n = x.len();
-    let r = row_suffix_sums(body, x);
+    let r = row_suffix_sums(body, x, "r");
     let mut out = vec![vec![Val::Zero; n]; n];
     for j in 0..n {
         for i in (0..n).rev() {
@@ -631,28 +631,22 @@ impl Emitter<'_> {
                 .collect();
             g[l][l] = b.bind(&format!("g{}_{}", l + 1, l + 1), sum(off));
         }
-        // X T + table: (X T)_ij = Σ_(k≥j) X_ik.
-        let times_t = |b: &mut Body, x: &[Vec<Val>], extra: Option<Table>, name: &str| {
-            let extra = extra.map(|t| table(&self.src, t, n, n));
-            let mut out = vec![vec![Val::Zero; n]; n];
-            for i in 0..n {
-                let mut acc = Val::Zero;
-                for j in (0..n).rev() {
-                    acc = b.bind(
-                        &format!("{name}s{}_{}", i + 1, j + 1),
-                        sum(vec![acc, x[i][j].clone()]),
-                    );
-                    let mut t = vec![acc.clone()];
-                    if let Some(e) = &extra {
-                        t.push(e[i][j].clone());
+        // X T plus the EBT table ((X T)_ij = Σ_(k≥j) X_ik, row suffix sums).
+        let times_t = |b: &mut Body, x: &[Vec<Val>], extra: Table, name: &str| {
+            let mut xt = row_suffix_sums(b, x, &format!("{name}s"));
+            if hydro {
+                let extra = table(&self.src, extra, n, n);
+                for (i, row) in xt.iter_mut().enumerate() {
+                    for (j, v) in row.iter_mut().enumerate() {
+                        let with = sum(vec![v.clone(), extra[i][j].clone()]);
+                        *v = b.bind(&format!("{name}{}_{}", i + 1, j + 1), with);
                     }
-                    out[i][j] = b.bind(&format!("{name}{}_{}", i + 1, j + 1), sum(t));
                 }
             }
-            out
+            xt
         };
-        let gt = times_t(&mut b, &g, hydro.then_some(Table::StiffnessTheta), "gt");
-        let rt = times_t(&mut b, &r, hydro.then_some(Table::OmegaTheta), "rt");
+        let gt = times_t(&mut b, &g, Table::StiffnessTheta, "gt");
+        let rt = times_t(&mut b, &r, Table::OmegaTheta, "rt");
         // −T⁻¹ W: row i is W_(i−1) − W_i.
         let nw: Vec<Vec<Val>> = (0..n)
             .map(|i| {

@@ -6,7 +6,7 @@
 use figures::{Figure, Panel, Series};
 use fishdyn::files::kinematics::sample_times;
 use fishdyn::output::{output_dir, print};
-use fishdyn::table::Table;
+use fishdyn::text::published_numbers;
 use fishdyn::{CliError, GeometryArgs};
 use geometry::Vehicle;
 use geometry::units::IN_LBF;
@@ -41,13 +41,6 @@ fn published_json(p: &Published) -> Value {
 }
 
 /// The thesis's value as text.
-fn published_text(p: &Published) -> String {
-    match *p {
-        Published::Value { value, tolerance } => format!("{value} ±{:.0} %", 100.0 * tolerance),
-        Published::Range(low, high) => format!("[{low}, {high}]"),
-    }
-}
-
 fn row_json(r: &Row) -> Value {
     let n = &r.number;
     let mut o = json!({
@@ -123,35 +116,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         "The thesis's published numbers against {} (calibrated, docs/model.md §14) and {}:",
         calibrated.name, printed.name
     );
-    let mut table = Table::new(
-        "",
-        &[
-            "id",
-            "source",
-            "thesis",
-            "fishdyn",
-            "as printed",
-            "unit",
-            "holds",
-            "set",
-        ],
-    );
-    for r in &rows {
-        table.row(vec![
-            r.number.id.to_string(),
-            r.number.source.to_string(),
-            published_text(&r.number.thesis),
-            format!("{:.4}", r.fishdyn),
-            format!("{:.4}", r.as_printed),
-            r.number.unit.to_string(),
-            (if r.holds { "yes" } else { "no" }).to_string(),
-            match r.number.role {
-                Role::Calibration => "calibration",
-                Role::Validation => "validation",
-            }
-            .to_string(),
-        ]);
-    }
+    let table = published_numbers("", &rows);
     text.push_str(&table.to_text());
     let holds = rows.iter().filter(|r| r.holds).count();
     let printed_holds = rows

@@ -5,16 +5,9 @@
 use super::Context;
 use super::document::{Document, Table};
 use crate::error::CliError;
+use crate::text::published_numbers;
 use geometry::Vehicle;
-use study::thesis::{ADDED_MASS_BAND, Published, Readings, Role, band, table};
-
-/// The thesis's value or range, as a cell.
-fn published(p: &Published) -> String {
-    match *p {
-        Published::Value { value, tolerance } => format!("{value} ± {:.0} %", 100.0 * tolerance),
-        Published::Range(low, high) => format!("{low} to {high}"),
-    }
-}
+use study::thesis::{ADDED_MASS_BAND, Readings, band, table};
 
 /// Writes the section.
 pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
@@ -42,34 +35,12 @@ pub fn section(ctx: &mut Context, doc: &mut Document) -> Result<(), CliError> {
         printed.name,
         rows.len()
     ));
-    let mut t = Table::new(
-        "Published numbers",
-        &[
-            "id",
-            "source",
-            "thesis",
-            "fishdyn",
-            "as printed",
-            "unit",
-            "holds",
-            "set",
-        ],
-    );
-    for r in &rows {
-        t.row(vec![
-            format!("`{}`", r.number.id),
-            r.number.source.to_owned(),
-            published(&r.number.thesis),
-            format!("{:.4}", r.fishdyn),
-            format!("{:.4}", r.as_printed),
-            r.number.unit.to_owned(),
-            if r.holds { "yes" } else { "**no**" }.to_owned(),
-            match r.number.role {
-                Role::Calibration => "calibration",
-                Role::Validation => "validation",
-            }
-            .to_owned(),
-        ]);
+    let mut t = published_numbers("Published numbers", &rows);
+    for row in &mut t.rows {
+        row[0] = format!("`{}`", row[0]);
+        if row[6] == "no" {
+            row[6] = "**no**".into();
+        }
     }
     doc.table(t);
     let mut b = Table::new(
