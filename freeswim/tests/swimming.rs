@@ -23,9 +23,9 @@ fn the_gait_swims_forward_and_straight() {
     assert!(m.yaw_recoil > 0.0 && m.sway_recoil > 0.0);
 }
 
-/// A tail bias of +10° and one of −10° turn the vehicle opposite ways, each between 5 and
-/// 150 °/s, at the as-printed reading the band was set for (8.4 °/s there; the calibrated
-/// default turns at 3.2 °/s, docs/model.md §11.7).
+/// A tail bias of +10° and one of −10° turn the as-printed vehicle opposite ways, a positive
+/// one clockwise. How fast is `turn_balance.rs`'s question: there the turn rate is held to the
+/// centripetal balance of the water's forces, to 1e-4.
 #[test]
 fn opposite_biases_turn_opposite_ways() {
     let v = Vehicle::vcuuv_as_printed();
@@ -34,9 +34,7 @@ fn opposite_biases_turn_opposite_ways() {
         let mut s = Settings::of_vehicle(&v, Medium::Water);
         s.steering = Steering::Bias(b.to_radians());
         let o = swim(&v, &s).unwrap();
-        let r = o.summary.turn_rate.to_degrees();
-        assert!(r.abs() > 5.0 && r.abs() < 150.0, "bias {b}: {r} °/s");
-        rates.push(r);
+        rates.push(o.summary.turn_rate.to_degrees());
     }
     assert!(rates[0] * rates[1] < 0.0, "{rates:?}");
     // A positive bias turns clockwise (docs/model.md §11.5).
