@@ -16,9 +16,13 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Geometry files the cases read, as (source relative to this crate, name under `fixtures/`).
-const FIXTURES: [(&str, &str); 2] = [
+const FIXTURES: [(&str, &str); 3] = [
     ("../geometry/servo-robot.toml", "servo-robot.toml"),
     ("tests/compile_fail/bad_geometry.toml", "bad_geometry.toml"),
+    (
+        "tests/compile_fail/armature_geometry.toml",
+        "armature_geometry.toml",
+    ),
 ];
 
 /// trybuild's project folder: `target_directory` of `cargo metadata`, as trybuild itself

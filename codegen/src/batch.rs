@@ -123,6 +123,7 @@ pub(crate) fn emit(
             #[doc = #doc]
             #[inline]
             #[must_use]
+            #[allow(clippy::possible_missing_comma)] // call-site spans (emit.rs's note)
             pub fn #name(#receiver #(#args),*) -> #ret {
                 #body
             }
@@ -163,6 +164,7 @@ pub(crate) fn emit(
             #[doc = #doc]
             #[inline]
             #[must_use]
+            #[allow(clippy::possible_missing_comma)] // call-site spans (emit.rs's note)
             pub fn #name(#receiver #(#args),*) -> #ret {
                 #body
             }
@@ -346,6 +348,11 @@ fn lift(e: &Expr, inputs: &[&str]) -> Result<Lifted, EmitError> {
                     let a = lift(a, inputs)?.receiver();
                     let (b, c) = (lift(b, inputs)?.tokens, lift(c, inputs)?.tokens);
                     Lifted::atomic(quote!(#a.#func(#b, #c)))
+                }
+                // The joint friction's signs: lane by lane, with the scalar helper.
+                ("coulomb_sign" | "smooth_sign", [x]) => {
+                    let x = lift(x, inputs)?.receiver();
+                    Lifted::atomic(quote!(F64x8::load(&#x.to_array().map(#func))))
                 }
                 ("sin_cos", [Expr::Array(angles)]) => {
                     let angles = angles

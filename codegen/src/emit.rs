@@ -40,6 +40,13 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
     let receiver = if runtime { quote!(&self,) } else { quote!() };
     let mut uses = Uses::default();
     let mut items = template_items(&em, &functions, &receiver, &mut uses)?;
+    let loads = em.src.has_loads();
+    if loads {
+        for (name, body, item) in crate::loads::load_items(&em) {
+            uses.record(&name, &body)?;
+            items.push(item);
+        }
+    }
     let bindings = match &req.params {
         ParamMode::Baked(v) => Some(
             derivation
@@ -57,6 +64,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         bindings.as_ref(),
         &receiver,
         &mut uses,
+        loads.then_some(&em),
     )?;
     items.extend(general.items);
     let mut lifted = general.lifted;
@@ -103,7 +111,7 @@ pub fn emit(req: &Request) -> Result<Emitted, EmitError> {
         identification,
         floating: floating_module(n, runtime, &support, floating)?,
         interface: if complete {
-            interface_impl(&support, runtime, &req.module, derivatives)
+            interface_impl(&support, runtime, &req.module, derivatives, loads)
         } else {
             TokenStream::new()
         },
@@ -143,8 +151,53 @@ fn check(req: &Request) -> Result<(syn::Ident, Derivation), EmitError> {
             got: v.len(),
         });
     }
+    if let Some(loads) = req.loads.as_ref().filter(|l| !l.is_none()) {
+        check_loads(req, loads)?;
+    }
     let derivation = Derivation::new(n).map_err(|e| EmitError::Derivation(e.to_string()))?;
     Ok((module, derivation))
+}
+
+/// Why `loads` cannot be folded into `req`'s module, if they cannot: run-time parameters
+/// carry none, and the emitted code has no armature (its H and forward solve are the
+/// rigid chain's; `models::Loaded` carries it).
+fn check_loads(req: &Request, loads: &models::Loads) -> Result<(), EmitError> {
+    if matches!(req.params, ParamMode::Runtime) {
+        return Err(EmitError::Loads(
+            "run-time parameters carry no gravity, buoyancy or joint friction; bake the \
+             geometry instead (docs/generator.md §18)"
+                .to_string(),
+        ));
+    }
+    if let Some(g) = req.general.iter().find(|g| g.takes_speed()) {
+        return Err(EmitError::Loads(format!(
+            "the identification regressor `{}` has no gravity, buoyancy or friction columns \
+             (docs/model.md §12); emit it for the chain without loads",
+            g.name()
+        )));
+    }
+    if matches!(req.base, Base::Floating(_)) {
+        return Err(EmitError::Loads(
+            "the floating-base model has no gravity, buoyancy or joint friction (docs/model.md \
+             §11.6); emit it for the chain without loads"
+                .to_string(),
+        ));
+    }
+    if let Some(i) = loads.terms.iter().position(|t| t.armature != 0.0) {
+        return Err(EmitError::Loads(format!(
+            "link {}: armature = {} kg·m² is not zero, and the emitted code carries no \
+             armature (wrap the module in `models::Loaded`, docs/model.md §13)",
+            i + 1,
+            loads.terms[i].armature
+        )));
+    }
+    if loads.links.len() != req.links {
+        return Err(EmitError::ValueCount {
+            expected: req.links,
+            got: loads.links.len(),
+        });
+    }
+    Ok(())
 }
 
 /// The parameter-only tables the template bodies read: evaluated (baked), or the
@@ -158,10 +211,14 @@ impl Tables {
     fn of(req: &Request, derivation: &Derivation) -> Result<Tables, EmitError> {
         let n = req.links;
         Ok(match &req.params {
-            ParamMode::Baked(v) => Tables::Baked(Box::new(
-                Constants::evaluate(derivation, v)
-                    .map_err(|e| EmitError::Parameters(e.to_string()))?,
-            )),
+            ParamMode::Baked(v) => {
+                let parameters = |e: models::ModelError| EmitError::Parameters(e.to_string());
+                let mut c = Constants::evaluate(derivation, v).map_err(parameters)?;
+                if let Some(loads) = req.loads.as_ref().filter(|l| !l.is_none()) {
+                    c = c.with_loads(loads).map_err(parameters)?;
+                }
+                Tables::Baked(Box::new(c))
+            }
             ParamMode::Runtime => {
                 let z = |m: &symbolic::Matrix<Series>| {
                     (0..n)
@@ -193,6 +250,8 @@ impl Tables {
 #[derive(Default)]
 struct Uses {
     trig: bool,
+    /// Which of `coulomb_sign` and `smooth_sign` (the joint friction's) are called.
+    signs: HashSet<&'static str>,
     fused: HashSet<String>,
     stats: Vec<(String, OpCount)>,
 }
@@ -202,6 +261,11 @@ impl Uses {
     fn record(&mut self, name: &str, body: &TokenStream) -> Result<(), EmitError> {
         let idents = idents(body);
         self.trig |= idents.contains("sin_cos");
+        for sign in ["coulomb_sign", "smooth_sign"] {
+            if idents.contains(sign) {
+                self.signs.insert(sign);
+            }
+        }
         self.fused.extend(
             crate::fused::NAMES
                 .iter()
@@ -215,7 +279,7 @@ impl Uses {
 
 /// A template function's doc, body, argument names and return type.
 struct Template {
-    doc: &'static str,
+    doc: String,
     body: TokenStream,
     args: Vec<&'static str>,
     ret: TokenStream,
@@ -316,8 +380,22 @@ fn template(em: &Emitter, f: Function) -> Template {
             quote!([f64; #nl]),
         ),
     };
+    // With loads the dynamics carry them too (docs/generator.md §18).
+    let loads = match f {
+        _ if !em.src.has_loads() => "",
+        Function::InverseDynamics | Function::InverseDynamicsHydro => {
+            " With this chain's loads: + g(q) + τ_f(q̇), gravity and buoyancy (`gravity`) and the joint friction with the exact Coulomb law (`joint_friction`)."
+        }
+        Function::ForwardDynamics | Function::ForwardDynamicsHydro => {
+            " With this chain's loads, τ less g(q) and the joint friction with the smooth Coulomb law f tanh(q̇/ω_s) (docs/model.md §13)."
+        }
+        Function::ForwardDynamicsLinear | Function::StateSpace => {
+            " With this chain's loads, about q = 0: E + ∂g/∂q(0) for E, Ω + diag(d) for Ω, and τ − g(0) for τ."
+        }
+        _ => "",
+    };
     Template {
-        doc,
+        doc: format!("{doc}{loads}"),
         body,
         args,
         ret,
@@ -341,12 +419,15 @@ fn template_items(
         } = template(em, f);
         let name = format_ident!("{}", f.name());
         let args: Vec<TokenStream> = args.iter().map(|a| arg(a, &body, em.n)).collect();
-        let d = doc(text);
+        let d = doc(&text);
         uses.record(f.name(), &body)?;
+        // Call-site spans: see the general functions' `possible_missing_comma` note (the
+        // loads' terms can start a matrix entry's line with a binary minus too).
         items.push(quote! {
             #d
             #[inline]
             #[must_use]
+            #[allow(clippy::possible_missing_comma)]
             pub fn #name(#receiver #(#args),*) -> #ret {
                 #body
             }
@@ -372,6 +453,7 @@ fn general_items(
     bindings: Option<&Bindings>,
     receiver: &TokenStream,
     uses: &mut Uses,
+    loads: Option<&Emitter>,
 ) -> Result<GeneralItems, EmitError> {
     let mut out = GeneralItems {
         items: Vec::new(),
@@ -383,12 +465,20 @@ fn general_items(
         .iter()
         .map(|g| sources.derived_all(*g))
         .collect::<Result<Vec<_>, _>>()?;
-    for derived in derived_all.into_iter().flatten() {
+    for mut derived in derived_all.into_iter().flatten() {
         let mut constants = match bindings {
             Some(b) => general::Constants::Baked(b),
             None => general::Constants::Runtime(&mut out.constants),
         };
-        let body = general::emit_body(&derived, &mut constants, &mut index)?;
+        let mut body = general::emit_body(&derived, &mut constants, &mut index)?;
+        // The derivatives of a module with loads carry the loads' part too.
+        if let Some(em) = loads.filter(|_| derived.blocks > 1) {
+            body = crate::loads::with_load_derivatives(em, &body)?;
+            derived.doc.push_str(
+                " With this chain's loads: + ∂g/∂q on ∂τ/∂q and + diag(d) on ∂τ/∂q̇ (the exact \
+                 Coulomb law has no slope away from q̇_i = 0, and is taken as having none there).",
+            );
+        }
         let mut args: Vec<TokenStream> = ["q", "qd", "qdd"]
             .iter()
             .map(|a| arg(a, &body, n))
@@ -546,6 +636,7 @@ fn floating_module(
 /// and the eight-lane support `batch_support` of the `_x8` variants.
 fn helpers(uses: &Uses, batch_support: TokenStream) -> Result<TokenStream, EmitError> {
     let fused = crate::fused::helpers(&uses.fused)?;
+    let signs = crate::loads::sign_helpers(&uses.signs)?;
     let sin_cos: TokenStream = if uses.trig {
         models::sin_cos::SOURCE
             .parse()
@@ -553,7 +644,7 @@ fn helpers(uses: &Uses, batch_support: TokenStream) -> Result<TokenStream, EmitE
     } else {
         TokenStream::new()
     };
-    Ok(quote!(#fused #sin_cos #batch_support))
+    Ok(quote!(#fused #sin_cos #batch_support #signs))
 }
 
 /// The parts of the module, in the order they are written after its types.

@@ -41,6 +41,7 @@ pub(crate) fn forward_derivative_items(
             #d
             #[inline]
             #[must_use]
+            #[allow(clippy::possible_missing_comma)] // call-site spans (emit.rs's note)
             pub fn #ident(#receiver q: &[f64; #nl], qd: &[f64; #nl], tau: &[f64; #nl]) -> ([f64; #nl], Matrix, Matrix, Matrix) {
                 #body
             }

@@ -133,22 +133,16 @@ fn load_geometry(lit: &LitStr) -> syn::Result<(PathBuf, geometry::Vehicle)> {
 }
 
 /// What a geometry states that the emitted modules do not carry, so that baking it would
-/// silently drop it (docs/model.md §13: those terms are evaluated by `models::Loaded` and
-/// the loop model): a centroid off its link's line, gravity, buoyancy, joint friction or
-/// armature, or a placeholder length (the emitted hydrodynamics would use it).
+/// silently drop it: a centroid off its link's line (the loop model carries it), or a
+/// placeholder length (the emitted hydrodynamics would use it). Gravity, buoyancy and
+/// joint friction are folded in; what of them cannot be (armature, run-time parameters)
+/// the request's own check refuses (docs/generator.md §18).
 fn unsupported(v: &geometry::Vehicle) -> Option<String> {
     if let Some(k) = v.links.iter().position(|l| l.lateral_centroid != 0.0) {
         return Some(format!(
             "links[{k}].lateral_centroid is not zero; the emitted code carries centroids on \
              the links' lines only (the loop model `models::AnyChain` carries it)"
         ));
-    }
-    if !v.environment.is_none() {
-        return Some(
-            "it states gravity, buoyancy, joint friction or armature, which the emitted code \
-             does not carry (wrap a module in `models::Loaded`, docs/model.md §13)"
-                .to_string(),
-        );
     }
     v.require_real_lengths().err().map(|e| e.to_string())
 }
@@ -202,7 +196,13 @@ fn stub(name: &Ident, runtime: bool) -> TokenStream {
             }
         }
     } else {
-        quote!(pub mod #name { pub struct Model; #(#fns)* #floating })
+        // The load functions of a baked module with gravity or friction, likewise.
+        let loads = quote! {
+            pub fn gravity(_: &[f64]) -> ! { unreachable!("planar_chain! failed to expand") }
+            pub fn gravity_stiffness(_: &[f64]) -> ! { unreachable!("planar_chain! failed to expand") }
+            pub fn joint_friction(_: &[f64]) -> ! { unreachable!("planar_chain! failed to expand") }
+        };
+        quote!(pub mod #name { pub struct Model; #(#fns)* #floating #loads })
     }
 }
 
@@ -382,7 +382,8 @@ fn request(
                         .with_base(match floating {
                             Some(_) => Base::Floating(v.forebody),
                             None => Base::Fixed,
-                        }),
+                        })
+                        .with_loads(models::Loads::from_vehicle(&v)),
                 ));
             }
             Err(e) => errors.push(e),

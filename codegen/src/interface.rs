@@ -11,6 +11,7 @@ pub(crate) fn interface_impl(
     runtime: bool,
     module: &str,
     derivatives: bool,
+    loads: bool,
 ) -> TokenStream {
     let ty = if runtime {
         quote!(Params)
@@ -64,6 +65,27 @@ pub(crate) fn interface_impl(
         call("hydro", &[]),
         call("state_space", &[]),
     );
+    // A module that folds in loads (baked only) also overrides the interface's zero
+    // defaults for them.
+    let load_methods = if loads {
+        let damping = quote! {
+            #[inline]
+            #[track_caller]
+            fn joint_damping(&self, d: &mut [f64]) {
+                #support::shape::put_vector(&JOINT_DAMPING, d)
+            }
+        };
+        [
+            method("gravity", &["q"], "g", "put_vector"),
+            method("gravity_stiffness", &["q"], "k", "put_matrix"),
+            method("joint_friction", &["qd"], "f", "put_vector"),
+            damping,
+        ]
+        .into_iter()
+        .collect()
+    } else {
+        TokenStream::new()
+    };
     let derivative_methods = if derivatives {
         derivative_methods(support, runtime)
     } else {
@@ -119,6 +141,7 @@ pub(crate) fn interface_impl(
                 #support::shape::put_matrix(&bm, b);
             }
             #derivative_methods
+            #load_methods
         }
     }
 }

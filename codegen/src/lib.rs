@@ -69,6 +69,7 @@ mod identification;
 mod inline_support;
 mod input;
 mod interface;
+mod loads;
 mod runtime_params;
 mod source;
 mod stats;
@@ -78,7 +79,7 @@ mod value;
 
 pub use c::{CArgument, CConstant, CFunction, CInit, ConstantKind, EmittedC, InitArgument, emit_c};
 pub use input::{MacroInput, expand};
-pub use models::{Constants, Derivation, Parameters};
+pub use models::{Constants, Derivation, Loads, Parameters};
 pub use stats::{OpCount, expanded_counts};
 
 use proc_macro2::TokenStream;
@@ -295,6 +296,11 @@ pub struct Request {
     pub general: Vec<GeneralFunction>,
     /// Fixed base only, or the floating-base functions as well.
     pub base: Base,
+    /// Gravity, buoyancy and joint friction to fold in (baked mode only; docs/generator.md
+    /// §18): they enter the inverse and forward dynamics, their derivatives, model F and
+    /// the module's `gravity`, `gravity_stiffness`, `joint_friction` and `JOINT_DAMPING`.
+    /// `None` (or loads that are all zero) emits the rigid chain alone.
+    pub loads: Option<models::Loads>,
 }
 
 impl Request {
@@ -312,6 +318,7 @@ impl Request {
             support: Support::default(),
             general: Vec::new(),
             base: Base::Fixed,
+            loads: None,
         }
     }
 
@@ -347,6 +354,13 @@ impl Request {
     #[must_use]
     pub fn with_base(mut self, base: Base) -> Request {
         self.base = base;
+        self
+    }
+
+    /// The same request folding in `loads` (gravity, buoyancy, joint friction).
+    #[must_use]
+    pub fn with_loads(mut self, loads: models::Loads) -> Request {
+        self.loads = Some(loads);
         self
     }
 
@@ -411,6 +425,9 @@ pub enum EmitError {
     /// The module name is not a Rust identifier (a keyword, or not an identifier at all).
     #[error("module name `{0}` is not a Rust identifier (keywords are reserved)")]
     ModuleName(String),
+    /// The loads cannot be emitted (names what and why).
+    #[error("unsupported loads: {0}")]
+    Loads(String),
     /// Baked values do not match the link count.
     #[error("expected {expected} links of baked values, got {got}")]
     ValueCount {

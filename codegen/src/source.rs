@@ -74,6 +74,53 @@ impl Table {
 }
 
 impl Source<'_> {
+    /// The baked load constants, when they are not all zero (run-time parameters carry no
+    /// loads: docs/generator.md §18).
+    fn loads(&self) -> Option<&models::LoadConstants> {
+        match self {
+            Source::Baked(c) if !c.loads.gravity.is_empty() => Some(&c.loads),
+            _ => None,
+        }
+    }
+
+    /// Whether the chain has gravity or buoyancy.
+    pub fn has_gravity(&self) -> bool {
+        self.loads().is_some_and(models::LoadConstants::has_gravity)
+    }
+
+    /// Whether the chain has any load: gravity, buoyancy, damping or friction.
+    pub fn has_loads(&self) -> bool {
+        self.loads()
+            .is_some_and(|l| l.has_gravity() || l.has_damping() || l.has_friction())
+    }
+
+    /// (α_l, β_l) of the gravity torque ∂V/∂θ_l = α_l sin θ_l + β_l cos θ_l, N·m (zero
+    /// without gravity).
+    pub fn gravity(&self, l: usize) -> [Val; 2] {
+        match self.loads() {
+            Some(c) => c.gravity[l].map(Val::constant),
+            None => [Val::Zero, Val::Zero],
+        }
+    }
+
+    /// g(0)_l, N·m: the constant of the first-order model.
+    pub fn gravity_at_zero(&self, l: usize) -> Val {
+        self.loads()
+            .map_or(Val::Zero, |c| Val::constant(c.gravity_at_zero[l]))
+    }
+
+    /// Joint l's viscous damping d_l, N·m·s/rad (zero without).
+    pub fn damping(&self, l: usize) -> Val {
+        self.loads()
+            .map_or(Val::Zero, |c| Val::constant(c.damping[l]))
+    }
+
+    /// Joint l's Coulomb friction f_l, N·m (zero without).
+    pub fn friction(&self, l: usize) -> Val {
+        self.loads()
+            .map_or(Val::Zero, |c| Val::constant(c.friction[l]))
+    }
+
     /// μ_lk (0-based, l ≠ k).
     pub fn mu(&self, l: usize, k: usize) -> Val {
         match self {

@@ -33,29 +33,44 @@ struct TrigTable {
     cos: Vec<Vec<Val>>,
     /// `(mc, ms)` = μ_lk (cos, sin) q_k of the prescaled spans, by (l, k).
     scaled: std::collections::HashMap<(usize, usize), (Val, Val)>,
+    /// (sin θ_l, cos θ_l) of the absolute angles (`sth{l}`, `cth{l}`), when emitted with
+    /// `absolute` (gravity is the only term that depends on q1); empty otherwise.
+    absolute: Vec<(Val, Val)>,
 }
 
 impl TrigTable {
-    fn emit(body: &mut Body, n: usize) -> TrigTable {
+    /// The relative angles' table; with `absolute`, q1's sine and cosine too and those of
+    /// every absolute angle θ_l = q1 + (q2 + … + q_l) by angle addition.
+    fn emit(body: &mut Body, n: usize, absolute: bool) -> TrigTable {
         let mut sin = vec![vec![Val::Zero; n]; n];
         let mut cos = vec![vec![Val::Zero; n]; n];
-        // One call for every joint angle q2 … qN (nothing depends on q1), so the
-        // helper can evaluate them side by side.
-        if n > 1 {
-            let pairs: Vec<(Ident, Ident)> = (1..n)
+        // One call for every joint angle q2 … qN (nothing but gravity depends on q1), so
+        // the helper can evaluate them side by side.
+        let first = usize::from(!absolute);
+        let mut q1 = None;
+        if n > first {
+            let pairs: Vec<(Ident, Ident)> = (first..n)
                 .map(|a| (format_ident!("s{}", a + 1), format_ident!("c{}", a + 1)))
                 .collect();
-            let args: Vec<TokenStream> = (1..n)
+            let args: Vec<TokenStream> = (first..n)
                 .map(|a| {
                     let al = lit(a);
                     quote!(q[#al])
                 })
                 .collect();
             body.bind_pairs(&pairs, quote!(sin_cos([#(#args),*])));
-            for a in 1..n {
-                let (si, ci) = &pairs[a - 1];
-                sin[a][a] = Val::var_at(quote!(#si), SIN_COS);
-                cos[a][a] = Val::var_at(quote!(#ci), SIN_COS);
+            for a in first..n {
+                let (si, ci) = &pairs[a - first];
+                let (sv, cv) = (
+                    Val::var_at(quote!(#si), SIN_COS),
+                    Val::var_at(quote!(#ci), SIN_COS),
+                );
+                if a == 0 {
+                    q1 = Some((sv, cv));
+                } else {
+                    sin[a][a] = sv;
+                    cos[a][a] = cv;
+                }
             }
         }
         for a in 1..n {
@@ -71,11 +86,30 @@ impl TrigTable {
                 sin[a][b] = body.bind(&format!("s{}_{}", a + 1, b + 1), sv);
             }
         }
-        TrigTable {
+        let mut table = TrigTable {
             sin,
             cos,
             scaled: std::collections::HashMap::new(),
+            absolute: Vec::new(),
+        };
+        if let Some((s1, c1)) = q1 {
+            table.absolute.push((s1.clone(), c1.clone()));
+            for l in 1..n {
+                let (sp, cp) = (table.sin[1][l].clone(), table.cos[1][l].clone());
+                let sv = sum(vec![
+                    product(vec![s1.clone(), cp.clone()]),
+                    product(vec![c1.clone(), sp.clone()]),
+                ]);
+                let cv = sum(vec![
+                    product(vec![c1.clone(), cp]),
+                    product(vec![s1.clone(), sp]).negate(),
+                ]);
+                let sv = body.bind(&format!("sth{}", l + 1), sv);
+                let cv = body.bind(&format!("cth{}", l + 1), cv);
+                table.absolute.push((sv, cv));
+            }
         }
+        table
     }
 
     /// μ_lk cos(θ_k − θ_l) (or, with `sine`, μ_lk sin(θ_k − θ_l)) for links l < k
@@ -450,6 +484,17 @@ struct ForwardSolve {
     omega: Vec<Val>,
     /// ω_k².
     squares: Vec<Val>,
+    /// (sin θ_l, cos θ_l), with gravity.
+    absolute: Vec<(Val, Val)>,
+    /// The smooth joint friction and its smooth signs.
+    friction: Friction,
+}
+
+/// The joint friction τ_f,i = d_i q̇_i + f_i σ(q̇_i) as values, with the signs σ(q̇_i)
+/// (`sgn{i}`; zero where f_i = 0).
+struct Friction {
+    torque: Vec<Val>,
+    sign: Vec<Val>,
 }
 
 /// The generated functions' names and bodies. Each returns (body statements, result).
@@ -462,7 +507,7 @@ pub struct Emitter<'a> {
 
 impl Emitter<'_> {
     fn inertia_values(&self, body: &mut Body) -> Vec<Vec<Val>> {
-        let mut trig = TrigTable::emit(body, self.n);
+        let mut trig = TrigTable::emit(body, self.n, false);
         let m = absolute_inertia(body, &self.src, &mut trig, self.n);
         congruence_symmetric(body, &m, "h")
     }
@@ -486,7 +531,7 @@ impl Emitter<'_> {
     /// needs per step, at the cost of one set of `sin_cos` calls.
     pub fn inertia_and_coriolis(&self) -> TokenStream {
         let mut b = Body::new();
-        let mut trig = TrigTable::emit(&mut b, self.n);
+        let mut trig = TrigTable::emit(&mut b, self.n, false);
         let m = absolute_inertia(&mut b, &self.src, &mut trig, self.n);
         let h = congruence_symmetric(&mut b, &m, "h");
         let c = self.coriolis_values(&mut b, &mut trig);
@@ -497,7 +542,7 @@ impl Emitter<'_> {
     /// c(q, q̇).
     pub fn coriolis(&self) -> TokenStream {
         let mut b = Body::new();
-        let mut trig = TrigTable::emit(&mut b, self.n);
+        let mut trig = TrigTable::emit(&mut b, self.n, false);
         let c = self.coriolis_values(&mut b, &mut trig);
         b.finish(array1(&c))
     }
@@ -506,7 +551,7 @@ impl Emitter<'_> {
     pub fn coriolis_matrix(&self) -> TokenStream {
         let mut b = Body::new();
         let n = self.n;
-        let mut trig = TrigTable::emit(&mut b, n);
+        let mut trig = TrigTable::emit(&mut b, n, false);
         let omega = prefix_sums(&mut b, "qd", "w", n);
         let p = absolute_sines(&mut b, &self.src, &mut trig, n);
         let ct: Vec<Vec<Val>> = (0..n)
@@ -536,27 +581,33 @@ impl Emitter<'_> {
         b.finish(array2(&c))
     }
 
-    /// τ^θ = M^θ θ̈ + c^θ, then τ = Tᵀ τ^θ; with `hydro`, + Λ q̈ + Ω q̇ + E q.
+    /// τ^θ = M^θ θ̈ + c^θ + g^θ, then τ = Tᵀ τ^θ + τ_f(q̇) (the exact Coulomb law); with
+    /// `hydro`, + Λ q̈ + Ω q̇ + E q. Without gravity or friction g^θ and τ_f are absent.
     pub fn inverse_dynamics(&self, hydro: bool) -> TokenStream {
         let mut b = Body::new();
         let n = self.n;
-        let mut trig = TrigTable::emit(&mut b, n);
+        let mut trig = TrigTable::emit(&mut b, n, self.src.has_gravity());
         let m = absolute_inertia(&mut b, &self.src, &mut trig, n);
         let omega = prefix_sums(&mut b, "qd", "w", n);
         let p = absolute_sines(&mut b, &self.src, &mut trig, n);
         let sq = squares(&mut b, &omega);
         let ct = absolute_coriolis(&mut b, &p, &sq, n);
+        let gth = self.gravity_theta(&mut b, &trig);
         let alpha = prefix_sums(&mut b, "qdd", "wd", n);
         let mta = matvec(&m, &alpha);
         let tt: Vec<Val> = (0..n)
             .map(|l| {
                 b.bind(
                     &format!("tau_theta{}", l + 1),
-                    sum(vec![mta[l].clone(), ct[l].clone()]),
+                    sum(vec![mta[l].clone(), ct[l].clone(), gth[l].clone()]),
                 )
             })
             .collect();
         let mut tau = suffix_sums(&mut b, &tt, "tau_rigid");
+        let friction = self.joint_friction_values(&mut b, false);
+        for (t, f) in tau.iter_mut().zip(&friction.torque) {
+            *t = sum(vec![t.clone(), f.clone()]);
+        }
         if hydro {
             let lq = matvec(&table(&self.src, Table::Lambda, n, n), &inputs("qdd", n));
             let oq = matvec(&table(&self.src, Table::Omega, n, n), &inputs("qd", n));
@@ -625,11 +676,13 @@ impl Emitter<'_> {
                     product(vec![Val::constant(2.0), sine, f.omega[m].clone()]),
                 );
             }
-            let off: Vec<Val> = (0..n)
+            let mut diagonal: Vec<Val> = (0..n)
                 .filter(|&m| m != l)
                 .map(|m| g[l][m].clone().negate())
                 .collect();
-            g[l][l] = b.bind(&format!("g{}_{}", l + 1, l + 1), sum(off));
+            // Gravity's K^θ is diagonal: ∂g^θ_l/∂θ_l.
+            diagonal.push(self.gravity_stiffness_theta(&f.absolute, l));
+            g[l][l] = b.bind(&format!("g{}_{}", l + 1, l + 1), sum(diagonal));
         }
         // X T plus the EBT table ((X T)_ij = Σ_(k≥j) X_ik, row suffix sums).
         let times_t = |b: &mut Body, x: &[Vec<Val>], extra: Table, name: &str| {
@@ -646,7 +699,24 @@ impl Emitter<'_> {
             xt
         };
         let gt = times_t(&mut b, &g, Table::StiffnessTheta, "gt");
-        let rt = times_t(&mut b, &r, Table::OmegaTheta, "rt");
+        let mut rt = times_t(&mut b, &r, Table::OmegaTheta, "rt");
+        // The friction's slope δ_i = d_i + f_i σ'(q̇_i), σ' = (1 − σ²)/ω_s, enters as
+        // T⁻ᵀ diag(δ): δ_l at (l, l) and −δ_(l+1) at (l, l + 1).
+        let slope: Vec<Val> = (0..n)
+            .map(|i| self.friction_slope(&mut b, &f.friction, i))
+            .collect();
+        for l in 0..n {
+            let mut add = |b: &mut Body, j: usize, v: Val| {
+                if !matches!(v, Val::Zero) {
+                    let with = sum(vec![rt[l][j].clone(), v]);
+                    rt[l][j] = b.bind(&format!("rtf{}_{}", l + 1, j + 1), with);
+                }
+            };
+            add(&mut b, l, slope[l].clone());
+            if l + 1 < n {
+                add(&mut b, l + 1, slope[l + 1].clone().negate());
+            }
+        }
         // −T⁻¹ W: row i is W_(i−1) − W_i.
         let nw: Vec<Vec<Val>> = (0..n)
             .map(|i| {
@@ -698,21 +768,25 @@ impl Emitter<'_> {
     /// M^θ (plus Λ^θ with `hydro`).
     fn forward_solve(&self, b: &mut Body, hydro: bool) -> ForwardSolve {
         let n = self.n;
-        let mut trig = TrigTable::emit(b, n);
+        let mut trig = TrigTable::emit(b, n, self.src.has_gravity());
         let mut m = absolute_inertia(b, &self.src, &mut trig, n);
         let cosines = m.clone();
         let omega = prefix_sums(b, "qd", "w", n);
         let p = absolute_sines(b, &self.src, &mut trig, n);
         let squares = squares(b, &omega);
         let ct = absolute_coriolis(b, &p, &squares, n);
-        // (T⁻ᵀ τ)_l = τ_l − τ_(l+1).
+        let gth = self.gravity_theta(b, &trig);
+        let friction = self.joint_friction_values(b, true);
+        // (T⁻ᵀ τ')_l = τ'_l − τ'_(l+1) of the net torque τ' = τ − τ_f.
+        let net = |l: usize| vec![input("tau", l), friction.torque[l].clone().negate()];
         let mut rhs: Vec<Val> = (0..n)
             .map(|l| {
-                let mut t = vec![input("tau", l)];
+                let mut t = net(l);
                 if l + 1 < n {
-                    t.push(input("tau", l + 1).negate());
+                    t.extend(net(l + 1).into_iter().map(Val::negate));
                 }
                 t.push(ct[l].clone().negate());
+                t.push(gth[l].clone().negate());
                 sum(t)
             })
             .collect();
@@ -761,10 +835,13 @@ impl Emitter<'_> {
             sines: p,
             omega,
             squares,
+            absolute: trig.absolute,
+            friction,
         }
     }
 
-    /// Model F: q̈ = A₂₁ q + A₂₂ q̇ + B₂ τ (the lower block rows of A and B).
+    /// Model F: q̈ = A₂₁ q + A₂₂ q̇ + B₂ (τ − g(0)) (the lower block rows of A and B; g(0) is
+    /// zero without gravity).
     pub fn forward_dynamics_linear(&self) -> TokenStream {
         let n = self.n;
         let a = table(&self.src, Table::A, 2 * n, 2 * n);
@@ -779,11 +856,200 @@ impl Emitter<'_> {
                     .map(|j| product(vec![row[j].clone(), q[j].clone()]))
                     .collect();
                 t.extend((0..n).map(|j| product(vec![row[n + j].clone(), qd[j].clone()])));
-                t.extend((0..n).map(|j| product(vec![bm[n + i][j].clone(), tau[j].clone()])));
+                // B (τ − g(0)): the constant of the first-order model with gravity.
+                t.extend((0..n).map(|j| {
+                    let net = sum(vec![tau[j].clone(), self.src.gravity_at_zero(j).negate()]);
+                    product(vec![bm[n + i][j].clone(), net])
+                }));
                 sum(t)
             })
             .collect();
         array1(&out)
+    }
+
+    /// g^θ_l = α_l sin θ_l + β_l cos θ_l (`gth{l}`): gravity and buoyancy in absolute
+    /// angles (docs/model.md §13), all zero without gravity.
+    fn gravity_theta(&self, body: &mut Body, trig: &TrigTable) -> Vec<Val> {
+        (0..self.n)
+            .map(|l| {
+                if !self.src.has_gravity() {
+                    return Val::Zero;
+                }
+                let ([alpha, beta], (sin, cos)) = (self.src.gravity(l), trig.absolute[l].clone());
+                let v = sum(vec![product(vec![alpha, sin]), product(vec![beta, cos])]);
+                body.bind(&format!("gth{}", l + 1), v)
+            })
+            .collect()
+    }
+
+    /// K^θ_ll = ∂g^θ_l/∂θ_l = α_l cos θ_l − β_l sin θ_l, zero without gravity.
+    fn gravity_stiffness_theta(&self, absolute: &[(Val, Val)], l: usize) -> Val {
+        if !self.src.has_gravity() {
+            return Val::Zero;
+        }
+        let ([alpha, beta], (sin, cos)) = (self.src.gravity(l), absolute[l].clone());
+        sum(vec![
+            product(vec![alpha, cos]),
+            product(vec![beta, sin]).negate(),
+        ])
+    }
+
+    /// τ_f,i = d_i q̇_i + f_i σ(q̇_i) (`tf{i}`), σ the exact sign (`coulomb_sign`, what a
+    /// torque measurement sees) or, with `smooth`, the smooth law of simulation
+    /// (`smooth_sign`, tanh(q̇/ω_s)); zero without friction.
+    fn joint_friction_values(&self, body: &mut Body, smooth: bool) -> Friction {
+        let function = if smooth {
+            quote!(smooth_sign)
+        } else {
+            quote!(coulomb_sign)
+        };
+        let mut out = Friction {
+            torque: Vec::new(),
+            sign: Vec::new(),
+        };
+        for i in 0..self.n {
+            let f = self.src.friction(i);
+            let sign = if matches!(f, Val::Zero) {
+                Val::Zero
+            } else {
+                let qd = lit(i);
+                body.bind(
+                    &format!("sgn{}", i + 1),
+                    Val::var(quote!(#function(qd[#qd]))),
+                )
+            };
+            let v = sum(vec![
+                product(vec![self.src.damping(i), input("qd", i)]),
+                product(vec![f, sign.clone()]),
+            ]);
+            out.torque.push(if matches!(v, Val::Zero) {
+                v
+            } else {
+                body.bind(&format!("tf{}", i + 1), v)
+            });
+            out.sign.push(sign);
+        }
+        out
+    }
+
+    /// δ_i = ∂τ_f,i/∂q̇_i of the smooth law, d_i + f_i (1 − σ_i²)/ω_s (`dtf{i}`).
+    fn friction_slope(&self, body: &mut Body, friction: &Friction, i: usize) -> Val {
+        let f = self.src.friction(i);
+        let coulomb = if matches!(f, Val::Zero) {
+            Val::Zero
+        } else {
+            let sigma = friction.sign[i].clone();
+            let one_minus = sum(vec![
+                Val::constant(1.0),
+                product(vec![sigma.clone(), sigma]).negate(),
+            ]);
+            let scale =
+                f.constant_value().unwrap_or(0.0) / dynamics::loads::FRICTION_SMOOTHING_RATE;
+            product(vec![Val::constant(scale), one_minus])
+        };
+        let v = sum(vec![self.src.damping(i), coulomb]);
+        if matches!(v, Val::Zero) || v.constant_value().is_some() {
+            v
+        } else {
+            body.bind(&format!("dtf{}", i + 1), v)
+        }
+    }
+
+    /// g(q) = Tᵀ g^θ, N·m: the torque that holds the chain still against gravity and
+    /// buoyancy.
+    pub fn gravity(&self) -> TokenStream {
+        let mut b = Body::new();
+        let trig = TrigTable::emit(&mut b, self.n, self.src.has_gravity());
+        let gth = self.gravity_theta(&mut b, &trig);
+        let g = suffix_sums(&mut b, &gth, "grav");
+        b.finish(array1(&g))
+    }
+
+    /// ∂g/∂q = Tᵀ K^θ T, N·m/rad: entry (i, j) is Σ_(l ≥ max(i, j)) K^θ_ll.
+    pub fn gravity_stiffness(&self) -> TokenStream {
+        let mut b = Body::new();
+        let n = self.n;
+        let trig = TrigTable::emit(&mut b, n, self.src.has_gravity());
+        let k: Vec<Val> = (0..n)
+            .map(|l| {
+                let v = self.gravity_stiffness_theta(&trig.absolute, l);
+                b.bind(&format!("kth{}", l + 1), v)
+            })
+            .collect();
+        let s = suffix_sums(&mut b, &k, "kg");
+        let m: Vec<Vec<Val>> = (0..n)
+            .map(|i| (0..n).map(|j| s[i.max(j)].clone()).collect())
+            .collect();
+        b.finish(array2(&m))
+    }
+
+    /// τ_f(q̇) with the exact Coulomb law, N·m: what inverse dynamics adds.
+    pub fn joint_friction(&self) -> TokenStream {
+        let mut b = Body::new();
+        let f = self.joint_friction_values(&mut b, false);
+        b.finish(array1(&f.torque))
+    }
+
+    /// The joints' viscous damping coefficients d_i, N·m·s/rad, as an array expression.
+    pub fn joint_damping(&self) -> TokenStream {
+        let d: Vec<Val> = (0..self.n).map(|i| self.src.damping(i)).collect();
+        array1(&d)
+    }
+
+    /// What the loads add to the inverse dynamics' derivatives, into `body`: ∂g/∂q =
+    /// Tᵀ K^θ T (entry (i, j) the suffix sum of K^θ from max(i, j)) and diag(d) on
+    /// ∂τ/∂q̇ (the exact Coulomb law has no slope away from q̇_i = 0 and is taken as
+    /// having none there). The joint angles' sines and cosines come from one `sin_cos`
+    /// call of their own (`ls{l}`, `lc{l}`) and the absolute angles' by angle addition
+    /// (`sth{l}`, `cth{l}`), so that they can follow any body without a clash of names.
+    pub(crate) fn inverse_load_derivatives(&self, body: &mut Body) -> (Vec<Vec<Val>>, Vec<Val>) {
+        let n = self.n;
+        let stiffness = if self.src.has_gravity() {
+            let pairs: Vec<(Ident, Ident)> = (0..n)
+                .map(|l| (format_ident!("ls{}", l + 1), format_ident!("lc{}", l + 1)))
+                .collect();
+            let args: Vec<TokenStream> = (0..n)
+                .map(|l| {
+                    let l = lit(l);
+                    quote!(q[#l])
+                })
+                .collect();
+            body.bind_pairs(&pairs, quote!(sin_cos([#(#args),*])));
+            let mut absolute: Vec<(Val, Val)> = Vec::with_capacity(n);
+            for (l, (s, c)) in pairs.iter().enumerate() {
+                let (s, c) = (
+                    Val::var_at(quote!(#s), SIN_COS),
+                    Val::var_at(quote!(#c), SIN_COS),
+                );
+                absolute.push(if l == 0 {
+                    (s, c)
+                } else {
+                    let (sp, cp) = absolute[l - 1].clone();
+                    let sv = sum(vec![
+                        product(vec![sp.clone(), c.clone()]),
+                        product(vec![cp.clone(), s.clone()]),
+                    ]);
+                    let cv = sum(vec![product(vec![cp, c]), product(vec![sp, s]).negate()]);
+                    (
+                        body.bind(&format!("sth{}", l + 1), sv),
+                        body.bind(&format!("cth{}", l + 1), cv),
+                    )
+                });
+            }
+            let k: Vec<Val> = (0..n)
+                .map(|l| {
+                    let v = self.gravity_stiffness_theta(&absolute, l);
+                    body.bind(&format!("kth{}", l + 1), v)
+                })
+                .collect();
+            let s = suffix_sums(body, &k, "kg");
+            (0..n)
+                .map(|i| (0..n).map(|j| s[i.max(j)].clone()).collect())
+                .collect()
+        } else {
+            vec![vec![Val::Zero; n]; n]
+        };
+        (stiffness, (0..n).map(|i| self.src.damping(i)).collect())
     }
 
     /// A constant matrix as an array expression.

@@ -67,6 +67,28 @@ fn the_vcuuv_in_c_is_the_rust_bit_for_bit() {
     assert_identical(&case, None, 40, 1);
 }
 
+/// A module with loads folded in (docs/generator.md §18): the underwater arm's gravity,
+/// buoyancy, damping and Coulomb friction, whose sign helpers (the exact sign and the
+/// smooth law's tanh) the C defines operation for operation as the Rust.
+#[test]
+fn a_module_with_loads_in_c_is_the_rust_bit_for_bit() {
+    let Some(cc) = compiler() else { return };
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/underwater_arm/underwater_arm.toml");
+    let v = geometry::Vehicle::from_path(&path).unwrap();
+    let req = Request::new("arm", 3, ParamMode::Baked(Parameters::from_vehicle(&v)))
+        .with_origin("the test case `arm`")
+        .with_general([GeneralFunction::Derivatives])
+        .with_loads(codegen::Loads::from_vehicle(&v));
+    let case = Case::new("arm", req, &cc, &[]);
+    // 12 templates, the 2 inverse- and 2 forward-dynamics derivatives, and `gravity`,
+    // `gravity_stiffness`, `joint_friction`.
+    assert_eq!(case.c.functions.len(), 19);
+    assert!(case.c.source.contains("smooth_sign(qd[0])"));
+    assert!(case.c.source.contains("coulomb_sign(qd[0])"));
+    assert_identical(&case, None, 40, 3);
+}
+
 #[test]
 fn run_time_modules_in_c_are_the_rust_bit_for_bit() {
     let Some(cc) = compiler() else { return };

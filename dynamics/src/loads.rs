@@ -31,9 +31,13 @@
 
 use crate::{Link, LinkTerms};
 
-/// The smoothing rate ω_s of the simulated Coulomb friction f tanh(q̇ / ω_s), rad/s: at
-/// |q̇| = 3 ω_s the smooth law is within 1 % of f sign(q̇), and its slope at q̇ = 0 is f / ω_s.
-pub const FRICTION_SMOOTHING_RATE: f64 = 0.01;
+include!("smooth_sign_impl.rs");
+
+/// The source of `smooth_sign_impl.rs` (the smooth Coulomb law [`smooth_sign`] with its
+/// `tanh`, and [`FRICTION_SMOOTHING_RATE`]), which the code generator copies into a module
+/// whose joints have Coulomb friction, so that generated code and this crate share one
+/// implementation.
+pub const SMOOTH_SIGN_SOURCE: &str = include_str!("smooth_sign_impl.rs");
 
 /// Net weight per unit g, first moment along and first moment across the link, of link k
 /// (W_k, S_k, B_k; kg, kg·m, kg·m) with water density `rho` (kg/m³).
@@ -44,6 +48,47 @@ fn moments(link: &Link, terms: &LinkTerms, rho: f64) -> (f64, f64, f64) {
         link.mass * link.centroid - buoy * terms.buoyancy_centroid[0],
         link.mass * link.lateral_centroid - buoy * terms.buoyancy_centroid[1],
     )
+}
+
+/// (α_j, β_j) of ∂V/∂θ_j = α_j sin θ_j + β_j cos θ_j for link j with first moments
+/// `along` = l_j Σ_(k>j) W_k + S_j and `across` = B_j (kg·m) under `gravity` (m/s²):
+/// −gᵀ(along e⊥ − across e) expanded, α = along g_x + across g_y, β = across g_x − along g_y.
+fn coefficient(along: f64, across: f64, gravity: [f64; 2]) -> [f64; 2] {
+    [
+        along * gravity[0] + across * gravity[1],
+        across * gravity[0] - along * gravity[1],
+    ]
+}
+
+/// The gravity and buoyancy coefficients of every link into `out` (N), N·m: (α_j, β_j) with
+/// ∂V/∂θ_j = α_j sin θ_j + β_j cos θ_j in the absolute angles, so that
+/// g(q) = Tᵀ (α_j sin θ_j + β_j cos θ_j)_j and K^θ_jj = α_j cos θ_j − β_j sin θ_j. They depend
+/// on the parameters only: the constants a generated module folds (docs/model.md §13).
+///
+/// # Panics
+///
+/// If `terms` is neither empty nor one per link, or `out` is not one pair per link.
+#[track_caller]
+pub fn gravity_coefficients(
+    links: &[Link],
+    terms: &[LinkTerms],
+    gravity: [f64; 2],
+    rho: f64,
+    out: &mut [[f64; 2]],
+) {
+    check(links, terms, out.len(), out.len());
+    assert!(
+        out.len() == links.len(),
+        "expected {} pairs, got {}",
+        links.len(),
+        out.len()
+    );
+    let mut distal_weight = 0.0;
+    for j in (0..links.len()).rev() {
+        let (w, s, b) = moments(&links[j], &terms_of(terms, j), rho);
+        out[j] = coefficient(links[j].length * distal_weight + s, b, gravity);
+        distal_weight += w;
+    }
 }
 
 /// The terms of link `k`, zero when `terms` is empty.
@@ -95,10 +140,8 @@ pub fn gravity(
     for j in (0..n).rev() {
         let (w, s, b) = moments(&links[j], &terms_of(terms, j), rho);
         let (sin, cos) = sin_cos(g[j]);
-        let along = links[j].length * distal_weight + s;
-        // e⊥ = (−sin, cos), e = (cos, sin).
-        let dv = -(gravity[0] * (-along * sin - b * cos) + gravity[1] * (along * cos - b * sin));
-        suffix += dv;
+        let [alpha, beta] = coefficient(links[j].length * distal_weight + s, b, gravity);
+        suffix += alpha * sin + beta * cos;
         g[j] = suffix;
         distal_weight += w;
     }
@@ -135,8 +178,8 @@ pub fn gravity_stiffness(
         let (w, s, b) = moments(&links[j], &terms_of(terms, j), rho);
         let (sin, cos) = sin_cos(theta_end);
         theta_end -= q[j];
-        let along = links[j].length * distal_weight + s;
-        kd += gravity[0] * (along * cos - b * sin) + gravity[1] * (along * sin + b * cos);
+        let [alpha, beta] = coefficient(links[j].length * distal_weight + s, b, gravity);
+        kd += alpha * cos - beta * sin;
         for i in 0..=j {
             k[i * n + j] = kd;
             k[j * n + i] = kd;
@@ -172,7 +215,7 @@ pub fn friction(terms: &[LinkTerms], qd: &[f64], f: &mut [f64]) {
 /// As [`friction`].
 #[track_caller]
 pub fn friction_smooth(terms: &[LinkTerms], qd: &[f64], f: &mut [f64]) {
-    friction_with(terms, qd, f, |v| tanh(v / FRICTION_SMOOTHING_RATE));
+    friction_with(terms, qd, f, smooth_sign);
 }
 
 #[track_caller]
@@ -221,42 +264,6 @@ fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
-/// x rounded to the nearest integer (ties away from zero), for |x| < 2⁵².
-fn round(x: f64) -> f64 {
-    let t = (x.abs() + 0.5) as i64 as f64;
-    if x < 0.0 { -t } else { t }
-}
-
-/// tanh x without `std`: ±1 beyond |x| = 20 (where 1 − tanh < 1e-17), else
-/// (1 − e^(−2|x|)) / (1 + e^(−2|x|)) with e^(−2|x|) from [`exp_neg`].
-fn tanh(x: f64) -> f64 {
-    let a = x.abs();
-    let t = if a > 20.0 {
-        1.0
-    } else {
-        let e = exp_neg(2.0 * a);
-        (1.0 - e) / (1.0 + e)
-    };
-    if x < 0.0 { -t } else { t }
-}
-
-/// e^(−y) for 0 ≤ y ≤ 40: y split as k ln 2 + r with |r| ≤ ln 2 / 2, e^(−r) by its Taylor
-/// series to degree 20 and the power of two by repeated halving.
-fn exp_neg(y: f64) -> f64 {
-    const LN2: f64 = core::f64::consts::LN_2;
-    let k = round(y / LN2);
-    let r = y - k * LN2;
-    let mut e = 1.0;
-    for m in (1..=20).rev() {
-        e = 1.0 - e * r / f64::from(m);
-    }
-    let mut p = 1.0;
-    for _ in 0..(k as i64).max(0) {
-        p *= 0.5;
-    }
-    e * p
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -302,6 +309,28 @@ mod tests {
         };
         gravity(&[link], &[terms], [0.0, -g0], 1000.0, &[q], &mut g);
         assert!(g[0].abs() < 1e-13);
+    }
+
+    #[test]
+    fn two_links_have_the_hand_derived_coefficients() {
+        // Two links under gravity (0, −g0), no water: V = g0 [m1 a1 sin θ1 +
+        // m2 (l1 sin θ1 + a2 sin θ2)], so ∂V/∂θ1 = g0 (m1 a1 + m2 l1) cos θ1 and
+        // ∂V/∂θ2 = g0 m2 a2 cos θ2: α = 0 and β_1 = g0 (m1 a1 + m2 l1), β_2 = g0 m2 a2.
+        let links = [Link::new(2.0, 0.1, 1.5, 0.4), Link::new(3.0, 0.2, 1.0, 0.7)];
+        let g0 = 9.81;
+        let mut c = [[0.0; 2]; 2];
+        gravity_coefficients(&links, &[], [0.0, -g0], 0.0, &mut c);
+        assert_eq!(c[0][0], 0.0);
+        assert_eq!(c[1][0], 0.0);
+        assert!((c[0][1] - g0 * (2.0 * 0.4 + 3.0 * 1.5)).abs() < 1e-12);
+        assert!((c[1][1] - g0 * 3.0 * 0.7).abs() < 1e-12);
+        // And g(q) is their suffix sum at the absolute angles.
+        let q = [0.3, -1.1];
+        let mut g = [0.0; 2];
+        gravity(&links, &[], [0.0, -g0], 0.0, &q, &mut g);
+        let (t1, t2) = (q[0], q[0] + q[1]);
+        let g2 = c[1][1] * t2.cos();
+        assert!((g[1] - g2).abs() < 1e-12 && (g[0] - g2 - c[0][1] * t1.cos()).abs() < 1e-12);
     }
 
     #[test]

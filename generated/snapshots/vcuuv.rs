@@ -14,6 +14,7 @@ pub mod vcuuv {
     /// Inertia tensor H(q) (eq. 2.14), kg·m²; `q` are the relative joint angles, rad.
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn inertia(q: &[f64; 4]) -> Matrix {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = mul_sub(c2, c3, s2 * s3);
@@ -53,6 +54,7 @@ pub mod vcuuv {
     /// Coriolis and centrifugal torques c(q, q̇) = Σ h_ijk q̇_j q̇_k (eqs 2.15–2.16), N·m; `qd` in rad/s.
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn coriolis(q: &[f64; 4], qd: &[f64; 4]) -> [f64; 4] {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = mul_sub(c2, c3, s2 * s3);
@@ -85,6 +87,7 @@ pub mod vcuuv {
     /// H(q) and c(q, q̇) together, sharing one set of sin/cos evaluations (kg·m², N·m): the per-step need of a controller or simulator.
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn inertia_and_coriolis(q: &[f64; 4], qd: &[f64; 4]) -> (Matrix, [f64; 4]) {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = mul_sub(c2, c3, s2 * s3);
@@ -148,6 +151,7 @@ pub mod vcuuv {
     /// Coriolis matrix C(q, q̇) with C q̇ = c and Ḣ − 2C skew-symmetric (Christoffel symbols), kg·m²/s.
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn coriolis_matrix(q: &[f64; 4], qd: &[f64; 4]) -> Matrix {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = mul_sub(c2, c3, s2 * s3);
@@ -205,6 +209,7 @@ pub mod vcuuv {
     /// Discrete Lighthill EBT matrices (Λ, Ω, E) of τ_hd = Λ q̈ + Ω q̇ + E q (eq. 3.10): kg·m², kg·m²/s, N·m/rad.
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn hydro() -> (Matrix, Matrix, Matrix) {
         (
             [
@@ -290,6 +295,7 @@ pub mod vcuuv {
     /// Mass matrix of the linear model F, M = Λ + H(0), kg·m².
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn mass_linear() -> Matrix {
         [
             [
@@ -321,6 +327,7 @@ pub mod vcuuv {
     /// State space of model F (eqs 3.13–3.14): x = [q; q̇], ẋ = A x + B τ, with A = [[0, I], [−M⁻¹E, −M⁻¹Ω]], B = [0; M⁻¹] (SI).
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn state_space() -> (StateMatrix, InputMatrix) {
         (
             [
@@ -404,6 +411,7 @@ pub mod vcuuv {
     /// Inverse dynamics of the free-flood chain (block A): τ = H q̈ + c, N·m; `qdd` in rad/s².
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn inverse_dynamics(q: &[f64; 4], qd: &[f64; 4], qdd: &[f64; 4]) -> [f64; 4] {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = mul_sub(c2, c3, s2 * s3);
@@ -466,6 +474,7 @@ pub mod vcuuv {
     /// Inverse dynamics with discrete EBT (blocks A + D): τ = H q̈ + c + Λ q̈ + Ω q̇ + E q, N·m.
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn inverse_dynamics_hydro(
         q: &[f64; 4],
         qd: &[f64; 4],
@@ -561,6 +570,7 @@ pub mod vcuuv {
     /// Forward dynamics of the free-flood chain: q̈ = H⁻¹ (τ − c), rad/s², solved in absolute angles (M^θ θ̈ = T⁻ᵀ τ − c^θ, q̈ = T⁻¹ θ̈) by an unrolled LDLᵀ factorization (M^θ is positive definite for positive masses and inertias).
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn forward_dynamics(q: &[f64; 4], qd: &[f64; 4], tau: &[f64; 4]) -> [f64; 4] {
         let [[s2, c2], [s3, c3], [s4, c4]] = sin_cos([q[1], q[2], q[3]]);
         let c2_3 = mul_sub(c2, c3, s2 * s3);
@@ -635,6 +645,7 @@ pub mod vcuuv {
     /// Forward dynamics of the nonlinear plant (full Lagrange dynamics plus discrete EBT): q̈ = (H + Λ)⁻¹ (τ − c − Ω q̇ − E q), rad/s², solved in absolute angles by unrolled LDLᵀ.
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn forward_dynamics_hydro(
         q: &[f64; 4],
         qd: &[f64; 4],
@@ -736,6 +747,7 @@ pub mod vcuuv {
     /// Forward dynamics of the linear model F: q̈ = −M⁻¹(E q + Ω q̇) + M⁻¹ τ, rad/s² (the lower rows of A and B).
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn forward_dynamics_linear(
         q: &[f64; 4],
         qd: &[f64; 4],
@@ -1357,6 +1369,7 @@ pub mod vcuuv {
     /// The rigid forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): (q̈ = H⁻¹(τ − c) in rad/s², ∂q̈/∂q = −H⁻¹ ∂τ/∂q in 1/s², ∂q̈/∂q̇ = −H⁻¹ ∂τ/∂q̇ in 1/s, ∂q̈/∂τ = H⁻¹ in 1/(kg·m²)), each matrix N × N with `m[i][j]` = ∂q̈_i/∂x_j. q̈ is bit for bit `forward_dynamics`; the derivatives come from its factorization and its sines and cosines in absolute angles (docs/generator.md §8).
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn forward_dynamics_derivatives(
         q: &[f64; 4],
         qd: &[f64; 4],
@@ -1696,6 +1709,7 @@ pub mod vcuuv {
     /// Model D's forward dynamics and its derivatives at (q, q̇, τ) (docs/model.md §15): (q̈ = (H + Λ)⁻¹(τ − c − Ω q̇ − E q), ∂q̈/∂q = −(H + Λ)⁻¹ ∂τ_D/∂q, ∂q̈/∂q̇ = −(H + Λ)⁻¹ ∂τ_D/∂q̇, ∂q̈/∂τ = (H + Λ)⁻¹), SI as `forward_dynamics_derivatives`. q̈ is bit for bit `forward_dynamics_hydro`; the derivatives come from its factorization and its sines and cosines in absolute angles (docs/generator.md §8).
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn forward_dynamics_hydro_derivatives(
         q: &[f64; 4],
         qd: &[f64; 4],
@@ -2106,6 +2120,7 @@ pub mod vcuuv {
     /// H(q) and c(q, q̇) of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and so is every output (`h[i][j][k]` = H_ij of state k). Lane k is bit for bit what `inertia_and_coriolis` gives for state k (the same operations in the same order, eight lanes wide: AVX-512, AVX or plain arrays per target).
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn inertia_and_coriolis_x8(
         q: &[[f64; 8]; 4],
         qd: &[[f64; 8]; 4],
@@ -2176,6 +2191,7 @@ pub mod vcuuv {
     /// Forward dynamics q̈ = H⁻¹ (τ − c) of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and so is every output (`h[i][j][k]` = H_ij of state k). Lane k is bit for bit what `forward_dynamics` gives for state k (the same operations in the same order, eight lanes wide: AVX-512, AVX or plain arrays per target).
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn forward_dynamics_x8(
         q: &[[f64; 8]; 4],
         qd: &[[f64; 8]; 4],
@@ -2267,6 +2283,7 @@ pub mod vcuuv {
     /// Forward dynamics with discrete EBT, q̈ = (H + Λ)⁻¹ (τ − c − Ω q̇ − E q), of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, and so is every output (`h[i][j][k]` = H_ij of state k). Lane k is bit for bit what `forward_dynamics_hydro` gives for state k (the same operations in the same order, eight lanes wide: AVX-512, AVX or plain arrays per target).
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn forward_dynamics_hydro_x8(
         q: &[[f64; 8]; 4],
         qd: &[[f64; 8]; 4],
@@ -2445,6 +2462,7 @@ pub mod vcuuv {
     /// `inverse_dynamics_derivatives` of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, `v[i][k]` entry i and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for bit what `inverse_dynamics_derivatives` gives for state k (the same operations in the same order).
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn inverse_dynamics_derivatives_x8(
         q: &[[f64; 8]; 4],
         qd: &[[f64; 8]; 4],
@@ -2859,6 +2877,7 @@ pub mod vcuuv {
     /// `inverse_dynamics_hydro_derivatives` of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, `v[i][k]` entry i and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for bit what `inverse_dynamics_hydro_derivatives` gives for state k (the same operations in the same order).
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn inverse_dynamics_hydro_derivatives_x8(
         q: &[[f64; 8]; 4],
         qd: &[[f64; 8]; 4],
@@ -3312,6 +3331,7 @@ pub mod vcuuv {
     /// `forward_dynamics_derivatives` of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, `v[i][k]` entry i and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for bit what `forward_dynamics_derivatives` gives for state k (the same operations in the same order).
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn forward_dynamics_derivatives_x8(
         q: &[[f64; 8]; 4],
         qd: &[[f64; 8]; 4],
@@ -3706,6 +3726,7 @@ pub mod vcuuv {
     /// `forward_dynamics_hydro_derivatives` of eight states at once, in structure-of-arrays layout: `q[i][k]` is joint i of state k, `v[i][k]` entry i and `m[i][j][k]` entry (i, j) of state k. Lane k is bit for bit what `forward_dynamics_hydro_derivatives` gives for state k (the same operations in the same order).
     #[inline]
     #[must_use]
+    #[allow(clippy::possible_missing_comma)]
     pub fn forward_dynamics_hydro_derivatives_x8(
         q: &[[f64; 8]; 4],
         qd: &[[f64; 8]; 4],

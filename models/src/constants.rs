@@ -1,7 +1,7 @@
 //! The parameter-only tables of one chain, evaluated.
 
-use crate::{Derivation, ModelError, Parameters};
-use dynamics::ParamsError;
+use crate::{Derivation, Loads, ModelError, Parameters};
+use dynamics::{ParamsError, loads};
 use nalgebra::DMatrix;
 use symbolic::{Matrix, Series};
 
@@ -35,6 +35,75 @@ pub struct Constants {
     pub a: DMatrix<f64>,
     /// B (2N × N) of model F.
     pub b: DMatrix<f64>,
+    /// Gravity, buoyancy and joint friction ([`Constants::with_loads`]); all zero for a
+    /// chain without (the VCUUV swims horizontally).
+    pub loads: LoadConstants,
+}
+
+/// The parameter-only constants of a chain's gravity, buoyancy and joint friction
+/// (docs/model.md §13), one entry per link and its proximal joint, SI.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LoadConstants {
+    /// (α_l, β_l) of the gravity torque in absolute angles,
+    /// ∂V/∂θ_l = α_l sin θ_l + β_l cos θ_l, N·m ([`loads::gravity_coefficients`]).
+    pub gravity: Vec<[f64; 2]>,
+    /// g(0), N·m: the constant of the first-order model, M q̈ + Ω q̇ + E q + g(0) = τ.
+    pub gravity_at_zero: Vec<f64>,
+    /// Viscous joint damping d_i, N·m·s/rad.
+    pub damping: Vec<f64>,
+    /// Coulomb joint friction f_i, N·m.
+    pub friction: Vec<f64>,
+}
+
+impl LoadConstants {
+    /// Whether any link has gravity or buoyancy.
+    #[must_use]
+    pub fn has_gravity(&self) -> bool {
+        self.gravity.iter().flatten().any(|&x| x != 0.0)
+    }
+
+    /// Whether any joint has viscous damping.
+    #[must_use]
+    pub fn has_damping(&self) -> bool {
+        self.damping.iter().any(|&x| x != 0.0)
+    }
+
+    /// Whether any joint has Coulomb friction.
+    #[must_use]
+    pub fn has_friction(&self) -> bool {
+        self.friction.iter().any(|&x| x != 0.0)
+    }
+}
+
+/// A = [[0, I], [−M⁻¹E, −M⁻¹Ω]] and B = [0; M⁻¹] of `mass`, `stiffness` and `omega`, or why
+/// not (M not positive definite, a non-finite entry).
+fn state_space(
+    mass: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+    omega: &DMatrix<f64>,
+) -> Result<(DMatrix<f64>, DMatrix<f64>), ModelError> {
+    let n = mass.nrows();
+    let chol = mass
+        .clone()
+        .cholesky()
+        .ok_or(ParamsError::MassNotPositiveDefinite)?;
+    let minv = chol.inverse();
+    let mut a = DMatrix::zeros(2 * n, 2 * n);
+    let mut bm = DMatrix::zeros(2 * n, n);
+    let me = chol.solve(stiffness);
+    let mo = chol.solve(omega);
+    for i in 0..n {
+        a[(i, n + i)] = 1.0;
+        for j in 0..n {
+            a[(n + i, j)] = -me[(i, j)];
+            a[(n + i, n + j)] = -mo[(i, j)];
+            bm[(n + i, j)] = minv[(i, j)];
+        }
+    }
+    if a.iter().chain(bm.iter()).any(|x| !x.is_finite()) {
+        return Err(ModelError::NonFinite("A, B"));
+    }
+    Ok((a, bm))
 }
 
 /// H(0) = Tᵀ M^θ(0) T with M^θ(0) = μ + diag(Ic): H_ij = Σ_(l≥i) Σ_(l'≥j) M^θ_ll'(0).
@@ -120,26 +189,7 @@ impl Constants {
         let omega_theta = mat(&d.hydro_theta.omega, "Ω^θ")?;
         let stiffness_theta = mat(&d.hydro_theta.stiffness, "E^θ")?;
         let mass_linear = &lambda + inertia_at_zero(&mu, &diagonal);
-        let chol = mass_linear
-            .clone()
-            .cholesky()
-            .ok_or(ParamsError::MassNotPositiveDefinite)?;
-        let minv = chol.inverse();
-        let mut a = DMatrix::zeros(2 * n, 2 * n);
-        let mut bm = DMatrix::zeros(2 * n, n);
-        let me = chol.solve(&stiffness);
-        let mo = chol.solve(&omega);
-        for i in 0..n {
-            a[(i, n + i)] = 1.0;
-            for j in 0..n {
-                a[(n + i, j)] = -me[(i, j)];
-                a[(n + i, n + j)] = -mo[(i, j)];
-                bm[(n + i, j)] = minv[(i, j)];
-            }
-        }
-        if a.iter().chain(bm.iter()).any(|x| !x.is_finite()) {
-            return Err(ModelError::NonFinite("A, B"));
-        }
+        let (a, bm) = state_space(&mass_linear, &stiffness, &omega)?;
         Ok(Constants {
             mu,
             diagonal,
@@ -153,6 +203,85 @@ impl Constants {
             mass_linear,
             a,
             b: bm,
+            loads: LoadConstants::default(),
         })
+    }
+
+    /// These constants with `loads` added: the gravity coefficients, g(0), the damping and
+    /// friction, and model F's M, A and B rebuilt as M' = M + diag(armature),
+    /// E' = E + ∂g/∂q(0) and Ω' = Ω + diag(d) (docs/model.md §13; the Coulomb law has no
+    /// first-order term about q̇ = 0 that model F could carry).
+    ///
+    /// # Errors
+    ///
+    /// [`ModelError::Params`] if `loads` has another link count
+    /// ([`ParamsError::Shape`]) or M' is not positive definite, [`ModelError::NonFinite`]
+    /// for a non-finite load constant.
+    pub fn with_loads(mut self, loads: &Loads) -> Result<Constants, ModelError> {
+        let n = self.diagonal.len();
+        if loads.links.len() != n || !(loads.terms.is_empty() || loads.terms.len() == n) {
+            return Err(ParamsError::Shape {
+                links: n,
+                moments: loads.links.len(),
+            }
+            .into());
+        }
+        let term = |i: usize| loads.terms.get(i).copied().unwrap_or_default();
+        let mut gravity = vec![[0.0; 2]; n];
+        loads::gravity_coefficients(
+            &loads.links,
+            &loads.terms,
+            loads.gravity,
+            loads.rho,
+            &mut gravity,
+        );
+        let zero = vec![0.0; n];
+        let mut g0 = vec![0.0; n];
+        loads::gravity(
+            &loads.links,
+            &loads.terms,
+            loads.gravity,
+            loads.rho,
+            &zero,
+            &mut g0,
+        );
+        let mut k = vec![0.0; n * n];
+        loads::gravity_stiffness(
+            &loads.links,
+            &loads.terms,
+            loads.gravity,
+            loads.rho,
+            &zero,
+            &mut k,
+        );
+        let constants = LoadConstants {
+            gravity,
+            gravity_at_zero: g0,
+            damping: (0..n).map(|i| term(i).damping).collect(),
+            friction: (0..n).map(|i| term(i).friction).collect(),
+        };
+        let finite = constants
+            .gravity
+            .iter()
+            .flatten()
+            .chain(&constants.gravity_at_zero);
+        if finite
+            .chain(&constants.damping)
+            .chain(&constants.friction)
+            .chain(&k)
+            .any(|x| !x.is_finite())
+        {
+            return Err(ModelError::NonFinite("gravity, buoyancy or joint friction"));
+        }
+        for i in 0..n {
+            self.mass_linear[(i, i)] += term(i).armature;
+        }
+        let stiffness = DMatrix::from_fn(n, n, |i, j| self.stiffness[(i, j)] + k[i * n + j]);
+        let omega = DMatrix::from_fn(n, n, |i, j| {
+            self.omega[(i, j)] + if i == j { constants.damping[i] } else { 0.0 }
+        });
+        (self.a, self.b) = state_space(&self.mass_linear, &stiffness, &omega)?;
+        self.loads = constants;
+        Ok(self)
     }
 }

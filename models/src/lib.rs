@@ -40,7 +40,7 @@ pub mod sin_cos;
 
 pub use any_chain::AnyChain;
 pub use bindings::Bindings;
-pub use constants::{Constants, inertia_at_zero};
+pub use constants::{Constants, LoadConstants, inertia_at_zero};
 pub use derivation::{Derivation, HydroTheta};
 pub use loaded::{Loaded, Loads};
 pub use parameters::Parameters;

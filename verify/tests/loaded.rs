@@ -198,8 +198,15 @@ fn worst(model: &dyn Dynamics, c: &Case, rng: &mut Lcg) -> f64 {
     let mut acc = vec![0.0; n];
     model.forward_dynamics(&q, &qd, &tau, &mut acc);
     worst = worst.max(diff(&c.tau(&q, &qd, &acc), &tau));
-    model.forward_dynamics_hydro(&q, &qd, &tau, &mut acc);
-    worst = worst.max(diff(&c.tau(&q, &qd, &acc), &tau));
+    // The plant with EBT is the same chain when the water adds nothing (the random chains'
+    // added-mass moments are zero); a geometry's own water is checked against the loaded
+    // loop model instead.
+    let (mut l, mut o, mut e) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+    model.hydro(&mut l, &mut o, &mut e);
+    if l.iter().chain(&o).chain(&e).all(|x| *x == 0.0) {
+        model.forward_dynamics_hydro(&q, &qd, &tau, &mut acc);
+        worst = worst.max(diff(&c.tau(&q, &qd, &acc), &tau));
+    }
     worst / s
 }
 
@@ -304,4 +311,352 @@ fn each_dropped_term_is_detected() {
     // And the full model passes the same state.
     let model = Loaded::new(AnyChain::new(&c.params()).unwrap(), c.loads()).unwrap();
     assert!(worst(&model, &c, &mut Lcg(30)) < tolerance(n));
+}
+
+// The emitted modules with their loads folded in (docs/generator.md §18), from geometry
+// files: gravity along the hanging chain with damping (the double pendulum), gravity
+// across it with buoyancy, damping and Coulomb friction (the underwater arm), and a
+// pitched base with buoyancy off the links' lines (the pitched arm).
+planar_chain::planar_chain! {
+    name = double_pendulum, geometry = "../examples/double_pendulum/double_pendulum.toml",
+    params = baked, general = [derivatives]
+}
+planar_chain::planar_chain! {
+    name = underwater_arm, geometry = "../examples/underwater_arm/underwater_arm.toml",
+    params = baked, general = [derivatives]
+}
+planar_chain::planar_chain! {
+    name = pitched_arm, geometry = "tests/geometry/pitched_arm.toml",
+    params = baked, general = [derivatives]
+}
+
+/// The emitted modules beside the geometry each was baked from.
+fn emitted() -> [(&'static str, &'static dyn Dynamics, geometry::Vehicle); 3] {
+    let load = |path: &str| geometry::Vehicle::from_path(std::path::Path::new(path)).unwrap();
+    [
+        (
+            "double pendulum",
+            &double_pendulum::Model,
+            load("../examples/double_pendulum/double_pendulum.toml"),
+        ),
+        (
+            "underwater arm",
+            &underwater_arm::Model,
+            load("../examples/underwater_arm/underwater_arm.toml"),
+        ),
+        (
+            "pitched arm",
+            &pitched_arm::Model,
+            load("tests/geometry/pitched_arm.toml"),
+        ),
+    ]
+}
+
+/// The reference's chain for `v`: its links, terms, gravity and water.
+fn case_of(v: &geometry::Vehicle) -> Case {
+    let reference = v
+        .links
+        .iter()
+        .zip(&v.environment.links)
+        .map(|(l, t)| LoadedLink {
+            mass: l.mass,
+            inertia: l.inertia,
+            length: l.length,
+            centroid: [l.centroid, l.lateral_centroid],
+            damping: t.damping,
+            friction: t.friction,
+            armature: t.armature,
+            volume: t.displaced_volume,
+            buoyancy: t.buoyancy_centroid,
+        })
+        .collect();
+    Case {
+        reference,
+        gravity: v.environment.gravity,
+        rho: v.rho,
+    }
+}
+
+#[test]
+fn the_emitted_modules_with_loads_match_newton_euler() {
+    let mut rng = Lcg(31);
+    for (name, model, v) in emitted() {
+        let c = case_of(&v);
+        assert_eq!(c.reference.len(), v.links.len());
+        let n = v.links.len();
+        for _ in 0..50 {
+            let w = worst(model, &c, &mut rng);
+            assert!(w < tolerance(n), "{name}: relative difference {w:e}");
+        }
+    }
+}
+
+/// The twins: the reference with one of the geometry's loads dropped tells the emitted
+/// module apart, so each load is in the emitted code (and the check above would see it
+/// missing).
+#[test]
+fn each_emitted_load_is_detected() {
+    type Drop = fn(&mut Case);
+    let drops: [(&str, Drop); 4] = [
+        ("gravity", |c| c.gravity = [0.0; 2]),
+        ("buoyancy", |c| {
+            for l in &mut c.reference {
+                l.volume = 0.0;
+            }
+        }),
+        ("damping", |c| {
+            for l in &mut c.reference {
+                l.damping = 0.0;
+            }
+        }),
+        ("Coulomb friction", |c| {
+            for l in &mut c.reference {
+                l.friction = 0.0;
+            }
+        }),
+    ];
+    let (mut seen, mut rng) = (0, Lcg(32));
+    for (name, model, v) in emitted() {
+        let full = case_of(&v);
+        for (term, drop) in drops {
+            let mut c = full.clone();
+            drop(&mut c);
+            if c.reference == full.reference && c.gravity == full.gravity {
+                continue; // this geometry has no such load
+            }
+            let w = worst(model, &c, &mut rng);
+            assert!(
+                w > 1e3 * tolerance(v.links.len()),
+                "{name} against the reference without {term}: only {w:e}"
+            );
+            seen += 1;
+        }
+    }
+    // Gravity in all three, buoyancy in two, damping in three, friction in two.
+    assert_eq!(seen, 10);
+}
+
+/// The largest difference between two slices relative to `scale`.
+fn relative(a: &[f64], b: &[f64], scale: f64) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / scale)
+        .fold(0.0, f64::max)
+}
+
+/// The emitted load functions, model F and the hydrodynamic plant equal the loop model
+/// wrapped in the same loads (`models::Loaded`, which shares the derivation but none of the
+/// emitted code), to rounding.
+#[test]
+fn the_emitted_loads_agree_with_the_loaded_loop_model() {
+    let mut rng = Lcg(33);
+    for (name, model, v) in emitted() {
+        let n = v.links.len();
+        let reference = Loaded::new(
+            AnyChain::new(&Parameters::from_vehicle(&v)).unwrap(),
+            Loads::from_vehicle(&v),
+        )
+        .unwrap();
+        let (mut a, mut b) = (vec![0.0; n * n], vec![0.0; n * n]);
+        let two = |m: &dyn Dynamics, a: &mut Vec<f64>, b: &mut Vec<f64>| {
+            a.resize(4 * n * n, 0.0);
+            b.resize(2 * n * n, 0.0);
+            m.state_space(a, b);
+        };
+        let (mut ra, mut rb) = (Vec::new(), Vec::new());
+        two(model, &mut a, &mut b);
+        two(&reference, &mut ra, &mut rb);
+        let scale = ra.iter().chain(&rb).fold(1.0_f64, |m, x| m.max(x.abs()));
+        assert!(relative(&a, &ra, scale) < 1e-12, "{name}: A");
+        assert!(relative(&b, &rb, scale) < 1e-12, "{name}: B");
+        let mut d = vec![0.0; n];
+        let mut rd = vec![0.0; n];
+        model.joint_damping(&mut d);
+        reference.joint_damping(&mut rd);
+        assert_eq!(d, rd, "{name}: damping");
+        for _ in 0..30 {
+            let q: Vec<f64> = (0..n).map(|_| rng.range(-2.0, 2.0)).collect();
+            let qd: Vec<f64> = (0..n).map(|_| rng.range(-2.0, 2.0)).collect();
+            let x: Vec<f64> = (0..n).map(|_| rng.range(-3.0, 3.0)).collect();
+            let s = case_of(&v).scale(&qd, &x);
+            let mut out = vec![0.0; n];
+            let mut expected = vec![0.0; n];
+            type Evaluate = fn(&dyn Dynamics, &[f64], &[f64], &[f64], &mut [f64]);
+            let pairs: [(&str, Evaluate); 5] = [
+                ("gravity", |m, q, _, _, o| m.gravity(q, o)),
+                ("friction", |m, _, qd, _, o| m.joint_friction(qd, o)),
+                ("model D", |m, q, qd, x, o| {
+                    m.inverse_dynamics_hydro(q, qd, x, o)
+                }),
+                ("model D forward", |m, q, qd, x, o| {
+                    m.forward_dynamics_hydro(q, qd, x, o)
+                }),
+                ("model F", |m, q, qd, x, o| {
+                    m.forward_dynamics_linear(q, qd, x, o)
+                }),
+            ];
+            for (what, f) in pairs {
+                f(model, &q, &qd, &x, &mut out);
+                f(&reference, &q, &qd, &x, &mut expected);
+                let scale = if what.ends_with("forward") || what == "model F" {
+                    expected.iter().fold(1.0_f64, |m, v| m.max(v.abs()))
+                } else {
+                    s
+                };
+                assert!(
+                    relative(&out, &expected, scale) < 1e-11,
+                    "{name}: {what} {out:?} vs {expected:?}"
+                );
+            }
+            let (mut k, mut rk) = (vec![0.0; n * n], vec![0.0; n * n]);
+            model.gravity_stiffness(&q, &mut k);
+            reference.gravity_stiffness(&q, &mut rk);
+            assert!(relative(&k, &rk, s) < 1e-12, "{name}: ∂g/∂q");
+        }
+    }
+}
+
+/// The emitted derivatives with loads against central differences of the emitted
+/// functions themselves (held to Newton–Euler above): ∂τ/∂q, ∂τ/∂q̇ of the inverse
+/// dynamics away from q̇_i = 0 (where the exact Coulomb law has no slope), and ∂q̈/∂q,
+/// ∂q̈/∂q̇, ∂q̈/∂τ of the forward dynamics with the smooth law, both plain and with EBT.
+/// Central differences with step h err by O(h²) (truncation) plus O(ε/h) (rounding); at
+/// h = 1e-6 both are below 1e-7 of the entries' scale here.
+#[test]
+fn the_emitted_derivatives_with_loads_are_the_slopes_of_the_functions() {
+    let mut rng = Lcg(34);
+    let h = 1e-6;
+    for (name, model, v) in emitted() {
+        let n = v.links.len();
+        for _ in 0..10 {
+            let q: Vec<f64> = (0..n).map(|_| rng.range(-2.0, 2.0)).collect();
+            // |q̇| ≥ 0.5 rad/s: the smooth sign is flat there to double precision, and the
+            // exact one has a slope.
+            let qd: Vec<f64> = (0..n)
+                .map(|_| {
+                    let x = rng.range(0.5, 2.0);
+                    if rng.next() < 0.5 { -x } else { x }
+                })
+                .collect();
+            let x: Vec<f64> = (0..n).map(|_| rng.range(-3.0, 3.0)).collect();
+            for hydro in [false, true] {
+                let inverse = |q: &[f64], qd: &[f64], out: &mut [f64]| {
+                    if hydro {
+                        model.inverse_dynamics_hydro(q, qd, &x, out);
+                    } else {
+                        model.inverse_dynamics(q, qd, &x, out);
+                    }
+                };
+                let forward = |q: &[f64], qd: &[f64], tau: &[f64], out: &mut [f64]| {
+                    if hydro {
+                        model.forward_dynamics_hydro(q, qd, tau, out);
+                    } else {
+                        model.forward_dynamics(q, qd, tau, out);
+                    }
+                };
+                let (mut dq, mut dqd) = (vec![0.0; n * n], vec![0.0; n * n]);
+                if hydro {
+                    model.inverse_dynamics_hydro_derivatives(&q, &qd, &x, &mut dq, &mut dqd);
+                } else {
+                    model.inverse_dynamics_derivatives(&q, &qd, &x, &mut dq, &mut dqd);
+                }
+                let mut acc = vec![0.0; n];
+                let (mut fq, mut fqd, mut ft) =
+                    (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+                let args = [q.as_slice(), qd.as_slice(), x.as_slice()];
+                if hydro {
+                    model.forward_dynamics_hydro_derivatives(
+                        args[0], args[1], args[2], &mut acc, &mut fq, &mut fqd, &mut ft,
+                    );
+                } else {
+                    model.forward_dynamics_derivatives(
+                        args[0], args[1], args[2], &mut acc, &mut fq, &mut fqd, &mut ft,
+                    );
+                }
+                // Column j of each by central differences in argument `which`.
+                let check = |which: usize, analytic: &[f64], forward_fn: bool, what: &str| {
+                    let mut column = vec![0.0; n * n];
+                    for j in 0..n {
+                        let (mut plus, mut minus) =
+                            (args.map(<[f64]>::to_vec), args.map(<[f64]>::to_vec));
+                        plus[which][j] += h;
+                        minus[which][j] -= h;
+                        let (mut p, mut m) = (vec![0.0; n], vec![0.0; n]);
+                        if forward_fn {
+                            forward(&plus[0], &plus[1], &plus[2], &mut p);
+                            forward(&minus[0], &minus[1], &minus[2], &mut m);
+                        } else {
+                            inverse(&plus[0], &plus[1], &mut p);
+                            inverse(&minus[0], &minus[1], &mut m);
+                        }
+                        for i in 0..n {
+                            column[i * n + j] = (p[i] - m[i]) / (2.0 * h);
+                        }
+                    }
+                    let scale = column.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+                    let r = relative(analytic, &column, scale);
+                    assert!(r < 1e-6, "{name} (EBT {hydro}): {what} off by {r:e}");
+                };
+                check(0, &dq, false, "∂τ/∂q");
+                check(1, &dqd, false, "∂τ/∂q̇");
+                check(0, &fq, true, "∂q̈/∂q");
+                check(1, &fqd, true, "∂q̈/∂q̇");
+                check(2, &ft, true, "∂q̈/∂τ");
+            }
+        }
+    }
+}
+
+/// The eight-state variants of a module with loads are lane for lane its scalar results,
+/// bit for bit: the forward dynamics (smooth friction lane by lane), with EBT, and both
+/// derivatives (the underwater arm: gravity, buoyancy, damping and Coulomb friction).
+#[test]
+fn the_emitted_x8_lanes_with_loads_are_the_scalar_results() {
+    use underwater_arm as arm;
+    const N: usize = arm::LINKS;
+    let mut rng = Lcg(35);
+    let mut lanes = || {
+        let mut x = [[0.0; 8]; N];
+        for row in &mut x {
+            for v in row.iter_mut() {
+                *v = rng.range(-2.0, 2.0);
+            }
+        }
+        x
+    };
+    let (q, qd, x) = (lanes(), lanes(), lanes());
+    let lane = |a: &[[f64; 8]; N], k: usize| -> [f64; N] { std::array::from_fn(|i| a[i][k]) };
+    let bits = |v: f64| v.to_bits();
+    let fd = arm::forward_dynamics_x8(&q, &qd, &x);
+    let fdh = arm::forward_dynamics_hydro_x8(&q, &qd, &x);
+    let (fq, fqd, fqdd, ft) = arm::forward_dynamics_derivatives_x8(&q, &qd, &x);
+    let (iq, iqd) = arm::inverse_dynamics_derivatives_x8(&q, &qd, &x);
+    for k in 0..8 {
+        let (qk, qdk, xk) = (lane(&q, k), lane(&qd, k), lane(&x, k));
+        assert_eq!(
+            lane(&fd, k).map(bits),
+            arm::forward_dynamics(&qk, &qdk, &xk).map(bits)
+        );
+        assert_eq!(
+            lane(&fdh, k).map(bits),
+            arm::forward_dynamics_hydro(&qk, &qdk, &xk).map(bits)
+        );
+        let (sq, sdq, sdqd, sdt) = arm::forward_dynamics_derivatives(&qk, &qdk, &xk);
+        let (siq, siqd) = arm::inverse_dynamics_derivatives(&qk, &qdk, &xk);
+        assert_eq!(lane(&fq, k).map(bits), sq.map(bits));
+        for i in 0..N {
+            for j in 0..N {
+                let pairs = [
+                    (fqd[i][j][k], sdq[i][j]),
+                    (fqdd[i][j][k], sdqd[i][j]),
+                    (ft[i][j][k], sdt[i][j]),
+                    (iq[i][j][k], siq[i][j]),
+                    (iqd[i][j][k], siqd[i][j]),
+                ];
+                for (a, b) in pairs {
+                    assert_eq!(a.to_bits(), b.to_bits(), "lane {k}, ({i}, {j})");
+                }
+            }
+        }
+    }
 }

@@ -80,6 +80,11 @@ pub enum CExpr {
 /// C99's `fma`.
 pub const FUSED: [&str; 3] = ["mul_add", "mul_sub", "neg_mul_add"];
 
+/// The joint friction's sign helpers of the emitted Rust (docs/generator.md §18): the
+/// exact Coulomb law's sign and the smooth law's tanh(v/ω_s); the C file defines them
+/// operation for operation as the Rust does.
+pub const SIGNS: [&str; 2] = ["coulomb_sign", "smooth_sign"];
+
 /// How the translation reads names: Rust variables to C names, and what `self` is.
 pub struct Scope<'a> {
     /// Rust name → C name of the locals and arguments in scope.
@@ -183,6 +188,9 @@ impl CExpr {
                             .map(|a| CExpr::from_rust(a, scope))
                             .collect::<Result<Vec<_>, _>>()?;
                         CExpr::Call(n, args)
+                    }
+                    Some(n) if SIGNS.contains(&n.as_str()) && c.args.len() == 1 => {
+                        CExpr::Call(n, vec![CExpr::from_rust(&c.args[0], scope)?])
                     }
                     _ => return Err(unsupported("the call", e)),
                 }

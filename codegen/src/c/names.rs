@@ -28,6 +28,9 @@ pub fn outputs(rust_name: &str, count: usize) -> Vec<String> {
         "base_regressor" => &["Y_B"],
         "floating_inertia" => &["H_f"],
         "floating_coriolis" => &["c_f"],
+        "gravity" => &["g"],
+        "gravity_stiffness" => &["dg_dq"],
+        "joint_friction" => &["friction"],
         _ => &[],
     };
     if known.len() == count {

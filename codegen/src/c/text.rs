@@ -89,6 +89,49 @@ static inline double neg_mul_add(double a, double b, double c)
 }
 "
         }
+        "coulomb_sign" => {
+            "/* sign(v) with sign(0) = 0: the exact Coulomb law of inverse dynamics. */
+static inline double coulomb_sign(double v)
+{
+    return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
+}
+"
+        }
+        "smooth_sign" => {
+            "/* tanh(v / 0.01): the smooth Coulomb law of simulation (dynamics::loads::smooth_sign,
+   operation for operation: e^(-2|x|) by a split k ln 2 + r, e^(-r) by its Taylor series to
+   degree 20 and 2^(-k) by halving; +-1 beyond |x| = 20), so the same bits as the Rust. */
+static inline double smooth_sign(double v)
+{
+    double x = v / 0.01;
+    double a = fabs(x);
+    double t;
+    if (a > 20.0) {
+        t = 1.0;
+    } else {
+        double y = 2.0 * a;
+        double q = y / 0.69314718055994530942;
+        double k = (double)(long long)(fabs(q) + 0.5);
+        double r, e = 1.0, p = 1.0;
+        int m;
+        long long i;
+        if (q < 0.0) {
+            k = -k;
+        }
+        r = y - k * 0.69314718055994530942;
+        for (m = 20; m >= 1; m--) {
+            e = 1.0 - e * r / (double)m;
+        }
+        for (i = 0; i < (long long)k; i++) {
+            p *= 0.5;
+        }
+        e *= p;
+        t = (1.0 - e) / (1.0 + e);
+    }
+    return x < 0.0 ? -t : t;
+}
+"
+        }
         "sin_cos" => {
             "/* sin x into *s and cos x into *c: the Rust module's own kernels, operation for
    operation (a Cody-Waite reduction to |r| <= pi/4 beyond pi/4, then fdlibm's minimax

@@ -147,12 +147,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if args.stats {
         // The general emission path on H and c, beside the templates, and the
         // identification regressors, which only it emits.
-        request.general = vec![
-            GeneralFunction::Inertia,
-            GeneralFunction::Coriolis,
-            GeneralFunction::Regressor,
-            GeneralFunction::BaseRegressor,
-        ];
+        request.general = vec![GeneralFunction::Inertia, GeneralFunction::Coriolis];
+        // The regressors have no load columns, so a chain with loads goes without them.
+        if request.loads.as_ref().is_none_or(codegen::Loads::is_none) {
+            request
+                .general
+                .extend([GeneralFunction::Regressor, GeneralFunction::BaseRegressor]);
+        }
         if args.derivatives {
             request.general.push(GeneralFunction::Derivatives);
         }
@@ -214,7 +215,8 @@ fn request_of(args: &Args) -> Result<(Request, Option<Parameters>), CliError> {
             };
             let req = Request::new(args.module.clone(), v.links.len(), params)
                 .with_origin(origin)
-                .with_support(Support::Inline);
+                .with_support(Support::Inline)
+                .with_loads(codegen::Loads::from_vehicle(&v));
             Ok((req, (!runtime).then_some(baked)))
         }
     }
