@@ -466,3 +466,105 @@ fn simulate_says_when_the_spec_is_missed() {
     assert_eq!(out["meets_spec"], false, "{out}");
     assert_spec_verdict(&out);
 }
+
+/// A geometry with gravity and damping (the double pendulum) is emitted with them folded in:
+/// the standalone file compiles with plain `rustc` without a warning, and its inverse
+/// dynamics and g equal what `fishdyn eval` computes for the same file with the loaded
+/// loop model (docs/generator.md §18).
+#[test]
+fn standalone_codegen_of_a_loaded_geometry_carries_its_loads() {
+    let dir = temp_dir("standalone-loads");
+    let geometry = "../examples/double_pendulum/double_pendulum.toml";
+    let src = dir.join("pendulum.rs");
+    let o = fishdyn(&[
+        "codegen",
+        "--geometry",
+        geometry,
+        "--module",
+        "pendulum",
+        "-o",
+        src.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let code = std::fs::read_to_string(&src).unwrap();
+    assert!(code.contains("pub fn gravity(") && code.contains("pub const JOINT_DAMPING"));
+    let main = dir.join("main.rs");
+    std::fs::write(
+        &main,
+        format!(
+            "{code}\nfn main() {{\n    let (q, qd, qdd) = ([0.4, -0.7], [1.3, -0.6], [0.2, 0.9]);\n    let t = pendulum::inverse_dynamics(&q, &qd, &qdd);\n    let g = pendulum::gravity(&q);\n    println!(\"{{:e}} {{:e}} {{:e}} {{:e}}\", t[0], t[1], g[0], g[1]);\n}}\n"
+        ),
+    )
+    .unwrap();
+    let exe = dir.join("pendulum");
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let c = Command::new(rustc)
+        .args(["--edition", "2024", "-O", "-o"])
+        .arg(&exe)
+        .arg(&main)
+        .output()
+        .unwrap();
+    assert!(c.status.success(), "{}", String::from_utf8_lossy(&c.stderr));
+    assert!(
+        c.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&c.stderr)
+    );
+    let run = String::from_utf8(Command::new(&exe).output().unwrap().stdout).unwrap();
+    let got: Vec<f64> = run.split_whitespace().map(|x| x.parse().unwrap()).collect();
+    let v = json(&fishdyn(&[
+        "eval",
+        "--geometry",
+        geometry,
+        "--q",
+        "0.4,-0.7",
+        "--qd",
+        "1.3,-0.6",
+        "--qdd",
+        "0.2,0.9",
+    ]));
+    let want: Vec<f64> = ["tau", "g"]
+        .iter()
+        .flat_map(|k| {
+            v[*k]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+        })
+        .collect();
+    for (a, b) in got.iter().zip(&want) {
+        assert!(
+            (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+            "{got:?} vs {want:?}"
+        );
+    }
+    // Without gravity the torques differ by g, tens of N·m: the comparison above sees it.
+    assert!(want[2].abs() > 1.0);
+}
+
+/// What the emitted code cannot carry is refused in one line naming it: armature, and
+/// loads with run-time parameters.
+#[test]
+fn codegen_refuses_loads_it_cannot_carry() {
+    let dir = temp_dir("codegen-refusals");
+    let armature = dir.join("geared.toml");
+    let text = std::fs::read_to_string("../examples/double_pendulum/double_pendulum.toml")
+        .unwrap()
+        .replacen(
+            "joint_damping = 0.05",
+            "joint_damping = 0.05\narmature = 0.02",
+            1,
+        );
+    std::fs::write(&armature, text).unwrap();
+    let o = fishdyn(&["codegen", "--geometry", armature.to_str().unwrap()]);
+    fails_with(&o, &["armature = 0.02", "link 1", "models::Loaded"]);
+    let o = fishdyn(&[
+        "codegen",
+        "--geometry",
+        "../examples/double_pendulum/double_pendulum.toml",
+        "--params",
+        "runtime",
+    ]);
+    fails_with(&o, &["run-time parameters carry no gravity"]);
+}
