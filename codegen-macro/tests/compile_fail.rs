@@ -20,8 +20,8 @@ const FIXTURES: [(&str, &str); 3] = [
     ("../geometry/servo-robot.toml", "servo-robot.toml"),
     ("tests/compile_fail/bad_geometry.toml", "bad_geometry.toml"),
     (
-        "tests/compile_fail/armature_geometry.toml",
-        "armature_geometry.toml",
+        "tests/compile_fail/loaded_geometry.toml",
+        "loaded_geometry.toml",
     ),
 ];
 

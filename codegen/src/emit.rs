@@ -159,13 +159,13 @@ fn check(req: &Request) -> Result<(syn::Ident, Derivation), EmitError> {
 }
 
 /// Why `loads` cannot be folded into `req`'s module, if they cannot: run-time parameters
-/// carry none, and the emitted code has no armature (its H and forward solve are the
-/// rigid chain's; `models::Loaded` carries it).
+/// carry none, the regressors and the floating base have no load terms, and the general
+/// path's twins of the templates are the rigid chain's.
 fn check_loads(req: &Request, loads: &models::Loads) -> Result<(), EmitError> {
     if matches!(req.params, ParamMode::Runtime) {
         return Err(EmitError::Loads(
-            "run-time parameters carry no gravity, buoyancy or joint friction; bake the \
-             geometry instead (docs/generator.md §18)"
+            "run-time parameters carry no gravity, buoyancy, joint friction or armature; bake \
+             the geometry instead (docs/generator.md §18)"
                 .to_string(),
         ));
     }
@@ -183,12 +183,20 @@ fn check_loads(req: &Request, loads: &models::Loads) -> Result<(), EmitError> {
                 .to_string(),
         ));
     }
-    if let Some(i) = loads.terms.iter().position(|t| t.armature != 0.0) {
+    // The general path's twins of the templates are the rigid chain's: with loads they would
+    // differ from the module's own functions of the same meaning.
+    let armature = loads.terms.iter().any(|t| t.armature != 0.0);
+    let rigid = |g: &&GeneralFunction| match g {
+        GeneralFunction::InverseDynamics | GeneralFunction::InverseDynamicsHydro => true,
+        GeneralFunction::Inertia => armature,
+        _ => false,
+    };
+    if let Some(g) = req.general.iter().find(rigid) {
         return Err(EmitError::Loads(format!(
-            "link {}: armature = {} kg·m² is not zero, and the emitted code carries no \
-             armature (wrap the module in `models::Loaded`, docs/model.md §13)",
-            i + 1,
-            loads.terms[i].armature
+            "the general path's `{}` is the rigid chain's, without this chain's loads; \
+             the module's own `{}` carries them",
+            g.emitted_name(),
+            g.name()
         )));
     }
     if loads.links.len() != req.links {

@@ -134,9 +134,9 @@ fn load_geometry(lit: &LitStr) -> syn::Result<(PathBuf, geometry::Vehicle)> {
 
 /// What a geometry states that the emitted modules do not carry, so that baking it would
 /// silently drop it: a centroid off its link's line (the loop model carries it), or a
-/// placeholder length (the emitted hydrodynamics would use it). Gravity, buoyancy and
-/// joint friction are folded in; what of them cannot be (armature, run-time parameters)
-/// the request's own check refuses (docs/generator.md §18).
+/// placeholder length (the emitted hydrodynamics would use it). Gravity, buoyancy, joint
+/// friction and armature are folded in; where they cannot be (run-time parameters) the
+/// request's own check refuses them (docs/generator.md §18).
 fn unsupported(v: &geometry::Vehicle) -> Option<String> {
     if let Some(k) = v.links.iter().position(|l| l.lateral_centroid != 0.0) {
         return Some(format!(

@@ -296,9 +296,10 @@ pub struct Request {
     pub general: Vec<GeneralFunction>,
     /// Fixed base only, or the floating-base functions as well.
     pub base: Base,
-    /// Gravity, buoyancy and joint friction to fold in (baked mode only; docs/generator.md
-    /// §18): they enter the inverse and forward dynamics, their derivatives, model F and
-    /// the module's `gravity`, `gravity_stiffness`, `joint_friction` and `JOINT_DAMPING`.
+    /// Gravity, buoyancy, joint friction and armature to fold in (baked mode only;
+    /// docs/generator.md §18): they enter H, the inverse and forward dynamics, their
+    /// derivatives, model F and the module's `gravity`, `gravity_stiffness`,
+    /// `joint_friction` and `JOINT_DAMPING`.
     /// `None` (or loads that are all zero) emits the rigid chain alone.
     pub loads: Option<models::Loads>,
 }

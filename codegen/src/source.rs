@@ -88,10 +88,16 @@ impl Source<'_> {
         self.loads().is_some_and(models::LoadConstants::has_gravity)
     }
 
-    /// Whether the chain has any load: gravity, buoyancy, damping or friction.
+    /// Whether the chain has any load: gravity, buoyancy, damping, friction or armature.
     pub fn has_loads(&self) -> bool {
-        self.loads()
-            .is_some_and(|l| l.has_gravity() || l.has_damping() || l.has_friction())
+        self.loads().is_some_and(|l| {
+            l.has_gravity() || l.has_damping() || l.has_friction() || l.has_armature()
+        })
+    }
+
+    /// Joint l's armature I_a,l, kg·m² (0 without).
+    pub fn armature(&self, l: usize) -> f64 {
+        self.loads().map_or(0.0, |c| c.armature[l])
     }
 
     /// (α_l, β_l) of the gravity torque ∂V/∂θ_l = α_l sin θ_l + β_l cos θ_l, N·m (zero

@@ -176,6 +176,30 @@ fn absolute_inertia(
     m
 }
 
+/// `m` with the armature added: diag(I_a) in joint coordinates is T⁻ᵀ diag(I_a) T⁻¹ in
+/// absolute angles, tridiagonal and constant, I_a,l + I_a,(l+1) on the diagonal and
+/// −I_a,(l+1) at (l, l + 1) and (l + 1, l) (those bound as `ma{l}_{l+1}`). Unchanged
+/// without armature.
+fn with_armature(body: &mut Body, src: &Source, mut m: Vec<Vec<Val>>) -> Vec<Vec<Val>> {
+    let n = m.len();
+    let plus = |v: Val, c: f64| match (c, v.constant_value()) {
+        (0.0, _) => v,
+        (_, Some(x)) => Val::constant(x + c),
+        _ => sum(vec![v, Val::constant(c)]),
+    };
+    for l in 0..n {
+        let next = if l + 1 < n { src.armature(l + 1) } else { 0.0 };
+        m[l][l] = plus(m[l][l].clone(), src.armature(l) + next);
+        if next != 0.0 {
+            let v = plus(m[l][l + 1].clone(), -next);
+            let v = body.bind(&format!("ma{}_{}", l + 1, l + 2), v);
+            m[l][l + 1] = v.clone();
+            m[l + 1][l] = v;
+        }
+    }
+    m
+}
+
 /// `p{l}_{k}` = μ_lk sin(θ_k − θ_l) for l < k; sin(θ_l − θ_k) = −p.
 #[allow(clippy::needless_range_loop)] // symmetric fills index (l, k) and (k, l) together
 fn absolute_sines(body: &mut Body, src: &Source, trig: &mut TrigTable, n: usize) -> Vec<Vec<Val>> {
@@ -509,6 +533,7 @@ impl Emitter<'_> {
     fn inertia_values(&self, body: &mut Body) -> Vec<Vec<Val>> {
         let mut trig = TrigTable::emit(body, self.n, false);
         let m = absolute_inertia(body, &self.src, &mut trig, self.n);
+        let m = with_armature(body, &self.src, m);
         congruence_symmetric(body, &m, "h")
     }
 
@@ -533,6 +558,7 @@ impl Emitter<'_> {
         let mut b = Body::new();
         let mut trig = TrigTable::emit(&mut b, self.n, false);
         let m = absolute_inertia(&mut b, &self.src, &mut trig, self.n);
+        let m = with_armature(&mut b, &self.src, m);
         let h = congruence_symmetric(&mut b, &m, "h");
         let c = self.coriolis_values(&mut b, &mut trig);
         let (h, c) = (array2(&h), array1(&c));
@@ -588,6 +614,7 @@ impl Emitter<'_> {
         let n = self.n;
         let mut trig = TrigTable::emit(&mut b, n, self.src.has_gravity());
         let m = absolute_inertia(&mut b, &self.src, &mut trig, n);
+        let m = with_armature(&mut b, &self.src, m);
         let omega = prefix_sums(&mut b, "qd", "w", n);
         let p = absolute_sines(&mut b, &self.src, &mut trig, n);
         let sq = squares(&mut b, &omega);
@@ -769,8 +796,9 @@ impl Emitter<'_> {
     fn forward_solve(&self, b: &mut Body, hydro: bool) -> ForwardSolve {
         let n = self.n;
         let mut trig = TrigTable::emit(b, n, self.src.has_gravity());
-        let mut m = absolute_inertia(b, &self.src, &mut trig, n);
+        let m = absolute_inertia(b, &self.src, &mut trig, n);
         let cosines = m.clone();
+        let mut m = with_armature(b, &self.src, m);
         let omega = prefix_sums(b, "qd", "w", n);
         let p = absolute_sines(b, &self.src, &mut trig, n);
         let squares = squares(b, &omega);

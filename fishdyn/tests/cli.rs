@@ -543,22 +543,12 @@ fn standalone_codegen_of_a_loaded_geometry_carries_its_loads() {
     assert!(want[2].abs() > 1.0);
 }
 
-/// What the emitted code cannot carry is refused in one line naming it: armature, and
-/// loads with run-time parameters.
+/// Loads that run-time parameters cannot carry are refused in one line naming them; with
+/// armature too the file is emitted baked, its H carrying the armature, and `--stats`
+/// leaves out the general path's rigid H.
 #[test]
-fn codegen_refuses_loads_it_cannot_carry() {
+fn codegen_refuses_loads_at_run_time_and_bakes_armature() {
     let dir = temp_dir("codegen-refusals");
-    let armature = dir.join("geared.toml");
-    let text = std::fs::read_to_string("../examples/double_pendulum/double_pendulum.toml")
-        .unwrap()
-        .replacen(
-            "joint_damping = 0.05",
-            "joint_damping = 0.05\narmature = 0.02",
-            1,
-        );
-    std::fs::write(&armature, text).unwrap();
-    let o = fishdyn(&["codegen", "--geometry", armature.to_str().unwrap()]);
-    fails_with(&o, &["armature = 0.02", "link 1", "models::Loaded"]);
     let o = fishdyn(&[
         "codegen",
         "--geometry",
@@ -567,4 +557,19 @@ fn codegen_refuses_loads_it_cannot_carry() {
         "runtime",
     ]);
     fails_with(&o, &["run-time parameters carry no gravity"]);
+    let geared = dir.join("geared.toml");
+    let text = std::fs::read_to_string("../examples/double_pendulum/double_pendulum.toml")
+        .unwrap()
+        .replacen(
+            "joint_damping = 0.05",
+            "joint_damping = 0.05\narmature = 0.02",
+            1,
+        );
+    std::fs::write(&geared, text).unwrap();
+    let geared = geared.to_str().unwrap();
+    let o = fishdyn(&["codegen", "--geometry", geared]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = fishdyn(&["codegen", "--geometry", geared, "--stats", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stdout(&o).contains("inertia_general"));
 }

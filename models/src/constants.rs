@@ -53,6 +53,8 @@ pub struct LoadConstants {
     pub damping: Vec<f64>,
     /// Coulomb joint friction f_i, N·m.
     pub friction: Vec<f64>,
+    /// Reflected rotor inertia I_a,i at each joint, kg·m² (added to H's diagonal).
+    pub armature: Vec<f64>,
 }
 
 impl LoadConstants {
@@ -66,6 +68,12 @@ impl LoadConstants {
     #[must_use]
     pub fn has_damping(&self) -> bool {
         self.damping.iter().any(|&x| x != 0.0)
+    }
+
+    /// Whether any joint has armature.
+    #[must_use]
+    pub fn has_armature(&self) -> bool {
+        self.armature.iter().any(|&x| x != 0.0)
     }
 
     /// Whether any joint has Coulomb friction.
@@ -259,6 +267,7 @@ impl Constants {
             gravity_at_zero: g0,
             damping: (0..n).map(|i| term(i).damping).collect(),
             friction: (0..n).map(|i| term(i).friction).collect(),
+            armature: (0..n).map(|i| term(i).armature).collect(),
         };
         let finite = constants
             .gravity
@@ -268,13 +277,14 @@ impl Constants {
         if finite
             .chain(&constants.damping)
             .chain(&constants.friction)
+            .chain(&constants.armature)
             .chain(&k)
             .any(|x| !x.is_finite())
         {
             return Err(ModelError::NonFinite("gravity, buoyancy or joint friction"));
         }
         for i in 0..n {
-            self.mass_linear[(i, i)] += term(i).armature;
+            self.mass_linear[(i, i)] += constants.armature[i];
         }
         let stiffness = DMatrix::from_fn(n, n, |i, j| self.stiffness[(i, j)] + k[i * n + j]);
         let omega = DMatrix::from_fn(n, n, |i, j| {

@@ -316,7 +316,7 @@ fn each_dropped_term_is_detected() {
 // The emitted modules with their loads folded in (docs/generator.md §18), from geometry
 // files: gravity along the hanging chain with damping (the double pendulum), gravity
 // across it with buoyancy, damping and Coulomb friction (the underwater arm), and a
-// pitched base with buoyancy off the links' lines (the pitched arm).
+// pitched base with buoyancy off the links' lines and armature (the pitched arm).
 planar_chain::planar_chain! {
     name = double_pendulum, geometry = "../examples/double_pendulum/double_pendulum.toml",
     params = baked, general = [derivatives]
@@ -397,8 +397,13 @@ fn the_emitted_modules_with_loads_match_newton_euler() {
 #[test]
 fn each_emitted_load_is_detected() {
     type Drop = fn(&mut Case);
-    let drops: [(&str, Drop); 4] = [
+    let drops: [(&str, Drop); 5] = [
         ("gravity", |c| c.gravity = [0.0; 2]),
+        ("armature", |c| {
+            for l in &mut c.reference {
+                l.armature = 0.0;
+            }
+        }),
         ("buoyancy", |c| {
             for l in &mut c.reference {
                 l.volume = 0.0;
@@ -432,8 +437,9 @@ fn each_emitted_load_is_detected() {
             seen += 1;
         }
     }
-    // Gravity in all three, buoyancy in two, damping in three, friction in two.
-    assert_eq!(seen, 10);
+    // Gravity in all three, armature in one, buoyancy in two, damping in three, friction in
+    // two.
+    assert_eq!(seen, 11);
 }
 
 /// The largest difference between two slices relative to `scale`.

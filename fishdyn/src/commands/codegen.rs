@@ -147,9 +147,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if args.stats {
         // The general emission path on H and c, beside the templates, and the
         // identification regressors, which only it emits.
-        request.general = vec![GeneralFunction::Inertia, GeneralFunction::Coriolis];
-        // The regressors have no load columns, so a chain with loads goes without them.
-        if request.loads.as_ref().is_none_or(codegen::Loads::is_none) {
+        // The regressors have no load columns, and the general path's H has no armature,
+        // so a chain with loads goes without them.
+        let loads = request.loads.as_ref().filter(|l| !l.is_none());
+        request.general = vec![GeneralFunction::Coriolis];
+        if loads.is_none_or(|l| l.terms.iter().all(|t| t.armature == 0.0)) {
+            request.general.insert(0, GeneralFunction::Inertia);
+        }
+        if loads.is_none() {
             request
                 .general
                 .extend([GeneralFunction::Regressor, GeneralFunction::BaseRegressor]);
