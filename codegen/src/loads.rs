@@ -72,39 +72,32 @@ pub(crate) fn load_items(em: &Emitter) -> Vec<(String, TokenStream, TokenStream)
     items
 }
 
-/// The joint friction's sign functions among `called`: `coulomb_sign` (the exact law of
-/// inverse dynamics) and `smooth_sign` (simulation's, copied from `dynamics::loads` so that
-/// the emitted code and the library share one implementation).
+/// The joint friction's sign functions among `called` (`coulomb_sign`, the exact law of
+/// inverse dynamics, and `smooth_sign`, simulation's, with what it needs), copied from
+/// `dynamics::loads` so that the emitted code and the library share one implementation;
+/// private in the module.
 pub(crate) fn sign_helpers(called: &HashSet<&'static str>) -> Result<TokenStream, EmitError> {
-    let mut out = TokenStream::new();
-    if called.contains("coulomb_sign") {
-        out.extend(quote! {
-            /// sign(v) with sign(0) = 0: the exact Coulomb law of inverse dynamics.
-            #[inline]
-            fn coulomb_sign(v: f64) -> f64 {
-                if v > 0.0 {
-                    1.0
-                } else if v < 0.0 {
-                    -1.0
-                } else {
-                    0.0
-                }
-            }
-        });
+    if called.is_empty() {
+        return Ok(TokenStream::new());
     }
-    if called.contains("smooth_sign") {
-        let mut file = syn::parse_file(dynamics::loads::SMOOTH_SIGN_SOURCE)
-            .map_err(|e| EmitError::Derivation(format!("smooth_sign source: {e}")))?;
-        // Private in the module: helpers, not part of its interface.
-        for item in &mut file.items {
-            match item {
-                syn::Item::Fn(f) => f.vis = syn::Visibility::Inherited,
-                syn::Item::Const(c) => c.vis = syn::Visibility::Inherited,
-                _ => {}
-            }
+    let file = syn::parse_file(dynamics::loads::FRICTION_SIGN_SOURCE)
+        .map_err(|e| EmitError::Derivation(format!("friction sign source: {e}")))?;
+    let mut out = TokenStream::new();
+    for mut item in file.items {
+        // `coulomb_sign` when it is called; everything else is `smooth_sign`'s.
+        let wanted = match &item {
+            syn::Item::Fn(f) if f.sig.ident == "coulomb_sign" => called.contains("coulomb_sign"),
+            _ => called.contains("smooth_sign"),
+        };
+        if !wanted {
+            continue;
         }
-        let items = &file.items;
-        out.extend(quote!(#(#items)*));
+        match &mut item {
+            syn::Item::Fn(f) => f.vis = syn::Visibility::Inherited,
+            syn::Item::Const(c) => c.vis = syn::Visibility::Inherited,
+            _ => {}
+        }
+        out.extend(quote!(#item));
     }
     Ok(out)
 }

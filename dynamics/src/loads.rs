@@ -31,13 +31,13 @@
 
 use crate::{Link, LinkTerms};
 
-include!("smooth_sign_impl.rs");
+include!("friction_sign_impl.rs");
 
-/// The source of `smooth_sign_impl.rs` (the smooth Coulomb law [`smooth_sign`] with its
-/// `tanh`, and [`FRICTION_SMOOTHING_RATE`]), which the code generator copies into a module
-/// whose joints have Coulomb friction, so that generated code and this crate share one
-/// implementation.
-pub const SMOOTH_SIGN_SOURCE: &str = include_str!("smooth_sign_impl.rs");
+/// The source of `friction_sign_impl.rs` (the exact sign [`coulomb_sign`], the smooth law
+/// [`smooth_sign`] with its `tanh`, and [`FRICTION_SMOOTHING_RATE`]), which the code
+/// generator copies into a module whose joints have Coulomb friction, so that generated
+/// code and this crate share one implementation.
+pub const FRICTION_SIGN_SOURCE: &str = include_str!("friction_sign_impl.rs");
 
 /// Net weight per unit g, first moment along and first moment across the link, of link k
 /// (W_k, S_k, B_k; kg, kg·m, kg·m) with water density `rho` (kg/m³).
@@ -196,15 +196,7 @@ pub fn gravity_stiffness(
 /// If `terms` is neither empty nor one per joint of `qd`, or `f` has another length.
 #[track_caller]
 pub fn friction(terms: &[LinkTerms], qd: &[f64], f: &mut [f64]) {
-    friction_with(terms, qd, f, |v| {
-        if v > 0.0 {
-            1.0
-        } else if v < 0.0 {
-            -1.0
-        } else {
-            0.0
-        }
-    });
+    friction_with(terms, qd, f, coulomb_sign);
 }
 
 /// The joint friction with the smooth Coulomb law of simulation,

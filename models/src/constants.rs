@@ -85,7 +85,7 @@ impl LoadConstants {
 
 /// A = [[0, I], [−M⁻¹E, −M⁻¹Ω]] and B = [0; M⁻¹] of `mass`, `stiffness` and `omega`, or why
 /// not (M not positive definite, a non-finite entry).
-fn state_space(
+pub(crate) fn state_space(
     mass: &DMatrix<f64>,
     stiffness: &DMatrix<f64>,
     omega: &DMatrix<f64>,
@@ -243,25 +243,7 @@ impl Constants {
             loads.rho,
             &mut gravity,
         );
-        let zero = vec![0.0; n];
-        let mut g0 = vec![0.0; n];
-        loads::gravity(
-            &loads.links,
-            &loads.terms,
-            loads.gravity,
-            loads.rho,
-            &zero,
-            &mut g0,
-        );
-        let mut k = vec![0.0; n * n];
-        loads::gravity_stiffness(
-            &loads.links,
-            &loads.terms,
-            loads.gravity,
-            loads.rho,
-            &zero,
-            &mut k,
-        );
+        let (g0, k) = loads.at_rest();
         let constants = LoadConstants {
             gravity,
             gravity_at_zero: g0,

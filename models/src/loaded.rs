@@ -30,6 +30,19 @@ impl Loads {
         }
     }
 
+    /// g(0) (N, N·m) and ∂g/∂q(0) (N·N row-major, N·m/rad): the constant and the gravity
+    /// stiffness of the first-order model about q = 0 (docs/model.md §13.2).
+    #[must_use]
+    pub fn at_rest(&self) -> (Vec<f64>, Vec<f64>) {
+        let n = self.links.len();
+        let zero = vec![0.0; n];
+        let (mut g0, mut k) = (vec![0.0; n], vec![0.0; n * n]);
+        let (links, terms) = (&self.links, &self.terms);
+        loads::gravity(links, terms, self.gravity, self.rho, &zero, &mut g0);
+        loads::gravity_stiffness(links, terms, self.gravity, self.rho, &zero, &mut k);
+        (g0, k)
+    }
+
     /// Whether there is nothing to add: no gravity and no link term.
     #[must_use]
     pub fn is_none(&self) -> bool {
@@ -81,54 +94,31 @@ impl<D: Dynamics> Loaded<D> {
         inner.hydro(&mut lambda, &mut omega, &mut e);
         let mut m = vec![0.0; n * n];
         inner.mass_linear(&mut m);
-        let mut k = vec![0.0; n * n];
-        let zero = vec![0.0; n];
-        loads::gravity_stiffness(
-            &loads.links,
-            &loads.terms,
-            loads.gravity,
-            loads.rho,
-            &zero,
-            &mut k,
-        );
-        let mut g0 = vec![0.0; n];
-        loads::gravity(
-            &loads.links,
-            &loads.terms,
-            loads.gravity,
-            loads.rho,
-            &zero,
-            &mut g0,
-        );
+        let (g0, k) = loads.at_rest();
         let mm = DMatrix::from_fn(n, n, |i, j| {
             m[i * n + j] + if i == j { loads.armature(i) } else { 0.0 }
         });
-        let chol = mm.cholesky().ok_or(ParamsError::MassNotPositiveDefinite)?;
-        let minv = chol.inverse();
         let ee = DMatrix::from_fn(n, n, |i, j| e[i * n + j] + k[i * n + j]);
         let oo = DMatrix::from_fn(n, n, |i, j| {
             omega[i * n + j] + if i == j { loads.damping(i) } else { 0.0 }
         });
-        let (me, mo) = (&minv * ee, &minv * oo);
-        let mut a = vec![0.0; 4 * n * n];
-        let mut b = vec![0.0; 2 * n * n];
-        for i in 0..n {
-            a[i * 2 * n + n + i] = 1.0;
-            for j in 0..n {
-                a[(n + i) * 2 * n + j] = -me[(i, j)];
-                a[(n + i) * 2 * n + n + j] = -mo[(i, j)];
-                b[(n + i) * n + j] = minv[(i, j)];
-            }
-        }
-        if a.iter().chain(&b).any(|x| !x.is_finite()) {
-            return Err(ParamsError::MassNotPositiveDefinite);
-        }
+        let (am, bm) = crate::constants::state_space(&mm, &ee, &oo).map_err(|e| match e {
+            crate::ModelError::Params(p) => p,
+            _ => ParamsError::MassNotPositiveDefinite,
+        })?;
+        let rows = |m: &DMatrix<f64>, from: usize| -> Vec<f64> {
+            (from..m.nrows())
+                .flat_map(|i| m.row(i).iter().copied().collect::<Vec<_>>())
+                .collect()
+        };
+        let (a, b) = (rows(&am, 0), rows(&bm, 0));
+        let minv = rows(&bm, n);
         let name = format!(
             "{} with gravity, buoyancy, joint friction and armature",
             inner.evaluator()
         );
         Ok(Loaded {
-            m_inv: minv.iter().copied().collect(),
+            m_inv: minv,
             inner,
             loads,
             name,

@@ -1,10 +1,25 @@
-// The smooth Coulomb law of simulation, shared by `dynamics::loads` (which `include!`s this
-// file) and the modules the code generator emits for joints with Coulomb friction (which
-// copy it from `dynamics::loads::SMOOTH_SIGN_SOURCE`). No `std`: `core` arithmetic only.
+// The Coulomb law's two signs, the exact one of inverse dynamics and the smooth one of
+// simulation, shared by `dynamics::loads` (which `include!`s this file) and the modules the
+// code generator emits for joints with Coulomb friction (which copy what they call from
+// `dynamics::loads::FRICTION_SIGN_SOURCE`). No `std`: `core` arithmetic only.
 
 /// The smoothing rate ω_s of the simulated Coulomb friction f tanh(q̇ / ω_s), rad/s: at
 /// |q̇| = 3 ω_s the smooth law is within 1 % of f sign(q̇), and its slope at q̇ = 0 is f / ω_s.
 pub const FRICTION_SMOOTHING_RATE: f64 = 0.01;
+
+/// sign(v) with sign(0) = 0: the exact Coulomb law f sign(q̇) of inverse dynamics (what a
+/// torque measurement sees).
+#[inline]
+#[must_use]
+pub fn coulomb_sign(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
 
 /// The smooth sign of simulation, σ(v) = tanh(v / ω_s) with ω_s = [`FRICTION_SMOOTHING_RATE`]
 /// (v a joint rate, rad/s): the Coulomb torque f σ(q̇) of forward dynamics.
