@@ -123,8 +123,12 @@ impl Source<'_> {
 
     /// Joint l's Coulomb friction f_l, N·m (zero without).
     pub fn friction(&self, l: usize) -> Val {
-        self.loads()
-            .map_or(Val::Zero, |c| Val::constant(c.friction[l]))
+        Val::constant(self.friction_value(l))
+    }
+
+    /// Joint l's Coulomb friction f_l as a number, N·m (0 without).
+    pub fn friction_value(&self, l: usize) -> f64 {
+        self.loads().map_or(0.0, |c| c.friction[l])
     }
 
     /// μ_lk (0-based, l ≠ k).

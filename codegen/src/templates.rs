@@ -962,8 +962,8 @@ impl Emitter<'_> {
 
     /// δ_i = ∂τ_f,i/∂q̇_i of the smooth law, d_i + f_i (1 − σ_i²)/ω_s (`dtf{i}`).
     fn friction_slope(&self, body: &mut Body, friction: &Friction, i: usize) -> Val {
-        let f = self.src.friction(i);
-        let coulomb = if matches!(f, Val::Zero) {
+        let f = self.src.friction_value(i);
+        let coulomb = if f == 0.0 {
             Val::Zero
         } else {
             let sigma = friction.sign[i].clone();
@@ -971,8 +971,7 @@ impl Emitter<'_> {
                 Val::constant(1.0),
                 product(vec![sigma.clone(), sigma]).negate(),
             ]);
-            let scale =
-                f.constant_value().unwrap_or(0.0) / dynamics::loads::FRICTION_SMOOTHING_RATE;
+            let scale = f / dynamics::loads::FRICTION_SMOOTHING_RATE;
             product(vec![Val::constant(scale), one_minus])
         };
         let v = sum(vec![self.src.damping(i), coulomb]);
@@ -998,17 +997,24 @@ impl Emitter<'_> {
         let mut b = Body::new();
         let n = self.n;
         let trig = TrigTable::emit(&mut b, n, self.src.has_gravity());
+        let m = self.gravity_stiffness_values(&mut b, &trig.absolute);
+        b.finish(array2(&m))
+    }
+
+    /// ∂g/∂q = Tᵀ K^θ T from the absolute angles' sines and cosines: `kth{l}` = K^θ_ll,
+    /// their suffix sums `kg{i}`, and entry (i, j) the sum from max(i, j).
+    fn gravity_stiffness_values(&self, body: &mut Body, absolute: &[(Val, Val)]) -> Vec<Vec<Val>> {
+        let n = self.n;
         let k: Vec<Val> = (0..n)
             .map(|l| {
-                let v = self.gravity_stiffness_theta(&trig.absolute, l);
-                b.bind(&format!("kth{}", l + 1), v)
+                let v = self.gravity_stiffness_theta(absolute, l);
+                body.bind(&format!("kth{}", l + 1), v)
             })
             .collect();
-        let s = suffix_sums(&mut b, &k, "kg");
-        let m: Vec<Vec<Val>> = (0..n)
+        let s = suffix_sums(body, &k, "kg");
+        (0..n)
             .map(|i| (0..n).map(|j| s[i.max(j)].clone()).collect())
-            .collect();
-        b.finish(array2(&m))
+            .collect()
     }
 
     /// τ_f(q̇) with the exact Coulomb law, N·m: what inverse dynamics adds.
@@ -1064,16 +1070,7 @@ impl Emitter<'_> {
                     )
                 });
             }
-            let k: Vec<Val> = (0..n)
-                .map(|l| {
-                    let v = self.gravity_stiffness_theta(&absolute, l);
-                    body.bind(&format!("kth{}", l + 1), v)
-                })
-                .collect();
-            let s = suffix_sums(body, &k, "kg");
-            (0..n)
-                .map(|i| (0..n).map(|j| s[i.max(j)].clone()).collect())
-                .collect()
+            self.gravity_stiffness_values(body, &absolute)
         } else {
             vec![vec![Val::Zero; n]; n]
         };

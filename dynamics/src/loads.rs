@@ -77,12 +77,6 @@ pub fn gravity_coefficients(
     out: &mut [[f64; 2]],
 ) {
     check(links, terms, out.len(), out.len());
-    assert!(
-        out.len() == links.len(),
-        "expected {} pairs, got {}",
-        links.len(),
-        out.len()
-    );
     let mut distal_weight = 0.0;
     for j in (0..links.len()).rev() {
         let (w, s, b) = moments(&links[j], &terms_of(terms, j), rho);
